@@ -1,0 +1,114 @@
+# sodnf build. Everything is overridable: make CC=aarch64-linux-gnu-gcc
+# CFLAGS=-O2 PREFIX=/opt/sodnf. No host-specific flags by default: the hot
+# loops dispatch at run time (src/kernels.c).
+
+CC       ?= cc
+CXX      ?= g++
+PREFIX   ?= /usr/local
+DESTDIR  ?=
+CFLAGS   ?= -O3 -g
+CXXFLAGS ?= -O2 -g
+BUILD    ?= build
+SAN      ?=
+
+WARN      = -std=c11 -Wall -Wextra -Wpedantic -Werror
+CPPFLAGS += -Iinclude -I$(BUILD)/lcmgen -D_POSIX_C_SOURCE=200809L
+# ISO C mode already forbids fma contraction; say so, since the kernels'
+# bit-identical dispatch depends on it.
+ALLCFLAGS = $(WARN) $(CFLAGS) -ffp-contract=off $(SAN)
+LDLIBS_CORE = -lfftw3 -lm
+LDLIBS_LCM  = -llcm
+
+ifneq ($(SAN),)
+LDFLAGS += $(SAN)
+endif
+
+LIB_SRC  = $(filter-out src/sodnfd.c,$(wildcard src/*.c))
+LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
+LCM_DEFS = $(wildcard lcmtypes/*.lcm)
+LCM_SRC  = $(LCM_DEFS:lcmtypes/%.lcm=$(BUILD)/lcmgen/%.c)
+LCM_OBJ  = $(LCM_SRC:$(BUILD)/lcmgen/%.c=$(BUILD)/obj/lcm_%.o)
+
+TOOLS_C  = $(wildcard tools/*.c)
+TOOLS    = $(TOOLS_C:tools/%.c=$(BUILD)/bin/%)
+TEST_SRC = $(wildcard tests/test_*.c)
+TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+# The allocation-counting test interposes malloc itself, which the
+# sanitizers also do: it runs in the plain build only.
+SAN_TESTS = $(filter-out $(BUILD)/tests/test_alloc,$(TESTS))
+
+.PHONY: all deps test test-plain test-san bench demo regimes install clean
+.SUFFIXES:
+# keep lcm-gen output: it is an input of the build, not a temporary
+.SECONDARY:
+
+all: $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(TOOLS)
+
+deps:
+	@sh tools/deps.sh
+
+# lcm-gen names its output after the package and struct; our .lcm files are
+# named the same way, so one .lcm maps to one .c/.h pair.
+$(BUILD)/lcmgen/%.c $(BUILD)/lcmgen/%.h: lcmtypes/%.lcm
+	@mkdir -p $(BUILD)/lcmgen
+	lcm-gen -c --c-cpath $(BUILD)/lcmgen --c-hpath $(BUILD)/lcmgen $<
+
+$(BUILD)/obj/%.o: src/%.c $(wildcard include/sodnf/*.h) $(wildcard src/*.h) | $(LCM_SRC)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c $< -o $@
+
+# Generated code is LCM's, not ours: build it without -Werror/-Wpedantic.
+$(BUILD)/obj/lcm_%.o: $(BUILD)/lcmgen/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) -std=gnu11 $(CFLAGS) $(SAN) -w -c $< -o $@
+
+# The kernels may contract into FMA (see src/kernels.h).
+$(BUILD)/obj/kernels.o: ALLCFLAGS += -ffp-contract=fast
+
+$(BUILD)/libsodnf.a: $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/liblcmtypes.a: $(LCM_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/bin/%: tools/%.c $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(wildcard include/sodnf/*.h) $(wildcard tools/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) -Itools -Isrc $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(LDLIBS_LCM) $(LDLIBS_CORE)
+
+$(BUILD)/tests/%: tests/%.c $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(wildcard include/sodnf/*.h) $(wildcard tests/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) -Isrc -Itests $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a -lcmocka $(LDLIBS_LCM) $(LDLIBS_CORE)
+
+# make test: the plain build, then the same tests under ASan + UBSan.
+test: deps
+	@$(MAKE) --no-print-directory test-plain
+	@$(MAKE) --no-print-directory test-san BUILD=build/san \
+	    SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" CFLAGS="-O1 -g"
+	@sh tests/summary.sh build/test-plain.log build/san/test-san.log
+
+test-plain: all $(TESTS)
+	@sh tests/run.sh $(BUILD) $(BUILD)/test-plain.log $(TESTS)
+
+test-san: $(SAN_TESTS)
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	    sh tests/run.sh $(BUILD) $(BUILD)/test-san.log $(SAN_TESTS)
+
+bench: deps all
+	$(BUILD)/bin/sodnf-bench
+
+regimes: deps all
+	sh tools/regimes.sh $(BUILD)
+
+demo: deps all
+	sh tools/demo.sh $(BUILD)
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/sodnf
+	install -m 755 $(TOOLS) $(DESTDIR)$(PREFIX)/bin/
+	install -m 644 $(BUILD)/libsodnf.a $(DESTDIR)$(PREFIX)/lib/
+	install -m 644 include/sodnf/*.h $(DESTDIR)$(PREFIX)/include/sodnf/
+
+clean:
+	rm -rf build

@@ -1,0 +1,81 @@
+#ifndef SODNF_CONFIG_H
+#define SODNF_CONFIG_H
+/*
+ * Generic key = value configuration over tables of typed keys.
+ *
+ * A module describes its parameter struct with a table of config_key_t
+ * (name, type, offset into the struct, range, unit, meaning). This module
+ * parses values into such structs, prints them and documents them; it
+ * knows nothing about what the keys mean. Every error message names the key.
+ */
+#include <stddef.h>
+#include <stdio.h>
+
+typedef enum {
+    CONFIG_INT,     /* int */
+    CONFIG_DOUBLE,  /* double */
+    CONFIG_BOOL,    /* int 0/1; accepts 0 1 true false yes no on off */
+    CONFIG_U64,     /* uint64_t */
+    CONFIG_STRING,  /* char[CONFIG_STRING_MAX] */
+    CONFIG_ENUM     /* int; value is one of the '|'-separated names in .choices */
+} config_type_t;
+
+#define CONFIG_STRING_MAX 256
+
+typedef struct {
+    const char *name;
+    config_type_t type;
+    size_t offset;        /* offsetof the field in the owning struct */
+    double min, max;      /* inclusive range for INT/DOUBLE/U64 */
+    const char *unit;     /* "" when dimensionless */
+    const char *doc;      /* one line */
+    const char *choices;  /* CONFIG_ENUM only: "a|b|c", value = index */
+} config_key_t;
+
+/* A group of keys bound to one struct instance. */
+typedef struct {
+    const config_key_t *keys;
+    size_t nkeys;
+    void *base;
+} config_group_t;
+
+/* Set key to the text value in the first group that has the key.
+ * Returns 0, or -1 with a message naming the key in err. */
+int config_set(const config_group_t *groups, size_t ngroups,
+               const char *key, const char *value, char *err, size_t errlen);
+
+/* Read a file of "key = value" lines ('#' starts a comment). Stops at the
+ * first error and returns -1 with "path:line: message" in err. */
+int config_load_file(const config_group_t *groups, size_t ngroups,
+                     const char *path, char *err, size_t errlen);
+
+/* Apply "--key=value" or "--key value" arguments from argv[*i]. Returns 1 if
+ * argv[*i] was a config key (advancing *i past a separate value), 0 if it is
+ * not one of ours, -1 on a bad value. */
+int config_parse_arg(const config_group_t *groups, size_t ngroups,
+                     int argc, char **argv, int *i, char *err, size_t errlen);
+
+/* Format one key's current value into buf. Returns 0 or -1. */
+int config_format(const config_key_t *k, const void *base, char *buf, size_t len);
+
+/* Write "key = value" lines for every key of every group. */
+void config_print(FILE *f, const config_group_t *groups, size_t ngroups,
+                  const char *prefix);
+
+/* Write every key with its range, unit and meaning (for --help). */
+void config_help(FILE *f, const config_group_t *groups, size_t ngroups);
+
+/* Write a Markdown table (key, default, unit, meaning) of every key. */
+void config_markdown(FILE *f, const config_group_t *groups, size_t ngroups);
+
+/* Write "key = value" lines into buf (always NUL-terminated); returns the
+ * length that was needed, like snprintf. */
+size_t config_snprint(char *buf, size_t len, const config_group_t *groups,
+                      size_t ngroups);
+
+/* Check every numeric key of the group against its range. Returns 0 or -1
+ * with the first offending key named in err. */
+int config_check_ranges(const config_key_t *keys, size_t nkeys,
+                        const void *base, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,61 @@
+#ifndef SODNF_PARAMS_H
+#define SODNF_PARAMS_H
+/*
+ * Engine parameters of the SODNF (SPEC 5). Time is in the model's own time
+ * units (tau_u, tau_a, dt share them); positions and widths are in neurons.
+ * The struct is copied at create: changing it afterwards has no effect.
+ */
+#include <stddef.h>
+#include <stdint.h>
+
+#include "sodnf/config.h"
+
+typedef enum { SODNF_INIT_UNIFORM = 0, SODNF_INIT_GAUSSIAN = 1 } sodnf_init_t;
+
+typedef struct {
+    int n_som;          /* field neurons on the ring */
+    int n_obs;          /* input vector length (angles used x M) */
+    double k_sigma_w;   /* sigma_w = n_som / k_sigma_w, neurons (4.1) */
+    double A_w;         /* kernel amplitude (2.11) */
+    double w_inhib;     /* global inhibition (2.11) */
+    double tau_u;       /* field time constant, time units */
+    double dt;          /* Euler step, time units */
+    double r;           /* resting level */
+    double C_som;       /* gain of the SOL->DNFL drive (3.7) */
+    double k_bp;        /* back-propagation gain (3.1) */
+    double tau_a;       /* SOL time constant, time units (2.13) */
+    int c_T;            /* Euler steps per presentation, Tp = c_T dt (4.2) */
+    double q;           /* noise amplitude, per sqrt(time unit) */
+    int l_min;          /* shortest active region that is a valid peak, neurons */
+    uint64_t seed;      /* seeds initial weights and noise */
+    int init;           /* sodnf_init_t; GAUSSIAN is an extension */
+    int anneal_sigma;   /* extension: sigma_w from anneal_sigma_start x wider */
+    double anneal_sigma_start;
+    int anneal_lr;      /* extension: 1/tau_a from anneal_lr_start x faster */
+    double anneal_lr_start;
+    int T_anneal;       /* presentations over which both anneal, geometric */
+} sodnf_params_t;
+
+/* The measured single-peak set (SPEC 5, docs/parameters.md), extensions off.
+ * n_obs is left at 200 (4 angles x M 50); callers set it from their vectors. */
+void sodnf_params_default(sodnf_params_t *p);
+
+/* The thesis's Table 4.1 values with the field parameters of the
+ * independent thesis-like measurement (notes/field-regimes.md). */
+void sodnf_params_thesis(sodnf_params_t *p);
+
+/* Fill p from a preset name: "default" or "thesis". Returns 0 or -1. */
+int sodnf_params_preset(sodnf_params_t *p, const char *name);
+
+/* 0 if every value is possible, else -1 with a message naming the
+ * parameter in err. */
+int sodnf_params_validate(const sodnf_params_t *p, char *err, size_t errlen);
+
+/* The key table for config files and command lines. */
+const config_key_t *sodnf_params_keys(size_t *n);
+
+/* Stable 64-bit hash (FNV-1a) of every parameter that changes the state's
+ * meaning, for checkpoint headers. */
+uint64_t sodnf_params_hash(const sodnf_params_t *p);
+
+#endif

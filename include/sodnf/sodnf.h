@@ -1,0 +1,56 @@
+#ifndef SODNF_SODNF_H
+#define SODNF_SODNF_H
+/*
+ * The Self-Organizing Dynamic Neural Field: one SOL feeding one DNF layer,
+ * presented one input vector at a time (SPEC 5, 6).
+ *
+ * sodnf_present: Q^ = Q / ||Q||; u reset to r; then c_T explicit Euler steps,
+ * each evaluating every right-hand side on the state at the start of the
+ * step and then updating u and the weights; then the centroid of the
+ * active region. Everything is allocated by sodnf_create.
+ */
+#include <stddef.h>
+#include <stdint.h>
+
+#include "sodnf/centroid.h"
+#include "sodnf/dnf.h"
+#include "sodnf/params.h"
+#include "sodnf/rng.h"
+#include "sodnf/sol.h"
+
+typedef struct sodnf sodnf_t;
+
+/* Called after every Euler step of a presentation (step = 1..c_T) with the
+ * new activation (n_som values), e.g. to publish field snapshots. */
+typedef void (*sodnf_step_fn)(int step, const double *u, int n, void *user);
+
+/* Validates and copies p, allocates everything, seeds the RNG with p->seed
+ * and initialises the weights. NULL on failure with the reason in err. */
+sodnf_t *sodnf_create(const sodnf_params_t *p, char *err, size_t errlen);
+void sodnf_destroy(sodnf_t *s);
+
+const sodnf_params_t *sodnf_get_params(const sodnf_t *s);
+
+/* Present q (n_obs values, any scale: it is energy-normalised here; a zero
+ * vector gives no input drive). Returns 0, or -1 without changing any state
+ * if q holds a NaN or infinity. */
+int sodnf_present(sodnf_t *s, const float *q, centroid_t *out);
+
+void sodnf_set_step_hook(sodnf_t *s, sodnf_step_fn fn, void *user);
+
+/* Presentations so far: this drives the annealing schedules. */
+int64_t sodnf_presentations(const sodnf_t *s);
+/* Restore the count (checkpoint load); the schedules follow it. */
+void sodnf_set_presentations(sodnf_t *s, int64_t n);
+
+/* sigma_w (neurons) and learning rate eta = dt/tau_a x schedule that the
+ * next presentation will use. */
+double sodnf_sigma_for(const sodnf_t *s, int64_t presentation);
+double sodnf_eta_for(const sodnf_t *s, int64_t presentation);
+
+/* The parts, for checkpoints, tests and tools. Owned by s. */
+sol_t *sodnf_sol(sodnf_t *s);
+dnf_t *sodnf_dnf(sodnf_t *s);
+rng_t *sodnf_rng(sodnf_t *s);
+
+#endif

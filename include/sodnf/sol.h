@@ -1,0 +1,59 @@
+#ifndef SODNF_SOL_H
+#define SODNF_SOL_H
+/*
+ * The Self-Organizing Layer (SPEC 5, thesis 2.13-2.20, 3.1, 3.7, 3.8):
+ * weights a (n_obs x n_som), one unit-L2-norm column per field neuron.
+ *
+ * Storage is float32, column-major (each neuron's weights contiguous), each
+ * column padded with zeros to a multiple of 16 floats and 64-byte aligned:
+ * the product over all columns then streams the matrix once, and the
+ * products over active columns touch only those columns.
+ */
+#include <stddef.h>
+
+#include "sodnf/rng.h"
+
+typedef struct sol sol_t;
+
+/* Returns NULL on bad sizes or no memory. Weights start at zero: call an
+ * init function. */
+sol_t *sol_create(int n_obs, int n_som);
+void sol_destroy(sol_t *s);
+
+int sol_n_obs(const sol_t *s);
+int sol_n_som(const sol_t *s);
+/* Floats between consecutive columns (n_obs rounded up to 16). */
+size_t sol_stride(const sol_t *s);
+
+/* Seeded uniform positive weights in [0, 1), columns normalised (thesis). */
+void sol_init_uniform(sol_t *s, rng_t *rng);
+/* Seeded zero-mean Gaussian weights, columns normalised (extension). */
+void sol_init_gaussian(sol_t *s, rng_t *rng);
+
+/* Column j: n_obs floats (read-only view). */
+const float *sol_column(const sol_t *s, int j);
+/* Copy all weights out or in as a[i + j*n_obs] (unpadded, column-major).
+ * sol_set_weights renormalises nothing: it restores exactly. */
+void sol_get_weights(const sol_t *s, float *out);
+void sol_set_weights(sol_t *s, const float *in);
+
+/*
+ * One step of the layer, on the weights at the start of the step:
+ *   c  = sum over active j of up[j] a_j          (2.20)
+ *   c^ = c / ||c||, or 0 when ||c|| = 0
+ *   z  = qhat - k_bp c^                          (3.1)
+ *   s' = C_som a^T z,  s = s' - mean(s')         (3.7, 3.8)   -> s_out
+ * then, if eta > 0, the Hebbian update of the active columns:
+ *   a_j += eta up[j] qhat, renormalised to unit length (2.13, 2.14).
+ * eta = dt / tau_a (times a schedule). A column that the update cancels
+ * exactly becomes qhat's direction.
+ * qhat: n_obs floats, zero padded to sol_stride(). up: [u]+ per neuron;
+ * active: the n_active ascending indices where up > 0. s_out: n_som values.
+ */
+void sol_step(sol_t *s, const float *qhat, const double *up, const int *active, int n_active,
+              double k_bp, double C_som, double eta, double *s_out);
+
+/* The last z computed by sol_step (sol_stride floats), for tests. */
+const float *sol_last_z(const sol_t *s);
+
+#endif

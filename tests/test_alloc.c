@@ -1,0 +1,130 @@
+/*
+ * Nothing is allocated after create: this program replaces malloc, calloc,
+ * realloc, free and the aligned allocators (the dynamic linker resolves
+ * every caller to these, FFTW's included) and counts the calls made during
+ * many presentations. Built without sanitizers, which replace them too.
+ */
+#define _GNU_SOURCE
+#include "testutil.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "sodnf/sodnf.h"
+#include "sodnf/synth.h"
+
+extern void *__libc_malloc(size_t);
+extern void *__libc_calloc(size_t, size_t);
+extern void *__libc_realloc(void *, size_t);
+extern void __libc_free(void *);
+extern void *__libc_memalign(size_t, size_t);
+
+static long calls;
+static int counting;
+
+void *malloc(size_t n)
+{
+    calls += counting;
+    return __libc_malloc(n);
+}
+void *calloc(size_t a, size_t b)
+{
+    calls += counting;
+    return __libc_calloc(a, b);
+}
+void *realloc(void *p, size_t n)
+{
+    calls += counting;
+    return __libc_realloc(p, n);
+}
+void free(void *p)
+{
+    calls += counting && p;
+    __libc_free(p);
+}
+void *aligned_alloc(size_t al, size_t n)
+{
+    calls += counting;
+    return __libc_memalign(al, n);
+}
+int posix_memalign(void **out, size_t al, size_t n)
+{
+    calls += counting;
+    *out = __libc_memalign(al, n);
+    return *out ? 0 : 12;
+}
+void *memalign(size_t al, size_t n)
+{
+    calls += counting;
+    return __libc_memalign(al, n);
+}
+
+static void run(sodnf_params_t *p, int presentations)
+{
+    char err[256];
+    long before = calls;
+    sodnf_t *s = sodnf_create(p, err, sizeof err);
+    assert_non_null(s);
+    rng_t r;
+    rng_seed(&r, 1);
+    float *protos = malloc(sizeof(float) * 3 * p->n_obs), *x = malloc(sizeof(float) * p->n_obs);
+    synth_prototypes(protos, 3, p->n_obs, &r);
+    counting = 1;
+    int ignited = 0;
+    for (int t = 0; t < presentations; t++) {
+        synth_sample(protos + (t % 3) * p->n_obs, p->n_obs, 0.4, &r, x);
+        centroid_t c;
+        sodnf_present(s, x, &c);
+        ignited += c.region_length > 0;
+    }
+    counting = 0;
+    assert_true(ignited > 0); /* the active-column paths ran */
+    free(protos);
+    free(x);
+    sodnf_destroy(s);
+    assert_int_equal(calls - before, 0);
+}
+
+static void test_no_alloc_default(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    run(&p, 40);
+}
+
+static void test_no_alloc_extensions_and_noise(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_som = 256;
+    p.n_obs = 350;
+    p.q = 0.05;
+    p.init = SODNF_INIT_GAUSSIAN;
+    p.anneal_sigma = p.anneal_lr = 1;
+    p.T_anneal = 20; /* the kernel is recomputed during the run */
+    run(&p, 40);
+}
+
+/* The counter itself works: an allocation while counting is seen. */
+static void test_counter_sees_allocations(void **state)
+{
+    (void)state;
+    long before = calls;
+    counting = 1;
+    void *volatile p = malloc(16);
+    free(p);
+    counting = 0;
+    assert_int_equal(calls - before, 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_counter_sees_allocations),
+        cmocka_unit_test(test_no_alloc_default),
+        cmocka_unit_test(test_no_alloc_extensions_and_noise),
+    };
+    return cmocka_run_group_tests_name("alloc", tests, NULL, NULL);
+}

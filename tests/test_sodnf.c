@@ -1,0 +1,373 @@
+#include "testutil.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "sodnf/sodnf.h"
+#include "sodnf/synth.h"
+
+static sodnf_t *make(sodnf_params_t *p)
+{
+    char err[256];
+    sodnf_t *s = sodnf_create(p, err, sizeof err);
+    if (!s)
+        fail_msg("sodnf_create: %s", err);
+    return s;
+}
+
+/* ---- an independent double-precision reference of one presentation ---- */
+
+typedef struct {
+    int n, m;
+    double *a; /* a[i + j*m] */
+    double *u;
+} ref_t;
+
+static void ref_present(ref_t *R, const sodnf_params_t *p, const float *q)
+{
+    int n = R->n, m = R->m;
+    double qn = 0, *qh = calloc(m, sizeof(double));
+    for (int i = 0; i < m; i++)
+        qn += (double)q[i] * q[i];
+    for (int i = 0; i < m; i++)
+        qh[i] = q[i] / sqrt(qn);
+    double sigma = n / p->k_sigma_w;
+    double *up = calloc(n, sizeof(double)), *s = calloc(n, sizeof(double));
+    double *c = calloc(m, sizeof(double)), *z = calloc(m, sizeof(double));
+    double *unew = calloc(n, sizeof(double));
+    for (int i = 0; i < n; i++)
+        R->u[i] = p->r;
+    for (int step = 0; step < p->c_T; step++) {
+        for (int j = 0; j < n; j++)
+            up[j] = R->u[j] > 0 ? R->u[j] : 0;
+        double cn = 0;
+        for (int i = 0; i < m; i++) {
+            c[i] = 0;
+            for (int j = 0; j < n; j++)
+                c[i] += R->a[i + j * m] * up[j];
+            cn += c[i] * c[i];
+        }
+        cn = sqrt(cn);
+        for (int i = 0; i < m; i++)
+            z[i] = qh[i] - (cn > 0 ? p->k_bp * c[i] / cn : 0);
+        double mean = 0;
+        for (int j = 0; j < n; j++) {
+            s[j] = 0;
+            for (int i = 0; i < m; i++)
+                s[j] += p->C_som * R->a[i + j * m] * z[i];
+            mean += s[j];
+        }
+        mean /= n;
+        for (int x = 0; x < n; x++) {
+            double conv = 0;
+            for (int y = 0; y < n; y++) {
+                int d = abs(x - y);
+                if (n - d < d)
+                    d = n - d;
+                double w = p->A_w * exp(-(double)d * d / (2 * sigma * sigma)) - p->w_inhib;
+                conv += w * (R->u[y] > 0 ? 1 : 0);
+            }
+            unew[x] = R->u[x] + p->dt / p->tau_u * (-R->u[x] + conv + p->r + s[x] - mean);
+        }
+        for (int j = 0; j < n; j++) {
+            if (up[j] <= 0)
+                continue;
+            double nn = 0;
+            for (int i = 0; i < m; i++) {
+                R->a[i + j * m] += p->dt / p->tau_a * up[j] * qh[i];
+                nn += R->a[i + j * m] * R->a[i + j * m];
+            }
+            for (int i = 0; i < m; i++)
+                R->a[i + j * m] /= sqrt(nn);
+        }
+        memcpy(R->u, unew, sizeof(double) * n);
+    }
+    free(qh);
+    free(up);
+    free(s);
+    free(c);
+    free(z);
+    free(unew);
+}
+
+static void test_matches_reference(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_som = 48;
+    p.n_obs = 5;
+    p.c_T = 25;
+    p.tau_a = 5; /* fast learning so the weights visibly move */
+    p.k_sigma_w = 8;
+    sodnf_t *s = make(&p);
+    ref_t R = {p.n_som, p.n_obs, malloc(sizeof(double) * 48 * 5), malloc(sizeof(double) * 48)};
+    float *w = malloc(sizeof(float) * 48 * 5);
+    sol_get_weights(sodnf_sol(s), w);
+    for (int i = 0; i < 48 * 5; i++)
+        R.a[i] = w[i];
+    float inputs[3][5] = {{1, -2, 0.5f, 3, -1}, {0.2f, 0.1f, -0.4f, 2, 1}, {-1, -1, 1, 1, 0}};
+    int ignited = 0;
+    for (int k = 0; k < 3; k++) {
+        centroid_t c;
+        assert_int_equal(sodnf_present(s, inputs[k], &c), 0);
+        ref_present(&R, &p, inputs[k]);
+        const double *u = dnf_u(sodnf_dnf(s));
+        for (int j = 0; j < 48; j++) {
+            assert_close(u[j], R.u[j], 1e-4); /* float32 weights vs double */
+            ignited += u[j] > 0;
+        }
+        sol_get_weights(sodnf_sol(s), w);
+        for (int i = 0; i < 48 * 5; i++)
+            assert_close(w[i], R.a[i], 1e-5);
+    }
+    assert_true(ignited > 0); /* the comparison covered the active path */
+    free(w);
+    free(R.a);
+    free(R.u);
+    sodnf_destroy(s);
+}
+
+/* ---- determinism ---- */
+
+static void run_seeded(uint64_t seed, double q, float *w_out, double *centres)
+{
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_som = 128;
+    p.n_obs = 64;
+    p.seed = seed;
+    p.q = q;
+    sodnf_t *s = make(&p);
+    rng_t r;
+    rng_seed(&r, 99);
+    float protos[3 * 64], x[64];
+    synth_prototypes(protos, 3, 64, &r);
+    for (int t = 0; t < 30; t++) {
+        synth_sample(protos + (t % 3) * 64, 64, 0.3, &r, x);
+        centroid_t c;
+        sodnf_present(s, x, &c);
+        centres[t] = c.weighted;
+    }
+    sol_get_weights(sodnf_sol(s), w_out);
+    sodnf_destroy(s);
+}
+
+static void test_bit_identical(void **state)
+{
+    (void)state;
+    static float w1[128 * 64], w2[128 * 64];
+    double c1[30], c2[30];
+    double qs[] = {0.0, 0.05};
+    for (int k = 0; k < 2; k++) {
+        run_seeded(42, qs[k], w1, c1);
+        run_seeded(42, qs[k], w2, c2);
+        assert_memory_equal(w1, w2, sizeof w1);
+        assert_memory_equal(c1, c2, sizeof c1);
+    }
+    run_seeded(43, 0.05, w2, c2);
+    assert_memory_not_equal(w1, w2, sizeof w1);
+}
+
+static void test_bad_input_changes_nothing(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_som = 64;
+    p.n_obs = 16;
+    sodnf_t *s = make(&p);
+    static float before[64 * 16], after[64 * 16];
+    float x[16];
+    for (int i = 0; i < 16; i++)
+        x[i] = (float)i - 7;
+    sol_get_weights(sodnf_sol(s), before);
+    rng_t r0 = *sodnf_rng(s);
+    x[3] = NAN;
+    centroid_t c;
+    assert_int_equal(sodnf_present(s, x, &c), -1);
+    x[3] = INFINITY;
+    assert_int_equal(sodnf_present(s, x, &c), -1);
+    sol_get_weights(sodnf_sol(s), after);
+    assert_memory_equal(before, after, sizeof before);
+    assert_memory_equal(&r0, sodnf_rng(s), sizeof r0);
+    assert_int_equal(sodnf_presentations(s), 0);
+    /* a zero vector: no input drive, nothing ignites, nothing learnt */
+    memset(x, 0, sizeof x);
+    assert_int_equal(sodnf_present(s, x, &c), 0);
+    assert_false(c.valid);
+    assert_int_equal(c.region_length, 0);
+    sol_get_weights(sodnf_sol(s), after);
+    assert_memory_equal(before, after, sizeof before);
+    assert_int_equal(sodnf_presentations(s), 1);
+    sodnf_destroy(s);
+}
+
+static void test_create_rejects_bad_params(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.tau_u = -1;
+    char err[256] = "";
+    assert_null(sodnf_create(&p, err, sizeof err));
+    assert_non_null(strstr(err, "tau_u"));
+}
+
+static void test_anneal_schedules(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_obs = 8;
+    p.anneal_sigma = p.anneal_lr = 1;
+    p.T_anneal = 100;
+    sodnf_t *s = make(&p);
+    double fin = 600 / 26.0, eta = 0.5 / 3600;
+    assert_close(sodnf_sigma_for(s, 0), 3 * fin, 1e-12);
+    assert_close(sodnf_sigma_for(s, 50), sqrt(3) * fin, 1e-12);
+    assert_close(sodnf_sigma_for(s, 100), fin, 1e-12);
+    assert_close(sodnf_sigma_for(s, 5000), fin, 1e-12);
+    assert_close(sodnf_eta_for(s, 0), 4 * eta, 1e-15);
+    assert_close(sodnf_eta_for(s, 50), 2 * eta, 1e-15);
+    assert_close(sodnf_eta_for(s, 100), eta, 1e-15);
+    float x[8] = {1, 2, 3, 4, -1, -2, -3, -4};
+    centroid_t c;
+    sodnf_present(s, x, &c);
+    assert_close(dnf_sigma(sodnf_dnf(s)), 3 * fin, 1e-12);
+    sodnf_set_presentations(s, 100);
+    sodnf_present(s, x, &c);
+    assert_close(dnf_sigma(sodnf_dnf(s)), fin, 1e-12);
+    /* the kernel really was recomputed for the new sigma */
+    const double *w = dnf_kernel(sodnf_dnf(s));
+    assert_close(w[10], p.A_w * exp(-100 / (2 * fin * fin)) - p.w_inhib, 1e-12);
+    sodnf_destroy(s);
+    sodnf_params_default(&p);
+    p.n_obs = 8;
+    s = make(&p);
+    assert_close(sodnf_sigma_for(s, 0), fin, 1e-12); /* off: faithful model */
+    assert_close(sodnf_eta_for(s, 0), eta, 1e-15);
+    sodnf_destroy(s);
+}
+
+/* ---- learning: classes settle at separate places ---- */
+
+typedef struct {
+    int K, per, passes;
+    double noise;
+    double min_single; /* fraction of presentations that must end in one peak */
+    sodnf_params_t p;
+} learn_cfg_t;
+
+static void check_learning(learn_cfg_t *L)
+{
+    int nobs = L->p.n_obs, n = L->K * L->per, nsom = L->p.n_som;
+    sodnf_t *s = make(&L->p);
+    rng_t r;
+    rng_seed(&r, 2024);
+    float *protos = malloc(sizeof(float) * L->K * nobs), *x = malloc(sizeof(float) * nobs);
+    synth_prototypes(protos, L->K, nobs, &r);
+    int *order = malloc(sizeof(int) * n);
+    double *pos = malloc(sizeof(double) * n);
+    int *cls = malloc(sizeof(int) * n);
+    int single = 0, total = 0, valid_last = 0;
+    for (int i = 0; i < n; i++)
+        order[i] = i % L->K;
+    for (int pass = 0; pass < L->passes; pass++) {
+        synth_shuffle(order, n, &r);
+        for (int t = 0; t < n; t++) {
+            synth_sample(protos + order[t] * nobs, nobs, L->noise, &r, x);
+            centroid_t c;
+            assert_int_equal(sodnf_present(s, x, &c), 0);
+            total++;
+            int one = c.num_regions == 1 && c.region_length < nsom;
+            if (!one)
+                print_message("presentation %d: %d regions, %d active\n", total - 1,
+                              c.num_regions, c.region_length);
+            single += one;
+            if (pass == L->passes - 1) {
+                pos[t] = c.valid ? c.centre : -1;
+                cls[t] = order[t];
+                valid_last += c.valid;
+            }
+        }
+    }
+    assert_true(single >= L->min_single * total);
+    assert_true(valid_last >= L->min_single * n);
+    /* Per class: circular mean and the largest deviation from it. */
+    double mean[16], spread[16];
+    for (int k = 0; k < L->K; k++) {
+        double sx = 0, sy = 0;
+        for (int t = 0; t < n; t++)
+            if (cls[t] == k && pos[t] >= 0) {
+                sx += cos(2 * M_PI * pos[t] / nsom);
+                sy += sin(2 * M_PI * pos[t] / nsom);
+            }
+        mean[k] = atan2(sy, sx) * nsom / (2 * M_PI);
+        spread[k] = 0;
+        for (int t = 0; t < n; t++)
+            if (cls[t] == k && pos[t] >= 0) {
+                double d = fabs(centroid_ring_diff(mean[k], pos[t], nsom));
+                if (d > spread[k])
+                    spread[k] = d;
+            }
+        print_message("class %d: mean %.1f, max deviation %.1f neurons\n", k, mean[k],
+                      spread[k]);
+    }
+    /* "A small neighbourhood": every presentation of a class within 10 % of
+     * the ring of its class mean; different classes: their means further
+     * apart than both neighbourhoods together. */
+    for (int a = 0; a < L->K; a++) {
+        assert_true(spread[a] <= 0.1 * nsom);
+        for (int b = a + 1; b < L->K; b++) {
+            double d = fabs(centroid_ring_diff(mean[a], mean[b], nsom));
+            if (!(d > spread[a] + spread[b]))
+                fail_msg("classes %d and %d overlap: means %.1f apart, spreads %.1f %.1f", a, b,
+                         d, spread[a], spread[b]);
+        }
+    }
+    free(protos);
+    free(x);
+    free(order);
+    free(pos);
+    free(cls);
+    sodnf_destroy(s);
+}
+
+static void test_learning_separates_classes(void **state)
+{
+    (void)state;
+    /* The defaults: every presentation ends in exactly one peak. */
+    learn_cfg_t L = {.K = 5, .per = 20, .passes = 3, .noise = 0.6, .min_single = 1.0};
+    sodnf_params_default(&L.p);
+    L.p.n_obs = 200;
+    check_learning(&L);
+}
+
+static void test_learning_with_extensions(void **state)
+{
+    (void)state;
+    /* While the kernel is still wide a presentation may split (measured: 1 of
+     * 240 here, during the first pass), so allow 1 %. */
+    learn_cfg_t L = {.K = 4, .per = 20, .passes = 3, .noise = 0.6, .min_single = 0.99};
+    sodnf_params_default(&L.p);
+    L.p.n_obs = 150;
+    L.p.init = SODNF_INIT_GAUSSIAN;
+    L.p.anneal_sigma = L.p.anneal_lr = 1;
+    L.p.T_anneal = 80;
+    check_learning(&L);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_matches_reference),
+        cmocka_unit_test(test_bit_identical),
+        cmocka_unit_test(test_bad_input_changes_nothing),
+        cmocka_unit_test(test_create_rejects_bad_params),
+        cmocka_unit_test(test_anneal_schedules),
+        cmocka_unit_test(test_learning_separates_classes),
+        cmocka_unit_test(test_learning_with_extensions),
+    };
+    return cmocka_run_group_tests_name("sodnf", tests, NULL, NULL);
+}

@@ -1,0 +1,185 @@
+/*
+ * sodnf-bench: cost of one SODNF step against the memory floor.
+ *
+ * The step is a memory-bound matrix-vector problem: a^T z reads every
+ * weight once. The floor is the time to stream-read the same matrix once
+ * (a plain sum), measured in the same run, interleaved with the step, so
+ * machine noise hits both; figures are medians and the ratio is what counts.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "kernels.h"
+#include "sodnf/sodnf.h"
+#include "sodnf/synth.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, n, sizeof *v, cmp);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static volatile double sink;
+
+/* The plain loop a first implementation would write: row-major weights,
+ * double accumulation, one column at a time. */
+static void scalar_dots(const float *a, int n_obs, int n_som, const float *z, double *out)
+{
+    for (int j = 0; j < n_som; j++)
+        out[j] = 0;
+    for (int i = 0; i < n_obs; i++)
+        for (int j = 0; j < n_som; j++)
+            out[j] += (double)a[(size_t)i * n_som + j] * z[i];
+}
+
+#define ROUNDS 7
+
+static void bench_size(int n_som, int n_obs, double budget)
+{
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_som = n_som;
+    p.n_obs = n_obs;
+    /* keep the peak a typical width (~7 % of the ring) at every size */
+    p.k_sigma_w = 26.0;
+    char err[256];
+    sodnf_t *s = sodnf_create(&p, err, sizeof err);
+    if (!s) {
+        fprintf(stderr, "sodnf-bench: %s\n", err);
+        exit(1);
+    }
+    rng_t r;
+    rng_seed(&r, 3);
+    float *protos = malloc(sizeof(float) * 4 * n_obs), *x = malloc(sizeof(float) * n_obs);
+    synth_prototypes(protos, 4, n_obs, &r);
+    centroid_t c;
+    int active = 0;
+    for (int t = 0; t < 8; t++) { /* learn a little: a realistic active set */
+        synth_sample(protos + (t % 4) * n_obs, n_obs, 0.5, &r, x);
+        sodnf_present(s, x, &c);
+        active += c.region_length;
+    }
+    sol_t *sol = sodnf_sol(s);
+    size_t stride = sol_stride(sol), total = stride * (size_t)n_som;
+    const float *a = sol_column(sol, 0);
+    float *arow = malloc(sizeof(float) * (size_t)n_obs * n_som);
+    double *out = malloc(sizeof(double) * n_som);
+    for (int j = 0; j < n_som; j++)
+        for (int i = 0; i < n_obs; i++)
+            arow[(size_t)i * n_som + j] = a[(size_t)j * stride + i];
+
+    double t_step[ROUNDS], t_floor[ROUNDS], t_scalar[ROUNDS];
+    int reps_floor = 1, reps_step = 1;
+    /* size repetitions so each round takes ~budget seconds */
+    double t0 = now();
+    sink += kern_sum(a, total);
+    double one = now() - t0;
+    reps_floor = (int)(budget / (one > 1e-7 ? one : 1e-7)) + 1;
+    reps_step = reps_floor / p.c_T + 1;
+    for (int k = 0; k < ROUNDS; k++) {
+        t0 = now();
+        for (int i = 0; i < reps_floor; i++)
+            sink += kern_sum(a, total);
+        t_floor[k] = (now() - t0) / reps_floor;
+        t0 = now();
+        for (int i = 0; i < reps_step; i++) {
+            synth_sample(protos + (i % 4) * n_obs, n_obs, 0.5, &r, x);
+            sodnf_present(s, x, &c);
+        }
+        t_step[k] = (now() - t0) / ((double)reps_step * p.c_T);
+        int rs = reps_floor / 10 + 1;
+        t0 = now();
+        for (int i = 0; i < rs; i++) {
+            scalar_dots(arow, n_obs, n_som, x, out);
+            sink += out[0];
+        }
+        t_scalar[k] = (now() - t0) / rs;
+    }
+    double f = median(t_floor, ROUNDS), st = median(t_step, ROUNDS), sc = median(t_scalar, ROUNDS);
+    double mb = total * sizeof(float) / 1e6;
+    printf("%6d %6d %8.2f %9.2f %9.2f %7.2f %9.2f %7.2f %6.1f%%\n", n_som, n_obs, mb, f * 1e6,
+           st * 1e6, st / f, sc * 1e6, sc / f, 100.0 * active / (8.0 * n_som));
+    fflush(stdout);
+    free(protos);
+    free(x);
+    free(arow);
+    free(out);
+    sodnf_destroy(s);
+}
+
+static void bench_conv(int n)
+{
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_som = n;
+    dnf_t *d = dnf_create(&p);
+    double *f = malloc(sizeof(double) * n), *o = malloc(sizeof(double) * n);
+    const double *w = dnf_kernel(d);
+    for (int i = 0; i < n; i++)
+        f[i] = (i % 13) < 3;
+    double tf[ROUNDS], td[ROUNDS];
+    int reps = 2000000 / n + 1, repd = 20000000 / ((long)n * n) + 1;
+    for (int k = 0; k < ROUNDS; k++) {
+        double t0 = now();
+        for (int i = 0; i < reps; i++)
+            dnf_convolve(d, f, o);
+        tf[k] = (now() - t0) / reps;
+        t0 = now();
+        for (int rr = 0; rr < repd; rr++)
+            for (int i = 0; i < n; i++) {
+                double acc = 0;
+                for (int j = 0; j < n; j++) {
+                    int dd = i - j < 0 ? j - i : i - j;
+                    acc += w[dd] * f[j];
+                }
+                o[i] = acc;
+            }
+        td[k] = (now() - t0) / repd;
+        sink += o[0];
+    }
+    double a = median(tf, ROUNDS), b = median(td, ROUNDS);
+    printf("%6d %10.2f %10.2f %8.1fx\n", n, a * 1e6, b * 1e6, b / a);
+    free(f);
+    free(o);
+    dnf_destroy(d);
+}
+
+int main(int argc, char **argv)
+{
+    double budget = 0.02;
+    int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
+    if (quick)
+        budget = 0.002;
+    printf("sodnf-bench: kernels dispatched to '%s'; medians of %d interleaved rounds\n",
+           kern_variant(), ROUNDS);
+    printf("floor = one streaming read of the weight matrix (the least a step can cost)\n\n");
+    printf("%6s %6s %8s %9s %9s %7s %9s %7s %7s\n", "n_som", "n_obs", "MB", "floor_us",
+           "step_us", "step/fl", "scalar_us", "scal/fl", "active");
+    int soms[] = {256, 600, 1024, 2048}, obss[] = {350, 700, 1400};
+    bench_size(600, 700, budget);
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 3; j++)
+            if (!(soms[i] == 600 && obss[j] == 700))
+                bench_size(soms[i], obss[j], budget);
+    printf("\ncircular convolution of the field, FFT (r2c/c2r) vs direct O(n^2):\n");
+    printf("%6s %10s %10s %9s\n", "n_som", "fft_us", "direct_us", "speedup");
+    int ns[] = {256, 600, 1024, 2048};
+    for (int i = 0; i < 4; i++)
+        bench_conv(ns[i]);
+    return 0;
+}
