@@ -1,0 +1,91 @@
+#ifndef SODNF_ARM_H
+#define SODNF_ARM_H
+/*
+ * The 7 arm angles of one skeleton frame (SPEC 3), in radians:
+ *
+ *   upper arm  R_U = R_T Rot(x,alpha) Rot(z,beta) Rot(y,gamma)
+ *   forearm    R_F = R_U Rot(x,eps)
+ *   hand       R_H = R_F Rot(y,rho) Rot(x,phi) Rot(z,psi)
+ *
+ * Every bone points along -y of its own frame; zero is the arm hanging
+ * straight down. The left arm is the right arm's equations on points whose
+ * camera x is mirrored.
+ *
+ * Real tracker corrections: every computed angle is unwrapped against the
+ * previous frame's value; near a singularity (|cos beta| for alpha, sin eps
+ * for gamma, |cos phi| for rho and psi, |cos psi| for phi with a v1 hand)
+ * the last valid value is held; a frame whose needed joints are unusable is
+ * rejected with a counted reason and changes no state. Missing or degenerate
+ * hand joints only hold the wrist angles.
+ */
+#include <stdint.h>
+
+#include "sodnf/config.h"
+#include "sodnf/joints.h"
+
+enum { ARM_ALPHA, ARM_BETA, ARM_GAMMA, ARM_EPS, ARM_RHO, ARM_PHI, ARM_PSI, ARM_NUM_ANGLES };
+
+typedef enum {
+    ARM_OK = 0,
+    ARM_REJECT_JOINT_SET,   /* unknown joint set id, or a joint count not the set's */
+    ARM_REJECT_NOT_TRACKED, /* a needed joint is not tracked */
+    ARM_REJECT_INFERRED,    /* a needed joint is only inferred and accept_inferred is off */
+    ARM_REJECT_NONFINITE,   /* NaN or infinity in a needed joint */
+    ARM_REJECT_FAR,         /* a needed joint further than max_range from the camera */
+    ARM_REJECT_BONE,        /* a bone, or the shoulder's offset from the trunk axis, shorter than min_bone */
+    ARM_REJECT_COUNT
+} arm_reject_t;
+
+typedef struct {
+    int side;            /* ARM_RIGHT or ARM_LEFT */
+    int accept_inferred; /* 1: inferred joints count as usable */
+    double max_range;    /* metres from the camera origin */
+    double min_bone;     /* metres */
+    double singular_deg; /* degrees from a singularity where values are held */
+} arm_params_t;
+
+typedef struct {
+    double theta[ARM_NUM_ANGLES]; /* radians, SPEC 3 order; 0 where not valid */
+    unsigned valid;               /* bit k: theta[k] is usable (computed or held) */
+    unsigned held;                /* bit k: theta[k] is the last valid value, held */
+    int reject;                   /* arm_reject_t; ARM_OK when accepted */
+    double hand[3];               /* hand (else wrist) position, camera frame, metres */
+} arm_result_t;
+
+typedef struct arm arm_t;
+
+/* side right, inferred accepted, max_range 10 m, min_bone 0.01 m,
+ * singular_deg 10. */
+void arm_params_default(arm_params_t *p);
+int arm_params_validate(const arm_params_t *p, char *err, size_t errlen);
+const config_key_t *arm_params_keys(size_t *n);
+
+/* NULL on bad params (message in err) or no memory. */
+arm_t *arm_create(const arm_params_t *p, char *err, size_t errlen);
+void arm_destroy(arm_t *a);
+
+/* Angles of one frame. Returns 0 when accepted, -1 when rejected (out->reject
+ * says why, the counter for that reason is incremented, no state changes). */
+int arm_compute(arm_t *a, const joints_frame_t *f, arm_result_t *out);
+
+/* The same in double precision (joints_frame_t carries the tracker's
+ * float32): for simulators and the forward-kinematics tests. */
+typedef struct {
+    int joint_set, num_joints;
+    double position[JOINTS_MAX][3];
+    int8_t state[JOINTS_MAX];
+} arm_points_t;
+int arm_compute_points(arm_t *a, const arm_points_t *f, arm_result_t *out);
+
+/* Forget the previous frame (a new body): no unwrapping or holding across. */
+void arm_reset(arm_t *a);
+
+/* Frames rejected for reason r since create. */
+uint64_t arm_rejected(const arm_t *a, int r);
+const char *arm_reject_name(int r);
+const char *arm_angle_name(int k);
+
+/* The mask of angles a joint set can observe (v1: all but rho). */
+unsigned arm_observable(int joint_set);
+
+#endif
