@@ -31,6 +31,9 @@ LCM_OBJ  = $(LCM_SRC:$(BUILD)/lcmgen/%.c=$(BUILD)/obj/lcm_%.o)
 
 TOOLS_C  = $(wildcard tools/*.c)
 TOOLS    = $(TOOLS_C:tools/%.c=$(BUILD)/bin/%)
+# LCM glue shared by the programs (the library itself has no LCM)
+COMMON_SRC = $(wildcard tools/common/*.c)
+COMMON_OBJ = $(COMMON_SRC:tools/common/%.c=$(BUILD)/obj/common_%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
 TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 # The allocation-counting test interposes malloc itself, which the
@@ -42,7 +45,7 @@ SAN_TESTS = $(filter-out $(BUILD)/tests/test_alloc,$(TESTS))
 # keep lcm-gen output: it is an input of the build, not a temporary
 .SECONDARY:
 
-all: $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(TOOLS)
+all: $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(BUILD)/libtools.a $(TOOLS)
 
 deps:
 	@sh tools/deps.sh
@@ -73,13 +76,24 @@ $(BUILD)/liblcmtypes.a: $(LCM_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(BUILD)/bin/%: tools/%.c $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(wildcard include/sodnf/*.h) $(wildcard tools/*.h)
+$(BUILD)/obj/common_%.o: tools/common/%.c $(wildcard tools/common/*.h) $(wildcard include/sodnf/*.h) | $(LCM_SRC)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) -Itools -Isrc $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(LDLIBS_LCM) $(LDLIBS_CORE)
+	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c $< -o $@
 
-$(BUILD)/tests/%: tests/%.c $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(wildcard include/sodnf/*.h) $(wildcard tests/*.h)
+$(BUILD)/libtools.a: $(COMMON_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+LINK_ALL = $(BUILD)/libtools.a $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a
+DEPS_ALL = $(LINK_ALL) $(wildcard include/sodnf/*.h) $(wildcard tools/common/*.h)
+
+$(BUILD)/bin/%: tools/%.c $(DEPS_ALL)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) -Isrc -Itests $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a -lcmocka $(LDLIBS_LCM) $(LDLIBS_CORE)
+	$(CC) $(CPPFLAGS) -Itools/common -Isrc $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) $(LDLIBS_LCM) $(LDLIBS_CORE)
+
+$(BUILD)/tests/%: tests/%.c $(DEPS_ALL) $(wildcard tests/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) -Isrc -Itests -Itools/common $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) -lcmocka $(LDLIBS_LCM) $(LDLIBS_CORE)
 
 # make test: the plain build, then the same tests under ASan + UBSan.
 test: deps
@@ -91,7 +105,7 @@ test: deps
 test-plain: all $(TESTS)
 	@sh tests/run.sh $(BUILD) $(BUILD)/test-plain.log $(TESTS)
 
-test-san: $(SAN_TESTS)
+test-san: all $(SAN_TESTS)
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	    sh tests/run.sh $(BUILD) $(BUILD)/test-san.log $(SAN_TESTS)
 

@@ -5,6 +5,7 @@ build=$1; log=$2; shift 2
 mkdir -p "$(dirname "$log")"
 : > "$log"
 status=0
+export SODNF_BIN="$build/bin"
 for t in "$@"; do
     echo "== $t" | tee -a "$log"
     if ! "$t" >> "$log" 2>&1; then

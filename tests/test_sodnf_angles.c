@@ -1,0 +1,227 @@
+/* sodnf-angles end to end: an LCM log in, the angles CSV and statistics out. */
+#include "testutil.h"
+
+#include "fk.h"
+#include "sodnf/vector.h"
+#include "toolutil.h"
+
+#define NDEMO 3
+#define NF 40
+#define DT 33333
+
+static double demo_angle(int d, int i, int k)
+{
+    double t = (double)i / (NF - 1);
+    double base[7] = {0.3, 0.2, 0.5, 0.9, 0.1, 0.2, 0.1};
+    return base[k] + (0.4 + 0.2 * d) * sin(M_PI * t + 0.3 * k) * (k == 1 ? 0.5 : 1);
+}
+
+static void to_frame(const arm_points_t *p, int64_t utime, int64_t body, joints_frame_t *f)
+{
+    memset(f, 0, sizeof *f);
+    f->utime = utime;
+    f->body_id = body;
+    f->joint_set = p->joint_set;
+    f->num_joints = p->num_joints;
+    for (int j = 0; j < JOINTS_MAX; j++) {
+        f->state[j] = p->state[j];
+        for (int i = 0; i < 3; i++)
+            f->position[j][i] = (float)p->position[j][i];
+    }
+}
+
+typedef struct {
+    int64_t utime;
+    int kind; /* 0 good, 1 other body, 2 nonfinite, 3 bad set */
+    int demo, i;
+} planned_t;
+
+static planned_t plan[1000];
+static int nplan;
+
+static void write_log(const char *path)
+{
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "w");
+    assert_non_null(log);
+    m3 RT;
+    double o[3] = {0.1, -0.2, 2.4};
+    srand(1);
+    random_rotation(RT);
+    int64_t t = 1000000;
+    nplan = 0;
+    for (int d = 0; d < NDEMO; d++) {
+        log_marker(log, MSG_CH_MARKER, t, SEGMENT_MARK_START, d == 1 ? "second" : "other");
+        for (int i = 0; i < NF; i++, t += DT) {
+            double th[7];
+            for (int k = 0; k < 7; k++)
+                th[k] = demo_angle(d, i, k);
+            arm_points_t pts;
+            pose(th, JOINT_SET_KINECT_V2, ARM_RIGHT, RT, o, &pts);
+            joints_frame_t f;
+            to_frame(&pts, t, 1, &f);
+            log_frame(log, MSG_CH_SKELETON, &f);
+            plan[nplan++] = (planned_t){t, 0, d, i};
+            if (i == 10) { /* another person walks by */
+                to_frame(&pts, t + 10, 7, &f);
+                log_frame(log, MSG_CH_SKELETON, &f);
+                plan[nplan++] = (planned_t){t + 10, 1, d, i};
+            }
+            if (i == 20) { /* a NaN in the elbow */
+                to_frame(&pts, t + 20, 1, &f);
+                f.position[9][0] = NAN;
+                log_frame(log, MSG_CH_SKELETON, &f);
+                plan[nplan++] = (planned_t){t + 20, 2, d, i};
+            }
+            if (i == 30) { /* garbage on the skeleton channel, and a wrong set */
+                unsigned char junk[37] = {1, 2, 3};
+                msg_log_write(log, MSG_CH_SKELETON, t + 25, junk, sizeof junk);
+                to_frame(&pts, t + 30, 1, &f);
+                f.joint_set = 9;
+                log_frame(log, MSG_CH_SKELETON, &f);
+                plan[nplan++] = (planned_t){t + 30, 3, d, i};
+            }
+        }
+        log_marker(log, MSG_CH_MARKER, t, SEGMENT_MARK_END, "");
+        t += 2000000;
+    }
+    lcm_eventlog_destroy(log);
+}
+
+static void test_angles_csv_and_stats(void **state)
+{
+    (void)state;
+    char dir[64], logp[128], csv[128], stats[128], bin[256], cmd[1024];
+    tmpdir(dir, sizeof dir);
+    snprintf(logp, sizeof logp, "%s/in.lcmlog", dir);
+    snprintf(csv, sizeof csv, "%s/angles.csv", dir);
+    snprintf(stats, sizeof stats, "%s/stats.txt", dir);
+    write_log(logp);
+    snprintf(cmd, sizeof cmd, "%s --stats %s %s > %s 2> %s/err.txt", tool("sodnf-angles", bin, sizeof bin),
+             stats, logp, csv, dir);
+    assert_int_equal(system(cmd), 0);
+
+    FILE *f = fopen(csv, "r");
+    assert_non_null(f);
+    char line[4096];
+    int row = 0, comments = 0, header = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (line[0] == '#') {
+            comments++;
+            assert_int_equal(header, 0); /* comments come first */
+            continue;
+        }
+        if (!header) {
+            assert_string_equal(line, "utime,body_id,side,alpha,beta,gamma,eps,rho,phi,psi,valid_mask,reject\n");
+            header = 1;
+            continue;
+        }
+        assert_true(row < nplan);
+        planned_t *p = &plan[row++];
+        long long ut, body;
+        char side[8];
+        int used = 0;
+        assert_int_equal(sscanf(line, "%lld,%lld,%7[^,],%n", &ut, &body, side, &used), 3);
+        assert_true(ut == p->utime);
+        assert_string_equal(side, "right");
+        char *c = line + used;
+        double th[7];
+        int have[7];
+        for (int k = 0; k < 7; k++) {
+            char *e;
+            have[k] = *c != ',';
+            th[k] = have[k] ? strtod(c, &e) : 0;
+            c = have[k] ? e : c;
+            assert_true(*c == ',');
+            c++;
+        }
+        unsigned mask;
+        char why[32];
+        assert_int_equal(sscanf(c, "%u,%31s", &mask, why), 2);
+        const char *want[] = {"ok", "other_body", "nonfinite", "joint_set"};
+        assert_string_equal(why, want[p->kind]);
+        if (p->kind == 0) {
+            assert_int_equal(mask, 0x7f);
+            for (int k = 0; k < 7; k++) {
+                assert_true(have[k]);
+                assert_close(th[k], demo_angle(p->demo, p->i, k), 2e-4);
+            }
+        } else {
+            assert_int_equal(mask, 0);
+            for (int k = 0; k < 7; k++)
+                assert_false(have[k]);
+        }
+    }
+    fclose(f);
+    assert_true(comments > 10); /* the config is recorded */
+    assert_int_equal(row, nplan); /* one row per decodable frame, the garbage counted not written */
+
+    /* the statistics equal a direct computation over the three demonstrations */
+    vector_params_t vp;
+    vector_params_default(&vp);
+    char err[256];
+    vector_t *v = vector_create(&vp, err, sizeof err), *ref = vector_create(&vp, err, sizeof err);
+    assert_int_equal(vector_load_stats(v, stats, err, sizeof err), 0);
+    assert_int_equal(vector_count(v), NDEMO);
+    static int64_t ut[NF];
+    static double th[NF * 7];
+    static unsigned val[NF];
+    double raw[200];
+    for (int d = 0; d < NDEMO; d++) {
+        for (int i = 0; i < NF; i++) {
+            ut[i] = (int64_t)i * DT;
+            val[i] = 0x7f;
+            for (int k = 0; k < 7; k++)
+                th[i * 7 + k] = demo_angle(d, i, k);
+        }
+        segment_demo_t dm = {NF, ut, th, val, "", 1, 1};
+        assert_int_equal(vector_resample(ref, &dm, raw), VECTOR_OK);
+        vector_observe(ref, raw);
+    }
+    for (int a = 0; a < 4; a++)
+        assert_close(vector_std(v, a), vector_std(ref, a), 1e-4);
+    for (int i = 0; i < 200; i++)
+        assert_close(vector_mean(v)[i], vector_mean(ref)[i], 2e-4);
+    vector_destroy(v);
+    vector_destroy(ref);
+
+    /* the summary names what was rejected */
+    char ep[160];
+    snprintf(ep, sizeof ep, "%s/err.txt", dir);
+    f = fopen(ep, "r");
+    size_t n = fread(line, 1, sizeof line - 1, f);
+    line[n] = 0;
+    fclose(f);
+    assert_non_null(strstr(line, "nonfinite"));
+    assert_non_null(strstr(line, "bad_decode"));
+    assert_non_null(strstr(line, "3 demonstrations"));
+    if (!getenv("SODNF_KEEP"))
+        rmtree(dir);
+    else
+        printf("kept %s\n", dir);
+}
+
+static void test_bad_invocations(void **state)
+{
+    (void)state;
+    char bin[256], cmd[600];
+    tool("sodnf-angles", bin, sizeof bin);
+    snprintf(cmd, sizeof cmd, "%s /nonexistent.lcmlog > /dev/null 2>&1", bin);
+    assert_int_not_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s --arm middle x.lcmlog > /dev/null 2>&1", bin);
+    assert_int_not_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s --k_bp -3 x.lcmlog > /dev/null 2>&1", bin);
+    assert_int_not_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s --no-such-key 1 x.lcmlog > /dev/null 2>&1", bin);
+    assert_int_not_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s --help > /dev/null 2>&1", bin);
+    assert_int_equal(system(cmd), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_angles_csv_and_stats),
+        cmocka_unit_test(test_bad_invocations),
+    };
+    return cmocka_run_group_tests_name("sodnf-angles", tests, NULL, NULL);
+}

@@ -1,0 +1,130 @@
+#include "msg.h"
+
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+static const char *status_names[MSG_BAD_COUNT] = {"ok", "bad_decode", "bad_joint_count",
+                                                  "bad_event", "oversized"};
+
+const char *msg_status_name(int s) { return s >= 0 && s < MSG_BAD_COUNT ? status_names[s] : "?"; }
+
+int msg_decode_frame(const void *data, int len, joints_frame_t *f)
+{
+    sodnf_skeleton_t m;
+    memset(&m, 0, sizeof m);
+    int max = sodnf_skeleton_t_encoded_size(&m); /* fixed-size type: any instance */
+    if (len > max)
+        return MSG_OVERSIZED;
+    if (sodnf_skeleton_t_decode(data, 0, len, &m) < 0)
+        return MSG_BAD_DECODE;
+    if (m.num_joints < 0 || m.num_joints > JOINTS_MAX)
+        return MSG_BAD_JOINT_COUNT;
+    f->utime = m.utime;
+    f->body_id = m.body_id;
+    f->joint_set = m.joint_set;
+    f->num_joints = m.num_joints;
+    memcpy(f->position, m.position, sizeof f->position);
+    memcpy(f->state, m.state, sizeof f->state);
+    return MSG_OK;
+}
+
+/* A marker is 8+8+1 bytes plus the fingerprint and a string of at most
+ * this many bytes: a longer one is nobody's marker. */
+#define MARKER_MAX_BYTES (8 + 8 + 8 + 1 + 4 + 4096)
+
+int msg_decode_marker(const void *data, int len, int64_t *utime, int64_t *body_id, int *event,
+                      char *label, size_t cap)
+{
+    if (len > MARKER_MAX_BYTES)
+        return MSG_OVERSIZED;
+    sodnf_marker_t m;
+    if (sodnf_marker_t_decode(data, 0, len, &m) < 0)
+        return MSG_BAD_DECODE;
+    *utime = m.utime;
+    *body_id = m.body_id;
+    *event = m.event;
+    snprintf(label, cap, "%s", m.label ? m.label : "");
+    int ok = m.event == SODNF_MARKER_T_START || m.event == SODNF_MARKER_T_END;
+    sodnf_marker_t_decode_cleanup(&m);
+    return ok ? MSG_OK : MSG_BAD_EVENT;
+}
+
+int msg_encode_frame(const joints_frame_t *f, void *buf, int cap)
+{
+    sodnf_skeleton_t m;
+    memset(&m, 0, sizeof m);
+    m.utime = f->utime;
+    m.body_id = f->body_id;
+    m.joint_set = (int8_t)f->joint_set;
+    m.num_joints = (int8_t)f->num_joints;
+    memcpy(m.position, f->position, sizeof m.position);
+    memcpy(m.state, f->state, sizeof m.state);
+    int n = sodnf_skeleton_t_encoded_size(&m);
+    if (n > cap)
+        return -1;
+    return sodnf_skeleton_t_encode(buf, 0, cap, &m) < 0 ? -1 : n;
+}
+
+int msg_encode_marker(int64_t utime, int64_t body_id, int event, const char *label, void *buf,
+                      int cap)
+{
+    sodnf_marker_t m = {utime, body_id, (int8_t)event, (char *)(label ? label : "")};
+    int n = sodnf_marker_t_encoded_size(&m);
+    if (n > cap)
+        return -1;
+    return sodnf_marker_t_encode(buf, 0, cap, &m) < 0 ? -1 : n;
+}
+
+int msg_log_write(lcm_eventlog_t *log, const char *channel, int64_t utime, const void *data,
+                  int len)
+{
+    lcm_eventlog_event_t ev;
+    memset(&ev, 0, sizeof ev);
+    ev.timestamp = utime;
+    ev.channellen = (int32_t)strlen(channel);
+    ev.channel = (char *)channel;
+    ev.datalen = len;
+    ev.data = (void *)data;
+    return lcm_eventlog_write_event(log, &ev) == 0 ? 0 : -1;
+}
+
+void msg_print_config_comments(FILE *f, const config_group_t *g, size_t ng)
+{
+    config_print(f, g, ng, "# ");
+}
+
+double msg_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+void progress_init(progress_t *p, const char *what)
+{
+    p->tty = isatty(2);
+    p->last = 0;
+    p->what = what;
+}
+
+void progress_update(progress_t *p, double done, double total, const char *unit)
+{
+    if (!p->tty)
+        return;
+    double t = msg_now();
+    if (t - p->last < 0.25)
+        return;
+    p->last = t;
+    if (total > 0)
+        fprintf(stderr, "\r%s: %.0f / %.0f %s (%.0f%%)   ", p->what, done, total, unit,
+                100 * done / total);
+    else
+        fprintf(stderr, "\r%s: %.0f %s   ", p->what, done, unit);
+}
+
+void progress_end(progress_t *p)
+{
+    if (p->tty && p->last > 0)
+        fprintf(stderr, "\r\033[K");
+}
