@@ -10,6 +10,15 @@ CFLAGS   ?= -O3 -g
 CXXFLAGS ?= -O2 -g
 BUILD    ?= build
 SAN      ?=
+# make V=1 shows every command
+V ?= 0
+ifeq ($(V),1)
+Q =
+SAY = @true
+else
+Q = @
+SAY = @printf '  %-4s %s\n'
+endif
 
 WARN      = -std=c11 -Wall -Wextra -Wpedantic -Werror
 CPPFLAGS += -Iinclude -I$(BUILD)/lcmgen -D_POSIX_C_SOURCE=200809L
@@ -45,7 +54,7 @@ SAN_TESTS = $(filter-out $(BUILD)/tests/test_alloc,$(TESTS))
 # keep lcm-gen output: it is an input of the build, not a temporary
 .SECONDARY:
 
-all: $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(BUILD)/libtools.a $(TOOLS)
+all: $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(BUILD)/libtools.a $(TOOLS) $(BUILD)/bin/sodnfd
 
 deps:
 	@sh tools/deps.sh
@@ -54,46 +63,60 @@ deps:
 # named the same way, so one .lcm maps to one .c/.h pair.
 $(BUILD)/lcmgen/%.c $(BUILD)/lcmgen/%.h: lcmtypes/%.lcm
 	@mkdir -p $(BUILD)/lcmgen
-	lcm-gen -c --c-cpath $(BUILD)/lcmgen --c-hpath $(BUILD)/lcmgen $<
+	$(SAY) GEN $<
+	$(Q)lcm-gen -c --c-cpath $(BUILD)/lcmgen --c-hpath $(BUILD)/lcmgen $<
 
 $(BUILD)/obj/%.o: src/%.c $(wildcard include/sodnf/*.h) $(wildcard src/*.h) | $(LCM_SRC)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c $< -o $@
+	$(SAY) CC $@
+	$(Q)$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c $< -o $@
 
 # Generated code is LCM's, not ours: build it without -Werror/-Wpedantic.
 $(BUILD)/obj/lcm_%.o: $(BUILD)/lcmgen/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) -std=gnu11 $(CFLAGS) $(SAN) -w -c $< -o $@
+	$(SAY) CC $@
+	$(Q)$(CC) $(CPPFLAGS) -std=gnu11 $(CFLAGS) $(SAN) -w -c $< -o $@
 
 # The kernels may contract into FMA (see src/kernels.h).
 $(BUILD)/obj/kernels.o: ALLCFLAGS += -ffp-contract=fast
 
 $(BUILD)/libsodnf.a: $(LIB_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	$(SAY) AR $@
+	$(Q)ar rcs $@ $^
 
 $(BUILD)/liblcmtypes.a: $(LCM_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	$(SAY) AR $@
+	$(Q)ar rcs $@ $^
 
 $(BUILD)/obj/common_%.o: tools/common/%.c $(wildcard tools/common/*.h) $(wildcard include/sodnf/*.h) | $(LCM_SRC)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c $< -o $@
+	$(SAY) CC $@
+	$(Q)$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c $< -o $@
 
 $(BUILD)/libtools.a: $(COMMON_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	$(SAY) AR $@
+	$(Q)ar rcs $@ $^
 
 LINK_ALL = $(BUILD)/libtools.a $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a
 DEPS_ALL = $(LINK_ALL) $(wildcard include/sodnf/*.h) $(wildcard tools/common/*.h)
 
 $(BUILD)/bin/%: tools/%.c $(DEPS_ALL)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) -Itools/common -Isrc $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) $(LDLIBS_LCM) $(LDLIBS_CORE)
+	$(SAY) CC $@
+	$(Q)$(CC) $(CPPFLAGS) -Itools/common -Isrc $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) $(LDLIBS_LCM) $(LDLIBS_CORE)
+
+$(BUILD)/bin/sodnfd: src/sodnfd.c $(DEPS_ALL)
+	@mkdir -p $(dir $@)
+	$(SAY) CC $@
+	$(Q)$(CC) $(CPPFLAGS) -Itools/common $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) $(LDLIBS_LCM) $(LDLIBS_CORE)
 
 $(BUILD)/tests/%: tests/%.c $(DEPS_ALL) $(wildcard tests/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) -Isrc -Itests -Itools/common $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) -lcmocka $(LDLIBS_LCM) $(LDLIBS_CORE)
+	$(SAY) CC $@
+	$(Q)$(CC) $(CPPFLAGS) -Isrc -Itests -Itools/common $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) -lcmocka $(LDLIBS_LCM) $(LDLIBS_CORE)
 
 # make test: the plain build, then the same tests under ASan + UBSan.
 test: deps
@@ -120,9 +143,12 @@ demo: deps all
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/sodnf
-	install -m 755 $(TOOLS) $(DESTDIR)$(PREFIX)/bin/
+	install -m 755 $(TOOLS) $(BUILD)/bin/sodnfd $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 $(BUILD)/libsodnf.a $(DESTDIR)$(PREFIX)/lib/
 	install -m 644 include/sodnf/*.h $(DESTDIR)$(PREFIX)/include/sodnf/
+	install -d $(DESTDIR)$(PREFIX)/lib/systemd/system $(DESTDIR)$(PREFIX)/share/sodnf
+	sed 's|/usr/local/bin/|$(PREFIX)/bin/|' dist/sodnfd.service > $(DESTDIR)$(PREFIX)/lib/systemd/system/sodnfd.service
+	install -m 644 dist/sodnfd.conf $(DESTDIR)$(PREFIX)/share/sodnf/sodnfd.conf.example
 
 clean:
 	rm -rf build

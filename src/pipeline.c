@@ -11,7 +11,8 @@ struct pipeline {
     segment_t *seg;
     vector_t *vec;
     sodnf_t *eng;
-    float *q; /* n_obs */
+    float *q;    /* n_obs */
+    double *raw; /* n_obs */
     int have_body;
     int64_t body, body_seen; /* followed body, utime of its last accepted frame */
     double body_dist;
@@ -53,6 +54,15 @@ sodnf_t *pipeline_engine(pipeline_t *pl) { return pl->eng; }
 int64_t pipeline_demo_index(const pipeline_t *pl) { return pl->demo_index; }
 void pipeline_set_demo_index(pipeline_t *pl, int64_t n) { pl->demo_index = n; }
 void pipeline_skip(pipeline_t *pl, int64_t n) { pl->skip = n; }
+int64_t pipeline_skipping(const pipeline_t *pl) { return pl->skip; }
+void pipeline_counts_get(const pipeline_t *pl, uint64_t out[PIPE_COUNT])
+{
+    memcpy(out, pl->count, sizeof pl->count);
+}
+void pipeline_counts_set(pipeline_t *pl, const uint64_t in[PIPE_COUNT])
+{
+    memcpy(pl->count, in, sizeof pl->count);
+}
 
 void pipeline_params_default(pipeline_params_t *p)
 {
@@ -91,6 +101,7 @@ void pipeline_destroy(pipeline_t *pl)
     vector_destroy(pl->vec);
     sodnf_destroy(pl->eng);
     free(pl->q);
+    free(pl->raw);
     free(pl);
 }
 
@@ -112,7 +123,8 @@ pipeline_t *pipeline_create(const pipeline_params_t *p, char *err, size_t errlen
     if (p->opts.learn && !(pl->eng = sodnf_create(&pl->p.eng, err, errlen)))
         goto fail;
     pl->q = malloc(sizeof(float) * (size_t)pl->p.eng.n_obs);
-    if (!pl->q) {
+    pl->raw = malloc(sizeof(double) * (size_t)pl->p.eng.n_obs);
+    if (!pl->q || !pl->raw) {
         snprintf(err, errlen, "out of memory");
         goto fail;
     }
@@ -171,6 +183,18 @@ static void finished(pipeline_t *pl, const segment_demo_t *d, pipeline_out_t *ou
     out->demo_body = d->body_id;
     snprintf(pl->label, sizeof pl->label, "%s", d->label);
     out->label = pl->label;
+    if (pl->skip > 0) {
+        /* A checkpoint already holds this vector: both its statistics and
+         * what the engine learnt from it. Only find out whether it was one. */
+        out->vector_reject = vector_resample(pl->vec, d, pl->raw);
+        if (out->vector_reject != VECTOR_OK)
+            pl->count[PIPE_VECTOR_REJECTED]++;
+        else {
+            pl->skip--;
+            out->skipped = 1;
+        }
+        return;
+    }
     out->vector_reject = vector_build(pl->vec, d, pl->q);
     if (out->vector_reject != VECTOR_OK) {
         pl->count[PIPE_VECTOR_REJECTED]++;
@@ -179,10 +203,6 @@ static void finished(pipeline_t *pl, const segment_demo_t *d, pipeline_out_t *ou
     out->vector = pl->q;
     if (!pl->eng)
         return;
-    if (pl->skip > 0) { /* the checkpoint already learnt this one */
-        pl->skip--;
-        return;
-    }
     if (sodnf_present(pl->eng, pl->q, &out->centroid) < 0) {
         pl->count[PIPE_VECTOR_REJECTED]++;
         return;

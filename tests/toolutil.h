@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "msg.h"
+#include "sodnf/segment.h"
 
 /* Path of a built program: $SODNF_BIN (set by tests/run.sh) or build/bin. */
 static inline const char *tool(const char *name, char *buf, size_t len)
@@ -50,4 +51,67 @@ static inline void log_marker(lcm_eventlog_t *log, const char *ch, int64_t utime
         abort();
 }
 
+#endif
+
+#ifdef SODNF_TEST_FK_H
+/* A log of labelled arm movements: K classes (each its own smooth joint
+ * trajectories), `per` demonstrations of each in a shuffled order, 30 Hz
+ * Kinect v2 skeletons between START/END markers labelled "c<k>", one second
+ * apart. Returns the number of demonstrations written. */
+static inline int write_class_log(const char *path, int K, int per, unsigned seed, double noise)
+{
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "w");
+    if (!log)
+        abort();
+    srand(seed);
+    double a[8][7], b[8][7], ph[8][7];
+    for (int k = 0; k < K; k++)
+        for (int j = 0; j < 7; j++) {
+            a[k][j] = urand(-0.6, 0.6) + (j == 3 ? 1.2 : 0) + (j == 1 ? 0.3 : 0);
+            b[k][j] = urand(0.2, 0.8) * (j == 1 ? 0.5 : 1);
+            ph[k][j] = urand(0, 2 * M_PI);
+        }
+    int n = K * per, order[512];
+    for (int i = 0; i < n; i++)
+        order[i] = i % K;
+    for (int i = n - 1; i > 0; i--) {
+        int j = rand() % (i + 1), t = order[i];
+        order[i] = order[j];
+        order[j] = t;
+    }
+    m3 I = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    double o[3] = {0.05, -0.1, 2.3};
+    int64_t t = 1000000;
+    for (int d = 0; d < n; d++) {
+        int k = order[d], nf = 30 + rand() % 16;
+        char label[16];
+        snprintf(label, sizeof label, "c%d", k);
+        double amp = 1 + noise * urand(-1, 1), shift = noise * urand(-0.3, 0.3);
+        log_marker(log, MSG_CH_MARKER, t, SEGMENT_MARK_START, label);
+        for (int i = 0; i < nf; i++, t += 33333) {
+            double s = (double)i / (nf - 1), th[7];
+            for (int j = 0; j < 7; j++)
+                th[j] = a[k][j] + amp * b[k][j] * sin(M_PI * s + ph[k][j] + shift) +
+                        noise * 0.02 * urand(-1, 1);
+            arm_points_t pts;
+            pose(th, JOINT_SET_KINECT_V2, ARM_RIGHT, I, o, &pts);
+            joints_frame_t f;
+            memset(&f, 0, sizeof f);
+            f.utime = t;
+            f.body_id = 1;
+            f.joint_set = pts.joint_set;
+            f.num_joints = pts.num_joints;
+            for (int jj = 0; jj < JOINTS_MAX; jj++) {
+                f.state[jj] = pts.state[jj];
+                for (int c = 0; c < 3; c++)
+                    f.position[jj][c] = (float)pts.position[jj][c];
+            }
+            log_frame(log, MSG_CH_SKELETON, &f);
+        }
+        log_marker(log, MSG_CH_MARKER, t, SEGMENT_MARK_END, "");
+        t += 1000000;
+    }
+    lcm_eventlog_destroy(log);
+    return n;
+}
 #endif

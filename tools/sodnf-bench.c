@@ -6,12 +6,16 @@
  * (a plain sum), measured in the same run, interleaved with the step, so
  * machine noise hits both; figures are medians and the ratio is what counts.
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "daemon.h"
 #include "kernels.h"
+#include "msg.h"
+#include "sodnf/kin.h"
 #include "sodnf/sodnf.h"
 #include "sodnf/synth.h"
 
@@ -159,6 +163,80 @@ static void bench_conv(int n)
     dnf_destroy(d);
 }
 
+/* Ingest while learning: the daemon's whole path for encoded messages
+ * (decode, angles, segmentation, vector, presentation, encode, publish on
+ * memq:// with nobody listening), 40-frame demonstrations of 4 kinds. */
+static void bench_ingest(int demos)
+{
+    lcm_t *lcm = lcm_create("memq://");
+    daemon_opts_t o;
+    pipeline_params_t p;
+    daemon_opts_default(&o);
+    pipeline_params_default(&p);
+    char err[512];
+    daemon_t *d = daemon_create(&o, &p, lcm, NULL, 0, err, sizeof err);
+    if (!d) {
+        fprintf(stderr, "sodnf-bench: %s\n", err);
+        exit(1);
+    }
+    kin_body_t b;
+    kin_body_default(&b);
+    enum { NF = 40 };
+    /* pre-encode every message: the bench measures the daemon, not us */
+    int nmsg = demos * (NF + 2);
+    unsigned char(*buf)[512] = malloc(sizeof *buf * (size_t)nmsg);
+    int *len = malloc(sizeof(int) * (size_t)nmsg), *is_marker = malloc(sizeof(int) * (size_t)nmsg);
+    int64_t t = 0;
+    int m = 0;
+    for (int k = 0; k < demos; k++) {
+        is_marker[m] = 1;
+        len[m] = msg_encode_marker(t, 1, SEGMENT_MARK_START, "x", buf[m], 512);
+        m++;
+        for (int i = 0; i < NF; i++, t += 33333) {
+            double s2 = (double)i / (NF - 1), th[7];
+            for (int j = 0; j < 7; j++)
+                th[j] = 0.3 + (j == 3) + 0.4 * sin(3.14159 * s2 + j + (k % 4));
+            arm_points_t pts;
+            joints_frame_t f;
+            kin_pose(&b, th, JOINT_SET_KINECT_V2, ARM_RIGHT, &pts);
+            kin_to_frame(&pts, t, 1, &f);
+            is_marker[m] = 0;
+            len[m] = msg_encode_frame(&f, buf[m], 512);
+            m++;
+        }
+        is_marker[m] = 2;
+        len[m] = msg_encode_marker(t, 1, SEGMENT_MARK_END, "", buf[m], 512);
+        m++;
+        t += 500000;
+    }
+    double *lat = malloc(sizeof(double) * (size_t)demos);
+    int nl = 0;
+    double t0 = now();
+    for (int i = 0; i < m; i++) {
+        double a = is_marker[i] == 2 ? now() : 0;
+        daemon_handle(d, is_marker[i] ? MSG_CH_MARKER : MSG_CH_SKELETON, buf[i], len[i]);
+        if (is_marker[i] == 2)
+            lat[nl++] = now() - a;
+    }
+    double el = now() - t0;
+    double frames = (double)demos * NF;
+    uint64_t acc = pipeline_count(daemon_pipeline(d), PIPE_ACCEPTED);
+    uint64_t pres = pipeline_count(daemon_pipeline(d), PIPE_PRESENTATIONS);
+    qsort(lat, (size_t)nl, sizeof(double), cmp);
+    printf("%d demonstrations, %.0f frames in %.3f s: %.0f frames/s (%.0fx a 30 Hz tracker), "
+           "%llu accepted, %llu presentations\n",
+           demos, frames, el, frames / el, frames / el / 30, (unsigned long long)acc,
+           (unsigned long long)pres);
+    printf("END marker -> published centroid: p50 %.2f ms, p99 %.2f ms, max %.2f ms\n",
+           lat[nl / 2] * 1e3, lat[(int)(nl * 0.99)] * 1e3, lat[nl - 1] * 1e3);
+    free(lat);
+    free(buf);
+    free(len);
+    free(is_marker);
+    daemon_destroy(d);
+    lcm_destroy(lcm);
+}
+
 int main(int argc, char **argv)
 {
     double budget = 0.02;
@@ -181,5 +259,7 @@ int main(int argc, char **argv)
     int ns[] = {256, 600, 1024, 2048};
     for (int i = 0; i < 4; i++)
         bench_conv(ns[i]);
+    printf("\ningest while learning (defaults: n_som 600, n_obs 200, c_T 60), in-process daemon:\n");
+    bench_ingest(quick ? 50 : 500);
     return 0;
 }

@@ -56,6 +56,7 @@ typedef struct {
     int64_t demo_body;
     const char *label;     /* the demonstration's label (valid until the next call) */
     const float *vector;   /* the input vector (n_obs), valid until the next call */
+    int skipped;           /* a vector the resumed checkpoint already holds */
 } pipeline_out_t;
 
 typedef enum {
@@ -104,8 +105,13 @@ sodnf_t *pipeline_engine(pipeline_t *pl); /* NULL when learn = 0 */
 int64_t pipeline_demo_index(const pipeline_t *pl);
 void pipeline_set_demo_index(pipeline_t *pl, int64_t n);
 
-/* Skip presenting the next n vectors (replay after a checkpoint: the
- * checkpoint already holds them); their centroids are not produced. */
+/* Skip the next n vectors (replay after a checkpoint, which already holds
+ * them): neither their statistics nor the engine see them again, and no
+ * centroid is produced. */
 void pipeline_skip(pipeline_t *pl, int64_t n);
+int64_t pipeline_skipping(const pipeline_t *pl);
+
+void pipeline_counts_get(const pipeline_t *pl, uint64_t out[PIPE_COUNT]);
+void pipeline_counts_set(pipeline_t *pl, const uint64_t in[PIPE_COUNT]);
 
 #endif

@@ -1,0 +1,46 @@
+#ifndef SODNF_CHECKPOINT_H
+#define SODNF_CHECKPOINT_H
+/*
+ * Learning state files: what a pipeline has learnt (the weights, the
+ * engine's RNG state and presentation count, the vector statistics, the
+ * counters) so that a restarted daemon resumes where it stopped.
+ *
+ * Layout (native byte order, little-endian on every supported robot):
+ *   "SODNFCK\0", u32 version (1), u32 n_obs, u32 n_som, u64 params hash,
+ *   i64 presentations, i64 demo_index, u64 rng[4], i32 has_spare, f64 spare,
+ *   u32 nv, f64 vector state[nv], u32 nc, u64 counters[nc],
+ *   u32 nx, u64 extra[nx], f32 weights[n_obs * n_som] (column per neuron),
+ *   u64 FNV-1a hash of every byte before it.
+ * The params hash covers the engine and vector parameters: a file made
+ * with other ones is refused (its weights would mean something else).
+ *
+ * Saving writes PATH.tmp, fsyncs it, renames it over PATH and fsyncs the
+ * directory: at any moment PATH is the old or the new complete file, and a
+ * failed save leaves the old one untouched. Loading reads and checks the
+ * whole file before changing anything.
+ */
+#include <stddef.h>
+#include <stdint.h>
+
+#include "sodnf/pipeline.h"
+
+#define CHECKPOINT_MAX_EXTRA 64
+
+/* Hash of the parameters that give the state its meaning. */
+uint64_t checkpoint_params_hash(const pipeline_t *pl);
+
+/* Save pl's learning state and nx extra counters (the caller's). Returns 0
+ * or -1 with the reason in err (nothing replaced). */
+int checkpoint_save(const char *path, const pipeline_t *pl, const uint64_t *extra, int nx,
+                    char *err, size_t errlen);
+
+/* Load into pl. On success returns 0, restores the engine, vector
+ * statistics, demo index and (if restore_counters) the pipeline counters,
+ * and copies up to *nx extra counters (*nx set to how many). Returns -1
+ * with the reason in err, pl untouched, for a missing, truncated, corrupt
+ * or mismatched file; err then starts with "missing:" when the file does
+ * not exist. */
+int checkpoint_load(const char *path, pipeline_t *pl, int restore_counters, uint64_t *extra,
+                    int *nx, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,39 @@
+#ifndef SODNF_KIN_H
+#define SODNF_KIN_H
+/*
+ * Forward kinematics of the SPEC 3 arm chain: from 7 joint angles and a
+ * body (link lengths in metres, trunk pose in the camera frame) to the
+ * joint positions of a Kinect skeleton. The inverse of arm.c, for the
+ * simulator and the benchmarks. (The tests check arm.c against their own,
+ * independent forward kinematics, tests/fk.h.)
+ */
+#include "sodnf/arm.h"
+
+typedef struct {
+    double spine;     /* SpineMid -> SpineShoulder, m */
+    double shoulder;  /* SpineShoulder -> Shoulder, across, m */
+    double upper;     /* Shoulder -> Elbow, m */
+    double fore;      /* Elbow -> Wrist, m */
+    double hand;      /* Wrist -> Hand, m */
+    double hand_tip;  /* Wrist -> HandTip, m */
+    double thumb;     /* thumb offset from the hand axis, m */
+    double R[3][3];   /* trunk axes in camera coordinates, columns x_T y_T z_T */
+    double origin[3]; /* SpineMid in camera coordinates, m */
+} kin_body_t;
+
+/* An adult facing the camera at 2.2 m, upright. */
+void kin_body_default(kin_body_t *b);
+
+/* Joint positions for angles theta (radians, SPEC 3 order) of arm `side`,
+ * into p (every joint of the set filled: the arm's from the chain, the
+ * other arm hanging, the rest at plausible places; all TRACKED). */
+void kin_pose(const kin_body_t *b, const double theta[ARM_NUM_ANGLES], int joint_set, int side,
+              arm_points_t *p);
+
+/* The hand tip position only (camera frame), for planning. */
+void kin_hand(const kin_body_t *b, const double theta[ARM_NUM_ANGLES], int side, double out[3]);
+
+/* Convert to the tracker's float frame. */
+void kin_to_frame(const arm_points_t *p, int64_t utime, int64_t body_id, joints_frame_t *f);
+
+#endif

@@ -1,0 +1,392 @@
+/* The daemon: message handling in-process over memq://, replay through the
+ * real binary, resume after SIGKILL, and UDP multicast between processes
+ * in a private network namespace. */
+#include "testutil.h"
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+
+#include "daemon.h"
+#include "fk.h"
+#include "sodnf/checkpoint.h"
+#include "sodnf_centroid_t.h"
+#include "sodnf_status_t.h"
+#include "toolutil.h"
+
+static char dir[64], logp[160];
+static int ndemos;
+
+static int setup(void **state)
+{
+    (void)state;
+    tmpdir(dir, sizeof dir);
+    snprintf(logp, sizeof logp, "%s/in.lcmlog", dir);
+    ndemos = write_class_log(logp, 4, 10, 21, 0.3);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    rmtree(dir);
+    return 0;
+}
+
+/* ---- in-process, memq:// ---- */
+
+typedef struct {
+    int centroids, angles, statuses;
+    int64_t last_index;
+    char last_label[64];
+} seen_t;
+
+static void on_out(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    seen_t *s = user;
+    if (!strcmp(ch, MSG_CH_CENTROID)) {
+        sodnf_centroid_t m;
+        assert_true(sodnf_centroid_t_decode(rb->data, 0, (int)rb->data_size, &m) >= 0);
+        s->centroids++;
+        s->last_index = m.demo_index;
+        snprintf(s->last_label, sizeof s->last_label, "%s", m.label);
+        sodnf_centroid_t_decode_cleanup(&m);
+    } else if (!strcmp(ch, MSG_CH_ANGLES))
+        s->angles++;
+    else if (!strcmp(ch, MSG_CH_STATUS))
+        s->statuses++;
+}
+
+static void pump(lcm_t *lcm)
+{
+    while (lcm_handle_timeout(lcm, 0) > 0)
+        ;
+}
+
+static void good_frame(joints_frame_t *f, int64_t t, double phase)
+{
+    m3 I = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    double o[3] = {0, 0, 2.2}, th[7] = {0.3 + 0.4 * sin(phase), 0.2, 0.5, 1.0 + 0.3 * cos(phase), 0.1, 0.1, 0.1};
+    arm_points_t p;
+    pose(th, JOINT_SET_KINECT_V2, ARM_RIGHT, I, o, &p);
+    memset(f, 0, sizeof *f);
+    f->utime = t;
+    f->body_id = 1;
+    f->joint_set = p.joint_set;
+    f->num_joints = p.num_joints;
+    for (int j = 0; j < JOINTS_MAX; j++) {
+        f->state[j] = p.state[j];
+        for (int c = 0; c < 3; c++)
+            f->position[j][c] = (float)p.position[j][c];
+    }
+}
+
+static void test_bad_messages_counted_daemon_keeps_running(void **state)
+{
+    (void)state;
+    lcm_t *lcm = lcm_create("memq://");
+    assert_non_null(lcm);
+    daemon_opts_t o;
+    pipeline_params_t p;
+    daemon_opts_default(&o);
+    pipeline_params_default(&p);
+    p.eng.n_som = 200;
+    char err[512];
+    daemon_t *d = daemon_create(&o, &p, lcm, NULL, 0, err, sizeof err);
+    assert_non_null(d);
+    seen_t seen = {0};
+    lcm_subscribe(lcm, "SODNF_.*", on_out, &seen);
+    unsigned char buf[8192];
+    joints_frame_t f;
+    int n;
+    /* truncated skeleton */
+    good_frame(&f, 1000, 0);
+    n = msg_encode_frame(&f, buf, sizeof buf);
+    lcm_publish(lcm, MSG_CH_SKELETON, buf, n - 7);
+    /* oversized: a valid message with junk after it */
+    lcm_publish(lcm, MSG_CH_SKELETON, buf, n + 100);
+    /* wrong fingerprint: a marker on the skeleton channel */
+    int m = msg_encode_marker(5, 1, SEGMENT_MARK_START, "x", buf + 4096, 4096);
+    lcm_publish(lcm, MSG_CH_SKELETON, buf + 4096, m);
+    /* a skeleton on the marker channel */
+    lcm_publish(lcm, MSG_CH_MARKER, buf, n);
+    /* oversized joint count */
+    f.num_joints = 30;
+    n = msg_encode_frame(&f, buf, sizeof buf);
+    lcm_publish(lcm, MSG_CH_SKELETON, buf, n);
+    /* wrong joint set, NaN joints, a missing joint */
+    good_frame(&f, 2000, 0);
+    f.joint_set = 2; /* v1 id with 25 joints */
+    n = msg_encode_frame(&f, buf, sizeof buf);
+    lcm_publish(lcm, MSG_CH_SKELETON, buf, n);
+    good_frame(&f, 3000, 0);
+    f.position[10][1] = NAN;
+    n = msg_encode_frame(&f, buf, sizeof buf);
+    lcm_publish(lcm, MSG_CH_SKELETON, buf, n);
+    good_frame(&f, 4000, 0);
+    f.state[8] = JOINT_NOT_TRACKED;
+    n = msg_encode_frame(&f, buf, sizeof buf);
+    lcm_publish(lcm, MSG_CH_SKELETON, buf, n);
+    /* a marker with an unknown event */
+    m = msg_encode_marker(5000, 1, 9, "", buf, sizeof buf);
+    lcm_publish(lcm, MSG_CH_MARKER, buf, m);
+    pump(lcm);
+    assert_int_equal(daemon_count(d, DCOUNT_MSG_BASE + MSG_BAD_DECODE), 3);
+    assert_int_equal(daemon_count(d, DCOUNT_MSG_BASE + MSG_OVERSIZED), 1);
+    assert_int_equal(daemon_count(d, DCOUNT_MSG_BASE + MSG_BAD_JOINT_COUNT), 1);
+    assert_int_equal(daemon_count(d, DCOUNT_MSG_BASE + MSG_BAD_EVENT), 1);
+    pipeline_t *pl = daemon_pipeline(d);
+    assert_int_equal(arm_rejected(pipeline_arm(pl), ARM_REJECT_JOINT_SET), 1);
+    assert_int_equal(arm_rejected(pipeline_arm(pl), ARM_REJECT_NONFINITE), 1);
+    assert_int_equal(arm_rejected(pipeline_arm(pl), ARM_REJECT_NOT_TRACKED), 1);
+    /* ... and it goes on working: two demonstrations, two centroids */
+    int64_t t = 100000;
+    for (int dm = 0; dm < 2; dm++) {
+        m = msg_encode_marker(t, 1, SEGMENT_MARK_START, dm ? "two" : "one", buf, sizeof buf);
+        lcm_publish(lcm, MSG_CH_MARKER, buf, m);
+        for (int i = 0; i < 30; i++, t += 33333) {
+            good_frame(&f, t, i * (0.1 + 0.05 * dm));
+            n = msg_encode_frame(&f, buf, sizeof buf);
+            lcm_publish(lcm, MSG_CH_SKELETON, buf, n);
+        }
+        m = msg_encode_marker(t, 1, SEGMENT_MARK_END, "", buf, sizeof buf);
+        lcm_publish(lcm, MSG_CH_MARKER, buf, m);
+        pump(lcm);
+    }
+    assert_int_equal(seen.centroids, 2);
+    assert_int_equal(seen.last_index, 1);
+    assert_string_equal(seen.last_label, "two");
+    assert_int_equal(seen.angles, 60 + 3); /* every followed frame, rejected ones too */
+    daemon_tick(d, 1.0);
+    pump(lcm);
+    assert_int_equal(seen.statuses, 1);
+    daemon_destroy(d);
+    lcm_destroy(lcm);
+}
+
+/* ---- the binary ---- */
+
+static void sleep_ms(long ms)
+{
+    struct timespec ts = {ms / 1000, (ms % 1000) * 1000000L};
+    nanosleep(&ts, NULL);
+}
+
+static int run(const char *cmd)
+{
+    int r = system(cmd);
+    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
+}
+
+static long file_size(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0 ? (long)st.st_size : -1;
+}
+
+static int same_file(const char *a, const char *b)
+{
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "cmp -s %s %s", a, b);
+    return run(cmd) == 0;
+}
+
+static void test_replay_deterministic_and_logged(void **state)
+{
+    (void)state;
+    char bin[256], logbin[256], cmd[2048], o1[200], o2[200], csv[200];
+    tool("sodnfd", bin, sizeof bin);
+    tool("sodnf-log", logbin, sizeof logbin);
+    snprintf(o1, sizeof o1, "%s/o1.lcmlog", dir);
+    snprintf(o2, sizeof o2, "%s/o2.lcmlog", dir);
+    snprintf(csv, sizeof csv, "%s/c.csv", dir);
+    for (int k = 0; k < 2; k++) {
+        snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --q 0.05 --seed 9 --field_every 20 2>/dev/null",
+                 bin, logp, k ? o2 : o1);
+        assert_int_equal(run(cmd), 0);
+    }
+    assert_true(file_size(o1) > 1000);
+    assert_true(same_file(o1, o2));
+    snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s 2>/dev/null", logbin, o1, csv);
+    assert_int_equal(run(cmd), 0);
+    FILE *f = fopen(csv, "r");
+    char line[1024];
+    int rows = 0, header = 0, seed_line = 0, kbp_line = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (line[0] == '#') {
+            seed_line |= strstr(line, "seed = 9") != NULL;
+            kbp_line |= strstr(line, "k_bp = 0.7") != NULL;
+            assert_int_equal(header, 0);
+        } else if (!header) {
+            assert_string_equal(line, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+            header = 1;
+        } else {
+            int idx;
+            char label[16];
+            assert_int_equal(sscanf(line, "%d,%*[^,],%15[^,]", &idx, label), 2);
+            assert_int_equal(idx, rows);
+            assert_true(label[0] == 'c');
+            rows++;
+        }
+    }
+    fclose(f);
+    assert_true(seed_line && kbp_line);
+    assert_int_equal(rows, ndemos); /* one centroid per demonstration */
+}
+
+static void test_sigkill_resume_matches_uninterrupted(void **state)
+{
+    (void)state;
+    char bin[256], logbin[256], cmd[8192], full[200], part[200], ck_full[200], ck[200];
+    tool("sodnfd", bin, sizeof bin);
+    tool("sodnf-log", logbin, sizeof logbin);
+    snprintf(full, sizeof full, "%s/full.lcmlog", dir);
+    snprintf(part, sizeof part, "%s/part.lcmlog", dir);
+    snprintf(ck_full, sizeof ck_full, "%s/full.ck", dir);
+    snprintf(ck, sizeof ck, "%s/run.ck", dir);
+    const char *common = "--q 0.05 --seed 4 --checkpoint_every 1";
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s %s --checkpoint %s 2>/dev/null", bin, logp,
+             full, common, ck_full);
+    assert_int_equal(run(cmd), 0);
+
+    /* the interrupted run: real-time x20 so it is still going when killed */
+    pid_t pid = fork();
+    if (pid == 0) {
+        if (!freopen("/dev/null", "w", stderr))
+            _exit(126);
+        execl(bin, bin, "--replay", logp, "--out", part, "--speed", "20", "--q", "0.05",
+              "--seed", "4", "--checkpoint_every", "1", "--checkpoint", ck, (char *)NULL);
+        _exit(127);
+    }
+    /* wait for a few checkpoints, then kill -9 at an arbitrary moment */
+    for (int i = 0; i < 400 && file_size(ck) < 0; i++)
+        sleep_ms(10);
+    sleep_ms(300);
+    kill(pid, SIGKILL);
+    int st;
+    waitpid(pid, &st, 0);
+    assert_true(WIFSIGNALED(st));
+    assert_true(file_size(ck) > 0); /* always a loadable checkpoint */
+    char err[512];
+    pipeline_params_t pp;
+    pipeline_params_default(&pp);
+    pp.eng.q = 0.05;
+    pp.eng.seed = 4;
+    pipeline_t *probe = pipeline_create(&pp, err, sizeof err);
+    assert_int_equal(checkpoint_load(ck, probe, 0, NULL, NULL, err, sizeof err), 0);
+    int64_t learnt = pipeline_demo_index(probe);
+    pipeline_destroy(probe);
+    print_message("killed after %lld of %d presentations were checkpointed\n", (long long)learnt, ndemos);
+    assert_true(learnt > 0 && learnt < ndemos);
+
+    /* restart: it skips what the checkpoint holds and finishes the log */
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s %s --checkpoint %s 2>/dev/null", bin, logp,
+             part, common, ck);
+    assert_int_equal(run(cmd), 0);
+    pipeline_t *a = pipeline_create(&pp, err, sizeof err), *b = pipeline_create(&pp, err, sizeof err);
+    assert_int_equal(checkpoint_load(ck_full, a, 0, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(checkpoint_load(ck, b, 0, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(pipeline_demo_index(a), ndemos);
+    assert_int_equal(pipeline_demo_index(b), ndemos);
+    static float wa[600 * 200], wb[600 * 200];
+    sol_get_weights(sodnf_sol(pipeline_engine(a)), wa);
+    sol_get_weights(sodnf_sol(pipeline_engine(b)), wb);
+    assert_memory_equal(wa, wb, sizeof wa);
+    assert_memory_equal(sodnf_rng(pipeline_engine(a)), sodnf_rng(pipeline_engine(b)), sizeof(rng_t));
+    pipeline_destroy(a);
+    pipeline_destroy(b);
+    /* and the centroids after the resume point equal the uninterrupted ones */
+    char c_full[200], c_part[200];
+    snprintf(c_full, sizeof c_full, "%s/full.csv", dir);
+    snprintf(c_part, sizeof c_part, "%s/part.csv", dir);
+    snprintf(cmd, sizeof cmd,
+             "%s --replay %s --centroids %s 2>/dev/null && %s --replay %s --centroids %s 2>/dev/null && "
+             "grep -v '^#' %s | tail -n +2 | awk -F, '$1 >= %lld' > %s.tail && grep -v '^#' %s | tail -n +2 > %s.tail && "
+             "cmp -s %s.tail %s.tail",
+             logbin, full, c_full, logbin, part, c_part, c_full, (long long)learnt, c_full, c_part,
+             c_part, c_full, c_part);
+    assert_int_equal(run(cmd), 0);
+}
+
+static void test_refuses_bad_checkpoint_without_touching_it(void **state)
+{
+    (void)state;
+    char bin[256], cmd[2048], ck[200], out[200], before[200];
+    tool("sodnfd", bin, sizeof bin);
+    snprintf(ck, sizeof ck, "%s/bad.ck", dir);
+    snprintf(out, sizeof out, "%s/o.lcmlog", dir);
+    snprintf(before, sizeof before, "%s/bad.ck.orig", dir);
+    FILE *f = fopen(ck, "w");
+    fprintf(f, "SODNFCK this is not a checkpoint at all, just some bytes to be refused ..........\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "cp %s %s", ck, before);
+    assert_int_equal(run(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --checkpoint %s 2>/dev/null", bin, logp, out, ck);
+    assert_int_equal(run(cmd), 2);
+    assert_true(same_file(ck, before));
+    /* --fresh starts anew and replaces it */
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --checkpoint %s --fresh 2>/dev/null", bin, logp, out, ck);
+    assert_int_equal(run(cmd), 0);
+    assert_false(same_file(ck, before));
+    /* bad config values and keys are errors naming the key */
+    snprintf(cmd, sizeof cmd, "%s --k_bp -1 --print-config 2>&1 | grep -q k_bp", bin);
+    assert_int_equal(run(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s --bogus 1 2>/dev/null", bin);
+    assert_int_equal(run(cmd), 2);
+    snprintf(cmd, sizeof cmd, "%s --print-config | grep -q '^n_som = 600$'", bin);
+    assert_int_equal(run(cmd), 0);
+    /* the example config that make install ships is valid */
+    snprintf(cmd, sizeof cmd, "%s --config dist/sodnfd.conf --print-config | grep -q '^checkpoint_every = 10$'", bin);
+    assert_int_equal(run(cmd), 0);
+}
+
+/* Separate processes over UDP multicast, inside a private network namespace
+ * (loopback only): lcm-logplayer -> sodnfd -> sodnf-log. */
+static void test_multicast_end_to_end(void **state)
+{
+    (void)state;
+    if (run("unshare -n true 2>/dev/null") != 0)
+        fail_msg("cannot create a network namespace (unshare -n): run the tests as root");
+    char bin[256], logbin[256], cmd[4096], csv[200];
+    tool("sodnfd", bin, sizeof bin);
+    tool("sodnf-log", logbin, sizeof logbin);
+    snprintf(csv, sizeof csv, "%s/udpm.csv", dir);
+    const char *url = "udpm://239.255.76.67:7667?ttl=0";
+    snprintf(cmd, sizeof cmd,
+             "unshare -n sh -c '"
+             "{ ip link set lo up && ip route add 224.0.0.0/4 dev lo; } || exit 3; "
+             "%s -u \"%s\" 2>%s/d.err & D=$!; "
+             "%s -u \"%s\" --centroids %s 2>%s/l.err & L=$!; "
+             "sleep 1; lcm-logplayer -s 20 -l \"%s\" %s >/dev/null 2>&1; sleep 0.5; "
+             "kill -TERM $D; wait $D; D_RC=$?; kill -TERM $L; wait $L; exit $D_RC'",
+             bin, url, dir, logbin, url, csv, dir, url, logp);
+    assert_int_equal(run(cmd), 0);
+    FILE *f = fopen(csv, "r");
+    assert_non_null(f);
+    char line[1024];
+    int rows = 0, header = 0, config = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (line[0] == '#')
+            config |= strstr(line, "n_som = 600") != NULL;
+        else if (!header)
+            header = 1;
+        else
+            rows++;
+    }
+    fclose(f);
+    assert_true(config);
+    assert_int_equal(rows, ndemos);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bad_messages_counted_daemon_keeps_running),
+        cmocka_unit_test(test_replay_deterministic_and_logged),
+        cmocka_unit_test(test_sigkill_resume_matches_uninterrupted),
+        cmocka_unit_test(test_refuses_bad_checkpoint_without_touching_it),
+        cmocka_unit_test(test_multicast_end_to_end),
+    };
+    return cmocka_run_group_tests_name("sodnfd", tests, setup, teardown);
+}
