@@ -135,6 +135,14 @@ int main(int argc, char **argv)
             c.fresh = 1;
         } else if (!strcmp(a, "--print-config")) {
             c.print_config = 1;
+        } else if (!strcmp(a, "--params-markdown")) {
+            const char *titles[DAEMON_GROUPS] = {"daemon", "bodies", "arm angles", "demonstrations",
+                                                 "input vector", "engine"};
+            for (int k = 0; k < DAEMON_GROUPS; k++) {
+                printf("\n#### %s\n\n", titles[k]);
+                config_markdown(stdout, &g[k], 1);
+            }
+            return 0;
         } else {
             int r = config_parse_arg(g, DAEMON_GROUPS, argc, argv, &i, err, sizeof err);
             if (r <= 0) {

@@ -379,9 +379,36 @@ static void test_multicast_end_to_end(void **state)
     assert_int_equal(rows, ndemos);
 }
 
+/* The README's parameter tables are the users' reference: every key. */
+static void test_readme_lists_every_key(void **state)
+{
+    (void)state;
+    FILE *f = fopen("README.md", "r");
+    if (!f)
+        fail_msg("cannot open README.md (run from the repository root)");
+    static char text[1 << 18];
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    text[n] = 0;
+    fclose(f);
+    daemon_opts_t o;
+    pipeline_params_t p;
+    daemon_opts_default(&o);
+    pipeline_params_default(&p);
+    config_group_t g[DAEMON_GROUPS];
+    daemon_config_groups(&o, &p, g);
+    for (int k = 0; k < DAEMON_GROUPS; k++)
+        for (size_t i = 0; i < g[k].nkeys; i++) {
+            char needle[80];
+            snprintf(needle, sizeof needle, "| `%s` |", g[k].keys[i].name);
+            if (!strstr(text, needle))
+                fail_msg("README.md does not list %s", g[k].keys[i].name);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_readme_lists_every_key),
         cmocka_unit_test(test_bad_messages_counted_daemon_keeps_running),
         cmocka_unit_test(test_replay_deterministic_and_logged),
         cmocka_unit_test(test_sigkill_resume_matches_uninterrupted),
