@@ -27,6 +27,11 @@ CPPFLAGS += -Iinclude -I$(BUILD)/lcmgen -D_POSIX_C_SOURCE=200809L
 ALLCFLAGS = $(WARN) $(CFLAGS) -ffp-contract=off $(SAN)
 LDLIBS_CORE = -lfftw3 -lm
 LDLIBS_LCM  = -llcm
+# OpenCV 4 has no C API: only the picture tool and the k-means baseline
+# (C++, tools/cv/) use it, never the daemon or the library.
+CV_CFLAGS   = -I/usr/include/opencv4
+CV_LIBS     = -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+CV_TOOLS    = sodnf-group
 
 ifneq ($(SAN),)
 LDFLAGS += $(SAN)
@@ -39,12 +44,14 @@ LCM_SRC  = $(LCM_DEFS:lcmtypes/%.lcm=$(BUILD)/lcmgen/%.c)
 LCM_OBJ  = $(LCM_SRC:$(BUILD)/lcmgen/%.c=$(BUILD)/obj/lcm_%.o)
 
 TOOLS_C  = $(wildcard tools/*.c)
-TOOLS    = $(TOOLS_C:tools/%.c=$(BUILD)/bin/%)
+TOOLS_CXX = $(wildcard tools/*.cpp)
+TOOLS    = $(TOOLS_C:tools/%.c=$(BUILD)/bin/%) $(TOOLS_CXX:tools/%.cpp=$(BUILD)/bin/%)
 # LCM glue shared by the programs (the library itself has no LCM)
 COMMON_SRC = $(wildcard tools/common/*.c)
 COMMON_OBJ = $(COMMON_SRC:tools/common/%.c=$(BUILD)/obj/common_%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
-TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+TEST_CXX = $(wildcard tests/test_*.cpp)
+TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%) $(TEST_CXX:tests/%.cpp=$(BUILD)/tests/%)
 # The allocation-counting test interposes malloc itself, which the
 # sanitizers also do: it runs in the plain build only.
 SAN_TESTS = $(filter-out $(BUILD)/tests/test_alloc,$(TESTS))
@@ -108,6 +115,23 @@ $(BUILD)/bin/%: tools/%.c $(DEPS_ALL)
 	$(SAY) CC $@
 	$(Q)$(CC) $(CPPFLAGS) -Itools/common -Isrc $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) $(LDLIBS_LCM) $(LDLIBS_CORE)
 
+$(BUILD)/obj/cv_%.o: tools/cv/%.cpp tools/cv/%.h
+	@mkdir -p $(dir $@)
+	$(SAY) CXX $@
+	$(Q)$(CXX) $(CV_CFLAGS) -Itools/cv $(CXXFLAGS) $(SAN) -Wall -Wextra -Werror -c $< -o $@
+
+# C tools that use the OpenCV baseline: linked by the C++ driver
+$(BUILD)/bin/sodnf-group: tools/sodnf-group.c $(BUILD)/obj/cv_kmeans_cv.o $(DEPS_ALL)
+	@mkdir -p $(dir $@)
+	$(SAY) CC $@
+	$(Q)$(CC) $(CPPFLAGS) -Itools/common -Itools/cv $(ALLCFLAGS) -c $< -o $(BUILD)/obj/sodnf-group.o
+	$(Q)$(CXX) $(SAN) -o $@ $(BUILD)/obj/sodnf-group.o $(BUILD)/obj/cv_kmeans_cv.o $(LDFLAGS) $(LINK_ALL) $(CV_LIBS) $(LDLIBS_LCM) $(LDLIBS_CORE)
+
+$(BUILD)/bin/%: tools/%.cpp $(DEPS_ALL) $(wildcard tools/cv/*.h)
+	@mkdir -p $(dir $@)
+	$(SAY) CXX $@
+	$(Q)$(CXX) $(CPPFLAGS) $(CV_CFLAGS) -Itools/common -Itools/cv $(CXXFLAGS) $(SAN) -std=c++17 -Wall -Wextra -Werror $< -o $@ $(LDFLAGS) $(LINK_ALL) $(CV_LIBS) $(LDLIBS_LCM) $(LDLIBS_CORE)
+
 $(BUILD)/bin/sodnfd: src/sodnfd.c $(DEPS_ALL)
 	@mkdir -p $(dir $@)
 	$(SAY) CC $@
@@ -117,6 +141,11 @@ $(BUILD)/tests/%: tests/%.c $(DEPS_ALL) $(wildcard tests/*.h)
 	@mkdir -p $(dir $@)
 	$(SAY) CC $@
 	$(Q)$(CC) $(CPPFLAGS) -Isrc -Itests -Itools/common $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) -lcmocka $(LDLIBS_LCM) $(LDLIBS_CORE)
+
+$(BUILD)/tests/%: tests/%.cpp $(DEPS_ALL) $(wildcard tests/*.h)
+	@mkdir -p $(dir $@)
+	$(SAY) CXX $@
+	$(Q)$(CXX) $(CPPFLAGS) $(CV_CFLAGS) -Isrc -Itests -Itools/common $(CXXFLAGS) $(SAN) -std=c++17 -Wall -Wextra -Werror $< -o $@ $(LDFLAGS) $(LINK_ALL) -lcmocka $(CV_LIBS) $(LDLIBS_LCM) $(LDLIBS_CORE)
 
 # make test: the plain build, then the same tests under ASan + UBSan.
 test: deps

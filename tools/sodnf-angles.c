@@ -14,6 +14,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "csv.h"
 #include "msg.h"
 #include "sodnf/pipeline.h"
 
@@ -24,6 +25,8 @@ static void usage(FILE *f, config_group_t *g)
             "  --arm left|right        the arm (same as --side)\n"
             "  --stats FILE            also write the vector statistics of the log's\n"
             "                          demonstrations to FILE\n"
+            "  --vectors FILE          also write each demonstration's input vector (label,\n"
+            "                          then n_obs values), as the daemon would present it\n"
             "  --skeleton-channel CH   (default %s)\n"
             "  --marker-channel CH     (default %s)\n"
             "  --config FILE           key = value file (command-line keys override it)\n"
@@ -52,7 +55,8 @@ int main(int argc, char **argv)
     pp.opts.learn = 0;
     config_group_t g[PIPELINE_GROUPS];
     pipeline_config_groups(&pp, g);
-    const char *log_path = NULL, *stats_path = NULL;
+    const char *log_path = NULL, *stats_path = NULL, *vectors_path = NULL;
+    FILE *vf = NULL;
     const char *ch_skel = MSG_CH_SKELETON, *ch_mark = MSG_CH_MARKER;
     char err[512];
     /* a config file first, so that command-line keys override it */
@@ -75,6 +79,8 @@ int main(int argc, char **argv)
             }
         } else if (strcmp(a, "--stats") == 0 && i + 1 < argc) {
             stats_path = argv[++i];
+        } else if (strcmp(a, "--vectors") == 0 && i + 1 < argc) {
+            vectors_path = argv[++i];
         } else if (strcmp(a, "--skeleton-channel") == 0 && i + 1 < argc) {
             ch_skel = argv[++i];
         } else if (strcmp(a, "--marker-channel") == 0 && i + 1 < argc) {
@@ -109,6 +115,19 @@ int main(int argc, char **argv)
         pipeline_destroy(pl);
         return 1;
     }
+    if (vectors_path && !(vf = fopen(vectors_path, "w"))) {
+        fprintf(stderr, "sodnf-angles: cannot write %s\n", vectors_path);
+        lcm_eventlog_destroy(log);
+        pipeline_destroy(pl);
+        return 1;
+    }
+    int n_obs = pipeline_params(pl)->eng.n_obs;
+    if (vf) {
+        fprintf(vf, "label");
+        for (int k = 0; k < n_obs; k++)
+            fprintf(vf, ",v%d", k);
+        fprintf(vf, "\n");
+    }
     struct stat st;
     double total = stat(log_path, &st) == 0 ? (double)st.st_size : 0;
 
@@ -123,6 +142,7 @@ int main(int argc, char **argv)
     while ((ev = lcm_eventlog_read_next_event(log))) {
         events++;
         pipeline_out_t o;
+        memset(&o, 0, sizeof o);
         if (strcmp(ev->channel, ch_skel) == 0) {
             joints_frame_t fr;
             int s = msg_decode_frame(ev->data, ev->datalen, &fr);
@@ -146,6 +166,12 @@ int main(int argc, char **argv)
                 pipeline_marker(pl, ut, event, label, &o);
         } else
             other_channels++;
+        if (vf && o.vector) {
+            csv_put_string(vf, o.label);
+            for (int k = 0; k < n_obs; k++)
+                fprintf(vf, ",%.9g", o.vector[k]);
+            fprintf(vf, "\n");
+        }
         lcm_eventlog_free_event(ev);
         progress_update(&prog, (double)ftell(log->f), total, "bytes");
     }
@@ -153,6 +179,8 @@ int main(int argc, char **argv)
     lcm_eventlog_destroy(log);
     pipeline_finish(pl);
     fflush(stdout);
+    if (vf)
+        fclose(vf);
 
     fprintf(stderr, "sodnf-angles: %" PRIu64 " events, %" PRIu64 " frames: %" PRIu64
                     " accepted, %" PRIu64 " rejected, %" PRIu64 " of other bodies; %" PRIu64

@@ -18,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "csv.h"
 #include "msg.h"
 #include "sodnf_arm_angles_t.h"
 #include "sodnf_centroid_t.h"
@@ -80,22 +81,6 @@ static int open_out(logger_t *L, out_t *o)
     return 0;
 }
 
-/* RFC 4180: quote a field that holds a comma, quote or line break */
-static void put_csv_string(FILE *f, const char *s)
-{
-    if (!strpbrk(s, ",\"\r\n")) {
-        fputs(s, f);
-        return;
-    }
-    fputc('"', f);
-    for (; *s; s++) {
-        if (*s == '"')
-            fputc('"', f);
-        fputc(*s, f);
-    }
-    fputc('"', f);
-}
-
 static void handle(logger_t *L, const char *ch, const void *data, int len)
 {
     if (L->ch_status && strcmp(ch, L->ch_status) == 0) {
@@ -127,7 +112,7 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
         if (open_out(L, &L->cen) == 0) {
             FILE *f = L->cen.f;
             fprintf(f, "%" PRId64 ",%" PRId64 ",", m.demo_index, m.utime);
-            put_csv_string(f, m.label ? m.label : "");
+            csv_put_string(f, m.label ? m.label : "");
             fprintf(f, ",%d,%.6f,%.6f,%d,%.6f,%d\n", m.valid ? 1 : 0, m.centre,
                     m.weighted_centroid, m.region_length, m.peak, m.field_size);
             fflush(f);

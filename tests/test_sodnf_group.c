@@ -1,0 +1,145 @@
+/* sodnf-group on centroid tracks with known answers. */
+#include "testutil.h"
+
+#include <sys/wait.h>
+
+#include "sodnf/rng.h"
+#include "toolutil.h"
+
+static char dir[64];
+
+static int setup(void **state)
+{
+    (void)state;
+    tmpdir(dir, sizeof dir);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    rmtree(dir);
+    return 0;
+}
+
+static int run(const char *cmd)
+{
+    int r = system(cmd);
+    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
+}
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return NULL;
+    static char buf[1 << 16];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = 0;
+    fclose(f);
+    return buf;
+}
+
+/* A far from B, C overlapping D; a vectors file with 4 clear clusters */
+static void write_inputs(const char *csv, const char *vec, const char *map)
+{
+    FILE *f = fopen(csv, "w"), *v = fopen(vec, "w"), *m = fopen(map, "w");
+    fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+    fprintf(v, "label,x0,x1,x2\n");
+    const char *lab[4] = {"A", "B", "C", "D"};
+    double mu[4] = {100, 400, 250, 251};
+    rng_t r;
+    rng_seed(&r, 8);
+    for (int t = 0; t < 200; t++) {
+        int k = t % 4;
+        double c = mu[k] + 2 * rng_normal(&r);
+        fprintf(f, "%d,%d,%s,1,%.3f,%.3f,44,1.1,600\n", t, t * 1000, lab[k], c, c);
+        fprintf(v, "%s,%.4f,%.4f,%.4f\n", lab[k], 10.0 * (k == 0) + 0.1 * rng_normal(&r),
+                10.0 * (k == 1) + 0.1 * rng_normal(&r), 10.0 * k + 0.1 * rng_normal(&r));
+    }
+    fprintf(m, "# label -> side\nA,left\nB,right\nC,middle\nD,middle\n");
+    fclose(f);
+    fclose(v);
+    fclose(m);
+}
+
+static void test_groups_and_scores(void **state)
+{
+    (void)state;
+    char csv[128], vec[128], map[128], out[128], bin[256], cmd[2048];
+    snprintf(csv, sizeof csv, "%s/t.csv", dir);
+    snprintf(vec, sizeof vec, "%s/v.csv", dir);
+    snprintf(map, sizeof map, "%s/m.csv", dir);
+    snprintf(out, sizeof out, "%s/out.txt", dir);
+    write_inputs(csv, vec, map);
+    tool("sodnf-group", bin, sizeof bin);
+    snprintf(cmd, sizeof cmd, "%s %s --criterion label --criterion side=%s --baseline kmeans --vectors %s > %s",
+             bin, csv, map, vec, out);
+    assert_int_equal(run(cmd), 0);
+    char *s = slurp(out);
+    assert_non_null(strstr(s, "groups (3): {A} {B} {C D}"));
+    assert_non_null(strstr(s, "criterion side (3 values): groups agree on 100% of population pairs (exact)"));
+    /* by label, C and D are not told apart: 5 of 6 pairs agree */
+    assert_non_null(strstr(s, "criterion label (4 values): groups agree on 83% of population pairs"));
+    /* CSV for scripts: k-means on the 4 clear vector clusters is perfect by label */
+    snprintf(cmd, sizeof cmd, "%s %s --criterion label --baseline kmeans --vectors %s --format csv > %s", bin,
+             csv, vec, out);
+    assert_int_equal(run(cmd), 0);
+    s = slurp(out);
+    char *row = strchr(s, '\n') + 1;
+    char file[256], crit[32];
+    int n, ok, npop, kept, groups, exact;
+    double succ, agree, ag, ng, pg, ar, nr, pr, ak, nk, pk;
+    assert_int_equal(sscanf(row, "%255[^,],%31[^,],%d,%lf,%d,%d,%d,%d,%lf,%d,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf",
+                            file, crit, &n, &succ, &ok, &npop, &kept, &groups, &agree, &exact, &ag, &ng, &pg,
+                            &ar, &nr, &pr, &ak, &nk, &pk),
+                     19);
+    assert_int_equal(n, 200);
+    assert_int_equal(groups, 3);
+    assert_close(ak, 1.0, 1e-9);
+    /* the ring: C and D share a place, so 4 arcs cannot split them: ARI < 1 */
+    assert_true(ar < 0.95 && ar > 0.4);
+    /* JSON */
+    snprintf(cmd, sizeof cmd, "%s %s --format json > %s", bin, csv, out);
+    assert_int_equal(run(cmd), 0);
+    s = slurp(out);
+    assert_true(s[0] == '[');
+    assert_non_null(strstr(s, "\"groups\": 3"));
+}
+
+static void test_bad_inputs(void **state)
+{
+    (void)state;
+    char csv[128], bad[128], map[128], bin[256], cmd[2048], err[128];
+    snprintf(csv, sizeof csv, "%s/t.csv", dir);
+    snprintf(bad, sizeof bad, "%s/bad.csv", dir);
+    snprintf(map, sizeof map, "%s/partial.csv", dir);
+    snprintf(err, sizeof err, "%s/err.txt", dir);
+    tool("sodnf-group", bin, sizeof bin);
+    FILE *f = fopen(bad, "w");
+    fprintf(f, "this is not, a centroid file\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s %s 2> %s > /dev/null", bin, bad, err);
+    assert_int_equal(run(cmd), 1);
+    assert_non_null(strstr(slurp(err), "not a centroid CSV"));
+    f = fopen(map, "w");
+    fprintf(f, "A,x\nB,y\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s %s --criterion part=%s 2> %s > /dev/null", bin, csv, map, err);
+    assert_int_equal(run(cmd), 1);
+    assert_non_null(strstr(slurp(err), "no value for label 'C'"));
+    snprintf(cmd, sizeof cmd, "%s %s --p 2 2> %s", bin, csv, err);
+    assert_int_equal(run(cmd), 2);
+    assert_non_null(strstr(slurp(err), "p:"));
+    snprintf(cmd, sizeof cmd, "%s %s --baseline kmeans 2> %s", bin, csv, err);
+    assert_int_equal(run(cmd), 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_groups_and_scores),
+        cmocka_unit_test(test_bad_inputs),
+    };
+    return cmocka_run_group_tests_name("sodnf-group", tests, setup, teardown);
+}

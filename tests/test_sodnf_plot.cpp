@@ -1,0 +1,115 @@
+// sodnf-plot: the PNG it writes has the size asked for and shows the points
+// where they belong (decoded here with OpenCV), and bad input fails clearly.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+// cmocka's macros (fail, ...) clash with the C++ library: include it last
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <sys/wait.h>
+#include <unistd.h>
+extern "C" {
+#include <cmocka.h>
+}
+
+static std::string bin(const char *name)
+{
+    const char *b = std::getenv("SODNF_BIN");
+    return std::string(b ? b : "build/bin") + "/" + name;
+}
+
+static std::string dir;
+
+static int setup(void **)
+{
+    char d[] = "/tmp/sodnf_plot_XXXXXX";
+    if (!mkdtemp(d))
+        return -1;
+    dir = d;
+    return 0;
+}
+
+static int teardown(void **)
+{
+    return std::system(("rm -rf " + dir).c_str()) == 0 ? 0 : -1;
+}
+
+static int run(const std::string &cmd)
+{
+    int r = std::system(cmd.c_str());
+    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
+}
+
+// the first three colours of the tool's palette (BGR), label order
+static const int kCol[3][3] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}};
+
+static void test_centroid_picture(void **)
+{
+    std::string csv = dir + "/c.csv", png = dir + "/c.png";
+    FILE *f = std::fopen(csv.c_str(), "w");
+    std::fprintf(f, "# test\ndemo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+    const double centre[3] = {100, 300, 500};
+    for (int t = 0; t < 60; t++)
+        std::fprintf(f, "%d,%d,%s,1,%.1f,%.1f,44,1.2,600\n", t, t * 1000, t % 3 == 0 ? "low" : t % 3 == 1 ? "mid" : "high",
+                     centre[t % 3] + (t % 5) - 2, centre[t % 3]);
+    std::fclose(f);
+    assert_int_equal(run(bin("sodnf-plot") + " centroids " + csv + " -o " + png + " --width 640 --height 360 2>/dev/null"), 0);
+    cv::Mat img = cv::imread(png);
+    assert_false(img.empty());
+    assert_int_equal(img.cols, 640);
+    assert_int_equal(img.rows, 360);
+    // mean row of each label's colour inside the plotting area (the legend
+    // is to the right of x = 640 - 146): higher positions are higher up
+    double rows[3] = {0, 0, 0};
+    int counts[3] = {0, 0, 0};
+    for (int y = 0; y < img.rows; y++)
+        for (int x = 0; x < img.cols - 146; x++) {
+            cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+            for (int k = 0; k < 3; k++)
+                if (std::abs(p[0] - kCol[k][0]) < 8 && std::abs(p[1] - kCol[k][1]) < 8 && std::abs(p[2] - kCol[k][2]) < 8) {
+                    rows[k] += y;
+                    counts[k]++;
+                }
+        }
+    for (int k = 0; k < 3; k++) {
+        assert_true(counts[k] >= 20); // 20 points each, a few pixels per point
+        rows[k] /= counts[k];
+    }
+    assert_true(rows[0] > rows[1] && rows[1] > rows[2]);
+    // and in proportion: the plotting area is rows 34..313 for 0..600
+    for (int k = 0; k < 3; k++) {
+        double expect = 34 + (1 - centre[k] / 600.0) * (360 - 34 - 46 - 1);
+        assert_true(std::fabs(rows[k] - expect) < 4);
+    }
+}
+
+static void test_bad_input_fails_clearly(void **)
+{
+    std::string empty = dir + "/empty.csv", bad = dir + "/bad.csv", err = dir + "/err.txt";
+    std::fclose(std::fopen(empty.c_str(), "w"));
+    FILE *f = std::fopen(bad.c_str(), "w");
+    std::fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n1,2,x,1,abc,1,1,1,600\n");
+    std::fclose(f);
+    assert_int_equal(run(bin("sodnf-plot") + " centroids " + empty + " -o " + dir + "/x.png 2>" + err), 1);
+    assert_int_equal(run("grep -q 'empty' " + err), 0);
+    assert_int_equal(run(bin("sodnf-plot") + " centroids " + bad + " -o " + dir + "/x.png 2>" + err), 1);
+    assert_int_equal(run("grep -q 'bad.csv:2' " + err), 0);
+    assert_int_equal(run(bin("sodnf-plot") + " centroids /nonexistent.csv -o " + dir + "/x.png 2>/dev/null"), 1);
+    assert_int_equal(run(bin("sodnf-plot") + " pie " + empty + " -o " + dir + "/x.png 2>/dev/null"), 2);
+    assert_int_equal(run(bin("sodnf-plot") + " centroids " + empty + " 2>/dev/null"), 2); // no -o
+}
+
+int main()
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_centroid_picture),
+        cmocka_unit_test(test_bad_input_fails_clearly),
+    };
+    return cmocka_run_group_tests_name("sodnf-plot", tests, setup, teardown);
+}

@@ -1,0 +1,500 @@
+/*
+ * sodnf-group: did the field build meaningful representations?
+ *
+ *   sodnf-group [options] TRIAL.csv [TRIAL2.csv ...]
+ *
+ * For each centroid CSV (one trial): the SPEC 7 analysis (thesis 4.2) with
+ * the populations being the labels, the groups it forms, and for each label
+ * criterion how well those groups match the criterion's partition; then
+ * chance-corrected scores of two clusterings of the demonstrations against
+ * the criterion (the field's own groups, and the ring cut into k arcs),
+ * beside k-means on the same input vectors (--baseline kmeans). Across
+ * trials, a ranking table per criterion.
+ */
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "csv.h"
+#include "kmeans_cv.h"
+#include "sodnf/centroid.h"
+#include "sodnf/group.h"
+#include "sodnf/scores.h"
+
+#define MAX_CRIT 16
+#define MAX_TRIALS 4096
+#define PI 3.14159265358979323846
+
+typedef struct {
+    char name[64];
+    labelmap_t map; /* n == 0: the label itself */
+} criterion_t;
+
+typedef struct {
+    const char *file;
+    int crit;
+    int n, npop, kept, ngroups, exact, success_ok, disp_ok;
+    double success, agreement;
+    double ari_g, nmi_g, pur_g, ari_r, nmi_r, pur_r, ari_k, nmi_k, pur_k;
+    int have_k;
+} row_t;
+
+typedef struct {
+    criterion_t crit[MAX_CRIT];
+    int ncrit;
+    long from, to;
+    int format; /* 0 text, 1 csv, 2 json */
+    int baseline;
+    const char *vectors[MAX_TRIALS];
+    int nvectors;
+    unsigned long seed;
+    group_params_t gp;
+} opts_t;
+
+static void usage(FILE *f)
+{
+    size_t n;
+    const config_key_t *k = group_params_keys(&n);
+    group_params_t d;
+    group_params_default(&d);
+    config_group_t g = {k, n, &d};
+    fprintf(f,
+            "usage: sodnf-group [options] TRIAL.csv [TRIAL2.csv ...]\n"
+            "  --criterion NAME[=MAP]  judge the grouping by NAME; MAP is a file of\n"
+            "                          'label,value' lines (default: the label itself);\n"
+            "                          repeat for several criteria\n"
+            "  --from N --to M         scores over presentations N..M-1 only (e.g. the last pass)\n"
+            "  --baseline kmeans       also k-means on the input vectors (needs --vectors)\n"
+            "  --vectors V.csv         the trial's input vectors (label, then values, one row\n"
+            "                          per presentation; once for all trials or once per trial)\n"
+            "  --seed S                seed of the ring k-means and the baseline (default 1)\n"
+            "  --format text|csv|json\n"
+            "analysis parameters (thesis Table 4.3 names):\n");
+    config_help(f, &g, 1);
+}
+
+/* field groups as a clustering: each valid centre to the nearest group
+ * (circular mean of its populations' centres); invalid ones a cluster of
+ * their own */
+static void field_clusters(const centroids_t *c, const int *pop, const group_result_t *r,
+                           int *out, int *k_out)
+{
+    int G = r->ngroups, N = c->field_size[0];
+    double gx[4096] = {0}, gy[4096] = {0}, gc[4096];
+    for (int i = 0; i < r->npop && G > 0; i++) {
+        int g = r->pops[i].group;
+        if (g < 0 || g >= 4096 || !isfinite(r->pops[i].centre))
+            continue;
+        gx[g] += cos(2 * PI * r->pops[i].centre / N);
+        gy[g] += sin(2 * PI * r->pops[i].centre / N);
+    }
+    for (int g = 0; g < G && g < 4096; g++)
+        gc[g] = atan2(gy[g], gx[g]) * N / (2 * PI);
+    (void)pop;
+    for (int t = 0; t < c->n; t++) {
+        if (!c->valid[t] || G == 0) {
+            out[t] = G > 0 ? G : 0;
+            continue;
+        }
+        int best = 0;
+        double bd = INFINITY;
+        for (int g = 0; g < G && g < 4096; g++) {
+            double d = fabs(centroid_ring_diff(gc[g], c->centre[t], N));
+            if (d < bd) {
+                bd = d;
+                best = g;
+            }
+        }
+        out[t] = best;
+    }
+    *k_out = G + 1;
+}
+
+static void scores3(const int *clu, const int *truth, const int *use, int n, int kc, int kt,
+                    double *ari, double *nmi, double *pur)
+{
+    int *a = malloc(sizeof(int) * (size_t)(n ? n : 1)), *b = malloc(sizeof(int) * (size_t)(n ? n : 1)), m = 0;
+    for (int i = 0; i < n; i++)
+        if (use[i]) {
+            a[m] = clu[i];
+            b[m] = truth[i];
+            m++;
+        }
+    *ari = m ? scores_ari(a, b, m, kc, kt) : NAN;
+    *nmi = m ? scores_nmi(a, b, m, kc, kt) : NAN;
+    *pur = m ? scores_purity(a, b, m, kc, kt) : NAN;
+    free(a);
+    free(b);
+}
+
+static int analyse_trial(const opts_t *o, const char *file, const char *vec_path, row_t *rows,
+                         int *nrows)
+{
+    char err[1024];
+    centroids_t c;
+    if (centroids_read(file, &c, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-group: %s\n", err);
+        return -1;
+    }
+    if (c.n == 0) {
+        fprintf(stderr, "sodnf-group: %s: no centroids\n", file);
+        centroids_free(&c);
+        return -1;
+    }
+    vectors_t v = {0};
+    if (o->baseline) {
+        if (vectors_read(vec_path, &v, err, sizeof err) < 0) {
+            fprintf(stderr, "sodnf-group: %s\n", err);
+            centroids_free(&c);
+            return -1;
+        }
+        int bad = v.n != c.n;
+        for (int i = 0; i < c.n && !bad; i++)
+            bad = strcmp(v.label[i], c.label[i]) != 0;
+        if (bad) {
+            fprintf(stderr, "sodnf-group: %s has %d vectors, %s %d centroids, or their labels differ: "
+                            "they are not the same presentations\n", vec_path, v.n, file, c.n);
+            centroids_free(&c);
+            vectors_free(&v);
+            return -1;
+        }
+    }
+    char **pops = NULL;
+    int npop = 0, *pop = malloc(sizeof(int) * (size_t)c.n);
+    for (int t = 0; t < c.n; t++)
+        pop[t] = c.label[t][0] ? intern(&pops, &npop, c.label[t]) : -1;
+    if (npop == 0) {
+        fprintf(stderr, "sodnf-group: %s: no labelled presentations: nothing to group\n", file);
+        centroids_free(&c);
+        vectors_free(&v);
+        free(pop);
+        return -1;
+    }
+    group_result_t r;
+    group_alloc(&r, npop);
+    group_input_t in = {c.n, pop, c.valid, c.centre, npop, c.field_size[0]};
+    group_analyse(&o->gp, &in, &r, NULL, NULL);
+
+    int *fc = malloc(sizeof(int) * (size_t)c.n), kf;
+    field_clusters(&c, pop, &r, fc, &kf);
+    long from = o->from > 0 ? o->from : 0, to = o->to > 0 && o->to < c.n ? o->to : c.n;
+    if (o->format == 0) {
+        printf("trial %s: %d presentations, %d valid (success %.3f, needs %.2f: %s), %d populations\n",
+               file, c.n, (int)lround(r.success * c.n), r.success, o->gp.success_rate,
+               r.success_ok ? "ok" : "FAILED", npop);
+        printf("  %-16s %6s %6s %8s %7s %7s %7s %7s %7s\n", "population", "inputs", "valid", "median",
+               "IQR", "qdist", "centre", "stable", "group");
+        for (int i = 0; i < npop; i++) {
+            group_pop_t *g = &r.pops[i];
+            char grp[16];
+            snprintf(grp, sizeof grp, g->ignored ? "ignored" : "%d", g->group + 1);
+            printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs,
+                   g->count, g->median, g->iqr, g->qdist, g->centre, g->stable_frac, grp);
+        }
+        printf("  groups (%d):", r.ngroups);
+        for (int gi = 0; gi < r.ngroups; gi++) {
+            printf(" {");
+            int first = 1;
+            for (int i = 0; i < npop; i++)
+                if (r.pops[i].group == gi) {
+                    printf(first ? "%s" : " %s", pops[i]);
+                    first = 0;
+                }
+            printf("}");
+        }
+        int ign = 0;
+        for (int i = 0; i < npop; i++)
+            ign += r.pops[i].ignored;
+        printf("%s%d ignored (needs at most %.0f%%: %s)\n", r.ngroups ? "; " : " ", ign,
+               100 * (1 - o->gp.th_disp), r.disp_ok ? "ok" : "FAILED");
+    }
+    for (int ci = 0; ci < o->ncrit; ci++) {
+        const criterion_t *cr = &o->crit[ci];
+        char **vals = NULL;
+        int nval = 0, *crit = malloc(sizeof(int) * (size_t)npop), bad = 0;
+        for (int i = 0; i < npop; i++) {
+            const char *val = cr->map.n ? labelmap_get(&cr->map, pops[i]) : pops[i];
+            if (!val) {
+                fprintf(stderr, "sodnf-group: criterion %s has no value for label '%s'\n", cr->name, pops[i]);
+                bad = 1;
+                break;
+            }
+            crit[i] = intern(&vals, &nval, val);
+        }
+        if (bad) {
+            free(crit);
+            centroids_free(&c);
+            vectors_free(&v);
+            group_free(&r);
+            free(fc);
+            free(pop);
+            return -1;
+        }
+        row_t *w = &rows[(*nrows)++];
+        memset(w, 0, sizeof *w);
+        w->file = file;
+        w->crit = ci;
+        w->n = c.n;
+        w->npop = npop;
+        w->ngroups = r.ngroups;
+        w->success = r.success;
+        w->success_ok = r.success_ok;
+        w->disp_ok = r.disp_ok;
+        for (int i = 0; i < npop; i++)
+            w->kept += !r.pops[i].ignored;
+        w->agreement = group_agreement(&r, crit, &w->exact);
+        /* demonstration-level scores over [from, to) */
+        int *truth = malloc(sizeof(int) * (size_t)c.n), *use = malloc(sizeof(int) * (size_t)c.n);
+        int *ring = malloc(sizeof(int) * (size_t)c.n);
+        double *vc = malloc(sizeof(double) * (size_t)c.n);
+        int nv = 0;
+        for (int t = 0; t < c.n; t++) {
+            use[t] = pop[t] >= 0 && t >= from && t < to;
+            truth[t] = pop[t] >= 0 ? crit[pop[t]] : 0;
+            if (use[t] && c.valid[t])
+                vc[nv++] = c.centre[t];
+        }
+        int *ra = malloc(sizeof(int) * (size_t)(nv ? nv : 1));
+        if (nv >= nval && nval > 0)
+            scores_ring_kmeans(vc, nv, c.field_size[0], nval, 10, o->seed, ra);
+        else
+            for (int i = 0; i < nv; i++)
+                ra[i] = 0;
+        for (int t = 0, j = 0; t < c.n; t++)
+            ring[t] = use[t] && c.valid[t] ? ra[j++] : nval;
+        scores3(fc, truth, use, c.n, kf, nval, &w->ari_g, &w->nmi_g, &w->pur_g);
+        scores3(ring, truth, use, c.n, nval + 1, nval, &w->ari_r, &w->nmi_r, &w->pur_r);
+        if (o->baseline) {
+            int *kl = malloc(sizeof(int) * (size_t)v.n);
+            if (baseline_kmeans(v.x, v.n, v.dim, nval, 10, o->seed, kl) == 0) {
+                w->have_k = 1;
+                scores3(kl, truth, use, c.n, nval, nval, &w->ari_k, &w->nmi_k, &w->pur_k);
+            } else
+                fprintf(stderr, "sodnf-group: k-means failed on %s (k %d, %d vectors)\n", vec_path, nval, v.n);
+            free(kl);
+        }
+        if (o->format == 0) {
+            printf("  criterion %s (%d values): groups agree on %.0f%% of population pairs%s\n",
+                   cr->name, nval, 100 * w->agreement, w->exact ? " (exact)" : "");
+            printf("    scores over presentations %ld..%ld:   ARI    NMI  purity\n", from, to - 1);
+            printf("      field's own groups (%2d)      %6.3f %6.3f %6.3f\n", r.ngroups, w->ari_g, w->nmi_g, w->pur_g);
+            printf("      ring cut into %2d arcs        %6.3f %6.3f %6.3f\n", nval, w->ari_r, w->nmi_r, w->pur_r);
+            if (w->have_k)
+                printf("      k-means on the vectors (k %2d) %6.3f %6.3f %6.3f\n", nval, w->ari_k, w->nmi_k, w->pur_k);
+        }
+        for (int i = 0; i < nval; i++)
+            free(vals[i]);
+        free(vals);
+        free(crit);
+        free(truth);
+        free(use);
+        free(ring);
+        free(vc);
+        free(ra);
+    }
+    if (o->format == 0)
+        printf("\n");
+    for (int i = 0; i < npop; i++)
+        free(pops[i]);
+    free(pops);
+    free(pop);
+    free(fc);
+    group_free(&r);
+    centroids_free(&c);
+    vectors_free(&v);
+    return 0;
+}
+
+static int by_rank(const void *a, const void *b)
+{
+    const row_t *x = a, *y = b;
+    if (x->exact != y->exact)
+        return y->exact - x->exact;
+    if (x->agreement != y->agreement)
+        return y->agreement > x->agreement ? 1 : -1;
+    if (x->ari_r != y->ari_r)
+        return y->ari_r > x->ari_r ? 1 : -1;
+    return strcmp(x->file, y->file);
+}
+
+static void print_rows(const opts_t *o, row_t *rows, int n)
+{
+    if (o->format == 1) {
+        printf("file,criterion,presentations,success,success_ok,populations,kept,groups,agreement,exact,"
+               "ari_groups,nmi_groups,purity_groups,ari_ring,nmi_ring,purity_ring,ari_kmeans,nmi_kmeans,purity_kmeans\n");
+        for (int i = 0; i < n; i++) {
+            row_t *w = &rows[i];
+            printf("%s,%s,%d,%.6f,%d,%d,%d,%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", w->file,
+                   o->crit[w->crit].name, w->n, w->success, w->success_ok, w->npop, w->kept, w->ngroups,
+                   w->agreement, w->exact, w->ari_g, w->nmi_g, w->pur_g, w->ari_r, w->nmi_r, w->pur_r);
+            if (w->have_k)
+                printf("%.6f,%.6f,%.6f\n", w->ari_k, w->nmi_k, w->pur_k);
+            else
+                printf(",,\n");
+        }
+        return;
+    }
+    if (o->format == 2) {
+        printf("[\n");
+        for (int i = 0; i < n; i++) {
+            row_t *w = &rows[i];
+            printf("  {\"file\": \"%s\", \"criterion\": \"%s\", \"presentations\": %d, \"success\": %.6f, "
+                   "\"success_ok\": %s, \"populations\": %d, \"kept\": %d, \"groups\": %d, \"agreement\": %.6f, "
+                   "\"exact\": %s, \"field_groups\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}, "
+                   "\"ring_arcs\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}",
+                   w->file, o->crit[w->crit].name, w->n, w->success, w->success_ok ? "true" : "false",
+                   w->npop, w->kept, w->ngroups, w->agreement, w->exact ? "true" : "false", w->ari_g,
+                   w->nmi_g, w->pur_g, w->ari_r, w->nmi_r, w->pur_r);
+            if (w->have_k)
+                printf(", \"kmeans\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_k, w->nmi_k, w->pur_k);
+            printf("}%s\n", i + 1 < n ? "," : "");
+        }
+        printf("]\n");
+        return;
+    }
+    for (int ci = 0; ci < o->ncrit; ci++) {
+        row_t *sel = malloc(sizeof(row_t) * (size_t)n);
+        int m = 0;
+        double sum[4] = {0}, sumk = 0;
+        int nk = 0;
+        for (int i = 0; i < n; i++)
+            if (rows[i].crit == ci)
+                sel[m++] = rows[i];
+        qsort(sel, (size_t)m, sizeof(row_t), by_rank);
+        printf("ranking by %s (%d trials):\n", o->crit[ci].name, m);
+        printf("  %4s %-36s %9s %5s %7s %6s %8s %8s %8s\n", "rank", "trial", "agreement", "exact",
+               "success", "groups", "ARI_grp", "ARI_ring", "ARI_km");
+        for (int i = 0; i < m && i < 20; i++) {
+            row_t *w = &sel[i];
+            char km[16] = "-";
+            if (w->have_k)
+                snprintf(km, sizeof km, "%.3f", w->ari_k);
+            printf("  %4d %-36.36s %8.0f%% %5s %7.3f %6d %8.3f %8.3f %8s\n", i + 1, w->file,
+                   100 * w->agreement, w->exact ? "yes" : "no", w->success, w->ngroups, w->ari_g,
+                   w->ari_r, km);
+        }
+        for (int i = 0; i < m; i++) {
+            sum[0] += sel[i].agreement;
+            sum[1] += sel[i].success;
+            sum[2] += sel[i].ari_g;
+            sum[3] += sel[i].ari_r;
+            if (sel[i].have_k) {
+                sumk += sel[i].ari_k;
+                nk++;
+            }
+        }
+        if (m > 1) {
+            char km[16] = "-";
+            if (nk)
+                snprintf(km, sizeof km, "%.3f", sumk / nk);
+            printf("  %4s %-36s %8.0f%% %5s %7.3f %6s %8.3f %8.3f %8s\n", "", "mean", 100 * sum[0] / m,
+                   "", sum[1] / m, "", sum[2] / m, sum[3] / m, km);
+        }
+        printf("\n");
+        free(sel);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    static opts_t o;
+    group_params_default(&o.gp);
+    o.seed = 1;
+    o.from = o.to = -1;
+    size_t nk;
+    const config_key_t *gk = group_params_keys(&nk);
+    config_group_t g = {gk, nk, &o.gp};
+    const char *files[MAX_TRIALS];
+    int nfiles = 0;
+    char err[1024];
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int has = i + 1 < argc;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "--criterion") && has) {
+            if (o.ncrit == MAX_CRIT) {
+                fprintf(stderr, "sodnf-group: at most %d criteria\n", MAX_CRIT);
+                return 2;
+            }
+            criterion_t *c = &o.crit[o.ncrit++];
+            const char *spec = argv[++i], *eq = strchr(spec, '=');
+            snprintf(c->name, sizeof c->name, "%.*s", eq ? (int)(eq - spec) : (int)strlen(spec), spec);
+            if (eq && labelmap_read(eq + 1, &c->map, err, sizeof err) < 0) {
+                fprintf(stderr, "sodnf-group: --criterion %s: %s\n", c->name, err);
+                return 2;
+            }
+        } else if ((!strcmp(a, "--from") || !strcmp(a, "--to")) && has) {
+            char *e;
+            long v = strtol(argv[++i], &e, 10);
+            if (*e || v < 0) {
+                fprintf(stderr, "sodnf-group: %s: '%s' is not a presentation index\n", a, argv[i]);
+                return 2;
+            }
+            *(a[2] == 'f' ? &o.from : &o.to) = v;
+        } else if (!strcmp(a, "--format") && has) {
+            const char *f = argv[++i];
+            o.format = !strcmp(f, "text") ? 0 : !strcmp(f, "csv") ? 1 : !strcmp(f, "json") ? 2 : -1;
+            if (o.format < 0) {
+                fprintf(stderr, "sodnf-group: --format: '%s' is not text, csv or json\n", f);
+                return 2;
+            }
+        } else if (!strcmp(a, "--baseline") && has) {
+            if (strcmp(argv[++i], "kmeans") != 0) {
+                fprintf(stderr, "sodnf-group: --baseline: only 'kmeans'\n");
+                return 2;
+            }
+            o.baseline = 1;
+        } else if (!strcmp(a, "--vectors") && has) {
+            if (o.nvectors < MAX_TRIALS)
+                o.vectors[o.nvectors++] = argv[++i];
+        } else if (!strcmp(a, "--seed") && has) {
+            o.seed = strtoul(argv[++i], NULL, 10);
+        } else if (a[0] == '-' && a[1] == '-') {
+            int r = config_parse_arg(&g, 1, argc, argv, &i, err, sizeof err);
+            if (r <= 0) {
+                fprintf(stderr, "sodnf-group: %s\n", r < 0 ? err : "unknown option (see --help)");
+                if (r == 0)
+                    fprintf(stderr, "sodnf-group: '%s'\n", a);
+                return 2;
+            }
+        } else if (nfiles < MAX_TRIALS) {
+            files[nfiles++] = a;
+        }
+    }
+    if (!nfiles) {
+        usage(stderr);
+        return 2;
+    }
+    if (group_params_validate(&o.gp, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-group: %s\n", err);
+        return 2;
+    }
+    if (o.baseline && o.nvectors != 1 && o.nvectors != nfiles) {
+        fprintf(stderr, "sodnf-group: --baseline kmeans needs --vectors once, or once per trial (%d)\n", nfiles);
+        return 2;
+    }
+    if (o.ncrit == 0)
+        snprintf(o.crit[o.ncrit++].name, sizeof o.crit[0].name, "label");
+    if (o.format == 0) {
+        printf("# sodnf-group: p %g, k_eta %g, k_disp %g, Q_window %d, eval_window %d, "
+               "th_eval_window %g, success_rate %g, th_disp %g, th_ignored %g, seed %lu\n\n",
+               o.gp.p, o.gp.k_eta, o.gp.k_disp, o.gp.Q_window, o.gp.eval_window, o.gp.th_eval_window,
+               o.gp.success_rate, o.gp.th_disp, o.gp.th_ignored, o.seed);
+    }
+    row_t *rows = malloc(sizeof(row_t) * (size_t)nfiles * (size_t)o.ncrit);
+    int nrows = 0, failed = 0;
+    for (int i = 0; i < nfiles; i++)
+        if (analyse_trial(&o, files[i], o.baseline ? o.vectors[o.nvectors == 1 ? 0 : i] : NULL, rows,
+                          &nrows) < 0)
+            failed++;
+    if (nrows)
+        print_rows(&o, rows, nrows);
+    free(rows);
+    for (int c = 0; c < o.ncrit; c++)
+        labelmap_free(&o.crit[c].map);
+    return failed ? 1 : 0;
+}

@@ -1,0 +1,411 @@
+// sodnf-plot: PNG pictures of what the field did, readable without any other
+// tool (C++: OpenCV 4 has no C API).
+//
+//   sodnf-plot centroids C.csv -o out.png   centre of every presentation over
+//                                           time, coloured by label (thesis
+//                                           Figures 4.23-4.33)
+//   sodnf-plot groups C.csv -o out.png      each population's dispersion area
+//                                           over time, coloured by the group it
+//                                           ends in (Figure 4.1)
+//   sodnf-plot field OUT.lcmlog -o out.png  the field activation over the steps
+//                                           of consecutive presentations, from
+//                                           field_t snapshots (Figure 3.1)
+// Options: --width W --height H --title T --from N --count N (field: the
+// presentations to show), and the analysis keys of sodnf-group (groups).
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+extern "C" {
+#include "csv.h"
+#include "sodnf/group.h"
+#include "sodnf_field_t.h"
+#include <lcm/eventlog.h>
+}
+
+namespace {
+
+const cv::Scalar kPalette[20] = {
+    {180, 119, 31},  {14, 127, 255},  {44, 160, 44},   {40, 39, 214},   {189, 103, 148},
+    {75, 86, 140},   {194, 119, 227}, {127, 127, 127}, {34, 189, 188},  {207, 190, 23},
+    {232, 199, 174}, {120, 187, 255}, {138, 223, 152}, {150, 152, 255}, {213, 176, 197},
+    {148, 156, 196}, {210, 182, 247}, {199, 199, 199}, {141, 219, 219}, {229, 218, 158}};
+
+cv::Scalar colour(int i) { return i < 0 ? cv::Scalar(170, 170, 170) : kPalette[i % 20]; }
+
+double nice_step(double range, int ticks)
+{
+    double raw = range / std::max(1, ticks), mag = std::pow(10.0, std::floor(std::log10(raw)));
+    double r = raw / mag;
+    return (r < 1.5 ? 1 : r < 3.5 ? 2 : r < 7.5 ? 5 : 10) * mag;
+}
+
+struct Frame {
+    cv::Mat img;
+    cv::Rect area; // the plotting area
+    double x0, x1, y0, y1;
+    int x(double v) const { return area.x + (int)std::lround((v - x0) / (x1 - x0) * (area.width - 1)); }
+    int y(double v) const
+    {
+        return area.y + area.height - 1 - (int)std::lround((v - y0) / (y1 - y0) * (area.height - 1));
+    }
+};
+
+void text(cv::Mat &img, const std::string &s, cv::Point p, double scale = 0.42, int thick = 1)
+{
+    cv::putText(img, s, p, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), thick, cv::LINE_AA);
+}
+
+Frame axes(int w, int h, const std::string &title, const std::string &xl, const std::string &yl,
+           double x0, double x1, double y0, double y1, int legend_w)
+{
+    Frame f;
+    f.img = cv::Mat(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+    int left = 64, right = legend_w + 16, top = 34, bottom = 46;
+    f.area = cv::Rect(left, top, std::max(10, w - left - right), std::max(10, h - top - bottom));
+    f.x0 = x0;
+    f.x1 = x1 > x0 ? x1 : x0 + 1;
+    f.y0 = y0;
+    f.y1 = y1 > y0 ? y1 : y0 + 1;
+    cv::rectangle(f.img, f.area, cv::Scalar(0, 0, 0), 1);
+    double xs = nice_step(f.x1 - f.x0, 8), ys = nice_step(f.y1 - f.y0, 6);
+    char buf[64];
+    for (double v = std::ceil(f.x0 / xs) * xs; v <= f.x1 + 1e-9; v += xs) {
+        int px = f.x(v);
+        cv::line(f.img, {px, f.area.y + f.area.height}, {px, f.area.y + f.area.height + 4}, cv::Scalar(0, 0, 0));
+        std::snprintf(buf, sizeof buf, "%g", v);
+        text(f.img, buf, {px - 4 * (int)std::strlen(buf), f.area.y + f.area.height + 18});
+    }
+    for (double v = std::ceil(f.y0 / ys) * ys; v <= f.y1 + 1e-9; v += ys) {
+        int py = f.y(v);
+        cv::line(f.img, {f.area.x - 4, py}, {f.area.x, py}, cv::Scalar(0, 0, 0));
+        cv::line(f.img, {f.area.x + 1, py}, {f.area.x + f.area.width - 2, py}, cv::Scalar(235, 235, 235));
+        std::snprintf(buf, sizeof buf, "%g", v);
+        text(f.img, buf, {f.area.x - 8 - 8 * (int)std::strlen(buf), py + 4});
+    }
+    text(f.img, title, {left, 22}, 0.55, 1);
+    text(f.img, xl, {f.area.x + f.area.width / 2 - 4 * (int)xl.size(), h - 10});
+    // the y label, written rotated
+    cv::Size ts = cv::getTextSize(yl, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, nullptr);
+    cv::Mat lab(ts.height + 8, ts.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+    text(lab, yl, {2, ts.height + 2});
+    cv::Mat rot;
+    cv::rotate(lab, rot, cv::ROTATE_90_COUNTERCLOCKWISE);
+    int ry = f.area.y + f.area.height / 2 - rot.rows / 2;
+    if (ry >= 0 && ry + rot.rows <= h && rot.cols + 2 <= left)
+        rot.copyTo(f.img(cv::Rect(2, ry, rot.cols, rot.rows)));
+    return f;
+}
+
+void legend(Frame &f, const std::vector<std::string> &names, const std::vector<int> &cols)
+{
+    int x = f.area.x + f.area.width + 10, y = f.area.y + 6;
+    size_t shown = std::min<size_t>(names.size(), (size_t)std::max(1, (f.area.height - 10) / 16));
+    for (size_t i = 0; i < shown; i++, y += 16) {
+        cv::rectangle(f.img, cv::Rect(x, y, 10, 10), colour(cols[i]), cv::FILLED);
+        std::string s = names[i].size() > 16 ? names[i].substr(0, 15) + "~" : names[i];
+        if (i + 1 == shown && shown < names.size())
+            s = "... +" + std::to_string(names.size() - shown + 1);
+        text(f.img, s, {x + 14, y + 9});
+    }
+}
+
+struct Opts {
+    int w = 1000, h = 500, from = 0, count = 8;
+    std::string title, out, input, mode;
+    group_params_t gp;
+};
+
+int fail(const std::string &m)
+{
+    std::fprintf(stderr, "sodnf-plot: %s\n", m.c_str());
+    return 1;
+}
+
+int save(const Opts &o, const cv::Mat &img)
+{
+    try {
+        if (!cv::imwrite(o.out, img))
+            return fail("cannot write " + o.out);
+    } catch (const cv::Exception &e) {
+        return fail("cannot write " + o.out + ": " + e.what());
+    }
+    std::fprintf(stderr, "sodnf-plot: wrote %s (%dx%d)\n", o.out.c_str(), img.cols, img.rows);
+    return 0;
+}
+
+int read_centroids(const Opts &o, centroids_t &c)
+{
+    char err[1024];
+    if (centroids_read(o.input.c_str(), &c, err, sizeof err) < 0)
+        return fail(err);
+    if (c.n == 0) {
+        centroids_free(&c);
+        return fail(o.input + ": no centroids to plot");
+    }
+    return 0;
+}
+
+int plot_centroids(const Opts &o)
+{
+    centroids_t c;
+    if (read_centroids(o, c))
+        return 1;
+    std::vector<std::string> names;
+    std::map<std::string, int> idx;
+    int invalid = 0;
+    for (int t = 0; t < c.n; t++) {
+        if (!idx.count(c.label[t])) {
+            idx[c.label[t]] = (int)names.size();
+            names.push_back(c.label[t][0] ? c.label[t] : "(no label)");
+        }
+        invalid += !c.valid[t];
+    }
+    int N = c.field_size[0];
+    std::string title = o.title.empty() ? "centroid positions: " + o.input : o.title;
+    char sub[96];
+    std::snprintf(sub, sizeof sub, "  (%d presentations, %d without a peak)", c.n, invalid);
+    Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, 0, N, 130);
+    for (int t = 0; t < c.n; t++) {
+        int k = idx[c.label[t]];
+        if (c.valid[t])
+            cv::circle(f.img, {f.x(t), f.y(c.centre[t])}, 2, colour(k), cv::FILLED, cv::LINE_AA);
+        else // no peak: a grey tick under the axis
+            cv::line(f.img, {f.x(t), f.area.y + f.area.height - 4}, {f.x(t), f.area.y + f.area.height - 1},
+                     cv::Scalar(150, 150, 150));
+    }
+    std::vector<int> cols(names.size());
+    for (size_t i = 0; i < cols.size(); i++)
+        cols[i] = (int)i;
+    legend(f, names, cols);
+    centroids_free(&c);
+    return save(o, f.img);
+}
+
+struct Band {
+    Frame *f;
+    const int *group;
+    int N;
+};
+
+void on_band(int t, int pop, double lo, double hi, int stable, void *user)
+{
+    Band *b = static_cast<Band *>(user);
+    cv::Scalar col = colour(b->group[pop]);
+    if (!stable)
+        col = col * 0.5 + cv::Scalar(127, 127, 127);
+    // unwrapped [lo, hi] may cross the ring's ends: draw the parts on the ring
+    for (int shift = -1; shift <= 1; shift++) {
+        double a = lo + shift * b->N, z = hi + shift * b->N;
+        if (z < 0 || a > b->N)
+            continue;
+        // from this evaluation to the next, at least 3 px tall so narrow
+        // areas stay visible
+        int right = b->f->area.x + b->f->area.width - 1;
+        int x0 = b->f->x(t), x1 = std::min(right, std::max(x0, b->f->x(t + 1) - 1));
+        int ya = b->f->y(std::max(0.0, a)), yz = b->f->y(std::min<double>(b->N, z));
+        if (ya - yz < 3) {
+            ya += 1;
+            yz -= 1;
+        }
+        cv::rectangle(b->f->img, cv::Point(x0, yz), cv::Point(x1, ya), col, cv::FILLED);
+    }
+}
+
+int plot_groups(const Opts &o)
+{
+    centroids_t c;
+    if (read_centroids(o, c))
+        return 1;
+    char **pops = nullptr;
+    int npop = 0;
+    std::vector<int> pop(c.n);
+    for (int t = 0; t < c.n; t++)
+        pop[t] = c.label[t][0] ? intern(&pops, &npop, c.label[t]) : -1;
+    if (npop == 0) {
+        centroids_free(&c);
+        return fail(o.input + ": no labelled presentations: no populations to draw");
+    }
+    group_result_t r;
+    group_alloc(&r, npop);
+    group_input_t in = {c.n, pop.data(), c.valid, c.centre, npop, c.field_size[0]};
+    // first pass: the groups each population ends in; second: draw
+    group_analyse(&o.gp, &in, &r, nullptr, nullptr);
+    std::vector<int> g(npop);
+    for (int i = 0; i < npop; i++)
+        g[i] = r.pops[i].group;
+    std::string title = o.title.empty() ? "dispersion areas by final group: " + o.input : o.title;
+    char sub[64];
+    std::snprintf(sub, sizeof sub, "  (%d groups)", r.ngroups);
+    Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, 0,
+                   c.field_size[0], 130);
+    Band b{&f, g.data(), c.field_size[0]};
+    group_analyse(&o.gp, &in, &r, on_band, &b);
+    for (int t = 0; t < c.n; t++)
+        if (c.valid[t] && pop[t] >= 0)
+            cv::circle(f.img, {f.x(t), f.y(c.centre[t])}, 1, cv::Scalar(0, 0, 0), cv::FILLED);
+    std::vector<std::string> names;
+    std::vector<int> cols;
+    for (int i = 0; i < npop; i++) {
+        names.push_back(std::string(pops[i]) + (g[i] < 0 ? " (ignored)" : " -> " + std::to_string(g[i] + 1)));
+        cols.push_back(g[i]);
+        std::free(pops[i]);
+    }
+    std::free(pops);
+    legend(f, names, cols);
+    group_free(&r);
+    centroids_free(&c);
+    return save(o, f.img);
+}
+
+int plot_field(const Opts &o)
+{
+    lcm_eventlog_t *log = lcm_eventlog_create(o.input.c_str(), "r");
+    if (!log)
+        return fail("cannot open log " + o.input);
+    std::vector<std::vector<float>> cols;
+    std::vector<long> demo;
+    int N = 0;
+    lcm_eventlog_event_t *ev;
+    while ((ev = lcm_eventlog_read_next_event(log))) {
+        if (std::strcmp(ev->channel, "SODNF_FIELD") == 0) {
+            sodnf_field_t m;
+            if (sodnf_field_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+                if (m.demo_index >= o.from && m.demo_index < o.from + o.count &&
+                    (N == 0 || m.field_size == N) && m.field_size > 0) {
+                    N = m.field_size;
+                    cols.emplace_back(m.u, m.u + m.field_size);
+                    demo.push_back((long)m.demo_index);
+                }
+                sodnf_field_t_decode_cleanup(&m);
+            }
+        }
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    if (cols.empty())
+        return fail(o.input + ": no field snapshots (run sodnfd with --field_every K) in presentations " +
+                    std::to_string(o.from) + ".." + std::to_string(o.from + o.count - 1));
+    float lo = 1e30f, hi = -1e30f;
+    for (auto &c : cols)
+        for (float v : c) {
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
+    std::string title = o.title.empty() ? "field activation u, presentations " + std::to_string(demo.front()) +
+                                              ".." + std::to_string(demo.back())
+                                        : o.title;
+    Frame f = axes(o.w, o.h, title, "snapshot (steps of consecutive presentations)", "neuron", 0,
+                   (double)cols.size(), 0, N, 90);
+    cv::Mat heat(N, (int)cols.size(), CV_8UC1);
+    for (int x = 0; x < (int)cols.size(); x++)
+        for (int y = 0; y < N; y++)
+            heat.at<uint8_t>(N - 1 - y, x) = (uint8_t)std::lround(255.0 * (cols[x][y] - lo) / (hi - lo + 1e-12));
+    cv::Mat big, colr;
+    cv::resize(heat, big, f.area.size(), 0, 0, cv::INTER_NEAREST);
+    cv::applyColorMap(big, colr, cv::COLORMAP_VIRIDIS);
+    colr.copyTo(f.img(f.area));
+    for (size_t x = 1; x < demo.size(); x++)
+        if (demo[x] != demo[x - 1]) {
+            int px = f.x((double)x);
+            cv::line(f.img, {px, f.area.y}, {px, f.area.y + f.area.height - 1}, cv::Scalar(255, 255, 255));
+        }
+    // colour bar with its range
+    int bx = f.area.x + f.area.width + 12;
+    for (int y = 0; y < f.area.height; y++) {
+        cv::Mat one(1, 1, CV_8UC1, cv::Scalar(255 - 255 * y / std::max(1, f.area.height - 1))), c1;
+        cv::applyColorMap(one, c1, cv::COLORMAP_VIRIDIS);
+        cv::line(f.img, {bx, f.area.y + y}, {bx + 14, f.area.y + y}, cv::Scalar(c1.at<cv::Vec3b>(0)));
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", hi);
+    text(f.img, buf, {bx + 18, f.area.y + 10});
+    std::snprintf(buf, sizeof buf, "%.2f", lo);
+    text(f.img, buf, {bx + 18, f.area.y + f.area.height});
+    return save(o, f.img);
+}
+
+void usage(FILE *f)
+{
+    std::fprintf(f, "usage: sodnf-plot centroids|groups C.csv -o OUT.png [options]\n"
+                    "       sodnf-plot field OUT.lcmlog -o OUT.png [--from N] [--count N] [options]\n"
+                    "  --width W --height H   picture size in pixels (default 1000 x 500)\n"
+                    "  --title T              title (default: what and from where)\n"
+                    "  --from N --count N     field: the presentations shown (default 0, 8)\n"
+                    "  groups: the analysis keys of sodnf-group (--p, --k_eta, ...)\n");
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    Opts o;
+    group_params_default(&o.gp);
+    size_t nk;
+    const config_key_t *gk = group_params_keys(&nk);
+    config_group_t g = {gk, nk, &o.gp};
+    char err[512];
+    for (int i = 1; i < argc; i++) {
+        std::string a = argv[i];
+        bool has = i + 1 < argc;
+        auto num = [&](int lo, int hi, int &out) {
+            char *e;
+            long v = std::strtol(argv[++i], &e, 10);
+            if (*e || v < lo || v > hi) {
+                std::fprintf(stderr, "sodnf-plot: %s: '%s' is not a whole number in [%d, %d]\n",
+                             a.c_str(), argv[i], lo, hi);
+                std::exit(2);
+            }
+            out = (int)v;
+        };
+        if (a == "--help" || a == "-h") {
+            usage(stdout);
+            return 0;
+        } else if (a == "-o" && has)
+            o.out = argv[++i];
+        else if (a == "--width" && has)
+            num(200, 20000, o.w);
+        else if (a == "--height" && has)
+            num(150, 20000, o.h);
+        else if (a == "--from" && has)
+            num(0, 1 << 30, o.from);
+        else if (a == "--count" && has)
+            num(1, 1 << 20, o.count);
+        else if (a == "--title" && has)
+            o.title = argv[++i];
+        else if (a.rfind("--", 0) == 0) {
+            int r = config_parse_arg(&g, 1, argc, argv, &i, err, sizeof err);
+            if (r <= 0) {
+                std::fprintf(stderr, "sodnf-plot: %s\n", r < 0 ? err : ("unknown option " + a).c_str());
+                return 2;
+            }
+        } else if (o.mode.empty())
+            o.mode = a;
+        else if (o.input.empty())
+            o.input = a;
+        else {
+            std::fprintf(stderr, "sodnf-plot: unexpected '%s'\n", a.c_str());
+            return 2;
+        }
+    }
+    if (o.mode.empty() || o.input.empty() || o.out.empty()) {
+        usage(stderr);
+        return 2;
+    }
+    if (o.mode == "centroids")
+        return plot_centroids(o);
+    if (o.mode == "groups")
+        return plot_groups(o);
+    if (o.mode == "field")
+        return plot_field(o);
+    std::fprintf(stderr, "sodnf-plot: '%s' is not centroids, groups or field\n", o.mode.c_str());
+    return 2;
+}
