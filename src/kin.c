@@ -85,6 +85,17 @@ static void chain(const kin_body_t *b, const double th[7], chain_t *c)
     along(tmp, RH, 2, -b->thumb, c->Th);
 }
 
+void kin_arm(const kin_body_t *b, const double theta[7], kin_arm_t *o)
+{
+    chain_t c;
+    chain(b, theta, &c);
+    memcpy(o->sh, c.Sh, sizeof o->sh);
+    memcpy(o->el, c.E, sizeof o->el);
+    memcpy(o->wr, c.W, sizeof o->wr);
+    memcpy(o->hand, c.H, sizeof o->hand);
+    memcpy(o->tip, c.HT, sizeof o->tip);
+}
+
 void kin_hand(const kin_body_t *b, const double theta[7], int side, double out[3])
 {
     chain_t c;

@@ -46,7 +46,8 @@ static int run(const std::string &cmd)
     return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
 }
 
-// the first three colours of the tool's palette (BGR), label order
+// the first three colours of the tool's palette (BGR), for the labels in
+// sorted order: high, low, mid
 static const int kCol[3][3] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}};
 
 static void test_centroid_picture(void **)
@@ -81,10 +82,12 @@ static void test_centroid_picture(void **)
         assert_true(counts[k] >= 20); // 20 points each, a few pixels per point
         rows[k] /= counts[k];
     }
-    assert_true(rows[0] > rows[1] && rows[1] > rows[2]);
+    // low (100) lowest, then mid (300), then high (500)
+    assert_true(rows[1] > rows[2] && rows[2] > rows[0]);
     // and in proportion: the plotting area is rows 34..313 for 0..600
+    const double sorted_centre[3] = {centre[2], centre[0], centre[1]};
     for (int k = 0; k < 3; k++) {
-        double expect = 34 + (1 - centre[k] / 600.0) * (360 - 34 - 46 - 1);
+        double expect = 34 + (1 - sorted_centre[k] / 600.0) * (360 - 34 - 46 - 1);
         assert_true(std::fabs(rows[k] - expect) < 4);
     }
 }

@@ -162,9 +162,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         }
     }
     char **pops = NULL;
-    int npop = 0, *pop = malloc(sizeof(int) * (size_t)c.n);
-    for (int t = 0; t < c.n; t++)
-        pop[t] = c.label[t][0] ? intern(&pops, &npop, c.label[t]) : -1;
+    int *pop = NULL, npop = label_populations(&c, &pops, &pop);
     if (npop == 0) {
         fprintf(stderr, "sodnf-group: %s: no labelled presentations: nothing to group\n", file);
         centroids_free(&c);

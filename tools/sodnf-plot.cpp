@@ -16,7 +16,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -159,23 +158,23 @@ int plot_centroids(const Opts &o)
     centroids_t c;
     if (read_centroids(o, c))
         return 1;
-    std::vector<std::string> names;
-    std::map<std::string, int> idx;
-    int invalid = 0;
+    char **pn = nullptr;
+    int *pp = nullptr, np = label_populations(&c, &pn, &pp), invalid = 0;
+    std::vector<std::string> names(pn, pn + np);
+    bool unlabelled = false;
     for (int t = 0; t < c.n; t++) {
-        if (!idx.count(c.label[t])) {
-            idx[c.label[t]] = (int)names.size();
-            names.push_back(c.label[t][0] ? c.label[t] : "(no label)");
-        }
         invalid += !c.valid[t];
+        unlabelled |= pp[t] < 0;
     }
+    if (unlabelled)
+        names.push_back("(no label)");
     int N = c.field_size[0];
     std::string title = o.title.empty() ? "centroid positions: " + o.input : o.title;
     char sub[96];
     std::snprintf(sub, sizeof sub, "  (%d presentations, %d without a peak)", c.n, invalid);
     Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, 0, N, 130);
     for (int t = 0; t < c.n; t++) {
-        int k = idx[c.label[t]];
+        int k = pp[t] >= 0 ? pp[t] : np;
         if (c.valid[t])
             cv::circle(f.img, {f.x(t), f.y(c.centre[t])}, 2, colour(k), cv::FILLED, cv::LINE_AA);
         else // no peak: a grey tick under the axis
@@ -186,6 +185,8 @@ int plot_centroids(const Opts &o)
     for (size_t i = 0; i < cols.size(); i++)
         cols[i] = (int)i;
     legend(f, names, cols);
+    free_names(pn, np);
+    std::free(pp);
     centroids_free(&c);
     return save(o, f.img);
 }
@@ -226,10 +227,9 @@ int plot_groups(const Opts &o)
     if (read_centroids(o, c))
         return 1;
     char **pops = nullptr;
-    int npop = 0;
-    std::vector<int> pop(c.n);
-    for (int t = 0; t < c.n; t++)
-        pop[t] = c.label[t][0] ? intern(&pops, &npop, c.label[t]) : -1;
+    int *pp = nullptr, npop = label_populations(&c, &pops, &pp);
+    std::vector<int> pop(pp, pp + c.n);
+    std::free(pp);
     if (npop == 0) {
         centroids_free(&c);
         return fail(o.input + ": no labelled presentations: no populations to draw");

@@ -30,6 +30,13 @@ void kin_body_default(kin_body_t *b);
 void kin_pose(const kin_body_t *b, const double theta[ARM_NUM_ANGLES], int joint_set, int side,
               arm_points_t *p);
 
+/* The right-arm chain alone (no other joints): shoulder, elbow, wrist,
+ * hand, hand tip positions in the body's frame. The fast path for planning. */
+typedef struct {
+    double sh[3], el[3], wr[3], hand[3], tip[3];
+} kin_arm_t;
+void kin_arm(const kin_body_t *b, const double theta[ARM_NUM_ANGLES], kin_arm_t *out);
+
 /* The hand tip position only (camera frame), for planning. */
 void kin_hand(const kin_body_t *b, const double theta[ARM_NUM_ANGLES], int side, double out[3]);
 

@@ -385,3 +385,47 @@ void csv_put_string(FILE *f, const char *s)
     }
     fputc('"', f);
 }
+
+/* natural order: digit runs compare as numbers */
+static int natcmp(const void *pa, const void *pb)
+{
+    const char *a = *(const char *const *)pa, *b = *(const char *const *)pb;
+    while (*a && *b) {
+        if (*a >= '0' && *a <= '9' && *b >= '0' && *b <= '9') {
+            char *ea, *eb;
+            unsigned long long x = strtoull(a, &ea, 10), y = strtoull(b, &eb, 10);
+            if (x != y)
+                return x < y ? -1 : 1;
+            a = ea;
+            b = eb;
+        } else {
+            if (*a != *b)
+                return (unsigned char)*a - (unsigned char)*b;
+            a++;
+            b++;
+        }
+    }
+    return (unsigned char)*a - (unsigned char)*b;
+}
+
+int label_populations(const centroids_t *c, char ***names, int **pop)
+{
+    int n = 0;
+    *names = NULL;
+    *pop = malloc(sizeof(int) * (size_t)(c->n ? c->n : 1));
+    for (int t = 0; t < c->n; t++)
+        if (c->label[t][0])
+            intern(names, &n, c->label[t]);
+    if (n > 1)
+        qsort(*names, (size_t)n, sizeof(char *), natcmp);
+    for (int t = 0; t < c->n; t++)
+        (*pop)[t] = c->label[t][0] ? intern(names, &n, c->label[t]) : -1;
+    return n;
+}
+
+void free_names(char **names, int n)
+{
+    for (int i = 0; i < n; i++)
+        free(names[i]);
+    free(names);
+}

@@ -54,4 +54,10 @@ void csv_put_string(FILE *f, const char *s);
 /* Index of s in names[0..*n), appended if new (names own copies). */
 int intern(char ***names, int *n, const char *s);
 
+/* The distinct non-empty labels of c in sorted order (natural order: "c2"
+ * before "c10"), and each presentation's index into them (-1 for an empty
+ * label). Returns the count; *names and *pop are malloc'd. */
+int label_populations(const centroids_t *c, char ***names, int **pop);
+void free_names(char **names, int n);
+
 #endif

@@ -1,0 +1,288 @@
+/*
+ * sodnf-sim: simulated reach-to-grasp demonstrations (SPEC 8, thesis 4.3).
+ *
+ * For each scenario (a-j of the thesis's Figure 4.2) and each joint expense
+ * combination lambda in {1, 10, 100}^7, the planner gives the direct
+ * movement, or where it collides with the obstacle up to 10 bounce
+ * movements (src/sim.c). This tool draws movements from that set, plays
+ * them as Kinect v2 skeletons of an adult facing the camera at `--rate` Hz
+ * with tracker noise, dropped frames and inferred joints, and writes an LCM
+ * log with START/END markers labelled by scenario.
+ *
+ *   sodnf-sim --out sim.lcmlog [--count N | --all] [--scenarios a,b,...]
+ *             [--seed S] [--noise M] [--drop P] [--inferred P]
+ *             [--trajectories T.csv] [--maps DIR]
+ */
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "msg.h"
+#include "sodnf/rng.h"
+#include "sodnf/segment.h"
+#include "sodnf/sim.h"
+
+typedef struct {
+    int count, all;
+    uint64_t seed;
+    double noise, drop, inferred, rate, rest;
+    char scenarios[64];
+} opts_t;
+
+static const config_key_t keys[] = {
+    {"count", CONFIG_INT, offsetof(opts_t, count), 1, 1 << 24, "", "movements per scenario, drawn at random from its set", NULL},
+    {"all", CONFIG_BOOL, offsetof(opts_t, all), 0, 1, "", "every movement of every lambda (the thesis-sized set)", NULL},
+    {"seed", CONFIG_U64, offsetof(opts_t, seed), 0, 0, "", "seed of the draw, the order and the noise", NULL},
+    {"noise", CONFIG_DOUBLE, offsetof(opts_t, noise), 0, 1, "m", "tracker noise: sd of every joint coordinate", NULL},
+    {"drop", CONFIG_DOUBLE, offsetof(opts_t, drop), 0, 0.9, "", "probability that a frame is lost", NULL},
+    {"inferred", CONFIG_DOUBLE, offsetof(opts_t, inferred), 0, 1, "", "probability that an arm joint is only inferred (3x noise)", NULL},
+    {"rate", CONFIG_DOUBLE, offsetof(opts_t, rate), 1, 1000, "Hz", "tracker frame rate", NULL},
+    {"rest", CONFIG_DOUBLE, offsetof(opts_t, rest), 0, 60, "s", "resting frames between movements", NULL},
+    {"scenarios", CONFIG_STRING, offsetof(opts_t, scenarios), 0, 0, "", "comma-separated scenario labels (default a-j)", NULL},
+};
+
+typedef struct {
+    int scenario;
+    sim_move_t move;
+} item_t;
+
+static int write_maps(const char *dir)
+{
+    if (mkdir(dir, 0755) != 0 && errno != EEXIST)
+        return -1;
+    const char *names[4] = {"position", "object", "obstacle", "target"};
+    for (int m = 0; m < 4; m++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/scenario_%s.csv", dir, names[m]);
+        FILE *f = fopen(path, "w");
+        if (!f)
+            return -1;
+        fprintf(f, "# scenario -> %s (sodnf-sim)\n", names[m]);
+        for (int i = 0; i < sim_scenario_count(); i++) {
+            const sim_scenario_t *s = sim_scenario(i);
+            if (m == 0)
+                fprintf(f, "%s,%s\n", s->label, s->position);
+            else if (m == 1)
+                fprintf(f, "%s,%s\n", s->label, s->object);
+            else if (m == 2)
+                fprintf(f, "%s,%s\n", s->label, s->obstacle);
+            else
+                fprintf(f, "%s,%s at %s\n", s->label, s->object, s->position);
+        }
+        fclose(f);
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    opts_t o = {20, 0, 1, 0.005, 0.01, 0.02, 30, 0.3, ""};
+    config_group_t g = {keys, sizeof keys / sizeof keys[0], &o};
+    const char *out = NULL, *traj = NULL, *maps = NULL;
+    char err[512];
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            printf("usage: sodnf-sim --out LOG [--trajectories T.csv] [--maps DIR] [options]\n");
+            config_help(stdout, &g, 1);
+            printf("scenarios:\n");
+            for (int k = 0; k < sim_scenario_count(); k++)
+                printf("  %s  %s\n", sim_scenario(k)->label, sim_scenario(k)->name);
+            return 0;
+        } else if (!strcmp(a, "--out") && i + 1 < argc)
+            out = argv[++i];
+        else if (!strcmp(a, "--trajectories") && i + 1 < argc)
+            traj = argv[++i];
+        else if (!strcmp(a, "--maps") && i + 1 < argc)
+            maps = argv[++i];
+        else {
+            int r = config_parse_arg(&g, 1, argc, argv, &i, err, sizeof err);
+            if (r <= 0) {
+                fprintf(stderr, "sodnf-sim: %s '%s' (see --help)\n", r < 0 ? err : "unknown option", a);
+                return 2;
+            }
+        }
+    }
+    if (!out) {
+        fprintf(stderr, "sodnf-sim: --out LOG is required (see --help)\n");
+        return 2;
+    }
+    int use[10] = {0}, nuse = 0;
+    if (o.scenarios[0]) {
+        char buf[64];
+        snprintf(buf, sizeof buf, "%s", o.scenarios);
+        for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
+            int k = sim_scenario_find(t);
+            if (k < 0) {
+                fprintf(stderr, "sodnf-sim: scenarios: '%s' is not one of a-j\n", t);
+                return 2;
+            }
+            use[k] = 1;
+        }
+    } else
+        for (int k = 0; k < 10; k++)
+            use[k] = 1;
+    for (int k = 0; k < 10; k++)
+        nuse += use[k];
+    if (maps && write_maps(maps) < 0) {
+        fprintf(stderr, "sodnf-sim: cannot write the maps in %s: %s\n", maps, strerror(errno));
+        return 1;
+    }
+
+    sim_arm_t arm;
+    sim_arm_default(&arm);
+    rng_t r;
+    rng_seed(&r, o.seed);
+    /* plan */
+    size_t cap = 1024, n = 0;
+    item_t *items = malloc(sizeof(item_t) * cap);
+    int per_scen[10] = {0}, infeasible[10] = {0};
+    progress_t prog;
+    progress_init(&prog, "sodnf-sim planning");
+    double t0 = msg_now();
+    sim_move_t moves[10];
+    for (int k = 0; k < 10; k++) {
+        if (!use[k])
+            continue;
+        const sim_scenario_t *sc = sim_scenario(k);
+        int draws = o.all ? SIM_LAMBDA_COMBOS : o.count, got = 0, tries = 0;
+        for (int d = 0; got < draws && tries < 50 * draws + 100; d++, tries++) {
+            int li = o.all ? d : (int)rng_below(&r, SIM_LAMBDA_COMBOS);
+            if (o.all && d >= SIM_LAMBDA_COMBOS)
+                break;
+            double lam[7];
+            sim_lambda(li, lam);
+            int m = sim_plan(&arm, sc, lam, 10, moves);
+            if (m == 0) {
+                infeasible[k]++;
+                continue;
+            }
+            int from = 0, to = m;
+            if (!o.all) { /* one of the lambda's movements */
+                from = (int)rng_below(&r, (uint64_t)m);
+                to = from + 1;
+            }
+            for (int j = from; j < to; j++) {
+                if (n == cap) {
+                    item_t *ni = realloc(items, sizeof(item_t) * (cap *= 2));
+                    if (!ni) {
+                        fprintf(stderr, "sodnf-sim: out of memory\n");
+                        return 1;
+                    }
+                    items = ni;
+                }
+                items[n].scenario = k;
+                items[n].move = moves[j];
+                n++;
+                per_scen[k]++;
+            }
+            got++;
+            progress_update(&prog, (double)(k * draws + got), (double)nuse * draws, "lambda combinations");
+        }
+    }
+    progress_end(&prog);
+    double t_plan = msg_now() - t0;
+    /* presentation order: shuffled */
+    for (size_t i = n; i > 1; i--) {
+        size_t j = rng_below(&r, i);
+        item_t t = items[i - 1];
+        items[i - 1] = items[j];
+        items[j] = t;
+    }
+    lcm_eventlog_t *log = lcm_eventlog_create(out, "w");
+    if (!log) {
+        fprintf(stderr, "sodnf-sim: cannot write %s: %s\n", out, strerror(errno));
+        return 1;
+    }
+    FILE *tf = traj ? fopen(traj, "w") : NULL;
+    if (traj && !tf) {
+        fprintf(stderr, "sodnf-sim: cannot write %s: %s\n", traj, strerror(errno));
+        return 1;
+    }
+    if (tf)
+        fprintf(tf, "# sodnf-sim seed %" PRIu64 "\nmovement,scenario,frame,utime,alpha,beta,gamma,eps,rho,phi,psi\n",
+                o.seed);
+    kin_body_t body;
+    kin_body_default(&body);
+    body.upper = arm.body.upper;
+    body.fore = arm.body.fore;
+    body.hand = arm.body.hand;
+    body.hand_tip = arm.body.hand_tip;
+    const joints_arm_t *J = &joints_get(JOINT_SET_KINECT_V2)->arm[ARM_RIGHT];
+    int arm_joints[6] = {J->shoulder, J->elbow, J->wrist, J->hand, J->hand_tip, J->thumb};
+    int64_t t = 1000000, dt = (int64_t)llround(1e6 / o.rate);
+    uint64_t frames = 0, dropped = 0;
+    unsigned char buf[1024];
+    progress_init(&prog, "sodnf-sim writing");
+    for (size_t i = 0; i < n; i++) {
+        const item_t *it = &items[i];
+        const sim_move_t *m = &it->move;
+        int nf = (int)lround(m->duration * (1 + 0.1 * (2 * rng_uniform(&r) - 1)) * o.rate) + 1;
+        int nrest = (int)lround(o.rest * o.rate);
+        const char *label = sim_scenario(it->scenario)->label;
+        for (int f = -nrest; f < nf; f++, t += dt) {
+            if (f == 0) {
+                int len = msg_encode_marker(t, 1, SEGMENT_MARK_START, label, buf, sizeof buf);
+                msg_log_write(log, MSG_CH_MARKER, t, buf, len);
+            }
+            double th[7];
+            sim_theta_at(&arm, m, f < 0 ? 0 : (double)f / (nf - 1), th);
+            if (tf && f >= 0)
+                fprintf(tf, "%zu,%s,%d,%" PRId64 ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", i, label, f, t,
+                        th[0], th[1], th[2], th[3], th[4], th[5], th[6]);
+            if (o.drop > 0 && rng_uniform(&r) < o.drop && f > 0 && f < nf - 1) {
+                dropped++;
+                continue;
+            }
+            arm_points_t p;
+            kin_pose(&body, th, JOINT_SET_KINECT_V2, ARM_RIGHT, &p);
+            for (int j = 0; j < 25; j++) {
+                int inf = 0;
+                for (int q = 0; q < 6; q++)
+                    if (arm_joints[q] == j && o.inferred > 0 && rng_uniform(&r) < o.inferred)
+                        inf = 1;
+                if (inf)
+                    p.state[j] = JOINT_INFERRED;
+                double sd = o.noise * (inf ? 3 : 1);
+                if (sd > 0)
+                    for (int c = 0; c < 3; c++)
+                        p.position[j][c] += sd * rng_normal(&r);
+            }
+            joints_frame_t fr;
+            kin_to_frame(&p, t, 1, &fr);
+            int len = msg_encode_frame(&fr, buf, sizeof buf);
+            if (len < 0 || msg_log_write(log, MSG_CH_SKELETON, t, buf, len) < 0) {
+                fprintf(stderr, "sodnf-sim: writing %s failed\n", out);
+                return 1;
+            }
+            frames++;
+            if (f == nf - 1) {
+                int ml = msg_encode_marker(t, 1, SEGMENT_MARK_END, "", buf, sizeof buf);
+                msg_log_write(log, MSG_CH_MARKER, t, buf, ml);
+            }
+        }
+        if ((i & 255) == 0)
+            progress_update(&prog, (double)i, (double)n, "movements");
+    }
+    progress_end(&prog);
+    lcm_eventlog_destroy(log);
+    if (tf)
+        fclose(tf);
+    fprintf(stderr, "sodnf-sim: %zu movements, %" PRIu64 " frames (%" PRIu64 " dropped) to %s in %.1f s "
+                    "(planning %.1f s), seed %" PRIu64 "\n",
+            n, frames, dropped, out, msg_now() - t0, t_plan, o.seed);
+    for (int k = 0; k < 10; k++) {
+        if (!use[k])
+            continue;
+        fprintf(stderr, "  %s %-24s %7d movements", sim_scenario(k)->label, sim_scenario(k)->name, per_scen[k]);
+        if (infeasible[k])
+            fprintf(stderr, " (%d lambda combinations drawn could not grasp without a collision)", infeasible[k]);
+        fprintf(stderr, "\n");
+    }
+    free(items);
+    return 0;
+}
