@@ -58,9 +58,12 @@ int sim_scenario_find(const char *label)
 
 void sim_arm_default(sim_arm_t *a)
 {
-    /* adult range of motion in the SPEC 3 convention (rad) */
-    static const double lo[7] = {-0.8, -0.6, -1.4, 0.0, -1.5, -1.2, -0.5};
-    static const double hi[7] = {3.0, 1.5, 1.4, 2.6, 1.5, 1.2, 0.6};
+    /* adult range of motion in the SPEC 3 convention (rad), kept 4 degrees
+     * or more clear of the angle module's singular zones (elbow straight,
+     * arm along the trunk axis, wrist pitched 90 degrees), where a tracker
+     * could not tell these angles apart either */
+    static const double lo[7] = {-0.8, -0.6, -1.4, 0.25, -1.5, -1.2, -0.5};
+    static const double hi[7] = {3.0, 1.3, 1.4, 2.6, 1.5, 1.2, 0.6};
     /* resting: upper arm down, forearm forward and down, the hand flat on
      * the table close to the body (phi makes it horizontal) */
     static const double rest[7] = {0.0, 0.05, 0.0, 0.65, 0.0, 0.92, 0.0};
@@ -186,6 +189,8 @@ void sim_theta_at(const sim_arm_t *a, const sim_move_t *m, double s, double th[7
             double mid = a->theta0[k] + (m->final_[k] - a->theta0[k]) * 0.5;
             th[k] += (m->bounce[k] - mid) * b;
         }
+        /* the superposition may overshoot a limit the postures respect */
+        th[k] = th[k] < a->lo[k] ? a->lo[k] : th[k] > a->hi[k] ? a->hi[k] : th[k];
     }
 }
 

@@ -1,6 +1,35 @@
 #!/bin/sh
-# make demo: until the skeleton pipeline lands, the engine on generated
-# clustered inputs (see tools/sodnf-demo-engine.c).
+# make demo: the whole pipeline on simulated demonstrations, in seconds.
+#   simulate -> replay through sodnfd -> log the centroids -> group them
+#   -> pictures. Everything lands in BUILD/demo.
 set -e
 build=${1:-build}
-"$build/bin/sodnf-demo-engine" --classes 6 --per 25 --passes 3 --n_obs 350
+bin="$build/bin"
+d="$build/demo"
+mkdir -p "$d"
+seed=${SEED:-1}
+count=${COUNT:-30}
+
+echo "== 1. simulating $count reach-to-grasp movements for each of the thesis's 10 scenarios (seed $seed)"
+"$bin/sodnf-sim" --out "$d/sim.lcmlog" --count "$count" --seed "$seed" --maps "$d/maps" 2>&1 | sed 's/^/   /'
+
+echo "== 2. replaying them through the daemon (default parameters, field snapshots every 10 steps)"
+rm -f "$d/sodnf.ck"
+"$bin/sodnfd" --replay "$d/sim.lcmlog" --out "$d/out.lcmlog" --field_every 10 \
+    --checkpoint "$d/sodnf.ck" 2>&1 | sed 's/^/   /'
+
+echo "== 3. the centroids, as the logger writes them"
+"$bin/sodnf-log" --replay "$d/out.lcmlog" --centroids "$d/centroids.csv" 2>&1 | sed 's/^/   /'
+"$bin/sodnf-angles" --vectors "$d/vectors.csv" "$d/sim.lcmlog" > "$d/angles.csv" 2>/dev/null
+
+echo "== 4. grouping analysis by scenario, target position and object, beside k-means on the same vectors"
+"$bin/sodnf-group" "$d/centroids.csv" --criterion scenario \
+    --criterion "position=$d/maps/scenario_position.csv" \
+    --criterion "object=$d/maps/scenario_object.csv" \
+    --baseline kmeans --vectors "$d/vectors.csv" | sed -n '/^trial/,/^ranking/p' | sed '$d'
+
+echo "== 5. pictures"
+"$bin/sodnf-plot" centroids "$d/centroids.csv" -o "$d/centroids.png" --title "centroid of every presentation, by scenario (make demo)"
+"$bin/sodnf-plot" groups "$d/centroids.csv" -o "$d/groups.png"
+"$bin/sodnf-plot" field "$d/out.lcmlog" -o "$d/field.png" --from 20 --count 6
+echo "demo done: tables above, pictures in $d/centroids.png, $d/groups.png, $d/field.png"

@@ -276,11 +276,11 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         if (o->format == 0) {
             printf("  criterion %s (%d values): groups agree on %.0f%% of population pairs%s\n",
                    cr->name, nval, 100 * w->agreement, w->exact ? " (exact)" : "");
-            printf("    scores over presentations %ld..%ld:   ARI    NMI  purity\n", from, to - 1);
-            printf("      field's own groups (%2d)      %6.3f %6.3f %6.3f\n", r.ngroups, w->ari_g, w->nmi_g, w->pur_g);
-            printf("      ring cut into %2d arcs        %6.3f %6.3f %6.3f\n", nval, w->ari_r, w->nmi_r, w->pur_r);
+            printf("    scores over presentations %ld..%ld:     ARI    NMI  purity\n", from, to - 1);
+            printf("      field's own groups (%2d)        %6.3f %6.3f %6.3f\n", r.ngroups, w->ari_g, w->nmi_g, w->pur_g);
+            printf("      ring cut into %2d arcs          %6.3f %6.3f %6.3f\n", nval, w->ari_r, w->nmi_r, w->pur_r);
             if (w->have_k)
-                printf("      k-means on the vectors (k %2d) %6.3f %6.3f %6.3f\n", nval, w->ari_k, w->nmi_k, w->pur_k);
+                printf("      k-means on the vectors (k %2d)  %6.3f %6.3f %6.3f\n", nval, w->ari_k, w->nmi_k, w->pur_k);
         }
         for (int i = 0; i < nval; i++)
             free(vals[i]);
