@@ -56,7 +56,7 @@ TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%) $(TEST_CXX:tests/%.cpp=$(BUILD
 # sanitizers also do: it runs in the plain build only.
 SAN_TESTS = $(filter-out $(BUILD)/tests/test_alloc,$(TESTS))
 
-.PHONY: all deps test test-plain test-san bench demo regimes install clean
+.PHONY: all deps test test-plain test-san bench demo regimes eval-sim install clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
 .SECONDARY:
@@ -166,6 +166,9 @@ bench: deps all
 
 regimes: deps all
 	sh tools/regimes.sh $(BUILD)
+
+eval-sim: deps all
+	sh tools/eval-sim.sh $(BUILD)
 
 demo: deps all
 	sh tools/demo.sh $(BUILD)
