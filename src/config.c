@@ -221,12 +221,15 @@ int config_parse_arg(const config_group_t *groups, size_t ngroups, int argc, cha
         if (*p == '-')
             *p = '_';
     void *base;
-    if (!find_key(groups, ngroups, key, &base))
+    const config_key_t *k = find_key(groups, ngroups, key, &base);
+    if (!k)
         return 0;
     const char *val;
     if (eq)
         val = eq + 1;
-    else {
+    else if (k->type == CONFIG_BOOL && (*i + 1 >= argc || argv[*i + 1][0] == '-')) {
+        val = "1"; /* a bare switch */
+    } else {
         if (*i + 1 >= argc) {
             snprintf(err, errlen, "%s: missing value", key);
             return -1;

@@ -107,6 +107,17 @@ static void test_file_and_args(void **state)
     assert_int_equal(config_parse_arg(&g, 1, 6, argv, &i, err, sizeof err), 0);
     i = 5;
     assert_int_equal(config_parse_arg(&g, 1, 6, argv, &i, err, sizeof err), -1);
+    /* a bare boolean switch */
+    char *argv2[] = {"prog", "--flag", "--n=2", "--flag"};
+    o.flag = 0;
+    i = 1;
+    assert_int_equal(config_parse_arg(&g, 1, 4, argv2, &i, err, sizeof err), 1);
+    assert_int_equal(o.flag, 1);
+    assert_int_equal(i, 1);
+    o.flag = 0;
+    i = 3;
+    assert_int_equal(config_parse_arg(&g, 1, 4, argv2, &i, err, sizeof err), 1);
+    assert_int_equal(o.flag, 1);
 }
 
 static void test_print_roundtrip(void **state)

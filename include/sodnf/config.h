@@ -49,7 +49,8 @@ int config_set(const config_group_t *groups, size_t ngroups,
 int config_load_file(const config_group_t *groups, size_t ngroups,
                      const char *path, char *err, size_t errlen);
 
-/* Apply "--key=value" or "--key value" arguments from argv[*i]. Returns 1 if
+/* Apply "--key=value" or "--key value" arguments from argv[*i] (a boolean
+ * key with nothing after it, or another option, means 1). Returns 1 if
  * argv[*i] was a config key (advancing *i past a separate value), 0 if it is
  * not one of ours, -1 on a bad value. */
 int config_parse_arg(const config_group_t *groups, size_t ngroups,
