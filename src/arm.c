@@ -305,6 +305,11 @@ int arm_compute_points(arm_t *a, const arm_points_t *f, arm_result_t *out)
             double t = th[k];
             if (a->have_prev & bit) /* unwrap: the 2 pi multiple nearest the last value */
                 t -= 2 * PI * floor((t - a->prev[k]) / (2 * PI) + 0.5);
+            /* ... but never drift: noise near a singularity can flip an
+             * angle by pi again and again, and unwrapping would add up the
+             * turns over hours. Past two turns, back to the principal value. */
+            if (t > 2 * PI || t < -2 * PI)
+                t = th[k];
             out->theta[k] = t;
             out->valid |= bit;
         } else if (a->have_prev & bit) {

@@ -40,9 +40,22 @@ const config_key_t *sodnf_params_keys(size_t *n)
 
 void sodnf_params_default(sodnf_params_t *p)
 {
+    /* chosen on MSR Action3D and UTKinect (docs/results.md): the measured
+     * single-peak field with the three extensions on and a weaker
+     * back-propagation groups best there */
+    sodnf_params_faithful(p);
+    p->k_bp = 0.5;
+    p->init = SODNF_INIT_GAUSSIAN;
+    p->anneal_sigma = 1;
+    p->anneal_lr = 1;
+    p->T_anneal = 300;
+}
+
+void sodnf_params_faithful(sodnf_params_t *p)
+{
     memset(p, 0, sizeof *p);
     p->n_som = 600;
-    p->n_obs = 200;
+    p->n_obs = 150;
     p->k_sigma_w = 26;
     p->A_w = 1.5;
     p->w_inhib = 0.92;
@@ -66,7 +79,7 @@ void sodnf_params_default(sodnf_params_t *p)
 
 void sodnf_params_thesis(sodnf_params_t *p)
 {
-    sodnf_params_default(p);
+    sodnf_params_faithful(p);
     p->k_sigma_w = 12; /* sigma_w 50 at n_som 600 */
     p->A_w = 0.5;
     p->w_inhib = 0.3;
@@ -83,6 +96,8 @@ int sodnf_params_preset(sodnf_params_t *p, const char *name)
 {
     if (strcmp(name, "default") == 0)
         sodnf_params_default(p);
+    else if (strcmp(name, "faithful") == 0)
+        sodnf_params_faithful(p);
     else if (strcmp(name, "thesis") == 0)
         sodnf_params_thesis(p);
     else

@@ -72,6 +72,8 @@ static void usage(FILE *f, config_group_t *g)
             "  --replay IN       read IN through LCM's file provider; ends at its end\n"
             "  --out OUT         write everything the daemon publishes to the log OUT\n"
             "  --speed X         replay speed (0: as fast as possible, the default)\n"
+            "  --preset NAME     engine parameters: default (with the extensions), faithful\n"
+            "                    (the model as specified, extensions off) or thesis (Table 4.1)\n"
             "  --config FILE     key = value file; command-line keys override it\n"
             "  --fresh           ignore an existing checkpoint (it is overwritten)\n"
             "  --logfile PATH    write messages there instead of stderr (SIGHUP reopens)\n"
@@ -102,6 +104,12 @@ int main(int argc, char **argv)
     cli_t c;
     memset(&c, 0, sizeof c);
     char err[1024];
+    /* a preset first, then the config file, then the command line */
+    for (int i = 1; i + 1 < argc; i++)
+        if (strcmp(argv[i], "--preset") == 0 && sodnf_params_preset(&pp.eng, argv[i + 1]) < 0) {
+            fprintf(stderr, "sodnfd: --preset: '%s' is not default, faithful or thesis\n", argv[i + 1]);
+            return 2;
+        }
     for (int i = 1; i + 1 < argc; i++)
         if (strcmp(argv[i], "--config") == 0 &&
             config_load_file(g, DAEMON_GROUPS, argv[i + 1], err, sizeof err) < 0) {
@@ -114,7 +122,7 @@ int main(int argc, char **argv)
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             usage(stdout, g);
             return 0;
-        } else if (!strcmp(a, "--config") && has) {
+        } else if ((!strcmp(a, "--config") || !strcmp(a, "--preset")) && has) {
             i++;
         } else if (!strcmp(a, "-u") && has) {
             snprintf(c.url, sizeof c.url, "%s", argv[++i]);

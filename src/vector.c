@@ -22,7 +22,7 @@ struct vector {
 #define K(name, type, lo, hi, unit, doc) {#name, type, offsetof(vector_params_t, name), lo, hi, unit, doc, NULL}
 static const config_key_t keys[] = {
     K(M, CONFIG_INT, 2, 10000, "samples", "samples per angle over normalised time"),
-    K(mask, CONFIG_INT, 1, 127, "bits", "angles used: bit k = alpha beta gamma eps rho phi psi (15 = the arm's 4)"),
+    K(mask, CONFIG_INT, 1, 127, "bits", "angles used: bit k = alpha beta gamma eps rho phi psi (11 = alpha beta eps)"),
     K(min_std, CONFIG_DOUBLE, 1e-12, 10, "rad", "floor of the per-angle standard deviation"),
     K(centre, CONFIG_BOOL, 0, 1, "", "subtract the running mean of the vectors (SPEC 4)"),
     K(scale, CONFIG_BOOL, 0, 1, "", "divide each angle by its standard deviation (SPEC 4)"),
@@ -44,7 +44,9 @@ const config_key_t *vector_params_keys(size_t *n)
 void vector_params_default(vector_params_t *p)
 {
     p->M = 50;
-    p->mask = (1 << ARM_ALPHA) | (1 << ARM_BETA) | (1 << ARM_GAMMA) | (1 << ARM_EPS);
+    /* upper-arm roll is the noisiest arm angle and the Kinect v1 wrist
+     * mostly noise: alpha, beta and eps group best (docs/results.md) */
+    p->mask = (1 << ARM_ALPHA) | (1 << ARM_BETA) | (1 << ARM_EPS);
     p->min_std = 1e-3;
     p->centre = 1;
     p->scale = 1;
@@ -110,6 +112,11 @@ int vector_resample(const vector_t *v, const segment_demo_t *d, double *raw)
                 first = i;
         if (first < 0)
             return VECTOR_REJECT_UNOBSERVED;
+        /* the arm module unwraps across demonstrations: put this one's
+         * first value in (-pi, pi] and shift the whole trajectory with it,
+         * so the same movement always gives the same numbers */
+        double shift = 2 * 3.14159265358979323846 *
+                       floor(d->theta[first * ARM_NUM_ANGLES + k] / (2 * 3.14159265358979323846) + 0.5);
         /* walk the valid frames once: lo is the last valid frame at or
          * before the sample time, hi the next valid one after it */
         int lo = first;
@@ -132,7 +139,7 @@ int vector_resample(const vector_t *v, const segment_demo_t *d, double *raw)
                 double th = (d->utime[hi] - t0) / span, yh = d->theta[hi * ARM_NUM_ANGLES + k];
                 y = yl + (yh - yl) * (s - tl) / (th - tl);
             }
-            raw[a * M + m] = y;
+            raw[a * M + m] = y - shift;
         }
     }
     return VECTOR_OK;

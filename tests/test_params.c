@@ -24,7 +24,17 @@ static void test_defaults_valid(void **state)
     assert_close(p.k_sigma_w, 26, 0);
     assert_close(p.tau_a, 3600, 0);
     assert_int_equal(p.c_T, 60);
+    /* the defaults carry the extensions; the faithful model is one call away */
+    assert_true(p.anneal_sigma && p.anneal_lr && p.init == SODNF_INIT_GAUSSIAN);
+    assert_int_equal(p.T_anneal, 300);
+    assert_close(p.k_bp, 0.5, 0);
+    sodnf_params_faithful(&p);
+    assert_int_equal(sodnf_params_validate(&p, err, sizeof err), 0);
     assert_false(p.anneal_sigma || p.anneal_lr || p.init);
+    assert_close(p.k_bp, 0.7, 0);
+    assert_close(p.k_sigma_w, 26, 0);
+    assert_int_equal(sodnf_params_preset(&p, "faithful"), 0);
+    assert_false(p.anneal_sigma);
     sodnf_params_thesis(&p);
     assert_int_equal(sodnf_params_validate(&p, err, sizeof err), 0);
     assert_close(p.n_som / p.k_sigma_w, 50, 0); /* Table 4.1: sigma_w 50 */

@@ -94,7 +94,7 @@ static void test_matches_reference(void **state)
 {
     (void)state;
     sodnf_params_t p;
-    sodnf_params_default(&p);
+    sodnf_params_faithful(&p); /* the reference has no schedules */
     p.n_som = 48;
     p.n_obs = 5;
     p.c_T = 25;
@@ -242,7 +242,7 @@ static void test_anneal_schedules(void **state)
     const double *w = dnf_kernel(sodnf_dnf(s));
     assert_close(w[10], p.A_w * exp(-100 / (2 * fin * fin)) - p.w_inhib, 1e-12);
     sodnf_destroy(s);
-    sodnf_params_default(&p);
+    sodnf_params_faithful(&p);
     p.n_obs = 8;
     s = make(&p);
     assert_close(sodnf_sigma_for(s, 0), fin, 1e-12); /* off: faithful model */
@@ -337,9 +337,9 @@ static void check_learning(learn_cfg_t *L)
 static void test_learning_separates_classes(void **state)
 {
     (void)state;
-    /* The defaults: every presentation ends in exactly one peak. */
+    /* The faithful model's field: every presentation ends in exactly one peak. */
     learn_cfg_t L = {.K = 5, .per = 20, .passes = 3, .noise = 0.6, .min_single = 1.0};
-    sodnf_params_default(&L.p);
+    sodnf_params_faithful(&L.p);
     L.p.n_obs = 200;
     check_learning(&L);
 }
@@ -350,10 +350,8 @@ static void test_learning_with_extensions(void **state)
     /* While the kernel is still wide a presentation may split (measured: 1 of
      * 240 here, during the first pass), so allow 1 %. */
     learn_cfg_t L = {.K = 4, .per = 20, .passes = 3, .noise = 0.6, .min_single = 0.99};
-    sodnf_params_default(&L.p);
+    sodnf_params_default(&L.p); /* the defaults carry the extensions */
     L.p.n_obs = 150;
-    L.p.init = SODNF_INIT_GAUSSIAN;
-    L.p.anneal_sigma = L.p.anneal_lr = 1;
     L.p.T_anneal = 80;
     check_learning(&L);
 }

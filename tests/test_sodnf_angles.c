@@ -177,9 +177,11 @@ static void test_angles_csv_and_stats(void **state)
         assert_int_equal(vector_resample(ref, &dm, raw), VECTOR_OK);
         vector_observe(ref, raw);
     }
-    for (int a = 0; a < 4; a++)
+    int used = vector_n_obs(v) / vp.M;
+    assert_true(used >= 3);
+    for (int a = 0; a < used; a++)
         assert_close(vector_std(v, a), vector_std(ref, a), 1e-4);
-    for (int i = 0; i < 200; i++)
+    for (int i = 0; i < vector_n_obs(v); i++)
         assert_close(vector_mean(v)[i], vector_mean(ref)[i], 2e-4);
     vector_destroy(v);
     vector_destroy(ref);

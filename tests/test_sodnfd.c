@@ -216,7 +216,7 @@ static void test_replay_deterministic_and_logged(void **state)
     while (fgets(line, sizeof line, f)) {
         if (line[0] == '#') {
             seed_line |= strstr(line, "seed = 9") != NULL;
-            kbp_line |= strstr(line, "k_bp = 0.7") != NULL;
+            kbp_line |= strstr(line, "k_bp = 0.5") != NULL;
             assert_int_equal(header, 0);
         } else if (!header) {
             assert_string_equal(line, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");

@@ -72,6 +72,12 @@ int main(int argc, char **argv)
             return 0;
         } else if (strcmp(a, "--config") == 0) {
             i++;
+        } else if (strcmp(a, "--preset") == 0 && i + 1 < argc) {
+            /* engine presets do not change the angles or the vectors */
+            if (sodnf_params_preset(&pp.eng, argv[++i]) < 0) {
+                fprintf(stderr, "sodnf-angles: --preset: '%s' is not default, faithful or thesis\n", argv[i]);
+                return 2;
+            }
         } else if (strcmp(a, "--arm") == 0 && i + 1 < argc) {
             if (config_set(g, PIPELINE_GROUPS, "side", argv[++i], err, sizeof err) < 0) {
                 fprintf(stderr, "sodnf-angles: --arm: %s\n", err);

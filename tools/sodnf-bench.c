@@ -259,7 +259,7 @@ int main(int argc, char **argv)
     int ns[] = {256, 600, 1024, 2048};
     for (int i = 0; i < 4; i++)
         bench_conv(ns[i]);
-    printf("\ningest while learning (defaults: n_som 600, n_obs 200, c_T 60), in-process daemon:\n");
+    printf("\ningest while learning (defaults: n_som 600, n_obs 150, c_T 60), in-process daemon:\n");
     bench_ingest(quick ? 50 : 500);
     return 0;
 }

@@ -53,7 +53,16 @@ int main(int argc, char **argv)
     const config_key_t *pk = sodnf_params_keys(&nk);
     config_group_t g[2] = {{demo_keys, sizeof demo_keys / sizeof demo_keys[0], &o}, {pk, nk, &p}};
     char err[512];
+    for (int i = 1; i + 1 < argc; i++)
+        if (strcmp(argv[i], "--preset") == 0 && sodnf_params_preset(&p, argv[i + 1]) < 0) {
+            fprintf(stderr, "sodnf-demo-engine: --preset: '%s' is not default, faithful or thesis\n", argv[i + 1]);
+            return 2;
+        }
     for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--preset") == 0 && i + 1 < argc) {
+            i++;
+            continue;
+        }
         if (strcmp(argv[i], "--params-markdown") == 0) {
             config_markdown(stdout, &g[1], 1);
             return 0;

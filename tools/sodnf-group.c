@@ -265,8 +265,11 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         scores3(fc, truth, use, c.n, kf, nval, &w->ari_g, &w->nmi_g, &w->pur_g);
         scores3(ring, truth, use, c.n, nval + 1, nval, &w->ari_r, &w->nmi_r, &w->pur_r);
         if (o->baseline) {
-            int *kl = malloc(sizeof(int) * (size_t)v.n);
-            if (baseline_kmeans(v.x, v.n, v.dim, nval, 10, o->seed, kl) == 0) {
+            /* fitted on the scored range only: the vectors the field was
+             * judged on */
+            int *kl = calloc((size_t)v.n, sizeof(int));
+            int r0 = (int)from, rn = (int)(to - from);
+            if (rn >= nval && baseline_kmeans(v.x + (size_t)r0 * v.dim, rn, v.dim, nval, 10, o->seed, kl + r0) == 0) {
                 w->have_k = 1;
                 scores3(kl, truth, use, c.n, nval, nval, &w->ari_k, &w->nmi_k, &w->pur_k);
             } else

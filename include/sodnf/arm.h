@@ -12,7 +12,8 @@
  * camera x is mirrored.
  *
  * Real tracker corrections: every computed angle is unwrapped against the
- * previous frame's value; near a singularity (|cos beta| for alpha, sin eps
+ * previous frame's value (within (-2 pi, 2 pi]: beyond that it goes back
+ * to its principal value, so noise cannot make it drift turn by turn); near a singularity (|cos beta| for alpha, sin eps
  * for gamma, |cos phi| for rho and psi, |cos psi| for phi with a v1 hand)
  * the last valid value is held; a frame whose needed joints are unusable is
  * rejected with a counted reason and changes no state. Missing or degenerate

@@ -36,15 +36,22 @@ typedef struct {
     int T_anneal;       /* presentations over which both anneal, geometric */
 } sodnf_params_t;
 
-/* The measured single-peak set (SPEC 5, docs/parameters.md), extensions off.
- * n_obs is left at 200 (4 angles x M 50); callers set it from their vectors. */
+/* The defaults: the measured single-peak field (SPEC 5) with the three
+ * opt-in extensions on (zero-mean Gaussian initial weights, sigma_w and the
+ * learning rate annealed over the first 300 presentations) and k_bp 0.5,
+ * which group best on the real recordings (docs/results.md). n_obs is left
+ * at 150 (3 angles x M 50); callers set it from their vectors. */
 void sodnf_params_default(sodnf_params_t *p);
+
+/* The faithful model: the same field, extensions off, k_bp 0.7 (SPEC 5's
+ * measured single-peak set as it stands). */
+void sodnf_params_faithful(sodnf_params_t *p);
 
 /* The thesis's Table 4.1 values with the field parameters of the
  * independent thesis-like measurement (notes/field-regimes.md). */
 void sodnf_params_thesis(sodnf_params_t *p);
 
-/* Fill p from a preset name: "default" or "thesis". Returns 0 or -1. */
+/* Fill p from a preset name: "default", "faithful" or "thesis". 0 or -1. */
 int sodnf_params_preset(sodnf_params_t *p, const char *name);
 
 /* 0 if every value is possible, else -1 with a message naming the

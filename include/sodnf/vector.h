@@ -6,7 +6,8 @@
  * Each angle in the joint mask is resampled at M equally spaced points of
  * normalised time [0, 1] (time from the frames' utime, so dropped frames do
  * not distort it; invalid frames of an angle are skipped and its ends held
- * flat), giving raw (n_obs = angles used x M, angle-major: angle a's M
+ * flat; the trajectory shifted by the multiple of 2 pi that puts its first
+ * value in (-pi, pi]), giving raw (n_obs = angles used x M, angle-major: angle a's M
  * samples, then the next angle's).
  *
  * Scaling and centring: out = (raw - mean) / std_a, where std_a is the
@@ -40,7 +41,7 @@ typedef enum {
 
 typedef struct vector vector_t;
 
-/* M 50, mask alpha|beta|gamma|eps, min_std 1e-3, centre and scale on. */
+/* M 50, mask alpha|beta|eps (11), min_std 1e-3, centre and scale on. */
 void vector_params_default(vector_params_t *p);
 int vector_params_validate(const vector_params_t *p, char *err, size_t errlen);
 const config_key_t *vector_params_keys(size_t *n);

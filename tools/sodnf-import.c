@@ -1,0 +1,756 @@
+/*
+ * sodnf-import: public skeleton recordings -> LCM logs that sodnfd replays.
+ *
+ *   sodnf-import msr FILE|DIR ... --out LOG [--fps 15] [--actions 1-12,17-20]
+ *   sodnf-import utkinect JOINTS_DIR --out LOG [--labels actionLabel.txt]
+ *                [--no-markers] [--actions pickUp,throw,...]
+ *   sodnf-import csv FILE ... --out LOG [--joint-set kinect_v2|kinect_v1]
+ * common: [--order file|shuffle] [--seed S] [--repeat N] [--subjects 1,3,5]
+ *
+ * Every demonstration becomes START/END markers round its skeleton frames
+ * (labelled with the action), one second of silence apart. With --order
+ * shuffle the demonstrations of each of the --repeat passes come in a new
+ * seeded order (the evaluation protocol). Defects of the files are handled
+ * and reported, never passed on silently: all-zero frames and NaN joints
+ * become NOT_TRACKED joints (the daemon rejects and counts them), duplicate
+ * frame ids are dropped, missing or out-of-range label segments are
+ * skipped, and demonstrations the daemon's defaults would drop (too short,
+ * too long) are listed.
+ */
+#include <ctype.h>
+#include <dirent.h>
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "csv.h"
+#include "msg.h"
+#include "sodnf/rng.h"
+#include "sodnf/segment.h"
+
+/* MSR Action3D rows (1-based, our reading of the data, see its README) ->
+ * Kinect v1 SDK indices (0-based) */
+static const int msr_to_v1[20] = {
+    /* row 1 L shoulder */ 4, /* 2 R shoulder */ 8, /* 3 neck */ 2, /* 4 spine */ 1,
+    /* 5 L hip */ 12, /* 6 R hip */ 16, /* 7 hip centre */ 0, /* 8 L elbow */ 5,
+    /* 9 R elbow */ 9, /* 10 L wrist */ 6, /* 11 R wrist */ 10, /* 12 L hand */ 7,
+    /* 13 R hand */ 11, /* 14 L knee */ 13, /* 15 R knee */ 17, /* 16 L ankle */ 14,
+    /* 17 R ankle */ 18, /* 18 L foot */ 15, /* 19 R foot */ 19, /* 20 head */ 3};
+
+static const char *msr_names[20] = {"high arm wave", "horizontal arm wave", "hammer", "hand catch",
+                                    "forward punch", "high throw", "draw x", "draw tick", "draw circle",
+                                    "hand clap", "two hand wave", "side-boxing", "bend", "forward kick",
+                                    "side kick", "jogging", "tennis swing", "tennis serve", "golf swing",
+                                    "pick up & throw"};
+
+typedef struct {
+    int nf;
+    joints_frame_t *f; /* utime relative to the demonstration's start */
+    char label[64], source[128];
+} demo_t;
+
+typedef struct {
+    demo_t *d;
+    int n, cap;
+    int zero_frames, nan_joints, dup_ids, skipped_segments, files;
+} set_t;
+
+typedef struct {
+    const char *out;
+    double fps;
+    int shuffle, repeat, markers;
+    uint64_t seed;
+    char actions[512], subjects[256], labels[4096], joint_set[32];
+} opts_t;
+
+static demo_t *add_demo(set_t *s)
+{
+    if (s->n == s->cap) {
+        int nc = s->cap ? 2 * s->cap : 64;
+        demo_t *nd = realloc(s->d, sizeof(demo_t) * (size_t)nc);
+        if (!nd) {
+            fprintf(stderr, "sodnf-import: out of memory\n");
+            exit(1);
+        }
+        s->d = nd;
+        s->cap = nc;
+    }
+    demo_t *d = &s->d[s->n++];
+    memset(d, 0, sizeof *d);
+    return d;
+}
+
+static int in_list(const char *list, int v, const char *name)
+{
+    if (!list[0])
+        return 1;
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", list);
+    for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
+        if (name && strcmp(t, name) == 0)
+            return 1;
+        int a, b;
+        if (sscanf(t, "%d-%d", &a, &b) == 2 && v >= a && v <= b)
+            return 1;
+        if (sscanf(t, "%d", &a) == 1 && !strchr(t, '-') && a == v)
+            return 1;
+    }
+    return 0;
+}
+
+/* A joint's position from the file: zero or NaN -> not tracked. */
+static void put_joint(joints_frame_t *f, int j, double x, double y, double z, int8_t state, set_t *s)
+{
+    if (!isfinite(x) || !isfinite(y) || !isfinite(z)) {
+        s->nan_joints++;
+        state = JOINT_NOT_TRACKED;
+        x = y = z = 0;
+    }
+    f->position[j][0] = (float)x;
+    f->position[j][1] = (float)y;
+    f->position[j][2] = (float)z;
+    f->state[j] = state;
+}
+
+static int all_zero(const joints_frame_t *f)
+{
+    for (int j = 0; j < f->num_joints; j++)
+        if (f->position[j][0] != 0 || f->position[j][1] != 0 || f->position[j][2] != 0)
+            return 0;
+    return 1;
+}
+
+static void mark_zero(joints_frame_t *f, set_t *s)
+{
+    if (!all_zero(f))
+        return;
+    s->zero_frames++;
+    for (int j = 0; j < f->num_joints; j++)
+        f->state[j] = JOINT_NOT_TRACKED;
+}
+
+/* ---- MSR Action3D ---- */
+
+static int msr_file(const char *path, const opts_t *o, set_t *s)
+{
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    int a, sj, e;
+    if (sscanf(base, "a%d_s%d_e%d_skeleton3D.txt", &a, &sj, &e) != 3) {
+        fprintf(stderr, "sodnf-import: %s: not an MSR Action3D skeleton file name (aAA_sSS_eEE_skeleton3D.txt)\n", path);
+        return -1;
+    }
+    if (!in_list(o->actions, a, NULL) || !in_list(o->subjects, sj, NULL))
+        return 0;
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "sodnf-import: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    double v[4];
+    int rows = 0, bad = 0, cap = 0;
+    demo_t *d = add_demo(s);
+    snprintf(d->label, sizeof d->label, "a%02d", a);
+    snprintf(d->source, sizeof d->source, "%s", base);
+    char line[256];
+    while (fgets(line, sizeof line, f)) {
+        if (!line[0] || line[0] == '\n')
+            continue;
+        int k = sscanf(line, "%lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3]);
+        if (k != 4) {
+            bad++;
+            v[0] = v[1] = v[2] = NAN;
+            v[3] = 0;
+        }
+        int fi = rows / 20, ji = rows % 20;
+        if (fi >= cap) {
+            cap = cap ? 2 * cap : 64;
+            joints_frame_t *nf = realloc(d->f, sizeof(joints_frame_t) * (size_t)cap);
+            if (!nf) {
+                fclose(f);
+                return -1;
+            }
+            d->f = nf;
+        }
+        joints_frame_t *fr = &d->f[fi];
+        if (ji == 0) {
+            memset(fr, 0, sizeof *fr);
+            fr->utime = (int64_t)llround(fi * 1e6 / o->fps);
+            fr->body_id = 1; /* one person in front of the camera: a log is one session */
+            fr->joint_set = JOINT_SET_KINECT_V1;
+            fr->num_joints = 20;
+        }
+        /* c is a confidence-like value: 0 means the position was inferred */
+        put_joint(fr, msr_to_v1[ji], v[0], v[1], v[2], v[3] > 0 ? JOINT_TRACKED : JOINT_INFERRED, s);
+        rows++;
+    }
+    fclose(f);
+    if (rows % 20) {
+        fprintf(stderr, "sodnf-import: %s: %d lines is not a whole number of 20-joint frames; the last %d dropped\n",
+                path, rows, rows % 20);
+    }
+    if (bad)
+        fprintf(stderr, "sodnf-import: %s: %d unreadable lines (their joints not tracked)\n", path, bad);
+    d->nf = rows / 20;
+    for (int i = 0; i < d->nf; i++)
+        mark_zero(&d->f[i], s);
+    s->files++;
+    return 0;
+}
+
+static int is_dir(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+/* The files of dir ending in suffix, sorted. */
+static int list_dir(const char *dir, const char *suffix, char ***out)
+{
+    DIR *dp = opendir(dir);
+    if (!dp)
+        return -1;
+    struct dirent *e;
+    int n = 0, cap = 0;
+    *out = NULL;
+    while ((e = readdir(dp))) {
+        size_t l = strlen(e->d_name), sl = strlen(suffix);
+        if (l < sl || strcmp(e->d_name + l - sl, suffix) != 0)
+            continue;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 64;
+            *out = realloc(*out, sizeof(char *) * (size_t)cap);
+        }
+        char *p = malloc(strlen(dir) + l + 2);
+        sprintf(p, "%s/%s", dir, e->d_name);
+        (*out)[n++] = p;
+    }
+    closedir(dp);
+    if (n)
+        qsort(*out, (size_t)n, sizeof(char *), cmp_str);
+    return n;
+}
+
+/* ---- UTKinect-Action3D ---- */
+
+typedef struct {
+    char seq[16], action[32];
+    long first, last; /* -1: missing */
+} seg_t;
+
+static int read_labels(const char *path, seg_t **out)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return -1;
+    char line[256], seq[16] = "";
+    int n = 0, cap = 0;
+    *out = NULL;
+    while (fgets(line, sizeof line, f)) {
+        char a[32], x[32], y[32];
+        if (sscanf(line, "s%*d_e%*d%c", a) == 1 && line[0] == 's' && !strchr(line, ':')) {
+            sscanf(line, "%15s", seq);
+            continue;
+        }
+        if (sscanf(line, " %31[^:]: %31s %31s", a, x, y) != 3)
+            continue;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 256;
+            *out = realloc(*out, sizeof(seg_t) * (size_t)cap);
+        }
+        seg_t *s = &(*out)[n++];
+        snprintf(s->seq, sizeof s->seq, "%s", seq);
+        snprintf(s->action, sizeof s->action, "%s", a);
+        char *e1, *e2;
+        s->first = strtol(x, &e1, 10);
+        s->last = strtol(y, &e2, 10);
+        if (*e1 || *e2)
+            s->first = s->last = -1; /* "NaN NaN": missing */
+    }
+    fclose(f);
+    return n;
+}
+
+typedef struct {
+    long id;
+    joints_frame_t f;
+} utk_row_t;
+
+static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int nseg, set_t *s)
+{
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    int sj, e;
+    if (sscanf(base, "joints_s%d_e%d.txt", &sj, &e) != 2) {
+        fprintf(stderr, "sodnf-import: %s: not a UTKinect joints file name (joints_sSS_eEE.txt)\n", path);
+        return -1;
+    }
+    if (!in_list(o->subjects, sj, NULL))
+        return 0;
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "sodnf-import: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    utk_row_t *rows = NULL;
+    int n = 0, cap = 0, bad = 0;
+    char line[4096];
+    while (fgets(line, sizeof line, f)) {
+        char *p = line, *q;
+        long id = strtol(p, &q, 10);
+        if (q == p)
+            continue;
+        double v[60];
+        int k = 0;
+        for (p = q; k < 60; k++, p = q) {
+            v[k] = strtod(p, &q);
+            if (q == p)
+                break;
+        }
+        if (k != 60) {
+            bad++;
+            continue;
+        }
+        if (n && id <= rows[n - 1].id) { /* repeated (or backwards) frame ids */
+            s->dup_ids++;
+            continue;
+        }
+        if (n == cap) {
+            cap = cap ? 2 * cap : 1024;
+            rows = realloc(rows, sizeof(utk_row_t) * (size_t)cap);
+        }
+        utk_row_t *r = &rows[n++];
+        memset(r, 0, sizeof *r);
+        r->id = id;
+        r->f.body_id = 1;
+        r->f.joint_set = JOINT_SET_KINECT_V1;
+        r->f.num_joints = 20;
+        for (int j = 0; j < 20; j++)
+            put_joint(&r->f, j, v[3 * j], v[3 * j + 1], v[3 * j + 2], JOINT_TRACKED, s);
+        mark_zero(&r->f, s);
+    }
+    fclose(f);
+    if (bad)
+        fprintf(stderr, "sodnf-import: %s: %d lines without 61 numbers skipped\n", path, bad);
+    char seq[16];
+    snprintf(seq, sizeof seq, "s%02d_e%02d", sj, e);
+    s->files++;
+    double dt = 1e6 / o->fps;
+    if (!o->markers || !segs) { /* the whole recording, segmentation left to the daemon */
+        demo_t *d = add_demo(s);
+        snprintf(d->source, sizeof d->source, "%s", base);
+        d->nf = n;
+        d->f = malloc(sizeof(joints_frame_t) * (size_t)(n ? n : 1));
+        for (int i = 0; i < n; i++) {
+            d->f[i] = rows[i].f;
+            d->f[i].utime = (int64_t)llround((rows[i].id - rows[0].id) * dt);
+        }
+        d->label[0] = 0;
+        free(rows);
+        return 0;
+    }
+    for (int k = 0; k < nseg; k++) {
+        const seg_t *g = &segs[k];
+        if (strcmp(g->seq, seq) != 0 || !in_list(o->actions, -1, g->action))
+            continue;
+        if (g->first < 0) {
+            fprintf(stderr, "sodnf-import: %s %s: no frames in the label file (NaN): skipped\n", seq, g->action);
+            s->skipped_segments++;
+            continue;
+        }
+        int i0 = -1, i1 = -1;
+        for (int i = 0; i < n; i++)
+            if (rows[i].id >= g->first && rows[i].id <= g->last) {
+                if (i0 < 0)
+                    i0 = i;
+                i1 = i;
+            }
+        if (i0 < 0 || g->last < g->first) {
+            fprintf(stderr, "sodnf-import: %s %s: frames %ld..%ld not in the recording: skipped\n", seq, g->action,
+                    g->first, g->last);
+            s->skipped_segments++;
+            continue;
+        }
+        demo_t *d = add_demo(s);
+        snprintf(d->label, sizeof d->label, "%s", g->action);
+        snprintf(d->source, sizeof d->source, "%s %ld-%ld", seq, g->first, g->last);
+        d->nf = i1 - i0 + 1;
+        d->f = malloc(sizeof(joints_frame_t) * (size_t)d->nf);
+        for (int i = i0; i <= i1; i++) {
+            d->f[i - i0] = rows[i].f;
+            d->f[i - i0].utime = (int64_t)llround((rows[i].id - rows[i0].id) * dt);
+        }
+    }
+    free(rows);
+    return 0;
+}
+
+/* ---- generic CSV ---- */
+
+static int csv_file(const char *path, const opts_t *o, set_t *s)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "sodnf-import: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    static char line[1 << 16];
+    char *fl[1 + 2 + 3 * JOINTS_MAX + 2];
+    int lineno = 0, ncol = 0, col_joint[80], col_axis[80];
+    const joint_set_t *set = o->joint_set[0] ? joints_by_name(o->joint_set) : NULL;
+    demo_t *d = NULL;
+    int cap = 0;
+    double t0 = NAN;
+    char cur[64] = "";
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        size_t l = strlen(line);
+        while (l && (line[l - 1] == '\n' || line[l - 1] == '\r'))
+            line[--l] = 0;
+        if (!line[0] || line[0] == '#')
+            continue;
+        int nf = csv_split(line, fl, (int)(sizeof fl / sizeof fl[0]));
+        if (!ncol) { /* header: time,label,<Joint>_x,<Joint>_y,<Joint>_z,... */
+            if (nf < 5 || strcmp(fl[0], "time") || strcmp(fl[1], "label")) {
+                fprintf(stderr, "sodnf-import: %s:%d: expected a header 'time,label,Joint_x,Joint_y,Joint_z,...'\n", path, lineno);
+                fclose(f);
+                return -1;
+            }
+            for (int pass = 0; pass < 2 && !set; pass++) { /* the set whose names these are */
+                const joint_set_t *cand = joints_get(pass ? JOINT_SET_KINECT_V1 : JOINT_SET_KINECT_V2);
+                int all = 1;
+                for (int c = 2; c < nf && all; c++) {
+                    char nm[64];
+                    snprintf(nm, sizeof nm, "%s", fl[c]);
+                    char *us = strrchr(nm, '_');
+                    if (us)
+                        *us = 0;
+                    all = joints_find(cand, nm) >= 0;
+                }
+                if (all)
+                    set = cand;
+            }
+            if (!set) {
+                fprintf(stderr, "sodnf-import: %s:%d: the joint names are not all of one joint set (give --joint-set)\n", path, lineno);
+                fclose(f);
+                return -1;
+            }
+            for (int c = 2; c < nf; c++) {
+                char nm[64];
+                snprintf(nm, sizeof nm, "%s", fl[c]);
+                char *us = strrchr(nm, '_');
+                if (!us || strlen(us) != 2 || (us[1] != 'x' && us[1] != 'y' && us[1] != 'z')) {
+                    fprintf(stderr, "sodnf-import: %s:%d: column '%s' is not Joint_x, Joint_y or Joint_z\n", path, lineno, fl[c]);
+                    fclose(f);
+                    return -1;
+                }
+                *us = 0;
+                col_joint[c] = joints_find(set, nm);
+                col_axis[c] = us[1] - 'x';
+                if (col_joint[c] < 0) {
+                    fprintf(stderr, "sodnf-import: %s:%d: no joint '%s' in %s\n", path, lineno, nm, set->name);
+                    fclose(f);
+                    return -1;
+                }
+            }
+            ncol = nf;
+            continue;
+        }
+        if (nf != ncol) {
+            fprintf(stderr, "sodnf-import: %s:%d: %d fields, the header has %d\n", path, lineno, nf, ncol);
+            fclose(f);
+            return -1;
+        }
+        char *e;
+        double t = strtod(fl[0], &e);
+        if (*e || !isfinite(t)) {
+            fprintf(stderr, "sodnf-import: %s:%d: time '%s' is not a number of seconds\n", path, lineno, fl[0]);
+            fclose(f);
+            return -1;
+        }
+        if (strcmp(fl[1], cur) != 0 || !d) { /* a new demonstration (or a stretch without one) */
+            d = add_demo(s);
+            snprintf(d->label, sizeof d->label, "%s", fl[1]);
+            snprintf(d->source, sizeof d->source, "%s:%d", path, lineno);
+            snprintf(cur, sizeof cur, "%s", fl[1]);
+            cap = 0;
+            t0 = t;
+        }
+        if (d->nf == cap) {
+            cap = cap ? 2 * cap : 64;
+            d->f = realloc(d->f, sizeof(joints_frame_t) * (size_t)cap);
+        }
+        joints_frame_t *fr = &d->f[d->nf++];
+        memset(fr, 0, sizeof *fr);
+        fr->utime = (int64_t)llround((t - t0) * 1e6);
+        fr->body_id = 1;
+        fr->joint_set = set->id;
+        fr->num_joints = set->num_joints;
+        for (int c = 2; c < nf; c++) {
+            int j = col_joint[c];
+            if (!fl[c][0]) { /* missing */
+                fr->state[j] = JOINT_NOT_TRACKED;
+                continue;
+            }
+            double v = strtod(fl[c], &e);
+            if (*e) {
+                fprintf(stderr, "sodnf-import: %s:%d: '%s' is not a number\n", path, lineno, fl[c]);
+                fclose(f);
+                return -1;
+            }
+            fr->position[j][col_axis[c]] = (float)v;
+            if (fr->state[j] != JOINT_NOT_TRACKED)
+                fr->state[j] = JOINT_TRACKED;
+            if (!isfinite(v)) {
+                s->nan_joints++;
+                fr->state[j] = JOINT_NOT_TRACKED;
+            }
+        }
+    }
+    fclose(f);
+    if (!ncol) {
+        fprintf(stderr, "sodnf-import: %s: empty (no header row)\n", path);
+        return -1;
+    }
+    s->files++;
+    return 0;
+}
+
+/* ---- output ---- */
+
+static int write_log(const opts_t *o, set_t *s)
+{
+    lcm_eventlog_t *log = lcm_eventlog_create(o->out, "w");
+    if (!log) {
+        fprintf(stderr, "sodnf-import: cannot write %s: %s\n", o->out, strerror(errno));
+        return -1;
+    }
+    rng_t r;
+    rng_seed(&r, o->seed);
+    int *order = malloc(sizeof(int) * (size_t)(s->n ? s->n : 1));
+    int64_t t = 1000000;
+    unsigned char buf[4096];
+    uint64_t frames = 0;
+    int short_ = 0, long_ = 0;
+    segment_params_t sp;
+    segment_params_default(&sp);
+    for (int i = 0; i < s->n; i++) {
+        demo_t *d = &s->d[i];
+        double dur = d->nf ? d->f[d->nf - 1].utime * 1e-6 : 0;
+        if (d->label[0] && d->nf < sp.min_frames) {
+            fprintf(stderr, "sodnf-import: %s: %d frames, fewer than the daemon's default min_frames %d: it will be dropped\n",
+                    d->source, d->nf, sp.min_frames);
+            short_++;
+        }
+        if (d->label[0] && (d->nf > sp.max_frames || dur > sp.max_duration)) {
+            fprintf(stderr, "sodnf-import: %s: %d frames (%.1f s), more than the daemon's defaults allow "
+                            "(max_frames %d, max_duration %g s): it will be dropped unless they are raised\n",
+                    d->source, d->nf, dur, sp.max_frames, sp.max_duration);
+            long_++;
+        }
+    }
+    for (int pass = 0; pass < o->repeat; pass++) {
+        for (int i = 0; i < s->n; i++)
+            order[i] = i;
+        if (o->shuffle)
+            for (int i = s->n - 1; i > 0; i--) {
+                int j = (int)rng_below(&r, (uint64_t)i + 1), x = order[i];
+                order[i] = order[j];
+                order[j] = x;
+            }
+        for (int k = 0; k < s->n; k++) {
+            demo_t *d = &s->d[order[k]];
+            if (d->nf == 0)
+                continue;
+            int marked = o->markers && d->label[0];
+            if (marked) {
+                int len = msg_encode_marker(t, d->f[0].body_id, SEGMENT_MARK_START, d->label, buf, sizeof buf);
+                msg_log_write(log, MSG_CH_MARKER, t, buf, len);
+            }
+            int64_t base = t;
+            for (int i = 0; i < d->nf; i++) {
+                joints_frame_t fr = d->f[i];
+                fr.utime = base + d->f[i].utime;
+                t = fr.utime;
+                int len = msg_encode_frame(&fr, buf, sizeof buf);
+                if (len < 0 || msg_log_write(log, MSG_CH_SKELETON, fr.utime, buf, len) < 0) {
+                    fprintf(stderr, "sodnf-import: writing %s failed\n", o->out);
+                    lcm_eventlog_destroy(log);
+                    free(order);
+                    return -1;
+                }
+                frames++;
+            }
+            if (marked) {
+                int len = msg_encode_marker(t, d->f[0].body_id, SEGMENT_MARK_END, "", buf, sizeof buf);
+                msg_log_write(log, MSG_CH_MARKER, t, buf, len);
+            }
+            t += 1000000;
+        }
+    }
+    lcm_eventlog_destroy(log);
+    free(order);
+    fprintf(stderr, "sodnf-import: %d files, %d demonstrations x %d pass%s, %" PRIu64 " frames to %s (%s order, seed %" PRIu64 ")\n",
+            s->files, s->n, o->repeat, o->repeat > 1 ? "es" : "", frames, o->out, o->shuffle ? "shuffled" : "file",
+            o->seed);
+    fprintf(stderr, "sodnf-import: defects: %d all-zero frames, %d NaN joints (both sent as not tracked), "
+                    "%d repeated frame ids dropped, %d label segments skipped, %d too short, %d too long\n",
+            s->zero_frames, s->nan_joints, s->dup_ids, s->skipped_segments, short_, long_);
+    return 0;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: sodnf-import msr FILE|DIR ... --out LOG [--fps 15] [--actions 1-12,17-20]\n"
+               "       sodnf-import utkinect JOINTS_DIR --out LOG [--labels FILE] [--no-markers]\n"
+               "                    [--actions pickUp,throw,...] [--fps 30]\n"
+               "       sodnf-import csv FILE ... --out LOG [--joint-set kinect_v2|kinect_v1]\n"
+               "  common: --order file|shuffle  --seed S  --repeat N (passes)  --subjects 1,3,5-7\n"
+               "  --maps DIR (msr): write DIR/msr_action_names.csv (label -> action name)\n"
+               "generic CSV: a header 'time,label,<Joint>_x,<Joint>_y,<Joint>_z,...' with the joint\n"
+               "names of a set (Kinect v2 SDK: SpineBase ... ThumbRight; v1: HipCenter ... FootRight),\n"
+               "then a row per frame: time in seconds, the demonstration's label (rows with the same\n"
+               "label in a row are one demonstration; empty: none), metres; an empty field is a\n"
+               "missing joint.\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    const char *kind = argv[1];
+    int k = !strcmp(kind, "msr") ? 0 : !strcmp(kind, "utkinect") ? 1 : !strcmp(kind, "csv") ? 2 : -1;
+    if (k < 0) {
+        fprintf(stderr, "sodnf-import: '%s' is not msr, utkinect or csv\n", kind);
+        return 2;
+    }
+    opts_t o;
+    memset(&o, 0, sizeof o);
+    o.fps = k == 0 ? 15 : 30;
+    o.repeat = 1;
+    o.markers = 1;
+    o.seed = 1;
+    const char *inputs[2048], *maps = NULL;
+    int ninputs = 0;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        int has = i + 1 < argc;
+        if (!strcmp(a, "--out") && has)
+            o.out = argv[++i];
+        else if (!strcmp(a, "--fps") && has) {
+            o.fps = atof(argv[++i]);
+            if (!(o.fps > 0 && o.fps < 10000)) {
+                fprintf(stderr, "sodnf-import: --fps: '%s' is not a frame rate\n", argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(a, "--actions") && has)
+            snprintf(o.actions, sizeof o.actions, "%s", argv[++i]);
+        else if (!strcmp(a, "--subjects") && has)
+            snprintf(o.subjects, sizeof o.subjects, "%s", argv[++i]);
+        else if (!strcmp(a, "--labels") && has)
+            snprintf(o.labels, sizeof o.labels, "%s", argv[++i]);
+        else if (!strcmp(a, "--joint-set") && has) {
+            snprintf(o.joint_set, sizeof o.joint_set, "%s", argv[++i]);
+            if (!joints_by_name(o.joint_set)) {
+                fprintf(stderr, "sodnf-import: --joint-set: '%s' is not kinect_v2 or kinect_v1\n", o.joint_set);
+                return 2;
+            }
+        } else if (!strcmp(a, "--no-markers"))
+            o.markers = 0;
+        else if (!strcmp(a, "--order") && has) {
+            const char *v = argv[++i];
+            if (strcmp(v, "file") && strcmp(v, "shuffle")) {
+                fprintf(stderr, "sodnf-import: --order: '%s' is not file or shuffle\n", v);
+                return 2;
+            }
+            o.shuffle = !strcmp(v, "shuffle");
+        } else if (!strcmp(a, "--seed") && has)
+            o.seed = strtoull(argv[++i], NULL, 10);
+        else if (!strcmp(a, "--repeat") && has) {
+            o.repeat = atoi(argv[++i]);
+            if (o.repeat < 1 || o.repeat > 1000) {
+                fprintf(stderr, "sodnf-import: --repeat: '%s' is not 1..1000\n", argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(a, "--maps") && has)
+            maps = argv[++i];
+        else if (a[0] == '-') {
+            fprintf(stderr, "sodnf-import: unknown or incomplete option '%s' (see --help)\n", a);
+            return 2;
+        } else if (ninputs < 2048)
+            inputs[ninputs++] = a;
+    }
+    if (!o.out || !ninputs) {
+        fprintf(stderr, "sodnf-import: give the input files and --out LOG (see --help)\n");
+        return 2;
+    }
+    set_t s;
+    memset(&s, 0, sizeof s);
+    int fails = 0;
+    seg_t *segs = NULL;
+    int nseg = 0;
+    if (k == 1 && o.markers) {
+        char lp[4200];
+        if (!o.labels[0])
+            snprintf(lp, sizeof lp, "%s/actionLabel.txt", inputs[0]);
+        else
+            snprintf(lp, sizeof lp, "%s", o.labels);
+        nseg = read_labels(lp, &segs);
+        if (nseg <= 0) {
+            fprintf(stderr, "sodnf-import: %s: no label segments (give --labels, or --no-markers)\n", lp);
+            return 1;
+        }
+    }
+    for (int i = 0; i < ninputs; i++) {
+        char **files = NULL;
+        int nfiles = 1;
+        const char *one[1] = {inputs[i]};
+        if (is_dir(inputs[i])) {
+            nfiles = list_dir(inputs[i], k == 0 ? "_skeleton3D.txt" : k == 1 ? ".txt" : ".csv", &files);
+            if (nfiles <= 0) {
+                fprintf(stderr, "sodnf-import: %s: no input files\n", inputs[i]);
+                fails++;
+                continue;
+            }
+        }
+        for (int j = 0; j < nfiles; j++) {
+            const char *p = files ? files[j] : one[0];
+            if (k == 1 && strstr(p, "actionLabel"))
+                continue;
+            int r = k == 0 ? msr_file(p, &o, &s) : k == 1 ? utk_file(p, &o, segs, nseg, &s) : csv_file(p, &o, &s);
+            fails += r < 0;
+        }
+        if (files) {
+            for (int j = 0; j < nfiles; j++)
+                free(files[j]);
+            free(files);
+        }
+    }
+    if (maps && k == 0) {
+        char p[4200];
+        mkdir(maps, 0755);
+        snprintf(p, sizeof p, "%s/msr_action_names.csv", maps);
+        FILE *f = fopen(p, "w");
+        if (f) {
+            for (int a = 0; a < 20; a++)
+                fprintf(f, "a%02d,%s\n", a + 1, msr_names[a]);
+            fclose(f);
+        }
+    }
+    int rc = s.n ? write_log(&o, &s) : -1;
+    if (!s.n)
+        fprintf(stderr, "sodnf-import: nothing to write (no demonstrations selected)\n");
+    for (int i = 0; i < s.n; i++)
+        free(s.d[i].f);
+    free(s.d);
+    free(segs);
+    return rc < 0 ? 1 : fails ? 1 : 0;
+}
