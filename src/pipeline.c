@@ -180,6 +180,8 @@ static void finished(pipeline_t *pl, const segment_demo_t *d, pipeline_out_t *ou
     pl->count[PIPE_DEMOS]++;
     out->demo = 1;
     out->demo_utime = d->utime[d->n - 1];
+    out->demo_start = d->utime[0];
+    out->demo_frames = d->n;
     out->demo_body = d->body_id;
     snprintf(pl->label, sizeof pl->label, "%s", d->label);
     out->label = pl->label;

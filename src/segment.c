@@ -17,6 +17,10 @@ struct segment {
     int have_last;    /* last frame: for speed, body and duplicates */
     int64_t last_utime, body;
     double last_hand[3];
+    /* the last speed_window hand positions, for a smoothed speed */
+    double hist_pos[SEGMENT_MAX_WINDOW][3];
+    int64_t hist_t[SEGMENT_MAX_WINDOW];
+    int hist_n, hist_i;
     int above, below;
     char label[SEGMENT_LABEL_MAX];
     int64_t demo_body;
@@ -39,6 +43,8 @@ static const config_key_t keys[] = {
     K(on_frames, CONFIG_INT, 1, 1000, "frames", "consecutive fast frames to start"),
     K(off_frames, CONFIG_INT, 1, 1000, "frames", "consecutive slow frames to end"),
     K(pad_frames, CONFIG_INT, 0, 1000, "frames", "frames kept before onset and after offset"),
+    K(speed_window, CONFIG_INT, 1, SEGMENT_MAX_WINDOW, "frames",
+      "hand speed over this many frames (1: frame to frame; more smooths tracker noise)"),
 };
 #undef K
 
@@ -75,6 +81,7 @@ void segment_params_default(segment_params_t *p)
     p->on_frames = 3;
     p->off_frames = 5;
     p->pad_frames = 3;
+    p->speed_window = 1;
 }
 
 int segment_params_validate(const segment_params_t *p, char *err, size_t errlen)
@@ -206,14 +213,25 @@ int segment_frame(segment_t *s, int64_t utime, int64_t body, const arm_result_t 
             if (s->state == IDLE)
                 s->n = 0;
             s->above = 0;
-        } else {
-            double d2 = 0;
-            for (int i = 0; i < 3; i++)
-                d2 += (r->hand[i] - s->last_hand[i]) * (r->hand[i] - s->last_hand[i]);
-            v = sqrt(d2) / ((utime - s->last_utime) * 1e-6);
-            speed_known = 1;
+            s->hist_n = 0;
         }
     }
+    /* speed over the window: from the oldest position kept to this one */
+    int w = s->p.speed_window;
+    if (s->hist_n > 0) {
+        int back = s->hist_n < w ? s->hist_n : w;
+        int k = (s->hist_i - back + SEGMENT_MAX_WINDOW) % SEGMENT_MAX_WINDOW;
+        double d2 = 0;
+        for (int i = 0; i < 3; i++)
+            d2 += (r->hand[i] - s->hist_pos[k][i]) * (r->hand[i] - s->hist_pos[k][i]);
+        v = sqrt(d2) / ((utime - s->hist_t[k]) * 1e-6);
+        speed_known = 1;
+    }
+    memcpy(s->hist_pos[s->hist_i], r->hand, sizeof s->hist_pos[0]);
+    s->hist_t[s->hist_i] = utime;
+    s->hist_i = (s->hist_i + 1) % SEGMENT_MAX_WINDOW;
+    if (s->hist_n < SEGMENT_MAX_WINDOW)
+        s->hist_n++;
     s->have_last = 1;
     s->last_utime = utime;
     s->body = body;

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sodnf/rng.h"
 #include "sodnf/segment.h"
 
 #define HZ 30
@@ -287,6 +288,44 @@ static void test_auto_mode(void **state)
     segment_destroy(s);
 }
 
+/* Tracker noise on a still hand: frame-to-frame speeds cross speed_on, a
+ * speed over 8 frames does not, and a real movement is still found. */
+static void test_speed_window_smooths_noise(void **state)
+{
+    (void)state;
+    double x[300];
+    rng_t r;
+    rng_seed(&r, 4);
+    profile(x, 300, 150, 200, 0.6);
+    for (int i = 0; i < 300; i++)
+        x[i] += 0.008 * rng_normal(&r); /* 8 mm: ~0.34 m/s frame to frame */
+    int counts[2], first_raw = -1;
+    for (int k = 0; k < 2; k++) {
+        segment_params_t p;
+        segment_params_default(&p);
+        p.mode = SEGMENT_SPEED;
+        p.pad_frames = 0;
+        p.speed_window = k ? 8 : 1;
+        char err[128];
+        segment_t *s = segment_create(&p, err, sizeof err);
+        got_t g = {0};
+        feed(s, x, 300, 1, &g);
+        counts[k] = g.n;
+        if (!k && g.n)
+            first_raw = g.first[0];
+        if (k) {
+            assert_int_equal(g.n, 1);
+            /* found within the window's delay */
+            assert_true(g.first[0] >= 145 && g.first[0] <= 155);
+            assert_true(g.last[0] >= 195 && g.last[0] <= 210);
+        }
+        segment_destroy(s);
+    }
+    /* unsmoothed, the noise starts a "movement" long before the real one
+     * (or makes several, or one that never ends) */
+    assert_true(counts[0] != 1 || first_raw < 140);
+}
+
 static void test_bad_params(void **state)
 {
     (void)state;
@@ -312,7 +351,7 @@ int main(void)
         cmocka_unit_test(test_speed_onset_offset), cmocka_unit_test(test_speed_hysteresis_and_sequence),
         cmocka_unit_test(test_speed_too_long),     cmocka_unit_test(test_markers),
         cmocka_unit_test(test_marker_limits),      cmocka_unit_test(test_auto_mode),
-        cmocka_unit_test(test_bad_params),
+        cmocka_unit_test(test_speed_window_smooths_noise), cmocka_unit_test(test_bad_params),
     };
     return cmocka_run_group_tests_name("segment", tests, NULL, NULL);
 }

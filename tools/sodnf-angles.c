@@ -27,6 +27,8 @@ static void usage(FILE *f, config_group_t *g)
             "                          demonstrations to FILE\n"
             "  --vectors FILE          also write each demonstration's input vector (label,\n"
             "                          then n_obs values), as the daemon would present it\n"
+            "  --segments FILE         also write each demonstration found (start_utime,\n"
+            "                          end_utime, frames, label)\n"
             "  --skeleton-channel CH   (default %s)\n"
             "  --marker-channel CH     (default %s)\n"
             "  --config FILE           key = value file (command-line keys override it)\n"
@@ -55,8 +57,8 @@ int main(int argc, char **argv)
     pp.opts.learn = 0;
     config_group_t g[PIPELINE_GROUPS];
     pipeline_config_groups(&pp, g);
-    const char *log_path = NULL, *stats_path = NULL, *vectors_path = NULL;
-    FILE *vf = NULL;
+    const char *log_path = NULL, *stats_path = NULL, *vectors_path = NULL, *segments_path = NULL;
+    FILE *vf = NULL, *sf = NULL;
     const char *ch_skel = MSG_CH_SKELETON, *ch_mark = MSG_CH_MARKER;
     char err[512];
     /* a config file first, so that command-line keys override it */
@@ -87,6 +89,8 @@ int main(int argc, char **argv)
             stats_path = argv[++i];
         } else if (strcmp(a, "--vectors") == 0 && i + 1 < argc) {
             vectors_path = argv[++i];
+        } else if (strcmp(a, "--segments") == 0 && i + 1 < argc) {
+            segments_path = argv[++i];
         } else if (strcmp(a, "--skeleton-channel") == 0 && i + 1 < argc) {
             ch_skel = argv[++i];
         } else if (strcmp(a, "--marker-channel") == 0 && i + 1 < argc) {
@@ -127,6 +131,12 @@ int main(int argc, char **argv)
         pipeline_destroy(pl);
         return 1;
     }
+    if (segments_path && !(sf = fopen(segments_path, "w"))) {
+        fprintf(stderr, "sodnf-angles: cannot write %s\n", segments_path);
+        return 1;
+    }
+    if (sf)
+        fprintf(sf, "start_utime,end_utime,frames,label\n");
     int n_obs = pipeline_params(pl)->eng.n_obs;
     if (vf) {
         fprintf(vf, "label");
@@ -172,6 +182,11 @@ int main(int argc, char **argv)
                 pipeline_marker(pl, ut, event, label, &o);
         } else
             other_channels++;
+        if (sf && o.demo) {
+            fprintf(sf, "%" PRId64 ",%" PRId64 ",%d,", o.demo_start, o.demo_utime, o.demo_frames);
+            csv_put_string(sf, o.label);
+            fprintf(sf, "\n");
+        }
         if (vf && o.vector) {
             csv_put_string(vf, o.label);
             for (int k = 0; k < n_obs; k++)
@@ -187,6 +202,8 @@ int main(int argc, char **argv)
     fflush(stdout);
     if (vf)
         fclose(vf);
+    if (sf)
+        fclose(sf);
 
     fprintf(stderr, "sodnf-angles: %" PRIu64 " events, %" PRIu64 " frames: %" PRIu64
                     " accepted, %" PRIu64 " rejected, %" PRIu64 " of other bodies; %" PRIu64

@@ -48,9 +48,16 @@ static const char *msr_names[20] = {"high arm wave", "horizontal arm wave", "ham
                                     "pick up & throw"};
 
 typedef struct {
+    char label[32];
+    int64_t t0, t1; /* relative to the demonstration's start */
+} truth_t;
+
+typedef struct {
     int nf;
     joints_frame_t *f; /* utime relative to the demonstration's start */
     char label[64], source[128];
+    int ntruth;
+    truth_t truth[16]; /* labelled segments inside an unmarked recording */
 } demo_t;
 
 typedef struct {
@@ -60,7 +67,7 @@ typedef struct {
 } set_t;
 
 typedef struct {
-    const char *out;
+    const char *out, *truth;
     double fps;
     int shuffle, repeat, markers;
     uint64_t seed;
@@ -352,6 +359,16 @@ static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int ns
             d->f[i].utime = (int64_t)llround((rows[i].id - rows[0].id) * dt);
         }
         d->label[0] = 0;
+        /* the label file's segments, for judging automatic segmentation */
+        for (int k = 0; k < nseg && segs && n; k++) {
+            const seg_t *g = &segs[k];
+            if (strcmp(g->seq, seq) != 0 || g->first < 0 || d->ntruth == 16 || !in_list(o->actions, -1, g->action))
+                continue;
+            truth_t *t = &d->truth[d->ntruth++];
+            snprintf(t->label, sizeof t->label, "%s", g->action);
+            t->t0 = (int64_t)llround((g->first - rows[0].id) * dt);
+            t->t1 = (int64_t)llround((g->last - rows[0].id) * dt);
+        }
         free(rows);
         return 0;
     }
@@ -536,6 +553,14 @@ static int write_log(const opts_t *o, set_t *s)
     int *order = malloc(sizeof(int) * (size_t)(s->n ? s->n : 1));
     int64_t t = 1000000;
     unsigned char buf[4096];
+    FILE *tf = o->truth ? fopen(o->truth, "w") : NULL;
+    if (o->truth && !tf) {
+        fprintf(stderr, "sodnf-import: cannot write %s\n", o->truth);
+        lcm_eventlog_destroy(log);
+        return -1;
+    }
+    if (tf)
+        fprintf(tf, "label,start_utime,end_utime\n");
     uint64_t frames = 0;
     int short_ = 0, long_ = 0;
     segment_params_t sp;
@@ -574,6 +599,8 @@ static int write_log(const opts_t *o, set_t *s)
                 msg_log_write(log, MSG_CH_MARKER, t, buf, len);
             }
             int64_t base = t;
+            for (int q = 0; tf && q < d->ntruth; q++)
+                fprintf(tf, "%s,%" PRId64 ",%" PRId64 "\n", d->truth[q].label, base + d->truth[q].t0, base + d->truth[q].t1);
             for (int i = 0; i < d->nf; i++) {
                 joints_frame_t fr = d->f[i];
                 fr.utime = base + d->f[i].utime;
@@ -595,6 +622,8 @@ static int write_log(const opts_t *o, set_t *s)
         }
     }
     lcm_eventlog_destroy(log);
+    if (tf)
+        fclose(tf);
     free(order);
     fprintf(stderr, "sodnf-import: %d files, %d demonstrations x %d pass%s, %" PRIu64 " frames to %s (%s order, seed %" PRIu64 ")\n",
             s->files, s->n, o->repeat, o->repeat > 1 ? "es" : "", frames, o->out, o->shuffle ? "shuffled" : "file",
@@ -610,6 +639,8 @@ static void usage(FILE *f)
     fprintf(f, "usage: sodnf-import msr FILE|DIR ... --out LOG [--fps 15] [--actions 1-12,17-20]\n"
                "       sodnf-import utkinect JOINTS_DIR --out LOG [--labels FILE] [--no-markers]\n"
                "                    [--actions pickUp,throw,...] [--fps 30]\n"
+               "                    [--truth T.csv: with --no-markers, the label file's segments\n"
+               "                    as label,start_utime,end_utime in the log's time]\n"
                "       sodnf-import csv FILE ... --out LOG [--joint-set kinect_v2|kinect_v1]\n"
                "  common: --order file|shuffle  --seed S  --repeat N (passes)  --subjects 1,3,5-7\n"
                "  --maps DIR (msr): write DIR/msr_action_names.csv (label -> action name)\n"
@@ -682,6 +713,8 @@ int main(int argc, char **argv)
             }
         } else if (!strcmp(a, "--maps") && has)
             maps = argv[++i];
+        else if (!strcmp(a, "--truth") && has)
+            o.truth = argv[++i];
         else if (a[0] == '-') {
             fprintf(stderr, "sodnf-import: unknown or incomplete option '%s' (see --help)\n", a);
             return 2;
@@ -697,7 +730,7 @@ int main(int argc, char **argv)
     int fails = 0;
     seg_t *segs = NULL;
     int nseg = 0;
-    if (k == 1 && o.markers) {
+    if (k == 1 && (o.markers || o.truth)) {
         char lp[4200];
         if (!o.labels[0])
             snprintf(lp, sizeof lp, "%s/actionLabel.txt", inputs[0]);

@@ -53,6 +53,8 @@ typedef struct {
     centroid_t centroid;
     int64_t demo_index;    /* 0-based presentation count */
     int64_t demo_utime;    /* utime of the demonstration's last frame */
+    int64_t demo_start;    /* ... and of its first */
+    int demo_frames;
     int64_t demo_body;
     const char *label;     /* the demonstration's label (valid until the next call) */
     const float *vector;   /* the input vector (n_obs), valid until the next call */

@@ -57,6 +57,7 @@ typedef enum {
 } segment_reason_t;
 
 #define SEGMENT_LABEL_MAX 128
+#define SEGMENT_MAX_WINDOW 32
 
 typedef struct {
     int mode;            /* SEGMENT_AUTO, _MARKERS, _SPEED */
@@ -70,6 +71,7 @@ typedef struct {
     int on_frames;       /* consecutive frames above speed_on to start */
     int off_frames;      /* consecutive frames below speed_off to end */
     int pad_frames;      /* frames kept before the onset and after the offset */
+    int speed_window;    /* hand speed over this many frames (1: frame to frame) */
 } segment_params_t;
 
 /* A finished demonstration: views into the segmenter's buffer, valid until

@@ -1,0 +1,57 @@
+#!/bin/sh
+# make eval-seg: how well does automatic segmentation (hand speed, no
+# markers) find UTKinect's labelled segments? Precision and recall of
+# segments whose start and end both lie within TOL seconds of a labelled
+# one's (each labelled segment matched at most once).
+set -e
+build=${1:-build}
+bin="$build/bin"
+data=${DATA:-../shared/data}
+[ -d "$data/utkinect" ] || data=../../shared/data
+d="$build/eval-seg"
+mkdir -p "$d"
+"$bin/sodnf-import" utkinect "$data/utkinect/joints" --labels "$data/utkinect/joints/actionLabel_modified.txt" \
+    --no-markers --truth "$d/truth.csv" --out "$d/utk.lcmlog" 2>/dev/null
+echo "| speed_window | speed_on / off (m/s) | found | labelled | precision 0.5 s | recall 0.5 s | precision 1 s | recall 1 s | arm-action recall 1 s | precision IoU>=0.5 | recall IoU>=0.5 |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
+for cfg in "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8 0.20 0.08"; do
+    set -- $cfg
+    "$bin/sodnf-angles" --segment_mode speed --speed_window "$1" --speed_on "$2" --speed_off "$3" \
+        --min_duration 0.3 --max_gap 1.0 --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
+    for tol in 0.5 1.0; do
+        awk -F, -v tol="$tol" '
+          FNR == 1 { next }
+          FILENAME ~ /truth/ { n++; l[n]=$1; s[n]=$2; e[n]=$3; next }
+          { m++; fs[m]=$1; fe[m]=$2 }
+          END {
+            T = tol * 1e6; hit = 0; arm = 0; armn = 0
+            for (i = 1; i <= n; i++) if (l[i] != "walk" && l[i] != "sitDown" && l[i] != "standUp") armn++
+            for (j = 1; j <= m; j++) {
+              for (i = 1; i <= n; i++) if (!used[i]) {
+                ds = fs[j] - s[i]; de = fe[j] - e[i]
+                if (ds < 0) ds = -ds; if (de < 0) de = -de
+                if (ds <= T && de <= T) { used[i] = 1; hit++; if (l[i] != "walk" && l[i] != "sitDown" && l[i] != "standUp") arm++; break }
+              }
+            }
+            printf "%d %d %.3f %.3f %.3f\n", m, n, m ? hit / m : 0, n ? hit / n : 0, armn ? arm / armn : 0
+          }' "$d/truth.csv" "$d/found.csv" > "$d/pr$tol"
+    done
+    awk -F, '
+      FNR == 1 { next }
+      FILENAME ~ /truth/ { n++; s[n]=$2; e[n]=$3; next }
+      { m++; fs[m]=$1; fe[m]=$2 }
+      END {
+        hit = 0
+        for (j = 1; j <= m; j++)
+          for (i = 1; i <= n; i++) if (!used[i]) {
+            lo = fs[j] > s[i] ? fs[j] : s[i]; hi = fe[j] < e[i] ? fe[j] : e[i]
+            u = (fe[j] > e[i] ? fe[j] : e[i]) - (fs[j] < s[i] ? fs[j] : s[i])
+            if (u > 0 && hi > lo && (hi - lo) / u >= 0.5) { used[i] = 1; hit++; break }
+          }
+        printf "%.3f %.3f\n", m ? hit / m : 0, n ? hit / n : 0
+      }' "$d/truth.csv" "$d/found.csv" > "$d/iou"
+    read m n p5 r5 a5 < "$d/pr0.5"
+    read m n p1 r1 a1 < "$d/pr1.0"
+    read pi ri < "$d/iou"
+    echo "| $1 | $2 / $3 | $m | $n | $p5 | $r5 | $p1 | $r1 | $a1 | $pi | $ri |"
+done
