@@ -125,6 +125,52 @@ CLONES void kern_gather(float *c, float alpha, const float *a, const float *q, s
     *aa = reduce(&r, &rr);
 }
 
+CLONES void kern_gather4(float *c, const float *alpha, const float *a, size_t stride,
+                         const float *q, size_t n, double *dq, double *aa)
+{
+    const float *a0 = a, *a1 = a + stride, *a2 = a1 + stride, *a3 = a2 + stride;
+    v8f al0 = {0}, al1 = {0}, al2 = {0}, al3 = {0};
+    for (int k = 0; k < 8; k++) {
+        al0[k] = alpha[0];
+        al1[k] = alpha[1];
+        al2[k] = alpha[2];
+        al3[k] = alpha[3];
+    }
+    v8f d0 = {0}, d1 = {0}, d2 = {0}, d3 = {0}, s0 = {0}, s1 = {0}, s2 = {0}, s3 = {0};
+    v8f e0 = {0}, e1 = {0}, e2 = {0}, e3 = {0}, t0 = {0}, t1 = {0}, t2 = {0}, t3 = {0};
+    for (size_t i = 0; i < n; i += KERN_LANES) {
+        v8f ql = ld(q + i), qh = ld(q + i + 8);
+        v8f x0 = ld(a0 + i), x1 = ld(a1 + i), x2 = ld(a2 + i), x3 = ld(a3 + i);
+        v8f y0 = ld(a0 + i + 8), y1 = ld(a1 + i + 8), y2 = ld(a2 + i + 8), y3 = ld(a3 + i + 8);
+        *(v8f *)(c + i) = ld(c + i) + ((al0 * x0 + al1 * x1) + (al2 * x2 + al3 * x3));
+        *(v8f *)(c + i + 8) = ld(c + i + 8) + ((al0 * y0 + al1 * y1) + (al2 * y2 + al3 * y3));
+        d0 += x0 * ql;
+        e0 += y0 * qh;
+        d1 += x1 * ql;
+        e1 += y1 * qh;
+        d2 += x2 * ql;
+        e2 += y2 * qh;
+        d3 += x3 * ql;
+        e3 += y3 * qh;
+        s0 += x0 * x0;
+        t0 += y0 * y0;
+        s1 += x1 * x1;
+        t1 += y1 * y1;
+        s2 += x2 * x2;
+        t2 += y2 * y2;
+        s3 += x3 * x3;
+        t3 += y3 * y3;
+    }
+    dq[0] = reduce(&d0, &e0);
+    dq[1] = reduce(&d1, &e1);
+    dq[2] = reduce(&d2, &e2);
+    dq[3] = reduce(&d3, &e3);
+    aa[0] = reduce(&s0, &t0);
+    aa[1] = reduce(&s1, &t1);
+    aa[2] = reduce(&s2, &t2);
+    aa[3] = reduce(&s3, &t3);
+}
+
 CLONES void kern_update(float *a, float g, const float *q, float inv, size_t n)
 {
     for (size_t i = 0; i < n; i++)

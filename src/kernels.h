@@ -30,6 +30,11 @@ double kern_sumsq(const float *x, size_t n);
 void kern_gather(float *c, float alpha, const float *a, const float *q, size_t n, double *dq,
                  double *aa);
 
+/* kern_gather for the four columns a, a + stride, a + 2 stride, a + 3
+ * stride at once (c is read and written once for the four). */
+void kern_gather4(float *c, const float *alpha, const float *a, size_t stride, const float *q,
+                  size_t n, double *dq, double *aa);
+
 /* a = (a + g q) * inv: the Hebbian update and renormalisation in one pass. */
 void kern_update(float *a, float g, const float *q, float inv, size_t n);
 

@@ -105,9 +105,19 @@ void sol_step(sol_t *s, const float *qhat, const double *up, const int *active, 
     /* One read of each active column gives c and what the renormalisation
      * after the Hebbian update needs: |a_j + g q|^2 = a.a + 2g a.q + g^2 q.q */
     memset(s->c, 0, sizeof(float) * m);
-    for (int k = 0; k < n_active; k++) {
+    int k = 0;
+    /* the active neurons are mostly one run: four adjacent columns at a
+     * time read and write c once */
+    while (k < n_active) {
         int j = active[k];
-        kern_gather(s->c, (float)up[j], s->a + (size_t)j * m, qhat, m, &s->dq[k], &s->aa[k]);
+        if (k + 4 <= n_active && active[k + 3] == j + 3) {
+            float al[4] = {(float)up[j], (float)up[j + 1], (float)up[j + 2], (float)up[j + 3]};
+            kern_gather4(s->c, al, s->a + (size_t)j * m, m, qhat, m, &s->dq[k], &s->aa[k]);
+            k += 4;
+        } else {
+            kern_gather(s->c, (float)up[j], s->a + (size_t)j * m, qhat, m, &s->dq[k], &s->aa[k]);
+            k++;
+        }
     }
     double cn = sqrt(kern_sumsq(s->c, m));
     /* c^ is 0 when nothing is active: z = qhat, no NaN from 0/0 */
@@ -124,7 +134,7 @@ void sol_step(sol_t *s, const float *qhat, const double *up, const int *active, 
     if (eta == 0)
         return;
     double qq = kern_sumsq(qhat, m);
-    for (int k = 0; k < n_active; k++) {
+    for (k = 0; k < n_active; k++) {
         int j = active[k];
         float *col = s->a + (size_t)j * m;
         double h = eta * up[j];

@@ -56,7 +56,9 @@ static void scalar_dots(const float *a, int n_obs, int n_som, const float *z, do
 static void bench_size(int n_som, int n_obs, double budget)
 {
     sodnf_params_t p;
-    sodnf_params_default(&p);
+    /* the steady state: the field after annealing (the defaults anneal a
+     * 3x wider kernel over their first presentations) */
+    sodnf_params_faithful(&p);
     p.n_som = n_som;
     p.n_obs = n_obs;
     /* keep the peak a typical width (~7 % of the ring) at every size */
