@@ -197,12 +197,16 @@ static void finished(pipeline_t *pl, const segment_demo_t *d, pipeline_out_t *ou
         }
         return;
     }
-    out->vector_reject = vector_build(pl->vec, d, pl->q);
+    out->vector_reject = vector_resample(pl->vec, d, pl->raw);
     if (out->vector_reject != VECTOR_OK) {
         pl->count[PIPE_VECTOR_REJECTED]++;
         return;
     }
+    /* vector_build, in its two halves, so the raw vector is kept too */
+    vector_observe(pl->vec, pl->raw);
+    vector_apply(pl->vec, pl->raw, pl->q);
     out->vector = pl->q;
+    out->raw = pl->raw;
     if (!pl->eng)
         return;
     if (sodnf_present(pl->eng, pl->q, &out->centroid) < 0) {

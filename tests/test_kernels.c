@@ -84,12 +84,35 @@ static void test_gather_update(void **state)
     free(q);
 }
 
+/* four columns at once give what four single gathers give */
+static void test_gather4(void **state)
+{
+    (void)state;
+    float *a = vec(4 * N, 7), *q = vec(N, 8), *c1 = vec(N, 9), *c2 = aligned_alloc(KERN_ALIGN, sizeof(float) * N);
+    memcpy(c2, c1, sizeof(float) * N);
+    float al[4] = {0.5f, -0.25f, 1.5f, 0.125f};
+    double dq4[4], aa4[4], dq1, aa1;
+    kern_gather4(c1, al, a, N, q, N, dq4, aa4);
+    for (int k = 0; k < 4; k++) {
+        kern_gather(c2, al[k], a + k * N, q, N, &dq1, &aa1);
+        assert_close(dq4[k], dq1, 1e-6);
+        assert_close(aa4[k], aa1, 1e-6);
+    }
+    for (int i = 0; i < N; i++)
+        assert_close(c1[i], c2[i], 1e-6);
+    free(a);
+    free(q);
+    free(c1);
+    free(c2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dots),
         cmocka_unit_test(test_sums),
         cmocka_unit_test(test_gather_update),
+        cmocka_unit_test(test_gather4),
     };
     return cmocka_run_group_tests_name("kernels", tests, NULL, NULL);
 }

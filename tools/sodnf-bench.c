@@ -239,6 +239,43 @@ static void bench_ingest(int demos)
     lcm_destroy(lcm);
 }
 
+/* A thesis-sized trial: 15,000 presentations, c_T 30, n_som 600, n_obs 700
+ * (the thesis's field, Table 4.1), 10 classes of synthetic vectors. */
+static void bench_thesis_trial(int presentations)
+{
+    sodnf_params_t p;
+    sodnf_params_thesis(&p);
+    p.n_obs = 700;
+    char err[256];
+    sodnf_t *s = sodnf_create(&p, err, sizeof err);
+    rng_t r;
+    rng_seed(&r, 5);
+    float *protos = malloc(sizeof(float) * 10 * 700), x[700];
+    synth_prototypes(protos, 10, 700, &r);
+    centroid_t c;
+    size_t total = sol_stride(sodnf_sol(s)) * 600;
+    double f[ROUNDS];
+    for (int k = 0; k < ROUNDS; k++) {
+        double t0 = now();
+        for (int i = 0; i < 200; i++)
+            sink += kern_sum(sol_column(sodnf_sol(s), 0), total);
+        f[k] = (now() - t0) / 200;
+    }
+    double floor_s = median(f, ROUNDS), t0 = now();
+    int valid = 0;
+    for (int t = 0; t < presentations; t++) {
+        synth_sample(protos + (t % 10) * 700, 700, 0.6, &r, x);
+        sodnf_present(s, x, &c);
+        valid += c.valid;
+    }
+    double el = now() - t0, step = el / ((double)presentations * p.c_T);
+    printf("%d presentations x c_T %d at n_som 600, n_obs 700: %.1f s on one core, %.1f us per step "
+           "= %.2fx the floor (%.1f us); %d valid centroids\n",
+           presentations, p.c_T, el, step * 1e6, step / floor_s, floor_s * 1e6, valid);
+    free(protos);
+    sodnf_destroy(s);
+}
+
 int main(int argc, char **argv)
 {
     double budget = 0.02;
@@ -263,5 +300,7 @@ int main(int argc, char **argv)
         bench_conv(ns[i]);
     printf("\ningest while learning (defaults: n_som 600, n_obs 150, c_T 60), in-process daemon:\n");
     bench_ingest(quick ? 50 : 500);
+    printf("\na thesis-sized trial (the thesis preset's field, synthetic vectors):\n");
+    bench_thesis_trial(quick ? 500 : 15000);
     return 0;
 }

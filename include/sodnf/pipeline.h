@@ -58,6 +58,7 @@ typedef struct {
     int64_t demo_body;
     const char *label;     /* the demonstration's label (valid until the next call) */
     const float *vector;   /* the input vector (n_obs), valid until the next call */
+    const double *raw;     /* ... and the resampled one before scaling and centring */
     int skipped;           /* a vector the resumed checkpoint already holds */
 } pipeline_out_t;
 

@@ -1,0 +1,489 @@
+/*
+ * sodnf-trial: one batch trial, straight to the engine (no LCM, no angles).
+ *
+ *   sodnf-trial --make LOG ... -o V.svec [pipeline keys]   precompute once
+ *   sodnf-trial V.svec --centroids C.csv [--order file|shuffle] [--order-seed S]
+ *               [--passes P] [--subset N] [engine and vector keys]
+ *   sodnf-trial --vectors V.csv --centroids C.csv ...       vectors as given
+ *   [--weights-in W.txt] [--weights-out W.txt] [--preset NAME] [--config F]
+ *   [--print-config]
+ *
+ * A .svec file holds each demonstration's resampled vector before scaling
+ * and centring (with its label and last utime), so a trial applies the
+ * statistics exactly as the daemon does: in file order, one pass, the
+ * centroid CSV equals what `sodnfd --replay` and `sodnf-log` give for the
+ * same log (tests/test_sodnf_trial.c). Layout: "SODNFVEC", u32 version 1,
+ * u32 count, u32 n_obs, u32 M, u32 mask, u32 length + source text, then per
+ * vector i64 utime, u16 length + label, f64 x[n_obs]; u64 FNV-1a hash of
+ * everything before it. A --vectors CSV (label, then n_obs values per row)
+ * is presented as it is, without statistics, to compare with other
+ * implementations of SPEC 5; so are the weights files: n_obs rows of n_som
+ * values (row i: weight i of every field neuron).
+ */
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "csv.h"
+#include "msg.h"
+#include "sodnf/pipeline.h"
+#include "sodnf/rng.h"
+
+typedef struct {
+    int n, n_obs, M, mask;
+    int64_t *utime;
+    char **label;
+    double *x; /* n x n_obs */
+    char source[1024];
+} svec_t;
+
+static uint64_t fnv(uint64_t h, const void *d, size_t n)
+{
+    const unsigned char *b = d;
+    for (size_t i = 0; i < n; i++) {
+        h ^= b[i];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+typedef struct {
+    FILE *f;
+    uint64_t h;
+    int bad;
+} wr_t;
+
+static void put(wr_t *w, const void *d, size_t n)
+{
+    if (fwrite(d, 1, n, w->f) != n)
+        w->bad = 1;
+    w->h = fnv(w->h, d, n);
+}
+
+static int svec_write(const char *path, const svec_t *v)
+{
+    wr_t w = {fopen(path, "wb"), 0xcbf29ce484222325ULL, 0};
+    if (!w.f)
+        return -1;
+    uint32_t hdr[5] = {1, (uint32_t)v->n, (uint32_t)v->n_obs, (uint32_t)v->M, (uint32_t)v->mask};
+    put(&w, "SODNFVEC", 8);
+    put(&w, hdr, sizeof hdr);
+    uint32_t sl = (uint32_t)strlen(v->source);
+    put(&w, &sl, 4);
+    put(&w, v->source, sl);
+    for (int i = 0; i < v->n; i++) {
+        uint16_t ll = (uint16_t)strlen(v->label[i]);
+        put(&w, &v->utime[i], 8);
+        put(&w, &ll, 2);
+        put(&w, v->label[i], ll);
+        put(&w, v->x + (size_t)i * v->n_obs, sizeof(double) * (size_t)v->n_obs);
+    }
+    uint64_t h = w.h;
+    put(&w, &h, 8);
+    int bad = w.bad | (fclose(w.f) != 0);
+    return bad ? -1 : 0;
+}
+
+static int svec_read(const char *path, svec_t *v, char *err, size_t errlen)
+{
+    memset(v, 0, sizeof *v);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    fseek(f, 0, SEEK_END);
+    long size = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    unsigned char *b = size > 40 ? malloc((size_t)size) : NULL;
+    if (!b || fread(b, 1, (size_t)size, f) != (size_t)size) {
+        fclose(f);
+        free(b);
+        snprintf(err, errlen, "%s: not a vectors file (too short or unreadable)", path);
+        return -1;
+    }
+    fclose(f);
+    uint64_t stored;
+    memcpy(&stored, b + size - 8, 8);
+    if (memcmp(b, "SODNFVEC", 8) != 0 || fnv(0xcbf29ce484222325ULL, b, (size_t)size - 8) != stored) {
+        free(b);
+        snprintf(err, errlen, "%s: not a sodnf vectors file, or corrupt (checksum)", path);
+        return -1;
+    }
+    uint32_t hdr[5], sl;
+    size_t p = 8;
+    memcpy(hdr, b + p, sizeof hdr);
+    p += sizeof hdr;
+    memcpy(&sl, b + p, 4);
+    p += 4;
+    if (hdr[0] != 1 || sl >= sizeof v->source || p + sl > (size_t)size) {
+        free(b);
+        snprintf(err, errlen, "%s: unsupported version or bad header", path);
+        return -1;
+    }
+    memcpy(v->source, b + p, sl);
+    v->source[sl] = 0;
+    p += sl;
+    v->n = (int)hdr[1];
+    v->n_obs = (int)hdr[2];
+    v->M = (int)hdr[3];
+    v->mask = (int)hdr[4];
+    v->utime = malloc(sizeof(int64_t) * (size_t)(v->n ? v->n : 1));
+    v->label = calloc((size_t)(v->n ? v->n : 1), sizeof(char *));
+    v->x = malloc(sizeof(double) * (size_t)v->n * v->n_obs + 1);
+    for (int i = 0; i < v->n; i++) {
+        uint16_t ll;
+        memcpy(&v->utime[i], b + p, 8);
+        memcpy(&ll, b + p + 8, 2);
+        p += 10;
+        v->label[i] = malloc((size_t)ll + 1);
+        memcpy(v->label[i], b + p, ll);
+        v->label[i][ll] = 0;
+        p += ll;
+        memcpy(v->x + (size_t)i * v->n_obs, b + p, sizeof(double) * (size_t)v->n_obs);
+        p += sizeof(double) * (size_t)v->n_obs;
+    }
+    free(b);
+    return 0;
+}
+
+static void svec_free(svec_t *v)
+{
+    for (int i = 0; i < v->n; i++)
+        free(v->label[i]);
+    free(v->label);
+    free(v->utime);
+    free(v->x);
+}
+
+static int make_vectors(int nlogs, char **logs, const char *out, pipeline_params_t *pp)
+{
+    char err[512];
+    pp->opts.learn = 0;
+    pipeline_t *pl = pipeline_create(pp, err, sizeof err);
+    if (!pl) {
+        fprintf(stderr, "sodnf-trial: %s\n", err);
+        return 2;
+    }
+    svec_t v = {0};
+    v.n_obs = pipeline_params(pl)->eng.n_obs;
+    v.M = pp->vec.M;
+    v.mask = pp->vec.mask;
+    int cap = 0;
+    for (int L = 0; L < nlogs; L++) {
+        snprintf(v.source + strlen(v.source), sizeof v.source - strlen(v.source), "%s%s", L ? " " : "", logs[L]);
+        lcm_eventlog_t *log = lcm_eventlog_create(logs[L], "r");
+        if (!log) {
+            fprintf(stderr, "sodnf-trial: cannot open log %s\n", logs[L]);
+            return 1;
+        }
+        lcm_eventlog_event_t *ev;
+        while ((ev = lcm_eventlog_read_next_event(log))) {
+            pipeline_out_t o;
+            memset(&o, 0, sizeof o);
+            if (!strcmp(ev->channel, MSG_CH_SKELETON)) {
+                joints_frame_t f;
+                if (msg_decode_frame(ev->data, ev->datalen, &f) == MSG_OK)
+                    pipeline_frame(pl, &f, &o);
+            } else if (!strcmp(ev->channel, MSG_CH_MARKER)) {
+                int64_t ut, body;
+                int e;
+                char label[SEGMENT_LABEL_MAX];
+                if (msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label) == MSG_OK)
+                    pipeline_marker(pl, ut, e, label, &o);
+            }
+            lcm_eventlog_free_event(ev);
+            if (!o.raw)
+                continue;
+            if (v.n == cap) {
+                cap = cap ? 2 * cap : 256;
+                v.utime = realloc(v.utime, sizeof(int64_t) * (size_t)cap);
+                v.label = realloc(v.label, sizeof(char *) * (size_t)cap);
+                v.x = realloc(v.x, sizeof(double) * (size_t)cap * v.n_obs);
+            }
+            memcpy(v.x + (size_t)v.n * v.n_obs, o.raw, sizeof(double) * (size_t)v.n_obs);
+            v.utime[v.n] = o.demo_utime;
+            v.label[v.n] = strdup(o.label);
+            v.n++;
+        }
+        lcm_eventlog_destroy(log);
+        pipeline_finish(pl);
+    }
+    int rc = svec_write(out, &v);
+    fprintf(stderr, "sodnf-trial: %d vectors (n_obs %d) from %d log%s to %s%s\n", v.n, v.n_obs, nlogs,
+            nlogs > 1 ? "s" : "", out, rc ? ": WRITE FAILED" : "");
+    svec_free(&v);
+    pipeline_destroy(pl);
+    return rc ? 1 : 0;
+}
+
+static int write_weights(const char *path, sodnf_t *s)
+{
+    sol_t *sol = sodnf_sol(s);
+    int n_obs = sol_n_obs(sol), n_som = sol_n_som(sol);
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return -1;
+    for (int i = 0; i < n_obs; i++)
+        for (int j = 0; j < n_som; j++)
+            fprintf(f, "%.9g%c", sol_column(sol, j)[i], j + 1 < n_som ? ' ' : '\n');
+    return fclose(f);
+}
+
+static int read_weights(const char *path, sodnf_t *s, char *err, size_t errlen)
+{
+    sol_t *sol = sodnf_sol(s);
+    int n_obs = sol_n_obs(sol), n_som = sol_n_som(sol);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    float *w = malloc(sizeof(float) * (size_t)n_obs * n_som);
+    for (int i = 0; i < n_obs; i++)
+        for (int j = 0; j < n_som; j++) {
+            double v;
+            if (fscanf(f, "%lf", &v) != 1 || !isfinite(v)) {
+                snprintf(err, errlen, "%s: value %d of row %d missing or not a number (need %d rows of %d)", path,
+                         j + 1, i + 1, n_obs, n_som);
+                fclose(f);
+                free(w);
+                return -1;
+            }
+            w[i + (size_t)j * n_obs] = (float)v;
+        }
+    double extra;
+    int more = fscanf(f, "%lf", &extra) == 1;
+    fclose(f);
+    if (more) {
+        snprintf(err, errlen, "%s: more than %d x %d values", path, n_obs, n_som);
+        free(w);
+        return -1;
+    }
+    sol_set_weights(sol, w);
+    free(w);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    pipeline_params_t pp;
+    pipeline_params_default(&pp);
+    config_group_t g[PIPELINE_GROUPS];
+    pipeline_config_groups(&pp, g);
+    const char *svec_path = NULL, *csv_vectors = NULL, *out = NULL, *centroids = NULL, *win = NULL, *wout = NULL,
+               *stats = NULL;
+    int make = 0, shuffle = 0, passes = 1, subset = 0, print = 0;
+    uint64_t order_seed = 1;
+    char *logs[1024];
+    int nlogs = 0;
+    char err[1024];
+    for (int i = 1; i + 1 < argc; i++)
+        if (!strcmp(argv[i], "--preset") && sodnf_params_preset(&pp.eng, argv[i + 1]) < 0) {
+            fprintf(stderr, "sodnf-trial: --preset: '%s' is not default, faithful or thesis\n", argv[i + 1]);
+            return 2;
+        }
+    for (int i = 1; i + 1 < argc; i++)
+        if (!strcmp(argv[i], "--config") && config_load_file(g, PIPELINE_GROUPS, argv[i + 1], err, sizeof err) < 0) {
+            fprintf(stderr, "sodnf-trial: %s\n", err);
+            return 2;
+        }
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int has = i + 1 < argc;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            printf("usage: sodnf-trial --make LOG ... -o V.svec [keys]\n"
+                   "       sodnf-trial V.svec | --vectors V.csv --centroids C.csv [--order file|shuffle]\n"
+                   "                   [--order-seed S] [--passes P] [--subset N] [--stats FILE]\n"
+                   "                   [--weights-in W.txt] [--weights-out W.txt] [--preset NAME]\n"
+                   "                   [--config FILE] [--print-config] [keys]\n");
+            config_help(stdout, g, PIPELINE_GROUPS);
+            return 0;
+        } else if (!strcmp(a, "--make"))
+            make = 1;
+        else if (!strcmp(a, "-o") && has)
+            out = argv[++i];
+        else if (!strcmp(a, "--centroids") && has)
+            centroids = argv[++i];
+        else if (!strcmp(a, "--vectors") && has)
+            csv_vectors = argv[++i];
+        else if (!strcmp(a, "--weights-in") && has)
+            win = argv[++i];
+        else if (!strcmp(a, "--weights-out") && has)
+            wout = argv[++i];
+        else if (!strcmp(a, "--stats") && has)
+            stats = argv[++i];
+        else if (!strcmp(a, "--order") && has) {
+            const char *v = argv[++i];
+            if (strcmp(v, "file") && strcmp(v, "shuffle")) {
+                fprintf(stderr, "sodnf-trial: --order: '%s' is not file or shuffle\n", v);
+                return 2;
+            }
+            shuffle = !strcmp(v, "shuffle");
+        } else if (!strcmp(a, "--order-seed") && has)
+            order_seed = strtoull(argv[++i], NULL, 10);
+        else if (!strcmp(a, "--passes") && has) {
+            passes = atoi(argv[++i]);
+            if (passes < 1 || passes > 10000) {
+                fprintf(stderr, "sodnf-trial: --passes: '%s' is not 1..10000\n", argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(a, "--subset") && has) {
+            subset = atoi(argv[++i]);
+            if (subset < 1) {
+                fprintf(stderr, "sodnf-trial: --subset: '%s' is not a positive count\n", argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(a, "--print-config"))
+            print = 1;
+        else if ((!strcmp(a, "--preset") || !strcmp(a, "--config")) && has)
+            i++;
+        else if (a[0] == '-' && a[1] == '-') {
+            int r = config_parse_arg(g, PIPELINE_GROUPS, argc, argv, &i, err, sizeof err);
+            if (r <= 0) {
+                fprintf(stderr, "sodnf-trial: %s '%s' (see --help)\n", r < 0 ? err : "unknown option", a);
+                return 2;
+            }
+        } else if (make && nlogs < 1024)
+            logs[nlogs++] = argv[i];
+        else if (!svec_path)
+            svec_path = a;
+        else {
+            fprintf(stderr, "sodnf-trial: unexpected '%s'\n", a);
+            return 2;
+        }
+    }
+    if (print) {
+        config_print(stdout, g, PIPELINE_GROUPS, NULL);
+        return 0;
+    }
+    if (make) {
+        if (!out || !nlogs) {
+            fprintf(stderr, "sodnf-trial: --make needs logs and -o V.svec\n");
+            return 2;
+        }
+        return make_vectors(nlogs, logs, out, &pp);
+    }
+    if ((!svec_path && !csv_vectors) || !centroids) {
+        fprintf(stderr, "sodnf-trial: give V.svec or --vectors V.csv, and --centroids C.csv (see --help)\n");
+        return 2;
+    }
+    /* the inputs */
+    svec_t v = {0};
+    vectors_t cv = {0};
+    int n, n_obs;
+    if (svec_path) {
+        if (svec_read(svec_path, &v, err, sizeof err) < 0) {
+            fprintf(stderr, "sodnf-trial: %s\n", err);
+            return 1;
+        }
+        if (v.M != pp.vec.M || v.mask != pp.vec.mask) {
+            fprintf(stderr, "sodnf-trial: %s was made with M %d mask %d; this run has M %d mask %d\n", svec_path, v.M,
+                    v.mask, pp.vec.M, pp.vec.mask);
+            return 2;
+        }
+        n = v.n;
+        n_obs = v.n_obs;
+    } else {
+        if (vectors_read(csv_vectors, &cv, err, sizeof err) < 0) {
+            fprintf(stderr, "sodnf-trial: %s\n", err);
+            return 1;
+        }
+        n = cv.n;
+        n_obs = cv.dim;
+    }
+    pp.eng.n_obs = n_obs;
+    sodnf_t *eng = sodnf_create(&pp.eng, err, sizeof err);
+    vector_t *vec = vector_create(&pp.vec, err, sizeof err);
+    if (!eng || !vec) {
+        fprintf(stderr, "sodnf-trial: %s\n", err);
+        return 2;
+    }
+    if (svec_path && vector_n_obs(vec) != n_obs) {
+        fprintf(stderr, "sodnf-trial: %s has n_obs %d, the vector layout gives %d\n", svec_path, n_obs, vector_n_obs(vec));
+        return 2;
+    }
+    if (stats && vector_load_stats(vec, stats, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-trial: %s\n", err);
+        return 2;
+    }
+    if (win && read_weights(win, eng, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-trial: %s\n", err);
+        return 2;
+    }
+    FILE *cf = fopen(centroids, "w");
+    if (!cf) {
+        fprintf(stderr, "sodnf-trial: cannot write %s: %s\n", centroids, strerror(errno));
+        return 1;
+    }
+    fprintf(cf, "# sodnf-trial %s, %d vectors, order %s (seed %" PRIu64 "), %d pass%s%s\n",
+            svec_path ? svec_path : csv_vectors, n, shuffle ? "shuffled" : "file", order_seed, passes,
+            passes > 1 ? "es" : "", subset ? ", a random subset" : "");
+    fprintf(cf, "# daemon config, seed %" PRIu64 ":\n", pp.eng.seed);
+    config_print(cf, g, PIPELINE_GROUPS, "# ");
+    fprintf(cf, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+    int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
+    rng_t r;
+    rng_seed(&r, order_seed);
+    float *q = malloc(sizeof(float) * (size_t)n_obs);
+    int64_t idx = 0;
+    progress_t prog;
+    progress_init(&prog, "sodnf-trial");
+    double t0 = msg_now();
+    int m = subset && subset < n ? subset : n;
+    for (int pass = 0; pass < passes; pass++) {
+        for (int i = 0; i < n; i++)
+            order[i] = i;
+        if (shuffle || (subset && subset < n))
+            for (int i = n - 1; i > 0; i--) {
+                int j = (int)rng_below(&r, (uint64_t)i + 1), t = order[i];
+                order[i] = order[j];
+                order[j] = t;
+            }
+        for (int k = 0; k < m; k++) {
+            int i = order[k];
+            const char *label;
+            int64_t ut;
+            if (svec_path) {
+                vector_observe(vec, v.x + (size_t)i * n_obs);
+                vector_apply(vec, v.x + (size_t)i * n_obs, q);
+                label = v.label[i];
+                ut = v.utime[i];
+            } else {
+                memcpy(q, cv.x + (size_t)i * n_obs, sizeof(float) * (size_t)n_obs);
+                label = cv.label[i];
+                ut = i;
+            }
+            centroid_t c;
+            if (sodnf_present(eng, q, &c) < 0)
+                continue;
+            fprintf(cf, "%" PRId64 ",%" PRId64 ",", idx++, ut);
+            csv_put_string(cf, label);
+            fprintf(cf, ",%d,%.6f,%.6f,%d,%.6f,%d\n", c.valid ? 1 : 0, c.centre, c.weighted, c.region_length, c.peak,
+                    pp.eng.n_som);
+            if ((idx & 63) == 0)
+                progress_update(&prog, (double)idx, (double)m * passes, "presentations");
+        }
+    }
+    progress_end(&prog);
+    fclose(cf);
+    double el = msg_now() - t0;
+    fprintf(stderr, "sodnf-trial: %" PRId64 " presentations in %.2f s (%.1f us per step), centroids in %s\n", idx, el,
+            idx ? el / ((double)idx * pp.eng.c_T) * 1e6 : 0, centroids);
+    if (wout && write_weights(wout, eng) != 0) {
+        fprintf(stderr, "sodnf-trial: cannot write %s\n", wout);
+        return 1;
+    }
+    free(order);
+    free(q);
+    sodnf_destroy(eng);
+    vector_destroy(vec);
+    if (svec_path)
+        svec_free(&v);
+    else
+        vectors_free(&cv);
+    return 0;
+}
