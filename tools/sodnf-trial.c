@@ -26,6 +26,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 
 #include "csv.h"
 #include "msg.h"
@@ -471,8 +472,10 @@ int main(int argc, char **argv)
     progress_end(&prog);
     fclose(cf);
     double el = msg_now() - t0;
-    fprintf(stderr, "sodnf-trial: %" PRId64 " presentations in %.2f s (%.1f us per step), centroids in %s\n", idx, el,
-            idx ? el / ((double)idx * pp.eng.c_T) * 1e6 : 0, centroids);
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    fprintf(stderr, "sodnf-trial: %" PRId64 " presentations in %.2f s (%.1f us per step), peak memory %ld MB, centroids in %s\n",
+            idx, el, idx ? el / ((double)idx * pp.eng.c_T) * 1e6 : 0, ru.ru_maxrss / 1024, centroids);
     if (wout && write_weights(wout, eng) != 0) {
         fprintf(stderr, "sodnf-trial: cannot write %s\n", wout);
         return 1;

@@ -1,0 +1,125 @@
+/* sodnf-sweep: specs, resuming, -j1 = -j2, job lists for a cluster. */
+#include "testutil.h"
+
+#include <sys/wait.h>
+
+#include "fk.h"
+#include "toolutil.h"
+
+static char dir[64], sweep[256], trial[256], vec[160];
+
+static int run(const char *cmd)
+{
+    int r = system(cmd);
+    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    tmpdir(dir, sizeof dir);
+    tool("sodnf-sweep", sweep, sizeof sweep);
+    tool("sodnf-trial", trial, sizeof trial);
+    char logp[160], cmd[1024];
+    snprintf(logp, sizeof logp, "%s/in.lcmlog", dir);
+    snprintf(vec, sizeof vec, "%s/v.svec", dir);
+    write_class_log(logp, 3, 6, 9, 0.3);
+    snprintf(cmd, sizeof cmd, "%s --make %s -o %s 2>/dev/null", trial, logp, vec);
+    return run(cmd) == 0 ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    rmtree(dir);
+    return 0;
+}
+
+static void spec(const char *name, const char *text)
+{
+    char p[200];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    FILE *f = fopen(p, "w");
+    fputs(text, f);
+    fclose(f);
+}
+
+static void expect_refused(const char *text, const char *needle)
+{
+    char cmd[1024];
+    spec("bad.txt", text);
+    snprintf(cmd, sizeof cmd, "%s %s/bad.txt --vectors %s --out %s/bad 2>&1 | grep -q '%s'", sweep, dir, vec, dir, needle);
+    if (run(cmd) != 0)
+        fail_msg("spec '%s' was not refused with '%s'", text, needle);
+    snprintf(cmd, sizeof cmd, "%s %s/bad.txt --vectors %s --out %s/bad 2>/dev/null", sweep, dir, vec, dir);
+    assert_int_equal(run(cmd), 2);
+}
+
+static void test_bad_specs(void **state)
+{
+    (void)state;
+    expect_refused("k_bpp = 0.5 0.7\n", "k_bpp: not a parameter");
+    expect_refused("k_bp = 0.5 -1\n", "k_bp:");
+    expect_refused("k_bp =\n", "k_bp: no value");
+    expect_refused("k_bp 0.5\n", "expected .key = value");
+    expect_refused("mode = random\nk_bp = 0.5\n", "mode:");
+    expect_refused("trials = 0\nk_bp = 0.5\n", "trials:");
+    expect_refused("trials = 5\n", "no parameter to sweep");
+}
+
+static int count_jobs(const char *out)
+{
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "test $(ls %s/jobs/*.csv | wc -l) -eq 6", out);
+    return run(cmd) == 0;
+}
+
+static void test_resume_and_parallel(void **state)
+{
+    (void)state;
+    char cmd[8192];
+    spec("s.txt", "# a small grid\nk_bp = 0.5 0.7 0.9\ntrials = 2\npasses = 2\ncriterion = label\n");
+    /* -j1 and -j2 give identical results */
+    snprintf(cmd, sizeof cmd, "%s %s/s.txt --vectors %s --out %s/a -j 1 > /dev/null 2>&1 && "
+                              "%s %s/s.txt --vectors %s --out %s/b -j 2 > /dev/null 2>&1 && "
+                              "cmp -s %s/a/scores.csv %s/b/scores.csv && cmp -s %s/a/ranking.txt %s/b/ranking.txt",
+             sweep, dir, vec, dir, sweep, dir, vec, dir, dir, dir, dir, dir);
+    assert_int_equal(run(cmd), 0);
+    char a[128];
+    snprintf(a, sizeof a, "%s/a", dir);
+    assert_true(count_jobs(a));
+    /* a sweep killed mid-way: one trial lost, one left half-written */
+    snprintf(cmd, sizeof cmd, "rm %s/a/jobs/c1_t0.csv && echo garbage > %s/a/jobs/c2_t1.csv.tmp && mv %s/a/jobs/c2_t1.csv /tmp/x_$$ && "
+                              "%s %s/s.txt --vectors %s --out %s/a -j 2 2>&1 >/dev/null | grep -q 'ran 2, 4 already done, 0 failed' && "
+                              "cmp -s %s/a/scores.csv %s/b/scores.csv",
+             dir, dir, dir, sweep, dir, vec, dir, dir, dir);
+    assert_int_equal(run(cmd), 0);
+    /* rankings name the parameters */
+    snprintf(cmd, sizeof cmd, "grep -q 'k_bp=0.9' %s/a/ranking.txt && grep -q 'ranking by label' %s/a/ranking.txt", dir, dir);
+    assert_int_equal(run(cmd), 0);
+}
+
+static void test_emit(void **state)
+{
+    (void)state;
+    char cmd[8192];
+    spec("e.txt", "mode = each\nk_bp = 0.5 0.7\ntau_a = 3600 1800 900\ntrials = 3\n");
+    /* each: 1 + 1 + 2 combinations x 3 trials = 12 jobs */
+    snprintf(cmd, sizeof cmd, "%s %s/e.txt --vectors %s --out %s/e --emit parallel > /dev/null && "
+                              "test $(wc -l < %s/e/jobs.txt) -eq 12 && "
+                              "%s %s/e.txt --vectors %s --out %s/e --emit slurm > /dev/null && grep -q 'array=1-12' %s/e/sweep.slurm && "
+                              "sh -c \"$(sed -n 5p %s/e/jobs.txt)\" && test $(ls %s/e/jobs/*.csv | wc -l) -eq 1 && "
+                              "%s %s/e.txt --vectors %s --out %s/e --emit parallel > /dev/null && test $(wc -l < %s/e/jobs.txt) -eq 11",
+             sweep, dir, vec, dir, dir, sweep, dir, vec, dir, dir, dir, dir, sweep, dir, vec, dir, dir);
+    assert_int_equal(run(cmd), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bad_specs),
+        cmocka_unit_test(test_resume_and_parallel),
+        cmocka_unit_test(test_emit),
+    };
+    return cmocka_run_group_tests_name("sodnf-sweep", tests, setup, teardown);
+}

@@ -1,0 +1,512 @@
+/*
+ * sodnf-sweep: grids of batch trials, on this machine or a cluster.
+ *
+ *   sodnf-sweep SPEC --vectors V.svec --out DIR [-j N]     run what is not done
+ *   sodnf-sweep SPEC --vectors V.svec --out DIR --emit parallel|slurm
+ *   sodnf-sweep SPEC --vectors V.svec --out DIR --merge    rankings only
+ *
+ * SPEC, one "key = value ..." per line ('#' comments):
+ *   k_bp = 0.5 0.7 0.9          a parameter and its values (any engine or
+ *   tau_a = 1800 3600 7200      vector key of sodnf-trial)
+ *   mode = grid                 grid: every combination; each: one parameter
+ *                               at a time, the others at their first value
+ *   trials = 5                  trials per combination (seeds 1..trials:
+ *                               presentation order and engine seed)
+ *   passes = 2                  passes over the vectors per trial
+ *   score_from = half           presentations scored: half (the last pass
+ *                               of two), or a number
+ *   criterion = action[=MAP]    as sodnf-group's --criterion (repeatable)
+ * Every job writes DIR/jobs/cCOMBO_tTRIAL.csv through a temporary file and
+ * a rename, so a killed sweep resumes where it stopped: finished jobs are
+ * never run again. Results: DIR/scores.csv and DIR/ranking.txt.
+ */
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "msg.h"
+#include "sodnf/pipeline.h"
+
+#define MAXP 16
+#define MAXV 32
+
+typedef struct {
+    char key[64];
+    char val[MAXV][64];
+    int nval;
+} param_t;
+
+typedef struct {
+    param_t p[MAXP];
+    int np, each, trials, passes, score_from; /* score_from < 0: half */
+    char crit[8][512];
+    int ncrit;
+} spec_t;
+
+static int known_key(const char *k)
+{
+    pipeline_params_t pp;
+    pipeline_params_default(&pp);
+    config_group_t g[PIPELINE_GROUPS];
+    pipeline_config_groups(&pp, g);
+    for (int i = 0; i < PIPELINE_GROUPS; i++)
+        for (size_t j = 0; j < g[i].nkeys; j++)
+            if (!strcmp(g[i].keys[j].name, k))
+                return 1;
+    return 0;
+}
+
+/* Check one value by setting it on a scratch copy of the parameters. */
+static int valid_value(const char *k, const char *v, char *err, size_t errlen)
+{
+    pipeline_params_t pp;
+    pipeline_params_default(&pp);
+    config_group_t g[PIPELINE_GROUPS];
+    pipeline_config_groups(&pp, g);
+    return config_set(g, PIPELINE_GROUPS, k, v, err, errlen);
+}
+
+static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
+{
+    memset(s, 0, sizeof *s);
+    s->trials = 5;
+    s->passes = 2;
+    s->score_from = -1;
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    char line[4096], msg[512];
+    int ln = 0;
+    while (fgets(line, sizeof line, f)) {
+        ln++;
+        char *h = strchr(line, '#');
+        if (h)
+            *h = 0;
+        char *eq = strchr(line, '=');
+        char *p = line;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (!*p || *p == '\n')
+            continue;
+        if (!eq) {
+            snprintf(err, errlen, "%s:%d: expected 'key = value ...'", path, ln);
+            fclose(f);
+            return -1;
+        }
+        *eq = 0;
+        char key[64];
+        if (sscanf(p, "%63s", key) != 1) {
+            snprintf(err, errlen, "%s:%d: no key before '='", path, ln);
+            fclose(f);
+            return -1;
+        }
+        char *vals = eq + 1;
+        char *tok[MAXV + 1];
+        int nt = 0;
+        for (char *t = strtok(vals, " \t\r\n"); t && nt <= MAXV; t = strtok(NULL, " \t\r\n"))
+            tok[nt++] = t;
+        if (nt == 0) {
+            snprintf(err, errlen, "%s:%d: %s: no value", path, ln, key);
+            fclose(f);
+            return -1;
+        }
+        if (!strcmp(key, "mode") || !strcmp(key, "trials") || !strcmp(key, "passes") || !strcmp(key, "score_from")) {
+            char *e;
+            long v = strtol(tok[0], &e, 10);
+            if (nt != 1)
+                goto one_value;
+            if (!strcmp(key, "mode")) {
+                if (strcmp(tok[0], "grid") && strcmp(tok[0], "each")) {
+                    snprintf(err, errlen, "%s:%d: mode: '%s' is not grid or each", path, ln, tok[0]);
+                    fclose(f);
+                    return -1;
+                }
+                s->each = !strcmp(tok[0], "each");
+            } else if (!strcmp(key, "score_from") && !strcmp(tok[0], "half"))
+                s->score_from = -1;
+            else if (*e || v < (strcmp(key, "score_from") ? 1 : 0) || v > 1000000) {
+                snprintf(err, errlen, "%s:%d: %s: '%s' is not a valid count", path, ln, key, tok[0]);
+                fclose(f);
+                return -1;
+            } else if (!strcmp(key, "trials"))
+                s->trials = (int)v;
+            else if (!strcmp(key, "passes"))
+                s->passes = (int)v;
+            else
+                s->score_from = (int)v;
+            continue;
+        }
+        if (!strcmp(key, "criterion")) {
+            if (nt != 1)
+                goto one_value;
+            if (s->ncrit < 8)
+                snprintf(s->crit[s->ncrit++], sizeof s->crit[0], "%s", tok[0]);
+            continue;
+        }
+        if (!known_key(key)) {
+            snprintf(err, errlen, "%s:%d: %s: not a parameter of sodnf-trial", path, ln, key);
+            fclose(f);
+            return -1;
+        }
+        if (nt > MAXV) {
+            snprintf(err, errlen, "%s:%d: %s: more than %d values", path, ln, key, MAXV);
+            fclose(f);
+            return -1;
+        }
+        if (s->np == MAXP) {
+            snprintf(err, errlen, "%s:%d: more than %d parameters", path, ln, MAXP);
+            fclose(f);
+            return -1;
+        }
+        param_t *pr = &s->p[s->np++];
+        snprintf(pr->key, sizeof pr->key, "%s", key);
+        for (int i = 0; i < nt; i++) {
+            if (valid_value(key, tok[i], msg, sizeof msg) < 0) {
+                snprintf(err, errlen, "%s:%d: %s", path, ln, msg);
+                fclose(f);
+                return -1;
+            }
+            snprintf(pr->val[i], sizeof pr->val[i], "%s", tok[i]);
+        }
+        pr->nval = nt;
+        continue;
+    one_value:
+        snprintf(err, errlen, "%s:%d: %s takes one value", path, ln, key);
+        fclose(f);
+        return -1;
+    }
+    fclose(f);
+    if (s->np == 0) {
+        snprintf(err, errlen, "%s: no parameter to sweep", path);
+        return -1;
+    }
+    return 0;
+}
+
+/* Combination c: the value index of each parameter. */
+static int combos(const spec_t *s)
+{
+    if (s->each) {
+        int n = 1;
+        for (int i = 0; i < s->np; i++)
+            n += s->p[i].nval - 1;
+        return n;
+    }
+    int n = 1;
+    for (int i = 0; i < s->np; i++)
+        n *= s->p[i].nval;
+    return n;
+}
+
+static void combo_values(const spec_t *s, int c, int *vi)
+{
+    memset(vi, 0, sizeof(int) * MAXP);
+    if (s->each) { /* 0: every parameter at its first value; then one at a time */
+        int k = c - 1;
+        for (int i = 0; i < s->np && k >= 0; i++) {
+            if (k < s->p[i].nval - 1) {
+                vi[i] = k + 1;
+                return;
+            }
+            k -= s->p[i].nval - 1;
+        }
+        return;
+    }
+    for (int i = s->np - 1; i >= 0; i--) {
+        vi[i] = c % s->p[i].nval;
+        c /= s->p[i].nval;
+    }
+}
+
+static void combo_name(const spec_t *s, int c, char *buf, size_t len)
+{
+    int vi[MAXP];
+    combo_values(s, c, vi);
+    buf[0] = 0;
+    for (int i = 0; i < s->np; i++)
+        snprintf(buf + strlen(buf), len - strlen(buf), "%s%s=%s", i ? " " : "", s->p[i].key, s->p[i].val[vi[i]]);
+}
+
+static int exists(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0;
+}
+
+/* The command of one job (for --emit and for running it through sh). */
+static void job_cmd(const spec_t *s, const char *trial_bin, const char *vec, const char *dir, int c, int t,
+                    char *buf, size_t len)
+{
+    int vi[MAXP];
+    combo_values(s, c, vi);
+    snprintf(buf, len, "%s %s --order shuffle --order-seed %d --seed %d --passes %d", trial_bin, vec, t + 1, t + 1,
+             s->passes);
+    for (int i = 0; i < s->np; i++)
+        snprintf(buf + strlen(buf), len - strlen(buf), " --%s=%s", s->p[i].key, s->p[i].val[vi[i]]);
+    snprintf(buf + strlen(buf), len - strlen(buf),
+             " --centroids %s/jobs/c%d_t%d.csv.tmp 2>/dev/null && mv %s/jobs/c%d_t%d.csv.tmp %s/jobs/c%d_t%d.csv", dir, c,
+             t, dir, c, t, dir, c, t);
+}
+
+static void sibling(const char *argv0, const char *name, char *out, size_t len)
+{
+    const char *sl = strrchr(argv0, '/');
+    if (sl)
+        snprintf(out, len, "%.*s/%s", (int)(sl - argv0), argv0, name);
+    else
+        snprintf(out, len, "%s", name);
+}
+
+static int merge(const spec_t *s, const char *argv0, const char *vec, const char *dir)
+{
+    (void)vec;
+    char group[4096], cmd[1 << 16], path[4200];
+    sibling(argv0, "sodnf-group", group, sizeof group);
+    int nc = combos(s), missing = 0;
+    snprintf(path, sizeof path, "%s/scores.csv", dir);
+    FILE *out = fopen(path, "w");
+    if (!out)
+        return -1;
+    fprintf(out, "combination,parameters,trial,criterion,agreement,exact,success,groups,ari_groups,ari_ring,nmi_ring\n");
+    double (*agg)[8] = calloc((size_t)nc * (s->ncrit ? s->ncrit : 1), sizeof *agg);
+    for (int c = 0; c < nc; c++)
+        for (int t = 0; t < s->trials; t++) {
+            char f[4200];
+            snprintf(f, sizeof f, "%s/jobs/c%d_t%d.csv", dir, c, t);
+            if (!exists(f)) {
+                missing++;
+                continue;
+            }
+            /* the scored range: the last pass by default */
+            FILE *cf = fopen(f, "r");
+            int rows = 0;
+            char line[4096];
+            while (fgets(line, sizeof line, cf))
+                rows += line[0] != '#';
+            fclose(cf);
+            rows -= 1;
+            int from = s->score_from >= 0 ? s->score_from : rows / 2;
+            snprintf(cmd, sizeof cmd, "%s %s --from %d --format csv", group, f, from);
+            for (int k = 0; k < s->ncrit; k++)
+                snprintf(cmd + strlen(cmd), sizeof cmd - strlen(cmd), " --criterion '%s'", s->crit[k]);
+            snprintf(cmd + strlen(cmd), sizeof cmd - strlen(cmd), " 2>/dev/null");
+            FILE *p = popen(cmd, "r");
+            if (!p)
+                return -1;
+            int k = 0;
+            while (fgets(line, sizeof line, p)) {
+                if (!strncmp(line, "file,", 5))
+                    continue;
+                char file[4200], crit[128];
+                int n, ok, npop, kept, groups, exact;
+                double succ, agree, ag, ng, pg, ar, nr, pr;
+                if (sscanf(line, "%4199[^,],%127[^,],%d,%lf,%d,%d,%d,%d,%lf,%d,%lf,%lf,%lf,%lf,%lf,%lf", file, crit, &n,
+                           &succ, &ok, &npop, &kept, &groups, &agree, &exact, &ag, &ng, &pg, &ar, &nr, &pr) != 16)
+                    continue;
+                char name[2048];
+                combo_name(s, c, name, sizeof name);
+                fprintf(out, "%d,%s,%d,%s,%.6f,%d,%.6f,%d,%.6f,%.6f,%.6f\n", c, name, t + 1, crit, agree, exact, succ,
+                        groups, ag, ar, nr);
+                double *a = agg[(size_t)c * (s->ncrit ? s->ncrit : 1) + (size_t)k];
+                a[0] += agree;
+                a[1] += exact;
+                a[2] += succ;
+                a[3] += ag;
+                a[4] += ar;
+                a[5] += nr;
+                a[6] += 1;
+                a[7] += groups;
+                k++;
+            }
+            pclose(p);
+        }
+    fclose(out);
+    snprintf(path, sizeof path, "%s/ranking.txt", dir);
+    FILE *r = fopen(path, "w");
+    int ncr = s->ncrit ? s->ncrit : 1;
+    for (int k = 0; k < ncr; k++) {
+        /* order the combinations by mean agreement, then ring ARI */
+        int *ord = malloc(sizeof(int) * (size_t)nc);
+        for (int c = 0; c < nc; c++)
+            ord[c] = c;
+        for (int i = 0; i < nc; i++)
+            for (int j = i + 1; j < nc; j++) {
+                double *a = agg[(size_t)ord[i] * ncr + k], *b = agg[(size_t)ord[j] * ncr + k];
+                double sa = a[6] ? a[0] / a[6] : -1, sb = b[6] ? b[0] / b[6] : -1;
+                double ra = a[6] ? a[4] / a[6] : -1, rb = b[6] ? b[4] / b[6] : -1;
+                if (sb > sa || (sb == sa && rb > ra)) {
+                    int t = ord[i];
+                    ord[i] = ord[j];
+                    ord[j] = t;
+                }
+            }
+        for (FILE *o2 = r; o2; o2 = o2 == r ? stdout : NULL) {
+            fprintf(o2, "ranking by %s (%d combinations x %d trials, mean over trials):\n",
+                    s->ncrit ? s->crit[k] : "label", nc, s->trials);
+            fprintf(o2, "  %4s %9s %6s %7s %6s %8s %8s  %s\n", "rank", "agreement", "exact", "success", "groups",
+                    "ARI_grp", "ARI_ring", "parameters");
+            for (int i = 0; i < nc && i < 20; i++) {
+                double *a = agg[(size_t)ord[i] * ncr + k];
+                if (!a[6])
+                    continue;
+                char name[2048];
+                combo_name(s, ord[i], name, sizeof name);
+                fprintf(o2, "  %4d %8.0f%% %6.2f %7.3f %6.1f %8.3f %8.3f  %s\n", i + 1, 100 * a[0] / a[6], a[1] / a[6],
+                        a[2] / a[6], a[7] / a[6], a[3] / a[6], a[4] / a[6], name);
+            }
+            fprintf(o2, "\n");
+        }
+        free(ord);
+    }
+    fclose(r);
+    free(agg);
+    if (missing)
+        fprintf(stderr, "sodnf-sweep: %d jobs not done yet: the rankings cover the others\n", missing);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *specp = NULL, *vec = NULL, *dir = NULL, *emit = NULL;
+    int jobs = 1, merge_only = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int has = i + 1 < argc;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            printf("usage: sodnf-sweep SPEC --vectors V.svec --out DIR [-j N] [--emit parallel|slurm] [--merge]\n"
+                   "SPEC lines: 'key = v1 v2 ...' for any engine or vector key, and mode = grid|each,\n"
+                   "trials = N, passes = N, score_from = half|N, criterion = NAME[=MAP]\n");
+            return 0;
+        } else if (!strcmp(a, "--vectors") && has)
+            vec = argv[++i];
+        else if (!strcmp(a, "--out") && has)
+            dir = argv[++i];
+        else if (!strcmp(a, "-j") && has) {
+            jobs = atoi(argv[++i]);
+            if (jobs < 1 || jobs > 256) {
+                fprintf(stderr, "sodnf-sweep: -j: '%s' is not 1..256\n", argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(a, "--emit") && has) {
+            emit = argv[++i];
+            if (strcmp(emit, "parallel") && strcmp(emit, "slurm")) {
+                fprintf(stderr, "sodnf-sweep: --emit: '%s' is not parallel or slurm\n", emit);
+                return 2;
+            }
+        } else if (!strcmp(a, "--merge"))
+            merge_only = 1;
+        else if (a[0] != '-' && !specp)
+            specp = a;
+        else {
+            fprintf(stderr, "sodnf-sweep: unknown or incomplete option '%s' (see --help)\n", a);
+            return 2;
+        }
+    }
+    if (!specp || !vec || !dir) {
+        fprintf(stderr, "sodnf-sweep: give SPEC, --vectors V.svec and --out DIR (see --help)\n");
+        return 2;
+    }
+    spec_t s;
+    char err[1024];
+    if (parse_spec(specp, &s, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-sweep: %s\n", err);
+        return 2;
+    }
+    char jd[4200], trial_bin[4096];
+    snprintf(jd, sizeof jd, "%s/jobs", dir);
+    if ((mkdir(dir, 0755) && errno != EEXIST) || (mkdir(jd, 0755) && errno != EEXIST)) {
+        fprintf(stderr, "sodnf-sweep: cannot create %s: %s\n", jd, strerror(errno));
+        return 1;
+    }
+    sibling(argv[0], "sodnf-trial", trial_bin, sizeof trial_bin);
+    int nc = combos(&s), total = nc * s.trials;
+    if (merge_only)
+        return merge(&s, argv[0], vec, dir) ? 1 : 0;
+    if (emit) {
+        char jl[4200];
+        snprintf(jl, sizeof jl, "%s/jobs.txt", dir);
+        FILE *f = fopen(jl, "w");
+        int n = 0;
+        for (int c = 0; c < nc; c++)
+            for (int t = 0; t < s.trials; t++) {
+                char f2[4200], cmd[8192];
+                snprintf(f2, sizeof f2, "%s/jobs/c%d_t%d.csv", dir, c, t);
+                if (exists(f2))
+                    continue;
+                job_cmd(&s, trial_bin, vec, dir, c, t, cmd, sizeof cmd);
+                fprintf(f, "%s\n", cmd);
+                n++;
+            }
+        fclose(f);
+        if (!strcmp(emit, "parallel"))
+            fprintf(stdout, "# %d jobs not done yet; run them with:\nparallel < %s\n# then: %s %s --vectors %s --out %s --merge\n",
+                    n, jl, argv[0], specp, vec, dir);
+        else {
+            char sp[4200];
+            snprintf(sp, sizeof sp, "%s/sweep.slurm", dir);
+            FILE *sl = fopen(sp, "w");
+            fprintf(sl, "#!/bin/sh\n#SBATCH --job-name=sodnf-sweep\n#SBATCH --array=1-%d\n#SBATCH --cpus-per-task=1\n"
+                        "# one job per line of %s (resubmitting skips nothing: re-emit after a partial run)\n"
+                        "sh -c \"$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" %s)\"\n",
+                    n > 0 ? n : 1, jl, jl);
+            fclose(sl);
+            fprintf(stdout, "# %d jobs in %s: sbatch %s\n# then: %s %s --vectors %s --out %s --merge\n", n, jl, sp, argv[0],
+                    specp, vec, dir);
+        }
+        return 0;
+    }
+    /* run locally: at most `jobs` children at a time */
+    int ran = 0, skipped = 0, failed = 0, running = 0;
+    progress_t prog;
+    progress_init(&prog, "sodnf-sweep");
+    double t0 = msg_now();
+    for (int c = 0; c < nc; c++)
+        for (int t = 0; t < s.trials; t++) {
+            char f2[4200], cmd[8192];
+            snprintf(f2, sizeof f2, "%s/jobs/c%d_t%d.csv", dir, c, t);
+            if (exists(f2)) {
+                skipped++;
+                continue;
+            }
+            while (running >= jobs) {
+                int st;
+                if (wait(&st) > 0) {
+                    running--;
+                    failed += !(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+                }
+            }
+            job_cmd(&s, trial_bin, vec, dir, c, t, cmd, sizeof cmd);
+            pid_t pid = fork();
+            if (pid == 0) {
+                execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+                _exit(127);
+            }
+            if (pid < 0) {
+                fprintf(stderr, "sodnf-sweep: fork: %s\n", strerror(errno));
+                return 1;
+            }
+            running++;
+            ran++;
+            progress_update(&prog, (double)(ran + skipped), (double)total, "trials");
+        }
+    while (running > 0) {
+        int st;
+        if (wait(&st) > 0) {
+            running--;
+            failed += !(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+        }
+    }
+    progress_end(&prog);
+    fprintf(stderr, "sodnf-sweep: %d combinations x %d trials: ran %d, %d already done, %d failed, in %.1f s with -j %d\n",
+            nc, s.trials, ran, skipped, failed, msg_now() - t0, jobs);
+    if (merge(&s, argv[0], vec, dir) < 0)
+        return 1;
+    return failed ? 1 : 0;
+}
