@@ -1,4 +1,5 @@
 #include "sodnf/checkpoint.h"
+#include "sodnf/hash.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -11,16 +12,8 @@
 static const char MAGIC[8] = {'S', 'O', 'D', 'N', 'F', 'C', 'K', 0};
 #define VERSION 1u
 
-static uint64_t fnv(uint64_t h, const void *data, size_t n)
-{
-    const unsigned char *b = data;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-#define FNV0 0xcbf29ce484222325ULL
+#define fnv sodnf_fnv1a
+#define FNV0 SODNF_FNV_INIT
 
 uint64_t checkpoint_params_hash(const pipeline_t *pl)
 {

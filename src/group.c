@@ -1,3 +1,4 @@
+#include "sodnf/centroid.h"
 #include "sodnf/group.h"
 
 #include <math.h>
@@ -61,15 +62,7 @@ void group_free(group_result_t *r)
     memset(r, 0, sizeof *r);
 }
 
-static double ring_diff(double a, double b, double n)
-{
-    double d = fmod(b - a, n);
-    if (d <= -n / 2)
-        d += n;
-    else if (d > n / 2)
-        d -= n;
-    return d;
-}
+#define ring_diff centroid_ring_diff
 
 static int cmp_d(const void *a, const void *b)
 {

@@ -1,4 +1,5 @@
 #include "sodnf/params.h"
+#include "sodnf/hash.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -140,27 +141,17 @@ int sodnf_params_validate(const sodnf_params_t *p, char *err, size_t errlen)
     return 0;
 }
 
-static uint64_t fnv(uint64_t h, const void *data, size_t n)
-{
-    const unsigned char *b = data;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
 uint64_t sodnf_params_hash(const sodnf_params_t *p)
 {
     /* Hash the printed values, not the struct bytes: padding is not stable. */
-    uint64_t h = 0xcbf29ce484222325ULL;
+    uint64_t h = SODNF_FNV_INIT;
     char buf[CONFIG_STRING_MAX + 32];
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
         config_format(&keys[i], p, buf, sizeof buf);
-        h = fnv(h, keys[i].name, strlen(keys[i].name));
-        h = fnv(h, "=", 1);
-        h = fnv(h, buf, strlen(buf));
-        h = fnv(h, "\n", 1);
+        h = sodnf_fnv1a(h, keys[i].name, strlen(keys[i].name));
+        h = sodnf_fnv1a(h, "=", 1);
+        h = sodnf_fnv1a(h, buf, strlen(buf));
+        h = sodnf_fnv1a(h, "\n", 1);
     }
     return h;
 }

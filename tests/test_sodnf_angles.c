@@ -2,6 +2,7 @@
 #include "testutil.h"
 
 #include "fk.h"
+#include "sodnf/kin.h"
 #include "sodnf/vector.h"
 #include "toolutil.h"
 
@@ -14,20 +15,6 @@ static double demo_angle(int d, int i, int k)
     double t = (double)i / (NF - 1);
     double base[7] = {0.3, 0.2, 0.5, 0.9, 0.1, 0.2, 0.1};
     return base[k] + (0.4 + 0.2 * d) * sin(M_PI * t + 0.3 * k) * (k == 1 ? 0.5 : 1);
-}
-
-static void to_frame(const arm_points_t *p, int64_t utime, int64_t body, joints_frame_t *f)
-{
-    memset(f, 0, sizeof *f);
-    f->utime = utime;
-    f->body_id = body;
-    f->joint_set = p->joint_set;
-    f->num_joints = p->num_joints;
-    for (int j = 0; j < JOINTS_MAX; j++) {
-        f->state[j] = p->state[j];
-        for (int i = 0; i < 3; i++)
-            f->position[j][i] = (float)p->position[j][i];
-    }
 }
 
 typedef struct {
@@ -58,16 +45,16 @@ static void write_log(const char *path)
             arm_points_t pts;
             pose(th, JOINT_SET_KINECT_V2, ARM_RIGHT, RT, o, &pts);
             joints_frame_t f;
-            to_frame(&pts, t, 1, &f);
+            kin_to_frame(&pts, t, 1, &f);
             log_frame(log, MSG_CH_SKELETON, &f);
             plan[nplan++] = (planned_t){t, 0, d, i};
             if (i == 10) { /* another person walks by */
-                to_frame(&pts, t + 10, 7, &f);
+                kin_to_frame(&pts, t + 10, 7, &f);
                 log_frame(log, MSG_CH_SKELETON, &f);
                 plan[nplan++] = (planned_t){t + 10, 1, d, i};
             }
             if (i == 20) { /* a NaN in the elbow */
-                to_frame(&pts, t + 20, 1, &f);
+                kin_to_frame(&pts, t + 20, 1, &f);
                 f.position[9][0] = NAN;
                 log_frame(log, MSG_CH_SKELETON, &f);
                 plan[nplan++] = (planned_t){t + 20, 2, d, i};
@@ -75,7 +62,7 @@ static void write_log(const char *path)
             if (i == 30) { /* garbage on the skeleton channel, and a wrong set */
                 unsigned char junk[37] = {1, 2, 3};
                 msg_log_write(log, MSG_CH_SKELETON, t + 25, junk, sizeof junk);
-                to_frame(&pts, t + 30, 1, &f);
+                kin_to_frame(&pts, t + 30, 1, &f);
                 f.joint_set = 9;
                 log_frame(log, MSG_CH_SKELETON, &f);
                 plan[nplan++] = (planned_t){t + 30, 3, d, i};

@@ -22,23 +22,7 @@ static int teardown(void **state)
     return 0;
 }
 
-static int run(const char *cmd)
-{
-    int r = system(cmd);
-    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
-}
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return NULL;
-    static char buf[1 << 16];
-    size_t n = fread(buf, 1, sizeof buf - 1, f);
-    buf[n] = 0;
-    fclose(f);
-    return buf;
-}
+#define run run_status
 
 /* A far from B, C overlapping D; a vectors file with 4 clear clusters */
 static void write_inputs(const char *csv, const char *vec, const char *map)

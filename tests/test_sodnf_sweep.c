@@ -8,11 +8,7 @@
 
 static char dir[64], sweep[256], trial[256], vec[160];
 
-static int run(const char *cmd)
-{
-    int r = system(cmd);
-    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
-}
+#define run run_status
 
 static int setup(void **state)
 {

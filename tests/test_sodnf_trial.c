@@ -24,11 +24,7 @@ static int teardown(void **state)
     return 0;
 }
 
-static int run(const char *cmd)
-{
-    int r = system(cmd);
-    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
-}
+#define run run_status
 
 static void test_trial_equals_replay(void **state)
 {

@@ -173,11 +173,7 @@ static void sleep_ms(long ms)
     nanosleep(&ts, NULL);
 }
 
-static int run(const char *cmd)
-{
-    int r = system(cmd);
-    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
-}
+#define run run_status
 
 static long file_size(const char *p)
 {

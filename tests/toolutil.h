@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "msg.h"
@@ -24,6 +25,26 @@ static inline void tmpdir(char *dir, size_t len)
     snprintf(dir, len, "/tmp/sodnf_test_XXXXXX");
     if (!mkdtemp(dir))
         abort();
+}
+
+/* Exit status of a shell command (-1 if it did not exit). */
+static inline int run_status(const char *cmd)
+{
+    int r = system(cmd);
+    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
+}
+
+/* The first 64 KiB of a file as a string (a static buffer), NULL if none. */
+static inline char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return NULL;
+    static char buf[1 << 16];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = 0;
+    fclose(f);
+    return buf;
 }
 
 static inline void rmtree(const char *dir)

@@ -30,6 +30,7 @@
 
 #include "csv.h"
 #include "msg.h"
+#include "sodnf/hash.h"
 #include "sodnf/pipeline.h"
 #include "sodnf/rng.h"
 
@@ -41,15 +42,7 @@ typedef struct {
     char source[1024];
 } svec_t;
 
-static uint64_t fnv(uint64_t h, const void *d, size_t n)
-{
-    const unsigned char *b = d;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
+#define fnv sodnf_fnv1a
 
 typedef struct {
     FILE *f;
@@ -66,7 +59,7 @@ static void put(wr_t *w, const void *d, size_t n)
 
 static int svec_write(const char *path, const svec_t *v)
 {
-    wr_t w = {fopen(path, "wb"), 0xcbf29ce484222325ULL, 0};
+    wr_t w = {fopen(path, "wb"), SODNF_FNV_INIT, 0};
     if (!w.f)
         return -1;
     uint32_t hdr[5] = {1, (uint32_t)v->n, (uint32_t)v->n_obs, (uint32_t)v->M, (uint32_t)v->mask};
@@ -109,7 +102,7 @@ static int svec_read(const char *path, svec_t *v, char *err, size_t errlen)
     fclose(f);
     uint64_t stored;
     memcpy(&stored, b + size - 8, 8);
-    if (memcmp(b, "SODNFVEC", 8) != 0 || fnv(0xcbf29ce484222325ULL, b, (size_t)size - 8) != stored) {
+    if (memcmp(b, "SODNFVEC", 8) != 0 || fnv(SODNF_FNV_INIT, b, (size_t)size - 8) != stored) {
         free(b);
         snprintf(err, errlen, "%s: not a sodnf vectors file, or corrupt (checksum)", path);
         return -1;
