@@ -56,7 +56,7 @@ TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%) $(TEST_CXX:tests/%.cpp=$(BUILD
 # sanitizers also do: it runs in the plain build only.
 SAN_TESTS = $(filter-out $(BUILD)/tests/test_alloc,$(TESTS))
 
-.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg install clean
+.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg fuzz reliability install clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
 .SECONDARY:
@@ -175,6 +175,13 @@ eval-real: deps all
 
 eval-seg: deps all
 	sh tools/eval-seg.sh $(BUILD)
+
+fuzz: deps all
+	@sh tools/deps.sh clang libclang-rt-14-dev
+	sh tools/fuzz.sh $(BUILD)
+
+reliability: deps all
+	sh tools/reliability.sh $(BUILD)
 
 demo: deps all
 	sh tools/demo.sh $(BUILD)

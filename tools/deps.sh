@@ -3,7 +3,8 @@
 # As root: installs what is missing with apt-get. Otherwise: prints the
 # exact command and fails, so nothing half-builds.
 set -e
-PKGS="liblcm-dev liblcm-bin libfftw3-dev libopencv-dev libcmocka-dev g++ pkg-config iproute2"
+# extra packages may be named on the command line (make fuzz: clang)
+PKGS=${*:-"liblcm-dev liblcm-bin libfftw3-dev libopencv-dev libcmocka-dev g++ pkg-config iproute2"}
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing="$missing $p"

@@ -131,7 +131,7 @@ static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
                 s->each = !strcmp(tok[0], "each");
             } else if (!strcmp(key, "score_from") && !strcmp(tok[0], "half"))
                 s->score_from = -1;
-            else if (*e || v < (strcmp(key, "score_from") ? 1 : 0) || v > 1000000) {
+            else if (*e || v < (strcmp(key, "score_from") ? 1 : 0) || v > (strcmp(key, "score_from") ? 10000 : 100000000)) {
                 snprintf(err, errlen, "%s:%d: %s: '%s' is not a valid count", path, ln, key, tok[0]);
                 fclose(f);
                 return -1;
@@ -185,6 +185,14 @@ static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
     fclose(f);
     if (s->np == 0) {
         snprintf(err, errlen, "%s: no parameter to sweep", path);
+        return -1;
+    }
+    /* refuse rather than spend days: more jobs than this is a typo */
+    double jobs = s->trials;
+    for (int i = 0; i < s->np && !s->each; i++)
+        jobs *= s->p[i].nval;
+    if (jobs > 1e6) {
+        snprintf(err, errlen, "%s: %.0f jobs (combinations x trials): more than 1,000,000", path, jobs);
         return -1;
     }
     return 0;

@@ -153,7 +153,7 @@ static int fill_reasons(daemon_t *d, char **names, int64_t *counts)
         snprintf(name_store[n], sizeof name_store[n], "arm.%s", arm_reject_name(r));
         counts[n] = (int64_t)arm_rejected(arm, r);
     }
-    for (int s = 1; s < 5 && n < 32; s++, n++) {
+    for (int s = 1; s < MSG_BAD_COUNT && n < 32; s++, n++) {
         snprintf(name_store[n], sizeof name_store[n], "msg.%s", msg_status_name(s));
         counts[n] = (int64_t)d->count[DCOUNT_MSG_BASE + s];
     }
@@ -192,7 +192,7 @@ static void publish_status(daemon_t *d)
     m.presentations = (int64_t)pipeline_count(d->pl, PIPE_PRESENTATIONS);
     m.published = (int64_t)d->count[DCOUNT_PUBLISHED];
     uint64_t bad = 0;
-    for (int s = 1; s < 5; s++)
+    for (int s = 1; s < MSG_BAD_COUNT; s++)
         bad += d->count[DCOUNT_MSG_BASE + s];
     m.bad_messages = (int64_t)bad;
     m.seed = (int64_t)d->pp.eng.seed;

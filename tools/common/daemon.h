@@ -43,7 +43,7 @@ enum {
     DCOUNT_CHECKPOINT_FAILED,
     DCOUNT_MSG_BASE /* + msg_status_t: bad messages by kind */
 };
-#define DCOUNT_N (DCOUNT_MSG_BASE + 5)
+#define DCOUNT_N (DCOUNT_MSG_BASE + 6)
 
 typedef struct daemon daemon_t;
 

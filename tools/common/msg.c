@@ -5,7 +5,10 @@
 #include <unistd.h>
 
 static const char *status_names[MSG_BAD_COUNT] = {"ok", "bad_decode", "bad_joint_count",
-                                                  "bad_event", "oversized"};
+                                                  "bad_event", "oversized", "bad_utime"};
+
+/* Every time difference downstream is then far from overflowing. */
+static int utime_ok(int64_t t) { return t >= 0 && t <= ((int64_t)1 << 53); }
 
 const char *msg_status_name(int s) { return s >= 0 && s < MSG_BAD_COUNT ? status_names[s] : "?"; }
 
@@ -20,6 +23,8 @@ int msg_decode_frame(const void *data, int len, joints_frame_t *f)
         return MSG_BAD_DECODE;
     if (m.num_joints < 0 || m.num_joints > JOINTS_MAX)
         return MSG_BAD_JOINT_COUNT;
+    if (!utime_ok(m.utime))
+        return MSG_BAD_UTIME;
     f->utime = m.utime;
     f->body_id = m.body_id;
     f->joint_set = m.joint_set;
@@ -33,21 +38,41 @@ int msg_decode_frame(const void *data, int len, joints_frame_t *f)
  * this many bytes: a longer one is nobody's marker. */
 #define MARKER_MAX_BYTES (8 + 8 + 8 + 1 + 4 + 4096)
 
+static int64_t be64(const unsigned char *p)
+{
+    uint64_t v = 0;
+    for (int i = 0; i < 8; i++)
+        v = v << 8 | p[i];
+    return (int64_t)v;
+}
+
+/* Decoded by hand, not by lcm-gen's decoder: LCM 1.3.1's string decoder
+ * trusts a negative length and asks malloc for ~2^64 bytes (found by
+ * fuzz/fuzz_daemon.c). This reads the same wire format (big-endian
+ * fingerprint, utime, body_id, event, then an int32 length that counts the
+ * terminating NUL) and allocates nothing. */
 int msg_decode_marker(const void *data, int len, int64_t *utime, int64_t *body_id, int *event,
                       char *label, size_t cap)
 {
+    const unsigned char *p = data;
     if (len > MARKER_MAX_BYTES)
         return MSG_OVERSIZED;
-    sodnf_marker_t m;
-    if (sodnf_marker_t_decode(data, 0, len, &m) < 0)
+    if (len < 8 + 8 + 8 + 1 + 4 || be64(p) != __sodnf_marker_t_get_hash())
         return MSG_BAD_DECODE;
-    *utime = m.utime;
-    *body_id = m.body_id;
-    *event = m.event;
-    snprintf(label, cap, "%s", m.label ? m.label : "");
-    int ok = m.event == SODNF_MARKER_T_START || m.event == SODNF_MARKER_T_END;
-    sodnf_marker_t_decode_cleanup(&m);
-    return ok ? MSG_OK : MSG_BAD_EVENT;
+    *utime = be64(p + 8);
+    *body_id = be64(p + 16);
+    *event = (int8_t)p[24];
+    uint32_t sl = (uint32_t)p[25] << 24 | (uint32_t)p[26] << 16 | (uint32_t)p[27] << 8 | p[28];
+    if (sl < 1 || sl > (uint32_t)(len - 29) || p[29 + sl - 1] != 0)
+        return MSG_BAD_DECODE;
+    if (cap) {
+        size_t n = sl - 1 < cap - 1 ? sl - 1 : cap - 1;
+        memcpy(label, p + 29, n);
+        label[n] = 0;
+    }
+    if (!utime_ok(*utime))
+        return MSG_BAD_UTIME;
+    return *event == SODNF_MARKER_T_START || *event == SODNF_MARKER_T_END ? MSG_OK : MSG_BAD_EVENT;
 }
 
 int msg_encode_frame(const joints_frame_t *f, void *buf, int cap)

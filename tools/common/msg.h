@@ -28,6 +28,7 @@ typedef enum {
     MSG_BAD_JOINT_COUNT, /* num_joints outside 0..25 */
     MSG_BAD_EVENT,       /* marker event neither START nor END */
     MSG_OVERSIZED,       /* more bytes than any valid message of the type */
+    MSG_BAD_UTIME,       /* utime negative or beyond 2^53 us (285 years): no clock gives it */
     MSG_BAD_COUNT
 } msg_status_t;
 
@@ -37,8 +38,8 @@ const char *msg_status_name(int s);
  * arrays: no allocation). Returns MSG_OK or why not. */
 int msg_decode_frame(const void *data, int len, joints_frame_t *f);
 
-/* Decode a marker; label copied into label[cap] (cut if longer). The
- * generated decoder allocates the string; it is freed before returning. */
+/* Decode a marker; label copied into label[cap] (cut if longer). Allocates
+ * nothing. */
 int msg_decode_marker(const void *data, int len, int64_t *utime, int64_t *body_id, int *event,
                       char *label, size_t cap);
 

@@ -1,0 +1,58 @@
+/* Every input the fuzzers found a crash with (tests/fuzz-regress/), run
+ * again through the same entry point; under the sanitizer build of
+ * make test a regression aborts this test. */
+#include "testutil.h"
+
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define LLVMFuzzerTestOneInput fuzz_daemon_one
+#include "../fuzz/fuzz_daemon.c"
+#undef LLVMFuzzerTestOneInput
+
+static int replay_dir(const char *prefix, int (*fn)(const uint8_t *, size_t))
+{
+    DIR *d = opendir("tests/fuzz-regress");
+    if (!d)
+        fail_msg("no tests/fuzz-regress (run from the repository root)");
+    struct dirent *e;
+    int n = 0;
+    while ((e = readdir(d))) {
+        if (strncmp(e->d_name, prefix, strlen(prefix)) != 0)
+            continue;
+        char p[512];
+        snprintf(p, sizeof p, "tests/fuzz-regress/%s", e->d_name);
+        FILE *f = fopen(p, "rb");
+        static uint8_t buf[1 << 16];
+        size_t len = fread(buf, 1, sizeof buf, f);
+        fclose(f);
+        fn(buf, len);
+        n++;
+    }
+    closedir(d);
+    return n;
+}
+
+static void test_daemon_inputs(void **state)
+{
+    (void)state;
+    assert_true(replay_dir("daemon-", fuzz_daemon_one) >= 2);
+    /* ... and the daemon still works afterwards */
+    assert_non_null(d);
+    assert_true(daemon_count(d, DCOUNT_MSG_BASE + MSG_BAD_UTIME) + daemon_count(d, DCOUNT_MSG_BASE + MSG_BAD_DECODE) >= 1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_daemon_inputs),
+    };
+    int r = cmocka_run_group_tests_name("fuzz regressions", tests, NULL, NULL);
+    if (d)
+        daemon_destroy(d);
+    if (lcm)
+        lcm_destroy(lcm);
+    return r;
+}
