@@ -401,10 +401,37 @@ static void test_readme_lists_every_key(void **state)
         }
 }
 
+/* A forged message with a negative string length on the logger's
+ * channels: counted as undecodable, not a crash (LCM 1.3.1's decoder
+ * would ask malloc for 2^64 bytes). */
+static void test_logger_survives_forged_strings(void **state)
+{
+    (void)state;
+    char logp[200], csv[200], bin[256], cmd[1024];
+    snprintf(logp, sizeof logp, "%s/forged.lcmlog", dir);
+    snprintf(csv, sizeof csv, "%s/forged.csv", dir);
+    lcm_eventlog_t *log = lcm_eventlog_create(logp, "w");
+    unsigned char b[64] = {0};
+    int64_t h = __sodnf_centroid_t_get_hash();
+    for (int i = 0; i < 8; i++)
+        b[i] = (unsigned char)((uint64_t)h >> (56 - 8 * i));
+    b[24] = 0xff; /* string length -2 */
+    b[25] = 0xff;
+    b[26] = 0xff;
+    b[27] = 0xfe;
+    msg_log_write(log, MSG_CH_CENTROID, 1, b, sizeof b);
+    msg_log_write(log, MSG_CH_STATUS, 2, b, sizeof b);
+    lcm_eventlog_destroy(log);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s 2>&1 | grep -q '0 centroids.*2 undecodable'",
+             tool("sodnf-log", bin, sizeof bin), logp, csv);
+    assert_int_equal(run(cmd), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_readme_lists_every_key),
+        cmocka_unit_test(test_logger_survives_forged_strings),
         cmocka_unit_test(test_bad_messages_counted_daemon_keeps_running),
         cmocka_unit_test(test_replay_deterministic_and_logged),
         cmocka_unit_test(test_sigkill_resume_matches_uninterrupted),

@@ -81,11 +81,40 @@ static int open_out(logger_t *L, out_t *o)
     return 0;
 }
 
+/* lcm-gen's decoders (LCM 1.3.1) trust a negative string length and ask
+ * malloc for ~2^64 bytes. Walk the strings of our three types first:
+ * n strings from offset off; the offset after them, or -1. */
+static long walk_strings(const unsigned char *p, long len, long off, int n)
+{
+    for (int i = 0; i < n; i++) {
+        if (off + 4 > len)
+            return -1;
+        int32_t sl = (int32_t)((uint32_t)p[off] << 24 | (uint32_t)p[off + 1] << 16 | (uint32_t)p[off + 2] << 8 | p[off + 3]);
+        if (sl < 1 || sl > len - off - 4)
+            return -1;
+        off += 4 + sl;
+    }
+    return off;
+}
+
+/* Can the generated decoder be given this message safely? */
+static int safe(const char *type, const void *data, int len)
+{
+    const unsigned char *p = data;
+    if (!strcmp(type, "centroid")) /* hash, utime, demo_index, then label */
+        return walk_strings(p, len, 24, 1) > 0;
+    if (!strcmp(type, "angles")) /* hash, utime, body_id, side, theta[7], 3 masks */
+        return walk_strings(p, len, 8 + 8 + 8 + 1 + 56 + 3, 1) > 0;
+    /* status: hash, 4 int64, num_reasons, 32 names, 32 counts, 5 int64, config */
+    long off = walk_strings(p, len, 8 + 32 + 4, 32);
+    return off > 0 && walk_strings(p, len, off + 32 * 8 + 5 * 8, 1) > 0;
+}
+
 static void handle(logger_t *L, const char *ch, const void *data, int len)
 {
     if (L->ch_status && strcmp(ch, L->ch_status) == 0) {
         sodnf_status_t m;
-        if (sodnf_status_t_decode(data, 0, len, &m) < 0) {
+        if (!safe("status", data, len) || sodnf_status_t_decode(data, 0, len, &m) < 0) {
             L->bad++;
             return;
         }
@@ -105,7 +134,7 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
         sodnf_status_t_decode_cleanup(&m);
     } else if (strcmp(ch, L->ch_cen) == 0 && L->cen.path) {
         sodnf_centroid_t m;
-        if (sodnf_centroid_t_decode(data, 0, len, &m) < 0) {
+        if (!safe("centroid", data, len) || sodnf_centroid_t_decode(data, 0, len, &m) < 0) {
             L->bad++;
             return;
         }
@@ -121,7 +150,7 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
         sodnf_centroid_t_decode_cleanup(&m);
     } else if (L->ch_ang && strcmp(ch, L->ch_ang) == 0 && L->ang.path) {
         sodnf_arm_angles_t m;
-        if (sodnf_arm_angles_t_decode(data, 0, len, &m) < 0) {
+        if (!safe("angles", data, len) || sodnf_arm_angles_t_decode(data, 0, len, &m) < 0) {
             L->bad++;
             return;
         }
