@@ -88,6 +88,24 @@ awk 'NR == 2 { r0 = $1; f0 = $2 } NR >= 2 { if ($1 > m) m = $1; if ($2 > fm) fm 
      END { printf "   resident memory after start-up %d kB, at the end %d kB, max %d kB over %d samples; descriptors %d, max %d\n", r0, r, m, NR - 1, f0, fm
            if (NR < 4 || m > r0 * 1.02 + 256 || fm > f0) exit 1 }' "$d/rss" || bad "memory or descriptors grew during the soak"
 
+say "== 3b. a flood over UDP multicast (private network namespace, loopback only)"
+"$bin/sodnf-sim" --out "$d/flood.lcmlog" --count 200 --seed 6 2>/dev/null
+unshare -n sh -c "
+  { ip link set lo up && ip route add 224.0.0.0/4 dev lo; } || exit 3
+  url='udpm://239.255.76.67:7667?ttl=0'
+  $bin/sodnfd -u \"\$url\" --queue 1000 2> $d/flood.err & D=\$!
+  sleep 0.5
+  ( while kill -0 \$D 2>/dev/null; do awk '/VmRSS/ {print \$2}' /proc/\$D/status; sleep 0.2; done ) > $d/flood.rss &
+  lcm-logplayer -s 200 -l \"\$url\" $d/flood.lcmlog > /dev/null 2>&1
+  sleep 1; kill -USR1 \$D; sleep 0.2; kill -TERM \$D; wait \$D; echo \$? > $d/flood.rc"
+rc=$(cat "$d/flood.rc" 2>/dev/null)
+sent=$("$bin/sodnf-angles" "$d/flood.lcmlog" 2>&1 >/dev/null | sed -n 's/.* \([0-9]*\) frames:.*/\1/p')
+got=$(sed -n 's/sodnfd: frames \([0-9]*\) .*/\1/p' "$d/flood.err" | tail -1)
+say "   $sent frames sent at 200x a 30 Hz tracker (6,000 frames/s): the daemon received $got, exit $rc"
+awk 'NR == 3 { r0 = $1 } NR >= 3 { if ($1 > m) m = $1 } END { printf "   resident memory during the flood: %d kB after start-up, max %d kB (%d samples)\n", r0, m, NR - 2
+     if (NR < 5 || m > r0 * 1.10 + 1024) exit 1 }' "$d/flood.rss" || bad "memory grew during the flood"
+[ "$rc" = 0 ] || bad "the daemon did not stop cleanly after the flood"
+
 say "== 4. valgrind on a short replay"
 if command -v valgrind >/dev/null; then
     "$bin/sodnf-sim" --out "$d/vg.lcmlog" --count 2 --seed 5 2>/dev/null
