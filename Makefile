@@ -163,6 +163,7 @@ test-san: all $(SAN_TESTS)
 
 bench: deps all
 	$(BUILD)/bin/sodnf-bench
+	sh tools/bench-scale.sh $(BUILD)
 
 regimes: deps all
 	sh tools/regimes.sh $(BUILD)
