@@ -95,6 +95,30 @@ static void test_resume_and_parallel(void **state)
     assert_int_equal(run(cmd), 0);
 }
 
+/* A sweep killed with SIGKILL part-way (its running trial too) resumes
+ * without redoing what finished, and ends as a clean run does. */
+static void test_resume_after_kill(void **state)
+{
+    (void)state;
+    char cmd[8192], out[160], clean[160];
+    spec("k.txt", "k_bp = 0.5 0.6 0.7 0.8\ntrials = 3\npasses = 4\ncriterion = label\n");
+    snprintf(out, sizeof out, "%s/killed", dir);
+    snprintf(clean, sizeof clean, "%s/clean", dir);
+    snprintf(cmd, sizeof cmd, "%s %s/k.txt --vectors %s --out %s -j 1 > /dev/null 2>&1", sweep, dir, vec, clean);
+    assert_int_equal(run(cmd), 0);
+    /* in its own process group, so the kill takes the running trial too */
+    snprintf(cmd, sizeof cmd,
+             "setsid %s %s/k.txt --vectors %s --out %s -j 1 > /dev/null 2>&1 & P=$!; "
+             "for i in $(seq 1 200); do n=$(ls %s/jobs/*.csv 2>/dev/null | wc -l); [ $n -ge 3 ] && break; sleep 0.02; done; "
+             "kill -9 -$P; wait $P 2>/dev/null; n=$(ls %s/jobs/*.csv | wc -l); test $n -ge 1 -a $n -lt 12",
+             sweep, dir, vec, out, out, out);
+    assert_int_equal(run(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s %s/k.txt --vectors %s --out %s -j 2 2>&1 >/dev/null | grep -q 'already done, 0 failed' && "
+                              "cmp -s %s/scores.csv %s/scores.csv",
+             sweep, dir, vec, out, out, clean);
+    assert_int_equal(run(cmd), 0);
+}
+
 static void test_emit(void **state)
 {
     (void)state;
@@ -115,6 +139,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_specs),
         cmocka_unit_test(test_resume_and_parallel),
+        cmocka_unit_test(test_resume_after_kill),
         cmocka_unit_test(test_emit),
     };
     return cmocka_run_group_tests_name("sodnf-sweep", tests, setup, teardown);
