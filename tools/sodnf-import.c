@@ -69,7 +69,7 @@ typedef struct {
 typedef struct {
     const char *out, *truth;
     double fps;
-    int shuffle, repeat, markers;
+    int shuffle, repeat, markers, full_label;
     uint64_t seed;
     char actions[512], subjects[256], labels[4096], joint_set[32];
 } opts_t;
@@ -161,7 +161,10 @@ static int msr_file(const char *path, const opts_t *o, set_t *s)
     double v[4];
     int rows = 0, bad = 0, cap = 0;
     demo_t *d = add_demo(s);
-    snprintf(d->label, sizeof d->label, "a%02d", a);
+    if (o->full_label) /* action, subject and repetition: map them with sodnf-group --criterion */
+        snprintf(d->label, sizeof d->label, "a%02d_s%02d_e%02d", a, sj, e);
+    else
+        snprintf(d->label, sizeof d->label, "a%02d", a);
     snprintf(d->source, sizeof d->source, "%s", base);
     char line[256];
     while (fgets(line, sizeof line, f)) {
@@ -637,6 +640,7 @@ static int write_log(const opts_t *o, set_t *s)
 static void usage(FILE *f)
 {
     fprintf(f, "usage: sodnf-import msr FILE|DIR ... --out LOG [--fps 15] [--actions 1-12,17-20]\n"
+               "                    [--label action|full: aNN, or aNN_sSS_eEE with subject and repetition]\n"
                "       sodnf-import utkinect JOINTS_DIR --out LOG [--labels FILE] [--no-markers]\n"
                "                    [--actions pickUp,throw,...] [--fps 30]\n"
                "                    [--truth T.csv: with --no-markers, the label file's segments\n"
@@ -715,6 +719,14 @@ int main(int argc, char **argv)
             maps = argv[++i];
         else if (!strcmp(a, "--truth") && has)
             o.truth = argv[++i];
+        else if (!strcmp(a, "--label") && has) {
+            const char *v = argv[++i];
+            if (strcmp(v, "action") && strcmp(v, "full")) {
+                fprintf(stderr, "sodnf-import: --label: '%s' is not action or full\n", v);
+                return 2;
+            }
+            o.full_label = !strcmp(v, "full");
+        }
         else if (a[0] == '-') {
             fprintf(stderr, "sodnf-import: unknown or incomplete option '%s' (see --help)\n", a);
             return 2;
