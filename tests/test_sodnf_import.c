@@ -6,21 +6,7 @@
 
 #include "toolutil.h"
 
-static char dir[64];
-
-static int setup(void **state)
-{
-    (void)state;
-    tmpdir(dir, sizeof dir);
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    rmtree(dir);
-    return 0;
-}
+TMPDIR_FIXTURE
 
 #define run run_status
 

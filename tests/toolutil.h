@@ -55,6 +55,23 @@ static inline void rmtree(const char *dir)
         fprintf(stderr, "could not remove %s\n", dir);
 }
 
+/* A temporary directory `dir` for a test program, with cmocka group
+ * setup and teardown functions that make and remove it. */
+#define TMPDIR_FIXTURE                                                                    \
+    static char dir[64];                                                                  \
+    static int setup(void **state)                                                        \
+    {                                                                                     \
+        (void)state;                                                                      \
+        tmpdir(dir, sizeof dir);                                                          \
+        return 0;                                                                         \
+    }                                                                                     \
+    static int teardown(void **state)                                                     \
+    {                                                                                     \
+        (void)state;                                                                      \
+        rmtree(dir);                                                                      \
+        return 0;                                                                         \
+    }
+
 static inline void log_frame(lcm_eventlog_t *log, const char *ch, const joints_frame_t *f)
 {
     unsigned char buf[1024];
