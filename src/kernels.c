@@ -171,10 +171,22 @@ CLONES void kern_gather4(float *c, const float *alpha, const float *a, size_t st
     aa[3] = reduce(&s3, &t3);
 }
 
-CLONES void kern_update(float *a, float g, const float *q, float inv, size_t n)
+CLONES void kern_dot_update(float *a, const float *z, float g, const float *q, float inv, size_t n,
+                            double *out)
 {
-    for (size_t i = 0; i < n; i++)
-        a[i] = (a[i] + g * q[i]) * inv;
+    v8f p0 = {0}, q0 = {0}, gv = {0}, iv = {0};
+    for (int k = 0; k < 8; k++) {
+        gv[k] = g;
+        iv[k] = inv;
+    }
+    for (size_t i = 0; i < n; i += KERN_LANES) {
+        v8f x = ld(a + i), y = ld(a + i + 8);
+        p0 += x * ld(z + i);
+        q0 += y * ld(z + i + 8);
+        *(v8f *)(a + i) = (x + gv * ld(q + i)) * iv;
+        *(v8f *)(a + i + 8) = (y + gv * ld(q + i + 8)) * iv;
+    }
+    *out = reduce(&p0, &q0);
 }
 
 CLONES void kern_scale(float *x, float alpha, size_t n)

@@ -35,8 +35,11 @@ void kern_gather(float *c, float alpha, const float *a, const float *q, size_t n
 void kern_gather4(float *c, const float *alpha, const float *a, size_t stride, const float *q,
                   size_t n, double *dq, double *aa);
 
-/* a = (a + g q) * inv: the Hebbian update and renormalisation in one pass. */
-void kern_update(float *a, float g, const float *q, float inv, size_t n);
+/* *out = a.z on a's old values, then a = (a + g q) * inv: the drive and the
+ * Hebbian update of an active column in one pass over it. The dot is the
+ * same bits as kern_dots gives. */
+void kern_dot_update(float *a, const float *z, float g, const float *q, float inv, size_t n,
+                     double *out);
 
 /* x *= alpha */
 void kern_scale(float *x, float alpha, size_t n);

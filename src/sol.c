@@ -124,29 +124,41 @@ void sol_step(sol_t *s, const float *qhat, const double *up, const int *active, 
     float g = cn > 0 ? (float)(k_bp / cn) : 0.0f;
     for (size_t i = 0; i < m; i++)
         s->z[i] = qhat[i] - g * s->c[i];
-    kern_dots(s->a, m, s->n_som, s->z, s_out);
+    if (eta == 0 || n_active == 0) {
+        kern_dots(s->a, m, s->n_som, s->z, s_out);
+    } else {
+        /* Inactive runs through kern_dots; each active column's dot and
+         * Hebbian update in one pass (its renormalisation factor is known
+         * from the gather): the weights are read once per step, not twice
+         * for the active ones. */
+        double qq = kern_sumsq(qhat, m);
+        int from = 0;
+        for (k = 0; k < n_active; k++) {
+            int j = active[k];
+            if (j > from)
+                kern_dots(s->a + (size_t)from * m, m, j - from, s->z, s_out + from);
+            float *col = s->a + (size_t)j * m;
+            double h = eta * up[j];
+            double n2 = s->aa[k] + 2 * h * s->dq[k] + h * h * qq;
+            if (n2 > 1e-12 * (s->aa[k] + h * h * qq)) {
+                kern_dot_update(col, s->z, (float)h, qhat, (float)(1.0 / sqrt(n2)), m, &s_out[j]);
+            } else {
+                /* a_j was (almost) exactly -h qhat: the update points it
+                 * along qhat, so that is the unit column it becomes */
+                kern_dots(col, m, 1, s->z, &s_out[j]);
+                double qn = sqrt(qq);
+                for (size_t i = 0; i < m; i++)
+                    col[i] = qn > 0 ? (float)(qhat[i] / qn) : col[i];
+            }
+            from = j + 1;
+        }
+        if (from < s->n_som)
+            kern_dots(s->a + (size_t)from * m, m, s->n_som - from, s->z, s_out + from);
+    }
     double mean = 0;
     for (int j = 0; j < s->n_som; j++)
         mean += s_out[j];
     mean /= s->n_som;
     for (int j = 0; j < s->n_som; j++)
         s_out[j] = C_som * (s_out[j] - mean);
-    if (eta == 0)
-        return;
-    double qq = kern_sumsq(qhat, m);
-    for (k = 0; k < n_active; k++) {
-        int j = active[k];
-        float *col = s->a + (size_t)j * m;
-        double h = eta * up[j];
-        double n2 = s->aa[k] + 2 * h * s->dq[k] + h * h * qq;
-        if (n2 > 1e-12 * (s->aa[k] + h * h * qq)) {
-            kern_update(col, (float)h, qhat, (float)(1.0 / sqrt(n2)), m);
-        } else {
-            /* a_j was (almost) exactly -h qhat: the update points it along
-             * qhat, so that is the unit column it becomes */
-            double qn = sqrt(qq);
-            for (size_t i = 0; i < m; i++)
-                col[i] = qn > 0 ? (float)(qhat[i] / qn) : col[i];
-        }
-    }
 }

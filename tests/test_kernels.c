@@ -72,7 +72,14 @@ static void test_gather_update(void **state)
     }
     assert_close(dq, rdq, 1e-5);
     assert_close(aa, raa, 1e-5);
-    kern_update(a, 0.5f, q, 2.0f, N);
+    /* the fused drive + update: the dot on the old values (the same bits
+     * as kern_dots), then the update */
+    float *z = vec(N, 10);
+    double dz, dref;
+    kern_dots(a, N, 1, z, &dref);
+    kern_dot_update(a, z, 0.5f, q, 2.0f, N, &dz);
+    assert_true(dz == dref);
+    free(z);
     for (int i = 0; i < N; i++)
         assert_close(a[i], (a0[i] + 0.5 * q[i]) * 2, 1e-6);
     kern_scale(a, 0.5f, N);
