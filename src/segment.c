@@ -16,7 +16,6 @@ struct segment {
     int n, state, markers;
     int have_last;    /* last frame: for speed, body and duplicates */
     int64_t last_utime, body;
-    double last_hand[3];
     /* the last speed_window hand positions, for a smoothed speed */
     double hist_pos[SEGMENT_MAX_WINDOW][3];
     int64_t hist_t[SEGMENT_MAX_WINDOW];
@@ -235,7 +234,6 @@ int segment_frame(segment_t *s, int64_t utime, int64_t body, const arm_result_t 
     s->have_last = 1;
     s->last_utime = utime;
     s->body = body;
-    memcpy(s->last_hand, r->hand, sizeof s->last_hand);
 
     if (s->markers) {
         if (s->state != OPEN)

@@ -148,7 +148,7 @@ int main(int argc, char **argv)
     double total = stat(log_path, &st) == 0 ? (double)st.st_size : 0;
 
     printf("# sodnf-angles %s\n# log: %s\n", "1", log_path);
-    msg_print_config_comments(stdout, g, PIPELINE_GROUPS);
+    config_print(stdout, g, PIPELINE_GROUPS, "# ");
     printf("utime,body_id,side,alpha,beta,gamma,eps,rho,phi,psi,valid_mask,reject\n");
 
     uint64_t bad[MSG_BAD_COUNT] = {0}, events = 0, other_channels = 0;

@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "csv.h"
+#include "msg.h"
 #include "kmeans_cv.h"
 #include "sodnf/centroid.h"
 #include "sodnf/group.h"
@@ -453,7 +454,12 @@ int main(int argc, char **argv)
             if (o.nvectors < MAX_TRIALS)
                 o.vectors[o.nvectors++] = argv[++i];
         } else if (!strcmp(a, "--seed") && has) {
-            o.seed = strtoul(argv[++i], NULL, 10);
+            uint64_t sd;
+            if (msg_parse_u64(argv[++i], &sd) < 0) {
+                fprintf(stderr, "sodnf-group: --seed: '%s' is not a whole number >= 0\n", argv[i]);
+                return 2;
+            }
+            o.seed = (unsigned long)sd;
         } else if (a[0] == '-' && a[1] == '-') {
             int r = config_parse_arg(&g, 1, argc, argv, &i, err, sizeof err);
             if (r <= 0) {

@@ -707,11 +707,13 @@ int main(int argc, char **argv)
                 return 2;
             }
             o.shuffle = !strcmp(v, "shuffle");
-        } else if (!strcmp(a, "--seed") && has)
-            o.seed = strtoull(argv[++i], NULL, 10);
-        else if (!strcmp(a, "--repeat") && has) {
-            o.repeat = atoi(argv[++i]);
-            if (o.repeat < 1 || o.repeat > 1000) {
+        } else if (!strcmp(a, "--seed") && has) {
+            if (msg_parse_u64(argv[++i], &o.seed) < 0) {
+                fprintf(stderr, "sodnf-import: --seed: '%s' is not a whole number >= 0\n", argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(a, "--repeat") && has) {
+            if (msg_parse_int(argv[++i], 1, 1000, &o.repeat) < 0) {
                 fprintf(stderr, "sodnf-import: --repeat: '%s' is not 1..1000\n", argv[i]);
                 return 2;
             }

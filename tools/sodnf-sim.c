@@ -206,12 +206,12 @@ int main(int argc, char **argv)
     if (tf)
         fprintf(tf, "# sodnf-sim seed %" PRIu64 "\nmovement,scenario,frame,utime,alpha,beta,gamma,eps,rho,phi,psi\n",
                 o.seed);
-    kin_body_t body;
-    kin_body_default(&body);
-    body.upper = arm.body.upper;
-    body.fore = arm.body.fore;
-    body.hand = arm.body.hand;
-    body.hand_tip = arm.body.hand_tip;
+    /* the planner's body, placed where kin_body_default puts a person in
+     * front of the camera */
+    kin_body_t body = arm.body, placed;
+    kin_body_default(&placed);
+    memcpy(body.R, placed.R, sizeof body.R);
+    memcpy(body.origin, placed.origin, sizeof body.origin);
     const joints_arm_t *J = &joints_get(JOINT_SET_KINECT_V2)->arm[ARM_RIGHT];
     int arm_joints[6] = {J->shoulder, J->elbow, J->wrist, J->hand, J->hand_tip, J->thumb};
     int64_t t = 1000000, dt = (int64_t)llround(1e6 / o.rate);

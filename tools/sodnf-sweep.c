@@ -397,8 +397,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--out") && has)
             dir = argv[++i];
         else if (!strcmp(a, "-j") && has) {
-            jobs = atoi(argv[++i]);
-            if (jobs < 1 || jobs > 256) {
+            if (msg_parse_int(argv[++i], 1, 256, &jobs) < 0) {
                 fprintf(stderr, "sodnf-sweep: -j: '%s' is not 1..256\n", argv[i]);
                 return 2;
             }

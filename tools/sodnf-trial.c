@@ -317,17 +317,18 @@ int main(int argc, char **argv)
                 return 2;
             }
             shuffle = !strcmp(v, "shuffle");
-        } else if (!strcmp(a, "--order-seed") && has)
-            order_seed = strtoull(argv[++i], NULL, 10);
-        else if (!strcmp(a, "--passes") && has) {
-            passes = atoi(argv[++i]);
-            if (passes < 1 || passes > 10000) {
+        } else if (!strcmp(a, "--order-seed") && has) {
+            if (msg_parse_u64(argv[++i], &order_seed) < 0) {
+                fprintf(stderr, "sodnf-trial: --order-seed: '%s' is not a whole number >= 0\n", argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(a, "--passes") && has) {
+            if (msg_parse_int(argv[++i], 1, 10000, &passes) < 0) {
                 fprintf(stderr, "sodnf-trial: --passes: '%s' is not 1..10000\n", argv[i]);
                 return 2;
             }
         } else if (!strcmp(a, "--subset") && has) {
-            subset = atoi(argv[++i]);
-            if (subset < 1) {
+            if (msg_parse_int(argv[++i], 1, 1 << 30, &subset) < 0) {
                 fprintf(stderr, "sodnf-trial: --subset: '%s' is not a positive count\n", argv[i]);
                 return 2;
             }

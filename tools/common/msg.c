@@ -1,5 +1,7 @@
 #include "msg.h"
 
+#include <errno.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
@@ -114,9 +116,26 @@ int msg_log_write(lcm_eventlog_t *log, const char *channel, int64_t utime, const
     return lcm_eventlog_write_event(log, &ev) == 0 ? 0 : -1;
 }
 
-void msg_print_config_comments(FILE *f, const config_group_t *g, size_t ng)
+int msg_parse_u64(const char *s, uint64_t *out)
 {
-    config_print(f, g, ng, "# ");
+    char *e;
+    errno = 0;
+    unsigned long long v = strtoull(s, &e, 10);
+    if (!*s || *s == '-' || *e || errno)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+int msg_parse_int(const char *s, long lo, long hi, int *out)
+{
+    char *e;
+    errno = 0;
+    long v = strtol(s, &e, 10);
+    if (!*s || *e || errno || v < lo || v > hi)
+        return -1;
+    *out = (int)v;
+    return 0;
 }
 
 double msg_now(void)

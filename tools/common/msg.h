@@ -52,8 +52,6 @@ int msg_encode_marker(int64_t utime, int64_t body_id, int event, const char *lab
 int msg_log_write(lcm_eventlog_t *log, const char *channel, int64_t utime, const void *data,
                   int len);
 
-/* "# key = value" lines of every group, then extra lines given. */
-void msg_print_config_comments(FILE *f, const config_group_t *g, size_t ng);
 
 /* Progress on stderr, only when it is a terminal, at most 4 times a second. */
 typedef struct {
@@ -68,5 +66,10 @@ void progress_update(progress_t *p, double done, double total, const char *unit)
 void progress_end(progress_t *p);
 
 double msg_now(void); /* monotonic seconds */
+
+/* Whole numbers from the command line, strictly: the whole text, in range.
+ * 0, or -1 (out unchanged). */
+int msg_parse_u64(const char *s, uint64_t *out);
+int msg_parse_int(const char *s, long lo, long hi, int *out);
 
 #endif
