@@ -1,6 +1,14 @@
 # sodnf build. Everything is overridable: make CC=aarch64-linux-gnu-gcc
 # CFLAGS=-O2 PREFIX=/opt/sodnf. No host-specific flags by default: the hot
-# loops dispatch at run time (src/kernels.c).
+# loops dispatch at run time (src/core/kernels.c).
+#
+# The tree (docs/architecture.md): a folder is decided by what it links
+# against, and includes point only downward.
+#   src/core     libsodnf          libc, libm, FFTW: the runtime a robot links
+#   src/offline  libsodnf-offline  + libsodnf: simulator, kinematics, analysis, tables
+#   src/lcm      libsodnf-lcm      + libsodnf, liblcm: codecs, the daemon's node, logs
+#   tools/cli    (private)         the command line every program shares
+#   tools/*.c    the programs: main and arguments only
 
 CC       ?= cc
 CXX      ?= g++
@@ -10,6 +18,8 @@ CFLAGS   ?= -O3 -g
 CXXFLAGS ?= -O2 -g
 BUILD    ?= build
 SAN      ?=
+VERSION  := $(shell sed -n 's/^#define SODNF_VERSION "\(.*\)"/\1/p' include/sodnf/version.h)
+SOMAJOR  := 0
 # make V=1 shows every command
 V ?= 0
 ifeq ($(V),1)
@@ -25,46 +35,61 @@ CPPFLAGS += -Iinclude -I$(BUILD)/lcmgen -D_POSIX_C_SOURCE=200809L
 # ISO C mode already forbids fma contraction; say so, since the kernels'
 # bit-identical dispatch depends on it.
 ALLCFLAGS = $(WARN) $(CFLAGS) -ffp-contract=off $(SAN)
+DEPFLAGS  = -MMD -MP
 LDLIBS_CORE = -lfftw3 -lm
 LDLIBS_LCM  = -llcm
 # OpenCV 4 has no C API: only the picture tool and the k-means baseline
-# (C++, tools/cv/) use it, never the daemon or the library.
+# (C++, tools/cv/) use it, never the daemon or the libraries.
 CV_CFLAGS   = -I/usr/include/opencv4
 CV_LIBS     = -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
-CV_TOOLS    = sodnf-group
+CXXWARN     = -Wall -Wextra -Werror
 
 ifneq ($(SAN),)
 LDFLAGS += $(SAN)
 endif
 
-LIB_SRC  = $(filter-out src/sodnfd.c,$(wildcard src/*.c))
-LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
-LCM_DEFS = $(wildcard lcmtypes/*.lcm)
-LCM_SRC  = $(LCM_DEFS:lcmtypes/%.lcm=$(BUILD)/lcmgen/%.c)
-LCM_OBJ  = $(LCM_SRC:$(BUILD)/lcmgen/%.c=$(BUILD)/obj/lcm_%.o)
+L = $(BUILD)/lib
+CORE_SRC    = $(wildcard src/core/*.c)
+OFFLINE_SRC = $(wildcard src/offline/*.c)
+GLUE_SRC    = $(wildcard src/lcm/*.c)
+CLI_SRC     = $(wildcard tools/cli/*.c)
+CORE_OBJ    = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o)
+OFFLINE_OBJ = $(OFFLINE_SRC:src/%.c=$(BUILD)/obj/%.o)
+GLUE_OBJ    = $(GLUE_SRC:src/%.c=$(BUILD)/obj/%.o)
+CLI_OBJ     = $(CLI_SRC:tools/%.c=$(BUILD)/obj/%.o)
+LCM_DEFS    = $(wildcard lcmtypes/*.lcm)
+LCM_SRC     = $(LCM_DEFS:lcmtypes/%.lcm=$(BUILD)/lcmgen/%.c)
+LCM_HDR     = $(LCM_DEFS:lcmtypes/%.lcm=$(BUILD)/lcmgen/%.h)
+LCM_OBJ     = $(LCM_SRC:$(BUILD)/lcmgen/%.c=$(BUILD)/obj/lcmgen/%.o)
 
-TOOLS_C  = $(wildcard tools/*.c)
-TOOLS_CXX = $(wildcard tools/*.cpp)
-TOOLS    = $(TOOLS_C:tools/%.c=$(BUILD)/bin/%) $(TOOLS_CXX:tools/%.cpp=$(BUILD)/bin/%)
-# LCM glue shared by the programs (the library itself has no LCM)
-COMMON_SRC = $(wildcard tools/common/*.c)
-COMMON_OBJ = $(COMMON_SRC:tools/common/%.c=$(BUILD)/obj/common_%.o)
-TEST_SRC = $(wildcard tests/test_*.c)
-TEST_CXX = $(wildcard tests/test_*.cpp)
-TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%) $(TEST_CXX:tests/%.cpp=$(BUILD)/tests/%)
+PROGS_C   = $(wildcard tools/*.c)
+PROGS_CXX = $(wildcard tools/*.cpp)
+PROGS     = $(PROGS_C:tools/%.c=$(BUILD)/bin/%) $(PROGS_CXX:tools/%.cpp=$(BUILD)/bin/%)
+# bench and the engine demo are development programs: built, not installed
+INSTALL_PROGS = $(filter-out $(BUILD)/bin/sodnf-bench $(BUILD)/bin/sodnf-demo-engine,$(PROGS))
+TEST_SRC  = $(wildcard tests/test_*.c)
+TEST_CXX  = $(wildcard tests/test_*.cpp)
+TESTS     = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%) $(TEST_CXX:tests/%.cpp=$(BUILD)/tests/%)
 # The allocation-counting test interposes malloc itself, which the
-# sanitizers also do: it runs in the plain build only.
-SAN_TESTS = $(filter-out $(BUILD)/tests/test_alloc,$(TESTS))
+# sanitizers also do; the install test checks the plain build's staged
+# install: both run in the plain build only.
+SAN_TESTS = $(filter-out $(BUILD)/tests/test_alloc $(BUILD)/tests/test_install,$(TESTS))
 
-.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg fuzz reliability install clean
+STATIC = $(L)/libsodnf.a $(L)/libsodnf-offline.a $(L)/libsodnf-lcm.a $(L)/libsodnf-cli.a
+SHARED = $(L)/libsodnf.so $(L)/libsodnf-offline.so $(L)/libsodnf-lcm.so
+# programs link the archives: they run from the build tree as they are
+LINK_PROGS = $(L)/libsodnf-cli.a $(L)/libsodnf-lcm.a $(L)/libsodnf-offline.a $(L)/libsodnf.a
+
+.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg fuzz \
+        reliability install install-stage man clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
 .SECONDARY:
 
-all: $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a $(BUILD)/libtools.a $(TOOLS) $(BUILD)/bin/sodnfd
+all: $(STATIC) $(if $(SAN),,$(SHARED)) $(PROGS)
 
 deps:
-	@sh tools/deps.sh
+	@sh tools/scripts/deps.sh
 
 # lcm-gen names its output after the package and struct; our .lcm files are
 # named the same way, so one .lcm maps to one .c/.h pair.
@@ -73,126 +98,165 @@ $(BUILD)/lcmgen/%.c $(BUILD)/lcmgen/%.h: lcmtypes/%.lcm
 	$(SAY) GEN $<
 	$(Q)lcm-gen -c --c-cpath $(BUILD)/lcmgen --c-hpath $(BUILD)/lcmgen $<
 
-$(BUILD)/obj/%.o: src/%.c $(wildcard include/sodnf/*.h) $(wildcard src/*.h) | $(LCM_SRC)
+# Library objects are position-independent: one object serves the archive
+# and the shared library.
+$(BUILD)/obj/%.o: src/%.c | $(LCM_HDR)
 	@mkdir -p $(dir $@)
 	$(SAY) CC $@
-	$(Q)$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(ALLCFLAGS) -fPIC $(DEPFLAGS) -c $< -o $@
+
+$(BUILD)/obj/cli/%.o: tools/cli/%.c
+	@mkdir -p $(dir $@)
+	$(SAY) CC $@
+	$(Q)$(CC) $(CPPFLAGS) $(ALLCFLAGS) $(DEPFLAGS) -c $< -o $@
 
 # Generated code is LCM's, not ours: build it without -Werror/-Wpedantic.
-$(BUILD)/obj/lcm_%.o: $(BUILD)/lcmgen/%.c
+$(BUILD)/obj/lcmgen/%.o: $(BUILD)/lcmgen/%.c
 	@mkdir -p $(dir $@)
 	$(SAY) CC $@
-	$(Q)$(CC) $(CPPFLAGS) -std=gnu11 $(CFLAGS) $(SAN) -w -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) -std=gnu11 $(CFLAGS) $(SAN) -fPIC -w -c $< -o $@
 
-# The kernels may contract into FMA (see src/kernels.h).
-$(BUILD)/obj/kernels.o: ALLCFLAGS += -ffp-contract=fast
+# The kernels may contract into FMA (see src/core/kernels.h).
+$(BUILD)/obj/core/kernels.o: ALLCFLAGS += -ffp-contract=fast
 
-$(BUILD)/libsodnf.a: $(LIB_OBJ)
+define archive
+	@mkdir -p $(dir $@)
 	@rm -f $@
 	$(SAY) AR $@
 	$(Q)ar rcs $@ $^
+endef
+$(L)/libsodnf.a: $(CORE_OBJ) ; $(archive)
+$(L)/libsodnf-offline.a: $(OFFLINE_OBJ) ; $(archive)
+$(L)/libsodnf-lcm.a: $(GLUE_OBJ) $(LCM_OBJ) ; $(archive)
+$(L)/libsodnf-cli.a: $(CLI_OBJ) ; $(archive)
 
-$(BUILD)/liblcmtypes.a: $(LCM_OBJ)
-	@rm -f $@
-	$(SAY) AR $@
-	$(Q)ar rcs $@ $^
-
-$(BUILD)/obj/common_%.o: tools/common/%.c $(wildcard tools/common/*.h) $(wildcard include/sodnf/*.h) | $(LCM_SRC)
+# Shared libraries: libNAME.so.MAJOR (the soname) -> libNAME.so.VERSION,
+# and libNAME.so for the linker.
+define shared
 	@mkdir -p $(dir $@)
+	$(SAY) LD $@
+	$(Q)$(CC) -shared -Wl,-soname,$(notdir $@).$(SOMAJOR) -Wl,--no-undefined -o $@.$(VERSION) $(filter %.o,$^) $(LDFLAGS) -L$(L) $(1)
+	$(Q)ln -sf $(notdir $@).$(VERSION) $@.$(SOMAJOR)
+	$(Q)ln -sf $(notdir $@).$(SOMAJOR) $@
+endef
+$(L)/libsodnf.so: $(CORE_OBJ) ; $(call shared,$(LDLIBS_CORE))
+$(L)/libsodnf-offline.so: $(OFFLINE_OBJ) $(L)/libsodnf.so ; $(call shared,-lsodnf -lm)
+$(L)/libsodnf-lcm.so: $(GLUE_OBJ) $(LCM_OBJ) $(L)/libsodnf.so ; $(call shared,-lsodnf $(LDLIBS_LCM))
+
+PROG_INC = -Itools/cli -Itools/cv
+$(BUILD)/bin/%: tools/%.c $(LINK_PROGS)
+	@mkdir -p $(dir $@) $(BUILD)/dep/bin
 	$(SAY) CC $@
-	$(Q)$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(PROG_INC) $(ALLCFLAGS) -MMD -MP -MF $(BUILD)/dep/bin/$*.d $< -o $@ $(LDFLAGS) $(LINK_PROGS) $(LDLIBS_LCM) $(LDLIBS_CORE)
 
-$(BUILD)/libtools.a: $(COMMON_OBJ)
-	@rm -f $@
-	$(SAY) AR $@
-	$(Q)ar rcs $@ $^
-
-LINK_ALL = $(BUILD)/libtools.a $(BUILD)/libsodnf.a $(BUILD)/liblcmtypes.a
-DEPS_ALL = $(LINK_ALL) $(wildcard include/sodnf/*.h) $(wildcard tools/common/*.h)
-
-$(BUILD)/bin/%: tools/%.c $(DEPS_ALL)
-	@mkdir -p $(dir $@)
-	$(SAY) CC $@
-	$(Q)$(CC) $(CPPFLAGS) -Itools/common -Isrc $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) $(LDLIBS_LCM) $(LDLIBS_CORE)
-
-$(BUILD)/obj/cv_%.o: tools/cv/%.cpp tools/cv/%.h
+$(BUILD)/obj/cv/%.o: tools/cv/%.cpp
 	@mkdir -p $(dir $@)
 	$(SAY) CXX $@
-	$(Q)$(CXX) $(CV_CFLAGS) -Itools/cv $(CXXFLAGS) $(SAN) -Wall -Wextra -Werror -c $< -o $@
+	$(Q)$(CXX) $(CV_CFLAGS) -Itools/cv $(CXXFLAGS) $(SAN) $(CXXWARN) $(DEPFLAGS) -c $< -o $@
 
-# C tools that use the OpenCV baseline: linked by the C++ driver
-$(BUILD)/bin/sodnf-group: tools/sodnf-group.c $(BUILD)/obj/cv_kmeans_cv.o $(DEPS_ALL)
-	@mkdir -p $(dir $@)
+# sodnf-group is C but uses the OpenCV k-means baseline: linked by the C++ driver
+$(BUILD)/bin/sodnf-group: tools/sodnf-group.c $(BUILD)/obj/cv/kmeans_cv.o $(LINK_PROGS)
+	@mkdir -p $(dir $@) $(BUILD)/obj/prog
 	$(SAY) CC $@
-	$(Q)$(CC) $(CPPFLAGS) -Itools/common -Itools/cv $(ALLCFLAGS) -c $< -o $(BUILD)/obj/sodnf-group.o
-	$(Q)$(CXX) $(SAN) -o $@ $(BUILD)/obj/sodnf-group.o $(BUILD)/obj/cv_kmeans_cv.o $(LDFLAGS) $(LINK_ALL) $(CV_LIBS) $(LDLIBS_LCM) $(LDLIBS_CORE)
+	$(Q)$(CC) $(CPPFLAGS) $(PROG_INC) $(ALLCFLAGS) $(DEPFLAGS) -c $< -o $(BUILD)/obj/prog/sodnf-group.o
+	$(Q)$(CXX) $(SAN) -o $@ $(BUILD)/obj/prog/sodnf-group.o $(BUILD)/obj/cv/kmeans_cv.o $(LDFLAGS) $(LINK_PROGS) $(CV_LIBS) $(LDLIBS_LCM) $(LDLIBS_CORE)
 
-$(BUILD)/bin/%: tools/%.cpp $(DEPS_ALL) $(wildcard tools/cv/*.h)
-	@mkdir -p $(dir $@)
+$(BUILD)/bin/%: tools/%.cpp $(LINK_PROGS)
+	@mkdir -p $(dir $@) $(BUILD)/dep/bin
 	$(SAY) CXX $@
-	$(Q)$(CXX) $(CPPFLAGS) $(CV_CFLAGS) -Itools/common -Itools/cv $(CXXFLAGS) $(SAN) -std=c++17 -Wall -Wextra -Werror $< -o $@ $(LDFLAGS) $(LINK_ALL) $(CV_LIBS) $(LDLIBS_LCM) $(LDLIBS_CORE)
+	$(Q)$(CXX) $(CPPFLAGS) $(CV_CFLAGS) $(PROG_INC) $(CXXFLAGS) $(SAN) -std=c++17 $(CXXWARN) -MMD -MP -MF $(BUILD)/dep/bin/$*.d $< -o $@ $(LDFLAGS) $(LINK_PROGS) $(CV_LIBS) $(LDLIBS_LCM) $(LDLIBS_CORE)
 
-$(BUILD)/bin/sodnfd: src/sodnfd.c $(DEPS_ALL)
-	@mkdir -p $(dir $@)
+# Tests are white-box: they may include a module's private header.
+TEST_INC = -Isrc/core -Itests -Itools/cli
+$(BUILD)/tests/%: tests/%.c $(LINK_PROGS)
+	@mkdir -p $(dir $@) $(BUILD)/dep/tests
 	$(SAY) CC $@
-	$(Q)$(CC) $(CPPFLAGS) -Itools/common $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) $(LDLIBS_LCM) $(LDLIBS_CORE)
+	$(Q)$(CC) $(CPPFLAGS) $(TEST_INC) $(ALLCFLAGS) -MMD -MP -MF $(BUILD)/dep/tests/$*.d $< -o $@ $(LDFLAGS) $(LINK_PROGS) -lcmocka $(LDLIBS_LCM) $(LDLIBS_CORE)
 
-$(BUILD)/tests/%: tests/%.c $(DEPS_ALL) $(wildcard tests/*.h)
-	@mkdir -p $(dir $@)
-	$(SAY) CC $@
-	$(Q)$(CC) $(CPPFLAGS) -Isrc -Itests -Itools/common $(ALLCFLAGS) $< -o $@ $(LDFLAGS) $(LINK_ALL) -lcmocka $(LDLIBS_LCM) $(LDLIBS_CORE)
-
-$(BUILD)/tests/%: tests/%.cpp $(DEPS_ALL) $(wildcard tests/*.h)
-	@mkdir -p $(dir $@)
+$(BUILD)/tests/%: tests/%.cpp $(LINK_PROGS)
+	@mkdir -p $(dir $@) $(BUILD)/dep/tests
 	$(SAY) CXX $@
-	$(Q)$(CXX) $(CPPFLAGS) $(CV_CFLAGS) -Isrc -Itests -Itools/common $(CXXFLAGS) $(SAN) -std=c++17 -Wall -Wextra -Werror $< -o $@ $(LDFLAGS) $(LINK_ALL) -lcmocka $(CV_LIBS) $(LDLIBS_LCM) $(LDLIBS_CORE)
+	$(Q)$(CXX) $(CPPFLAGS) $(CV_CFLAGS) $(TEST_INC) $(CXXFLAGS) $(SAN) -std=c++17 $(CXXWARN) -MMD -MP -MF $(BUILD)/dep/tests/$*.d $< -o $@ $(LDFLAGS) $(LINK_PROGS) -lcmocka $(CV_LIBS) $(LDLIBS_LCM) $(LDLIBS_CORE)
 
-# make test: the plain build, then the same tests under ASan + UBSan.
+-include $(shell find $(BUILD)/obj $(BUILD)/dep -name '*.d' 2>/dev/null)
+
+# make test: the plain build (with a staged install for the install test),
+# then the same tests under ASan + UBSan.
 test: deps
 	@$(MAKE) --no-print-directory test-plain
 	@$(MAKE) --no-print-directory test-san BUILD=build/san \
 	    SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" CFLAGS="-O1 -g"
 	@sh tests/summary.sh build/test-plain.log build/san/test-san.log
 
-test-plain: all $(TESTS)
-	@sh tests/run.sh $(BUILD) $(BUILD)/test-plain.log $(TESTS)
+test-plain: all $(TESTS) install-stage
+	@SODNF_STAGE=$(abspath $(BUILD)/stage) sh tests/run.sh $(BUILD) $(BUILD)/test-plain.log $(TESTS)
 
 test-san: all $(SAN_TESTS)
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	    sh tests/run.sh $(BUILD) $(BUILD)/test-san.log $(SAN_TESTS)
 
+# A throw-away install for tests/test_install.c: what a user's program sees.
+install-stage: all
+	@rm -rf $(BUILD)/stage
+	@$(MAKE) --no-print-directory install PREFIX=$(abspath $(BUILD)/stage) > $(BUILD)/install-stage.log
+
 bench: deps all
 	$(BUILD)/bin/sodnf-bench
-	sh tools/bench-scale.sh $(BUILD)
+	sh tools/scripts/bench-scale.sh $(BUILD)
 
 regimes: deps all
-	sh tools/regimes.sh $(BUILD)
+	sh tools/scripts/regimes.sh $(BUILD)
 
+# eval-sim simulates its data; eval-real and eval-seg read the public data
+# sets from DATA (default ../shared/data, the MSR Action3D and UTKinect
+# copies beside this checkout).
 eval-sim: deps all
-	sh tools/eval-sim.sh $(BUILD)
+	sh tools/scripts/eval-sim.sh $(BUILD)
 
 eval-real: deps all
-	sh tools/eval-real.sh $(BUILD)
+	sh tools/scripts/eval-real.sh $(BUILD)
 
 eval-seg: deps all
-	sh tools/eval-seg.sh $(BUILD)
+	sh tools/scripts/eval-seg.sh $(BUILD)
 
 fuzz: deps all
-	@sh tools/deps.sh clang libclang-rt-14-dev
-	sh tools/fuzz.sh $(BUILD)
+	@sh tools/scripts/deps.sh clang libclang-rt-14-dev
+	sh tools/scripts/fuzz.sh $(BUILD)
 
 reliability: deps all
-	sh tools/reliability.sh $(BUILD)
+	sh tools/scripts/reliability.sh $(BUILD)
 
 demo: deps all
-	sh tools/demo.sh $(BUILD)
+	sh tools/scripts/demo.sh $(BUILD)
 
-install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/sodnf
-	install -m 755 $(TOOLS) $(BUILD)/bin/sodnfd $(DESTDIR)$(PREFIX)/bin/
-	install -m 644 $(BUILD)/libsodnf.a $(DESTDIR)$(PREFIX)/lib/
+# Man pages from each program's --help and --version (help2man).
+MANS = $(INSTALL_PROGS:$(BUILD)/bin/%=$(BUILD)/man/%.1)
+man: $(MANS)
+$(BUILD)/man/%.1: $(BUILD)/bin/%
+	@mkdir -p $(dir $@)
+	$(SAY) MAN $@
+	$(Q)help2man --no-info --no-discard-stderr --name="$$(sed -n 's/^$*	//p' dist/programs.txt)" \
+	    --output=$@ $< || { rm -f $@; echo "man: help2man failed for $* (make deps installs it)" >&2; exit 1; }
+
+PCDIR = $(DESTDIR)$(PREFIX)/lib/pkgconfig
+install: all man
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib $(PCDIR) \
+	    $(DESTDIR)$(PREFIX)/include/sodnf/lcm $(DESTDIR)$(PREFIX)/include/sodnf/offline \
+	    $(DESTDIR)$(PREFIX)/share/sodnf/lcmtypes $(DESTDIR)$(PREFIX)/share/man/man1 \
+	    $(DESTDIR)$(PREFIX)/lib/systemd/system
+	install -m 755 $(INSTALL_PROGS) $(DESTDIR)$(PREFIX)/bin/
+	install -m 644 $(L)/libsodnf.a $(L)/libsodnf-offline.a $(L)/libsodnf-lcm.a $(DESTDIR)$(PREFIX)/lib/
+	for l in libsodnf libsodnf-offline libsodnf-lcm; do \
+	    install -m 755 $(L)/$$l.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/ && \
+	    ln -sf $$l.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/$$l.so.$(SOMAJOR) && \
+	    ln -sf $$l.so.$(SOMAJOR) $(DESTDIR)$(PREFIX)/lib/$$l.so || exit 1; done
 	install -m 644 include/sodnf/*.h $(DESTDIR)$(PREFIX)/include/sodnf/
-	install -d $(DESTDIR)$(PREFIX)/lib/systemd/system $(DESTDIR)$(PREFIX)/share/sodnf
+	install -m 644 include/sodnf/lcm/*.h $(LCM_HDR) $(DESTDIR)$(PREFIX)/include/sodnf/lcm/
+	install -m 644 include/sodnf/offline/*.h $(DESTDIR)$(PREFIX)/include/sodnf/offline/
+	install -m 644 $(LCM_DEFS) $(DESTDIR)$(PREFIX)/share/sodnf/lcmtypes/
+	install -m 644 $(MANS) $(DESTDIR)$(PREFIX)/share/man/man1/
+	for p in sodnf sodnf-lcm sodnf-offline; do \
+	    sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' dist/$$p.pc.in > $(PCDIR)/$$p.pc || exit 1; done
 	sed 's|/usr/local/bin/|$(PREFIX)/bin/|' dist/sodnfd.service > $(DESTDIR)$(PREFIX)/lib/systemd/system/sodnfd.service
 	install -m 644 dist/sodnfd.conf $(DESTDIR)$(PREFIX)/share/sodnf/sodnfd.conf.example
 

@@ -6,22 +6,22 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "csv.h"
+#include "sodnf/offline/csv.h"
 #include "sodnf/checkpoint.h"
 #include "sodnf/pipeline.h"
 
-static pipeline_t *pl;
+static sodnf_pipeline_t *pl;
 static char path[64];
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char err[1024];
     if (!pl) {
-        pipeline_params_t p;
-        pipeline_params_default(&p);
+        sodnf_pipeline_params_t p;
+        sodnf_pipeline_params_default(&p);
         p.eng.n_som = 16;
         p.vec.M = 4;
-        pl = pipeline_create(&p, err, sizeof err);
+        pl = sodnf_pipeline_create(&p, err, sizeof err);
         snprintf(path, sizeof path, "/tmp/sodnf_fuzz_%d", (int)getpid());
     }
     if (size < 1)
@@ -31,35 +31,35 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fclose(f);
     switch (data[0] % 6) {
     case 0: {
-        pipeline_params_t p;
-        pipeline_params_default(&p);
-        config_group_t g[PIPELINE_GROUPS];
-        pipeline_config_groups(&p, g);
-        config_load_file(g, PIPELINE_GROUPS, path, err, sizeof err);
+        sodnf_pipeline_params_t p;
+        sodnf_pipeline_params_default(&p);
+        sodnf_config_group_t g[SODNF_PIPELINE_GROUPS];
+        sodnf_pipeline_config_groups(&p, g);
+        sodnf_config_load_file(g, SODNF_PIPELINE_GROUPS, path, err, sizeof err);
         break;
     }
     case 1:
-        checkpoint_load(path, pl, 1, NULL, NULL, err, sizeof err);
+        sodnf_checkpoint_load(path, pl, 1, NULL, NULL, err, sizeof err);
         break;
     case 2:
-        vector_load_stats(pipeline_vector(pl), path, err, sizeof err);
+        sodnf_vector_load_stats(sodnf_pipeline_vector(pl), path, err, sizeof err);
         break;
     case 3: {
-        centroids_t c;
-        if (centroids_read(path, &c, err, sizeof err) == 0)
-            centroids_free(&c);
+        sodnf_centroids_t c;
+        if (sodnf_centroids_read(path, &c, err, sizeof err) == 0)
+            sodnf_centroids_free(&c);
         break;
     }
     case 4: {
-        vectors_t v;
-        if (vectors_read(path, &v, err, sizeof err) == 0)
-            vectors_free(&v);
+        sodnf_vectors_t v;
+        if (sodnf_vectors_read(path, &v, err, sizeof err) == 0)
+            sodnf_vectors_free(&v);
         break;
     }
     default: {
-        labelmap_t m;
-        if (labelmap_read(path, &m, err, sizeof err) == 0)
-            labelmap_free(&m);
+        sodnf_labelmap_t m;
+        if (sodnf_labelmap_read(path, &m, err, sizeof err) == 0)
+            sodnf_labelmap_free(&m);
         break;
     }
     }

@@ -1,7 +1,7 @@
 #ifndef SODNF_TEST_FK_H
 #define SODNF_TEST_FK_H
-/* The tests' own forward kinematics of the SPEC 3 chain, written from the
- * SPEC's equations independently of src/arm.c. Test-only: static helpers. */
+/* The tests' own forward kinematics of the arm chain of docs/model.md §3, written from the
+ * equations of docs/model.md §3 independently of src/arm.c. Test-only: static helpers. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -57,10 +57,10 @@ static inline void random_rotation(m3 o)
 /* Build the joints of one arm posture (in right-arm convention) and put
  * them into pts for `side`, mirroring x for the left arm. */
 static inline void pose(const double th[7], int set, int side, m3 RT, const double *origin,
-                 arm_points_t *pts)
+                 sodnf_arm_points_t *pts)
 {
-    const joint_set_t *js = joints_get(set);
-    const joints_arm_t *J = &js->arm[side];
+    const sodnf_joint_set_t *js = sodnf_joints_get(set);
+    const sodnf_joints_arm_t *J = &js->arm[side];
     double SM[3], SS[3], Sh[3], E[3], W[3], H[3], HT[3], Th[3], tmp[3];
     m3 Rx, Rz, Ry, RU, RF, RH, t;
     memcpy(SM, origin, sizeof SM);
@@ -90,8 +90,8 @@ static inline void pose(const double th[7], int set, int side, m3 RT, const doub
     memset(pts, 0, sizeof *pts);
     pts->joint_set = set;
     pts->num_joints = js->num_joints;
-    for (int j = 0; j < js->num_joints && j < JOINTS_MAX; j++) {
-        pts->state[j] = JOINT_TRACKED;
+    for (int j = 0; j < js->num_joints && j < SODNF_JOINTS_MAX; j++) {
+        pts->state[j] = SODNF_JOINT_TRACKED;
         for (int i = 0; i < 3; i++) /* unrelated joints: somewhere plausible */
             pts->position[j][i] = origin[i] + 0.1 * (j % 5) - 0.2;
     }
@@ -105,7 +105,7 @@ static inline void pose(const double th[7], int set, int side, m3 RT, const doub
             continue;
         for (int i = 0; i < 3; i++)
             pts->position[put[k].idx][i] = put[k].p[i];
-        if (side == ARM_LEFT)
+        if (side == SODNF_ARM_LEFT)
             pts->position[put[k].idx][0] = -put[k].p[0];
     }
 }
@@ -119,7 +119,7 @@ static inline void random_angles(double th[7], int set)
     th[1] = urand(-70 * d, 70 * d);       /* beta: asin, away from +-90 */
     th[2] = urand(-M_PI, M_PI);           /* gamma: atan2 */
     th[3] = urand(15 * d, 165 * d);       /* eps: acos, away from 0 and 180 */
-    if (set == JOINT_SET_KINECT_V2) {
+    if (set == SODNF_JOINT_SET_KINECT_V2) {
         th[4] = urand(-M_PI, M_PI);       /* rho: atan2 */
         th[5] = urand(-70 * d, 70 * d);   /* phi: asin */
         th[6] = urand(-M_PI, M_PI);       /* psi: atan2 */

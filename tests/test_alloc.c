@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "sodnf/sodnf.h"
-#include "sodnf/synth.h"
+#include "sodnf/offline/synth.h"
 
 extern void *__libc_malloc(size_t);
 extern void *__libc_calloc(size_t, size_t);
@@ -65,15 +65,15 @@ static void run(sodnf_params_t *p, int presentations)
     long before = calls;
     sodnf_t *s = sodnf_create(p, err, sizeof err);
     assert_non_null(s);
-    rng_t r;
-    rng_seed(&r, 1);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 1);
     float *protos = malloc(sizeof(float) * 3 * p->n_obs), *x = malloc(sizeof(float) * p->n_obs);
-    synth_prototypes(protos, 3, p->n_obs, &r);
+    sodnf_synth_prototypes(protos, 3, p->n_obs, &r);
     counting = 1;
     int ignited = 0;
     for (int t = 0; t < presentations; t++) {
-        synth_sample(protos + (t % 3) * p->n_obs, p->n_obs, 0.4, &r, x);
-        centroid_t c;
+        sodnf_synth_sample(protos + (t % 3) * p->n_obs, p->n_obs, 0.4, &r, x);
+        sodnf_peak_t c;
         sodnf_present(s, x, &c);
         ignited += c.region_length > 0;
     }

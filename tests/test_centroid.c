@@ -14,11 +14,11 @@ static void test_single_interval(void **state)
 {
     (void)state;
     double u[N];
-    centroid_t c;
+    sodnf_peak_t c;
     fill(u, -0.4);
     for (int i = 40; i < 51; i++) /* 11 neurons, midpoint 45 */
         u[i] = 1.0 - 0.1 * fabs(i - 45.0);
-    centroid_find(u, N, 3, &c);
+    sodnf_centroid_find(u, N, 3, &c);
     assert_true(c.valid);
     assert_int_equal(c.num_regions, 1);
     assert_int_equal(c.region_length, 11);
@@ -32,11 +32,11 @@ static void test_even_length_midpoint(void **state)
 {
     (void)state;
     double u[N];
-    centroid_t c;
+    sodnf_peak_t c;
     fill(u, -1);
     for (int i = 10; i < 14; i++)
         u[i] = 0.5;
-    centroid_find(u, N, 3, &c);
+    sodnf_centroid_find(u, N, 3, &c);
     assert_true(c.valid);
     assert_close(c.centre, 11.5, 1e-12);
     assert_close(c.weighted, 11.5, 1e-9);
@@ -46,27 +46,27 @@ static void test_wraps_ring(void **state)
 {
     (void)state;
     double u[N];
-    centroid_t c;
+    sodnf_peak_t c;
     fill(u, -0.4);
     /* 96..99 and 0..4: 9 neurons, midpoint at 0 */
     for (int i = 96; i < N; i++)
         u[i] = 0.2;
     for (int i = 0; i <= 4; i++)
         u[i] = 0.2;
-    centroid_find(u, N, 3, &c);
+    sodnf_centroid_find(u, N, 3, &c);
     assert_true(c.valid);
     assert_int_equal(c.num_regions, 1);
     assert_int_equal(c.region_length, 9);
     assert_int_equal(c.start, 96);
     assert_close(c.centre, 0.0, 1e-12);
     /* equal weights at 96..4: circular mean is 0 (or N, the same place) */
-    assert_close(centroid_ring_diff(c.weighted, 0, N), 0, 1e-9);
+    assert_close(sodnf_centroid_ring_diff(c.weighted, 0, N), 0, 1e-9);
     /* asymmetric wrap: 98..99 and 0..6 -> 9 neurons, midpoint 2 */
     fill(u, -0.4);
     u[98] = u[99] = 0.1;
     for (int i = 0; i <= 6; i++)
         u[i] = 0.1;
-    centroid_find(u, N, 3, &c);
+    sodnf_centroid_find(u, N, 3, &c);
     assert_close(c.centre, 2.0, 1e-12);
 }
 
@@ -74,15 +74,15 @@ static void test_shorter_than_lmin(void **state)
 {
     (void)state;
     double u[N];
-    centroid_t c;
+    sodnf_peak_t c;
     fill(u, -0.4);
     u[50] = u[51] = 0.3;
-    centroid_find(u, N, 3, &c);
+    sodnf_centroid_find(u, N, 3, &c);
     assert_false(c.valid);
     assert_int_equal(c.num_regions, 1);
     assert_int_equal(c.region_length, 2);
     assert_close(c.centre, 50.5, 1e-12); /* still reported, just not valid */
-    centroid_find(u, N, 2, &c);
+    sodnf_centroid_find(u, N, 2, &c);
     assert_true(c.valid);
 }
 
@@ -90,13 +90,13 @@ static void test_two_regions(void **state)
 {
     (void)state;
     double u[N];
-    centroid_t c;
+    sodnf_peak_t c;
     fill(u, -0.4);
     for (int i = 10; i < 15; i++)
         u[i] = 0.5;
     for (int i = 60; i < 70; i++)
         u[i] = 0.5;
-    centroid_find(u, N, 3, &c);
+    sodnf_centroid_find(u, N, 3, &c);
     assert_false(c.valid);
     assert_int_equal(c.num_regions, 2);
     assert_int_equal(c.region_length, 15);
@@ -108,10 +108,10 @@ static void test_whole_field(void **state)
 {
     (void)state;
     double u[N];
-    centroid_t c;
+    sodnf_peak_t c;
     fill(u, 0.1);
     u[30] = 0.7;
-    centroid_find(u, N, 3, &c);
+    sodnf_centroid_find(u, N, 3, &c);
     assert_false(c.valid);
     assert_int_equal(c.num_regions, 1);
     assert_int_equal(c.region_length, N);
@@ -123,10 +123,10 @@ static void test_nothing_active(void **state)
 {
     (void)state;
     double u[N];
-    centroid_t c;
+    sodnf_peak_t c;
     fill(u, -0.4);
     u[3] = -0.1;
-    centroid_find(u, N, 3, &c);
+    sodnf_centroid_find(u, N, 3, &c);
     assert_false(c.valid);
     assert_int_equal(c.num_regions, 0);
     assert_int_equal(c.region_length, 0);
@@ -138,10 +138,10 @@ static void test_nothing_active(void **state)
 static void test_ring_diff(void **state)
 {
     (void)state;
-    assert_close(centroid_ring_diff(98, 2, 100), 4, 1e-12);
-    assert_close(centroid_ring_diff(2, 98, 100), -4, 1e-12);
-    assert_close(centroid_ring_diff(10, 60, 100), 50, 1e-12);
-    assert_close(centroid_ring_diff(60, 10, 100), 50, 1e-12);
+    assert_close(sodnf_centroid_ring_diff(98, 2, 100), 4, 1e-12);
+    assert_close(sodnf_centroid_ring_diff(2, 98, 100), -4, 1e-12);
+    assert_close(sodnf_centroid_ring_diff(10, 60, 100), 50, 1e-12);
+    assert_close(sodnf_centroid_ring_diff(60, 10, 100), 50, 1e-12);
 }
 
 int main(void)

@@ -7,15 +7,15 @@
 #include "sodnf/checkpoint.h"
 #include "toolutil.h"
 
-static pipeline_t *make(int n_som, double k_bp)
+static sodnf_pipeline_t *make(int n_som, double k_bp)
 {
-    pipeline_params_t p;
-    pipeline_params_default(&p);
+    sodnf_pipeline_params_t p;
+    sodnf_pipeline_params_default(&p);
     p.eng.n_som = n_som;
     p.eng.k_bp = k_bp;
     p.eng.q = 0.02; /* noise on, so the RNG state matters */
     char err[256];
-    pipeline_t *pl = pipeline_create(&p, err, sizeof err);
+    sodnf_pipeline_t *pl = sodnf_pipeline_create(&p, err, sizeof err);
     if (!pl)
         fail_msg("%s", err);
     return pl;
@@ -23,23 +23,23 @@ static pipeline_t *make(int n_som, double k_bp)
 
 /* Feed a log's events into pl; from event `from` on, up to `to`. Returns
  * the centroids' weighted positions of presented demos in out. */
-static int feed(pipeline_t *pl, const char *path, int max_demos, double *out)
+static int feed(sodnf_pipeline_t *pl, const char *path, int max_demos, double *out)
 {
     lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
     lcm_eventlog_event_t *ev;
     int n = 0, demos = 0;
     while ((ev = lcm_eventlog_read_next_event(log))) {
-        pipeline_out_t o;
-        if (!strcmp(ev->channel, MSG_CH_SKELETON)) {
-            joints_frame_t f;
-            msg_decode_frame(ev->data, ev->datalen, &f);
-            pipeline_frame(pl, &f, &o);
+        sodnf_pipeline_out_t o;
+        if (!strcmp(ev->channel, SODNF_MSG_CH_SKELETON)) {
+            sodnf_joints_frame_t f;
+            sodnf_msg_decode_frame(ev->data, ev->datalen, &f);
+            sodnf_pipeline_frame(pl, &f, &o);
         } else {
             int64_t ut, body;
             int e;
             char label[64];
-            msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label);
-            pipeline_marker(pl, ut, e, label, &o);
+            sodnf_msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label);
+            sodnf_pipeline_marker(pl, ut, e, label, &o);
         }
         lcm_eventlog_free_event(ev);
         if (o.presented)
@@ -51,9 +51,9 @@ static int feed(pipeline_t *pl, const char *path, int max_demos, double *out)
     return n;
 }
 
-static void weights(pipeline_t *pl, float *w)
+static void weights(sodnf_pipeline_t *pl, float *w)
 {
-    sol_get_weights(sodnf_sol(pipeline_engine(pl)), w);
+    sodnf_sol_get_weights(sodnf_sol(sodnf_pipeline_engine(pl)), w);
 }
 
 static char dir[64], logp[128], ck[128];
@@ -81,28 +81,28 @@ static void test_round_trip_continues_identically(void **state)
     char err[512];
     static float w1[600 * 200], w2[600 * 200];
     double c1[64], c2[64];
-    pipeline_t *a = make(600, 0.7);
+    sodnf_pipeline_t *a = make(600, 0.7);
     int n1 = feed(a, logp, 8, c1);
     assert_true(n1 == 8);
     uint64_t extra[3] = {1, 2, 3}, back[3] = {0};
-    assert_int_equal(checkpoint_save(ck, a, extra, 3, err, sizeof err), 0);
-    pipeline_t *b = make(600, 0.7);
+    assert_int_equal(sodnf_checkpoint_save(ck, a, extra, 3, err, sizeof err), 0);
+    sodnf_pipeline_t *b = make(600, 0.7);
     int nx = 3;
-    assert_int_equal(checkpoint_load(ck, b, 1, back, &nx, err, sizeof err), 0);
+    assert_int_equal(sodnf_checkpoint_load(ck, b, 1, back, &nx, err, sizeof err), 0);
     assert_int_equal(nx, 3);
     assert_memory_equal(extra, back, sizeof extra);
     weights(a, w1);
     weights(b, w2);
     assert_memory_equal(w1, w2, sizeof w1);
-    assert_memory_equal(sodnf_rng(pipeline_engine(a)), sodnf_rng(pipeline_engine(b)), sizeof(rng_t));
-    assert_int_equal(sodnf_presentations(pipeline_engine(b)), 8);
-    assert_int_equal(pipeline_demo_index(b), 8);
-    assert_int_equal(pipeline_count(b, PIPE_PRESENTATIONS), 8);
+    assert_memory_equal(sodnf_rng(sodnf_pipeline_engine(a)), sodnf_rng(sodnf_pipeline_engine(b)), sizeof(sodnf_rng_t));
+    assert_int_equal(sodnf_presentations(sodnf_pipeline_engine(b)), 8);
+    assert_int_equal(sodnf_pipeline_demo_index(b), 8);
+    assert_int_equal(sodnf_pipeline_count(b, SODNF_PIPE_PRESENTATIONS), 8);
     /* both continue on the same new input bit for bit (b skips what it holds) */
-    pipeline_destroy(a);
+    sodnf_pipeline_destroy(a);
     a = make(600, 0.7);
     n1 = feed(a, logp, 0, c1);
-    pipeline_skip(b, 8);
+    sodnf_pipeline_skip(b, 8);
     int n2 = feed(b, logp, 0, c2);
     assert_int_equal(n1, 18);
     assert_int_equal(n2, 10);
@@ -110,8 +110,8 @@ static void test_round_trip_continues_identically(void **state)
     weights(a, w1);
     weights(b, w2);
     assert_memory_equal(w1, w2, sizeof w1);
-    pipeline_destroy(a);
-    pipeline_destroy(b);
+    sodnf_pipeline_destroy(a);
+    sodnf_pipeline_destroy(b);
 }
 
 static void corrupt_and_expect(const char *how, long offset, int truncate_to, const char *needle)
@@ -131,72 +131,73 @@ static void corrupt_and_expect(const char *how, long offset, int truncate_to, co
         fputc(c ^ 0x10, f);
     }
     fclose(f);
-    pipeline_t *b = make(600, 0.7);
+    sodnf_pipeline_t *b = make(600, 0.7);
     static float w0[600 * 200], w1[600 * 200];
     weights(b, w0);
-    assert_int_equal(checkpoint_load(path, b, 1, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(sodnf_checkpoint_load(path, b, 1, NULL, NULL, err, sizeof err), -1);
     if (!strstr(err, needle))
         fail_msg("%s: '%s' lacks '%s'", how, err, needle);
     weights(b, w1);
     assert_memory_equal(w0, w1, sizeof w0); /* untouched */
-    assert_int_equal(pipeline_demo_index(b), 0);
-    pipeline_destroy(b);
+    assert_int_equal(sodnf_pipeline_demo_index(b), 0);
+    sodnf_pipeline_destroy(b);
 }
 
 static void test_refuses_corrupt_files(void **state)
 {
     (void)state;
     char err[512];
-    pipeline_t *a = make(600, 0.7);
+    sodnf_pipeline_t *a = make(600, 0.7);
     double c[64];
     feed(a, logp, 4, c);
-    assert_int_equal(checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
-    pipeline_destroy(a);
+    assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
+    sodnf_pipeline_destroy(a);
     corrupt_and_expect("bit flip in the weights", -100, -1, "checksum");
     corrupt_and_expect("bit flip in the header", 20, -1, "checksum");
     corrupt_and_expect("truncated", 0, 5000, "checksum");
     corrupt_and_expect("tiny", 0, 10, "not a checkpoint");
     corrupt_and_expect("bad magic", 0, -1, "magic");
     /* other dimensions, other parameters, no file */
-    pipeline_t *b = make(300, 0.7);
-    assert_int_equal(checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), -1);
+    sodnf_pipeline_t *b = make(300, 0.7);
+    assert_int_equal(sodnf_checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), -1);
     assert_non_null(strstr(err, "n_som 600"));
-    pipeline_destroy(b);
+    sodnf_pipeline_destroy(b);
     b = make(600, 0.5);
-    assert_int_equal(checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(sodnf_checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), -1);
     assert_non_null(strstr(err, "other engine or vector parameters"));
     char missing[160];
     snprintf(missing, sizeof missing, "%s/none.ck", dir);
-    assert_int_equal(checkpoint_load(missing, b, 1, NULL, NULL, err, sizeof err), -1);
-    assert_true(strncmp(err, "missing:", 8) == 0);
-    pipeline_destroy(b);
+    assert_int_equal(sodnf_checkpoint_load(missing, b, 1, NULL, NULL, err, sizeof err),
+                     SODNF_CHECKPOINT_MISSING);
+    assert_non_null(strstr(err, "none.ck"));
+    sodnf_pipeline_destroy(b);
 }
 
 static void test_failed_save_keeps_old(void **state)
 {
     (void)state;
     char err[512];
-    pipeline_t *a = make(600, 0.7);
+    sodnf_pipeline_t *a = make(600, 0.7);
     double c[64];
     feed(a, logp, 3, c);
-    assert_int_equal(checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
+    assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
     struct stat st0;
     stat(ck, &st0);
     /* a path in a directory that does not exist: refused, nothing replaced */
     char bad[200];
     snprintf(bad, sizeof bad, "%s/no/such/dir/x.ck", dir);
-    assert_int_equal(checkpoint_save(bad, a, NULL, 0, err, sizeof err), -1);
+    assert_int_equal(sodnf_checkpoint_save(bad, a, NULL, 0, err, sizeof err), -1);
     assert_non_null(strstr(err, "x.ck"));
     /* the temporary file of a save is never left behind */
     char tmp[200];
     snprintf(tmp, sizeof tmp, "%s.tmp", ck);
-    assert_int_equal(checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
+    assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
     struct stat st1;
     assert_int_equal(stat(tmp, &st1), -1);
-    pipeline_t *b = make(600, 0.7);
-    assert_int_equal(checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), 0);
-    pipeline_destroy(a);
-    pipeline_destroy(b);
+    sodnf_pipeline_t *b = make(600, 0.7);
+    assert_int_equal(sodnf_checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), 0);
+    sodnf_pipeline_destroy(a);
+    sodnf_pipeline_destroy(b);
 }
 
 int main(void)

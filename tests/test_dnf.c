@@ -18,24 +18,24 @@ static int setup(void **state)
     sodnf_params_t p;
     sodnf_params_default(&p);
     p.n_som = 97; /* odd: exercises the unpaired Nyquist-free r2c layout */
-    *state = dnf_create(&p);
+    *state = sodnf_dnf_create(&p);
     return *state ? 0 : -1;
 }
 
 static int teardown(void **state)
 {
-    dnf_destroy(*state);
+    sodnf_dnf_destroy(*state);
     return 0;
 }
 
 static void test_kernel_values(void **state)
 {
-    dnf_t *d = *state;
+    sodnf_dnf_t *d = *state;
     sodnf_params_t p;
     sodnf_params_default(&p);
-    int n = dnf_size(d);
-    assert_close(dnf_sigma(d), n / p.k_sigma_w, 1e-12);
-    const double *w = dnf_kernel(d);
+    int n = sodnf_dnf_size(d);
+    assert_close(sodnf_dnf_sigma(d), n / p.k_sigma_w, 1e-12);
+    const double *w = sodnf_dnf_kernel(d);
     for (int i = 0; i < n; i++)
         assert_close(w[i], direct_kernel(p.A_w, p.w_inhib, n / p.k_sigma_w, n, 0, i), 1e-12);
     /* symmetric on the ring */
@@ -43,15 +43,15 @@ static void test_kernel_values(void **state)
         assert_close(w[i], w[n - i], 1e-15);
 }
 
-static void check_conv(dnf_t *d, double A, double inh, unsigned seed, int binary)
+static void check_conv(sodnf_dnf_t *d, double A, double inh, unsigned seed, int binary)
 {
-    int n = dnf_size(d);
+    int n = sodnf_dnf_size(d);
     double *f = malloc(sizeof(double) * n), *out = malloc(sizeof(double) * n);
     srand(seed);
     for (int i = 0; i < n; i++)
         f[i] = binary ? (rand() % 3 == 0) : (double)rand() / RAND_MAX - 0.5;
-    dnf_convolve(d, f, out);
-    double sigma = dnf_sigma(d);
+    sodnf_dnf_convolve(d, f, out);
+    double sigma = sodnf_dnf_sigma(d);
     for (int i = 0; i < n; i++) {
         double acc = 0;
         for (int j = 0; j < n; j++)
@@ -79,39 +79,39 @@ static void test_fft_equals_direct_sizes(void **state)
         sodnf_params_t p;
         sodnf_params_default(&p);
         p.n_som = sizes[k];
-        dnf_t *d = dnf_create(&p);
+        sodnf_dnf_t *d = sodnf_dnf_create(&p);
         assert_non_null(d);
         check_conv(d, p.A_w, p.w_inhib, 3 + k, 1);
         /* annealing path: kernel transform recomputed in place */
-        assert_int_equal(dnf_set_sigma(d, 3 * p.n_som / p.k_sigma_w), 0);
+        assert_int_equal(sodnf_dnf_set_sigma(d, 3 * p.n_som / p.k_sigma_w), 0);
         check_conv(d, p.A_w, p.w_inhib, 4 + k, 0);
-        dnf_destroy(d);
+        sodnf_dnf_destroy(d);
     }
 }
 
 static void test_bad_sigma(void **state)
 {
-    assert_int_equal(dnf_set_sigma(*state, 0), -1);
-    assert_int_equal(dnf_set_sigma(*state, NAN), -1);
-    assert_int_equal(dnf_set_sigma(*state, -1), -1);
+    assert_int_equal(sodnf_dnf_set_sigma(*state, 0), -1);
+    assert_int_equal(sodnf_dnf_set_sigma(*state, NAN), -1);
+    assert_int_equal(sodnf_dnf_set_sigma(*state, -1), -1);
 }
 
 /* One step against the equation written out by hand. */
 static void test_step_matches_equation(void **state)
 {
-    dnf_t *d = *state;
+    sodnf_dnf_t *d = *state;
     sodnf_params_t p;
     sodnf_params_default(&p);
-    int n = dnf_size(d);
-    dnf_set_sigma(d, n / p.k_sigma_w);
+    int n = sodnf_dnf_size(d);
+    sodnf_dnf_set_sigma(d, n / p.k_sigma_w);
     double *u = malloc(sizeof(double) * n), *s = malloc(sizeof(double) * n);
     for (int i = 0; i < n; i++) {
         u[i] = (i >= 10 && i < 20) ? 0.3 : -0.5;
         s[i] = 0.01 * (i % 7) - 0.02;
     }
-    dnf_set_u(d, u);
-    dnf_step(d, s, NULL);
-    const double *un = dnf_u(d);
+    sodnf_dnf_set_u(d, u);
+    sodnf_dnf_step(d, s, NULL);
+    const double *un = sodnf_dnf_u(d);
     for (int i = 0; i < n; i++) {
         double conv = 0;
         for (int j = 10; j < 20; j++)
@@ -125,12 +125,12 @@ static void test_step_matches_equation(void **state)
 
 static void test_reset(void **state)
 {
-    dnf_t *d = *state;
-    dnf_reset(d);
+    sodnf_dnf_t *d = *state;
+    sodnf_dnf_reset(d);
     sodnf_params_t p;
     sodnf_params_default(&p);
-    for (int i = 0; i < dnf_size(d); i++)
-        assert_true(dnf_u(d)[i] == p.r);
+    for (int i = 0; i < sodnf_dnf_size(d); i++)
+        assert_true(sodnf_dnf_u(d)[i] == p.r);
 }
 
 /* Euler-Maruyama noise: q sqrt(dt) N(0,1) per neuron, from the seeded RNG. */
@@ -143,32 +143,32 @@ static void test_noise_statistics(void **state)
     p.q = 0.2;
     p.A_w = 0;
     p.w_inhib = 0;
-    dnf_t *d = dnf_create(&p);
+    sodnf_dnf_t *d = sodnf_dnf_create(&p);
     double *s = calloc(p.n_som, sizeof(double));
-    rng_t r;
-    rng_seed(&r, 7);
-    dnf_reset(d);
-    dnf_step(d, s, &r);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 7);
+    sodnf_dnf_reset(d);
+    sodnf_dnf_step(d, s, &r);
     /* u = r + dt/tau_u (-r + r) + q sqrt(dt) N  =  r + noise */
     double m = 0, v = 0;
     for (int i = 0; i < p.n_som; i++)
-        m += dnf_u(d)[i] - p.r;
+        m += sodnf_dnf_u(d)[i] - p.r;
     m /= p.n_som;
     for (int i = 0; i < p.n_som; i++)
-        v += pow(dnf_u(d)[i] - p.r - m, 2);
+        v += pow(sodnf_dnf_u(d)[i] - p.r - m, 2);
     v /= p.n_som - 1;
     double sd = p.q * sqrt(p.dt);
     /* 4096 samples: mean within 4 standard errors, variance within 10 % */
     assert_close(m, 0, 4 * sd / 64);
     assert_close(sqrt(v), sd, 0.1 * sd);
     /* same seed, same field */
-    double first = dnf_u(d)[17];
-    rng_seed(&r, 7);
-    dnf_reset(d);
-    dnf_step(d, s, &r);
-    assert_true(dnf_u(d)[17] == first);
+    double first = sodnf_dnf_u(d)[17];
+    sodnf_rng_seed(&r, 7);
+    sodnf_dnf_reset(d);
+    sodnf_dnf_step(d, s, &r);
+    assert_true(sodnf_dnf_u(d)[17] == first);
     free(s);
-    dnf_destroy(d);
+    sodnf_dnf_destroy(d);
 }
 
 int main(void)

@@ -41,7 +41,7 @@ static void test_daemon_inputs(void **state)
     assert_true(replay_dir("daemon-", fuzz_daemon_one) >= 2);
     /* ... and the daemon still works afterwards */
     assert_non_null(d);
-    assert_true(daemon_count(d, DCOUNT_MSG_BASE + MSG_BAD_UTIME) + daemon_count(d, DCOUNT_MSG_BASE + MSG_BAD_DECODE) >= 1);
+    assert_true(sodnf_node_count(d, SODNF_NODE_MSG_BASE + SODNF_MSG_BAD_UTIME) + sodnf_node_count(d, SODNF_NODE_MSG_BASE + SODNF_MSG_BAD_DECODE) >= 1);
 }
 
 int main(void)
@@ -51,7 +51,7 @@ int main(void)
     };
     int r = cmocka_run_group_tests_name("fuzz regressions", tests, NULL, NULL);
     if (d)
-        daemon_destroy(d);
+        sodnf_node_destroy(d);
     if (lcm)
         lcm_destroy(lcm);
     return r;

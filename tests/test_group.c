@@ -2,7 +2,7 @@
 
 #include <stdlib.h>
 
-#include "sodnf/group.h"
+#include "sodnf/offline/group.h"
 #include "sodnf/rng.h"
 
 #define N 600
@@ -17,27 +17,27 @@ typedef struct {
  * quantiles: over 20 positions the IQR is 1.2 sd and the centre mu) */
 static void make(track_t *t, int npop, int rounds, const double *mu, const double *sd, unsigned seed)
 {
-    rng_t r;
-    rng_seed(&r, seed);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, seed);
     t->n = 0;
     for (int k = 0; k < rounds; k++)
         for (int i = 0; i < npop; i++) {
             t->pop[t->n] = i;
             t->valid[t->n] = 1;
             static const double pat[10] = {-1.5, -1, -0.6, -0.3, -0.1, 0.1, 0.3, 0.6, 1, 1.5};
-            double z = seed ? rng_normal(&r) : pat[(k * 3 + i) % 10];
+            double z = seed ? sodnf_rng_normal(&r) : pat[(k * 3 + i) % 10];
             t->centre[t->n] = fmod(mu[i] + sd[i] * z + 10 * N, N);
             t->n++;
         }
 }
 
-static void analyse(track_t *t, int npop, group_result_t *r)
+static void analyse(track_t *t, int npop, sodnf_group_result_t *r)
 {
-    group_params_t p;
-    group_params_default(&p);
-    assert_int_equal(group_alloc(r, npop), 0);
-    group_input_t in = {t->n, t->pop, t->valid, t->centre, npop, N};
-    assert_int_equal(group_analyse(&p, &in, r, NULL, NULL), 0);
+    sodnf_group_params_t p;
+    sodnf_group_params_default(&p);
+    assert_int_equal(sodnf_group_alloc(r, npop), 0);
+    sodnf_group_input_t in = {t->n, t->pop, t->valid, t->centre, npop, N};
+    assert_int_equal(sodnf_group_analyse(&p, &in, r, NULL, NULL), 0);
 }
 
 static track_t T;
@@ -47,7 +47,7 @@ static void test_far_apart_are_separate(void **state)
     (void)state;
     double mu[] = {100, 400}, sd[] = {3, 3};
     make(&T, 2, 50, mu, sd, 1);
-    group_result_t r;
+    sodnf_group_result_t r;
     analyse(&T, 2, &r);
     assert_int_equal(r.ngroups, 2);
     assert_false(r.pops[0].ignored || r.pops[1].ignored);
@@ -58,11 +58,11 @@ static void test_far_apart_are_separate(void **state)
     assert_close(r.success, 1, 0);
     assert_true(r.success_ok && r.disp_ok);
     int crit_sep[] = {0, 1}, crit_same[] = {0, 0}, exact;
-    assert_close(group_agreement(&r, crit_sep, &exact), 1, 0);
+    assert_close(sodnf_group_agreement(&r, crit_sep, &exact), 1, 0);
     assert_true(exact);
-    assert_close(group_agreement(&r, crit_same, &exact), 0, 0);
+    assert_close(sodnf_group_agreement(&r, crit_same, &exact), 0, 0);
     assert_false(exact);
-    group_free(&r);
+    sodnf_group_free(&r);
 }
 
 static void test_overlapping_are_grouped(void **state)
@@ -70,11 +70,11 @@ static void test_overlapping_are_grouped(void **state)
     (void)state;
     double mu[] = {200, 202}, sd[] = {4, 4};
     make(&T, 2, 50, mu, sd, 2);
-    group_result_t r;
+    sodnf_group_result_t r;
     analyse(&T, 2, &r);
     assert_int_equal(r.ngroups, 1);
     assert_int_equal(r.pops[0].group, r.pops[1].group);
-    group_free(&r);
+    sodnf_group_free(&r);
 }
 
 static void test_chain_is_one_group(void **state)
@@ -84,13 +84,13 @@ static void test_chain_is_one_group(void **state)
      * do not: one group by transitivity */
     double mu[] = {100, 103, 106}, sd[] = {4, 4, 4};
     make(&T, 3, 60, mu, sd, 0);
-    group_result_t r;
+    sodnf_group_result_t r;
     analyse(&T, 3, &r);
     assert_true(r.separated[0 * 3 + 2]);  /* a and c are apart */
     assert_false(r.separated[0 * 3 + 1]); /* a~b */
     assert_false(r.separated[1 * 3 + 2]); /* b~c */
     assert_int_equal(r.ngroups, 1);
-    group_free(&r);
+    sodnf_group_free(&r);
 }
 
 static void test_dispersed_population_ignored(void **state)
@@ -98,7 +98,7 @@ static void test_dispersed_population_ignored(void **state)
     (void)state;
     double mu[] = {50, 200, 350, 500}, sd[] = {2, 2, 2, 150};
     make(&T, 4, 60, mu, sd, 4);
-    group_result_t r;
+    sodnf_group_result_t r;
     analyse(&T, 4, &r);
     assert_true(r.pops[3].ignored);
     assert_int_equal(r.pops[3].group, -1);
@@ -106,9 +106,9 @@ static void test_dispersed_population_ignored(void **state)
         assert_false(r.pops[i].ignored);
     assert_int_equal(r.ngroups, 3);
     int crit[] = {0, 1, 2, 3}, exact;
-    assert_close(group_agreement(&r, crit, &exact), 1, 0);
+    assert_close(sodnf_group_agreement(&r, crit, &exact), 1, 0);
     assert_false(exact); /* one population was ignored */
-    group_free(&r);
+    sodnf_group_free(&r);
 }
 
 static void test_wrap_point(void **state)
@@ -116,7 +116,7 @@ static void test_wrap_point(void **state)
     (void)state;
     double mu[] = {0, 300}, sd[] = {3, 3};
     make(&T, 2, 50, mu, sd, 5);
-    group_result_t r;
+    sodnf_group_result_t r;
     analyse(&T, 2, &r);
     /* centred on 0 (or 600): not on the far side of the ring */
     double c = r.pops[0].centre;
@@ -125,14 +125,14 @@ static void test_wrap_point(void **state)
     assert_close(r.pops[0].iqr, 1.349 * 3, 2); /* not ~600 */
     assert_true(r.pops[0].qdist < 10);
     assert_int_equal(r.ngroups, 2);
-    group_free(&r);
+    sodnf_group_free(&r);
 }
 
 static void test_quantiles_and_success(void **state)
 {
     (void)state;
     double x[] = {598, 599, 0, 1, 2}, s[5], q[] = {0, 0.5, 1}, out[3];
-    group_circular_quantiles(x, 5, 600, q, 3, out, s);
+    sodnf_group_circular_quantiles(x, 5, 600, q, 3, out, s);
     assert_close(fmod(out[1] + 600, 600), 0, 1e-9);
     assert_close(out[2] - out[0], 4, 1e-9);
     /* invalid centroids count against success and add no positions */
@@ -140,21 +140,21 @@ static void test_quantiles_and_success(void **state)
     make(&T, 2, 50, mu, sd, 6);
     for (int t = 0; t < T.n; t += 2)
         T.valid[t] = 0;
-    group_result_t r;
+    sodnf_group_result_t r;
     analyse(&T, 2, &r);
     assert_close(r.success, 0.5, 1e-12);
     assert_false(r.success_ok); /* default success_rate 0.7 */
     assert_int_equal(r.pops[0].count, 0);
     assert_true(r.pops[0].ignored);
-    group_free(&r);
+    sodnf_group_free(&r);
     /* bad input refused */
-    group_params_t p;
-    group_params_default(&p);
-    group_alloc(&r, 2);
+    sodnf_group_params_t p;
+    sodnf_group_params_default(&p);
+    sodnf_group_alloc(&r, 2);
     T.pop[3] = 7;
-    group_input_t in = {T.n, T.pop, T.valid, T.centre, 2, N};
-    assert_int_equal(group_analyse(&p, &in, &r, NULL, NULL), -1);
-    group_free(&r);
+    sodnf_group_input_t in = {T.n, T.pop, T.valid, T.centre, 2, N};
+    assert_int_equal(sodnf_group_analyse(&p, &in, &r, NULL, NULL), -1);
+    sodnf_group_free(&r);
 }
 
 int main(void)

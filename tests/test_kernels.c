@@ -23,7 +23,7 @@ static void test_dots(void **state)
     (void)state;
     float *a = vec(N * COLS, 1), *z = vec(N, 2);
     double out[COLS];
-    kern_dots(a, N, COLS, z, out);
+    sodnf_kern_dots(a, N, COLS, z, out);
     for (int j = 0; j < COLS; j++) {
         double ref = 0;
         for (int i = 0; i < N; i++)
@@ -33,9 +33,9 @@ static void test_dots(void **state)
     }
     /* a column's result does not depend on whether it was in a block of 4 */
     double one;
-    kern_dots(a + 8 * N, N, 1, z, &one);
+    sodnf_kern_dots(a + 8 * N, N, 1, z, &one);
     assert_true(one == out[8]);
-    kern_dots(a + 1 * N, N, 1, z, &one);
+    sodnf_kern_dots(a + 1 * N, N, 1, z, &one);
     assert_true(one == out[1]);
     free(a);
     free(z);
@@ -51,8 +51,8 @@ static void test_sums(void **state)
         s += x[i];
         s2 += (double)x[i] * x[i];
     }
-    assert_close(kern_sum(x, n), s, 1e-5);
-    assert_close(kern_sumsq(x, n), s2, 1e-5);
+    assert_close(sodnf_kern_sum(x, n), s, 1e-5);
+    assert_close(sodnf_kern_sumsq(x, n), s2, 1e-5);
     free(x);
 }
 
@@ -64,7 +64,7 @@ static void test_gather_update(void **state)
     memcpy(c0, c, sizeof c0);
     memcpy(a0, a, sizeof a0);
     double dq, aa, rdq = 0, raa = 0;
-    kern_gather(c, 0.25f, a, q, N, &dq, &aa);
+    sodnf_kern_gather(c, 0.25f, a, q, N, &dq, &aa);
     for (int i = 0; i < N; i++) {
         assert_close(c[i], c0[i] + 0.25 * a0[i], 1e-6);
         rdq += (double)a0[i] * q[i];
@@ -73,19 +73,19 @@ static void test_gather_update(void **state)
     assert_close(dq, rdq, 1e-5);
     assert_close(aa, raa, 1e-5);
     /* the fused drive + update: the dot on the old values (the same bits
-     * as kern_dots), then the update */
+     * as sodnf_kern_dots), then the update */
     float *z = vec(N, 10);
     double dz, dref;
-    kern_dots(a, N, 1, z, &dref);
-    kern_dot_update(a, z, 0.5f, q, 2.0f, N, &dz);
+    sodnf_kern_dots(a, N, 1, z, &dref);
+    sodnf_kern_dot_update(a, z, 0.5f, q, 2.0f, N, &dz);
     assert_true(dz == dref);
     free(z);
     for (int i = 0; i < N; i++)
         assert_close(a[i], (a0[i] + 0.5 * q[i]) * 2, 1e-6);
-    kern_scale(a, 0.5f, N);
+    sodnf_kern_scale(a, 0.5f, N);
     for (int i = 0; i < N; i++)
         assert_close(a[i], a0[i] + 0.5 * q[i], 1e-6);
-    assert_non_null(kern_variant());
+    assert_non_null(sodnf_kern_variant());
     free(c);
     free(a);
     free(q);
@@ -99,9 +99,9 @@ static void test_gather4(void **state)
     memcpy(c2, c1, sizeof(float) * N);
     float al[4] = {0.5f, -0.25f, 1.5f, 0.125f};
     double dq4[4], aa4[4], dq1, aa1;
-    kern_gather4(c1, al, a, N, q, N, dq4, aa4);
+    sodnf_kern_gather4(c1, al, a, N, q, N, dq4, aa4);
     for (int k = 0; k < 4; k++) {
-        kern_gather(c2, al[k], a + k * N, q, N, &dq1, &aa1);
+        sodnf_kern_gather(c2, al[k], a + k * N, q, N, &dq1, &aa1);
         assert_close(dq4[k], dq1, 1e-6);
         assert_close(aa4[k], aa1, 1e-6);
     }

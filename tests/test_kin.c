@@ -1,7 +1,7 @@
 #include "testutil.h"
 
 #include "fk.h"
-#include "sodnf/kin.h"
+#include "sodnf/offline/kin.h"
 
 /* kin.c against the tests' own forward kinematics, and through arm.c back
  * to the angles. */
@@ -9,34 +9,34 @@ static void test_matches_independent_fk_and_round_trips(void **state)
 {
     (void)state;
     srand(99);
-    kin_body_t b;
-    kin_body_default(&b);
-    int sets[] = {JOINT_SET_KINECT_V2, JOINT_SET_KINECT_V1};
+    sodnf_kin_body_t b;
+    sodnf_kin_body_default(&b);
+    int sets[] = {SODNF_JOINT_SET_KINECT_V2, SODNF_JOINT_SET_KINECT_V1};
     for (int si = 0; si < 2; si++)
         for (int side = 0; side < 2; side++) {
-            arm_params_t ap;
-            arm_params_default(&ap);
+            sodnf_arm_params_t ap;
+            sodnf_arm_params_default(&ap);
             ap.side = side;
             char err[64];
-            arm_t *a = arm_create(&ap, err, sizeof err);
+            sodnf_arm_t *a = sodnf_arm_create(&ap, err, sizeof err);
             for (int n = 0; n < 200; n++) {
                 double th[7];
                 random_angles(th, sets[si]);
-                arm_points_t p;
-                kin_pose(&b, th, sets[si], side, &p);
-                arm_result_t r;
-                arm_reset(a);
-                assert_int_equal(arm_compute_points(a, &p, &r), 0);
+                sodnf_arm_points_t p;
+                sodnf_kin_pose(&b, th, sets[si], side, &p);
+                sodnf_arm_result_t r;
+                sodnf_arm_reset(a);
+                assert_int_equal(sodnf_arm_compute_points(a, &p, &r), 0);
                 for (int k = 0; k < 7; k++)
-                    if (arm_observable(sets[si]) >> k & 1)
+                    if (sodnf_arm_observable(sets[si]) >> k & 1)
                         assert_close(angdiff(r.theta[k], th[k]), 0, 1e-9);
                 /* the arm's joints where tests/fk.h puts them (same lengths) */
-                if (sets[si] == JOINT_SET_KINECT_V2 && side == ARM_RIGHT) {
-                    arm_points_t q;
+                if (sets[si] == SODNF_JOINT_SET_KINECT_V2 && side == SODNF_ARM_RIGHT) {
+                    sodnf_arm_points_t q;
                     m3 I = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
                     pose(th, sets[si], side, I, b.origin, &q);
-                    int e = joints_find(joints_get(sets[si]), "ElbowRight");
-                    int w = joints_find(joints_get(sets[si]), "WristRight");
+                    int e = sodnf_joints_find(sodnf_joints_get(sets[si]), "ElbowRight");
+                    int w = sodnf_joints_find(sodnf_joints_get(sets[si]), "WristRight");
                     for (int i = 0; i < 3; i++) {
                         /* fk.h drops the shoulder 3 cm: compare bone vectors */
                         double be = p.position[w][i] - p.position[e][i];
@@ -45,31 +45,31 @@ static void test_matches_independent_fk_and_round_trips(void **state)
                     }
                 }
             }
-            arm_destroy(a);
+            sodnf_arm_destroy(a);
         }
 }
 
 static void test_hand_and_frame(void **state)
 {
     (void)state;
-    kin_body_t b;
-    kin_body_default(&b);
+    sodnf_kin_body_t b;
+    sodnf_kin_body_default(&b);
     double zero[7] = {0}, h[3];
-    kin_hand(&b, zero, ARM_RIGHT, h);
+    sodnf_kin_hand(&b, zero, SODNF_ARM_RIGHT, h);
     /* arm hanging: the hand tip straight below the shoulder */
     assert_close(h[0], b.shoulder, 1e-12);
     assert_close(h[1], b.spine - b.upper - b.fore - b.hand_tip, 1e-12);
     assert_close(h[2], b.origin[2], 1e-12);
-    kin_hand(&b, zero, ARM_LEFT, h);
+    sodnf_kin_hand(&b, zero, SODNF_ARM_LEFT, h);
     assert_close(h[0], -b.shoulder, 1e-12);
-    arm_points_t p;
-    kin_pose(&b, zero, JOINT_SET_KINECT_V2, ARM_RIGHT, &p);
-    joints_frame_t f;
-    kin_to_frame(&p, 77, 3, &f);
+    sodnf_arm_points_t p;
+    sodnf_kin_pose(&b, zero, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, &p);
+    sodnf_joints_frame_t f;
+    sodnf_kin_to_frame(&p, 77, 3, &f);
     assert_int_equal(f.utime, 77);
     assert_int_equal(f.num_joints, 25);
     for (int j = 0; j < 25; j++) {
-        assert_int_equal(f.state[j], JOINT_TRACKED);
+        assert_int_equal(f.state[j], SODNF_JOINT_TRACKED);
         for (int i = 0; i < 3; i++)
             assert_false(isnan(f.position[j][i]));
     }

@@ -95,17 +95,17 @@ static void test_keys_cover_struct(void **state)
 {
     (void)state;
     size_t n;
-    const config_key_t *k = sodnf_params_keys(&n);
+    const sodnf_config_key_t *k = sodnf_params_keys(&n);
     assert_true(n >= 20);
     sodnf_params_t p;
     sodnf_params_default(&p);
-    config_group_t g = {k, n, &p};
+    sodnf_config_group_t g = {k, n, &p};
     char err[256];
-    assert_int_equal(config_set(&g, 1, "k_bp", "0.25", err, sizeof err), 0);
+    assert_int_equal(sodnf_config_set(&g, 1, "k_bp", "0.25", err, sizeof err), 0);
     assert_close(p.k_bp, 0.25, 0);
-    assert_int_equal(config_set(&g, 1, "init", "gaussian", err, sizeof err), 0);
+    assert_int_equal(sodnf_config_set(&g, 1, "init", "gaussian", err, sizeof err), 0);
     assert_int_equal(p.init, SODNF_INIT_GAUSSIAN);
-    assert_int_equal(config_set(&g, 1, "n_som", "1", err, sizeof err), -1);
+    assert_int_equal(sodnf_config_set(&g, 1, "n_som", "1", err, sizeof err), -1);
     assert_non_null(strstr(err, "n_som"));
 }
 
@@ -124,7 +124,7 @@ static void test_docs_list_every_key(void **state)
         text[n] = 0;
         fclose(f);
         size_t nk;
-        const config_key_t *k = sodnf_params_keys(&nk);
+        const sodnf_config_key_t *k = sodnf_params_keys(&nk);
         for (size_t i = 0; i < nk; i++) {
             char needle[64];
             snprintf(needle, sizeof needle, "`%s`", k[i].name);

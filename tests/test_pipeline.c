@@ -3,36 +3,36 @@
 #include "fk.h"
 #include "sodnf/pipeline.h"
 
-static pipeline_t *make(int follow, uint64_t id, int learn)
+static sodnf_pipeline_t *make(int follow, uint64_t id, int learn)
 {
-    pipeline_params_t p;
-    pipeline_params_default(&p);
+    sodnf_pipeline_params_t p;
+    sodnf_pipeline_params_default(&p);
     p.opts.follow = follow;
     p.opts.follow_id = id;
     p.opts.learn = learn;
     p.eng.n_som = 128;
     char err[256];
-    pipeline_t *pl = pipeline_create(&p, err, sizeof err);
+    sodnf_pipeline_t *pl = sodnf_pipeline_create(&p, err, sizeof err);
     if (!pl)
         fail_msg("%s", err);
     return pl;
 }
 
 /* A frame of body `body` with its spine at depth z, arm angles from phase. */
-static void frame(joints_frame_t *f, int64_t utime, int64_t body, double z, double phase)
+static void frame(sodnf_joints_frame_t *f, int64_t utime, int64_t body, double z, double phase)
 {
     m3 I = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     double o[3] = {0, 0, z};
     double th[7] = {0.3 + 0.5 * sin(phase), 0.2, 0.4 + 0.3 * cos(phase), 1.0 + 0.4 * sin(phase),
                     0.1, 0.2, 0.1};
-    arm_points_t pts;
-    pose(th, JOINT_SET_KINECT_V2, ARM_RIGHT, I, o, &pts);
+    sodnf_arm_points_t pts;
+    pose(th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, I, o, &pts);
     memset(f, 0, sizeof *f);
     f->utime = utime;
     f->body_id = body;
     f->joint_set = pts.joint_set;
     f->num_joints = pts.num_joints;
-    for (int j = 0; j < JOINTS_MAX; j++) {
+    for (int j = 0; j < SODNF_JOINTS_MAX; j++) {
         f->state[j] = pts.state[j];
         for (int i = 0; i < 3; i++)
             f->position[j][i] = (float)pts.position[j][i];
@@ -42,76 +42,76 @@ static void frame(joints_frame_t *f, int64_t utime, int64_t body, double z, doub
 static void test_follow_first(void **state)
 {
     (void)state;
-    pipeline_t *pl = make(FOLLOW_FIRST, 0, 0);
-    joints_frame_t f;
-    pipeline_out_t o;
+    sodnf_pipeline_t *pl = make(SODNF_FOLLOW_FIRST, 0, 0);
+    sodnf_joints_frame_t f;
+    sodnf_pipeline_out_t o;
     int64_t t = 0;
     for (int i = 0; i < 10; i++, t += 33333) {
         frame(&f, t, 1, 2.5, i * 0.1);
-        pipeline_frame(pl, &f, &o);
+        sodnf_pipeline_frame(pl, &f, &o);
         assert_true(o.followed && o.accepted);
         frame(&f, t + 1, 2, 1.5, i * 0.1);
-        pipeline_frame(pl, &f, &o);
+        sodnf_pipeline_frame(pl, &f, &o);
         assert_false(o.followed);
     }
-    assert_int_equal(pipeline_count(pl, PIPE_OTHER_BODY), 10);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_OTHER_BODY), 10);
     /* body 1 leaves: after body_timeout (2 s) body 2 is followed */
     t += 1000000;
     frame(&f, t, 2, 1.5, 0);
-    pipeline_frame(pl, &f, &o);
+    sodnf_pipeline_frame(pl, &f, &o);
     assert_false(o.followed);
     t += 1500000;
     frame(&f, t, 2, 1.5, 0);
-    pipeline_frame(pl, &f, &o);
+    sodnf_pipeline_frame(pl, &f, &o);
     assert_true(o.followed);
-    pipeline_destroy(pl);
+    sodnf_pipeline_destroy(pl);
 }
 
 static void test_follow_id_and_nearest(void **state)
 {
     (void)state;
-    pipeline_t *pl = make(FOLLOW_ID, 5, 0);
-    joints_frame_t f;
-    pipeline_out_t o;
+    sodnf_pipeline_t *pl = make(SODNF_FOLLOW_ID, 5, 0);
+    sodnf_joints_frame_t f;
+    sodnf_pipeline_out_t o;
     frame(&f, 0, 4, 2, 0);
-    pipeline_frame(pl, &f, &o);
+    sodnf_pipeline_frame(pl, &f, &o);
     assert_false(o.followed);
     frame(&f, 10, 5, 2, 0);
-    pipeline_frame(pl, &f, &o);
+    sodnf_pipeline_frame(pl, &f, &o);
     assert_true(o.followed);
-    pipeline_destroy(pl);
+    sodnf_pipeline_destroy(pl);
 
-    pl = make(FOLLOW_NEAREST, 0, 0);
+    pl = make(SODNF_FOLLOW_NEAREST, 0, 0);
     frame(&f, 0, 1, 3.0, 0);
-    pipeline_frame(pl, &f, &o);
+    sodnf_pipeline_frame(pl, &f, &o);
     assert_true(o.followed);
     frame(&f, 10, 2, 2.9, 0); /* nearer, but by less than 0.2 m */
-    pipeline_frame(pl, &f, &o);
+    sodnf_pipeline_frame(pl, &f, &o);
     assert_false(o.followed);
     frame(&f, 20, 2, 2.0, 0); /* clearly nearer: takes over */
-    pipeline_frame(pl, &f, &o);
+    sodnf_pipeline_frame(pl, &f, &o);
     assert_true(o.followed);
     /* during a demonstration nobody takes over */
-    pipeline_marker(pl, 30, SEGMENT_MARK_START, "d", &o);
+    sodnf_pipeline_marker(pl, 30, SODNF_SEGMENT_MARK_START, "d", &o);
     frame(&f, 40, 2, 2.0, 0);
-    pipeline_frame(pl, &f, &o);
+    sodnf_pipeline_frame(pl, &f, &o);
     frame(&f, 50, 3, 1.0, 0);
-    pipeline_frame(pl, &f, &o);
+    sodnf_pipeline_frame(pl, &f, &o);
     assert_false(o.followed);
-    pipeline_destroy(pl);
+    sodnf_pipeline_destroy(pl);
 }
 
-static int run_demo(pipeline_t *pl, int64_t *t, const char *label, double speed, pipeline_out_t *last)
+static int run_demo(sodnf_pipeline_t *pl, int64_t *t, const char *label, double speed, sodnf_pipeline_out_t *last)
 {
-    joints_frame_t f;
-    pipeline_out_t o;
-    pipeline_marker(pl, *t, SEGMENT_MARK_START, label, &o);
+    sodnf_joints_frame_t f;
+    sodnf_pipeline_out_t o;
+    sodnf_pipeline_marker(pl, *t, SODNF_SEGMENT_MARK_START, label, &o);
     for (int i = 0; i < 30; i++, *t += 33333) {
         frame(&f, *t, 1, 2.5, i * speed);
-        pipeline_frame(pl, &f, &o);
+        sodnf_pipeline_frame(pl, &f, &o);
         assert_false(o.demo);
     }
-    pipeline_marker(pl, *t, SEGMENT_MARK_END, "", last);
+    sodnf_pipeline_marker(pl, *t, SODNF_SEGMENT_MARK_END, "", last);
     *t += 1000000;
     return last->demo;
 }
@@ -119,14 +119,14 @@ static int run_demo(pipeline_t *pl, int64_t *t, const char *label, double speed,
 static void test_demos_reach_the_engine(void **state)
 {
     (void)state;
-    pipeline_t *pl = make(FOLLOW_FIRST, 0, 1);
+    sodnf_pipeline_t *pl = make(SODNF_FOLLOW_FIRST, 0, 1);
     int64_t t = 0;
-    pipeline_out_t o;
+    sodnf_pipeline_out_t o;
     assert_true(run_demo(pl, &t, "first", 0.1, &o));
     assert_true(o.presented);
     assert_int_equal(o.demo_index, 0);
     assert_string_equal(o.label, "first");
-    assert_int_equal(o.vector_reject, VECTOR_OK);
+    assert_int_equal(o.vector_reject, SODNF_VECTOR_OK);
     assert_non_null(o.vector);
     /* the very first vector is centred to zero: no drive, no peak */
     assert_int_equal(o.centroid.region_length, 0);
@@ -134,39 +134,77 @@ static void test_demos_reach_the_engine(void **state)
     assert_int_equal(o.demo_index, 1);
     assert_true(o.centroid.valid);
     assert_string_equal(o.label, "second");
-    assert_int_equal(pipeline_count(pl, PIPE_PRESENTATIONS), 2);
-    assert_int_equal(sodnf_presentations(pipeline_engine(pl)), 2);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_PRESENTATIONS), 2);
+    assert_int_equal(sodnf_presentations(sodnf_pipeline_engine(pl)), 2);
     /* a bad marker event is counted and changes nothing */
-    assert_int_equal(pipeline_marker(pl, t, 9, "", &o), -1);
-    assert_int_equal(pipeline_count(pl, PIPE_BAD_MARKERS), 1);
+    assert_int_equal(sodnf_pipeline_marker(pl, t, 9, "", &o), -1);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_BAD_MARKERS), 1);
     /* skipping: the next demonstration is not presented and not numbered */
-    pipeline_skip(pl, 1);
+    sodnf_pipeline_skip(pl, 1);
     assert_true(run_demo(pl, &t, "skipped", 0.15, &o));
     assert_false(o.presented);
     assert_true(run_demo(pl, &t, "third", 0.15, &o));
     assert_true(o.presented);
     assert_int_equal(o.demo_index, 2);
-    assert_int_equal(sodnf_presentations(pipeline_engine(pl)), 3);
-    pipeline_destroy(pl);
+    assert_int_equal(sodnf_presentations(sodnf_pipeline_engine(pl)), 3);
+    sodnf_pipeline_destroy(pl);
+}
+
+/* A raw vector entered at the vector step gives what the same
+ * demonstration cut from frames gives: same vector, same centroid. */
+static void test_raw_entry_equals_frames(void **state)
+{
+    (void)state;
+    sodnf_pipeline_t *a = make(SODNF_FOLLOW_FIRST, 0, 1), *b = make(SODNF_FOLLOW_FIRST, 0, 1);
+    int n = sodnf_pipeline_params(a)->eng.n_obs;
+    double *raw = malloc(sizeof(double) * (size_t)n);
+    float *q = malloc(sizeof(float) * (size_t)n);
+    int64_t t = 0;
+    for (int d = 0; d < 4; d++) {
+        sodnf_pipeline_out_t oa, ob;
+        assert_true(run_demo(a, &t, "x", 0.1 + 0.05 * d, &oa));
+        assert_true(oa.presented);
+        memcpy(raw, oa.raw, sizeof(double) * (size_t)n);
+        memcpy(q, oa.vector, sizeof(float) * (size_t)n);
+        assert_int_equal(sodnf_pipeline_raw(b, raw, "x", oa.demo_utime, &ob), 0);
+        assert_true(ob.presented);
+        assert_int_equal(ob.demo_index, oa.demo_index);
+        assert_string_equal(ob.label, "x");
+        assert_memory_equal(ob.vector, q, sizeof(float) * (size_t)n);
+        assert_int_equal(ob.centroid.valid, oa.centroid.valid);
+        assert_close(ob.centroid.centre, oa.centroid.centre, 0);
+        assert_close(ob.centroid.peak, oa.centroid.peak, 0);
+    }
+    /* a NaN is refused, counted, and changes nothing */
+    raw[3] = NAN;
+    sodnf_pipeline_out_t o;
+    assert_int_equal(sodnf_pipeline_raw(b, raw, "bad", 0, &o), -1);
+    assert_false(o.presented);
+    assert_int_equal(sodnf_pipeline_count(b, SODNF_PIPE_VECTOR_REJECTED), 1);
+    assert_int_equal(sodnf_pipeline_count(b, SODNF_PIPE_PRESENTATIONS), 4);
+    free(raw);
+    free(q);
+    sodnf_pipeline_destroy(a);
+    sodnf_pipeline_destroy(b);
 }
 
 static void test_config_keys_unique(void **state)
 {
     (void)state;
-    pipeline_params_t p;
-    pipeline_params_default(&p);
-    config_group_t g[PIPELINE_GROUPS];
-    pipeline_config_groups(&p, g);
-    for (int a = 0; a < PIPELINE_GROUPS; a++)
+    sodnf_pipeline_params_t p;
+    sodnf_pipeline_params_default(&p);
+    sodnf_config_group_t g[SODNF_PIPELINE_GROUPS];
+    sodnf_pipeline_config_groups(&p, g);
+    for (int a = 0; a < SODNF_PIPELINE_GROUPS; a++)
         for (size_t i = 0; i < g[a].nkeys; i++)
-            for (int b = a; b < PIPELINE_GROUPS; b++)
+            for (int b = a; b < SODNF_PIPELINE_GROUPS; b++)
                 for (size_t j = (a == b ? i + 1 : 0); j < g[b].nkeys; j++)
                     if (strcmp(g[a].keys[i].name, g[b].keys[j].name) == 0)
                         fail_msg("key %s appears twice", g[a].keys[i].name);
     /* and a bad value in any module is refused at create, naming the key */
     char err[256] = "";
     p.seg.speed_on = 0;
-    assert_null(pipeline_create(&p, err, sizeof err));
+    assert_null(sodnf_pipeline_create(&p, err, sizeof err));
     assert_non_null(strstr(err, "speed_off"));
 }
 
@@ -176,6 +214,7 @@ int main(void)
         cmocka_unit_test(test_follow_first),
         cmocka_unit_test(test_follow_id_and_nearest),
         cmocka_unit_test(test_demos_reach_the_engine),
+        cmocka_unit_test(test_raw_entry_equals_frames),
         cmocka_unit_test(test_config_keys_unique),
     };
     return cmocka_run_group_tests_name("pipeline", tests, NULL, NULL);

@@ -7,38 +7,38 @@
 static void test_reference_sequence(void **state)
 {
     (void)state;
-    rng_t r = {{1, 2, 3, 4}, 0, 0};
+    sodnf_rng_t r = {{1, 2, 3, 4}, 0, 0};
     /* first: rotl(2*5, 7) * 9 = (10 << 7) * 9 = 11520 */
-    assert_int_equal(rng_u64(&r), 11520);
+    assert_int_equal(sodnf_rng_u64(&r), 11520);
     /* after one step the state is {7, 0, 262146, 211106232532992}: s1 = 0 */
-    assert_int_equal(rng_u64(&r), 0);
+    assert_int_equal(sodnf_rng_u64(&r), 0);
     assert_int_equal(r.s[0], 7 ^ 211106232532992ULL);
 }
 
 static void test_seed_determinism(void **state)
 {
     (void)state;
-    rng_t a, b;
-    rng_seed(&a, 123);
-    rng_seed(&b, 123);
+    sodnf_rng_t a, b;
+    sodnf_rng_seed(&a, 123);
+    sodnf_rng_seed(&b, 123);
     for (int i = 0; i < 1000; i++)
-        assert_true(rng_u64(&a) == rng_u64(&b));
-    rng_seed(&b, 124);
-    assert_true(rng_u64(&a) != rng_u64(&b));
+        assert_true(sodnf_rng_u64(&a) == sodnf_rng_u64(&b));
+    sodnf_rng_seed(&b, 124);
+    assert_true(sodnf_rng_u64(&a) != sodnf_rng_u64(&b));
 }
 
 static void test_uniform_and_normal_moments(void **state)
 {
     (void)state;
-    rng_t r;
-    rng_seed(&r, 9);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 9);
     int n = 200000;
     double su = 0, sn = 0, sn2 = 0;
     for (int i = 0; i < n; i++) {
-        double u = rng_uniform(&r);
+        double u = sodnf_rng_uniform(&r);
         assert_true(u >= 0 && u < 1);
         su += u;
-        double z = rng_normal(&r);
+        double z = sodnf_rng_normal(&r);
         sn += z;
         sn2 += z * z;
     }
@@ -51,11 +51,11 @@ static void test_uniform_and_normal_moments(void **state)
 static void test_below(void **state)
 {
     (void)state;
-    rng_t r;
-    rng_seed(&r, 5);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 5);
     int hist[7] = {0};
     for (int i = 0; i < 70000; i++) {
-        uint64_t v = rng_below(&r, 7);
+        uint64_t v = sodnf_rng_below(&r, 7);
         assert_true(v < 7);
         hist[v]++;
     }

@@ -1,7 +1,7 @@
 #include "testutil.h"
 
 #include "sodnf/rng.h"
-#include "sodnf/scores.h"
+#include "sodnf/offline/scores.h"
 
 /* Worked by hand (and equal to scikit-learn's adjusted_rand_score and
  * normalized_mutual_info_score on the same lists). */
@@ -10,39 +10,39 @@ static void test_hand_worked(void **state)
     (void)state;
     int a[] = {0, 0, 0, 1, 1, 1}, b[] = {0, 0, 1, 1, 2, 2};
     /* sum C(n_ij,2) = 2, rows 6, cols 3, expected 6*3/15 = 1.2, max 4.5 */
-    assert_close(scores_ari(a, b, 6, 2, 3), (2 - 1.2) / (4.5 - 1.2), 1e-12);
+    assert_close(sodnf_scores_ari(a, b, 6, 2, 3), (2 - 1.2) / (4.5 - 1.2), 1e-12);
     /* MI = 2/3 ln 2, H(a) = ln 2, H(b) = ln 3 */
-    assert_close(scores_nmi(a, b, 6, 2, 3), (2.0 / 3 * log(2)) / ((log(2) + log(3)) / 2), 1e-12);
-    assert_close(scores_purity(a, b, 6, 2, 3), 4.0 / 6, 1e-12);
-    assert_close(scores_purity(b, a, 6, 3, 2), 5.0 / 6, 1e-12); /* 2 + 1 + 2 */
+    assert_close(sodnf_scores_nmi(a, b, 6, 2, 3), (2.0 / 3 * log(2)) / ((log(2) + log(3)) / 2), 1e-12);
+    assert_close(sodnf_scores_purity(a, b, 6, 2, 3), 4.0 / 6, 1e-12);
+    assert_close(sodnf_scores_purity(b, a, 6, 3, 2), 5.0 / 6, 1e-12); /* 2 + 1 + 2 */
     /* a second table: 3 x 3 with 9 items */
     int c[] = {0, 0, 0, 1, 1, 1, 2, 2, 2}, d[] = {0, 0, 1, 1, 1, 2, 2, 2, 0};
     /* n_ij: [2 1 0; 0 2 1; 1 0 2]: sum C = 1+1+1 = 3; rows 3*3 = 9; cols 9;
      * expected 81/36 = 2.25; max 9 */
-    assert_close(scores_ari(c, d, 9, 3, 3), (3 - 2.25) / (9 - 2.25), 1e-12);
+    assert_close(sodnf_scores_ari(c, d, 9, 3, 3), (3 - 2.25) / (9 - 2.25), 1e-12);
 }
 
 static void test_identities(void **state)
 {
     (void)state;
     int a[] = {0, 0, 1, 1, 2, 2, 2}, b[] = {2, 2, 0, 0, 1, 1, 1};
-    assert_close(scores_ari(a, b, 7, 3, 3), 1.0, 1e-12); /* renamed: the same */
-    assert_close(scores_nmi(a, b, 7, 3, 3), 1.0, 1e-12);
+    assert_close(sodnf_scores_ari(a, b, 7, 3, 3), 1.0, 1e-12); /* renamed: the same */
+    assert_close(sodnf_scores_nmi(a, b, 7, 3, 3), 1.0, 1e-12);
     int one[] = {0, 0, 0, 0}, other[] = {0, 1, 2, 3};
-    assert_close(scores_ari(one, one, 4, 1, 1), 1.0, 0);
-    assert_close(scores_ari(one, other, 4, 1, 4), 0.0, 1e-12);
-    assert_close(scores_nmi(one, other, 4, 1, 4), 0.0, 1e-12);
+    assert_close(sodnf_scores_ari(one, one, 4, 1, 1), 1.0, 0);
+    assert_close(sodnf_scores_ari(one, other, 4, 1, 4), 0.0, 1e-12);
+    assert_close(sodnf_scores_nmi(one, other, 4, 1, 4), 0.0, 1e-12);
     /* independent labellings: ARI near 0 (mean over many) */
-    rng_t r;
-    rng_seed(&r, 3);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 3);
     double s = 0;
     static int x[400], y[400];
     for (int k = 0; k < 50; k++) {
         for (int i = 0; i < 400; i++) {
-            x[i] = (int)rng_below(&r, 4);
-            y[i] = (int)rng_below(&r, 4);
+            x[i] = (int)sodnf_rng_below(&r, 4);
+            y[i] = (int)sodnf_rng_below(&r, 4);
         }
-        s += scores_ari(x, y, 400, 4, 4);
+        s += sodnf_scores_ari(x, y, 400, 4, 4);
     }
     assert_close(s / 50, 0, 0.01);
 }
@@ -59,10 +59,10 @@ static void test_ring_kmeans(void **state)
         x[i] = fmod(centre[c] + (i / 3 - 5) * 1.5 + 600, 600);
         truth[i] = c;
     }
-    assert_int_equal(scores_ring_kmeans(x, 30, 600, 3, 5, 1, as), 0);
-    assert_close(scores_ari(as, truth, 30, 3, 3), 1.0, 1e-12);
+    assert_int_equal(sodnf_scores_ring_kmeans(x, 30, 600, 3, 5, 1, as), 0);
+    assert_close(sodnf_scores_ari(as, truth, 30, 3, 3), 1.0, 1e-12);
     int as2[30];
-    scores_ring_kmeans(x, 30, 600, 3, 5, 1, as2);
+    sodnf_scores_ring_kmeans(x, 30, 600, 3, 5, 1, as2);
     assert_memory_equal(as, as2, sizeof as); /* deterministic */
 }
 

@@ -9,22 +9,22 @@
 #define HZ 30
 #define DT_US (1000000 / HZ)
 
-static segment_t *make(int mode, int pad)
+static sodnf_segment_t *make(int mode, int pad)
 {
-    segment_params_t p;
-    segment_params_default(&p);
+    sodnf_segment_params_t p;
+    sodnf_segment_params_default(&p);
     p.mode = mode;
     p.pad_frames = pad;
     char err[128];
-    segment_t *s = segment_create(&p, err, sizeof err);
+    sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
     if (!s)
         fail_msg("%s", err);
     return s;
 }
 
-static arm_result_t frame_at(double x)
+static sodnf_arm_result_t frame_at(double x)
 {
-    arm_result_t r;
+    sodnf_arm_result_t r;
     memset(&r, 0, sizeof r);
     r.valid = 0x7f;
     r.theta[0] = x;
@@ -37,21 +37,21 @@ static arm_result_t frame_at(double x)
 typedef struct {
     int n;
     int first[16], last[16];
-    char label[16][SEGMENT_LABEL_MAX];
+    char label[16][SODNF_SEGMENT_LABEL_MAX];
 } got_t;
 
-static void feed(segment_t *s, const double *x, int n, int64_t body, got_t *g)
+static void feed(sodnf_segment_t *s, const double *x, int n, int64_t body, got_t *g)
 {
     for (int i = 0; i < n; i++) {
-        arm_result_t r = frame_at(x[i]);
-        segment_demo_t d;
-        if (segment_frame(s, (int64_t)i * DT_US, body, &r, &d)) {
+        sodnf_arm_result_t r = frame_at(x[i]);
+        sodnf_segment_demo_t d;
+        if (sodnf_segment_frame(s, (int64_t)i * DT_US, body, &r, &d)) {
             g->first[g->n] = (int)(d.utime[0] / DT_US);
             g->last[g->n] = (int)(d.utime[d.n - 1] / DT_US);
             assert_int_equal(d.n, g->last[g->n] - g->first[g->n] + 1);
             /* the frames are the ones given, in order */
             for (int k = 0; k < d.n; k++)
-                assert_close(d.theta[k * ARM_NUM_ANGLES], x[g->first[g->n] + k], 0);
+                assert_close(d.theta[k * SODNF_ARM_NUM_ANGLES], x[g->first[g->n] + k], 0);
             g->n++;
         }
     }
@@ -73,24 +73,24 @@ static void test_speed_onset_offset(void **state)
     (void)state;
     double x[200];
     profile(x, 200, 40, 90, 0.6); /* speed > 0 at frames 40..89: frame i moved from i-1 */
-    segment_t *s = make(SEGMENT_SPEED, 0);
+    sodnf_segment_t *s = make(SODNF_SEGMENT_SPEED, 0);
     got_t g = {0};
     feed(s, x, 200, 1, &g);
     assert_int_equal(g.n, 1);
     /* onset: the first fast frame (40); offset: the first slow frame (90) */
     assert_true(abs(g.first[0] - 40) <= 1);
     assert_true(abs(g.last[0] - 90) <= 1);
-    assert_int_equal(segment_count(s, SEGMENT_EMITTED), 1);
-    segment_destroy(s);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_EMITTED), 1);
+    sodnf_segment_destroy(s);
 
     /* with padding 3 the demonstration grows by 3 frames at each end */
-    s = make(SEGMENT_SPEED, 3);
+    s = make(SODNF_SEGMENT_SPEED, 3);
     memset(&g, 0, sizeof g);
     feed(s, x, 200, 1, &g);
     assert_int_equal(g.n, 1);
     assert_true(abs(g.first[0] - 37) <= 1);
     assert_true(abs(g.last[0] - 93) <= 1);
-    segment_destroy(s);
+    sodnf_segment_destroy(s);
 }
 
 static void test_speed_hysteresis_and_sequence(void **state)
@@ -108,26 +108,26 @@ static void test_speed_hysteresis_and_sequence(void **state)
         pos += v / HZ;
         x[i] = pos;
     }
-    segment_t *s = make(SEGMENT_SPEED, 0);
+    sodnf_segment_t *s = make(SODNF_SEGMENT_SPEED, 0);
     got_t g = {0};
     feed(s, x, 400, 1, &g);
     assert_int_equal(g.n, 2);
     assert_true(abs(g.first[0] - 30) <= 1 && abs(g.last[0] - 80) <= 1);
     assert_true(abs(g.first[1] - 200) <= 1 && abs(g.last[1] - 260) <= 1);
-    assert_int_equal(segment_count(s, SEGMENT_TOO_SHORT), 1);
-    segment_destroy(s);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_TOO_SHORT), 1);
+    sodnf_segment_destroy(s);
 }
 
 static void test_speed_too_long(void **state)
 {
     (void)state;
-    segment_params_t p;
-    segment_params_default(&p);
-    p.mode = SEGMENT_SPEED;
+    sodnf_segment_params_t p;
+    sodnf_segment_params_default(&p);
+    p.mode = SODNF_SEGMENT_SPEED;
     p.max_frames = 60;
     p.pad_frames = 0;
     char err[128];
-    segment_t *s = segment_create(&p, err, sizeof err);
+    sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
     double x[400], pos = 0;
     for (int i = 0; i < 400; i++) {
         if ((i >= 20 && i < 150) || (i >= 250 && i < 290))
@@ -136,23 +136,23 @@ static void test_speed_too_long(void **state)
     }
     got_t g = {0};
     feed(s, x, 400, 1, &g);
-    assert_int_equal(segment_count(s, SEGMENT_TOO_LONG), 1);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_TOO_LONG), 1);
     assert_int_equal(g.n, 1); /* the second, 40-frame movement */
     assert_true(abs(g.first[0] - 250) <= 1 && abs(g.last[0] - 290) <= 1);
-    segment_destroy(s);
+    sodnf_segment_destroy(s);
 }
 
-static int marker(segment_t *s, int64_t t, int ev, const char *label, segment_demo_t *d)
+static int marker(sodnf_segment_t *s, int64_t t, int ev, const char *label, sodnf_segment_demo_t *d)
 {
-    return segment_marker(s, t, ev, label, d);
+    return sodnf_segment_marker(s, t, ev, label, d);
 }
 
-static int frames(segment_t *s, int from, int n, int64_t body, segment_demo_t *d)
+static int frames(sodnf_segment_t *s, int from, int n, int64_t body, sodnf_segment_demo_t *d)
 {
     int done = 0;
     for (int i = from; i < from + n; i++) {
-        arm_result_t r = frame_at(i * 0.001);
-        done += segment_frame(s, (int64_t)i * DT_US, body, &r, d);
+        sodnf_arm_result_t r = frame_at(i * 0.001);
+        done += sodnf_segment_frame(s, (int64_t)i * DT_US, body, &r, d);
     }
     return done;
 }
@@ -160,132 +160,132 @@ static int frames(segment_t *s, int from, int n, int64_t body, segment_demo_t *d
 static void test_markers(void **state)
 {
     (void)state;
-    segment_t *s = make(SEGMENT_MARKERS, 3);
-    segment_demo_t d;
+    sodnf_segment_t *s = make(SODNF_SEGMENT_MARKERS, 3);
+    sodnf_segment_demo_t d;
     /* the plain case */
     frames(s, 0, 10, 1, &d);
-    assert_int_equal(marker(s, 10 * DT_US, SEGMENT_MARK_START, "reach-a", &d), 0);
+    assert_int_equal(marker(s, 10 * DT_US, SODNF_SEGMENT_MARK_START, "reach-a", &d), 0);
     assert_int_equal(frames(s, 10, 20, 1, &d), 0);
-    assert_int_equal(marker(s, 30 * DT_US, SEGMENT_MARK_END, "", &d), 1);
+    assert_int_equal(marker(s, 30 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 1);
     assert_int_equal(d.n, 20);
     assert_string_equal(d.label, "reach-a");
     assert_true(d.by_marker);
     assert_true(d.utime[0] == 10 * DT_US);
     /* END without START */
-    assert_int_equal(marker(s, 31 * DT_US, SEGMENT_MARK_END, "", &d), 0);
-    assert_int_equal(segment_count(s, SEGMENT_END_WITHOUT_START), 1);
+    assert_int_equal(marker(s, 31 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 0);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_END_WITHOUT_START), 1);
     /* START while open: the first is dropped, the second kept */
-    marker(s, 32 * DT_US, SEGMENT_MARK_START, "x", &d);
+    marker(s, 32 * DT_US, SODNF_SEGMENT_MARK_START, "x", &d);
     frames(s, 32, 10, 1, &d);
-    marker(s, 42 * DT_US, SEGMENT_MARK_START, "y", &d);
+    marker(s, 42 * DT_US, SODNF_SEGMENT_MARK_START, "y", &d);
     frames(s, 42, 10, 1, &d);
-    assert_int_equal(marker(s, 52 * DT_US, SEGMENT_MARK_END, "", &d), 1);
+    assert_int_equal(marker(s, 52 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 1);
     assert_string_equal(d.label, "y");
     assert_int_equal(d.n, 10);
-    assert_int_equal(segment_count(s, SEGMENT_START_WHILE_OPEN), 1);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_START_WHILE_OPEN), 1);
     /* too short */
-    marker(s, 60 * DT_US, SEGMENT_MARK_START, "z", &d);
+    marker(s, 60 * DT_US, SODNF_SEGMENT_MARK_START, "z", &d);
     frames(s, 60, 2, 1, &d);
-    assert_int_equal(marker(s, 62 * DT_US, SEGMENT_MARK_END, "", &d), 0);
-    assert_int_equal(segment_count(s, SEGMENT_TOO_SHORT), 1);
+    assert_int_equal(marker(s, 62 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 0);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_TOO_SHORT), 1);
     /* the body disappears mid-movement: dropped, its END swallowed */
-    marker(s, 70 * DT_US, SEGMENT_MARK_START, "b", &d);
+    marker(s, 70 * DT_US, SODNF_SEGMENT_MARK_START, "b", &d);
     frames(s, 70, 10, 1, &d);
     frames(s, 80, 5, 2, &d);
-    assert_int_equal(segment_count(s, SEGMENT_BODY_LOST), 1);
-    assert_int_equal(marker(s, 85 * DT_US, SEGMENT_MARK_END, "", &d), 0);
-    assert_int_equal(segment_count(s, SEGMENT_END_WITHOUT_START), 1);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_BODY_LOST), 1);
+    assert_int_equal(marker(s, 85 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 0);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_END_WITHOUT_START), 1);
     /* a gap in the frames */
-    marker(s, 100 * DT_US, SEGMENT_MARK_START, "g", &d);
+    marker(s, 100 * DT_US, SODNF_SEGMENT_MARK_START, "g", &d);
     frames(s, 100, 10, 2, &d);
     frames(s, 200, 10, 2, &d); /* 3 s later */
-    assert_int_equal(segment_count(s, SEGMENT_GAP), 1);
-    marker(s, 210 * DT_US, SEGMENT_MARK_END, "", &d);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_GAP), 1);
+    marker(s, 210 * DT_US, SODNF_SEGMENT_MARK_END, "", &d);
     /* a START after a long pause is not a gap: the demo starts fresh */
-    marker(s, 400 * DT_US, SEGMENT_MARK_START, "late", &d);
+    marker(s, 400 * DT_US, SODNF_SEGMENT_MARK_START, "late", &d);
     frames(s, 400, 10, 2, &d);
-    assert_int_equal(marker(s, 410 * DT_US, SEGMENT_MARK_END, "", &d), 1);
+    assert_int_equal(marker(s, 410 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 1);
     /* unknown events change nothing */
     assert_int_equal(marker(s, 411 * DT_US, 7, "", &d), -1);
     /* unfinished at the end of the input */
-    marker(s, 420 * DT_US, SEGMENT_MARK_START, "u", &d);
+    marker(s, 420 * DT_US, SODNF_SEGMENT_MARK_START, "u", &d);
     frames(s, 420, 10, 2, &d);
-    assert_true(segment_is_open(s));
-    segment_finish(s);
-    assert_int_equal(segment_count(s, SEGMENT_UNFINISHED), 1);
-    assert_int_equal(segment_count(s, SEGMENT_EMITTED), 3);
-    segment_destroy(s);
+    assert_true(sodnf_segment_is_open(s));
+    sodnf_segment_finish(s);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_UNFINISHED), 1);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_EMITTED), 3);
+    sodnf_segment_destroy(s);
 }
 
 static void test_marker_limits(void **state)
 {
     (void)state;
-    segment_params_t p;
-    segment_params_default(&p);
-    p.mode = SEGMENT_MARKERS;
+    sodnf_segment_params_t p;
+    sodnf_segment_params_default(&p);
+    p.mode = SODNF_SEGMENT_MARKERS;
     p.max_frames = 30;
     char err[128];
-    segment_t *s = segment_create(&p, err, sizeof err);
-    segment_demo_t d;
-    marker(s, 0, SEGMENT_MARK_START, "long", &d);
+    sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+    sodnf_segment_demo_t d;
+    marker(s, 0, SODNF_SEGMENT_MARK_START, "long", &d);
     frames(s, 0, 40, 1, &d);
-    assert_int_equal(segment_count(s, SEGMENT_TOO_LONG), 1);
-    assert_int_equal(marker(s, 40 * DT_US, SEGMENT_MARK_END, "", &d), 0);
-    assert_int_equal(segment_count(s, SEGMENT_END_WITHOUT_START), 0);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_TOO_LONG), 1);
+    assert_int_equal(marker(s, 40 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 0);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_END_WITHOUT_START), 0);
     /* exactly the capacity fits */
-    marker(s, 50 * DT_US, SEGMENT_MARK_START, "fits", &d);
+    marker(s, 50 * DT_US, SODNF_SEGMENT_MARK_START, "fits", &d);
     frames(s, 50, 30, 1, &d);
-    assert_int_equal(marker(s, 80 * DT_US, SEGMENT_MARK_END, "", &d), 1);
+    assert_int_equal(marker(s, 80 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 1);
     assert_int_equal(d.n, 30);
     /* a label too long is cut and counted */
     char big[300];
     memset(big, 'L', sizeof big - 1);
     big[sizeof big - 1] = 0;
-    marker(s, 90 * DT_US, SEGMENT_MARK_START, big, &d);
+    marker(s, 90 * DT_US, SODNF_SEGMENT_MARK_START, big, &d);
     frames(s, 90, 10, 1, &d);
-    assert_int_equal(marker(s, 100 * DT_US, SEGMENT_MARK_END, "", &d), 1);
-    assert_int_equal(strlen(d.label), SEGMENT_LABEL_MAX - 1);
-    assert_int_equal(segment_count(s, SEGMENT_LABEL_TRUNCATED), 1);
+    assert_int_equal(marker(s, 100 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 1);
+    assert_int_equal(strlen(d.label), SODNF_SEGMENT_LABEL_MAX - 1);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_LABEL_TRUNCATED), 1);
     /* a duplicate frame is ignored */
-    marker(s, 110 * DT_US, SEGMENT_MARK_START, "dup", &d);
+    marker(s, 110 * DT_US, SODNF_SEGMENT_MARK_START, "dup", &d);
     frames(s, 110, 10, 1, &d);
     frames(s, 119, 1, 1, &d);
-    assert_int_equal(marker(s, 120 * DT_US, SEGMENT_MARK_END, "", &d), 1);
+    assert_int_equal(marker(s, 120 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 1);
     assert_int_equal(d.n, 10);
-    assert_int_equal(segment_count(s, SEGMENT_DUPLICATE), 1);
-    segment_destroy(s);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_DUPLICATE), 1);
+    sodnf_segment_destroy(s);
 }
 
 static void test_auto_mode(void **state)
 {
     (void)state;
-    segment_t *s = make(SEGMENT_AUTO, 0);
+    sodnf_segment_t *s = make(SODNF_SEGMENT_AUTO, 0);
     double x[200];
     profile(x, 200, 40, 90, 0.6);
     got_t g = {0};
     feed(s, x, 200, 1, &g);
     assert_int_equal(g.n, 1); /* by speed, before any marker */
     /* a speed demonstration open when the first marker comes is superseded */
-    segment_demo_t d;
+    sodnf_segment_demo_t d;
     for (int i = 200; i < 220; i++) {
-        arm_result_t r = frame_at(x[199] + (i - 199) * 0.02);
-        segment_frame(s, (int64_t)i * DT_US, 1, &r, &d);
+        sodnf_arm_result_t r = frame_at(x[199] + (i - 199) * 0.02);
+        sodnf_segment_frame(s, (int64_t)i * DT_US, 1, &r, &d);
     }
-    assert_true(segment_is_open(s));
-    marker(s, 220 * DT_US, SEGMENT_MARK_START, "m", &d);
-    assert_int_equal(segment_count(s, SEGMENT_SUPERSEDED), 1);
+    assert_true(sodnf_segment_is_open(s));
+    marker(s, 220 * DT_US, SODNF_SEGMENT_MARK_START, "m", &d);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_SUPERSEDED), 1);
     frames(s, 220, 10, 1, &d);
-    assert_int_equal(marker(s, 230 * DT_US, SEGMENT_MARK_END, "", &d), 1);
+    assert_int_equal(marker(s, 230 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 1);
     assert_string_equal(d.label, "m");
     /* from now on, speed alone no longer segments */
     memset(&g, 0, sizeof g);
     double y[200];
     profile(y, 200, 40, 90, 0.6);
     for (int i = 0; i < 200; i++) {
-        arm_result_t r = frame_at(y[i]);
-        assert_int_equal(segment_frame(s, (int64_t)(300 + i) * DT_US, 1, &r, &d), 0);
+        sodnf_arm_result_t r = frame_at(y[i]);
+        assert_int_equal(sodnf_segment_frame(s, (int64_t)(300 + i) * DT_US, 1, &r, &d), 0);
     }
-    segment_destroy(s);
+    sodnf_segment_destroy(s);
 }
 
 /* Tracker noise on a still hand: frame-to-frame speeds cross speed_on, a
@@ -294,20 +294,20 @@ static void test_speed_window_smooths_noise(void **state)
 {
     (void)state;
     double x[300];
-    rng_t r;
-    rng_seed(&r, 4);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 4);
     profile(x, 300, 150, 200, 0.6);
     for (int i = 0; i < 300; i++)
-        x[i] += 0.008 * rng_normal(&r); /* 8 mm: ~0.34 m/s frame to frame */
+        x[i] += 0.008 * sodnf_rng_normal(&r); /* 8 mm: ~0.34 m/s frame to frame */
     int counts[2], first_raw = -1;
     for (int k = 0; k < 2; k++) {
-        segment_params_t p;
-        segment_params_default(&p);
-        p.mode = SEGMENT_SPEED;
+        sodnf_segment_params_t p;
+        sodnf_segment_params_default(&p);
+        p.mode = SODNF_SEGMENT_SPEED;
         p.pad_frames = 0;
         p.speed_window = k ? 8 : 1;
         char err[128];
-        segment_t *s = segment_create(&p, err, sizeof err);
+        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
         got_t g = {0};
         feed(s, x, 300, 1, &g);
         counts[k] = g.n;
@@ -319,7 +319,7 @@ static void test_speed_window_smooths_noise(void **state)
             assert_true(g.first[0] >= 145 && g.first[0] <= 155);
             assert_true(g.last[0] >= 195 && g.last[0] <= 210);
         }
-        segment_destroy(s);
+        sodnf_segment_destroy(s);
     }
     /* unsmoothed, the noise starts a "movement" long before the real one
      * (or makes several, or one that never ends) */
@@ -329,19 +329,19 @@ static void test_speed_window_smooths_noise(void **state)
 static void test_bad_params(void **state)
 {
     (void)state;
-    segment_params_t p;
+    sodnf_segment_params_t p;
     char err[128] = "";
-    segment_params_default(&p);
+    sodnf_segment_params_default(&p);
     p.speed_off = p.speed_on;
-    assert_null(segment_create(&p, err, sizeof err));
+    assert_null(sodnf_segment_create(&p, err, sizeof err));
     assert_non_null(strstr(err, "speed_off"));
-    segment_params_default(&p);
+    sodnf_segment_params_default(&p);
     p.min_frames = 1000;
-    assert_null(segment_create(&p, err, sizeof err));
+    assert_null(sodnf_segment_create(&p, err, sizeof err));
     assert_non_null(strstr(err, "min_frames"));
-    segment_params_default(&p);
+    sodnf_segment_params_default(&p);
     p.max_frames = 1;
-    assert_null(segment_create(&p, err, sizeof err));
+    assert_null(sodnf_segment_create(&p, err, sizeof err));
     assert_non_null(strstr(err, "max_frames"));
 }
 

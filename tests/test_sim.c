@@ -2,47 +2,47 @@
 
 #include <sys/wait.h>
 
-#include "sodnf/sim.h"
+#include "sodnf/offline/sim.h"
 #include "toolutil.h"
 
-static sim_arm_t A;
+static sodnf_sim_arm_t A;
 
 static int setup(void **state)
 {
     (void)state;
-    sim_arm_default(&A);
+    sodnf_sim_arm_default(&A);
     return 0;
 }
 
 static double hand_err(const double th[7], const double *target)
 {
-    kin_arm_t k;
-    kin_arm(&A.body, th, &k);
+    sodnf_kin_arm_t k;
+    sodnf_kin_arm(&A.body, th, &k);
     return sqrt(pow(k.hand[0] - target[0], 2) + pow(k.hand[1] - target[1], 2) + pow(k.hand[2] - target[2], 2));
 }
 
 static void test_final_postures_grasp_within_limits(void **state)
 {
     (void)state;
-    sim_move_t m[10];
+    sodnf_sim_move_t m[10];
     int planned = 0;
-    for (int s = 0; s < sim_scenario_count(); s++) {
-        const sim_scenario_t *sc = sim_scenario(s);
-        for (int i = 0; i < SIM_LAMBDA_COMBOS; i += 53) {
+    for (int s = 0; s < sodnf_sim_scenario_count(); s++) {
+        const sodnf_sim_scenario_t *sc = sodnf_sim_scenario(s);
+        for (int i = 0; i < SODNF_SIM_LAMBDA_COMBOS; i += 53) {
             double lam[7];
-            sim_lambda(i, lam);
-            int n = sim_plan(&A, sc, lam, 10, m);
+            sodnf_sim_lambda(i, lam);
+            int n = sodnf_sim_plan(&A, sc, lam, 10, m);
             for (int j = 0; j < n; j++) {
                 planned++;
                 assert_true(hand_err(m[j].final_, sc->target) < 0.01); /* 1 cm */
                 /* a side grasp: the hand horizontal */
-                kin_arm_t k;
-                kin_arm(&A.body, m[j].final_, &k);
+                sodnf_kin_arm_t k;
+                sodnf_kin_arm(&A.body, m[j].final_, &k);
                 double d[3] = {k.tip[0] - k.wr[0], k.tip[1] - k.wr[1], k.tip[2] - k.wr[2]};
                 assert_true(fabs(d[1]) / sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) < 0.05);
                 for (int q = 0; q <= 20; q++) { /* the whole movement within the limits */
                     double th[7];
-                    sim_theta_at(&A, &m[j], q / 20.0, th);
+                    sodnf_sim_theta_at(&A, &m[j], q / 20.0, th);
                     for (int a = 0; a < 7; a++)
                         assert_true(th[a] >= A.lo[a] - 1e-9 && th[a] <= A.hi[a] + 1e-9);
                 }
@@ -54,10 +54,10 @@ static void test_final_postures_grasp_within_limits(void **state)
 
 /* An independent collision check: points every few mm along each arm
  * segment, against the obstacle's vertical cylinder. */
-static int hits(const sim_scenario_t *sc, const double th[7])
+static int hits(const sodnf_sim_scenario_t *sc, const double th[7])
 {
-    kin_arm_t k;
-    kin_arm(&A.body, th, &k);
+    sodnf_kin_arm_t k;
+    sodnf_kin_arm(&A.body, th, &k);
     const double *seg[3][2] = {{k.sh, k.el}, {k.el, k.wr}, {k.wr, k.tip}};
     double rad[3] = {A.r_upper, A.r_fore, A.r_hand};
     for (int s = 0; s < 3; s++)
@@ -66,7 +66,7 @@ static int hits(const sim_scenario_t *sc, const double th[7])
             for (int i = 0; i < 3; i++)
                 p[i] = seg[s][0][i] + (seg[s][1][i] - seg[s][0][i]) * q / 100.0;
             double dx = p[0] - sc->obs[0], dz = p[2] - sc->obs[1];
-            double below = SIM_TABLE_Y - p[1], above = p[1] - (SIM_TABLE_Y + sc->obs[3]);
+            double below = SODNF_SIM_TABLE_Y - p[1], above = p[1] - (SODNF_SIM_TABLE_Y + sc->obs[3]);
             double h = sqrt(dx * dx + dz * dz) - sc->obs[2], v = below > above ? below : above;
             double dist = v <= 0 ? h : (h <= 0 ? v : sqrt(h * h + v * v));
             if (dist < rad[s] - 1e-3)
@@ -78,21 +78,21 @@ static int hits(const sim_scenario_t *sc, const double th[7])
 static void test_no_movement_collides(void **state)
 {
     (void)state;
-    sim_move_t m[10];
+    sodnf_sim_move_t m[10];
     int checked = 0, bounced = 0;
-    for (int s = 0; s < sim_scenario_count(); s++) {
-        const sim_scenario_t *sc = sim_scenario(s);
+    for (int s = 0; s < sodnf_sim_scenario_count(); s++) {
+        const sodnf_sim_scenario_t *sc = sodnf_sim_scenario(s);
         if (!sc->has_obstacle)
             continue;
-        for (int i = 0; i < SIM_LAMBDA_COMBOS; i += 97) {
+        for (int i = 0; i < SODNF_SIM_LAMBDA_COMBOS; i += 97) {
             double lam[7];
-            sim_lambda(i, lam);
-            int n = sim_plan(&A, sc, lam, 10, m);
+            sodnf_sim_lambda(i, lam);
+            int n = sodnf_sim_plan(&A, sc, lam, 10, m);
             for (int j = 0; j < n; j++) {
                 bounced += m[j].bounced;
                 for (int q = 0; q <= 200; q++) {
                     double th[7];
-                    sim_theta_at(&A, &m[j], q / 200.0, th);
+                    sodnf_sim_theta_at(&A, &m[j], q / 200.0, th);
                     if (hits(sc, th))
                         fail_msg("scenario %s lambda %d movement %d collides at s = %.3f", sc->label, i, j, q / 200.0);
                 }
@@ -108,16 +108,16 @@ static void test_obstacle_changes_the_movement(void **state)
 {
     (void)state;
     /* b = TC at CP1, c/d/i/j = the same target with an obstacle */
-    const sim_scenario_t *b = sim_scenario(sim_scenario_find("b"));
+    const sodnf_sim_scenario_t *b = sodnf_sim_scenario(sodnf_sim_scenario_find("b"));
     const char *obs[4] = {"c", "d", "i", "j"};
-    sim_move_t mb[10], mo[10];
+    sodnf_sim_move_t mb[10], mo[10];
     for (int k = 0; k < 4; k++) {
-        const sim_scenario_t *o = sim_scenario(sim_scenario_find(obs[k]));
+        const sodnf_sim_scenario_t *o = sodnf_sim_scenario(sodnf_sim_scenario_find(obs[k]));
         int differ = 0, total = 0;
-        for (int i = 0; i < SIM_LAMBDA_COMBOS; i += 211) {
+        for (int i = 0; i < SODNF_SIM_LAMBDA_COMBOS; i += 211) {
             double lam[7];
-            sim_lambda(i, lam);
-            int nb = sim_plan(&A, b, lam, 10, mb), no = sim_plan(&A, o, lam, 10, mo);
+            sodnf_sim_lambda(i, lam);
+            int nb = sodnf_sim_plan(&A, b, lam, 10, mb), no = sodnf_sim_plan(&A, o, lam, 10, mo);
             if (!nb || !no)
                 continue;
             total++;
@@ -125,8 +125,8 @@ static void test_obstacle_changes_the_movement(void **state)
             for (int a = 0; a < 7; a++)
                 assert_close(mb[0].final_[a], mo[0].final_[a], 1e-9);
             double tb[7], to[7], dmax = 0;
-            sim_theta_at(&A, &mb[0], 0.5, tb);
-            sim_theta_at(&A, &mo[0], 0.5, to);
+            sodnf_sim_theta_at(&A, &mb[0], 0.5, tb);
+            sodnf_sim_theta_at(&A, &mo[0], 0.5, to);
             for (int a = 0; a < 7; a++)
                 dmax = fmax(dmax, fabs(tb[a] - to[a]));
             differ += dmax > 0.05;
@@ -140,14 +140,14 @@ static void test_obstacle_changes_the_movement(void **state)
 static void test_larger_lambda_moves_less(void **state)
 {
     (void)state;
-    const sim_scenario_t *sc = sim_scenario(sim_scenario_find("e"));
+    const sodnf_sim_scenario_t *sc = sodnf_sim_scenario(sodnf_sim_scenario_find("e"));
     double move[7][3] = {{0}};
     int cnt[7][3] = {{0}};
-    sim_move_t m[10];
-    for (int i = 0; i < SIM_LAMBDA_COMBOS; i += 5) {
+    sodnf_sim_move_t m[10];
+    for (int i = 0; i < SODNF_SIM_LAMBDA_COMBOS; i += 5) {
         double lam[7];
-        sim_lambda(i, lam);
-        if (!sim_plan(&A, sc, lam, 10, m))
+        sodnf_sim_lambda(i, lam);
+        if (!sodnf_sim_plan(&A, sc, lam, 10, m))
             continue;
         for (int k = 0; k < 7; k++) {
             int li = lam[k] == 1 ? 0 : lam[k] == 10 ? 1 : 2;
@@ -158,7 +158,7 @@ static void test_larger_lambda_moves_less(void **state)
     for (int k = 0; k < 7; k++) {
         double m1 = move[k][0] / cnt[k][0], m100 = move[k][2] / cnt[k][2];
         print_message("%s: mean |theta_f - theta_0| %.3f at lambda 1, %.3f at lambda 100\n",
-                      arm_angle_name(k), m1, m100);
+                      sodnf_arm_angle_name(k), m1, m100);
         assert_true(m100 < m1);
     }
 }
@@ -209,19 +209,19 @@ static void test_geometry_helpers(void **state)
 {
     (void)state;
     double a0[3] = {0, 0, 0}, a1[3] = {1, 0, 0}, b0[3] = {0.5, 1, -1}, b1[3] = {0.5, 1, 1};
-    assert_close(sim_segment_distance(a0, a1, b0, b1), 1.0, 1e-12);
+    assert_close(sodnf_sim_segment_distance(a0, a1, b0, b1), 1.0, 1e-12);
     double c0[3] = {2, 0, 0}, c1[3] = {3, 0, 0};
-    assert_close(sim_segment_distance(a0, a1, c0, c1), 1.0, 1e-12);
+    assert_close(sodnf_sim_segment_distance(a0, a1, c0, c1), 1.0, 1e-12);
     double lam[7];
-    sim_lambda(0, lam);
+    sodnf_sim_lambda(0, lam);
     for (int k = 0; k < 7; k++)
         assert_close(lam[k], 1, 0);
-    sim_lambda(SIM_LAMBDA_COMBOS - 1, lam);
+    sodnf_sim_lambda(SODNF_SIM_LAMBDA_COMBOS - 1, lam);
     for (int k = 0; k < 7; k++)
         assert_close(lam[k], 100, 0);
-    assert_int_equal(sim_scenario_find("j"), 9);
-    assert_int_equal(sim_scenario_find("k"), -1);
-    assert_string_equal(sim_scenario(2)->name, "TC at CP1 w/SO at OP1");
+    assert_int_equal(sodnf_sim_scenario_find("j"), 9);
+    assert_int_equal(sodnf_sim_scenario_find("k"), -1);
+    assert_string_equal(sodnf_sim_scenario(2)->name, "TC at CP1 w/SO at OP1");
 }
 
 int main(void)

@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "sodnf/sodnf.h"
-#include "sodnf/synth.h"
+#include "sodnf/offline/synth.h"
 
 static sodnf_t *make(sodnf_params_t *p)
 {
@@ -103,21 +103,21 @@ static void test_matches_reference(void **state)
     sodnf_t *s = make(&p);
     ref_t R = {p.n_som, p.n_obs, malloc(sizeof(double) * 48 * 5), malloc(sizeof(double) * 48)};
     float *w = malloc(sizeof(float) * 48 * 5);
-    sol_get_weights(sodnf_sol(s), w);
+    sodnf_sol_get_weights(sodnf_sol(s), w);
     for (int i = 0; i < 48 * 5; i++)
         R.a[i] = w[i];
     float inputs[3][5] = {{1, -2, 0.5f, 3, -1}, {0.2f, 0.1f, -0.4f, 2, 1}, {-1, -1, 1, 1, 0}};
     int ignited = 0;
     for (int k = 0; k < 3; k++) {
-        centroid_t c;
+        sodnf_peak_t c;
         assert_int_equal(sodnf_present(s, inputs[k], &c), 0);
         ref_present(&R, &p, inputs[k]);
-        const double *u = dnf_u(sodnf_dnf(s));
+        const double *u = sodnf_dnf_u(sodnf_dnf(s));
         for (int j = 0; j < 48; j++) {
             assert_close(u[j], R.u[j], 1e-4); /* float32 weights vs double */
             ignited += u[j] > 0;
         }
-        sol_get_weights(sodnf_sol(s), w);
+        sodnf_sol_get_weights(sodnf_sol(s), w);
         for (int i = 0; i < 48 * 5; i++)
             assert_close(w[i], R.a[i], 1e-5);
     }
@@ -139,17 +139,17 @@ static void run_seeded(uint64_t seed, double q, float *w_out, double *centres)
     p.seed = seed;
     p.q = q;
     sodnf_t *s = make(&p);
-    rng_t r;
-    rng_seed(&r, 99);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 99);
     float protos[3 * 64], x[64];
-    synth_prototypes(protos, 3, 64, &r);
+    sodnf_synth_prototypes(protos, 3, 64, &r);
     for (int t = 0; t < 30; t++) {
-        synth_sample(protos + (t % 3) * 64, 64, 0.3, &r, x);
-        centroid_t c;
+        sodnf_synth_sample(protos + (t % 3) * 64, 64, 0.3, &r, x);
+        sodnf_peak_t c;
         sodnf_present(s, x, &c);
         centres[t] = c.weighted;
     }
-    sol_get_weights(sodnf_sol(s), w_out);
+    sodnf_sol_get_weights(sodnf_sol(s), w_out);
     sodnf_destroy(s);
 }
 
@@ -181,14 +181,14 @@ static void test_bad_input_changes_nothing(void **state)
     float x[16];
     for (int i = 0; i < 16; i++)
         x[i] = (float)i - 7;
-    sol_get_weights(sodnf_sol(s), before);
-    rng_t r0 = *sodnf_rng(s);
+    sodnf_sol_get_weights(sodnf_sol(s), before);
+    sodnf_rng_t r0 = *sodnf_rng(s);
     x[3] = NAN;
-    centroid_t c;
+    sodnf_peak_t c;
     assert_int_equal(sodnf_present(s, x, &c), -1);
     x[3] = INFINITY;
     assert_int_equal(sodnf_present(s, x, &c), -1);
-    sol_get_weights(sodnf_sol(s), after);
+    sodnf_sol_get_weights(sodnf_sol(s), after);
     assert_memory_equal(before, after, sizeof before);
     assert_memory_equal(&r0, sodnf_rng(s), sizeof r0);
     assert_int_equal(sodnf_presentations(s), 0);
@@ -197,7 +197,7 @@ static void test_bad_input_changes_nothing(void **state)
     assert_int_equal(sodnf_present(s, x, &c), 0);
     assert_false(c.valid);
     assert_int_equal(c.region_length, 0);
-    sol_get_weights(sodnf_sol(s), after);
+    sodnf_sol_get_weights(sodnf_sol(s), after);
     assert_memory_equal(before, after, sizeof before);
     assert_int_equal(sodnf_presentations(s), 1);
     sodnf_destroy(s);
@@ -232,14 +232,14 @@ static void test_anneal_schedules(void **state)
     assert_close(sodnf_eta_for(s, 50), 2 * eta, 1e-15);
     assert_close(sodnf_eta_for(s, 100), eta, 1e-15);
     float x[8] = {1, 2, 3, 4, -1, -2, -3, -4};
-    centroid_t c;
+    sodnf_peak_t c;
     sodnf_present(s, x, &c);
-    assert_close(dnf_sigma(sodnf_dnf(s)), 3 * fin, 1e-12);
+    assert_close(sodnf_dnf_sigma(sodnf_dnf(s)), 3 * fin, 1e-12);
     sodnf_set_presentations(s, 100);
     sodnf_present(s, x, &c);
-    assert_close(dnf_sigma(sodnf_dnf(s)), fin, 1e-12);
+    assert_close(sodnf_dnf_sigma(sodnf_dnf(s)), fin, 1e-12);
     /* the kernel really was recomputed for the new sigma */
-    const double *w = dnf_kernel(sodnf_dnf(s));
+    const double *w = sodnf_dnf_kernel(sodnf_dnf(s));
     assert_close(w[10], p.A_w * exp(-100 / (2 * fin * fin)) - p.w_inhib, 1e-12);
     sodnf_destroy(s);
     sodnf_params_faithful(&p);
@@ -263,10 +263,10 @@ static void check_learning(learn_cfg_t *L)
 {
     int nobs = L->p.n_obs, n = L->K * L->per, nsom = L->p.n_som;
     sodnf_t *s = make(&L->p);
-    rng_t r;
-    rng_seed(&r, 2024);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 2024);
     float *protos = malloc(sizeof(float) * L->K * nobs), *x = malloc(sizeof(float) * nobs);
-    synth_prototypes(protos, L->K, nobs, &r);
+    sodnf_synth_prototypes(protos, L->K, nobs, &r);
     int *order = malloc(sizeof(int) * n);
     double *pos = malloc(sizeof(double) * n);
     int *cls = malloc(sizeof(int) * n);
@@ -274,10 +274,10 @@ static void check_learning(learn_cfg_t *L)
     for (int i = 0; i < n; i++)
         order[i] = i % L->K;
     for (int pass = 0; pass < L->passes; pass++) {
-        synth_shuffle(order, n, &r);
+        sodnf_synth_shuffle(order, n, &r);
         for (int t = 0; t < n; t++) {
-            synth_sample(protos + order[t] * nobs, nobs, L->noise, &r, x);
-            centroid_t c;
+            sodnf_synth_sample(protos + order[t] * nobs, nobs, L->noise, &r, x);
+            sodnf_peak_t c;
             assert_int_equal(sodnf_present(s, x, &c), 0);
             total++;
             int one = c.num_regions == 1 && c.region_length < nsom;
@@ -307,7 +307,7 @@ static void check_learning(learn_cfg_t *L)
         spread[k] = 0;
         for (int t = 0; t < n; t++)
             if (cls[t] == k && pos[t] >= 0) {
-                double d = fabs(centroid_ring_diff(mean[k], pos[t], nsom));
+                double d = fabs(sodnf_centroid_ring_diff(mean[k], pos[t], nsom));
                 if (d > spread[k])
                     spread[k] = d;
             }
@@ -320,7 +320,7 @@ static void check_learning(learn_cfg_t *L)
     for (int a = 0; a < L->K; a++) {
         assert_true(spread[a] <= 0.1 * nsom);
         for (int b = a + 1; b < L->K; b++) {
-            double d = fabs(centroid_ring_diff(mean[a], mean[b], nsom));
+            double d = fabs(sodnf_centroid_ring_diff(mean[a], mean[b], nsom));
             if (!(d > spread[a] + spread[b]))
                 fail_msg("classes %d and %d overlap: means %.1f apart, spreads %.1f %.1f", a, b,
                          d, spread[a], spread[b]);

@@ -2,7 +2,7 @@
 #include "testutil.h"
 
 #include "fk.h"
-#include "sodnf/kin.h"
+#include "sodnf/offline/kin.h"
 #include "sodnf/vector.h"
 #include "toolutil.h"
 
@@ -37,38 +37,38 @@ static void write_log(const char *path)
     int64_t t = 1000000;
     nplan = 0;
     for (int d = 0; d < NDEMO; d++) {
-        log_marker(log, MSG_CH_MARKER, t, SEGMENT_MARK_START, d == 1 ? "second" : "other");
+        log_marker(log, SODNF_MSG_CH_MARKER, t, SODNF_SEGMENT_MARK_START, d == 1 ? "second" : "other");
         for (int i = 0; i < NF; i++, t += DT) {
             double th[7];
             for (int k = 0; k < 7; k++)
                 th[k] = demo_angle(d, i, k);
-            arm_points_t pts;
-            pose(th, JOINT_SET_KINECT_V2, ARM_RIGHT, RT, o, &pts);
-            joints_frame_t f;
-            kin_to_frame(&pts, t, 1, &f);
-            log_frame(log, MSG_CH_SKELETON, &f);
+            sodnf_arm_points_t pts;
+            pose(th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, RT, o, &pts);
+            sodnf_joints_frame_t f;
+            sodnf_kin_to_frame(&pts, t, 1, &f);
+            log_frame(log, SODNF_MSG_CH_SKELETON, &f);
             plan[nplan++] = (planned_t){t, 0, d, i};
             if (i == 10) { /* another person walks by */
-                kin_to_frame(&pts, t + 10, 7, &f);
-                log_frame(log, MSG_CH_SKELETON, &f);
+                sodnf_kin_to_frame(&pts, t + 10, 7, &f);
+                log_frame(log, SODNF_MSG_CH_SKELETON, &f);
                 plan[nplan++] = (planned_t){t + 10, 1, d, i};
             }
             if (i == 20) { /* a NaN in the elbow */
-                kin_to_frame(&pts, t + 20, 1, &f);
+                sodnf_kin_to_frame(&pts, t + 20, 1, &f);
                 f.position[9][0] = NAN;
-                log_frame(log, MSG_CH_SKELETON, &f);
+                log_frame(log, SODNF_MSG_CH_SKELETON, &f);
                 plan[nplan++] = (planned_t){t + 20, 2, d, i};
             }
             if (i == 30) { /* garbage on the skeleton channel, and a wrong set */
                 unsigned char junk[37] = {1, 2, 3};
-                msg_log_write(log, MSG_CH_SKELETON, t + 25, junk, sizeof junk);
-                kin_to_frame(&pts, t + 30, 1, &f);
+                sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, t + 25, junk, sizeof junk);
+                sodnf_kin_to_frame(&pts, t + 30, 1, &f);
                 f.joint_set = 9;
-                log_frame(log, MSG_CH_SKELETON, &f);
+                log_frame(log, SODNF_MSG_CH_SKELETON, &f);
                 plan[nplan++] = (planned_t){t + 30, 3, d, i};
             }
         }
-        log_marker(log, MSG_CH_MARKER, t, SEGMENT_MARK_END, "");
+        log_marker(log, SODNF_MSG_CH_MARKER, t, SODNF_SEGMENT_MARK_END, "");
         t += 2000000;
     }
     lcm_eventlog_destroy(log);
@@ -143,12 +143,12 @@ static void test_angles_csv_and_stats(void **state)
     assert_int_equal(row, nplan); /* one row per decodable frame, the garbage counted not written */
 
     /* the statistics equal a direct computation over the three demonstrations */
-    vector_params_t vp;
-    vector_params_default(&vp);
+    sodnf_vector_params_t vp;
+    sodnf_vector_params_default(&vp);
     char err[256];
-    vector_t *v = vector_create(&vp, err, sizeof err), *ref = vector_create(&vp, err, sizeof err);
-    assert_int_equal(vector_load_stats(v, stats, err, sizeof err), 0);
-    assert_int_equal(vector_count(v), NDEMO);
+    sodnf_vector_t *v = sodnf_vector_create(&vp, err, sizeof err), *ref = sodnf_vector_create(&vp, err, sizeof err);
+    assert_int_equal(sodnf_vector_load_stats(v, stats, err, sizeof err), 0);
+    assert_int_equal(sodnf_vector_count(v), NDEMO);
     static int64_t ut[NF];
     static double th[NF * 7];
     static unsigned val[NF];
@@ -160,18 +160,18 @@ static void test_angles_csv_and_stats(void **state)
             for (int k = 0; k < 7; k++)
                 th[i * 7 + k] = demo_angle(d, i, k);
         }
-        segment_demo_t dm = {NF, ut, th, val, "", 1, 1};
-        assert_int_equal(vector_resample(ref, &dm, raw), VECTOR_OK);
-        vector_observe(ref, raw);
+        sodnf_segment_demo_t dm = {NF, ut, th, val, "", 1, 1};
+        assert_int_equal(sodnf_vector_resample(ref, &dm, raw), SODNF_VECTOR_OK);
+        sodnf_vector_observe(ref, raw);
     }
-    int used = vector_n_obs(v) / vp.M;
+    int used = sodnf_vector_n_obs(v) / vp.M;
     assert_true(used >= 3);
     for (int a = 0; a < used; a++)
-        assert_close(vector_std(v, a), vector_std(ref, a), 1e-4);
-    for (int i = 0; i < vector_n_obs(v); i++)
-        assert_close(vector_mean(v)[i], vector_mean(ref)[i], 2e-4);
-    vector_destroy(v);
-    vector_destroy(ref);
+        assert_close(sodnf_vector_std(v, a), sodnf_vector_std(ref, a), 1e-4);
+    for (int i = 0; i < sodnf_vector_n_obs(v); i++)
+        assert_close(sodnf_vector_mean(v)[i], sodnf_vector_mean(ref)[i], 2e-4);
+    sodnf_vector_destroy(v);
+    sodnf_vector_destroy(ref);
 
     /* the summary names what was rejected */
     char ep[160];

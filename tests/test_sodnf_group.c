@@ -18,14 +18,14 @@ static void write_inputs(const char *csv, const char *vec, const char *map)
     fprintf(v, "label,x0,x1,x2\n");
     const char *lab[4] = {"A", "B", "C", "D"};
     double mu[4] = {100, 400, 250, 251};
-    rng_t r;
-    rng_seed(&r, 8);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 8);
     for (int t = 0; t < 200; t++) {
         int k = t % 4;
-        double c = mu[k] + 2 * rng_normal(&r);
+        double c = mu[k] + 2 * sodnf_rng_normal(&r);
         fprintf(f, "%d,%d,%s,1,%.3f,%.3f,44,1.1,600\n", t, t * 1000, lab[k], c, c);
-        fprintf(v, "%s,%.4f,%.4f,%.4f\n", lab[k], 10.0 * (k == 0) + 0.1 * rng_normal(&r),
-                10.0 * (k == 1) + 0.1 * rng_normal(&r), 10.0 * k + 0.1 * rng_normal(&r));
+        fprintf(v, "%s,%.4f,%.4f,%.4f\n", lab[k], 10.0 * (k == 0) + 0.1 * sodnf_rng_normal(&r),
+                10.0 * (k == 1) + 0.1 * sodnf_rng_normal(&r), 10.0 * k + 0.1 * sodnf_rng_normal(&r));
     }
     fprintf(m, "# label -> side\nA,left\nB,right\nC,middle\nD,middle\n");
     fclose(f);

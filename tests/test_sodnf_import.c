@@ -12,7 +12,7 @@ TMPDIR_FIXTURE
 
 typedef struct {
     int nframes, nstart, nend;
-    joints_frame_t frames[600];
+    sodnf_joints_frame_t frames[600];
     char labels[16][64];
 } log_t;
 
@@ -23,16 +23,16 @@ static void read_log(const char *path, log_t *L)
     assert_non_null(log);
     lcm_eventlog_event_t *ev;
     while ((ev = lcm_eventlog_read_next_event(log))) {
-        if (!strcmp(ev->channel, MSG_CH_SKELETON)) {
+        if (!strcmp(ev->channel, SODNF_MSG_CH_SKELETON)) {
             assert_true(L->nframes < 600);
-            assert_int_equal(msg_decode_frame(ev->data, ev->datalen, &L->frames[L->nframes]), MSG_OK);
+            assert_int_equal(sodnf_msg_decode_frame(ev->data, ev->datalen, &L->frames[L->nframes]), SODNF_MSG_OK);
             L->nframes++;
         } else {
             int64_t ut, body;
             int e;
             char label[64];
-            assert_int_equal(msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label), MSG_OK);
-            if (e == SEGMENT_MARK_START)
+            assert_int_equal(sodnf_msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label), SODNF_MSG_OK);
+            if (e == SODNF_SEGMENT_MARK_START)
                 snprintf(L->labels[L->nstart++ % 16], 64, "%s", label);
             else
                 L->nend++;
@@ -65,28 +65,28 @@ static void test_msr_frame_by_frame(void **state)
     assert_string_equal(L.labels[1], "a12");
     assert_string_equal(L.labels[2], "a13");
     assert_int_equal(L.nframes, 30 + 16 + 10);
-    const joint_set_t *v1 = joints_get(JOINT_SET_KINECT_V1);
+    const sodnf_joint_set_t *v1 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V1);
     FILE *f = fopen("tests/fixtures/msr/a01_s01_e01_skeleton3D.txt", "r");
     for (int fi = 0; fi < 30; fi++) {
-        joints_frame_t *fr = &L.frames[fi];
-        assert_int_equal(fr->joint_set, JOINT_SET_KINECT_V1);
+        sodnf_joints_frame_t *fr = &L.frames[fi];
+        assert_int_equal(fr->joint_set, SODNF_JOINT_SET_KINECT_V1);
         assert_int_equal(fr->num_joints, 20);
         assert_close((fr->utime - L.frames[0].utime) * 1e-6, fi / 15.0, 1e-6); /* 15 fps */
         for (int r = 0; r < 20; r++) {
             double x, y, z, c;
             assert_int_equal(fscanf(f, "%lf %lf %lf %lf", &x, &y, &z, &c), 4);
-            int j = joints_find(v1, msr_rows[r]);
+            int j = sodnf_joints_find(v1, msr_rows[r]);
             assert_close(fr->position[j][0], x, 1e-6);
             assert_close(fr->position[j][1], y, 1e-6);
             assert_close(fr->position[j][2], z, 1e-6);
-            assert_int_equal(fr->state[j], c > 0 ? JOINT_TRACKED : JOINT_INFERRED);
+            assert_int_equal(fr->state[j], c > 0 ? SODNF_JOINT_TRACKED : SODNF_JOINT_INFERRED);
         }
     }
     fclose(f);
     /* the all-zero file: every joint not tracked, and reported */
     for (int fi = 46; fi < 56; fi++)
         for (int j = 0; j < 20; j++)
-            assert_int_equal(L.frames[fi].state[j], JOINT_NOT_TRACKED);
+            assert_int_equal(L.frames[fi].state[j], SODNF_JOINT_NOT_TRACKED);
     char buf[4096];
     f = fopen(err, "r");
     size_t n = fread(buf, 1, sizeof buf - 1, f);
@@ -126,13 +126,13 @@ static void test_utkinect_segments(void **state)
         for (int s = 0; s < 2; s++)
             if (id >= first[s] && id <= last[s]) {
                 seg_rows[s]++;
-                joints_frame_t *fr = &L.frames[fi++];
+                sodnf_joints_frame_t *fr = &L.frames[fi++];
                 for (int j = 0; j < 20; j++)
                     for (int c = 0; c < 3; c++) {
                         double v = strtod(q, &q);
                         assert_close(fr->position[j][c], v, 1e-6);
                     }
-                assert_int_equal(fr->state[11], JOINT_TRACKED);
+                assert_int_equal(fr->state[11], SODNF_JOINT_TRACKED);
             }
     }
     fclose(f);
@@ -174,12 +174,12 @@ static void test_generic_csv(void **state)
     assert_int_equal(L.nstart, 1);
     assert_string_equal(L.labels[0], "reach");
     assert_int_equal(L.nframes, 12);
-    const joint_set_t *v2 = joints_get(JOINT_SET_KINECT_V2);
-    int e = joints_find(v2, "ElbowRight"), h = joints_find(v2, "Head");
-    assert_int_equal(L.frames[0].joint_set, JOINT_SET_KINECT_V2);
+    const sodnf_joint_set_t *v2 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
+    int e = sodnf_joints_find(v2, "ElbowRight"), h = sodnf_joints_find(v2, "Head");
+    assert_int_equal(L.frames[0].joint_set, SODNF_JOINT_SET_KINECT_V2);
     assert_close(L.frames[0].position[e][0], 0.3, 1e-6);
-    assert_int_equal(L.frames[3].state[e], JOINT_NOT_TRACKED); /* empty field: missing */
-    assert_int_equal(L.frames[0].state[h], JOINT_NOT_TRACKED); /* not in the file */
+    assert_int_equal(L.frames[3].state[e], SODNF_JOINT_NOT_TRACKED); /* empty field: missing */
+    assert_int_equal(L.frames[0].state[h], SODNF_JOINT_NOT_TRACKED); /* not in the file */
     /* malformed files are refused with the line */
     f = fopen(in, "w");
     fprintf(f, "time,label,Nose_x\n");

@@ -49,15 +49,15 @@ static void test_plain_files(void **state)
     snprintf(wp, sizeof wp, "%s/w.txt", dir);
     snprintf(cp, sizeof cp, "%s/c.csv", dir);
     int n_obs = 20, n_som = 64;
-    rng_t r;
-    rng_seed(&r, 2);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 2);
     static float x[30][20];
     FILE *f = fopen(vp, "w");
     fprintf(f, "label,x0\n");
     for (int t = 0; t < 30; t++) {
         fprintf(f, "k%d", t % 3);
         for (int i = 0; i < n_obs; i++) {
-            x[t][i] = (float)(((t % 3) == i % 3 ? 1.0 : -0.5) + 0.2 * rng_normal(&r));
+            x[t][i] = (float)(((t % 3) == i % 3 ? 1.0 : -0.5) + 0.2 * sodnf_rng_normal(&r));
             fprintf(f, ",%.9g", x[t][i]);
         }
         fprintf(f, "\n");
@@ -74,7 +74,7 @@ static void test_plain_files(void **state)
     f = fopen(wp, "w");
     for (int i = 0; i < n_obs; i++)
         for (int j = 0; j < n_som; j++)
-            fprintf(f, "%.9g%c", sol_column(sodnf_sol(s), j)[i], j + 1 < n_som ? ' ' : '\n');
+            fprintf(f, "%.9g%c", sodnf_sol_column(sodnf_sol(s), j)[i], j + 1 < n_som ? ' ' : '\n');
     fclose(f);
     snprintf(cmd, sizeof cmd, "%s --vectors %s --weights-in %s --weights-out %s.out --centroids %s --preset faithful "
                               "--n_som %d 2>/dev/null",
@@ -87,7 +87,7 @@ static void test_plain_files(void **state)
     while (fgets(line, sizeof line, f)) {
         if (line[0] == '#' || line[0] == 'd')
             continue;
-        centroid_t c;
+        sodnf_peak_t c;
         sodnf_present(s, x[t], &c);
         int idx, valid, len;
         double centre, w;
@@ -107,7 +107,7 @@ static void test_plain_files(void **state)
         for (int j = 0; j < n_som; j++) {
             double v;
             assert_int_equal(fscanf(f, "%lf", &v), 1);
-            assert_close(v, sol_column(sodnf_sol(s), j)[i], 1e-7);
+            assert_close(v, sodnf_sol_column(sodnf_sol(s), j)[i], 1e-7);
         }
     fclose(f);
     sodnf_destroy(s);

@@ -8,7 +8,7 @@
 #include <sys/wait.h>
 #include <time.h>
 
-#include "daemon.h"
+#include "sodnf/lcm/node.h"
 #include "fk.h"
 #include "sodnf/checkpoint.h"
 #include "sodnf_centroid_t.h"
@@ -45,16 +45,16 @@ typedef struct {
 static void on_out(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {
     seen_t *s = user;
-    if (!strcmp(ch, MSG_CH_CENTROID)) {
+    if (!strcmp(ch, SODNF_MSG_CH_CENTROID)) {
         sodnf_centroid_t m;
         assert_true(sodnf_centroid_t_decode(rb->data, 0, (int)rb->data_size, &m) >= 0);
         s->centroids++;
         s->last_index = m.demo_index;
         snprintf(s->last_label, sizeof s->last_label, "%s", m.label);
         sodnf_centroid_t_decode_cleanup(&m);
-    } else if (!strcmp(ch, MSG_CH_ANGLES))
+    } else if (!strcmp(ch, SODNF_MSG_CH_ANGLES))
         s->angles++;
-    else if (!strcmp(ch, MSG_CH_STATUS))
+    else if (!strcmp(ch, SODNF_MSG_CH_STATUS))
         s->statuses++;
 }
 
@@ -64,18 +64,18 @@ static void pump(lcm_t *lcm)
         ;
 }
 
-static void good_frame(joints_frame_t *f, int64_t t, double phase)
+static void good_frame(sodnf_joints_frame_t *f, int64_t t, double phase)
 {
     m3 I = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     double o[3] = {0, 0, 2.2}, th[7] = {0.3 + 0.4 * sin(phase), 0.2, 0.5, 1.0 + 0.3 * cos(phase), 0.1, 0.1, 0.1};
-    arm_points_t p;
-    pose(th, JOINT_SET_KINECT_V2, ARM_RIGHT, I, o, &p);
+    sodnf_arm_points_t p;
+    pose(th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, I, o, &p);
     memset(f, 0, sizeof *f);
     f->utime = t;
     f->body_id = 1;
     f->joint_set = p.joint_set;
     f->num_joints = p.num_joints;
-    for (int j = 0; j < JOINTS_MAX; j++) {
+    for (int j = 0; j < SODNF_JOINTS_MAX; j++) {
         f->state[j] = p.state[j];
         for (int c = 0; c < 3; c++)
             f->position[j][c] = (float)p.position[j][c];
@@ -87,81 +87,81 @@ static void test_bad_messages_counted_daemon_keeps_running(void **state)
     (void)state;
     lcm_t *lcm = lcm_create("memq://");
     assert_non_null(lcm);
-    daemon_opts_t o;
-    pipeline_params_t p;
-    daemon_opts_default(&o);
-    pipeline_params_default(&p);
+    sodnf_node_opts_t o;
+    sodnf_pipeline_params_t p;
+    sodnf_node_opts_default(&o);
+    sodnf_pipeline_params_default(&p);
     p.eng.n_som = 200;
     char err[512];
-    daemon_t *d = daemon_create(&o, &p, lcm, NULL, 0, err, sizeof err);
+    sodnf_node_t *d = sodnf_node_create(&o, &p, lcm, NULL, 0, err, sizeof err);
     assert_non_null(d);
     seen_t seen = {0};
     lcm_subscribe(lcm, "SODNF_.*", on_out, &seen);
     unsigned char buf[8192];
-    joints_frame_t f;
+    sodnf_joints_frame_t f;
     int n;
     /* truncated skeleton */
     good_frame(&f, 1000, 0);
-    n = msg_encode_frame(&f, buf, sizeof buf);
-    lcm_publish(lcm, MSG_CH_SKELETON, buf, n - 7);
+    n = sodnf_msg_encode_frame(&f, buf, sizeof buf);
+    lcm_publish(lcm, SODNF_MSG_CH_SKELETON, buf, n - 7);
     /* oversized: a valid message with junk after it */
-    lcm_publish(lcm, MSG_CH_SKELETON, buf, n + 100);
+    lcm_publish(lcm, SODNF_MSG_CH_SKELETON, buf, n + 100);
     /* wrong fingerprint: a marker on the skeleton channel */
-    int m = msg_encode_marker(5, 1, SEGMENT_MARK_START, "x", buf + 4096, 4096);
-    lcm_publish(lcm, MSG_CH_SKELETON, buf + 4096, m);
+    int m = sodnf_msg_encode_marker(5, 1, SODNF_SEGMENT_MARK_START, "x", buf + 4096, 4096);
+    lcm_publish(lcm, SODNF_MSG_CH_SKELETON, buf + 4096, m);
     /* a skeleton on the marker channel */
-    lcm_publish(lcm, MSG_CH_MARKER, buf, n);
+    lcm_publish(lcm, SODNF_MSG_CH_MARKER, buf, n);
     /* oversized joint count */
     f.num_joints = 30;
-    n = msg_encode_frame(&f, buf, sizeof buf);
-    lcm_publish(lcm, MSG_CH_SKELETON, buf, n);
+    n = sodnf_msg_encode_frame(&f, buf, sizeof buf);
+    lcm_publish(lcm, SODNF_MSG_CH_SKELETON, buf, n);
     /* wrong joint set, NaN joints, a missing joint */
     good_frame(&f, 2000, 0);
     f.joint_set = 2; /* v1 id with 25 joints */
-    n = msg_encode_frame(&f, buf, sizeof buf);
-    lcm_publish(lcm, MSG_CH_SKELETON, buf, n);
+    n = sodnf_msg_encode_frame(&f, buf, sizeof buf);
+    lcm_publish(lcm, SODNF_MSG_CH_SKELETON, buf, n);
     good_frame(&f, 3000, 0);
     f.position[10][1] = NAN;
-    n = msg_encode_frame(&f, buf, sizeof buf);
-    lcm_publish(lcm, MSG_CH_SKELETON, buf, n);
+    n = sodnf_msg_encode_frame(&f, buf, sizeof buf);
+    lcm_publish(lcm, SODNF_MSG_CH_SKELETON, buf, n);
     good_frame(&f, 4000, 0);
-    f.state[8] = JOINT_NOT_TRACKED;
-    n = msg_encode_frame(&f, buf, sizeof buf);
-    lcm_publish(lcm, MSG_CH_SKELETON, buf, n);
+    f.state[8] = SODNF_JOINT_NOT_TRACKED;
+    n = sodnf_msg_encode_frame(&f, buf, sizeof buf);
+    lcm_publish(lcm, SODNF_MSG_CH_SKELETON, buf, n);
     /* a marker with an unknown event */
-    m = msg_encode_marker(5000, 1, 9, "", buf, sizeof buf);
-    lcm_publish(lcm, MSG_CH_MARKER, buf, m);
+    m = sodnf_msg_encode_marker(5000, 1, 9, "", buf, sizeof buf);
+    lcm_publish(lcm, SODNF_MSG_CH_MARKER, buf, m);
     pump(lcm);
-    assert_int_equal(daemon_count(d, DCOUNT_MSG_BASE + MSG_BAD_DECODE), 3);
-    assert_int_equal(daemon_count(d, DCOUNT_MSG_BASE + MSG_OVERSIZED), 1);
-    assert_int_equal(daemon_count(d, DCOUNT_MSG_BASE + MSG_BAD_JOINT_COUNT), 1);
-    assert_int_equal(daemon_count(d, DCOUNT_MSG_BASE + MSG_BAD_EVENT), 1);
-    pipeline_t *pl = daemon_pipeline(d);
-    assert_int_equal(arm_rejected(pipeline_arm(pl), ARM_REJECT_JOINT_SET), 1);
-    assert_int_equal(arm_rejected(pipeline_arm(pl), ARM_REJECT_NONFINITE), 1);
-    assert_int_equal(arm_rejected(pipeline_arm(pl), ARM_REJECT_NOT_TRACKED), 1);
+    assert_int_equal(sodnf_node_count(d, SODNF_NODE_MSG_BASE + SODNF_MSG_BAD_DECODE), 3);
+    assert_int_equal(sodnf_node_count(d, SODNF_NODE_MSG_BASE + SODNF_MSG_OVERSIZED), 1);
+    assert_int_equal(sodnf_node_count(d, SODNF_NODE_MSG_BASE + SODNF_MSG_BAD_JOINT_COUNT), 1);
+    assert_int_equal(sodnf_node_count(d, SODNF_NODE_MSG_BASE + SODNF_MSG_BAD_EVENT), 1);
+    sodnf_pipeline_t *pl = sodnf_node_pipeline(d);
+    assert_int_equal(sodnf_arm_rejected(sodnf_pipeline_arm(pl), SODNF_ARM_REJECT_JOINT_SET), 1);
+    assert_int_equal(sodnf_arm_rejected(sodnf_pipeline_arm(pl), SODNF_ARM_REJECT_NONFINITE), 1);
+    assert_int_equal(sodnf_arm_rejected(sodnf_pipeline_arm(pl), SODNF_ARM_REJECT_NOT_TRACKED), 1);
     /* ... and it goes on working: two demonstrations, two centroids */
     int64_t t = 100000;
     for (int dm = 0; dm < 2; dm++) {
-        m = msg_encode_marker(t, 1, SEGMENT_MARK_START, dm ? "two" : "one", buf, sizeof buf);
-        lcm_publish(lcm, MSG_CH_MARKER, buf, m);
+        m = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_START, dm ? "two" : "one", buf, sizeof buf);
+        lcm_publish(lcm, SODNF_MSG_CH_MARKER, buf, m);
         for (int i = 0; i < 30; i++, t += 33333) {
             good_frame(&f, t, i * (0.1 + 0.05 * dm));
-            n = msg_encode_frame(&f, buf, sizeof buf);
-            lcm_publish(lcm, MSG_CH_SKELETON, buf, n);
+            n = sodnf_msg_encode_frame(&f, buf, sizeof buf);
+            lcm_publish(lcm, SODNF_MSG_CH_SKELETON, buf, n);
         }
-        m = msg_encode_marker(t, 1, SEGMENT_MARK_END, "", buf, sizeof buf);
-        lcm_publish(lcm, MSG_CH_MARKER, buf, m);
+        m = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_END, "", buf, sizeof buf);
+        lcm_publish(lcm, SODNF_MSG_CH_MARKER, buf, m);
         pump(lcm);
     }
     assert_int_equal(seen.centroids, 2);
     assert_int_equal(seen.last_index, 1);
     assert_string_equal(seen.last_label, "two");
     assert_int_equal(seen.angles, 60 + 3); /* every followed frame, rejected ones too */
-    daemon_tick(d, 1.0);
+    sodnf_node_tick(d, 1.0);
     pump(lcm);
     assert_int_equal(seen.statuses, 1);
-    daemon_destroy(d);
+    sodnf_node_destroy(d);
     lcm_destroy(lcm);
 }
 
@@ -265,14 +265,14 @@ static void test_sigkill_resume_matches_uninterrupted(void **state)
     assert_true(WIFSIGNALED(st));
     assert_true(file_size(ck) > 0); /* always a loadable checkpoint */
     char err[512];
-    pipeline_params_t pp;
-    pipeline_params_default(&pp);
+    sodnf_pipeline_params_t pp;
+    sodnf_pipeline_params_default(&pp);
     pp.eng.q = 0.05;
     pp.eng.seed = 4;
-    pipeline_t *probe = pipeline_create(&pp, err, sizeof err);
-    assert_int_equal(checkpoint_load(ck, probe, 0, NULL, NULL, err, sizeof err), 0);
-    int64_t learnt = pipeline_demo_index(probe);
-    pipeline_destroy(probe);
+    sodnf_pipeline_t *probe = sodnf_pipeline_create(&pp, err, sizeof err);
+    assert_int_equal(sodnf_checkpoint_load(ck, probe, 0, NULL, NULL, err, sizeof err), 0);
+    int64_t learnt = sodnf_pipeline_demo_index(probe);
+    sodnf_pipeline_destroy(probe);
     print_message("killed after %lld of %d presentations were checkpointed\n", (long long)learnt, ndemos);
     assert_true(learnt > 0 && learnt < ndemos);
 
@@ -280,18 +280,18 @@ static void test_sigkill_resume_matches_uninterrupted(void **state)
     snprintf(cmd, sizeof cmd, "%s --replay %s --out %s %s --checkpoint %s 2>/dev/null", bin, logp,
              part, common, ck);
     assert_int_equal(run(cmd), 0);
-    pipeline_t *a = pipeline_create(&pp, err, sizeof err), *b = pipeline_create(&pp, err, sizeof err);
-    assert_int_equal(checkpoint_load(ck_full, a, 0, NULL, NULL, err, sizeof err), 0);
-    assert_int_equal(checkpoint_load(ck, b, 0, NULL, NULL, err, sizeof err), 0);
-    assert_int_equal(pipeline_demo_index(a), ndemos);
-    assert_int_equal(pipeline_demo_index(b), ndemos);
+    sodnf_pipeline_t *a = sodnf_pipeline_create(&pp, err, sizeof err), *b = sodnf_pipeline_create(&pp, err, sizeof err);
+    assert_int_equal(sodnf_checkpoint_load(ck_full, a, 0, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(sodnf_checkpoint_load(ck, b, 0, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(sodnf_pipeline_demo_index(a), ndemos);
+    assert_int_equal(sodnf_pipeline_demo_index(b), ndemos);
     static float wa[600 * 200], wb[600 * 200];
-    sol_get_weights(sodnf_sol(pipeline_engine(a)), wa);
-    sol_get_weights(sodnf_sol(pipeline_engine(b)), wb);
+    sodnf_sol_get_weights(sodnf_sol(sodnf_pipeline_engine(a)), wa);
+    sodnf_sol_get_weights(sodnf_sol(sodnf_pipeline_engine(b)), wb);
     assert_memory_equal(wa, wb, sizeof wa);
-    assert_memory_equal(sodnf_rng(pipeline_engine(a)), sodnf_rng(pipeline_engine(b)), sizeof(rng_t));
-    pipeline_destroy(a);
-    pipeline_destroy(b);
+    assert_memory_equal(sodnf_rng(sodnf_pipeline_engine(a)), sodnf_rng(sodnf_pipeline_engine(b)), sizeof(sodnf_rng_t));
+    sodnf_pipeline_destroy(a);
+    sodnf_pipeline_destroy(b);
     /* and the centroids after the resume point equal the uninterrupted ones */
     char c_full[200], c_part[200];
     snprintf(c_full, sizeof c_full, "%s/full.csv", dir);
@@ -386,13 +386,13 @@ static void test_readme_lists_every_key(void **state)
     size_t n = fread(text, 1, sizeof text - 1, f);
     text[n] = 0;
     fclose(f);
-    daemon_opts_t o;
-    pipeline_params_t p;
-    daemon_opts_default(&o);
-    pipeline_params_default(&p);
-    config_group_t g[DAEMON_GROUPS];
-    daemon_config_groups(&o, &p, g);
-    for (int k = 0; k < DAEMON_GROUPS; k++)
+    sodnf_node_opts_t o;
+    sodnf_pipeline_params_t p;
+    sodnf_node_opts_default(&o);
+    sodnf_pipeline_params_default(&p);
+    sodnf_config_group_t g[SODNF_NODE_GROUPS];
+    sodnf_node_config_groups(&o, &p, g);
+    for (int k = 0; k < SODNF_NODE_GROUPS; k++)
         for (size_t i = 0; i < g[k].nkeys; i++) {
             char needle[80];
             snprintf(needle, sizeof needle, "| `%s` |", g[k].keys[i].name);
@@ -419,8 +419,8 @@ static void test_logger_survives_forged_strings(void **state)
     b[25] = 0xff;
     b[26] = 0xff;
     b[27] = 0xfe;
-    msg_log_write(log, MSG_CH_CENTROID, 1, b, sizeof b);
-    msg_log_write(log, MSG_CH_STATUS, 2, b, sizeof b);
+    sodnf_msg_log_write(log, SODNF_MSG_CH_CENTROID, 1, b, sizeof b);
+    sodnf_msg_log_write(log, SODNF_MSG_CH_STATUS, 2, b, sizeof b);
     lcm_eventlog_destroy(log);
     snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s 2>&1 | grep -q '0 centroids.*2 undecodable'",
              tool("sodnf-log", bin, sizeof bin), logp, csv);

@@ -9,17 +9,17 @@
 #define NSOM 23
 
 typedef struct {
-    sol_t *s;
+    sodnf_sol_t *s;
     float *q; /* padded, aligned */
-    rng_t r;
+    sodnf_rng_t r;
 } fx_t;
 
 static int setup(void **state)
 {
     fx_t *f = calloc(1, sizeof *f);
-    f->s = sol_create(NOBS, NSOM);
-    rng_seed(&f->r, 11);
-    sol_init_uniform(f->s, &f->r);
+    f->s = sodnf_sol_create(NOBS, NSOM);
+    sodnf_rng_seed(&f->r, 11);
+    sodnf_sol_init_uniform(f->s, &f->r);
     f->q = aligned_alloc(64, 64 * 4);
     memset(f->q, 0, 64 * 4);
     double n = 0;
@@ -36,39 +36,39 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     fx_t *f = *state;
-    sol_destroy(f->s);
+    sodnf_sol_destroy(f->s);
     free(f->q);
     free(f);
     return 0;
 }
 
-static double col_norm(const sol_t *s, int j)
+static double col_norm(const sodnf_sol_t *s, int j)
 {
     double n = 0;
-    for (int i = 0; i < sol_n_obs(s); i++)
-        n += (double)sol_column(s, j)[i] * sol_column(s, j)[i];
+    for (int i = 0; i < sodnf_sol_n_obs(s); i++)
+        n += (double)sodnf_sol_column(s, j)[i] * sodnf_sol_column(s, j)[i];
     return sqrt(n);
 }
 
 static void test_init_unit_norm(void **state)
 {
     fx_t *f = *state;
-    assert_true(sol_stride(f->s) % 16 == 0 && sol_stride(f->s) >= NOBS);
+    assert_true(sodnf_sol_stride(f->s) % 16 == 0 && sodnf_sol_stride(f->s) >= NOBS);
     for (int j = 0; j < NSOM; j++) {
         assert_close(col_norm(f->s, j), 1.0, 1e-6);
         for (int i = 0; i < NOBS; i++)
-            assert_true(sol_column(f->s, j)[i] >= 0);
-        for (size_t i = NOBS; i < sol_stride(f->s); i++)
-            assert_true(sol_column(f->s, j)[i] == 0);
+            assert_true(sodnf_sol_column(f->s, j)[i] >= 0);
+        for (size_t i = NOBS; i < sodnf_sol_stride(f->s); i++)
+            assert_true(sodnf_sol_column(f->s, j)[i] == 0);
     }
-    rng_t r;
-    rng_seed(&r, 3);
-    sol_init_gaussian(f->s, &r);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 3);
+    sodnf_sol_init_gaussian(f->s, &r);
     double mean = 0;
     for (int j = 0; j < NSOM; j++) {
         assert_close(col_norm(f->s, j), 1.0, 1e-6);
         for (int i = 0; i < NOBS; i++)
-            mean += sol_column(f->s, j)[i];
+            mean += sodnf_sol_column(f->s, j)[i];
     }
     /* zero-mean: each entry ~ N(0, 1/NOBS); the mean of 851 is ~0 +- 0.006 */
     assert_close(mean / (NOBS * NSOM), 0, 0.03);
@@ -82,10 +82,10 @@ static void check_drive(fx_t *f, const int *active, int na, double k_bp)
     for (int k = 0; k < na; k++)
         up[active[k]] = 0.1 + 0.05 * k;
     double C = 15;
-    sol_step(f->s, f->q, up, active, na, k_bp, C, 0.0, s);
+    sodnf_sol_step(f->s, f->q, up, active, na, k_bp, C, 0.0, s);
     for (int j = 0; j < NSOM; j++)
         for (int i = 0; i < NOBS; i++)
-            c[i] += sol_column(f->s, j)[i] * up[j];
+            c[i] += sodnf_sol_column(f->s, j)[i] * up[j];
     double cn = 0;
     for (int i = 0; i < NOBS; i++)
         cn += c[i] * c[i];
@@ -96,7 +96,7 @@ static void check_drive(fx_t *f, const int *active, int na, double k_bp)
     for (int j = 0; j < NSOM; j++) {
         ref[j] = 0;
         for (int i = 0; i < NOBS; i++)
-            ref[j] += C * sol_column(f->s, j)[i] * z[i];
+            ref[j] += C * sodnf_sol_column(f->s, j)[i] * z[i];
         mean += ref[j];
     }
     mean /= NSOM;
@@ -107,8 +107,8 @@ static void check_drive(fx_t *f, const int *active, int na, double k_bp)
     }
     assert_close(smean / NSOM, 0, 1e-9);
     for (int i = 0; i < NOBS; i++) {
-        assert_false(isnan(sol_last_z(f->s)[i]));
-        assert_close(sol_last_z(f->s)[i], z[i], 1e-6);
+        assert_false(isnan(sodnf_sol_last_z(f->s)[i]));
+        assert_close(sodnf_sol_last_z(f->s)[i], z[i], 1e-6);
     }
 }
 
@@ -124,25 +124,25 @@ static void test_kbp_zero_gives_qhat(void **state)
     fx_t *f = *state;
     int active[] = {0, 1, 2};
     double up[NSOM] = {0.5, 0.5, 0.5}, s[NSOM];
-    sol_step(f->s, f->q, up, active, 3, 0.0, 15, 0.0, s);
+    sodnf_sol_step(f->s, f->q, up, active, 3, 0.0, 15, 0.0, s);
     for (int i = 0; i < NOBS; i++)
-        assert_true(sol_last_z(f->s)[i] == f->q[i]);
+        assert_true(sodnf_sol_last_z(f->s)[i] == f->q[i]);
 }
 
 static void test_nothing_active_no_nan(void **state)
 {
     fx_t *f = *state;
     double up[NSOM] = {0}, s[NSOM];
-    sol_step(f->s, f->q, up, NULL, 0, 1.0, 15, 0.01, s);
+    sodnf_sol_step(f->s, f->q, up, NULL, 0, 1.0, 15, 0.01, s);
     for (int j = 0; j < NSOM; j++)
         assert_false(isnan(s[j]));
     for (int i = 0; i < NOBS; i++)
-        assert_true(sol_last_z(f->s)[i] == f->q[i]);
+        assert_true(sodnf_sol_last_z(f->s)[i] == f->q[i]);
     /* nothing active: nothing learnt either */
     /* a zero input with nothing active: no drive at all */
     float *zero = aligned_alloc(64, 256);
     memset(zero, 0, 256);
-    sol_step(f->s, zero, up, NULL, 0, 1.0, 15, 0.01, s);
+    sodnf_sol_step(f->s, zero, up, NULL, 0, 1.0, 15, 0.01, s);
     for (int j = 0; j < NSOM; j++)
         assert_true(s[j] == 0);
     free(zero);
@@ -157,12 +157,12 @@ static void test_learn_moves_towards_input(void **state)
     up[9] = 0.2;
     float before[NSOM][NOBS];
     for (int j = 0; j < NSOM; j++)
-        memcpy(before[j], sol_column(f->s, j), sizeof before[j]);
+        memcpy(before[j], sodnf_sol_column(f->s, j), sizeof before[j]);
     double eta = 0.05, drive[NSOM];
-    sol_step(f->s, f->q, up, active, 2, 0.7, 15, eta, drive);
+    sodnf_sol_step(f->s, f->q, up, active, 2, 0.7, 15, eta, drive);
     for (int j = 0; j < NSOM; j++) {
         assert_close(col_norm(f->s, j), 1.0, 1e-6);
-        int changed = memcmp(before[j], sol_column(f->s, j), sizeof before[j]) != 0;
+        int changed = memcmp(before[j], sodnf_sol_column(f->s, j), sizeof before[j]) != 0;
         assert_int_equal(changed, j == 4 || j == 9);
     }
     /* 2.13 + 2.14 by hand for column 4 */
@@ -172,9 +172,9 @@ static void test_learn_moves_towards_input(void **state)
         n += a[i] * a[i];
     }
     for (int i = 0; i < NOBS; i++) {
-        assert_close(sol_column(f->s, 4)[i], a[i] / sqrt(n), 1e-6);
+        assert_close(sodnf_sol_column(f->s, 4)[i], a[i] / sqrt(n), 1e-6);
         dot_before += before[4][i] * f->q[i];
-        dot_after += sol_column(f->s, 4)[i] * f->q[i];
+        dot_after += sodnf_sol_column(f->s, 4)[i] * f->q[i];
     }
     assert_true(dot_after > dot_before);
 }
@@ -183,21 +183,21 @@ static void test_weights_roundtrip(void **state)
 {
     fx_t *f = *state;
     float *w = malloc(sizeof(float) * NOBS * NSOM);
-    sol_get_weights(f->s, w);
+    sodnf_sol_get_weights(f->s, w);
     for (int j = 0; j < NSOM; j++)
         for (int i = 0; i < NOBS; i++)
-            assert_true(w[i + j * NOBS] == sol_column(f->s, j)[i]);
+            assert_true(w[i + j * NOBS] == sodnf_sol_column(f->s, j)[i]);
     w[5] = 0.25f;
-    sol_set_weights(f->s, w);
-    assert_true(sol_column(f->s, 0)[5] == 0.25f);
+    sodnf_sol_set_weights(f->s, w);
+    assert_true(sodnf_sol_column(f->s, 0)[5] == 0.25f);
     free(w);
 }
 
 static void test_bad_sizes(void **state)
 {
     (void)state;
-    assert_null(sol_create(0, 10));
-    assert_null(sol_create(10, 0));
+    assert_null(sodnf_sol_create(0, 10));
+    assert_null(sodnf_sol_create(10, 0));
 }
 
 int main(void)

@@ -11,9 +11,9 @@
 
 typedef struct {
     int64_t utime[MAXF];
-    double theta[MAXF * ARM_NUM_ANGLES];
+    double theta[MAXF * SODNF_ARM_NUM_ANGLES];
     unsigned valid[MAXF];
-    segment_demo_t d;
+    sodnf_segment_demo_t d;
 } demo_buf_t;
 
 /* n frames over [0, 1] s of angle k = f_k(t); frame times jittered if asked */
@@ -24,23 +24,23 @@ static void make_demo(demo_buf_t *b, int n, double (*f)(int k, double t), int ji
         if (jitter && i > 0 && i < n - 1)
             t += 0.3 / (n - 1) * sin(17.0 * i);
         b->utime[i] = (int64_t)(t * 1e6);
-        for (int k = 0; k < ARM_NUM_ANGLES; k++)
-            b->theta[i * ARM_NUM_ANGLES + k] = f(k, b->utime[i] * 1e-6);
+        for (int k = 0; k < SODNF_ARM_NUM_ANGLES; k++)
+            b->theta[i * SODNF_ARM_NUM_ANGLES + k] = f(k, b->utime[i] * 1e-6);
         b->valid[i] = 0x7f;
     }
-    b->d = (segment_demo_t){n, b->utime, b->theta, b->valid, "", 0, 0};
+    b->d = (sodnf_segment_demo_t){n, b->utime, b->theta, b->valid, "", 0, 0};
 }
 
 static double sine(int k, double t) { return sin(2 * M_PI * t + k) * (1 + 0.1 * k); }
 
-static vector_t *make(int M, int mask)
+static sodnf_vector_t *make(int M, int mask)
 {
-    vector_params_t p;
-    vector_params_default(&p);
+    sodnf_vector_params_t p;
+    sodnf_vector_params_default(&p);
     p.M = M;
     p.mask = mask;
     char err[128];
-    vector_t *v = vector_create(&p, err, sizeof err);
+    sodnf_vector_t *v = sodnf_vector_create(&p, err, sizeof err);
     if (!v)
         fail_msg("%s", err);
     return v;
@@ -51,12 +51,12 @@ static demo_buf_t B, C;
 static void test_resample_sine_bound(void **state)
 {
     (void)state;
-    vector_t *v = make(50, 0x0f);
-    assert_int_equal(vector_n_obs(v), 200);
+    sodnf_vector_t *v = make(50, 0x0f);
+    assert_int_equal(sodnf_vector_n_obs(v), 200);
     double raw[200];
     int n = 200;
     make_demo(&B, n, sine, 0);
-    assert_int_equal(vector_resample(v, &B.d, raw), VECTOR_OK);
+    assert_int_equal(sodnf_vector_resample(v, &B.d, raw), SODNF_VECTOR_OK);
     /* linear interpolation: |error| <= h^2/8 max|f''|, h the frame spacing
      * (plus the microsecond rounding of utime) */
     for (int a = 0; a < 4; a++) {
@@ -66,18 +66,18 @@ static void test_resample_sine_bound(void **state)
             assert_close(raw[a * 50 + m], sine(a, s), bound + 1e-5);
         }
     }
-    vector_destroy(v);
+    sodnf_vector_destroy(v);
 }
 
 static void test_short_and_long_demos_agree(void **state)
 {
     (void)state;
-    vector_t *v = make(50, 0x0f);
+    sodnf_vector_t *v = make(50, 0x0f);
     double r10[200], r1000[200];
     make_demo(&B, 10, sine, 0);
     make_demo(&C, 1000, sine, 1);
-    assert_int_equal(vector_resample(v, &B.d, r10), VECTOR_OK);
-    assert_int_equal(vector_resample(v, &C.d, r1000), VECTOR_OK);
+    assert_int_equal(sodnf_vector_resample(v, &B.d, r10), SODNF_VECTOR_OK);
+    assert_int_equal(sodnf_vector_resample(v, &C.d, r1000), SODNF_VECTOR_OK);
     double dot = 0, n1 = 0, n2 = 0;
     for (int i = 0; i < 200; i++) {
         int a = i / 50;
@@ -89,57 +89,57 @@ static void test_short_and_long_demos_agree(void **state)
         n2 += r1000[i] * r1000[i];
     }
     assert_true(dot / sqrt(n1 * n2) > 0.99);
-    vector_destroy(v);
+    sodnf_vector_destroy(v);
 }
 
 static void test_invalid_frames_skipped(void **state)
 {
     (void)state;
-    vector_t *v = make(20, 0x01);
+    sodnf_vector_t *v = make(20, 0x01);
     double with[20];
     make_demo(&B, 100, sine, 0);
     /* frame 0 and every third frame: invalid for alpha, filled with garbage */
     for (int i = 0; i < 100; i++)
         if (i % 3 == 1 || i == 0) {
             B.valid[i] = 0x7e;
-            B.theta[i * ARM_NUM_ANGLES] = 1e3;
+            B.theta[i * SODNF_ARM_NUM_ANGLES] = 1e3;
         }
-    assert_int_equal(vector_resample(v, &B.d, with), VECTOR_OK);
+    assert_int_equal(sodnf_vector_resample(v, &B.d, with), SODNF_VECTOR_OK);
     /* held flat before the first valid frame (2), then the sine through
      * the valid frames: the interpolation bound for spacing 2/99 */
-    assert_close(with[0], B.theta[2 * ARM_NUM_ANGLES], 1e-12);
+    assert_close(with[0], B.theta[2 * SODNF_ARM_NUM_ANGLES], 1e-12);
     double bound = pow(2.0 / 99, 2) / 8 * 4 * M_PI * M_PI + 1e-5;
     for (int m = 1; m < 20; m++)
         assert_close(with[m], sine(0, m / 19.0), bound);
-    vector_destroy(v);
+    sodnf_vector_destroy(v);
 }
 
 static void test_rejects(void **state)
 {
     (void)state;
-    vector_t *v = make(10, 0x03);
+    sodnf_vector_t *v = make(10, 0x03);
     double raw[20];
     float out[20];
     make_demo(&B, 30, sine, 0);
     B.d.n = 1;
-    assert_int_equal(vector_resample(v, &B.d, raw), VECTOR_REJECT_FRAMES);
+    assert_int_equal(sodnf_vector_resample(v, &B.d, raw), SODNF_VECTOR_REJECT_FRAMES);
     B.d.n = 30;
     B.utime[5] = B.utime[4];
-    assert_int_equal(vector_build(v, &B.d, out), VECTOR_REJECT_FRAMES);
+    assert_int_equal(sodnf_vector_build(v, &B.d, out), SODNF_VECTOR_REJECT_FRAMES);
     make_demo(&B, 30, sine, 0);
     for (int i = 0; i < 30; i++)
-        B.valid[i] &= ~(1u << ARM_BETA);
-    assert_int_equal(vector_build(v, &B.d, out), VECTOR_REJECT_UNOBSERVED);
-    assert_int_equal(vector_count(v), 0); /* nothing learnt from rejects */
-    assert_string_equal(vector_reject_name(VECTOR_REJECT_UNOBSERVED), "unobserved");
-    vector_destroy(v);
+        B.valid[i] &= ~(1u << SODNF_ARM_BETA);
+    assert_int_equal(sodnf_vector_build(v, &B.d, out), SODNF_VECTOR_REJECT_UNOBSERVED);
+    assert_int_equal(sodnf_vector_count(v), 0); /* nothing learnt from rejects */
+    assert_string_equal(sodnf_vector_reject_name(SODNF_VECTOR_REJECT_UNOBSERVED), "unobserved");
+    sodnf_vector_destroy(v);
 }
 
 static double rnd_f(int k, double t)
 {
-    static double c[ARM_NUM_ANGLES];
+    static double c[SODNF_ARM_NUM_ANGLES];
     if (t == 0)
-        for (int j = 0; j < ARM_NUM_ANGLES; j++)
+        for (int j = 0; j < SODNF_ARM_NUM_ANGLES; j++)
             c[j] = (double)rand() / RAND_MAX * 2 - 1;
     return c[k] * 2 + sin(3 * t + k * c[k]);
 }
@@ -148,14 +148,14 @@ static void test_online_equals_two_pass(void **state)
 {
     (void)state;
     srand(3);
-    vector_t *v = make(16, 0x0f | (1 << ARM_PSI));
-    int n_obs = vector_n_obs(v), N = 25;
+    sodnf_vector_t *v = make(16, 0x0f | (1 << SODNF_ARM_PSI));
+    int n_obs = sodnf_vector_n_obs(v), N = 25;
     double *all = malloc(sizeof(double) * N * n_obs);
     float out[80];
     for (int t = 0; t < N; t++) {
         make_demo(&B, 20 + t, rnd_f, 1);
-        assert_int_equal(vector_resample(v, &B.d, all + t * n_obs), VECTOR_OK);
-        assert_int_equal(vector_build(v, &B.d, out), VECTOR_OK);
+        assert_int_equal(sodnf_vector_resample(v, &B.d, all + t * n_obs), SODNF_VECTOR_OK);
+        assert_int_equal(sodnf_vector_build(v, &B.d, out), SODNF_VECTOR_OK);
         if (t == 0) /* the very first vector is its own mean: zero */
             for (int i = 0; i < n_obs; i++)
                 assert_true(out[i] == 0);
@@ -166,7 +166,7 @@ static void test_online_equals_two_pass(void **state)
             for (int s = 0; s < c; s++)
                 m += all[s * n_obs + i];
             m /= c;
-            assert_close(vector_mean(v)[i], m, 1e-12 * (1 + fabs(m)));
+            assert_close(sodnf_vector_mean(v)[i], m, 1e-12 * (1 + fabs(m)));
         }
         for (int a = 0; a < 5 && c > 1; a++) {
             double m = 0, ss = 0;
@@ -178,88 +178,88 @@ static void test_online_equals_two_pass(void **state)
                 for (int j = 0; j < 16; j++)
                     ss += pow(all[s * n_obs + a * 16 + j] - m, 2);
             double sd = sqrt(ss / (c * 16));
-            assert_close(vector_std(v, a), sd, 1e-12 * (1 + sd));
+            assert_close(sodnf_vector_std(v, a), sd, 1e-12 * (1 + sd));
             /* and the output is (raw - mean) / std */
             for (int j = 0; j < 16; j++) {
                 int i = a * 16 + j;
-                assert_close(out[i], (all[t * n_obs + i] - vector_mean(v)[i]) / sd, 1e-5);
+                assert_close(out[i], (all[t * n_obs + i] - sodnf_vector_mean(v)[i]) / sd, 1e-5);
             }
         }
     }
     free(all);
-    vector_destroy(v);
+    sodnf_vector_destroy(v);
 }
 
 static void test_frozen_stats_file(void **state)
 {
     (void)state;
     srand(4);
-    vector_t *v = make(10, 0x0f);
+    sodnf_vector_t *v = make(10, 0x0f);
     float out[40], o1[40], o2[40];
     for (int t = 0; t < 12; t++) {
         make_demo(&B, 30, rnd_f, 0);
-        vector_build(v, &B.d, out);
+        sodnf_vector_build(v, &B.d, out);
     }
     char path[] = "/tmp/sodnf_stats_XXXXXX", err[256];
     int fd = mkstemp(path);
     close(fd);
-    assert_int_equal(vector_save_stats(v, path, "test", err, sizeof err), 0);
-    vector_t *w = make(10, 0x0f);
-    assert_int_equal(vector_load_stats(w, path, err, sizeof err), 0);
-    assert_true(vector_frozen(w));
-    assert_int_equal(vector_count(w), 12);
+    assert_int_equal(sodnf_vector_save_stats(v, path, "test", err, sizeof err), 0);
+    sodnf_vector_t *w = make(10, 0x0f);
+    assert_int_equal(sodnf_vector_load_stats(w, path, err, sizeof err), 0);
+    assert_true(sodnf_vector_frozen(w));
+    assert_int_equal(sodnf_vector_count(w), 12);
     for (int a = 0; a < 4; a++)
-        assert_true(vector_std(w, a) == vector_std(v, a)); /* %.17g round-trips */
+        assert_true(sodnf_vector_std(w, a) == sodnf_vector_std(v, a)); /* %.17g round-trips */
     make_demo(&B, 33, rnd_f, 1);
-    assert_int_equal(vector_build(w, &B.d, o1), VECTOR_OK);
-    assert_int_equal(vector_build(w, &B.d, o2), VECTOR_OK);
+    assert_int_equal(sodnf_vector_build(w, &B.d, o1), SODNF_VECTOR_OK);
+    assert_int_equal(sodnf_vector_build(w, &B.d, o2), SODNF_VECTOR_OK);
     assert_memory_equal(o1, o2, sizeof o1); /* frozen: nothing updated */
-    assert_int_equal(vector_count(w), 12);
+    assert_int_equal(sodnf_vector_count(w), 12);
     double raw[40];
-    vector_resample(w, &B.d, raw);
+    sodnf_vector_resample(w, &B.d, raw);
     for (int i = 0; i < 40; i++)
-        assert_close(o1[i], (raw[i] - vector_mean(v)[i]) / vector_std(v, i / 10), 1e-5);
+        assert_close(o1[i], (raw[i] - sodnf_vector_mean(v)[i]) / sodnf_vector_std(v, i / 10), 1e-5);
     /* wrong layout and malformed files are refused */
-    vector_t *x = make(11, 0x0f);
-    assert_int_equal(vector_load_stats(x, path, err, sizeof err), -1);
+    sodnf_vector_t *x = make(11, 0x0f);
+    assert_int_equal(sodnf_vector_load_stats(x, path, err, sizeof err), -1);
     assert_non_null(strstr(err, "M 10"));
     FILE *f = fopen(path, "w");
     fprintf(f, "sodnf_vector_stats 1\nM 10\nmask 15\ncount 3\nstd 1 2 nan 4\n");
     fclose(f);
-    assert_int_equal(vector_load_stats(x = (vector_destroy(x), make(10, 0x0f)), path, err,
+    assert_int_equal(sodnf_vector_load_stats(x = (sodnf_vector_destroy(x), make(10, 0x0f)), path, err,
                                        sizeof err),
                      -1);
     assert_non_null(strstr(err, "malformed"));
-    assert_false(vector_frozen(x));
+    assert_false(sodnf_vector_frozen(x));
     unlink(path);
-    assert_int_equal(vector_load_stats(x, path, err, sizeof err), -1);
-    vector_destroy(x);
-    vector_destroy(w);
-    vector_destroy(v);
+    assert_int_equal(sodnf_vector_load_stats(x, path, err, sizeof err), -1);
+    sodnf_vector_destroy(x);
+    sodnf_vector_destroy(w);
+    sodnf_vector_destroy(v);
 }
 
 static void test_state_round_trip(void **state)
 {
     (void)state;
     srand(5);
-    vector_t *v = make(8, 0x0f), *w = make(8, 0x0f);
+    sodnf_vector_t *v = make(8, 0x0f), *w = make(8, 0x0f);
     float a[32], b[32];
     for (int t = 0; t < 5; t++) {
         make_demo(&B, 25, rnd_f, 0);
-        vector_build(v, &B.d, a);
+        sodnf_vector_build(v, &B.d, a);
     }
     double st[256];
-    assert_true(vector_state_len(v) < 256);
-    vector_state_get(v, st);
-    assert_int_equal(vector_state_set(w, st), 0);
+    assert_true(sodnf_vector_state_len(v) < 256);
+    sodnf_vector_state_get(v, st);
+    assert_int_equal(sodnf_vector_state_set(w, st), 0);
     make_demo(&B, 25, rnd_f, 0);
-    vector_build(v, &B.d, a);
-    vector_build(w, &B.d, b);
+    sodnf_vector_build(v, &B.d, a);
+    sodnf_vector_build(w, &B.d, b);
     assert_memory_equal(a, b, sizeof a);
     st[1] = NAN;
-    assert_int_equal(vector_state_set(w, st), -1);
-    vector_destroy(v);
-    vector_destroy(w);
+    assert_int_equal(sodnf_vector_state_set(w, st), -1);
+    sodnf_vector_destroy(v);
+    sodnf_vector_destroy(w);
 }
 
 int main(void)

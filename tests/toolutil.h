@@ -8,7 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "msg.h"
+#include "sodnf/lcm/msg.h"
 #include "sodnf/segment.h"
 
 /* Path of a built program: $SODNF_BIN (set by tests/run.sh) or build/bin. */
@@ -72,11 +72,11 @@ static inline void rmtree(const char *dir)
         return 0;                                                                         \
     }
 
-static inline void log_frame(lcm_eventlog_t *log, const char *ch, const joints_frame_t *f)
+static inline void log_frame(lcm_eventlog_t *log, const char *ch, const sodnf_joints_frame_t *f)
 {
     unsigned char buf[1024];
-    int n = msg_encode_frame(f, buf, sizeof buf);
-    if (n < 0 || msg_log_write(log, ch, f->utime, buf, n) < 0)
+    int n = sodnf_msg_encode_frame(f, buf, sizeof buf);
+    if (n < 0 || sodnf_msg_log_write(log, ch, f->utime, buf, n) < 0)
         abort();
 }
 
@@ -84,8 +84,8 @@ static inline void log_marker(lcm_eventlog_t *log, const char *ch, int64_t utime
                               const char *label)
 {
     unsigned char buf[4096];
-    int n = msg_encode_marker(utime, 0, event, label, buf, sizeof buf);
-    if (n < 0 || msg_log_write(log, ch, utime, buf, n) < 0)
+    int n = sodnf_msg_encode_marker(utime, 0, event, label, buf, sizeof buf);
+    if (n < 0 || sodnf_msg_log_write(log, ch, utime, buf, n) < 0)
         abort();
 }
 
@@ -125,28 +125,28 @@ static inline int write_class_log(const char *path, int K, int per, unsigned see
         char label[16];
         snprintf(label, sizeof label, "c%d", k);
         double amp = 1 + noise * urand(-1, 1), shift = noise * urand(-0.3, 0.3);
-        log_marker(log, MSG_CH_MARKER, t, SEGMENT_MARK_START, label);
+        log_marker(log, SODNF_MSG_CH_MARKER, t, SODNF_SEGMENT_MARK_START, label);
         for (int i = 0; i < nf; i++, t += 33333) {
             double s = (double)i / (nf - 1), th[7];
             for (int j = 0; j < 7; j++)
                 th[j] = a[k][j] + amp * b[k][j] * sin(M_PI * s + ph[k][j] + shift) +
                         noise * 0.02 * urand(-1, 1);
-            arm_points_t pts;
-            pose(th, JOINT_SET_KINECT_V2, ARM_RIGHT, I, o, &pts);
-            joints_frame_t f;
+            sodnf_arm_points_t pts;
+            pose(th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, I, o, &pts);
+            sodnf_joints_frame_t f;
             memset(&f, 0, sizeof f);
             f.utime = t;
             f.body_id = 1;
             f.joint_set = pts.joint_set;
             f.num_joints = pts.num_joints;
-            for (int jj = 0; jj < JOINTS_MAX; jj++) {
+            for (int jj = 0; jj < SODNF_JOINTS_MAX; jj++) {
                 f.state[jj] = pts.state[jj];
                 for (int c = 0; c < 3; c++)
                     f.position[jj][c] = (float)pts.position[jj][c];
             }
-            log_frame(log, MSG_CH_SKELETON, &f);
+            log_frame(log, SODNF_MSG_CH_SKELETON, &f);
         }
-        log_marker(log, MSG_CH_MARKER, t, SEGMENT_MARK_END, "");
+        log_marker(log, SODNF_MSG_CH_MARKER, t, SODNF_SEGMENT_MARK_END, "");
         t += 1000000;
     }
     lcm_eventlog_destroy(log);

@@ -2,7 +2,7 @@
  * sodnf-angles: what the tracker gives, before anything is learnt.
  *
  * Reads an LCM log of skeleton (and marker) messages and writes the angles
- * CSV of SPEC 9 to stdout: one row per skeleton frame, rejected frames
+ * table (docs/model.md §9) to stdout: one row per skeleton frame, rejected frames
  * included with their reason. Frames go through the same path as in the
  * daemon (body selection, arm angles, corrections). With --stats FILE it
  * also segments the log into demonstrations and writes their vector
@@ -14,107 +14,71 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "csv.h"
-#include "msg.h"
+#include "cli.h"
+#include "sodnf/offline/csv.h"
+#include "sodnf/lcm/msg.h"
 #include "sodnf/pipeline.h"
 
-static void usage(FILE *f, config_group_t *g)
-{
-    fprintf(f,
-            "usage: sodnf-angles [options] LOG > angles.csv\n"
-            "  --arm left|right        the arm (same as --side)\n"
-            "  --stats FILE            also write the vector statistics of the log's\n"
-            "                          demonstrations to FILE\n"
-            "  --vectors FILE          also write each demonstration's input vector (label,\n"
-            "                          then n_obs values), as the daemon would present it\n"
-            "  --segments FILE         also write each demonstration found (start_utime,\n"
-            "                          end_utime, frames, label)\n"
-            "  --skeleton-channel CH   (default %s)\n"
-            "  --marker-channel CH     (default %s)\n"
-            "  --config FILE           key = value file (command-line keys override it)\n"
-            "  --help\n"
-            "every parameter of the pipeline, as --key=value:\n",
-            MSG_CH_SKELETON, MSG_CH_MARKER);
-    config_help(f, g, PIPELINE_GROUPS);
-}
+static const char usage[] =
+    "usage: sodnf-angles [options] LOG > angles.csv\n"
+    "  --arm left|right        the arm (same as --side)\n"
+    "  --stats FILE            also write the vector statistics of the log's\n"
+    "                          demonstrations to FILE\n"
+    "  --vectors FILE          also write each demonstration's input vector (label,\n"
+    "                          then n_obs values), as the daemon would present it\n"
+    "  --segments FILE         also write each demonstration found (start_utime,\n"
+    "                          end_utime, frames, label)\n"
+    "  --skeleton_channel CH   (default " SODNF_MSG_CH_SKELETON ")\n"
+    "  --marker_channel CH     (default " SODNF_MSG_CH_MARKER ")\n"
+    "  --preset NAME           engine presets (they change no angle and no vector)\n";
 
-static void put_row(const joints_frame_t *fr, int side, const pipeline_out_t *o, const char *why)
+static void put_row(const sodnf_joints_frame_t *fr, int side, const sodnf_pipeline_out_t *o, const char *why)
 {
-    printf("%" PRId64 ",%" PRId64 ",%s", fr->utime, fr->body_id, side == ARM_LEFT ? "left" : "right");
-    for (int k = 0; k < ARM_NUM_ANGLES; k++) {
-        if (o->accepted && (o->angles.valid >> k & 1))
-            printf(",%.9g", o->angles.theta[k]);
-        else
-            printf(",");
-    }
-    printf(",%u,%s\n", o->accepted ? o->angles.valid : 0, why);
+    sodnf_angles_write_row(stdout, fr->utime, fr->body_id, side == SODNF_ARM_LEFT, o->angles.theta,
+                           o->accepted ? o->angles.valid : 0, why);
 }
 
 int main(int argc, char **argv)
 {
-    pipeline_params_t pp;
-    pipeline_params_default(&pp);
+    sodnf_pipeline_params_t pp;
+    sodnf_pipeline_params_default(&pp);
     pp.opts.learn = 0;
-    config_group_t g[PIPELINE_GROUPS];
-    pipeline_config_groups(&pp, g);
+    sodnf_config_group_t g[SODNF_PIPELINE_GROUPS];
+    sodnf_pipeline_config_groups(&pp, g);
     const char *log_path = NULL, *stats_path = NULL, *vectors_path = NULL, *segments_path = NULL;
     FILE *vf = NULL, *sf = NULL;
-    const char *ch_skel = MSG_CH_SKELETON, *ch_mark = MSG_CH_MARKER;
+    const char *ch_skel = SODNF_MSG_CH_SKELETON, *ch_mark = SODNF_MSG_CH_MARKER;
     char err[512];
-    /* a config file first, so that command-line keys override it */
-    for (int i = 1; i + 1 < argc; i++)
-        if (strcmp(argv[i], "--config") == 0 && config_load_file(g, PIPELINE_GROUPS, argv[i + 1], err, sizeof err) < 0) {
-            fprintf(stderr, "sodnf-angles: %s\n", err);
-            return 2;
-        }
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            usage(stdout, g);
-            return 0;
-        } else if (strcmp(a, "--config") == 0) {
-            i++;
-        } else if (strcmp(a, "--preset") == 0 && i + 1 < argc) {
-            /* engine presets do not change the angles or the vectors */
-            if (sodnf_params_preset(&pp.eng, argv[++i]) < 0) {
-                fprintf(stderr, "sodnf-angles: --preset: '%s' is not default, faithful or thesis\n", argv[i]);
-                return 2;
-            }
-        } else if (strcmp(a, "--arm") == 0 && i + 1 < argc) {
-            if (config_set(g, PIPELINE_GROUPS, "side", argv[++i], err, sizeof err) < 0) {
-                fprintf(stderr, "sodnf-angles: --arm: %s\n", err);
-                return 2;
-            }
-        } else if (strcmp(a, "--stats") == 0 && i + 1 < argc) {
-            stats_path = argv[++i];
-        } else if (strcmp(a, "--vectors") == 0 && i + 1 < argc) {
-            vectors_path = argv[++i];
-        } else if (strcmp(a, "--segments") == 0 && i + 1 < argc) {
-            segments_path = argv[++i];
-        } else if (strcmp(a, "--skeleton-channel") == 0 && i + 1 < argc) {
-            ch_skel = argv[++i];
-        } else if (strcmp(a, "--marker-channel") == 0 && i + 1 < argc) {
-            ch_mark = argv[++i];
-        } else if (a[0] == '-' && a[1] == '-') {
-            int r = config_parse_arg(g, PIPELINE_GROUPS, argc, argv, &i, err, sizeof err);
-            if (r <= 0) {
-                fprintf(stderr, "sodnf-angles: %s\n", r < 0 ? err : "unknown option (see --help)");
-                if (r == 0)
-                    fprintf(stderr, "sodnf-angles: '%s'\n", a);
-                return 2;
-            }
-        } else if (!log_path) {
-            log_path = a;
-        } else {
-            fprintf(stderr, "sodnf-angles: one log only ('%s')\n", a);
-            return 2;
+    const char *arm = NULL;
+    cli_spec_t spec = {"sodnf-angles", usage, "every parameter of the pipeline", g,
+                       SODNF_PIPELINE_GROUPS, &pp.eng};
+    cli_t c;
+    if (cli_begin(&c, &spec, argc, argv) != 0)
+        return cli_exit(&c);
+    while (cli_more(&c)) {
+        if (cli_opt(&c, "arm", &arm)) {
+            if (arm && sodnf_config_set(g, SODNF_PIPELINE_GROUPS, "side", arm, err, sizeof err) < 0)
+                cli_fail(&c, "--arm: %s", err);
+        } else if (!(cli_opt(&c, "stats", &stats_path) || cli_opt(&c, "vectors", &vectors_path) ||
+                     cli_opt(&c, "segments", &segments_path) ||
+                     cli_opt(&c, "skeleton_channel", &ch_skel) ||
+                     cli_opt(&c, "marker_channel", &ch_mark))) {
+            const char *p;
+            if (cli_positional(&c, &p)) {
+                if (log_path)
+                    cli_fail(&c, "one log only ('%s')", p);
+                log_path = p;
+            } else
+                cli_param(&c);
         }
     }
+    if (cli_end(&c) != 0)
+        return cli_exit(&c);
     if (!log_path) {
-        usage(stderr, g);
+        fprintf(stderr, "sodnf-angles: give a LOG (see --help)\n");
         return 2;
     }
-    pipeline_t *pl = pipeline_create(&pp, err, sizeof err);
+    sodnf_pipeline_t *pl = sodnf_pipeline_create(&pp, err, sizeof err);
     if (!pl) {
         fprintf(stderr, "sodnf-angles: %s\n", err);
         return 2;
@@ -122,13 +86,13 @@ int main(int argc, char **argv)
     lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
     if (!log) {
         fprintf(stderr, "sodnf-angles: cannot open log %s\n", log_path);
-        pipeline_destroy(pl);
+        sodnf_pipeline_destroy(pl);
         return 1;
     }
     if (vectors_path && !(vf = fopen(vectors_path, "w"))) {
         fprintf(stderr, "sodnf-angles: cannot write %s\n", vectors_path);
         lcm_eventlog_destroy(log);
-        pipeline_destroy(pl);
+        sodnf_pipeline_destroy(pl);
         return 1;
     }
     if (segments_path && !(sf = fopen(segments_path, "w"))) {
@@ -137,68 +101,60 @@ int main(int argc, char **argv)
     }
     if (sf)
         fprintf(sf, "start_utime,end_utime,frames,label\n");
-    int n_obs = pipeline_params(pl)->eng.n_obs;
-    if (vf) {
-        fprintf(vf, "label");
-        for (int k = 0; k < n_obs; k++)
-            fprintf(vf, ",v%d", k);
-        fprintf(vf, "\n");
-    }
+    int n_obs = sodnf_pipeline_params(pl)->eng.n_obs;
+    if (vf)
+        sodnf_vectors_write_header(vf, n_obs);
     struct stat st;
     double total = stat(log_path, &st) == 0 ? (double)st.st_size : 0;
 
     printf("# sodnf-angles %s\n# log: %s\n", "1", log_path);
-    config_print(stdout, g, PIPELINE_GROUPS, "# ");
-    printf("utime,body_id,side,alpha,beta,gamma,eps,rho,phi,psi,valid_mask,reject\n");
+    sodnf_config_print(stdout, g, SODNF_PIPELINE_GROUPS, "# ");
+    printf("%s\n", SODNF_ANGLES_HEADER);
 
-    uint64_t bad[MSG_BAD_COUNT] = {0}, events = 0, other_channels = 0;
-    progress_t prog;
-    progress_init(&prog, "sodnf-angles");
+    uint64_t bad[SODNF_MSG_BAD_COUNT] = {0}, events = 0, other_channels = 0;
+    cli_progress_t prog;
+    cli_progress_init(&prog, "sodnf-angles");
     lcm_eventlog_event_t *ev;
     while ((ev = lcm_eventlog_read_next_event(log))) {
         events++;
-        pipeline_out_t o;
+        sodnf_pipeline_out_t o;
         memset(&o, 0, sizeof o);
         if (strcmp(ev->channel, ch_skel) == 0) {
-            joints_frame_t fr;
-            int s = msg_decode_frame(ev->data, ev->datalen, &fr);
-            if (s != MSG_OK)
+            sodnf_joints_frame_t fr;
+            int s = sodnf_msg_decode_frame(ev->data, ev->datalen, &fr);
+            if (s != SODNF_MSG_OK)
                 bad[s]++;
             else {
-                pipeline_frame(pl, &fr, &o);
+                sodnf_pipeline_frame(pl, &fr, &o);
                 const char *why = !o.followed ? "other_body"
                                   : o.accepted ? "ok"
-                                               : arm_reject_name(o.angles.reject);
+                                               : sodnf_arm_reject_name(o.angles.reject);
                 put_row(&fr, pp.arm.side, &o, why);
             }
         } else if (strcmp(ev->channel, ch_mark) == 0) {
             int64_t ut, body;
             int event;
-            char label[SEGMENT_LABEL_MAX];
-            int s = msg_decode_marker(ev->data, ev->datalen, &ut, &body, &event, label, sizeof label);
-            if (s != MSG_OK)
+            char label[SODNF_SEGMENT_LABEL_MAX];
+            int s = sodnf_msg_decode_marker(ev->data, ev->datalen, &ut, &body, &event, label, sizeof label);
+            if (s != SODNF_MSG_OK)
                 bad[s]++;
             else
-                pipeline_marker(pl, ut, event, label, &o);
+                sodnf_pipeline_marker(pl, ut, event, label, &o);
         } else
             other_channels++;
         if (sf && o.demo) {
             fprintf(sf, "%" PRId64 ",%" PRId64 ",%d,", o.demo_start, o.demo_utime, o.demo_frames);
-            csv_put_string(sf, o.label);
+            sodnf_csv_put_string(sf, o.label);
             fprintf(sf, "\n");
         }
-        if (vf && o.vector) {
-            csv_put_string(vf, o.label);
-            for (int k = 0; k < n_obs; k++)
-                fprintf(vf, ",%.9g", o.vector[k]);
-            fprintf(vf, "\n");
-        }
+        if (vf && o.vector)
+            sodnf_vectors_write_row(vf, o.label, o.vector, n_obs);
         lcm_eventlog_free_event(ev);
-        progress_update(&prog, (double)ftell(log->f), total, "bytes");
+        cli_progress_update(&prog, (double)ftell(log->f), total, "bytes");
     }
-    progress_end(&prog);
+    cli_progress_end(&prog);
     lcm_eventlog_destroy(log);
-    pipeline_finish(pl);
+    sodnf_pipeline_finish(pl);
     fflush(stdout);
     if (vf)
         fclose(vf);
@@ -208,35 +164,36 @@ int main(int argc, char **argv)
     fprintf(stderr, "sodnf-angles: %" PRIu64 " events, %" PRIu64 " frames: %" PRIu64
                     " accepted, %" PRIu64 " rejected, %" PRIu64 " of other bodies; %" PRIu64
                     " markers, %" PRIu64 " on other channels\n",
-            events, pipeline_count(pl, PIPE_FRAMES), pipeline_count(pl, PIPE_ACCEPTED),
-            pipeline_count(pl, PIPE_REJECTED), pipeline_count(pl, PIPE_OTHER_BODY),
-            pipeline_count(pl, PIPE_MARKERS), other_channels);
-    for (int r = 1; r < ARM_REJECT_COUNT; r++)
-        if (arm_rejected(pipeline_arm(pl), r))
-            fprintf(stderr, "  rejected %-12s %" PRIu64 "\n", arm_reject_name(r),
-                    arm_rejected(pipeline_arm(pl), r));
-    for (int s = 1; s < MSG_BAD_COUNT; s++)
+            events, sodnf_pipeline_count(pl, SODNF_PIPE_FRAMES), sodnf_pipeline_count(pl, SODNF_PIPE_ACCEPTED),
+            sodnf_pipeline_count(pl, SODNF_PIPE_REJECTED), sodnf_pipeline_count(pl, SODNF_PIPE_OTHER_BODY),
+            sodnf_pipeline_count(pl, SODNF_PIPE_MARKERS), other_channels);
+    for (int r = 1; r < SODNF_ARM_REJECT_COUNT; r++)
+        if (sodnf_arm_rejected(sodnf_pipeline_arm(pl), r))
+            fprintf(stderr, "  rejected %-12s %" PRIu64 "\n", sodnf_arm_reject_name(r),
+                    sodnf_arm_rejected(sodnf_pipeline_arm(pl), r));
+    for (int s = 1; s < SODNF_MSG_BAD_COUNT; s++)
         if (bad[s])
-            fprintf(stderr, "  bad message %-12s %" PRIu64 "\n", msg_status_name(s), bad[s]);
+            fprintf(stderr, "  bad message %-12s %" PRIu64 "\n", sodnf_msg_status_name(s), bad[s]);
     int rc = 0;
     if (stats_path) {
-        segment_t *sg = pipeline_segment(pl);
-        fprintf(stderr, "sodnf-angles: %" PRIu64 " demonstrations", pipeline_count(pl, PIPE_DEMOS));
-        for (int r = 1; r < SEGMENT_REASON_COUNT; r++)
-            if (segment_count(sg, r))
-                fprintf(stderr, ", %s %" PRIu64, segment_reason_name(r), segment_count(sg, r));
-        fprintf(stderr, "; %" PRIu64 " without a vector\n", pipeline_count(pl, PIPE_VECTOR_REJECTED));
-        vector_t *v = pipeline_vector(pl);
-        if (vector_count(v) == 0) {
+        sodnf_segment_t *sg = sodnf_pipeline_segment(pl);
+        fprintf(stderr, "sodnf-angles: %" PRIu64 " demonstrations", sodnf_pipeline_count(pl, SODNF_PIPE_DEMOS));
+        for (int r = 1; r < SODNF_SEGMENT_REASON_COUNT; r++)
+            if (sodnf_segment_count(sg, r))
+                fprintf(stderr, ", %s %" PRIu64, sodnf_segment_reason_name(r), sodnf_segment_count(sg, r));
+        fprintf(stderr, "; %" PRIu64 " without a vector\n", sodnf_pipeline_count(pl, SODNF_PIPE_VECTOR_REJECTED));
+        sodnf_vector_t *v = sodnf_pipeline_vector(pl);
+        if (sodnf_vector_count(v) == 0) {
             fprintf(stderr, "sodnf-angles: no demonstrations in %s: no statistics written\n", log_path);
             rc = 1;
-        } else if (vector_save_stats(v, stats_path, log_path, err, sizeof err) < 0) {
+        } else if (sodnf_vector_save_stats(v, stats_path, log_path, err, sizeof err) < 0) {
             fprintf(stderr, "sodnf-angles: %s\n", err);
             rc = 1;
         } else
             fprintf(stderr, "sodnf-angles: statistics of %" PRId64 " vectors written to %s\n",
-                    vector_count(v), stats_path);
+                    sodnf_vector_count(v), stats_path);
     }
-    pipeline_destroy(pl);
+    sodnf_pipeline_destroy(pl);
+    cli_free(&c);
     return rc;
 }

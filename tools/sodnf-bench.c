@@ -12,12 +12,12 @@
 #include <string.h>
 #include <time.h>
 
-#include "daemon.h"
-#include "kernels.h"
-#include "msg.h"
-#include "sodnf/kin.h"
+#include "cli.h"
+#include "sodnf/lcm/node.h"
+#include "sodnf/lcm/msg.h"
+#include "sodnf/offline/kin.h"
 #include "sodnf/sodnf.h"
-#include "sodnf/synth.h"
+#include "sodnf/offline/synth.h"
 
 static double now(void)
 {
@@ -69,20 +69,20 @@ static void bench_size(int n_som, int n_obs, double budget)
         fprintf(stderr, "sodnf-bench: %s\n", err);
         exit(1);
     }
-    rng_t r;
-    rng_seed(&r, 3);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 3);
     float *protos = malloc(sizeof(float) * 4 * n_obs), *x = malloc(sizeof(float) * n_obs);
-    synth_prototypes(protos, 4, n_obs, &r);
-    centroid_t c;
+    sodnf_synth_prototypes(protos, 4, n_obs, &r);
+    sodnf_peak_t c;
     int active = 0;
     for (int t = 0; t < 8; t++) { /* learn a little: a realistic active set */
-        synth_sample(protos + (t % 4) * n_obs, n_obs, 0.5, &r, x);
+        sodnf_synth_sample(protos + (t % 4) * n_obs, n_obs, 0.5, &r, x);
         sodnf_present(s, x, &c);
         active += c.region_length;
     }
-    sol_t *sol = sodnf_sol(s);
-    size_t stride = sol_stride(sol), total = stride * (size_t)n_som;
-    const float *a = sol_column(sol, 0);
+    sodnf_sol_t *sol = sodnf_sol(s);
+    size_t stride = sodnf_sol_stride(sol), total = stride * (size_t)n_som;
+    const float *a = sodnf_sol_column(sol, 0);
     float *arow = malloc(sizeof(float) * (size_t)n_obs * n_som);
     double *out = malloc(sizeof(double) * n_som);
     for (int j = 0; j < n_som; j++)
@@ -93,18 +93,18 @@ static void bench_size(int n_som, int n_obs, double budget)
     int reps_floor = 1, reps_step = 1;
     /* size repetitions so each round takes ~budget seconds */
     double t0 = now();
-    sink += kern_sum(a, total);
+    sink += sodnf_sol_stream_sum(a, total);
     double one = now() - t0;
     reps_floor = (int)(budget / (one > 1e-7 ? one : 1e-7)) + 1;
     reps_step = reps_floor / p.c_T + 1;
     for (int k = 0; k < ROUNDS; k++) {
         t0 = now();
         for (int i = 0; i < reps_floor; i++)
-            sink += kern_sum(a, total);
+            sink += sodnf_sol_stream_sum(a, total);
         t_floor[k] = (now() - t0) / reps_floor;
         t0 = now();
         for (int i = 0; i < reps_step; i++) {
-            synth_sample(protos + (i % 4) * n_obs, n_obs, 0.5, &r, x);
+            sodnf_synth_sample(protos + (i % 4) * n_obs, n_obs, 0.5, &r, x);
             sodnf_present(s, x, &c);
         }
         t_step[k] = (now() - t0) / ((double)reps_step * p.c_T);
@@ -133,9 +133,9 @@ static void bench_conv(int n)
     sodnf_params_t p;
     sodnf_params_default(&p);
     p.n_som = n;
-    dnf_t *d = dnf_create(&p);
+    sodnf_dnf_t *d = sodnf_dnf_create(&p);
     double *f = malloc(sizeof(double) * n), *o = malloc(sizeof(double) * n);
-    const double *w = dnf_kernel(d);
+    const double *w = sodnf_dnf_kernel(d);
     for (int i = 0; i < n; i++)
         f[i] = (i % 13) < 3;
     double tf[ROUNDS], td[ROUNDS];
@@ -143,7 +143,7 @@ static void bench_conv(int n)
     for (int k = 0; k < ROUNDS; k++) {
         double t0 = now();
         for (int i = 0; i < reps; i++)
-            dnf_convolve(d, f, o);
+            sodnf_dnf_convolve(d, f, o);
         tf[k] = (now() - t0) / reps;
         t0 = now();
         for (int rr = 0; rr < repd; rr++)
@@ -162,7 +162,7 @@ static void bench_conv(int n)
     printf("%6d %10.2f %10.2f %8.1fx\n", n, a * 1e6, b * 1e6, b / a);
     free(f);
     free(o);
-    dnf_destroy(d);
+    sodnf_dnf_destroy(d);
 }
 
 /* Ingest while learning: the daemon's whole path for encoded messages
@@ -171,18 +171,18 @@ static void bench_conv(int n)
 static void bench_ingest(int demos)
 {
     lcm_t *lcm = lcm_create("memq://");
-    daemon_opts_t o;
-    pipeline_params_t p;
-    daemon_opts_default(&o);
-    pipeline_params_default(&p);
+    sodnf_node_opts_t o;
+    sodnf_pipeline_params_t p;
+    sodnf_node_opts_default(&o);
+    sodnf_pipeline_params_default(&p);
     char err[512];
-    daemon_t *d = daemon_create(&o, &p, lcm, NULL, 0, err, sizeof err);
+    sodnf_node_t *d = sodnf_node_create(&o, &p, lcm, NULL, 0, err, sizeof err);
     if (!d) {
         fprintf(stderr, "sodnf-bench: %s\n", err);
         exit(1);
     }
-    kin_body_t b;
-    kin_body_default(&b);
+    sodnf_kin_body_t b;
+    sodnf_kin_body_default(&b);
     enum { NF = 40 };
     /* pre-encode every message: the bench measures the daemon, not us */
     int nmsg = demos * (NF + 2);
@@ -192,22 +192,22 @@ static void bench_ingest(int demos)
     int m = 0;
     for (int k = 0; k < demos; k++) {
         is_marker[m] = 1;
-        len[m] = msg_encode_marker(t, 1, SEGMENT_MARK_START, "x", buf[m], 512);
+        len[m] = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_START, "x", buf[m], 512);
         m++;
         for (int i = 0; i < NF; i++, t += 33333) {
             double s2 = (double)i / (NF - 1), th[7];
             for (int j = 0; j < 7; j++)
                 th[j] = 0.3 + (j == 3) + 0.4 * sin(3.14159 * s2 + j + (k % 4));
-            arm_points_t pts;
-            joints_frame_t f;
-            kin_pose(&b, th, JOINT_SET_KINECT_V2, ARM_RIGHT, &pts);
-            kin_to_frame(&pts, t, 1, &f);
+            sodnf_arm_points_t pts;
+            sodnf_joints_frame_t f;
+            sodnf_kin_pose(&b, th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, &pts);
+            sodnf_kin_to_frame(&pts, t, 1, &f);
             is_marker[m] = 0;
-            len[m] = msg_encode_frame(&f, buf[m], 512);
+            len[m] = sodnf_msg_encode_frame(&f, buf[m], 512);
             m++;
         }
         is_marker[m] = 2;
-        len[m] = msg_encode_marker(t, 1, SEGMENT_MARK_END, "", buf[m], 512);
+        len[m] = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_END, "", buf[m], 512);
         m++;
         t += 500000;
     }
@@ -216,14 +216,14 @@ static void bench_ingest(int demos)
     double t0 = now();
     for (int i = 0; i < m; i++) {
         double a = is_marker[i] == 2 ? now() : 0;
-        daemon_handle(d, is_marker[i] ? MSG_CH_MARKER : MSG_CH_SKELETON, buf[i], len[i]);
+        sodnf_node_handle(d, is_marker[i] ? SODNF_MSG_CH_MARKER : SODNF_MSG_CH_SKELETON, buf[i], len[i]);
         if (is_marker[i] == 2)
             lat[nl++] = now() - a;
     }
     double el = now() - t0;
     double frames = (double)demos * NF;
-    uint64_t acc = pipeline_count(daemon_pipeline(d), PIPE_ACCEPTED);
-    uint64_t pres = pipeline_count(daemon_pipeline(d), PIPE_PRESENTATIONS);
+    uint64_t acc = sodnf_pipeline_count(sodnf_node_pipeline(d), SODNF_PIPE_ACCEPTED);
+    uint64_t pres = sodnf_pipeline_count(sodnf_node_pipeline(d), SODNF_PIPE_PRESENTATIONS);
     qsort(lat, (size_t)nl, sizeof(double), cmp);
     printf("%d demonstrations, %.0f frames in %.3f s: %.0f frames/s (%.0fx a 30 Hz tracker), "
            "%llu accepted, %llu presentations\n",
@@ -235,7 +235,7 @@ static void bench_ingest(int demos)
     free(buf);
     free(len);
     free(is_marker);
-    daemon_destroy(d);
+    sodnf_node_destroy(d);
     lcm_destroy(lcm);
 }
 
@@ -248,23 +248,23 @@ static void bench_thesis_trial(int presentations)
     p.n_obs = 700;
     char err[256];
     sodnf_t *s = sodnf_create(&p, err, sizeof err);
-    rng_t r;
-    rng_seed(&r, 5);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 5);
     float *protos = malloc(sizeof(float) * 10 * 700), x[700];
-    synth_prototypes(protos, 10, 700, &r);
-    centroid_t c;
-    size_t total = sol_stride(sodnf_sol(s)) * 600;
+    sodnf_synth_prototypes(protos, 10, 700, &r);
+    sodnf_peak_t c;
+    size_t total = sodnf_sol_stride(sodnf_sol(s)) * 600;
     double f[ROUNDS];
     for (int k = 0; k < ROUNDS; k++) {
         double t0 = now();
         for (int i = 0; i < 200; i++)
-            sink += kern_sum(sol_column(sodnf_sol(s), 0), total);
+            sink += sodnf_sol_stream_sum(sodnf_sol_column(sodnf_sol(s), 0), total);
         f[k] = (now() - t0) / 200;
     }
     double floor_s = median(f, ROUNDS), t0 = now();
     int valid = 0;
     for (int t = 0; t < presentations; t++) {
-        synth_sample(protos + (t % 10) * 700, 700, 0.6, &r, x);
+        sodnf_synth_sample(protos + (t % 10) * 700, 700, 0.6, &r, x);
         sodnf_present(s, x, &c);
         valid += c.valid;
     }
@@ -279,11 +279,27 @@ static void bench_thesis_trial(int presentations)
 int main(int argc, char **argv)
 {
     double budget = 0.02;
-    int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
+    int quick = 0;
+    static const char usage[] =
+        "usage: sodnf-bench [--quick]\n"
+        "  cost of one step of the field against the memory floor (one streaming read of\n"
+        "  the weights, measured in the same run), the FFT convolution, ingest while\n"
+        "  learning and a thesis-sized trial; figures are medians, ratios are what count\n"
+        "  --quick               shorter budgets (a smoke test, not a measurement)\n";
+    cli_spec_t spec = {"sodnf-bench", usage, NULL, NULL, 0, NULL};
+    cli_t cl;
+    if (cli_begin(&cl, &spec, argc, argv) != 0)
+        return cli_exit(&cl);
+    while (cli_more(&cl))
+        if (!cli_flag(&cl, "quick", &quick))
+            cli_param(&cl);
+    if (cli_end(&cl) != 0)
+        return cli_exit(&cl);
+    cli_free(&cl);
     if (quick)
         budget = 0.002;
     printf("sodnf-bench: kernels dispatched to '%s'; medians of %d interleaved rounds\n",
-           kern_variant(), ROUNDS);
+           sodnf_sol_kernel_variant(), ROUNDS);
     printf("floor = one streaming read of the weight matrix (the least a step can cost)\n\n");
     printf("%6s %6s %8s %9s %9s %7s %9s %7s %7s\n", "n_som", "n_obs", "MB", "floor_us",
            "step_us", "step/fl", "scalar_us", "scal/fl", "active");

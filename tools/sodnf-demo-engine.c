@@ -18,8 +18,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "sodnf/sodnf.h"
-#include "sodnf/synth.h"
+#include "sodnf/offline/synth.h"
 
 typedef struct {
     int classes, per, passes;
@@ -28,13 +29,13 @@ typedef struct {
     int quiet;
 } demo_opts_t;
 
-static const config_key_t demo_keys[] = {
-    {"classes", CONFIG_INT, offsetof(demo_opts_t, classes), 2, 26, "", "classes of inputs", NULL},
-    {"per", CONFIG_INT, offsetof(demo_opts_t, per), 1, 100000, "", "inputs per class and pass", NULL},
-    {"passes", CONFIG_INT, offsetof(demo_opts_t, passes), 1, 1000, "", "shuffled passes", NULL},
-    {"noise", CONFIG_DOUBLE, offsetof(demo_opts_t, noise), 0, 100, "", "noise relative to a prototype", NULL},
-    {"data_seed", CONFIG_U64, offsetof(demo_opts_t, data_seed), 0, 0, "", "seed of the data and orders", NULL},
-    {"quiet", CONFIG_BOOL, offsetof(demo_opts_t, quiet), 0, 1, "", "print only the summary lines", NULL},
+static const sodnf_config_key_t demo_keys[] = {
+    {"classes", SODNF_CONFIG_INT, offsetof(demo_opts_t, classes), 2, 26, "", "classes of inputs", NULL},
+    {"per", SODNF_CONFIG_INT, offsetof(demo_opts_t, per), 1, 100000, "", "inputs per class and pass", NULL},
+    {"passes", SODNF_CONFIG_INT, offsetof(demo_opts_t, passes), 1, 1000, "", "shuffled passes", NULL},
+    {"noise", SODNF_CONFIG_DOUBLE, offsetof(demo_opts_t, noise), 0, 100, "", "noise relative to a prototype", NULL},
+    {"data_seed", SODNF_CONFIG_U64, offsetof(demo_opts_t, data_seed), 0, 0, "", "seed of the data and orders", NULL},
+    {"quiet", SODNF_CONFIG_BOOL, offsetof(demo_opts_t, quiet), 0, 1, "", "print only the summary lines", NULL},
 };
 
 #define PI 3.14159265358979323846
@@ -50,33 +51,28 @@ int main(int argc, char **argv)
     sodnf_params_t p;
     sodnf_params_default(&p);
     size_t nk;
-    const config_key_t *pk = sodnf_params_keys(&nk);
-    config_group_t g[2] = {{demo_keys, sizeof demo_keys / sizeof demo_keys[0], &o}, {pk, nk, &p}};
+    const sodnf_config_key_t *pk = sodnf_params_keys(&nk);
+    sodnf_config_group_t g[2] = {{demo_keys, sizeof demo_keys / sizeof demo_keys[0], &o}, {pk, nk, &p}};
     char err[512];
-    for (int i = 1; i + 1 < argc; i++)
-        if (strcmp(argv[i], "--preset") == 0 && sodnf_params_preset(&p, argv[i + 1]) < 0) {
-            fprintf(stderr, "sodnf-demo-engine: --preset: '%s' is not default, faithful or thesis\n", argv[i + 1]);
-            return 2;
-        }
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--preset") == 0 && i + 1 < argc) {
-            i++;
-            continue;
-        }
-        if (strcmp(argv[i], "--params-markdown") == 0) {
-            config_markdown(stdout, &g[1], 1);
-            return 0;
-        }
-        if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: sodnf-demo-engine [--key=value ...]\n");
-            config_help(stdout, g, 2);
-            return 0;
-        }
-        int r = config_parse_arg(g, 2, argc, argv, &i, err, sizeof err);
-        if (r <= 0) {
-            fprintf(stderr, "sodnf-demo-engine: %s\n", r < 0 ? err : "unknown option (see --help)");
-            return 2;
-        }
+    static const char usage[] =
+        "usage: sodnf-demo-engine [--key=value ...]\n"
+        "  the engine alone on synthetic clustered vectors: how well it groups them\n"
+        "  --preset NAME         engine parameters: default, faithful or thesis\n"
+        "  --params_markdown     print the engine's parameters as a Markdown table\n";
+    cli_spec_t spec = {"sodnf-demo-engine", usage, "demo and engine parameters", g, 2, &p};
+    cli_t cl;
+    int markdown = 0;
+    if (cli_begin(&cl, &spec, argc, argv) != 0)
+        return cli_exit(&cl);
+    while (cli_more(&cl))
+        if (!cli_flag(&cl, "params_markdown", &markdown))
+            cli_param(&cl);
+    if (cli_end(&cl) != 0)
+        return cli_exit(&cl);
+    cli_free(&cl);
+    if (markdown) {
+        sodnf_config_markdown(stdout, &g[1], 1);
+        return 0;
     }
     sodnf_t *s = sodnf_create(&p, err, sizeof err);
     if (!s) {
@@ -84,29 +80,29 @@ int main(int argc, char **argv)
         return 2;
     }
     int K = o.classes, n = K * o.per, nobs = p.n_obs, nsom = p.n_som;
-    rng_t r;
-    rng_seed(&r, o.data_seed);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, o.data_seed);
     float *protos = malloc(sizeof(float) * K * nobs), *x = malloc(sizeof(float) * nobs);
     int *order = malloc(sizeof(int) * n), *lens = malloc(sizeof(int) * n * o.passes);
     double *pos = malloc(sizeof(double) * n);
     if (!protos || !x || !order || !pos || !lens)
         return 1;
     long single = 0, several = 0, none = 0, whole = 0, nlen = 0;
-    synth_prototypes(protos, K, nobs, &r);
+    sodnf_synth_prototypes(protos, K, nobs, &r);
     for (int i = 0; i < n; i++)
         order[i] = i % K;
     printf("# sodnf engine demo: %d classes x %d inputs, %d passes, noise %.2f, data seed %" PRIu64
            "\n# engine:\n",
            K, o.per, o.passes, o.noise, o.data_seed);
-    config_print(stdout, &g[1], 1, "#   ");
+    sodnf_config_print(stdout, &g[1], 1, "#   ");
     double mean[26], spread[26];
     int invalid = 0;
     for (int pass = 0; pass < o.passes; pass++) {
-        synth_shuffle(order, n, &r);
+        sodnf_synth_shuffle(order, n, &r);
         invalid = 0;
         for (int t = 0; t < n; t++) {
-            synth_sample(protos + order[t] * nobs, nobs, o.noise, &r, x);
-            centroid_t c;
+            sodnf_synth_sample(protos + order[t] * nobs, nobs, o.noise, &r, x);
+            sodnf_peak_t c;
             sodnf_present(s, x, &c);
             pos[t] = c.valid ? c.centre : -1;
             invalid += !c.valid;
@@ -145,7 +141,7 @@ int main(int argc, char **argv)
             for (int t = 0; t < n; t++)
                 if (order[t] == k) {
                     if (pos[t] >= 0 && mean[k] >= 0) {
-                        double d = fabs(centroid_ring_diff(mean[k], pos[t], nsom));
+                        double d = fabs(sodnf_centroid_ring_diff(mean[k], pos[t], nsom));
                         spread[k] = d > spread[k] ? d : spread[k];
                     }
                     if (shown++ < 12)
@@ -162,7 +158,7 @@ int main(int argc, char **argv)
     for (int a = 0; a < K; a++) {
         worst = spread[a] > worst ? spread[a] : worst;
         for (int b = a + 1; b < K; b++) {
-            double d = fabs(centroid_ring_diff(mean[a], mean[b], nsom));
+            double d = fabs(sodnf_centroid_ring_diff(mean[a], mean[b], nsom));
             gap = d < gap ? d : gap;
         }
     }

@@ -3,7 +3,7 @@
  *
  *   sodnf-group [options] TRIAL.csv [TRIAL2.csv ...]
  *
- * For each centroid CSV (one trial): the SPEC 7 analysis (thesis 4.2) with
+ * For each centroid CSV (one trial): the docs/model.md §7 analysis (thesis 4.2) with
  * the populations being the labels, the groups it forms, and for each label
  * criterion how well those groups match the criterion's partition; then
  * chance-corrected scores of two clusterings of the demonstrations against
@@ -17,12 +17,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "csv.h"
-#include "msg.h"
+#include "cli.h"
+#include "sodnf/offline/csv.h"
 #include "kmeans_cv.h"
 #include "sodnf/centroid.h"
-#include "sodnf/group.h"
-#include "sodnf/scores.h"
+#include "sodnf/offline/group.h"
+#include "sodnf/offline/scores.h"
 
 #define MAX_CRIT 16
 #define MAX_TRIALS 4096
@@ -30,7 +30,7 @@
 
 typedef struct {
     char name[64];
-    labelmap_t map; /* n == 0: the label itself */
+    sodnf_labelmap_t map; /* n == 0: the label itself */
 } criterion_t;
 
 typedef struct {
@@ -51,35 +51,25 @@ typedef struct {
     const char *vectors[MAX_TRIALS];
     int nvectors;
     unsigned long seed;
-    group_params_t gp;
+    sodnf_group_params_t gp;
 } opts_t;
 
-static void usage(FILE *f)
-{
-    size_t n;
-    const config_key_t *k = group_params_keys(&n);
-    group_params_t d;
-    group_params_default(&d);
-    config_group_t g = {k, n, &d};
-    fprintf(f,
-            "usage: sodnf-group [options] TRIAL.csv [TRIAL2.csv ...]\n"
-            "  --criterion NAME[=MAP]  judge the grouping by NAME; MAP is a file of\n"
-            "                          'label,value' lines (default: the label itself);\n"
-            "                          repeat for several criteria\n"
-            "  --from N --to M         scores over presentations N..M-1 only (e.g. the last pass)\n"
-            "  --baseline kmeans       also k-means on the input vectors (needs --vectors)\n"
-            "  --vectors V.csv         the trial's input vectors (label, then values, one row\n"
-            "                          per presentation; once for all trials or once per trial)\n"
-            "  --seed S                seed of the ring k-means and the baseline (default 1)\n"
-            "  --format text|csv|json\n"
-            "analysis parameters (thesis Table 4.3 names):\n");
-    config_help(f, &g, 1);
-}
+static const char usage[] =
+    "usage: sodnf-group [options] TRIAL.csv [TRIAL2.csv ...]\n"
+    "  --criterion NAME[=MAP]  judge the grouping by NAME; MAP is a file of\n"
+    "                          'label,value' lines (default: the label itself);\n"
+    "                          repeat for several criteria\n"
+    "  --from N --to M         scores over presentations N..M-1 only (e.g. the last pass)\n"
+    "  --baseline kmeans       also k-means on the input vectors (needs --vectors)\n"
+    "  --vectors V.csv         the trial's input vectors (label, then values, one row\n"
+    "                          per presentation; once for all trials or once per trial)\n"
+    "  --seed S                seed of the ring k-means and the baseline (default 1)\n"
+    "  --format text|csv|json\n";
 
 /* field groups as a clustering: each valid centre to the nearest group
  * (circular mean of its populations' centres); invalid ones a cluster of
  * their own */
-static void field_clusters(const centroids_t *c, const int *pop, const group_result_t *r,
+static void field_clusters(const sodnf_centroids_t *c, const int *pop, const sodnf_group_result_t *r,
                            int *out, int *k_out)
 {
     int G = r->ngroups, N = c->field_size[0];
@@ -102,7 +92,7 @@ static void field_clusters(const centroids_t *c, const int *pop, const group_res
         int best = 0;
         double bd = INFINITY;
         for (int g = 0; g < G && g < 4096; g++) {
-            double d = fabs(centroid_ring_diff(gc[g], c->centre[t], N));
+            double d = fabs(sodnf_centroid_ring_diff(gc[g], c->centre[t], N));
             if (d < bd) {
                 bd = d;
                 best = g;
@@ -123,9 +113,9 @@ static void scores3(const int *clu, const int *truth, const int *use, int n, int
             b[m] = truth[i];
             m++;
         }
-    *ari = m ? scores_ari(a, b, m, kc, kt) : NAN;
-    *nmi = m ? scores_nmi(a, b, m, kc, kt) : NAN;
-    *pur = m ? scores_purity(a, b, m, kc, kt) : NAN;
+    *ari = m ? sodnf_scores_ari(a, b, m, kc, kt) : NAN;
+    *nmi = m ? sodnf_scores_nmi(a, b, m, kc, kt) : NAN;
+    *pur = m ? sodnf_scores_purity(a, b, m, kc, kt) : NAN;
     free(a);
     free(b);
 }
@@ -134,21 +124,21 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
                          int *nrows)
 {
     char err[1024];
-    centroids_t c;
-    if (centroids_read(file, &c, err, sizeof err) < 0) {
+    sodnf_centroids_t c;
+    if (sodnf_centroids_read(file, &c, err, sizeof err) < 0) {
         fprintf(stderr, "sodnf-group: %s\n", err);
         return -1;
     }
     if (c.n == 0) {
         fprintf(stderr, "sodnf-group: %s: no centroids\n", file);
-        centroids_free(&c);
+        sodnf_centroids_free(&c);
         return -1;
     }
-    vectors_t v = {0};
+    sodnf_vectors_t v = {0};
     if (o->baseline) {
-        if (vectors_read(vec_path, &v, err, sizeof err) < 0) {
+        if (sodnf_vectors_read(vec_path, &v, err, sizeof err) < 0) {
             fprintf(stderr, "sodnf-group: %s\n", err);
-            centroids_free(&c);
+            sodnf_centroids_free(&c);
             return -1;
         }
         int bad = v.n != c.n;
@@ -157,24 +147,24 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         if (bad) {
             fprintf(stderr, "sodnf-group: %s has %d vectors, %s %d centroids, or their labels differ: "
                             "they are not the same presentations\n", vec_path, v.n, file, c.n);
-            centroids_free(&c);
-            vectors_free(&v);
+            sodnf_centroids_free(&c);
+            sodnf_vectors_free(&v);
             return -1;
         }
     }
     char **pops = NULL;
-    int *pop = NULL, npop = label_populations(&c, &pops, &pop);
+    int *pop = NULL, npop = sodnf_label_populations(&c, &pops, &pop);
     if (npop == 0) {
         fprintf(stderr, "sodnf-group: %s: no labelled presentations: nothing to group\n", file);
-        centroids_free(&c);
-        vectors_free(&v);
+        sodnf_centroids_free(&c);
+        sodnf_vectors_free(&v);
         free(pop);
         return -1;
     }
-    group_result_t r;
-    group_alloc(&r, npop);
-    group_input_t in = {c.n, pop, c.valid, c.centre, npop, c.field_size[0]};
-    group_analyse(&o->gp, &in, &r, NULL, NULL);
+    sodnf_group_result_t r;
+    sodnf_group_alloc(&r, npop);
+    sodnf_group_input_t in = {c.n, pop, c.valid, c.centre, npop, c.field_size[0]};
+    sodnf_group_analyse(&o->gp, &in, &r, NULL, NULL);
 
     int *fc = malloc(sizeof(int) * (size_t)c.n), kf;
     field_clusters(&c, pop, &r, fc, &kf);
@@ -186,7 +176,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         printf("  %-16s %6s %6s %8s %7s %7s %7s %7s %7s\n", "population", "inputs", "valid", "median",
                "IQR", "qdist", "centre", "stable", "group");
         for (int i = 0; i < npop; i++) {
-            group_pop_t *g = &r.pops[i];
+            sodnf_group_pop_t *g = &r.pops[i];
             char grp[16];
             snprintf(grp, sizeof grp, g->ignored ? "ignored" : "%d", g->group + 1);
             printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs,
@@ -214,19 +204,19 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         char **vals = NULL;
         int nval = 0, *crit = malloc(sizeof(int) * (size_t)npop), bad = 0;
         for (int i = 0; i < npop; i++) {
-            const char *val = cr->map.n ? labelmap_get(&cr->map, pops[i]) : pops[i];
+            const char *val = cr->map.n ? sodnf_labelmap_get(&cr->map, pops[i]) : pops[i];
             if (!val) {
                 fprintf(stderr, "sodnf-group: criterion %s has no value for label '%s'\n", cr->name, pops[i]);
                 bad = 1;
                 break;
             }
-            crit[i] = intern(&vals, &nval, val);
+            crit[i] = sodnf_csv_intern(&vals, &nval, val);
         }
         if (bad) {
             free(crit);
-            centroids_free(&c);
-            vectors_free(&v);
-            group_free(&r);
+            sodnf_centroids_free(&c);
+            sodnf_vectors_free(&v);
+            sodnf_group_free(&r);
             free(fc);
             free(pop);
             return -1;
@@ -243,7 +233,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         w->disp_ok = r.disp_ok;
         for (int i = 0; i < npop; i++)
             w->kept += !r.pops[i].ignored;
-        w->agreement = group_agreement(&r, crit, &w->exact);
+        w->agreement = sodnf_group_agreement(&r, crit, &w->exact);
         /* demonstration-level scores over [from, to) */
         int *truth = malloc(sizeof(int) * (size_t)c.n), *use = malloc(sizeof(int) * (size_t)c.n);
         int *ring = malloc(sizeof(int) * (size_t)c.n);
@@ -257,7 +247,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         }
         int *ra = malloc(sizeof(int) * (size_t)(nv ? nv : 1));
         if (nv >= nval && nval > 0)
-            scores_ring_kmeans(vc, nv, c.field_size[0], nval, 10, o->seed, ra);
+            sodnf_scores_ring_kmeans(vc, nv, c.field_size[0], nval, 10, o->seed, ra);
         else
             for (int i = 0; i < nv; i++)
                 ra[i] = 0;
@@ -303,9 +293,9 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     free(pops);
     free(pop);
     free(fc);
-    group_free(&r);
-    centroids_free(&c);
-    vectors_free(&v);
+    sodnf_group_free(&r);
+    sodnf_centroids_free(&c);
+    sodnf_vectors_free(&v);
     return 0;
 }
 
@@ -402,81 +392,66 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
 int main(int argc, char **argv)
 {
     static opts_t o;
-    group_params_default(&o.gp);
+    sodnf_group_params_default(&o.gp);
     o.seed = 1;
     o.from = o.to = -1;
     size_t nk;
-    const config_key_t *gk = group_params_keys(&nk);
-    config_group_t g = {gk, nk, &o.gp};
+    const sodnf_config_key_t *gk = sodnf_group_params_keys(&nk);
+    sodnf_config_group_t g = {gk, nk, &o.gp};
     const char *files[MAX_TRIALS];
     int nfiles = 0;
     char err[1024];
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has = i + 1 < argc;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(a, "--criterion") && has) {
+    cli_spec_t spec = {"sodnf-group", usage, "analysis parameters (thesis Table 4.3 names)", &g, 1,
+                       NULL};
+    cli_t cl;
+    if (cli_begin(&cl, &spec, argc, argv) != 0)
+        return cli_exit(&cl);
+    while (cli_more(&cl)) {
+        const char *v = NULL;
+        uint64_t u;
+        if (cli_opt(&cl, "criterion", &v)) {
+            if (!v)
+                continue;
             if (o.ncrit == MAX_CRIT) {
-                fprintf(stderr, "sodnf-group: at most %d criteria\n", MAX_CRIT);
-                return 2;
+                cli_fail(&cl, "at most %d criteria", MAX_CRIT);
+                continue;
             }
             criterion_t *c = &o.crit[o.ncrit++];
-            const char *spec = argv[++i], *eq = strchr(spec, '=');
-            snprintf(c->name, sizeof c->name, "%.*s", eq ? (int)(eq - spec) : (int)strlen(spec), spec);
-            if (eq && labelmap_read(eq + 1, &c->map, err, sizeof err) < 0) {
-                fprintf(stderr, "sodnf-group: --criterion %s: %s\n", c->name, err);
-                return 2;
-            }
-        } else if ((!strcmp(a, "--from") || !strcmp(a, "--to")) && has) {
-            char *e;
-            long v = strtol(argv[++i], &e, 10);
-            if (*e || v < 0) {
-                fprintf(stderr, "sodnf-group: %s: '%s' is not a presentation index\n", a, argv[i]);
-                return 2;
-            }
-            *(a[2] == 'f' ? &o.from : &o.to) = v;
-        } else if (!strcmp(a, "--format") && has) {
-            const char *f = argv[++i];
-            o.format = !strcmp(f, "text") ? 0 : !strcmp(f, "csv") ? 1 : !strcmp(f, "json") ? 2 : -1;
-            if (o.format < 0) {
-                fprintf(stderr, "sodnf-group: --format: '%s' is not text, csv or json\n", f);
-                return 2;
-            }
-        } else if (!strcmp(a, "--baseline") && has) {
-            if (strcmp(argv[++i], "kmeans") != 0) {
-                fprintf(stderr, "sodnf-group: --baseline: only 'kmeans'\n");
-                return 2;
-            }
+            const char *eq = strchr(v, '=');
+            snprintf(c->name, sizeof c->name, "%.*s", eq ? (int)(eq - v) : (int)strlen(v), v);
+            if (eq && sodnf_labelmap_read(eq + 1, &c->map, err, sizeof err) < 0)
+                cli_fail(&cl, "--criterion %s: %s", c->name, err);
+        } else if (cli_opt_u64(&cl, "from", &u)) {
+            o.from = u < (uint64_t)1 << 40 ? (long)u : 1L << 40;
+        } else if (cli_opt_u64(&cl, "to", &u)) {
+            o.to = u < (uint64_t)1 << 40 ? (long)u : 1L << 40;
+        } else if (cli_opt(&cl, "format", &v)) {
+            o.format = !v ? 0 : !strcmp(v, "text") ? 0 : !strcmp(v, "csv") ? 1 : !strcmp(v, "json") ? 2 : -1;
+            if (o.format < 0)
+                cli_fail(&cl, "--format: '%s' is not text, csv or json", v);
+        } else if (cli_opt(&cl, "baseline", &v)) {
+            if (v && strcmp(v, "kmeans") != 0)
+                cli_fail(&cl, "--baseline: only 'kmeans'");
             o.baseline = 1;
-        } else if (!strcmp(a, "--vectors") && has) {
-            if (o.nvectors < MAX_TRIALS)
-                o.vectors[o.nvectors++] = argv[++i];
-        } else if (!strcmp(a, "--seed") && has) {
-            uint64_t sd;
-            if (msg_parse_u64(argv[++i], &sd) < 0) {
-                fprintf(stderr, "sodnf-group: --seed: '%s' is not a whole number >= 0\n", argv[i]);
-                return 2;
-            }
-            o.seed = (unsigned long)sd;
-        } else if (a[0] == '-' && a[1] == '-') {
-            int r = config_parse_arg(&g, 1, argc, argv, &i, err, sizeof err);
-            if (r <= 0) {
-                fprintf(stderr, "sodnf-group: %s\n", r < 0 ? err : "unknown option (see --help)");
-                if (r == 0)
-                    fprintf(stderr, "sodnf-group: '%s'\n", a);
-                return 2;
-            }
-        } else if (nfiles < MAX_TRIALS) {
-            files[nfiles++] = a;
-        }
+        } else if (cli_opt(&cl, "vectors", &v)) {
+            if (v && o.nvectors < MAX_TRIALS)
+                o.vectors[o.nvectors++] = v;
+        } else if (cli_opt_u64(&cl, "seed", &u)) {
+            o.seed = (unsigned long)u;
+        } else if (cli_positional(&cl, &v)) {
+            if (nfiles < MAX_TRIALS)
+                files[nfiles++] = v;
+        } else
+            cli_param(&cl);
     }
+    if (cli_end(&cl) != 0)
+        return cli_exit(&cl);
+    cli_free(&cl);
     if (!nfiles) {
-        usage(stderr);
+        fprintf(stderr, "sodnf-group: give TRIAL.csv (see --help)\n");
         return 2;
     }
-    if (group_params_validate(&o.gp, err, sizeof err) < 0) {
+    if (sodnf_group_params_validate(&o.gp, err, sizeof err) < 0) {
         fprintf(stderr, "sodnf-group: %s\n", err);
         return 2;
     }
@@ -502,6 +477,6 @@ int main(int argc, char **argv)
         print_rows(&o, rows, nrows);
     free(rows);
     for (int c = 0; c < o.ncrit; c++)
-        labelmap_free(&o.crit[c].map);
+        sodnf_labelmap_free(&o.crit[c].map);
     return failed ? 1 : 0;
 }

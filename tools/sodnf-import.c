@@ -27,8 +27,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "csv.h"
-#include "msg.h"
+#include "cli.h"
+#include "sodnf/offline/csv.h"
+#include "sodnf/lcm/msg.h"
 #include "sodnf/rng.h"
 #include "sodnf/segment.h"
 
@@ -54,7 +55,7 @@ typedef struct {
 
 typedef struct {
     int nf;
-    joints_frame_t *f; /* utime relative to the demonstration's start */
+    sodnf_joints_frame_t *f; /* utime relative to the demonstration's start */
     char label[64], source[128];
     int ntruth;
     truth_t truth[16]; /* labelled segments inside an unmarked recording */
@@ -110,11 +111,11 @@ static int in_list(const char *list, int v, const char *name)
 }
 
 /* A joint's position from the file: zero or NaN -> not tracked. */
-static void put_joint(joints_frame_t *f, int j, double x, double y, double z, int8_t state, set_t *s)
+static void put_joint(sodnf_joints_frame_t *f, int j, double x, double y, double z, int8_t state, set_t *s)
 {
     if (!isfinite(x) || !isfinite(y) || !isfinite(z)) {
         s->nan_joints++;
-        state = JOINT_NOT_TRACKED;
+        state = SODNF_JOINT_NOT_TRACKED;
         x = y = z = 0;
     }
     f->position[j][0] = (float)x;
@@ -123,7 +124,7 @@ static void put_joint(joints_frame_t *f, int j, double x, double y, double z, in
     f->state[j] = state;
 }
 
-static int all_zero(const joints_frame_t *f)
+static int all_zero(const sodnf_joints_frame_t *f)
 {
     for (int j = 0; j < f->num_joints; j++)
         if (f->position[j][0] != 0 || f->position[j][1] != 0 || f->position[j][2] != 0)
@@ -131,13 +132,13 @@ static int all_zero(const joints_frame_t *f)
     return 1;
 }
 
-static void mark_zero(joints_frame_t *f, set_t *s)
+static void mark_zero(sodnf_joints_frame_t *f, set_t *s)
 {
     if (!all_zero(f))
         return;
     s->zero_frames++;
     for (int j = 0; j < f->num_joints; j++)
-        f->state[j] = JOINT_NOT_TRACKED;
+        f->state[j] = SODNF_JOINT_NOT_TRACKED;
 }
 
 /* ---- MSR Action3D ---- */
@@ -179,23 +180,23 @@ static int msr_file(const char *path, const opts_t *o, set_t *s)
         int fi = rows / 20, ji = rows % 20;
         if (fi >= cap) {
             cap = cap ? 2 * cap : 64;
-            joints_frame_t *nf = realloc(d->f, sizeof(joints_frame_t) * (size_t)cap);
+            sodnf_joints_frame_t *nf = realloc(d->f, sizeof(sodnf_joints_frame_t) * (size_t)cap);
             if (!nf) {
                 fclose(f);
                 return -1;
             }
             d->f = nf;
         }
-        joints_frame_t *fr = &d->f[fi];
+        sodnf_joints_frame_t *fr = &d->f[fi];
         if (ji == 0) {
             memset(fr, 0, sizeof *fr);
             fr->utime = (int64_t)llround(fi * 1e6 / o->fps);
             fr->body_id = 1; /* one person in front of the camera: a log is one session */
-            fr->joint_set = JOINT_SET_KINECT_V1;
+            fr->joint_set = SODNF_JOINT_SET_KINECT_V1;
             fr->num_joints = 20;
         }
         /* c is a confidence-like value: 0 means the position was inferred */
-        put_joint(fr, msr_to_v1[ji], v[0], v[1], v[2], v[3] > 0 ? JOINT_TRACKED : JOINT_INFERRED, s);
+        put_joint(fr, msr_to_v1[ji], v[0], v[1], v[2], v[3] > 0 ? SODNF_JOINT_TRACKED : SODNF_JOINT_INFERRED, s);
         rows++;
     }
     fclose(f);
@@ -289,7 +290,7 @@ static int read_labels(const char *path, seg_t **out)
 
 typedef struct {
     long id;
-    joints_frame_t f;
+    sodnf_joints_frame_t f;
 } utk_row_t;
 
 static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int nseg, set_t *s)
@@ -339,10 +340,10 @@ static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int ns
         memset(r, 0, sizeof *r);
         r->id = id;
         r->f.body_id = 1;
-        r->f.joint_set = JOINT_SET_KINECT_V1;
+        r->f.joint_set = SODNF_JOINT_SET_KINECT_V1;
         r->f.num_joints = 20;
         for (int j = 0; j < 20; j++)
-            put_joint(&r->f, j, v[3 * j], v[3 * j + 1], v[3 * j + 2], JOINT_TRACKED, s);
+            put_joint(&r->f, j, v[3 * j], v[3 * j + 1], v[3 * j + 2], SODNF_JOINT_TRACKED, s);
         mark_zero(&r->f, s);
     }
     fclose(f);
@@ -356,7 +357,7 @@ static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int ns
         demo_t *d = add_demo(s);
         snprintf(d->source, sizeof d->source, "%s", base);
         d->nf = n;
-        d->f = malloc(sizeof(joints_frame_t) * (size_t)(n ? n : 1));
+        d->f = malloc(sizeof(sodnf_joints_frame_t) * (size_t)(n ? n : 1));
         for (int i = 0; i < n; i++) {
             d->f[i] = rows[i].f;
             d->f[i].utime = (int64_t)llround((rows[i].id - rows[0].id) * dt);
@@ -401,7 +402,7 @@ static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int ns
         snprintf(d->label, sizeof d->label, "%s", g->action);
         snprintf(d->source, sizeof d->source, "%s %ld-%ld", seq, g->first, g->last);
         d->nf = i1 - i0 + 1;
-        d->f = malloc(sizeof(joints_frame_t) * (size_t)d->nf);
+        d->f = malloc(sizeof(sodnf_joints_frame_t) * (size_t)d->nf);
         for (int i = i0; i <= i1; i++) {
             d->f[i - i0] = rows[i].f;
             d->f[i - i0].utime = (int64_t)llround((rows[i].id - rows[i0].id) * dt);
@@ -421,9 +422,9 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
         return -1;
     }
     static char line[1 << 16];
-    char *fl[1 + 2 + 3 * JOINTS_MAX + 2];
+    char *fl[1 + 2 + 3 * SODNF_JOINTS_MAX + 2];
     int lineno = 0, ncol = 0, col_joint[80], col_axis[80];
-    const joint_set_t *set = o->joint_set[0] ? joints_by_name(o->joint_set) : NULL;
+    const sodnf_joint_set_t *set = o->joint_set[0] ? sodnf_joints_by_name(o->joint_set) : NULL;
     demo_t *d = NULL;
     int cap = 0;
     double t0 = NAN;
@@ -435,7 +436,7 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
             line[--l] = 0;
         if (!line[0] || line[0] == '#')
             continue;
-        int nf = csv_split(line, fl, (int)(sizeof fl / sizeof fl[0]));
+        int nf = sodnf_csv_split(line, fl, (int)(sizeof fl / sizeof fl[0]));
         if (!ncol) { /* header: time,label,<Joint>_x,<Joint>_y,<Joint>_z,... */
             if (nf < 5 || strcmp(fl[0], "time") || strcmp(fl[1], "label")) {
                 fprintf(stderr, "sodnf-import: %s:%d: expected a header 'time,label,Joint_x,Joint_y,Joint_z,...'\n", path, lineno);
@@ -443,7 +444,7 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                 return -1;
             }
             for (int pass = 0; pass < 2 && !set; pass++) { /* the set whose names these are */
-                const joint_set_t *cand = joints_get(pass ? JOINT_SET_KINECT_V1 : JOINT_SET_KINECT_V2);
+                const sodnf_joint_set_t *cand = sodnf_joints_get(pass ? SODNF_JOINT_SET_KINECT_V1 : SODNF_JOINT_SET_KINECT_V2);
                 int all = 1;
                 for (int c = 2; c < nf && all; c++) {
                     char nm[64];
@@ -451,7 +452,7 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                     char *us = strrchr(nm, '_');
                     if (us)
                         *us = 0;
-                    all = joints_find(cand, nm) >= 0;
+                    all = sodnf_joints_find(cand, nm) >= 0;
                 }
                 if (all)
                     set = cand;
@@ -471,7 +472,7 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                     return -1;
                 }
                 *us = 0;
-                col_joint[c] = joints_find(set, nm);
+                col_joint[c] = sodnf_joints_find(set, nm);
                 col_axis[c] = us[1] - 'x';
                 if (col_joint[c] < 0) {
                     fprintf(stderr, "sodnf-import: %s:%d: no joint '%s' in %s\n", path, lineno, nm, set->name);
@@ -504,9 +505,9 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
         }
         if (d->nf == cap) {
             cap = cap ? 2 * cap : 64;
-            d->f = realloc(d->f, sizeof(joints_frame_t) * (size_t)cap);
+            d->f = realloc(d->f, sizeof(sodnf_joints_frame_t) * (size_t)cap);
         }
-        joints_frame_t *fr = &d->f[d->nf++];
+        sodnf_joints_frame_t *fr = &d->f[d->nf++];
         memset(fr, 0, sizeof *fr);
         fr->utime = (int64_t)llround((t - t0) * 1e6);
         fr->body_id = 1;
@@ -515,7 +516,7 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
         for (int c = 2; c < nf; c++) {
             int j = col_joint[c];
             if (!fl[c][0]) { /* missing */
-                fr->state[j] = JOINT_NOT_TRACKED;
+                fr->state[j] = SODNF_JOINT_NOT_TRACKED;
                 continue;
             }
             double v = strtod(fl[c], &e);
@@ -525,11 +526,11 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                 return -1;
             }
             fr->position[j][col_axis[c]] = (float)v;
-            if (fr->state[j] != JOINT_NOT_TRACKED)
-                fr->state[j] = JOINT_TRACKED;
+            if (fr->state[j] != SODNF_JOINT_NOT_TRACKED)
+                fr->state[j] = SODNF_JOINT_TRACKED;
             if (!isfinite(v)) {
                 s->nan_joints++;
-                fr->state[j] = JOINT_NOT_TRACKED;
+                fr->state[j] = SODNF_JOINT_NOT_TRACKED;
             }
         }
     }
@@ -551,8 +552,8 @@ static int write_log(const opts_t *o, set_t *s)
         fprintf(stderr, "sodnf-import: cannot write %s: %s\n", o->out, strerror(errno));
         return -1;
     }
-    rng_t r;
-    rng_seed(&r, o->seed);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, o->seed);
     int *order = malloc(sizeof(int) * (size_t)(s->n ? s->n : 1));
     int64_t t = 1000000;
     unsigned char buf[4096];
@@ -566,8 +567,8 @@ static int write_log(const opts_t *o, set_t *s)
         fprintf(tf, "label,start_utime,end_utime\n");
     uint64_t frames = 0;
     int short_ = 0, long_ = 0;
-    segment_params_t sp;
-    segment_params_default(&sp);
+    sodnf_segment_params_t sp;
+    sodnf_segment_params_default(&sp);
     for (int i = 0; i < s->n; i++) {
         demo_t *d = &s->d[i];
         double dur = d->nf ? d->f[d->nf - 1].utime * 1e-6 : 0;
@@ -588,7 +589,7 @@ static int write_log(const opts_t *o, set_t *s)
             order[i] = i;
         if (o->shuffle)
             for (int i = s->n - 1; i > 0; i--) {
-                int j = (int)rng_below(&r, (uint64_t)i + 1), x = order[i];
+                int j = (int)sodnf_rng_below(&r, (uint64_t)i + 1), x = order[i];
                 order[i] = order[j];
                 order[j] = x;
             }
@@ -598,18 +599,18 @@ static int write_log(const opts_t *o, set_t *s)
                 continue;
             int marked = o->markers && d->label[0];
             if (marked) {
-                int len = msg_encode_marker(t, d->f[0].body_id, SEGMENT_MARK_START, d->label, buf, sizeof buf);
-                msg_log_write(log, MSG_CH_MARKER, t, buf, len);
+                int len = sodnf_msg_encode_marker(t, d->f[0].body_id, SODNF_SEGMENT_MARK_START, d->label, buf, sizeof buf);
+                sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len);
             }
             int64_t base = t;
             for (int q = 0; tf && q < d->ntruth; q++)
                 fprintf(tf, "%s,%" PRId64 ",%" PRId64 "\n", d->truth[q].label, base + d->truth[q].t0, base + d->truth[q].t1);
             for (int i = 0; i < d->nf; i++) {
-                joints_frame_t fr = d->f[i];
+                sodnf_joints_frame_t fr = d->f[i];
                 fr.utime = base + d->f[i].utime;
                 t = fr.utime;
-                int len = msg_encode_frame(&fr, buf, sizeof buf);
-                if (len < 0 || msg_log_write(log, MSG_CH_SKELETON, fr.utime, buf, len) < 0) {
+                int len = sodnf_msg_encode_frame(&fr, buf, sizeof buf);
+                if (len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, fr.utime, buf, len) < 0) {
                     fprintf(stderr, "sodnf-import: writing %s failed\n", o->out);
                     lcm_eventlog_destroy(log);
                     free(order);
@@ -618,8 +619,8 @@ static int write_log(const opts_t *o, set_t *s)
                 frames++;
             }
             if (marked) {
-                int len = msg_encode_marker(t, d->f[0].body_id, SEGMENT_MARK_END, "", buf, sizeof buf);
-                msg_log_write(log, MSG_CH_MARKER, t, buf, len);
+                int len = sodnf_msg_encode_marker(t, d->f[0].body_id, SODNF_SEGMENT_MARK_END, "", buf, sizeof buf);
+                sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len);
             }
             t += 1000000;
         }
@@ -637,9 +638,8 @@ static int write_log(const opts_t *o, set_t *s)
     return 0;
 }
 
-static void usage(FILE *f)
-{
-    fprintf(f, "usage: sodnf-import msr FILE|DIR ... --out LOG [--fps 15] [--actions 1-12,17-20]\n"
+static const char usage[] =
+    "usage: sodnf-import msr FILE|DIR ... --out LOG [--fps 15] [--actions 1-12,17-20]\n"
                "                    [--label action|full: aNN, or aNN_sSS_eEE with subject and repetition]\n"
                "       sodnf-import utkinect JOINTS_DIR --out LOG [--labels FILE] [--no-markers]\n"
                "                    [--actions pickUp,throw,...] [--fps 30]\n"
@@ -652,89 +652,70 @@ static void usage(FILE *f)
                "names of a set (Kinect v2 SDK: SpineBase ... ThumbRight; v1: HipCenter ... FootRight),\n"
                "then a row per frame: time in seconds, the demonstration's label (rows with the same\n"
                "label in a row are one demonstration; empty: none), metres; an empty field is a\n"
-               "missing joint.\n");
-}
+               "missing joint.\n";
 
 int main(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        usage(argc < 2 ? stderr : stdout);
-        return argc < 2 ? 2 : 0;
-    }
-    const char *kind = argv[1];
-    int k = !strcmp(kind, "msr") ? 0 : !strcmp(kind, "utkinect") ? 1 : !strcmp(kind, "csv") ? 2 : -1;
-    if (k < 0) {
-        fprintf(stderr, "sodnf-import: '%s' is not msr, utkinect or csv\n", kind);
-        return 2;
-    }
     opts_t o;
     memset(&o, 0, sizeof o);
-    o.fps = k == 0 ? 15 : 30;
+    o.fps = -1; /* the format's own rate unless given */
     o.repeat = 1;
     o.markers = 1;
     o.seed = 1;
-    const char *inputs[2048], *maps = NULL;
-    int ninputs = 0;
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        int has = i + 1 < argc;
-        if (!strcmp(a, "--out") && has)
-            o.out = argv[++i];
-        else if (!strcmp(a, "--fps") && has) {
-            o.fps = atof(argv[++i]);
-            if (!(o.fps > 0 && o.fps < 10000)) {
-                fprintf(stderr, "sodnf-import: --fps: '%s' is not a frame rate\n", argv[i]);
-                return 2;
-            }
-        } else if (!strcmp(a, "--actions") && has)
-            snprintf(o.actions, sizeof o.actions, "%s", argv[++i]);
-        else if (!strcmp(a, "--subjects") && has)
-            snprintf(o.subjects, sizeof o.subjects, "%s", argv[++i]);
-        else if (!strcmp(a, "--labels") && has)
-            snprintf(o.labels, sizeof o.labels, "%s", argv[++i]);
-        else if (!strcmp(a, "--joint-set") && has) {
-            snprintf(o.joint_set, sizeof o.joint_set, "%s", argv[++i]);
-            if (!joints_by_name(o.joint_set)) {
-                fprintf(stderr, "sodnf-import: --joint-set: '%s' is not kinect_v2 or kinect_v1\n", o.joint_set);
-                return 2;
-            }
-        } else if (!strcmp(a, "--no-markers"))
-            o.markers = 0;
-        else if (!strcmp(a, "--order") && has) {
-            const char *v = argv[++i];
-            if (strcmp(v, "file") && strcmp(v, "shuffle")) {
-                fprintf(stderr, "sodnf-import: --order: '%s' is not file or shuffle\n", v);
-                return 2;
-            }
-            o.shuffle = !strcmp(v, "shuffle");
-        } else if (!strcmp(a, "--seed") && has) {
-            if (msg_parse_u64(argv[++i], &o.seed) < 0) {
-                fprintf(stderr, "sodnf-import: --seed: '%s' is not a whole number >= 0\n", argv[i]);
-                return 2;
-            }
-        } else if (!strcmp(a, "--repeat") && has) {
-            if (msg_parse_int(argv[++i], 1, 1000, &o.repeat) < 0) {
-                fprintf(stderr, "sodnf-import: --repeat: '%s' is not 1..1000\n", argv[i]);
-                return 2;
-            }
-        } else if (!strcmp(a, "--maps") && has)
-            maps = argv[++i];
-        else if (!strcmp(a, "--truth") && has)
-            o.truth = argv[++i];
-        else if (!strcmp(a, "--label") && has) {
-            const char *v = argv[++i];
-            if (strcmp(v, "action") && strcmp(v, "full")) {
-                fprintf(stderr, "sodnf-import: --label: '%s' is not action or full\n", v);
-                return 2;
-            }
-            o.full_label = !strcmp(v, "full");
-        }
-        else if (a[0] == '-') {
-            fprintf(stderr, "sodnf-import: unknown or incomplete option '%s' (see --help)\n", a);
-            return 2;
-        } else if (ninputs < 2048)
-            inputs[ninputs++] = a;
+    const char *inputs[2048], *maps = NULL, *kind = NULL;
+    int ninputs = 0, k = -1, no_markers = 0;
+    cli_spec_t spec = {"sodnf-import", usage, NULL, NULL, 0, NULL};
+    cli_t cl;
+    if (cli_begin(&cl, &spec, argc, argv) != 0)
+        return cli_exit(&cl);
+    while (cli_more(&cl)) {
+        const char *v = NULL;
+        if (cli_opt_double(&cl, "fps", 1e-6, 10000, &o.fps) || cli_opt(&cl, "out", &o.out) ||
+            cli_opt(&cl, "maps", &maps) || cli_opt(&cl, "truth", &o.truth) ||
+            cli_flag(&cl, "no_markers", &no_markers) || cli_opt_u64(&cl, "seed", &o.seed) ||
+            cli_opt_int(&cl, "repeat", 1, 1000, &o.repeat)) {
+        } else if (cli_opt(&cl, "actions", &v)) {
+            snprintf(o.actions, sizeof o.actions, "%s", v ? v : "");
+        } else if (cli_opt(&cl, "subjects", &v)) {
+            snprintf(o.subjects, sizeof o.subjects, "%s", v ? v : "");
+        } else if (cli_opt(&cl, "labels", &v)) {
+            snprintf(o.labels, sizeof o.labels, "%s", v ? v : "");
+        } else if (cli_opt(&cl, "joint_set", &v)) {
+            snprintf(o.joint_set, sizeof o.joint_set, "%s", v ? v : "");
+            if (v && !sodnf_joints_by_name(o.joint_set))
+                cli_fail(&cl, "--joint-set: '%s' is not kinect_v2 or kinect_v1", o.joint_set);
+        } else if (cli_opt(&cl, "order", &v)) {
+            if (v && strcmp(v, "file") && strcmp(v, "shuffle"))
+                cli_fail(&cl, "--order: '%s' is not file or shuffle", v);
+            o.shuffle = v && !strcmp(v, "shuffle");
+        } else if (cli_opt(&cl, "label", &v)) {
+            if (v && strcmp(v, "action") && strcmp(v, "full"))
+                cli_fail(&cl, "--label: '%s' is not action or full", v);
+            o.full_label = v && !strcmp(v, "full");
+        } else if (cli_positional(&cl, &v)) {
+            if (!kind) {
+                kind = v;
+                k = !strcmp(kind, "msr") ? 0 : !strcmp(kind, "utkinect") ? 1 : !strcmp(kind, "csv") ? 2 : -1;
+                if (k < 0)
+                    cli_fail(&cl, "'%s' is not msr, utkinect or csv", kind);
+            } else if (ninputs < 2048)
+                inputs[ninputs++] = v;
+            else
+                cli_fail(&cl, "more than 2048 inputs");
+        } else
+            cli_param(&cl);
     }
+    if (cli_end(&cl) != 0)
+        return cli_exit(&cl);
+    cli_free(&cl);
+    if (!kind) {
+        fprintf(stderr, "sodnf-import: give the format (msr, utkinect or csv) first (see --help)\n");
+        return 2;
+    }
+    if (no_markers)
+        o.markers = 0;
+    if (o.fps < 0)
+        o.fps = k == 0 ? 15 : 30;
     if (!o.out || !ninputs) {
         fprintf(stderr, "sodnf-import: give the input files and --out LOG (see --help)\n");
         return 2;

@@ -24,10 +24,10 @@
 #include <opencv2/imgproc.hpp>
 
 extern "C" {
-#include "csv.h"
-#include "sodnf/group.h"
-#include "sodnf_field_t.h"
-#include <lcm/eventlog.h>
+#include "cli.h"
+#include "sodnf/offline/csv.h"
+#include "sodnf/offline/group.h"
+#include "sodnf/lcm/msg.h"
 }
 
 namespace {
@@ -120,7 +120,7 @@ void legend(Frame &f, const std::vector<std::string> &names, const std::vector<i
 struct Opts {
     int w = 1000, h = 500, from = 0, count = 8;
     std::string title, out, input, mode;
-    group_params_t gp;
+    sodnf_group_params_t gp;
 };
 
 int fail(const std::string &m)
@@ -141,13 +141,13 @@ int save(const Opts &o, const cv::Mat &img)
     return 0;
 }
 
-int read_centroids(const Opts &o, centroids_t &c)
+int read_centroids(const Opts &o, sodnf_centroids_t &c)
 {
     char err[1024];
-    if (centroids_read(o.input.c_str(), &c, err, sizeof err) < 0)
+    if (sodnf_centroids_read(o.input.c_str(), &c, err, sizeof err) < 0)
         return fail(err);
     if (c.n == 0) {
-        centroids_free(&c);
+        sodnf_centroids_free(&c);
         return fail(o.input + ": no centroids to plot");
     }
     return 0;
@@ -155,11 +155,11 @@ int read_centroids(const Opts &o, centroids_t &c)
 
 int plot_centroids(const Opts &o)
 {
-    centroids_t c;
+    sodnf_centroids_t c;
     if (read_centroids(o, c))
         return 1;
     char **pn = nullptr;
-    int *pp = nullptr, np = label_populations(&c, &pn, &pp), invalid = 0;
+    int *pp = nullptr, np = sodnf_label_populations(&c, &pn, &pp), invalid = 0;
     std::vector<std::string> names(pn, pn + np);
     bool unlabelled = false;
     for (int t = 0; t < c.n; t++) {
@@ -185,9 +185,9 @@ int plot_centroids(const Opts &o)
     for (size_t i = 0; i < cols.size(); i++)
         cols[i] = (int)i;
     legend(f, names, cols);
-    free_names(pn, np);
+    sodnf_csv_free_names(pn, np);
     std::free(pp);
-    centroids_free(&c);
+    sodnf_centroids_free(&c);
     return save(o, f.img);
 }
 
@@ -223,22 +223,22 @@ void on_band(int t, int pop, double lo, double hi, int stable, void *user)
 
 int plot_groups(const Opts &o)
 {
-    centroids_t c;
+    sodnf_centroids_t c;
     if (read_centroids(o, c))
         return 1;
     char **pops = nullptr;
-    int *pp = nullptr, npop = label_populations(&c, &pops, &pp);
+    int *pp = nullptr, npop = sodnf_label_populations(&c, &pops, &pp);
     std::vector<int> pop(pp, pp + c.n);
     std::free(pp);
     if (npop == 0) {
-        centroids_free(&c);
+        sodnf_centroids_free(&c);
         return fail(o.input + ": no labelled presentations: no populations to draw");
     }
-    group_result_t r;
-    group_alloc(&r, npop);
-    group_input_t in = {c.n, pop.data(), c.valid, c.centre, npop, c.field_size[0]};
+    sodnf_group_result_t r;
+    sodnf_group_alloc(&r, npop);
+    sodnf_group_input_t in = {c.n, pop.data(), c.valid, c.centre, npop, c.field_size[0]};
     // first pass: the groups each population ends in; second: draw
-    group_analyse(&o.gp, &in, &r, nullptr, nullptr);
+    sodnf_group_analyse(&o.gp, &in, &r, nullptr, nullptr);
     std::vector<int> g(npop);
     for (int i = 0; i < npop; i++)
         g[i] = r.pops[i].group;
@@ -248,7 +248,7 @@ int plot_groups(const Opts &o)
     Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, 0,
                    c.field_size[0], 130);
     Band b{&f, g.data(), c.field_size[0]};
-    group_analyse(&o.gp, &in, &r, on_band, &b);
+    sodnf_group_analyse(&o.gp, &in, &r, on_band, &b);
     for (int t = 0; t < c.n; t++)
         if (c.valid[t] && pop[t] >= 0)
             cv::circle(f.img, {f.x(t), f.y(c.centre[t])}, 1, cv::Scalar(0, 0, 0), cv::FILLED);
@@ -261,8 +261,8 @@ int plot_groups(const Opts &o)
     }
     std::free(pops);
     legend(f, names, cols);
-    group_free(&r);
-    centroids_free(&c);
+    sodnf_group_free(&r);
+    sodnf_centroids_free(&c);
     return save(o, f.img);
 }
 
@@ -278,7 +278,7 @@ int plot_field(const Opts &o)
     while ((ev = lcm_eventlog_read_next_event(log))) {
         if (std::strcmp(ev->channel, "SODNF_FIELD") == 0) {
             sodnf_field_t m;
-            if (sodnf_field_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+            if (sodnf_msg_decode_field(ev->data, ev->datalen, &m) == SODNF_MSG_OK) {
                 if (m.demo_index >= o.from && m.demo_index < o.from + o.count &&
                     (N == 0 || m.field_size == N) && m.field_size > 0) {
                     N = m.field_size;
@@ -333,71 +333,53 @@ int plot_field(const Opts &o)
     return save(o, f.img);
 }
 
-void usage(FILE *f)
-{
-    std::fprintf(f, "usage: sodnf-plot centroids|groups C.csv -o OUT.png [options]\n"
-                    "       sodnf-plot field OUT.lcmlog -o OUT.png [--from N] [--count N] [options]\n"
-                    "  --width W --height H   picture size in pixels (default 1000 x 500)\n"
-                    "  --title T              title (default: what and from where)\n"
-                    "  --from N --count N     field: the presentations shown (default 0, 8)\n"
-                    "  groups: the analysis keys of sodnf-group (--p, --k_eta, ...)\n");
-}
+const char usage[] =
+    "usage: sodnf-plot centroids|groups C.csv -o OUT.png [options]\n"
+    "       sodnf-plot field OUT.lcmlog -o OUT.png [--from N] [--count N] [options]\n"
+    "  -o OUT.png             the picture to write\n"
+    "  --width W --height H   picture size in pixels (default 1000 x 500)\n"
+    "  --title T              title (default: what and from where)\n"
+    "  --from N --count N     field: the presentations shown (default 0, 8)\n";
 
 } // namespace
 
 int main(int argc, char **argv)
 {
     Opts o;
-    group_params_default(&o.gp);
+    sodnf_group_params_default(&o.gp);
     size_t nk;
-    const config_key_t *gk = group_params_keys(&nk);
-    config_group_t g = {gk, nk, &o.gp};
-    char err[512];
-    for (int i = 1; i < argc; i++) {
-        std::string a = argv[i];
-        bool has = i + 1 < argc;
-        auto num = [&](int lo, int hi, int &out) {
-            char *e;
-            long v = std::strtol(argv[++i], &e, 10);
-            if (*e || v < lo || v > hi) {
-                std::fprintf(stderr, "sodnf-plot: %s: '%s' is not a whole number in [%d, %d]\n",
-                             a.c_str(), argv[i], lo, hi);
-                std::exit(2);
-            }
-            out = (int)v;
-        };
-        if (a == "--help" || a == "-h") {
-            usage(stdout);
-            return 0;
-        } else if (a == "-o" && has)
-            o.out = argv[++i];
-        else if (a == "--width" && has)
-            num(200, 20000, o.w);
-        else if (a == "--height" && has)
-            num(150, 20000, o.h);
-        else if (a == "--from" && has)
-            num(0, 1 << 30, o.from);
-        else if (a == "--count" && has)
-            num(1, 1 << 20, o.count);
-        else if (a == "--title" && has)
-            o.title = argv[++i];
-        else if (a.rfind("--", 0) == 0) {
-            int r = config_parse_arg(&g, 1, argc, argv, &i, err, sizeof err);
-            if (r <= 0) {
-                std::fprintf(stderr, "sodnf-plot: %s\n", r < 0 ? err : ("unknown option " + a).c_str());
-                return 2;
-            }
-        } else if (o.mode.empty())
-            o.mode = a;
-        else if (o.input.empty())
-            o.input = a;
-        else {
-            std::fprintf(stderr, "sodnf-plot: unexpected '%s'\n", a.c_str());
-            return 2;
-        }
+    const sodnf_config_key_t *gk = sodnf_group_params_keys(&nk);
+    sodnf_config_group_t g = {gk, nk, &o.gp};
+    cli_spec_t spec = {"sodnf-plot", usage, "groups: the analysis parameters of sodnf-group", &g, 1,
+                       nullptr};
+    cli_t cl;
+    if (cli_begin(&cl, &spec, argc, argv) != 0)
+        return cli_exit(&cl);
+    while (cli_more(&cl)) {
+        const char *v = nullptr;
+        if (cli_opt_int(&cl, "width", 200, 20000, &o.w) || cli_opt_int(&cl, "height", 150, 20000, &o.h) ||
+            cli_opt_int(&cl, "from", 0, 1 << 30, &o.from) || cli_opt_int(&cl, "count", 1, 1 << 20, &o.count)) {
+        } else if (cli_opt(&cl, "o", &v) || cli_opt(&cl, "out", &v)) {
+            if (v)
+                o.out = v;
+        } else if (cli_opt(&cl, "title", &v)) {
+            if (v)
+                o.title = v;
+        } else if (cli_positional(&cl, &v)) {
+            if (o.mode.empty())
+                o.mode = v;
+            else if (o.input.empty())
+                o.input = v;
+            else
+                cli_fail(&cl, "unexpected '%s'", v);
+        } else
+            cli_param(&cl);
     }
+    if (cli_end(&cl) != 0)
+        return cli_exit(&cl);
+    cli_free(&cl);
     if (o.mode.empty() || o.input.empty() || o.out.empty()) {
-        usage(stderr);
+        std::fprintf(stderr, "sodnf-plot: give what to draw, its input and -o OUT.png (see --help)\n");
         return 2;
     }
     if (o.mode == "centroids")

@@ -1,5 +1,5 @@
 /*
- * sodnf-sim: simulated reach-to-grasp demonstrations (SPEC 8, thesis 4.3).
+ * sodnf-sim: simulated reach-to-grasp demonstrations (docs/model.md §8, thesis 4.3).
  *
  * For each scenario (a-j of the thesis's Figure 4.2) and each joint expense
  * combination lambda in {1, 10, 100}^7, the planner gives the direct
@@ -21,10 +21,11 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "msg.h"
+#include "cli.h"
+#include "sodnf/lcm/msg.h"
 #include "sodnf/rng.h"
 #include "sodnf/segment.h"
-#include "sodnf/sim.h"
+#include "sodnf/offline/sim.h"
 
 typedef struct {
     int count, all;
@@ -33,21 +34,21 @@ typedef struct {
     char scenarios[64];
 } opts_t;
 
-static const config_key_t keys[] = {
-    {"count", CONFIG_INT, offsetof(opts_t, count), 1, 1 << 24, "", "movements per scenario, drawn at random from its set", NULL},
-    {"all", CONFIG_BOOL, offsetof(opts_t, all), 0, 1, "", "every movement of every lambda (the thesis-sized set)", NULL},
-    {"seed", CONFIG_U64, offsetof(opts_t, seed), 0, 0, "", "seed of the draw, the order and the noise", NULL},
-    {"noise", CONFIG_DOUBLE, offsetof(opts_t, noise), 0, 1, "m", "tracker noise: sd of every joint coordinate", NULL},
-    {"drop", CONFIG_DOUBLE, offsetof(opts_t, drop), 0, 0.9, "", "probability that a frame is lost", NULL},
-    {"inferred", CONFIG_DOUBLE, offsetof(opts_t, inferred), 0, 1, "", "probability that an arm joint is only inferred (3x noise)", NULL},
-    {"rate", CONFIG_DOUBLE, offsetof(opts_t, rate), 1, 1000, "Hz", "tracker frame rate", NULL},
-    {"rest", CONFIG_DOUBLE, offsetof(opts_t, rest), 0, 60, "s", "resting frames between movements", NULL},
-    {"scenarios", CONFIG_STRING, offsetof(opts_t, scenarios), 0, 0, "", "comma-separated scenario labels (default a-j)", NULL},
+static const sodnf_config_key_t keys[] = {
+    {"count", SODNF_CONFIG_INT, offsetof(opts_t, count), 1, 1 << 24, "", "movements per scenario, drawn at random from its set", NULL},
+    {"all", SODNF_CONFIG_BOOL, offsetof(opts_t, all), 0, 1, "", "every movement of every lambda (the thesis-sized set)", NULL},
+    {"seed", SODNF_CONFIG_U64, offsetof(opts_t, seed), 0, 0, "", "seed of the draw, the order and the noise", NULL},
+    {"noise", SODNF_CONFIG_DOUBLE, offsetof(opts_t, noise), 0, 1, "m", "tracker noise: sd of every joint coordinate", NULL},
+    {"drop", SODNF_CONFIG_DOUBLE, offsetof(opts_t, drop), 0, 0.9, "", "probability that a frame is lost", NULL},
+    {"inferred", SODNF_CONFIG_DOUBLE, offsetof(opts_t, inferred), 0, 1, "", "probability that an arm joint is only inferred (3x noise)", NULL},
+    {"rate", SODNF_CONFIG_DOUBLE, offsetof(opts_t, rate), 1, 1000, "Hz", "tracker frame rate", NULL},
+    {"rest", SODNF_CONFIG_DOUBLE, offsetof(opts_t, rest), 0, 60, "s", "resting frames between movements", NULL},
+    {"scenarios", SODNF_CONFIG_STRING, offsetof(opts_t, scenarios), 0, 0, "", "comma-separated scenario labels (default a-j)", NULL},
 };
 
 typedef struct {
     int scenario;
-    sim_move_t move;
+    sodnf_sim_move_t move;
 } item_t;
 
 static int write_maps(const char *dir)
@@ -62,8 +63,8 @@ static int write_maps(const char *dir)
         if (!f)
             return -1;
         fprintf(f, "# scenario -> %s (sodnf-sim)\n", names[m]);
-        for (int i = 0; i < sim_scenario_count(); i++) {
-            const sim_scenario_t *s = sim_scenario(i);
+        for (int i = 0; i < sodnf_sim_scenario_count(); i++) {
+            const sodnf_sim_scenario_t *s = sodnf_sim_scenario(i);
             if (m == 0)
                 fprintf(f, "%s,%s\n", s->label, s->position);
             else if (m == 1)
@@ -81,32 +82,29 @@ static int write_maps(const char *dir)
 int main(int argc, char **argv)
 {
     opts_t o = {20, 0, 1, 0.005, 0.01, 0.02, 30, 0.3, ""};
-    config_group_t g = {keys, sizeof keys / sizeof keys[0], &o};
+    sodnf_config_group_t g = {keys, sizeof keys / sizeof keys[0], &o};
     const char *out = NULL, *traj = NULL, *maps = NULL;
-    char err[512];
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            printf("usage: sodnf-sim --out LOG [--trajectories T.csv] [--maps DIR] [options]\n");
-            config_help(stdout, &g, 1);
-            printf("scenarios:\n");
-            for (int k = 0; k < sim_scenario_count(); k++)
-                printf("  %s  %s\n", sim_scenario(k)->label, sim_scenario(k)->name);
-            return 0;
-        } else if (!strcmp(a, "--out") && i + 1 < argc)
-            out = argv[++i];
-        else if (!strcmp(a, "--trajectories") && i + 1 < argc)
-            traj = argv[++i];
-        else if (!strcmp(a, "--maps") && i + 1 < argc)
-            maps = argv[++i];
-        else {
-            int r = config_parse_arg(&g, 1, argc, argv, &i, err, sizeof err);
-            if (r <= 0) {
-                fprintf(stderr, "sodnf-sim: %s '%s' (see --help)\n", r < 0 ? err : "unknown option", a);
-                return 2;
-            }
-        }
-    }
+    char usage[4096];
+    int u = snprintf(usage, sizeof usage,
+                     "usage: sodnf-sim --out LOG [--trajectories T.csv] [--maps DIR] [options]\n"
+                     "  --out LOG             the skeleton and marker log to write\n"
+                     "  --trajectories T.csv  also every movement's joint angles over time\n"
+                     "  --maps DIR            also label maps from scenario to position, object, ...\n"
+                     "scenarios:\n");
+    for (int k = 0; k < sodnf_sim_scenario_count() && u > 0 && (size_t)u < sizeof usage; k++)
+        u += snprintf(usage + u, sizeof usage - (size_t)u, "  %s  %s\n", sodnf_sim_scenario(k)->label,
+                      sodnf_sim_scenario(k)->name);
+    cli_spec_t spec = {"sodnf-sim", usage, "simulation parameters", &g, 1, NULL};
+    cli_t cl;
+    if (cli_begin(&cl, &spec, argc, argv) != 0)
+        return cli_exit(&cl);
+    while (cli_more(&cl))
+        if (!(cli_opt(&cl, "out", &out) || cli_opt(&cl, "trajectories", &traj) ||
+              cli_opt(&cl, "maps", &maps)))
+            cli_param(&cl);
+    if (cli_end(&cl) != 0)
+        return cli_exit(&cl);
+    cli_free(&cl);
     if (!out) {
         fprintf(stderr, "sodnf-sim: --out LOG is required (see --help)\n");
         return 2;
@@ -116,7 +114,7 @@ int main(int argc, char **argv)
         char buf[64];
         snprintf(buf, sizeof buf, "%s", o.scenarios);
         for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
-            int k = sim_scenario_find(t);
+            int k = sodnf_sim_scenario_find(t);
             if (k < 0) {
                 fprintf(stderr, "sodnf-sim: scenarios: '%s' is not one of a-j\n", t);
                 return 2;
@@ -133,37 +131,37 @@ int main(int argc, char **argv)
         return 1;
     }
 
-    sim_arm_t arm;
-    sim_arm_default(&arm);
-    rng_t r;
-    rng_seed(&r, o.seed);
+    sodnf_sim_arm_t arm;
+    sodnf_sim_arm_default(&arm);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, o.seed);
     /* plan */
     size_t cap = 1024, n = 0;
     item_t *items = malloc(sizeof(item_t) * cap);
     int per_scen[10] = {0}, infeasible[10] = {0};
-    progress_t prog;
-    progress_init(&prog, "sodnf-sim planning");
-    double t0 = msg_now();
-    sim_move_t moves[10];
+    cli_progress_t prog;
+    cli_progress_init(&prog, "sodnf-sim planning");
+    double t0 = cli_now();
+    sodnf_sim_move_t moves[10];
     for (int k = 0; k < 10; k++) {
         if (!use[k])
             continue;
-        const sim_scenario_t *sc = sim_scenario(k);
-        int draws = o.all ? SIM_LAMBDA_COMBOS : o.count, got = 0, tries = 0;
+        const sodnf_sim_scenario_t *sc = sodnf_sim_scenario(k);
+        int draws = o.all ? SODNF_SIM_LAMBDA_COMBOS : o.count, got = 0, tries = 0;
         for (int d = 0; got < draws && tries < 50 * draws + 100; d++, tries++) {
-            int li = o.all ? d : (int)rng_below(&r, SIM_LAMBDA_COMBOS);
-            if (o.all && d >= SIM_LAMBDA_COMBOS)
+            int li = o.all ? d : (int)sodnf_rng_below(&r, SODNF_SIM_LAMBDA_COMBOS);
+            if (o.all && d >= SODNF_SIM_LAMBDA_COMBOS)
                 break;
             double lam[7];
-            sim_lambda(li, lam);
-            int m = sim_plan(&arm, sc, lam, 10, moves);
+            sodnf_sim_lambda(li, lam);
+            int m = sodnf_sim_plan(&arm, sc, lam, 10, moves);
             if (m == 0) {
                 infeasible[k]++;
                 continue;
             }
             int from = 0, to = m;
             if (!o.all) { /* one of the lambda's movements */
-                from = (int)rng_below(&r, (uint64_t)m);
+                from = (int)sodnf_rng_below(&r, (uint64_t)m);
                 to = from + 1;
             }
             for (int j = from; j < to; j++) {
@@ -181,14 +179,14 @@ int main(int argc, char **argv)
                 per_scen[k]++;
             }
             got++;
-            progress_update(&prog, (double)(k * draws + got), (double)nuse * draws, "lambda combinations");
+            cli_progress_update(&prog, (double)(k * draws + got), (double)nuse * draws, "lambda combinations");
         }
     }
-    progress_end(&prog);
-    double t_plan = msg_now() - t0;
+    cli_progress_end(&prog);
+    double t_plan = cli_now() - t0;
     /* presentation order: shuffled */
     for (size_t i = n; i > 1; i--) {
-        size_t j = rng_below(&r, i);
+        size_t j = sodnf_rng_below(&r, i);
         item_t t = items[i - 1];
         items[i - 1] = items[j];
         items[j] = t;
@@ -206,79 +204,79 @@ int main(int argc, char **argv)
     if (tf)
         fprintf(tf, "# sodnf-sim seed %" PRIu64 "\nmovement,scenario,frame,utime,alpha,beta,gamma,eps,rho,phi,psi\n",
                 o.seed);
-    /* the planner's body, placed where kin_body_default puts a person in
+    /* the planner's body, placed where sodnf_kin_body_default puts a person in
      * front of the camera */
-    kin_body_t body = arm.body, placed;
-    kin_body_default(&placed);
+    sodnf_kin_body_t body = arm.body, placed;
+    sodnf_kin_body_default(&placed);
     memcpy(body.R, placed.R, sizeof body.R);
     memcpy(body.origin, placed.origin, sizeof body.origin);
-    const joints_arm_t *J = &joints_get(JOINT_SET_KINECT_V2)->arm[ARM_RIGHT];
+    const sodnf_joints_arm_t *J = &sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2)->arm[SODNF_ARM_RIGHT];
     int arm_joints[6] = {J->shoulder, J->elbow, J->wrist, J->hand, J->hand_tip, J->thumb};
     int64_t t = 1000000, dt = (int64_t)llround(1e6 / o.rate);
     uint64_t frames = 0, dropped = 0;
     unsigned char buf[1024];
-    progress_init(&prog, "sodnf-sim writing");
+    cli_progress_init(&prog, "sodnf-sim writing");
     for (size_t i = 0; i < n; i++) {
         const item_t *it = &items[i];
-        const sim_move_t *m = &it->move;
-        int nf = (int)lround(m->duration * (1 + 0.1 * (2 * rng_uniform(&r) - 1)) * o.rate) + 1;
+        const sodnf_sim_move_t *m = &it->move;
+        int nf = (int)lround(m->duration * (1 + 0.1 * (2 * sodnf_rng_uniform(&r) - 1)) * o.rate) + 1;
         int nrest = (int)lround(o.rest * o.rate);
-        const char *label = sim_scenario(it->scenario)->label;
+        const char *label = sodnf_sim_scenario(it->scenario)->label;
         for (int f = -nrest; f < nf; f++, t += dt) {
             if (f == 0) {
-                int len = msg_encode_marker(t, 1, SEGMENT_MARK_START, label, buf, sizeof buf);
-                msg_log_write(log, MSG_CH_MARKER, t, buf, len);
+                int len = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_START, label, buf, sizeof buf);
+                sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len);
             }
             double th[7];
-            sim_theta_at(&arm, m, f < 0 ? 0 : (double)f / (nf - 1), th);
+            sodnf_sim_theta_at(&arm, m, f < 0 ? 0 : (double)f / (nf - 1), th);
             if (tf && f >= 0)
                 fprintf(tf, "%zu,%s,%d,%" PRId64 ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", i, label, f, t,
                         th[0], th[1], th[2], th[3], th[4], th[5], th[6]);
-            if (o.drop > 0 && rng_uniform(&r) < o.drop && f > 0 && f < nf - 1) {
+            if (o.drop > 0 && sodnf_rng_uniform(&r) < o.drop && f > 0 && f < nf - 1) {
                 dropped++;
                 continue;
             }
-            arm_points_t p;
-            kin_pose(&body, th, JOINT_SET_KINECT_V2, ARM_RIGHT, &p);
+            sodnf_arm_points_t p;
+            sodnf_kin_pose(&body, th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, &p);
             for (int j = 0; j < 25; j++) {
                 int inf = 0;
                 for (int q = 0; q < 6; q++)
-                    if (arm_joints[q] == j && o.inferred > 0 && rng_uniform(&r) < o.inferred)
+                    if (arm_joints[q] == j && o.inferred > 0 && sodnf_rng_uniform(&r) < o.inferred)
                         inf = 1;
                 if (inf)
-                    p.state[j] = JOINT_INFERRED;
+                    p.state[j] = SODNF_JOINT_INFERRED;
                 double sd = o.noise * (inf ? 3 : 1);
                 if (sd > 0)
                     for (int c = 0; c < 3; c++)
-                        p.position[j][c] += sd * rng_normal(&r);
+                        p.position[j][c] += sd * sodnf_rng_normal(&r);
             }
-            joints_frame_t fr;
-            kin_to_frame(&p, t, 1, &fr);
-            int len = msg_encode_frame(&fr, buf, sizeof buf);
-            if (len < 0 || msg_log_write(log, MSG_CH_SKELETON, t, buf, len) < 0) {
+            sodnf_joints_frame_t fr;
+            sodnf_kin_to_frame(&p, t, 1, &fr);
+            int len = sodnf_msg_encode_frame(&fr, buf, sizeof buf);
+            if (len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, t, buf, len) < 0) {
                 fprintf(stderr, "sodnf-sim: writing %s failed\n", out);
                 return 1;
             }
             frames++;
             if (f == nf - 1) {
-                int ml = msg_encode_marker(t, 1, SEGMENT_MARK_END, "", buf, sizeof buf);
-                msg_log_write(log, MSG_CH_MARKER, t, buf, ml);
+                int ml = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_END, "", buf, sizeof buf);
+                sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, ml);
             }
         }
         if ((i & 255) == 0)
-            progress_update(&prog, (double)i, (double)n, "movements");
+            cli_progress_update(&prog, (double)i, (double)n, "movements");
     }
-    progress_end(&prog);
+    cli_progress_end(&prog);
     lcm_eventlog_destroy(log);
     if (tf)
         fclose(tf);
     fprintf(stderr, "sodnf-sim: %zu movements, %" PRIu64 " frames (%" PRIu64 " dropped) to %s in %.1f s "
                     "(planning %.1f s), seed %" PRIu64 "\n",
-            n, frames, dropped, out, msg_now() - t0, t_plan, o.seed);
+            n, frames, dropped, out, cli_now() - t0, t_plan, o.seed);
     for (int k = 0; k < 10; k++) {
         if (!use[k])
             continue;
-        fprintf(stderr, "  %s %-24s %7d movements", sim_scenario(k)->label, sim_scenario(k)->name, per_scen[k]);
+        fprintf(stderr, "  %s %-24s %7d movements", sodnf_sim_scenario(k)->label, sodnf_sim_scenario(k)->name, per_scen[k]);
         if (infeasible[k])
             fprintf(stderr, " (%d lambda combinations drawn could not grasp without a collision)", infeasible[k]);
         fprintf(stderr, "\n");

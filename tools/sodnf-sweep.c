@@ -29,7 +29,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "msg.h"
+#include "cli.h"
 #include "sodnf/pipeline.h"
 
 #define MAXP 16
@@ -50,11 +50,11 @@ typedef struct {
 
 static int known_key(const char *k)
 {
-    pipeline_params_t pp;
-    pipeline_params_default(&pp);
-    config_group_t g[PIPELINE_GROUPS];
-    pipeline_config_groups(&pp, g);
-    for (int i = 0; i < PIPELINE_GROUPS; i++)
+    sodnf_pipeline_params_t pp;
+    sodnf_pipeline_params_default(&pp);
+    sodnf_config_group_t g[SODNF_PIPELINE_GROUPS];
+    sodnf_pipeline_config_groups(&pp, g);
+    for (int i = 0; i < SODNF_PIPELINE_GROUPS; i++)
         for (size_t j = 0; j < g[i].nkeys; j++)
             if (!strcmp(g[i].keys[j].name, k))
                 return 1;
@@ -64,11 +64,11 @@ static int known_key(const char *k)
 /* Check one value by setting it on a scratch copy of the parameters. */
 static int valid_value(const char *k, const char *v, char *err, size_t errlen)
 {
-    pipeline_params_t pp;
-    pipeline_params_default(&pp);
-    config_group_t g[PIPELINE_GROUPS];
-    pipeline_config_groups(&pp, g);
-    return config_set(g, PIPELINE_GROUPS, k, v, err, errlen);
+    sodnf_pipeline_params_t pp;
+    sodnf_pipeline_params_default(&pp);
+    sodnf_config_group_t g[SODNF_PIPELINE_GROUPS];
+    sodnf_pipeline_config_groups(&pp, g);
+    return sodnf_config_set(g, SODNF_PIPELINE_GROUPS, k, v, err, errlen);
 }
 
 static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
@@ -384,38 +384,37 @@ int main(int argc, char **argv)
 {
     const char *specp = NULL, *vec = NULL, *dir = NULL, *emit = NULL;
     int jobs = 1, merge_only = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has = i + 1 < argc;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            printf("usage: sodnf-sweep SPEC --vectors V.svec --out DIR [-j N] [--emit parallel|slurm] [--merge]\n"
-                   "SPEC lines: 'key = v1 v2 ...' for any engine or vector key, and mode = grid|each,\n"
-                   "trials = N, passes = N, score_from = half|N, criterion = NAME[=MAP]\n");
-            return 0;
-        } else if (!strcmp(a, "--vectors") && has)
-            vec = argv[++i];
-        else if (!strcmp(a, "--out") && has)
-            dir = argv[++i];
-        else if (!strcmp(a, "-j") && has) {
-            if (msg_parse_int(argv[++i], 1, 256, &jobs) < 0) {
-                fprintf(stderr, "sodnf-sweep: -j: '%s' is not 1..256\n", argv[i]);
-                return 2;
-            }
-        } else if (!strcmp(a, "--emit") && has) {
-            emit = argv[++i];
-            if (strcmp(emit, "parallel") && strcmp(emit, "slurm")) {
-                fprintf(stderr, "sodnf-sweep: --emit: '%s' is not parallel or slurm\n", emit);
-                return 2;
-            }
-        } else if (!strcmp(a, "--merge"))
-            merge_only = 1;
-        else if (a[0] != '-' && !specp)
-            specp = a;
-        else {
-            fprintf(stderr, "sodnf-sweep: unknown or incomplete option '%s' (see --help)\n", a);
-            return 2;
-        }
+    static const char usage[] =
+        "usage: sodnf-sweep SPEC --vectors V.svec --out DIR [-j N] [--emit parallel|slurm] [--merge]\n"
+        "  SPEC                  lines 'key = v1 v2 ...' for any engine or vector key, and\n"
+        "                        mode = grid|each, trials = N, passes = N,\n"
+        "                        score_from = half|N, criterion = NAME[=MAP]\n"
+        "  --vectors V.svec      the precomputed vectors (sodnf-trial --make)\n"
+        "  --out DIR             where jobs, results and rankings go (resumable)\n"
+        "  -j N                  trials run at once (default 1)\n"
+        "  --emit parallel|slurm write the jobs not done yet as a job list instead\n"
+        "  --merge               only merge finished jobs into the results\n";
+    cli_spec_t cs = {"sodnf-sweep", usage, NULL, NULL, 0, NULL};
+    cli_t cl;
+    if (cli_begin(&cl, &cs, argc, argv) != 0)
+        return cli_exit(&cl);
+    while (cli_more(&cl)) {
+        const char *pos;
+        if (cli_opt(&cl, "emit", &emit)) {
+            if (emit && strcmp(emit, "parallel") && strcmp(emit, "slurm"))
+                cli_fail(&cl, "--emit: '%s' is not parallel or slurm", emit);
+        } else if (cli_opt(&cl, "vectors", &vec) || cli_opt(&cl, "out", &dir) ||
+                   cli_opt_int(&cl, "j", 1, 256, &jobs) || cli_flag(&cl, "merge", &merge_only)) {
+        } else if (cli_positional(&cl, &pos)) {
+            if (specp)
+                cli_fail(&cl, "one SPEC only ('%s')", pos);
+            specp = pos;
+        } else
+            cli_param(&cl);
     }
+    if (cli_end(&cl) != 0)
+        return cli_exit(&cl);
+    cli_free(&cl);
     if (!specp || !vec || !dir) {
         fprintf(stderr, "sodnf-sweep: give SPEC, --vectors V.svec and --out DIR (see --help)\n");
         return 2;
@@ -471,9 +470,9 @@ int main(int argc, char **argv)
     }
     /* run locally: at most `jobs` children at a time */
     int ran = 0, skipped = 0, failed = 0, running = 0;
-    progress_t prog;
-    progress_init(&prog, "sodnf-sweep");
-    double t0 = msg_now();
+    cli_progress_t prog;
+    cli_progress_init(&prog, "sodnf-sweep");
+    double t0 = cli_now();
     for (int c = 0; c < nc; c++)
         for (int t = 0; t < s.trials; t++) {
             char f2[4200], cmd[8192];
@@ -501,7 +500,7 @@ int main(int argc, char **argv)
             }
             running++;
             ran++;
-            progress_update(&prog, (double)(ran + skipped), (double)total, "trials");
+            cli_progress_update(&prog, (double)(ran + skipped), (double)total, "trials");
         }
     while (running > 0) {
         int st;
@@ -510,9 +509,9 @@ int main(int argc, char **argv)
             failed += !(WIFEXITED(st) && WEXITSTATUS(st) == 0);
         }
     }
-    progress_end(&prog);
+    cli_progress_end(&prog);
     fprintf(stderr, "sodnf-sweep: %d combinations x %d trials: ran %d, %d already done, %d failed, in %.1f s with -j %d\n",
-            nc, s.trials, ran, skipped, failed, msg_now() - t0, jobs);
+            nc, s.trials, ran, skipped, failed, cli_now() - t0, jobs);
     if (merge(&s, argv[0], vec, dir) < 0)
         return 1;
     return failed ? 1 : 0;

@@ -17,7 +17,7 @@
  * vector i64 utime, u16 length + label, f64 x[n_obs]; u64 FNV-1a hash of
  * everything before it. A --vectors CSV (label, then n_obs values per row)
  * is presented as it is, without statistics, to compare with other
- * implementations of SPEC 5; so are the weights files: n_obs rows of n_som
+ * implementations of the model (docs/model.md); so are the weights files: n_obs rows of n_som
  * values (row i: weight i of every field neuron).
  */
 #include <errno.h>
@@ -28,8 +28,9 @@
 #include <string.h>
 #include <sys/resource.h>
 
-#include "csv.h"
-#include "msg.h"
+#include "cli.h"
+#include "sodnf/offline/csv.h"
+#include "sodnf/lcm/msg.h"
 #include "sodnf/hash.h"
 #include "sodnf/pipeline.h"
 #include "sodnf/rng.h"
@@ -153,17 +154,17 @@ static void svec_free(svec_t *v)
     free(v->x);
 }
 
-static int make_vectors(int nlogs, char **logs, const char *out, pipeline_params_t *pp)
+static int make_vectors(int nlogs, char **logs, const char *out, sodnf_pipeline_params_t *pp)
 {
     char err[512];
     pp->opts.learn = 0;
-    pipeline_t *pl = pipeline_create(pp, err, sizeof err);
+    sodnf_pipeline_t *pl = sodnf_pipeline_create(pp, err, sizeof err);
     if (!pl) {
         fprintf(stderr, "sodnf-trial: %s\n", err);
         return 2;
     }
     svec_t v = {0};
-    v.n_obs = pipeline_params(pl)->eng.n_obs;
+    v.n_obs = sodnf_pipeline_params(pl)->eng.n_obs;
     v.M = pp->vec.M;
     v.mask = pp->vec.mask;
     int cap = 0;
@@ -176,18 +177,18 @@ static int make_vectors(int nlogs, char **logs, const char *out, pipeline_params
         }
         lcm_eventlog_event_t *ev;
         while ((ev = lcm_eventlog_read_next_event(log))) {
-            pipeline_out_t o;
+            sodnf_pipeline_out_t o;
             memset(&o, 0, sizeof o);
-            if (!strcmp(ev->channel, MSG_CH_SKELETON)) {
-                joints_frame_t f;
-                if (msg_decode_frame(ev->data, ev->datalen, &f) == MSG_OK)
-                    pipeline_frame(pl, &f, &o);
-            } else if (!strcmp(ev->channel, MSG_CH_MARKER)) {
+            if (!strcmp(ev->channel, SODNF_MSG_CH_SKELETON)) {
+                sodnf_joints_frame_t f;
+                if (sodnf_msg_decode_frame(ev->data, ev->datalen, &f) == SODNF_MSG_OK)
+                    sodnf_pipeline_frame(pl, &f, &o);
+            } else if (!strcmp(ev->channel, SODNF_MSG_CH_MARKER)) {
                 int64_t ut, body;
                 int e;
-                char label[SEGMENT_LABEL_MAX];
-                if (msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label) == MSG_OK)
-                    pipeline_marker(pl, ut, e, label, &o);
+                char label[SODNF_SEGMENT_LABEL_MAX];
+                if (sodnf_msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label) == SODNF_MSG_OK)
+                    sodnf_pipeline_marker(pl, ut, e, label, &o);
             }
             lcm_eventlog_free_event(ev);
             if (!o.raw)
@@ -204,33 +205,33 @@ static int make_vectors(int nlogs, char **logs, const char *out, pipeline_params
             v.n++;
         }
         lcm_eventlog_destroy(log);
-        pipeline_finish(pl);
+        sodnf_pipeline_finish(pl);
     }
     int rc = svec_write(out, &v);
     fprintf(stderr, "sodnf-trial: %d vectors (n_obs %d) from %d log%s to %s%s\n", v.n, v.n_obs, nlogs,
             nlogs > 1 ? "s" : "", out, rc ? ": WRITE FAILED" : "");
     svec_free(&v);
-    pipeline_destroy(pl);
+    sodnf_pipeline_destroy(pl);
     return rc ? 1 : 0;
 }
 
 static int write_weights(const char *path, sodnf_t *s)
 {
-    sol_t *sol = sodnf_sol(s);
-    int n_obs = sol_n_obs(sol), n_som = sol_n_som(sol);
+    sodnf_sol_t *sol = sodnf_sol(s);
+    int n_obs = sodnf_sol_n_obs(sol), n_som = sodnf_sol_n_som(sol);
     FILE *f = fopen(path, "w");
     if (!f)
         return -1;
     for (int i = 0; i < n_obs; i++)
         for (int j = 0; j < n_som; j++)
-            fprintf(f, "%.9g%c", sol_column(sol, j)[i], j + 1 < n_som ? ' ' : '\n');
+            fprintf(f, "%.9g%c", sodnf_sol_column(sol, j)[i], j + 1 < n_som ? ' ' : '\n');
     return fclose(f);
 }
 
 static int read_weights(const char *path, sodnf_t *s, char *err, size_t errlen)
 {
-    sol_t *sol = sodnf_sol(s);
-    int n_obs = sol_n_obs(sol), n_som = sol_n_som(sol);
+    sodnf_sol_t *sol = sodnf_sol(s);
+    int n_obs = sodnf_sol_n_obs(sol), n_som = sodnf_sol_n_som(sol);
     FILE *f = fopen(path, "r");
     if (!f) {
         snprintf(err, errlen, "%s: %s", path, strerror(errno));
@@ -257,104 +258,69 @@ static int read_weights(const char *path, sodnf_t *s, char *err, size_t errlen)
         free(w);
         return -1;
     }
-    sol_set_weights(sol, w);
+    sodnf_sol_set_weights(sol, w);
     free(w);
     return 0;
 }
 
 int main(int argc, char **argv)
 {
-    pipeline_params_t pp;
-    pipeline_params_default(&pp);
-    config_group_t g[PIPELINE_GROUPS];
-    pipeline_config_groups(&pp, g);
+    sodnf_pipeline_params_t pp;
+    sodnf_pipeline_params_default(&pp);
+    sodnf_config_group_t g[SODNF_PIPELINE_GROUPS];
+    sodnf_pipeline_config_groups(&pp, g);
     const char *svec_path = NULL, *csv_vectors = NULL, *out = NULL, *centroids = NULL, *win = NULL, *wout = NULL,
                *stats = NULL;
-    int make = 0, shuffle = 0, passes = 1, subset = 0, print = 0;
+    int make = 0, shuffle = 0, passes = 1, subset = 0;
     uint64_t order_seed = 1;
     char *logs[1024];
     int nlogs = 0;
     char err[1024];
-    for (int i = 1; i + 1 < argc; i++)
-        if (!strcmp(argv[i], "--preset") && sodnf_params_preset(&pp.eng, argv[i + 1]) < 0) {
-            fprintf(stderr, "sodnf-trial: --preset: '%s' is not default, faithful or thesis\n", argv[i + 1]);
-            return 2;
-        }
-    for (int i = 1; i + 1 < argc; i++)
-        if (!strcmp(argv[i], "--config") && config_load_file(g, PIPELINE_GROUPS, argv[i + 1], err, sizeof err) < 0) {
-            fprintf(stderr, "sodnf-trial: %s\n", err);
-            return 2;
-        }
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has = i + 1 < argc;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            printf("usage: sodnf-trial --make LOG ... -o V.svec [keys]\n"
-                   "       sodnf-trial V.svec | --vectors V.csv --centroids C.csv [--order file|shuffle]\n"
-                   "                   [--order-seed S] [--passes P] [--subset N] [--stats FILE]\n"
-                   "                   [--weights-in W.txt] [--weights-out W.txt] [--preset NAME]\n"
-                   "                   [--config FILE] [--print-config] [keys]\n");
-            config_help(stdout, g, PIPELINE_GROUPS);
-            return 0;
-        } else if (!strcmp(a, "--make"))
-            make = 1;
-        else if (!strcmp(a, "-o") && has)
-            out = argv[++i];
-        else if (!strcmp(a, "--centroids") && has)
-            centroids = argv[++i];
-        else if (!strcmp(a, "--vectors") && has)
-            csv_vectors = argv[++i];
-        else if (!strcmp(a, "--weights-in") && has)
-            win = argv[++i];
-        else if (!strcmp(a, "--weights-out") && has)
-            wout = argv[++i];
-        else if (!strcmp(a, "--stats") && has)
-            stats = argv[++i];
-        else if (!strcmp(a, "--order") && has) {
-            const char *v = argv[++i];
-            if (strcmp(v, "file") && strcmp(v, "shuffle")) {
-                fprintf(stderr, "sodnf-trial: --order: '%s' is not file or shuffle\n", v);
-                return 2;
-            }
-            shuffle = !strcmp(v, "shuffle");
-        } else if (!strcmp(a, "--order-seed") && has) {
-            if (msg_parse_u64(argv[++i], &order_seed) < 0) {
-                fprintf(stderr, "sodnf-trial: --order-seed: '%s' is not a whole number >= 0\n", argv[i]);
-                return 2;
-            }
-        } else if (!strcmp(a, "--passes") && has) {
-            if (msg_parse_int(argv[++i], 1, 10000, &passes) < 0) {
-                fprintf(stderr, "sodnf-trial: --passes: '%s' is not 1..10000\n", argv[i]);
-                return 2;
-            }
-        } else if (!strcmp(a, "--subset") && has) {
-            if (msg_parse_int(argv[++i], 1, 1 << 30, &subset) < 0) {
-                fprintf(stderr, "sodnf-trial: --subset: '%s' is not a positive count\n", argv[i]);
-                return 2;
-            }
-        } else if (!strcmp(a, "--print-config"))
-            print = 1;
-        else if ((!strcmp(a, "--preset") || !strcmp(a, "--config")) && has)
-            i++;
-        else if (a[0] == '-' && a[1] == '-') {
-            int r = config_parse_arg(g, PIPELINE_GROUPS, argc, argv, &i, err, sizeof err);
-            if (r <= 0) {
-                fprintf(stderr, "sodnf-trial: %s '%s' (see --help)\n", r < 0 ? err : "unknown option", a);
-                return 2;
-            }
-        } else if (make && nlogs < 1024)
-            logs[nlogs++] = argv[i];
-        else if (!svec_path)
-            svec_path = a;
-        else {
-            fprintf(stderr, "sodnf-trial: unexpected '%s'\n", a);
-            return 2;
-        }
+    static const char usage[] =
+        "usage: sodnf-trial --make LOG ... -o V.svec [keys]\n"
+        "       sodnf-trial V.svec | --vectors V.csv --centroids C.csv [options] [keys]\n"
+        "  --make LOG ...        precompute each demonstration's resampled vector once\n"
+        "  -o V.svec             (with --make) where to write them\n"
+        "  --centroids C.csv     the centroid table of the trial\n"
+        "  --vectors V.csv       present these vectors as given (label, then n_obs values),\n"
+        "                        without statistics\n"
+        "  --order file|shuffle  presentation order of each pass (default file)\n"
+        "  --order_seed S        seed of the shuffle (default 1)\n"
+        "  --passes P            passes over the vectors (default 1)\n"
+        "  --subset N            a random N of them per pass\n"
+        "  --stats FILE          frozen vector statistics (from sodnf-angles --stats)\n"
+        "  --weights_in W.txt    initial weights: n_obs rows of n_som values\n"
+        "  --weights_out W.txt   the learnt weights, in the same layout\n"
+        "  --preset NAME         engine parameters: default, faithful or thesis\n";
+    cli_spec_t spec = {"sodnf-trial", usage, "every parameter of the pipeline", g,
+                       SODNF_PIPELINE_GROUPS, &pp.eng};
+    cli_t c;
+    if (cli_begin(&c, &spec, argc, argv) != 0)
+        return cli_exit(&c);
+    while (cli_more(&c)) {
+        const char *order = NULL, *pos = NULL;
+        if (cli_opt(&c, "order", &order)) {
+            if (order && strcmp(order, "file") && strcmp(order, "shuffle"))
+                cli_fail(&c, "--order: '%s' is not file or shuffle", order);
+            shuffle = order && !strcmp(order, "shuffle");
+        } else if (cli_flag(&c, "make", &make) || cli_opt(&c, "o", &out) ||
+                   cli_opt(&c, "centroids", &centroids) || cli_opt(&c, "vectors", &csv_vectors) ||
+                   cli_opt(&c, "weights_in", &win) || cli_opt(&c, "weights_out", &wout) ||
+                   cli_opt(&c, "stats", &stats) || cli_opt_u64(&c, "order_seed", &order_seed) ||
+                   cli_opt_int(&c, "passes", 1, 10000, &passes) ||
+                   cli_opt_int(&c, "subset", 1, 1 << 30, &subset)) {
+        } else if (cli_positional(&c, &pos)) {
+            if (make && nlogs < 1024)
+                logs[nlogs++] = (char *)pos;
+            else if (!svec_path && !make)
+                svec_path = pos;
+            else
+                cli_fail(&c, "unexpected '%s'", pos);
+        } else
+            cli_param(&c);
     }
-    if (print) {
-        config_print(stdout, g, PIPELINE_GROUPS, NULL);
-        return 0;
-    }
+    if (cli_end(&c) != 0)
+        return cli_exit(&c);
     if (make) {
         if (!out || !nlogs) {
             fprintf(stderr, "sodnf-trial: --make needs logs and -o V.svec\n");
@@ -368,7 +334,7 @@ int main(int argc, char **argv)
     }
     /* the inputs */
     svec_t v = {0};
-    vectors_t cv = {0};
+    sodnf_vectors_t cv = {0};
     int n, n_obs;
     if (svec_path) {
         if (svec_read(svec_path, &v, err, sizeof err) < 0) {
@@ -383,25 +349,42 @@ int main(int argc, char **argv)
         n = v.n;
         n_obs = v.n_obs;
     } else {
-        if (vectors_read(csv_vectors, &cv, err, sizeof err) < 0) {
+        if (sodnf_vectors_read(csv_vectors, &cv, err, sizeof err) < 0) {
             fprintf(stderr, "sodnf-trial: %s\n", err);
             return 1;
         }
         n = cv.n;
         n_obs = cv.dim;
     }
-    pp.eng.n_obs = n_obs;
-    sodnf_t *eng = sodnf_create(&pp.eng, err, sizeof err);
-    vector_t *vec = vector_create(&pp.vec, err, sizeof err);
-    if (!eng || !vec) {
+    /* precomputed vectors enter the pipeline at its vector step, so a
+     * trial applies statistics, scaling and the engine exactly as the
+     * daemon does; --vectors CSV goes straight to the engine */
+    sodnf_pipeline_t *pl = NULL;
+    sodnf_t *eng = NULL;
+    sodnf_vector_t *vec = NULL;
+    if (svec_path) {
+        pl = sodnf_pipeline_create(&pp, err, sizeof err);
+        if (pl) {
+            eng = sodnf_pipeline_engine(pl);
+            vec = sodnf_pipeline_vector(pl);
+        }
+    } else {
+        pp.eng.n_obs = n_obs;
+        eng = sodnf_create(&pp.eng, err, sizeof err);
+    }
+    if (!eng) {
         fprintf(stderr, "sodnf-trial: %s\n", err);
         return 2;
     }
-    if (svec_path && vector_n_obs(vec) != n_obs) {
-        fprintf(stderr, "sodnf-trial: %s has n_obs %d, the vector layout gives %d\n", svec_path, n_obs, vector_n_obs(vec));
+    if (svec_path && sodnf_vector_n_obs(vec) != n_obs) {
+        fprintf(stderr, "sodnf-trial: %s has n_obs %d, the vector layout gives %d\n", svec_path, n_obs, sodnf_vector_n_obs(vec));
         return 2;
     }
-    if (stats && vector_load_stats(vec, stats, err, sizeof err) < 0) {
+    if (stats && !vec) {
+        fprintf(stderr, "sodnf-trial: --stats applies to .svec vectors, not to --vectors\n");
+        return 2;
+    }
+    if (stats && sodnf_vector_load_stats(vec, stats, err, sizeof err) < 0) {
         fprintf(stderr, "sodnf-trial: %s\n", err);
         return 2;
     }
@@ -418,54 +401,55 @@ int main(int argc, char **argv)
             svec_path ? svec_path : csv_vectors, n, shuffle ? "shuffled" : "file", order_seed, passes,
             passes > 1 ? "es" : "", subset ? ", a random subset" : "");
     fprintf(cf, "# daemon config, seed %" PRIu64 ":\n", pp.eng.seed);
-    config_print(cf, g, PIPELINE_GROUPS, "# ");
-    fprintf(cf, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+    sodnf_config_print(cf, g, SODNF_PIPELINE_GROUPS, "# ");
+    fprintf(cf, "%s\n", SODNF_CENTROIDS_HEADER);
     int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
-    rng_t r;
-    rng_seed(&r, order_seed);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, order_seed);
     float *q = malloc(sizeof(float) * (size_t)n_obs);
     int64_t idx = 0;
-    progress_t prog;
-    progress_init(&prog, "sodnf-trial");
-    double t0 = msg_now();
+    cli_progress_t prog;
+    cli_progress_init(&prog, "sodnf-trial");
+    double t0 = cli_now();
     int m = subset && subset < n ? subset : n;
     for (int pass = 0; pass < passes; pass++) {
         for (int i = 0; i < n; i++)
             order[i] = i;
         if (shuffle || (subset && subset < n))
             for (int i = n - 1; i > 0; i--) {
-                int j = (int)rng_below(&r, (uint64_t)i + 1), t = order[i];
+                int j = (int)sodnf_rng_below(&r, (uint64_t)i + 1), t = order[i];
                 order[i] = order[j];
                 order[j] = t;
             }
         for (int k = 0; k < m; k++) {
             int i = order[k];
+            sodnf_peak_t cen;
             const char *label;
             int64_t ut;
             if (svec_path) {
-                vector_observe(vec, v.x + (size_t)i * n_obs);
-                vector_apply(vec, v.x + (size_t)i * n_obs, q);
+                sodnf_pipeline_out_t o;
+                if (sodnf_pipeline_raw(pl, v.x + (size_t)i * n_obs, v.label[i], v.utime[i], &o) < 0 ||
+                    !o.presented)
+                    continue;
+                cen = o.centroid;
                 label = v.label[i];
                 ut = v.utime[i];
             } else {
                 memcpy(q, cv.x + (size_t)i * n_obs, sizeof(float) * (size_t)n_obs);
+                if (sodnf_present(eng, q, &cen) < 0)
+                    continue;
                 label = cv.label[i];
                 ut = i;
             }
-            centroid_t c;
-            if (sodnf_present(eng, q, &c) < 0)
-                continue;
-            fprintf(cf, "%" PRId64 ",%" PRId64 ",", idx++, ut);
-            csv_put_string(cf, label);
-            fprintf(cf, ",%d,%.6f,%.6f,%d,%.6f,%d\n", c.valid ? 1 : 0, c.centre, c.weighted, c.region_length, c.peak,
-                    pp.eng.n_som);
+            sodnf_centroids_write_row(cf, idx++, ut, label, cen.valid, cen.centre, cen.weighted,
+                                      cen.region_length, cen.peak, pp.eng.n_som);
             if ((idx & 63) == 0)
-                progress_update(&prog, (double)idx, (double)m * passes, "presentations");
+                cli_progress_update(&prog, (double)idx, (double)m * passes, "presentations");
         }
     }
-    progress_end(&prog);
+    cli_progress_end(&prog);
     fclose(cf);
-    double el = msg_now() - t0;
+    double el = cli_now() - t0;
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     fprintf(stderr, "sodnf-trial: %" PRId64 " presentations in %.2f s (%.1f us per step), peak memory %ld MB, centroids in %s\n",
@@ -476,11 +460,14 @@ int main(int argc, char **argv)
     }
     free(order);
     free(q);
-    sodnf_destroy(eng);
-    vector_destroy(vec);
+    if (pl)
+        sodnf_pipeline_destroy(pl);
+    else
+        sodnf_destroy(eng);
+    cli_free(&c);
     if (svec_path)
         svec_free(&v);
     else
-        vectors_free(&cv);
+        sodnf_vectors_free(&cv);
     return 0;
 }

@@ -1,7 +1,7 @@
 #ifndef SODNF_ARM_H
 #define SODNF_ARM_H
 /*
- * The 7 arm angles of one skeleton frame (SPEC 3), in radians:
+ * The 7 arm angles of one skeleton frame (docs/model.md §3), in radians:
  *
  *   upper arm  R_U = R_T Rot(x,alpha) Rot(z,beta) Rot(y,gamma)
  *   forearm    R_F = R_U Rot(x,eps)
@@ -24,69 +24,77 @@
 #include "sodnf/config.h"
 #include "sodnf/joints.h"
 
-enum { ARM_ALPHA, ARM_BETA, ARM_GAMMA, ARM_EPS, ARM_RHO, ARM_PHI, ARM_PSI, ARM_NUM_ANGLES };
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum { SODNF_ARM_ALPHA, SODNF_ARM_BETA, SODNF_ARM_GAMMA, SODNF_ARM_EPS, SODNF_ARM_RHO, SODNF_ARM_PHI, SODNF_ARM_PSI, SODNF_ARM_NUM_ANGLES };
 
 typedef enum {
-    ARM_OK = 0,
-    ARM_REJECT_JOINT_SET,   /* unknown joint set id, or a joint count not the set's */
-    ARM_REJECT_NOT_TRACKED, /* a needed joint is not tracked */
-    ARM_REJECT_INFERRED,    /* a needed joint is only inferred and accept_inferred is off */
-    ARM_REJECT_NONFINITE,   /* NaN or infinity in a needed joint */
-    ARM_REJECT_FAR,         /* a needed joint further than max_range from the camera */
-    ARM_REJECT_BONE,        /* a bone, or the shoulder's offset from the trunk axis, shorter than min_bone */
-    ARM_REJECT_COUNT
-} arm_reject_t;
+    SODNF_ARM_OK = 0,
+    SODNF_ARM_REJECT_JOINT_SET,   /* unknown joint set id, or a joint count not the set's */
+    SODNF_ARM_REJECT_NOT_TRACKED, /* a needed joint is not tracked */
+    SODNF_ARM_REJECT_INFERRED,    /* a needed joint is only inferred and accept_inferred is off */
+    SODNF_ARM_REJECT_NONFINITE,   /* NaN or infinity in a needed joint */
+    SODNF_ARM_REJECT_FAR,         /* a needed joint further than max_range from the camera */
+    SODNF_ARM_REJECT_BONE,        /* a bone, or the shoulder's offset from the trunk axis, shorter than min_bone */
+    SODNF_ARM_REJECT_COUNT
+} sodnf_arm_reject_t;
 
 typedef struct {
-    int side;            /* ARM_RIGHT or ARM_LEFT */
+    int side;            /* SODNF_ARM_RIGHT or SODNF_ARM_LEFT */
     int accept_inferred; /* 1: inferred joints count as usable */
     double max_range;    /* metres from the camera origin */
     double min_bone;     /* metres */
     double singular_deg; /* degrees from a singularity where values are held */
-} arm_params_t;
+} sodnf_arm_params_t;
 
 typedef struct {
-    double theta[ARM_NUM_ANGLES]; /* radians, SPEC 3 order; 0 where not valid */
+    double theta[SODNF_ARM_NUM_ANGLES]; /* radians, docs/model.md §3 order; 0 where not valid */
     unsigned valid;               /* bit k: theta[k] is usable (computed or held) */
     unsigned held;                /* bit k: theta[k] is the last valid value, held */
-    int reject;                   /* arm_reject_t; ARM_OK when accepted */
+    int reject;                   /* sodnf_arm_reject_t; SODNF_ARM_OK when accepted */
     double hand[3];               /* hand (else wrist) position, camera frame, metres */
-} arm_result_t;
+} sodnf_arm_result_t;
 
-typedef struct arm arm_t;
+typedef struct sodnf_arm sodnf_arm_t;
 
 /* side right, inferred accepted, max_range 10 m, min_bone 0.01 m,
  * singular_deg 10. */
-void arm_params_default(arm_params_t *p);
-int arm_params_validate(const arm_params_t *p, char *err, size_t errlen);
-const config_key_t *arm_params_keys(size_t *n);
+void sodnf_arm_params_default(sodnf_arm_params_t *p);
+int sodnf_arm_params_validate(const sodnf_arm_params_t *p, char *err, size_t errlen);
+const sodnf_config_key_t *sodnf_arm_params_keys(size_t *n);
 
 /* NULL on bad params (message in err) or no memory. */
-arm_t *arm_create(const arm_params_t *p, char *err, size_t errlen);
-void arm_destroy(arm_t *a);
+sodnf_arm_t *sodnf_arm_create(const sodnf_arm_params_t *p, char *err, size_t errlen);
+void sodnf_arm_destroy(sodnf_arm_t *a);
 
 /* Angles of one frame. Returns 0 when accepted, -1 when rejected (out->reject
  * says why, the counter for that reason is incremented, no state changes). */
-int arm_compute(arm_t *a, const joints_frame_t *f, arm_result_t *out);
+int sodnf_arm_compute(sodnf_arm_t *a, const sodnf_joints_frame_t *f, sodnf_arm_result_t *out);
 
-/* The same in double precision (joints_frame_t carries the tracker's
+/* The same in double precision (sodnf_joints_frame_t carries the tracker's
  * float32): for simulators and the forward-kinematics tests. */
 typedef struct {
     int joint_set, num_joints;
-    double position[JOINTS_MAX][3];
-    int8_t state[JOINTS_MAX];
-} arm_points_t;
-int arm_compute_points(arm_t *a, const arm_points_t *f, arm_result_t *out);
+    double position[SODNF_JOINTS_MAX][3];
+    int8_t state[SODNF_JOINTS_MAX];
+} sodnf_arm_points_t;
+int sodnf_arm_compute_points(sodnf_arm_t *a, const sodnf_arm_points_t *f, sodnf_arm_result_t *out);
 
 /* Forget the previous frame (a new body): no unwrapping or holding across. */
-void arm_reset(arm_t *a);
+void sodnf_arm_reset(sodnf_arm_t *a);
 
 /* Frames rejected for reason r since create. */
-uint64_t arm_rejected(const arm_t *a, int r);
-const char *arm_reject_name(int r);
-const char *arm_angle_name(int k);
+uint64_t sodnf_arm_rejected(const sodnf_arm_t *a, int r);
+const char *sodnf_arm_reject_name(int r);
+const char *sodnf_arm_angle_name(int k);
 
 /* The mask of angles a joint set can observe (v1: all but rho). */
-unsigned arm_observable(int joint_set);
+unsigned sodnf_arm_observable(int joint_set);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

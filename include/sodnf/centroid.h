@@ -1,7 +1,11 @@
 #ifndef SODNF_CENTROID_H
 #define SODNF_CENTROID_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 /*
- * The active region of a ring field and its position (SPEC 6).
+ * The active region of a ring field and its position (docs/model.md §6).
  *
  * Active means u > 0. Positions are in neurons, in [0, n), on a ring where
  * n - 1 and 0 are neighbours.
@@ -19,12 +23,16 @@ typedef struct {
     double weighted;       /* circular mean of positions weighted by u > 0;
                             * -1 if nothing is active or the weights cancel */
     double peak;           /* max u over the ring (also when nothing is active) */
-} centroid_t;
+} sodnf_peak_t;
 
 /* Locate the active region(s) of u (length n >= 1). */
-void centroid_find(const double *u, int n, int l_min, centroid_t *out);
+void sodnf_centroid_find(const double *u, int n, int l_min, sodnf_peak_t *out);
 
 /* Shortest signed distance b - a on a ring of n neurons, in (-n/2, n/2]. */
-double centroid_ring_diff(double a, double b, double n);
+double sodnf_centroid_ring_diff(double a, double b, double n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -24,23 +24,34 @@
 
 #include "sodnf/pipeline.h"
 
-#define CHECKPOINT_MAX_EXTRA 64
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SODNF_CHECKPOINT_MAX_EXTRA 64
 
 /* Hash of the parameters that give the state its meaning. */
-uint64_t checkpoint_params_hash(const pipeline_t *pl);
+uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl);
 
 /* Save pl's learning state and nx extra counters (the caller's). Returns 0
  * or -1 with the reason in err (nothing replaced). */
-int checkpoint_save(const char *path, const pipeline_t *pl, const uint64_t *extra, int nx,
+int sodnf_checkpoint_save(const char *path, const sodnf_pipeline_t *pl, const uint64_t *extra, int nx,
                     char *err, size_t errlen);
+
+/* What sodnf_checkpoint_load returns besides 0 and -1. */
+#define SODNF_CHECKPOINT_MISSING 1
 
 /* Load into pl. On success returns 0, restores the engine, vector
  * statistics, demo index and (if restore_counters) the pipeline counters,
- * and copies up to *nx extra counters (*nx set to how many). Returns -1
- * with the reason in err, pl untouched, for a missing, truncated, corrupt
- * or mismatched file; err then starts with "missing:" when the file does
- * not exist. */
-int checkpoint_load(const char *path, pipeline_t *pl, int restore_counters, uint64_t *extra,
+ * and copies up to *nx extra counters (*nx set to how many). Returns
+ * SODNF_CHECKPOINT_MISSING when the file does not exist (a first run:
+ * nothing changed, err names the path), and -1 with the reason in err, pl
+ * untouched, for an unreadable, truncated, corrupt or mismatched file. */
+int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_counters, uint64_t *extra,
                     int *nx, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -3,7 +3,7 @@
 /*
  * Generic key = value configuration over tables of typed keys.
  *
- * A module describes its parameter struct with a table of config_key_t
+ * A module describes its parameter struct with a table of sodnf_config_key_t
  * (name, type, offset into the struct, range, unit, meaning). This module
  * parses values into such structs, prints them and documents them; it
  * knows nothing about what the keys mean. Every error message names the key.
@@ -11,72 +11,93 @@
 #include <stddef.h>
 #include <stdio.h>
 
-typedef enum {
-    CONFIG_INT,     /* int */
-    CONFIG_DOUBLE,  /* double */
-    CONFIG_BOOL,    /* int 0/1; accepts 0 1 true false yes no on off */
-    CONFIG_U64,     /* uint64_t */
-    CONFIG_STRING,  /* char[CONFIG_STRING_MAX] */
-    CONFIG_ENUM     /* int; value is one of the '|'-separated names in .choices */
-} config_type_t;
+#ifdef __cplusplus
+extern "C" {
+#endif
 
-#define CONFIG_STRING_MAX 256
+typedef enum {
+    SODNF_CONFIG_INT,     /* int */
+    SODNF_CONFIG_DOUBLE,  /* double */
+    SODNF_CONFIG_BOOL,    /* int 0/1; accepts 0 1 true false yes no on off */
+    SODNF_CONFIG_U64,     /* uint64_t */
+    SODNF_CONFIG_STRING,  /* char[SODNF_CONFIG_STRING_MAX] */
+    SODNF_CONFIG_ENUM     /* int; value is one of the '|'-separated names in .choices */
+} sodnf_config_type_t;
+
+#define SODNF_CONFIG_STRING_MAX 256
 
 typedef struct {
     const char *name;
-    config_type_t type;
+    sodnf_config_type_t type;
     size_t offset;        /* offsetof the field in the owning struct */
     double min, max;      /* inclusive range for INT/DOUBLE/U64 */
     const char *unit;     /* "" when dimensionless */
     const char *doc;      /* one line */
-    const char *choices;  /* CONFIG_ENUM only: "a|b|c", value = index */
-} config_key_t;
+    const char *choices;  /* SODNF_CONFIG_ENUM only: "a|b|c", value = index */
+} sodnf_config_key_t;
 
 /* A group of keys bound to one struct instance. */
 typedef struct {
-    const config_key_t *keys;
+    const sodnf_config_key_t *keys;
     size_t nkeys;
     void *base;
-} config_group_t;
+} sodnf_config_group_t;
 
 /* Set key to the text value in the first group that has the key.
  * Returns 0, or -1 with a message naming the key in err. */
-int config_set(const config_group_t *groups, size_t ngroups,
+int sodnf_config_set(const sodnf_config_group_t *groups, size_t ngroups,
                const char *key, const char *value, char *err, size_t errlen);
 
 /* Read a file of "key = value" lines ('#' starts a comment). Stops at the
  * first error and returns -1 with "path:line: message" in err. */
-int config_load_file(const config_group_t *groups, size_t ngroups,
+int sodnf_config_load_file(const sodnf_config_group_t *groups, size_t ngroups,
                      const char *path, char *err, size_t errlen);
+
+/* Called for each "key = value" line of a file (path and 1-based line for
+ * messages). Returns 0, or -1 with the reason in err (the reader prefixes
+ * "path:line: "). */
+typedef int (*sodnf_config_line_fn)(const char *key, const char *value, const char *path,
+                                    int line, void *user, char *err, size_t errlen);
+
+/* The one reader of key = value files: '#' starts a comment, blank lines
+ * are skipped, whitespace around key and value is trimmed. Returns 0, or
+ * -1 at the first error (unreadable file, a directory, a line without '=',
+ * or fn's refusal) with "path:line: message" in err. */
+int sodnf_config_read_file(const char *path, sodnf_config_line_fn fn, void *user, char *err,
+                           size_t errlen);
 
 /* Apply "--key=value" or "--key value" arguments from argv[*i] (a boolean
  * key with nothing after it, or another option, means 1). Returns 1 if
  * argv[*i] was a config key (advancing *i past a separate value), 0 if it is
  * not one of ours, -1 on a bad value. */
-int config_parse_arg(const config_group_t *groups, size_t ngroups,
+int sodnf_config_parse_arg(const sodnf_config_group_t *groups, size_t ngroups,
                      int argc, char **argv, int *i, char *err, size_t errlen);
 
 /* Format one key's current value into buf. Returns 0 or -1. */
-int config_format(const config_key_t *k, const void *base, char *buf, size_t len);
+int sodnf_config_format(const sodnf_config_key_t *k, const void *base, char *buf, size_t len);
 
 /* Write "key = value" lines for every key of every group. */
-void config_print(FILE *f, const config_group_t *groups, size_t ngroups,
+void sodnf_config_print(FILE *f, const sodnf_config_group_t *groups, size_t ngroups,
                   const char *prefix);
 
 /* Write every key with its range, unit and meaning (for --help). */
-void config_help(FILE *f, const config_group_t *groups, size_t ngroups);
+void sodnf_config_help(FILE *f, const sodnf_config_group_t *groups, size_t ngroups);
 
 /* Write a Markdown table (key, default, unit, meaning) of every key. */
-void config_markdown(FILE *f, const config_group_t *groups, size_t ngroups);
+void sodnf_config_markdown(FILE *f, const sodnf_config_group_t *groups, size_t ngroups);
 
 /* Write "key = value" lines into buf (always NUL-terminated); returns the
  * length that was needed, like snprintf. */
-size_t config_snprint(char *buf, size_t len, const config_group_t *groups,
+size_t sodnf_config_snprint(char *buf, size_t len, const sodnf_config_group_t *groups,
                       size_t ngroups);
 
 /* Check every numeric key of the group against its range. Returns 0 or -1
  * with the first offending key named in err. */
-int config_check_ranges(const config_key_t *keys, size_t nkeys,
+int sodnf_config_check_ranges(const sodnf_config_key_t *keys, size_t nkeys,
                         const void *base, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

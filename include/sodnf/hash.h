@@ -5,6 +5,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define SODNF_FNV_INIT 0xcbf29ce484222325ULL
 
 static inline uint64_t sodnf_fnv1a(uint64_t h, const void *data, size_t n)
@@ -16,5 +20,9 @@ static inline uint64_t sodnf_fnv1a(uint64_t h, const void *data, size_t n)
     }
     return h;
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -1,30 +1,34 @@
 #ifndef SODNF_JOINTS_H
 #define SODNF_JOINTS_H
 /*
- * Skeleton joint sets (SPEC 2): Kinect v2 (25 joints, SDK order) and the
+ * Skeleton joint sets (docs/model.md §2): Kinect v2 (25 joints, SDK order) and the
  * Kinect v1 SDK (20 joints), and the joints each arm needs.
  *
- * A joints_frame_t is one body in one camera frame, laid out like the LCM
+ * A sodnf_joints_frame_t is one body in one camera frame, laid out like the LCM
  * skeleton_t (positions in metres, camera frame; per-joint tracking state),
  * so the daemon copies a decoded message into it and importers and tests
  * fill it directly. The library itself knows nothing of LCM.
  */
 #include <stdint.h>
 
-#define JOINTS_MAX 25
+#ifdef __cplusplus
+extern "C" {
+#endif
 
-enum { JOINT_SET_KINECT_V2 = 1, JOINT_SET_KINECT_V1 = 2 };
-enum { JOINT_NOT_TRACKED = 0, JOINT_INFERRED = 1, JOINT_TRACKED = 2 };
-enum { ARM_RIGHT = 0, ARM_LEFT = 1 };
+#define SODNF_JOINTS_MAX 25
+
+enum { SODNF_JOINT_SET_KINECT_V2 = 1, SODNF_JOINT_SET_KINECT_V1 = 2 };
+enum { SODNF_JOINT_NOT_TRACKED = 0, SODNF_JOINT_INFERRED = 1, SODNF_JOINT_TRACKED = 2 };
+enum { SODNF_ARM_RIGHT = 0, SODNF_ARM_LEFT = 1 };
 
 typedef struct {
     int64_t utime;   /* capture time, microseconds */
     int64_t body_id; /* the tracker's id of this person */
     int joint_set;   /* JOINT_SET_* */
     int num_joints;  /* must equal the set's count */
-    float position[JOINTS_MAX][3];
-    int8_t state[JOINTS_MAX];
-} joints_frame_t;
+    float position[SODNF_JOINTS_MAX][3];
+    int8_t state[SODNF_JOINTS_MAX];
+} sodnf_joints_frame_t;
 
 /* The joints one arm's angles are computed from, as indices into the set.
  * -1 where the set has no such joint (v1: hand tip, thumb). */
@@ -32,21 +36,25 @@ typedef struct {
     int spine_mid;      /* v1: Spine */
     int spine_shoulder; /* v1: ShoulderCenter */
     int shoulder, elbow, wrist, hand, hand_tip, thumb;
-} joints_arm_t;
+} sodnf_joints_arm_t;
 
 typedef struct {
     int id;
     const char *name;
     int num_joints;
     const char *const *names; /* num_joints entries, SDK order */
-    joints_arm_t arm[2];      /* [ARM_RIGHT], [ARM_LEFT] */
-} joint_set_t;
+    sodnf_joints_arm_t arm[2];      /* [SODNF_ARM_RIGHT], [SODNF_ARM_LEFT] */
+} sodnf_joint_set_t;
 
 /* The set with this id, or NULL. */
-const joint_set_t *joints_get(int id);
+const sodnf_joint_set_t *sodnf_joints_get(int id);
 /* The set with this name ("kinect_v2", "kinect_v1"), or NULL. */
-const joint_set_t *joints_by_name(const char *name);
+const sodnf_joint_set_t *sodnf_joints_by_name(const char *name);
 /* Index of the joint with this SDK name in the set, or -1. */
-int joints_find(const joint_set_t *set, const char *name);
+int sodnf_joints_find(const sodnf_joint_set_t *set, const char *name);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -1,7 +1,7 @@
 #ifndef SODNF_PARAMS_H
 #define SODNF_PARAMS_H
 /*
- * Engine parameters of the SODNF (SPEC 5). Time is in the model's own time
+ * Engine parameters of the SODNF (docs/model.md §5). Time is in the model's own time
  * units (tau_u, tau_a, dt share them); positions and widths are in neurons.
  * The struct is copied at create: changing it afterwards has no effect.
  */
@@ -9,6 +9,10 @@
 #include <stdint.h>
 
 #include "sodnf/config.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef enum { SODNF_INIT_UNIFORM = 0, SODNF_INIT_GAUSSIAN = 1 } sodnf_init_t;
 
@@ -36,19 +40,19 @@ typedef struct {
     int T_anneal;       /* presentations over which both anneal, geometric */
 } sodnf_params_t;
 
-/* The defaults: the measured single-peak field (SPEC 5) with the three
+/* The defaults: the measured single-peak field (docs/model.md §5) with the three
  * opt-in extensions on (zero-mean Gaussian initial weights, sigma_w and the
  * learning rate annealed over the first 300 presentations) and k_bp 0.5,
  * which group best on the real recordings (docs/results.md). n_obs is left
  * at 150 (3 angles x M 50); callers set it from their vectors. */
 void sodnf_params_default(sodnf_params_t *p);
 
-/* The faithful model: the same field, extensions off, k_bp 0.7 (SPEC 5's
+/* The faithful model: the same field, extensions off, k_bp 0.7 (docs/model.md §5's
  * measured single-peak set as it stands). */
 void sodnf_params_faithful(sodnf_params_t *p);
 
 /* The thesis's Table 4.1 values with the field parameters of the
- * independent thesis-like measurement (notes/field-regimes.md). */
+ * independent thesis-like measurement (docs/parameters.md). */
 void sodnf_params_thesis(sodnf_params_t *p);
 
 /* Fill p from a preset name: "default", "faithful" or "thesis". 0 or -1. */
@@ -59,10 +63,14 @@ int sodnf_params_preset(sodnf_params_t *p, const char *name);
 int sodnf_params_validate(const sodnf_params_t *p, char *err, size_t errlen);
 
 /* The key table for config files and command lines. */
-const config_key_t *sodnf_params_keys(size_t *n);
+const sodnf_config_key_t *sodnf_params_keys(size_t *n);
 
 /* Stable 64-bit hash (FNV-1a) of every parameter that changes the state's
  * meaning, for checkpoint headers. */
 uint64_t sodnf_params_hash(const sodnf_params_t *p);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

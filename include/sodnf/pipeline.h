@@ -1,11 +1,11 @@
 #ifndef SODNF_PIPELINE_H
 #define SODNF_PIPELINE_H
 /*
- * The one path of a skeleton frame (ARCHITECTURE.md): body selection ->
+ * The one path of a skeleton frame (docs/architecture.md): body selection ->
  * arm angles -> segmentation -> input vector -> engine -> centroid. The
  * daemon, log replay and the tools all feed it, so none of them can drift
  * from the others. No LCM in here: callers decode messages into
- * joints_frame_t and markers into (event, label).
+ * sodnf_joints_frame_t and markers into (event, label).
  *
  * Multiple bodies in view: one body is followed, by policy
  *   first   the first body with an accepted frame, kept until no accepted
@@ -25,32 +25,36 @@
 #include "sodnf/sodnf.h"
 #include "sodnf/vector.h"
 
-enum { FOLLOW_FIRST = 0, FOLLOW_NEAREST = 1, FOLLOW_ID = 2 };
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum { SODNF_FOLLOW_FIRST = 0, SODNF_FOLLOW_NEAREST = 1, SODNF_FOLLOW_ID = 2 };
 
 typedef struct {
     int follow;          /* FOLLOW_* */
-    uint64_t follow_id;  /* body id for FOLLOW_ID */
+    uint64_t follow_id;  /* body id for SODNF_FOLLOW_ID */
     double body_timeout; /* s */
     int learn;           /* 0: angles, segments and vectors only (no engine) */
-} pipeline_opts_t;
+} sodnf_pipeline_opts_t;
 
 typedef struct {
-    pipeline_opts_t opts;
-    arm_params_t arm;
-    segment_params_t seg;
-    vector_params_t vec;
+    sodnf_pipeline_opts_t opts;
+    sodnf_arm_params_t arm;
+    sodnf_segment_params_t seg;
+    sodnf_vector_params_t vec;
     sodnf_params_t eng; /* n_obs is set from the vector layout */
-} pipeline_params_t;
+} sodnf_pipeline_params_t;
 
 /* What one input produced. */
 typedef struct {
     int followed;          /* the frame was of the followed body */
     int accepted;          /* ... and its angles were computed (angles valid) */
-    arm_result_t angles;
+    sodnf_arm_result_t angles;
     int demo;              /* a demonstration finished */
-    int vector_reject;     /* VECTOR_OK, or why the demonstration gave no vector */
+    int vector_reject;     /* SODNF_VECTOR_OK, or why the demonstration gave no vector */
     int presented;         /* it was presented: centroid is valid */
-    centroid_t centroid;
+    sodnf_peak_t centroid;
     int64_t demo_index;    /* 0-based presentation count */
     int64_t demo_utime;    /* utime of the demonstration's last frame */
     int64_t demo_start;    /* ... and of its first */
@@ -60,61 +64,75 @@ typedef struct {
     const float *vector;   /* the input vector (n_obs), valid until the next call */
     const double *raw;     /* ... and the resampled one before scaling and centring */
     int skipped;           /* a vector the resumed checkpoint already holds */
-} pipeline_out_t;
+} sodnf_pipeline_out_t;
 
 typedef enum {
-    PIPE_FRAMES = 0,   /* frames received */
-    PIPE_ACCEPTED,     /* of the followed body, angles computed */
-    PIPE_REJECTED,     /* of the followed body, rejected by the arm module */
-    PIPE_OTHER_BODY,   /* of a body not followed */
-    PIPE_MARKERS,      /* markers received */
-    PIPE_BAD_MARKERS,  /* markers with an unknown event */
-    PIPE_DEMOS,        /* demonstrations completed */
-    PIPE_VECTOR_REJECTED,
-    PIPE_PRESENTATIONS,
-    PIPE_COUNT
-} pipeline_counter_t;
+    SODNF_PIPE_FRAMES = 0,   /* frames received */
+    SODNF_PIPE_ACCEPTED,     /* of the followed body, angles computed */
+    SODNF_PIPE_REJECTED,     /* of the followed body, rejected by the arm module */
+    SODNF_PIPE_OTHER_BODY,   /* of a body not followed */
+    SODNF_PIPE_MARKERS,      /* markers received */
+    SODNF_PIPE_BAD_MARKERS,  /* markers with an unknown event */
+    SODNF_PIPE_DEMOS,        /* demonstrations completed */
+    SODNF_PIPE_VECTOR_REJECTED,
+    SODNF_PIPE_PRESENTATIONS,
+    SODNF_PIPE_COUNT
+} sodnf_pipeline_counter_t;
 
-typedef struct pipeline pipeline_t;
+typedef struct sodnf_pipeline sodnf_pipeline_t;
 
-void pipeline_params_default(pipeline_params_t *p);
-const config_key_t *pipeline_opts_keys(size_t *n);
+void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p);
+const sodnf_config_key_t *sodnf_pipeline_opts_keys(size_t *n);
 
 /* Config groups over p: opts, arm, segment, vector, engine (5 groups). */
-#define PIPELINE_GROUPS 5
-void pipeline_config_groups(pipeline_params_t *p, config_group_t g[PIPELINE_GROUPS]);
+#define SODNF_PIPELINE_GROUPS 5
+void sodnf_pipeline_config_groups(sodnf_pipeline_params_t *p, sodnf_config_group_t g[SODNF_PIPELINE_GROUPS]);
 
-pipeline_t *pipeline_create(const pipeline_params_t *p, char *err, size_t errlen);
-void pipeline_destroy(pipeline_t *pl);
+sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *err, size_t errlen);
+void sodnf_pipeline_destroy(sodnf_pipeline_t *pl);
 
-int pipeline_frame(pipeline_t *pl, const joints_frame_t *f, pipeline_out_t *out);
-/* event: SEGMENT_MARK_START / _END. Returns 0, or -1 for an unknown event
+/* One skeleton frame. Never fails: whatever the frame was (another body,
+ * rejected angles, ...) is counted and said in out. */
+void sodnf_pipeline_frame(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f, sodnf_pipeline_out_t *out);
+/* event: SODNF_SEGMENT_MARK_START / _END. Returns 0, or -1 for an unknown event
  * (counted, nothing else changes). */
-int pipeline_marker(pipeline_t *pl, int64_t utime, int event, const char *label,
-                    pipeline_out_t *out);
+int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int event, const char *label,
+                    sodnf_pipeline_out_t *out);
+/* Enter the path at the vector step, with a demonstration's resampled
+ * vector (n_obs values, as out->raw gives them): statistics, scaling and
+ * centring, then the engine, exactly as for a demonstration cut from
+ * frames. For batch trials on precomputed vectors. Returns 0 (out says
+ * whether it was presented), or -1 if raw holds a NaN or infinity
+ * (counted as vector_rejected, nothing else changes). */
+int sodnf_pipeline_raw(sodnf_pipeline_t *pl, const double *raw, const char *label, int64_t utime,
+                       sodnf_pipeline_out_t *out);
 /* End of input: an open demonstration is dropped (counted). */
-void pipeline_finish(pipeline_t *pl);
+void sodnf_pipeline_finish(sodnf_pipeline_t *pl);
 
-uint64_t pipeline_count(const pipeline_t *pl, int counter);
-const char *pipeline_counter_name(int counter);
+uint64_t sodnf_pipeline_count(const sodnf_pipeline_t *pl, int counter);
+const char *sodnf_pipeline_counter_name(int counter);
 
-const pipeline_params_t *pipeline_params(const pipeline_t *pl);
-arm_t *pipeline_arm(pipeline_t *pl);
-segment_t *pipeline_segment(pipeline_t *pl);
-vector_t *pipeline_vector(pipeline_t *pl);
-sodnf_t *pipeline_engine(pipeline_t *pl); /* NULL when learn = 0 */
+const sodnf_pipeline_params_t *sodnf_pipeline_params(const sodnf_pipeline_t *pl);
+sodnf_arm_t *sodnf_pipeline_arm(sodnf_pipeline_t *pl);
+sodnf_segment_t *sodnf_pipeline_segment(sodnf_pipeline_t *pl);
+sodnf_vector_t *sodnf_pipeline_vector(sodnf_pipeline_t *pl);
+sodnf_t *sodnf_pipeline_engine(sodnf_pipeline_t *pl); /* NULL when learn = 0 */
 
 /* Presentations so far (restored from a checkpoint together with the engine). */
-int64_t pipeline_demo_index(const pipeline_t *pl);
-void pipeline_set_demo_index(pipeline_t *pl, int64_t n);
+int64_t sodnf_pipeline_demo_index(const sodnf_pipeline_t *pl);
+void sodnf_pipeline_set_demo_index(sodnf_pipeline_t *pl, int64_t n);
 
 /* Skip the next n vectors (replay after a checkpoint, which already holds
  * them): neither their statistics nor the engine see them again, and no
  * centroid is produced. */
-void pipeline_skip(pipeline_t *pl, int64_t n);
-int64_t pipeline_skipping(const pipeline_t *pl);
+void sodnf_pipeline_skip(sodnf_pipeline_t *pl, int64_t n);
+int64_t sodnf_pipeline_skipping(const sodnf_pipeline_t *pl);
 
-void pipeline_counts_get(const pipeline_t *pl, uint64_t out[PIPE_COUNT]);
-void pipeline_counts_set(pipeline_t *pl, const uint64_t in[PIPE_COUNT]);
+void sodnf_pipeline_counts_get(const sodnf_pipeline_t *pl, uint64_t out[SODNF_PIPE_COUNT]);
+void sodnf_pipeline_counts_set(sodnf_pipeline_t *pl, const uint64_t in[SODNF_PIPE_COUNT]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -7,19 +7,27 @@
  */
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     uint64_t s[4];
     int has_spare;   /* Box-Muller produces normals in pairs */
     double spare;
-} rng_t;
+} sodnf_rng_t;
 
-void rng_seed(rng_t *r, uint64_t seed);
-uint64_t rng_u64(rng_t *r);
+void sodnf_rng_seed(sodnf_rng_t *r, uint64_t seed);
+uint64_t sodnf_rng_u64(sodnf_rng_t *r);
 /* Uniform in [0, 1) with 53 random bits. */
-double rng_uniform(rng_t *r);
+double sodnf_rng_uniform(sodnf_rng_t *r);
 /* Standard normal N(0, 1). */
-double rng_normal(rng_t *r);
+double sodnf_rng_normal(sodnf_rng_t *r);
 /* Uniform integer in [0, n), n > 0, without modulo bias. */
-uint64_t rng_below(rng_t *r, uint64_t n);
+uint64_t sodnf_rng_below(sodnf_rng_t *r, uint64_t n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

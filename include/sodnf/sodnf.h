@@ -2,7 +2,7 @@
 #define SODNF_SODNF_H
 /*
  * The Self-Organizing Dynamic Neural Field: one SOL feeding one DNF layer,
- * presented one input vector at a time (SPEC 5, 6).
+ * presented one input vector at a time (docs/model.md §5, §6).
  *
  * sodnf_present: Q^ = Q / ||Q||; u reset to r; then c_T explicit Euler steps,
  * each evaluating every right-hand side on the state at the start of the
@@ -17,6 +17,10 @@
 #include "sodnf/params.h"
 #include "sodnf/rng.h"
 #include "sodnf/sol.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef struct sodnf sodnf_t;
 
@@ -34,7 +38,7 @@ const sodnf_params_t *sodnf_get_params(const sodnf_t *s);
 /* Present q (n_obs values, any scale: it is energy-normalised here; a zero
  * vector gives no input drive). Returns 0, or -1 without changing any state
  * if q holds a NaN or infinity. */
-int sodnf_present(sodnf_t *s, const float *q, centroid_t *out);
+int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out);
 
 void sodnf_set_step_hook(sodnf_t *s, sodnf_step_fn fn, void *user);
 
@@ -49,8 +53,12 @@ double sodnf_sigma_for(const sodnf_t *s, int64_t presentation);
 double sodnf_eta_for(const sodnf_t *s, int64_t presentation);
 
 /* The parts, for checkpoints, tests and tools. Owned by s. */
-sol_t *sodnf_sol(sodnf_t *s);
-dnf_t *sodnf_dnf(sodnf_t *s);
-rng_t *sodnf_rng(sodnf_t *s);
+sodnf_sol_t *sodnf_sol(sodnf_t *s);
+sodnf_dnf_t *sodnf_dnf(sodnf_t *s);
+sodnf_rng_t *sodnf_rng(sodnf_t *s);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

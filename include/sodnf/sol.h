@@ -1,7 +1,7 @@
 #ifndef SODNF_SOL_H
 #define SODNF_SOL_H
 /*
- * The Self-Organizing Layer (SPEC 5, thesis 2.13-2.20, 3.1, 3.7, 3.8):
+ * The Self-Organizing Layer (docs/model.md §5, thesis 2.13-2.20, 3.1, 3.7, 3.8):
  * weights a (n_obs x n_som), one unit-L2-norm column per field neuron.
  *
  * Storage is float32, column-major (each neuron's weights contiguous), each
@@ -13,29 +13,33 @@
 
 #include "sodnf/rng.h"
 
-typedef struct sol sol_t;
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct sodnf_sol sodnf_sol_t;
 
 /* Returns NULL on bad sizes or no memory. Weights start at zero: call an
  * init function. */
-sol_t *sol_create(int n_obs, int n_som);
-void sol_destroy(sol_t *s);
+sodnf_sol_t *sodnf_sol_create(int n_obs, int n_som);
+void sodnf_sol_destroy(sodnf_sol_t *s);
 
-int sol_n_obs(const sol_t *s);
-int sol_n_som(const sol_t *s);
+int sodnf_sol_n_obs(const sodnf_sol_t *s);
+int sodnf_sol_n_som(const sodnf_sol_t *s);
 /* Floats between consecutive columns (n_obs rounded up to 16). */
-size_t sol_stride(const sol_t *s);
+size_t sodnf_sol_stride(const sodnf_sol_t *s);
 
 /* Seeded uniform positive weights in [0, 1), columns normalised (thesis). */
-void sol_init_uniform(sol_t *s, rng_t *rng);
+void sodnf_sol_init_uniform(sodnf_sol_t *s, sodnf_rng_t *rng);
 /* Seeded zero-mean Gaussian weights, columns normalised (extension). */
-void sol_init_gaussian(sol_t *s, rng_t *rng);
+void sodnf_sol_init_gaussian(sodnf_sol_t *s, sodnf_rng_t *rng);
 
 /* Column j: n_obs floats (read-only view). */
-const float *sol_column(const sol_t *s, int j);
+const float *sodnf_sol_column(const sodnf_sol_t *s, int j);
 /* Copy all weights out or in as a[i + j*n_obs] (unpadded, column-major).
- * sol_set_weights renormalises nothing: it restores exactly. */
-void sol_get_weights(const sol_t *s, float *out);
-void sol_set_weights(sol_t *s, const float *in);
+ * sodnf_sol_set_weights renormalises nothing: it restores exactly. */
+void sodnf_sol_get_weights(const sodnf_sol_t *s, float *out);
+void sodnf_sol_set_weights(sodnf_sol_t *s, const float *in);
 
 /*
  * One step of the layer, on the weights at the start of the step:
@@ -47,13 +51,23 @@ void sol_set_weights(sol_t *s, const float *in);
  *   a_j += eta up[j] qhat, renormalised to unit length (2.13, 2.14).
  * eta = dt / tau_a (times a schedule). A column that the update cancels
  * exactly becomes qhat's direction.
- * qhat: n_obs floats, zero padded to sol_stride(). up: [u]+ per neuron;
+ * qhat: n_obs floats, zero padded to sodnf_sol_stride(). up: [u]+ per neuron;
  * active: the n_active ascending indices where up > 0. s_out: n_som values.
  */
-void sol_step(sol_t *s, const float *qhat, const double *up, const int *active, int n_active,
+void sodnf_sol_step(sodnf_sol_t *s, const float *qhat, const double *up, const int *active, int n_active,
               double k_bp, double C_som, double eta, double *s_out);
 
-/* The last z computed by sol_step (sol_stride floats), for tests. */
-const float *sol_last_z(const sol_t *s);
+/* The last z computed by sodnf_sol_step (sodnf_sol_stride floats), for tests. */
+const float *sodnf_sol_last_z(const sodnf_sol_t *s);
+
+/* For benchmarks: the sum of x[0..n) with the same vector kernels the
+ * step uses (one streaming read: the floor a step is measured against),
+ * and the name of the kernel variant dispatched on this CPU. */
+double sodnf_sol_stream_sum(const float *x, size_t n);
+const char *sodnf_sol_kernel_variant(void);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -1,0 +1,76 @@
+#ifndef SODNF_LCM_MSG_H
+#define SODNF_LCM_MSG_H
+/*
+ * LCM glue shared by the daemon and the tools: message <-> library structs,
+ * encoding into caller buffers (no allocation), event logs, and the small
+ * things every program prints (progress, config comments).
+ */
+#include <lcm/eventlog.h>
+#include <lcm/lcm.h>
+#include <stdio.h>
+
+#include "sodnf/config.h"
+#include "sodnf/joints.h"
+#include "sodnf_arm_angles_t.h"
+#include "sodnf_centroid_t.h"
+#include "sodnf_field_t.h"
+#include "sodnf_marker_t.h"
+#include "sodnf_skeleton_t.h"
+#include "sodnf_status_t.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SODNF_MSG_CH_SKELETON "SKELETON"
+#define SODNF_MSG_CH_MARKER "SODNF_MARKER"
+#define SODNF_MSG_CH_ANGLES "SODNF_ANGLES"
+#define SODNF_MSG_CH_CENTROID "SODNF_CENTROID"
+#define SODNF_MSG_CH_FIELD "SODNF_FIELD"
+#define SODNF_MSG_CH_STATUS "SODNF_STATUS"
+
+/* Decode failures and semantic refusals, for counters. */
+typedef enum {
+    SODNF_MSG_OK = 0,
+    SODNF_MSG_BAD_DECODE,      /* truncated, wrong fingerprint, garbage */
+    SODNF_MSG_BAD_JOINT_COUNT, /* num_joints outside 0..25 */
+    SODNF_MSG_BAD_EVENT,       /* marker event neither START nor END */
+    SODNF_MSG_OVERSIZED,       /* more bytes than any valid message of the type */
+    SODNF_MSG_BAD_UTIME,       /* utime negative or beyond 2^53 us (285 years): no clock gives it */
+    SODNF_MSG_BAD_COUNT
+} sodnf_msg_status_t;
+
+const char *sodnf_msg_status_name(int s);
+
+/* Decode a skeleton message straight into f (skeleton_t has only fixed
+ * arrays: no allocation). Returns SODNF_MSG_OK or why not. */
+int sodnf_msg_decode_frame(const void *data, int len, sodnf_joints_frame_t *f);
+
+/* Decode a marker; label copied into label[cap] (cut if longer). Allocates
+ * nothing. */
+int sodnf_msg_decode_marker(const void *data, int len, int64_t *utime, int64_t *body_id, int *event,
+                      char *label, size_t cap);
+
+/* Encode a frame or a marker into buf (cap bytes). Returns the length or -1. */
+int sodnf_msg_encode_frame(const sodnf_joints_frame_t *f, void *buf, int cap);
+int sodnf_msg_encode_marker(int64_t utime, int64_t body_id, int event, const char *label, void *buf,
+                      int cap);
+
+/* Decode our output messages with lcm-gen's decoders, after checking
+ * every string length (LCM 1.3.1's decoder trusts a negative one and
+ * asks for ~2^64 bytes). SODNF_MSG_OK (release m with the type's
+ * _decode_cleanup) or SODNF_MSG_BAD_DECODE (nothing to release). */
+int sodnf_msg_decode_centroid(const void *data, int len, sodnf_centroid_t *m);
+int sodnf_msg_decode_angles(const void *data, int len, sodnf_arm_angles_t *m);
+int sodnf_msg_decode_status(const void *data, int len, sodnf_status_t *m);
+int sodnf_msg_decode_field(const void *data, int len, sodnf_field_t *m);
+
+/* Append one event to a log (timestamp = utime). 0 or -1. */
+int sodnf_msg_log_write(lcm_eventlog_t *log, const char *channel, int64_t utime, const void *data,
+                  int len);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

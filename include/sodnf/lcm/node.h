@@ -1,0 +1,92 @@
+#ifndef SODNF_LCM_NODE_H
+#define SODNF_LCM_NODE_H
+/*
+ * The daemon's message handling, apart from its event loop (src/sodnfd.c)
+ * so that tests drive it in-process over memq://.
+ *
+ * In: skeleton_t and marker_t, decoded without allocation (markers free
+ * their label at once). Every message that cannot be used is counted by
+ * why (msg.* counters) and otherwise ignored; the daemon keeps running.
+ * Out: arm_angles_t per frame of the followed body, sodnf_peak_t per
+ * presentation, field_t snapshots every field_every steps, status_t every
+ * status_every seconds (of wall time live, of log time in replay, so that
+ * replays are reproducible) and at exit. Everything is encoded into
+ * buffers allocated at create and published with lcm_publish, or written
+ * to an event log in replay.
+ */
+#include <lcm/eventlog.h>
+#include <lcm/lcm.h>
+#include <stdio.h>
+
+#include "sodnf/config.h"
+#include "sodnf/pipeline.h"
+#include "sodnf/lcm/msg.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    char skeleton_channel[SODNF_CONFIG_STRING_MAX];
+    char marker_channel[SODNF_CONFIG_STRING_MAX];
+    char angles_channel[SODNF_CONFIG_STRING_MAX];
+    char centroid_channel[SODNF_CONFIG_STRING_MAX];
+    char field_channel[SODNF_CONFIG_STRING_MAX];
+    char status_channel[SODNF_CONFIG_STRING_MAX];
+    int publish_angles;   /* one arm_angles_t per frame of the followed body */
+    int field_every;      /* steps between field snapshots; 0: none */
+    double status_every;  /* s between status messages */
+    char checkpoint[SODNF_CONFIG_STRING_MAX]; /* "" = none */
+    int checkpoint_every; /* presentations between checkpoints */
+    int queue;            /* LCM receive queue per subscription, messages */
+} sodnf_node_opts_t;
+
+enum {
+    SODNF_NODE_PUBLISHED = 0,
+    SODNF_NODE_PUBLISH_FAILED,
+    SODNF_NODE_CHECKPOINTS,
+    SODNF_NODE_CHECKPOINT_FAILED,
+    SODNF_NODE_MSG_BASE /* + sodnf_msg_status_t: bad messages by kind */
+};
+#define SODNF_NODE_COUNT (SODNF_NODE_MSG_BASE + SODNF_MSG_BAD_COUNT)
+
+typedef struct sodnf_node sodnf_node_t;
+
+void sodnf_node_opts_default(sodnf_node_opts_t *o);
+const sodnf_config_key_t *sodnf_node_opts_keys(size_t *n);
+
+/* Config groups: the daemon's own keys, then the pipeline's. */
+#define SODNF_NODE_GROUPS (1 + SODNF_PIPELINE_GROUPS)
+void sodnf_node_config_groups(sodnf_node_opts_t *o, sodnf_pipeline_params_t *p, sodnf_config_group_t g[SODNF_NODE_GROUPS]);
+
+/* lcm: where it subscribes (and publishes, if out is NULL). out: an event
+ * log to write every output to instead (replay). replay: status and
+ * checkpoint timing by log time; a checkpoint on resume means "skip what
+ * it holds". */
+sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p, lcm_t *lcm,
+                        lcm_eventlog_t *out, int replay, char *err, size_t errlen);
+void sodnf_node_destroy(sodnf_node_t *d);
+
+/* Load the checkpoint if there is one (unless fresh). 0: resumed or
+ * nothing to resume (*resumed says which), -1: refused, err says why. */
+int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_t errlen);
+
+/* Hand one raw message to the daemon as LCM would (for tests and replay). */
+void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, int len);
+
+/* Live: publish status when due (now: wall seconds). */
+void sodnf_node_tick(sodnf_node_t *d, double now);
+/* End of input or shutdown: drop an open demonstration, checkpoint, final
+ * status. */
+void sodnf_node_finish(sodnf_node_t *d);
+
+void sodnf_node_print_counters(sodnf_node_t *d, FILE *f);
+uint64_t sodnf_node_count(const sodnf_node_t *d, int which);
+sodnf_pipeline_t *sodnf_node_pipeline(sodnf_node_t *d);
+const char *sodnf_node_config_text(const sodnf_node_t *d);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,91 @@
+#ifndef SODNF_OFFLINE_CSV_H
+#define SODNF_OFFLINE_CSV_H
+/*
+ * Readers of the files the tools exchange: centroid CSV (docs/model.md §9), vector
+ * CSV (label, then n_obs values), label -> value maps. Each refuses a
+ * malformed file with "path:line: what" and returns -1.
+ */
+#include <stddef.h>
+#include <stdio.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    int n;
+    int64_t *demo_index, *utime;
+    char **label;
+    int *valid;
+    double *centre, *weighted, *peak;
+    int *region_length, *field_size;
+    char *comments; /* the '#' lines, joined */
+} sodnf_centroids_t;
+
+/* The header rows of the two tables (the '#' lines go above them). */
+#define SODNF_CENTROIDS_HEADER \
+    "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size"
+#define SODNF_ANGLES_HEADER "utime,body_id,side,alpha,beta,gamma,eps,rho,phi,psi,valid_mask,reject"
+
+/* The one writer of each table, beside its reader: one row, the label
+ * quoted where it must be. Returns 0, or -1 if the stream has failed. */
+int sodnf_centroids_write_row(FILE *f, int64_t demo_index, int64_t utime, const char *label,
+                              int valid, double centre, double weighted, int region_length,
+                              double peak, int field_size);
+/* theta: radians, alpha beta gamma eps rho phi psi; written where reject is
+ * "ok" and the bit of valid_mask is set, empty otherwise. */
+int sodnf_angles_write_row(FILE *f, int64_t utime, int64_t body_id, int left,
+                           const double theta[7], unsigned valid_mask, const char *reject);
+
+int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size_t errlen);
+void sodnf_centroids_free(sodnf_centroids_t *c);
+
+typedef struct {
+    int n, dim;
+    char **label;
+    float *x; /* n x dim */
+} sodnf_vectors_t;
+
+int sodnf_vectors_read(const char *path, sodnf_vectors_t *v, char *err, size_t errlen);
+/* The vector table's writer: a header "label,v0,...,v{dim-1}", then one
+ * row per vector (values as %.9g, enough to read back the same float).
+ * 0, or -1 if the stream has failed. */
+int sodnf_vectors_write_header(FILE *f, int dim);
+int sodnf_vectors_write_row(FILE *f, const char *label, const float *x, int dim);
+void sodnf_vectors_free(sodnf_vectors_t *v);
+
+/* A map from labels to criterion values: "label,value" lines ('#' comments). */
+typedef struct {
+    int n;
+    char **key, **value;
+} sodnf_labelmap_t;
+
+int sodnf_labelmap_read(const char *path, sodnf_labelmap_t *m, char *err, size_t errlen);
+/* the value of label, or NULL */
+const char *sodnf_labelmap_get(const sodnf_labelmap_t *m, const char *label);
+void sodnf_labelmap_free(sodnf_labelmap_t *m);
+
+/* Split one CSV line (no trailing newline) into at most max fields in
+ * place, honouring RFC 4180 quotes. Returns the count, or -1 for a broken
+ * quote. */
+int sodnf_csv_split(char *line, char **fields, int max);
+
+/* Write s as one CSV field, quoted (RFC 4180) if it holds a comma, a quote
+ * or a line break. */
+void sodnf_csv_put_string(FILE *f, const char *s);
+
+/* Index of s in names[0..*n), appended if new (names own copies). */
+int sodnf_csv_intern(char ***names, int *n, const char *s);
+
+/* The distinct non-empty labels of c in sorted order (natural order: "c2"
+ * before "c10"), and each presentation's index into them (-1 for an empty
+ * label). Returns the count; *names and *pop are malloc'd. */
+int sodnf_label_populations(const sodnf_centroids_t *c, char ***names, int **pop);
+void sodnf_csv_free_names(char **names, int n);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,278 @@
+#include "sodnf/checkpoint.h"
+#include "sodnf/hash.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static const char MAGIC[8] = {'S', 'O', 'D', 'N', 'F', 'C', 'K', 0};
+#define VERSION 1u
+
+#define fnv sodnf_fnv1a
+#define FNV0 SODNF_FNV_INIT
+
+uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl)
+{
+    sodnf_pipeline_params_t p = *sodnf_pipeline_params(pl);
+    sodnf_config_group_t g[SODNF_PIPELINE_GROUPS];
+    sodnf_pipeline_config_groups(&p, g);
+    /* groups 3 and 4: vector and engine; printed values, not struct bytes */
+    char buf[8192];
+    size_t n = sodnf_config_snprint(buf, sizeof buf, &g[3], 2);
+    return fnv(FNV0, buf, n < sizeof buf ? n : sizeof buf - 1);
+}
+
+typedef struct {
+    FILE *f;
+    uint64_t h;
+    int bad;
+} wr_t;
+
+static void put(wr_t *w, const void *data, size_t n)
+{
+    if (w->bad)
+        return;
+    if (fwrite(data, 1, n, w->f) != n)
+        w->bad = 1;
+    w->h = fnv(w->h, data, n);
+}
+
+static void put_u32(wr_t *w, uint32_t v) { put(w, &v, sizeof v); }
+static void put_u64(wr_t *w, uint64_t v) { put(w, &v, sizeof v); }
+static void put_i64(wr_t *w, int64_t v) { put(w, &v, sizeof v); }
+
+int sodnf_checkpoint_save(const char *path, const sodnf_pipeline_t *pl_c, const uint64_t *extra, int nx,
+                    char *err, size_t errlen)
+{
+    sodnf_pipeline_t *pl = (sodnf_pipeline_t *)pl_c; /* accessors are not const; nothing is changed */
+    sodnf_t *eng = sodnf_pipeline_engine(pl);
+    if (!eng) {
+        snprintf(err, errlen, "checkpoint: no engine to save (learn = 0)");
+        return -1;
+    }
+    if (nx < 0 || nx > SODNF_CHECKPOINT_MAX_EXTRA) {
+        snprintf(err, errlen, "checkpoint: %d extra counters (at most %d)", nx,
+                 SODNF_CHECKPOINT_MAX_EXTRA);
+        return -1;
+    }
+    char tmp[4200];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
+        snprintf(err, errlen, "checkpoint: path too long");
+        return -1;
+    }
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) {
+        snprintf(err, errlen, "checkpoint %s: %s", tmp, strerror(errno));
+        return -1;
+    }
+    wr_t w = {fdopen(fd, "wb"), FNV0, 0};
+    if (!w.f) {
+        close(fd);
+        snprintf(err, errlen, "checkpoint %s: %s", tmp, strerror(errno));
+        unlink(tmp);
+        return -1;
+    }
+    sodnf_sol_t *sol = sodnf_sol(eng);
+    int n_obs = sodnf_sol_n_obs(sol), n_som = sodnf_sol_n_som(sol);
+    const sodnf_rng_t *r = sodnf_rng(eng);
+    sodnf_vector_t *v = sodnf_pipeline_vector(pl);
+    uint64_t counts[SODNF_PIPE_COUNT];
+    sodnf_pipeline_counts_get(pl, counts);
+
+    put(&w, MAGIC, sizeof MAGIC);
+    put_u32(&w, VERSION);
+    put_u32(&w, (uint32_t)n_obs);
+    put_u32(&w, (uint32_t)n_som);
+    put_u64(&w, sodnf_checkpoint_params_hash(pl));
+    put_i64(&w, sodnf_presentations(eng));
+    put_i64(&w, sodnf_pipeline_demo_index(pl));
+    for (int i = 0; i < 4; i++)
+        put_u64(&w, r->s[i]);
+    int32_t spare_flag = r->has_spare;
+    put(&w, &spare_flag, sizeof spare_flag);
+    put(&w, &r->spare, sizeof r->spare);
+    uint32_t nv = (uint32_t)sodnf_vector_state_len(v);
+    put_u32(&w, nv);
+    /* a checkpoint is written every few demonstrations, never per frame:
+     * a temporary buffer here costs nothing that matters */
+    double *vs = malloc(sizeof(double) * nv);
+    if (!vs)
+        w.bad = 1;
+    else {
+        sodnf_vector_state_get(v, vs);
+        put(&w, vs, sizeof(double) * nv);
+        free(vs);
+    }
+    put_u32(&w, SODNF_PIPE_COUNT);
+    put(&w, counts, sizeof counts);
+    put_u32(&w, (uint32_t)nx);
+    if (nx)
+        put(&w, extra, sizeof(uint64_t) * (size_t)nx);
+    for (int j = 0; j < n_som; j++)
+        put(&w, sodnf_sol_column(sol, j), sizeof(float) * (size_t)n_obs);
+    uint64_t h = w.h;
+    put(&w, &h, sizeof h);
+    int e = 0;
+    if (w.bad || fflush(w.f) != 0 || fsync(fileno(w.f)) != 0)
+        e = errno ? errno : EIO;
+    if (fclose(w.f) != 0 && !e)
+        e = errno;
+    if (e || rename(tmp, path) != 0) {
+        snprintf(err, errlen, "checkpoint %s: %s (the previous checkpoint is kept)", path,
+                 strerror(e ? e : errno));
+        unlink(tmp);
+        return -1;
+    }
+    /* make the rename itself durable */
+    char dir[4200];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *(slash == dir ? slash + 1 : slash) = 0;
+    else
+        snprintf(dir, sizeof dir, ".");
+    int dfd = open(dir, O_RDONLY);
+    if (dfd >= 0) {
+        fsync(dfd);
+        close(dfd);
+    }
+    return 0;
+}
+
+typedef struct {
+    const unsigned char *p;
+    size_t left;
+} rd_t;
+
+static int get(rd_t *r, void *out, size_t n)
+{
+    if (r->left < n)
+        return -1;
+    memcpy(out, r->p, n);
+    r->p += n;
+    r->left -= n;
+    return 0;
+}
+
+int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_counters, uint64_t *extra,
+                    int *nx, char *err, size_t errlen)
+{
+    sodnf_t *eng = sodnf_pipeline_engine(pl);
+    if (!eng) {
+        snprintf(err, errlen, "checkpoint: no engine to load into (learn = 0)");
+        return -1;
+    }
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        int missing = errno == ENOENT;
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return missing ? SODNF_CHECKPOINT_MISSING : -1;
+    }
+    struct stat st;
+    if (fstat(fileno(f), &st) != 0 || st.st_size < 64 || st.st_size > (1LL << 34)) {
+        fclose(f);
+        snprintf(err, errlen, "%s: not a checkpoint (size %lld)", path, (long long)st.st_size);
+        return -1;
+    }
+    size_t size = (size_t)st.st_size;
+    unsigned char *buf = malloc(size);
+    if (!buf || fread(buf, 1, size, f) != size) {
+        fclose(f);
+        free(buf);
+        snprintf(err, errlen, "%s: read failed", path);
+        return -1;
+    }
+    fclose(f);
+    const char *why = NULL;
+    uint64_t stored;
+    memcpy(&stored, buf + size - 8, 8);
+    sodnf_sol_t *sol = sodnf_sol(eng);
+    sodnf_vector_t *v = sodnf_pipeline_vector(pl);
+    rd_t r = {buf, size - 8};
+    char magic[8];
+    uint32_t version, n_obs, n_som, nv, nc, nxx;
+    uint64_t hash, rs[4];
+    int64_t pres, demo;
+    int32_t has_spare;
+    double spare, *vs = NULL;
+    uint64_t counts[SODNF_PIPE_COUNT];
+    if (get(&r, magic, 8) || memcmp(magic, MAGIC, 8) != 0) {
+        why = "not a sodnf checkpoint (bad magic)";
+        goto bad;
+    }
+    if (fnv(FNV0, buf, size - 8) != stored) {
+        why = "checksum mismatch: the file is corrupt or truncated";
+        goto bad;
+    }
+    if (get(&r, &version, 4) || version != VERSION) {
+        why = "unsupported version";
+        goto bad;
+    }
+    if (get(&r, &n_obs, 4) || get(&r, &n_som, 4) || get(&r, &hash, 8)) {
+        why = "truncated header";
+        goto bad;
+    }
+    if ((int)n_obs != sodnf_sol_n_obs(sol) || (int)n_som != sodnf_sol_n_som(sol)) {
+        snprintf(err, errlen, "%s: made for n_obs %u n_som %u, this run has n_obs %d n_som %d",
+                 path, n_obs, n_som, sodnf_sol_n_obs(sol), sodnf_sol_n_som(sol));
+        free(buf);
+        return -1;
+    }
+    if (hash != sodnf_checkpoint_params_hash(pl)) {
+        why = "made with other engine or vector parameters (use the same config, or start fresh)";
+        goto bad;
+    }
+    if (get(&r, &pres, 8) || get(&r, &demo, 8) || get(&r, rs, sizeof rs) ||
+        get(&r, &has_spare, 4) || get(&r, &spare, 8) || get(&r, &nv, 4)) {
+        why = "truncated state";
+        goto bad;
+    }
+    if (nv != sodnf_vector_state_len(v) || pres < 0 || demo < 0) {
+        why = "inconsistent vector state";
+        goto bad;
+    }
+    vs = (double *)malloc(sizeof(double) * nv);
+    if (!vs || get(&r, vs, sizeof(double) * nv) || get(&r, &nc, 4) || nc != SODNF_PIPE_COUNT ||
+        get(&r, counts, sizeof counts) || get(&r, &nxx, 4) || nxx > SODNF_CHECKPOINT_MAX_EXTRA) {
+        why = "truncated or inconsistent counters";
+        goto bad;
+    }
+    uint64_t ex[SODNF_CHECKPOINT_MAX_EXTRA];
+    if (get(&r, ex, sizeof(uint64_t) * nxx) ||
+        r.left != sizeof(float) * (size_t)n_obs * n_som) {
+        why = "truncated weights";
+        goto bad;
+    }
+    /* everything checked: now change pl (sodnf_vector_state_set checks its
+     * values before it changes anything) */
+    if (sodnf_vector_state_set(v, vs) < 0) {
+        why = "invalid vector statistics";
+        goto bad;
+    }
+    sodnf_sol_set_weights(sol, (const float *)r.p);
+    sodnf_rng_t *rng = sodnf_rng(eng);
+    memcpy(rng->s, rs, sizeof rs);
+    rng->has_spare = has_spare;
+    rng->spare = spare;
+    sodnf_set_presentations(eng, pres);
+    sodnf_pipeline_set_demo_index(pl, demo);
+    if (restore_counters)
+        sodnf_pipeline_counts_set(pl, counts);
+    if (extra && nx) {
+        int n = (int)nxx < *nx ? (int)nxx : *nx;
+        memcpy(extra, ex, sizeof(uint64_t) * (size_t)n);
+        *nx = n;
+    }
+    free(vs);
+    free(buf);
+    return 0;
+bad:
+    snprintf(err, errlen, "%s: %s", path, why);
+    free(vs);
+    free(buf);
+    return -1;
+}

@@ -1,0 +1,287 @@
+#include "sodnf/pipeline.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct sodnf_pipeline {
+    sodnf_pipeline_params_t p;
+    sodnf_arm_t *arm;
+    sodnf_segment_t *seg;
+    sodnf_vector_t *vec;
+    sodnf_t *eng;
+    float *q;    /* n_obs */
+    double *raw; /* n_obs */
+    int have_body;
+    int64_t body, body_seen; /* followed body, utime of its last accepted frame */
+    double body_dist;
+    int64_t demo_index, skip;
+    char label[SODNF_SEGMENT_LABEL_MAX];
+    uint64_t count[SODNF_PIPE_COUNT];
+};
+
+static const sodnf_config_key_t keys[] = {
+    {"follow", SODNF_CONFIG_ENUM, offsetof(sodnf_pipeline_opts_t, follow), 0, 2, "",
+     "which body to follow", "first|nearest|id"},
+    {"follow_id", SODNF_CONFIG_U64, offsetof(sodnf_pipeline_opts_t, follow_id), 0, 0, "",
+     "body id to follow with follow = id", NULL},
+    {"body_timeout", SODNF_CONFIG_DOUBLE, offsetof(sodnf_pipeline_opts_t, body_timeout), 0, 3600, "s",
+     "switch bodies after the followed one is gone this long", NULL},
+    {"learn", SODNF_CONFIG_BOOL, offsetof(sodnf_pipeline_opts_t, learn), 0, 1, "",
+     "present demonstrations to the engine", NULL},
+};
+
+static const char *names[SODNF_PIPE_COUNT] = {"frames",      "accepted",        "rejected",
+                                        "other_body",  "markers",         "bad_markers",
+                                        "demonstrations", "vector_rejected", "presentations"};
+
+const char *sodnf_pipeline_counter_name(int c) { return c >= 0 && c < SODNF_PIPE_COUNT ? names[c] : "?"; }
+uint64_t sodnf_pipeline_count(const sodnf_pipeline_t *pl, int c)
+{
+    return c >= 0 && c < SODNF_PIPE_COUNT ? pl->count[c] : 0;
+}
+const sodnf_config_key_t *sodnf_pipeline_opts_keys(size_t *n)
+{
+    *n = sizeof keys / sizeof keys[0];
+    return keys;
+}
+const sodnf_pipeline_params_t *sodnf_pipeline_params(const sodnf_pipeline_t *pl) { return &pl->p; }
+sodnf_arm_t *sodnf_pipeline_arm(sodnf_pipeline_t *pl) { return pl->arm; }
+sodnf_segment_t *sodnf_pipeline_segment(sodnf_pipeline_t *pl) { return pl->seg; }
+sodnf_vector_t *sodnf_pipeline_vector(sodnf_pipeline_t *pl) { return pl->vec; }
+sodnf_t *sodnf_pipeline_engine(sodnf_pipeline_t *pl) { return pl->eng; }
+int64_t sodnf_pipeline_demo_index(const sodnf_pipeline_t *pl) { return pl->demo_index; }
+void sodnf_pipeline_set_demo_index(sodnf_pipeline_t *pl, int64_t n) { pl->demo_index = n; }
+void sodnf_pipeline_skip(sodnf_pipeline_t *pl, int64_t n) { pl->skip = n; }
+int64_t sodnf_pipeline_skipping(const sodnf_pipeline_t *pl) { return pl->skip; }
+void sodnf_pipeline_counts_get(const sodnf_pipeline_t *pl, uint64_t out[SODNF_PIPE_COUNT])
+{
+    memcpy(out, pl->count, sizeof pl->count);
+}
+void sodnf_pipeline_counts_set(sodnf_pipeline_t *pl, const uint64_t in[SODNF_PIPE_COUNT])
+{
+    memcpy(pl->count, in, sizeof pl->count);
+}
+
+void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p)
+{
+    p->opts.follow = SODNF_FOLLOW_FIRST;
+    p->opts.follow_id = 0;
+    p->opts.body_timeout = 2.0;
+    p->opts.learn = 1;
+    sodnf_arm_params_default(&p->arm);
+    sodnf_segment_params_default(&p->seg);
+    sodnf_vector_params_default(&p->vec);
+    sodnf_params_default(&p->eng);
+}
+
+void sodnf_pipeline_config_groups(sodnf_pipeline_params_t *p, sodnf_config_group_t g[SODNF_PIPELINE_GROUPS])
+{
+    size_t n;
+    const sodnf_config_key_t *k;
+    k = sodnf_pipeline_opts_keys(&n);
+    g[0] = (sodnf_config_group_t){k, n, &p->opts};
+    k = sodnf_arm_params_keys(&n);
+    g[1] = (sodnf_config_group_t){k, n, &p->arm};
+    k = sodnf_segment_params_keys(&n);
+    g[2] = (sodnf_config_group_t){k, n, &p->seg};
+    k = sodnf_vector_params_keys(&n);
+    g[3] = (sodnf_config_group_t){k, n, &p->vec};
+    k = sodnf_params_keys(&n);
+    g[4] = (sodnf_config_group_t){k, n, &p->eng};
+}
+
+void sodnf_pipeline_destroy(sodnf_pipeline_t *pl)
+{
+    if (!pl)
+        return;
+    sodnf_arm_destroy(pl->arm);
+    sodnf_segment_destroy(pl->seg);
+    sodnf_vector_destroy(pl->vec);
+    sodnf_destroy(pl->eng);
+    free(pl->q);
+    free(pl->raw);
+    free(pl);
+}
+
+sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *err, size_t errlen)
+{
+    if (sodnf_config_check_ranges(keys, sizeof keys / sizeof keys[0], &p->opts, err, errlen) < 0)
+        return NULL;
+    sodnf_pipeline_t *pl = calloc(1, sizeof *pl);
+    if (!pl) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
+    pl->p = *p;
+    if (!(pl->arm = sodnf_arm_create(&p->arm, err, errlen)) ||
+        !(pl->seg = sodnf_segment_create(&p->seg, err, errlen)) ||
+        !(pl->vec = sodnf_vector_create(&p->vec, err, errlen)))
+        goto fail;
+    pl->p.eng.n_obs = sodnf_vector_n_obs(pl->vec);
+    if (p->opts.learn && !(pl->eng = sodnf_create(&pl->p.eng, err, errlen)))
+        goto fail;
+    pl->q = malloc(sizeof(float) * (size_t)pl->p.eng.n_obs);
+    pl->raw = malloc(sizeof(double) * (size_t)pl->p.eng.n_obs);
+    if (!pl->q || !pl->raw) {
+        snprintf(err, errlen, "out of memory");
+        goto fail;
+    }
+    return pl;
+fail:
+    sodnf_pipeline_destroy(pl);
+    return NULL;
+}
+
+static double spine_distance(const sodnf_joints_frame_t *f)
+{
+    const sodnf_joint_set_t *set = sodnf_joints_get(f->joint_set);
+    if (!set)
+        return INFINITY;
+    const float *p = f->position[set->arm[0].spine_mid];
+    double d = sqrt((double)p[0] * p[0] + (double)p[1] * p[1] + (double)p[2] * p[2]);
+    return isfinite(d) ? d : INFINITY;
+}
+
+/* Is f of the body we follow? May switch bodies (resetting the arm). */
+static int follows(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f)
+{
+    const sodnf_pipeline_opts_t *o = &pl->p.opts;
+    if (o->follow == SODNF_FOLLOW_ID)
+        return (uint64_t)f->body_id == o->follow_id;
+    if (pl->have_body && f->body_id == pl->body)
+        return 1;
+    int gone = !pl->have_body ||
+               (f->utime - pl->body_seen) > (int64_t)(o->body_timeout * 1e6) ||
+               f->utime < pl->body_seen;
+    int nearer = o->follow == SODNF_FOLLOW_NEAREST && !sodnf_segment_is_open(pl->seg) &&
+                 spine_distance(f) < pl->body_dist - 0.2;
+    if (gone || nearer) {
+        pl->have_body = 1;
+        pl->body = f->body_id;
+        pl->body_seen = f->utime;
+        pl->body_dist = spine_distance(f);
+        sodnf_arm_reset(pl->arm);
+        return 1;
+    }
+    return 0;
+}
+
+static void clear(sodnf_pipeline_out_t *out)
+{
+    memset(out, 0, sizeof *out);
+    out->label = "";
+}
+
+/* pl->raw holds a resampled vector: statistics, scaling and centring,
+ * then the engine. */
+static void present(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
+{
+    /* sodnf_vector_build, in its two halves, so the raw vector is kept too */
+    sodnf_vector_observe(pl->vec, pl->raw);
+    sodnf_vector_apply(pl->vec, pl->raw, pl->q);
+    out->vector = pl->q;
+    out->raw = pl->raw;
+    if (!pl->eng)
+        return;
+    if (sodnf_present(pl->eng, pl->q, &out->centroid) < 0) {
+        pl->count[SODNF_PIPE_VECTOR_REJECTED]++;
+        return;
+    }
+    out->presented = 1;
+    out->demo_index = pl->demo_index++;
+    pl->count[SODNF_PIPE_PRESENTATIONS]++;
+}
+
+/* A demonstration finished: vector, then (unless skipped) the engine. */
+static void finished(sodnf_pipeline_t *pl, const sodnf_segment_demo_t *d, sodnf_pipeline_out_t *out)
+{
+    pl->count[SODNF_PIPE_DEMOS]++;
+    out->demo = 1;
+    out->demo_utime = d->utime[d->n - 1];
+    out->demo_start = d->utime[0];
+    out->demo_frames = d->n;
+    out->demo_body = d->body_id;
+    snprintf(pl->label, sizeof pl->label, "%s", d->label);
+    out->label = pl->label;
+    if (pl->skip > 0) {
+        /* A checkpoint already holds this vector: both its statistics and
+         * what the engine learnt from it. Only find out whether it was one. */
+        out->vector_reject = sodnf_vector_resample(pl->vec, d, pl->raw);
+        if (out->vector_reject != SODNF_VECTOR_OK)
+            pl->count[SODNF_PIPE_VECTOR_REJECTED]++;
+        else {
+            pl->skip--;
+            out->skipped = 1;
+        }
+        return;
+    }
+    out->vector_reject = sodnf_vector_resample(pl->vec, d, pl->raw);
+    if (out->vector_reject != SODNF_VECTOR_OK) {
+        pl->count[SODNF_PIPE_VECTOR_REJECTED]++;
+        return;
+    }
+    present(pl, out);
+}
+
+int sodnf_pipeline_raw(sodnf_pipeline_t *pl, const double *raw, const char *label, int64_t utime,
+                       sodnf_pipeline_out_t *out)
+{
+    clear(out);
+    for (int i = 0; i < pl->p.eng.n_obs; i++)
+        if (!isfinite(raw[i])) {
+            pl->count[SODNF_PIPE_VECTOR_REJECTED]++;
+            return -1;
+        }
+    pl->count[SODNF_PIPE_DEMOS]++;
+    out->demo = 1;
+    out->demo_utime = out->demo_start = utime;
+    snprintf(pl->label, sizeof pl->label, "%s", label ? label : "");
+    out->label = pl->label;
+    memcpy(pl->raw, raw, sizeof(double) * (size_t)pl->p.eng.n_obs);
+    present(pl, out);
+    return 0;
+}
+
+void sodnf_pipeline_frame(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f, sodnf_pipeline_out_t *out)
+{
+    clear(out);
+    pl->count[SODNF_PIPE_FRAMES]++;
+    if (!follows(pl, f)) {
+        pl->count[SODNF_PIPE_OTHER_BODY]++;
+        return;
+    }
+    out->followed = 1;
+    if (sodnf_arm_compute(pl->arm, f, &out->angles) < 0) {
+        pl->count[SODNF_PIPE_REJECTED]++;
+        return;
+    }
+    out->accepted = 1;
+    pl->count[SODNF_PIPE_ACCEPTED]++;
+    if (f->utime >= pl->body_seen)
+        pl->body_seen = f->utime;
+    if (pl->p.opts.follow == SODNF_FOLLOW_NEAREST)
+        pl->body_dist = spine_distance(f);
+    sodnf_segment_demo_t d;
+    if (sodnf_segment_frame(pl->seg, f->utime, f->body_id, &out->angles, &d) == 1)
+        finished(pl, &d, out);
+}
+
+int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int event, const char *label,
+                    sodnf_pipeline_out_t *out)
+{
+    clear(out);
+    pl->count[SODNF_PIPE_MARKERS]++;
+    sodnf_segment_demo_t d;
+    int r = sodnf_segment_marker(pl->seg, utime, event, label, &d);
+    if (r < 0) {
+        pl->count[SODNF_PIPE_BAD_MARKERS]++;
+        return -1;
+    }
+    if (r == 1)
+        finished(pl, &d, out);
+    return 0;
+}
+
+void sodnf_pipeline_finish(sodnf_pipeline_t *pl) { sodnf_segment_finish(pl->seg); }

@@ -1,0 +1,340 @@
+#include "sodnf/segment.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { IDLE, OPEN, DISCARD };
+
+struct sodnf_segment {
+    sodnf_segment_params_t p;
+    int cap, look;    /* buffer frames; speed look-back frames */
+    int64_t *utime;
+    double *theta;
+    unsigned *valid;
+    int n, state, markers;
+    int have_last;    /* last frame: for speed, body and duplicates */
+    int64_t last_utime, body;
+    /* the last speed_window hand positions, for a smoothed speed */
+    double hist_pos[SODNF_SEGMENT_MAX_WINDOW][3];
+    int64_t hist_t[SODNF_SEGMENT_MAX_WINDOW];
+    int hist_n, hist_i;
+    int above, below;
+    char label[SODNF_SEGMENT_LABEL_MAX];
+    int64_t demo_body;
+    uint64_t count[SODNF_SEGMENT_REASON_COUNT];
+};
+
+#define K(name, type, lo, hi, unit, doc) \
+    {#name, type, offsetof(sodnf_segment_params_t, name), lo, hi, unit, doc, NULL}
+static const sodnf_config_key_t keys[] = {
+    {"segment_mode", SODNF_CONFIG_ENUM, offsetof(sodnf_segment_params_t, mode), 0, 2, "",
+     "demonstration boundaries: speed until the first marker, markers only, speed only",
+     "auto|markers|speed"},
+    K(max_frames, SODNF_CONFIG_INT, 2, 1 << 20, "frames", "capacity: the longest demonstration"),
+    K(min_frames, SODNF_CONFIG_INT, 2, 1 << 20, "frames", "fewest frames of a demonstration"),
+    K(min_duration, SODNF_CONFIG_DOUBLE, 0, 3600, "s", "shortest demonstration"),
+    K(max_duration, SODNF_CONFIG_DOUBLE, 0.01, 3600, "s", "longest demonstration"),
+    K(max_gap, SODNF_CONFIG_DOUBLE, 0.001, 3600, "s", "longest gap between frames of a demonstration"),
+    K(speed_on, SODNF_CONFIG_DOUBLE, 0, 100, "m/s", "hand speed that starts a movement"),
+    K(speed_off, SODNF_CONFIG_DOUBLE, 0, 100, "m/s", "hand speed that ends it"),
+    K(on_frames, SODNF_CONFIG_INT, 1, 1000, "frames", "consecutive fast frames to start"),
+    K(off_frames, SODNF_CONFIG_INT, 1, 1000, "frames", "consecutive slow frames to end"),
+    K(pad_frames, SODNF_CONFIG_INT, 0, 1000, "frames", "frames kept before onset and after offset"),
+    K(speed_window, SODNF_CONFIG_INT, 1, SODNF_SEGMENT_MAX_WINDOW, "frames",
+      "hand speed over this many frames (1: frame to frame; more smooths tracker noise)"),
+};
+#undef K
+
+static const char *names[SODNF_SEGMENT_REASON_COUNT] = {
+    "emitted", "too_short", "too_long",   "end_without_start", "start_while_open", "body_lost",
+    "gap",     "superseded", "unfinished", "label_truncated",   "duplicate"};
+
+const char *sodnf_segment_reason_name(int r)
+{
+    return r >= 0 && r < SODNF_SEGMENT_REASON_COUNT ? names[r] : "unknown";
+}
+uint64_t sodnf_segment_count(const sodnf_segment_t *s, int r)
+{
+    return r >= 0 && r < SODNF_SEGMENT_REASON_COUNT ? s->count[r] : 0;
+}
+int sodnf_segment_is_open(const sodnf_segment_t *s) { return s->state == OPEN; }
+
+const sodnf_config_key_t *sodnf_segment_params_keys(size_t *n)
+{
+    *n = sizeof keys / sizeof keys[0];
+    return keys;
+}
+
+void sodnf_segment_params_default(sodnf_segment_params_t *p)
+{
+    p->mode = SODNF_SEGMENT_AUTO;
+    p->max_frames = 900; /* 30 s at 30 Hz */
+    p->min_frames = 5;
+    p->min_duration = 0.2;
+    p->max_duration = 20;
+    p->max_gap = 0.5;
+    p->speed_on = 0.25;
+    p->speed_off = 0.10;
+    p->on_frames = 3;
+    p->off_frames = 5;
+    p->pad_frames = 3;
+    p->speed_window = 1;
+}
+
+int sodnf_segment_params_validate(const sodnf_segment_params_t *p, char *err, size_t errlen)
+{
+    if (sodnf_config_check_ranges(keys, sizeof keys / sizeof keys[0], p, err, errlen) < 0)
+        return -1;
+    if (p->mode < SODNF_SEGMENT_AUTO || p->mode > SODNF_SEGMENT_SPEED) {
+        snprintf(err, errlen, "segment_mode: %d is not auto, markers or speed", p->mode);
+        return -1;
+    }
+    if (p->min_frames > p->max_frames) {
+        snprintf(err, errlen, "min_frames: %d exceeds max_frames %d", p->min_frames, p->max_frames);
+        return -1;
+    }
+    if (p->min_duration > p->max_duration) {
+        snprintf(err, errlen, "min_duration: %g exceeds max_duration %g", p->min_duration,
+                 p->max_duration);
+        return -1;
+    }
+    if (!(p->speed_off < p->speed_on)) {
+        snprintf(err, errlen, "speed_off: %g must be below speed_on %g (hysteresis)",
+                 p->speed_off, p->speed_on);
+        return -1;
+    }
+    return 0;
+}
+
+void sodnf_segment_destroy(sodnf_segment_t *s)
+{
+    if (!s)
+        return;
+    free(s->utime);
+    free(s->theta);
+    free(s->valid);
+    free(s);
+}
+
+sodnf_segment_t *sodnf_segment_create(const sodnf_segment_params_t *p, char *err, size_t errlen)
+{
+    if (sodnf_segment_params_validate(p, err, errlen) < 0)
+        return NULL;
+    sodnf_segment_t *s = calloc(1, sizeof *s);
+    if (!s)
+        goto fail;
+    s->p = *p;
+    s->look = p->pad_frames + p->on_frames;
+    s->cap = p->max_frames + s->look;
+    s->utime = malloc(sizeof(int64_t) * (size_t)s->cap);
+    s->theta = malloc(sizeof(double) * SODNF_ARM_NUM_ANGLES * (size_t)s->cap);
+    s->valid = malloc(sizeof(unsigned) * (size_t)s->cap);
+    if (!s->utime || !s->theta || !s->valid)
+        goto fail;
+    s->markers = p->mode == SODNF_SEGMENT_MARKERS;
+    return s;
+fail:
+    snprintf(err, errlen, "out of memory (max_frames %d)", p->max_frames);
+    sodnf_segment_destroy(s);
+    return NULL;
+}
+
+static void drop(sodnf_segment_t *s, int reason)
+{
+    s->count[reason]++;
+    s->n = 0;
+    s->below = s->above = 0;
+    /* markers in charge: the dropped demonstration's END is still coming */
+    s->state = s->markers ? DISCARD : IDLE;
+}
+
+/* Remove the first k frames. */
+static void shift(sodnf_segment_t *s, int k)
+{
+    if (k <= 0)
+        return;
+    s->n -= k;
+    memmove(s->utime, s->utime + k, sizeof(int64_t) * (size_t)s->n);
+    memmove(s->theta, s->theta + (size_t)k * SODNF_ARM_NUM_ANGLES,
+            sizeof(double) * SODNF_ARM_NUM_ANGLES * (size_t)s->n);
+    memmove(s->valid, s->valid + k, sizeof(unsigned) * (size_t)s->n);
+}
+
+static void append(sodnf_segment_t *s, int64_t utime, const sodnf_arm_result_t *r)
+{
+    s->utime[s->n] = utime;
+    memcpy(s->theta + (size_t)s->n * SODNF_ARM_NUM_ANGLES, r->theta, sizeof r->theta);
+    s->valid[s->n] = r->valid;
+    s->n++;
+}
+
+/* Emit the first `keep` frames if long enough. */
+static int emit(sodnf_segment_t *s, int keep, sodnf_segment_demo_t *out)
+{
+    s->state = IDLE;
+    s->above = s->below = 0;
+    double dur = keep > 0 ? (s->utime[keep - 1] - s->utime[0]) * 1e-6 : 0;
+    if (keep < s->p.min_frames || dur < s->p.min_duration) {
+        s->count[SODNF_SEGMENT_TOO_SHORT]++;
+        s->n = 0;
+        return 0;
+    }
+    out->n = keep;
+    out->utime = s->utime;
+    out->theta = s->theta;
+    out->valid = s->valid;
+    out->label = s->label;
+    out->by_marker = s->markers;
+    out->body_id = s->demo_body;
+    s->count[SODNF_SEGMENT_EMITTED]++;
+    s->n = 0; /* the views stay valid: nothing is written until the next call */
+    return 1;
+}
+
+int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const sodnf_arm_result_t *r,
+                  sodnf_segment_demo_t *out)
+{
+    int64_t max_gap = (int64_t)(s->p.max_gap * 1e6);
+    int speed_known = 0;
+    double v = 0;
+    if (s->have_last) {
+        if (utime == s->last_utime && body == s->body) {
+            s->count[SODNF_SEGMENT_DUPLICATE]++;
+            return 0;
+        }
+        int lost = body != s->body;
+        int gap = utime < s->last_utime || utime - s->last_utime > max_gap;
+        if (s->state == OPEN && s->n > 0 && (lost || gap))
+            drop(s, lost ? SODNF_SEGMENT_BODY_LOST : SODNF_SEGMENT_GAP);
+        if (lost || gap) { /* the speed look-back does not span them */
+            if (s->state == IDLE)
+                s->n = 0;
+            s->above = 0;
+            s->hist_n = 0;
+        }
+    }
+    /* speed over the window: from the oldest position kept to this one */
+    int w = s->p.speed_window;
+    if (s->hist_n > 0) {
+        int back = s->hist_n < w ? s->hist_n : w;
+        int k = (s->hist_i - back + SODNF_SEGMENT_MAX_WINDOW) % SODNF_SEGMENT_MAX_WINDOW;
+        double d2 = 0;
+        for (int i = 0; i < 3; i++)
+            d2 += (r->hand[i] - s->hist_pos[k][i]) * (r->hand[i] - s->hist_pos[k][i]);
+        v = sqrt(d2) / ((utime - s->hist_t[k]) * 1e-6);
+        speed_known = 1;
+    }
+    memcpy(s->hist_pos[s->hist_i], r->hand, sizeof s->hist_pos[0]);
+    s->hist_t[s->hist_i] = utime;
+    s->hist_i = (s->hist_i + 1) % SODNF_SEGMENT_MAX_WINDOW;
+    if (s->hist_n < SODNF_SEGMENT_MAX_WINDOW)
+        s->hist_n++;
+    s->have_last = 1;
+    s->last_utime = utime;
+    s->body = body;
+
+    if (s->markers) {
+        if (s->state != OPEN)
+            return 0;
+        if (s->n == 0)
+            s->demo_body = body;
+        if (s->n >= s->p.max_frames ||
+            (s->n > 0 && (utime - s->utime[0]) * 1e-6 > s->p.max_duration)) {
+            drop(s, SODNF_SEGMENT_TOO_LONG);
+            return 0;
+        }
+        append(s, utime, r);
+        return 0;
+    }
+
+    int fast = speed_known && v > s->p.speed_on, slow = speed_known && v < s->p.speed_off;
+    switch (s->state) {
+    case IDLE:
+        append(s, utime, r);
+        shift(s, s->n - s->look); /* keep only the look-back */
+        s->above = fast ? s->above + 1 : 0;
+        if (s->above >= s->p.on_frames) {
+            int onset = s->n - s->p.on_frames; /* the first fast frame */
+            shift(s, onset - s->p.pad_frames);
+            s->state = OPEN;
+            s->below = 0;
+            s->label[0] = 0;
+            s->demo_body = body;
+        }
+        return 0;
+    case OPEN:
+        if (s->n >= s->p.max_frames || (utime - s->utime[0]) * 1e-6 > s->p.max_duration) {
+            s->count[SODNF_SEGMENT_TOO_LONG]++;
+            s->n = 0;
+            s->state = DISCARD; /* until the hand slows down */
+            s->below = slow;
+            return 0;
+        }
+        append(s, utime, r);
+        s->below = slow ? s->below + 1 : 0;
+        if (s->below >= s->p.off_frames) {
+            int first_slow = s->n - s->p.off_frames;
+            int keep = first_slow + 1 + s->p.pad_frames;
+            return emit(s, keep < s->n ? keep : s->n, out);
+        }
+        return 0;
+    default: /* DISCARD */
+        s->below = slow ? s->below + 1 : 0;
+        if (s->below >= s->p.off_frames) {
+            s->state = IDLE;
+            s->n = 0;
+            s->above = s->below = 0;
+        }
+        return 0;
+    }
+}
+
+int sodnf_segment_marker(sodnf_segment_t *s, int64_t utime, int event, const char *label,
+                   sodnf_segment_demo_t *out)
+{
+    (void)utime;
+    if (event != SODNF_SEGMENT_MARK_START && event != SODNF_SEGMENT_MARK_END)
+        return -1;
+    if (s->p.mode == SODNF_SEGMENT_SPEED)
+        return 0;
+    if (!s->markers) { /* auto mode: markers take over from now on */
+        if (s->state == OPEN)
+            s->count[SODNF_SEGMENT_SUPERSEDED]++;
+        s->markers = 1;
+        s->state = IDLE;
+        s->n = 0;
+    }
+    if (event == SODNF_SEGMENT_MARK_START) {
+        if (s->state == OPEN)
+            s->count[SODNF_SEGMENT_START_WHILE_OPEN]++;
+        s->state = OPEN;
+        s->n = 0;
+        const char *l = label ? label : "";
+        size_t len = strlen(l);
+        if (len >= SODNF_SEGMENT_LABEL_MAX) {
+            s->count[SODNF_SEGMENT_LABEL_TRUNCATED]++;
+            len = SODNF_SEGMENT_LABEL_MAX - 1;
+        }
+        memcpy(s->label, l, len);
+        s->label[len] = 0;
+        return 0;
+    }
+    if (s->state == OPEN)
+        return emit(s, s->n, out);
+    if (s->state == DISCARD) {
+        s->state = IDLE;
+        return 0;
+    }
+    s->count[SODNF_SEGMENT_END_WITHOUT_START]++;
+    return 0;
+}
+
+void sodnf_segment_finish(sodnf_segment_t *s)
+{
+    if (s->state == OPEN)
+        s->count[SODNF_SEGMENT_UNFINISHED]++;
+    s->state = IDLE;
+    s->n = 0;
+}

@@ -1,0 +1,147 @@
+#include "sodnf/sodnf.h"
+#include "sodnf/version.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct sodnf {
+    sodnf_params_t p;
+    sodnf_dnf_t *dnf;
+    sodnf_sol_t *sol;
+    sodnf_rng_t rng;
+    int64_t presentations;
+    float *qhat;   /* sodnf_sol_stride floats, zero padded, aligned */
+    double *up;    /* n_som */
+    double *drive; /* n_som */
+    int *active;   /* n_som */
+    sodnf_step_fn hook;
+    void *hook_user;
+};
+
+const sodnf_params_t *sodnf_get_params(const sodnf_t *s) { return &s->p; }
+
+const char *sodnf_version(void) { return SODNF_VERSION; }
+int64_t sodnf_presentations(const sodnf_t *s) { return s->presentations; }
+void sodnf_set_presentations(sodnf_t *s, int64_t n) { s->presentations = n; }
+sodnf_sol_t *sodnf_sol(sodnf_t *s) { return s->sol; }
+sodnf_dnf_t *sodnf_dnf(sodnf_t *s) { return s->dnf; }
+sodnf_rng_t *sodnf_rng(sodnf_t *s) { return &s->rng; }
+
+void sodnf_set_step_hook(sodnf_t *s, sodnf_step_fn fn, void *user)
+{
+    s->hook = fn;
+    s->hook_user = user;
+}
+
+void sodnf_destroy(sodnf_t *s)
+{
+    if (!s)
+        return;
+    sodnf_dnf_destroy(s->dnf);
+    sodnf_sol_destroy(s->sol);
+    free(s->qhat);
+    free(s->up);
+    free(s->drive);
+    free(s->active);
+    free(s);
+}
+
+sodnf_t *sodnf_create(const sodnf_params_t *p, char *err, size_t errlen)
+{
+    if (sodnf_params_validate(p, err, errlen) < 0)
+        return NULL;
+    sodnf_t *s = calloc(1, sizeof *s);
+    if (!s) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
+    s->p = *p;
+    s->dnf = sodnf_dnf_create(p);
+    s->sol = sodnf_sol_create(p->n_obs, p->n_som);
+    if (!s->dnf || !s->sol)
+        goto fail;
+    size_t m = sodnf_sol_stride(s->sol);
+    s->qhat = aligned_alloc(64, (sizeof(float) * m + 63) / 64 * 64);
+    s->up = malloc(sizeof(double) * (size_t)p->n_som);
+    s->drive = malloc(sizeof(double) * (size_t)p->n_som);
+    s->active = malloc(sizeof(int) * (size_t)p->n_som);
+    if (!s->qhat || !s->up || !s->drive || !s->active)
+        goto fail;
+    memset(s->qhat, 0, sizeof(float) * m);
+    sodnf_rng_seed(&s->rng, p->seed);
+    if (p->init == SODNF_INIT_GAUSSIAN)
+        sodnf_sol_init_gaussian(s->sol, &s->rng);
+    else
+        sodnf_sol_init_uniform(s->sol, &s->rng);
+    return s;
+fail:
+    snprintf(err, errlen, "out of memory (n_som %d, n_obs %d)", p->n_som, p->n_obs);
+    sodnf_destroy(s);
+    return NULL;
+}
+
+/* Geometric schedule from factor x start down to 1 over T presentations. */
+static double schedule(double start, int T, int64_t t)
+{
+    if (t >= T)
+        return 1.0;
+    return pow(start, 1.0 - (double)t / T);
+}
+
+double sodnf_sigma_for(const sodnf_t *s, int64_t t)
+{
+    double final = s->p.n_som / s->p.k_sigma_w;
+    if (!s->p.anneal_sigma)
+        return final;
+    return final * schedule(s->p.anneal_sigma_start, s->p.T_anneal, t);
+}
+
+double sodnf_eta_for(const sodnf_t *s, int64_t t)
+{
+    double eta = s->p.dt / s->p.tau_a;
+    if (!s->p.anneal_lr)
+        return eta;
+    return eta * schedule(s->p.anneal_lr_start, s->p.T_anneal, t);
+}
+
+int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out)
+{
+    int n = s->p.n_som, nobs = s->p.n_obs;
+    double norm2 = 0;
+    for (int i = 0; i < nobs; i++) {
+        if (!isfinite(q[i]))
+            return -1;
+        norm2 += (double)q[i] * q[i];
+    }
+    double inv = norm2 > 0 ? 1.0 / sqrt(norm2) : 0.0;
+    for (int i = 0; i < nobs; i++)
+        s->qhat[i] = (float)(q[i] * inv);
+
+    double sigma = sodnf_sigma_for(s, s->presentations);
+    if (sigma != sodnf_dnf_sigma(s->dnf))
+        sodnf_dnf_set_sigma(s->dnf, sigma);
+    double eta = sodnf_eta_for(s, s->presentations);
+
+    sodnf_dnf_reset(s->dnf);
+    for (int step = 1; step <= s->p.c_T; step++) {
+        const double *u = sodnf_dnf_u(s->dnf);
+        int na = 0;
+        for (int j = 0; j < n; j++) {
+            s->up[j] = u[j] > 0 ? u[j] : 0.0;
+            if (u[j] > 0)
+                s->active[na++] = j;
+        }
+        /* Both updates read the state at the start of the step: sodnf_sol_step
+         * computes the drive and the Hebbian term from the old u and old
+         * weights; the field update does not read the weights. */
+        sodnf_sol_step(s->sol, s->qhat, s->up, s->active, na, s->p.k_bp, s->p.C_som, eta, s->drive);
+        sodnf_dnf_step(s->dnf, s->drive, &s->rng);
+        if (s->hook)
+            s->hook(step, sodnf_dnf_u(s->dnf), n, s->hook_user);
+    }
+    sodnf_centroid_find(sodnf_dnf_u(s->dnf), n, s->p.l_min, out);
+    s->presentations++;
+    return 0;
+}

@@ -1,0 +1,340 @@
+#include "sodnf/vector.h"
+
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct sodnf_vector {
+    sodnf_vector_params_t p;
+    int n_used, used[SODNF_ARM_NUM_ANGLES], n_obs;
+    int frozen;
+    int64_t count;                 /* vectors seen */
+    double *mean;                  /* n_obs: running mean of raw vectors */
+    int64_t acount[SODNF_ARM_NUM_ANGLES]; /* pooled per used angle (Welford) */
+    double amean[SODNF_ARM_NUM_ANGLES], am2[SODNF_ARM_NUM_ANGLES];
+    double fstd[SODNF_ARM_NUM_ANGLES];   /* frozen std */
+    double *raw;                   /* n_obs scratch */
+};
+
+#define K(name, type, lo, hi, unit, doc) {#name, type, offsetof(sodnf_vector_params_t, name), lo, hi, unit, doc, NULL}
+static const sodnf_config_key_t keys[] = {
+    K(M, SODNF_CONFIG_INT, 2, 10000, "samples", "samples per angle over normalised time"),
+    K(mask, SODNF_CONFIG_INT, 1, 127, "bits", "angles used: bit k = alpha beta gamma eps rho phi psi (11 = alpha beta eps)"),
+    K(min_std, SODNF_CONFIG_DOUBLE, 1e-12, 10, "rad", "floor of the per-angle standard deviation"),
+    K(centre, SODNF_CONFIG_BOOL, 0, 1, "", "subtract the running mean of the vectors (docs/model.md)"),
+    K(scale, SODNF_CONFIG_BOOL, 0, 1, "", "divide each angle by its standard deviation (docs/model.md)"),
+};
+#undef K
+
+static const char *reject_names[SODNF_VECTOR_REJECT_COUNT] = {"ok", "frames", "unobserved"};
+const char *sodnf_vector_reject_name(int r)
+{
+    return r >= 0 && r < SODNF_VECTOR_REJECT_COUNT ? reject_names[r] : "unknown";
+}
+
+const sodnf_config_key_t *sodnf_vector_params_keys(size_t *n)
+{
+    *n = sizeof keys / sizeof keys[0];
+    return keys;
+}
+
+void sodnf_vector_params_default(sodnf_vector_params_t *p)
+{
+    p->M = 50;
+    /* upper-arm roll is the noisiest arm angle and the Kinect v1 wrist
+     * mostly noise: alpha, beta and eps group best (docs/results.md) */
+    p->mask = (1 << SODNF_ARM_ALPHA) | (1 << SODNF_ARM_BETA) | (1 << SODNF_ARM_EPS);
+    p->min_std = 1e-3;
+    p->centre = 1;
+    p->scale = 1;
+}
+
+int sodnf_vector_params_validate(const sodnf_vector_params_t *p, char *err, size_t errlen)
+{
+    return sodnf_config_check_ranges(keys, sizeof keys / sizeof keys[0], p, err, errlen);
+}
+
+int sodnf_vector_n_obs(const sodnf_vector_t *v) { return v->n_obs; }
+int64_t sodnf_vector_count(const sodnf_vector_t *v) { return v->count; }
+const double *sodnf_vector_mean(const sodnf_vector_t *v) { return v->mean; }
+int sodnf_vector_frozen(const sodnf_vector_t *v) { return v->frozen; }
+
+void sodnf_vector_destroy(sodnf_vector_t *v)
+{
+    if (!v)
+        return;
+    free(v->mean);
+    free(v->raw);
+    free(v);
+}
+
+sodnf_vector_t *sodnf_vector_create(const sodnf_vector_params_t *p, char *err, size_t errlen)
+{
+    if (sodnf_vector_params_validate(p, err, errlen) < 0)
+        return NULL;
+    sodnf_vector_t *v = calloc(1, sizeof *v);
+    if (!v)
+        goto fail;
+    v->p = *p;
+    for (int k = 0; k < SODNF_ARM_NUM_ANGLES; k++)
+        if (p->mask >> k & 1)
+            v->used[v->n_used++] = k;
+    v->n_obs = v->n_used * p->M;
+    v->mean = calloc((size_t)v->n_obs, sizeof(double));
+    v->raw = calloc((size_t)v->n_obs, sizeof(double));
+    if (!v->mean || !v->raw)
+        goto fail;
+    return v;
+fail:
+    snprintf(err, errlen, "out of memory");
+    sodnf_vector_destroy(v);
+    return NULL;
+}
+
+int sodnf_vector_resample(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, double *raw)
+{
+    if (d->n < 2)
+        return SODNF_VECTOR_REJECT_FRAMES;
+    for (int i = 1; i < d->n; i++)
+        if (d->utime[i] <= d->utime[i - 1])
+            return SODNF_VECTOR_REJECT_FRAMES;
+    double t0 = (double)d->utime[0], span = (double)(d->utime[d->n - 1] - d->utime[0]);
+    int M = v->p.M;
+    for (int a = 0; a < v->n_used; a++) {
+        int k = v->used[a];
+        unsigned bit = 1u << k;
+        int first = -1;
+        for (int i = 0; i < d->n && first < 0; i++)
+            if (d->valid[i] & bit)
+                first = i;
+        if (first < 0)
+            return SODNF_VECTOR_REJECT_UNOBSERVED;
+        /* the arm module unwraps across demonstrations: put this one's
+         * first value in (-pi, pi] and shift the whole trajectory with it,
+         * so the same movement always gives the same numbers */
+        double shift = 2 * 3.14159265358979323846 *
+                       floor(d->theta[first * SODNF_ARM_NUM_ANGLES + k] / (2 * 3.14159265358979323846) + 0.5);
+        /* walk the valid frames once: lo is the last valid frame at or
+         * before the sample time, hi the next valid one after it */
+        int lo = first;
+        for (int m = 0; m < M; m++) {
+            double s = (double)m / (M - 1);
+            for (;;) {
+                int hi = lo + 1;
+                while (hi < d->n && !(d->valid[hi] & bit))
+                    hi++;
+                if (hi >= d->n || (d->utime[hi] - t0) / span > s)
+                    break;
+                lo = hi;
+            }
+            int hi = lo + 1;
+            while (hi < d->n && !(d->valid[hi] & bit))
+                hi++;
+            double tl = (d->utime[lo] - t0) / span, yl = d->theta[lo * SODNF_ARM_NUM_ANGLES + k];
+            double y = yl;
+            if (s > tl && hi < d->n) {
+                double th = (d->utime[hi] - t0) / span, yh = d->theta[hi * SODNF_ARM_NUM_ANGLES + k];
+                y = yl + (yh - yl) * (s - tl) / (th - tl);
+            }
+            raw[a * M + m] = y - shift;
+        }
+    }
+    return SODNF_VECTOR_OK;
+}
+
+double sodnf_vector_std(const sodnf_vector_t *v, int a)
+{
+    double s;
+    if (v->frozen)
+        s = v->fstd[a];
+    else if (v->acount[a] < 2)
+        return 1.0;
+    else
+        s = sqrt(v->am2[a] / v->acount[a]);
+    return s > v->p.min_std ? s : v->p.min_std;
+}
+
+void sodnf_vector_observe(sodnf_vector_t *v, const double *raw)
+{
+    if (v->frozen)
+        return;
+    v->count++;
+    for (int i = 0; i < v->n_obs; i++)
+        v->mean[i] += (raw[i] - v->mean[i]) / (double)v->count;
+    int M = v->p.M;
+    for (int a = 0; a < v->n_used; a++)
+        for (int m = 0; m < M; m++) {
+            double x = raw[a * M + m];
+            v->acount[a]++;
+            double delta = x - v->amean[a];
+            v->amean[a] += delta / (double)v->acount[a];
+            v->am2[a] += delta * (x - v->amean[a]);
+        }
+}
+
+void sodnf_vector_apply(const sodnf_vector_t *v, const double *raw, float *out)
+{
+    int M = v->p.M;
+    for (int a = 0; a < v->n_used; a++) {
+        double inv = v->p.scale ? 1.0 / sodnf_vector_std(v, a) : 1.0;
+        for (int m = 0; m < M; m++) {
+            int i = a * M + m;
+            double x = raw[i] - (v->p.centre ? v->mean[i] : 0.0);
+            out[i] = (float)(x * inv);
+        }
+    }
+}
+
+int sodnf_vector_build(sodnf_vector_t *v, const sodnf_segment_demo_t *d, float *out)
+{
+    int r = sodnf_vector_resample(v, d, v->raw);
+    if (r != SODNF_VECTOR_OK)
+        return r;
+    sodnf_vector_observe(v, v->raw);
+    sodnf_vector_apply(v, v->raw, out);
+    return SODNF_VECTOR_OK;
+}
+
+/* ---- statistics files ---- */
+
+int sodnf_vector_save_stats(const sodnf_vector_t *v, const char *path, const char *source, char *err,
+                      size_t errlen)
+{
+    char tmp[4096];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
+        snprintf(err, errlen, "%s: path too long", path);
+        return -1;
+    }
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+        return -1;
+    }
+    fprintf(f, "# sodnf vector statistics: per-angle std (rad) and the mean vector (rad)\n");
+    fprintf(f, "# source: %s\n", source ? source : "");
+    fprintf(f, "sodnf_vector_stats 1\nM %d\nmask %d\ncount %" PRId64 "\nstd", v->p.M, v->p.mask,
+            v->count);
+    for (int a = 0; a < v->n_used; a++)
+        fprintf(f, " %.17g", sodnf_vector_std(v, a));
+    fprintf(f, "\nmean");
+    for (int i = 0; i < v->n_obs; i++)
+        fprintf(f, " %.17g", v->mean[i]);
+    fprintf(f, "\nend\n");
+    int bad = ferror(f);
+    bad |= fclose(f) != 0;
+    if (bad || rename(tmp, path) != 0) {
+        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static int expect_word(FILE *f, const char *w)
+{
+    char buf[64];
+    return fscanf(f, "%63s", buf) == 1 && strcmp(buf, w) == 0;
+}
+
+int sodnf_vector_load_stats(sodnf_vector_t *v, const char *path, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    int c;
+    while ((c = fgetc(f)) == '#') /* comment lines */
+        while ((c = fgetc(f)) != EOF && c != '\n')
+            ;
+    if (c != EOF)
+        ungetc(c, f);
+    int version = 0, M = 0, mask = 0;
+    long long count = 0;
+    double std[SODNF_ARM_NUM_ANGLES];
+    const char *what = "header";
+    if (!expect_word(f, "sodnf_vector_stats") || fscanf(f, "%d", &version) != 1 || version != 1)
+        goto bad;
+    what = "M";
+    if (!expect_word(f, "M") || fscanf(f, "%d", &M) != 1)
+        goto bad;
+    what = "mask";
+    if (!expect_word(f, "mask") || fscanf(f, "%d", &mask) != 1)
+        goto bad;
+    if (M != v->p.M || mask != v->p.mask) {
+        fclose(f);
+        snprintf(err, errlen, "%s: made for M %d mask %d, this run uses M %d mask %d", path, M,
+                 mask, v->p.M, v->p.mask);
+        return -1;
+    }
+    what = "count";
+    if (!expect_word(f, "count") || fscanf(f, "%lld", &count) != 1 || count < 1)
+        goto bad;
+    what = "std";
+    if (!expect_word(f, "std"))
+        goto bad;
+    for (int a = 0; a < v->n_used; a++)
+        if (fscanf(f, "%lf", &std[a]) != 1 || !isfinite(std[a]) || !(std[a] > 0))
+            goto bad;
+    what = "mean";
+    if (!expect_word(f, "mean"))
+        goto bad;
+    for (int i = 0; i < v->n_obs; i++)
+        if (fscanf(f, "%lf", &v->raw[i]) != 1 || !isfinite(v->raw[i]))
+            goto bad;
+    what = "end";
+    if (!expect_word(f, "end"))
+        goto bad;
+    fclose(f);
+    v->frozen = 1;
+    v->count = count;
+    memcpy(v->mean, v->raw, sizeof(double) * (size_t)v->n_obs);
+    for (int a = 0; a < v->n_used; a++)
+        v->fstd[a] = std[a];
+    return 0;
+bad:
+    fclose(f);
+    snprintf(err, errlen, "%s: malformed statistics file (at '%s')", path, what);
+    return -1;
+}
+
+/* ---- checkpoint state ---- */
+
+size_t sodnf_vector_state_len(const sodnf_vector_t *v) { return 2 + 4 * (size_t)v->n_used + (size_t)v->n_obs; }
+
+void sodnf_vector_state_get(const sodnf_vector_t *v, double *o)
+{
+    *o++ = v->frozen;
+    *o++ = (double)v->count;
+    for (int a = 0; a < v->n_used; a++) {
+        *o++ = (double)v->acount[a];
+        *o++ = v->amean[a];
+        *o++ = v->am2[a];
+        *o++ = v->fstd[a];
+    }
+    memcpy(o, v->mean, sizeof(double) * (size_t)v->n_obs);
+}
+
+int sodnf_vector_state_set(sodnf_vector_t *v, const double *in)
+{
+    size_t n = sodnf_vector_state_len(v);
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(in[i]))
+            return -1;
+    if ((in[0] != 0 && in[0] != 1) || in[1] < 0)
+        return -1;
+    v->frozen = (int)in[0];
+    v->count = (int64_t)in[1];
+    const double *p = in + 2;
+    for (int a = 0; a < v->n_used; a++) {
+        v->acount[a] = (int64_t)*p++;
+        v->amean[a] = *p++;
+        v->am2[a] = *p++;
+        v->fstd[a] = *p++;
+    }
+    memcpy(v->mean, p, sizeof(double) * (size_t)v->n_obs);
+    return 0;
+}

@@ -1,0 +1,182 @@
+#include "sodnf/lcm/msg.h"
+
+#include "sodnf_arm_angles_t.h"
+#include "sodnf_centroid_t.h"
+#include "sodnf_field_t.h"
+#include "sodnf_status_t.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+static const char *status_names[SODNF_MSG_BAD_COUNT] = {"ok", "bad_decode", "bad_joint_count",
+                                                  "bad_event", "oversized", "bad_utime"};
+
+/* Every time difference downstream is then far from overflowing. */
+static int utime_ok(int64_t t) { return t >= 0 && t <= ((int64_t)1 << 53); }
+
+const char *sodnf_msg_status_name(int s) { return s >= 0 && s < SODNF_MSG_BAD_COUNT ? status_names[s] : "?"; }
+
+int sodnf_msg_decode_frame(const void *data, int len, sodnf_joints_frame_t *f)
+{
+    sodnf_skeleton_t m;
+    memset(&m, 0, sizeof m);
+    int max = sodnf_skeleton_t_encoded_size(&m); /* fixed-size type: any instance */
+    if (len > max)
+        return SODNF_MSG_OVERSIZED;
+    if (sodnf_skeleton_t_decode(data, 0, len, &m) < 0)
+        return SODNF_MSG_BAD_DECODE;
+    if (m.num_joints < 0 || m.num_joints > SODNF_JOINTS_MAX)
+        return SODNF_MSG_BAD_JOINT_COUNT;
+    if (!utime_ok(m.utime))
+        return SODNF_MSG_BAD_UTIME;
+    f->utime = m.utime;
+    f->body_id = m.body_id;
+    f->joint_set = m.joint_set;
+    f->num_joints = m.num_joints;
+    memcpy(f->position, m.position, sizeof f->position);
+    memcpy(f->state, m.state, sizeof f->state);
+    return SODNF_MSG_OK;
+}
+
+/* A marker is 8+8+1 bytes plus the fingerprint and a string of at most
+ * this many bytes: a longer one is nobody's marker. */
+#define MARKER_MAX_BYTES (8 + 8 + 8 + 1 + 4 + 4096)
+
+static int64_t be64(const unsigned char *p)
+{
+    uint64_t v = 0;
+    for (int i = 0; i < 8; i++)
+        v = v << 8 | p[i];
+    return (int64_t)v;
+}
+
+/* The one guard against LCM 1.3.1's string decoder, which trusts a
+ * negative length and asks malloc for ~2^64 bytes (found by
+ * fuzz/fuzz_daemon.c): walk n strings (int32 length counting the NUL, then
+ * the bytes) from offset off. The offset after them, or -1. */
+static long strings_end(const unsigned char *p, long len, long off, int n)
+{
+    for (int i = 0; i < n; i++) {
+        if (off + 4 > len)
+            return -1;
+        int32_t sl = (int32_t)((uint32_t)p[off] << 24 | (uint32_t)p[off + 1] << 16 |
+                               (uint32_t)p[off + 2] << 8 | p[off + 3]);
+        if (sl < 1 || sl > len - off - 4)
+            return -1;
+        off += 4 + sl;
+    }
+    return off;
+}
+
+/* Decoded by hand, not by lcm-gen's decoder, so that a marker costs no
+ * allocation; the string goes through the guard above. This reads the same wire format (big-endian
+ * fingerprint, utime, body_id, event, then an int32 length that counts the
+ * terminating NUL) and allocates nothing. */
+int sodnf_msg_decode_marker(const void *data, int len, int64_t *utime, int64_t *body_id, int *event,
+                      char *label, size_t cap)
+{
+    const unsigned char *p = data;
+    if (len > MARKER_MAX_BYTES)
+        return SODNF_MSG_OVERSIZED;
+    if (len < 8 + 8 + 8 + 1 + 4 || be64(p) != __sodnf_marker_t_get_hash())
+        return SODNF_MSG_BAD_DECODE;
+    *utime = be64(p + 8);
+    *body_id = be64(p + 16);
+    *event = (int8_t)p[24];
+    long end = strings_end(p, len, 25, 1);
+    if (end < 0 || p[end - 1] != 0)
+        return SODNF_MSG_BAD_DECODE;
+    size_t sl = (size_t)(end - 29);
+    if (cap) {
+        size_t n = sl - 1 < cap - 1 ? sl - 1 : cap - 1;
+        memcpy(label, p + 29, n);
+        label[n] = 0;
+    }
+    if (!utime_ok(*utime))
+        return SODNF_MSG_BAD_UTIME;
+    return *event == SODNF_MARKER_T_START || *event == SODNF_MARKER_T_END ? SODNF_MSG_OK : SODNF_MSG_BAD_EVENT;
+}
+
+int sodnf_msg_encode_frame(const sodnf_joints_frame_t *f, void *buf, int cap)
+{
+    sodnf_skeleton_t m;
+    memset(&m, 0, sizeof m);
+    m.utime = f->utime;
+    m.body_id = f->body_id;
+    m.joint_set = (int8_t)f->joint_set;
+    m.num_joints = (int8_t)f->num_joints;
+    memcpy(m.position, f->position, sizeof m.position);
+    memcpy(m.state, f->state, sizeof m.state);
+    int n = sodnf_skeleton_t_encoded_size(&m);
+    if (n > cap)
+        return -1;
+    return sodnf_skeleton_t_encode(buf, 0, cap, &m) < 0 ? -1 : n;
+}
+
+int sodnf_msg_encode_marker(int64_t utime, int64_t body_id, int event, const char *label, void *buf,
+                      int cap)
+{
+    sodnf_marker_t m = {utime, body_id, (int8_t)event, (char *)(label ? label : "")};
+    int n = sodnf_marker_t_encoded_size(&m);
+    if (n > cap)
+        return -1;
+    return sodnf_marker_t_encode(buf, 0, cap, &m) < 0 ? -1 : n;
+}
+
+int sodnf_msg_log_write(lcm_eventlog_t *log, const char *channel, int64_t utime, const void *data,
+                  int len)
+{
+    lcm_eventlog_event_t ev;
+    memset(&ev, 0, sizeof ev);
+    ev.timestamp = utime;
+    ev.channellen = (int32_t)strlen(channel);
+    ev.channel = (char *)channel;
+    ev.datalen = len;
+    ev.data = (void *)data;
+    return lcm_eventlog_write_event(log, &ev) == 0 ? 0 : -1;
+}
+
+/* Offsets of the strings in our output types (fingerprint first; see
+ * lcmtypes/): the guard walks them before lcm-gen's decoder runs. */
+int sodnf_msg_decode_centroid(const void *data, int len, sodnf_centroid_t *m)
+{
+    /* hash, utime, demo_index, then label */
+    if (strings_end(data, len, 24, 1) < 0 || sodnf_centroid_t_decode(data, 0, len, m) < 0)
+        return SODNF_MSG_BAD_DECODE;
+    return SODNF_MSG_OK;
+}
+
+int sodnf_msg_decode_angles(const void *data, int len, sodnf_arm_angles_t *m)
+{
+    /* hash, utime, body_id, side, theta[7], 3 masks, then reject_name */
+    if (strings_end(data, len, 8 + 8 + 8 + 1 + 56 + 3, 1) < 0 ||
+        sodnf_arm_angles_t_decode(data, 0, len, m) < 0)
+        return SODNF_MSG_BAD_DECODE;
+    return SODNF_MSG_OK;
+}
+
+int sodnf_msg_decode_status(const void *data, int len, sodnf_status_t *m)
+{
+    /* hash, 4 int64, num_reasons, 32 names, 32 counts, 5 int64, config */
+    long off = strings_end(data, len, 8 + 32 + 4, 32);
+    if (off < 0 || strings_end(data, len, off + 32 * 8 + 5 * 8, 1) < 0 ||
+        sodnf_status_t_decode(data, 0, len, m) < 0)
+        return SODNF_MSG_BAD_DECODE;
+    return SODNF_MSG_OK;
+}
+
+int sodnf_msg_decode_field(const void *data, int len, sodnf_field_t *m)
+{
+    /* hash, utime, demo_index, step, then field_size floats: the array
+     * length is checked as the strings are */
+    const unsigned char *p = data;
+    if (len < 32)
+        return SODNF_MSG_BAD_DECODE;
+    int32_t n = (int32_t)((uint32_t)p[28] << 24 | (uint32_t)p[29] << 16 | (uint32_t)p[30] << 8 | p[31]);
+    if (n < 0 || n > (len - 32) / 4 || sodnf_field_t_decode(data, 0, len, m) < 0)
+        return SODNF_MSG_BAD_DECODE;
+    return SODNF_MSG_OK;
+}

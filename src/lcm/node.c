@@ -1,0 +1,391 @@
+#include "sodnf/lcm/node.h"
+
+#include <inttypes.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sodnf/lcm/msg.h"
+#include "sodnf/checkpoint.h"
+#include "sodnf_arm_angles_t.h"
+#include "sodnf_centroid_t.h"
+#include "sodnf_field_t.h"
+#include "sodnf_status_t.h"
+
+struct sodnf_node {
+    sodnf_node_opts_t o;
+    sodnf_pipeline_params_t pp;
+    sodnf_pipeline_t *pl;
+    lcm_t *lcm;
+    lcm_eventlog_t *out;
+    int replay;
+    uint64_t count[SODNF_NODE_COUNT];
+    char *config;           /* effective config, "key = value" lines */
+    unsigned char *buf;     /* one encode buffer, big enough for any output */
+    int bufcap;
+    float *field;           /* n_som */
+    int64_t now_utime;      /* utime of the message being handled */
+    int64_t last_status_utime;
+    double last_status_wall;
+    int64_t since_checkpoint;
+    char reason_names[32][40];
+};
+
+#define S(name, doc) \
+    {#name, SODNF_CONFIG_STRING, offsetof(sodnf_node_opts_t, name), 0, 0, "", doc, NULL}
+#define K(name, type, lo, hi, unit, doc) \
+    {#name, type, offsetof(sodnf_node_opts_t, name), lo, hi, unit, doc, NULL}
+static const sodnf_config_key_t keys[] = {
+    S(skeleton_channel, "channel of skeleton_t input"),
+    S(marker_channel, "channel of marker_t input"),
+    S(angles_channel, "channel of arm_angles_t output"),
+    S(centroid_channel, "channel of centroid_t output"),
+    S(field_channel, "channel of field_t snapshots"),
+    S(status_channel, "channel of status_t output"),
+    K(publish_angles, SODNF_CONFIG_BOOL, 0, 1, "", "publish the arm angles of every frame"),
+    K(field_every, SODNF_CONFIG_INT, 0, 1 << 20, "steps", "field snapshot every this many steps (0: none)"),
+    K(status_every, SODNF_CONFIG_DOUBLE, 0.01, 86400, "s", "status message period"),
+    S(checkpoint, "learning state file (empty: none)"),
+    K(checkpoint_every, SODNF_CONFIG_INT, 1, 1 << 30, "presentations", "checkpoint period"),
+    K(queue, SODNF_CONFIG_INT, 1, 1 << 20, "messages", "LCM receive queue per input channel"),
+};
+#undef S
+#undef K
+
+const sodnf_config_key_t *sodnf_node_opts_keys(size_t *n)
+{
+    *n = sizeof keys / sizeof keys[0];
+    return keys;
+}
+
+void sodnf_node_opts_default(sodnf_node_opts_t *o)
+{
+    memset(o, 0, sizeof *o);
+    snprintf(o->skeleton_channel, sizeof o->skeleton_channel, "%s", SODNF_MSG_CH_SKELETON);
+    snprintf(o->marker_channel, sizeof o->marker_channel, "%s", SODNF_MSG_CH_MARKER);
+    snprintf(o->angles_channel, sizeof o->angles_channel, "%s", SODNF_MSG_CH_ANGLES);
+    snprintf(o->centroid_channel, sizeof o->centroid_channel, "%s", SODNF_MSG_CH_CENTROID);
+    snprintf(o->field_channel, sizeof o->field_channel, "%s", SODNF_MSG_CH_FIELD);
+    snprintf(o->status_channel, sizeof o->status_channel, "%s", SODNF_MSG_CH_STATUS);
+    o->publish_angles = 1;
+    o->field_every = 0;
+    o->status_every = 1.0;
+    o->checkpoint_every = 10;
+    o->queue = 1000; /* 30 s of a 30 Hz tracker */
+}
+
+void sodnf_node_config_groups(sodnf_node_opts_t *o, sodnf_pipeline_params_t *p, sodnf_config_group_t g[SODNF_NODE_GROUPS])
+{
+    size_t n;
+    const sodnf_config_key_t *k = sodnf_node_opts_keys(&n);
+    g[0] = (sodnf_config_group_t){k, n, o};
+    sodnf_pipeline_config_groups(p, g + 1);
+}
+
+uint64_t sodnf_node_count(const sodnf_node_t *d, int w) { return w >= 0 && w < SODNF_NODE_COUNT ? d->count[w] : 0; }
+sodnf_pipeline_t *sodnf_node_pipeline(sodnf_node_t *d) { return d->pl; }
+const char *sodnf_node_config_text(const sodnf_node_t *d) { return d->config; }
+
+static void publish(sodnf_node_t *d, const char *ch, int len)
+{
+    int r;
+    if (len < 0)
+        r = -1;
+    else if (d->out)
+        r = sodnf_msg_log_write(d->out, ch, d->now_utime, d->buf, len);
+    else
+        r = lcm_publish(d->lcm, ch, d->buf, len);
+    d->count[r == 0 ? SODNF_NODE_PUBLISHED : SODNF_NODE_PUBLISH_FAILED]++;
+}
+
+static void on_step(int step, const double *u, int n, void *user)
+{
+    sodnf_node_t *d = user;
+    if (d->o.field_every <= 0 || step % d->o.field_every != 0)
+        return;
+    for (int i = 0; i < n; i++)
+        d->field[i] = (float)u[i];
+    sodnf_field_t m = {d->now_utime, sodnf_pipeline_demo_index(d->pl), step, n, d->field};
+    publish(d, d->o.field_channel, sodnf_field_t_encode(d->buf, 0, d->bufcap, &m));
+}
+
+static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int64_t body)
+{
+    if (o->followed && d->o.publish_angles) {
+        sodnf_arm_angles_t m;
+        memset(&m, 0, sizeof m);
+        m.utime = d->now_utime;
+        m.body_id = body;
+        m.side = (int8_t)d->pp.arm.side;
+        memcpy(m.theta, o->angles.theta, sizeof m.theta);
+        m.valid_mask = (int8_t)o->angles.valid;
+        m.held_mask = (int8_t)o->angles.held;
+        m.reject = (int8_t)o->angles.reject;
+        m.reject_name = (char *)(o->accepted ? "" : sodnf_arm_reject_name(o->angles.reject));
+        publish(d, d->o.angles_channel, sodnf_arm_angles_t_encode(d->buf, 0, d->bufcap, &m));
+    }
+    if (o->presented) {
+        const sodnf_peak_t *c = &o->centroid;
+        sodnf_centroid_t m = {o->demo_utime, o->demo_index, (char *)o->label,
+                              d->pp.eng.n_som, c->valid, c->centre, c->weighted,
+                              c->region_length, c->num_regions, c->peak};
+        publish(d, d->o.centroid_channel, sodnf_centroid_t_encode(d->buf, 0, d->bufcap, &m));
+        if (d->o.checkpoint[0] && ++d->since_checkpoint >= d->o.checkpoint_every) {
+            char err[512];
+            if (sodnf_checkpoint_save(d->o.checkpoint, d->pl, d->count, SODNF_NODE_COUNT, err, sizeof err) == 0)
+                d->count[SODNF_NODE_CHECKPOINTS]++;
+            else {
+                d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
+                fprintf(stderr, "sodnfd: %s; learning goes on\n", err);
+            }
+            d->since_checkpoint = 0;
+        }
+    }
+}
+
+/* status_t reasons: every counter that says something was refused */
+static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
+{
+    char (*name_store)[40] = d->reason_names;
+    int n = 0;
+    sodnf_arm_t *arm = sodnf_pipeline_arm(d->pl);
+    sodnf_segment_t *sg = sodnf_pipeline_segment(d->pl);
+    for (int r = 1; r < SODNF_ARM_REJECT_COUNT && n < 32; r++, n++) {
+        snprintf(name_store[n], sizeof name_store[n], "arm.%s", sodnf_arm_reject_name(r));
+        counts[n] = (int64_t)sodnf_arm_rejected(arm, r);
+    }
+    for (int s = 1; s < SODNF_MSG_BAD_COUNT && n < 32; s++, n++) {
+        snprintf(name_store[n], sizeof name_store[n], "msg.%s", sodnf_msg_status_name(s));
+        counts[n] = (int64_t)d->count[SODNF_NODE_MSG_BASE + s];
+    }
+    for (int r = 1; r < SODNF_SEGMENT_REASON_COUNT && n < 32; r++, n++) {
+        snprintf(name_store[n], sizeof name_store[n], "segment.%s", sodnf_segment_reason_name(r));
+        counts[n] = (int64_t)sodnf_segment_count(sg, r);
+    }
+    int pc[] = {SODNF_PIPE_OTHER_BODY, SODNF_PIPE_BAD_MARKERS, SODNF_PIPE_VECTOR_REJECTED};
+    for (int i = 0; i < 3 && n < 32; i++, n++) {
+        snprintf(name_store[n], sizeof name_store[n], "pipeline.%s", sodnf_pipeline_counter_name(pc[i]));
+        counts[n] = (int64_t)sodnf_pipeline_count(d->pl, pc[i]);
+    }
+    if (n < 32) {
+        snprintf(name_store[n], sizeof name_store[n], "checkpoint.failed");
+        counts[n++] = (int64_t)d->count[SODNF_NODE_CHECKPOINT_FAILED];
+    }
+    for (int i = 0; i < n; i++)
+        names[i] = name_store[i];
+    for (int i = n; i < 32; i++) {
+        names[i] = (char *)"";
+        counts[i] = 0;
+    }
+    return n;
+}
+
+static void publish_status(sodnf_node_t *d)
+{
+    sodnf_status_t m;
+    memset(&m, 0, sizeof m);
+    m.utime = d->now_utime;
+    m.frames_received = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_FRAMES);
+    m.frames_accepted = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_ACCEPTED);
+    m.frames_rejected = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_REJECTED);
+    m.num_reasons = fill_reasons(d, m.reason_name, m.reason_count);
+    m.demonstrations = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_DEMOS);
+    m.presentations = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_PRESENTATIONS);
+    m.published = (int64_t)d->count[SODNF_NODE_PUBLISHED];
+    uint64_t bad = 0;
+    for (int s = 1; s < SODNF_MSG_BAD_COUNT; s++)
+        bad += d->count[SODNF_NODE_MSG_BASE + s];
+    m.bad_messages = (int64_t)bad;
+    m.seed = (int64_t)d->pp.eng.seed;
+    m.config = d->config;
+    publish(d, d->o.status_channel, sodnf_status_t_encode(d->buf, 0, d->bufcap, &m));
+}
+
+void sodnf_node_destroy(sodnf_node_t *d)
+{
+    if (!d)
+        return;
+    sodnf_pipeline_destroy(d->pl);
+    free(d->config);
+    free(d->buf);
+    free(d->field);
+    free(d);
+}
+
+static void on_raw(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    sodnf_node_handle(user, channel, rbuf->data, (int)rbuf->data_size);
+}
+
+sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p, lcm_t *lcm,
+                        lcm_eventlog_t *out, int replay, char *err, size_t errlen)
+{
+    if (sodnf_config_check_ranges(keys, sizeof keys / sizeof keys[0], o, err, errlen) < 0)
+        return NULL;
+    if (!o->skeleton_channel[0] || !o->marker_channel[0]) {
+        snprintf(err, errlen, "skeleton_channel, marker_channel: must not be empty");
+        return NULL;
+    }
+    sodnf_node_t *d = calloc(1, sizeof *d);
+    if (!d) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
+    d->o = *o;
+    d->pp = *p;
+    d->pp.opts.learn = 1;
+    d->lcm = lcm;
+    d->out = out;
+    d->replay = replay;
+    d->last_status_utime = INT64_MIN;
+    if (!(d->pl = sodnf_pipeline_create(&d->pp, err, errlen)))
+        goto fail;
+    d->pp = *sodnf_pipeline_params(d->pl); /* with n_obs filled in */
+    sodnf_node_opts_t oc = d->o;
+    sodnf_pipeline_params_t pc = d->pp;
+    sodnf_config_group_t g[SODNF_NODE_GROUPS];
+    sodnf_node_config_groups(&oc, &pc, g);
+    size_t need = sodnf_config_snprint(NULL, 0, g, SODNF_NODE_GROUPS) + 1;
+    d->config = malloc(need);
+    int n_som = d->pp.eng.n_som;
+    d->bufcap = 4096 + (int)need + 4 * n_som + 8 * SODNF_SEGMENT_LABEL_MAX;
+    d->buf = malloc((size_t)d->bufcap);
+    d->field = malloc(sizeof(float) * (size_t)n_som);
+    if (!d->config || !d->buf || !d->field) {
+        snprintf(err, errlen, "out of memory");
+        goto fail;
+    }
+    sodnf_config_snprint(d->config, need, g, SODNF_NODE_GROUPS);
+    sodnf_set_step_hook(sodnf_pipeline_engine(d->pl), on_step, d);
+    if (lcm) {
+        lcm_subscription_t *s1 = lcm_subscribe(lcm, o->skeleton_channel, on_raw, d);
+        lcm_subscription_t *s2 = lcm_subscribe(lcm, o->marker_channel, on_raw, d);
+        if (!s1 || !s2) {
+            snprintf(err, errlen, "cannot subscribe to %s / %s", o->skeleton_channel,
+                     o->marker_channel);
+            goto fail;
+        }
+        /* refuse rather than grow: LCM drops what does not fit */
+        lcm_subscription_set_queue_capacity(s1, o->queue);
+        lcm_subscription_set_queue_capacity(s2, o->queue);
+    }
+    return d;
+fail:
+    sodnf_node_destroy(d);
+    return NULL;
+}
+
+int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_t errlen)
+{
+    *resumed = 0;
+    if (!d->o.checkpoint[0] || fresh)
+        return 0;
+    uint64_t extra[SODNF_NODE_COUNT];
+    int nx = SODNF_NODE_COUNT;
+    int r = sodnf_checkpoint_load(d->o.checkpoint, d->pl, !d->replay, extra, &nx, err, errlen);
+    if (r == SODNF_CHECKPOINT_MISSING)
+        return 0; /* first run */
+    if (r < 0)
+        return -1;
+    *resumed = 1;
+    if (d->replay) /* the log is read again from its start */
+        sodnf_pipeline_skip(d->pl, sodnf_pipeline_demo_index(d->pl));
+    else
+        memcpy(d->count, extra, sizeof(uint64_t) * (size_t)nx);
+    return 0;
+}
+
+static void replay_status(sodnf_node_t *d, int64_t utime);
+
+void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, int len)
+{
+    sodnf_pipeline_out_t o;
+    if (strcmp(channel, d->o.skeleton_channel) == 0) {
+        sodnf_joints_frame_t f;
+        int s = sodnf_msg_decode_frame(data, len, &f);
+        if (s != SODNF_MSG_OK) {
+            d->count[SODNF_NODE_MSG_BASE + s]++;
+            return;
+        }
+        replay_status(d, f.utime);
+        d->now_utime = f.utime;
+        sodnf_pipeline_frame(d->pl, &f, &o);
+        publish_outputs(d, &o, f.body_id);
+    } else if (strcmp(channel, d->o.marker_channel) == 0) {
+        int64_t utime, body;
+        int event;
+        char label[SODNF_SEGMENT_LABEL_MAX + 1];
+        int s = sodnf_msg_decode_marker(data, len, &utime, &body, &event, label, sizeof label);
+        if (s != SODNF_MSG_OK) {
+            d->count[SODNF_NODE_MSG_BASE + s]++;
+            return;
+        }
+        replay_status(d, utime);
+        d->now_utime = utime;
+        sodnf_pipeline_marker(d->pl, utime, event, label, &o);
+        publish_outputs(d, &o, body);
+    } else
+        return;
+}
+
+/* Replay: status by log time, before the message it is due at, so the
+ * config is the first thing in the output log. */
+static void replay_status(sodnf_node_t *d, int64_t utime)
+{
+    if (!d->replay)
+        return;
+    if (d->last_status_utime == INT64_MIN ||
+        utime - d->last_status_utime >= (int64_t)(d->o.status_every * 1e6)) {
+        d->now_utime = utime;
+        d->last_status_utime = utime;
+        publish_status(d);
+    }
+}
+
+void sodnf_node_tick(sodnf_node_t *d, double now)
+{
+    if (d->last_status_wall == 0 || now - d->last_status_wall >= d->o.status_every) {
+        d->last_status_wall = now;
+        publish_status(d);
+    }
+}
+
+void sodnf_node_finish(sodnf_node_t *d)
+{
+    sodnf_pipeline_finish(d->pl);
+    if (d->o.checkpoint[0] && !sodnf_pipeline_skipping(d->pl)) {
+        char err[512];
+        if (sodnf_checkpoint_save(d->o.checkpoint, d->pl, d->count, SODNF_NODE_COUNT, err, sizeof err) == 0)
+            d->count[SODNF_NODE_CHECKPOINTS]++;
+        else {
+            d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
+            fprintf(stderr, "sodnfd: %s\n", err);
+        }
+    }
+    publish_status(d);
+}
+
+void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
+{
+    sodnf_pipeline_t *pl = d->pl;
+    fprintf(f, "sodnfd: frames %" PRIu64 " (accepted %" PRIu64 ", rejected %" PRIu64
+               ", other bodies %" PRIu64 "), markers %" PRIu64 ", demonstrations %" PRIu64
+               ", presentations %" PRIu64 ", published %" PRIu64 ", checkpoints %" PRIu64 "\n",
+            sodnf_pipeline_count(pl, SODNF_PIPE_FRAMES), sodnf_pipeline_count(pl, SODNF_PIPE_ACCEPTED),
+            sodnf_pipeline_count(pl, SODNF_PIPE_REJECTED), sodnf_pipeline_count(pl, SODNF_PIPE_OTHER_BODY),
+            sodnf_pipeline_count(pl, SODNF_PIPE_MARKERS), sodnf_pipeline_count(pl, SODNF_PIPE_DEMOS),
+            sodnf_pipeline_count(pl, SODNF_PIPE_PRESENTATIONS), d->count[SODNF_NODE_PUBLISHED],
+            d->count[SODNF_NODE_CHECKPOINTS]);
+    char *names[32];
+    int64_t counts[32];
+    int n = fill_reasons(d, names, counts);
+    int any = 0;
+    for (int i = 0; i < n; i++)
+        if (counts[i]) {
+            fprintf(f, "%s%s %" PRId64, any ? ", " : "sodnfd: refused: ", names[i], counts[i]);
+            any = 1;
+        }
+    if (any)
+        fprintf(f, "\n");
+    if (d->count[SODNF_NODE_PUBLISH_FAILED])
+        fprintf(f, "sodnfd: %" PRIu64 " publications failed\n", d->count[SODNF_NODE_PUBLISH_FAILED]);
+}

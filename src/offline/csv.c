@@ -1,0 +1,476 @@
+#include "sodnf/offline/csv.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <inttypes.h>
+#include <stdlib.h>
+#include <string.h>
+
+int sodnf_csv_split(char *line, char **f, int max)
+{
+    int n = 0;
+    char *p = line;
+    for (;;) {
+        if (n == max)
+            return n + 1; /* too many: the caller sees more than it allows */
+        if (*p == '"') {
+            char *w = ++p;
+            f[n++] = w;
+            for (;;) {
+                if (!*p)
+                    return -1;
+                if (*p == '"') {
+                    if (p[1] == '"') {
+                        *w++ = '"';
+                        p += 2;
+                        continue;
+                    }
+                    p++;
+                    break;
+                }
+                *w++ = *p++;
+            }
+            *w = 0;
+            if (*p == ',') {
+                p++;
+                continue;
+            }
+            if (*p)
+                return -1;
+            return n;
+        }
+        f[n++] = p;
+        char *c = strchr(p, ',');
+        if (!c)
+            return n;
+        *c = 0;
+        p = c + 1;
+    }
+}
+
+int sodnf_csv_intern(char ***names, int *n, const char *s)
+{
+    for (int i = 0; i < *n; i++)
+        if (strcmp((*names)[i], s) == 0)
+            return i;
+    char **nn = realloc(*names, sizeof(char *) * (size_t)(*n + 1));
+    if (!nn)
+        return -1;
+    *names = nn;
+    nn[*n] = strdup(s);
+    return (*n)++;
+}
+
+static void chomp(char *s)
+{
+    size_t l = strlen(s);
+    while (l && (s[l - 1] == '\n' || s[l - 1] == '\r'))
+        s[--l] = 0;
+}
+
+static int parse_d(const char *s, double *out)
+{
+    char *e;
+    errno = 0;
+    *out = strtod(s, &e);
+    return *s && !*e && !errno ? 0 : -1;
+}
+
+static int parse_i64(const char *s, int64_t *out)
+{
+    char *e;
+    errno = 0;
+    long long v = strtoll(s, &e, 10);
+    *out = v;
+    return *s && !*e && !errno ? 0 : -1;
+}
+
+#define CEN_HEADER SODNF_CENTROIDS_HEADER
+
+void sodnf_centroids_free(sodnf_centroids_t *c)
+{
+    for (int i = 0; i < c->n; i++)
+        free(c->label[i]);
+    free(c->demo_index), free(c->utime), free(c->label), free(c->valid), free(c->centre);
+    free(c->weighted), free(c->peak), free(c->region_length), free(c->field_size), free(c->comments);
+    memset(c, 0, sizeof *c);
+}
+
+int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size_t errlen)
+{
+    memset(c, 0, sizeof *c);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    char line[8192];
+    int lineno = 0, header = 0, cap = 0;
+    size_t clen = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        chomp(line);
+        if (line[0] == '#') {
+            size_t l = strlen(line);
+            char *nc = realloc(c->comments, clen + l + 2);
+            if (!nc)
+                goto oom;
+            c->comments = nc;
+            memcpy(c->comments + clen, line, l);
+            clen += l;
+            c->comments[clen++] = '\n';
+            c->comments[clen] = 0;
+            continue;
+        }
+        if (!line[0])
+            continue;
+        if (!header) {
+            if (strcmp(line, CEN_HEADER) != 0) {
+                snprintf(err, errlen, "%s:%d: not a centroid CSV (expected the header '%s')", path,
+                         lineno, CEN_HEADER);
+                goto fail;
+            }
+            header = 1;
+            continue;
+        }
+        char *fl[10];
+        int nf = sodnf_csv_split(line, fl, 10);
+        if (nf != 9) {
+            snprintf(err, errlen, "%s:%d: %d fields, expected 9", path, lineno, nf);
+            goto fail;
+        }
+        if (c->n == cap) {
+            cap = cap ? 2 * cap : 256;
+#define GROW(a) \
+    do { \
+        void *np_ = realloc(c->a, sizeof(*c->a) * (size_t)cap); \
+        if (!np_) goto oom; \
+        c->a = np_; \
+    } while (0)
+            GROW(demo_index);
+            GROW(utime);
+            GROW(label);
+            GROW(valid);
+            GROW(centre);
+            GROW(weighted);
+            GROW(peak);
+            GROW(region_length);
+            GROW(field_size);
+#undef GROW
+        }
+        int i = c->n;
+        int64_t v, rl, fs;
+        if (parse_i64(fl[0], &c->demo_index[i]) || parse_i64(fl[1], &c->utime[i]) ||
+            parse_i64(fl[3], &v) || (v != 0 && v != 1) || parse_d(fl[4], &c->centre[i]) ||
+            parse_d(fl[5], &c->weighted[i]) || parse_i64(fl[6], &rl) || parse_d(fl[7], &c->peak[i]) ||
+            parse_i64(fl[8], &fs) || fs < 1 || rl < 0) {
+            snprintf(err, errlen, "%s:%d: a field is not a number of its kind", path, lineno);
+            goto fail;
+        }
+        c->valid[i] = (int)v;
+        c->region_length[i] = (int)rl;
+        c->field_size[i] = (int)fs;
+        if (v && !(c->centre[i] >= 0 && c->centre[i] < fs)) {
+            snprintf(err, errlen, "%s:%d: valid centre %g outside [0, %lld)", path, lineno,
+                     c->centre[i], (long long)fs);
+            goto fail;
+        }
+        c->label[i] = strdup(fl[2]);
+        if (!c->label[i])
+            goto oom;
+        c->n++;
+        if (c->field_size[i] != c->field_size[0]) {
+            snprintf(err, errlen, "%s:%d: field_size changes within the file", path, lineno);
+            goto fail;
+        }
+    }
+    fclose(f);
+    if (!header) {
+        snprintf(err, errlen, "%s: empty (no header row)", path);
+        sodnf_centroids_free(c);
+        return -1;
+    }
+    return 0;
+oom:
+    snprintf(err, errlen, "%s: out of memory", path);
+fail:
+    fclose(f);
+    sodnf_centroids_free(c);
+    return -1;
+}
+
+void sodnf_vectors_free(sodnf_vectors_t *v)
+{
+    for (int i = 0; i < v->n; i++)
+        free(v->label[i]);
+    free(v->label);
+    free(v->x);
+    memset(v, 0, sizeof *v);
+}
+
+int sodnf_vectors_read(const char *path, sodnf_vectors_t *v, char *err, size_t errlen)
+{
+    memset(v, 0, sizeof *v);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    size_t cap = 1 << 16;
+    char *line = malloc(cap);
+    int lineno = 0, rows_cap = 0;
+    char **fl = NULL;
+    int flcap = 0;
+    while (line) {
+        /* lines can be long: n_obs numbers */
+        size_t len = 0;
+        int c;
+        while ((c = fgetc(f)) != EOF && c != '\n') {
+            if (len + 2 > cap) {
+                char *nl = realloc(line, cap *= 2);
+                if (!nl)
+                    goto oom;
+                line = nl;
+            }
+            line[len++] = (char)c;
+        }
+        if (c == EOF && len == 0)
+            break;
+        line[len] = 0;
+        lineno++;
+        chomp(line);
+        if (!line[0] || line[0] == '#')
+            continue;
+        if (v->n == 0 && strncmp(line, "label,", 6) == 0)
+            continue; /* the header row */
+        int commas = 1;
+        for (char *p = line; *p; p++)
+            commas += *p == ',';
+        if (commas + 1 > flcap) {
+            flcap = commas + 1;
+            char **nf = realloc(fl, sizeof(char *) * (size_t)flcap);
+            if (!nf)
+                goto oom;
+            fl = nf;
+        }
+        int nf = sodnf_csv_split(line, fl, flcap);
+        if (nf < 2) {
+            snprintf(err, errlen, "%s:%d: expected a label and values", path, lineno);
+            goto fail;
+        }
+        if (v->dim == 0)
+            v->dim = nf - 1;
+        else if (nf - 1 != v->dim) {
+            snprintf(err, errlen, "%s:%d: %d values, the first row had %d", path, lineno, nf - 1, v->dim);
+            goto fail;
+        }
+        if (v->n == rows_cap) {
+            rows_cap = rows_cap ? 2 * rows_cap : 256;
+            char **nl = realloc(v->label, sizeof(char *) * (size_t)rows_cap);
+            float *nx = realloc(v->x, sizeof(float) * (size_t)rows_cap * v->dim);
+            if (nl)
+                v->label = nl;
+            if (nx)
+                v->x = nx;
+            if (!nl || !nx)
+                goto oom;
+        }
+        for (int k = 0; k < v->dim; k++) {
+            double d;
+            if (parse_d(fl[k + 1], &d) || !isfinite(d)) {
+                snprintf(err, errlen, "%s:%d: value %d is not a finite number", path, lineno, k + 1);
+                goto fail;
+            }
+            v->x[(size_t)v->n * v->dim + k] = (float)d;
+        }
+        v->label[v->n] = strdup(fl[0]);
+        v->n++;
+    }
+    free(line);
+    free(fl);
+    fclose(f);
+    if (v->n == 0) {
+        snprintf(err, errlen, "%s: no vectors", path);
+        return -1;
+    }
+    return 0;
+oom:
+    snprintf(err, errlen, "%s: out of memory", path);
+fail:
+    free(line);
+    free(fl);
+    fclose(f);
+    sodnf_vectors_free(v);
+    return -1;
+}
+
+void sodnf_labelmap_free(sodnf_labelmap_t *m)
+{
+    for (int i = 0; i < m->n; i++) {
+        free(m->key[i]);
+        free(m->value[i]);
+    }
+    free(m->key);
+    free(m->value);
+    memset(m, 0, sizeof *m);
+}
+
+int sodnf_labelmap_read(const char *path, sodnf_labelmap_t *m, char *err, size_t errlen)
+{
+    memset(m, 0, sizeof *m);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    char line[4096];
+    int lineno = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        chomp(line);
+        if (!line[0] || line[0] == '#')
+            continue;
+        char *fl[3];
+        if (sodnf_csv_split(line, fl, 3) != 2) {
+            snprintf(err, errlen, "%s:%d: expected 'label,value'", path, lineno);
+            fclose(f);
+            sodnf_labelmap_free(m);
+            return -1;
+        }
+        if (sodnf_labelmap_get(m, fl[0])) {
+            snprintf(err, errlen, "%s:%d: label '%s' mapped twice", path, lineno, fl[0]);
+            fclose(f);
+            sodnf_labelmap_free(m);
+            return -1;
+        }
+        char **nk = realloc(m->key, sizeof(char *) * (size_t)(m->n + 1));
+        char **nv = nk ? realloc(m->value, sizeof(char *) * (size_t)(m->n + 1)) : NULL;
+        if (nk)
+            m->key = nk;
+        if (nv)
+            m->value = nv;
+        if (!nk || !nv)
+            break;
+        m->key[m->n] = strdup(fl[0]);
+        m->value[m->n] = strdup(fl[1]);
+        m->n++;
+    }
+    fclose(f);
+    if (m->n == 0) {
+        snprintf(err, errlen, "%s: no 'label,value' lines", path);
+        return -1;
+    }
+    return 0;
+}
+
+const char *sodnf_labelmap_get(const sodnf_labelmap_t *m, const char *label)
+{
+    for (int i = 0; i < m->n; i++)
+        if (strcmp(m->key[i], label) == 0)
+            return m->value[i];
+    return NULL;
+}
+
+void sodnf_csv_put_string(FILE *f, const char *s)
+{
+    if (!strpbrk(s, ",\"\r\n")) {
+        fputs(s, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', f);
+        fputc(*s, f);
+    }
+    fputc('"', f);
+}
+
+/* natural order: digit runs compare as numbers */
+static int natcmp(const void *pa, const void *pb)
+{
+    const char *a = *(const char *const *)pa, *b = *(const char *const *)pb;
+    while (*a && *b) {
+        if (*a >= '0' && *a <= '9' && *b >= '0' && *b <= '9') {
+            char *ea, *eb;
+            unsigned long long x = strtoull(a, &ea, 10), y = strtoull(b, &eb, 10);
+            if (x != y)
+                return x < y ? -1 : 1;
+            a = ea;
+            b = eb;
+        } else {
+            if (*a != *b)
+                return (unsigned char)*a - (unsigned char)*b;
+            a++;
+            b++;
+        }
+    }
+    return (unsigned char)*a - (unsigned char)*b;
+}
+
+int sodnf_label_populations(const sodnf_centroids_t *c, char ***names, int **pop)
+{
+    int n = 0;
+    *names = NULL;
+    *pop = malloc(sizeof(int) * (size_t)(c->n ? c->n : 1));
+    for (int t = 0; t < c->n; t++)
+        if (c->label[t][0])
+            sodnf_csv_intern(names, &n, c->label[t]);
+    if (n > 1)
+        qsort(*names, (size_t)n, sizeof(char *), natcmp);
+    for (int t = 0; t < c->n; t++)
+        (*pop)[t] = c->label[t][0] ? sodnf_csv_intern(names, &n, c->label[t]) : -1;
+    return n;
+}
+
+void sodnf_csv_free_names(char **names, int n)
+{
+    for (int i = 0; i < n; i++)
+        free(names[i]);
+    free(names);
+}
+
+int sodnf_centroids_write_row(FILE *f, int64_t demo_index, int64_t utime, const char *label,
+                              int valid, double centre, double weighted, int region_length,
+                              double peak, int field_size)
+{
+    fprintf(f, "%" PRId64 ",%" PRId64 ",", demo_index, utime);
+    sodnf_csv_put_string(f, label ? label : "");
+    fprintf(f, ",%d,%.6f,%.6f,%d,%.6f,%d\n", valid ? 1 : 0, centre, weighted, region_length, peak,
+            field_size);
+    return ferror(f) ? -1 : 0;
+}
+
+int sodnf_angles_write_row(FILE *f, int64_t utime, int64_t body_id, int left,
+                           const double theta[7], unsigned valid_mask, const char *reject)
+{
+    int ok = reject && !strcmp(reject, "ok");
+    fprintf(f, "%" PRId64 ",%" PRId64 ",%s", utime, body_id, left ? "left" : "right");
+    for (int k = 0; k < 7; k++) {
+        if (ok && (valid_mask >> k & 1))
+            fprintf(f, ",%.9g", theta[k]);
+        else
+            fputc(',', f);
+    }
+    fprintf(f, ",%u,%s\n", ok ? valid_mask : 0, reject ? reject : "?");
+    return ferror(f) ? -1 : 0;
+}
+
+int sodnf_vectors_write_header(FILE *f, int dim)
+{
+    fprintf(f, "label");
+    for (int k = 0; k < dim; k++)
+        fprintf(f, ",v%d", k);
+    fputc('\n', f);
+    return ferror(f) ? -1 : 0;
+}
+
+int sodnf_vectors_write_row(FILE *f, const char *label, const float *x, int dim)
+{
+    sodnf_csv_put_string(f, label ? label : "");
+    for (int k = 0; k < dim; k++)
+        fprintf(f, ",%.9g", x[k]);
+    fputc('\n', f);
+    return ferror(f) ? -1 : 0;
+}

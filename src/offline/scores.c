@@ -1,0 +1,213 @@
+#include "sodnf/offline/scores.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sodnf/rng.h"
+
+#define PI 3.14159265358979323846
+
+static double comb2(double x) { return x * (x - 1) / 2; }
+
+/* Contingency table: ka x kb counts. NULL when out of memory. */
+static long *table(const int *a, const int *b, int n, int ka, int kb)
+{
+    long *t = calloc((size_t)ka * kb, sizeof(long));
+    if (!t)
+        return NULL;
+    for (int i = 0; i < n; i++)
+        t[a[i] * kb + b[i]]++;
+    return t;
+}
+
+static int identical(const int *a, const int *b, int n, int ka, int kb)
+{
+    /* the same partition up to renaming */
+    int *map = malloc(sizeof(int) * (size_t)ka), *back = malloc(sizeof(int) * (size_t)kb), ok = 1;
+    for (int i = 0; i < ka; i++)
+        map[i] = -1;
+    for (int i = 0; i < kb; i++)
+        back[i] = -1;
+    for (int i = 0; i < n && ok; i++) {
+        if (map[a[i]] < 0 && back[b[i]] < 0) {
+            map[a[i]] = b[i];
+            back[b[i]] = a[i];
+        } else if (map[a[i]] != b[i] || back[b[i]] != a[i])
+            ok = 0;
+    }
+    free(map);
+    free(back);
+    return ok;
+}
+
+double sodnf_scores_ari(const int *a, const int *b, int n, int ka, int kb)
+{
+    long *t = table(a, b, n, ka, kb);
+    if (!t)
+        return NAN;
+    double sij = 0, sa = 0, sb = 0;
+    for (int i = 0; i < ka; i++) {
+        long row = 0;
+        for (int j = 0; j < kb; j++) {
+            sij += comb2((double)t[i * kb + j]);
+            row += t[i * kb + j];
+        }
+        sa += comb2((double)row);
+    }
+    for (int j = 0; j < kb; j++) {
+        long col = 0;
+        for (int i = 0; i < ka; i++)
+            col += t[i * kb + j];
+        sb += comb2((double)col);
+    }
+    free(t);
+    double expected = n > 1 ? sa * sb / comb2(n) : 0, maxi = (sa + sb) / 2;
+    if (maxi - expected == 0)
+        return identical(a, b, n, ka, kb) ? 1.0 : 0.0;
+    return (sij - expected) / (maxi - expected);
+}
+
+double sodnf_scores_nmi(const int *a, const int *b, int n, int ka, int kb)
+{
+    long *t = table(a, b, n, ka, kb);
+    if (!t || n == 0) {
+        free(t);
+        return NAN;
+    }
+    double *pa = calloc((size_t)ka, sizeof(double)), *pb = calloc((size_t)kb, sizeof(double));
+    for (int i = 0; i < ka; i++)
+        for (int j = 0; j < kb; j++) {
+            pa[i] += (double)t[i * kb + j] / n;
+            pb[j] += (double)t[i * kb + j] / n;
+        }
+    double mi = 0, ha = 0, hb = 0;
+    for (int i = 0; i < ka; i++)
+        for (int j = 0; j < kb; j++) {
+            double pij = (double)t[i * kb + j] / n;
+            if (pij > 0)
+                mi += pij * log(pij / (pa[i] * pb[j]));
+        }
+    for (int i = 0; i < ka; i++)
+        if (pa[i] > 0)
+            ha -= pa[i] * log(pa[i]);
+    for (int j = 0; j < kb; j++)
+        if (pb[j] > 0)
+            hb -= pb[j] * log(pb[j]);
+    free(t);
+    free(pa);
+    free(pb);
+    double den = (ha + hb) / 2;
+    if (den <= 0)
+        return identical(a, b, n, ka, kb) ? 1.0 : 0.0;
+    double v = mi / den;
+    return v < 0 ? 0 : v > 1 ? 1 : v;
+}
+
+double sodnf_scores_purity(const int *c, const int *tr, int n, int kc, int kt)
+{
+    long *t = table(c, tr, n, kc, kt);
+    if (!t || n == 0) {
+        free(t);
+        return NAN;
+    }
+    long s = 0;
+    for (int i = 0; i < kc; i++) {
+        long best = 0;
+        for (int j = 0; j < kt; j++)
+            if (t[i * kt + j] > best)
+                best = t[i * kt + j];
+        s += best;
+    }
+    free(t);
+    return (double)s / n;
+}
+
+int sodnf_scores_ring_kmeans(const double *x, int m, double n, int k, int restarts, unsigned long seed,
+                       int *assign)
+{
+    if (m < 1 || k < 1)
+        return -1;
+    double *px = malloc(sizeof(double) * (size_t)m), *py = malloc(sizeof(double) * (size_t)m);
+    double *cx = malloc(sizeof(double) * (size_t)k), *cy = malloc(sizeof(double) * (size_t)k);
+    double *d2 = malloc(sizeof(double) * (size_t)m);
+    int *as = malloc(sizeof(int) * (size_t)m);
+    if (!px || !py || !cx || !cy || !d2 || !as) {
+        free(px), free(py), free(cx), free(cy), free(d2), free(as);
+        return -1;
+    }
+    for (int i = 0; i < m; i++) {
+        px[i] = cos(2 * PI * x[i] / n);
+        py[i] = sin(2 * PI * x[i] / n);
+    }
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, seed);
+    double best = INFINITY;
+    for (int run = 0; run < (restarts > 0 ? restarts : 1); run++) {
+        /* k-means++ */
+        int c0 = (int)sodnf_rng_below(&r, (uint64_t)m);
+        cx[0] = px[c0];
+        cy[0] = py[c0];
+        for (int c = 1; c < k; c++) {
+            double sum = 0;
+            for (int i = 0; i < m; i++) {
+                double dm = INFINITY;
+                for (int j = 0; j < c; j++) {
+                    double dd = (px[i] - cx[j]) * (px[i] - cx[j]) + (py[i] - cy[j]) * (py[i] - cy[j]);
+                    dm = dd < dm ? dd : dm;
+                }
+                d2[i] = dm;
+                sum += dm;
+            }
+            int pick = (int)sodnf_rng_below(&r, (uint64_t)m);
+            if (sum > 0) {
+                double u = sodnf_rng_uniform(&r) * sum;
+                for (pick = 0; pick < m - 1 && (u -= d2[pick]) > 0; pick++)
+                    ;
+            }
+            cx[c] = px[pick];
+            cy[c] = py[pick];
+        }
+        double inertia = 0;
+        for (int it = 0; it < 100; it++) {
+            int changed = 0;
+            inertia = 0;
+            for (int i = 0; i < m; i++) {
+                int bj = 0;
+                double bd = INFINITY;
+                for (int j = 0; j < k; j++) {
+                    double dd = (px[i] - cx[j]) * (px[i] - cx[j]) + (py[i] - cy[j]) * (py[i] - cy[j]);
+                    if (dd < bd) {
+                        bd = dd;
+                        bj = j;
+                    }
+                }
+                changed += it == 0 || as[i] != bj;
+                as[i] = bj;
+                inertia += bd;
+            }
+            if (!changed)
+                break;
+            for (int j = 0; j < k; j++) {
+                double sx = 0, sy = 0;
+                int c = 0;
+                for (int i = 0; i < m; i++)
+                    if (as[i] == j) {
+                        sx += px[i];
+                        sy += py[i];
+                        c++;
+                    }
+                if (c) {
+                    cx[j] = sx / c;
+                    cy[j] = sy / c;
+                }
+            }
+        }
+        if (inertia < best) {
+            best = inertia;
+            memcpy(assign, as, sizeof(int) * (size_t)m);
+        }
+    }
+    free(px), free(py), free(cx), free(cy), free(d2), free(as);
+    return 0;
+}

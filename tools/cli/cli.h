@@ -1,0 +1,134 @@
+#ifndef SODNF_CLI_H
+#define SODNF_CLI_H
+/*
+ * The command line every sodnf program shares (private to the programs,
+ * not installed).
+ *
+ * Order of precedence, the same everywhere: --preset NAME (engine
+ * parameters), then each --config FILE in the order given, then the rest
+ * of the command line, left to right. A config file holds "key = value"
+ * lines; each line means exactly "--key=value" on the command line, so a
+ * file can set a program's own options as well as its parameters, and an
+ * unknown key in a file is an error like an unknown option.
+ *
+ * Spelling: "--key value" and "--key=value" are the same; '-' and '_' in
+ * a name are the same (--print-config = --print_config). A boolean
+ * option or key alone means 1; "--flag=0" turns it off.
+ *
+ * Handled here for every program: --help / -h (print the usage and exit
+ * 0, doing nothing else), --version, --config and --preset (where the
+ * program has parameters) and --print-config.
+ *
+ * Usage:
+ *     cli_t c;
+ *     if (cli_begin(&c, &spec, argc, argv) != 0) return cli_exit(&c);
+ *     while (cli_more(&c)) {
+ *         if (cli_opt(&c, "out", &out)) ...
+ *         else if (cli_flag(&c, "fresh", &fresh)) ...
+ *         else if (cli_positional(&c, &path)) ...
+ *         else cli_param(&c);   (a parameter key, or an unknown option)
+ *     }
+ *     if (cli_end(&c) != 0) return cli_exit(&c);
+ *
+ * Errors are printed once, as "PROG: message", and cli_exit() is then 2.
+ */
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "sodnf/config.h"
+#include "sodnf/params.h"
+#include "sodnf/version.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+
+
+typedef struct {
+    const char *prog;   /* program name for messages */
+    const char *usage;  /* the --help text before the parameter list */
+    const char *params_title; /* heading of the parameter list, or NULL */
+    sodnf_config_group_t *groups; /* the program's parameters (may be NULL) */
+    size_t ngroups;
+    sodnf_params_t *preset; /* where --preset applies; NULL: no --preset */
+} cli_spec_t;
+
+typedef struct {
+    const cli_spec_t *spec;
+    int argc;           /* the merged arguments: config files, then argv */
+    char **argv;
+    const char **origin; /* "path:line" of file tokens, NULL for argv */
+    int i;
+    int failed, done, print_config;
+    int rest;           /* past "--": every argument is positional */
+    char *store;        /* the text the file tokens point into */
+    size_t store_len, store_cap;
+} cli_t;
+
+/* 0: go on; 1: --help or --version was printed (exit 0); -1: an error was
+ * printed (exit 2). */
+int cli_begin(cli_t *c, const cli_spec_t *spec, int argc, char **argv);
+int cli_more(cli_t *c);
+/* An option with a value: --name V, --name=V (one-letter names: -n V). */
+int cli_opt(cli_t *c, const char *name, const char **value);
+/* The same, parsed strictly: a whole number in [lo, hi], or any finite
+ * number in [lo, hi]. A bad value is an error naming the option. */
+int cli_opt_int(cli_t *c, const char *name, long lo, long hi, int *out);
+int cli_opt_u64(cli_t *c, const char *name, uint64_t *out);
+int cli_opt_double(cli_t *c, const char *name, double lo, double hi, double *out);
+/* A switch: --name (1) or --name=0|1|true|false|yes|no|on|off. */
+int cli_flag(cli_t *c, const char *name, int *out);
+/* An argument that is not an option (or anything after "--"). */
+int cli_positional(cli_t *c, const char **value);
+/* A parameter key of spec->groups; anything else is reported as unknown.
+ * Always consumes the argument; returns 1 if it was a key. */
+int cli_param(cli_t *c);
+/* Report an error (printf-style) and stop the loop. */
+void cli_fail(cli_t *c, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* After the loop: 0 go on, 1 done (--print-config printed), -1 error. */
+int cli_end(cli_t *c);
+/* Exit status after cli_begin/cli_end returned non-zero: 0 or 2. */
+int cli_exit(const cli_t *c);
+void cli_free(cli_t *c);
+
+/* Whole numbers, strictly: the whole text, in range. 0, or -1 (out
+ * unchanged). */
+int cli_parse_u64(const char *s, uint64_t *out);
+int cli_parse_int(const char *s, long lo, long hi, int *out);
+
+/* Monotonic seconds. */
+double cli_now(void);
+
+/* Progress on stderr, only when it is a terminal, at most 4 times a
+ * second; the caller prints its own summary at the end. */
+typedef struct {
+    int tty;
+    double last;
+    const char *what;
+} cli_progress_t;
+
+void cli_progress_init(cli_progress_t *p, const char *what);
+/* done so far of total (total <= 0: unknown) */
+void cli_progress_update(cli_progress_t *p, double done, double total, const char *unit);
+void cli_progress_end(cli_progress_t *p);
+
+/* The signal self-pipe (one per process: a handler has no user data).
+ * Installs a handler for each of sigs[0..n) that writes the signal number
+ * into a non-blocking pipe, saving errno; ignores SIGPIPE. Returns the
+ * pipe's read end for poll(), or -1. */
+int cli_signals_install(const int *sigs, int n);
+/* Read pending signals into buf (at most cap); returns how many (0 if
+ * none). */
+int cli_signals_read(int fd, int *buf, int cap);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,60 @@
+#!/bin/sh
+# make eval-real: MSR Action3D and UTKinect arm actions, right arm, the
+# protocol of docs/results.md: each trial presents the set twice in
+# new seeded orders (sodnf-import --order shuffle --repeat 2) and the
+# second pass is scored by action (ARI of the ring cut into k arcs, and of
+# the field's own groups) beside k-means (given the true k) on the same
+# second-pass vectors. Prints Markdown tables of the means over TRIALS.
+#   EXTRA="--k_bp 0.8 ..." sh tools/scripts/eval-real.sh build   for other settings
+#   EXTENSIONS=1 ...   adds the three opt-in extensions, annealed over the first pass
+set -e
+build=${1:-build}
+bin="$build/bin"
+data=${DATA:-../shared/data}
+[ -d "$data/msr_action3d" ] || data=../../shared/data
+d="$build/eval-real"
+trials=${TRIALS:-5}
+extra=${EXTRA:-}
+extensions=${EXTENSIONS:-0}
+mkdir -p "$d"
+for set in msr utk; do
+    : > "$d/$set.scores"
+    for s in $(seq 1 "$trials"); do
+        if [ $set = msr ]; then
+            "$bin/sodnf-import" msr "$data/msr_action3d/MSRAction3DSkeletonReal3D" --actions 1-12,17-20 \
+                --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog" 2> "$d/$set$s.import"
+        else
+            "$bin/sodnf-import" utkinect "$data/utkinect/joints" --labels "$data/utkinect/joints/actionLabel_modified.txt" \
+                --actions pickUp,carry,throw,push,pull,waveHands,clapHands \
+                --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog" 2> "$d/$set$s.import"
+        fi
+        ext=""
+        if [ "$extensions" = 1 ]; then
+            pass=$(sed -n 's/.* \([0-9]*\) demonstrations x.*/\1/p' "$d/$set$s.import")
+            ext="--init gaussian --anneal_sigma 1 --anneal_lr 1 --T_anneal $pass"
+        fi
+        rm -f "$d/$set$s.out"
+        "$bin/sodnfd" --replay "$d/$set$s.lcmlog" --out "$d/$set$s.out" --publish_angles 0 \
+            --max_frames 2000 --max_duration 120 --seed "$s" $extra $ext 2>/dev/null
+        "$bin/sodnf-log" --replay "$d/$set$s.out" --centroids "$d/$set$s.csv" 2>/dev/null
+        "$bin/sodnf-angles" --vectors "$d/$set$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/$set$s.lcmlog" > /dev/null 2>&1
+        n=$(grep -v '^#' "$d/$set$s.csv" | tail -n +2 | wc -l)
+        "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans --vectors "$d/$set$s.vec" \
+            --from $((n / 2)) --seed "$s" --format csv | tail -n +2 >> "$d/$set.scores"
+        [ -t 2 ] && printf '\reval-real: %s trial %s of %s' "$set" "$s" "$trials" >&2
+    done
+done
+[ -t 2 ] && printf '\n' >&2
+echo "| data | n (2nd pass) | ring arcs ARI | ring arcs NMI | field groups ARI | groups | k-means ARI | k-means NMI |"
+echo "|---|---|---|---|---|---|---|---|"
+for set in msr utk; do
+    awk -F, -v set=$set '
+      { n++; N+=$3/2; r+=$14; rr+=$14*$14; rn+=$15; g+=$11; gr+=$8; k+=$17; kk+=$17*$17; kn+=$18 }
+      END { m=r/n; mk=k/n; sd=rr/n-m*m; sdk=kk/n-mk*mk;
+            printf "| %s | %d | %.3f +- %.3f | %.3f | %.3f | %.1f | %.3f +- %.3f | %.3f |\n",
+              set == "msr" ? "MSR Action3D (16 arm actions)" : "UTKinect (7 arm actions)", N/n, m, sqrt(sd > 0 ? sd : 0),
+              rn/n, g/n, gr/n, mk, sqrt(sdk > 0 ? sdk : 0), kn/n }' "$d/$set.scores"
+done
+echo
+[ "$extensions" = 1 ] && extra="$extra + the three extensions (T_anneal = one pass)"
+echo "($trials trials, mean +- sd over trials; settings: defaults $extra)"

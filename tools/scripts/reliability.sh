@@ -1,0 +1,123 @@
+#!/bin/sh
+# make reliability: faults and a soak, within a few minutes (root: it uses
+# a private mount namespace for the full and read-only disks).
+#   1. checkpoint on a full disk and on a read-only directory
+#   2. kill -9 in a loop during a replay: the checkpoint always loads
+#   3. a soak: hours of tracker time at full speed, memory and descriptors
+#   4. valgrind on a short replay
+# Prints what it tried and what happened; exits non-zero on a failure.
+set -u
+build=${1:-build}
+bin=$(cd "$build/bin" && pwd)
+d=$(mktemp -d /tmp/sodnf_rel_XXXXXX)
+fail=0
+say() { printf '%s\n' "$*"; }
+bad() { say "FAILED: $*"; fail=1; }
+
+"$bin/sodnf-sim" --out "$d/small.lcmlog" --count 6 --seed 2 2>/dev/null
+ndemo=60
+
+say "== 1. checkpoint on a full disk"
+unshare -m sh -c "
+  mkdir -p $d/full && mount -t tmpfs -o size=700k tmpfs $d/full &&
+  $bin/sodnfd --replay $d/small.lcmlog --out $d/o1.lcmlog --checkpoint $d/full/ck --checkpoint_every 5 2> $d/full.err;
+  echo \$? > $d/full.rc; cp $d/full/ck $d/full_ck_after 2>/dev/null; umount $d/full"
+rc=$(cat "$d/full.rc")
+n=$("$bin/sodnf-log" --replay "$d/o1.lcmlog" --centroids "$d/o1.csv" 2>&1 | sed -n 's/sodnf-log: \([0-9]*\) centroids.*/\1/p')
+fails=$(grep -c 'No space left' "$d/full.err")
+say "   daemon exit $rc, $n of $ndemo centroids published, $fails checkpoint writes refused with ENOSPC"
+[ "$rc" = 0 ] && [ "$n" = "$ndemo" ] && [ "$fails" -ge 1 ] || bad "full disk"
+if [ -f "$d/full_ck_after" ]; then
+    cp "$d/full_ck_after" "$d/probe.ck"
+    "$bin/sodnfd" --replay "$d/small.lcmlog" --out /dev/null --checkpoint "$d/probe.ck" 2>/dev/null \
+        && say "   the checkpoint left on the full disk loads" || bad "checkpoint after ENOSPC does not load"
+fi
+
+say "== 1b. checkpoint in a read-only directory"
+"$bin/sodnfd" --replay "$d/small.lcmlog" --out /dev/null --checkpoint "$d/ro_seed.ck" 2>/dev/null
+unshare -m sh -c "
+  mkdir -p $d/ro && mount -t tmpfs tmpfs $d/ro && cp $d/ro_seed.ck $d/ro/ck && mount -o remount,ro $d/ro &&
+  $bin/sodnfd --replay $d/small.lcmlog --out $d/o2.lcmlog --checkpoint $d/ro/ck --checkpoint_every 5 2> $d/ro.err;
+  echo \$? > $d/ro.rc; cmp -s $d/ro/ck $d/ro_seed.ck && echo same > $d/ro.same; umount $d/ro"
+rc=$(cat "$d/ro.rc")
+fails=$(grep -c 'Read-only' "$d/ro.err")
+say "   daemon exit $rc, $fails checkpoint writes refused (read-only), old checkpoint $(cat $d/ro.same 2>/dev/null || echo CHANGED)"
+[ "$rc" = 0 ] && [ "$fails" -ge 1 ] && [ -f "$d/ro.same" ] || bad "read-only directory"
+
+say "== 2. kill -9 in a loop during a replay"
+"$bin/sodnf-sim" --out "$d/mid.lcmlog" --count 20 --seed 3 2>/dev/null
+ok=0
+for i in 1 2 3 4 5 6 7 8 9 10; do
+    "$bin/sodnfd" --replay "$d/mid.lcmlog" --out "$d/k.lcmlog" --speed 30 --checkpoint "$d/k.ck" --checkpoint_every 1 2>/dev/null &
+    pid=$!
+    sleep "0.$(( (i * 37) % 9 + 1 ))"
+    kill -9 $pid 2>/dev/null
+    wait $pid 2>/dev/null
+    if [ -f "$d/k.ck" ]; then
+        cp "$d/k.ck" "$d/kprobe.ck"
+        if "$bin/sodnfd" --replay "$d/small.lcmlog" --out /dev/null --checkpoint "$d/kprobe.ck" 2>/dev/null; then
+            ok=$((ok + 1))
+        else
+            bad "kill $i: the checkpoint does not load"
+        fi
+    else
+        ok=$((ok + 1)) # killed before the first checkpoint: nothing to lose
+    fi
+done
+"$bin/sodnfd" --replay "$d/mid.lcmlog" --out "$d/k.lcmlog" --checkpoint "$d/k.ck" 2>"$d/k.err" || bad "resume after the kills"
+say "   10 kills, the checkpoint loaded after $ok; the last run resumed: $(grep -o 'resumed from.*learnt' $d/k.err)"
+
+say "== 3. soak: hours of tracker time at full speed"
+"$bin/sodnf-sim" --out "$d/soak.lcmlog" --count 1000 --seed 4 2>"$d/soak.sim"
+frames=$(sed -n 's/.* \([0-9]*\) frames.*/\1/p' "$d/soak.sim")
+"$bin/sodnfd" --replay "$d/soak.lcmlog" --out /dev/null --checkpoint "$d/soak.ck" --checkpoint_every 50 2>"$d/soak.err" &
+pid=$!
+: > "$d/rss"
+while kill -0 $pid 2>/dev/null; do
+    rss=$(awk '/VmRSS/ {print $2}' /proc/$pid/status 2>/dev/null)
+    fds=$(ls /proc/$pid/fd 2>/dev/null | wc -l)
+    [ -n "$rss" ] && echo "$rss $fds" >> "$d/rss"
+    sleep 0.2
+done
+wait $pid || bad "soak run"
+hours=$(awk -v f="$frames" 'BEGIN { printf "%.1f", f / 30 / 3600 }')
+say "   $frames frames ($hours h at 30 Hz): $(grep -o 'replay done in [0-9.]* s' $d/soak.err)"
+# the first sample is taken before start-up has allocated anything: the
+# baseline is the second
+awk 'NR == 2 { r0 = $1; f0 = $2 } NR >= 2 { if ($1 > m) m = $1; if ($2 > fm) fm = $2; r = $1; f = $2 }
+     END { printf "   resident memory after start-up %d kB, at the end %d kB, max %d kB over %d samples; descriptors %d, max %d\n", r0, r, m, NR - 1, f0, fm
+           if (NR < 4 || m > r0 * 1.02 + 256 || fm > f0) exit 1 }' "$d/rss" || bad "memory or descriptors grew during the soak"
+
+say "== 3b. a flood over UDP multicast (private network namespace, loopback only)"
+"$bin/sodnf-sim" --out "$d/flood.lcmlog" --count 200 --seed 6 2>/dev/null
+unshare -n sh -c "
+  { ip link set lo up && ip route add 224.0.0.0/4 dev lo; } || exit 3
+  url='udpm://239.255.76.67:7667?ttl=0'
+  $bin/sodnfd -u \"\$url\" --queue 1000 2> $d/flood.err & D=\$!
+  sleep 0.5
+  ( while kill -0 \$D 2>/dev/null; do awk '/VmRSS/ {print \$2}' /proc/\$D/status; sleep 0.2; done ) > $d/flood.rss &
+  lcm-logplayer -s 200 -l \"\$url\" $d/flood.lcmlog > /dev/null 2>&1
+  sleep 1; kill -USR1 \$D; sleep 0.2; kill -TERM \$D; wait \$D; echo \$? > $d/flood.rc"
+rc=$(cat "$d/flood.rc" 2>/dev/null)
+sent=$("$bin/sodnf-angles" "$d/flood.lcmlog" 2>&1 >/dev/null | sed -n 's/.* \([0-9]*\) frames:.*/\1/p')
+got=$(sed -n 's/sodnfd: frames \([0-9]*\) .*/\1/p' "$d/flood.err" | tail -1)
+say "   $sent frames sent at 200x a 30 Hz tracker (6,000 frames/s): the daemon received $got, exit $rc"
+awk 'NR == 3 { r0 = $1 } NR >= 3 { if ($1 > m) m = $1 } END { printf "   resident memory during the flood: %d kB after start-up, max %d kB (%d samples)\n", r0, m, NR - 2
+     if (NR < 5 || m > r0 * 1.10 + 1024) exit 1 }' "$d/flood.rss" || bad "memory grew during the flood"
+[ "$rc" = 0 ] || bad "the daemon did not stop cleanly after the flood"
+
+say "== 4. valgrind on a short replay"
+if command -v valgrind >/dev/null; then
+    "$bin/sodnf-sim" --out "$d/vg.lcmlog" --count 2 --seed 5 2>/dev/null
+    valgrind --error-exitcode=9 --leak-check=full --errors-for-leak-kinds=definite \
+        --suppressions=tools/scripts/valgrind.supp \
+        "$bin/sodnfd" --replay "$d/vg.lcmlog" --out "$d/vg.out" --checkpoint "$d/vg.ck" > "$d/vg.txt" 2>&1
+    vrc=$?
+    say "   $(grep 'ERROR SUMMARY' $d/vg.txt | sed 's/==[0-9]*== //'); $(grep 'definitely lost' $d/vg.txt | sed 's/==[0-9]*== *//')"
+    [ $vrc -ne 9 ] || bad "valgrind found errors ($d/vg.txt)"
+else
+    say "   valgrind not installed: skipped (apt-get install valgrind)"
+fi
+
+[ $fail = 0 ] && rm -rf "$d" && say "reliability: all passed" || say "reliability: failures above; files in $d"
+exit $fail
