@@ -1,7 +1,7 @@
 #ifndef SODNF_LCM_NODE_H
 #define SODNF_LCM_NODE_H
 /*
- * The daemon's message handling, apart from its event loop (src/sodnfd.c)
+ * The daemon's message handling, apart from its event loop (tools/sodnfd.c)
  * so that tests drive it in-process over memq://.
  *
  * In: skeleton_t and marker_t, decoded without allocation (markers free
