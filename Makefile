@@ -80,7 +80,7 @@ SHARED = $(L)/libsodnf.so $(L)/libsodnf-offline.so $(L)/libsodnf-lcm.so
 # programs link the archives: they run from the build tree as they are
 LINK_PROGS = $(L)/libsodnf-cli.a $(L)/libsodnf-lcm.a $(L)/libsodnf-offline.a $(L)/libsodnf.a
 
-.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg fuzz \
+.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg eval-engines fuzz \
         reliability install install-stage man clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
@@ -218,6 +218,10 @@ eval-real: deps all
 
 eval-seg: deps all
 	sh tools/scripts/eval-seg.sh $(BUILD)
+
+# the Gram-space engine against the direct one (reads DATA too)
+eval-engines: deps all
+	sh tools/scripts/eval-engines.sh $(BUILD)
 
 fuzz: deps all
 	@sh tools/scripts/deps.sh clang libclang-rt-14-dev

@@ -98,10 +98,17 @@ static void test_round_trip_continues_identically(void **state)
     assert_int_equal(sodnf_presentations(sodnf_pipeline_engine(b)), 8);
     assert_int_equal(sodnf_pipeline_demo_index(b), 8);
     assert_int_equal(sodnf_pipeline_count(b, SODNF_PIPE_PRESENTATIONS), 8);
-    /* both continue on the same new input bit for bit (b skips what it holds) */
+    /* both continue on the same new input bit for bit (b skips what it
+     * holds): a run that saved its checkpoint after 8 demonstrations, as
+     * the daemon does every checkpoint_every, and one resumed from it */
     sodnf_pipeline_destroy(a);
     a = make(600, 0.7);
-    n1 = feed(a, logp, 0, c1);
+    n1 = feed(a, logp, 8, c1);
+    char ck2[160];
+    snprintf(ck2, sizeof ck2, "%s/other.ck", dir);
+    assert_int_equal(sodnf_checkpoint_save(ck2, a, NULL, 0, err, sizeof err), 0);
+    sodnf_pipeline_skip(a, 8);
+    n1 += feed(a, logp, 0, c1 + 8);
     sodnf_pipeline_skip(b, 8);
     int n2 = feed(b, logp, 0, c2);
     assert_int_equal(n1, 18);

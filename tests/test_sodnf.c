@@ -90,11 +90,11 @@ static void ref_present(ref_t *R, const sodnf_params_t *p, const float *q)
     free(unew);
 }
 
-static void test_matches_reference(void **state)
+static void matches_reference(int engine)
 {
-    (void)state;
     sodnf_params_t p;
     sodnf_params_faithful(&p); /* the reference has no schedules */
+    p.engine = engine;
     p.n_som = 48;
     p.n_obs = 5;
     p.c_T = 25;
@@ -126,6 +126,66 @@ static void test_matches_reference(void **state)
     free(R.a);
     free(R.u);
     sodnf_destroy(s);
+}
+
+/* Both engines against the same reference: the Gram-space step is the
+ * model, not an approximation of it. */
+static void test_matches_reference(void **state)
+{
+    (void)state;
+    matches_reference(SODNF_ENGINE_DIRECT);
+    matches_reference(SODNF_ENGINE_GRAM);
+}
+
+/* The two engines side by side on the same seed and inputs, with the
+ * defaults (annealing, Gaussian weights): the same valid flag and a centre
+ * within one neuron on nearly every presentation, the weights close. */
+static void test_engines_agree(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_som = 200;
+    p.n_obs = 96;
+    p.T_anneal = 60;
+    p.gram_refresh = 37; /* several exact refreshes inside the run */
+    p.engine = SODNF_ENGINE_DIRECT;
+    sodnf_t *d = make(&p);
+    p.engine = SODNF_ENGINE_GRAM;
+    sodnf_t *g = make(&p);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 17);
+    float protos[5 * 96], x[96];
+    sodnf_synth_prototypes(protos, 5, 96, &r);
+    int agree = 0, n = 300, valid = 0;
+    static float wd[200 * 96], wg[200 * 96];
+    for (int t = 0; t < n; t++) {
+        sodnf_synth_sample(protos + (t % 5) * 96, 96, 0.5, &r, x);
+        sodnf_peak_t cd, cg;
+        assert_int_equal(sodnf_present(d, x, &cd), 0);
+        assert_int_equal(sodnf_present(g, x, &cg), 0);
+        double dc = fabs(cd.centre - cg.centre);
+        if (dc > 100)
+            dc = 200 - dc;
+        agree += cd.valid == cg.valid && (!cd.valid || dc <= 1);
+        valid += cd.valid;
+        if (t == 99) {
+            sodnf_sol_get_weights(sodnf_sol(d), wd);
+            sodnf_sol_get_weights(sodnf_sol(g), wg);
+            for (int i = 0; i < 200 * 96; i++)
+                assert_close(wg[i], wd[i], 1e-5);
+        }
+    }
+    assert_true(valid > n / 2);
+    if (agree < n * 995 / 1000)
+        fail_msg("engines agree on %d of %d presentations", agree, n);
+    double last, max;
+    int64_t refreshes;
+    sodnf_sol_gram_stats(sodnf_sol(g), &last, &max, &refreshes);
+    assert_true(refreshes >= 300 / 37);
+    assert_true(max <= 1e-6);
+    sodnf_destroy(d);
+    sodnf_destroy(g);
 }
 
 /* ---- determinism ---- */
@@ -360,6 +420,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_matches_reference),
+        cmocka_unit_test(test_engines_agree),
         cmocka_unit_test(test_bit_identical),
         cmocka_unit_test(test_bad_input_changes_nothing),
         cmocka_unit_test(test_create_rejects_bad_params),

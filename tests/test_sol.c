@@ -193,6 +193,87 @@ static void test_weights_roundtrip(void **state)
     free(w);
 }
 
+/* The Gram-space step against a double-precision computation on the
+ * columns themselves: the drive of every step, the weights and G = a^T a
+ * after the presentation, with active sets that change from step to step
+ * (two runs, a lone neuron). */
+static void test_gram_matches_columns(void **state)
+{
+    fx_t *f = *state;
+    sodnf_sol_t *g = sodnf_sol_create(NOBS, NSOM);
+    float *w = malloc(sizeof(float) * NOBS * NSOM);
+    sodnf_sol_get_weights(f->s, w);
+    sodnf_sol_set_weights(g, w);
+    assert_int_equal(sodnf_sol_gram_enable(g, 1000), 0);
+    static double a[NSOM][NOBS], qd[NOBS];
+    for (int j = 0; j < NSOM; j++)
+        for (int i = 0; i < NOBS; i++)
+            a[j][i] = sodnf_sol_column(g, j)[i];
+    for (int i = 0; i < NOBS; i++)
+        qd[i] = f->q[i];
+    double k_bp = 0.7, C = 15, eta = 0.08;
+    for (int pres = 0; pres < 3; pres++) {
+        sodnf_sol_gram_begin(g, f->q);
+        for (int step = 0; step < 12; step++) {
+            int active[NSOM], na = 0;
+            double up[NSOM] = {0}, s[NSOM], ref[NSOM], c[NOBS] = {0};
+            for (int j = 0; j < NSOM; j++)
+                if ((j >= 3 + pres && j < 9 + step % 3) || j == 15 || (step > 6 && j >= 19)) {
+                    up[j] = 0.05 + 0.02 * ((j * 7 + step) % 5);
+                    active[na++] = j;
+                }
+            sodnf_sol_gram_step(g, up, active, na, k_bp, C, eta, s);
+            for (int k = 0; k < na; k++)
+                for (int i = 0; i < NOBS; i++)
+                    c[i] += up[active[k]] * a[active[k]][i];
+            double cn = 0;
+            for (int i = 0; i < NOBS; i++)
+                cn += c[i] * c[i];
+            cn = sqrt(cn);
+            double mean = 0;
+            for (int j = 0; j < NSOM; j++) {
+                ref[j] = 0;
+                for (int i = 0; i < NOBS; i++)
+                    ref[j] += C * a[j][i] * (qd[i] - (cn > 0 ? k_bp * c[i] / cn : 0));
+                mean += ref[j];
+            }
+            mean /= NSOM;
+            /* p0 = a^T q comes from the same float-accumulated dots as the
+             * direct step (~1e-8 relative), times C 15 */
+            for (int j = 0; j < NSOM; j++)
+                assert_close(s[j], ref[j] - mean, 1e-6);
+            /* the Hebbian step, on the state at the start of the step */
+            for (int k = 0; k < na; k++) {
+                int j = active[k];
+                double nn = 0;
+                for (int i = 0; i < NOBS; i++) {
+                    a[j][i] += eta * up[j] * qd[i];
+                    nn += a[j][i] * a[j][i];
+                }
+                for (int i = 0; i < NOBS; i++)
+                    a[j][i] /= sqrt(nn);
+            }
+        }
+        sodnf_sol_gram_end(g, f->q);
+        for (int j = 0; j < NSOM; j++) {
+            for (int i = 0; i < NOBS; i++)
+                assert_close(sodnf_sol_column(g, j)[i], a[j][i], 2e-7);
+            /* the weights are materialised as floats: a stays what they are */
+            for (int i = 0; i < NOBS; i++)
+                a[j][i] = sodnf_sol_column(g, j)[i];
+        }
+        /* G is exact up to the floats' rounding */
+        double drift = sodnf_sol_gram_refresh(g);
+        assert_true(drift > 0 && drift < 1e-6);
+    }
+    /* set_weights makes G stale: the next refresh measures no drift */
+    sodnf_sol_set_weights(g, w);
+    assert_true(sodnf_sol_gram_refresh(g) == 0);
+    assert_int_equal(sodnf_sol_gram_enable(g, 0), -1);
+    free(w);
+    sodnf_sol_destroy(g);
+}
+
 static void test_bad_sizes(void **state)
 {
     (void)state;
@@ -207,6 +288,7 @@ int main(void)
         T(test_init_unit_norm),      T(test_drive_reference),
         T(test_kbp_zero_gives_qhat), T(test_nothing_active_no_nan),
         T(test_learn_moves_towards_input), T(test_weights_roundtrip),
+        T(test_gram_matches_columns),
         cmocka_unit_test(test_bad_sizes),
     };
     return cmocka_run_group_tests_name("sol", tests, NULL, NULL);

@@ -53,6 +53,19 @@ static void scalar_dots(const float *a, int n_obs, int n_som, const float *z, do
 
 #define ROUNDS 7
 
+static sodnf_t *make_engine(const sodnf_params_t *p, int engine)
+{
+    sodnf_params_t q = *p;
+    q.engine = engine;
+    char err[256];
+    sodnf_t *s = sodnf_create(&q, err, sizeof err);
+    if (!s) {
+        fprintf(stderr, "sodnf-bench: %s\n", err);
+        exit(1);
+    }
+    return s;
+}
+
 static void bench_size(int n_som, int n_obs, double budget)
 {
     sodnf_params_t p;
@@ -63,33 +76,36 @@ static void bench_size(int n_som, int n_obs, double budget)
     p.n_obs = n_obs;
     /* keep the peak a typical width (~7 % of the ring) at every size */
     p.k_sigma_w = 26.0;
-    char err[256];
-    sodnf_t *s = sodnf_create(&p, err, sizeof err);
-    if (!s) {
-        fprintf(stderr, "sodnf-bench: %s\n", err);
-        exit(1);
-    }
-    sodnf_rng_t r;
+    /* the two engines from the same seed, fed the same inputs */
+    sodnf_t *s = make_engine(&p, SODNF_ENGINE_DIRECT), *g = make_engine(&p, SODNF_ENGINE_GRAM);
+    sodnf_rng_t r, rg;
     sodnf_rng_seed(&r, 3);
     float *protos = malloc(sizeof(float) * 4 * n_obs), *x = malloc(sizeof(float) * n_obs);
     sodnf_synth_prototypes(protos, 4, n_obs, &r);
+    rg = r;
     sodnf_peak_t c;
     int active = 0;
     for (int t = 0; t < 8; t++) { /* learn a little: a realistic active set */
         sodnf_synth_sample(protos + (t % 4) * n_obs, n_obs, 0.5, &r, x);
         sodnf_present(s, x, &c);
+        sodnf_present(g, x, &c);
         active += c.region_length;
     }
-    sodnf_sol_t *sol = sodnf_sol(s);
+    rg = r;
+    sodnf_sol_t *sol = sodnf_sol(s), *gsol = sodnf_sol(g);
     size_t stride = sodnf_sol_stride(sol), total = stride * (size_t)n_som;
     const float *a = sodnf_sol_column(sol, 0);
     float *arow = malloc(sizeof(float) * (size_t)n_obs * n_som);
+    float *qh = aligned_alloc(64, (sizeof(float) * stride + 63) / 64 * 64);
     double *out = malloc(sizeof(double) * n_som);
     for (int j = 0; j < n_som; j++)
         for (int i = 0; i < n_obs; i++)
             arow[(size_t)i * n_som + j] = a[(size_t)j * stride + i];
+    memset(qh, 0, sizeof(float) * stride);
+    for (int i = 0; i < n_obs; i++)
+        qh[i] = 1.0f / sqrtf((float)n_obs);
 
-    double t_step[ROUNDS], t_floor[ROUNDS], t_scalar[ROUNDS];
+    double t_step[ROUNDS], t_floor[ROUNDS], t_scalar[ROUNDS], t_gram[ROUNDS], t_fixed[ROUNDS];
     int reps_floor = 1, reps_step = 1;
     /* size repetitions so each round takes ~budget seconds */
     double t0 = now();
@@ -108,6 +124,21 @@ static void bench_size(int n_som, int n_obs, double budget)
             sodnf_present(s, x, &c);
         }
         t_step[k] = (now() - t0) / ((double)reps_step * p.c_T);
+        t0 = now();
+        for (int i = 0; i < reps_step; i++) {
+            sodnf_synth_sample(protos + (i % 4) * n_obs, n_obs, 0.5, &rg, x);
+            sodnf_present(g, x, &c);
+        }
+        t_gram[k] = (now() - t0) / reps_step;
+        /* the gram engine's fixed part of a presentation: p0 (one read of
+         * the weights) and the refresh share, without steps */
+        int rf = reps_step * 4;
+        t0 = now();
+        for (int i = 0; i < rf; i++) {
+            sodnf_sol_gram_begin(gsol, qh);
+            sodnf_sol_gram_end(gsol, qh);
+        }
+        t_fixed[k] = (now() - t0) / rf;
         int rs = reps_floor / 10 + 1;
         t0 = now();
         for (int i = 0; i < rs; i++) {
@@ -117,15 +148,19 @@ static void bench_size(int n_som, int n_obs, double budget)
         t_scalar[k] = (now() - t0) / rs;
     }
     double f = median(t_floor, ROUNDS), st = median(t_step, ROUNDS), sc = median(t_scalar, ROUNDS);
+    double gp = median(t_gram, ROUNDS), gf = median(t_fixed, ROUNDS), gs = (gp - gf) / p.c_T;
     double mb = total * sizeof(float) / 1e6;
-    printf("%6d %6d %8.2f %9.2f %9.2f %7.2f %9.2f %7.2f %6.1f%%\n", n_som, n_obs, mb, f * 1e6,
-           st * 1e6, st / f, sc * 1e6, sc / f, 100.0 * active / (8.0 * n_som));
+    printf("%6d %6d %7.2f %8.2f | %8.2f %6.2f | %8.2f %6.2f %8.1f %7.1f | %8.2f %6.2f | %5.1f%%\n",
+           n_som, n_obs, mb, f * 1e6, st * 1e6, st / f, gs * 1e6, gs / f, gf * 1e6, gp * 1e6,
+           sc * 1e6, sc / f, 100.0 * active / (8.0 * n_som));
     fflush(stdout);
     free(protos);
     free(x);
     free(arow);
+    free(qh);
     free(out);
     sodnf_destroy(s);
+    sodnf_destroy(g);
 }
 
 static void bench_conv(int n)
@@ -241,13 +276,12 @@ static void bench_ingest(int demos)
 
 /* A thesis-sized trial: 15,000 presentations, c_T 30, n_som 600, n_obs 700
  * (the thesis's field, Table 4.1), 10 classes of synthetic vectors. */
-static void bench_thesis_trial(int presentations)
+static void bench_thesis_trial(int presentations, int engine)
 {
     sodnf_params_t p;
     sodnf_params_thesis(&p);
     p.n_obs = 700;
-    char err[256];
-    sodnf_t *s = sodnf_create(&p, err, sizeof err);
+    sodnf_t *s = make_engine(&p, engine);
     sodnf_rng_t r;
     sodnf_rng_seed(&r, 5);
     float *protos = malloc(sizeof(float) * 10 * 700), x[700];
@@ -269,9 +303,18 @@ static void bench_thesis_trial(int presentations)
         valid += c.valid;
     }
     double el = now() - t0, step = el / ((double)presentations * p.c_T);
-    printf("%d presentations x c_T %d at n_som 600, n_obs 700: %.1f s on one core, %.1f us per step "
-           "= %.2fx the floor (%.1f us); %d valid centroids\n",
-           presentations, p.c_T, el, step * 1e6, step / floor_s, floor_s * 1e6, valid);
+    printf("%-6s %d presentations x c_T %d at n_som 600, n_obs 700: %.1f s on one core, %.1f us per "
+           "step = %.2fx the floor (%.1f us); %d valid centroids\n",
+           engine == SODNF_ENGINE_GRAM ? "gram" : "direct", presentations, p.c_T, el, step * 1e6,
+           step / floor_s, floor_s * 1e6, valid);
+    if (engine == SODNF_ENGINE_GRAM) {
+        double last, max;
+        int64_t n;
+        sodnf_sol_gram_stats(sodnf_sol(s), &last, &max, &n);
+        printf("       gram: %lld exact refreshes (every %d presentations), drift max |G - a^T a| "
+               "%.2e before a refresh\n",
+               (long long)n, p.gram_refresh, max);
+    }
     free(protos);
     sodnf_destroy(s);
 }
@@ -301,12 +344,16 @@ int main(int argc, char **argv)
     printf("sodnf-bench: kernels dispatched to '%s'; medians of %d interleaved rounds\n",
            sodnf_sol_kernel_variant(), ROUNDS);
     printf("floor = one streaming read of the weight matrix (the least a step can cost)\n\n");
-    printf("%6s %6s %8s %9s %9s %7s %9s %7s %7s\n", "n_som", "n_obs", "MB", "floor_us",
-           "step_us", "step/fl", "scalar_us", "scal/fl", "active");
-    int soms[] = {256, 600, 1024, 2048}, obss[] = {350, 700, 1400};
+    printf("direct: the step reads every weight; gram: the step in Gram space, plus a fixed\n"
+           "part per presentation (p0 = a^T q, one read of the weights, and the share of the\n"
+           "exact refreshes); scalar: a plain loop over row-major weights\n");
+    printf("%6s %6s %7s %8s | %8s %6s | %8s %6s %8s %7s | %8s %6s | %6s\n", "n_som", "n_obs", "MB",
+           "floor_us", "direct", "/floor", "gram", "/floor", "fixed_us", "pres_us", "scalar",
+           "/floor", "active");
+    int soms[] = {256, 600, 1024, 2048}, obss[] = {350, 700, 1400, 2800};
     bench_size(600, 700, budget);
     for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 3; j++)
+        for (int j = 0; j < 4; j++)
             if (!(soms[i] == 600 && obss[j] == 700))
                 bench_size(soms[i], obss[j], budget);
     printf("\ncircular convolution of the field, FFT (r2c/c2r) vs direct O(n^2):\n");
@@ -317,6 +364,7 @@ int main(int argc, char **argv)
     printf("\ningest while learning (defaults: n_som 600, n_obs 150, c_T 60), in-process daemon:\n");
     bench_ingest(quick ? 50 : 500);
     printf("\na thesis-sized trial (the thesis preset's field, synthetic vectors):\n");
-    bench_thesis_trial(quick ? 500 : 15000);
+    bench_thesis_trial(quick ? 500 : 15000, SODNF_ENGINE_DIRECT);
+    bench_thesis_trial(quick ? 500 : 15000, SODNF_ENGINE_GRAM);
     return 0;
 }

@@ -454,6 +454,14 @@ int main(int argc, char **argv)
     getrusage(RUSAGE_SELF, &ru);
     fprintf(stderr, "sodnf-trial: %" PRId64 " presentations in %.2f s (%.1f us per step), peak memory %ld MB, centroids in %s\n",
             idx, el, idx ? el / ((double)idx * pp.eng.c_T) * 1e6 : 0, ru.ru_maxrss / 1024, centroids);
+    if (pp.eng.engine == SODNF_ENGINE_GRAM) {
+        double last, max;
+        int64_t nref;
+        sodnf_sol_gram_stats(sodnf_sol(eng), &last, &max, &nref);
+        fprintf(stderr, "sodnf-trial: gram engine: %" PRId64 " exact refreshes of G (every %d presentations), "
+                        "largest drift |G - a^T a| corrected %.3g\n",
+                nref, pp.eng.gram_refresh, max);
+    }
     if (wout && write_weights(wout, eng) != 0) {
         fprintf(stderr, "sodnf-trial: cannot write %s\n", wout);
         return 1;

@@ -34,8 +34,10 @@ extern "C" {
 uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl);
 
 /* Save pl's learning state and nx extra counters (the caller's). Returns 0
- * or -1 with the reason in err (nothing replaced). */
-int sodnf_checkpoint_save(const char *path, const sodnf_pipeline_t *pl, const uint64_t *extra, int nx,
+ * or -1 with the reason in err (nothing replaced). It first calls
+ * sodnf_resync on the engine, so that this run and one resumed from the
+ * file continue identically (the only change to pl). */
+int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t *extra, int nx,
                     char *err, size_t errlen);
 
 /* What sodnf_checkpoint_load returns besides 0 and -1. */

@@ -15,6 +15,8 @@ extern "C" {
 #endif
 
 typedef enum { SODNF_INIT_UNIFORM = 0, SODNF_INIT_GAUSSIAN = 1 } sodnf_init_t;
+/* How a presentation is computed: the same model either way. */
+typedef enum { SODNF_ENGINE_DIRECT = 0, SODNF_ENGINE_GRAM = 1 } sodnf_engine_t;
 
 typedef struct {
     int n_som;          /* field neurons on the ring */
@@ -38,6 +40,9 @@ typedef struct {
     int anneal_lr;      /* extension: 1/tau_a from anneal_lr_start x faster */
     double anneal_lr_start;
     int T_anneal;       /* presentations over which both anneal, geometric */
+    int engine;         /* sodnf_engine_t: direct (reads the weights every step)
+                         * or gram (the step in Gram space; docs/performance.md) */
+    int gram_refresh;   /* presentations between exact refreshes of G = a^T a */
 } sodnf_params_t;
 
 /* The defaults: the measured single-peak field (docs/model.md §5) with the three

@@ -42,6 +42,12 @@ int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out);
 
 void sodnf_set_step_hook(sodnf_t *s, sodnf_step_fn fn, void *user);
 
+/* Rebuild the state derived from the weights (the gram engine's G = a^T a,
+ * exactly) as an engine given these weights would have it; nothing when
+ * nothing was presented since the last rebuild, or with the direct
+ * engine. Checkpoint saves call it so that a resumed run is bit-identical. */
+void sodnf_resync(sodnf_t *s);
+
 /* Presentations so far: this drives the annealing schedules. */
 int64_t sodnf_presentations(const sodnf_t *s);
 /* Restore the count (checkpoint load); the schedules follow it. */

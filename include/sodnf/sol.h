@@ -10,6 +10,7 @@
  * products over active columns touch only those columns.
  */
 #include <stddef.h>
+#include <stdint.h>
 
 #include "sodnf/rng.h"
 
@@ -59,6 +60,37 @@ void sodnf_sol_step(sodnf_sol_t *s, const float *qhat, const double *up, const i
 
 /* The last z computed by sodnf_sol_step (sodnf_sol_stride floats), for tests. */
 const float *sodnf_sol_last_z(const sodnf_sol_t *s);
+
+/*
+ * The presentation in Gram space: the same step as sodnf_sol_step, exactly
+ * in real arithmetic, without reading the weights. Within a presentation
+ * the input q is fixed and the Hebbian update keeps every column in the
+ * span of its start value a0_j and q, so column j is gam_j a0_j + del_j q
+ * and everything a step needs follows from G = a0^T a0 (kept across
+ * presentations, double) and p0 = a0^T q (one read of the weights per
+ * presentation). A step costs O(n_active x n_som), independent of n_obs.
+ *
+ * sodnf_sol_gram_enable allocates G and its buffers (once, at create; -1 on
+ * no memory or refresh_every < 1). Per presentation: _begin (p0; an exact
+ * refresh G = a^T a if G is stale or refresh_every presentations have
+ * passed), c_T x _step (arguments and s_out as sodnf_sol_step), _end (the
+ * touched columns written back, G brought up to date). Changing the
+ * weights otherwise (init, set_weights) makes G stale.
+ */
+int sodnf_sol_gram_enable(sodnf_sol_t *s, int refresh_every);
+void sodnf_sol_gram_begin(sodnf_sol_t *s, const float *qhat);
+void sodnf_sol_gram_step(sodnf_sol_t *s, const double *up, const int *active, int n_active, double k_bp,
+                         double C_som, double eta, double *s_out);
+void sodnf_sol_gram_end(sodnf_sol_t *s, const float *qhat);
+/* Refresh now; returns max |G - a^T a| it corrected (0 if G was stale). */
+double sodnf_sol_gram_refresh(sodnf_sol_t *s);
+/* Refresh if a presentation changed G since the last refresh (see
+ * sodnf_resync). */
+void sodnf_sol_gram_resync(sodnf_sol_t *s);
+/* The drift corrected by the last refresh and the largest so far, and the
+ * number of refreshes (any may be NULL). */
+void sodnf_sol_gram_stats(const sodnf_sol_t *s, double *last_drift, double *max_drift,
+                          int64_t *refreshes);
 
 /* For benchmarks: the sum of x[0..n) with the same vector kernels the
  * step uses (one streaming read: the floor a step is measured against),

@@ -20,10 +20,22 @@ uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl)
     sodnf_pipeline_params_t p = *sodnf_pipeline_params(pl);
     sodnf_config_group_t g[SODNF_PIPELINE_GROUPS];
     sodnf_pipeline_config_groups(&p, g);
-    /* groups 3 and 4: vector and engine; printed values, not struct bytes */
+    /* groups 3 and 4: vector and engine; printed values, not struct bytes.
+     * The keys that choose how a step is computed (the same model either
+     * way) are left out, so a checkpoint moves between engines. */
     char buf[8192];
     size_t n = sodnf_config_snprint(buf, sizeof buf, &g[3], 2);
-    return fnv(FNV0, buf, n < sizeof buf ? n : sizeof buf - 1);
+    if (n >= sizeof buf)
+        n = sizeof buf - 1;
+    uint64_t h = FNV0;
+    for (const char *line = buf; line < buf + n;) {
+        const char *nl = memchr(line, '\n', (size_t)(buf + n - line));
+        size_t len = nl ? (size_t)(nl - line) + 1 : (size_t)(buf + n - line);
+        if (strncmp(line, "engine = ", 9) != 0 && strncmp(line, "gram_refresh = ", 15) != 0)
+            h = fnv(h, line, len);
+        line += len;
+    }
+    return h;
 }
 
 typedef struct {
@@ -45,15 +57,17 @@ static void put_u32(wr_t *w, uint32_t v) { put(w, &v, sizeof v); }
 static void put_u64(wr_t *w, uint64_t v) { put(w, &v, sizeof v); }
 static void put_i64(wr_t *w, int64_t v) { put(w, &v, sizeof v); }
 
-int sodnf_checkpoint_save(const char *path, const sodnf_pipeline_t *pl_c, const uint64_t *extra, int nx,
+int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t *extra, int nx,
                     char *err, size_t errlen)
 {
-    sodnf_pipeline_t *pl = (sodnf_pipeline_t *)pl_c; /* accessors are not const; nothing is changed */
     sodnf_t *eng = sodnf_pipeline_engine(pl);
     if (!eng) {
         snprintf(err, errlen, "checkpoint: no engine to save (learn = 0)");
         return -1;
     }
+    /* the state a resumed run rebuilds from the weights (the Gram matrix)
+     * is rebuilt here too, so both continue bit for bit */
+    sodnf_resync(eng);
     if (nx < 0 || nx > SODNF_CHECKPOINT_MAX_EXTRA) {
         snprintf(err, errlen, "checkpoint: %d extra counters (at most %d)", nx,
                  SODNF_CHECKPOINT_MAX_EXTRA);

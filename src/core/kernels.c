@@ -195,6 +195,138 @@ CLONES void sodnf_kern_scale(float *x, float alpha, size_t n)
         x[i] *= alpha;
 }
 
+typedef double v4d __attribute__((vector_size(32), may_alias, aligned(8)));
+
+#define ldd(p) (*(const v4d *)(p))
+
+/* macros, not functions: no signature may depend on the AVX convention */
+#define widen(p) ((v4d){(p)[0], (p)[1], (p)[2], (p)[3]})
+
+static inline double reduce_d(const v4d *a, const v4d *b)
+{
+    v4d s = *a + *b;
+    return (s[0] + s[2]) + (s[1] + s[3]);
+}
+
+CLONES void sodnf_kern_dots_exact(const float *a, size_t stride, int ncols, const float *z, double *out)
+{
+    /* products and sums in double: the Gram matrix's exact refresh, whose
+     * error must stay far below the drift it measures */
+    for (int j = 0; j < ncols; j++) {
+        const float *x = a + (size_t)j * stride;
+        v4d p = {0}, q = {0}, r = {0}, t = {0};
+        for (size_t i = 0; i < stride; i += KERN_LANES) {
+            p += widen(x + i) * widen(z + i);
+            q += widen(x + i + 4) * widen(z + i + 4);
+            r += widen(x + i + 8) * widen(z + i + 8);
+            t += widen(x + i + 12) * widen(z + i + 12);
+        }
+        out[j] = reduce_d(&p, &q) + reduce_d(&r, &t);
+    }
+}
+
+CLONES void sodnf_kern_dots_exact4(const float *a, size_t stride, int ncols, const float *z,
+                                   double *out)
+{
+    /* four z (z, z + stride, ...) per pass over a: a is read once for four
+     * rows of the Gram matrix; out is 4 x ncols */
+    const float *z0 = z, *z1 = z + stride, *z2 = z1 + stride, *z3 = z2 + stride;
+    for (int j = 0; j < ncols; j++) {
+        const float *x = a + (size_t)j * stride;
+        v4d p0 = {0}, p1 = {0}, p2 = {0}, p3 = {0}, q0 = {0}, q1 = {0}, q2 = {0}, q3 = {0};
+        for (size_t i = 0; i < stride; i += 8) {
+            v4d xl = widen(x + i), xh = widen(x + i + 4);
+            p0 += xl * widen(z0 + i);
+            q0 += xh * widen(z0 + i + 4);
+            p1 += xl * widen(z1 + i);
+            q1 += xh * widen(z1 + i + 4);
+            p2 += xl * widen(z2 + i);
+            q2 += xh * widen(z2 + i + 4);
+            p3 += xl * widen(z3 + i);
+            q3 += xh * widen(z3 + i + 4);
+        }
+        out[j] = reduce_d(&p0, &q0);
+        out[ncols + j] = reduce_d(&p1, &q1);
+        out[2 * ncols + j] = reduce_d(&p2, &q2);
+        out[3 * ncols + j] = reduce_d(&p3, &q3);
+    }
+}
+
+CLONES void sodnf_kern_axpy4d(double *y, const double *c, const double *x, size_t rowstride, size_t n)
+{
+    const double *x0 = x, *x1 = x + rowstride, *x2 = x1 + rowstride, *x3 = x2 + rowstride;
+    v4d c0 = {c[0], c[0], c[0], c[0]}, c1 = {c[1], c[1], c[1], c[1]};
+    v4d c2 = {c[2], c[2], c[2], c[2]}, c3 = {c[3], c[3], c[3], c[3]};
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4)
+        *(v4d *)(y + i) = ldd(y + i) + ((c0 * ldd(x0 + i) + c1 * ldd(x1 + i)) +
+                                         (c2 * ldd(x2 + i) + c3 * ldd(x3 + i)));
+    for (; i < n; i++)
+        y[i] += (c[0] * x0[i] + c[1] * x1[i]) + (c[2] * x2[i] + c[3] * x3[i]);
+}
+
+CLONES void sodnf_kern_axpy4f(double *y, const double *c, const float *x, size_t rowstride, size_t n)
+{
+    const float *x0 = x, *x1 = x + rowstride, *x2 = x1 + rowstride, *x3 = x2 + rowstride;
+    v4d c0 = {c[0], c[0], c[0], c[0]}, c1 = {c[1], c[1], c[1], c[1]};
+    v4d c2 = {c[2], c[2], c[2], c[2]}, c3 = {c[3], c[3], c[3], c[3]};
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4)
+        *(v4d *)(y + i) = ldd(y + i) + ((c0 * widen(x0 + i) + c1 * widen(x1 + i)) +
+                                         (c2 * widen(x2 + i) + c3 * widen(x3 + i)));
+    for (; i < n; i++)
+        y[i] += (c[0] * x0[i] + c[1] * x1[i]) + (c[2] * x2[i] + c[3] * x3[i]);
+}
+
+CLONES void sodnf_kern_axpyf(double *y, double c, const float *x, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        y[i] += c * x[i];
+}
+
+CLONES void sodnf_kern_scale_add(double *y, float *yf, const double *a, const double *b, double c,
+                                 size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        y[i] = a[i] * y[i] + b[i] * c;
+        yf[i] = (float)y[i];
+    }
+}
+
+CLONES void sodnf_kern_axpby(double *y, float *yf, double a, double b, const double *x, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        y[i] = a * y[i] + b * x[i];
+        yf[i] = (float)y[i];
+    }
+}
+
+CLONES double sodnf_kern_gram_drive(double *s, const double *gam, const double *del, const double *p0,
+                                    const double *gw, double D, double EqD, double qq, double g,
+                                    size_t n)
+{
+    double mean = 0;
+    for (size_t i = 0; i < n; i++) {
+        double aq = gam[i] * p0[i] + del[i] * qq;
+        double ac = gam[i] * (gw[i] + p0[i] * D) + del[i] * EqD;
+        s[i] = aq - g * ac;
+        mean += s[i];
+    }
+    return mean;
+}
+
+CLONES void sodnf_kern_combine(float *a, double g, double d, const float *q, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        a[i] = (float)(g * a[i] + d * q[i]);
+}
+
+CLONES void sodnf_kern_axpyd(double *y, double c, const double *x, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        y[i] += c * x[i];
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
 const char *sodnf_kern_variant(void)
 {

@@ -31,6 +31,11 @@ static const sodnf_config_key_t keys[] = {
     K(anneal_lr, SODNF_CONFIG_BOOL, 0, 1, "", "extension: anneal the learning rate from faster"),
     K(anneal_lr_start, SODNF_CONFIG_DOUBLE, 1, 1e3, "", "initial learning-rate factor when annealing"),
     K(T_anneal, SODNF_CONFIG_INT, 0, 1 << 30, "presentations", "length of both annealing schedules"),
+    {"engine", SODNF_CONFIG_ENUM, offsetof(sodnf_params_t, engine), 0, 1, "",
+     "how a step is computed: direct (reads the weights) or gram (Gram space; the same model)",
+     "direct|gram"},
+    K(gram_refresh, SODNF_CONFIG_INT, 1, 1 << 30, "presentations",
+      "gram engine: presentations between exact refreshes of G = a^T a"),
 };
 
 const sodnf_config_key_t *sodnf_params_keys(size_t *n)
@@ -76,6 +81,10 @@ void sodnf_params_faithful(sodnf_params_t *p)
     p->anneal_lr = 0;
     p->anneal_lr_start = 4;
     p->T_anneal = 0;
+    /* the same model either way; the Gram-space step is the faster one
+     * (docs/performance.md) and agrees with the direct one (eval-engines) */
+    p->engine = SODNF_ENGINE_GRAM;
+    p->gram_refresh = 1000;
 }
 
 void sodnf_params_thesis(sodnf_params_t *p)

@@ -29,6 +29,12 @@ sodnf_sol_t *sodnf_sol(sodnf_t *s) { return s->sol; }
 sodnf_dnf_t *sodnf_dnf(sodnf_t *s) { return s->dnf; }
 sodnf_rng_t *sodnf_rng(sodnf_t *s) { return &s->rng; }
 
+void sodnf_resync(sodnf_t *s)
+{
+    if (s->p.engine == SODNF_ENGINE_GRAM)
+        sodnf_sol_gram_resync(s->sol);
+}
+
 void sodnf_set_step_hook(sodnf_t *s, sodnf_step_fn fn, void *user)
 {
     s->hook = fn;
@@ -61,6 +67,8 @@ sodnf_t *sodnf_create(const sodnf_params_t *p, char *err, size_t errlen)
     s->dnf = sodnf_dnf_create(p);
     s->sol = sodnf_sol_create(p->n_obs, p->n_som);
     if (!s->dnf || !s->sol)
+        goto fail;
+    if (p->engine == SODNF_ENGINE_GRAM && sodnf_sol_gram_enable(s->sol, p->gram_refresh) < 0)
         goto fail;
     size_t m = sodnf_sol_stride(s->sol);
     s->qhat = aligned_alloc(64, (sizeof(float) * m + 63) / 64 * 64);
@@ -124,6 +132,9 @@ int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out)
         sodnf_dnf_set_sigma(s->dnf, sigma);
     double eta = sodnf_eta_for(s, s->presentations);
 
+    int gram = s->p.engine == SODNF_ENGINE_GRAM;
+    if (gram)
+        sodnf_sol_gram_begin(s->sol, s->qhat);
     sodnf_dnf_reset(s->dnf);
     for (int step = 1; step <= s->p.c_T; step++) {
         const double *u = sodnf_dnf_u(s->dnf);
@@ -136,11 +147,17 @@ int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out)
         /* Both updates read the state at the start of the step: sodnf_sol_step
          * computes the drive and the Hebbian term from the old u and old
          * weights; the field update does not read the weights. */
-        sodnf_sol_step(s->sol, s->qhat, s->up, s->active, na, s->p.k_bp, s->p.C_som, eta, s->drive);
+        if (gram)
+            sodnf_sol_gram_step(s->sol, s->up, s->active, na, s->p.k_bp, s->p.C_som, eta, s->drive);
+        else
+            sodnf_sol_step(s->sol, s->qhat, s->up, s->active, na, s->p.k_bp, s->p.C_som, eta,
+                           s->drive);
         sodnf_dnf_step(s->dnf, s->drive, &s->rng);
         if (s->hook)
             s->hook(step, sodnf_dnf_u(s->dnf), n, s->hook_user);
     }
+    if (gram)
+        sodnf_sol_gram_end(s->sol, s->qhat);
     sodnf_centroid_find(sodnf_dnf_u(s->dnf), n, s->p.l_min, out);
     s->presentations++;
     return 0;

@@ -12,6 +12,22 @@ struct sodnf_sol {
     float *a;      /* n_som columns of stride floats */
     float *c, *z;  /* stride floats each */
     double *dq, *aa; /* per active column: a.qhat and a.a, n_som each */
+    /* The Gram-space presentation (sodnf_sol_gram_enable), NULL otherwise.
+     * Within a presentation column j is gam[j] a0_j + del[j] qhat, where
+     * a0 is the weights at its start: G = a0^T a0 and p0 = a0^T qhat are
+     * all a step needs. */
+    double *G;          /* n_som x n_som, symmetric, row-major: the authority */
+    float *Gf;          /* the same rounded to single precision: what a step
+                         * reads (half the bytes), every sum in double */
+    double *p0, *gam, *del, *gw, *w, *row; /* n_som each */
+    double *scratch;    /* 4 x n_som: rows of an exact refresh */
+    int *touched, n_touched; /* the columns the presentation changed */
+    int *run_lo, *run_hi;    /* ... as runs of neighbours, at the end */
+    unsigned char *is_touched;
+    double qq;
+    int gram_valid, refresh_every, since_refresh;
+    double drift, drift_max;
+    int64_t refreshes;
 };
 
 static void *alloc_aligned(size_t bytes)
@@ -38,6 +54,19 @@ void sodnf_sol_destroy(sodnf_sol_t *s)
     free(s->z);
     free(s->dq);
     free(s->aa);
+    free(s->G);
+    free(s->Gf);
+    free(s->p0);
+    free(s->gam);
+    free(s->del);
+    free(s->gw);
+    free(s->w);
+    free(s->row);
+    free(s->scratch);
+    free(s->touched);
+    free(s->run_lo);
+    free(s->run_hi);
+    free(s->is_touched);
     free(s);
 }
 
@@ -81,8 +110,17 @@ static void init_with(sodnf_sol_t *s, sodnf_rng_t *rng, int gaussian)
     }
 }
 
-void sodnf_sol_init_uniform(sodnf_sol_t *s, sodnf_rng_t *rng) { init_with(s, rng, 0); }
-void sodnf_sol_init_gaussian(sodnf_sol_t *s, sodnf_rng_t *rng) { init_with(s, rng, 1); }
+void sodnf_sol_init_uniform(sodnf_sol_t *s, sodnf_rng_t *rng)
+{
+    init_with(s, rng, 0);
+    s->gram_valid = 0;
+}
+
+void sodnf_sol_init_gaussian(sodnf_sol_t *s, sodnf_rng_t *rng)
+{
+    init_with(s, rng, 1);
+    s->gram_valid = 0;
+}
 
 void sodnf_sol_get_weights(const sodnf_sol_t *s, float *out)
 {
@@ -96,6 +134,7 @@ void sodnf_sol_set_weights(sodnf_sol_t *s, const float *in)
     for (int j = 0; j < s->n_som; j++)
         memcpy(s->a + (size_t)j * s->stride, in + (size_t)j * s->n_obs,
                sizeof(float) * (size_t)s->n_obs);
+    s->gram_valid = 0;
 }
 
 void sodnf_sol_step(sodnf_sol_t *s, const float *qhat, const double *up, const int *active, int n_active,
@@ -166,3 +205,267 @@ void sodnf_sol_step(sodnf_sol_t *s, const float *qhat, const double *up, const i
 double sodnf_sol_stream_sum(const float *x, size_t n) { return sodnf_kern_sum(x, n); }
 
 const char *sodnf_sol_kernel_variant(void) { return sodnf_kern_variant(); }
+
+/* ---- the presentation in Gram space (docs/performance.md derives it) ---- */
+
+int sodnf_sol_gram_enable(sodnf_sol_t *s, int refresh_every)
+{
+    if (refresh_every < 1)
+        return -1;
+    if (s->G) {
+        s->refresh_every = refresh_every;
+        return 0;
+    }
+    size_t n = (size_t)s->n_som;
+    s->G = malloc(sizeof(double) * n * n);
+    s->Gf = malloc(sizeof(float) * n * n);
+    s->p0 = malloc(sizeof(double) * n);
+    s->gam = malloc(sizeof(double) * n);
+    s->del = malloc(sizeof(double) * n);
+    s->gw = malloc(sizeof(double) * n);
+    s->w = malloc(sizeof(double) * n);
+    s->row = malloc(sizeof(double) * n);
+    s->scratch = malloc(sizeof(double) * 4 * n);
+    s->touched = malloc(sizeof(int) * n);
+    s->run_lo = malloc(sizeof(int) * n);
+    s->run_hi = malloc(sizeof(int) * n);
+    s->is_touched = calloc(n, 1);
+    if (!s->G || !s->Gf || !s->p0 || !s->gam || !s->del || !s->gw || !s->w || !s->row || !s->scratch ||
+        !s->touched || !s->run_lo || !s->run_hi || !s->is_touched)
+        return -1;
+    s->refresh_every = refresh_every;
+    s->gram_valid = 0;
+    return 0;
+}
+
+/* G = a^T a in double, from the weights as stored; returns the largest
+ * change from the G it replaces (the drift) when that one was valid. */
+static double gram_refresh(sodnf_sol_t *s)
+{
+    int n = s->n_som;
+    size_t m = s->stride;
+    double drift = 0;
+    /* rows j..j+3 from column j on (the rest by symmetry), four rows per
+     * pass over the weights; s->gw holds the four partial rows */
+    for (int j = 0; j < n; j += 4) {
+        int rows = n - j < 4 ? n - j : 4, cols = n - j;
+        if (rows == 4)
+            sodnf_kern_dots_exact4(s->a + (size_t)j * m, m, cols, s->a + (size_t)j * m, s->scratch);
+        for (int r = 0; r < rows; r++) {
+            /* v(i) = a_{j+r} . a_i for i >= j + r */
+            const double *src;
+            int off;
+            if (rows == 4) {
+                src = s->scratch + (size_t)r * cols;
+                off = j;
+            } else {
+                sodnf_kern_dots_exact(s->a + (size_t)(j + r) * m, m, n - j - r,
+                                      s->a + (size_t)(j + r) * m, s->row);
+                src = s->row;
+                off = j + r;
+            }
+            for (int i = j + r; i < n; i++) {
+                double v = src[i - off];
+                double *gji = &s->G[(size_t)(j + r) * n + i], *gij = &s->G[(size_t)i * n + j + r];
+                if (s->gram_valid) {
+                    double d = fabs(*gji - v);
+                    if (d > drift)
+                        drift = d;
+                }
+                *gji = *gij = v;
+                s->Gf[(size_t)(j + r) * n + i] = s->Gf[(size_t)i * n + j + r] = (float)v;
+            }
+        }
+    }
+    int was = s->gram_valid;
+    s->gram_valid = 1;
+    s->since_refresh = 0;
+    s->refreshes++;
+    if (was) {
+        s->drift = drift;
+        if (drift > s->drift_max)
+            s->drift_max = drift;
+    }
+    return drift;
+}
+
+double sodnf_sol_gram_refresh(sodnf_sol_t *s) { return s->G ? gram_refresh(s) : 0; }
+
+void sodnf_sol_gram_resync(sodnf_sol_t *s)
+{
+    /* stale G is rebuilt at the next presentation anyway, exactly like this */
+    if (s->G && s->gram_valid && s->since_refresh > 0)
+        gram_refresh(s);
+}
+
+void sodnf_sol_gram_stats(const sodnf_sol_t *s, double *last_drift, double *max_drift,
+                          int64_t *refreshes)
+{
+    if (last_drift)
+        *last_drift = s->drift;
+    if (max_drift)
+        *max_drift = s->drift_max;
+    if (refreshes)
+        *refreshes = s->refreshes;
+}
+
+void sodnf_sol_gram_begin(sodnf_sol_t *s, const float *qhat)
+{
+    if (!s->gram_valid || s->since_refresh >= s->refresh_every)
+        gram_refresh(s);
+    /* the one read of the weights in a presentation; the same float
+     * kernel as the direct step's drive */
+    sodnf_kern_dots(s->a, s->stride, s->n_som, qhat, s->p0);
+    s->qq = sodnf_kern_sumsq(qhat, s->stride);
+    for (int j = 0; j < s->n_som; j++) {
+        s->gam[j] = 1;
+        s->del[j] = 0;
+    }
+    for (int k = 0; k < s->n_touched; k++)
+        s->is_touched[s->touched[k]] = 0;
+    s->n_touched = 0;
+}
+
+void sodnf_sol_gram_step(sodnf_sol_t *s, const double *up, const int *active, int n_active, double k_bp,
+                         double C_som, double eta, double *s_out)
+{
+    int n = s->n_som;
+    const float *G = s->Gf;
+    const double *p0 = s->p0;
+    double *gam = s->gam, *del = s->del, *gw = s->gw, qq = s->qq;
+    /* c = sum_j up_j (gam_j a0_j + del_j q): in G's terms a_i.c needs
+     * G0 w (w_j = up_j gam_j), D = sum up_j del_j and E = sum w_j p0_j */
+    double D = 0, E = 0;
+    for (int k = 0; k < n_active; k++) {
+        int j = active[k];
+        s->w[k] = up[j] * gam[j];
+        D += up[j] * del[j];
+        E += s->w[k] * p0[j];
+    }
+    memset(gw, 0, sizeof(double) * (size_t)n);
+    int k = 0;
+    while (k < n_active) {
+        int j = active[k];
+        /* rows of adjacent active neurons are adjacent in G */
+        if (k + 4 <= n_active && active[k + 3] == j + 3) {
+            sodnf_kern_axpy4f(gw, s->w + k, G + (size_t)j * n, (size_t)n, (size_t)n);
+            k += 4;
+        } else {
+            sodnf_kern_axpyf(gw, s->w[k], G + (size_t)j * n, (size_t)n);
+            k++;
+        }
+    }
+    double cn2 = 0;
+    for (k = 0; k < n_active; k++) {
+        int j = active[k];
+        cn2 += up[j] * (gam[j] * (gw[j] + p0[j] * D) + del[j] * (E + qq * D));
+    }
+    double g = cn2 > 0 ? k_bp / sqrt(cn2) : 0.0;
+    double mean = sodnf_kern_gram_drive(s_out, gam, del, p0, gw, D, E + qq * D, qq, g, (size_t)n) / n;
+    /* the Hebbian step of the active columns, on their values at the start
+     * of the step: a_j <- (a_j + h q) / |a_j + h q| */
+    if (eta > 0)
+        for (k = 0; k < n_active; k++) {
+            int j = active[k];
+            double h = eta * up[j];
+            double aq = gam[j] * p0[j] + del[j] * qq;
+            double aa = gam[j] * gam[j] * s->G[(size_t)j * n + j] + 2 * gam[j] * del[j] * p0[j] +
+                        del[j] * del[j] * qq;
+            double n2 = aa + 2 * h * aq + h * h * qq;
+            if (n2 > 1e-12 * (aa + h * h * qq)) {
+                double inv = 1 / sqrt(n2);
+                gam[j] *= inv;
+                del[j] = (del[j] + h) * inv;
+            } else {
+                /* a_j was (almost) exactly -h q: it becomes q's direction */
+                gam[j] = 0;
+                del[j] = qq > 0 ? 1 / sqrt(qq) : del[j];
+            }
+            if (!s->is_touched[j]) {
+                s->is_touched[j] = 1;
+                s->touched[s->n_touched++] = j;
+            }
+        }
+    for (int i = 0; i < n; i++)
+        s_out[i] = C_som * (s_out[i] - mean);
+}
+
+void sodnf_sol_gram_end(sodnf_sol_t *s, const float *qhat)
+{
+    int n = s->n_som, nt = s->n_touched;
+    size_t m = s->stride;
+    double *G = s->G;
+    float *Gf = s->Gf;
+    const double *p0 = s->p0, *gam = s->gam, *del = s->del;
+    /* the weights themselves, once per presentation */
+    for (int k = 0; k < nt; k++) {
+        int j = s->touched[k];
+        sodnf_kern_combine(s->a + (size_t)j * m, gam[j], del[j], qhat, (size_t)s->n_obs);
+    }
+    s->since_refresh++;
+    /* G_ij' = gam_i gam_j G_ij + gam_i del_j p0_i + del_i gam_j p0_j + del_i del_j |q|^2,
+     * with gam 1 and del 0 for the untouched. Each entry is read before it
+     * is written and written once, all in row order: the pairs of touched
+     * neurons (both entries of a pair from the one old value), then each
+     * untouched row's touched entries, then each touched row's untouched
+     * entries (still old: G is symmetric). */
+    /* the touched neurons as runs [lo, hi) in ascending order (mostly one
+     * run: the peak's region), so every loop below is over contiguous rows */
+    int nr = 0;
+    for (int j = 0; j < n;) {
+        if (!s->is_touched[j]) {
+            j++;
+            continue;
+        }
+        int lo = j;
+        while (j < n && s->is_touched[j])
+            j++;
+        s->run_lo[nr] = lo;
+        s->run_hi[nr++] = j;
+    }
+    double qq = s->qq;
+    for (int ra = 0; ra < nr; ra++)
+        for (int i = s->run_lo[ra]; i < s->run_hi[ra]; i++) {
+            double *gi = G + (size_t)i * n;
+            float *fi = Gf + (size_t)i * n;
+            double gi_ = gam[i], di = del[i], pi = p0[i];
+            /* pairs (i, j >= i), both touched */
+            for (int rb = ra; rb < nr; rb++)
+                for (int j = rb == ra ? i : s->run_lo[rb]; j < s->run_hi[rb]; j++) {
+                    double v = gi_ * gam[j] * gi[j] + gi_ * del[j] * pi + di * gam[j] * p0[j] +
+                               di * del[j] * qq;
+                    gi[j] = G[(size_t)j * n + i] = v;
+                    fi[j] = Gf[(size_t)j * n + i] = (float)v;
+                }
+        }
+    for (int j = 0, ra = 0; j < n; j++) {
+        while (ra < nr && j >= s->run_hi[ra])
+            ra++;
+        if (ra < nr && j >= s->run_lo[ra]) {
+            j = s->run_hi[ra] - 1;
+            continue;
+        }
+        /* untouched row j: its touched entries */
+        double *gj = G + (size_t)j * n;
+        float *fj = Gf + (size_t)j * n;
+        double pj = p0[j];
+        for (int rb = 0; rb < nr; rb++) {
+            int lo = s->run_lo[rb];
+            sodnf_kern_scale_add(gj + lo, fj + lo, gam + lo, del + lo, pj, (size_t)(s->run_hi[rb] - lo));
+        }
+    }
+    for (int ra = 0; ra < nr; ra++)
+        for (int i = s->run_lo[ra]; i < s->run_hi[ra]; i++) {
+            /* touched row i: its untouched entries, between the runs */
+            double *gi = G + (size_t)i * n;
+            float *fi = Gf + (size_t)i * n;
+            double gi_ = gam[i], di = del[i];
+            for (int rb = 0, j0 = 0; rb <= nr; rb++) {
+                int j1 = rb < nr ? s->run_lo[rb] : n;
+                if (j1 > j0)
+                    sodnf_kern_axpby(gi + j0, fi + j0, gi_, di, p0 + j0, (size_t)(j1 - j0));
+                if (rb < nr)
+                    j0 = s->run_hi[rb];
+            }
+        }
+}
