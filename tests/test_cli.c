@@ -224,8 +224,10 @@ static void test_config_sets_options(void **state)
     snprintf(cfg, sizeof cfg, "%s/log.conf", dir);
     snprintf(csv, sizeof csv, "%s/c.csv", dir);
     snprintf(out, sizeof out, "%s/pc.txt", dir);
-    char text[400];
-    snprintf(text, sizeof text, "centroids = %s\nreplay = /dev/null\n", csv);
+    char text[400], empty[160];
+    snprintf(empty, sizeof empty, "%s/empty.lcmlog", dir);
+    write_text(empty, ""); /* a log of no events */
+    snprintf(text, sizeof text, "centroids = %s\nreplay = %s\n", csv, empty);
     write_text(cfg, text);
     snprintf(cmd, sizeof cmd, "'%s' --config '%s' 2>/dev/null", tool("sodnf-log", bin, sizeof bin), cfg);
     run_status(cmd);

@@ -115,7 +115,7 @@ static void test_plain_files(void **state)
     f = fopen(wp, "w");
     fprintf(f, "0.1 0.2\n");
     fclose(f);
-    snprintf(cmd, sizeof cmd, "%s --vectors %s --weights-in %s --centroids %s --n_som %d 2>&1 | grep -q 'need 20 rows of 64'",
+    snprintf(cmd, sizeof cmd, "%s --vectors %s --weights-in %s --centroids %s --n_som %d 2>&1 | grep -q '2 values, need 64 (n_obs 20 rows of n_som 64'",
              b3, vp, wp, cp, n_som);
     assert_int_equal(run(cmd), 0);
     snprintf(cmd, sizeof cmd, "%s --print-config | grep -q '^k_bp = 0.5$'", b3);

@@ -8,6 +8,7 @@
  * also segments the log into demonstrations and writes their vector
  * statistics (per-angle std and mean vector), for frozen-statistics runs.
  */
+#include <errno.h>
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,7 +17,9 @@
 
 #include "cli.h"
 #include "sodnf/offline/csv.h"
+#include "sodnf/lcm/log.h"
 #include "sodnf/lcm/msg.h"
+#include "sodnf/outfile.h"
 #include "sodnf/pipeline.h"
 
 static const char usage[] =
@@ -83,20 +86,36 @@ int main(int argc, char **argv)
         fprintf(stderr, "sodnf-angles: %s\n", err);
         return 2;
     }
-    lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
+    char ferr[SODNF_PATH_MAX + 256];
+    const char *in[] = {log_path};
+    const char *outs[] = {vectors_path, segments_path, stats_path};
+    for (int i = 0; i < 3; i++)
+        for (int k = i + 1; k < 3; k++)
+            if (outs[i] && outs[k] && !strcmp(outs[i], outs[k])) {
+                fprintf(stderr, "sodnf-angles: two outputs are both %s\n", outs[i]);
+                return 2;
+            }
+    for (int i = 0; i < 3; i++)
+        if (outs[i] && sodnf_outfile_check(outs[i], in, 1, ferr, sizeof ferr) < 0) {
+            fprintf(stderr, "sodnf-angles: %s\n", ferr);
+            sodnf_pipeline_destroy(pl);
+            return 2;
+        }
+    sodnf_log_reader_t *log = sodnf_log_open(log_path, 0, ferr, sizeof ferr);
     if (!log) {
-        fprintf(stderr, "sodnf-angles: cannot open log %s\n", log_path);
+        fprintf(stderr, "sodnf-angles: %s\n", ferr);
         sodnf_pipeline_destroy(pl);
         return 1;
     }
-    if (vectors_path && !(vf = fopen(vectors_path, "w"))) {
-        fprintf(stderr, "sodnf-angles: cannot write %s\n", vectors_path);
-        lcm_eventlog_destroy(log);
+    sodnf_outfile_t vo, so;
+    memset(&vo, 0, sizeof vo);
+    memset(&so, 0, sizeof so);
+    if ((vectors_path && !(vf = sodnf_outfile_open(&vo, vectors_path, in, 1, ferr, sizeof ferr))) ||
+        (segments_path && !(sf = sodnf_outfile_open(&so, segments_path, in, 1, ferr, sizeof ferr)))) {
+        fprintf(stderr, "sodnf-angles: %s\n", ferr);
+        sodnf_outfile_abort(&vo);
+        sodnf_log_close(log);
         sodnf_pipeline_destroy(pl);
-        return 1;
-    }
-    if (segments_path && !(sf = fopen(segments_path, "w"))) {
-        fprintf(stderr, "sodnf-angles: cannot write %s\n", segments_path);
         return 1;
     }
     if (sf)
@@ -104,8 +123,7 @@ int main(int argc, char **argv)
     int n_obs = sodnf_pipeline_params(pl)->eng.n_obs;
     if (vf)
         sodnf_vectors_write_header(vf, n_obs);
-    struct stat st;
-    double total = stat(log_path, &st) == 0 ? (double)st.st_size : 0;
+    double total = (double)sodnf_log_size(log);
 
     printf("# sodnf-angles %s\n# log: %s\n", "1", log_path);
     sodnf_config_print(stdout, g, SODNF_PIPELINE_GROUPS, "# ");
@@ -114,8 +132,10 @@ int main(int argc, char **argv)
     uint64_t bad[SODNF_MSG_BAD_COUNT] = {0}, events = 0, other_channels = 0;
     cli_progress_t prog;
     cli_progress_init(&prog, "sodnf-angles");
-    lcm_eventlog_event_t *ev;
-    while ((ev = lcm_eventlog_read_next_event(log))) {
+    sodnf_log_event_t e_;
+    const sodnf_log_event_t *ev = &e_;
+    int lr;
+    while ((lr = sodnf_log_next(log, &e_, ferr, sizeof ferr)) > 0) {
         events++;
         sodnf_pipeline_out_t o;
         memset(&o, 0, sizeof o);
@@ -149,17 +169,34 @@ int main(int argc, char **argv)
         }
         if (vf && o.vector)
             sodnf_vectors_write_row(vf, o.label, o.vector, n_obs);
-        lcm_eventlog_free_event(ev);
-        cli_progress_update(&prog, (double)ftell(log->f), total, "bytes");
+        cli_progress_update(&prog, (double)sodnf_log_position(log), total, "bytes");
     }
     cli_progress_end(&prog);
-    lcm_eventlog_destroy(log);
+    sodnf_log_close(log);
     sodnf_pipeline_finish(pl);
-    fflush(stdout);
-    if (vf)
-        fclose(vf);
-    if (sf)
-        fclose(sf);
+    int failed = 0;
+    if (lr < 0) {
+        fprintf(stderr, "sodnf-angles: %s\n", ferr);
+        failed = 1;
+    }
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "sodnf-angles: writing the angles to stdout failed: %s\n",
+                strerror(errno ? errno : EIO));
+        failed = 1;
+    }
+    if (failed) {
+        sodnf_outfile_abort(&vo);
+        sodnf_outfile_abort(&so);
+        sodnf_pipeline_destroy(pl);
+        return 1;
+    }
+    if ((vf && sodnf_outfile_commit(&vo, ferr, sizeof ferr) < 0) ||
+        (sf && sodnf_outfile_commit(&so, ferr, sizeof ferr) < 0)) {
+        fprintf(stderr, "sodnf-angles: %s\n", ferr);
+        sodnf_outfile_abort(&so);
+        sodnf_pipeline_destroy(pl);
+        return 1;
+    }
 
     fprintf(stderr, "sodnf-angles: %" PRIu64 " events, %" PRIu64 " frames: %" PRIu64
                     " accepted, %" PRIu64 " rejected, %" PRIu64 " of other bodies; %" PRIu64

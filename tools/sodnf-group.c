@@ -13,6 +13,7 @@
  */
 #include <inttypes.h>
 #include <math.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -318,8 +319,10 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
                "ari_groups,nmi_groups,purity_groups,ari_ring,nmi_ring,purity_ring,ari_kmeans,nmi_kmeans,purity_kmeans\n");
         for (int i = 0; i < n; i++) {
             row_t *w = &rows[i];
-            printf("%s,%s,%d,%.6f,%d,%d,%d,%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", w->file,
-                   o->crit[w->crit].name, w->n, w->success, w->success_ok, w->npop, w->kept, w->ngroups,
+            sodnf_csv_put_string(stdout, w->file);
+            putchar(',');
+            sodnf_csv_put_string(stdout, o->crit[w->crit].name);
+            printf(",%d,%.6f,%d,%d,%d,%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", w->n, w->success, w->success_ok, w->npop, w->kept, w->ngroups,
                    w->agreement, w->exact, w->ari_g, w->nmi_g, w->pur_g, w->ari_r, w->nmi_r, w->pur_r);
             if (w->have_k)
                 printf("%.6f,%.6f,%.6f\n", w->ari_k, w->nmi_k, w->pur_k);
@@ -332,11 +335,15 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
         printf("[\n");
         for (int i = 0; i < n; i++) {
             row_t *w = &rows[i];
-            printf("  {\"file\": \"%s\", \"criterion\": \"%s\", \"presentations\": %d, \"success\": %.6f, "
+            printf("  {\"file\": ");
+            sodnf_json_put_string(stdout, w->file);
+            printf(", \"criterion\": ");
+            sodnf_json_put_string(stdout, o->crit[w->crit].name);
+            printf(", \"presentations\": %d, \"success\": %.6f, "
                    "\"success_ok\": %s, \"populations\": %d, \"kept\": %d, \"groups\": %d, \"agreement\": %.6f, "
                    "\"exact\": %s, \"field_groups\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}, "
                    "\"ring_arcs\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}",
-                   w->file, o->crit[w->crit].name, w->n, w->success, w->success_ok ? "true" : "false",
+                   w->n, w->success, w->success_ok ? "true" : "false",
                    w->npop, w->kept, w->ngroups, w->agreement, w->exact ? "true" : "false", w->ari_g,
                    w->nmi_g, w->pur_g, w->ari_r, w->nmi_r, w->pur_r);
             if (w->have_k)
@@ -478,5 +485,9 @@ int main(int argc, char **argv)
     free(rows);
     for (int c = 0; c < o.ncrit; c++)
         sodnf_labelmap_free(&o.crit[c].map);
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "sodnf-group: writing the results failed: %s\n", strerror(errno ? errno : EIO));
+        return 1;
+    }
     return failed ? 1 : 0;
 }

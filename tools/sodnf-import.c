@@ -30,6 +30,7 @@
 #include "cli.h"
 #include "sodnf/offline/csv.h"
 #include "sodnf/lcm/msg.h"
+#include "sodnf/outfile.h"
 #include "sodnf/rng.h"
 #include "sodnf/segment.h"
 
@@ -547,20 +548,28 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
 
 static int write_log(const opts_t *o, set_t *s)
 {
-    lcm_eventlog_t *log = lcm_eventlog_create(o->out, "w");
-    if (!log) {
-        fprintf(stderr, "sodnf-import: cannot write %s: %s\n", o->out, strerror(errno));
+    char err[SODNF_PATH_MAX + 256];
+    sodnf_outfile_t lo, to;
+    memset(&to, 0, sizeof to);
+    lcm_eventlog_t *log = NULL;
+    if (sodnf_outfile_begin(&lo, o->out, NULL, 0, err, sizeof err) < 0 ||
+        !(log = lcm_eventlog_create(lo.tmp, "w"))) {
+        fprintf(stderr, "sodnf-import: %s\n", lo.active ? strerror(errno) : err);
+        sodnf_outfile_abort(&lo);
         return -1;
     }
+    int wbad = 0;
     sodnf_rng_t r;
     sodnf_rng_seed(&r, o->seed);
     int *order = malloc(sizeof(int) * (size_t)(s->n ? s->n : 1));
     int64_t t = 1000000;
     unsigned char buf[4096];
-    FILE *tf = o->truth ? fopen(o->truth, "w") : NULL;
+    FILE *tf = o->truth ? sodnf_outfile_open(&to, o->truth, NULL, 0, err, sizeof err) : NULL;
     if (o->truth && !tf) {
-        fprintf(stderr, "sodnf-import: cannot write %s\n", o->truth);
+        fprintf(stderr, "sodnf-import: %s\n", err);
         lcm_eventlog_destroy(log);
+        sodnf_outfile_abort(&lo);
+        free(order);
         return -1;
     }
     if (tf)
@@ -600,7 +609,7 @@ static int write_log(const opts_t *o, set_t *s)
             int marked = o->markers && d->label[0];
             if (marked) {
                 int len = sodnf_msg_encode_marker(t, d->f[0].body_id, SODNF_SEGMENT_MARK_START, d->label, buf, sizeof buf);
-                sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len);
+                wbad |= len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len) < 0;
             }
             int64_t base = t;
             for (int q = 0; tf && q < d->ntruth; q++)
@@ -610,9 +619,12 @@ static int write_log(const opts_t *o, set_t *s)
                 fr.utime = base + d->f[i].utime;
                 t = fr.utime;
                 int len = sodnf_msg_encode_frame(&fr, buf, sizeof buf);
-                if (len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, fr.utime, buf, len) < 0) {
-                    fprintf(stderr, "sodnf-import: writing %s failed\n", o->out);
+                if (wbad || len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, fr.utime, buf, len) < 0) {
+                    fprintf(stderr, "sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
+                            strerror(errno ? errno : EIO));
                     lcm_eventlog_destroy(log);
+                    sodnf_outfile_abort(&lo);
+                    sodnf_outfile_abort(&to);
                     free(order);
                     return -1;
                 }
@@ -620,15 +632,24 @@ static int write_log(const opts_t *o, set_t *s)
             }
             if (marked) {
                 int len = sodnf_msg_encode_marker(t, d->f[0].body_id, SODNF_SEGMENT_MARK_END, "", buf, sizeof buf);
-                sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len);
+                wbad |= len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len) < 0;
             }
             t += 1000000;
         }
     }
-    lcm_eventlog_destroy(log);
-    if (tf)
-        fclose(tf);
     free(order);
+    if (sodnf_msg_log_finish(log) < 0 || wbad) {
+        fprintf(stderr, "sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
+                strerror(errno ? errno : EIO));
+        sodnf_outfile_abort(&lo);
+        sodnf_outfile_abort(&to);
+        return -1;
+    }
+    if (sodnf_outfile_commit(&lo, err, sizeof err) < 0 || (tf && sodnf_outfile_commit(&to, err, sizeof err) < 0)) {
+        fprintf(stderr, "sodnf-import: %s\n", err);
+        sodnf_outfile_abort(&to);
+        return -1;
+    }
     fprintf(stderr, "sodnf-import: %d files, %d demonstrations x %d pass%s, %" PRIu64 " frames to %s (%s order, seed %" PRIu64 ")\n",
             s->files, s->n, o->repeat, o->repeat > 1 ? "es" : "", frames, o->out, o->shuffle ? "shuffled" : "file",
             o->seed);
@@ -720,6 +741,19 @@ int main(int argc, char **argv)
         fprintf(stderr, "sodnf-import: give the input files and --out LOG (see --help)\n");
         return 2;
     }
+    {
+        char err[SODNF_PATH_MAX + 256];
+        const char *outs[] = {o.out, o.truth};
+        for (int q = 0; q < 2; q++)
+            if (outs[q] && sodnf_outfile_check(outs[q], inputs, ninputs, err, sizeof err) < 0) {
+                fprintf(stderr, "sodnf-import: %s\n", err);
+                return 2;
+            }
+        if (o.truth && !strcmp(o.truth, o.out)) {
+            fprintf(stderr, "sodnf-import: --out and --truth are both %s\n", o.out);
+            return 2;
+        }
+    }
     set_t s;
     memset(&s, 0, sizeof s);
     int fails = 0;
@@ -766,11 +800,16 @@ int main(int argc, char **argv)
         char p[4200];
         mkdir(maps, 0755);
         snprintf(p, sizeof p, "%s/msr_action_names.csv", maps);
-        FILE *f = fopen(p, "w");
+        char err[SODNF_PATH_MAX + 256];
+        sodnf_outfile_t mo;
+        FILE *f = sodnf_outfile_open(&mo, p, NULL, 0, err, sizeof err);
         if (f) {
             for (int a = 0; a < 20; a++)
                 fprintf(f, "a%02d,%s\n", a + 1, msr_names[a]);
-            fclose(f);
+        }
+        if (!f || sodnf_outfile_commit(&mo, err, sizeof err) < 0) {
+            fprintf(stderr, "sodnf-import: --maps %s\n", err);
+            fails++;
         }
     }
     int rc = s.n ? write_log(&o, &s) : -1;

@@ -5,8 +5,11 @@
  *   sodnf-log --replay OUT.lcmlog --centroids C.csv [...]        from a log
  *
  * '#' lines above the header record the producing daemon's effective
- * config and seed, taken from its status messages. Every record is flushed
- * as it is written, so a crash loses nothing already received.
+ * config and seed, taken from its status messages. The tables are written
+ * beside their paths (".NAME.tmp.PID.N"), every record flushed as it is
+ * written, so a crash loses nothing already received, and renamed into
+ * place when the logger ends cleanly; a failed write or a damaged log
+ * leaves no table that looks complete, and exits 1.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -20,13 +23,16 @@
 
 #include "cli.h"
 #include "sodnf/offline/csv.h"
+#include "sodnf/lcm/log.h"
 #include "sodnf/lcm/msg.h"
+#include "sodnf/outfile.h"
 
 typedef struct {
     const char *path;
     FILE *f;
     const char *header;
     uint64_t rows;
+    sodnf_outfile_t of; /* written beside path, renamed into place at the end */
 } out_t;
 
 typedef struct {
@@ -36,6 +42,8 @@ typedef struct {
     int64_t seed;
     int have_config;
     uint64_t bad, statuses;
+    const char *input; /* --replay: never to be overwritten */
+    int failed;
 } logger_t;
 
 static void write_config(logger_t *L, FILE *f, const char *why)
@@ -58,9 +66,12 @@ static int open_out(logger_t *L, out_t *o)
 {
     if (o->f || !o->path)
         return o->f ? 0 : -1;
-    o->f = fopen(o->path, "w");
+    char err[SODNF_PATH_MAX + 256];
+    const char *in[] = {L->input};
+    o->f = sodnf_outfile_open(&o->of, o->path, in, 1, err, sizeof err);
     if (!o->f) {
-        fprintf(stderr, "sodnf-log: %s: %s\n", o->path, strerror(errno));
+        fprintf(stderr, "sodnf-log: %s\n", err);
+        L->failed = 1;
         return -1;
     }
     fprintf(o->f, "# sodnf-log\n");
@@ -68,6 +79,13 @@ static int open_out(logger_t *L, out_t *o)
     fprintf(o->f, "%s\n", o->header);
     fflush(o->f);
     return 0;
+}
+
+static void write_failed(logger_t *L, out_t *o)
+{
+    if (!L->failed)
+        fprintf(stderr, "sodnf-log: writing %s failed: %s\n", o->path, strerror(errno ? errno : EIO));
+    L->failed = 1;
 }
 
 static void handle(logger_t *L, const char *ch, const void *data, int len)
@@ -100,9 +118,11 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
         }
         if (open_out(L, &L->cen) == 0) {
             FILE *f = L->cen.f;
-            sodnf_centroids_write_row(f, m.demo_index, m.utime, m.label, m.valid, m.centre,
-                                      m.weighted_centroid, m.region_length, m.peak, m.field_size);
-            fflush(f);
+            if (sodnf_centroids_write_row(f, m.demo_index, m.utime, m.label, m.valid, m.centre,
+                                          m.weighted_centroid, m.region_length, m.peak,
+                                          m.field_size) < 0 ||
+                fflush(f) != 0)
+                write_failed(L, &L->cen);
             L->cen.rows++;
         }
         sodnf_centroid_t_decode_cleanup(&m);
@@ -117,7 +137,8 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             sodnf_angles_write_row(f, m.utime, m.body_id, m.side == SODNF_ARM_ANGLES_T_LEFT, m.theta,
                                    (uint8_t)m.valid_mask,
                                    m.reject == 0 ? "ok" : (m.reject_name ? m.reject_name : "?"));
-            fflush(f);
+            if (ferror(f) || fflush(f) != 0)
+                write_failed(L, &L->ang);
             L->ang.rows++;
         }
         sodnf_arm_angles_t_decode_cleanup(&m);
@@ -164,21 +185,39 @@ int main(int argc, char **argv)
         fprintf(stderr, "sodnf-log: --centroids C.csv is required\n");
         return 2;
     }
+    char err[SODNF_PATH_MAX + 256];
+    L.input = replay;
+    /* refuse bad outputs before reading anything */
+    const char *in[] = {replay};
+    if (sodnf_outfile_check(L.cen.path, in, 1, err, sizeof err) < 0 ||
+        (L.ang.path && sodnf_outfile_check(L.ang.path, in, 1, err, sizeof err) < 0)) {
+        fprintf(stderr, "sodnf-log: %s\n", err);
+        return 2;
+    }
+    if (L.ang.path && !strcmp(L.ang.path, L.cen.path)) {
+        fprintf(stderr, "sodnf-log: --centroids and --angles are both %s\n", L.cen.path);
+        return 2;
+    }
+    int damaged = 0;
     if (replay) {
-        lcm_eventlog_t *log = lcm_eventlog_create(replay, "r");
-        if (!log) {
-            fprintf(stderr, "sodnf-log: cannot open log %s\n", replay);
+        sodnf_log_reader_t *rd = sodnf_log_open(replay, 0, err, sizeof err);
+        if (!rd) {
+            fprintf(stderr, "sodnf-log: %s\n", err);
             return 1;
         }
-        lcm_eventlog_event_t *ev;
-        while ((ev = lcm_eventlog_read_next_event(log))) {
-            handle(&L, ev->channel, ev->data, ev->datalen);
-            lcm_eventlog_free_event(ev);
+        sodnf_log_event_t ev;
+        int r;
+        while ((r = sodnf_log_next(rd, &ev, err, sizeof err)) > 0)
+            handle(&L, ev.channel, ev.data, ev.datalen);
+        if (r < 0) {
+            fprintf(stderr, "sodnf-log: %s\n", err);
+            damaged = 1;
         }
-        lcm_eventlog_destroy(log);
+        sodnf_log_close(rd);
     } else {
-        static const int sigs[] = {SIGINT, SIGTERM};
-        int sig_fd = cli_signals_install(sigs, 2);
+        /* SIGHUP and SIGUSR1 must not end the logger silently */
+        static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGUSR1};
+        int sig_fd = cli_signals_install(sigs, 4);
         if (sig_fd < 0) {
             fprintf(stderr, "sodnf-log: signals: %s\n", strerror(errno));
             return 1;
@@ -200,23 +239,51 @@ int main(int argc, char **argv)
                 break;
             if (r > 0 && (pf[0].revents & POLLIN))
                 lcm_handle(lcm);
-            if (r > 0 && (pf[1].revents & POLLIN))
+            if (L.failed)
                 break;
+            if (r > 0 && (pf[1].revents & POLLIN)) {
+                int got[16], n = cli_signals_read(sig_fd, got, 16), stop = 0;
+                for (int i = 0; i < n; i++) {
+                    if (got[i] == SIGINT || got[i] == SIGTERM)
+                        stop = 1;
+                    else
+                        fprintf(stderr, "sodnf-log: %" PRIu64 " centroids, %" PRIu64 " angle rows so far\n",
+                                L.cen.rows, L.ang.rows);
+                }
+                if (stop)
+                    break;
+            }
         }
         lcm_destroy(lcm);
+    }
+    if (damaged) {
+        sodnf_outfile_abort(&L.cen.of);
+        sodnf_outfile_abort(&L.ang.of);
+        fprintf(stderr, "sodnf-log: the log is damaged: no table written\n");
+        free(L.config);
+        return 1;
     }
     /* an empty run still leaves a table with its header */
     open_out(&L, &L.cen);
     if (L.ang.path)
         open_out(&L, &L.ang);
+    out_t *outs[2] = {&L.cen, &L.ang};
+    for (int i = 0; i < 2; i++)
+        if (outs[i]->f && sodnf_outfile_commit(&outs[i]->of, err, sizeof err) < 0) {
+            fprintf(stderr, "sodnf-log: %s\n", err);
+            L.failed = 1;
+        }
+    if (L.failed) {
+        sodnf_outfile_abort(&L.cen.of);
+        sodnf_outfile_abort(&L.ang.of);
+        fprintf(stderr, "sodnf-log: failed: no complete table written\n");
+        free(L.config);
+        return 1;
+    }
     fprintf(stderr, "sodnf-log: %" PRIu64 " centroids to %s", L.cen.rows, L.cen.path);
     if (L.ang.path)
         fprintf(stderr, ", %" PRIu64 " angle rows to %s", L.ang.rows, L.ang.path);
     fprintf(stderr, "; %" PRIu64 " status messages, %" PRIu64 " undecodable\n", L.statuses, L.bad);
-    if (L.cen.f)
-        fclose(L.cen.f);
-    if (L.ang.f)
-        fclose(L.ang.f);
     free(L.config);
     cli_free(&c);
     return 0;

@@ -27,7 +27,9 @@ extern "C" {
 #include "cli.h"
 #include "sodnf/offline/csv.h"
 #include "sodnf/offline/group.h"
+#include "sodnf/lcm/log.h"
 #include "sodnf/lcm/msg.h"
+#include "sodnf/outfile.h"
 }
 
 namespace {
@@ -131,12 +133,24 @@ int fail(const std::string &m)
 
 int save(const Opts &o, const cv::Mat &img)
 {
+    /* beside the target, renamed over it when complete: a failed write
+     * leaves no picture that looks finished */
+    sodnf_outfile_t of;
+    char err[SODNF_PATH_MAX + 256];
+    const char *in[] = {o.input.c_str()};
+    if (sodnf_outfile_begin(&of, o.out.c_str(), in, 1, err, sizeof err) < 0)
+        return fail(err);
     try {
-        if (!cv::imwrite(o.out, img))
+        if (!cv::imwrite(of.tmp, img)) {
+            sodnf_outfile_abort(&of);
             return fail("cannot write " + o.out);
+        }
     } catch (const cv::Exception &e) {
+        sodnf_outfile_abort(&of);
         return fail("cannot write " + o.out + ": " + e.what());
     }
+    if (sodnf_outfile_commit(&of, err, sizeof err) < 0)
+        return fail(err);
     std::fprintf(stderr, "sodnf-plot: wrote %s (%dx%d)\n", o.out.c_str(), img.cols, img.rows);
     return 0;
 }
@@ -268,17 +282,18 @@ int plot_groups(const Opts &o)
 
 int plot_field(const Opts &o)
 {
-    lcm_eventlog_t *log = lcm_eventlog_create(o.input.c_str(), "r");
+    char err[SODNF_PATH_MAX + 256];
+    sodnf_log_reader_t *log = sodnf_log_open(o.input.c_str(), 0, err, sizeof err);
     if (!log)
-        return fail("cannot open log " + o.input);
+        return fail(err);
     std::vector<std::vector<float>> cols;
     std::vector<long> demo;
-    int N = 0;
-    lcm_eventlog_event_t *ev;
-    while ((ev = lcm_eventlog_read_next_event(log))) {
-        if (std::strcmp(ev->channel, "SODNF_FIELD") == 0) {
+    int N = 0, lr;
+    sodnf_log_event_t ev;
+    while ((lr = sodnf_log_next(log, &ev, err, sizeof err)) > 0) {
+        if (std::strcmp(ev.channel, SODNF_MSG_CH_FIELD) == 0) {
             sodnf_field_t m;
-            if (sodnf_msg_decode_field(ev->data, ev->datalen, &m) == SODNF_MSG_OK) {
+            if (sodnf_msg_decode_field(ev.data, ev.datalen, &m) == SODNF_MSG_OK) {
                 if (m.demo_index >= o.from && m.demo_index < o.from + o.count &&
                     (N == 0 || m.field_size == N) && m.field_size > 0) {
                     N = m.field_size;
@@ -288,9 +303,10 @@ int plot_field(const Opts &o)
                 sodnf_field_t_decode_cleanup(&m);
             }
         }
-        lcm_eventlog_free_event(ev);
     }
-    lcm_eventlog_destroy(log);
+    sodnf_log_close(log);
+    if (lr < 0)
+        return fail(err);
     if (cols.empty())
         return fail(o.input + ": no field snapshots (run sodnfd with --field_every K) in presentations " +
                     std::to_string(o.from) + ".." + std::to_string(o.from + o.count - 1));

@@ -23,6 +23,7 @@
 
 #include "cli.h"
 #include "sodnf/lcm/msg.h"
+#include "sodnf/outfile.h"
 #include "sodnf/rng.h"
 #include "sodnf/segment.h"
 #include "sodnf/offline/sim.h"
@@ -59,9 +60,13 @@ static int write_maps(const char *dir)
     for (int m = 0; m < 4; m++) {
         char path[4096];
         snprintf(path, sizeof path, "%s/scenario_%s.csv", dir, names[m]);
-        FILE *f = fopen(path, "w");
-        if (!f)
+        char err[SODNF_PATH_MAX + 256];
+        sodnf_outfile_t of;
+        FILE *f = sodnf_outfile_open(&of, path, NULL, 0, err, sizeof err);
+        if (!f) {
+            fprintf(stderr, "sodnf-sim: %s\n", err);
             return -1;
+        }
         fprintf(f, "# scenario -> %s (sodnf-sim)\n", names[m]);
         for (int i = 0; i < sodnf_sim_scenario_count(); i++) {
             const sodnf_sim_scenario_t *s = sodnf_sim_scenario(i);
@@ -74,7 +79,10 @@ static int write_maps(const char *dir)
             else
                 fprintf(f, "%s,%s at %s\n", s->label, s->object, s->position);
         }
-        fclose(f);
+        if (sodnf_outfile_commit(&of, err, sizeof err) < 0) {
+            fprintf(stderr, "sodnf-sim: %s\n", err);
+            return -1;
+        }
     }
     return 0;
 }
@@ -191,16 +199,28 @@ int main(int argc, char **argv)
         items[i - 1] = items[j];
         items[j] = t;
     }
-    lcm_eventlog_t *log = lcm_eventlog_create(out, "w");
-    if (!log) {
-        fprintf(stderr, "sodnf-sim: cannot write %s: %s\n", out, strerror(errno));
+    char err[SODNF_PATH_MAX + 256];
+    sodnf_outfile_t lo, to;
+    memset(&to, 0, sizeof to);
+    if (traj && !strcmp(traj, out)) {
+        fprintf(stderr, "sodnf-sim: --out and --trajectories are both %s\n", out);
+        return 2;
+    }
+    lcm_eventlog_t *log = NULL;
+    if (sodnf_outfile_begin(&lo, out, NULL, 0, err, sizeof err) < 0 ||
+        !(log = lcm_eventlog_create(lo.tmp, "w"))) {
+        fprintf(stderr, "sodnf-sim: %s\n", log ? err : (lo.active ? strerror(errno) : err));
+        sodnf_outfile_abort(&lo);
         return 1;
     }
-    FILE *tf = traj ? fopen(traj, "w") : NULL;
+    FILE *tf = traj ? sodnf_outfile_open(&to, traj, NULL, 0, err, sizeof err) : NULL;
     if (traj && !tf) {
-        fprintf(stderr, "sodnf-sim: cannot write %s: %s\n", traj, strerror(errno));
+        fprintf(stderr, "sodnf-sim: %s\n", err);
+        lcm_eventlog_destroy(log);
+        sodnf_outfile_abort(&lo);
         return 1;
     }
+    int wbad = 0;
     if (tf)
         fprintf(tf, "# sodnf-sim seed %" PRIu64 "\nmovement,scenario,frame,utime,alpha,beta,gamma,eps,rho,phi,psi\n",
                 o.seed);
@@ -225,7 +245,7 @@ int main(int argc, char **argv)
         for (int f = -nrest; f < nf; f++, t += dt) {
             if (f == 0) {
                 int len = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_START, label, buf, sizeof buf);
-                sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len);
+                wbad |= len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len) < 0;
             }
             double th[7];
             sodnf_sim_theta_at(&arm, m, f < 0 ? 0 : (double)f / (nf - 1), th);
@@ -253,23 +273,37 @@ int main(int argc, char **argv)
             sodnf_joints_frame_t fr;
             sodnf_kin_to_frame(&p, t, 1, &fr);
             int len = sodnf_msg_encode_frame(&fr, buf, sizeof buf);
-            if (len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, t, buf, len) < 0) {
-                fprintf(stderr, "sodnf-sim: writing %s failed\n", out);
+            if (wbad || len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, t, buf, len) < 0) {
+                fprintf(stderr, "sodnf-sim: writing %s failed: %s (nothing written there)\n", out,
+                        strerror(errno ? errno : EIO));
+                lcm_eventlog_destroy(log);
+                sodnf_outfile_abort(&lo);
+                sodnf_outfile_abort(&to);
                 return 1;
             }
             frames++;
             if (f == nf - 1) {
                 int ml = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_END, "", buf, sizeof buf);
-                sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, ml);
+                wbad |= ml < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, ml) < 0;
             }
         }
         if ((i & 255) == 0)
             cli_progress_update(&prog, (double)i, (double)n, "movements");
     }
     cli_progress_end(&prog);
-    lcm_eventlog_destroy(log);
-    if (tf)
-        fclose(tf);
+    if (sodnf_msg_log_finish(log) < 0 || wbad) {
+        fprintf(stderr, "sodnf-sim: writing %s failed: %s (nothing written there)\n", out,
+                strerror(errno ? errno : EIO));
+        sodnf_outfile_abort(&lo);
+        sodnf_outfile_abort(&to);
+        return 1;
+    }
+    if (sodnf_outfile_commit(&lo, err, sizeof err) < 0 ||
+        (tf && sodnf_outfile_commit(&to, err, sizeof err) < 0)) {
+        fprintf(stderr, "sodnf-sim: %s\n", err);
+        sodnf_outfile_abort(&to);
+        return 1;
+    }
     fprintf(stderr, "sodnf-sim: %zu movements, %" PRIu64 " frames (%" PRIu64 " dropped) to %s in %.1f s "
                     "(planning %.1f s), seed %" PRIu64 "\n",
             n, frames, dropped, out, cli_now() - t0, t_plan, o.seed);

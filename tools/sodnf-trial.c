@@ -30,7 +30,9 @@
 
 #include "cli.h"
 #include "sodnf/offline/csv.h"
+#include "sodnf/lcm/log.h"
 #include "sodnf/lcm/msg.h"
+#include "sodnf/outfile.h"
 #include "sodnf/hash.h"
 #include "sodnf/pipeline.h"
 #include "sodnf/rng.h"
@@ -58,9 +60,11 @@ static void put(wr_t *w, const void *d, size_t n)
     w->h = fnv(w->h, d, n);
 }
 
-static int svec_write(const char *path, const svec_t *v)
+static int svec_write(const char *path, const svec_t *v, const char *const *inputs, int ninputs,
+                      char *err, size_t errlen)
 {
-    wr_t w = {fopen(path, "wb"), SODNF_FNV_INIT, 0};
+    sodnf_outfile_t of;
+    wr_t w = {sodnf_outfile_open(&of, path, inputs, ninputs, err, errlen), SODNF_FNV_INIT, 0};
     if (!w.f)
         return -1;
     uint32_t hdr[5] = {1, (uint32_t)v->n, (uint32_t)v->n_obs, (uint32_t)v->M, (uint32_t)v->mask};
@@ -78,8 +82,12 @@ static int svec_write(const char *path, const svec_t *v)
     }
     uint64_t h = w.h;
     put(&w, &h, 8);
-    int bad = w.bad | (fclose(w.f) != 0);
-    return bad ? -1 : 0;
+    if (w.bad) {
+        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno ? errno : EIO));
+        sodnf_outfile_abort(&of);
+        return -1;
+    }
+    return sodnf_outfile_commit(&of, err, errlen);
 }
 
 static int svec_read(const char *path, svec_t *v, char *err, size_t errlen)
@@ -156,7 +164,7 @@ static void svec_free(svec_t *v)
 
 static int make_vectors(int nlogs, char **logs, const char *out, sodnf_pipeline_params_t *pp)
 {
-    char err[512];
+    char err[SODNF_PATH_MAX + 256];
     pp->opts.learn = 0;
     sodnf_pipeline_t *pl = sodnf_pipeline_create(pp, err, sizeof err);
     if (!pl) {
@@ -170,13 +178,15 @@ static int make_vectors(int nlogs, char **logs, const char *out, sodnf_pipeline_
     int cap = 0;
     for (int L = 0; L < nlogs; L++) {
         snprintf(v.source + strlen(v.source), sizeof v.source - strlen(v.source), "%s%s", L ? " " : "", logs[L]);
-        lcm_eventlog_t *log = lcm_eventlog_create(logs[L], "r");
+        sodnf_log_reader_t *log = sodnf_log_open(logs[L], 0, err, sizeof err);
         if (!log) {
-            fprintf(stderr, "sodnf-trial: cannot open log %s\n", logs[L]);
+            fprintf(stderr, "sodnf-trial: %s\n", err);
             return 1;
         }
-        lcm_eventlog_event_t *ev;
-        while ((ev = lcm_eventlog_read_next_event(log))) {
+        sodnf_log_event_t e_;
+        const sodnf_log_event_t *ev = &e_;
+        int lr;
+        while ((lr = sodnf_log_next(log, &e_, err, sizeof err)) > 0) {
             sodnf_pipeline_out_t o;
             memset(&o, 0, sizeof o);
             if (!strcmp(ev->channel, SODNF_MSG_CH_SKELETON)) {
@@ -190,7 +200,6 @@ static int make_vectors(int nlogs, char **logs, const char *out, sodnf_pipeline_
                 if (sodnf_msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label) == SODNF_MSG_OK)
                     sodnf_pipeline_marker(pl, ut, e, label, &o);
             }
-            lcm_eventlog_free_event(ev);
             if (!o.raw)
                 continue;
             if (v.n == cap) {
@@ -204,63 +213,123 @@ static int make_vectors(int nlogs, char **logs, const char *out, sodnf_pipeline_
             v.label[v.n] = strdup(o.label);
             v.n++;
         }
-        lcm_eventlog_destroy(log);
+        sodnf_log_close(log);
         sodnf_pipeline_finish(pl);
+        if (lr < 0) {
+            fprintf(stderr, "sodnf-trial: %s\nsodnf-trial: no vectors written\n", err);
+            svec_free(&v);
+            sodnf_pipeline_destroy(pl);
+            return 1;
+        }
     }
-    int rc = svec_write(out, &v);
-    fprintf(stderr, "sodnf-trial: %d vectors (n_obs %d) from %d log%s to %s%s\n", v.n, v.n_obs, nlogs,
-            nlogs > 1 ? "s" : "", out, rc ? ": WRITE FAILED" : "");
+    int rc = svec_write(out, &v, (const char *const *)logs, nlogs, err, sizeof err);
+    if (rc)
+        fprintf(stderr, "sodnf-trial: %s\n", err);
+    else
+        fprintf(stderr, "sodnf-trial: %d vectors (n_obs %d) from %d log%s to %s\n", v.n, v.n_obs, nlogs,
+                nlogs > 1 ? "s" : "", out);
     svec_free(&v);
     sodnf_pipeline_destroy(pl);
     return rc ? 1 : 0;
 }
 
-static int write_weights(const char *path, sodnf_t *s)
+static int write_weights(const char *path, sodnf_t *s, const char *const *inputs, int n, char *err,
+                         size_t errlen)
 {
     sodnf_sol_t *sol = sodnf_sol(s);
     int n_obs = sodnf_sol_n_obs(sol), n_som = sodnf_sol_n_som(sol);
-    FILE *f = fopen(path, "w");
+    sodnf_outfile_t of;
+    FILE *f = sodnf_outfile_open(&of, path, inputs, n, err, errlen);
     if (!f)
         return -1;
     for (int i = 0; i < n_obs; i++)
         for (int j = 0; j < n_som; j++)
             fprintf(f, "%.9g%c", sodnf_sol_column(sol, j)[i], j + 1 < n_som ? ' ' : '\n');
-    return fclose(f);
+    return sodnf_outfile_commit(&of, err, errlen);
 }
 
+/* n_obs rows of n_som values: the shape is checked row by row (a
+ * transposed file is refused, not read in the wrong order), every value
+ * must be finite and of a plausible size, and nothing may follow. */
 static int read_weights(const char *path, sodnf_t *s, char *err, size_t errlen)
 {
     sodnf_sol_t *sol = sodnf_sol(s);
     int n_obs = sodnf_sol_n_obs(sol), n_som = sodnf_sol_n_som(sol);
+    if (sodnf_input_check(path, err, errlen) < 0)
+        return -1;
     FILE *f = fopen(path, "r");
     if (!f) {
         snprintf(err, errlen, "%s: %s", path, strerror(errno));
         return -1;
     }
     float *w = malloc(sizeof(float) * (size_t)n_obs * n_som);
-    for (int i = 0; i < n_obs; i++)
-        for (int j = 0; j < n_som; j++) {
-            double v;
-            if (fscanf(f, "%lf", &v) != 1 || !isfinite(v)) {
-                snprintf(err, errlen, "%s: value %d of row %d missing or not a number (need %d rows of %d)", path,
-                         j + 1, i + 1, n_obs, n_som);
-                fclose(f);
-                free(w);
-                return -1;
-            }
-            w[i + (size_t)j * n_obs] = (float)v;
+    size_t cap = 64 + (size_t)n_som * 32;
+    char *line = malloc(cap);
+    int rc = -1, row = 0;
+    if (!w || !line) {
+        snprintf(err, errlen, "out of memory");
+        goto done;
+    }
+    while (fgets(line, (int)cap, f)) {
+        size_t len = strlen(line);
+        if (len == cap - 1 && line[len - 1] != '\n') {
+            snprintf(err, errlen, "%s:%d: line too long for %d values", path, row + 1, n_som);
+            goto done;
         }
-    double extra;
-    int more = fscanf(f, "%lf", &extra) == 1;
-    fclose(f);
-    if (more) {
-        snprintf(err, errlen, "%s: more than %d x %d values", path, n_obs, n_som);
-        free(w);
-        return -1;
+        char *p = line, *e;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '\n' || *p == 0)
+            continue; /* blank lines are nothing */
+        if (row == n_obs) {
+            snprintf(err, errlen, "%s:%d: more than %d rows (need %d rows of %d values)", path, row + 1,
+                     n_obs, n_obs, n_som);
+            goto done;
+        }
+        int j = 0;
+        for (;; j++) {
+            while (*p == ' ' || *p == '\t')
+                p++;
+            if (*p == '\n' || *p == '\r' || *p == 0)
+                break;
+            errno = 0;
+            double v = strtod(p, &e);
+            if (e == p) {
+                snprintf(err, errlen, "%s:%d: value %d is not a number", path, row + 1, j + 1);
+                goto done;
+            }
+            if (!isfinite(v) || errno == ERANGE || fabs(v) > 1e3) {
+                snprintf(err, errlen, "%s:%d: value %d (%.3g) is not a finite weight of plausible size "
+                                      "(columns are unit vectors)", path, row + 1, j + 1, v);
+                goto done;
+            }
+            if (j < n_som)
+                w[row + (size_t)j * n_obs] = (float)v;
+            p = e;
+        }
+        if (j != n_som) {
+            snprintf(err, errlen, "%s:%d: %d values, need %d (n_obs %d rows of n_som %d values: "
+                                  "is the file transposed, or from another field?)",
+                     path, row + 1, j, n_som, n_obs, n_som);
+            goto done;
+        }
+        row++;
+    }
+    if (ferror(f)) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno ? errno : EIO));
+        goto done;
+    }
+    if (row != n_obs) {
+        snprintf(err, errlen, "%s: %d rows, need %d rows of %d values", path, row, n_obs, n_som);
+        goto done;
     }
     sodnf_sol_set_weights(sol, w);
+    rc = 0;
+done:
+    fclose(f);
     free(w);
-    return 0;
+    free(line);
+    return rc;
 }
 
 int main(int argc, char **argv)
@@ -392,9 +461,19 @@ int main(int argc, char **argv)
         fprintf(stderr, "sodnf-trial: %s\n", err);
         return 2;
     }
-    FILE *cf = fopen(centroids, "w");
+    const char *ins[] = {svec_path, csv_vectors, win, stats};
+    if (wout && !strcmp(wout, centroids)) {
+        fprintf(stderr, "sodnf-trial: --centroids and --weights_out are both %s\n", centroids);
+        return 2;
+    }
+    if (wout && sodnf_outfile_check(wout, ins, 4, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-trial: %s\n", err);
+        return 2;
+    }
+    sodnf_outfile_t cof;
+    FILE *cf = sodnf_outfile_open(&cof, centroids, ins, 4, err, sizeof err);
     if (!cf) {
-        fprintf(stderr, "sodnf-trial: cannot write %s: %s\n", centroids, strerror(errno));
+        fprintf(stderr, "sodnf-trial: %s\n", err);
         return 1;
     }
     fprintf(cf, "# sodnf-trial %s, %d vectors, order %s (seed %" PRIu64 "), %d pass%s%s\n",
@@ -448,7 +527,10 @@ int main(int argc, char **argv)
         }
     }
     cli_progress_end(&prog);
-    fclose(cf);
+    if (sodnf_outfile_commit(&cof, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-trial: %s\n", err);
+        return 1;
+    }
     double el = cli_now() - t0;
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
@@ -462,8 +544,8 @@ int main(int argc, char **argv)
                         "largest drift |G - a^T a| corrected %.3g\n",
                 nref, pp.eng.gram_refresh, max);
     }
-    if (wout && write_weights(wout, eng) != 0) {
-        fprintf(stderr, "sodnf-trial: cannot write %s\n", wout);
+    if (wout && write_weights(wout, eng, ins, 4, err, sizeof err) != 0) {
+        fprintf(stderr, "sodnf-trial: %s\n", err);
         return 1;
     }
     free(order);

@@ -21,7 +21,9 @@
 
 #include "cli.h"
 #include "sodnf/lcm/msg.h"
+#include "sodnf/lcm/log.h"
 #include "sodnf/lcm/node.h"
+#include "sodnf/outfile.h"
 
 typedef struct {
     char url[SODNF_CONFIG_STRING_MAX];
@@ -29,7 +31,7 @@ typedef struct {
     char out[SODNF_CONFIG_STRING_MAX];
     char logfile[SODNF_CONFIG_STRING_MAX];
     double speed;
-    int fresh;
+    int fresh, skip_damaged;
 } opts_t;
 
 static const char usage[] =
@@ -42,6 +44,8 @@ static const char usage[] =
     "  --preset NAME        engine parameters: default (with the extensions), faithful\n"
     "                       (the model as specified, extensions off) or thesis (Table 4.1)\n"
     "  --fresh              ignore an existing checkpoint (it is overwritten)\n"
+    "  --skip_damaged       replay: skip damaged stretches of IN (counted) instead of\n"
+    "                       refusing the log\n"
     "  --logfile PATH       write messages there instead of stderr (SIGHUP reopens)\n"
     "  --params-markdown    print every parameter as Markdown tables and exit\n";
 
@@ -52,6 +56,219 @@ static int reopen_log(const char *path)
     if (!freopen(path, "a", stderr))
         return -1;
     setvbuf(stderr, NULL, _IOLBF, 0);
+    return 0;
+}
+
+/* SIGINT/SIGTERM: stop; SIGUSR1: counters; SIGHUP: reopen the log file.
+ * Returns the stopping signal, or 0. */
+static int handle_signals(int sig_fd, sodnf_node_t *d, const opts_t *op)
+{
+    int got[16], stop = 0;
+    int n = cli_signals_read(sig_fd, got, 16);
+    for (int i = 0; i < n; i++) {
+        if (got[i] == SIGINT || got[i] == SIGTERM)
+            stop = got[i];
+        else if (got[i] == SIGUSR1)
+            sodnf_node_print_counters(d, stderr);
+        else if (got[i] == SIGHUP && reopen_log(op->logfile) < 0)
+            fprintf(stdout, "sodnfd: cannot reopen %s: %s\n", op->logfile, strerror(errno));
+    }
+    return stop;
+}
+
+static sodnf_node_t *start_node(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *pp,
+                                const opts_t *op, lcm_t *lcm, lcm_eventlog_t *out, int replay)
+{
+    char err[1024];
+    sodnf_node_t *d = sodnf_node_create(o, pp, lcm, out, replay, err, sizeof err);
+    if (!d) {
+        fprintf(stderr, "sodnfd: %s\n", err);
+        return NULL;
+    }
+    int resumed = 0;
+    if (sodnf_node_resume(d, op->fresh, &resumed, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnfd: refusing checkpoint %s\nsodnfd: it is left as it is; use --fresh "
+                        "to start learning anew (and overwrite it)\n", err);
+        sodnf_node_destroy(d);
+        return NULL;
+    }
+    if (resumed)
+        fprintf(stderr, "sodnfd: resumed from %s: %" PRId64 " presentations learnt%s\n",
+                o->checkpoint, sodnf_pipeline_demo_index(sodnf_node_pipeline(d)),
+                replay ? " (skipped again in this replay)" : "");
+    return d;
+}
+
+static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *pp, const opts_t *op,
+                    int sig_fd)
+{
+    lcm_t *lcm = lcm_create(op->url[0] ? op->url : NULL);
+    if (!lcm) {
+        fprintf(stderr, "sodnfd: cannot open LCM %s\n", op->url[0] ? op->url : "(default URL)");
+        return 1;
+    }
+    sodnf_node_t *d = start_node(o, pp, op, lcm, NULL, 0);
+    if (!d) {
+        lcm_destroy(lcm);
+        return 2;
+    }
+    fprintf(stderr, "sodnfd: listening on %s, n_som %d, n_obs %d, seed %" PRIu64 "\n",
+            op->url[0] ? op->url : "LCM default", sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
+            sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_obs, pp->eng.seed);
+    int fd = lcm_get_fileno(lcm), stop = 0;
+    sodnf_node_tick(d, cli_now()); /* the config goes out at once */
+    while (!stop) {
+        struct pollfd pf[2] = {{fd, POLLIN, 0}, {sig_fd, POLLIN, 0}};
+        int r = poll(pf, 2, 200);
+        if (r < 0 && errno != EINTR) {
+            fprintf(stderr, "sodnfd: poll: %s\n", strerror(errno));
+            break;
+        }
+        if (r > 0 && (pf[0].revents & POLLIN))
+            lcm_handle(lcm);
+        sodnf_node_tick(d, cli_now());
+        if (r > 0 && (pf[1].revents & POLLIN))
+            stop = handle_signals(sig_fd, d, op);
+    }
+    if (stop)
+        fprintf(stderr, "sodnfd: stopping on %s\n", stop == SIGINT ? "SIGINT" : "SIGTERM");
+    sodnf_node_finish(d, 1);
+    sodnf_node_print_counters(d, stderr);
+    sodnf_node_destroy(d);
+    lcm_destroy(lcm);
+    return 0;
+}
+
+/* Sleep until the monotonic time t; signals do not cut it short unless
+ * they ask to stop (returns the stopping signal, or 0). */
+static int sleep_until(double t, int sig_fd, sodnf_node_t *d, const opts_t *op)
+{
+    for (;;) {
+        double left = t - cli_now();
+        if (left <= 0)
+            return 0;
+        struct pollfd pf = {sig_fd, POLLIN, 0};
+        int ms = left > 1 ? 1000 : (int)(left * 1000) + 1;
+        int r = poll(&pf, 1, ms);
+        if (r > 0) {
+            int stop = handle_signals(sig_fd, d, op);
+            if (stop)
+                return stop;
+        }
+        /* r < 0 is EINTR: go on sleeping */
+    }
+}
+
+/* Replay: the log is read by the project's own reader (a damaged log is an
+ * error with its offset, never taken for its end), every event goes to
+ * the node, every output to OUT (written beside it and renamed into place
+ * only when complete). */
+static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *pp, const opts_t *op,
+                      int sig_fd)
+{
+    char err[SODNF_PATH_MAX + 256];
+    int64_t total = 0;
+    /* the whole log's structure first: a damaged log is refused before
+     * anything is learnt or written */
+    if (!op->skip_damaged && sodnf_log_check(op->replay, &total, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnfd: %s\nsodnfd: nothing learnt, nothing written (--skip_damaged "
+                        "skips damaged stretches and counts them)\n", err);
+        return 1;
+    }
+    const char *inputs[] = {op->replay, o->checkpoint[0] ? o->checkpoint : NULL};
+    if (o->checkpoint[0] && sodnf_outfile_check(o->checkpoint, inputs, 1, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnfd: checkpoint %s\n", err);
+        return 2;
+    }
+    sodnf_outfile_t of;
+    if (sodnf_outfile_begin(&of, op->out, inputs, 2, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnfd: --out %s\n", err);
+        return 2;
+    }
+    lcm_eventlog_t *out = lcm_eventlog_create(of.tmp, "w");
+    sodnf_log_reader_t *rd = out ? sodnf_log_open(op->replay, op->skip_damaged, err, sizeof err) : NULL;
+    if (!out || !rd) {
+        fprintf(stderr, "sodnfd: %s\n", out ? err : strerror(errno));
+        if (out)
+            lcm_eventlog_destroy(out);
+        sodnf_outfile_abort(&of);
+        return 1;
+    }
+    sodnf_node_t *d = start_node(o, pp, op, NULL, out, 1);
+    if (!d) {
+        sodnf_log_close(rd);
+        lcm_eventlog_destroy(out);
+        sodnf_outfile_abort(&of);
+        return 2;
+    }
+    fprintf(stderr, "sodnfd: replaying %s, n_som %d, n_obs %d, seed %" PRIu64 "\n", op->replay,
+            sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
+            sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_obs, pp->eng.seed);
+    cli_progress_t prog;
+    cli_progress_init(&prog, "sodnfd replay");
+    double t0 = cli_now();
+    int64_t first = 0;
+    int stop = 0, damaged = 0, r;
+    sodnf_log_event_t ev;
+    while (!stop && (r = sodnf_log_next(rd, &ev, err, sizeof err)) != 0) {
+        if (r < 0) {
+            damaged = 1;
+            break;
+        }
+        if (op->speed > 0) {
+            if (sodnf_log_count(rd) == 1)
+                first = ev.utime;
+            stop = sleep_until(t0 + (double)(ev.utime - first) / 1e6 / op->speed, sig_fd, d, op);
+            if (stop)
+                break;
+        }
+        sodnf_node_handle(d, ev.channel, ev.data, ev.datalen);
+        if ((sodnf_log_count(rd) & 255) == 0) {
+            struct pollfd pf = {sig_fd, POLLIN, 0};
+            if (poll(&pf, 1, 0) > 0)
+                stop = handle_signals(sig_fd, d, op);
+            cli_progress_update(&prog, (double)sodnf_log_position(rd), (double)sodnf_log_size(rd), "bytes");
+        }
+    }
+    cli_progress_end(&prog);
+    /* learning is saved on a stop (to resume), not after damage: the
+     * checkpoint would claim a log that was not read */
+    sodnf_node_finish(d, !damaged);
+    sodnf_node_print_counters(d, stderr);
+    uint64_t failed = sodnf_node_count(d, SODNF_NODE_PUBLISH_FAILED);
+    int64_t events = sodnf_log_count(rd), skipped = sodnf_log_damaged(rd);
+    int64_t skipped_bytes = sodnf_log_skipped_bytes(rd);
+    sodnf_log_close(rd);
+    sodnf_node_destroy(d);
+    int write_bad = fflush(out->f) != 0 || ferror(out->f);
+    lcm_eventlog_destroy(out);
+    if (damaged) {
+        sodnf_outfile_abort(&of);
+        fprintf(stderr, "sodnfd: %s\nsodnfd: replay failed after %" PRId64 " events: no output "
+                        "written, no final checkpoint\n", err, events);
+        return 1;
+    }
+    if (write_bad || failed) {
+        sodnf_outfile_abort(&of);
+        fprintf(stderr, "sodnfd: writing %s failed (%" PRIu64 " outputs not written): no output left\n",
+                op->out, failed);
+        return 1;
+    }
+    if (sodnf_outfile_commit(&of, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnfd: %s\n", err);
+        return 1;
+    }
+    if (stop) {
+        fprintf(stderr, "sodnfd: replay stopped by %s after %" PRId64 " events in %.2f s; what was "
+                        "learnt is in the checkpoint, outputs so far in %s\n",
+                stop == SIGINT ? "SIGINT" : "SIGTERM", events, cli_now() - t0, op->out);
+        return 128 + stop;
+    }
+    fprintf(stderr, "sodnfd: replay done: %" PRId64 " events%s in %.2f s, outputs in %s\n", events,
+            skipped ? " (damaged stretches skipped: see above)" : "", cli_now() - t0, op->out);
+    if (skipped)
+        fprintf(stderr, "sodnfd: %" PRId64 " damaged stretches (%" PRId64 " bytes) skipped\n",
+                skipped, skipped_bytes);
     return 0;
 }
 
@@ -67,7 +284,6 @@ int main(int argc, char **argv)
     cli_spec_t spec = {"sodnfd", usage, "every parameter", g, SODNF_NODE_GROUPS, &pp.eng};
     opts_t op;
     memset(&op, 0, sizeof op);
-    char err[1024];
     const char *url_opt = NULL, *replay_path = NULL, *out_path = NULL, *logfile = NULL;
     int markdown = 0;
     if (cli_begin(&c, &spec, argc, argv) != 0)
@@ -76,6 +292,7 @@ int main(int argc, char **argv)
         if (cli_opt(&c, "u", &url_opt) || cli_opt(&c, "replay", &replay_path) ||
             cli_opt(&c, "out", &out_path) || cli_opt(&c, "logfile", &logfile) ||
             cli_opt_double(&c, "speed", 0, 1e9, &op.speed) || cli_flag(&c, "fresh", &op.fresh) ||
+            cli_flag(&c, "skip_damaged", &op.skip_damaged) ||
             cli_flag(&c, "params_markdown", &markdown))
             continue;
         cli_param(&c);
@@ -100,7 +317,7 @@ int main(int argc, char **argv)
     }
     int replay = op.replay[0] != 0;
     if (replay && !op.out[0]) {
-        fprintf(stderr, "sodnfd: --replay needs --out OUT.lcmlog (the file provider cannot publish)\n");
+        fprintf(stderr, "sodnfd: --replay needs --out OUT.lcmlog (where every output goes)\n");
         return 2;
     }
     if (reopen_log(op.logfile) < 0) {
@@ -113,99 +330,5 @@ int main(int argc, char **argv)
         fprintf(stderr, "sodnfd: signals: %s\n", strerror(errno));
         return 1;
     }
-    char url[2 * SODNF_CONFIG_STRING_MAX];
-    if (replay)
-        snprintf(url, sizeof url, "file://%s?speed=%g", op.replay, op.speed);
-    else
-        snprintf(url, sizeof url, "%s", op.url);
-    lcm_t *lcm = lcm_create(url[0] ? url : NULL);
-    if (!lcm) {
-        fprintf(stderr, "sodnfd: cannot open LCM %s\n", url[0] ? url : "(default URL)");
-        return 1;
-    }
-    lcm_eventlog_t *out = NULL;
-    if (replay && !(out = lcm_eventlog_create(op.out, "w"))) {
-        fprintf(stderr, "sodnfd: cannot write %s: %s\n", op.out, strerror(errno));
-        lcm_destroy(lcm);
-        return 1;
-    }
-    sodnf_node_t *d = sodnf_node_create(&o, &pp, lcm, out, replay, err, sizeof err);
-    if (!d) {
-        fprintf(stderr, "sodnfd: %s\n", err);
-        lcm_destroy(lcm);
-        if (out)
-            lcm_eventlog_destroy(out);
-        return 2;
-    }
-    int resumed = 0;
-    if (sodnf_node_resume(d, op.fresh, &resumed, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnfd: refusing checkpoint %s\nsodnfd: it is left as it is; use --fresh "
-                        "to start learning anew (and overwrite it)\n", err);
-        sodnf_node_destroy(d);
-        lcm_destroy(lcm);
-        if (out)
-            lcm_eventlog_destroy(out);
-        return 2;
-    }
-    if (resumed)
-        fprintf(stderr, "sodnfd: resumed from %s: %" PRId64 " presentations learnt%s\n",
-                o.checkpoint, sodnf_pipeline_demo_index(sodnf_node_pipeline(d)),
-                replay ? " (skipped again in this replay)" : "");
-    fprintf(stderr, "sodnfd: %s %s, n_som %d, n_obs %d, seed %" PRIu64 "\n",
-            replay ? "replaying" : "listening on", replay ? op.replay : (url[0] ? url : "LCM default"),
-            sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
-            sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_obs, pp.eng.seed);
-
-    int fd = lcm_get_fileno(lcm), stop = 0;
-    cli_progress_t prog;
-    cli_progress_init(&prog, "sodnfd replay");
-    double t0 = cli_now();
-    if (!replay)
-        sodnf_node_tick(d, cli_now()); /* the config goes out at once */
-    while (!stop) {
-        struct pollfd pf[2] = {{fd, POLLIN, 0}, {sig_fd, POLLIN, 0}};
-        int r;
-        if (replay) {
-            /* the file provider always has the next event: just handle it,
-             * looking at the signal pipe between events */
-            if (lcm_handle(lcm) != 0)
-                break;
-            r = poll(pf + 1, 1, 0);
-            uint64_t fr = sodnf_pipeline_count(sodnf_node_pipeline(d), SODNF_PIPE_FRAMES);
-            if ((fr & 1023) == 0)
-                cli_progress_update(&prog, (double)fr, 0, "frames");
-        } else {
-            r = poll(pf, 2, 200);
-            if (r < 0 && errno != EINTR) {
-                fprintf(stderr, "sodnfd: poll: %s\n", strerror(errno));
-                break;
-            }
-            if (r > 0 && (pf[0].revents & POLLIN))
-                lcm_handle(lcm);
-            sodnf_node_tick(d, cli_now());
-        }
-        if (r > 0 && (pf[1].revents & POLLIN)) {
-            int got[16];
-            int n = cli_signals_read(sig_fd, got, 16);
-            for (int i = 0; i < n; i++) {
-                if (got[i] == SIGINT || got[i] == SIGTERM)
-                    stop = 1;
-                else if (got[i] == SIGUSR1)
-                    sodnf_node_print_counters(d, stderr);
-                else if (got[i] == SIGHUP && reopen_log(op.logfile) < 0)
-                    fprintf(stdout, "sodnfd: cannot reopen %s: %s\n", op.logfile, strerror(errno));
-            }
-        }
-    }
-    cli_progress_end(&prog);
-    sodnf_node_finish(d);
-    sodnf_node_print_counters(d, stderr);
-    if (replay)
-        fprintf(stderr, "sodnfd: replay %s in %.2f s, outputs in %s\n",
-                stop ? "stopped" : "done", cli_now() - t0, op.out);
-    sodnf_node_destroy(d);
-    if (out)
-        lcm_eventlog_destroy(out);
-    lcm_destroy(lcm);
-    return 0;
+    return replay ? run_replay(&o, &pp, &op, sig_fd) : run_live(&o, &pp, &op, sig_fd);
 }

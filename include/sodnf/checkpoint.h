@@ -40,6 +40,15 @@ uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl);
 int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t *extra, int nx,
                     char *err, size_t errlen);
 
+/* One owner per checkpoint: take an exclusive lock (on PATH.lock, which
+ * records the owner's PID) for as long as the returned descriptor is open;
+ * a second process gets -1 and err names the holder's PID. The kernel
+ * releases the lock when the process ends, however it ends. Also refuses a
+ * PATH that is not a regular file (see sodnf/outfile.h; a symlink is
+ * followed and stays a link). */
+int sodnf_checkpoint_lock(const char *path, char *err, size_t errlen);
+void sodnf_checkpoint_unlock(int fd);
+
 /* What sodnf_checkpoint_load returns besides 0 and -1. */
 #define SODNF_CHECKPOINT_MISSING 1
 

@@ -1,5 +1,6 @@
 #include "sodnf/checkpoint.h"
 #include "sodnf/hash.h"
+#include "sodnf/outfile.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -73,23 +74,15 @@ int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t
                  SODNF_CHECKPOINT_MAX_EXTRA);
         return -1;
     }
-    char tmp[4200];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
-        snprintf(err, errlen, "checkpoint: path too long");
+    /* a unique temporary file beside it, renamed over it only when every
+     * byte is written and synced (src/core/outfile.c) */
+    sodnf_outfile_t of;
+    char why[SODNF_PATH_MAX + 128];
+    if (!sodnf_outfile_open(&of, path, NULL, 0, why, sizeof why)) {
+        snprintf(err, errlen, "checkpoint %s (the previous checkpoint is kept)", why);
         return -1;
     }
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) {
-        snprintf(err, errlen, "checkpoint %s: %s", tmp, strerror(errno));
-        return -1;
-    }
-    wr_t w = {fdopen(fd, "wb"), FNV0, 0};
-    if (!w.f) {
-        close(fd);
-        snprintf(err, errlen, "checkpoint %s: %s", tmp, strerror(errno));
-        unlink(tmp);
-        return -1;
-    }
+    wr_t w = {of.f, FNV0, 0};
     sodnf_sol_t *sol = sodnf_sol(eng);
     int n_obs = sodnf_sol_n_obs(sol), n_som = sodnf_sol_n_som(sol);
     const sodnf_rng_t *r = sodnf_rng(eng);
@@ -130,31 +123,68 @@ int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t
         put(&w, sodnf_sol_column(sol, j), sizeof(float) * (size_t)n_obs);
     uint64_t h = w.h;
     put(&w, &h, sizeof h);
-    int e = 0;
-    if (w.bad || fflush(w.f) != 0 || fsync(fileno(w.f)) != 0)
-        e = errno ? errno : EIO;
-    if (fclose(w.f) != 0 && !e)
-        e = errno;
-    if (e || rename(tmp, path) != 0) {
-        snprintf(err, errlen, "checkpoint %s: %s (the previous checkpoint is kept)", path,
-                 strerror(e ? e : errno));
-        unlink(tmp);
+    if (w.bad) {
+        int e = errno ? errno : EIO;
+        sodnf_outfile_abort(&of);
+        snprintf(err, errlen, "checkpoint %s: write failed: %s (the previous checkpoint is kept)",
+                 path, strerror(e));
         return -1;
     }
-    /* make the rename itself durable */
-    char dir[4200];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *(slash == dir ? slash + 1 : slash) = 0;
-    else
-        snprintf(dir, sizeof dir, ".");
-    int dfd = open(dir, O_RDONLY);
-    if (dfd >= 0) {
-        fsync(dfd);
-        close(dfd);
+    if (sodnf_outfile_commit(&of, why, sizeof why) < 0) {
+        snprintf(err, errlen, "checkpoint %s (the previous checkpoint is kept)", why);
+        return -1;
     }
     return 0;
+}
+
+int sodnf_checkpoint_lock(const char *path, char *err, size_t errlen)
+{
+    char lp[SODNF_PATH_MAX + 8];
+    if (snprintf(lp, sizeof lp, "%s.lock", path) >= (int)sizeof lp) {
+        snprintf(err, errlen, "checkpoint %s: path too long", path);
+        return -1;
+    }
+    if (sodnf_outfile_check(path, NULL, 0, err, errlen) < 0)
+        return -1;
+    int fd = open(lp, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        snprintf(err, errlen, "checkpoint lock %s: %s", lp, strerror(errno));
+        return -1;
+    }
+    /* a POSIX record lock: the kernel drops it when the process ends,
+     * however it ends, so a stale lock file locks nothing */
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (fcntl(fd, F_SETLK, &fl) != 0) {
+        int e = errno;
+        struct flock who;
+        memset(&who, 0, sizeof who);
+        who.l_type = F_WRLCK;
+        who.l_whence = SEEK_SET;
+        if ((e == EACCES || e == EAGAIN) && fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK)
+            snprintf(err, errlen,
+                     "checkpoint %s is in use by process %ld (lock %s); give this run another checkpoint "
+                     "path, or stop that process",
+                     path, (long)who.l_pid, lp);
+        else
+            snprintf(err, errlen, "checkpoint lock %s: %s", lp, strerror(e));
+        close(fd);
+        return -1;
+    }
+    char pid[32];
+    int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+    if (ftruncate(fd, 0) != 0 || write(fd, pid, (size_t)n) != n) {
+        /* the lock holds even if the PID could not be written down */
+    }
+    return fd;
+}
+
+void sodnf_checkpoint_unlock(int fd)
+{
+    if (fd >= 0)
+        close(fd);
 }
 
 typedef struct {

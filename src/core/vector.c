@@ -1,4 +1,5 @@
 #include "sodnf/vector.h"
+#include "sodnf/outfile.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -203,16 +204,11 @@ int sodnf_vector_build(sodnf_vector_t *v, const sodnf_segment_demo_t *d, float *
 int sodnf_vector_save_stats(const sodnf_vector_t *v, const char *path, const char *source, char *err,
                       size_t errlen)
 {
-    char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
-        snprintf(err, errlen, "%s: path too long", path);
+    sodnf_outfile_t of;
+    const char *in[] = {source};
+    FILE *f = sodnf_outfile_open(&of, path, in, 1, err, errlen);
+    if (!f)
         return -1;
-    }
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
-        return -1;
-    }
     fprintf(f, "# sodnf vector statistics: per-angle std (rad) and the mean vector (rad)\n");
     fprintf(f, "# source: %s\n", source ? source : "");
     fprintf(f, "sodnf_vector_stats 1\nM %d\nmask %d\ncount %" PRId64 "\nstd", v->p.M, v->p.mask,
@@ -223,14 +219,7 @@ int sodnf_vector_save_stats(const sodnf_vector_t *v, const char *path, const cha
     for (int i = 0; i < v->n_obs; i++)
         fprintf(f, " %.17g", v->mean[i]);
     fprintf(f, "\nend\n");
-    int bad = ferror(f);
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    return 0;
+    return sodnf_outfile_commit(&of, err, errlen);
 }
 
 static int expect_word(FILE *f, const char *w)

@@ -94,6 +94,11 @@ int sodnf_msg_decode_marker(const void *data, int len, int64_t *utime, int64_t *
         size_t n = sl - 1 < cap - 1 ? sl - 1 : cap - 1;
         memcpy(label, p + 29, n);
         label[n] = 0;
+        /* a label is text for tables and terminals: a line break or an
+         * escape code in it would split a CSV row or reach the screen */
+        for (size_t i = 0; i < n; i++)
+            if ((unsigned char)label[i] < 0x20 || label[i] == 0x7f)
+                label[i] = '?';
     }
     if (!utime_ok(*utime))
         return SODNF_MSG_BAD_UTIME;
@@ -124,6 +129,13 @@ int sodnf_msg_encode_marker(int64_t utime, int64_t body_id, int event, const cha
     if (n > cap)
         return -1;
     return sodnf_marker_t_encode(buf, 0, cap, &m) < 0 ? -1 : n;
+}
+
+int sodnf_msg_log_finish(lcm_eventlog_t *log)
+{
+    int bad = fflush(log->f) != 0 || ferror(log->f) || fsync(fileno(log->f)) != 0;
+    lcm_eventlog_destroy(log);
+    return bad ? -1 : 0;
 }
 
 int sodnf_msg_log_write(lcm_eventlog_t *log, const char *channel, int64_t utime, const void *data,

@@ -28,6 +28,7 @@ struct sodnf_node {
     double last_status_wall;
     int64_t since_checkpoint;
     char reason_names[32][40];
+    int lock_fd;            /* the checkpoint's lock, -1 without one */
 };
 
 #define S(name, doc) \
@@ -204,6 +205,7 @@ void sodnf_node_destroy(sodnf_node_t *d)
 {
     if (!d)
         return;
+    sodnf_checkpoint_unlock(d->lock_fd);
     sodnf_pipeline_destroy(d->pl);
     free(d->config);
     free(d->buf);
@@ -225,12 +227,26 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
         snprintf(err, errlen, "skeleton_channel, marker_channel: must not be empty");
         return NULL;
     }
+    /* one channel for two kinds of message would feed markers to the
+     * skeleton decoder and back: every message would be refused */
+    const char *chans[] = {o->skeleton_channel, o->marker_channel, o->angles_channel,
+                           o->centroid_channel, o->field_channel, o->status_channel};
+    static const char *names[] = {"skeleton_channel", "marker_channel", "angles_channel",
+                                  "centroid_channel", "field_channel", "status_channel"};
+    for (int a = 0; a < 6; a++)
+        for (int b = a + 1; b < 6; b++)
+            if (!strcmp(chans[a], chans[b])) {
+                snprintf(err, errlen, "%s and %s are both '%s': every channel needs its own name",
+                         names[a], names[b], chans[a]);
+                return NULL;
+            }
     sodnf_node_t *d = calloc(1, sizeof *d);
     if (!d) {
         snprintf(err, errlen, "out of memory");
         return NULL;
     }
     d->o = *o;
+    d->lock_fd = -1;
     d->pp = *p;
     d->pp.opts.learn = 1;
     d->lcm = lcm;
@@ -238,6 +254,9 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
     d->replay = replay;
     d->last_status_utime = INT64_MIN;
     if (!(d->pl = sodnf_pipeline_create(&d->pp, err, errlen)))
+        goto fail;
+    /* one owner per checkpoint, for the node's lifetime */
+    if (o->checkpoint[0] && (d->lock_fd = sodnf_checkpoint_lock(o->checkpoint, err, errlen)) < 0)
         goto fail;
     d->pp = *sodnf_pipeline_params(d->pl); /* with n_obs filled in */
     sodnf_node_opts_t oc = d->o;
@@ -349,10 +368,10 @@ void sodnf_node_tick(sodnf_node_t *d, double now)
     }
 }
 
-void sodnf_node_finish(sodnf_node_t *d)
+void sodnf_node_finish(sodnf_node_t *d, int save)
 {
     sodnf_pipeline_finish(d->pl);
-    if (d->o.checkpoint[0] && !sodnf_pipeline_skipping(d->pl)) {
+    if (save && d->o.checkpoint[0] && !sodnf_pipeline_skipping(d->pl)) {
         char err[512];
         if (sodnf_checkpoint_save(d->o.checkpoint, d->pl, d->count, SODNF_NODE_COUNT, err, sizeof err) == 0)
             d->count[SODNF_NODE_CHECKPOINTS]++;

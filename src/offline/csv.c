@@ -86,6 +86,17 @@ static int parse_i64(const char *s, int64_t *out)
     return *s && !*e && !errno ? 0 : -1;
 }
 
+/* Labels go to terminals and pictures: a control character in one (an
+ * escape code) becomes '?' as it is read. */
+static char *safe_dup(const char *s)
+{
+    char *d = strdup(s);
+    for (char *p = d; p && *p; p++)
+        if ((unsigned char)*p < 0x20 || *p == 0x7f)
+            *p = '?';
+    return d;
+}
+
 #define CEN_HEADER SODNF_CENTROIDS_HEADER
 
 void sodnf_centroids_free(sodnf_centroids_t *c)
@@ -176,7 +187,7 @@ int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size
                      c->centre[i], (long long)fs);
             goto fail;
         }
-        c->label[i] = strdup(fl[2]);
+        c->label[i] = safe_dup(fl[2]);
         if (!c->label[i])
             goto oom;
         c->n++;
@@ -284,7 +295,7 @@ int sodnf_vectors_read(const char *path, sodnf_vectors_t *v, char *err, size_t e
             }
             v->x[(size_t)v->n * v->dim + k] = (float)d;
         }
-        v->label[v->n] = strdup(fl[0]);
+        v->label[v->n] = safe_dup(fl[0]);
         v->n++;
     }
     free(line);
@@ -352,8 +363,8 @@ int sodnf_labelmap_read(const char *path, sodnf_labelmap_t *m, char *err, size_t
             m->value = nv;
         if (!nk || !nv)
             break;
-        m->key[m->n] = strdup(fl[0]);
-        m->value[m->n] = strdup(fl[1]);
+        m->key[m->n] = safe_dup(fl[0]);
+        m->value[m->n] = safe_dup(fl[1]);
         m->n++;
     }
     fclose(f);
@@ -473,4 +484,28 @@ int sodnf_vectors_write_row(FILE *f, const char *label, const float *x, int dim)
         fprintf(f, ",%.9g", x[k]);
     fputc('\n', f);
     return ferror(f) ? -1 : 0;
+}
+
+void sodnf_json_put_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
+        if (*p == '"' || *p == '\\')
+            fprintf(f, "\\%c", *p);
+        else if (*p < 0x20 || *p == 0x7f)
+            fprintf(f, "\\u%04x", *p);
+        else
+            fputc(*p, f);
+    }
+    fputc('"', f);
+}
+
+const char *sodnf_text_safe(const char *s, char *buf, size_t cap)
+{
+    size_t n = 0;
+    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p && n + 1 < cap; p++)
+        buf[n++] = *p < 0x20 || *p == 0x7f ? '?' : (char)*p;
+    if (cap)
+        buf[n] = 0;
+    return buf;
 }

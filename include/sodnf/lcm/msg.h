@@ -46,8 +46,9 @@ const char *sodnf_msg_status_name(int s);
  * arrays: no allocation). Returns SODNF_MSG_OK or why not. */
 int sodnf_msg_decode_frame(const void *data, int len, sodnf_joints_frame_t *f);
 
-/* Decode a marker; label copied into label[cap] (cut if longer). Allocates
- * nothing. */
+/* Decode a marker; label copied into label[cap] (cut if longer), with
+ * every control character (line breaks, escape codes) replaced by '?'.
+ * Allocates nothing. */
 int sodnf_msg_decode_marker(const void *data, int len, int64_t *utime, int64_t *body_id, int *event,
                       char *label, size_t cap);
 
@@ -64,6 +65,10 @@ int sodnf_msg_decode_centroid(const void *data, int len, sodnf_centroid_t *m);
 int sodnf_msg_decode_angles(const void *data, int len, sodnf_arm_angles_t *m);
 int sodnf_msg_decode_status(const void *data, int len, sodnf_status_t *m);
 int sodnf_msg_decode_field(const void *data, int len, sodnf_field_t *m);
+
+/* Flush, check and sync a log being written, then close it (always).
+ * 0, or -1 if any write to it failed. */
+int sodnf_msg_log_finish(lcm_eventlog_t *log);
 
 /* Append one event to a log (timestamp = utime). 0 or -1. */
 int sodnf_msg_log_write(lcm_eventlog_t *log, const char *channel, int64_t utime, const void *data,

@@ -76,9 +76,10 @@ void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, i
 
 /* Live: publish status when due (now: wall seconds). */
 void sodnf_node_tick(sodnf_node_t *d, double now);
-/* End of input or shutdown: drop an open demonstration, checkpoint, final
- * status. */
-void sodnf_node_finish(sodnf_node_t *d);
+/* End of input or shutdown: drop an open demonstration, checkpoint (if
+ * save: not after a damaged log, whose checkpoint would claim what was not
+ * read), final status. */
+void sodnf_node_finish(sodnf_node_t *d, int save);
 
 void sodnf_node_print_counters(sodnf_node_t *d, FILE *f);
 uint64_t sodnf_node_count(const sodnf_node_t *d, int which);

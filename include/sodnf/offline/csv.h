@@ -75,6 +75,12 @@ int sodnf_csv_split(char *line, char **fields, int max);
  * or a line break. */
 void sodnf_csv_put_string(FILE *f, const char *s);
 
+/* s as a JSON string, quoted and escaped. */
+void sodnf_json_put_string(FILE *f, const char *s);
+/* s for a terminal: control characters replaced by '?', cut to cap - 1
+ * bytes; returns buf. */
+const char *sodnf_text_safe(const char *s, char *buf, size_t cap);
+
 /* Index of s in names[0..*n), appended if new (names own copies). */
 int sodnf_csv_intern(char ***names, int *n, const char *s);
 

@@ -1,0 +1,59 @@
+#ifndef SODNF_LCM_LOG_H
+#define SODNF_LCM_LOG_H
+/*
+ * Reading LCM event logs so that a damaged log is an error, not its end.
+ *
+ * LCM's own reader returns NULL both at the end of a log and at the first
+ * damaged byte, so a log cut or corrupted in the middle reads as a short
+ * one. This reader checks every event of the standard format (sync word
+ * 0xEDA1DA01, event number, timestamp, channel and data lengths, big
+ * endian) against the file's size and tells the end from damage, with the
+ * byte offset and the event number. Buffers grow to the largest event
+ * once; nothing is allocated per event after that.
+ */
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    int64_t eventnum;
+    int64_t utime;       /* the event's timestamp, microseconds */
+    const char *channel; /* NUL-terminated; valid until the next call */
+    const void *data;
+    int datalen;
+    int64_t offset;      /* byte offset of the event in the file */
+} sodnf_log_event_t;
+
+typedef struct sodnf_log_reader sodnf_log_reader_t;
+
+/* Opens a regular file (a directory, FIFO or device is refused). With
+ * skip_damaged, damaged stretches are skipped up to the next good event
+ * and counted instead of ending the read. NULL with the reason in err. */
+sodnf_log_reader_t *sodnf_log_open(const char *path, int skip_damaged, char *err, size_t errlen);
+void sodnf_log_close(sodnf_log_reader_t *r);
+
+/* 1: the next event is in *ev; 0: the log ended cleanly; -1: the log is
+ * damaged here (err: "PATH: damaged at byte N, after event K: why") and
+ * reading should stop. With skip_damaged it returns -1 only for a read
+ * error of the file itself. */
+int sodnf_log_next(sodnf_log_reader_t *r, sodnf_log_event_t *ev, char *err, size_t errlen);
+
+/* Check a whole log's structure without reading its payloads (fast: the
+ * headers only). 0 with the number of events, or -1 with where it is
+ * damaged in err. */
+int sodnf_log_check(const char *path, int64_t *events, char *err, size_t errlen);
+
+int64_t sodnf_log_count(const sodnf_log_reader_t *r);   /* events read so far */
+int64_t sodnf_log_damaged(const sodnf_log_reader_t *r); /* stretches skipped */
+int64_t sodnf_log_skipped_bytes(const sodnf_log_reader_t *r);
+int64_t sodnf_log_position(const sodnf_log_reader_t *r); /* bytes consumed */
+int64_t sodnf_log_size(const sodnf_log_reader_t *r);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

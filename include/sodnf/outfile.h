@@ -1,0 +1,69 @@
+#ifndef SODNF_OUTFILE_H
+#define SODNF_OUTFILE_H
+/*
+ * Output files that never destroy inputs and never look complete when
+ * they are not. Every program and the checkpoints write through this:
+ *
+ *   - an output that exists and is not a regular file (a directory, a
+ *     device, a FIFO, a socket) is refused, and so is an output that is
+ *     the same file as one of the inputs;
+ *   - a symlink is followed: the file it points to is replaced and the
+ *     link stays a link (a dangling link is refused);
+ *   - the data goes to a temporary file beside the target, named
+ *     ".tmp.PID.N.NAME" (unique per process and call, created exclusively,
+ *     ending in the target's name so its extension is kept); _commit checks every write,
+ *     flushes, fsyncs and renames it over the target; after a failure
+ *     _abort removes the temporary file, so the target is either the old
+ *     file or the complete new one.
+ *
+ * Errors: -1 (NULL) with "path: reason" in err.
+ */
+#include <stddef.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SODNF_PATH_MAX 4096
+
+typedef struct {
+    char path[SODNF_PATH_MAX];     /* the target, symlinks resolved */
+    char tmp[SODNF_PATH_MAX + 64]; /* where the data goes until _commit */
+    FILE *f;                       /* open on tmp (NULL after _begin) */
+    int active;
+} sodnf_outfile_t;
+
+/* Is path acceptable as an output next to these inputs (n of them, any may
+ * be NULL)? 0 or -1. */
+int sodnf_outfile_check(const char *path, const char *const *inputs, int n, char *err, size_t errlen);
+
+/* Check, then create the temporary file and open it for writing ("w" or
+ * "wb"). Returns o->f, or NULL. */
+FILE *sodnf_outfile_open(sodnf_outfile_t *o, const char *path, const char *const *inputs, int n,
+                         char *err, size_t errlen);
+
+/* Check and reserve the temporary name (created empty) for a writer that
+ * opens it itself (e.g. an LCM event log on o->tmp); o->f stays NULL. */
+int sodnf_outfile_begin(sodnf_outfile_t *o, const char *path, const char *const *inputs, int n,
+                        char *err, size_t errlen);
+
+/* Finish: if o->f is open, fflush, check for any write error, fsync and
+ * close it; then rename tmp over path and fsync the directory. On any
+ * failure the temporary file is removed and -1 returned (the target is
+ * untouched). */
+int sodnf_outfile_commit(sodnf_outfile_t *o, char *err, size_t errlen);
+
+/* Give up: close and remove the temporary file (safe to call twice, or
+ * after _commit). */
+void sodnf_outfile_abort(sodnf_outfile_t *o);
+
+/* Inputs too are refused when they are not regular files (a directory
+ * reads as an empty file on Linux). 0 or -1. */
+int sodnf_input_check(const char *path, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,175 @@
+/* realpath */
+#define _XOPEN_SOURCE 700
+
+#include "sodnf/outfile.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static const char *kind(mode_t m)
+{
+    if (S_ISDIR(m))
+        return "a directory";
+    if (S_ISFIFO(m))
+        return "a FIFO";
+    if (S_ISCHR(m) || S_ISBLK(m))
+        return "a device";
+    if (S_ISSOCK(m))
+        return "a socket";
+    return "not a regular file";
+}
+
+int sodnf_input_check(const char *path, char *err, size_t errlen)
+{
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        snprintf(err, errlen, "%s: is %s, not a file to read", path, kind(st.st_mode));
+        return -1;
+    }
+    return 0;
+}
+
+int sodnf_outfile_check(const char *path, const char *const *inputs, int n, char *err, size_t errlen)
+{
+    struct stat st, li;
+    if (!path || !path[0]) {
+        snprintf(err, errlen, "an output path is empty");
+        return -1;
+    }
+    if (lstat(path, &li) == 0 && S_ISLNK(li.st_mode) && stat(path, &st) != 0) {
+        snprintf(err, errlen, "%s: a symlink to nothing (%s)", path, strerror(errno));
+        return -1;
+    }
+    if (stat(path, &st) != 0)
+        return 0; /* a new file: nothing to protect */
+    if (!S_ISREG(st.st_mode)) {
+        snprintf(err, errlen, "%s: is %s; outputs are regular files", path, kind(st.st_mode));
+        return -1;
+    }
+    for (int i = 0; i < n; i++) {
+        struct stat in;
+        if (inputs[i] && stat(inputs[i], &in) == 0 && in.st_dev == st.st_dev && in.st_ino == st.st_ino) {
+            snprintf(err, errlen, "%s: is the input %s; refusing to overwrite it", path, inputs[i]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static unsigned long counter;
+
+int sodnf_outfile_begin(sodnf_outfile_t *o, const char *path, const char *const *inputs, int n,
+                        char *err, size_t errlen)
+{
+    memset(o, 0, sizeof *o);
+    if (sodnf_outfile_check(path, inputs, n, err, errlen) < 0)
+        return -1;
+    /* a symlink stays a link: write beside the file it points to */
+    char real[SODNF_PATH_MAX]; /* PATH_MAX on Linux */
+    struct stat li;
+    const char *target = path;
+    if (lstat(path, &li) == 0 && S_ISLNK(li.st_mode) && realpath(path, real))
+        target = real;
+    if (strlen(target) >= sizeof o->path) {
+        snprintf(err, errlen, "%s: path too long", path);
+        return -1;
+    }
+    snprintf(o->path, sizeof o->path, "%s", target);
+    const char *slash = strrchr(o->path, '/');
+    int dirlen = slash ? (int)(slash - o->path + 1) : 0;
+    /* hidden, unique, and ending in the target's own name, so that a
+     * writer that picks the format by extension (PNG) picks the same */
+    snprintf(o->tmp, sizeof o->tmp, "%.*s.tmp.%ld.%lu.%s", dirlen, o->path, (long)getpid(), ++counter,
+             slash ? slash + 1 : o->path);
+    int fd = open(o->tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        snprintf(err, errlen, "%s: cannot create %s: %s", path, o->tmp, strerror(errno));
+        return -1;
+    }
+    close(fd);
+    o->active = 1;
+    return 0;
+}
+
+FILE *sodnf_outfile_open(sodnf_outfile_t *o, const char *path, const char *const *inputs, int n,
+                         char *err, size_t errlen)
+{
+    if (sodnf_outfile_begin(o, path, inputs, n, err, errlen) < 0)
+        return NULL;
+    o->f = fopen(o->tmp, "w");
+    if (!o->f) {
+        snprintf(err, errlen, "%s: %s", o->tmp, strerror(errno));
+        sodnf_outfile_abort(o);
+        return NULL;
+    }
+    return o->f;
+}
+
+int sodnf_outfile_commit(sodnf_outfile_t *o, char *err, size_t errlen)
+{
+    if (!o->active) {
+        snprintf(err, errlen, "%s: not open", o->path);
+        return -1;
+    }
+    int e = 0;
+    if (o->f) {
+        if (fflush(o->f) != 0 || ferror(o->f))
+            e = errno ? errno : EIO;
+        if (!e && fsync(fileno(o->f)) != 0)
+            e = errno;
+        if (fclose(o->f) != 0 && !e)
+            e = errno ? errno : EIO;
+        o->f = NULL;
+    } else {
+        /* written by someone else through the name: make it durable */
+        int fd = open(o->tmp, O_RDONLY | O_CLOEXEC);
+        if (fd < 0 || fsync(fd) != 0)
+            e = errno ? errno : EIO;
+        if (fd >= 0)
+            close(fd);
+    }
+    if (e) {
+        snprintf(err, errlen, "%s: write failed: %s (nothing written there)", o->path, strerror(e));
+        sodnf_outfile_abort(o);
+        return -1;
+    }
+    if (rename(o->tmp, o->path) != 0) {
+        snprintf(err, errlen, "%s: %s (nothing written there)", o->path, strerror(errno));
+        sodnf_outfile_abort(o);
+        return -1;
+    }
+    o->active = 0;
+    /* and the rename itself */
+    char dir[SODNF_PATH_MAX];
+    const char *slash = strrchr(o->path, '/');
+    if (slash)
+        snprintf(dir, sizeof dir, "%.*s", slash == o->path ? 1 : (int)(slash - o->path), o->path);
+    else
+        snprintf(dir, sizeof dir, ".");
+    int dfd = open(dir, O_RDONLY | O_CLOEXEC);
+    if (dfd >= 0) {
+        fsync(dfd);
+        close(dfd);
+    }
+    return 0;
+}
+
+void sodnf_outfile_abort(sodnf_outfile_t *o)
+{
+    if (o->f) {
+        fclose(o->f);
+        o->f = NULL;
+    }
+    if (o->active) {
+        unlink(o->tmp);
+        o->active = 0;
+    }
+}
