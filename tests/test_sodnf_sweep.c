@@ -1,4 +1,5 @@
 /* sodnf-sweep: specs, resuming, -j1 = -j2, job lists for a cluster. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "testutil.h"
 
 #include <sys/wait.h>
@@ -14,8 +15,14 @@ static int setup(void **state)
 {
     (void)state;
     tmpdir(dir, sizeof dir);
-    tool("sodnf-sweep", sweep, sizeof sweep);
-    tool("sodnf-trial", trial, sizeof trial);
+    char rel[256], abs_[4096];
+    /* absolute: some tests run it from their own directory */
+    if (!realpath(tool("sodnf-sweep", rel, sizeof rel), abs_) || strlen(abs_) >= sizeof sweep)
+        return -1;
+    memcpy(sweep, abs_, strlen(abs_) + 1);
+    if (!realpath(tool("sodnf-trial", rel, sizeof rel), abs_) || strlen(abs_) >= sizeof trial)
+        return -1;
+    memcpy(trial, abs_, strlen(abs_) + 1);
     char logp[160], cmd[1024];
     snprintf(logp, sizeof logp, "%s/in.lcmlog", dir);
     snprintf(vec, sizeof vec, "%s/v.svec", dir);
@@ -134,6 +141,83 @@ static void test_emit(void **state)
     assert_int_equal(run(cmd), 0);
 }
 
+/* s quoted for the test's own shell commands */
+static const char *q(const char *s, char *buf)
+{
+    char *o = buf;
+    *o++ = '\'';
+    for (; *s; s++)
+        if (*s == '\'') {
+            memcpy(o, "'\\''", 4);
+            o += 4;
+        } else
+            *o++ = *s;
+    *o++ = '\'';
+    *o = 0;
+    return buf;
+}
+
+/* No shell on data: paths with spaces, quotes, ';', '$' and commas work,
+ * run nothing, and survive the emitted job lines; a hostile spec value is
+ * refused; an unwritable --emit directory is an error, not a crash. */
+static void test_hostile_names(void **state)
+{
+    (void)state;
+    char weird[512], cmd[4096], marker[300], vecw[600];
+    snprintf(marker, sizeof marker, "%s/PWNED", dir);
+    /* every character a shell would act on */
+    snprintf(weird, sizeof weird, "%s/out dir 'q\" ;touch PWNED; $HOME,x", dir);
+    snprintf(vecw, sizeof vecw, "%s/vec ;touch PWNED $x,y.svec", dir);
+    char qa[1200], qb[1200], qc[1200];
+    snprintf(cmd, sizeof cmd, "cp '%s' %s", vec, q(vecw, qa));
+    assert_int_equal(run(cmd), 0);
+    spec("w.txt", "trials = 2\npasses = 1\nk_bp = 0.5 0.7\n");
+    /* run it from dir so that a stray 'touch PWNED' would land there */
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' w.txt --vectors %s --out %s -j 2 > /dev/null 2>&1", dir,
+             sweep, q(vecw, qa), q(weird, qb));
+    assert_int_equal(run(cmd), 0);
+    assert_int_equal(access(marker, F_OK), -1);
+    char sc[700];
+    snprintf(sc, sizeof sc, "%s/scores.csv", weird);
+    char *t = slurp(sc);
+    assert_non_null(t);
+    /* 2 combinations x 2 trials, each with real scores */
+    int rows = 0;
+    for (char *q = t; (q = strchr(q, '\n')); q++)
+        rows++;
+    assert_int_equal(rows, 1 + 4);
+    assert_non_null(strstr(t, "k_bp=0.7"));
+    /* the emitted lines, run by a shell as GNU parallel would, do the same */
+    char out2[600];
+    snprintf(out2, sizeof out2, "%s/emit $a;b 'c", dir);
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' w.txt --vectors %s --out %s --emit parallel > /dev/null 2>&1",
+             dir, sweep, q(vecw, qa), q(out2, qb));
+    assert_int_equal(run(cmd), 0);
+    char jl[700];
+    snprintf(jl, sizeof jl, "%s/jobs.txt", out2);
+    snprintf(cmd, sizeof cmd, "cd '%s' && while IFS= read -r line; do sh -c \"$line\" 2>/dev/null || exit 1; done < %s",
+             dir, q(jl, qc));
+    assert_int_equal(run(cmd), 0);
+    assert_int_equal(access(marker, F_OK), -1);
+    char job[700];
+    snprintf(job, sizeof job, "%s/jobs/c1_t1.csv", out2);
+    assert_int_equal(access(job, F_OK), 0);
+    /* a spec value that is a shell command is refused as a value */
+    spec("evil.txt", "k_bp = 0.5 x';touch${IFS}PWNED;'\n");
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' evil.txt --vectors '%s' --out evil > /dev/null 2>&1", dir, sweep, vec);
+    assert_int_equal(run(cmd), 2);
+    assert_int_equal(access(marker, F_OK), -1);
+    /* --emit where nothing can be written */
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s/ro/jobs' && chmod 555 '%s/ro' && '%s' '%s/w.txt' --vectors '%s' --out '%s/ro' "
+                              "--emit slurm > /dev/null 2>&1",
+             dir, dir, sweep, dir, vec, dir);
+    int st = run(cmd);
+    snprintf(cmd, sizeof cmd, "chmod 755 '%s/ro'", dir);
+    run(cmd);
+    /* root writes anyway; anyone else gets a clean error (exit 1), never a crash */
+    assert_true(st == 0 || st == 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -141,6 +225,7 @@ int main(void)
         cmocka_unit_test(test_resume_and_parallel),
         cmocka_unit_test(test_resume_after_kill),
         cmocka_unit_test(test_emit),
+        cmocka_unit_test(test_hostile_names),
     };
     return cmocka_run_group_tests_name("sodnf-sweep", tests, setup, teardown);
 }

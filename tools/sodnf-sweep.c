@@ -18,9 +18,14 @@
  *   criterion = action[=MAP]    as sodnf-group's --criterion (repeatable)
  * Every job writes DIR/jobs/cCOMBO_tTRIAL.csv through a temporary file and
  * a rename, so a killed sweep resumes where it stopped: finished jobs are
- * never run again. Results: DIR/scores.csv and DIR/ranking.txt.
+ * never run again. Results: DIR/scores.csv and DIR/ranking.txt. Jobs run
+ * as argument vectors, never through a shell; the emitted job lines quote
+ * every argument.
  */
+/* realpath */
+#define _XOPEN_SOURCE 700
 #include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,6 +35,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "sodnf/offline/csv.h"
+#include "sodnf/outfile.h"
 #include "sodnf/pipeline.h"
 
 #define MAXP 16
@@ -248,19 +255,72 @@ static int exists(const char *p)
     return stat(p, &st) == 0;
 }
 
-/* The command of one job (for --emit and for running it through sh). */
-static void job_cmd(const spec_t *s, const char *trial_bin, const char *vec, const char *dir, int c, int t,
-                    char *buf, size_t len)
+/* One job as an argument vector: no shell ever sees a spec value or a
+ * path. sodnf-trial writes its table through a temporary file and renames
+ * it into place, so a finished job is one whose table exists. The strings
+ * live in store (cap bytes); argv gets at most MAXARGS entries. */
+#define MAXARGS (16 + MAXP)
+static int job_argv(const spec_t *s, const char *trial_bin, const char *vec, const char *dir, int c, int t,
+                    char *store, size_t cap, char **argv)
 {
-    int vi[MAXP];
+    int vi[MAXP], n = 0;
+    size_t used = 0;
     combo_values(s, c, vi);
-    snprintf(buf, len, "%s %s --order shuffle --order-seed %d --seed %d --passes %d", trial_bin, vec, t + 1, t + 1,
-             s->passes);
+    char seed[32], passes[32], out[4200];
+    snprintf(seed, sizeof seed, "%d", t + 1);
+    snprintf(passes, sizeof passes, "%d", s->passes);
+    snprintf(out, sizeof out, "%s/jobs/c%d_t%d.csv", dir, c, t);
+    const char *fixed[] = {trial_bin, vec, "--order", "shuffle", "--order_seed", seed, "--seed", seed,
+                           "--passes", passes};
+    char kv[MAXP][160];
     for (int i = 0; i < s->np; i++)
-        snprintf(buf + strlen(buf), len - strlen(buf), " --%s=%s", s->p[i].key, s->p[i].val[vi[i]]);
-    snprintf(buf + strlen(buf), len - strlen(buf),
-             " --centroids %s/jobs/c%d_t%d.csv.tmp 2>/dev/null && mv %s/jobs/c%d_t%d.csv.tmp %s/jobs/c%d_t%d.csv", dir, c,
-             t, dir, c, t, dir, c, t);
+        snprintf(kv[i], sizeof kv[i], "--%s=%s", s->p[i].key, s->p[i].val[vi[i]]);
+    const char *all[MAXARGS];
+    int na = 0;
+    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++)
+        all[na++] = fixed[i];
+    for (int i = 0; i < s->np; i++)
+        all[na++] = kv[i];
+    all[na++] = "--centroids";
+    all[na++] = out;
+    for (int i = 0; i < na; i++) {
+        size_t l = strlen(all[i]) + 1;
+        if (used + l > cap)
+            return -1;
+        memcpy(store + used, all[i], l);
+        argv[n++] = store + used;
+        used += l;
+    }
+    argv[n] = NULL;
+    return n;
+}
+
+/* An argument for a shell line (--emit): single-quoted, a quote inside
+ * written as '\'' so that spaces, quotes, ';', '$' and commas stay data. */
+static void put_quoted(FILE *f, const char *a)
+{
+    fputc('\'', f);
+    for (; *a; a++)
+        if (*a == '\'')
+            fputs("'\\''", f);
+        else
+            fputc(*a, f);
+    fputc('\'', f);
+}
+
+/* Start argv[0] with stdout to out_fd (-1: /dev/null) and stderr to
+ * err_path; execvp, so a program beside no path is looked up. */
+static pid_t spawn(char *const *argv, int out_fd, const char *err_path)
+{
+    pid_t pid = fork();
+    if (pid != 0)
+        return pid;
+    int null = open("/dev/null", O_RDWR);
+    int efd = err_path ? open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644) : -1;
+    dup2(out_fd >= 0 ? out_fd : null, 1);
+    dup2(efd >= 0 ? efd : null, 2);
+    execvp(argv[0], argv);
+    _exit(127);
 }
 
 static void sibling(const char *argv0, const char *name, char *out, size_t len)
@@ -275,13 +335,16 @@ static void sibling(const char *argv0, const char *name, char *out, size_t len)
 static int merge(const spec_t *s, const char *argv0, const char *vec, const char *dir)
 {
     (void)vec;
-    char group[4096], cmd[1 << 16], path[4200];
+    char group[4096], path[4200], err[SODNF_PATH_MAX + 256];
     sibling(argv0, "sodnf-group", group, sizeof group);
     int nc = combos(s), missing = 0;
     snprintf(path, sizeof path, "%s/scores.csv", dir);
-    FILE *out = fopen(path, "w");
-    if (!out)
+    sodnf_outfile_t so, ro;
+    FILE *out = sodnf_outfile_open(&so, path, NULL, 0, err, sizeof err);
+    if (!out) {
+        fprintf(stderr, "sodnf-sweep: %s\n", err);
         return -1;
+    }
     fprintf(out, "combination,parameters,trial,criterion,agreement,exact,success,groups,ari_groups,ari_ring,nmi_ring\n");
     double (*agg)[8] = calloc((size_t)nc * (s->ncrit ? s->ncrit : 1), sizeof *agg);
     for (int c = 0; c < nc; c++)
@@ -296,32 +359,63 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
             FILE *cf = fopen(f, "r");
             int rows = 0;
             char line[4096];
-            while (fgets(line, sizeof line, cf))
+            while (cf && fgets(line, sizeof line, cf))
                 rows += line[0] != '#';
-            fclose(cf);
+            if (cf)
+                fclose(cf);
             rows -= 1;
             int from = s->score_from >= 0 ? s->score_from : rows / 2;
-            snprintf(cmd, sizeof cmd, "%s %s --from %d --format csv", group, f, from);
-            for (int k = 0; k < s->ncrit; k++)
-                snprintf(cmd + strlen(cmd), sizeof cmd - strlen(cmd), " --criterion '%s'", s->crit[k]);
-            snprintf(cmd + strlen(cmd), sizeof cmd - strlen(cmd), " 2>/dev/null");
-            FILE *p = popen(cmd, "r");
-            if (!p)
+            char from_s[32], store[8192];
+            snprintf(from_s, sizeof from_s, "%d", from);
+            char *gargv[32];
+            int ga = 0;
+            gargv[ga++] = group;
+            gargv[ga++] = f;
+            gargv[ga++] = "--from";
+            gargv[ga++] = from_s;
+            gargv[ga++] = "--format";
+            gargv[ga++] = "csv";
+            size_t su = 0;
+            for (int k = 0; k < s->ncrit && ga < 30; k++) {
+                gargv[ga++] = "--criterion";
+                size_t l = strlen(s->crit[k]) + 1;
+                if (su + l > sizeof store)
+                    break;
+                memcpy(store + su, s->crit[k], l);
+                gargv[ga++] = store + su;
+                su += l;
+            }
+            gargv[ga] = NULL;
+            int pfd[2];
+            if (pipe(pfd) != 0)
                 return -1;
+            pid_t pid = spawn(gargv, pfd[1], NULL);
+            close(pfd[1]);
+            FILE *p = pid > 0 ? fdopen(pfd[0], "r") : NULL;
+            if (!p) {
+                close(pfd[0]);
+                return -1;
+            }
             int k = 0;
             while (fgets(line, sizeof line, p)) {
                 if (!strncmp(line, "file,", 5))
                     continue;
-                char file[4200], crit[128];
-                int n, ok, npop, kept, groups, exact;
-                double succ, agree, ag, ng, pg, ar, nr, pr;
-                if (sscanf(line, "%4199[^,],%127[^,],%d,%lf,%d,%d,%d,%d,%lf,%d,%lf,%lf,%lf,%lf,%lf,%lf", file, crit, &n,
-                           &succ, &ok, &npop, &kept, &groups, &agree, &exact, &ag, &ng, &pg, &ar, &nr, &pr) != 16)
+                line[strcspn(line, "\r\n")] = 0;
+                /* sodnf-group quotes a file name that holds a comma */
+                char *fl[24];
+                if (sodnf_csv_split(line, fl, 24) != 19)
                     continue;
+                const char *crit = fl[1];
+                int exact = atoi(fl[9]), groups = atoi(fl[7]);
+                double succ = atof(fl[3]), agree = atof(fl[8]), ag = atof(fl[10]), ar = atof(fl[13]),
+                       nr = atof(fl[14]);
                 char name[2048];
                 combo_name(s, c, name, sizeof name);
-                fprintf(out, "%d,%s,%d,%s,%.6f,%d,%.6f,%d,%.6f,%.6f,%.6f\n", c, name, t + 1, crit, agree, exact, succ,
-                        groups, ag, ar, nr);
+                fprintf(out, "%d,", c);
+                sodnf_csv_put_string(out, name);
+                fprintf(out, ",%d,", t + 1);
+                sodnf_csv_put_string(out, crit);
+                fprintf(out, ",%.6f,%d,%.6f,%d,%.6f,%.6f,%.6f\n", agree, exact, succ, groups, ag, ar, nr);
                 double *a = agg[(size_t)c * (s->ncrit ? s->ncrit : 1) + (size_t)k];
                 a[0] += agree;
                 a[1] += exact;
@@ -333,11 +427,23 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
                 a[7] += groups;
                 k++;
             }
-            pclose(p);
+            fclose(p);
+            int st;
+            while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
+                ;
         }
-    fclose(out);
+    if (sodnf_outfile_commit(&so, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-sweep: %s\n", err);
+        free(agg);
+        return -1;
+    }
     snprintf(path, sizeof path, "%s/ranking.txt", dir);
-    FILE *r = fopen(path, "w");
+    FILE *r = sodnf_outfile_open(&ro, path, NULL, 0, err, sizeof err);
+    if (!r) {
+        fprintf(stderr, "sodnf-sweep: %s\n", err);
+        free(agg);
+        return -1;
+    }
     int ncr = s->ncrit ? s->ncrit : 1;
     for (int k = 0; k < ncr; k++) {
         /* order the combinations by mean agreement, then ring ARI */
@@ -373,8 +479,11 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
         }
         free(ord);
     }
-    fclose(r);
     free(agg);
+    if (sodnf_outfile_commit(&ro, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-sweep: %s\n", err);
+        return -1;
+    }
     if (missing)
         fprintf(stderr, "sodnf-sweep: %d jobs not done yet: the rankings cover the others\n", missing);
     return 0;
@@ -432,83 +541,160 @@ int main(int argc, char **argv)
         return 1;
     }
     sibling(argv[0], "sodnf-trial", trial_bin, sizeof trial_bin);
+    /* absolute paths: job lines run later, elsewhere (a cluster node) */
+    static char abs_trial[SODNF_PATH_MAX], abs_vec[SODNF_PATH_MAX], abs_dir[SODNF_PATH_MAX];
+    if (strchr(trial_bin, '/') && realpath(trial_bin, abs_trial))
+        snprintf(trial_bin, sizeof trial_bin, "%s", abs_trial);
+    if (!realpath(vec, abs_vec)) {
+        fprintf(stderr, "sodnf-sweep: --vectors %s: %s\n", vec, strerror(errno));
+        return 2;
+    }
+    vec = abs_vec;
+    if (realpath(dir, abs_dir))
+        dir = abs_dir;
     int nc = combos(&s), total = nc * s.trials;
     if (merge_only)
         return merge(&s, argv[0], vec, dir) ? 1 : 0;
     if (emit) {
         char jl[4200];
         snprintf(jl, sizeof jl, "%s/jobs.txt", dir);
-        FILE *f = fopen(jl, "w");
+        sodnf_outfile_t jo, slo;
+        FILE *f = sodnf_outfile_open(&jo, jl, NULL, 0, err, sizeof err);
+        if (!f) {
+            fprintf(stderr, "sodnf-sweep: --emit: %s\n", err);
+            return 1;
+        }
         int n = 0;
         for (int c = 0; c < nc; c++)
             for (int t = 0; t < s.trials; t++) {
-                char f2[4200], cmd[8192];
+                char f2[4200], store[16384], *av[MAXARGS + 1];
                 snprintf(f2, sizeof f2, "%s/jobs/c%d_t%d.csv", dir, c, t);
                 if (exists(f2))
                     continue;
-                job_cmd(&s, trial_bin, vec, dir, c, t, cmd, sizeof cmd);
-                fprintf(f, "%s\n", cmd);
+                int na = job_argv(&s, trial_bin, vec, dir, c, t, store, sizeof store, av);
+                for (int i = 0; i < na; i++) {
+                    if (i)
+                        fputc(' ', f);
+                    put_quoted(f, av[i]);
+                }
+                fputc('\n', f);
                 n++;
             }
-        fclose(f);
-        if (!strcmp(emit, "parallel"))
-            fprintf(stdout, "# %d jobs not done yet; run them with:\nparallel < %s\n# then: %s %s --vectors %s --out %s --merge\n",
-                    n, jl, argv[0], specp, vec, dir);
-        else {
+        if (sodnf_outfile_commit(&jo, err, sizeof err) < 0) {
+            fprintf(stderr, "sodnf-sweep: --emit: %s\n", err);
+            return 1;
+        }
+        if (!strcmp(emit, "parallel")) {
+            printf("# %d jobs not done yet; run them with:\nparallel < ", n);
+            put_quoted(stdout, jl);
+            printf("\n# then: ");
+        } else {
             char sp[4200];
             snprintf(sp, sizeof sp, "%s/sweep.slurm", dir);
-            FILE *sl = fopen(sp, "w");
+            FILE *sl = sodnf_outfile_open(&slo, sp, NULL, 0, err, sizeof err);
+            if (!sl) {
+                fprintf(stderr, "sodnf-sweep: --emit: %s\n", err);
+                return 1;
+            }
             fprintf(sl, "#!/bin/sh\n#SBATCH --job-name=sodnf-sweep\n#SBATCH --array=1-%d\n#SBATCH --cpus-per-task=1\n"
-                        "# one job per line of %s (resubmitting skips nothing: re-emit after a partial run)\n"
-                        "sh -c \"$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" %s)\"\n",
-                    n > 0 ? n : 1, jl, jl);
-            fclose(sl);
-            fprintf(stdout, "# %d jobs in %s: sbatch %s\n# then: %s %s --vectors %s --out %s --merge\n", n, jl, sp, argv[0],
-                    specp, vec, dir);
+                        "# one job per line of the job list (resubmitting skips nothing: re-emit after a partial run)\n"
+                        "jobs=", n > 0 ? n : 1);
+            put_quoted(sl, jl);
+            fprintf(sl, "\nsh -c \"$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" \"$jobs\")\"\n");
+            if (sodnf_outfile_commit(&slo, err, sizeof err) < 0) {
+                fprintf(stderr, "sodnf-sweep: --emit: %s\n", err);
+                return 1;
+            }
+            printf("# %d jobs in the list: sbatch ", n);
+            put_quoted(stdout, sp);
+            printf("\n# then: ");
         }
+        const char *again[] = {argv[0], specp, "--vectors", vec, "--out", dir, "--merge"};
+        for (int i = 0; i < 7; i++) {
+            if (i)
+                putchar(' ');
+            put_quoted(stdout, again[i]);
+        }
+        putchar('\n');
         return 0;
     }
-    /* run locally: at most `jobs` children at a time */
+    /* run locally: at most `jobs` children at a time, each an argument
+     * vector (no shell); a failed job says why (its stderr is kept in
+     * DIR/jobs/cC_tT.err) */
     int ran = 0, skipped = 0, failed = 0, running = 0;
+    pid_t *pids = calloc((size_t)jobs, sizeof *pids);
+    int(*which)[2] = calloc((size_t)jobs, sizeof *which);
     cli_progress_t prog;
     cli_progress_init(&prog, "sodnf-sweep");
     double t0 = cli_now();
-    for (int c = 0; c < nc; c++)
-        for (int t = 0; t < s.trials; t++) {
-            char f2[4200], cmd[8192];
-            snprintf(f2, sizeof f2, "%s/jobs/c%d_t%d.csv", dir, c, t);
-            if (exists(f2)) {
-                skipped++;
-                continue;
-            }
-            while (running >= jobs) {
-                int st;
-                if (wait(&st) > 0) {
-                    running--;
-                    failed += !(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    for (int c = 0; c <= nc; c++)
+        for (int t = 0; t < (c < nc ? s.trials : 1); t++) {
+            char f2[4200], store[16384], *av[MAXARGS + 1], ep[4200];
+            if (c < nc) {
+                snprintf(f2, sizeof f2, "%s/jobs/c%d_t%d.csv", dir, c, t);
+                if (exists(f2)) {
+                    skipped++;
+                    continue;
                 }
             }
-            job_cmd(&s, trial_bin, vec, dir, c, t, cmd, sizeof cmd);
-            pid_t pid = fork();
-            if (pid == 0) {
-                execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
-                _exit(127);
+            /* wait for a free slot (or, at the end, for all) */
+            while (running >= jobs || (c == nc && running > 0)) {
+                int st;
+                pid_t w = wait(&st);
+                if (w < 0) {
+                    if (errno == EINTR)
+                        continue;
+                    break;
+                }
+                for (int k = 0; k < jobs; k++)
+                    if (pids[k] == w) {
+                        pids[k] = 0;
+                        running--;
+                        snprintf(ep, sizeof ep, "%s/jobs/c%d_t%d.err", dir, which[k][0], which[k][1]);
+                        if (WIFEXITED(st) && WEXITSTATUS(st) == 0) {
+                            unlink(ep);
+                        } else {
+                            failed++;
+                            char why[512] = "";
+                            FILE *ef = fopen(ep, "r");
+                            if (ef) {
+                                if (!fgets(why, sizeof why, ef))
+                                    why[0] = 0;
+                                fclose(ef);
+                            }
+                            why[strcspn(why, "\n")] = 0;
+                            fprintf(stderr, "\nsodnf-sweep: job c%d_t%d failed (%s %d): %s\n", which[k][0],
+                                    which[k][1], WIFEXITED(st) ? "exit" : "signal",
+                                    WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), why[0] ? why : "(no message)");
+                        }
+                    }
             }
+            if (c == nc)
+                break;
+            if (job_argv(&s, trial_bin, vec, dir, c, t, store, sizeof store, av) < 0) {
+                fprintf(stderr, "sodnf-sweep: job c%d_t%d: arguments too long\n", c, t);
+                failed++;
+                continue;
+            }
+            snprintf(ep, sizeof ep, "%s/jobs/c%d_t%d.err", dir, c, t);
+            pid_t pid = spawn(av, -1, ep);
             if (pid < 0) {
                 fprintf(stderr, "sodnf-sweep: fork: %s\n", strerror(errno));
                 return 1;
             }
+            for (int k = 0; k < jobs; k++)
+                if (!pids[k]) {
+                    pids[k] = pid;
+                    which[k][0] = c;
+                    which[k][1] = t;
+                    break;
+                }
             running++;
             ran++;
             cli_progress_update(&prog, (double)(ran + skipped), (double)total, "trials");
         }
-    while (running > 0) {
-        int st;
-        if (wait(&st) > 0) {
-            running--;
-            failed += !(WIFEXITED(st) && WEXITSTATUS(st) == 0);
-        }
-    }
+    free(pids);
+    free(which);
     cli_progress_end(&prog);
     fprintf(stderr, "sodnf-sweep: %d combinations x %d trials: ran %d, %d already done, %d failed, in %.1f s with -j %d\n",
             nc, s.trials, ran, skipped, failed, cli_now() - t0, jobs);
