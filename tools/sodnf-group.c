@@ -135,6 +135,12 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         sodnf_centroids_free(&c);
         return -1;
     }
+    if (o->from >= c.n || (o->to >= 0 && o->to <= (o->from > 0 ? o->from : 0))) {
+        fprintf(stderr, "sodnf-group: %s: presentations %ld..%ld: past its %d presentations, or empty\n", file,
+                o->from > 0 ? o->from : 0, o->to >= 0 ? o->to - 1 : (long)c.n - 1, c.n);
+        sodnf_centroids_free(&c);
+        return -1;
+    }
     sodnf_vectors_t v = {0};
     if (o->baseline) {
         if (sodnf_vectors_read(vec_path, &v, err, sizeof err) < 0) {
@@ -170,6 +176,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     int *fc = malloc(sizeof(int) * (size_t)c.n), kf;
     field_clusters(&c, pop, &r, fc, &kf);
     long from = o->from > 0 ? o->from : 0, to = o->to > 0 && o->to < c.n ? o->to : c.n;
+
     if (o->format == 0) {
         printf("trial %s: %d presentations, %d valid (success %.3f, needs %.2f: %s), %d populations\n",
                file, c.n, (int)lround(r.success * c.n), r.success, o->gp.success_rate,

@@ -259,9 +259,10 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         return 1;
     }
     if (stop) {
-        fprintf(stderr, "sodnfd: replay stopped by %s after %" PRId64 " events in %.2f s; what was "
-                        "learnt is in the checkpoint, outputs so far in %s\n",
-                stop == SIGINT ? "SIGINT" : "SIGTERM", events, cli_now() - t0, op->out);
+        fprintf(stderr, "sodnfd: replay stopped by %s after %" PRId64 " events in %.2f s; %s"
+                        "outputs so far in %s\n",
+                stop == SIGINT ? "SIGINT" : "SIGTERM", events, cli_now() - t0,
+                o->checkpoint[0] ? "what was learnt is in the checkpoint, " : "", op->out);
         return 128 + stop;
     }
     fprintf(stderr, "sodnfd: replay done: %" PRId64 " events%s in %.2f s, outputs in %s\n", events,

@@ -59,8 +59,10 @@ int sodnf_config_load_file(const sodnf_config_group_t *groups, size_t ngroups,
 typedef int (*sodnf_config_line_fn)(const char *key, const char *value, const char *path,
                                     int line, void *user, char *err, size_t errlen);
 
-/* The one reader of key = value files: '#' starts a comment, blank lines
- * are skipped, whitespace around key and value is trimmed. Returns 0, or
+/* The one reader of key = value files: '#' at the start of a line or
+ * after a blank starts a comment (inside a value, as in a path "run#3",
+ * it is kept), blank lines are skipped, whitespace around key and value is
+ * trimmed, and a key given twice is an error naming both lines. Returns 0, or
  * -1 at the first error (unreadable file, a directory, a line without '=',
  * or fn's refusal) with "path:line: message" in err. */
 int sodnf_config_read_file(const char *path, sodnf_config_line_fn fn, void *user, char *err,

@@ -7,8 +7,8 @@
  *   - an output that exists and is not a regular file (a directory, a
  *     device, a FIFO, a socket) is refused, and so is an output that is
  *     the same file as one of the inputs;
- *   - a symlink is followed: the file it points to is replaced and the
- *     link stays a link (a dangling link is refused);
+ *   - a symlink is followed: the file it points to is written (created if
+ *     it does not exist yet) and the link stays a link;
  *   - the data goes to a temporary file beside the target, named
  *     ".tmp.PID.N.NAME" (unique per process and call, created exclusively,
  *     ending in the target's name so its extension is kept); _commit checks every write,

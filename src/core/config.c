@@ -83,7 +83,8 @@ static int set_one(const sodnf_config_key_t *k, void *base, const char *value, c
             snprintf(err, errlen, "%s: '%s' must not be negative", k->name, value);
             return -1;
         }
-        unsigned long long v = strtoull(value, &end, 0);
+        /* base 10 always: "010" is ten, not an octal eight */
+        unsigned long long v = strtoull(value, &end, 10);
         if (end == value || *end || errno) {
             snprintf(err, errlen, "%s: '%s' is not an unsigned integer", k->name, value);
             return -1;
@@ -170,7 +171,13 @@ int sodnf_config_read_file(const char *path, sodnf_config_line_fn fn, void *user
         return -1;
     }
     char line[1024], msg[512];
-    int lineno = 0, rc = 0;
+    /* keys seen so far (a config has tens of keys; past 256 duplicates go
+     * unnoticed, nothing worse) */
+    struct {
+        char key[64];
+        int line;
+    } seen[256];
+    int lineno = 0, rc = 0, nseen = 0;
     while (fgets(line, sizeof line, f)) {
         lineno++;
         size_t len = strlen(line);
@@ -179,9 +186,13 @@ int sodnf_config_read_file(const char *path, sodnf_config_line_fn fn, void *user
             rc = -1;
             break;
         }
-        char *hash = strchr(line, '#');
-        if (hash)
-            *hash = 0;
+        /* '#' starts a comment at the start of a line or after a blank:
+         * inside a value (a path "run#3") it is part of the value */
+        for (char *h = line; *h; h++)
+            if (*h == '#' && (h == line || h[-1] == ' ' || h[-1] == '\t')) {
+                *h = 0;
+                break;
+            }
         char *s = trim(line);
         if (!*s)
             continue;
@@ -193,6 +204,22 @@ int sodnf_config_read_file(const char *path, sodnf_config_line_fn fn, void *user
         }
         *eq = 0;
         char *key = trim(s), *val = trim(eq + 1);
+        /* a key given twice is a mistake in one of the two lines */
+        int dup = 0;
+        for (int k = 0; k < nseen && !dup; k++)
+            if (!strcmp(seen[k].key, key)) {
+                snprintf(err, errlen, "%s:%d: %s was already given on line %d", path, lineno, key,
+                         seen[k].line);
+                dup = 1;
+            }
+        if (dup) {
+            rc = -1;
+            break;
+        }
+        if (nseen < (int)(sizeof seen / sizeof seen[0])) {
+            snprintf(seen[nseen].key, sizeof seen[nseen].key, "%s", key);
+            seen[nseen++].line = lineno;
+        }
         msg[0] = 0;
         if (fn(key, val, path, lineno, user, msg, sizeof msg) < 0) {
             snprintf(err, errlen, "%s:%d: %s", path, lineno, msg);

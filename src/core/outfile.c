@@ -1,4 +1,4 @@
-/* realpath */
+/* readlink */
 #define _XOPEN_SOURCE 700
 
 #include "sodnf/outfile.h"
@@ -37,17 +37,51 @@ int sodnf_input_check(const char *path, char *err, size_t errlen)
     return 0;
 }
 
+/* The file a path names, following symlinks (at most 16) even when the
+ * last one points at a file that does not exist yet. 0 or -1. */
+static int follow(const char *path, char *out, size_t cap)
+{
+    char cur[SODNF_PATH_MAX], link[SODNF_PATH_MAX];
+    snprintf(cur, sizeof cur, "%s", path);
+    for (int depth = 0; depth < 16; depth++) {
+        struct stat li;
+        if (lstat(cur, &li) != 0 || !S_ISLNK(li.st_mode)) {
+            snprintf(out, cap, "%s", cur);
+            return 0;
+        }
+        ssize_t n = readlink(cur, link, sizeof link - 1);
+        if (n < 0)
+            return -1;
+        link[n] = 0;
+        if (link[0] == '/') {
+            snprintf(cur, sizeof cur, "%s", link);
+        } else {
+            /* relative to the link's own directory */
+            char next[SODNF_PATH_MAX];
+            const char *slash = strrchr(cur, '/');
+            int dl = slash ? (int)(slash - cur + 1) : 0;
+            if (snprintf(next, sizeof next, "%.*s%s", dl, cur, link) >= (int)sizeof next)
+                return -1;
+            snprintf(cur, sizeof cur, "%s", next);
+        }
+    }
+    errno = ELOOP;
+    return -1;
+}
+
 int sodnf_outfile_check(const char *path, const char *const *inputs, int n, char *err, size_t errlen)
 {
-    struct stat st, li;
+    struct stat st;
     if (!path || !path[0]) {
         snprintf(err, errlen, "an output path is empty");
         return -1;
     }
-    if (lstat(path, &li) == 0 && S_ISLNK(li.st_mode) && stat(path, &st) != 0) {
-        snprintf(err, errlen, "%s: a symlink to nothing (%s)", path, strerror(errno));
+    char target[SODNF_PATH_MAX];
+    if (follow(path, target, sizeof target) < 0) {
+        snprintf(err, errlen, "%s: cannot follow the symlink: %s", path, strerror(errno));
         return -1;
     }
+    path = target;
     if (stat(path, &st) != 0)
         return 0; /* a new file: nothing to protect */
     if (!S_ISREG(st.st_mode)) {
@@ -73,11 +107,11 @@ int sodnf_outfile_begin(sodnf_outfile_t *o, const char *path, const char *const 
     if (sodnf_outfile_check(path, inputs, n, err, errlen) < 0)
         return -1;
     /* a symlink stays a link: write beside the file it points to */
-    char real[SODNF_PATH_MAX]; /* PATH_MAX on Linux */
-    struct stat li;
-    const char *target = path;
-    if (lstat(path, &li) == 0 && S_ISLNK(li.st_mode) && realpath(path, real))
-        target = real;
+    char target[SODNF_PATH_MAX];
+    if (follow(path, target, sizeof target) < 0) {
+        snprintf(err, errlen, "%s: cannot follow the symlink: %s", path, strerror(errno));
+        return -1;
+    }
     if (strlen(target) >= sizeof o->path) {
         snprintf(err, errlen, "%s: path too long", path);
         return -1;

@@ -119,6 +119,17 @@ sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *
         !(pl->seg = sodnf_segment_create(&p->seg, err, errlen)) ||
         !(pl->vec = sodnf_vector_create(&p->vec, err, errlen)))
         goto fail;
+    /* n_obs follows from the vector layout; a different value given by
+     * hand would be silently replaced: say so instead */
+    sodnf_params_t dflt;
+    sodnf_params_default(&dflt);
+    if (p->eng.n_obs != dflt.n_obs && p->eng.n_obs != sodnf_vector_n_obs(pl->vec)) {
+        snprintf(err, errlen,
+                 "n_obs: %d, but the vector layout gives %d (M %d x the angles of mask %d); n_obs is set "
+                 "from the layout: leave it out",
+                 p->eng.n_obs, sodnf_vector_n_obs(pl->vec), p->vec.M, p->vec.mask);
+        goto fail;
+    }
     pl->p.eng.n_obs = sodnf_vector_n_obs(pl->vec);
     if (p->opts.learn && !(pl->eng = sodnf_create(&pl->p.eng, err, errlen)))
         goto fail;

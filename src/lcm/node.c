@@ -248,7 +248,12 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
     d->o = *o;
     d->lock_fd = -1;
     d->pp = *p;
-    d->pp.opts.learn = 1;
+    if (!p->opts.learn) {
+        snprintf(err, errlen, "learn = 0: the daemon always learns (sodnf-angles gives the angles, "
+                              "demonstrations and vectors without learning)");
+        free(d);
+        return NULL;
+    }
     d->lcm = lcm;
     d->out = out;
     d->replay = replay;

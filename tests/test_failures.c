@@ -1,0 +1,311 @@
+/*
+ * The programs under faults, one class at a time (docs/reliability.md):
+ * one owner per checkpoint, damaged logs, outputs that would destroy
+ * inputs, signals during a paced replay, failed writes, bad config files.
+ * Everything runs the real binaries on a log of 40 demonstrations.
+ */
+#include "testutil.h"
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "fk.h"
+#include "sodnf/lcm/log.h"
+#include "toolutil.h"
+
+static char dir[64], logp[160], d_bin[512], log_bin[512];
+
+static int setup(void **state)
+{
+    (void)state;
+    tmpdir(dir, sizeof dir);
+    snprintf(logp, sizeof logp, "%s/in.lcmlog", dir);
+    write_class_log(logp, 4, 10, 21, 0.3);
+    tool("sodnfd", d_bin, sizeof d_bin);
+    tool("sodnf-log", log_bin, sizeof log_bin);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    rmtree(dir);
+    return 0;
+}
+
+static int exists(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0;
+}
+
+/* stderr of a command into dir/err.txt; returns its exit status */
+static int run_err(const char *cmd)
+{
+    char full[4096];
+    snprintf(full, sizeof full, "{ %s ; } 2> '%s/err.txt'", cmd, dir);
+    return run_status(full);
+}
+
+static const char *err_text(void)
+{
+    char p[128];
+    snprintf(p, sizeof p, "%s/err.txt", dir);
+    char *t = slurp(p);
+    return t ? t : "";
+}
+
+/* The number of centroids in a replay's output log. */
+static int centroids_in(const char *out)
+{
+    char cmd[1024], csv[160];
+    snprintf(csv, sizeof csv, "%s/count.csv", dir);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --centroids '%s' 2>/dev/null", log_bin, out, csv);
+    if (run_status(cmd) != 0)
+        return -1;
+    char *t = slurp(csv);
+    int n = 0;
+    for (char *p = t; p && *p; p++)
+        if (*p == '\n' && p[1] && p[1] != '#' && p[1] != 'd')
+            n++;
+    return n;
+}
+
+static void test_one_owner_per_checkpoint(void **state)
+{
+    (void)state;
+    char ck[160], out1[160], out2[160], cmd[2048];
+    snprintf(ck, sizeof ck, "%s/shared.ck", dir);
+    snprintf(out1, sizeof out1, "%s/o1.lcmlog", dir);
+    snprintf(out2, sizeof out2, "%s/o2.lcmlog", dir);
+    /* a slow replay holds the checkpoint ... */
+    pid_t pid = fork();
+    if (pid == 0) {
+        execl(d_bin, d_bin, "--replay", logp, "--out", out1, "--checkpoint", ck, "--speed", "1", (char *)NULL);
+        _exit(127);
+    }
+    struct timespec ts = {0, 300 * 1000 * 1000};
+    nanosleep(&ts, NULL);
+    /* ... a second process is refused, naming it, and changes nothing */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s'", d_bin, logp, out2, ck);
+    assert_int_equal(run_err(cmd), 2);
+    char want[64];
+    snprintf(want, sizeof want, "in use by process %ld", (long)pid);
+    if (!strstr(err_text(), want))
+        fail_msg("no '%s' in: %s", want, err_text());
+    assert_false(exists(out2));
+    kill(pid, SIGTERM);
+    int st;
+    waitpid(pid, &st, 0);
+    /* stopped by a signal: says so, exits 128 + 15, keeps what it learnt */
+    assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), 128 + SIGTERM);
+    /* the lock went with the process: now it is free */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s' --fresh", d_bin, logp, out2, ck);
+    assert_int_equal(run_err(cmd), 0);
+}
+
+/* Offset of event k of a log (its header), by the project's reader. */
+static long event_offset(const char *path, int k)
+{
+    char err[512];
+    sodnf_log_reader_t *r = sodnf_log_open(path, 0, err, sizeof err);
+    assert_non_null(r);
+    sodnf_log_event_t ev;
+    long off = -1;
+    for (int i = 0; i <= k && sodnf_log_next(r, &ev, err, sizeof err) > 0; i++)
+        off = (long)ev.offset;
+    sodnf_log_close(r);
+    return off;
+}
+
+static void test_damaged_log_is_an_error(void **state)
+{
+    (void)state;
+    char bad[160], out[160], ck[160], cmd[2048];
+    snprintf(bad, sizeof bad, "%s/bad.lcmlog", dir);
+    snprintf(out, sizeof out, "%s/bad_out.lcmlog", dir);
+    snprintf(ck, sizeof ck, "%s/bad.ck", dir);
+    snprintf(cmd, sizeof cmd, "cp '%s' '%s'", logp, bad);
+    assert_int_equal(run_status(cmd), 0);
+    /* one bad length byte in the header of event 200 */
+    long off = event_offset(bad, 200);
+    assert_true(off > 0);
+    FILE *f = fopen(bad, "r+b");
+    fseek(f, off + 24, SEEK_SET); /* the data length's high byte */
+    fputc(0x7f, f);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s'", d_bin, bad, out, ck);
+    assert_int_equal(run_err(cmd), 1);
+    char want[64];
+    snprintf(want, sizeof want, "damaged at byte %ld", off);
+    if (!strstr(err_text(), want) || !strstr(err_text(), "after event 200"))
+        fail_msg("the error does not say where: %s", err_text());
+    /* nothing learnt, nothing written */
+    assert_false(exists(out));
+    assert_false(exists(ck));
+    /* skipping damage, on request: the rest is read and counted */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --skip_damaged", d_bin, bad, out);
+    assert_int_equal(run_err(cmd), 0);
+    assert_non_null(strstr(err_text(), "damaged stretches"));
+    int n = centroids_in(out);
+    assert_true(n >= 38 && n <= 40);
+    /* a directory, garbage and an empty name are no logs */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s/x.lcmlog'", d_bin, dir, dir);
+    assert_int_equal(run_err(cmd), 1);
+    assert_non_null(strstr(err_text(), "directory"));
+    snprintf(cmd, sizeof cmd, "head -c 5000 /dev/urandom > '%s/garbage' && '%s' --replay '%s/garbage' --out '%s/x.lcmlog'",
+             dir, d_bin, dir, dir);
+    assert_int_equal(run_err(cmd), 1);
+    assert_non_null(strstr(err_text(), "damaged at byte 0"));
+    /* the logger and the angle tool refuse it too */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --centroids '%s/c.csv'", log_bin, bad, dir);
+    assert_int_equal(run_err(cmd), 1);
+    snprintf(bad + strlen(bad) - 7, 8, ".csv"); /* no table left */
+    char table[160];
+    snprintf(table, sizeof table, "%s/c.csv", dir);
+    assert_false(exists(table));
+}
+
+static void test_outputs_never_destroy_inputs(void **state)
+{
+    (void)state;
+    char cmd[2048], copy[160], fifo[160];
+    snprintf(copy, sizeof copy, "%s/keep.lcmlog", dir);
+    snprintf(cmd, sizeof cmd, "cp '%s' '%s'", logp, copy);
+    assert_int_equal(run_status(cmd), 0);
+    /* --out equal to the recording */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s'", d_bin, logp, logp);
+    assert_int_equal(run_err(cmd), 2);
+    assert_non_null(strstr(err_text(), "refusing to overwrite"));
+    snprintf(cmd, sizeof cmd, "cmp -s '%s' '%s'", logp, copy);
+    assert_int_equal(run_status(cmd), 0);
+    /* a FIFO as checkpoint: refused at once, no hang */
+    snprintf(fifo, sizeof fifo, "%s/ck.fifo", dir);
+    assert_int_equal(mkfifo(fifo, 0644), 0);
+    snprintf(cmd, sizeof cmd, "timeout 20 '%s' --replay '%s' --out '%s/o.lcmlog' --checkpoint '%s'", d_bin, logp, dir,
+             fifo);
+    assert_int_equal(run_err(cmd), 2);
+    assert_non_null(strstr(err_text(), "FIFO"));
+    /* a device as the logger's table */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --centroids /dev/null", log_bin, logp);
+    assert_int_equal(run_err(cmd), 2);
+    /* a symlinked checkpoint stays a link, the file it names is written */
+    char real[160], link[160];
+    snprintf(real, sizeof real, "%s/real.ck", dir);
+    snprintf(link, sizeof link, "%s/link.ck", dir);
+    assert_int_equal(symlink("real.ck", link), 0);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s/o3.lcmlog' --checkpoint '%s'", d_bin, logp, dir, link);
+    assert_int_equal(run_err(cmd), 0);
+    struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
+    assert_true(exists(real));
+}
+
+static void test_signals_never_end_work(void **state)
+{
+    (void)state;
+    char out[160], cmd[1024];
+    snprintf(out, sizeof out, "%s/paced.lcmlog", dir);
+    /* a paced replay (~2.5 s) under SIGUSR1 and SIGHUP: it runs to the end */
+    pid_t pid = fork();
+    if (pid == 0) {
+        execl(d_bin, d_bin, "--replay", logp, "--out", out, "--speed", "40", (char *)NULL);
+        _exit(127);
+    }
+    for (int i = 0; i < 20; i++) {
+        struct timespec ts = {0, 60 * 1000 * 1000};
+        nanosleep(&ts, NULL);
+        kill(pid, i % 2 ? SIGHUP : SIGUSR1);
+    }
+    int st;
+    waitpid(pid, &st, 0);
+    assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), 0);
+    assert_int_equal(centroids_in(out), 40);
+    /* SIGINT stops it, and it says so */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --speed 20 & p=$!; sleep 0.5; kill -INT $p; wait $p", d_bin,
+             logp, out);
+    assert_int_equal(run_err(cmd), 128 + SIGINT);
+    assert_non_null(strstr(err_text(), "stopped by SIGINT"));
+}
+
+static void test_failed_writes_fail(void **state)
+{
+    (void)state;
+    char out[160], cmd[2048], table[160];
+    snprintf(out, sizeof out, "%s/full.lcmlog", dir);
+    snprintf(table, sizeof table, "%s/full.csv", dir);
+    /* the file-size limit stands in for a full disk */
+    snprintf(cmd, sizeof cmd, "trap '' XFSZ; ulimit -f 64; '%s' --replay '%s' --out '%s'", d_bin, logp, out);
+    assert_int_equal(run_err(cmd), 1);
+    assert_false(exists(out));
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s'", d_bin, logp, out);
+    assert_int_equal(run_status(cmd), 0);
+    snprintf(cmd, sizeof cmd, "trap '' XFSZ; ulimit -f 4; '%s' --replay '%s' --centroids '%s'", log_bin, out, table);
+    assert_int_equal(run_err(cmd), 1);
+    assert_non_null(strstr(err_text(), "failed"));
+    assert_false(exists(table));
+    snprintf(cmd, sizeof cmd, "trap '' XFSZ; ulimit -f 4; '%s' '%s' > '%s'", tool("sodnf-angles", out, sizeof out),
+             logp, table);
+    assert_int_equal(run_err(cmd), 1);
+}
+
+static void test_config_files_validated(void **state)
+{
+    (void)state;
+    char cfg[160], cmd[2048], bin[512];
+    snprintf(cfg, sizeof cfg, "%s/c.conf", dir);
+    FILE *f;
+    /* '#' inside a value is kept; after a blank it is a comment */
+    f = fopen(cfg, "w");
+    fprintf(f, "checkpoint = /data/run#3/state.ck # the third run\nseed = 010\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "'%s' --config '%s' --print-config > '%s/pc.txt'", d_bin, cfg, dir);
+    assert_int_equal(run_status(cmd), 0);
+    char pc[160];
+    snprintf(pc, sizeof pc, "%s/pc.txt", dir);
+    char *t = slurp(pc);
+    assert_non_null(strstr(t, "checkpoint = /data/run#3/state.ck\n"));
+    assert_non_null(strstr(t, "seed = 10\n"));
+    /* a key twice, learn = 0, a hand-set n_obs, one channel for two things */
+    const char *bad[][2] = {{"k_bp = 0.5\nk_bp = 0.7\n", "already given on line 1"},
+                            {"learn = 0\n", "always learns"},
+                            {"n_obs = 77\n", "set from the layout"},
+                            {"marker_channel = SKELETON\n", "every channel needs its own name"}};
+    for (int i = 0; i < 4; i++) {
+        f = fopen(cfg, "w");
+        fputs(bad[i][0], f);
+        fclose(f);
+        snprintf(cmd, sizeof cmd, "'%s' --config '%s' --replay '%s' --out '%s/x.lcmlog'", d_bin, cfg, logp, dir);
+        assert_int_equal(run_err(cmd), 2);
+        if (!strstr(err_text(), bad[i][1]))
+            fail_msg("'%s': no '%s' in %s", bad[i][0], bad[i][1], err_text());
+    }
+    /* analysis ranges past the data */
+    char csv[160];
+    snprintf(csv, sizeof csv, "%s/g.csv", dir);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s/g.lcmlog' && '%s' --replay '%s/g.lcmlog' --centroids '%s'",
+             d_bin, logp, dir, log_bin, dir, csv);
+    assert_int_equal(run_status(cmd), 0);
+    snprintf(cmd, sizeof cmd, "'%s' '%s' --from 5000", tool("sodnf-group", bin, sizeof bin), csv);
+    assert_int_equal(run_err(cmd), 1);
+    assert_non_null(strstr(err_text(), "past its 40 presentations"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_one_owner_per_checkpoint),
+        cmocka_unit_test(test_damaged_log_is_an_error),
+        cmocka_unit_test(test_outputs_never_destroy_inputs),
+        cmocka_unit_test(test_signals_never_end_work),
+        cmocka_unit_test(test_failed_writes_fail),
+        cmocka_unit_test(test_config_files_validated),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
