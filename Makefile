@@ -80,7 +80,7 @@ SHARED = $(L)/libsodnf.so $(L)/libsodnf-offline.so $(L)/libsodnf-lcm.so
 # programs link the archives: they run from the build tree as they are
 LINK_PROGS = $(L)/libsodnf-cli.a $(L)/libsodnf-lcm.a $(L)/libsodnf-offline.a $(L)/libsodnf.a
 
-.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg eval-engines fuzz \
+.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg eval-engines fuzz fuzz-long \
         reliability install install-stage man clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
@@ -226,6 +226,13 @@ eval-engines: deps all
 fuzz: deps all
 	@sh tools/scripts/deps.sh clang libclang-rt-14-dev
 	sh tools/scripts/fuzz.sh $(BUILD)
+
+# each target to 10^7 executions (or FUZZ_SECONDS, default 2 h, for the
+# whole-program target that cannot get there), its finds merged into
+# fuzz/corpus/ and its crashes into tests/fuzz-regress/
+fuzz-long: deps all
+	@sh tools/scripts/deps.sh clang libclang-rt-14-dev
+	FUZZ_RUNS=$${FUZZ_RUNS:-10000000} FUZZ_SECONDS=$${FUZZ_SECONDS:-7200} FUZZ_KEEP=1 sh tools/scripts/fuzz.sh $(BUILD)
 
 reliability: deps all
 	sh tools/scripts/reliability.sh $(BUILD)

@@ -1,5 +1,7 @@
 /* Any bytes as each file the programs read: config files, checkpoints,
- * vector statistics, centroid CSVs, vector CSVs, label maps. */
+ * vector statistics, centroid CSVs, vector CSVs, label maps, weights
+ * files and LCM event logs (the project's reader, with and without
+ * skipping damage). */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +10,7 @@
 
 #include "sodnf/offline/csv.h"
 #include "sodnf/checkpoint.h"
+#include "sodnf/lcm/log.h"
 #include "sodnf/pipeline.h"
 
 static sodnf_pipeline_t *pl;
@@ -29,7 +32,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FILE *f = fopen(path, "wb");
     fwrite(data + 1, 1, size - 1, f);
     fclose(f);
-    switch (data[0] % 6) {
+    switch (data[0] % 8) {
     case 0: {
         sodnf_pipeline_params_t p;
         sodnf_pipeline_params_default(&p);
@@ -56,6 +59,20 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             sodnf_vectors_free(&v);
         break;
     }
+    case 6: {
+        static float w[12 * 16];
+        sodnf_weights_read(path, 12, 16, w, err, sizeof err);
+        break;
+    }
+    case 7:
+        for (int skip = 0; skip < 2; skip++) {
+            sodnf_log_reader_t *r = sodnf_log_open(path, skip, err, sizeof err);
+            sodnf_log_event_t ev;
+            while (r && sodnf_log_next(r, &ev, err, sizeof err) > 0)
+                ;
+            sodnf_log_close(r);
+        }
+        break;
     default: {
         sodnf_labelmap_t m;
         if (sodnf_labelmap_read(path, &m, err, sizeof err) == 0)

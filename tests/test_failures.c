@@ -297,6 +297,79 @@ static void test_config_files_validated(void **state)
     assert_non_null(strstr(err_text(), "past its 40 presentations"));
 }
 
+/* Each demo_index of a replay's output, counted. */
+static void centroid_indices(const char *out, int *count, int n)
+{
+    char cmd[1024], csv[160];
+    snprintf(csv, sizeof csv, "%s/idx.csv", dir);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --centroids '%s' 2>/dev/null", log_bin, out, csv);
+    assert_int_equal(run_status(cmd), 0);
+    memset(count, 0, sizeof(int) * (size_t)n);
+    FILE *f = fopen(csv, "r");
+    char line[512];
+    while (fgets(line, sizeof line, f)) {
+        int k;
+        if (line[0] != '#' && line[0] != 'd' && sscanf(line, "%d,", &k) == 1 && k >= 0 && k < n)
+            count[k]++;
+    }
+    fclose(f);
+}
+
+static void test_resume_knows_what_it_resumes(void **state)
+{
+    (void)state;
+    char ck[160], out[160], other[160], cmd[2048];
+    snprintf(ck, sizeof ck, "%s/r.ck", dir);
+    snprintf(out, sizeof out, "%s/r.lcmlog", dir);
+    snprintf(other, sizeof other, "%s/other.lcmlog", dir);
+    /* an interrupted replay, then the same command again */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s' --speed 20 & p=$!; sleep 0.8; "
+                              "kill -INT $p; wait $p",
+             d_bin, logp, out, ck);
+    assert_int_equal(run_err(cmd), 128 + SIGINT);
+    int count[64];
+    centroid_indices(out, count, 64);
+    int before = 0;
+    for (int k = 0; k < 64; k++)
+        before += count[k];
+    assert_true(before > 0 && before < 40);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s'", d_bin, logp, out, ck);
+    assert_int_equal(run_err(cmd), 0);
+    /* every centroid exactly once */
+    centroid_indices(out, count, 64);
+    for (int k = 0; k < 40; k++)
+        if (count[k] != 1)
+            fail_msg("centroid %d appears %d times (%d before the resume)", k, count[k], before);
+    assert_int_equal(count[40], 0);
+    /* killed with SIGKILL: the killed run's unfinished output is merged */
+    snprintf(cmd, sizeof cmd, "rm -f '%s' '%s' && '%s' --replay '%s' --out '%s' --checkpoint '%s' --checkpoint_every 1 "
+                              "--speed 20 & p=$!; sleep 0.8; kill -KILL $p; wait $p",
+             out, ck, d_bin, logp, out, ck);
+    run_err(cmd);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s' --checkpoint_every 1", d_bin, logp, out,
+             ck);
+    assert_int_equal(run_err(cmd), 0);
+    centroid_indices(out, count, 64);
+    for (int k = 0; k < 40; k++)
+        if (count[k] != 1)
+            fail_msg("after SIGKILL: centroid %d appears %d times", k, count[k]);
+    /* and the leftover is gone */
+    snprintf(cmd, sizeof cmd, "ls -A '%s' | grep -q '^\\.tmp\\.'", dir);
+    assert_int_equal(run_status(cmd), 1);
+    /* a checkpoint of this recording does not resume another one */
+    write_class_log(other, 4, 10, 99, 0.3);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s/o2.lcmlog' --checkpoint '%s'", d_bin, other, dir, ck);
+    assert_int_equal(run_err(cmd), 2);
+    assert_non_null(strstr(err_text(), "another recording"));
+    /* unless told: then nothing of it is skipped */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s/o2.lcmlog' --checkpoint '%s' --resume_other", d_bin, other,
+             dir, ck);
+    assert_int_equal(run_err(cmd), 0);
+    char o2[160];
+    snprintf(o2, sizeof o2, "%s/o2.lcmlog", dir);
+    assert_int_equal(centroids_in(o2), 40);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -306,6 +379,7 @@ int main(void)
         cmocka_unit_test(test_signals_never_end_work),
         cmocka_unit_test(test_failed_writes_fail),
         cmocka_unit_test(test_config_files_validated),
+        cmocka_unit_test(test_resume_knows_what_it_resumes),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

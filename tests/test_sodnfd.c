@@ -292,17 +292,18 @@ static void test_sigkill_resume_matches_uninterrupted(void **state)
     assert_memory_equal(sodnf_rng(sodnf_pipeline_engine(a)), sodnf_rng(sodnf_pipeline_engine(b)), sizeof(sodnf_rng_t));
     sodnf_pipeline_destroy(a);
     sodnf_pipeline_destroy(b);
-    /* and the centroids after the resume point equal the uninterrupted ones */
+    /* and the resumed run's output holds every centroid exactly once, the
+     * earlier ones from the killed run's unfinished output: the same table
+     * as the uninterrupted run's */
     char c_full[200], c_part[200];
     snprintf(c_full, sizeof c_full, "%s/full.csv", dir);
     snprintf(c_part, sizeof c_part, "%s/part.csv", dir);
     snprintf(cmd, sizeof cmd,
              "%s --replay %s --centroids %s 2>/dev/null && %s --replay %s --centroids %s 2>/dev/null && "
-             "grep -v '^#' %s | tail -n +2 | awk -F, '$1 >= %lld' > %s.tail && grep -v '^#' %s | tail -n +2 > %s.tail && "
-             "cmp -s %s.tail %s.tail",
-             logbin, full, c_full, logbin, part, c_part, c_full, (long long)learnt, c_full, c_part,
-             c_part, c_full, c_part);
+             "grep -v '^#' %s > %s.rows && grep -v '^#' %s > %s.rows && cmp -s %s.rows %s.rows",
+             logbin, full, c_full, logbin, part, c_part, c_full, c_full, c_part, c_part, c_full, c_part);
     assert_int_equal(run(cmd), 0);
+    (void)learnt;
 }
 
 static void test_refuses_bad_checkpoint_without_touching_it(void **state)

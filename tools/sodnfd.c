@@ -17,6 +17,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -31,7 +34,7 @@ typedef struct {
     char out[SODNF_CONFIG_STRING_MAX];
     char logfile[SODNF_CONFIG_STRING_MAX];
     double speed;
-    int fresh, skip_damaged;
+    int fresh, skip_damaged, resume_other;
 } opts_t;
 
 static const char usage[] =
@@ -46,6 +49,8 @@ static const char usage[] =
     "  --fresh              ignore an existing checkpoint (it is overwritten)\n"
     "  --skip_damaged       replay: skip damaged stretches of IN (counted) instead of\n"
     "                       refusing the log\n"
+    "  --resume_other       replay: go on learning from IN although the checkpoint was\n"
+    "                       learnt from another recording (or live): nothing of IN is skipped\n"
     "  --logfile PATH       write messages there instead of stderr (SIGHUP reopens)\n"
     "  --params-markdown    print every parameter as Markdown tables and exit\n";
 
@@ -159,6 +164,123 @@ static int sleep_until(double t, int sig_fd, sodnf_node_t *d, const opts_t *op)
     }
 }
 
+/* The output an interrupted run left: OUT itself (a stop by signal
+ * commits it), or the temporary file of a run that was killed (its
+ * process is gone), the newest one. 0 with its path, or -1. */
+static int earlier_output(const char *out, char *path, size_t cap)
+{
+    struct stat st;
+    if (stat(out, &st) == 0) {
+        snprintf(path, cap, "%s", out);
+        return 0;
+    }
+    char dirp[SODNF_PATH_MAX];
+    const char *slash = strrchr(out, '/'), *base = slash ? slash + 1 : out;
+    snprintf(dirp, sizeof dirp, "%.*s", slash ? (int)(slash - out) : 1, slash ? out : ".");
+    DIR *dp = opendir(dirp);
+    if (!dp)
+        return -1;
+    struct dirent *e;
+    time_t best = 0;
+    int found = -1;
+    while ((e = readdir(dp))) {
+        long pid;
+        unsigned long n;
+        int used = 0;
+        if (sscanf(e->d_name, ".tmp.%ld.%lu.%n", &pid, &n, &used) != 2 || used == 0 ||
+            strcmp(e->d_name + used, base) != 0)
+            continue;
+        if (kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+            continue; /* its process still runs */
+        char p[SODNF_PATH_MAX + 300];
+        snprintf(p, sizeof p, "%s/%s", dirp, e->d_name);
+        if (stat(p, &st) == 0 && S_ISREG(st.st_mode) && st.st_mtime >= best) {
+            best = st.st_mtime;
+            snprintf(path, cap, "%s", p);
+            found = 0;
+        }
+    }
+    closedir(dp);
+    return found;
+}
+
+/* A resumed replay writes its outputs anew from the checkpoint on; the
+ * centroids (and field snapshots) of the presentations before it come
+ * from the OUT of the run it resumes, so that OUT holds every centroid
+ * exactly once. Both logs are in time order: merged by timestamp. */
+static int merge_earlier(const char *old_out, const char *new_log, const char *out, const char *in,
+                         int64_t learnt, const sodnf_node_opts_t *o, char *err, size_t errlen)
+{
+    sodnf_log_reader_t *a = sodnf_log_open(old_out, 0, err, errlen);
+    sodnf_log_reader_t *b = a ? sodnf_log_open(new_log, 0, err, errlen) : NULL;
+    sodnf_outfile_t of;
+    const char *ins[] = {in};
+    lcm_eventlog_t *w = NULL;
+    int rc = -1;
+    if (!b || sodnf_outfile_begin(&of, out, ins, 1, err, errlen) < 0)
+        goto done;
+    if (!(w = lcm_eventlog_create(of.tmp, "w"))) {
+        snprintf(err, errlen, "%s: %s", of.tmp, strerror(errno));
+        sodnf_outfile_abort(&of);
+        goto done;
+    }
+    sodnf_log_event_t ea, eb;
+    int ra = 0, rb = sodnf_log_next(b, &eb, err, errlen), bad = 0;
+    /* the next earlier output of the old log that is kept */
+    for (;;) {
+        while ((ra = sodnf_log_next(a, &ea, err, errlen)) > 0) {
+            int64_t idx = -1;
+            if (!strcmp(ea.channel, o->centroid_channel)) {
+                sodnf_centroid_t m;
+                if (sodnf_msg_decode_centroid(ea.data, ea.datalen, &m) == SODNF_MSG_OK) {
+                    idx = m.demo_index;
+                    sodnf_centroid_t_decode_cleanup(&m);
+                }
+            } else if (!strcmp(ea.channel, o->field_channel)) {
+                sodnf_field_t m;
+                if (sodnf_msg_decode_field(ea.data, ea.datalen, &m) == SODNF_MSG_OK) {
+                    idx = m.demo_index;
+                    sodnf_field_t_decode_cleanup(&m);
+                }
+            }
+            if (idx >= 0 && idx < learnt)
+                break;
+        }
+        if (ra < 0)
+            ra = 0; /* an interrupted run's log ends in a cut event: its intact part counts */
+        if (rb < 0) {
+            bad = 1;
+            break;
+        }
+        if (ra == 0 && rb == 0)
+            break;
+        int take_a = ra > 0 && (rb == 0 || ea.utime <= eb.utime);
+        while (!take_a && rb > 0) {
+            bad |= sodnf_msg_log_write(w, eb.channel, eb.utime, eb.data, eb.datalen) < 0;
+            rb = sodnf_log_next(b, &eb, err, errlen);
+            take_a = ra > 0 && (rb == 0 || ea.utime <= eb.utime);
+        }
+        if (rb < 0) {
+            bad = 1;
+            break;
+        }
+        if (ra > 0)
+            bad |= sodnf_msg_log_write(w, ea.channel, ea.utime, ea.data, ea.datalen) < 0;
+    }
+    bad |= sodnf_msg_log_finish(w) < 0;
+    if (bad) {
+        if (!err[0])
+            snprintf(err, errlen, "%s: writing the merged outputs failed", out);
+        sodnf_outfile_abort(&of);
+        goto done;
+    }
+    rc = sodnf_outfile_commit(&of, err, errlen);
+done:
+    sodnf_log_close(a);
+    sodnf_log_close(b);
+    return rc;
+}
+
 /* Replay: the log is read by the project's own reader (a damaged log is an
  * error with its offset, never taken for its end), every event goes to
  * the node, every output to OUT (written beside it and renamed into place
@@ -201,6 +323,36 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         sodnf_outfile_abort(&of);
         return 2;
     }
+    /* resume knows what it resumes: the checkpoint names the events it was
+     * learnt from; skipping them is only right on the same recording */
+    int64_t learnt = sodnf_pipeline_skipping(sodnf_node_pipeline(d));
+    if (learnt > 0) {
+        sodnf_node_source_t src;
+        sodnf_node_resumed_source(d, &src);
+        uint64_t h = 0;
+        const char *why = NULL;
+        if (src.kind == SODNF_SOURCE_LIVE)
+            why = "it was learnt live, not from this recording";
+        else if (src.kind == SODNF_SOURCE_LOG &&
+                 (sodnf_log_prefix_hash(op->replay, src.events, &h, err, sizeof err) < 0 || h != src.hash))
+            why = "it was learnt from another recording (the first events differ)";
+        if (why && !op->resume_other) {
+            fprintf(stderr, "sodnfd: refusing checkpoint %s: %s\nsodnfd: --resume_other goes on learning "
+                            "from %s (skipping nothing), --fresh starts anew\n", o->checkpoint, why, op->replay);
+            sodnf_node_destroy(d);
+            sodnf_log_close(rd);
+            lcm_eventlog_destroy(out);
+            sodnf_outfile_abort(&of);
+            return 2;
+        }
+        if (why) {
+            fprintf(stderr, "sodnfd: %s; learning goes on from the start of %s\n", why, op->replay);
+            sodnf_node_resume_other(d);
+            learnt = 0;
+        } else if (src.kind == SODNF_SOURCE_UNKNOWN)
+            fprintf(stderr, "sodnfd: the checkpoint does not record its recording (an older release): "
+                            "taken to be %s\n", op->replay);
+    }
     fprintf(stderr, "sodnfd: replaying %s, n_som %d, n_obs %d, seed %" PRIu64 "\n", op->replay,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_obs, pp->eng.seed);
@@ -222,6 +374,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
             if (stop)
                 break;
         }
+        sodnf_node_set_source(d, sodnf_log_count(rd), sodnf_log_hash(rd));
         sodnf_node_handle(d, ev.channel, ev.data, ev.datalen);
         if ((sodnf_log_count(rd) & 255) == 0) {
             struct pollfd pf = {sig_fd, POLLIN, 0};
@@ -254,7 +407,21 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
                 op->out, failed);
         return 1;
     }
-    if (sodnf_outfile_commit(&of, err, sizeof err) < 0) {
+    char earlier[SODNF_PATH_MAX + 320];
+    if (learnt > 0 && earlier_output(op->out, earlier, sizeof earlier) == 0) {
+        /* the OUT of the run this one resumes: its earlier centroids */
+        err[0] = 0;
+        if (merge_earlier(earlier, of.tmp, op->out, op->replay, learnt, o, err, sizeof err) < 0) {
+            sodnf_outfile_abort(&of);
+            fprintf(stderr, "sodnfd: %s\n", err);
+            return 1;
+        }
+        sodnf_outfile_abort(&of);
+        if (strcmp(earlier, op->out) != 0)
+            unlink(earlier); /* a killed run's leftover, now merged */
+        fprintf(stderr, "sodnfd: the centroids of the %" PRId64 " presentations before the checkpoint kept "
+                        "from %s\n", learnt, earlier);
+    } else if (sodnf_outfile_commit(&of, err, sizeof err) < 0) {
         fprintf(stderr, "sodnfd: %s\n", err);
         return 1;
     }
@@ -294,6 +461,7 @@ int main(int argc, char **argv)
             cli_opt(&c, "out", &out_path) || cli_opt(&c, "logfile", &logfile) ||
             cli_opt_double(&c, "speed", 0, 1e9, &op.speed) || cli_flag(&c, "fresh", &op.fresh) ||
             cli_flag(&c, "skip_damaged", &op.skip_damaged) ||
+            cli_flag(&c, "resume_other", &op.resume_other) ||
             cli_flag(&c, "params_markdown", &markdown))
             continue;
         cli_param(&c);

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "sodnf/hash.h"
 #include "sodnf/outfile.h"
 
 #define SYNC 0xEDA1DA01u
@@ -20,6 +21,7 @@ struct sodnf_log_reader {
     char path[SODNF_PATH_MAX];
     int64_t size, pos, count, damaged, skipped;
     int64_t fpos;       /* where the FILE is: seek only when elsewhere */
+    uint64_t hash;      /* FNV-1a of every event read so far, bytes as stored */
     int skip;
     char *chan;
     unsigned char *data;
@@ -53,6 +55,7 @@ sodnf_log_reader_t *sodnf_log_open(const char *path, int skip_damaged, char *err
         return NULL;
     }
     r->size = (int64_t)st.st_size;
+    r->hash = SODNF_FNV_INIT;
     return r;
 }
 
@@ -68,6 +71,25 @@ void sodnf_log_close(sodnf_log_reader_t *r)
 }
 
 int64_t sodnf_log_count(const sodnf_log_reader_t *r) { return r->count; }
+uint64_t sodnf_log_hash(const sodnf_log_reader_t *r) { return r->hash; }
+
+int sodnf_log_prefix_hash(const char *path, int64_t events, uint64_t *hash, char *err, size_t errlen)
+{
+    sodnf_log_reader_t *r = sodnf_log_open(path, 0, err, errlen);
+    if (!r)
+        return -1;
+    sodnf_log_event_t ev;
+    int rc = 0;
+    while (r->count < events && (rc = sodnf_log_next(r, &ev, err, errlen)) > 0)
+        ;
+    if (rc == 0 && r->count < events) {
+        snprintf(err, errlen, "%s: %lld events, fewer than %lld", path, (long long)r->count, (long long)events);
+        rc = -1;
+    }
+    *hash = r->hash;
+    sodnf_log_close(r);
+    return rc < 0 ? -1 : 0;
+}
 int64_t sodnf_log_damaged(const sodnf_log_reader_t *r) { return r->damaged; }
 int64_t sodnf_log_skipped_bytes(const sodnf_log_reader_t *r) { return r->skipped; }
 int64_t sodnf_log_position(const sodnf_log_reader_t *r) { return r->pos; }
@@ -152,6 +174,9 @@ int sodnf_log_next(sodnf_log_reader_t *r, sodnf_log_event_t *ev, char *err, size
         return -1;
     }
     r->fpos += cl + dl;
+    r->hash = sodnf_fnv1a(r->hash, h, HEADER);
+    r->hash = sodnf_fnv1a(r->hash, r->chan, (size_t)cl);
+    r->hash = sodnf_fnv1a(r->hash, r->data, (size_t)dl);
     r->chan[cl] = 0;
     ev->eventnum = be64(h + 4);
     ev->utime = be64(h + 12);

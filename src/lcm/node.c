@@ -1,8 +1,10 @@
 #include "sodnf/lcm/node.h"
 
+#include <errno.h>
 #include <inttypes.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "sodnf/lcm/msg.h"
 #include "sodnf/checkpoint.h"
@@ -29,7 +31,38 @@ struct sodnf_node {
     int64_t since_checkpoint;
     char reason_names[32][40];
     int lock_fd;            /* the checkpoint's lock, -1 without one */
+    sodnf_node_source_t src, resumed_src; /* what is learnt from; what a checkpoint said */
 };
+
+/* A checkpoint's extra counters: the node's counters, then the source. */
+#define EXTRA_N (SODNF_NODE_COUNT + 3)
+
+static int save_checkpoint(sodnf_node_t *d, char *err, size_t errlen)
+{
+    /* the outputs first: a checkpoint must never claim presentations whose
+     * centroids a kill -9 or a power cut could still take from the log */
+    if (d->out && (fflush(d->out->f) != 0 || fsync(fileno(d->out->f)) != 0)) {
+        snprintf(err, errlen, "checkpoint not written: flushing the outputs failed: %s", strerror(errno));
+        return -1;
+    }
+    uint64_t extra[EXTRA_N];
+    memcpy(extra, d->count, sizeof d->count);
+    extra[SODNF_NODE_COUNT] = (uint64_t)d->src.kind;
+    extra[SODNF_NODE_COUNT + 1] = (uint64_t)d->src.events;
+    extra[SODNF_NODE_COUNT + 2] = d->src.hash;
+    return sodnf_checkpoint_save(d->o.checkpoint, d->pl, extra, EXTRA_N, err, errlen);
+}
+
+void sodnf_node_set_source(sodnf_node_t *d, int64_t events, uint64_t hash)
+{
+    d->src.kind = SODNF_SOURCE_LOG;
+    d->src.events = events;
+    d->src.hash = hash;
+}
+
+void sodnf_node_resumed_source(const sodnf_node_t *d, sodnf_node_source_t *s) { *s = d->resumed_src; }
+
+void sodnf_node_resume_other(sodnf_node_t *d) { sodnf_pipeline_skip(d->pl, 0); }
 
 #define S(name, doc) \
     {#name, SODNF_CONFIG_STRING, offsetof(sodnf_node_opts_t, name), 0, 0, "", doc, NULL}
@@ -132,7 +165,7 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
         publish(d, d->o.centroid_channel, sodnf_centroid_t_encode(d->buf, 0, d->bufcap, &m));
         if (d->o.checkpoint[0] && ++d->since_checkpoint >= d->o.checkpoint_every) {
             char err[512];
-            if (sodnf_checkpoint_save(d->o.checkpoint, d->pl, d->count, SODNF_NODE_COUNT, err, sizeof err) == 0)
+            if (save_checkpoint(d, err, sizeof err) == 0)
                 d->count[SODNF_NODE_CHECKPOINTS]++;
             else {
                 d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
@@ -247,6 +280,7 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
     }
     d->o = *o;
     d->lock_fd = -1;
+    d->src.kind = replay ? SODNF_SOURCE_LOG : SODNF_SOURCE_LIVE;
     d->pp = *p;
     if (!p->opts.learn) {
         snprintf(err, errlen, "learn = 0: the daemon always learns (sodnf-angles gives the angles, "
@@ -303,18 +337,24 @@ int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_
     *resumed = 0;
     if (!d->o.checkpoint[0] || fresh)
         return 0;
-    uint64_t extra[SODNF_NODE_COUNT];
-    int nx = SODNF_NODE_COUNT;
+    uint64_t extra[EXTRA_N];
+    int nx = EXTRA_N;
     int r = sodnf_checkpoint_load(d->o.checkpoint, d->pl, !d->replay, extra, &nx, err, errlen);
     if (r == SODNF_CHECKPOINT_MISSING)
         return 0; /* first run */
     if (r < 0)
         return -1;
     *resumed = 1;
+    memset(&d->resumed_src, 0, sizeof d->resumed_src);
+    if (nx >= EXTRA_N) {
+        d->resumed_src.kind = (int)extra[SODNF_NODE_COUNT];
+        d->resumed_src.events = (int64_t)extra[SODNF_NODE_COUNT + 1];
+        d->resumed_src.hash = extra[SODNF_NODE_COUNT + 2];
+    }
     if (d->replay) /* the log is read again from its start */
         sodnf_pipeline_skip(d->pl, sodnf_pipeline_demo_index(d->pl));
     else
-        memcpy(d->count, extra, sizeof(uint64_t) * (size_t)nx);
+        memcpy(d->count, extra, sizeof(uint64_t) * (size_t)(nx < SODNF_NODE_COUNT ? nx : SODNF_NODE_COUNT));
     return 0;
 }
 
@@ -378,7 +418,7 @@ void sodnf_node_finish(sodnf_node_t *d, int save)
     sodnf_pipeline_finish(d->pl);
     if (save && d->o.checkpoint[0] && !sodnf_pipeline_skipping(d->pl)) {
         char err[512];
-        if (sodnf_checkpoint_save(d->o.checkpoint, d->pl, d->count, SODNF_NODE_COUNT, err, sizeof err) == 0)
+        if (save_checkpoint(d, err, sizeof err) == 0)
             d->count[SODNF_NODE_CHECKPOINTS]++;
         else {
             d->count[SODNF_NODE_CHECKPOINT_FAILED]++;

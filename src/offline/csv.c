@@ -1,4 +1,5 @@
 #include "sodnf/offline/csv.h"
+#include "sodnf/outfile.h"
 
 #include <errno.h>
 #include <math.h>
@@ -509,3 +510,86 @@ const char *sodnf_text_safe(const char *s, char *buf, size_t cap)
         buf[n] = 0;
     return buf;
 }
+
+/* n_obs rows of n_som values: the shape is checked row by row (a
+ * transposed file is refused, not read in the wrong order), every value
+ * must be finite and of a plausible size, and nothing may follow. */
+int sodnf_weights_read(const char *path, int n_obs, int n_som, float *out, char *err, size_t errlen)
+{
+    if (sodnf_input_check(path, err, errlen) < 0)
+        return -1;
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    float *w = malloc(sizeof(float) * (size_t)n_obs * n_som);
+    size_t cap = 64 + (size_t)n_som * 32;
+    char *line = malloc(cap);
+    int rc = -1, row = 0;
+    if (!w || !line) {
+        snprintf(err, errlen, "out of memory");
+        goto done;
+    }
+    while (fgets(line, (int)cap, f)) {
+        size_t len = strlen(line);
+        if (len == cap - 1 && line[len - 1] != '\n') {
+            snprintf(err, errlen, "%s:%d: line too long for %d values", path, row + 1, n_som);
+            goto done;
+        }
+        char *p = line, *e;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '\n' || *p == 0)
+            continue; /* blank lines are nothing */
+        if (row == n_obs) {
+            snprintf(err, errlen, "%s:%d: more than %d rows (need %d rows of %d values)", path, row + 1,
+                     n_obs, n_obs, n_som);
+            goto done;
+        }
+        int j = 0;
+        for (;; j++) {
+            while (*p == ' ' || *p == '\t')
+                p++;
+            if (*p == '\n' || *p == '\r' || *p == 0)
+                break;
+            errno = 0;
+            double v = strtod(p, &e);
+            if (e == p) {
+                snprintf(err, errlen, "%s:%d: value %d is not a number", path, row + 1, j + 1);
+                goto done;
+            }
+            if (!isfinite(v) || errno == ERANGE || fabs(v) > 1e3) {
+                snprintf(err, errlen, "%s:%d: value %d (%.3g) is not a finite weight of plausible size "
+                                      "(columns are unit vectors)", path, row + 1, j + 1, v);
+                goto done;
+            }
+            if (j < n_som)
+                w[row + (size_t)j * n_obs] = (float)v;
+            p = e;
+        }
+        if (j != n_som) {
+            snprintf(err, errlen, "%s:%d: %d values, need %d (n_obs %d rows of n_som %d values: "
+                                  "is the file transposed, or from another field?)",
+                     path, row + 1, j, n_som, n_obs, n_som);
+            goto done;
+        }
+        row++;
+    }
+    if (ferror(f)) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno ? errno : EIO));
+        goto done;
+    }
+    if (row != n_obs) {
+        snprintf(err, errlen, "%s: %d rows, need %d rows of %d values", path, row, n_obs, n_som);
+        goto done;
+    }
+    memcpy(out, w, sizeof(float) * (size_t)n_obs * n_som);
+    rc = 0;
+done:
+    fclose(f);
+    free(w);
+    free(line);
+    return rc;
+}
+

@@ -23,30 +23,36 @@ $CC $flags fuzz/fuzz_files.c $lib $common -o "$out/fuzz_files" -llcm -lfftw3 -lm
 $CC $flags -c tools/sodnf-import.c -Dmain=import_main -o "$out/import.o"
 $CC $flags -c tools/sodnf-sweep.c -Dmain=sweep_main -o "$out/sweep.o"
 $CC $flags fuzz/fuzz_programs.c "$out/import.o" "$out/sweep.o" $lib $common -o "$out/fuzz_programs" -llcm -lfftw3 -lm
-# seed corpora from real inputs
-for t in daemon files programs; do mkdir -p "$out/corpus_$t"; done
-printf '\000' > "$out/corpus_daemon/empty"
-for f in tests/fixtures/msr/*.txt; do
-    { printf '\000'; head -c 4000 "$f"; } > "$out/corpus_programs/msr_$(basename "$f")"
+# the corpora live in the repository (fuzz/corpus/TARGET): a run starts
+# from them; a long run merges what it found back into them (minimised)
+for t in daemon files programs; do
+    rm -rf "$out/corpus_$t"
+    mkdir -p "$out/corpus_$t"
+    cp fuzz/corpus/$t/* "$out/corpus_$t/" 2>/dev/null || true
 done
-{ printf '\001'; head -c 4000 tests/fixtures/utkinect/joints_s01_e01.txt; } > "$out/corpus_programs/utk"
-{ printf '\003'; printf 'mode = each\nk_bp = 0.5 0.7\ntrials = 2\n'; } > "$out/corpus_programs/spec"
-{ printf '\000'; cat dist/sodnfd.conf; } > "$out/corpus_files/config"
-{ printf '\003'; printf 'demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n0,1,a,1,10.5,10.2,44,1.2,600\n'; } > "$out/corpus_files/centroids"
+runs_arg=""
+[ -n "${FUZZ_RUNS:-}" ] && runs_arg="-runs=$FUZZ_RUNS"
 status=0
 summary=""
-for t in daemon files programs; do
+for t in ${FUZZ_TARGETS:-daemon files programs}; do
     log="$out/$t.log"
-    if ! "$out/fuzz_$t" -max_total_time="$secs" -artifact_prefix="$out/crash-$t-" -print_final_stats=1 \
+    if ! "$out/fuzz_$t" -max_total_time="$secs" $runs_arg -artifact_prefix="$out/crash-$t-" -print_final_stats=1 \
         "$out/corpus_$t" > "$log" 2>&1; then
         status=1
     fi
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
     crashes=$(ls "$out"/crash-$t-crash-* "$out"/crash-$t-leak-* "$out"/crash-$t-timeout-* "$out"/crash-$t-oom-* 2>/dev/null | wc -l)
     slow=$(ls "$out"/crash-$t-slow-unit-* 2>/dev/null | wc -l)
+    # every crash becomes a regression input of make test
+    for c in "$out"/crash-$t-crash-* "$out"/crash-$t-leak-* "$out"/crash-$t-oom-*; do
+        [ -f "$c" ] && cp "$c" "tests/fuzz-regress/$t-$(basename "$c" | sed 's/.*-//')"
+    done
+    if [ "${FUZZ_KEEP:-0}" = 1 ]; then
+        "$out/fuzz_$t" -merge=1 "fuzz/corpus/$t" "$out/corpus_$t" > "$out/$t.merge.log" 2>&1 || true
+    fi
     summary="$summary
-  fuzz_$t: ${runs:-?} executions in ${secs} s, $crashes crash(es), $slow slow input(s)"
+  fuzz_$t: ${runs:-?} executions in at most ${secs} s, $crashes crash(es), $slow slow input(s), corpus $(ls fuzz/corpus/$t | wc -l) inputs"
 done
 echo "fuzz summary:$summary"
-[ $status -eq 0 ] || echo "fuzz: a target failed: see $out/*.log and $out/crash-*"
+[ $status -eq 0 ] || echo "fuzz: a target failed: see $out/*.log and $out/crash-* (copied into tests/fuzz-regress/)"
 exit $status

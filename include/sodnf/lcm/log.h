@@ -47,6 +47,12 @@ int sodnf_log_next(sodnf_log_reader_t *r, sodnf_log_event_t *ev, char *err, size
 int sodnf_log_check(const char *path, int64_t *events, char *err, size_t errlen);
 
 int64_t sodnf_log_count(const sodnf_log_reader_t *r);   /* events read so far */
+/* FNV-1a over the bytes of every event read so far: with the count, the
+ * identity of what a replay has consumed (checkpoints record it). */
+uint64_t sodnf_log_hash(const sodnf_log_reader_t *r);
+/* The same for the first `events` events of the log at path. 0, or -1 if
+ * the log has fewer or is damaged before them. */
+int sodnf_log_prefix_hash(const char *path, int64_t events, uint64_t *hash, char *err, size_t errlen);
 int64_t sodnf_log_damaged(const sodnf_log_reader_t *r); /* stretches skipped */
 int64_t sodnf_log_skipped_bytes(const sodnf_log_reader_t *r);
 int64_t sodnf_log_position(const sodnf_log_reader_t *r); /* bytes consumed */

@@ -50,6 +50,16 @@ enum {
 };
 #define SODNF_NODE_COUNT (SODNF_NODE_MSG_BASE + SODNF_MSG_BAD_COUNT)
 
+/* What a node learns from, recorded in its checkpoints: live input, or
+ * the first `events` events of a replayed log whose bytes hash to `hash`
+ * (sodnf_log_hash). UNKNOWN: a checkpoint from before this was recorded. */
+enum { SODNF_SOURCE_UNKNOWN = 0, SODNF_SOURCE_LIVE = 1, SODNF_SOURCE_LOG = 2 };
+typedef struct {
+    int kind;
+    int64_t events;
+    uint64_t hash;
+} sodnf_node_source_t;
+
 typedef struct sodnf_node sodnf_node_t;
 
 void sodnf_node_opts_default(sodnf_node_opts_t *o);
@@ -70,6 +80,14 @@ void sodnf_node_destroy(sodnf_node_t *d);
 /* Load the checkpoint if there is one (unless fresh). 0: resumed or
  * nothing to resume (*resumed says which), -1: refused, err says why. */
 int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_t errlen);
+
+/* Replay: the events consumed so far (count and sodnf_log_hash), called
+ * after each event so that a checkpoint records what it was learnt from. */
+void sodnf_node_set_source(sodnf_node_t *d, int64_t events, uint64_t hash);
+/* After sodnf_node_resume: what the loaded checkpoint says it learnt from. */
+void sodnf_node_resumed_source(const sodnf_node_t *d, sodnf_node_source_t *s);
+/* Resume learning from a log other than the checkpoint's: skip nothing. */
+void sodnf_node_resume_other(sodnf_node_t *d);
 
 /* Hand one raw message to the daemon as LCM would (for tests and replay). */
 void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, int len);

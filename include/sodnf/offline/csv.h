@@ -75,6 +75,13 @@ int sodnf_csv_split(char *line, char **fields, int max);
  * or a line break. */
 void sodnf_csv_put_string(FILE *f, const char *s);
 
+/* A weights file: n_obs rows of n_som values (row i: weight i of every
+ * field neuron), read into out[i + j n_obs] (column-major, as
+ * sodnf_sol_set_weights takes it). The shape is checked row by row (a
+ * transposed file is named as such), every value must be finite and at
+ * most 1e3 in size, nothing may follow. 0, or -1 with "path:line: what". */
+int sodnf_weights_read(const char *path, int n_obs, int n_som, float *out, char *err, size_t errlen);
+
 /* s as a JSON string, quoted and escaped. */
 void sodnf_json_put_string(FILE *f, const char *s);
 /* s for a terminal: control characters replaced by '?', cut to cap - 1
