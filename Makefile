@@ -161,6 +161,9 @@ $(BUILD)/bin/sodnf-group: tools/sodnf-group.c $(BUILD)/obj/cv/kmeans_cv.o $(LINK
 	$(Q)$(CC) $(CPPFLAGS) $(PROG_INC) $(ALLCFLAGS) $(DEPFLAGS) -c $< -o $(BUILD)/obj/prog/sodnf-group.o
 	$(Q)$(CXX) $(SAN) -o $@ $(BUILD)/obj/prog/sodnf-group.o $(BUILD)/obj/cv/kmeans_cv.o $(LDFLAGS) $(LINK_PROGS) $(CV_LIBS) $(LDLIBS_LCM) $(LDLIBS_CORE)
 
+# the live viewer opens a window
+$(BUILD)/bin/sodnf-view: CV_LIBS += -lopencv_highgui -lopencv_videoio
+
 $(BUILD)/bin/%: tools/%.cpp $(LINK_PROGS)
 	@mkdir -p $(dir $@) $(BUILD)/dep/bin
 	$(SAY) CXX $@

@@ -4,6 +4,7 @@
 #include <inttypes.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "sodnf/lcm/msg.h"
@@ -31,6 +32,8 @@ struct sodnf_node {
     int64_t since_checkpoint;
     char reason_names[32][40];
     int lock_fd;            /* the checkpoint's lock, -1 without one */
+    int64_t checkpoint_utime; /* of the last checkpoint written */
+    double last_field_wall;   /* when the last field snapshot went out, live */
     sodnf_node_source_t src, resumed_src; /* what is learnt from; what a checkpoint said */
 };
 
@@ -77,6 +80,8 @@ static const sodnf_config_key_t keys[] = {
     S(status_channel, "channel of status_t output"),
     K(publish_angles, SODNF_CONFIG_BOOL, 0, 1, "", "publish the arm angles of every frame"),
     K(field_every, SODNF_CONFIG_INT, 0, 1 << 20, "steps", "field snapshot every this many steps (0: none)"),
+    K(field_max_rate, SODNF_CONFIG_DOUBLE, 0, 1e6, "Hz",
+      "live: at most this many field snapshots per second (0: no limit; replays write all)"),
     K(status_every, SODNF_CONFIG_DOUBLE, 0.01, 86400, "s", "status message period"),
     S(checkpoint, "learning state file (empty: none)"),
     K(checkpoint_every, SODNF_CONFIG_INT, 1, 1 << 30, "presentations", "checkpoint period"),
@@ -102,6 +107,7 @@ void sodnf_node_opts_default(sodnf_node_opts_t *o)
     snprintf(o->status_channel, sizeof o->status_channel, "%s", SODNF_MSG_CH_STATUS);
     o->publish_angles = 1;
     o->field_every = 0;
+    o->field_max_rate = 30;
     o->status_every = 1.0;
     o->checkpoint_every = 10;
     o->queue = 1000; /* 30 s of a 30 Hz tracker */
@@ -131,11 +137,26 @@ static void publish(sodnf_node_t *d, const char *ch, int len)
     d->count[r == 0 ? SODNF_NODE_PUBLISHED : SODNF_NODE_PUBLISH_FAILED]++;
 }
 
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
 static void on_step(int step, const double *u, int n, void *user)
 {
     sodnf_node_t *d = user;
     if (d->o.field_every <= 0 || step % d->o.field_every != 0)
         return;
+    /* live, the snapshots a viewer gets are limited in rate (wall clock):
+     * learning never waits for them; a replay writes them all to its log */
+    if (!d->replay && d->o.field_max_rate > 0) {
+        double t = wall_now();
+        if (t - d->last_field_wall < 1.0 / d->o.field_max_rate)
+            return;
+        d->last_field_wall = t;
+    }
     for (int i = 0; i < n; i++)
         d->field[i] = (float)u[i];
     sodnf_field_t m = {d->now_utime, sodnf_pipeline_demo_index(d->pl), step, n, d->field};
@@ -165,9 +186,10 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
         publish(d, d->o.centroid_channel, sodnf_centroid_t_encode(d->buf, 0, d->bufcap, &m));
         if (d->o.checkpoint[0] && ++d->since_checkpoint >= d->o.checkpoint_every) {
             char err[512];
-            if (save_checkpoint(d, err, sizeof err) == 0)
+            if (save_checkpoint(d, err, sizeof err) == 0) {
                 d->count[SODNF_NODE_CHECKPOINTS]++;
-            else {
+                d->checkpoint_utime = d->now_utime;
+            } else {
                 d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
                 fprintf(stderr, "sodnfd: %s; learning goes on\n", err);
             }
@@ -231,6 +253,8 @@ static void publish_status(sodnf_node_t *d)
     m.bad_messages = (int64_t)bad;
     m.seed = (int64_t)d->pp.eng.seed;
     m.config = d->config;
+    m.checkpoints = (int64_t)d->count[SODNF_NODE_CHECKPOINTS];
+    m.checkpoint_utime = d->checkpoint_utime;
     publish(d, d->o.status_channel, sodnf_status_t_encode(d->buf, 0, d->bufcap, &m));
 }
 
@@ -418,9 +442,10 @@ void sodnf_node_finish(sodnf_node_t *d, int save)
     sodnf_pipeline_finish(d->pl);
     if (save && d->o.checkpoint[0] && !sodnf_pipeline_skipping(d->pl)) {
         char err[512];
-        if (save_checkpoint(d, err, sizeof err) == 0)
+        if (save_checkpoint(d, err, sizeof err) == 0) {
             d->count[SODNF_NODE_CHECKPOINTS]++;
-        else {
+            d->checkpoint_utime = d->now_utime;
+        } else {
             d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
             fprintf(stderr, "sodnfd: %s\n", err);
         }

@@ -35,6 +35,7 @@ typedef struct {
     char status_channel[SODNF_CONFIG_STRING_MAX];
     int publish_angles;   /* one arm_angles_t per frame of the followed body */
     int field_every;      /* steps between field snapshots; 0: none */
+    double field_max_rate; /* live: snapshots per second at most (0: any) */
     double status_every;  /* s between status messages */
     char checkpoint[SODNF_CONFIG_STRING_MAX]; /* "" = none */
     int checkpoint_every; /* presentations between checkpoints */

@@ -1,0 +1,132 @@
+// sodnf-view, headless: the pictures it writes for a recorded session have
+// the size asked for, and the peak it draws is where the centroid message
+// says (the white mark on the ring, the brightest neuron of the last field
+// column); a damaged log fails clearly.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "sodnf/lcm/log.h"
+#include "sodnf/lcm/msg.h"
+
+// cmocka's macros clash with the C++ library: include it last
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <sys/wait.h>
+#include <unistd.h>
+extern "C" {
+#include <cmocka.h>
+}
+
+static std::string bin(const char *name)
+{
+    const char *b = std::getenv("SODNF_BIN");
+    return std::string(b ? b : "build/bin") + "/" + name;
+}
+
+static std::string dir;
+
+static int setup(void **)
+{
+    char d[] = "/tmp/sodnf_view_XXXXXX";
+    if (!mkdtemp(d))
+        return -1;
+    dir = d;
+    return 0;
+}
+
+static int teardown(void **) { return std::system(("rm -rf " + dir).c_str()) == 0 ? 0 : -1; }
+
+static int run(const std::string &cmd)
+{
+    int r = std::system(cmd.c_str());
+    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
+}
+
+static void test_replay_snapshots(void **)
+{
+    std::string sim = dir + "/sim.lcmlog", out = dir + "/out.lcmlog", snap = dir + "/snap";
+    assert_int_equal(run(bin("sodnf-sim") + " --out " + sim + " --count 4 2>/dev/null"), 0);
+    assert_int_equal(run(bin("sodnfd") + " --replay " + sim + " --out " + out + " --field_every 5 2>/dev/null"), 0);
+    assert_int_equal(run(bin("sodnf-view") + " --replay " + out + " --snapshot " + snap +
+                         " --every 10 --width 1000 --height 700 2>/dev/null"),
+                     0);
+    // 40 presentations: pictures after the 10th, 20th, 30th, 40th
+    for (int k = 10; k <= 40; k += 10) {
+        char p[256];
+        std::snprintf(p, sizeof p, "%s/view_%06d.png", snap.c_str(), k);
+        cv::Mat img = cv::imread(p);
+        assert_false(img.empty());
+        assert_int_equal(img.cols, 1000);
+        assert_int_equal(img.rows, 700);
+    }
+    // the last centroid, decoded here from the log
+    char err[512];
+    sodnf_log_reader_t *r = sodnf_log_open(out.c_str(), 0, err, sizeof err);
+    assert_non_null(r);
+    sodnf_log_event_t ev;
+    double centre = -1;
+    int valid = 0, n = 0;
+    while (sodnf_log_next(r, &ev, err, sizeof err) > 0)
+        if (!std::strcmp(ev.channel, SODNF_MSG_CH_CENTROID)) {
+            sodnf_centroid_t m;
+            if (sodnf_msg_decode_centroid(ev.data, ev.datalen, &m) == SODNF_MSG_OK) {
+                centre = m.centre;
+                valid = m.valid;
+                n = m.field_size;
+                sodnf_centroid_t_decode_cleanup(&m);
+            }
+        }
+    sodnf_log_close(r);
+    assert_true(valid && n == 600);
+    cv::Mat img = cv::imread(snap + "/view_000040.png");
+    // the ring panel: right half of the top half
+    int W = 1000, H = 700, w2 = W / 2, h2 = H / 2;
+    double cx = w2 + (W - w2) / 2.0, cy = 30 + (h2 - 40) / 2.0;
+    double R = std::min(W - w2, h2 - 40) / 2.0 - 30, a = 2 * M_PI * centre / n - M_PI / 2;
+    int x = (int)lround(cx + R * cos(a)), y = (int)lround(cy + R * sin(a));
+    cv::Vec3b px = img.at<cv::Vec3b>(y, x);
+    if (!(px[0] > 240 && px[1] > 240 && px[2] > 240))
+        fail_msg("no white peak mark at (%d, %d) for centre %.1f: (%d %d %d)", x, y, centre, px[0], px[1], px[2]);
+    // the opposite side of the ring has no mark
+    int xo = (int)lround(cx - R * cos(a)), yo = (int)lround(cy - R * sin(a));
+    cv::Vec3b po = img.at<cv::Vec3b>(yo, xo);
+    assert_false(po[0] > 240 && po[1] > 240 && po[2] > 240);
+    // the field's last column: its brightest rows are around the centre
+    cv::Rect area(8, 28, w2 - 16, h2 - 36);
+    int col = area.x + area.width - 2, best = -1, besty = 0;
+    for (int yy = area.y; yy < area.y + area.height; yy++) {
+        cv::Vec3b q = img.at<cv::Vec3b>(yy, col);
+        int s = q[0] + q[1] + q[2];
+        if (s > best) {
+            best = s;
+            besty = yy;
+        }
+    }
+    double neuron = (besty - area.y + 0.5) * n / area.height;
+    double d = std::fabs(neuron - centre);
+    if (d > n / 2.0)
+        d = n - d;
+    if (d > 30)
+        fail_msg("the field's brightest neuron %.0f is far from the centroid %.1f", neuron, centre);
+    // a damaged log is an error
+    std::string bad = dir + "/bad.lcmlog";
+    assert_int_equal(run("head -c 50000 " + out + " > " + bad + " && printf garbage >> " + bad), 0);
+    assert_int_equal(run(bin("sodnf-view") + " --replay " + bad + " --snapshot " + snap + " 2>/dev/null"), 1);
+    // no display and no --snapshot: a clear refusal, not a crash
+    assert_int_equal(run("DISPLAY= WAYLAND_DISPLAY= " + bin("sodnf-view") + " -u memq:// 2>/dev/null"), 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_replay_snapshots),
+    };
+    return cmocka_run_group_tests_name("sodnf-view", tests, setup, teardown);
+}

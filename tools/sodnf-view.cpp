@@ -1,0 +1,511 @@
+// sodnf-view: the field, live.
+//
+//   sodnf-view [-u URL]                       a window on the daemon's channels
+//   sodnf-view [-u URL] --snapshot DIR        headless: PNGs instead of a window
+//   sodnf-view --replay OUT.lcmlog --snapshot DIR [--every N]
+//
+// Four panels: the field activation u over the snapshots the daemon sends
+// (a scrolling heat map, neurons down, time to the right); the centroid of
+// every presentation on the ring, coloured by label, with each label's
+// dispersion arc (its central half, as the grouping analysis reads it) and
+// the last centroid marked white; the followed arm as a stick figure (front
+// view, forward kinematics of its 7 angles) with the angles; the status
+// counters (frames accepted and rejected by reason, presentations, the
+// checkpoint's age). The viewer never slows learning: the daemon limits the
+// field channel's rate (field_max_rate), and the viewer's subscriptions
+// have small queues, so what it cannot draw in time is dropped, not queued.
+// Keys in the window: space pauses, s saves a PNG, q or Esc quits.
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <poll.h>
+#include <sys/stat.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cli.h"
+#include "sodnf/lcm/log.h"
+#include "sodnf/lcm/msg.h"
+#include "sodnf/offline/csv.h"
+#include "sodnf/offline/kin.h"
+#include "sodnf/outfile.h"
+
+namespace {
+
+const char usage[] =
+    "usage: sodnf-view [-u URL] [--snapshot DIR [--every N]]       live\n"
+    "       sodnf-view --replay OUT.lcmlog --snapshot DIR [--every N]\n"
+    "  -u URL               LCM URL (else $LCM_DEFAULT_URL, else LCM's default)\n"
+    "  --replay LOG         draw a recorded session (the daemon's --out log)\n"
+    "  --snapshot DIR       write DIR/view_NNNNNN.png instead of opening a window\n"
+    "  --every N            a snapshot after every N presentations (default 1)\n"
+    "  --width W --height H picture size (default 1200 x 800)\n"
+    "  --history N          presentations kept on the ring (default 600)\n"
+    "  --field_channel CH --centroid_channel CH --angles_channel CH --status_channel CH\n"
+    "  keys in the window: space pause, s save a PNG, q or Esc quit\n";
+
+const cv::Scalar palette[] = {{60, 60, 230},  {230, 120, 40}, {60, 190, 60},  {200, 60, 200},
+                              {40, 200, 230}, {150, 150, 40}, {230, 60, 140}, {100, 100, 255},
+                              {40, 140, 255}, {180, 180, 180}};
+
+struct Centroid {
+    long index;
+    double centre;
+    bool valid;
+    int label;
+};
+
+struct View {
+    int W = 1200, H = 800, history = 600;
+    int n_som = 0;
+    std::deque<std::vector<float>> field; // the last snapshots
+    std::deque<Centroid> cens;
+    std::map<std::string, int> labels;
+    std::vector<std::string> label_names;
+    double theta[7] = {0};
+    unsigned mask = 0;
+    int side = 0;
+    bool have_arm = false;
+    std::string reject;
+    // status
+    long frames = 0, accepted = 0, rejected = 0, demos = 0, presentations = 0, bad = 0, checkpoints = 0;
+    int64_t status_utime = 0, checkpoint_utime = 0;
+    std::vector<std::pair<std::string, long>> reasons;
+    long presented = 0;
+};
+
+int label_of(View &v, const std::string &l)
+{
+    auto it = v.labels.find(l);
+    if (it != v.labels.end())
+        return it->second;
+    int k = (int)v.label_names.size();
+    v.labels[l] = k;
+    v.label_names.push_back(l);
+    return k;
+}
+
+void text(cv::Mat &img, const std::string &s, cv::Point p, double scale = 0.45,
+          cv::Scalar c = {230, 230, 230})
+{
+    cv::putText(img, s, p, cv::FONT_HERSHEY_SIMPLEX, scale, c, 1, cv::LINE_AA);
+}
+
+// where neuron position x of n sits on the ring panel
+cv::Point ring_point(cv::Point centre, double radius, double x, int n)
+{
+    double a = 2 * M_PI * x / n - M_PI / 2;
+    return {(int)lround(centre.x + radius * cos(a)), (int)lround(centre.y + radius * sin(a))};
+}
+
+void draw_field(const View &v, cv::Mat &img, cv::Rect r)
+{
+    text(img, "field u over the snapshots (neurons down, time right)", {r.x + 8, r.y + 18});
+    cv::Rect area(r.x + 8, r.y + 28, r.width - 16, r.height - 36);
+    cv::rectangle(img, area, {80, 80, 80});
+    if (v.field.empty() || v.n_som <= 0)
+        return;
+    float lo = -1, hi = 1;
+    for (auto &c : v.field)
+        for (float x : c) {
+            lo = std::min(lo, x);
+            hi = std::max(hi, x);
+        }
+    int ncol = (int)v.field.size();
+    cv::Mat heat(v.n_som, ncol, CV_8UC1);
+    for (int c = 0; c < ncol; c++)
+        for (int i = 0; i < v.n_som; i++) {
+            float x = v.field[c][i];
+            heat.at<uint8_t>(i, c) = (uint8_t)lround(255 * (x - lo) / (hi - lo > 1e-9 ? hi - lo : 1));
+        }
+    cv::Mat col, big;
+    cv::applyColorMap(heat, col, cv::COLORMAP_INFERNO);
+    cv::resize(col, big, area.size(), 0, 0, cv::INTER_NEAREST);
+    big.copyTo(img(area));
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "u from %.2f to %.2f, %d snapshots, %d neurons", lo, hi, ncol, v.n_som);
+    text(img, buf, {r.x + 8, r.y + r.height - 2}, 0.4);
+}
+
+void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
+{
+    text(img, "centroids on the ring, by label (arcs: each label's central half)", {r.x + 8, r.y + 18});
+    if (v.n_som <= 0)
+        return;
+    cv::Point c(r.x + r.width / 2, r.y + 30 + (r.height - 40) / 2);
+    double R = std::min(r.width, r.height - 40) / 2.0 - 30;
+    cv::circle(img, c, (int)R, {90, 90, 90}, 1, cv::LINE_AA);
+    // each label's dispersion arc: the central half of its last centroids
+    std::map<int, std::vector<double>> by;
+    for (auto &x : v.cens)
+        if (x.valid && x.label >= 0)
+            by[x.label].push_back(x.centre);
+    for (auto &kv : by) {
+        auto &xs = kv.second;
+        double sx = 0, sy = 0;
+        for (double x : xs) {
+            sx += cos(2 * M_PI * x / v.n_som);
+            sy += sin(2 * M_PI * x / v.n_som);
+        }
+        double mean = atan2(sy, sx) * v.n_som / (2 * M_PI);
+        std::vector<double> d;
+        for (double x : xs) {
+            double e = std::fmod(x - mean + 1.5 * v.n_som, (double)v.n_som) - 0.5 * v.n_som;
+            d.push_back(e);
+        }
+        std::sort(d.begin(), d.end());
+        double q1 = d[d.size() / 4], q3 = d[(3 * d.size()) / 4];
+        cv::Scalar col = palette[kv.first % 10];
+        double rr = R + 10 + 5 * (kv.first % 4);
+        for (double e = q1; e <= q3; e += 0.5)
+            cv::circle(img, ring_point(c, rr, mean + e, v.n_som), 2, col, -1);
+    }
+    // every centroid, the later ones further in
+    int n = (int)v.cens.size(), k = 0;
+    for (auto &x : v.cens) {
+        double rr = R - 8 - 0.6 * (R - 30) * (n > 1 ? (double)(n - 1 - k) / (n - 1) : 0);
+        k++;
+        if (!x.valid)
+            continue;
+        cv::circle(img, ring_point(c, rr, x.centre, v.n_som), 2,
+                   x.label >= 0 ? palette[x.label % 10] : cv::Scalar(150, 150, 150), -1);
+    }
+    if (!v.cens.empty()) {
+        const Centroid &last = v.cens.back();
+        if (last.valid) // the last presentation's peak: white, on the ring itself
+            cv::circle(img, ring_point(c, R, last.centre, v.n_som), 7, {255, 255, 255}, -1, cv::LINE_AA);
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "presentation %ld: %s %.1f", last.index,
+                      last.valid ? "centre" : "no valid peak", last.centre);
+        text(img, buf, {r.x + 8, r.y + r.height - 2}, 0.4);
+    }
+    int y = r.y + 40;
+    for (size_t i = 0; i < v.label_names.size() && i < 16; i++, y += 16) {
+        char safe[64];
+        text(img, sodnf_text_safe(v.label_names[i].c_str(), safe, sizeof safe), {r.x + r.width - 120, y}, 0.4,
+             palette[i % 10]);
+    }
+}
+
+void draw_arm(const View &v, cv::Mat &img, cv::Rect r)
+{
+    text(img, "the followed arm (front view) and its angles", {r.x + 8, r.y + 18});
+    if (!v.have_arm)
+        return;
+    sodnf_kin_body_t b;
+    sodnf_kin_body_default(&b);
+    sodnf_arm_points_t p;
+    sodnf_kin_pose(&b, v.theta, SODNF_JOINT_SET_KINECT_V2, v.side, &p);
+    const sodnf_joints_arm_t *J = &sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2)->arm[v.side];
+    const sodnf_joints_arm_t *O = &sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2)->arm[1 - v.side];
+    // camera x, y around the spine, 400 px per metre
+    const double *base = p.position[J->spine_shoulder];
+    cv::Point c0(r.x + r.width / 3, r.y + r.height / 3);
+    auto P = [&](int j) {
+        return cv::Point((int)lround(c0.x + 400 * (p.position[j][0] - base[0])),
+                         (int)lround(c0.y - 400 * (p.position[j][1] - base[1])));
+    };
+    int chain[] = {J->shoulder, J->elbow, J->wrist, J->hand};
+    cv::line(img, P(J->spine_mid), P(J->spine_shoulder), {160, 160, 160}, 3, cv::LINE_AA);
+    cv::line(img, P(J->spine_shoulder), P(O->shoulder), {160, 160, 160}, 3, cv::LINE_AA);
+    cv::line(img, P(J->spine_shoulder), P(J->shoulder), {160, 160, 160}, 3, cv::LINE_AA);
+    for (int i = 0; i + 1 < 4; i++)
+        cv::line(img, P(chain[i]), P(chain[i + 1]), {80, 220, 80}, 4, cv::LINE_AA);
+    for (int j : chain)
+        cv::circle(img, P(j), 5, {255, 255, 255}, -1, cv::LINE_AA);
+    static const char *names[7] = {"alpha", "beta", "gamma", "eps", "rho", "phi", "psi"};
+    for (int k = 0; k < 7; k++) {
+        char buf[64];
+        if (v.mask >> k & 1)
+            std::snprintf(buf, sizeof buf, "%-6s %7.1f deg", names[k], v.theta[k] * 180 / M_PI);
+        else
+            std::snprintf(buf, sizeof buf, "%-6s      -", names[k]);
+        text(img, buf, {r.x + 2 * r.width / 3, r.y + 50 + 20 * k}, 0.45);
+    }
+    if (!v.reject.empty())
+        text(img, "last frame rejected: " + v.reject, {r.x + 8, r.y + r.height - 8}, 0.45, {80, 80, 255});
+}
+
+void draw_status(const View &v, cv::Mat &img, cv::Rect r)
+{
+    text(img, "status", {r.x + 8, r.y + 18});
+    char buf[160];
+    int y = r.y + 44;
+    auto line = [&](const char *s) {
+        text(img, s, {r.x + 12, y}, 0.45);
+        y += 19;
+    };
+    std::snprintf(buf, sizeof buf, "frames %ld: accepted %ld, rejected %ld", v.frames, v.accepted, v.rejected);
+    line(buf);
+    std::snprintf(buf, sizeof buf, "demonstrations %ld, presentations %ld", v.demos, v.presentations);
+    line(buf);
+    std::snprintf(buf, sizeof buf, "bad messages %ld", v.bad);
+    line(buf);
+    if (v.checkpoints > 0)
+        std::snprintf(buf, sizeof buf, "checkpoints %ld, the last %.1f s before this status", v.checkpoints,
+                      (double)(v.status_utime - v.checkpoint_utime) * 1e-6);
+    else
+        std::snprintf(buf, sizeof buf, "no checkpoint written yet");
+    line(buf);
+    for (auto &kv : v.reasons) {
+        if (kv.second == 0)
+            continue;
+        char safe[64];
+        std::snprintf(buf, sizeof buf, "  %-22s %ld", sodnf_text_safe(kv.first.c_str(), safe, sizeof safe),
+                      kv.second);
+        line(buf);
+        if (y > r.y + r.height - 10)
+            break;
+    }
+}
+
+cv::Mat render(const View &v)
+{
+    cv::Mat img(v.H, v.W, CV_8UC3, cv::Scalar(24, 24, 24));
+    int w2 = v.W / 2, h2 = v.H / 2;
+    draw_field(v, img, {0, 0, w2, h2});
+    draw_ring(v, img, {w2, 0, v.W - w2, h2});
+    draw_arm(v, img, {0, h2, w2, v.H - h2});
+    draw_status(v, img, {w2, h2, v.W - w2, v.H - h2});
+    cv::line(img, {w2, 0}, {w2, v.H}, {60, 60, 60});
+    cv::line(img, {0, h2}, {v.W, h2}, {60, 60, 60});
+    return img;
+}
+
+struct Channels {
+    const char *field = SODNF_MSG_CH_FIELD, *centroid = SODNF_MSG_CH_CENTROID, *angles = SODNF_MSG_CH_ANGLES,
+               *status = SODNF_MSG_CH_STATUS;
+};
+
+// One message into the view. Returns 1 for a centroid (a presentation).
+int take(View &v, const Channels &ch, const char *channel, const void *data, int len)
+{
+    if (!std::strcmp(channel, ch.field)) {
+        sodnf_field_t m;
+        if (sodnf_msg_decode_field(data, len, &m) != SODNF_MSG_OK)
+            return 0;
+        if (m.field_size > 0 && m.field_size <= 1 << 16) {
+            if (v.n_som != m.field_size)
+                v.field.clear();
+            v.n_som = m.field_size;
+            v.field.emplace_back(m.u, m.u + m.field_size);
+            while ((int)v.field.size() > 300)
+                v.field.pop_front();
+        }
+        sodnf_field_t_decode_cleanup(&m);
+    } else if (!std::strcmp(channel, ch.centroid)) {
+        sodnf_centroid_t m;
+        if (sodnf_msg_decode_centroid(data, len, &m) != SODNF_MSG_OK)
+            return 0;
+        if (m.field_size > 0)
+            v.n_som = m.field_size;
+        std::string l = m.label ? m.label : "";
+        v.cens.push_back({(long)m.demo_index, m.centre, m.valid != 0, l.empty() ? -1 : label_of(v, l)});
+        while ((int)v.cens.size() > v.history)
+            v.cens.pop_front();
+        sodnf_centroid_t_decode_cleanup(&m);
+        v.presented++;
+        return 1;
+    } else if (!std::strcmp(channel, ch.angles)) {
+        sodnf_arm_angles_t m;
+        if (sodnf_msg_decode_angles(data, len, &m) != SODNF_MSG_OK)
+            return 0;
+        if (m.reject == 0) {
+            std::memcpy(v.theta, m.theta, sizeof v.theta);
+            v.mask = (uint8_t)m.valid_mask;
+            v.side = m.side == SODNF_ARM_ANGLES_T_LEFT ? 1 : 0;
+            v.have_arm = true;
+            v.reject.clear();
+        } else
+            v.reject = m.reject_name ? m.reject_name : "?";
+        sodnf_arm_angles_t_decode_cleanup(&m);
+    } else if (!std::strcmp(channel, ch.status)) {
+        sodnf_status_t m;
+        if (sodnf_msg_decode_status(data, len, &m) != SODNF_MSG_OK)
+            return 0;
+        v.frames = (long)m.frames_received;
+        v.accepted = (long)m.frames_accepted;
+        v.rejected = (long)m.frames_rejected;
+        v.demos = (long)m.demonstrations;
+        v.presentations = (long)m.presentations;
+        v.bad = (long)m.bad_messages;
+        v.checkpoints = (long)m.checkpoints;
+        v.checkpoint_utime = m.checkpoint_utime;
+        v.status_utime = m.utime;
+        v.reasons.clear();
+        for (int i = 0; i < m.num_reasons && i < 32; i++)
+            v.reasons.emplace_back(m.reason_name[i] ? m.reason_name[i] : "?", (long)m.reason_count[i]);
+        sodnf_status_t_decode_cleanup(&m);
+    }
+    return 0;
+}
+
+int save_png(const View &v, const std::string &dir, long n, std::string *path_out = nullptr)
+{
+    char p[SODNF_PATH_MAX];
+    std::snprintf(p, sizeof p, "%s/view_%06ld.png", dir.c_str(), n);
+    sodnf_outfile_t of;
+    char err[SODNF_PATH_MAX + 256];
+    if (sodnf_outfile_begin(&of, p, nullptr, 0, err, sizeof err) < 0) {
+        std::fprintf(stderr, "sodnf-view: %s\n", err);
+        return -1;
+    }
+    cv::Mat img = render(v);
+    bool ok = false;
+    try {
+        ok = cv::imwrite(of.tmp, img);
+    } catch (const cv::Exception &e) {
+        ok = false;
+    }
+    if (!ok || sodnf_outfile_commit(&of, err, sizeof err) < 0) {
+        sodnf_outfile_abort(&of);
+        std::fprintf(stderr, "sodnf-view: cannot write %s\n", p);
+        return -1;
+    }
+    if (path_out)
+        *path_out = p;
+    return 0;
+}
+
+struct Live {
+    View *v;
+    Channels *ch;
+    int centroids = 0;
+};
+
+void on_raw(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    Live *L = static_cast<Live *>(user);
+    L->centroids += take(*L->v, *L->ch, channel, rbuf->data, (int)rbuf->data_size);
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    View v;
+    Channels ch;
+    const char *url = nullptr, *replay = nullptr, *snap = nullptr;
+    int every = 1;
+    cli_spec_t spec = {"sodnf-view", usage, nullptr, nullptr, 0, nullptr};
+    cli_t cl;
+    if (cli_begin(&cl, &spec, argc, argv) != 0)
+        return cli_exit(&cl);
+    while (cli_more(&cl))
+        if (!(cli_opt(&cl, "u", &url) || cli_opt(&cl, "replay", &replay) || cli_opt(&cl, "snapshot", &snap) ||
+              cli_opt_int(&cl, "every", 1, 1 << 20, &every) || cli_opt_int(&cl, "width", 400, 8000, &v.W) ||
+              cli_opt_int(&cl, "height", 300, 8000, &v.H) || cli_opt_int(&cl, "history", 1, 100000, &v.history) ||
+              cli_opt(&cl, "field_channel", &ch.field) || cli_opt(&cl, "centroid_channel", &ch.centroid) ||
+              cli_opt(&cl, "angles_channel", &ch.angles) || cli_opt(&cl, "status_channel", &ch.status)))
+            cli_param(&cl);
+    if (cli_end(&cl) != 0)
+        return cli_exit(&cl);
+    cli_free(&cl);
+    if (snap) {
+        struct stat st;
+        if (stat(snap, &st) != 0 && mkdir(snap, 0755) != 0) {
+            std::fprintf(stderr, "sodnf-view: --snapshot %s: %s\n", snap, std::strerror(errno));
+            return 1;
+        }
+    }
+    if (replay) {
+        if (!snap) {
+            std::fprintf(stderr, "sodnf-view: --replay draws into --snapshot DIR\n");
+            return 2;
+        }
+        char err[SODNF_PATH_MAX + 256];
+        sodnf_log_reader_t *rd = sodnf_log_open(replay, 0, err, sizeof err);
+        if (!rd) {
+            std::fprintf(stderr, "sodnf-view: %s\n", err);
+            return 1;
+        }
+        sodnf_log_event_t ev;
+        int r;
+        long written = 0, pres = 0;
+        while ((r = sodnf_log_next(rd, &ev, err, sizeof err)) > 0)
+            if (take(v, ch, ev.channel, ev.data, ev.datalen) && ++pres % every == 0) {
+                if (save_png(v, snap, pres) < 0) {
+                    sodnf_log_close(rd);
+                    return 1;
+                }
+                written++;
+            }
+        sodnf_log_close(rd);
+        if (r < 0) {
+            std::fprintf(stderr, "sodnf-view: %s\n", err);
+            return 1;
+        }
+        std::fprintf(stderr, "sodnf-view: %ld presentations in %s, %ld pictures in %s\n", pres, replay, written,
+                     snap);
+        return 0;
+    }
+    // live
+    const char *disp = std::getenv("DISPLAY"), *way = std::getenv("WAYLAND_DISPLAY");
+    if (!snap && !(disp && *disp) && !(way && *way)) {
+        std::fprintf(stderr, "sodnf-view: no display: give --snapshot DIR for pictures instead\n");
+        return 2;
+    }
+    static const int sigs[] = {SIGINT, SIGTERM};
+    int sig_fd = cli_signals_install(sigs, 2);
+    lcm_t *lcm = lcm_create(url);
+    if (!lcm || sig_fd < 0) {
+        std::fprintf(stderr, "sodnf-view: cannot open LCM %s\n", url ? url : "(default URL)");
+        return 1;
+    }
+    Live L{&v, &ch};
+    const char *chans[] = {ch.field, ch.centroid, ch.angles, ch.status};
+    for (const char *c : chans) {
+        lcm_subscription_t *s = lcm_subscribe(lcm, c, on_raw, &L);
+        // what cannot be drawn in time is dropped, never queued
+        if (s)
+            lcm_subscription_set_queue_capacity(s, c == ch.field ? 4 : 64);
+    }
+    if (!snap)
+        cv::namedWindow("sodnf-view", cv::WINDOW_AUTOSIZE);
+    bool paused = false, stop = false;
+    long saved = 0, last_drawn = -1;
+    double last_draw = 0;
+    while (!stop) {
+        struct pollfd pf[2] = {{lcm_get_fileno(lcm), POLLIN, 0}, {sig_fd, POLLIN, 0}};
+        int r = poll(pf, 2, 30);
+        if (r > 0 && (pf[0].revents & POLLIN))
+            lcm_handle(lcm);
+        if (r > 0 && (pf[1].revents & POLLIN))
+            stop = true;
+        double now = cli_now();
+        if (snap) {
+            if (L.centroids / every > last_drawn && L.centroids > 0) {
+                last_drawn = L.centroids / every;
+                if (save_png(v, snap, L.centroids) < 0)
+                    break;
+            }
+        } else if (!paused && now - last_draw > 1.0 / 25) {
+            last_draw = now;
+            cv::imshow("sodnf-view", render(v));
+        }
+        if (!snap) {
+            int k = cv::waitKey(1);
+            if (k == 'q' || k == 27)
+                stop = true;
+            else if (k == ' ')
+                paused = !paused;
+            else if (k == 's') {
+                save_png(v, ".", ++saved);
+                std::fprintf(stderr, "sodnf-view: saved ./view_%06ld.png\n", saved);
+            }
+        }
+    }
+    lcm_destroy(lcm);
+    return 0;
+}
