@@ -80,13 +80,43 @@ SHARED = $(L)/libsodnf.so $(L)/libsodnf-offline.so $(L)/libsodnf-lcm.so
 # programs link the archives: they run from the build tree as they are
 LINK_PROGS = $(L)/libsodnf-cli.a $(L)/libsodnf-lcm.a $(L)/libsodnf-offline.a $(L)/libsodnf.a
 
-.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg eval-engines fuzz fuzz-long \
+.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg eval-engines fuzz fuzz-long java spy test-interop \
         reliability install install-stage man clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
 .SECONDARY:
 
-all: $(STATIC) $(if $(SAN),,$(SHARED)) $(PROGS)
+# The message types for Python always (lcm-gen, no compiler needed); for
+# Java when a JDK and LCM's jar are there (make test-interop installs them).
+PY_TYPES = $(BUILD)/lcmgen/python/sodnf/__init__.py
+LCM_JAR ?= /usr/share/java/lcm.jar
+HAVE_JAVA := $(shell command -v javac >/dev/null 2>&1 && test -f $(LCM_JAR) && echo yes)
+JAR = $(BUILD)/lib/sodnf-lcmtypes.jar
+
+all: $(STATIC) $(if $(SAN),,$(SHARED)) $(PROGS) $(PY_TYPES) $(if $(HAVE_JAVA),$(JAR))
+
+$(PY_TYPES): $(LCM_DEFS)
+	@rm -rf $(BUILD)/lcmgen/python && mkdir -p $(BUILD)/lcmgen/python
+	$(SAY) GEN $(BUILD)/lcmgen/python/sodnf
+	$(Q)lcm-gen -p --ppath $(BUILD)/lcmgen/python $(LCM_DEFS)
+
+java: $(JAR)
+$(JAR): $(LCM_DEFS)
+	@test -n "$(HAVE_JAVA)" || { echo "java: needs javac and $(LCM_JAR) (Debian: default-jdk-headless liblcm-java)" >&2; exit 1; }
+	@rm -rf $(BUILD)/lcmgen/java $(BUILD)/obj/java && mkdir -p $(BUILD)/lcmgen/java $(BUILD)/obj/java $(dir $@)
+	$(SAY) JAR $@
+	$(Q)lcm-gen -j --jpath $(BUILD)/lcmgen/java $(LCM_DEFS)
+	$(Q)javac -nowarn -d $(BUILD)/obj/java -cp $(LCM_JAR) $(BUILD)/lcmgen/java/sodnf/*.java
+	$(Q)jar cf $@ -C $(BUILD)/obj/java sodnf
+
+# lcm-spy with our types on its class path: every message decodes
+spy: java
+	CLASSPATH=$(abspath $(JAR)):$(LCM_JAR) lcm-spy
+
+# Java and Python read everything the daemon writes (installs a JDK,
+# liblcm-java and the lcm Python module; not part of make test)
+test-interop: deps all
+	sh tools/scripts/test-interop.sh $(BUILD)
 
 deps:
 	@sh tools/scripts/deps.sh
@@ -268,6 +298,10 @@ install: all man
 	install -m 644 include/sodnf/lcm/*.h $(LCM_HDR) $(DESTDIR)$(PREFIX)/include/sodnf/lcm/
 	install -m 644 include/sodnf/offline/*.h $(DESTDIR)$(PREFIX)/include/sodnf/offline/
 	install -m 644 $(LCM_DEFS) $(DESTDIR)$(PREFIX)/share/sodnf/lcmtypes/
+	install -d $(DESTDIR)$(PREFIX)/share/sodnf/python/sodnf
+	install -m 644 $(BUILD)/lcmgen/python/sodnf/*.py $(DESTDIR)$(PREFIX)/share/sodnf/python/sodnf/
+	if [ -f $(JAR) ]; then install -d $(DESTDIR)$(PREFIX)/share/java && \
+	    install -m 644 $(JAR) $(DESTDIR)$(PREFIX)/share/java/; fi
 	install -m 644 $(MANS) $(DESTDIR)$(PREFIX)/share/man/man1/
 	for p in sodnf sodnf-lcm sodnf-offline; do \
 	    sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' dist/$$p.pc.in > $(PCDIR)/$$p.pc || exit 1; done

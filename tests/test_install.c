@@ -187,6 +187,7 @@ static void test_installed_files(void **state)
         "include/sodnf/sodnf.h", "include/sodnf/pipeline.h", "include/sodnf/lcm/node.h",
         "include/sodnf/lcm/sodnf_skeleton_t.h", "include/sodnf/offline/sim.h",
         "share/sodnf/lcmtypes/sodnf_skeleton_t.lcm", "share/sodnf/lcmtypes/sodnf_marker_t.lcm",
+        "share/sodnf/python/sodnf/centroid_t.py", "bin/sodnf-view", "share/man/man1/sodnf-view.1",
         "share/man/man1/sodnfd.1", "share/man/man1/sodnf-log.1", "share/man/man1/sodnf-trial.1",
         "lib/systemd/system/sodnfd.service"};
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++)

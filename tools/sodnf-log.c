@@ -43,6 +43,7 @@ typedef struct {
     int have_config;
     uint64_t bad, statuses;
     const char *input; /* --replay: never to be overwritten */
+    int follow;        /* also one line per centroid and status on stdout */
     int failed;
 } logger_t;
 
@@ -97,6 +98,14 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             return;
         }
         L->statuses++;
+        if (L->follow) {
+            printf("status     t %.3f s: frames %" PRId64 " (accepted %" PRId64 ", rejected %" PRId64
+                   "), demonstrations %" PRId64 ", presentations %" PRId64 ", bad messages %" PRId64
+                   ", checkpoints %" PRId64 "\n",
+                   m.utime * 1e-6, m.frames_received, m.frames_accepted, m.frames_rejected, m.demonstrations,
+                   m.presentations, m.bad_messages, m.checkpoints);
+            fflush(stdout);
+        }
         if (!L->have_config) {
             L->config = strdup(m.config ? m.config : "");
             L->seed = m.seed;
@@ -124,6 +133,15 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
                 fflush(f) != 0)
                 write_failed(L, &L->cen);
             L->cen.rows++;
+        }
+        if (L->follow) {
+            char safe[128];
+            printf("centroid   #%" PRId64 " t %.3f s label %s: %s centre %.1f of %d (weighted %.1f), region %d, "
+                   "peak %.2f\n",
+                   m.demo_index, m.utime * 1e-6, sodnf_text_safe(m.label, safe, sizeof safe),
+                   m.valid ? "valid," : "NOT VALID,", m.centre, m.field_size, m.weighted_centroid, m.region_length,
+                   m.peak);
+            fflush(stdout);
         }
         sodnf_centroid_t_decode_cleanup(&m);
     } else if (L->ch_ang && strcmp(ch, L->ch_ang) == 0 && L->ang.path) {
@@ -166,6 +184,7 @@ int main(int argc, char **argv)
         "  --replay LOG          read the daemon's outputs from an event log instead\n"
         "  --centroids C.csv     the centroid table (required)\n"
         "  --angles A.csv        also the angles table (needs publish_angles in the daemon)\n"
+        "  --follow              also print every centroid and status message as a line\n"
         "  --centroid_channel CH (default " SODNF_MSG_CH_CENTROID ")\n"
         "  --angles_channel CH   (default " SODNF_MSG_CH_ANGLES ")\n"
         "  --status_channel CH   (default " SODNF_MSG_CH_STATUS ")\n";
@@ -176,6 +195,7 @@ int main(int argc, char **argv)
     while (cli_more(&c))
         if (!(cli_opt(&c, "u", &url) || cli_opt(&c, "replay", &replay) ||
               cli_opt(&c, "centroids", &L.cen.path) || cli_opt(&c, "angles", &L.ang.path) ||
+              cli_flag(&c, "follow", &L.follow) ||
               cli_opt(&c, "centroid_channel", &L.ch_cen) ||
               cli_opt(&c, "angles_channel", &L.ch_ang) || cli_opt(&c, "status_channel", &L.ch_status)))
             cli_param(&c);

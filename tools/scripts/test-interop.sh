@@ -1,0 +1,41 @@
+#!/bin/sh
+# make test-interop: every message type, logged by the daemon, decoded by
+# the Java classes (the jar the build makes, LCM's Java log reader) and by
+# the Python package (the `lcm` module from PyPI in a virtual environment);
+# and the Python example run on the log. Installs what it needs (Debian:
+# liblcm-java, a headless JDK, python3-venv; PyPI: lcm). Ends with one line
+# "interop: N passed, N failed".
+set -e
+build=${1:-build}
+bin="$build/bin"
+d="$build/interop"
+sh tools/scripts/deps.sh liblcm-java default-jdk-headless python3-venv
+make --no-print-directory java BUILD="$build" >/dev/null
+rm -rf "$d"
+mkdir -p "$d"
+venv="$build/venv"
+if [ ! -x "$venv/bin/python" ]; then
+    python3 -m venv "$venv"
+    "$venv/bin/pip" install -q lcm
+fi
+py="$venv/bin/python"
+export PYTHONPATH="$build/lcmgen/python"
+# a log of every type: skeletons and markers in, angles, centroids, field
+# snapshots and status out
+"$bin/sodnf-sim" --out "$d/in.lcmlog" --count 2 2>/dev/null
+"$bin/sodnfd" --replay "$d/in.lcmlog" --out "$d/out.lcmlog" --field_every 20 2>/dev/null
+pass=0
+fail=0
+check() { if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "interop: FAILED: $*"; fi; }
+mkdir -p "$d/classes"
+javac -d "$d/classes" -cp "$build/lib/sodnf-lcmtypes.jar:/usr/share/java/lcm.jar" tools/interop/Decode.java
+check java -cp "$d/classes:$build/lib/sodnf-lcmtypes.jar:/usr/share/java/lcm.jar" Decode "$d/in.lcmlog" "$d/out.lcmlog"
+check "$py" tools/interop/decode.py "$d/in.lcmlog" "$d/out.lcmlog"
+# the example, on the recorded session: one line per centroid
+"$py" tools/interop/centroids.py "file://$(cd "$d" && pwd)/out.lcmlog" > "$d/example.txt" 2>&1 || true
+n=$("$bin/sodnf-log" --replay "$d/out.lcmlog" --centroids "$d/c.csv" 2>&1 | sed -n 's/^sodnf-log: \([0-9]*\) centroids.*/\1/p')
+got=$(grep -c '^presentation ' "$d/example.txt" || true)
+check test "$got" -eq "$n" -a "$n" -gt 0
+echo "interop: python example printed $got of $n centroids"
+echo "interop: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
