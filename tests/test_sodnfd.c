@@ -82,6 +82,59 @@ static void good_frame(sodnf_joints_frame_t *f, int64_t t, double phase)
     }
 }
 
+static void on_field(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)rb;
+    (void)ch;
+    ++*(int *)user;
+}
+
+/* Live, the field channel's rate is the daemon's to limit: a viewer never
+ * slows learning. Two presentations of 60 steps, a snapshot every step
+ * asked for: with no limit 120 go out, at 1 per second one. */
+static void test_field_rate_limited_live(void **state)
+{
+    (void)state;
+    for (int limited = 0; limited < 2; limited++) {
+        lcm_t *lcm = lcm_create("memq://");
+        sodnf_node_opts_t o;
+        sodnf_pipeline_params_t p;
+        sodnf_node_opts_default(&o);
+        sodnf_pipeline_params_default(&p);
+        p.eng.n_som = 128;
+        o.field_every = 1;
+        o.field_max_rate = limited ? 1 : 0;
+        char err[512];
+        sodnf_node_t *d = sodnf_node_create(&o, &p, lcm, NULL, 0, err, sizeof err);
+        assert_non_null(d);
+        int fields = 0;
+        lcm_subscribe(lcm, SODNF_MSG_CH_FIELD, on_field, &fields);
+        unsigned char buf[8192];
+        int64_t t = 1000000;
+        for (int k = 0; k < 2; k++) {
+            int n = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_START, "x", buf, sizeof buf);
+            sodnf_node_handle(d, SODNF_MSG_CH_MARKER, buf, n);
+            for (int i = 0; i < 30; i++, t += 33333) {
+                sodnf_joints_frame_t f;
+                good_frame(&f, t, 0.1 * i + k);
+                n = sodnf_msg_encode_frame(&f, buf, sizeof buf);
+                sodnf_node_handle(d, SODNF_MSG_CH_SKELETON, buf, n);
+            }
+            n = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_END, "", buf, sizeof buf);
+            sodnf_node_handle(d, SODNF_MSG_CH_MARKER, buf, n);
+            t += 500000;
+        }
+        pump(lcm);
+        assert_int_equal(sodnf_pipeline_count(sodnf_node_pipeline(d), SODNF_PIPE_PRESENTATIONS), 2);
+        if (limited)
+            assert_int_equal(fields, 1);
+        else
+            assert_int_equal(fields, 2 * p.eng.c_T);
+        sodnf_node_destroy(d);
+        lcm_destroy(lcm);
+    }
+}
+
 static void test_bad_messages_counted_daemon_keeps_running(void **state)
 {
     (void)state;
@@ -434,6 +487,7 @@ int main(void)
         cmocka_unit_test(test_readme_lists_every_key),
         cmocka_unit_test(test_logger_survives_forged_strings),
         cmocka_unit_test(test_bad_messages_counted_daemon_keeps_running),
+        cmocka_unit_test(test_field_rate_limited_live),
         cmocka_unit_test(test_replay_deterministic_and_logged),
         cmocka_unit_test(test_sigkill_resume_matches_uninterrupted),
         cmocka_unit_test(test_refuses_bad_checkpoint_without_touching_it),

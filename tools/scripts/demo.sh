@@ -32,4 +32,5 @@ echo "== 5. pictures"
 "$bin/sodnf-plot" centroids "$d/centroids.csv" -o "$d/centroids.png" --title "centroid of every presentation, by scenario (make demo)"
 "$bin/sodnf-plot" groups "$d/centroids.csv" -o "$d/groups.png"
 "$bin/sodnf-plot" field "$d/out.lcmlog" -o "$d/field.png" --from 20 --count 6
-echo "demo done: tables above, pictures in $d/centroids.png, $d/groups.png, $d/field.png"
+"$bin/sodnf-view" --replay "$d/out.lcmlog" --snapshot "$d/view" --every 300 2>&1 | sed 's/^/   /'
+echo "demo done: tables above, pictures in $d/centroids.png, $d/groups.png, $d/field.png, $d/view/view_000300.png"
