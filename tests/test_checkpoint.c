@@ -39,7 +39,7 @@ static int feed(sodnf_pipeline_t *pl, const char *path, int max_demos, double *o
             int e;
             char label[64];
             sodnf_msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label);
-            sodnf_pipeline_marker(pl, ut, e, label, &o);
+            sodnf_pipeline_marker(pl, ut, body, e, label, &o);
         }
         lcm_eventlog_free_event(ev);
         if (o.presented)

@@ -370,6 +370,27 @@ static void test_resume_knows_what_it_resumes(void **state)
     assert_int_equal(centroids_in(o2), 40);
 }
 
+/* What the daemon says: a line per demonstration (live by default, here
+ * asked for in a replay), with its figures. */
+static void test_a_line_per_demonstration(void **state)
+{
+    (void)state;
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s/lines.lcmlog' --log_demos on", d_bin, logp, dir);
+    assert_int_equal(run_err(cmd), 0);
+    const char *t = err_text();
+    int n = 0;
+    for (const char *p = t; (p = strstr(p, "sodnfd: demo ")); p++)
+        n++;
+    assert_int_equal(n, 40);
+    assert_non_null(strstr(t, "body 1: "));
+    assert_non_null(strstr(t, "presented in "));
+    /* and none by default in a replay */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s/lines.lcmlog'", d_bin, logp, dir);
+    assert_int_equal(run_err(cmd), 0);
+    assert_null(strstr(err_text(), "sodnfd: demo "));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -380,6 +401,7 @@ int main(void)
         cmocka_unit_test(test_failed_writes_fail),
         cmocka_unit_test(test_config_files_validated),
         cmocka_unit_test(test_resume_knows_what_it_resumes),
+        cmocka_unit_test(test_a_line_per_demonstration),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

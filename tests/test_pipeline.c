@@ -67,6 +67,59 @@ static void test_follow_first(void **state)
     sodnf_pipeline_destroy(pl);
 }
 
+/* A real sequence of a lab: the followed person demonstrates, someone else
+ * walks past with frames whose timestamps are slightly older (another
+ * tracker, another clock), a duplicate frame of the followed person, and
+ * markers from the other person's body: nothing of it takes the follow or
+ * cuts the demonstration. */
+static void test_passers_by_change_nothing(void **state)
+{
+    (void)state;
+    sodnf_pipeline_t *pl = make(SODNF_FOLLOW_FIRST, 0, 0);
+    sodnf_joints_frame_t f;
+    sodnf_pipeline_out_t o;
+    int64_t t = 1000000;
+    int demos = 0;
+    for (int d = 0; d < 3; d++) {
+        sodnf_pipeline_marker(pl, t, 1, SODNF_SEGMENT_MARK_START, "mine", &o);
+        for (int i = 0; i < 30; i++, t += 33333) {
+            frame(&f, t, 1, 2.5, 0.1 * i + d);
+            sodnf_pipeline_frame(pl, &f, &o);
+            assert_true(o.followed);
+            /* the same frame again (a duplicate) */
+            sodnf_pipeline_frame(pl, &f, &o);
+            assert_true(o.followed);
+            /* a passer-by, a little in the past */
+            frame(&f, t - 20000, 7, 1.2, 0.3 * i);
+            sodnf_pipeline_frame(pl, &f, &o);
+            assert_false(o.followed);
+            if (i == 15) {
+                /* their END and START: for their body, not ours */
+                sodnf_pipeline_marker(pl, t, 7, SODNF_SEGMENT_MARK_END, "", &o);
+                assert_false(o.demo);
+                sodnf_pipeline_marker(pl, t, 7, SODNF_SEGMENT_MARK_START, "theirs", &o);
+            }
+        }
+        sodnf_pipeline_marker(pl, t, 1, SODNF_SEGMENT_MARK_END, "", &o);
+        assert_true(o.demo);
+        assert_string_equal(o.label, "mine");
+        demos++;
+        t += 1000000;
+    }
+    assert_int_equal(demos, 3);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_MARKERS_OTHER_BODY), 6);
+    /* a marker for "the followed body" (0) is ours */
+    sodnf_pipeline_marker(pl, t, 0, SODNF_SEGMENT_MARK_START, "any", &o);
+    for (int i = 0; i < 30; i++, t += 33333) {
+        frame(&f, t, 1, 2.5, 0.1 * i);
+        sodnf_pipeline_frame(pl, &f, &o);
+    }
+    sodnf_pipeline_marker(pl, t, 0, SODNF_SEGMENT_MARK_END, "", &o);
+    assert_true(o.demo);
+    assert_string_equal(o.label, "any");
+    sodnf_pipeline_destroy(pl);
+}
+
 static void test_follow_id_and_nearest(void **state)
 {
     (void)state;
@@ -81,21 +134,39 @@ static void test_follow_id_and_nearest(void **state)
     assert_true(o.followed);
     sodnf_pipeline_destroy(pl);
 
+    /* nearest: the followed body keeps the follow while it is there, however
+     * near the others come; once it is gone, the nearest of the bodies
+     * seen lately takes over */
     pl = make(SODNF_FOLLOW_NEAREST, 0, 0);
-    frame(&f, 0, 1, 3.0, 0);
-    sodnf_pipeline_frame(pl, &f, &o);
-    assert_true(o.followed);
-    frame(&f, 10, 2, 2.9, 0); /* nearer, but by less than 0.2 m */
-    sodnf_pipeline_frame(pl, &f, &o);
-    assert_false(o.followed);
-    frame(&f, 20, 2, 2.0, 0); /* clearly nearer: takes over */
-    sodnf_pipeline_frame(pl, &f, &o);
-    assert_true(o.followed);
-    /* during a demonstration nobody takes over */
-    sodnf_pipeline_marker(pl, 30, SODNF_SEGMENT_MARK_START, "d", &o);
-    frame(&f, 40, 2, 2.0, 0);
-    sodnf_pipeline_frame(pl, &f, &o);
-    frame(&f, 50, 3, 1.0, 0);
+    int64_t t = 0;
+    for (int i = 0; i < 10; i++, t += 33333) {
+        frame(&f, t, 1, 3.0, 0.1 * i);
+        sodnf_pipeline_frame(pl, &f, &o);
+        assert_true(o.followed);
+        frame(&f, t + 1, 2, 2.0, 0); /* nearer: still not followed */
+        sodnf_pipeline_frame(pl, &f, &o);
+        assert_false(o.followed);
+        frame(&f, t + 2, 3, 1.5, 0); /* nearer still */
+        sodnf_pipeline_frame(pl, &f, &o);
+        assert_false(o.followed);
+    }
+    /* body 1 leaves; bodies 2 and 3 go on. Once body 1 has been gone for
+     * body_timeout (2 s), body 2's frame comes first each time, but 3 is
+     * nearer: 3 takes over, 2 never does */
+    int64_t left = t, taken = -1;
+    for (; t < left + 3000000; t += 33333) {
+        frame(&f, t, 2, 2.0, 0);
+        sodnf_pipeline_frame(pl, &f, &o);
+        assert_false(o.followed);
+        frame(&f, t + 1, 3, 1.5, 0);
+        sodnf_pipeline_frame(pl, &f, &o);
+        if (o.followed && taken < 0)
+            taken = t;
+        if (taken < 0)
+            assert_true(t - left <= 2000000 + 33333);
+    }
+    assert_true(taken > 0);
+    frame(&f, t + 2, 2, 2.0, 0);
     sodnf_pipeline_frame(pl, &f, &o);
     assert_false(o.followed);
     sodnf_pipeline_destroy(pl);
@@ -105,13 +176,13 @@ static int run_demo(sodnf_pipeline_t *pl, int64_t *t, const char *label, double 
 {
     sodnf_joints_frame_t f;
     sodnf_pipeline_out_t o;
-    sodnf_pipeline_marker(pl, *t, SODNF_SEGMENT_MARK_START, label, &o);
+    sodnf_pipeline_marker(pl, *t, 0, SODNF_SEGMENT_MARK_START, label, &o);
     for (int i = 0; i < 30; i++, *t += 33333) {
         frame(&f, *t, 1, 2.5, i * speed);
         sodnf_pipeline_frame(pl, &f, &o);
         assert_false(o.demo);
     }
-    sodnf_pipeline_marker(pl, *t, SODNF_SEGMENT_MARK_END, "", last);
+    sodnf_pipeline_marker(pl, *t, 0, SODNF_SEGMENT_MARK_END, "", last);
     *t += 1000000;
     return last->demo;
 }
@@ -137,7 +208,7 @@ static void test_demos_reach_the_engine(void **state)
     assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_PRESENTATIONS), 2);
     assert_int_equal(sodnf_presentations(sodnf_pipeline_engine(pl)), 2);
     /* a bad marker event is counted and changes nothing */
-    assert_int_equal(sodnf_pipeline_marker(pl, t, 9, "", &o), -1);
+    assert_int_equal(sodnf_pipeline_marker(pl, t, 0, 9, "", &o), -1);
     assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_BAD_MARKERS), 1);
     /* skipping: the next demonstration is not presented and not numbered */
     sodnf_pipeline_skip(pl, 1);
@@ -213,6 +284,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_follow_first),
         cmocka_unit_test(test_follow_id_and_nearest),
+        cmocka_unit_test(test_passers_by_change_nothing),
         cmocka_unit_test(test_demos_reach_the_engine),
         cmocka_unit_test(test_raw_entry_equals_frames),
         cmocka_unit_test(test_config_keys_unique),

@@ -265,7 +265,8 @@ static void test_auto_mode(void **state)
     got_t g = {0};
     feed(s, x, 200, 1, &g);
     assert_int_equal(g.n, 1); /* by speed, before any marker */
-    /* a speed demonstration open when the first marker comes is superseded */
+    /* a START in the middle of a movement the speed found is counted and
+     * changes nothing: the speed keeps the boundaries */
     sodnf_segment_demo_t d;
     for (int i = 200; i < 220; i++) {
         sodnf_arm_result_t r = frame_at(x[199] + (i - 199) * 0.02);
@@ -273,9 +274,24 @@ static void test_auto_mode(void **state)
     }
     assert_true(sodnf_segment_is_open(s));
     marker(s, 220 * DT_US, SODNF_SEGMENT_MARK_START, "m", &d);
-    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_SUPERSEDED), 1);
-    frames(s, 220, 10, 1, &d);
-    assert_int_equal(marker(s, 230 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 1);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_START_WHILE_OPEN), 1);
+    assert_true(sodnf_segment_is_open(s));
+    sodnf_segment_finish(s);
+    /* a stray END changes nothing either: the speed still segments */
+    assert_int_equal(marker(s, 230 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 0);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_END_WITHOUT_START), 1);
+    memset(&g, 0, sizeof g);
+    double z[200];
+    profile(z, 200, 40, 90, 0.6);
+    for (int i = 0; i < 200; i++) {
+        sodnf_arm_result_t r = frame_at(z[i]);
+        g.n += sodnf_segment_frame(s, (int64_t)(240 + i) * DT_US, 1, &r, &d) == 1;
+    }
+    assert_int_equal(g.n, 1);
+    /* a START with nothing open hands the boundaries to the markers */
+    marker(s, 450 * DT_US, SODNF_SEGMENT_MARK_START, "m", &d);
+    frames(s, 450, 10, 1, &d);
+    assert_int_equal(marker(s, 460 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 1);
     assert_string_equal(d.label, "m");
     /* from now on, speed alone no longer segments */
     memset(&g, 0, sizeof g);
@@ -283,7 +299,7 @@ static void test_auto_mode(void **state)
     profile(y, 200, 40, 90, 0.6);
     for (int i = 0; i < 200; i++) {
         sodnf_arm_result_t r = frame_at(y[i]);
-        assert_int_equal(sodnf_segment_frame(s, (int64_t)(300 + i) * DT_US, 1, &r, &d), 0);
+        assert_int_equal(sodnf_segment_frame(s, (int64_t)(500 + i) * DT_US, 1, &r, &d), 0);
     }
     sodnf_segment_destroy(s);
 }

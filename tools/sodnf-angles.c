@@ -159,7 +159,7 @@ int main(int argc, char **argv)
             if (s != SODNF_MSG_OK)
                 bad[s]++;
             else
-                sodnf_pipeline_marker(pl, ut, event, label, &o);
+                sodnf_pipeline_marker(pl, ut, body, event, label, &o);
         } else
             other_channels++;
         if (sf && o.demo) {

@@ -198,7 +198,7 @@ static int make_vectors(int nlogs, char **logs, const char *out, sodnf_pipeline_
                 int e;
                 char label[SODNF_SEGMENT_LABEL_MAX];
                 if (sodnf_msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label) == SODNF_MSG_OK)
-                    sodnf_pipeline_marker(pl, ut, e, label, &o);
+                    sodnf_pipeline_marker(pl, ut, body, e, label, &o);
             }
             if (!o.raw)
                 continue;

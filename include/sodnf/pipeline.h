@@ -7,12 +7,17 @@
  * from the others. No LCM in here: callers decode messages into
  * sodnf_joints_frame_t and markers into (event, label).
  *
- * Multiple bodies in view: one body is followed, by policy
- *   first   the first body with an accepted frame, kept until no accepted
- *           frame of it came for body_timeout seconds;
- *   nearest like first, but another body closer to the camera (its spine)
- *           by more than 0.2 m takes over whenever no demonstration is open;
- *   id      only the body with body_id == follow_id.
+ * Multiple bodies in view: one body is followed. It stays followed until
+ * no accepted frame of it came for body_timeout seconds (of the frames'
+ * own time; frames of it that arrive out of order or twice are still its
+ * frames and never hand the follow to another); only then does another
+ * take over, by policy:
+ *   first   the first other body with a frame after that;
+ *   nearest of the bodies seen within the last body_timeout, the one
+ *           nearest to the camera (its spine), on its next frame;
+ *   id      only the body with body_id == follow_id, whenever it is there.
+ * A clock that jumps back by more than body_timeout (a new recording) also
+ * frees the follow.
  * Frames of other bodies are counted (other_body) and otherwise ignored.
  */
 #include <stdint.h>
@@ -76,6 +81,7 @@ typedef enum {
     SODNF_PIPE_DEMOS,        /* demonstrations completed */
     SODNF_PIPE_VECTOR_REJECTED,
     SODNF_PIPE_PRESENTATIONS,
+    SODNF_PIPE_MARKERS_OTHER_BODY, /* markers for a body not followed (ignored) */
     SODNF_PIPE_COUNT
 } sodnf_pipeline_counter_t;
 
@@ -94,10 +100,13 @@ void sodnf_pipeline_destroy(sodnf_pipeline_t *pl);
 /* One skeleton frame. Never fails: whatever the frame was (another body,
  * rejected angles, ...) is counted and said in out. */
 void sodnf_pipeline_frame(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f, sodnf_pipeline_out_t *out);
-/* event: SODNF_SEGMENT_MARK_START / _END. Returns 0, or -1 for an unknown event
- * (counted, nothing else changes). */
-int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int event, const char *label,
-                    sodnf_pipeline_out_t *out);
+/* event: SODNF_SEGMENT_MARK_START / _END, for body_id: a marker applies
+ * only to the followed body; body_id 0 means "the followed body, whichever
+ * it is" (for a marker source that does not know the tracker's ids). A
+ * marker for another body is counted (markers_other_body) and ignored.
+ * Returns 0, or -1 for an unknown event (counted, nothing else changes). */
+int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int64_t body_id, int event, const char *label,
+                          sodnf_pipeline_out_t *out);
 /* Enter the path at the vector step, with a demonstration's resampled
  * vector (n_obs values, as out->raw gives them): statistics, scaling and
  * centring, then the engine, exactly as for a demonstration cut from

@@ -280,8 +280,10 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         goto bad;
     }
     vs = (double *)malloc(sizeof(double) * nv);
-    if (!vs || get(&r, vs, sizeof(double) * nv) || get(&r, &nc, 4) || nc != SODNF_PIPE_COUNT ||
-        get(&r, counts, sizeof counts) || get(&r, &nxx, 4) || nxx > SODNF_CHECKPOINT_MAX_EXTRA) {
+    /* a checkpoint of an earlier release has fewer counters: the rest start at 0 */
+    memset(counts, 0, sizeof counts);
+    if (!vs || get(&r, vs, sizeof(double) * nv) || get(&r, &nc, 4) || nc > SODNF_PIPE_COUNT ||
+        get(&r, counts, sizeof(uint64_t) * nc) || get(&r, &nxx, 4) || nxx > SODNF_CHECKPOINT_MAX_EXTRA) {
         why = "truncated or inconsistent counters";
         goto bad;
     }

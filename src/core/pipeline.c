@@ -16,6 +16,12 @@ struct sodnf_pipeline {
     int have_body;
     int64_t body, body_seen; /* followed body, utime of its last accepted frame */
     double body_dist;
+    /* the other bodies seen lately, for follow = nearest (fixed: the
+     * oldest entry is reused) */
+    struct {
+        int64_t body, seen;
+        double dist;
+    } cand[16];
     int64_t demo_index, skip;
     char label[SODNF_SEGMENT_LABEL_MAX];
     uint64_t count[SODNF_PIPE_COUNT];
@@ -32,9 +38,10 @@ static const sodnf_config_key_t keys[] = {
      "present demonstrations to the engine", NULL},
 };
 
-static const char *names[SODNF_PIPE_COUNT] = {"frames",      "accepted",        "rejected",
-                                        "other_body",  "markers",         "bad_markers",
-                                        "demonstrations", "vector_rejected", "presentations"};
+static const char *names[SODNF_PIPE_COUNT] = {"frames",         "accepted",        "rejected",
+                                              "other_body",     "markers",         "bad_markers",
+                                              "demonstrations", "vector_rejected", "presentations",
+                                              "markers_other_body"};
 
 const char *sodnf_pipeline_counter_name(int c) { return c >= 0 && c < SODNF_PIPE_COUNT ? names[c] : "?"; }
 uint64_t sodnf_pipeline_count(const sodnf_pipeline_t *pl, int c)
@@ -155,7 +162,17 @@ static double spine_distance(const sodnf_joints_frame_t *f)
     return isfinite(d) ? d : INFINITY;
 }
 
-/* Is f of the body we follow? May switch bodies (resetting the arm). */
+static void take_over(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f)
+{
+    pl->have_body = 1;
+    pl->body = f->body_id;
+    pl->body_seen = f->utime;
+    pl->body_dist = spine_distance(f);
+    sodnf_arm_reset(pl->arm);
+}
+
+/* Is f of the body we follow? May switch bodies (resetting the arm), but
+ * only once the followed one is gone. */
 static int follows(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f)
 {
     const sodnf_pipeline_opts_t *o = &pl->p.opts;
@@ -163,20 +180,36 @@ static int follows(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f)
         return (uint64_t)f->body_id == o->follow_id;
     if (pl->have_body && f->body_id == pl->body)
         return 1;
-    int gone = !pl->have_body ||
-               (f->utime - pl->body_seen) > (int64_t)(o->body_timeout * 1e6) ||
-               f->utime < pl->body_seen;
-    int nearer = o->follow == SODNF_FOLLOW_NEAREST && !sodnf_segment_is_open(pl->seg) &&
-                 spine_distance(f) < pl->body_dist - 0.2;
-    if (gone || nearer) {
-        pl->have_body = 1;
-        pl->body = f->body_id;
-        pl->body_seen = f->utime;
-        pl->body_dist = spine_distance(f);
-        sodnf_arm_reset(pl->arm);
+    int64_t timeout = (int64_t)(o->body_timeout * 1e6);
+    int gone = !pl->have_body || f->utime - pl->body_seen > timeout || f->utime < pl->body_seen - timeout;
+    if (o->follow == SODNF_FOLLOW_NEAREST) {
+        /* remember this body among the candidates */
+        int k, oldest = 0;
+        for (k = 0; k < 16; k++) {
+            if (pl->cand[k].seen && pl->cand[k].body == f->body_id)
+                break;
+            if (pl->cand[k].seen < pl->cand[oldest].seen)
+                oldest = k;
+        }
+        if (k == 16)
+            k = oldest;
+        pl->cand[k].body = f->body_id;
+        pl->cand[k].seen = f->utime;
+        pl->cand[k].dist = spine_distance(f);
+        if (!gone)
+            return 0;
+        /* the nearest of the bodies seen within the timeout takes over */
+        for (int j = 0; j < 16; j++)
+            if (j != k && pl->cand[j].seen && f->utime - pl->cand[j].seen <= timeout &&
+                pl->cand[j].seen <= f->utime && pl->cand[j].dist < pl->cand[k].dist)
+                return 0;
+        take_over(pl, f);
         return 1;
     }
-    return 0;
+    if (!gone)
+        return 0;
+    take_over(pl, f);
+    return 1;
 }
 
 static void clear(sodnf_pipeline_out_t *out)
@@ -272,18 +305,22 @@ void sodnf_pipeline_frame(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f, s
     pl->count[SODNF_PIPE_ACCEPTED]++;
     if (f->utime >= pl->body_seen)
         pl->body_seen = f->utime;
-    if (pl->p.opts.follow == SODNF_FOLLOW_NEAREST)
-        pl->body_dist = spine_distance(f);
     sodnf_segment_demo_t d;
     if (sodnf_segment_frame(pl->seg, f->utime, f->body_id, &out->angles, &d) == 1)
         finished(pl, &d, out);
 }
 
-int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int event, const char *label,
-                    sodnf_pipeline_out_t *out)
+int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int64_t body_id, int event, const char *label,
+                          sodnf_pipeline_out_t *out)
 {
     clear(out);
     pl->count[SODNF_PIPE_MARKERS]++;
+    int64_t followed = pl->p.opts.follow == SODNF_FOLLOW_ID ? (int64_t)pl->p.opts.follow_id : pl->body;
+    int known = pl->p.opts.follow == SODNF_FOLLOW_ID || pl->have_body;
+    if (body_id != 0 && known && body_id != followed) {
+        pl->count[SODNF_PIPE_MARKERS_OTHER_BODY]++;
+        return 0;
+    }
     sodnf_segment_demo_t d;
     int r = sodnf_segment_marker(pl->seg, utime, event, label, &d);
     if (r < 0) {

@@ -299,9 +299,18 @@ int sodnf_segment_marker(sodnf_segment_t *s, int64_t utime, int event, const cha
         return -1;
     if (s->p.mode == SODNF_SEGMENT_SPEED)
         return 0;
-    if (!s->markers) { /* auto mode: markers take over from now on */
-        if (s->state == OPEN)
-            s->count[SODNF_SEGMENT_SUPERSEDED]++;
+    if (!s->markers) {
+        /* auto mode: a START with nothing open hands the boundaries to the
+         * markers from now on; a stray END, or a START in the middle of a
+         * movement the speed found, is counted and changes nothing */
+        if (event == SODNF_SEGMENT_MARK_END) {
+            s->count[SODNF_SEGMENT_END_WITHOUT_START]++;
+            return 0;
+        }
+        if (s->state == OPEN) {
+            s->count[SODNF_SEGMENT_START_WHILE_OPEN]++;
+            return 0;
+        }
         s->markers = 1;
         s->state = IDLE;
         s->n = 0;

@@ -34,6 +34,8 @@ struct sodnf_node {
     int lock_fd;            /* the checkpoint's lock, -1 without one */
     int64_t checkpoint_utime; /* of the last checkpoint written */
     double last_field_wall;   /* when the last field snapshot went out, live */
+    double last_line_wall;    /* the last status line on stderr */
+    uint64_t last_line_frames;
     sodnf_node_source_t src, resumed_src; /* what is learnt from; what a checkpoint said */
 };
 
@@ -83,6 +85,10 @@ static const sodnf_config_key_t keys[] = {
     K(field_max_rate, SODNF_CONFIG_DOUBLE, 0, 1e6, "Hz",
       "live: at most this many field snapshots per second (0: no limit; replays write all)"),
     K(status_every, SODNF_CONFIG_DOUBLE, 0.01, 86400, "s", "status message period"),
+    {"log_demos", SODNF_CONFIG_ENUM, offsetof(sodnf_node_opts_t, log_demos), 0, 2, "",
+     "a line on stderr per demonstration and a status line every log_every s: live only (auto), on, off",
+     "auto|on|off"},
+    K(log_every, SODNF_CONFIG_DOUBLE, 0, 86400, "s", "status line period on stderr while frames arrive (0: none)"),
     S(checkpoint, "learning state file (empty: none)"),
     K(checkpoint_every, SODNF_CONFIG_INT, 1, 1 << 30, "presentations", "checkpoint period"),
     K(queue, SODNF_CONFIG_INT, 1, 1 << 20, "messages", "LCM receive queue per input channel"),
@@ -109,6 +115,8 @@ void sodnf_node_opts_default(sodnf_node_opts_t *o)
     o->field_every = 0;
     o->field_max_rate = 30;
     o->status_every = 1.0;
+    o->log_demos = 0;
+    o->log_every = 10;
     o->checkpoint_every = 10;
     o->queue = 1000; /* 30 s of a 30 Hz tracker */
 }
@@ -384,6 +392,36 @@ int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_
 
 static void replay_status(sodnf_node_t *d, int64_t utime);
 
+static int saying(const sodnf_node_t *d)
+{
+    return d->o.log_demos == 1 || (d->o.log_demos == 0 && !d->replay);
+}
+
+/* One line per demonstration on stderr: what a person at the robot reads. */
+static void say_demo(sodnf_node_t *d, const sodnf_pipeline_out_t *o, double took)
+{
+    if (!o->demo || !saying(d))
+        return;
+    char safe[96];
+    const char *label = o->label && o->label[0] ? o->label : "auto";
+    snprintf(safe, sizeof safe, "%s", label);
+    for (char *c = safe; *c; c++)
+        if ((unsigned char)*c < 0x20 || *c == 0x7f)
+            *c = '?';
+    double dur = (o->demo_utime - o->demo_start) * 1e-6;
+    if (o->presented)
+        fprintf(stderr, "sodnfd: demo %" PRId64 " %s body %" PRId64 ": %d frames, %.2f s -> centroid %s%.1f, "
+                        "region %d, peak %.2f, presented in %.1f ms\n",
+                o->demo_index, safe, o->demo_body, o->demo_frames, dur, o->centroid.valid ? "" : "(no valid peak) ",
+                o->centroid.centre, o->centroid.region_length, o->centroid.peak, took * 1e3);
+    else if (o->skipped)
+        fprintf(stderr, "sodnfd: demo %s body %" PRId64 ": %d frames, %.2f s: already in the checkpoint\n", safe,
+                o->demo_body, o->demo_frames, dur);
+    else
+        fprintf(stderr, "sodnfd: demo %s body %" PRId64 ": %d frames, %.2f s: no vector (%s)\n", safe, o->demo_body,
+                o->demo_frames, dur, sodnf_vector_reject_name(o->vector_reject));
+}
+
 void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, int len)
 {
     sodnf_pipeline_out_t o;
@@ -396,7 +434,9 @@ void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, i
         }
         replay_status(d, f.utime);
         d->now_utime = f.utime;
+        double t0 = wall_now();
         sodnf_pipeline_frame(d->pl, &f, &o);
+        say_demo(d, &o, wall_now() - t0);
         publish_outputs(d, &o, f.body_id);
     } else if (strcmp(channel, d->o.marker_channel) == 0) {
         int64_t utime, body;
@@ -409,7 +449,9 @@ void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, i
         }
         replay_status(d, utime);
         d->now_utime = utime;
-        sodnf_pipeline_marker(d->pl, utime, event, label, &o);
+        double t0 = wall_now();
+        sodnf_pipeline_marker(d->pl, utime, body, event, label, &o);
+        say_demo(d, &o, wall_now() - t0);
         publish_outputs(d, &o, body);
     } else
         return;
@@ -434,6 +476,14 @@ void sodnf_node_tick(sodnf_node_t *d, double now)
     if (d->last_status_wall == 0 || now - d->last_status_wall >= d->o.status_every) {
         d->last_status_wall = now;
         publish_status(d);
+    }
+    /* a status line on stderr while traffic flows: the status message's figures */
+    uint64_t fr = sodnf_pipeline_count(d->pl, SODNF_PIPE_FRAMES);
+    if (saying(d) && d->o.log_every > 0 && fr != d->last_line_frames &&
+        (d->last_line_wall == 0 || now - d->last_line_wall >= d->o.log_every)) {
+        d->last_line_wall = now;
+        d->last_line_frames = fr;
+        sodnf_node_print_counters(d, stderr);
     }
 }
 

@@ -37,6 +37,8 @@ typedef struct {
     int field_every;      /* steps between field snapshots; 0: none */
     double field_max_rate; /* live: snapshots per second at most (0: any) */
     double status_every;  /* s between status messages */
+    int log_demos;        /* 0 auto (live only), 1 on, 2 off: a stderr line per demonstration */
+    double log_every;     /* s between status lines on stderr while frames arrive; 0: none */
     char checkpoint[SODNF_CONFIG_STRING_MAX]; /* "" = none */
     int checkpoint_every; /* presentations between checkpoints */
     int queue;            /* LCM receive queue per subscription, messages */
