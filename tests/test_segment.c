@@ -265,19 +265,8 @@ static void test_auto_mode(void **state)
     got_t g = {0};
     feed(s, x, 200, 1, &g);
     assert_int_equal(g.n, 1); /* by speed, before any marker */
-    /* a START in the middle of a movement the speed found is counted and
-     * changes nothing: the speed keeps the boundaries */
+    /* a stray END changes nothing: the speed still segments */
     sodnf_segment_demo_t d;
-    for (int i = 200; i < 220; i++) {
-        sodnf_arm_result_t r = frame_at(x[199] + (i - 199) * 0.02);
-        sodnf_segment_frame(s, (int64_t)i * DT_US, 1, &r, &d);
-    }
-    assert_true(sodnf_segment_is_open(s));
-    marker(s, 220 * DT_US, SODNF_SEGMENT_MARK_START, "m", &d);
-    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_START_WHILE_OPEN), 1);
-    assert_true(sodnf_segment_is_open(s));
-    sodnf_segment_finish(s);
-    /* a stray END changes nothing either: the speed still segments */
     assert_int_equal(marker(s, 230 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 0);
     assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_END_WITHOUT_START), 1);
     memset(&g, 0, sizeof g);
@@ -288,8 +277,15 @@ static void test_auto_mode(void **state)
         g.n += sodnf_segment_frame(s, (int64_t)(240 + i) * DT_US, 1, &r, &d) == 1;
     }
     assert_int_equal(g.n, 1);
-    /* a START with nothing open hands the boundaries to the markers */
+    /* a speed demonstration open when the first START comes is superseded */
+    for (int i = 440; i < 450; i++) {
+        sodnf_arm_result_t r = frame_at(z[199] + (i - 439) * 0.02);
+        sodnf_segment_frame(s, (int64_t)i * DT_US, 1, &r, &d);
+    }
+    assert_true(sodnf_segment_is_open(s));
+    /* the START hands the boundaries to the markers */
     marker(s, 450 * DT_US, SODNF_SEGMENT_MARK_START, "m", &d);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_SUPERSEDED), 1);
     frames(s, 450, 10, 1, &d);
     assert_int_equal(marker(s, 460 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 1);
     assert_string_equal(d.label, "m");

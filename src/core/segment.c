@@ -300,17 +300,16 @@ int sodnf_segment_marker(sodnf_segment_t *s, int64_t utime, int event, const cha
     if (s->p.mode == SODNF_SEGMENT_SPEED)
         return 0;
     if (!s->markers) {
-        /* auto mode: a START with nothing open hands the boundaries to the
-         * markers from now on; a stray END, or a START in the middle of a
-         * movement the speed found, is counted and changes nothing */
+        /* auto mode: a START hands the boundaries to the markers from now
+         * on (a movement the speed had opened is superseded: the markers
+         * know better); a stray END, with nothing of theirs open, is
+         * counted and changes nothing */
         if (event == SODNF_SEGMENT_MARK_END) {
             s->count[SODNF_SEGMENT_END_WITHOUT_START]++;
             return 0;
         }
-        if (s->state == OPEN) {
-            s->count[SODNF_SEGMENT_START_WHILE_OPEN]++;
-            return 0;
-        }
+        if (s->state == OPEN)
+            s->count[SODNF_SEGMENT_SUPERSEDED]++;
         s->markers = 1;
         s->state = IDLE;
         s->n = 0;

@@ -119,5 +119,28 @@ else
     say "   valgrind not installed: skipped (apt-get install valgrind)"
 fi
 
+say "== 5. the classes of the hardening pass (docs/reliability.md): cases tried, held"
+for t in test_failures test_outfile test_sodnf_sweep test_cli; do
+    if [ -x "$build/tests/$t" ]; then
+        out=$(SODNF_BIN="$bin" "$build/tests/$t" 2>&1)
+        ok=$(printf '%s\n' "$out" | grep -c '^\[       OK \]')
+        all=$(printf '%s\n' "$out" | grep -c '^\[ RUN      \]')
+        say "   $t: $ok of $all held"
+        [ "$ok" = "$all" ] || bad "$t: $((all - ok)) failed"
+    else
+        say "   $t: not built (make test builds it)"
+    fi
+done
+if command -v systemd-analyze >/dev/null; then
+    sed "s|/usr/local/bin/sodnfd|$(pwd)/$bin/sodnfd|" dist/sodnfd.service > "$d/sodnfd.service"
+    if systemd-analyze verify "$d/sodnfd.service" > "$d/unit.txt" 2>&1; then
+        say "   the systemd unit (IPAddressAllow=localhost multicast, IPAddressDeny=any, sandbox): verifies"
+    else
+        bad "systemd-analyze verify: $(cat "$d/unit.txt")"
+    fi
+else
+    say "   systemd-analyze not installed: the unit not verified"
+fi
+
 [ $fail = 0 ] && rm -rf "$d" && say "reliability: all passed" || say "reliability: failures above; files in $d"
 exit $fail
