@@ -3,7 +3,9 @@
 #include "testutil.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include "fk.h"
 #include "toolutil.h"
 
 TMPDIR_FIXTURE
@@ -156,36 +158,157 @@ static void test_utkinect_segments(void **state)
     assert_int_equal(L.nframes, 177 - dups);
 }
 
+/* A lab's own recording as a spreadsheet writes it: a byte order mark,
+ * CRLF, a quoted label with a comma, a demo column, state columns, poses
+ * from known angles (the tests' own forward kinematics) in the given unit;
+ * demos demonstrations of 40 frames. */
+static void write_csv(const char *path, double unit, int demos, const char *drop, int bom)
+{
+    const sodnf_joint_set_t *v2 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    if (bom)
+        fputs("\xEF\xBB\xBF", f);
+    fputs("# exported by a spreadsheet\r\ntime,label,demo", f);
+    for (int j = 0; j < 25; j++)
+        for (int a = 0; a < 3; a++) {
+            char col[64];
+            snprintf(col, sizeof col, "%s_%c", v2->names[j], 'x' + a);
+            if (!drop || strcmp(col, drop))
+                fprintf(f, ",%s", col);
+        }
+    fputs(",ElbowRight_state,extra\r\n", f);
+    m3 I = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    double o[3] = {0.05, -0.1, 2.3};
+    double t = 0;
+    for (int d = 0; d < demos; d++) {
+        for (int i = 0; i < 40; i++, t += 1.0 / 30) {
+            double s2 = i / 39.0;
+            double th[7] = {0.3 + 0.6 * s2 * (d % 2 ? -1 : 1), 0.25 + 0.1 * s2, 0.4, 1.0 + 0.5 * s2, 0.2, 0.3, 0.1};
+            sodnf_arm_points_t p;
+            pose(th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, I, o, &p);
+            fprintf(f, "%.4f,\"reach, %s\",%d", t, d % 2 ? "left" : "right", d);
+            for (int j = 0; j < 25; j++)
+                for (int a = 0; a < 3; a++) {
+                    char col[64];
+                    snprintf(col, sizeof col, "%s_%c", v2->names[j], 'x' + a);
+                    if (!drop || strcmp(col, drop))
+                        fprintf(f, ",%.6f", p.position[j][a] * unit);
+                }
+            fprintf(f, ",%s,whatever\r\n", i == 5 ? "inferred" : "2");
+        }
+        t += 1.0;
+    }
+    fclose(f);
+}
+
 static void test_generic_csv(void **state)
 {
     (void)state;
-    char bin[256], in[128], out[128], cmd[1024];
+    char bin[256], in[128], out[128], cmd[2048];
+    tool("sodnf-import", bin, sizeof bin);
     snprintf(in, sizeof in, "%s/g.csv", dir);
     snprintf(out, sizeof out, "%s/g.lcmlog", dir);
-    FILE *f = fopen(in, "w");
-    fprintf(f, "# a lab's own recording\ntime,label,SpineMid_x,SpineMid_y,SpineMid_z,ElbowRight_x,ElbowRight_y,ElbowRight_z\n");
-    for (int i = 0; i < 12; i++)
-        fprintf(f, "%.3f,%s,0.1,0.2,2.0,%s,0.1,2.1\n", i / 30.0, i < 6 ? "reach" : "", i == 3 ? "" : "0.3");
-    fclose(f);
-    snprintf(cmd, sizeof cmd, "%s csv %s --out %s 2>/dev/null", tool("sodnf-import", bin, sizeof bin), in, out);
+    write_csv(in, 1.0, 4, NULL, 1);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s 2>/dev/null", bin, in, out);
     assert_int_equal(run(cmd), 0);
     static log_t L;
     read_log(out, &L);
-    assert_int_equal(L.nstart, 1);
-    assert_string_equal(L.labels[0], "reach");
-    assert_int_equal(L.nframes, 12);
+    assert_int_equal(L.nstart, 4);
+    assert_string_equal(L.labels[0], "reach, right");
+    assert_int_equal(L.nframes, 160);
     const sodnf_joint_set_t *v2 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
     int e = sodnf_joints_find(v2, "ElbowRight"), h = sodnf_joints_find(v2, "Head");
-    assert_int_equal(L.frames[0].joint_set, SODNF_JOINT_SET_KINECT_V2);
-    assert_close(L.frames[0].position[e][0], 0.3, 1e-6);
-    assert_int_equal(L.frames[3].state[e], SODNF_JOINT_NOT_TRACKED); /* empty field: missing */
-    assert_int_equal(L.frames[0].state[h], SODNF_JOINT_NOT_TRACKED); /* not in the file */
-    /* malformed files are refused with the line */
-    f = fopen(in, "w");
-    fprintf(f, "time,label,Nose_x\n");
+    /* every joint with its three coordinates is tracked (the state column
+     * can say less) */
+    assert_int_equal(L.frames[0].state[h], SODNF_JOINT_TRACKED);
+    assert_int_equal(L.frames[0].state[e], SODNF_JOINT_TRACKED);
+    assert_int_equal(L.frames[5].state[e], SODNF_JOINT_INFERRED);
+    /* the same recording in millimetres, unit decided from the arm */
+    char mm[128], out2[128];
+    snprintf(mm, sizeof mm, "%s/mm.csv", dir);
+    snprintf(out2, sizeof out2, "%s/mm.lcmlog", dir);
+    write_csv(mm, 1000.0, 4, NULL, 0);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s 2>&1 | grep -q 'unit mm'", bin, mm, out2);
+    assert_int_equal(run(cmd), 0);
+    static log_t M;
+    read_log(out2, &M);
+    assert_int_equal(M.nframes, 160);
+    assert_close(M.frames[7].position[e][1], L.frames[7].position[e][1], 1e-6);
+    /* imported, replayed through the daemon: frames accepted, one centroid
+     * per demonstration, the angles recovered */
+    char d[256], lg[256], o2[128], c2[128], ang[128];
+    snprintf(o2, sizeof o2, "%s/g.out", dir);
+    snprintf(c2, sizeof c2, "%s/g_c.csv", dir);
+    snprintf(ang, sizeof ang, "%s/g_a.csv", dir);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s 2> %s/g.err && %s --replay %s --centroids %s 2>/dev/null",
+             tool("sodnfd", d, sizeof d), out, o2, dir, tool("sodnf-log", lg, sizeof lg), o2, c2);
+    assert_int_equal(run(cmd), 0);
+    char errp[160];
+    snprintf(errp, sizeof errp, "%s/g.err", dir);
+    char *t = slurp(errp);
+    long frames = -1, accepted = -1;
+    const char *fp = strstr(t, "frames ");
+    assert_non_null(fp);
+    assert_int_equal(sscanf(fp, "frames %ld (accepted %ld", &frames, &accepted), 2);
+    assert_int_equal(frames, 160);
+    assert_true(accepted >= 159); /* >= 99 % */
+    t = slurp(c2);
+    int rows = 0;
+    for (char *q = t; (q = strchr(q, '\n')); q++)
+        rows++;
+    int comments = 0;
+    for (char *q = t; q && *q; q = strchr(q, '\n') ? strchr(q, '\n') + 1 : NULL)
+        comments += *q == '#';
+    assert_int_equal(rows - comments - 1, 4);
+    char an[256];
+    snprintf(cmd, sizeof cmd, "%s %s > %s 2>/dev/null", tool("sodnf-angles", an, sizeof an), out, ang);
+    assert_int_equal(run(cmd), 0);
+    FILE *f = fopen(ang, "r");
+    char line[1024];
+    int n = 0;
+    double worst = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (line[0] == '#' || line[0] == 'u')
+            continue;
+        double a[4];
+        long ut;
+        if (sscanf(line, "%ld,%*d,right,%lf,%lf,%*[^,],%lf", &ut, &a[0], &a[1], &a[3]) != 4)
+            continue;
+        int i = n % 40, dd = n / 40;
+        double s2 = i / 39.0, want[4] = {0.3 + 0.6 * s2 * (dd % 2 ? -1 : 1), 0.25 + 0.1 * s2, 0, 1.0 + 0.5 * s2};
+        for (int k = 0; k < 4; k++)
+            if (k != 2 && fabs(a[k] - want[k]) > worst)
+                worst = fabs(a[k] - want[k]);
+        n++;
+    }
     fclose(f);
-    snprintf(cmd, sizeof cmd, "%s csv %s --out %s 2>/dev/null", bin, in, out);
-    assert_int_equal(run(cmd), 1);
+    assert_int_equal(n, 160);
+    if (worst > 1e-4)
+        fail_msg("angles recovered to %.2g rad, not 1e-4", worst);
+    /* refused, naming the problem, leaving no output */
+    char bad[128], badout[128];
+    snprintf(bad, sizeof bad, "%s/bad.csv", dir);
+    snprintf(badout, sizeof badout, "%s/bad.lcmlog", dir);
+    write_csv(bad, 1.0, 2, "WristRight_y", 0);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s 2>&1 | grep -q 'missing column for the right arm: WristRight_y'", bin,
+             bad, badout);
+    assert_int_equal(run(cmd), 0);
+    assert_int_equal(access(badout, F_OK), -1);
+    write_csv(bad, 100.0, 2, NULL, 0); /* centimetres, said to be metres */
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s --units m 2>&1 | grep -q 'it looks like cm'", bin, bad, badout);
+    assert_int_equal(run(cmd), 0);
+    assert_int_equal(access(badout, F_OK), -1);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s --units cm 2>/dev/null", bin, bad, badout);
+    assert_int_equal(run(cmd), 0);
+    unlink(badout);
+    /* another set's names */
+    f = fopen(bad, "w");
+    fprintf(f, "time,label,Nose_x,Nose_y,Nose_z\n0,a,1,2,3\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s 2>&1 | grep -q 'not all joints of one set'", bin, bad, badout);
+    assert_int_equal(run(cmd), 0);
+    assert_int_equal(access(badout, F_OK), -1);
 }
 
 static void test_end_to_end_one_centroid_per_sequence(void **state)

@@ -25,6 +25,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 
 #include "cli.h"
@@ -57,7 +58,7 @@ typedef struct {
 typedef struct {
     int nf;
     sodnf_joints_frame_t *f; /* utime relative to the demonstration's start */
-    char label[64], source[128];
+    char label[1024], source[128];
     int ntruth;
     truth_t truth[16]; /* labelled segments inside an unmarked recording */
 } demo_t;
@@ -74,6 +75,8 @@ typedef struct {
     int shuffle, repeat, markers, full_label;
     uint64_t seed;
     char actions[512], subjects[256], labels[4096], joint_set[32];
+    int units; /* generic CSV: 0 auto, 1 m, 2 cm, 3 mm */
+    int arm;   /* generic CSV: the arm whose joints must be there (SODNF_ARM_*) */
 } opts_t;
 
 static demo_t *add_demo(set_t *s)
@@ -415,6 +418,29 @@ static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int ns
 
 /* ---- generic CSV ---- */
 
+/* ---- generic CSV ---- */
+
+/* Tracking state of one joint in one frame, from its optional columns. */
+static int state_value(const char *v, int *out)
+{
+    if (!strcmp(v, "2") || !strcasecmp(v, "tracked"))
+        *out = SODNF_JOINT_TRACKED;
+    else if (!strcmp(v, "1") || !strcasecmp(v, "inferred"))
+        *out = SODNF_JOINT_INFERRED;
+    else if (!strcmp(v, "0") || !strcasecmp(v, "not_tracked") || !v[0])
+        *out = SODNF_JOINT_NOT_TRACKED;
+    else
+        return -1;
+    return 0;
+}
+
+/* Median of the upper-arm lengths over a file's frames: the unit's tell. */
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
 static int csv_file(const char *path, const opts_t *o, set_t *s)
 {
     FILE *f = fopen(path, "r");
@@ -423,90 +449,167 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
         return -1;
     }
     static char line[1 << 16];
-    char *fl[1 + 2 + 3 * SODNF_JOINTS_MAX + 2];
-    int lineno = 0, ncol = 0, col_joint[80], col_axis[80];
+    enum { MAXC = 4 + 5 * SODNF_JOINTS_MAX + 8 };
+    char *fl[MAXC + 1];
+    /* per column: what it holds */
+    enum { C_TIME, C_LABEL, C_DEMO, C_POS, C_STATE, C_CONF, C_OTHER };
+    int kind[MAXC], cj[MAXC], ca[MAXC];
+    int lineno = 0, ncol = 0, first_demo = s->n;
     const sodnf_joint_set_t *set = o->joint_set[0] ? sodnf_joints_by_name(o->joint_set) : NULL;
     demo_t *d = NULL;
-    int cap = 0;
+    int cap = 0, rc = -1;
     double t0 = NAN;
-    char cur[64] = "";
+    char cur[1024] = "", cur_demo[64] = "";
+    int have_col[SODNF_JOINTS_MAX] = {0}, ti = -1, li = -1, di = -1;
     while (fgets(line, sizeof line, f)) {
         lineno++;
         size_t l = strlen(line);
+        if (l == sizeof line - 1 && line[l - 1] != '\n') {
+            fprintf(stderr, "sodnf-import: %s:%d: line longer than %zu bytes\n", path, lineno, sizeof line - 1);
+            goto done;
+        }
         while (l && (line[l - 1] == '\n' || line[l - 1] == '\r'))
             line[--l] = 0;
-        if (!line[0] || line[0] == '#')
+        char *ln = line;
+        if (lineno == 1 && (unsigned char)ln[0] == 0xEF && (unsigned char)ln[1] == 0xBB &&
+            (unsigned char)ln[2] == 0xBF)
+            ln += 3; /* a spreadsheet's UTF-8 byte order mark */
+        if (!ln[0] || ln[0] == '#')
             continue;
-        int nf = sodnf_csv_split(line, fl, (int)(sizeof fl / sizeof fl[0]));
-        if (!ncol) { /* header: time,label,<Joint>_x,<Joint>_y,<Joint>_z,... */
-            if (nf < 5 || strcmp(fl[0], "time") || strcmp(fl[1], "label")) {
-                fprintf(stderr, "sodnf-import: %s:%d: expected a header 'time,label,Joint_x,Joint_y,Joint_z,...'\n", path, lineno);
-                fclose(f);
-                return -1;
+        int nf = sodnf_csv_split(ln, fl, MAXC);
+        if (nf < 0) {
+            fprintf(stderr, "sodnf-import: %s:%d: a quote is not closed\n", path, lineno);
+            goto done;
+        }
+        if (!ncol) {
+            /* the header: time, label, optional demo, <Joint>_x/_y/_z and
+             * optional <Joint>_state or _conf, in any order; other columns
+             * are ignored */
+            if (nf >= MAXC) {
+                fprintf(stderr, "sodnf-import: %s:%d: more than %d columns\n", path, lineno, MAXC - 1);
+                goto done;
             }
-            for (int pass = 0; pass < 2 && !set; pass++) { /* the set whose names these are */
-                const sodnf_joint_set_t *cand = sodnf_joints_get(pass ? SODNF_JOINT_SET_KINECT_V1 : SODNF_JOINT_SET_KINECT_V2);
-                int all = 1;
-                for (int c = 2; c < nf && all; c++) {
-                    char nm[64];
+            for (int pass = 0; pass < 2 && !set; pass++) {
+                const sodnf_joint_set_t *cand =
+                    sodnf_joints_get(pass ? SODNF_JOINT_SET_KINECT_V1 : SODNF_JOINT_SET_KINECT_V2);
+                int hits = 0, miss = 0;
+                for (int c = 0; c < nf; c++) {
+                    char nm[128];
                     snprintf(nm, sizeof nm, "%s", fl[c]);
                     char *us = strrchr(nm, '_');
-                    if (us)
-                        *us = 0;
-                    all = sodnf_joints_find(cand, nm) >= 0;
+                    if (!us || (strcmp(us, "_x") && strcmp(us, "_y") && strcmp(us, "_z")))
+                        continue;
+                    *us = 0;
+                    if (sodnf_joints_find(cand, nm) >= 0)
+                        hits++;
+                    else
+                        miss++;
                 }
-                if (all)
+                if (hits && !miss)
                     set = cand;
             }
             if (!set) {
-                fprintf(stderr, "sodnf-import: %s:%d: the joint names are not all of one joint set (give --joint-set)\n", path, lineno);
-                fclose(f);
-                return -1;
+                fprintf(stderr, "sodnf-import: %s:%d: the <Joint>_x/_y/_z columns are not all joints of one set "
+                                "(Kinect v2 or v1 names, see --help), or there are none; give --joint-set\n",
+                        path, lineno);
+                goto done;
             }
-            for (int c = 2; c < nf; c++) {
-                char nm[64];
+            for (int c = 0; c < nf; c++) {
+                kind[c] = C_OTHER;
+                char nm[128];
                 snprintf(nm, sizeof nm, "%s", fl[c]);
+                if (!strcmp(nm, "time")) {
+                    kind[c] = C_TIME;
+                    ti = c;
+                    continue;
+                }
+                if (!strcmp(nm, "label")) {
+                    kind[c] = C_LABEL;
+                    li = c;
+                    continue;
+                }
+                if (!strcmp(nm, "demo")) {
+                    kind[c] = C_DEMO;
+                    di = c;
+                    continue;
+                }
                 char *us = strrchr(nm, '_');
-                if (!us || strlen(us) != 2 || (us[1] != 'x' && us[1] != 'y' && us[1] != 'z')) {
-                    fprintf(stderr, "sodnf-import: %s:%d: column '%s' is not Joint_x, Joint_y or Joint_z\n", path, lineno, fl[c]);
-                    fclose(f);
-                    return -1;
-                }
+                if (!us)
+                    continue;
                 *us = 0;
-                col_joint[c] = sodnf_joints_find(set, nm);
-                col_axis[c] = us[1] - 'x';
-                if (col_joint[c] < 0) {
-                    fprintf(stderr, "sodnf-import: %s:%d: no joint '%s' in %s\n", path, lineno, nm, set->name);
-                    fclose(f);
-                    return -1;
-                }
+                int j = sodnf_joints_find(set, nm);
+                if (j < 0)
+                    continue;
+                cj[c] = j;
+                if (!strcmp(us + 1, "x") || !strcmp(us + 1, "y") || !strcmp(us + 1, "z")) {
+                    kind[c] = C_POS;
+                    ca[c] = us[1] - 'x';
+                    have_col[j] |= 1 << ca[c];
+                } else if (!strcmp(us + 1, "state"))
+                    kind[c] = C_STATE;
+                else if (!strcmp(us + 1, "conf") || !strcmp(us + 1, "confidence"))
+                    kind[c] = C_CONF;
+            }
+            if (ti < 0 || li < 0) {
+                fprintf(stderr, "sodnf-import: %s:%d: the header needs a 'time' and a 'label' column\n", path, lineno);
+                goto done;
+            }
+            /* every joint the arm's angles and the trunk frame need */
+            const sodnf_joints_arm_t *J = &set->arm[o->arm];
+            int need[] = {J->spine_mid, J->spine_shoulder, J->shoulder, J->elbow, J->wrist};
+            char missing[1024] = "";
+            for (int k = 0; k < 5; k++)
+                for (int a = 0; a < 3; a++)
+                    if (!(have_col[need[k]] >> a & 1))
+                        snprintf(missing + strlen(missing), sizeof missing - strlen(missing), "%s%s_%c",
+                                 missing[0] ? ", " : "", set->names[need[k]], 'x' + a);
+            if (missing[0]) {
+                fprintf(stderr, "sodnf-import: %s:%d: missing column%s for the %s arm: %s\n", path, lineno,
+                        strchr(missing, ',') ? "s" : "", o->arm == SODNF_ARM_LEFT ? "left" : "right", missing);
+                goto done;
             }
             ncol = nf;
             continue;
         }
         if (nf != ncol) {
             fprintf(stderr, "sodnf-import: %s:%d: %d fields, the header has %d\n", path, lineno, nf, ncol);
-            fclose(f);
-            return -1;
+            goto done;
         }
         char *e;
-        double t = strtod(fl[0], &e);
-        if (*e || !isfinite(t)) {
-            fprintf(stderr, "sodnf-import: %s:%d: time '%s' is not a number of seconds\n", path, lineno, fl[0]);
-            fclose(f);
-            return -1;
+        double t = strtod(fl[ti], &e);
+        if (e == fl[ti] || *e || !isfinite(t)) {
+            fprintf(stderr, "sodnf-import: %s:%d: time '%s' is not a number of seconds\n", path, lineno, fl[ti]);
+            goto done;
         }
-        if (strcmp(fl[1], cur) != 0 || !d) { /* a new demonstration (or a stretch without one) */
+        /* a new demonstration at each change of label (or of demo) and at
+         * each file */
+        const char *dv = di >= 0 ? fl[di] : "";
+        if (!d || strcmp(fl[li], cur) != 0 || strcmp(dv, cur_demo) != 0) {
             d = add_demo(s);
-            snprintf(d->label, sizeof d->label, "%s", fl[1]);
+            size_t ll = strlen(fl[li]);
+            if (ll >= sizeof d->label)
+                ll = sizeof d->label - 1;
+            memcpy(d->label, fl[li], ll);
+            d->label[ll] = 0;
             snprintf(d->source, sizeof d->source, "%s:%d", path, lineno);
-            snprintf(cur, sizeof cur, "%s", fl[1]);
+            snprintf(cur, sizeof cur, "%s", fl[li]);
+            snprintf(cur_demo, sizeof cur_demo, "%s", dv);
             cap = 0;
             t0 = t;
         }
+        if (t < t0) {
+            fprintf(stderr, "sodnf-import: %s:%d: time %g goes back before its demonstration's start %g\n", path,
+                    lineno, t, t0);
+            goto done;
+        }
         if (d->nf == cap) {
             cap = cap ? 2 * cap : 64;
-            d->f = realloc(d->f, sizeof(sodnf_joints_frame_t) * (size_t)cap);
+            sodnf_joints_frame_t *nfp = realloc(d->f, sizeof(sodnf_joints_frame_t) * (size_t)cap);
+            if (!nfp) {
+                fprintf(stderr, "sodnf-import: out of memory\n");
+                goto done;
+            }
+            d->f = nfp;
         }
         sodnf_joints_frame_t *fr = &d->f[d->nf++];
         memset(fr, 0, sizeof *fr);
@@ -514,34 +617,132 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
         fr->body_id = 1;
         fr->joint_set = set->id;
         fr->num_joints = set->num_joints;
-        for (int c = 2; c < nf; c++) {
-            int j = col_joint[c];
-            if (!fl[c][0]) { /* missing */
-                fr->state[j] = SODNF_JOINT_NOT_TRACKED;
-                continue;
-            }
-            double v = strtod(fl[c], &e);
-            if (*e) {
-                fprintf(stderr, "sodnf-import: %s:%d: '%s' is not a number\n", path, lineno, fl[c]);
-                fclose(f);
-                return -1;
-            }
-            fr->position[j][col_axis[c]] = (float)v;
-            if (fr->state[j] != SODNF_JOINT_NOT_TRACKED)
-                fr->state[j] = SODNF_JOINT_TRACKED;
-            if (!isfinite(v)) {
-                s->nan_joints++;
-                fr->state[j] = SODNF_JOINT_NOT_TRACKED;
+        /* a joint is tracked when all three coordinates are numbers, unless
+         * its state or confidence column says less */
+        int axes[SODNF_JOINTS_MAX] = {0}, st[SODNF_JOINTS_MAX];
+        for (int j = 0; j < SODNF_JOINTS_MAX; j++)
+            st[j] = SODNF_JOINT_TRACKED;
+        for (int c = 0; c < nf; c++) {
+            if (kind[c] == C_POS) {
+                if (!fl[c][0])
+                    continue; /* missing */
+                double v = strtod(fl[c], &e);
+                if (e == fl[c] || *e) {
+                    fprintf(stderr, "sodnf-import: %s:%d: '%s' is not a number\n", path, lineno, fl[c]);
+                    goto done;
+                }
+                if (!isfinite(v)) {
+                    s->nan_joints++;
+                    continue;
+                }
+                fr->position[cj[c]][ca[c]] = (float)v;
+                axes[cj[c]] |= 1 << ca[c];
+            } else if (kind[c] == C_STATE) {
+                int v;
+                if (state_value(fl[c], &v) < 0) {
+                    fprintf(stderr, "sodnf-import: %s:%d: state '%s' is not 0/1/2 or not_tracked/inferred/tracked\n",
+                            path, lineno, fl[c]);
+                    goto done;
+                }
+                if (v < st[cj[c]])
+                    st[cj[c]] = v;
+            } else if (kind[c] == C_CONF) {
+                double v = strtod(fl[c], &e);
+                if (fl[c][0] && (e == fl[c] || *e || !(v >= 0 && v <= 1))) {
+                    fprintf(stderr, "sodnf-import: %s:%d: confidence '%s' is not in [0, 1]\n", path, lineno, fl[c]);
+                    goto done;
+                }
+                int sv = !fl[c][0] ? SODNF_JOINT_TRACKED : v >= 0.5 ? SODNF_JOINT_TRACKED
+                                                          : v >= 0.2 ? SODNF_JOINT_INFERRED
+                                                                     : SODNF_JOINT_NOT_TRACKED;
+                if (sv < st[cj[c]])
+                    st[cj[c]] = sv;
             }
         }
+        for (int j = 0; j < set->num_joints; j++)
+            fr->state[j] = axes[j] == 7 ? st[j] : SODNF_JOINT_NOT_TRACKED;
     }
-    fclose(f);
+    if (ferror(f)) {
+        fprintf(stderr, "sodnf-import: %s: %s\n", path, strerror(errno));
+        goto done;
+    }
     if (!ncol) {
         fprintf(stderr, "sodnf-import: %s: empty (no header row)\n", path);
-        return -1;
+        goto done;
+    }
+    /* the unit: from the upper arm's length (shoulder to elbow) */
+    {
+        const sodnf_joints_arm_t *J = &set->arm[o->arm];
+        int n = 0, capl = 0;
+        double *len = NULL;
+        for (int k = first_demo; k < s->n; k++)
+            for (int i = 0; i < s->d[k].nf; i++) {
+                const sodnf_joints_frame_t *fr = &s->d[k].f[i];
+                if (fr->state[J->shoulder] == SODNF_JOINT_NOT_TRACKED || fr->state[J->elbow] == SODNF_JOINT_NOT_TRACKED)
+                    continue;
+                double q = 0;
+                for (int a = 0; a < 3; a++) {
+                    double dd = (double)fr->position[J->shoulder][a] - fr->position[J->elbow][a];
+                    q += dd * dd;
+                }
+                if (n == capl) {
+                    capl = capl ? 2 * capl : 256;
+                    double *nl = realloc(len, sizeof(double) * (size_t)capl);
+                    if (!nl) {
+                        free(len);
+                        goto done;
+                    }
+                    len = nl;
+                }
+                len[n++] = sqrt(q);
+            }
+        if (!n) {
+            fprintf(stderr, "sodnf-import: %s: no frame with both the shoulder and the elbow: nothing to import\n",
+                    path);
+            free(len);
+            goto done;
+        }
+        qsort(len, (size_t)n, sizeof *len, cmp_d);
+        double med = len[n / 2];
+        free(len);
+        static const char *unames[] = {"auto", "m", "cm", "mm"};
+        static const double scale[] = {1, 1, 0.01, 0.001};
+        int u = o->units, looks = med >= 0.15 && med <= 0.5 ? 1 : med >= 15 && med <= 50 ? 2
+                                                           : med >= 150 && med <= 500 ? 3 : 0;
+        if (u == 0)
+            u = looks;
+        if (!u || looks != u) {
+            fprintf(stderr, "sodnf-import: %s: the upper arm is %.4g %s long (median), not 0.15..0.5 m%s%s\n", path,
+                    med, u ? unames[u] : "units", looks ? ": it looks like " : "", looks ? unames[looks] : "");
+            goto done;
+        }
+        for (int k = first_demo; k < s->n; k++)
+            for (int i = 0; i < s->d[k].nf; i++)
+                for (int j = 0; j < SODNF_JOINTS_MAX; j++)
+                    for (int a = 0; a < 3; a++)
+                        s->d[k].f[i].position[j][a] = (float)(s->d[k].f[i].position[j][a] * scale[u]);
+        /* what a user needs to trust the import */
+        int frames = 0, tr[SODNF_JOINTS_MAX] = {0}, inf[SODNF_JOINTS_MAX] = {0}, mis[SODNF_JOINTS_MAX] = {0};
+        for (int k = first_demo; k < s->n; k++)
+            for (int i = 0; i < s->d[k].nf; i++, frames++)
+                for (int j = 0; j < set->num_joints; j++) {
+                    int v = s->d[k].f[i].state[j];
+                    tr[j] += v == SODNF_JOINT_TRACKED;
+                    inf[j] += v == SODNF_JOINT_INFERRED;
+                    mis[j] += v == SODNF_JOINT_NOT_TRACKED;
+                }
+        fprintf(stderr, "sodnf-import: %s: %s, unit %s (upper arm %.3g %s), %d frames, %d demonstrations\n", path,
+                set->name, unames[u], med, unames[u], frames, s->n - first_demo);
+        fprintf(stderr, "  joint            tracked inferred  missing\n");
+        for (int j = 0; j < set->num_joints; j++)
+            if (have_col[j])
+                fprintf(stderr, "  %-16s %7d %8d %8d\n", set->names[j], tr[j], inf[j], mis[j]);
     }
     s->files++;
-    return 0;
+    rc = 0;
+done:
+    fclose(f);
+    return rc;
 }
 
 /* ---- output ---- */
@@ -667,13 +868,33 @@ static const char usage[] =
                "                    [--truth T.csv: with --no-markers, the label file's segments\n"
                "                    as label,start_utime,end_utime in the log's time]\n"
                "       sodnf-import csv FILE ... --out LOG [--joint-set kinect_v2|kinect_v1]\n"
+               "                    [--units m|cm|mm|auto] [--arm right|left]\n"
                "  common: --order file|shuffle  --seed S  --repeat N (passes)  --subjects 1,3,5-7\n"
                "  --maps DIR (msr): write DIR/msr_action_names.csv (label -> action name)\n"
-               "generic CSV: a header 'time,label,<Joint>_x,<Joint>_y,<Joint>_z,...' with the joint\n"
-               "names of a set (Kinect v2 SDK: SpineBase ... ThumbRight; v1: HipCenter ... FootRight),\n"
-               "then a row per frame: time in seconds, the demonstration's label (rows with the same\n"
-               "label in a row are one demonstration; empty: none), metres; an empty field is a\n"
-               "missing joint.\n";
+               "generic CSV (UTF-8, with or without a byte order mark; CRLF or LF; fields quoted as\n"
+               "spreadsheets write them; columns in any order, unknown ones ignored):\n"
+               "  time                 seconds\n"
+               "  label                the demonstration's label (any length; empty: none)\n"
+               "  demo                 optional: numbers demonstrations explicitly\n"
+               "  <Joint>_x, _y, _z    the joint's position in the camera's frame as the Kinect\n"
+               "                       SDK gives it (x to the sensor's left, y up, z along its\n"
+               "                       view), in --units:\n"
+               "                       auto decides from the upper arm's length (0.15..0.5 m), and\n"
+               "                       an implausible length is an error saying which unit it looks like\n"
+               "  <Joint>_state        optional: 0/1/2 or not_tracked/inferred/tracked\n"
+               "  <Joint>_conf         optional: confidence 0..1 (>= 0.5 tracked, >= 0.2 inferred)\n"
+               "  A new demonstration starts at each change of label (or of demo) and at each\n"
+               "  file. An empty or non-finite coordinate makes the joint not tracked in that\n"
+               "  frame. The chosen arm's shoulder, elbow and wrist, SpineMid and SpineShoulder\n"
+               "  (v1: Spine, ShoulderCenter) must have columns; Hand (and v2's HandTip and Thumb)\n"
+               "  give the wrist angles. Joint names:\n"
+               "  Kinect v2: SpineBase SpineMid Neck Head ShoulderLeft ElbowLeft WristLeft HandLeft\n"
+               "    ShoulderRight ElbowRight WristRight HandRight HipLeft KneeLeft AnkleLeft FootLeft\n"
+               "    HipRight KneeRight AnkleRight FootRight SpineShoulder HandTipLeft ThumbLeft\n"
+               "    HandTipRight ThumbRight\n"
+               "  Kinect v1: HipCenter Spine ShoulderCenter Head ShoulderLeft ElbowLeft WristLeft\n"
+               "    HandLeft ShoulderRight ElbowRight WristRight HandRight HipLeft KneeLeft AnkleLeft\n"
+               "    FootLeft HipRight KneeRight AnkleRight FootRight\n";
 
 int main(int argc, char **argv)
 {
@@ -705,6 +926,14 @@ int main(int argc, char **argv)
             snprintf(o.joint_set, sizeof o.joint_set, "%s", v ? v : "");
             if (v && !sodnf_joints_by_name(o.joint_set))
                 cli_fail(&cl, "--joint-set: '%s' is not kinect_v2 or kinect_v1", o.joint_set);
+        } else if (cli_opt(&cl, "units", &v)) {
+            o.units = !v ? 0 : !strcmp(v, "auto") ? 0 : !strcmp(v, "m") ? 1 : !strcmp(v, "cm") ? 2 : !strcmp(v, "mm") ? 3 : -1;
+            if (o.units < 0)
+                cli_fail(&cl, "--units: '%s' is not m, cm, mm or auto", v);
+        } else if (cli_opt(&cl, "arm", &v)) {
+            o.arm = v && !strcmp(v, "left") ? SODNF_ARM_LEFT : SODNF_ARM_RIGHT;
+            if (v && strcmp(v, "left") && strcmp(v, "right"))
+                cli_fail(&cl, "--arm: '%s' is not left or right", v);
         } else if (cli_opt(&cl, "order", &v)) {
             if (v && strcmp(v, "file") && strcmp(v, "shuffle"))
                 cli_fail(&cl, "--order: '%s' is not file or shuffle", v);
@@ -811,6 +1040,16 @@ int main(int argc, char **argv)
             fprintf(stderr, "sodnf-import: --maps %s\n", err);
             fails++;
         }
+    }
+    /* one refused file refuses the import: a log missing a file's
+     * demonstrations must not look complete */
+    if (fails) {
+        fprintf(stderr, "sodnf-import: %d input file%s refused (above): nothing written\n", fails, fails > 1 ? "s" : "");
+        for (int i = 0; i < s.n; i++)
+            free(s.d[i].f);
+        free(s.d);
+        free(segs);
+        return 1;
     }
     int rc = s.n ? write_log(&o, &s) : -1;
     if (!s.n)
