@@ -229,7 +229,8 @@ static void test_generic_csv(void **state)
     snprintf(mm, sizeof mm, "%s/mm.csv", dir);
     snprintf(out2, sizeof out2, "%s/mm.lcmlog", dir);
     write_csv(mm, 1000.0, 4, NULL, 0);
-    snprintf(cmd, sizeof cmd, "%s csv %s --out %s 2>&1 | grep -q 'unit mm'", bin, mm, out2);
+    /* (the whole report to a file first: grep -q would close the pipe early) */
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s > %s.txt 2>&1 && grep -q 'unit mm' %s.txt", bin, mm, out2, out2, out2);
     assert_int_equal(run(cmd), 0);
     static log_t M;
     read_log(out2, &M);
@@ -291,12 +292,13 @@ static void test_generic_csv(void **state)
     snprintf(bad, sizeof bad, "%s/bad.csv", dir);
     snprintf(badout, sizeof badout, "%s/bad.lcmlog", dir);
     write_csv(bad, 1.0, 2, "WristRight_y", 0);
-    snprintf(cmd, sizeof cmd, "%s csv %s --out %s 2>&1 | grep -q 'missing column for the right arm: WristRight_y'", bin,
-             bad, badout);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s > %s.txt 2>&1; grep -q 'missing column for the right arm: WristRight_y' %s.txt",
+             bin, bad, badout, bad, bad);
     assert_int_equal(run(cmd), 0);
     assert_int_equal(access(badout, F_OK), -1);
     write_csv(bad, 100.0, 2, NULL, 0); /* centimetres, said to be metres */
-    snprintf(cmd, sizeof cmd, "%s csv %s --out %s --units m 2>&1 | grep -q 'it looks like cm'", bin, bad, badout);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s --units m > %s.txt 2>&1; grep -q 'it looks like cm' %s.txt", bin, bad,
+             badout, bad, bad);
     assert_int_equal(run(cmd), 0);
     assert_int_equal(access(badout, F_OK), -1);
     snprintf(cmd, sizeof cmd, "%s csv %s --out %s --units cm 2>/dev/null", bin, bad, badout);
@@ -306,7 +308,8 @@ static void test_generic_csv(void **state)
     f = fopen(bad, "w");
     fprintf(f, "time,label,Nose_x,Nose_y,Nose_z\n0,a,1,2,3\n");
     fclose(f);
-    snprintf(cmd, sizeof cmd, "%s csv %s --out %s 2>&1 | grep -q 'not all joints of one set'", bin, bad, badout);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s > %s.txt 2>&1; grep -q 'not all joints of one set' %s.txt", bin, bad,
+             badout, bad, bad);
     assert_int_equal(run(cmd), 0);
     assert_int_equal(access(badout, F_OK), -1);
 }
