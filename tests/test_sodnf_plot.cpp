@@ -7,6 +7,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "cxxtestutil.h"
+
 // cmocka's macros (fail, ...) clash with the C++ library: include it last
 #include <setjmp.h>
 #include <stdarg.h>
@@ -18,33 +20,6 @@ extern "C" {
 #include <cmocka.h>
 }
 
-static std::string bin(const char *name)
-{
-    const char *b = std::getenv("SODNF_BIN");
-    return std::string(b ? b : "build/bin") + "/" + name;
-}
-
-static std::string dir;
-
-static int setup(void **)
-{
-    char d[] = "/tmp/sodnf_plot_XXXXXX";
-    if (!mkdtemp(d))
-        return -1;
-    dir = d;
-    return 0;
-}
-
-static int teardown(void **)
-{
-    return std::system(("rm -rf " + dir).c_str()) == 0 ? 0 : -1;
-}
-
-static int run(const std::string &cmd)
-{
-    int r = std::system(cmd.c_str());
-    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
-}
 
 // the first three colours of the tool's palette (BGR), for the labels in
 // sorted order: high, low, mid

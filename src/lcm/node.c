@@ -58,6 +58,19 @@ static int save_checkpoint(sodnf_node_t *d, char *err, size_t errlen)
     return sodnf_checkpoint_save(d->o.checkpoint, d->pl, extra, EXTRA_N, err, errlen);
 }
 
+/* Save, count and say: a failed save is reported and learning goes on. */
+static void checkpoint_now(sodnf_node_t *d, const char *then)
+{
+    char err[512];
+    if (save_checkpoint(d, err, sizeof err) == 0) {
+        d->count[SODNF_NODE_CHECKPOINTS]++;
+        d->checkpoint_utime = d->now_utime;
+    } else {
+        d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
+        fprintf(stderr, "sodnfd: %s%s\n", err, then);
+    }
+}
+
 void sodnf_node_set_source(sodnf_node_t *d, int64_t events, uint64_t hash)
 {
     d->src.kind = SODNF_SOURCE_LOG;
@@ -193,14 +206,7 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
                               c->region_length, c->num_regions, c->peak};
         publish(d, d->o.centroid_channel, sodnf_centroid_t_encode(d->buf, 0, d->bufcap, &m));
         if (d->o.checkpoint[0] && ++d->since_checkpoint >= d->o.checkpoint_every) {
-            char err[512];
-            if (save_checkpoint(d, err, sizeof err) == 0) {
-                d->count[SODNF_NODE_CHECKPOINTS]++;
-                d->checkpoint_utime = d->now_utime;
-            } else {
-                d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
-                fprintf(stderr, "sodnfd: %s; learning goes on\n", err);
-            }
+            checkpoint_now(d, "; learning goes on");
             d->since_checkpoint = 0;
         }
     }
@@ -490,16 +496,8 @@ void sodnf_node_tick(sodnf_node_t *d, double now)
 void sodnf_node_finish(sodnf_node_t *d, int save)
 {
     sodnf_pipeline_finish(d->pl);
-    if (save && d->o.checkpoint[0] && !sodnf_pipeline_skipping(d->pl)) {
-        char err[512];
-        if (save_checkpoint(d, err, sizeof err) == 0) {
-            d->count[SODNF_NODE_CHECKPOINTS]++;
-            d->checkpoint_utime = d->now_utime;
-        } else {
-            d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
-            fprintf(stderr, "sodnfd: %s\n", err);
-        }
-    }
+    if (save && d->o.checkpoint[0] && !sodnf_pipeline_skipping(d->pl))
+        checkpoint_now(d, "");
     publish_status(d);
 }
 
