@@ -68,9 +68,39 @@ static void test_ring_kmeans(void **state)
 
 #include "sodnf/rng.h"
 
+/* The k-free readout on a hand-made ring: three tight places, one of them
+ * across the wrap (595..5), and a lone stray point below the noise floor. */
+static void test_ring_modes(void **state)
+{
+    (void)state;
+    double x[61], modes[16];
+    int a[61];
+    for (int i = 0; i < 20; i++) {
+        x[i] = 100 + (i % 5) - 2;
+        x[20 + i] = 300 + (i % 7) - 3;
+        x[40 + i] = fmod(598 + (i % 9) + 600, 600); /* 598 .. 606 = 598 .. 6 */
+    }
+    x[60] = 450; /* one stray: 1/20 of a place */
+    int k = sodnf_scores_ring_modes(x, 61, 600, 8, 0.1, a, modes, 16);
+    assert_int_equal(k, 3);
+    for (int i = 1; i < 20; i++) {
+        assert_int_equal(a[i], a[0]);
+        assert_int_equal(a[20 + i], a[20]);
+        assert_int_equal(a[40 + i], a[40]);
+    }
+    assert_true(a[0] != a[20] && a[20] != a[40] && a[0] != a[40]);
+    /* the wrapped place sits at the wrap */
+    double m = modes[a[40]];
+    assert_true(m >= 596 || m <= 4);
+    /* nothing: no place; one point: one place */
+    assert_int_equal(sodnf_scores_ring_modes(x, 0, 600, 8, 0.1, a, modes, 16), 0);
+    assert_int_equal(sodnf_scores_ring_modes(x, 1, 600, 8, 0.1, a, modes, 16), 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ring_modes),
         cmocka_unit_test(test_hand_worked),
         cmocka_unit_test(test_identities),
         cmocka_unit_test(test_ring_kmeans),

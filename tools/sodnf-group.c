@@ -39,7 +39,8 @@ typedef struct {
     int crit;
     int n, npop, kept, ngroups, exact, success_ok, disp_ok;
     double success, agreement;
-    double ari_g, nmi_g, pur_g, ari_r, nmi_r, pur_r, ari_k, nmi_k, pur_k;
+    double ari_g, nmi_g, pur_g, ari_r, nmi_r, pur_r, ari_k, nmi_k, pur_k, ari_p, nmi_p, pur_p;
+    int places;
     int have_k;
 } row_t;
 
@@ -263,6 +264,32 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             ring[t] = use[t] && c.valid[t] ? ra[j++] : nval;
         scores3(fc, truth, use, c.n, kf, nval, &w->ari_g, &w->nmi_g, &w->pur_g);
         scores3(ring, truth, use, c.n, nval + 1, nval, &w->ari_r, &w->nmi_r, &w->pur_r);
+        /* the k-free readout: the modes of the centroids' density on the
+         * ring, the kernel a quarter of the field's median peak width */
+        {
+            int *rl = malloc(sizeof(int) * (size_t)(nv ? nv : 1)), nr = 0;
+            for (int t = 0; t < c.n; t++)
+                if (use[t] && c.valid[t])
+                    rl[nr++] = c.region_length[t];
+            for (int i = 1; i < nr; i++) /* insertion sort: a median of a few hundred */
+                for (int j = i; j > 0 && rl[j - 1] > rl[j]; j--) {
+                    int tmp = rl[j];
+                    rl[j] = rl[j - 1];
+                    rl[j - 1] = tmp;
+                }
+            double h = nr ? rl[nr / 2] / 4.0 : 1;
+            free(rl);
+            static double modes[4096];
+            int *pa = malloc(sizeof(int) * (size_t)(nv ? nv : 1));
+            int kp = sodnf_scores_ring_modes(vc, nv, c.field_size[0], h, 0.05, pa, modes, 4096);
+            int *pl = malloc(sizeof(int) * (size_t)c.n);
+            for (int t = 0, j = 0; t < c.n; t++)
+                pl[t] = use[t] && c.valid[t] ? pa[j++] : (kp > 0 ? kp : 0);
+            w->places = kp > 0 ? kp : 0;
+            scores3(pl, truth, use, c.n, w->places + 1, nval, &w->ari_p, &w->nmi_p, &w->pur_p);
+            free(pa);
+            free(pl);
+        }
         if (o->baseline) {
             /* fitted on the scored range only: the vectors the field was
              * judged on */
@@ -281,6 +308,8 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             printf("    scores over presentations %ld..%ld:     ARI    NMI  purity\n", from, to - 1);
             printf("      field's own groups (%2d)        %6.3f %6.3f %6.3f\n", r.ngroups, w->ari_g, w->nmi_g, w->pur_g);
             printf("      ring cut into %2d arcs          %6.3f %6.3f %6.3f\n", nval, w->ari_r, w->nmi_r, w->pur_r);
+            printf("      field's places (k-free: %2d/%2d) %6.3f %6.3f %6.3f\n", w->places, nval, w->ari_p, w->nmi_p,
+                   w->pur_p);
             if (w->have_k)
                 printf("      k-means on the vectors (k %2d)  %6.3f %6.3f %6.3f\n", nval, w->ari_k, w->nmi_k, w->pur_k);
         }
@@ -323,7 +352,8 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
 {
     if (o->format == 1) {
         printf("file,criterion,presentations,success,success_ok,populations,kept,groups,agreement,exact,"
-               "ari_groups,nmi_groups,purity_groups,ari_ring,nmi_ring,purity_ring,ari_kmeans,nmi_kmeans,purity_kmeans\n");
+               "ari_groups,nmi_groups,purity_groups,ari_ring,nmi_ring,purity_ring,ari_kmeans,nmi_kmeans,purity_kmeans,"
+               "places,ari_places,nmi_places,purity_places\n");
         for (int i = 0; i < n; i++) {
             row_t *w = &rows[i];
             sodnf_csv_put_string(stdout, w->file);
@@ -332,9 +362,10 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
             printf(",%d,%.6f,%d,%d,%d,%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", w->n, w->success, w->success_ok, w->npop, w->kept, w->ngroups,
                    w->agreement, w->exact, w->ari_g, w->nmi_g, w->pur_g, w->ari_r, w->nmi_r, w->pur_r);
             if (w->have_k)
-                printf("%.6f,%.6f,%.6f\n", w->ari_k, w->nmi_k, w->pur_k);
+                printf("%.6f,%.6f,%.6f", w->ari_k, w->nmi_k, w->pur_k);
             else
-                printf(",,\n");
+                printf(",,");
+            printf(",%d,%.6f,%.6f,%.6f\n", w->places, w->ari_p, w->nmi_p, w->pur_p);
         }
         return;
     }
@@ -355,6 +386,8 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
                    w->nmi_g, w->pur_g, w->ari_r, w->nmi_r, w->pur_r);
             if (w->have_k)
                 printf(", \"kmeans\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_k, w->nmi_k, w->pur_k);
+            printf(", \"places\": {\"found\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->places,
+                   w->ari_p, w->nmi_p, w->pur_p);
             printf("}%s\n", i + 1 < n ? "," : "");
         }
         printf("]\n");

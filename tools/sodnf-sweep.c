@@ -403,7 +403,7 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
                 line[strcspn(line, "\r\n")] = 0;
                 /* sodnf-group quotes a file name that holds a comma */
                 char *fl[24];
-                if (sodnf_csv_split(line, fl, 24) != 19)
+                if (sodnf_csv_split(line, fl, 24) < 19)
                     continue;
                 const char *crit = fl[1];
                 int exact = atoi(fl[9]), groups = atoi(fl[7]);

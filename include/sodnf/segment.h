@@ -5,8 +5,9 @@
  * markers, from the hand's speed with hysteresis.
  *
  * Modes: "markers" uses only START/END markers; "speed" only the hand
- * speed; "auto" segments by speed until the first marker arrives and by
- * markers from then on (a tracker bridge that sends markers is trusted).
+ * speed; "auto" segments by speed until the first START arrives and by
+ * markers from then on (a tracker bridge that sends markers is trusted;
+ * a stray END before any START changes nothing).
  *
  * Fixed capacity: the buffer holds max_frames frames (plus the speed
  * detector's look-back) and is allocated once. Every odd event has one
@@ -15,7 +16,7 @@
  * Outcomes:
  *   START while a demonstration is open: the open one is dropped
  *     (start_while_open) and a new one starts.
- *   END with none open: ignored (end_without_start).
+ *   END with none open: ignored (end_without_start); never a change of mode.
  *   more than max_frames frames, or longer than max_duration: dropped
  *     (too_long); frames are ignored until its END (markers) or until the
  *     speed falls (speed).

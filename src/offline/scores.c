@@ -211,3 +211,57 @@ int sodnf_scores_ring_kmeans(const double *x, int m, double n, int k, int restar
     free(px), free(py), free(cx), free(cy), free(d2), free(as);
     return 0;
 }
+
+int sodnf_scores_ring_modes(const double *x, int m, int n, double h, double min_frac, int *assign,
+                            double *modes, int max_modes)
+{
+    if (m <= 0 || n <= 0)
+        return 0;
+    if (h < 0.5)
+        h = 0.5;
+    double *d = calloc((size_t)n, sizeof *d);
+    if (!d)
+        return -1;
+    int reach = (int)ceil(4 * h);
+    if (reach > n / 2)
+        reach = n / 2;
+    for (int i = 0; i < m; i++) {
+        int c = (int)floor(x[i]);
+        for (int k = -reach; k <= reach; k++) {
+            int b = ((c + k) % n + n) % n;
+            double e = fabs(b - x[i]);
+            if (e > n / 2.0)
+                e = n - e;
+            d[b] += exp(-e * e / (2 * h * h));
+        }
+    }
+    double top = 0;
+    for (int b = 0; b < n; b++)
+        if (d[b] > top)
+            top = d[b];
+    /* the density's local maxima (a plateau counts once, at its left end) */
+    int k = 0;
+    for (int b = 0; b < n && k < max_modes; b++) {
+        double l = d[(b + n - 1) % n], r = d[(b + 1) % n];
+        if (d[b] > l && d[b] >= r && d[b] >= min_frac * top)
+            modes[k++] = b;
+    }
+    if (k == 0) /* a flat density: one place */
+        modes[k++] = 0;
+    for (int i = 0; i < m; i++) {
+        int best = 0;
+        double bd = 1e300;
+        for (int j = 0; j < k; j++) {
+            double e = fabs(modes[j] - x[i]);
+            if (e > n / 2.0)
+                e = n - e;
+            if (e < bd) {
+                bd = e;
+                best = j;
+            }
+        }
+        assign[i] = best;
+    }
+    free(d);
+    return k;
+}

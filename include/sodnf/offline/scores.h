@@ -26,6 +26,16 @@ double sodnf_scores_purity(const int *c, const int *t, int n, int kc, int kt);
 int sodnf_scores_ring_kmeans(const double *x, int m, double n, int k, int restarts, unsigned long seed,
                        int *assign);
 
+/* The field's places read from the centroids alone, without being told k:
+ * the modes of a circular density of the positions x[0..m) on a ring of n
+ * neurons (a Gaussian kernel of sd h neurons: tie h to the field's own
+ * peak width); modes below min_frac of the highest are noise. Each position
+ * joins its nearest place: assign[i] in 0..k-1, modes[0..k) the places'
+ * positions (at most max_modes). Returns k (1 when the density is flat, 0
+ * for no positions), or -1 without memory. */
+int sodnf_scores_ring_modes(const double *x, int m, int n, double h, double min_frac, int *assign,
+                            double *modes, int max_modes);
+
 #ifdef __cplusplus
 }
 #endif
