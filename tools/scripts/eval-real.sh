@@ -45,15 +45,15 @@ for set in msr utk; do
     done
 done
 [ -t 2 ] && printf '\n' >&2
-echo "| data | n (2nd pass) | ring arcs ARI | ring arcs NMI | field groups ARI | groups | k-means ARI | k-means NMI |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| data | n (2nd pass) | ring arcs ARI | ring arcs NMI | field groups ARI | groups | k-free places ARI | places found | k-means ARI | k-means NMI |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 for set in msr utk; do
     awk -F, -v set=$set '
-      { n++; N+=$3/2; r+=$14; rr+=$14*$14; rn+=$15; g+=$11; gr+=$8; k+=$17; kk+=$17*$17; kn+=$18 }
+      { n++; N+=$3/2; r+=$14; rr+=$14*$14; rn+=$15; g+=$11; gr+=$8; k+=$17; kk+=$17*$17; kn+=$18; pl+=$20; pa+=$21 }
       END { m=r/n; mk=k/n; sd=rr/n-m*m; sdk=kk/n-mk*mk;
-            printf "| %s | %d | %.3f +- %.3f | %.3f | %.3f | %.1f | %.3f +- %.3f | %.3f |\n",
+            printf "| %s | %d | %.3f +- %.3f | %.3f | %.3f | %.1f | %.3f | %.1f of %d | %.3f +- %.3f | %.3f |\n",
               set == "msr" ? "MSR Action3D (16 arm actions)" : "UTKinect (7 arm actions)", N/n, m, sqrt(sd > 0 ? sd : 0),
-              rn/n, g/n, gr/n, mk, sqrt(sdk > 0 ? sdk : 0), kn/n }' "$d/$set.scores"
+              rn/n, g/n, gr/n, pa/n, pl/n, set == "msr" ? 16 : 7, mk, sqrt(sdk > 0 ? sdk : 0), kn/n }' "$d/$set.scores"
 done
 echo
 [ "$extensions" = 1 ] && extra="$extra + the three extensions (T_anneal = one pass)"
