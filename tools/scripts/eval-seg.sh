@@ -55,3 +55,40 @@ for cfg in "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8 0.20 0.08"
     read pi ri < "$d/iou"
     echo "| $1 | $2 / $3 | $m | $n | $p5 | $r5 | $p1 | $r1 | $a1 | $pi | $ri |"
 done
+
+# Simulated streams without markers: the simulator's markers give the true
+# demonstrations (sodnf-angles --segment_mode markers), the speed finds its
+# own in the same stream; precision and recall at IoU >= 0.5.
+iou() {
+    awk -F, '
+      FNR == 1 { next }
+      FILENAME == ARGV[1] { n++; s[n]=$1; e[n]=$2; next }
+      { m++; fs[m]=$1; fe[m]=$2 }
+      END {
+        hit = 0
+        for (j = 1; j <= m; j++)
+          for (i = 1; i <= n; i++) if (!used[i]) {
+            lo = fs[j] > s[i] ? fs[j] : s[i]; hi = fe[j] < e[i] ? fe[j] : e[i]
+            u = (fe[j] > e[i] ? fe[j] : e[i]) - (fs[j] < s[i] ? fs[j] : s[i])
+            if (u > 0 && hi > lo && (hi - lo) / u >= 0.5) { used[i] = 1; hit++; break }
+          }
+        printf "%d %d %.3f %.3f\n", m, n, m ? hit / m : 0, n ? hit / n : 0
+      }' "$1" "$2"
+}
+echo
+echo "simulated streams (30 movements per scenario, rests of 1 s, 2 % of the frames dropped), no markers:"
+echo "| tracker noise | speed_window | speed_on / off (m/s) | found | true | precision IoU>=0.5 | recall IoU>=0.5 |"
+echo "|---|---|---|---|---|---|---|"
+for noise in 0.005 0.010 0.020; do
+    "$bin/sodnf-sim" --out "$d/sim.lcmlog" --count 30 --seed 3 --noise "$noise" --drop 0.02 --rest 1.0 2>/dev/null
+    "$bin/sodnf-angles" --segment_mode markers --segments "$d/sim_truth.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+    for cfg in "1 0.25 0.10" "5 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15"; do
+        set -- $cfg
+        "$bin/sodnf-angles" --segment_mode speed --speed_window "$1" --speed_on "$2" --speed_off "$3" \
+            --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+        read m n p r <<EOT
+$(iou "$d/sim_truth.csv" "$d/sim_found.csv")
+EOT
+        echo "| $noise m | $1 | $2 / $3 | $m | $n | $p | $r |"
+    done
+done
