@@ -338,6 +338,68 @@ static void test_speed_window_smooths_noise(void **state)
     assert_true(counts[0] != 1 || first_raw < 140);
 }
 
+/* Hand-worked: a hand that jitters +-1 cm on alternate frames moves 0.6 m/s
+ * frame to frame, but the means of two consecutive positions do not move at
+ * all, so speed_smooth 2 sees only the real movement; and a constant
+ * velocity is unchanged by the smoothing (the means move as the hand does). */
+static void test_speed_smooth_cancels_jitter(void **state)
+{
+    (void)state;
+    double x[300];
+    profile(x, 300, 150, 200, 0.6);
+    for (int i = 0; i < 300; i++)
+        x[i] += (i % 2 ? 0.01 : -0.01);
+    for (int k = 0; k < 2; k++) {
+        sodnf_segment_params_t p;
+        sodnf_segment_params_default(&p);
+        p.mode = SODNF_SEGMENT_SPEED;
+        p.pad_frames = 0;
+        p.speed_smooth = k ? 2 : 1;
+        char err[128];
+        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+        assert_non_null(s);
+        got_t g = {0};
+        feed(s, x, 300, 1, &g);
+        if (k) {
+            assert_int_equal(g.n, 1);
+            assert_true(g.first[0] >= 149 && g.first[0] <= 153);
+            assert_true(g.last[0] >= 199 && g.last[0] <= 206);
+        } else {
+            /* the jitter alone is a "movement" from the first frames that
+             * never ends, so the real one is never found on its own */
+            assert_int_equal(g.n, 0);
+        }
+        sodnf_segment_destroy(s);
+    }
+    /* constant 0.6 m/s from frame 0: onset after on_frames, whatever the
+     * smoothing (0.6 > speed_on both ways) */
+    profile(x, 300, 0, 100, 0.6);
+    for (int m = 1; m <= 4; m++) {
+        sodnf_segment_params_t p;
+        sodnf_segment_params_default(&p);
+        p.mode = SODNF_SEGMENT_SPEED;
+        p.pad_frames = 0;
+        p.speed_smooth = m;
+        p.speed_window = 3;
+        char err[128];
+        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+        assert_non_null(s);
+        got_t g = {0};
+        feed(s, x, 300, 1, &g);
+        assert_int_equal(g.n, 1);
+        assert_true(g.first[0] <= 1);
+        /* the end lags by the window and the smoothing, no more */
+        assert_true(g.last[0] >= 99 && g.last[0] <= 100 + 3 + m);
+        sodnf_segment_destroy(s);
+    }
+    sodnf_segment_params_t p;
+    sodnf_segment_params_default(&p);
+    p.speed_smooth = 0;
+    char err[128] = "";
+    assert_null(sodnf_segment_create(&p, err, sizeof err));
+    assert_non_null(strstr(err, "speed_smooth"));
+}
+
 static void test_bad_params(void **state)
 {
     (void)state;
@@ -363,7 +425,8 @@ int main(void)
         cmocka_unit_test(test_speed_onset_offset), cmocka_unit_test(test_speed_hysteresis_and_sequence),
         cmocka_unit_test(test_speed_too_long),     cmocka_unit_test(test_markers),
         cmocka_unit_test(test_marker_limits),      cmocka_unit_test(test_auto_mode),
-        cmocka_unit_test(test_speed_window_smooths_noise), cmocka_unit_test(test_bad_params),
+        cmocka_unit_test(test_speed_window_smooths_noise), cmocka_unit_test(test_speed_smooth_cancels_jitter),
+        cmocka_unit_test(test_bad_params),
     };
     return cmocka_run_group_tests_name("segment", tests, NULL, NULL);
 }

@@ -77,6 +77,7 @@ typedef struct {
     int off_frames;      /* consecutive frames below speed_off to end */
     int pad_frames;      /* frames kept before the onset and after the offset */
     int speed_window;    /* hand speed over this many frames (1: frame to frame) */
+    int speed_smooth;    /* ... between means of this many positions (1: none) */
 } sodnf_segment_params_t;
 
 /* A finished demonstration: views into the segmenter's buffer, valid until

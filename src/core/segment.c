@@ -42,7 +42,9 @@ static const sodnf_config_key_t keys[] = {
     K(on_frames, SODNF_CONFIG_INT, 1, 1000, "frames", "consecutive fast frames to start"),
     K(off_frames, SODNF_CONFIG_INT, 1, 1000, "frames", "consecutive slow frames to end"),
     K(pad_frames, SODNF_CONFIG_INT, 0, 1000, "frames", "frames kept before onset and after offset"),
-    K(speed_window, SODNF_CONFIG_INT, 1, SODNF_SEGMENT_MAX_WINDOW, "frames",
+    K(speed_smooth, SODNF_CONFIG_INT, 1, SODNF_SEGMENT_MAX_WINDOW / 2, "frames",
+      "the speed's two ends are the means of this many positions (1: single positions)"),
+    K(speed_window, SODNF_CONFIG_INT, 1, SODNF_SEGMENT_MAX_WINDOW / 2, "frames",
       "hand speed over this many frames (1: frame to frame; more smooths tracker noise)"),
 };
 #undef K
@@ -81,6 +83,7 @@ void sodnf_segment_params_default(sodnf_segment_params_t *p)
     p->off_frames = 5;
     p->pad_frames = 3;
     p->speed_window = 1;
+    p->speed_smooth = 1;
 }
 
 int sodnf_segment_params_validate(const sodnf_segment_params_t *p, char *err, size_t errlen)
@@ -215,19 +218,33 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
             s->hist_n = 0;
         }
     }
-    /* speed over the window: from the oldest position kept to this one */
-    int w = s->p.speed_window;
-    if (s->hist_n > 0) {
-        int back = s->hist_n < w ? s->hist_n : w;
-        int k = (s->hist_i - back + SODNF_SEGMENT_MAX_WINDOW) % SODNF_SEGMENT_MAX_WINDOW;
-        double d2 = 0;
-        for (int i = 0; i < 3; i++)
-            d2 += (r->hand[i] - s->hist_pos[k][i]) * (r->hand[i] - s->hist_pos[k][i]);
-        v = sqrt(d2) / ((utime - s->hist_t[k]) * 1e-6);
-        speed_known = 1;
-    }
+    /* speed over the window: from the oldest position kept to this one;
+     * with speed_smooth > 1 both ends are the means of that many positions
+     * (tracker noise averages out; a movement does not) */
+    int w = s->p.speed_window, m = s->p.speed_smooth;
     memcpy(s->hist_pos[s->hist_i], r->hand, sizeof s->hist_pos[0]);
     s->hist_t[s->hist_i] = utime;
+    int have = s->hist_n + 1; /* positions kept, this one included */
+    if (have > 1) {
+        int back = have - 1 < w ? have - 1 : w;
+        int mm = m < have - back ? m : have - back;
+        double a[3] = {0}, b[3] = {0}, ta = 0, tb = 0;
+        for (int j = 0; j < mm; j++) {
+            int ka = (s->hist_i - j + SODNF_SEGMENT_MAX_WINDOW) % SODNF_SEGMENT_MAX_WINDOW;
+            int kb = (s->hist_i - back - j + SODNF_SEGMENT_MAX_WINDOW) % SODNF_SEGMENT_MAX_WINDOW;
+            for (int i = 0; i < 3; i++) {
+                a[i] += s->hist_pos[ka][i];
+                b[i] += s->hist_pos[kb][i];
+            }
+            ta += (double)s->hist_t[ka];
+            tb += (double)s->hist_t[kb];
+        }
+        double d2 = 0;
+        for (int i = 0; i < 3; i++)
+            d2 += (a[i] - b[i]) / mm * (a[i] - b[i]) / mm;
+        v = sqrt(d2) / ((ta - tb) / mm * 1e-6);
+        speed_known = 1;
+    }
     s->hist_i = (s->hist_i + 1) % SODNF_SEGMENT_MAX_WINDOW;
     if (s->hist_n < SODNF_SEGMENT_MAX_WINDOW)
         s->hist_n++;

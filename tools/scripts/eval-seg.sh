@@ -77,18 +77,18 @@ iou() {
 }
 echo
 echo "simulated streams (30 movements per scenario, rests of 1 s, 2 % of the frames dropped), no markers:"
-echo "| tracker noise | speed_window | speed_on / off (m/s) | found | true | precision IoU>=0.5 | recall IoU>=0.5 |"
-echo "|---|---|---|---|---|---|---|"
+echo "| tracker noise | speed_window | speed_smooth | speed_on / off (m/s) | found | true | precision IoU>=0.5 | recall IoU>=0.5 |"
+echo "|---|---|---|---|---|---|---|---|"
 for noise in 0.005 0.010 0.020; do
     "$bin/sodnf-sim" --out "$d/sim.lcmlog" --count 30 --seed 3 --noise "$noise" --drop 0.02 --rest 1.0 2>/dev/null
     "$bin/sodnf-angles" --segment_mode markers --segments "$d/sim_truth.csv" "$d/sim.lcmlog" > /dev/null 2>&1
-    for cfg in "1 0.25 0.10" "5 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15"; do
+    for cfg in "1 1 0.25 0.10" "5 1 0.25 0.10" "8 1 0.25 0.10" "8 1 0.35 0.15" "5 3 0.25 0.10" "8 4 0.25 0.10"; do
         set -- $cfg
-        "$bin/sodnf-angles" --segment_mode speed --speed_window "$1" --speed_on "$2" --speed_off "$3" \
-            --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+        "$bin/sodnf-angles" --segment_mode speed --speed_window "$1" --speed_smooth "$2" --speed_on "$3" \
+            --speed_off "$4" --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
         read m n p r <<EOT
 $(iou "$d/sim_truth.csv" "$d/sim_found.csv")
 EOT
-        echo "| $noise m | $1 | $2 / $3 | $m | $n | $p | $r |"
+        echo "| $noise m | $1 | $2 | $3 / $4 | $m | $n | $p | $r |"
     done
 done
