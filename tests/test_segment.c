@@ -9,10 +9,21 @@
 #define HZ 30
 #define DT_US (1000000 / HZ)
 
+/* The hand-worked cases use the plain frame-to-frame speed and fixed
+ * thresholds, so each frame's speed is a number worked by hand. */
+static void raw_params(sodnf_segment_params_t *p)
+{
+    sodnf_segment_params_default(p);
+    p->speed_window = 1;
+    p->speed_smooth = 1;
+    p->noise_on = 0;
+    p->noise_off = 0;
+}
+
 static sodnf_segment_t *make(int mode, int pad)
 {
     sodnf_segment_params_t p;
-    sodnf_segment_params_default(&p);
+    raw_params(&p);
     p.mode = mode;
     p.pad_frames = pad;
     char err[128];
@@ -122,7 +133,7 @@ static void test_speed_too_long(void **state)
 {
     (void)state;
     sodnf_segment_params_t p;
-    sodnf_segment_params_default(&p);
+    raw_params(&p);
     p.mode = SODNF_SEGMENT_SPEED;
     p.max_frames = 60;
     p.pad_frames = 0;
@@ -221,7 +232,7 @@ static void test_marker_limits(void **state)
 {
     (void)state;
     sodnf_segment_params_t p;
-    sodnf_segment_params_default(&p);
+    raw_params(&p);
     p.mode = SODNF_SEGMENT_MARKERS;
     p.max_frames = 30;
     char err[128];
@@ -314,7 +325,7 @@ static void test_speed_window_smooths_noise(void **state)
     int counts[2], first_raw = -1;
     for (int k = 0; k < 2; k++) {
         sodnf_segment_params_t p;
-        sodnf_segment_params_default(&p);
+        raw_params(&p);
         p.mode = SODNF_SEGMENT_SPEED;
         p.pad_frames = 0;
         p.speed_window = k ? 8 : 1;
@@ -351,7 +362,7 @@ static void test_speed_smooth_cancels_jitter(void **state)
         x[i] += (i % 2 ? 0.01 : -0.01);
     for (int k = 0; k < 2; k++) {
         sodnf_segment_params_t p;
-        sodnf_segment_params_default(&p);
+        raw_params(&p);
         p.mode = SODNF_SEGMENT_SPEED;
         p.pad_frames = 0;
         p.speed_smooth = k ? 2 : 1;
@@ -376,7 +387,7 @@ static void test_speed_smooth_cancels_jitter(void **state)
     profile(x, 300, 0, 100, 0.6);
     for (int m = 1; m <= 4; m++) {
         sodnf_segment_params_t p;
-        sodnf_segment_params_default(&p);
+        raw_params(&p);
         p.mode = SODNF_SEGMENT_SPEED;
         p.pad_frames = 0;
         p.speed_smooth = m;
@@ -398,6 +409,61 @@ static void test_speed_smooth_cancels_jitter(void **state)
     char err[128] = "";
     assert_null(sodnf_segment_create(&p, err, sizeof err));
     assert_non_null(strstr(err, "speed_smooth"));
+}
+
+/* The defaults on a tracker with 2 cm of noise per axis: frame-to-frame
+ * that is ~1.5 m/s of apparent speed on a still hand, far above any fixed
+ * threshold a real movement would cross; the smoothed speed and the
+ * thresholds taken from the noise floor still find each movement, with
+ * its ends where the hand really starts and stops. */
+static void test_defaults_follow_noise_floor(void **state)
+{
+    (void)state;
+    enum { N = 900 };
+    static double x[N];
+    int on[3] = {150, 400, 650}, off[3] = {210, 460, 710};
+    double pos = 0;
+    for (int i = 0; i < N; i++) {
+        for (int k = 0; k < 3; k++)
+            if (i >= on[k] && i < off[k])
+                pos += (k % 2 ? -0.8 : 0.8) / HZ;
+        x[i] = pos;
+    }
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 11);
+    for (int i = 0; i < N; i++)
+        x[i] += 0.02 * sodnf_rng_normal(&r);
+    sodnf_segment_params_t p;
+    sodnf_segment_params_default(&p);
+    p.mode = SODNF_SEGMENT_SPEED;
+    p.pad_frames = 0;
+    char err[128];
+    sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+    assert_non_null(s);
+    got_t g = {0};
+    feed(s, x, N, 1, &g);
+    sodnf_segment_destroy(s);
+    assert_int_equal(g.n, 3);
+    for (int k = 0; k < 3; k++) {
+        /* within a third of a second (10 frames) of the true ends */
+        assert_true(abs(g.first[k] - on[k]) <= 10);
+        assert_true(abs(g.last[k] - off[k]) <= 10);
+    }
+    /* the same stream with the fixed thresholds and no smoothing: the
+     * noise is one endless "movement" */
+    raw_params(&p);
+    p.mode = SODNF_SEGMENT_SPEED;
+    s = sodnf_segment_create(&p, err, sizeof err);
+    assert_non_null(s);
+    got_t g0 = {0};
+    feed(s, x, N, 1, &g0);
+    sodnf_segment_destroy(s);
+    assert_int_equal(g0.n, 0);
+    /* the hysteresis of the floor multiples is checked like the fixed one */
+    sodnf_segment_params_default(&p);
+    p.noise_off = p.noise_on;
+    assert_null(sodnf_segment_create(&p, err, sizeof err));
+    assert_non_null(strstr(err, "noise_off"));
 }
 
 static void test_bad_params(void **state)
@@ -426,7 +492,7 @@ int main(void)
         cmocka_unit_test(test_speed_too_long),     cmocka_unit_test(test_markers),
         cmocka_unit_test(test_marker_limits),      cmocka_unit_test(test_auto_mode),
         cmocka_unit_test(test_speed_window_smooths_noise), cmocka_unit_test(test_speed_smooth_cancels_jitter),
-        cmocka_unit_test(test_bad_params),
+        cmocka_unit_test(test_defaults_follow_noise_floor), cmocka_unit_test(test_bad_params),
     };
     return cmocka_run_group_tests_name("segment", tests, NULL, NULL);
 }

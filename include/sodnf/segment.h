@@ -63,6 +63,7 @@ typedef enum {
 
 #define SODNF_SEGMENT_LABEL_MAX 128
 #define SODNF_SEGMENT_MAX_WINDOW 32
+#define SODNF_SEGMENT_NOISE_MAX 256 /* frames of speed the noise floor is taken over, at most */
 
 typedef struct {
     int mode;            /* SODNF_SEGMENT_AUTO, _MARKERS, _SPEED */
@@ -78,6 +79,13 @@ typedef struct {
     int pad_frames;      /* frames kept before the onset and after the offset */
     int speed_window;    /* hand speed over this many frames (1: frame to frame) */
     int speed_smooth;    /* ... between means of this many positions (1: none) */
+    /* The noise floor: the 20th percentile of the hand speeds of the last
+     * noise_window frames (rests and the slow ends of movements dominate
+     * it). The thresholds used are max(speed_on, noise_on * floor) and
+     * max(speed_off, noise_off * floor); 0 leaves the fixed ones. */
+    double noise_on;
+    double noise_off;
+    int noise_window;    /* frames */
 } sodnf_segment_params_t;
 
 /* A finished demonstration: views into the segmenter's buffer, valid until

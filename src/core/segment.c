@@ -20,6 +20,10 @@ struct sodnf_segment {
     double hist_pos[SODNF_SEGMENT_MAX_WINDOW][3];
     int64_t hist_t[SODNF_SEGMENT_MAX_WINDOW];
     int hist_n, hist_i;
+    /* the last noise_window speeds, for the noise floor */
+    double spd[SODNF_SEGMENT_NOISE_MAX];
+    int spd_n, spd_i;
+    int lag; /* frames the speed's centre trails the newest frame */
     int above, below;
     char label[SODNF_SEGMENT_LABEL_MAX];
     int64_t demo_body;
@@ -46,6 +50,12 @@ static const sodnf_config_key_t keys[] = {
       "the speed's two ends are the means of this many positions (1: single positions)"),
     K(speed_window, SODNF_CONFIG_INT, 1, SODNF_SEGMENT_MAX_WINDOW / 2, "frames",
       "hand speed over this many frames (1: frame to frame; more smooths tracker noise)"),
+    K(noise_on, SODNF_CONFIG_DOUBLE, 0, 100, "x floor",
+      "start threshold as a multiple of the noise floor, if above speed_on (0: fixed)"),
+    K(noise_off, SODNF_CONFIG_DOUBLE, 0, 100, "x floor",
+      "end threshold as a multiple of the noise floor, if above speed_off (0: fixed)"),
+    K(noise_window, SODNF_CONFIG_INT, 16, SODNF_SEGMENT_NOISE_MAX, "frames",
+      "noise floor: 20th percentile of the speeds of this many frames"),
 };
 #undef K
 
@@ -82,8 +92,14 @@ void sodnf_segment_params_default(sodnf_segment_params_t *p)
     p->on_frames = 3;
     p->off_frames = 5;
     p->pad_frames = 3;
-    p->speed_window = 1;
-    p->speed_smooth = 1;
+    /* measured on simulated streams at 5-20 mm of tracker noise (make
+     * eval-seg, docs/results.md): a speed over 10 frames between means of 5
+     * positions, thresholds 3 and 1.6 times the noise floor */
+    p->speed_window = 10;
+    p->speed_smooth = 5;
+    p->noise_on = 3;
+    p->noise_off = 1.6;
+    p->noise_window = 90; /* 3 s at 30 Hz: spans a rest between movements */
 }
 
 int sodnf_segment_params_validate(const sodnf_segment_params_t *p, char *err, size_t errlen)
@@ -101,6 +117,11 @@ int sodnf_segment_params_validate(const sodnf_segment_params_t *p, char *err, si
     if (p->min_duration > p->max_duration) {
         snprintf(err, errlen, "min_duration: %g exceeds max_duration %g", p->min_duration,
                  p->max_duration);
+        return -1;
+    }
+    if (p->noise_on > 0 && !(p->noise_off < p->noise_on)) {
+        snprintf(err, errlen, "noise_off: %g must be below noise_on %g (hysteresis)", p->noise_off,
+                 p->noise_on);
         return -1;
     }
     if (!(p->speed_off < p->speed_on)) {
@@ -129,7 +150,10 @@ sodnf_segment_t *sodnf_segment_create(const sodnf_segment_params_t *p, char *err
     if (!s)
         goto fail;
     s->p = *p;
-    s->look = p->pad_frames + p->on_frames;
+    /* the speed at a frame is centred (speed_window + speed_smooth - 1) / 2
+     * frames back: onsets and offsets are moved back by that much */
+    s->lag = (p->speed_window + p->speed_smooth - 1) / 2;
+    s->look = p->pad_frames + p->on_frames + s->lag;
     s->cap = p->max_frames + s->look;
     s->utime = malloc(sizeof(int64_t) * (size_t)s->cap);
     s->theta = malloc(sizeof(double) * SODNF_ARM_NUM_ANGLES * (size_t)s->cap);
@@ -194,6 +218,38 @@ static int emit(sodnf_segment_t *s, int keep, sodnf_segment_demo_t *out)
     s->count[SODNF_SEGMENT_EMITTED]++;
     s->n = 0; /* the views stay valid: nothing is written until the next call */
     return 1;
+}
+
+/* The 20th percentile of the kept speeds (quickselect on a copy: at most
+ * SODNF_SEGMENT_NOISE_MAX values on the stack, nothing allocated). */
+static double noise_floor(const sodnf_segment_t *s)
+{
+    double a[SODNF_SEGMENT_NOISE_MAX];
+    int n = s->spd_n, k = n / 5;
+    memcpy(a, s->spd, sizeof(double) * (size_t)n);
+    int lo = 0, hi = n - 1;
+    while (lo < hi) {
+        double piv = a[(lo + hi) / 2];
+        int i = lo, j = hi;
+        while (i <= j) {
+            while (a[i] < piv)
+                i++;
+            while (a[j] > piv)
+                j--;
+            if (i <= j) {
+                double t = a[i];
+                a[i++] = a[j];
+                a[j--] = t;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            break;
+    }
+    return a[k];
 }
 
 int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const sodnf_arm_result_t *r,
@@ -266,14 +322,30 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
         return 0;
     }
 
-    int fast = speed_known && v > s->p.speed_on, slow = speed_known && v < s->p.speed_off;
+    double on = s->p.speed_on, off = s->p.speed_off;
+    if (speed_known && s->p.noise_on > 0 && isfinite(v)) {
+        s->spd[s->spd_i] = v;
+        s->spd_i = (s->spd_i + 1) % s->p.noise_window;
+        if (s->spd_n < s->p.noise_window)
+            s->spd_n++;
+        if (s->spd_n >= 16) { /* half a second before the floor is trusted */
+            double f = noise_floor(s);
+            if (s->p.noise_on * f > on)
+                on = s->p.noise_on * f;
+            if (s->p.noise_off * f > off)
+                off = s->p.noise_off * f;
+        }
+    }
+    int fast = speed_known && v > on, slow = speed_known && v < off;
     switch (s->state) {
     case IDLE:
         append(s, utime, r);
         shift(s, s->n - s->look); /* keep only the look-back */
         s->above = fast ? s->above + 1 : 0;
         if (s->above >= s->p.on_frames) {
-            int onset = s->n - s->p.on_frames; /* the first fast frame */
+            int onset = s->n - s->p.on_frames - s->lag; /* the first fast frame */
+            if (onset < 0)
+                onset = 0;
             shift(s, onset - s->p.pad_frames);
             s->state = OPEN;
             s->below = 0;
@@ -292,7 +364,9 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
         append(s, utime, r);
         s->below = slow ? s->below + 1 : 0;
         if (s->below >= s->p.off_frames) {
-            int first_slow = s->n - s->p.off_frames;
+            int first_slow = s->n - s->p.off_frames - s->lag;
+            if (first_slow < 0)
+                first_slow = 0;
             int keep = first_slow + 1 + s->p.pad_frames;
             return emit(s, keep < s->n ? keep : s->n, out);
         }

@@ -14,10 +14,17 @@ mkdir -p "$d"
     --no-markers --truth "$d/truth.csv" --out "$d/utk.lcmlog" 2>/dev/null
 echo "| speed_window | speed_on / off (m/s) | found | labelled | precision 0.5 s | recall 0.5 s | precision 1 s | recall 1 s | arm-action recall 1 s | precision IoU>=0.5 | recall IoU>=0.5 |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
-for cfg in "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8 0.20 0.08"; do
+for cfg in "defaults" "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8 0.20 0.08"; do
     set -- $cfg
-    "$bin/sodnf-angles" --segment_mode speed --speed_window "$1" --speed_on "$2" --speed_off "$3" \
-        --min_duration 0.3 --max_gap 1.0 --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
+    if [ "$1" = defaults ]; then
+        set -- "defaults (10, smooth 5, floor x3 / x1.6)" "0.25" "0.10"
+        "$bin/sodnf-angles" --segment_mode speed --min_duration 0.3 --max_gap 1.0 \
+            --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
+    else
+        "$bin/sodnf-angles" --segment_mode speed --speed_window "$1" --speed_smooth 1 --noise_on 0 \
+            --noise_off 0 --speed_on "$2" --speed_off "$3" \
+            --min_duration 0.3 --max_gap 1.0 --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
+    fi
     for tol in 0.5 1.0; do
         awk -F, -v tol="$tol" '
           FNR == 1 { next }
@@ -76,19 +83,24 @@ iou() {
       }' "$1" "$2"
 }
 echo
-echo "simulated streams (30 movements per scenario, rests of 1 s, 2 % of the frames dropped), no markers:"
-echo "| tracker noise | speed_window | speed_smooth | speed_on / off (m/s) | found | true | precision IoU>=0.5 | recall IoU>=0.5 |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "simulated streams (30 movements per scenario, no markers), precision / recall at IoU >= 0.5:"
+echo "| tracker noise | rest (s) | dropped | found | true | defaults | fixed 0.25 / 0.10 m/s, window 1 |"
+echo "|---|---|---|---|---|---|---|"
 for noise in 0.005 0.010 0.020; do
-    "$bin/sodnf-sim" --out "$d/sim.lcmlog" --count 30 --seed 3 --noise "$noise" --drop 0.02 --rest 1.0 2>/dev/null
-    "$bin/sodnf-angles" --segment_mode markers --segments "$d/sim_truth.csv" "$d/sim.lcmlog" > /dev/null 2>&1
-    for cfg in "1 1 0.25 0.10" "5 1 0.25 0.10" "8 1 0.25 0.10" "8 1 0.35 0.15" "5 3 0.25 0.10" "8 4 0.25 0.10"; do
-        set -- $cfg
-        "$bin/sodnf-angles" --segment_mode speed --speed_window "$1" --speed_smooth "$2" --speed_on "$3" \
-            --speed_off "$4" --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+    for sc in "0.5 0.03 5" "1.0 0.02 7" "2.0 0.01 6"; do
+        set -- $sc
+        "$bin/sodnf-sim" --out "$d/sim.lcmlog" --count 30 --seed "$3" --noise "$noise" --drop "$2" \
+            --rest "$1" 2>/dev/null
+        "$bin/sodnf-angles" --segment_mode markers --segments "$d/sim_truth.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+        "$bin/sodnf-angles" --segment_mode speed --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
         read m n p r <<EOT
 $(iou "$d/sim_truth.csv" "$d/sim_found.csv")
 EOT
-        echo "| $noise m | $1 | $2 | $3 / $4 | $m | $n | $p | $r |"
+        "$bin/sodnf-angles" --segment_mode speed --speed_window 1 --speed_smooth 1 --noise_on 0 \
+            --noise_off 0 --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+        read m0 n0 p0 r0 <<EOT
+$(iou "$d/sim_truth.csv" "$d/sim_found.csv")
+EOT
+        echo "| $noise m | $1 | $2 | $m | $n | $p / $r | $p0 / $r0 |"
     done
 done
