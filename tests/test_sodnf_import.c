@@ -97,6 +97,56 @@ static void test_msr_frame_by_frame(void **state)
     assert_non_null(strstr(buf, "10 all-zero frames"));
 }
 
+/* --rest with --no-markers --truth: a marker-less stream whose rests are
+ * the first and last poses held, no gaps, and whose truth file gives each
+ * demonstration's own first and last frame time. */
+static void test_msr_rest_stream(void **state)
+{
+    (void)state;
+    char bin[256], out[128], truth[128], cmd[1024];
+    snprintf(out, sizeof out, "%s/rest.lcmlog", dir);
+    snprintf(truth, sizeof truth, "%s/rest.csv", dir);
+    snprintf(cmd, sizeof cmd, "%s msr tests/fixtures/msr --no-markers --rest 1 --truth %s --out %s 2>/dev/null",
+             tool("sodnf-import", bin, sizeof bin), truth, out);
+    assert_int_equal(run(cmd), 0);
+    static log_t L;
+    read_log(out, &L);
+    assert_int_equal(L.nstart + L.nend, 0);
+    int len[3] = {30, 16, 10};
+    assert_int_equal(L.nframes, 30 + 16 + 10 + 3 * 2 * 15); /* 15 held frames each side at 15 fps */
+    int64_t dt = (int64_t)llround(1e6 / 15);
+    for (int i = 1; i < L.nframes; i++) { /* back to back: one frame interval apart, about */
+        int64_t d = L.frames[i].utime - L.frames[i - 1].utime;
+        if (!(d >= dt - 2 && d <= dt + 2))
+            fail_msg("frame %d: %lld us after the one before", i, (long long)d);
+    }
+    FILE *f = fopen(truth, "r");
+    assert_non_null(f);
+    char line[256];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "label,start_utime,end_utime\n");
+    int at = 0;
+    const char *labels[3] = {"a01", "a12", "a13"};
+    for (int k = 0; k < 3; k++) {
+        char lab[32];
+        long long t0, t1;
+        assert_non_null(fgets(line, sizeof line, f));
+        assert_int_equal(sscanf(line, "%31[^,],%lld,%lld", lab, &t0, &t1), 3);
+        assert_string_equal(lab, labels[k]);
+        const sodnf_joints_frame_t *first = &L.frames[at + 15], *last = &L.frames[at + 15 + len[k] - 1];
+        assert_int_equal(t0, first->utime);
+        assert_int_equal(t1, last->utime);
+        /* the rests hold the poses exactly */
+        for (int h = 0; h < 15; h++) {
+            assert_memory_equal(L.frames[at + h].position, first->position, sizeof first->position);
+            assert_memory_equal(L.frames[at + 15 + len[k] + h].position, last->position, sizeof last->position);
+        }
+        at += len[k] + 30;
+    }
+    assert_null(fgets(line, sizeof line, f));
+    fclose(f);
+}
+
 static void test_utkinect_segments(void **state)
 {
     (void)state;
@@ -344,6 +394,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_msr_frame_by_frame),
+        cmocka_unit_test(test_msr_rest_stream),
         cmocka_unit_test(test_utkinect_segments),
         cmocka_unit_test(test_generic_csv),
         cmocka_unit_test(test_end_to_end_one_centroid_per_sequence),

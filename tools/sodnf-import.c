@@ -72,6 +72,7 @@ typedef struct {
 typedef struct {
     const char *out, *truth;
     double fps;
+    double rest; /* s: each demonstration's first and last pose held this long, no gaps */
     int shuffle, repeat, markers, full_label;
     uint64_t seed;
     char actions[512], subjects[256], labels[4096], joint_set[32];
@@ -812,12 +813,22 @@ static int write_log(const opts_t *o, set_t *s)
                 int len = sodnf_msg_encode_marker(t, d->f[0].body_id, SODNF_SEGMENT_MARK_START, d->label, buf, sizeof buf);
                 wbad |= len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len) < 0;
             }
-            int64_t base = t;
+            /* with --rest: the first pose held, frame by frame, before the
+             * movement and the last after it, so a marker-less stream has
+             * true rests whose ends are the demonstrations' boundaries */
+            int nrest = (int)llround(o->rest * o->fps);
+            int64_t dt = (int64_t)llround(1e6 / o->fps);
+            int64_t t0 = t, base = t + (int64_t)nrest * dt;
             for (int q = 0; tf && q < d->ntruth; q++)
                 fprintf(tf, "%s,%" PRId64 ",%" PRId64 "\n", d->truth[q].label, base + d->truth[q].t0, base + d->truth[q].t1);
-            for (int i = 0; i < d->nf; i++) {
-                sodnf_joints_frame_t fr = d->f[i];
-                fr.utime = base + d->f[i].utime;
+            if (tf && !d->ntruth && d->label[0])
+                fprintf(tf, "%s,%" PRId64 ",%" PRId64 "\n", d->label, base + d->f[0].utime,
+                        base + d->f[d->nf - 1].utime);
+            for (int i = -nrest; i < d->nf + nrest; i++) {
+                sodnf_joints_frame_t fr = d->f[i < 0 ? 0 : i < d->nf ? i : d->nf - 1];
+                fr.utime = i < 0 ? t0 + (int64_t)(i + nrest) * dt
+                         : i < d->nf ? base + d->f[i].utime
+                                     : base + d->f[d->nf - 1].utime + (int64_t)(i - d->nf + 1) * dt;
                 t = fr.utime;
                 int len = sodnf_msg_encode_frame(&fr, buf, sizeof buf);
                 if (wbad || len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, fr.utime, buf, len) < 0) {
@@ -835,7 +846,7 @@ static int write_log(const opts_t *o, set_t *s)
                 int len = sodnf_msg_encode_marker(t, d->f[0].body_id, SODNF_SEGMENT_MARK_END, "", buf, sizeof buf);
                 wbad |= len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len) < 0;
             }
-            t += 1000000;
+            t += nrest ? dt : 1000000; /* back to back with rests, else a 1 s gap */
         }
     }
     free(order);
@@ -870,6 +881,9 @@ static const char usage[] =
                "       sodnf-import csv FILE ... --out LOG [--joint-set kinect_v2|kinect_v1]\n"
                "                    [--units m|cm|mm|auto] [--arm right|left]\n"
                "  common: --order file|shuffle  --seed S  --repeat N (passes)  --subjects 1,3,5-7\n"
+               "  --rest S: hold each demonstration's first and last pose S seconds (at --fps), back to\n"
+               "            back with no gaps; with --no-markers --truth T.csv, T.csv gets each\n"
+               "            demonstration as label,start_utime,end_utime (a marker-less test stream)\n"
                "  --maps DIR (msr): write DIR/msr_action_names.csv (label -> action name)\n"
                "generic CSV (UTF-8, with or without a byte order mark; CRLF or LF; fields quoted as\n"
                "spreadsheets write them; columns in any order, unknown ones ignored):\n"
@@ -912,7 +926,8 @@ int main(int argc, char **argv)
         return cli_exit(&cl);
     while (cli_more(&cl)) {
         const char *v = NULL;
-        if (cli_opt_double(&cl, "fps", 1e-6, 10000, &o.fps) || cli_opt(&cl, "out", &o.out) ||
+        if (cli_opt_double(&cl, "fps", 1e-6, 10000, &o.fps) ||
+            cli_opt_double(&cl, "rest", 0, 60, &o.rest) || cli_opt(&cl, "out", &o.out) ||
             cli_opt(&cl, "maps", &maps) || cli_opt(&cl, "truth", &o.truth) ||
             cli_flag(&cl, "no_markers", &no_markers) || cli_opt_u64(&cl, "seed", &o.seed) ||
             cli_opt_int(&cl, "repeat", 1, 1000, &o.repeat)) {

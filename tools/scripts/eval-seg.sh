@@ -104,3 +104,33 @@ EOT
         echo "| $noise m | $1 | $2 | $m | $n | $p / $r | $p0 / $r0 |"
     done
 done
+
+# Real recordings back to back: each MSR Action3D subject's sequences (all
+# 20 actions), each sequence's first and last pose held 1 s (sodnf-import
+# --rest), no markers; the sequences' own boundaries are the truth.
+echo
+echo "MSR Action3D streams (10 subjects, each subject's sequences back to back, rests of 1 s held at"
+echo "their first and last pose), precision / recall at IoU >= 0.5, pooled over the subjects:"
+echo "| setting | found | true | precision | recall |"
+echo "|---|---|---|---|---|"
+msr="$data/msr_action3d/MSRAction3DSkeletonReal3D"
+for sub in 1 2 3 4 5 6 7 8 9 10; do
+    "$bin/sodnf-import" msr "$msr" --subjects "$sub" --no-markers --rest 1.0 --truth "$d/msr_t$sub.csv" \
+        --out "$d/msr$sub.lcmlog" 2>/dev/null
+done
+for cfg in "defaults|" "window 5, smooth 3|--speed_window 5 --speed_smooth 3" \
+           "fixed 0.25 / 0.10 m/s, window 1|--speed_window 1 --speed_smooth 1 --noise_on 0 --noise_off 0"; do
+    name=${cfg%%|*}
+    opts=${cfg#*|}
+    tm=0 tn=0 th=0
+    for sub in 1 2 3 4 5 6 7 8 9 10; do
+        # shellcheck disable=SC2086 # opts is a list of options
+        "$bin/sodnf-angles" --segment_mode speed $opts --segments "$d/msr_f$sub.csv" "$d/msr$sub.lcmlog" > /dev/null 2>&1
+        read m n p r <<EOT
+$(cut -d, -f2,3 "$d/msr_t$sub.csv" > "$d/msr_tt.csv"; iou "$d/msr_tt.csv" "$d/msr_f$sub.csv")
+EOT
+        tm=$((tm + m)) tn=$((tn + n))
+        th=$((th + $(awk -v p="$r" -v n="$n" 'BEGIN { printf "%d", p * n + 0.5 }')))
+    done
+    echo "| $name | $tm | $tn | $(awk -v h=$th -v m=$tm 'BEGIN { printf "%.3f", m ? h / m : 0 }') | $(awk -v h=$th -v n=$tn 'BEGIN { printf "%.3f", n ? h / n : 0 }') |"
+done
