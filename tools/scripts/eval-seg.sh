@@ -134,3 +134,40 @@ EOT
     done
     echo "| $name | $tm | $tn | $(awk -v h=$th -v m=$tm 'BEGIN { printf "%.3f", m ? h / m : 0 }') | $(awk -v h=$th -v n=$tn 'BEGIN { printf "%.3f", n ? h / n : 0 }') |"
 done
+
+# What the field makes of it: the 16 arm actions of all subjects, shuffled,
+# two passes, rests of 1 s held; the same stream with markers and without.
+# Auto-segmented presentations take the label of the sequence whose span
+# (to 1.5 s after its end, when the daemon presents it) holds their time;
+# the others (segments between sequences) are counted and not scored.
+echo
+echo "The field on MSR Action3D (16 arm actions, all subjects shuffled, 2 passes, rests of 1 s), second pass:"
+echo "| seed | markers: presentations | ring arcs ARI | k-free places ARI | auto: presentations | of them on a sequence | ring arcs ARI | k-free places ARI |"
+echo "|---|---|---|---|---|---|---|---|"
+for seed in 1 2 3; do
+    for m in mk au; do
+        nm=""
+        [ $m = au ] && nm=--no-markers
+        "$bin/sodnf-import" msr "$msr" --actions 1-12,17-20 --order shuffle --seed "$seed" --repeat 2 --rest 1 \
+            $nm --truth "$d/ari_t.csv" --out "$d/ari_$m.lcmlog" 2>/dev/null
+        rm -f "$d/ari_$m.out"
+        "$bin/sodnfd" --replay "$d/ari_$m.lcmlog" --out "$d/ari_$m.out" --publish_angles 0 --max_frames 2000 \
+            --max_duration 120 --seed "$seed" 2>/dev/null
+        "$bin/sodnf-log" --replay "$d/ari_$m.out" --centroids "$d/ari_$m.csv" 2>/dev/null
+    done
+    all=$(grep -v '^#' "$d/ari_au.csv" | tail -n +2 | wc -l)
+    awk -F, -v OFS=, '
+      FILENAME == ARGV[1] { if (FNR > 1) { n++; l[n] = $1; s[n] = $2; e[n] = $3 } next }
+      /^#/ || $1 == "demo_index" { print; next }
+      { for (i = 1; i <= n; i++) if ($2 >= s[i] && $2 <= e[i] + 1500000) {
+            if (!used[i]) { used[i] = 1; $3 = l[i]; print }
+            break } }' "$d/ari_t.csv" "$d/ari_au.csv" > "$d/ari_aul.csv"
+    for m in mk aul; do
+        n=$(grep -v '^#' "$d/ari_$m.csv" | tail -n +2 | wc -l)
+        "$bin/sodnf-group" "$d/ari_$m.csv" --from $((n / 2)) --seed "$seed" --format csv | tail -n +2 |
+            awk -F, '{ printf "%d %.3f %.3f\n", $3, $14, $21 }' > "$d/ari_$m.score"
+    done
+    read n1 r1 p1 < "$d/ari_mk.score"
+    read n2 r2 p2 < "$d/ari_aul.score"
+    echo "| $seed | $n1 | $r1 | $p1 | $all | $n2 | $r2 | $p2 |"
+done
