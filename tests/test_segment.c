@@ -466,6 +466,43 @@ static void test_defaults_follow_noise_floor(void **state)
     assert_non_null(strstr(err, "noise_off"));
 }
 
+/* A tracker jump: the hand still, then 0.3 m away from one frame to the
+ * next, then still. The smoothed speed makes a short "movement" of it;
+ * its path is one step, so it is dropped and counted, unless
+ * max_jump_share is 1. A real movement of the same length is kept. */
+static void test_jump_is_not_a_movement(void **state)
+{
+    (void)state;
+    double x[200];
+    for (int i = 0; i < 200; i++)
+        x[i] = i < 100 ? 0 : 0.3;
+    for (int k = 0; k < 2; k++) {
+        sodnf_segment_params_t p;
+        sodnf_segment_params_default(&p);
+        p.mode = SODNF_SEGMENT_SPEED;
+        p.max_jump_share = k ? 1 : 0.5;
+        char err[128];
+        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+        assert_non_null(s);
+        got_t g = {0};
+        feed(s, x, 200, 1, &g);
+        assert_int_equal(g.n, k ? 1 : 0);
+        assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_JUMP), k ? 0 : 1);
+        sodnf_segment_destroy(s);
+    }
+    profile(x, 200, 100, 110, 0.9); /* 0.3 m over 10 frames */
+    sodnf_segment_params_t p;
+    sodnf_segment_params_default(&p);
+    p.mode = SODNF_SEGMENT_SPEED;
+    char err[128];
+    sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+    got_t g = {0};
+    feed(s, x, 200, 1, &g);
+    assert_int_equal(g.n, 1);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_JUMP), 0);
+    sodnf_segment_destroy(s);
+}
+
 static void test_bad_params(void **state)
 {
     (void)state;
@@ -492,7 +529,8 @@ int main(void)
         cmocka_unit_test(test_speed_too_long),     cmocka_unit_test(test_markers),
         cmocka_unit_test(test_marker_limits),      cmocka_unit_test(test_auto_mode),
         cmocka_unit_test(test_speed_window_smooths_noise), cmocka_unit_test(test_speed_smooth_cancels_jitter),
-        cmocka_unit_test(test_defaults_follow_noise_floor), cmocka_unit_test(test_bad_params),
+        cmocka_unit_test(test_defaults_follow_noise_floor), cmocka_unit_test(test_jump_is_not_a_movement),
+        cmocka_unit_test(test_bad_params),
     };
     return cmocka_run_group_tests_name("segment", tests, NULL, NULL);
 }

@@ -58,6 +58,7 @@ typedef enum {
     SODNF_SEGMENT_UNFINISHED,
     SODNF_SEGMENT_LABEL_TRUNCATED,
     SODNF_SEGMENT_DUPLICATE,
+    SODNF_SEGMENT_JUMP, /* speed only: the "movement" was one jump of the tracked hand */
     SODNF_SEGMENT_REASON_COUNT
 } sodnf_segment_reason_t;
 
@@ -86,6 +87,10 @@ typedef struct {
     double noise_on;
     double noise_off;
     int noise_window;    /* frames */
+    /* A speed demonstration whose largest frame-to-frame hand step is more
+     * than this share of its whole hand path is a tracker jump (the skeleton
+     * snapping to another pose), not a movement: dropped (1: keep all). */
+    double max_jump_share;
 } sodnf_segment_params_t;
 
 /* A finished demonstration: views into the segmenter's buffer, valid until

@@ -13,7 +13,10 @@ struct sodnf_segment {
     int64_t *utime;
     double *theta;
     unsigned *valid;
+    double *step; /* m: the hand's distance from the frame before (0: none) */
     int n, state, markers;
+    double last_hand[3], cur_step;
+    int have_hand;
     int have_last;    /* last frame: for speed, body and duplicates */
     int64_t last_utime, body;
     /* the last speed_window hand positions, for a smoothed speed */
@@ -54,6 +57,8 @@ static const sodnf_config_key_t keys[] = {
       "start threshold as a multiple of the noise floor, if above speed_on (0: fixed)"),
     K(noise_off, SODNF_CONFIG_DOUBLE, 0, 100, "x floor",
       "end threshold as a multiple of the noise floor, if above speed_off (0: fixed)"),
+    K(max_jump_share, SODNF_CONFIG_DOUBLE, 0.01, 1, "",
+      "drop a speed demonstration whose largest hand step is this share of its path (1: keep)"),
     K(noise_window, SODNF_CONFIG_INT, 16, SODNF_SEGMENT_NOISE_MAX, "frames",
       "noise floor: 20th percentile of the speeds of this many frames"),
 };
@@ -61,7 +66,7 @@ static const sodnf_config_key_t keys[] = {
 
 static const char *names[SODNF_SEGMENT_REASON_COUNT] = {
     "emitted", "too_short", "too_long",   "end_without_start", "start_while_open", "body_lost",
-    "gap",     "superseded", "unfinished", "label_truncated",   "duplicate"};
+    "gap",     "superseded", "unfinished", "label_truncated",   "duplicate",        "jump"};
 
 const char *sodnf_segment_reason_name(int r)
 {
@@ -100,6 +105,7 @@ void sodnf_segment_params_default(sodnf_segment_params_t *p)
     p->noise_on = 3;
     p->noise_off = 1.6;
     p->noise_window = 90; /* 3 s at 30 Hz: spans a rest between movements */
+    p->max_jump_share = 0.5;
 }
 
 int sodnf_segment_params_validate(const sodnf_segment_params_t *p, char *err, size_t errlen)
@@ -139,6 +145,7 @@ void sodnf_segment_destroy(sodnf_segment_t *s)
     free(s->utime);
     free(s->theta);
     free(s->valid);
+    free(s->step);
     free(s);
 }
 
@@ -158,7 +165,8 @@ sodnf_segment_t *sodnf_segment_create(const sodnf_segment_params_t *p, char *err
     s->utime = malloc(sizeof(int64_t) * (size_t)s->cap);
     s->theta = malloc(sizeof(double) * SODNF_ARM_NUM_ANGLES * (size_t)s->cap);
     s->valid = malloc(sizeof(unsigned) * (size_t)s->cap);
-    if (!s->utime || !s->theta || !s->valid)
+    s->step = malloc(sizeof(double) * (size_t)s->cap);
+    if (!s->utime || !s->theta || !s->valid || !s->step)
         goto fail;
     s->markers = p->mode == SODNF_SEGMENT_MARKERS;
     return s;
@@ -187,6 +195,7 @@ static void shift(sodnf_segment_t *s, int k)
     memmove(s->theta, s->theta + (size_t)k * SODNF_ARM_NUM_ANGLES,
             sizeof(double) * SODNF_ARM_NUM_ANGLES * (size_t)s->n);
     memmove(s->valid, s->valid + k, sizeof(unsigned) * (size_t)s->n);
+    memmove(s->step, s->step + k, sizeof(double) * (size_t)s->n);
 }
 
 static void append(sodnf_segment_t *s, int64_t utime, const sodnf_arm_result_t *r)
@@ -194,6 +203,7 @@ static void append(sodnf_segment_t *s, int64_t utime, const sodnf_arm_result_t *
     s->utime[s->n] = utime;
     memcpy(s->theta + (size_t)s->n * SODNF_ARM_NUM_ANGLES, r->theta, sizeof r->theta);
     s->valid[s->n] = r->valid;
+    s->step[s->n] = s->cur_step;
     s->n++;
 }
 
@@ -207,6 +217,19 @@ static int emit(sodnf_segment_t *s, int keep, sodnf_segment_demo_t *out)
         s->count[SODNF_SEGMENT_TOO_SHORT]++;
         s->n = 0;
         return 0;
+    }
+    if (!s->markers && s->p.max_jump_share < 1) {
+        double path = 0, big = 0; /* the first frame's step leads into it */
+        for (int i = 1; i < keep; i++) {
+            path += s->step[i];
+            if (s->step[i] > big)
+                big = s->step[i];
+        }
+        if (path > 0 && big > s->p.max_jump_share * path) {
+            s->count[SODNF_SEGMENT_JUMP]++;
+            s->n = 0;
+            return 0;
+        }
     }
     out->n = keep;
     out->utime = s->utime;
@@ -272,6 +295,7 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
                 s->n = 0;
             s->above = 0;
             s->hist_n = 0;
+            s->have_hand = 0;
         }
     }
     /* speed over the window: from the oldest position kept to this one;
@@ -304,6 +328,12 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
     s->hist_i = (s->hist_i + 1) % SODNF_SEGMENT_MAX_WINDOW;
     if (s->hist_n < SODNF_SEGMENT_MAX_WINDOW)
         s->hist_n++;
+    double d2 = 0;
+    for (int i = 0; i < 3; i++)
+        d2 += (r->hand[i] - s->last_hand[i]) * (r->hand[i] - s->last_hand[i]);
+    s->cur_step = s->have_hand ? sqrt(d2) : 0;
+    memcpy(s->last_hand, r->hand, sizeof s->last_hand);
+    s->have_hand = 1;
     s->have_last = 1;
     s->last_utime = utime;
     s->body = body;
