@@ -68,6 +68,18 @@ static void feed(sodnf_segment_t *s, const double *x, int n, int64_t body, got_t
     }
 }
 
+/* A segmenter with p, fed x; the caller reads g and destroys it. */
+static sodnf_segment_t *feed_new(const sodnf_segment_params_t *p, const double *x, int n, got_t *g)
+{
+    char err[128];
+    sodnf_segment_t *s = sodnf_segment_create(p, err, sizeof err);
+    if (!s)
+        fail_msg("%s", err);
+    memset(g, 0, sizeof *g);
+    feed(s, x, n, 1, g);
+    return s;
+}
+
 /* A hand still, then moving at `speed` over [on, off), then still. */
 static void profile(double *x, int n, int on, int off, double speed)
 {
@@ -329,10 +341,8 @@ static void test_speed_window_smooths_noise(void **state)
         p.mode = SODNF_SEGMENT_SPEED;
         p.pad_frames = 0;
         p.speed_window = k ? 8 : 1;
-        char err[128];
-        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
-        got_t g = {0};
-        feed(s, x, 300, 1, &g);
+        got_t g;
+        sodnf_segment_t *s = feed_new(&p, x, 300, &g);
         counts[k] = g.n;
         if (!k && g.n)
             first_raw = g.first[0];
@@ -366,11 +376,8 @@ static void test_speed_smooth_cancels_jitter(void **state)
         p.mode = SODNF_SEGMENT_SPEED;
         p.pad_frames = 0;
         p.speed_smooth = k ? 2 : 1;
-        char err[128];
-        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
-        assert_non_null(s);
-        got_t g = {0};
-        feed(s, x, 300, 1, &g);
+        got_t g;
+        sodnf_segment_t *s = feed_new(&p, x, 300, &g);
         if (k) {
             assert_int_equal(g.n, 1);
             assert_true(g.first[0] >= 149 && g.first[0] <= 153);
@@ -392,11 +399,8 @@ static void test_speed_smooth_cancels_jitter(void **state)
         p.pad_frames = 0;
         p.speed_smooth = m;
         p.speed_window = 3;
-        char err[128];
-        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
-        assert_non_null(s);
-        got_t g = {0};
-        feed(s, x, 300, 1, &g);
+        got_t g;
+        sodnf_segment_t *s = feed_new(&p, x, 300, &g);
         assert_int_equal(g.n, 1);
         assert_true(g.first[0] <= 1);
         /* the end lags by the window and the smoothing, no more */
@@ -437,11 +441,8 @@ static void test_defaults_follow_noise_floor(void **state)
     sodnf_segment_params_default(&p);
     p.mode = SODNF_SEGMENT_SPEED;
     p.pad_frames = 0;
-    char err[128];
-    sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
-    assert_non_null(s);
-    got_t g = {0};
-    feed(s, x, N, 1, &g);
+    got_t g;
+    sodnf_segment_t *s = feed_new(&p, x, N, &g);
     sodnf_segment_destroy(s);
     assert_int_equal(g.n, 3);
     for (int k = 0; k < 3; k++) {
@@ -453,15 +454,13 @@ static void test_defaults_follow_noise_floor(void **state)
      * noise is one endless "movement" */
     raw_params(&p);
     p.mode = SODNF_SEGMENT_SPEED;
-    s = sodnf_segment_create(&p, err, sizeof err);
-    assert_non_null(s);
-    got_t g0 = {0};
-    feed(s, x, N, 1, &g0);
-    sodnf_segment_destroy(s);
+    got_t g0;
+    sodnf_segment_destroy(feed_new(&p, x, N, &g0));
     assert_int_equal(g0.n, 0);
     /* the hysteresis of the floor multiples is checked like the fixed one */
     sodnf_segment_params_default(&p);
     p.noise_off = p.noise_on;
+    char err[128];
     assert_null(sodnf_segment_create(&p, err, sizeof err));
     assert_non_null(strstr(err, "noise_off"));
 }
@@ -481,11 +480,8 @@ static void test_jump_is_not_a_movement(void **state)
         sodnf_segment_params_default(&p);
         p.mode = SODNF_SEGMENT_SPEED;
         p.max_jump_share = k ? 1 : 0.5;
-        char err[128];
-        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
-        assert_non_null(s);
-        got_t g = {0};
-        feed(s, x, 200, 1, &g);
+        got_t g;
+        sodnf_segment_t *s = feed_new(&p, x, 200, &g);
         assert_int_equal(g.n, k ? 1 : 0);
         assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_JUMP), k ? 0 : 1);
         sodnf_segment_destroy(s);
@@ -494,10 +490,8 @@ static void test_jump_is_not_a_movement(void **state)
     sodnf_segment_params_t p;
     sodnf_segment_params_default(&p);
     p.mode = SODNF_SEGMENT_SPEED;
-    char err[128];
-    sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
-    got_t g = {0};
-    feed(s, x, 200, 1, &g);
+    got_t g;
+    sodnf_segment_t *s = feed_new(&p, x, 200, &g);
     assert_int_equal(g.n, 1);
     assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_JUMP), 0);
     sodnf_segment_destroy(s);
