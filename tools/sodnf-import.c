@@ -818,17 +818,16 @@ static int write_log(const opts_t *o, set_t *s)
              * true rests whose ends are the demonstrations' boundaries */
             int nrest = (int)llround(o->rest * o->fps);
             int64_t dt = (int64_t)llround(1e6 / o->fps);
-            int64_t t0 = t, base = t + (int64_t)nrest * dt;
+            int64_t base = t + (int64_t)nrest * dt;
             for (int q = 0; tf && q < d->ntruth; q++)
                 fprintf(tf, "%s,%" PRId64 ",%" PRId64 "\n", d->truth[q].label, base + d->truth[q].t0, base + d->truth[q].t1);
             if (tf && !d->ntruth && d->label[0])
                 fprintf(tf, "%s,%" PRId64 ",%" PRId64 "\n", d->label, base + d->f[0].utime,
                         base + d->f[d->nf - 1].utime);
             for (int i = -nrest; i < d->nf + nrest; i++) {
-                sodnf_joints_frame_t fr = d->f[i < 0 ? 0 : i < d->nf ? i : d->nf - 1];
-                fr.utime = i < 0 ? t0 + (int64_t)(i + nrest) * dt
-                         : i < d->nf ? base + d->f[i].utime
-                                     : base + d->f[d->nf - 1].utime + (int64_t)(i - d->nf + 1) * dt;
+                int k = i < 0 ? 0 : i < d->nf ? i : d->nf - 1; /* the frame shown (held outside) */
+                sodnf_joints_frame_t fr = d->f[k];
+                fr.utime = base + d->f[k].utime + (int64_t)(i - k) * dt;
                 t = fr.utime;
                 int len = sodnf_msg_encode_frame(&fr, buf, sizeof buf);
                 if (wbad || len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, fr.utime, buf, len) < 0) {

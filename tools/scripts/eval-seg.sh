@@ -10,8 +10,30 @@ data=${DATA:-../shared/data}
 [ -d "$data/utkinect" ] || data=../../shared/data
 d="$build/eval-seg"
 mkdir -p "$d"
+# Segments found (FOUND: start,end,... with a header) against the true ones
+# (TRUE: start,end with a header), each true one matched at most once, a
+# match an overlap of at least half their union (IoU >= 0.5). Prints
+# found, true, matched, precision, recall.
+iou() {
+    awk -F, '
+      FNR == 1 { next }
+      FILENAME == ARGV[1] { n++; s[n]=$1; e[n]=$2; next }
+      { m++; fs[m]=$1; fe[m]=$2 }
+      END {
+        hit = 0
+        for (j = 1; j <= m; j++)
+          for (i = 1; i <= n; i++) if (!used[i]) {
+            lo = fs[j] > s[i] ? fs[j] : s[i]; hi = fe[j] < e[i] ? fe[j] : e[i]
+            u = (fe[j] > e[i] ? fe[j] : e[i]) - (fs[j] < s[i] ? fs[j] : s[i])
+            if (u > 0 && hi > lo && (hi - lo) / u >= 0.5) { used[i] = 1; hit++; break }
+          }
+        printf "%d %d %d %.3f %.3f\n", m, n, hit, m ? hit / m : 0, n ? hit / n : 0
+      }' "$1" "$2"
+}
+
 "$bin/sodnf-import" utkinect "$data/utkinect/joints" --labels "$data/utkinect/joints/actionLabel_modified.txt" \
     --no-markers --truth "$d/truth.csv" --out "$d/utk.lcmlog" 2>/dev/null
+cut -d, -f2,3 "$d/truth.csv" > "$d/truth_se.csv"
 echo "| speed_window | speed_on / off (m/s) | found | labelled | precision 0.5 s | recall 0.5 s | precision 1 s | recall 1 s | arm-action recall 1 s | precision IoU>=0.5 | recall IoU>=0.5 |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for cfg in "defaults" "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8 0.20 0.08"; do
@@ -43,45 +65,16 @@ for cfg in "defaults" "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8
             printf "%d %d %.3f %.3f %.3f\n", m, n, m ? hit / m : 0, n ? hit / n : 0, armn ? arm / armn : 0
           }' "$d/truth.csv" "$d/found.csv" > "$d/pr$tol"
     done
-    awk -F, '
-      FNR == 1 { next }
-      FILENAME ~ /truth/ { n++; s[n]=$2; e[n]=$3; next }
-      { m++; fs[m]=$1; fe[m]=$2 }
-      END {
-        hit = 0
-        for (j = 1; j <= m; j++)
-          for (i = 1; i <= n; i++) if (!used[i]) {
-            lo = fs[j] > s[i] ? fs[j] : s[i]; hi = fe[j] < e[i] ? fe[j] : e[i]
-            u = (fe[j] > e[i] ? fe[j] : e[i]) - (fs[j] < s[i] ? fs[j] : s[i])
-            if (u > 0 && hi > lo && (hi - lo) / u >= 0.5) { used[i] = 1; hit++; break }
-          }
-        printf "%.3f %.3f\n", m ? hit / m : 0, n ? hit / n : 0
-      }' "$d/truth.csv" "$d/found.csv" > "$d/iou"
+    iou "$d/truth_se.csv" "$d/found.csv" > "$d/iou"
     read m n p5 r5 a5 < "$d/pr0.5"
     read m n p1 r1 a1 < "$d/pr1.0"
-    read pi ri < "$d/iou"
+    read m n h pi ri < "$d/iou"
     echo "| $1 | $2 / $3 | $m | $n | $p5 | $r5 | $p1 | $r1 | $a1 | $pi | $ri |"
 done
 
 # Simulated streams without markers: the simulator's markers give the true
 # demonstrations (sodnf-angles --segment_mode markers), the speed finds its
 # own in the same stream; precision and recall at IoU >= 0.5.
-iou() {
-    awk -F, '
-      FNR == 1 { next }
-      FILENAME == ARGV[1] { n++; s[n]=$1; e[n]=$2; next }
-      { m++; fs[m]=$1; fe[m]=$2 }
-      END {
-        hit = 0
-        for (j = 1; j <= m; j++)
-          for (i = 1; i <= n; i++) if (!used[i]) {
-            lo = fs[j] > s[i] ? fs[j] : s[i]; hi = fe[j] < e[i] ? fe[j] : e[i]
-            u = (fe[j] > e[i] ? fe[j] : e[i]) - (fs[j] < s[i] ? fs[j] : s[i])
-            if (u > 0 && hi > lo && (hi - lo) / u >= 0.5) { used[i] = 1; hit++; break }
-          }
-        printf "%d %d %.3f %.3f\n", m, n, m ? hit / m : 0, n ? hit / n : 0
-      }' "$1" "$2"
-}
 echo
 echo "simulated streams (30 movements per scenario, no markers), precision / recall at IoU >= 0.5:"
 echo "| tracker noise | rest (s) | dropped | found | true | defaults | fixed 0.25 / 0.10 m/s, window 1 |"
@@ -93,12 +86,12 @@ for noise in 0.005 0.010 0.020; do
             --rest "$1" 2>/dev/null
         "$bin/sodnf-angles" --segment_mode markers --segments "$d/sim_truth.csv" "$d/sim.lcmlog" > /dev/null 2>&1
         "$bin/sodnf-angles" --segment_mode speed --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
-        read m n p r <<EOT
+        read m n h p r <<EOT
 $(iou "$d/sim_truth.csv" "$d/sim_found.csv")
 EOT
         "$bin/sodnf-angles" --segment_mode speed --speed_window 1 --speed_smooth 1 --noise_on 0 \
             --noise_off 0 --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
-        read m0 n0 p0 r0 <<EOT
+        read m0 n0 h0 p0 r0 <<EOT
 $(iou "$d/sim_truth.csv" "$d/sim_found.csv")
 EOT
         echo "| $noise m | $1 | $2 | $m | $n | $p / $r | $p0 / $r0 |"
@@ -117,6 +110,7 @@ msr="$data/msr_action3d/MSRAction3DSkeletonReal3D"
 for sub in 1 2 3 4 5 6 7 8 9 10; do
     "$bin/sodnf-import" msr "$msr" --subjects "$sub" --no-markers --rest 1.0 --truth "$d/msr_t$sub.csv" \
         --out "$d/msr$sub.lcmlog" 2>/dev/null
+    cut -d, -f2,3 "$d/msr_t$sub.csv" > "$d/msr_tt$sub.csv"
 done
 for cfg in "defaults|" "window 5, smooth 3|--speed_window 5 --speed_smooth 3" \
            "fixed 0.25 / 0.10 m/s, window 1|--speed_window 1 --speed_smooth 1 --noise_on 0 --noise_off 0"; do
@@ -126,11 +120,10 @@ for cfg in "defaults|" "window 5, smooth 3|--speed_window 5 --speed_smooth 3" \
     for sub in 1 2 3 4 5 6 7 8 9 10; do
         # shellcheck disable=SC2086 # opts is a list of options
         "$bin/sodnf-angles" --segment_mode speed $opts --segments "$d/msr_f$sub.csv" "$d/msr$sub.lcmlog" > /dev/null 2>&1
-        read m n p r <<EOT
-$(cut -d, -f2,3 "$d/msr_t$sub.csv" > "$d/msr_tt.csv"; iou "$d/msr_tt.csv" "$d/msr_f$sub.csv")
+        read m n h p r <<EOT
+$(iou "$d/msr_tt$sub.csv" "$d/msr_f$sub.csv")
 EOT
-        tm=$((tm + m)) tn=$((tn + n))
-        th=$((th + $(awk -v p="$r" -v n="$n" 'BEGIN { printf "%d", p * n + 0.5 }')))
+        tm=$((tm + m)) tn=$((tn + n)) th=$((th + h))
     done
     echo "| $name | $tm | $tn | $(awk -v h=$th -v m=$tm 'BEGIN { printf "%.3f", m ? h / m : 0 }') | $(awk -v h=$th -v n=$tn 'BEGIN { printf "%.3f", n ? h / n : 0 }') |"
 done
@@ -145,15 +138,15 @@ echo "The field on MSR Action3D (16 arm actions, all subjects shuffled, 2 passes
 echo "| seed | markers: presentations | ring arcs ARI | k-free places ARI | auto: presentations | of them on a sequence | ring arcs ARI | k-free places ARI |"
 echo "|---|---|---|---|---|---|---|---|"
 for seed in 1 2 3; do
-    for m in mk au; do
+    for kind in mk au; do
         nm=""
-        [ $m = au ] && nm=--no-markers
+        [ $kind = au ] && nm=--no-markers
         "$bin/sodnf-import" msr "$msr" --actions 1-12,17-20 --order shuffle --seed "$seed" --repeat 2 --rest 1 \
-            $nm --truth "$d/ari_t.csv" --out "$d/ari_$m.lcmlog" 2>/dev/null
-        rm -f "$d/ari_$m.out"
-        "$bin/sodnfd" --replay "$d/ari_$m.lcmlog" --out "$d/ari_$m.out" --publish_angles 0 --max_frames 2000 \
+            $nm --truth "$d/ari_t.csv" --out "$d/ari_$kind.lcmlog" 2>/dev/null
+        rm -f "$d/ari_$kind.out"
+        "$bin/sodnfd" --replay "$d/ari_$kind.lcmlog" --out "$d/ari_$kind.out" --publish_angles 0 --max_frames 2000 \
             --max_duration 120 --seed "$seed" 2>/dev/null
-        "$bin/sodnf-log" --replay "$d/ari_$m.out" --centroids "$d/ari_$m.csv" 2>/dev/null
+        "$bin/sodnf-log" --replay "$d/ari_$kind.out" --centroids "$d/ari_$kind.csv" 2>/dev/null
     done
     all=$(grep -v '^#' "$d/ari_au.csv" | tail -n +2 | wc -l)
     awk -F, -v OFS=, '
@@ -162,10 +155,10 @@ for seed in 1 2 3; do
       { for (i = 1; i <= n; i++) if ($2 >= s[i] && $2 <= e[i] + 1500000) {
             if (!used[i]) { used[i] = 1; $3 = l[i]; print }
             break } }' "$d/ari_t.csv" "$d/ari_au.csv" > "$d/ari_aul.csv"
-    for m in mk aul; do
-        n=$(grep -v '^#' "$d/ari_$m.csv" | tail -n +2 | wc -l)
-        "$bin/sodnf-group" "$d/ari_$m.csv" --from $((n / 2)) --seed "$seed" --format csv | tail -n +2 |
-            awk -F, '{ printf "%d %.3f %.3f\n", $3, $14, $21 }' > "$d/ari_$m.score"
+    for kind in mk aul; do
+        n=$(grep -v '^#' "$d/ari_$kind.csv" | tail -n +2 | wc -l)
+        "$bin/sodnf-group" "$d/ari_$kind.csv" --from $((n / 2)) --seed "$seed" --format csv | tail -n +2 |
+            awk -F, '{ printf "%d %.3f %.3f\n", $3, $14, $21 }' > "$d/ari_$kind.score"
     done
     read n1 r1 p1 < "$d/ari_mk.score"
     read n2 r2 p2 < "$d/ari_aul.score"
