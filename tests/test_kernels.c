@@ -1,6 +1,8 @@
 /* The private kernels against plain double loops. */
 #include "testutil.h"
 
+#include <float.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -113,6 +115,72 @@ static void test_gather4(void **state)
     free(c2);
 }
 
+static void test_gram_rows(void **state)
+{
+    (void)state;
+    /* n not a multiple of 8 (the scalar tail); 0, 5, 8 and 19 rows (groups
+     * of eight and a partial one), rows out of order and repeated */
+    enum { NN = 45 };
+    float *G = malloc(sizeof(float) * NN * NN); /* rows at any alignment */
+    srand(7);
+    for (int i = 0; i < NN * NN; i++)
+        G[i] = (float)rand() / RAND_MAX - 0.5f;
+    int rows[19];
+    double w[19], y[NN];
+    for (int k = 0; k < 19; k++) {
+        rows[k] = (k * 17 + 3) % NN;
+        w[k] = 0.3 + 0.1 * (k % 7) - (k == 4 ? 1.5 : 0);
+    }
+    int counts[] = {0, 5, 8, 19};
+    for (int c = 0; c < 4; c++) {
+        int m = counts[c];
+        for (int i = 0; i < NN; i++)
+            y[i] = 99; /* must be overwritten, not added to */
+        sodnf_kern_gram_rows(y, G, NN, rows, w, m);
+        for (int i = 0; i < NN; i++) {
+            double ref = 0, mag = 0;
+            for (int k = 0; k < m; k++) {
+                ref += w[k] * (double)G[rows[k] * NN + i];
+                mag += fabs(w[k] * G[rows[k] * NN + i]);
+            }
+            /* w rounded to float, then up to 8 float roundings per group */
+            assert_close(y[i], ref, 10 * FLT_EPSILON * mag + 1e-300);
+        }
+    }
+    free(G);
+}
+
+static void test_strip_mirror(void **state)
+{
+    (void)state;
+    enum { NN = 13, LO = 2, LEN = 7 };
+    double y[NN], y0[NN], a[NN], b[NN], x[NN];
+    float yf[NN], yt[NN * NN];
+    for (int i = 0; i < NN; i++) {
+        y0[i] = y[i] = 0.1 * i - 0.4;
+        a[i] = 0.9 + 0.01 * i;
+        b[i] = 0.05 * i;
+        x[i] = 1.0 - 0.07 * i;
+    }
+    memset(yt, 0, sizeof yt);
+    sodnf_kern_scale_add_t(y + LO, yf + LO, yt + LO * NN, NN, a + LO, b + LO, 0.7, LEN);
+    for (int i = LO; i < LO + LEN; i++) {
+        double v = a[i] * y0[i] + b[i] * 0.7;
+        assert_close(y[i], v, 1e-15);
+        assert_true(yf[i] == (float)y[i]);
+        assert_true(yt[i * NN] == (float)y[i]);
+    }
+    for (int i = 0; i < NN * NN; i++)
+        if (i % NN != 0 || i / NN < LO || i / NN >= LO + LEN)
+            assert_true(yt[i] == 0); /* nothing else is touched */
+    memcpy(y, y0, sizeof y);
+    sodnf_kern_axpby_t(y, yf, yt, NN, 0.8, -0.3, x, NN);
+    for (int i = 0; i < NN; i++) {
+        assert_close(y[i], 0.8 * y0[i] - 0.3 * x[i], 1e-15);
+        assert_true(yf[i] == (float)y[i] && yt[i * NN] == (float)y[i]);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -120,6 +188,8 @@ int main(void)
         cmocka_unit_test(test_sums),
         cmocka_unit_test(test_gather_update),
         cmocka_unit_test(test_gather4),
+        cmocka_unit_test(test_gram_rows),
+        cmocka_unit_test(test_strip_mirror),
     };
     return cmocka_run_group_tests_name("kernels", tests, NULL, NULL);
 }

@@ -1,5 +1,6 @@
 #include "testutil.h"
 
+#include <float.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -239,9 +240,16 @@ static void test_gram_matches_columns(void **state)
             }
             mean /= NSOM;
             /* p0 = a^T q comes from the same float-accumulated dots as the
-             * direct step (~1e-8 relative), times C 15 */
+             * direct step (~1e-8 relative), times C 15; G [u]+ is summed in
+             * float in groups of eight rows, each |G_ij| <= 1 (unit
+             * columns): at most 8 float roundings of sum_k up_k, times
+             * C k_bp / |c| */
+            double sup = 0;
+            for (int k = 0; k < na; k++)
+                sup += up[active[k]];
+            double tol = 1e-6 + (cn > 0 ? C * k_bp / cn * sup * 8 * FLT_EPSILON : 0);
             for (int j = 0; j < NSOM; j++)
-                assert_close(s[j], ref[j] - mean, 1e-6);
+                assert_close(s[j], ref[j] - mean, tol);
             /* the Hebbian step, on the state at the start of the step */
             for (int k = 0; k < na; k++) {
                 int j = active[k];

@@ -209,6 +209,7 @@ static void bench_ingest(int demos)
     sodnf_node_opts_t o;
     sodnf_pipeline_params_t p;
     sodnf_node_opts_default(&o);
+    o.log_demos = 2; /* a line per demonstration would be the bench's output */
     sodnf_pipeline_params_default(&p);
     char err[512];
     sodnf_node_t *d = sodnf_node_create(&o, &p, lcm, NULL, 0, err, sizeof err);
@@ -322,25 +323,32 @@ static void bench_thesis_trial(int presentations, int engine)
 int main(int argc, char **argv)
 {
     double budget = 0.02;
-    int quick = 0;
+    int quick = 0, trial_only = 0;
     static const char usage[] =
         "usage: sodnf-bench [--quick]\n"
         "  cost of one step of the field against the memory floor (one streaming read of\n"
         "  the weights, measured in the same run), the FFT convolution, ingest while\n"
         "  learning and a thesis-sized trial; figures are medians, ratios are what count\n"
-        "  --quick               shorter budgets (a smoke test, not a measurement)\n";
+        "  --quick               shorter budgets (a smoke test, not a measurement)\n"
+        "  --trial               only the thesis-sized trial (both engines)\n";
     cli_spec_t spec = {"sodnf-bench", usage, NULL, NULL, 0, NULL};
     cli_t cl;
     if (cli_begin(&cl, &spec, argc, argv) != 0)
         return cli_exit(&cl);
     while (cli_more(&cl))
-        if (!cli_flag(&cl, "quick", &quick))
+        if (!cli_flag(&cl, "quick", &quick) && !cli_flag(&cl, "trial", &trial_only))
             cli_param(&cl);
     if (cli_end(&cl) != 0)
         return cli_exit(&cl);
     cli_free(&cl);
     if (quick)
         budget = 0.002;
+    if (trial_only) {
+        /* the two engines in one run: their ratio is the figure that travels */
+        bench_thesis_trial(quick ? 500 : 15000, SODNF_ENGINE_DIRECT);
+        bench_thesis_trial(quick ? 500 : 15000, SODNF_ENGINE_GRAM);
+        return 0;
+    }
     printf("sodnf-bench: kernels dispatched to '%s'; medians of %d interleaved rounds\n",
            sodnf_sol_kernel_variant(), ROUNDS);
     printf("floor = one streaming read of the weight matrix (the least a step can cost)\n\n");

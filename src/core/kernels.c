@@ -252,52 +252,82 @@ CLONES void sodnf_kern_dots_exact4(const float *a, size_t stride, int ncols, con
     }
 }
 
-CLONES void sodnf_kern_axpy4d(double *y, const double *c, const double *x, size_t rowstride, size_t n)
+/* y[i] (+)= sum of m <= 8 rows' c[r] x[r][i], summed in float; the
+ * full group is its own loop so the compiler unrolls it without branches */
+static inline void rows_group(double *y, const float *const *x, const float *c, int m, size_t n,
+                              int first)
 {
-    const double *x0 = x, *x1 = x + rowstride, *x2 = x1 + rowstride, *x3 = x2 + rowstride;
-    v4d c0 = {c[0], c[0], c[0], c[0]}, c1 = {c[1], c[1], c[1], c[1]};
-    v4d c2 = {c[2], c[2], c[2], c[2]}, c3 = {c[3], c[3], c[3], c[3]};
     size_t i = 0;
-    for (; i + 4 <= n; i += 4)
-        *(v4d *)(y + i) = ldd(y + i) + ((c0 * ldd(x0 + i) + c1 * ldd(x1 + i)) +
-                                         (c2 * ldd(x2 + i) + c3 * ldd(x3 + i)));
-    for (; i < n; i++)
-        y[i] += (c[0] * x0[i] + c[1] * x1[i]) + (c[2] * x2[i] + c[3] * x3[i]);
-}
-
-CLONES void sodnf_kern_axpy4f(double *y, const double *c, const float *x, size_t rowstride, size_t n)
-{
-    const float *x0 = x, *x1 = x + rowstride, *x2 = x1 + rowstride, *x3 = x2 + rowstride;
-    v4d c0 = {c[0], c[0], c[0], c[0]}, c1 = {c[1], c[1], c[1], c[1]};
-    v4d c2 = {c[2], c[2], c[2], c[2]}, c3 = {c[3], c[3], c[3], c[3]};
-    size_t i = 0;
-    for (; i + 4 <= n; i += 4)
-        *(v4d *)(y + i) = ldd(y + i) + ((c0 * widen(x0 + i) + c1 * widen(x1 + i)) +
-                                         (c2 * widen(x2 + i) + c3 * widen(x3 + i)));
-    for (; i < n; i++)
-        y[i] += (c[0] * x0[i] + c[1] * x1[i]) + (c[2] * x2[i] + c[3] * x3[i]);
-}
-
-CLONES void sodnf_kern_axpyf(double *y, double c, const float *x, size_t n)
-{
-    for (size_t i = 0; i < n; i++)
-        y[i] += c * x[i];
-}
-
-CLONES void sodnf_kern_scale_add(double *y, float *yf, const double *a, const double *b, double c,
-                                 size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        y[i] = a[i] * y[i] + b[i] * c;
-        yf[i] = (float)y[i];
+    for (; i + 8 <= n; i += 8) {
+        v8f t0, t1 = {0};
+        if (m == 8) {
+            t0 = c[0] * ld(x[0] + i) + c[1] * ld(x[1] + i) + c[2] * ld(x[2] + i) + c[3] * ld(x[3] + i);
+            t1 = c[4] * ld(x[4] + i) + c[5] * ld(x[5] + i) + c[6] * ld(x[6] + i) + c[7] * ld(x[7] + i);
+        } else {
+            t0 = c[0] * ld(x[0] + i);
+            for (int r = 1; r < m; r++)
+                t0 += c[r] * ld(x[r] + i);
+        }
+        t0 += t1;
+        v4d lo = {t0[0], t0[1], t0[2], t0[3]}, hi = {t0[4], t0[5], t0[6], t0[7]};
+        if (!first) {
+            lo += ldd(y + i);
+            hi += ldd(y + i + 4);
+        }
+        *(v4d *)(y + i) = lo;
+        *(v4d *)(y + i + 4) = hi;
+    }
+    for (; i < n; i++) {
+        float t = 0;
+        for (int r = 0; r < m; r++)
+            t += c[r] * x[r][i];
+        y[i] = first ? (double)t : y[i] + t;
     }
 }
 
-CLONES void sodnf_kern_axpby(double *y, float *yf, double a, double b, const double *x, size_t n)
+CLONES void sodnf_kern_gram_rows(double *y, const float *G, size_t n, const int *rows,
+                                 const double *w, int nrows)
+{
+    /* Eight rows are summed in single precision, the group's sum is added
+     * to y in double: widening each product to double cost one conversion
+     * per entry and bound the step; now it is one per eight. The float
+     * part carries the relative error of the direct step's own drive
+     * (float dots). Rows are read in order, each contiguous. */
+    if (nrows == 0) {
+        for (size_t i = 0; i < n; i++)
+            y[i] = 0;
+        return;
+    }
+    for (int k0 = 0; k0 < nrows; k0 += 8) {
+        int m = nrows - k0 < 8 ? nrows - k0 : 8;
+        const float *x[8];
+        float c[8];
+        for (int r = 0; r < m; r++) {
+            x[r] = G + (size_t)rows[k0 + r] * n;
+            c[r] = (float)w[k0 + r];
+        }
+        if (m == 8)
+            rows_group(y, x, c, 8, n, k0 == 0);
+        else
+            rows_group(y, x, c, m, n, k0 == 0);
+    }
+}
+
+CLONES void sodnf_kern_scale_add_t(double *y, float *yf, float *yt, size_t tstride, const double *a,
+                                   const double *b, double c, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        y[i] = a[i] * y[i] + b[i] * c;
+        yf[i] = yt[i * tstride] = (float)y[i];
+    }
+}
+
+CLONES void sodnf_kern_axpby_t(double *y, float *yf, float *yt, size_t tstride, double a, double b,
+                               const double *x, size_t n)
 {
     for (size_t i = 0; i < n; i++) {
         y[i] = a * y[i] + b * x[i];
-        yf[i] = (float)y[i];
+        yf[i] = yt[i * tstride] = (float)y[i];
     }
 }
 
@@ -319,12 +349,6 @@ CLONES void sodnf_kern_combine(float *a, double g, double d, const float *q, siz
 {
     for (size_t i = 0; i < n; i++)
         a[i] = (float)(g * a[i] + d * q[i]);
-}
-
-CLONES void sodnf_kern_axpyd(double *y, double c, const double *x, size_t n)
-{
-    for (size_t i = 0; i < n; i++)
-        y[i] += c * x[i];
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)

@@ -51,17 +51,19 @@ void sodnf_kern_dots_exact(const float *a, size_t stride, int ncols, const float
  * in one pass over a; out holds 4 rows of ncols. */
 void sodnf_kern_dots_exact4(const float *a, size_t stride, int ncols, const float *z, double *out);
 
-/* y[0..n) += c[0] x0 + c[1] x1 + c[2] x2 + c[3] x3, x_k = x + k rowstride
- * (four rows of the Gram matrix in one pass over y); doubles. */
-void sodnf_kern_axpy4d(double *y, const double *c, const double *x, size_t rowstride, size_t n);
-/* The same with x in single precision, every product and sum in double. */
-void sodnf_kern_axpy4f(double *y, const double *c, const float *x, size_t rowstride, size_t n);
-void sodnf_kern_axpyf(double *y, double c, const float *x, size_t n);
-/* The Gram matrix's row updates, y in double and its float copy yf:
- * y[i] = a[i] y[i] + b[i] c, and y[i] = a y[i] + b x[i]; yf[i] = y[i]. */
-void sodnf_kern_scale_add(double *y, float *yf, const double *a, const double *b, double c,
-                          size_t n);
-void sodnf_kern_axpby(double *y, float *yf, double a, double b, const double *x, size_t n);
+/* y[i] = sum_k w[k] G[rows[k] n + i] for i < n (the step's G w), G in
+ * single precision: rows summed in float in groups of eight (k in
+ * order), each group's sum added in double; nrows 0 gives y = 0. */
+void sodnf_kern_gram_rows(double *y, const float *G, size_t n, const int *rows, const double *w,
+                          int nrows);
+/* The Gram matrix's updates of one row strip, y in double, its float copy
+ * yf, and the float mirror yt[i * tstride] (the symmetric entry: the
+ * double is kept as its upper triangle only):
+ * y[i] = a[i] y[i] + b[i] c, and y[i] = a y[i] + b x[i]; yf[i] = yt[i tstride] = y[i]. */
+void sodnf_kern_scale_add_t(double *y, float *yf, float *yt, size_t tstride, const double *a,
+                            const double *b, double c, size_t n);
+void sodnf_kern_axpby_t(double *y, float *yf, float *yt, size_t tstride, double a, double b,
+                        const double *x, size_t n);
 /* The Gram-space drive of every neuron (docs/performance.md):
  * s[i] = gam_i p0_i + del_i qq - g (gam_i (gw_i + p0_i D) + del_i EqD);
  * returns sum s[i]. */
@@ -70,8 +72,6 @@ double sodnf_kern_gram_drive(double *s, const double *gam, const double *del, co
                              size_t n);
 /* a = g a + d q, computed in double, stored as float */
 void sodnf_kern_combine(float *a, double g, double d, const float *q, size_t n);
-/* y[0..n) += c x */
-void sodnf_kern_axpyd(double *y, double c, const double *x, size_t n);
 
 /* x *= alpha */
 void sodnf_kern_scale(float *x, float alpha, size_t n);

@@ -139,10 +139,12 @@ int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out)
     for (int step = 1; step <= s->p.c_T; step++) {
         const double *u = sodnf_dnf_u(s->dnf);
         int na = 0;
+        /* branch-free: the field's edges would mispredict every step */
         for (int j = 0; j < n; j++) {
-            s->up[j] = u[j] > 0 ? u[j] : 0.0;
-            if (u[j] > 0)
-                s->active[na++] = j;
+            int on = u[j] > 0;
+            s->up[j] = on ? u[j] : 0.0;
+            s->active[na] = j;
+            na += on;
         }
         /* Both updates read the state at the start of the step: sodnf_sol_step
          * computes the drive and the Hebbian term from the old u and old

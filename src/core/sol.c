@@ -16,7 +16,10 @@ struct sodnf_sol {
      * Within a presentation column j is gam[j] a0_j + del[j] qhat, where
      * a0 is the weights at its start: G = a0^T a0 and p0 = a0^T qhat are
      * all a step needs. */
-    double *G;          /* n_som x n_som, symmetric, row-major: the authority */
+    double *G;          /* n_som x n_som, row-major, symmetric: the authority.
+                         * Only the upper triangle (i <= j) is kept: the
+                         * presentation's write-back then touches half the
+                         * lines, and the lower half's pages are never used */
     float *Gf;          /* the same rounded to single precision: what a step
                          * reads (half the bytes), every sum in double */
     double *p0, *gam, *del, *gw, *w, *row; /* n_som each */
@@ -266,13 +269,13 @@ static double gram_refresh(sodnf_sol_t *s)
             }
             for (int i = j + r; i < n; i++) {
                 double v = src[i - off];
-                double *gji = &s->G[(size_t)(j + r) * n + i], *gij = &s->G[(size_t)i * n + j + r];
+                double *gji = &s->G[(size_t)(j + r) * n + i];
                 if (s->gram_valid) {
                     double d = fabs(*gji - v);
                     if (d > drift)
                         drift = d;
                 }
-                *gji = *gij = v;
+                *gji = v;
                 s->Gf[(size_t)(j + r) * n + i] = s->Gf[(size_t)i * n + j + r] = (float)v;
             }
         }
@@ -342,19 +345,8 @@ void sodnf_sol_gram_step(sodnf_sol_t *s, const double *up, const int *active, in
         D += up[j] * del[j];
         E += s->w[k] * p0[j];
     }
-    memset(gw, 0, sizeof(double) * (size_t)n);
-    int k = 0;
-    while (k < n_active) {
-        int j = active[k];
-        /* rows of adjacent active neurons are adjacent in G */
-        if (k + 4 <= n_active && active[k + 3] == j + 3) {
-            sodnf_kern_axpy4f(gw, s->w + k, G + (size_t)j * n, (size_t)n, (size_t)n);
-            k += 4;
-        } else {
-            sodnf_kern_axpyf(gw, s->w[k], G + (size_t)j * n, (size_t)n);
-            k++;
-        }
-    }
+    sodnf_kern_gram_rows(gw, G, (size_t)n, active, s->w, n_active);
+    int k;
     double cn2 = 0;
     for (k = 0; k < n_active; k++) {
         int j = active[k];
@@ -404,11 +396,11 @@ void sodnf_sol_gram_end(sodnf_sol_t *s, const float *qhat)
     }
     s->since_refresh++;
     /* G_ij' = gam_i gam_j G_ij + gam_i del_j p0_i + del_i gam_j p0_j + del_i del_j |q|^2,
-     * with gam 1 and del 0 for the untouched. Each entry is read before it
-     * is written and written once, all in row order: the pairs of touched
-     * neurons (both entries of a pair from the one old value), then each
-     * untouched row's touched entries, then each touched row's untouched
-     * entries (still old: G is symmetric). */
+     * with gam 1 and del 0 for the untouched. Each pair (i <= j) is
+     * computed once from the old value in the double upper triangle, stored
+     * there and in both halves of the float copy: the pairs of touched
+     * neurons, then each untouched row's touched entries to its right, then
+     * each touched row's untouched entries to its right. */
     /* the touched neurons as runs [lo, hi) in ascending order (mostly one
      * run: the peak's region), so every loop below is over contiguous rows */
     int nr = 0;
@@ -434,7 +426,7 @@ void sodnf_sol_gram_end(sodnf_sol_t *s, const float *qhat)
                 for (int j = rb == ra ? i : s->run_lo[rb]; j < s->run_hi[rb]; j++) {
                     double v = gi_ * gam[j] * gi[j] + gi_ * del[j] * pi + di * gam[j] * p0[j] +
                                di * del[j] * qq;
-                    gi[j] = G[(size_t)j * n + i] = v;
+                    gi[j] = v;
                     fi[j] = Gf[(size_t)j * n + i] = (float)v;
                 }
         }
@@ -445,27 +437,27 @@ void sodnf_sol_gram_end(sodnf_sol_t *s, const float *qhat)
             j = s->run_hi[ra] - 1;
             continue;
         }
-        /* untouched row j: its touched entries */
+        /* untouched row j: its touched entries right of j (runs ra on) */
         double *gj = G + (size_t)j * n;
         float *fj = Gf + (size_t)j * n;
         double pj = p0[j];
-        for (int rb = 0; rb < nr; rb++) {
+        for (int rb = ra; rb < nr; rb++) {
             int lo = s->run_lo[rb];
-            sodnf_kern_scale_add(gj + lo, fj + lo, gam + lo, del + lo, pj, (size_t)(s->run_hi[rb] - lo));
+            sodnf_kern_scale_add_t(gj + lo, fj + lo, Gf + (size_t)lo * n + j, (size_t)n, gam + lo,
+                                   del + lo, pj, (size_t)(s->run_hi[rb] - lo));
         }
     }
     for (int ra = 0; ra < nr; ra++)
         for (int i = s->run_lo[ra]; i < s->run_hi[ra]; i++) {
-            /* touched row i: its untouched entries, between the runs */
+            /* touched row i: its untouched entries right of its run */
             double *gi = G + (size_t)i * n;
             float *fi = Gf + (size_t)i * n;
             double gi_ = gam[i], di = del[i];
-            for (int rb = 0, j0 = 0; rb <= nr; rb++) {
-                int j1 = rb < nr ? s->run_lo[rb] : n;
+            for (int rb = ra; rb < nr; rb++) {
+                int j0 = s->run_hi[rb], j1 = rb + 1 < nr ? s->run_lo[rb + 1] : n;
                 if (j1 > j0)
-                    sodnf_kern_axpby(gi + j0, fi + j0, gi_, di, p0 + j0, (size_t)(j1 - j0));
-                if (rb < nr)
-                    j0 = s->run_hi[rb];
+                    sodnf_kern_axpby_t(gi + j0, fi + j0, Gf + (size_t)j0 * n + i, (size_t)n, gi_, di,
+                                       p0 + j0, (size_t)(j1 - j0));
             }
         }
 }
