@@ -1,13 +1,16 @@
 /* Any bytes as each file the programs read: config files, checkpoints,
  * vector statistics, centroid CSVs, vector CSVs, label maps, weights
  * files and LCM event logs (the project's reader, with and without
- * skipping damage). */
+ * skipping damage); a first byte of 240..243 selects the importers'
+ * readers of BVH (with its name maps), Azure Kinect and MediaPipe JSON. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "sodnf/offline/bodyjson.h"
+#include "sodnf/offline/bvh.h"
 #include "sodnf/offline/csv.h"
 #include "sodnf/checkpoint.h"
 #include "sodnf/lcm/log.h"
@@ -29,6 +32,37 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     if (size < 1)
         return 0;
+    if (data[0] >= 240 && data[0] <= 243) {
+        const char *text = (const char *)data + 1;
+        size_t len = size - 1;
+        sodnf_bodies_t B;
+        if (data[0] == 240 || data[0] == 243) {
+            sodnf_bvh_t *b = sodnf_bvh_parse(text, len, err, sizeof err);
+            if (b) {
+                sodnf_bvh_map_t m;
+                if (sodnf_bvh_map_builtin(b, data[0] & 1, &m, err, sizeof err) == 0 && sodnf_bvh_num_frames(b) > 0) {
+                    static double pos[SODNF_BVH_MAX_JOINTS][3];
+                    sodnf_joints_frame_t fr;
+                    sodnf_bvh_frame(b, &m, sodnf_bvh_num_frames(b) - 1, 0.01, pos, &fr);
+                }
+                /* the same bytes as a map file for this hierarchy */
+                char *t = malloc(len + 1);
+                if (t) {
+                    memcpy(t, text, len);
+                    t[len] = 0;
+                    sodnf_bvh_map_t m;
+                    sodnf_bvh_map_parse(b, t, &m, err, sizeof err);
+                    free(t);
+                }
+                sodnf_bvh_destroy(b);
+            }
+        } else if (data[0] == 241) {
+            if (sodnf_azure_read(text, len, 0.001, &B, err, sizeof err) == 0)
+                sodnf_bodies_free(&B);
+        } else if (sodnf_mediapipe_read(text, len, 1, 0.5, &B, err, sizeof err) == 0)
+            sodnf_bodies_free(&B);
+        return 0;
+    }
     FILE *f = fopen(path, "wb");
     fwrite(data + 1, 1, size - 1, f);
     fclose(f);

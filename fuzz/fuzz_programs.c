@@ -1,5 +1,6 @@
 /* Any bytes as the input file of the importers (MSR, UTKinect + label
- * file, generic CSV) and as a sweep spec: the programs' own main()
+ * file, generic CSV; a first byte of 240..243: BVH, Azure Kinect JSON,
+ * MediaPipe JSON and CSV) and as a sweep spec: the programs' own main()
  * (renamed at compile time), on a file, output to /dev/null. */
 #include <stdint.h>
 #include <stdio.h>
@@ -18,8 +19,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     char dir[64], file[128];
     snprintf(dir, sizeof dir, "/tmp/sodnf_fuzzp_%d", (int)getpid());
     mkdir(dir, 0755);
-    int kind = data[0] % 4;
-    const char *names[4] = {"a01_s01_e01_skeleton3D.txt", "joints_s01_e01.txt", "in.csv", "spec.txt"};
+    int kind = data[0] >= 240 && data[0] <= 243 ? 4 + data[0] - 240 : data[0] % 4;
+    const char *names[8] = {"a01_s01_e01_skeleton3D.txt", "joints_s01_e01.txt", "in.csv", "spec.txt",
+                            "in.bvh", "in.json", "mp.json", "mp.csv"};
     snprintf(file, sizeof file, "%s/%s", dir, names[kind]);
     FILE *f = fopen(file, "wb");
     fwrite(data + 1, 1, size - 1, f);
@@ -44,7 +46,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fclose(stdout);
         stdout = so;
     } else {
-        const char *k[3] = {"msr", "utkinect", "csv"};
+        const char *k[8] = {"msr", "utkinect", "csv", "", "bvh", "azure", "mediapipe", "mediapipe"};
         char *argv[] = {"sodnf-import", (char *)k[kind], kind == 1 ? dir : file, "--out", "/dev/null", NULL};
         import_main(5, argv);
     }

@@ -5,7 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "fk.h"
+#include "skelfmt.h"
 #include "toolutil.h"
 
 TMPDIR_FIXTURE
@@ -354,12 +354,22 @@ static void test_generic_csv(void **state)
     snprintf(cmd, sizeof cmd, "%s csv %s --out %s --units cm 2>/dev/null", bin, bad, badout);
     assert_int_equal(run(cmd), 0);
     unlink(badout);
-    /* another set's names */
+    /* names of no set we know */
     f = fopen(bad, "w");
-    fprintf(f, "time,label,Nose_x,Nose_y,Nose_z\n0,a,1,2,3\n");
+    fprintf(f, "time,label,Snout_x,Snout_y,Snout_z\n0,a,1,2,3\n");
     fclose(f);
     snprintf(cmd, sizeof cmd, "%s csv %s --out %s > %s.txt 2>&1; grep -q 'not all joints of one set' %s.txt", bin, bad,
              badout, bad, bad);
+    assert_int_equal(run(cmd), 0);
+    assert_int_equal(access(badout, F_OK), -1);
+    /* MediaPipe's names, but not the arm: the missing columns are its own */
+    f = fopen(bad, "w");
+    fprintf(f, "time,label,nose_x,nose_y,nose_z,right_shoulder_x,right_shoulder_y,right_shoulder_z\n0,a,1,2,3,4,5,6\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd,
+             "%s csv %s --out %s > %s.txt 2>&1; grep -q 'missing columns for the right arm: left_shoulder_x, left_shoulder_y, left_shoulder_z, left_hip_x' "
+             "%s.txt && grep -q 'right_elbow_x' %s.txt && ! grep -q 'right_shoulder_x' %s.txt",
+             bin, bad, badout, bad, bad, bad, bad);
     assert_int_equal(run(cmd), 0);
     assert_int_equal(access(badout, F_OK), -1);
 }
@@ -390,6 +400,292 @@ static void test_end_to_end_one_centroid_per_sequence(void **state)
     assert_string_equal(labels[1], "a12");
 }
 
+/* ---- the other trackers' formats, end to end ---- */
+
+enum { F_BVH, F_AZURE, F_MPJSON, F_MPCSV, F_OPENNI };
+static const char *fmt_kind[] = {"bvh", "azure", "mediapipe", "mediapipe", "csv"};
+static const char *fmt_ext[] = {"bvh", "json", "json", "csv", "csv"};
+
+/* three demonstrations of one arm, one file each, written by the tests'
+ * own writers from known angles; returns the argument list of paths */
+static void write_demos(int fmt, int side, char *paths, size_t len, sf_poses_t *P)
+{
+    paths[0] = 0;
+    for (int k = 0; k < 3; k++) {
+        sf_make(P, 60, side, 0, 100 + 7 * (unsigned)k + 31 * (unsigned)fmt);
+        char p[160], lab[16];
+        snprintf(lab, sizeof lab, "move%d", k);
+        snprintf(p, sizeof p, "%s/%s.%s", dir, lab, fmt_ext[fmt]);
+        FILE *f = fopen(p, "w");
+        assert_non_null(f);
+        if (fmt == F_BVH)
+            assert_int_equal(sf_write_bvh(P, 100, f), 0);
+        else if (fmt == F_AZURE)
+            sf_write_azure(P, k == 1 /* a second person in one of them */, f);
+        else if (fmt == F_MPJSON)
+            sf_write_mediapipe(P, k, f);
+        else if (fmt == F_MPCSV)
+            sf_write_mediapipe_csv(P, lab, f);
+        else
+            sf_write_openni_csv(P, lab, NULL, f);
+        fclose(f);
+        snprintf(paths + strlen(paths), len - strlen(paths), " %s", p);
+    }
+}
+
+static long count_rows(const char *csv)
+{
+    char *t = slurp(csv);
+    long rows = 0;
+    for (char *q = t; q && *q; q = strchr(q, '\n') ? strchr(q, '\n') + 1 : NULL)
+        rows += *q != '#' && *q != '\n';
+    return rows - 1; /* the header */
+}
+
+/* sodnf-angles' rows (utime,body_id,side,7 angles,valid_mask,reject)
+ * into th, skipping body `skip`; an empty angle is NaN */
+static int read_angles(const char *path, long long skip, double (*th)[7], int max)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[1024];
+    int n = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (line[0] == '#' || line[0] == 'u')
+            continue;
+        char *fld[16] = {NULL};
+        int nf = 0;
+        for (char *p = line; nf < 16;) { /* split, keeping empty fields */
+            fld[nf++] = p;
+            char *c = strchr(p, ',');
+            if (!c)
+                break;
+            *c = 0;
+            p = c + 1;
+        }
+        assert_true(nf >= 12);
+        if (atoll(fld[1]) == skip)
+            continue;
+        assert_true(n < max);
+        for (int k = 0; k < 7; k++)
+            th[n][k] = fld[3 + k][0] ? atof(fld[3 + k]) : NAN;
+        n++;
+    }
+    fclose(f);
+    return n;
+}
+
+static void test_other_formats_replay(void **state)
+{
+    (void)state;
+    static sf_poses_t P;
+    char imp[256], d[256], lg[256], an[256];
+    tool("sodnf-import", imp, sizeof imp);
+    tool("sodnfd", d, sizeof d);
+    tool("sodnf-log", lg, sizeof lg);
+    tool("sodnf-angles", an, sizeof an);
+    for (int fmt = F_BVH; fmt <= F_OPENNI; fmt++) {
+        int side = fmt % 2; /* both arms across the formats */
+        char paths[1024], out[128], o2[128], c2[128], cmd[4096], err[160];
+        write_demos(fmt, side, paths, sizeof paths, &P);
+        snprintf(out, sizeof out, "%s/f%d.lcmlog", dir, fmt);
+        snprintf(o2, sizeof o2, "%s/f%d.out", dir, fmt);
+        snprintf(c2, sizeof c2, "%s/f%d.csv", dir, fmt);
+        snprintf(err, sizeof err, "%s/f%d.err", dir, fmt);
+        snprintf(cmd, sizeof cmd, "%s %s %s --out %s --arm %s > %s.imp 2>&1", imp, fmt_kind[fmt], paths, out,
+                 side ? "left" : "right", err);
+        if (run(cmd) != 0) {
+            snprintf(cmd, sizeof cmd, "%s.imp", err);
+            fail_msg("format %d: import failed: %s", fmt, slurp(cmd));
+        }
+        snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --side %s 2> %s && %s --replay %s --centroids %s 2>/dev/null",
+                 d, out, o2, side ? "left" : "right", err, lg, o2, c2); /* --side: the daemon's arm */
+        assert_int_equal(run(cmd), 0);
+        char *t = slurp(err);
+        long frames = -1, accepted = -1;
+        const char *fp = strstr(t, "frames ");
+        assert_non_null(fp);
+        assert_int_equal(sscanf(fp, "frames %ld (accepted %ld", &frames, &accepted), 2);
+        /* the Azure file with a second person has 60 frames of each */
+        assert_int_equal(frames, fmt == F_AZURE ? 240 : 180);
+        if (accepted < 178) /* >= 99 % of the followed body's 180 */
+            fail_msg("format %d: %ld of %ld frames accepted", fmt, accepted, frames);
+        assert_int_equal(count_rows(c2), 3);
+        /* and the angles come back through the importer and sodnf-angles:
+         * the last file's poses are the last 60 rows of the followed body */
+        char ang[160];
+        snprintf(ang, sizeof ang, "%s/f%d_a.csv", dir, fmt);
+        snprintf(cmd, sizeof cmd, "%s %s --arm %s > %s 2>/dev/null", an, out, side ? "left" : "right", ang);
+        assert_int_equal(run(cmd), 0);
+        static double th[400][7];
+        int n = read_angles(ang, fmt == F_AZURE ? 7 : -1, th, 400);
+        assert_int_equal(n, 180);
+        int kmax = fmt == F_OPENNI ? 4 : 7; /* OpenNI has no wrist: no wrist angles */
+        double worst = 0;
+        for (int r = 120; r < 180; r++)
+            for (int k = 0; k < kmax; k++) {
+                double e = fabs(angdiff(th[r][k], P.th[r - 120][k]));
+                if (!(e <= worst))
+                    worst = e;
+            }
+        if (worst > 1e-4)
+            fail_msg("format %d: angles recovered to %.2g rad, not 1e-4", fmt, worst);
+    }
+}
+
+/* a refusal names the problem and leaves no output */
+static void refused(const char *args, const char *says)
+{
+    char imp[256], out[128], cmd[4096], txt[160];
+    snprintf(out, sizeof out, "%s/refused.lcmlog", dir);
+    snprintf(txt, sizeof txt, "%s/refused.txt", dir);
+    snprintf(cmd, sizeof cmd, "%s %s --out %s > %s 2>&1", tool("sodnf-import", imp, sizeof imp), args, out, txt);
+    int rc = run(cmd);
+    char *t = slurp(txt);
+    if (rc == 0 || !t || !strstr(t, says))
+        fail_msg("'%s': exit %d, said '%s' (want '%s')", args, rc, t ? t : "", says);
+    assert_int_equal(access(out, F_OK), -1);
+}
+
+static void edit(const char *path, const char *from, const char *to)
+{
+    /* the whole file (slurp stops at 64 KiB) */
+    FILE *in = fopen(path, "r");
+    assert_non_null(in);
+    fseek(in, 0, SEEK_END);
+    long sz = ftell(in);
+    rewind(in);
+    char *t = malloc((size_t)sz + 1);
+    assert_int_equal(fread(t, 1, (size_t)sz, in), (size_t)sz);
+    t[sz] = 0;
+    fclose(in);
+    char *o = malloc((size_t)sz * 2 + 64), *w = o;
+    size_t fl = strlen(from);
+    for (const char *p = t; *p;)
+        if (!strncmp(p, from, fl)) {
+            w += sprintf(w, "%s", to);
+            p += fl;
+        } else
+            *w++ = *p++;
+    *w = 0;
+    FILE *f = fopen(path, "w");
+    fputs(o, f);
+    fclose(f);
+    free(o);
+    free(t);
+}
+
+static void test_other_formats_refused(void **state)
+{
+    (void)state;
+    static sf_poses_t P;
+    char p[160], a[600];
+    sf_make(&P, 30, SODNF_ARM_RIGHT, 0, 5);
+    /* BVH: a unit it is not in, a skeleton no naming fits, a map naming the wrong joints */
+    snprintf(p, sizeof p, "%s/r.bvh", dir);
+    FILE *f = fopen(p, "w");
+    sf_write_bvh(&P, 100, f);
+    fclose(f);
+    snprintf(a, sizeof a, "bvh %s --units m", p);
+    refused(a, "it looks like cm");
+    snprintf(a, sizeof a, "bvh %s --units in", p);
+    refused(a, "not 0.15..0.5 m: it looks like cm");
+    edit(p, "RightForeArm", "RightLowerLeg");
+    snprintf(a, sizeof a, "bvh %s", p);
+    refused(a, "no built-in joint naming fits this skeleton for the right arm (cmu naming: no joint for ElbowRight");
+    char mp[160];
+    snprintf(mp, sizeof mp, "%s/map.txt", dir);
+    f = fopen(mp, "w");
+    fprintf(f, "Spine SpineMid\nNeck SpineShoulder\nRightArm ShoulderRight\n");
+    fclose(f);
+    snprintf(a, sizeof a, "bvh %s --map %s", p, mp);
+    refused(a, "no BVH joint for ElbowRight, WristRight");
+    f = fopen(mp, "a");
+    fprintf(f, "RightLowerLeg ElbowRight\nRightHand WristRight\n");
+    fclose(f);
+    char imp[256], cmd[1024];
+    snprintf(cmd, sizeof cmd, "%s bvh %s --map %s --out %s/ok.lcmlog 2>/dev/null", tool("sodnf-import", imp, sizeof imp),
+             p, mp, dir);
+    assert_int_equal(run(cmd), 0); /* the map says what the names do not */
+
+    /* Azure: metres where the format has mm, a missing joint, another joint set */
+    snprintf(p, sizeof p, "%s/r.json", dir);
+    f = fopen(p, "w");
+    sf_write_azure(&P, 0, f);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s azure %s --out %s/ok.lcmlog 2>/dev/null", imp, p, dir);
+    assert_int_equal(run(cmd), 0);
+    snprintf(a, sizeof a, "azure %s --units m", p);
+    refused(a, "it looks like mm");
+    edit(p, "]], \"joint_orientations\"", "]], \"x\"");
+    /* the same numbers in metres: every coordinate over a thousand */
+    {
+        sf_poses_t *Q = malloc(sizeof *Q);
+        *Q = P;
+        for (int t = 0; t < Q->n; t++)
+            for (int j = 0; j < 25; j++)
+                for (int ax = 0; ax < 3; ax++)
+                    Q->pos[t][j][ax] *= 0.001;
+        f = fopen(p, "w");
+        sf_write_azure(Q, 0, f);
+        fclose(f);
+        free(Q);
+        snprintf(a, sizeof a, "azure %s", p);
+        refused(a, "(the unit this format is written in): it looks like m");
+    }
+    f = fopen(p, "w");
+    sf_write_azure(&P, 0, f);
+    fclose(f);
+    edit(p, "\"ELBOW_RIGHT\"", "\"EAR_RIGHT\"");
+    refused(a, "EAR_RIGHT appears twice");
+    f = fopen(p, "w");
+    sf_write_azure(&P, 0, f);
+    fclose(f);
+    edit(p, "\"PELVIS\"", "\"SpineBase\"");
+    refused(a, "'SpineBase' is not one of the body tracking SDK's 32 joints");
+    f = fopen(p, "w");
+    fprintf(f, "{\"joint_names\": [\"SPINE_NAVEL\", \"SPINE_CHEST\", \"SHOULDER_RIGHT\", \"WRIST_RIGHT\"], "
+               "\"frames\": []}");
+    fclose(f);
+    refused(a, "no ELBOW_RIGHT in joint_names");
+
+    /* MediaPipe: image landmarks, a hand's 21, a CSV without the elbow */
+    snprintf(p, sizeof p, "%s/r.json", dir);
+    f = fopen(p, "w");
+    sf_write_mediapipe(&P, 0, f);
+    fclose(f);
+    edit(p, "pose_world_landmarks", "pose_landmarks");
+    snprintf(a, sizeof a, "mediapipe %s", p);
+    refused(a, "image landmarks");
+    f = fopen(p, "w");
+    sf_write_mediapipe(&P, 0, f);
+    fclose(f);
+    snprintf(a, sizeof a, "mediapipe %s --units mm", p);
+    refused(a, "it looks like m");
+    snprintf(p, sizeof p, "%s/r.csv", dir);
+    f = fopen(p, "w");
+    sf_write_mediapipe_csv(&P, "x", f);
+    fclose(f);
+    edit(p, ",right_elbow_y", ",right_elbow_q");
+    snprintf(a, sizeof a, "mediapipe %s", p);
+    refused(a, "missing column for the right arm: right_elbow_y");
+
+    /* OpenNI: mm said to be cm, a missing column, another set's name */
+    f = fopen(p, "w");
+    sf_write_openni_csv(&P, "x", "RightElbow_z", f);
+    fclose(f);
+    snprintf(a, sizeof a, "csv %s", p);
+    refused(a, "missing column for the right arm: RightElbow_z");
+    f = fopen(p, "w");
+    sf_write_openni_csv(&P, "x", NULL, f);
+    fclose(f);
+    snprintf(a, sizeof a, "csv %s --units cm", p);
+    refused(a, "it looks like mm");
+    edit(p, "LeftKnee_x", "KneeLeft_x");
+    snprintf(a, sizeof a, "csv %s", p);
+    refused(a, "not all joints of one set");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -398,6 +694,8 @@ int main(void)
         cmocka_unit_test(test_utkinect_segments),
         cmocka_unit_test(test_generic_csv),
         cmocka_unit_test(test_end_to_end_one_centroid_per_sequence),
+        cmocka_unit_test(test_other_formats_replay),
+        cmocka_unit_test(test_other_formats_refused),
     };
     return cmocka_run_group_tests_name("sodnf-import", tests, setup, teardown);
 }

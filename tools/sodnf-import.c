@@ -29,7 +29,10 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "sodnf/offline/bodyjson.h"
+#include "sodnf/offline/bvh.h"
 #include "sodnf/offline/csv.h"
+#include "sodnf/offline/remap.h"
 #include "sodnf/lcm/msg.h"
 #include "sodnf/outfile.h"
 #include "sodnf/rng.h"
@@ -59,6 +62,7 @@ typedef struct {
     int nf;
     sodnf_joints_frame_t *f; /* utime relative to the demonstration's start */
     char label[1024], source[128];
+    int64_t marker_body; /* the body_id markers carry (0: the followed body; -1: the first frame's) */
     int ntruth;
     truth_t truth[16]; /* labelled segments inside an unmarked recording */
 } demo_t;
@@ -76,8 +80,12 @@ typedef struct {
     int shuffle, repeat, markers, full_label;
     uint64_t seed;
     char actions[512], subjects[256], labels[4096], joint_set[32];
-    int units; /* generic CSV: 0 auto, 1 m, 2 cm, 3 mm */
-    int arm;   /* generic CSV: the arm whose joints must be there (SODNF_ARM_*) */
+    int units; /* 0 auto (the format's own where it has one), 1 m, 2 cm, 3 mm, 4 in, 5 unit_scale */
+    double unit_scale; /* metres per unit, with units 5 */
+    int arm;   /* the arm whose joints must be there (SODNF_ARM_*) */
+    int flip_x; /* negate x (a tracker whose x points to the sensor's right) */
+    double min_visibility; /* MediaPipe: below it a landmark is not tracked */
+    const char *map, *tag; /* BVH: --map FILE; the label of the new formats' demonstrations */
 } opts_t;
 
 static demo_t *add_demo(set_t *s)
@@ -94,6 +102,7 @@ static demo_t *add_demo(set_t *s)
     }
     demo_t *d = &s->d[s->n++];
     memset(d, 0, sizeof *d);
+    d->marker_body = -1; /* the first frame's body */
     return d;
 }
 
@@ -442,6 +451,128 @@ static int cmp_d(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+static const char *const unit_names[] = {"auto", "m", "cm", "mm", "in", "units"};
+
+static double unit_scale(const opts_t *o, int u)
+{
+    static const double sc[] = {1, 1, 0.01, 0.001, 0.0254, 1};
+    return u == 5 ? o->unit_scale : sc[u];
+}
+
+/* the first unit (m, cm, mm, in) in which this upper arm is 0.15..0.5 m */
+static int unit_looks(double med)
+{
+    static const double sc[] = {1, 1, 0.01, 0.001, 0.0254};
+    for (int u = 1; u <= 4; u++)
+        if (med * sc[u] >= 0.15 && med * sc[u] <= 0.5)
+            return u;
+    return 0;
+}
+
+/* After a file's demonstrations [first_demo, s->n) are read in its own
+ * unit and axes: the unit (--units, else the format's own, else from the
+ * upper arm's median length: an implausible one is an error naming the
+ * unit it looks like), then --flip-x, then what a user needs to trust the
+ * import. have[k]: the file holds Kinect joint k. source: the tracker's
+ * joint set when it is carried as Kinect v2. */
+static int finish_file(const char *path, const opts_t *o, set_t *s, int first_demo, const sodnf_joint_set_t *set,
+                       const int *have, const char *source, double format_unit)
+{
+    const sodnf_joints_arm_t *J = &set->arm[o->arm];
+    int n = 0, capl = 0;
+    double *len = NULL;
+    for (int k = first_demo; k < s->n; k++)
+        for (int i = 0; i < s->d[k].nf; i++) {
+            const sodnf_joints_frame_t *fr = &s->d[k].f[i];
+            if (fr->state[J->shoulder] == SODNF_JOINT_NOT_TRACKED || fr->state[J->elbow] == SODNF_JOINT_NOT_TRACKED)
+                continue;
+            double q = 0;
+            for (int a = 0; a < 3; a++) {
+                double dd = (double)fr->position[J->shoulder][a] - fr->position[J->elbow][a];
+                q += dd * dd;
+            }
+            if (n == capl) {
+                capl = capl ? 2 * capl : 256;
+                double *nl = realloc(len, sizeof(double) * (size_t)capl);
+                if (!nl) {
+                    free(len);
+                    fprintf(stderr, "sodnf-import: out of memory\n");
+                    return -1;
+                }
+                len = nl;
+            }
+            len[n++] = sqrt(q);
+        }
+    if (!n) {
+        fprintf(stderr, "sodnf-import: %s: no frame with both the shoulder and the elbow tracked: nothing to import\n",
+                path);
+        free(len);
+        return -1;
+    }
+    qsort(len, (size_t)n, sizeof *len, cmp_d);
+    double med = len[n / 2];
+    free(len);
+    int looks = unit_looks(med), u = o->units;
+    double scale;
+    char uname[32];
+    if (u) {
+        scale = unit_scale(o, u);
+        snprintf(uname, sizeof uname, "%s", u == 5 ? "units" : unit_names[u]);
+    } else if (format_unit > 0) {
+        scale = format_unit;
+        snprintf(uname, sizeof uname, "%s", format_unit == 1 ? "m" : format_unit == 0.001 ? "mm" : "units");
+    } else {
+        u = looks;
+        scale = u ? unit_scale(o, u) : 1;
+        snprintf(uname, sizeof uname, "%s", u ? unit_names[u] : "units");
+    }
+    if (!(med * scale >= 0.15 && med * scale <= 0.5)) {
+        fprintf(stderr, "sodnf-import: %s: the upper arm is %.4g %s long (median of %d frames), not 0.15..0.5 m%s%s%s\n",
+                path, med, uname, n, format_unit > 0 && !o->units ? " (the unit this format is written in)" : "",
+                looks ? ": it looks like " : ": no unit fits (--units M for M metres per unit)",
+                looks ? unit_names[looks] : "");
+        return -1;
+    }
+    double sx = o->flip_x ? -scale : scale;
+    for (int k = first_demo; k < s->n; k++)
+        for (int i = 0; i < s->d[k].nf; i++)
+            for (int j = 0; j < SODNF_JOINTS_MAX; j++) {
+                float *p = s->d[k].f[i].position[j];
+                p[0] = (float)(p[0] * sx);
+                p[1] = (float)(p[1] * scale);
+                p[2] = (float)(p[2] * scale);
+            }
+    int frames = 0, tr[SODNF_JOINTS_MAX] = {0}, inf[SODNF_JOINTS_MAX] = {0}, mis[SODNF_JOINTS_MAX] = {0};
+    for (int k = first_demo; k < s->n; k++)
+        for (int i = 0; i < s->d[k].nf; i++, frames++)
+            for (int j = 0; j < set->num_joints; j++) {
+                int v = s->d[k].f[i].state[j];
+                tr[j] += v == SODNF_JOINT_TRACKED;
+                inf[j] += v == SODNF_JOINT_INFERRED;
+                mis[j] += v == SODNF_JOINT_NOT_TRACKED;
+            }
+    char from[64] = "";
+    if (source)
+        snprintf(from, sizeof from, "%s joints carried as ", source);
+    fprintf(stderr, "sodnf-import: %s: %s%s, unit %s (upper arm %.3g %s), %d body frames, %d demonstration%s\n", path, from,
+            set->name, uname, med, uname, frames, s->n - first_demo, s->n - first_demo == 1 ? "" : "s");
+    fprintf(stderr, "  joint            tracked inferred  missing\n");
+    for (int j = 0; j < set->num_joints; j++)
+        if (have[j])
+            fprintf(stderr, "  %-16s %7d %8d %8d\n", set->names[j], tr[j], inf[j], mis[j]);
+    int absent = 0;
+    for (int j = 0; j < set->num_joints; j++)
+        absent += !have[j];
+    if (source && absent) {
+        fprintf(stderr, "  (not in the file, sent as not tracked:");
+        for (int j = 0; j < set->num_joints; j++)
+            if (!have[j])
+                fprintf(stderr, " %s", set->names[j]);
+        fprintf(stderr, ")\n");
+    }
+    return 0;
+}
+
 static int csv_file(const char *path, const opts_t *o, set_t *s)
 {
     FILE *f = fopen(path, "r");
@@ -450,13 +581,18 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
         return -1;
     }
     static char line[1 << 16];
-    enum { MAXC = 4 + 5 * SODNF_JOINTS_MAX + 8 };
+    enum { MAXC = 4 + 5 * SODNF_REMAP_MAX + 8 };
     char *fl[MAXC + 1];
     /* per column: what it holds */
-    enum { C_TIME, C_LABEL, C_DEMO, C_POS, C_STATE, C_CONF, C_OTHER };
+    enum { C_TIME, C_LABEL, C_DEMO, C_POS, C_STATE, C_CONF, C_VIS, C_OTHER };
     int kind[MAXC], cj[MAXC], ca[MAXC];
     int lineno = 0, ncol = 0, first_demo = s->n;
     const sodnf_joint_set_t *set = o->joint_set[0] ? sodnf_joints_by_name(o->joint_set) : NULL;
+    /* another tracker's joint set, carried as Kinect v2 (remap.h) */
+    const sodnf_remap_t *rm = o->joint_set[0] && !set ? sodnf_remap_by_name(o->joint_set) : NULL;
+    if (rm)
+        set = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
+    int have_src[SODNF_REMAP_MAX] = {0};
     demo_t *d = NULL;
     int cap = 0, rc = -1;
     double t0 = NAN;
@@ -490,9 +626,12 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                 fprintf(stderr, "sodnf-import: %s:%d: more than %d columns\n", path, lineno, MAXC - 1);
                 goto done;
             }
-            for (int pass = 0; pass < 2 && !set; pass++) {
+            /* the set whose names are every <Joint>_x/_y/_z column's:
+             * Kinect v2, v1, then OpenNI and MediaPipe (remap.h) */
+            for (int pass = 0; pass < 4 && !set; pass++) {
                 const sodnf_joint_set_t *cand =
-                    sodnf_joints_get(pass ? SODNF_JOINT_SET_KINECT_V1 : SODNF_JOINT_SET_KINECT_V2);
+                    pass < 2 ? sodnf_joints_get(pass ? SODNF_JOINT_SET_KINECT_V1 : SODNF_JOINT_SET_KINECT_V2) : NULL;
+                const sodnf_remap_t *rc = pass >= 2 ? sodnf_remap_get(pass == 2 ? SODNF_REMAP_OPENNI : SODNF_REMAP_MEDIAPIPE) : NULL;
                 int hits = 0, miss = 0;
                 for (int c = 0; c < nf; c++) {
                     char nm[128];
@@ -501,17 +640,20 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                     if (!us || (strcmp(us, "_x") && strcmp(us, "_y") && strcmp(us, "_z")))
                         continue;
                     *us = 0;
-                    if (sodnf_joints_find(cand, nm) >= 0)
+                    if (cand ? sodnf_joints_find(cand, nm) >= 0 : sodnf_remap_find(rc, nm) >= 0)
                         hits++;
                     else
                         miss++;
                 }
-                if (hits && !miss)
-                    set = cand;
+                if (hits && !miss) {
+                    set = cand ? cand : sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
+                    rm = rc;
+                }
             }
             if (!set) {
                 fprintf(stderr, "sodnf-import: %s:%d: the <Joint>_x/_y/_z columns are not all joints of one set "
-                                "(Kinect v2 or v1 names, see --help), or there are none; give --joint-set\n",
+                                "(Kinect v2, Kinect v1, OpenNI or MediaPipe names, see --help), or there are "
+                                "none; give --joint-set\n",
                         path, lineno);
                 goto done;
             }
@@ -538,18 +680,33 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                 if (!us)
                     continue;
                 *us = 0;
-                int j = sodnf_joints_find(set, nm);
+                int j = rm ? sodnf_remap_find(rm, nm) : sodnf_joints_find(set, nm);
                 if (j < 0)
                     continue;
                 cj[c] = j;
                 if (!strcmp(us + 1, "x") || !strcmp(us + 1, "y") || !strcmp(us + 1, "z")) {
                     kind[c] = C_POS;
                     ca[c] = us[1] - 'x';
-                    have_col[j] |= 1 << ca[c];
+                    if (rm)
+                        have_src[j] |= 1 << ca[c];
+                    else
+                        have_col[j] |= 1 << ca[c];
                 } else if (!strcmp(us + 1, "state"))
                     kind[c] = C_STATE;
                 else if (!strcmp(us + 1, "conf") || !strcmp(us + 1, "confidence"))
                     kind[c] = C_CONF;
+                else if (!strcmp(us + 1, "visibility"))
+                    kind[c] = C_VIS;
+            }
+            if (rm) {
+                /* a Kinect joint has its columns when all its sources do */
+                for (int k = 0; k < 25; k++) {
+                    int src[4], ok = 1;
+                    sodnf_remap_sources(rm, k, src);
+                    for (int i = 0; i < 4 && src[i] >= 0; i++)
+                        ok &= have_src[src[i]] == 7;
+                    have_col[k] = src[0] >= 0 && ok ? 7 : 0;
+                }
             }
             if (ti < 0 || li < 0) {
                 fprintf(stderr, "sodnf-import: %s:%d: the header needs a 'time' and a 'label' column\n", path, lineno);
@@ -564,6 +721,25 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                     if (!(have_col[need[k]] >> a & 1))
                         snprintf(missing + strlen(missing), sizeof missing - strlen(missing), "%s%s_%c",
                                  missing[0] ? ", " : "", set->names[need[k]], 'x' + a);
+            if (rm) { /* name the set's own columns */
+                missing[0] = 0;
+                for (int k = 0; k < 5; k++) {
+                    int src[4];
+                    sodnf_remap_sources(rm, need[k], src);
+                    for (int i = 0; i < 4 && src[i] >= 0; i++)
+                        for (int a = 0; a < 3; a++) {
+                            char col[80];
+                            snprintf(col, sizeof col, "%s_%c", rm->names[src[i]], 'x' + a);
+                            size_t cl = strlen(col);
+                            int listed = 0; /* SpineMid and SpineShoulder share sources */
+                            for (const char *q = strstr(missing, col); q && !listed; q = strstr(q + 1, col))
+                                listed = (q == missing || q[-1] == ' ') && (!q[cl] || q[cl] == ',');
+                            if (!(have_src[src[i]] >> a & 1) && !listed)
+                                snprintf(missing + strlen(missing), sizeof missing - strlen(missing), "%s%s",
+                                         missing[0] ? ", " : "", col);
+                        }
+                }
+            }
             if (missing[0]) {
                 fprintf(stderr, "sodnf-import: %s:%d: missing column%s for the %s arm: %s\n", path, lineno,
                         strchr(missing, ',') ? "s" : "", o->arm == SODNF_ARM_LEFT ? "left" : "right", missing);
@@ -620,8 +796,9 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
         fr->num_joints = set->num_joints;
         /* a joint is tracked when all three coordinates are numbers, unless
          * its state or confidence column says less */
-        int axes[SODNF_JOINTS_MAX] = {0}, st[SODNF_JOINTS_MAX];
-        for (int j = 0; j < SODNF_JOINTS_MAX; j++)
+        int axes[SODNF_REMAP_MAX] = {0}, st[SODNF_REMAP_MAX];
+        double raw[SODNF_REMAP_MAX][3] = {{0}};
+        for (int j = 0; j < SODNF_REMAP_MAX; j++)
             st[j] = SODNF_JOINT_TRACKED;
         for (int c = 0; c < nf; c++) {
             if (kind[c] == C_POS) {
@@ -636,7 +813,7 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                     s->nan_joints++;
                     continue;
                 }
-                fr->position[cj[c]][ca[c]] = (float)v;
+                raw[cj[c]][ca[c]] = v;
                 axes[cj[c]] |= 1 << ca[c];
             } else if (kind[c] == C_STATE) {
                 int v;
@@ -658,10 +835,31 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                                                                      : SODNF_JOINT_NOT_TRACKED;
                 if (sv < st[cj[c]])
                     st[cj[c]] = sv;
+            } else if (kind[c] == C_VIS) {
+                double v = strtod(fl[c], &e);
+                if (fl[c][0] && (e == fl[c] || *e || !isfinite(v))) {
+                    fprintf(stderr, "sodnf-import: %s:%d: visibility '%s' is not a number\n", path, lineno, fl[c]);
+                    goto done;
+                }
+                if (fl[c][0] && v < o->min_visibility)
+                    st[cj[c]] = SODNF_JOINT_NOT_TRACKED;
             }
         }
-        for (int j = 0; j < set->num_joints; j++)
-            fr->state[j] = axes[j] == 7 ? st[j] : SODNF_JOINT_NOT_TRACKED;
+        int nj = rm ? rm->num_joints : set->num_joints;
+        for (int j = 0; j < nj; j++)
+            if (axes[j] != 7)
+                st[j] = SODNF_JOINT_NOT_TRACKED;
+        if (rm) {
+            int64_t ut = fr->utime;
+            sodnf_remap_to_v2(rm, (const double(*)[3])raw, st, fr);
+            fr->utime = ut;
+            fr->body_id = 1;
+        } else
+            for (int j = 0; j < nj && j < SODNF_JOINTS_MAX; j++) {
+                for (int a = 0; a < 3; a++)
+                    fr->position[j][a] = (float)raw[j][a];
+                fr->state[j] = (int8_t)st[j];
+            }
     }
     if (ferror(f)) {
         fprintf(stderr, "sodnf-import: %s: %s\n", path, strerror(errno));
@@ -671,79 +869,224 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
         fprintf(stderr, "sodnf-import: %s: empty (no header row)\n", path);
         goto done;
     }
-    /* the unit: from the upper arm's length (shoulder to elbow) */
-    {
-        const sodnf_joints_arm_t *J = &set->arm[o->arm];
-        int n = 0, capl = 0;
-        double *len = NULL;
-        for (int k = first_demo; k < s->n; k++)
-            for (int i = 0; i < s->d[k].nf; i++) {
-                const sodnf_joints_frame_t *fr = &s->d[k].f[i];
-                if (fr->state[J->shoulder] == SODNF_JOINT_NOT_TRACKED || fr->state[J->elbow] == SODNF_JOINT_NOT_TRACKED)
-                    continue;
-                double q = 0;
-                for (int a = 0; a < 3; a++) {
-                    double dd = (double)fr->position[J->shoulder][a] - fr->position[J->elbow][a];
-                    q += dd * dd;
-                }
-                if (n == capl) {
-                    capl = capl ? 2 * capl : 256;
-                    double *nl = realloc(len, sizeof(double) * (size_t)capl);
-                    if (!nl) {
-                        free(len);
-                        goto done;
-                    }
-                    len = nl;
-                }
-                len[n++] = sqrt(q);
-            }
-        if (!n) {
-            fprintf(stderr, "sodnf-import: %s: no frame with both the shoulder and the elbow: nothing to import\n",
-                    path);
-            free(len);
-            goto done;
-        }
-        qsort(len, (size_t)n, sizeof *len, cmp_d);
-        double med = len[n / 2];
-        free(len);
-        static const char *unames[] = {"auto", "m", "cm", "mm"};
-        static const double scale[] = {1, 1, 0.01, 0.001};
-        int u = o->units, looks = med >= 0.15 && med <= 0.5 ? 1 : med >= 15 && med <= 50 ? 2
-                                                           : med >= 150 && med <= 500 ? 3 : 0;
-        if (u == 0)
-            u = looks;
-        if (!u || looks != u) {
-            fprintf(stderr, "sodnf-import: %s: the upper arm is %.4g %s long (median), not 0.15..0.5 m%s%s\n", path,
-                    med, u ? unames[u] : "units", looks ? ": it looks like " : "", looks ? unames[looks] : "");
-            goto done;
-        }
-        for (int k = first_demo; k < s->n; k++)
-            for (int i = 0; i < s->d[k].nf; i++)
-                for (int j = 0; j < SODNF_JOINTS_MAX; j++)
-                    for (int a = 0; a < 3; a++)
-                        s->d[k].f[i].position[j][a] = (float)(s->d[k].f[i].position[j][a] * scale[u]);
-        /* what a user needs to trust the import */
-        int frames = 0, tr[SODNF_JOINTS_MAX] = {0}, inf[SODNF_JOINTS_MAX] = {0}, mis[SODNF_JOINTS_MAX] = {0};
-        for (int k = first_demo; k < s->n; k++)
-            for (int i = 0; i < s->d[k].nf; i++, frames++)
-                for (int j = 0; j < set->num_joints; j++) {
-                    int v = s->d[k].f[i].state[j];
-                    tr[j] += v == SODNF_JOINT_TRACKED;
-                    inf[j] += v == SODNF_JOINT_INFERRED;
-                    mis[j] += v == SODNF_JOINT_NOT_TRACKED;
-                }
-        fprintf(stderr, "sodnf-import: %s: %s, unit %s (upper arm %.3g %s), %d frames, %d demonstrations\n", path,
-                set->name, unames[u], med, unames[u], frames, s->n - first_demo);
-        fprintf(stderr, "  joint            tracked inferred  missing\n");
-        for (int j = 0; j < set->num_joints; j++)
-            if (have_col[j])
-                fprintf(stderr, "  %-16s %7d %8d %8d\n", set->names[j], tr[j], inf[j], mis[j]);
-    }
+    if (finish_file(path, o, s, first_demo, set, have_col, rm ? rm->name : NULL,
+                    rm && rm->id == SODNF_REMAP_MEDIAPIPE ? 1.0 : 0) < 0)
+        goto done;
     s->files++;
     rc = 0;
 done:
     fclose(f);
     return rc;
+}
+
+/* ---- BVH, Azure Kinect / Orbbec JSON, MediaPipe JSON: whole files ---- */
+
+#define MAX_FILE_BYTES (2LL << 30)
+
+static char *read_whole(const char *path, size_t *len)
+{
+    char err[SODNF_PATH_MAX + 128];
+    if (sodnf_input_check(path, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-import: %s\n", err);
+        return NULL;
+    }
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        fprintf(stderr, "sodnf-import: %s: %s\n", path, strerror(errno));
+        return NULL;
+    }
+    size_t cap = 1 << 16, n = 0;
+    char *b = malloc(cap);
+    while (b) {
+        if (n + 1 >= cap) {
+            if ((long long)cap >= MAX_FILE_BYTES) {
+                fprintf(stderr, "sodnf-import: %s: larger than %lld bytes\n", path, MAX_FILE_BYTES);
+                free(b);
+                b = NULL;
+                break;
+            }
+            char *nb = realloc(b, cap * 2);
+            if (!nb) {
+                free(b);
+                b = NULL;
+                fprintf(stderr, "sodnf-import: %s: out of memory\n", path);
+                break;
+            }
+            b = nb;
+            cap *= 2;
+        }
+        size_t got = fread(b + n, 1, cap - 1 - n, f);
+        n += got;
+        if (got == 0) {
+            if (ferror(f)) {
+                fprintf(stderr, "sodnf-import: %s: %s\n", path, strerror(errno));
+                free(b);
+                b = NULL;
+            }
+            break;
+        }
+    }
+    fclose(f);
+    if (b) {
+        b[n] = 0;
+        *len = n;
+    }
+    return b;
+}
+
+/* the demonstration's label: --tag, else the file's name without its
+ * directory and extension */
+static void file_label(const opts_t *o, const char *path, demo_t *d)
+{
+    if (o->tag) {
+        snprintf(d->label, sizeof d->label, "%s", o->tag);
+        return;
+    }
+    const char *b = strrchr(path, '/');
+    snprintf(d->label, sizeof d->label, "%s", b ? b + 1 : path);
+    char *dot = strrchr(d->label, '.');
+    if (dot && dot != d->label)
+        *dot = 0;
+}
+
+/* frames (utime in the file's clock) -> one demonstration starting at 0 */
+static int add_file_demo(const char *path, const opts_t *o, set_t *s, sodnf_joints_frame_t *fr, int n,
+                         int64_t marker_body)
+{
+    demo_t *d = add_demo(s);
+    file_label(o, path, d);
+    snprintf(d->source, sizeof d->source, "%.120s", path);
+    d->f = fr;
+    d->nf = n;
+    d->marker_body = marker_body;
+    int64_t t0 = n ? fr[0].utime : 0;
+    for (int i = 0; i < n; i++)
+        fr[i].utime -= t0;
+    return 0;
+}
+
+static int bvh_file(const char *path, const opts_t *o, set_t *s)
+{
+    size_t len;
+    char *text = read_whole(path, &len), err[1024];
+    if (!text)
+        return -1;
+    sodnf_bvh_t *b = sodnf_bvh_parse(text, len, err, sizeof err);
+    free(text);
+    if (!b) {
+        fprintf(stderr, "sodnf-import: %s: %s\n", path, err);
+        return -1;
+    }
+    int rc = -1;
+    sodnf_bvh_map_t m;
+    double (*pos)[3] = NULL;
+    sodnf_joints_frame_t *fr = NULL;
+    if (o->map) {
+        size_t ml;
+        char *mt = read_whole(o->map, &ml);
+        if (!mt)
+            goto done;
+        int r = sodnf_bvh_map_parse(b, mt, &m, err, sizeof err);
+        free(mt);
+        if (r < 0) {
+            fprintf(stderr, "sodnf-import: --map %s: %s\n", o->map, err);
+            goto done;
+        }
+        char miss[256];
+        if (sodnf_bvh_map_missing(&m, o->arm, miss, sizeof miss)) {
+            fprintf(stderr, "sodnf-import: --map %s: no BVH joint for %s (the %s arm and the trunk need them)\n",
+                    o->map, miss, o->arm == SODNF_ARM_LEFT ? "left" : "right");
+            goto done;
+        }
+    } else if (sodnf_bvh_map_builtin(b, o->arm, &m, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-import: %s: no built-in joint naming fits this skeleton for the %s arm (%s); "
+                        "give --map FILE\n",
+                path, o->arm == SODNF_ARM_LEFT ? "left" : "right", err);
+        goto done;
+    }
+    int nf = sodnf_bvh_num_frames(b);
+    pos = malloc(sizeof(double[3]) * (size_t)sodnf_bvh_num_joints(b));
+    fr = malloc(sizeof *fr * (size_t)nf);
+    if (!pos || !fr) {
+        fprintf(stderr, "sodnf-import: %s: out of memory\n", path);
+        goto done;
+    }
+    for (int i = 0; i < nf; i++)
+        sodnf_bvh_frame(b, &m, i, 1.0, pos, &fr[i]);
+    int first = s->n, have[SODNF_JOINTS_MAX];
+    for (int k = 0; k < SODNF_JOINTS_MAX; k++)
+        have[k] = m.joint[k] >= 0;
+    add_file_demo(path, o, s, fr, nf, 1);
+    fr = NULL;
+    char src[64];
+    snprintf(src, sizeof src, "BVH (%s naming)", m.name);
+    if (finish_file(path, o, s, first, sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2), have, src, 0) < 0) {
+        free(s->d[--s->n].f);
+        goto done;
+    }
+    s->files++;
+    rc = 0;
+done:
+    free(pos);
+    free(fr);
+    sodnf_bvh_destroy(b);
+    return rc;
+}
+
+/* kind 0 Azure Kinect / Orbbec, 1 MediaPipe */
+static int body_json_file(const char *path, const opts_t *o, set_t *s, int kind)
+{
+    size_t len;
+    char *text = read_whole(path, &len), err[1024];
+    if (!text)
+        return -1;
+    const sodnf_remap_t *rm = sodnf_remap_get(kind ? SODNF_REMAP_MEDIAPIPE : SODNF_REMAP_AZURE);
+    sodnf_bodies_t B;
+    /* read in the file's unit; finish_file checks and applies it */
+    int r = kind ? sodnf_mediapipe_read(text, len, 1.0, o->min_visibility, &B, err, sizeof err)
+                 : sodnf_azure_read(text, len, 1.0, &B, err, sizeof err);
+    free(text);
+    if (r < 0) {
+        fprintf(stderr, "sodnf-import: %s: %s\n", path, err);
+        return -1;
+    }
+    const sodnf_joint_set_t *v2 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
+    const sodnf_joints_arm_t *J = &v2->arm[o->arm];
+    int need[] = {J->spine_mid, J->spine_shoulder, J->shoulder, J->elbow, J->wrist};
+    char missing[512] = "";
+    for (int k = 0; k < 5; k++)
+        if (!B.have[need[k]]) {
+            int src[4];
+            sodnf_remap_sources(rm, need[k], src);
+            for (int i = 0; i < 4 && src[i] >= 0; i++)
+                if (!strstr(missing, rm->names[src[i]]))
+                    snprintf(missing + strlen(missing), sizeof missing - strlen(missing), "%s%s",
+                             missing[0] ? ", " : "", rm->names[src[i]]);
+        }
+    if (missing[0]) {
+        fprintf(stderr, "sodnf-import: %s: no %s in joint_names: the %s arm and the trunk need them\n", path,
+                missing, o->arm == SODNF_ARM_LEFT ? "left" : "right");
+        sodnf_bodies_free(&B);
+        return -1;
+    }
+    if (!B.n) {
+        fprintf(stderr, "sodnf-import: %s: %d frames, nobody in any of them\n", path, B.frames);
+        sodnf_bodies_free(&B);
+        return -1;
+    }
+    int first = s->n;
+    /* several people: the markers are for whichever body the daemon follows */
+    add_file_demo(path, o, s, B.f, B.n, B.max_bodies > 1 ? 0 : B.f[0].body_id);
+    int frames = B.frames, empty = B.empty_frames, maxb = B.max_bodies;
+    B.f = NULL;
+    if (finish_file(path, o, s, first, v2, B.have, rm->name, rm->unit) < 0) {
+        free(s->d[--s->n].f);
+        return -1;
+    }
+    fprintf(stderr, "  %d camera frames, %d with nobody, at most %d bod%s in one (each kept with its id)\n", frames,
+            empty, maxb, maxb == 1 ? "y" : "ies");
+    s->files++;
+    return 0;
 }
 
 /* ---- output ---- */
@@ -809,8 +1152,9 @@ static int write_log(const opts_t *o, set_t *s)
             if (d->nf == 0)
                 continue;
             int marked = o->markers && d->label[0];
+            int64_t mbody = d->marker_body >= 0 ? d->marker_body : d->f[0].body_id;
             if (marked) {
-                int len = sodnf_msg_encode_marker(t, d->f[0].body_id, SODNF_SEGMENT_MARK_START, d->label, buf, sizeof buf);
+                int len = sodnf_msg_encode_marker(t, mbody, SODNF_SEGMENT_MARK_START, d->label, buf, sizeof buf);
                 wbad |= len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len) < 0;
             }
             /* with --rest: the first pose held, frame by frame, before the
@@ -842,7 +1186,7 @@ static int write_log(const opts_t *o, set_t *s)
                 frames++;
             }
             if (marked) {
-                int len = sodnf_msg_encode_marker(t, d->f[0].body_id, SODNF_SEGMENT_MARK_END, "", buf, sizeof buf);
+                int len = sodnf_msg_encode_marker(t, mbody, SODNF_SEGMENT_MARK_END, "", buf, sizeof buf);
                 wbad |= len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, len) < 0;
             }
             t += nrest ? dt : 1000000; /* back to back with rests, else a 1 s gap */
@@ -877,13 +1221,21 @@ static const char usage[] =
                "                    [--actions pickUp,throw,...] [--fps 30]\n"
                "                    [--truth T.csv: with --no-markers, the label file's segments\n"
                "                    as label,start_utime,end_utime in the log's time]\n"
-               "       sodnf-import csv FILE ... --out LOG [--joint-set kinect_v2|kinect_v1]\n"
-               "                    [--units m|cm|mm|auto] [--arm right|left]\n"
+               "       sodnf-import csv FILE ... --out LOG [--joint-set kinect_v2|kinect_v1|openni|mediapipe]\n"
+               "                    [--units auto|m|cm|mm|in|M] [--arm right|left] [--flip-x]\n"
+               "       sodnf-import bvh FILE.bvh ... --out LOG [--map FILE] [--units auto|m|cm|mm|in|M]\n"
+               "       sodnf-import azure FILE.json ... --out LOG    (Azure Kinect / Orbbec body tracking)\n"
+               "       sodnf-import mediapipe FILE.json|FILE.csv ... --out LOG [--min-visibility 0.5]\n"
+               "  bvh, azure, mediapipe: each file is one demonstration, labelled --tag TEXT or the\n"
+               "            file's name without its extension; --arm names the arm whose joints must be\n"
+               "            there (default right); every body a file holds is kept with its id\n"
                "  common: --order file|shuffle  --seed S  --repeat N (passes)  --subjects 1,3,5-7\n"
                "  --rest S: hold each demonstration's first and last pose S seconds (at --fps), back to\n"
                "            back with no gaps; with --no-markers --truth T.csv, T.csv gets each\n"
                "            demonstration as label,start_utime,end_utime (a marker-less test stream)\n"
-               "  --maps DIR (msr): write DIR/msr_action_names.csv (label -> action name)\n"
+               "  --maps DIR (msr): write DIR/msr_action_names.csv (label -> action name)\n";
+/* (two literals: C11 compilers need not take one over 4095 characters) */
+static const char usage_formats[] =
                "generic CSV (UTF-8, with or without a byte order mark; CRLF or LF; fields quoted as\n"
                "spreadsheets write them; columns in any order, unknown ones ignored):\n"
                "  time                 seconds\n"
@@ -907,7 +1259,31 @@ static const char usage[] =
                "    HandTipRight ThumbRight\n"
                "  Kinect v1: HipCenter Spine ShoulderCenter Head ShoulderLeft ElbowLeft WristLeft\n"
                "    HandLeft ShoulderRight ElbowRight WristRight HandRight HipLeft KneeLeft AnkleLeft\n"
-               "    FootLeft HipRight KneeRight AnkleRight FootRight\n";
+               "    FootLeft HipRight KneeRight AnkleRight FootRight\n"
+               "  OpenNI / NiTE (15; JOINT_LEFT_HAND and left_hand alike): Head Neck Torso LeftShoulder\n"
+               "    LeftElbow LeftHand RightShoulder RightElbow RightHand LeftHip LeftKnee LeftFoot\n"
+               "    RightHip RightKnee RightFoot. It has no wrist: its Hand ends the forearm and is\n"
+               "    sent as the Kinect wrist, so the four arm angles are measured and the three\n"
+               "    wrist angles are not (they stay 0). Torso is SpineMid, Neck SpineShoulder.\n"
+               "  MediaPipe Pose (33, world landmarks in metres, x right and y down, turned into\n"
+               "    Kinect axes): nose left_eye_inner left_eye left_eye_outer right_eye_inner\n"
+               "    right_eye right_eye_outer left_ear right_ear mouth_left mouth_right left_shoulder\n"
+               "    right_shoulder left_elbow right_elbow left_wrist right_wrist left_pinky right_pinky\n"
+               "    left_index right_index left_thumb right_thumb left_hip right_hip left_knee\n"
+               "    right_knee left_ankle right_ankle left_heel right_heel left_foot_index\n"
+               "    right_foot_index, each with _x _y _z and optional _visibility (below\n"
+               "    --min-visibility: not tracked). It has no spine: SpineShoulder is the shoulders'\n"
+               "    midpoint, SpineMid the mean of shoulders and hips, the hand tip the index, the\n"
+               "    hand between index and pinky.\n"
+               "--units: auto decides from the upper arm's median length (0.15..0.5 m; cm before in);\n"
+               "  azure is mm and mediapipe m unless given; M is metres per unit of the file\n"
+               "--flip-x: negate x (a tracker whose x points to the sensor's right)\n"
+               "bvh: joints by name: the CMU (LeftArm LeftForeArm LeftHand LeftFingerBase LThumb),\n"
+               "  Mixamo (mixamorig:LeftArm ... LeftHandMiddle1 LeftHandThumb4) and humanoid (LeftUpperArm\n"
+               "  LeftLowerArm LeftHand, Chest, Neck) namings are built in, the one that fits best\n"
+               "  wins; --map FILE gives 'BVH_NAME KINECT_V2_NAME' per line instead. End Sites are\n"
+               "  '<joint>_end'. SpineShoulder is the neck's base, SpineMid the spine's middle.\n"
+               "More in docs/importing.md.\n";
 
 int main(int argc, char **argv)
 {
@@ -917,9 +1293,12 @@ int main(int argc, char **argv)
     o.repeat = 1;
     o.markers = 1;
     o.seed = 1;
+    o.min_visibility = 0.5;
     const char *inputs[2048], *maps = NULL, *kind = NULL;
     int ninputs = 0, k = -1, no_markers = 0;
-    cli_spec_t spec = {"sodnf-import", usage, NULL, NULL, 0, NULL};
+    static char help[sizeof usage + sizeof usage_formats];
+    snprintf(help, sizeof help, "%s%s", usage, usage_formats);
+    cli_spec_t spec = {"sodnf-import", help, NULL, NULL, 0, NULL};
     cli_t cl;
     if (cli_begin(&cl, &spec, argc, argv) != 0)
         return cli_exit(&cl);
@@ -938,12 +1317,25 @@ int main(int argc, char **argv)
             snprintf(o.labels, sizeof o.labels, "%s", v ? v : "");
         } else if (cli_opt(&cl, "joint_set", &v)) {
             snprintf(o.joint_set, sizeof o.joint_set, "%s", v ? v : "");
-            if (v && !sodnf_joints_by_name(o.joint_set))
-                cli_fail(&cl, "--joint-set: '%s' is not kinect_v2 or kinect_v1", o.joint_set);
+            if (v && !sodnf_joints_by_name(o.joint_set) &&
+                (!sodnf_remap_by_name(o.joint_set) || !strcmp(o.joint_set, "azure")))
+                cli_fail(&cl, "--joint-set: '%s' is not kinect_v2, kinect_v1, openni or mediapipe", o.joint_set);
         } else if (cli_opt(&cl, "units", &v)) {
-            o.units = !v ? 0 : !strcmp(v, "auto") ? 0 : !strcmp(v, "m") ? 1 : !strcmp(v, "cm") ? 2 : !strcmp(v, "mm") ? 3 : -1;
+            o.units = !v ? 0 : !strcmp(v, "auto") ? 0 : !strcmp(v, "m") ? 1 : !strcmp(v, "cm") ? 2 : !strcmp(v, "mm") ? 3
+                      : !strcmp(v, "in") ? 4 : -1;
+            if (o.units < 0 && v) {
+                char *e;
+                double m = strtod(v, &e);
+                if (e != v && !*e && m > 0 && m <= 10) {
+                    o.units = 5;
+                    o.unit_scale = m;
+                }
+            }
             if (o.units < 0)
-                cli_fail(&cl, "--units: '%s' is not m, cm, mm or auto", v);
+                cli_fail(&cl, "--units: '%s' is not m, cm, mm, in, auto or metres per unit (0 < M <= 10)", v);
+        } else if (cli_opt(&cl, "map", &o.map) || cli_opt(&cl, "tag", &o.tag) ||
+                   cli_flag(&cl, "flip_x", &o.flip_x) ||
+                   cli_opt_double(&cl, "min_visibility", 0, 1, &o.min_visibility)) {
         } else if (cli_opt(&cl, "arm", &v)) {
             o.arm = v && !strcmp(v, "left") ? SODNF_ARM_LEFT : SODNF_ARM_RIGHT;
             if (v && strcmp(v, "left") && strcmp(v, "right"))
@@ -959,9 +1351,13 @@ int main(int argc, char **argv)
         } else if (cli_positional(&cl, &v)) {
             if (!kind) {
                 kind = v;
-                k = !strcmp(kind, "msr") ? 0 : !strcmp(kind, "utkinect") ? 1 : !strcmp(kind, "csv") ? 2 : -1;
+                static const char *kinds[] = {"msr", "utkinect", "csv", "bvh", "azure", "mediapipe"};
+                k = -1;
+                for (int q = 0; q < 6; q++)
+                    if (!strcmp(kind, kinds[q]))
+                        k = q;
                 if (k < 0)
-                    cli_fail(&cl, "'%s' is not msr, utkinect or csv", kind);
+                    cli_fail(&cl, "'%s' is not msr, utkinect, csv, bvh, azure or mediapipe", kind);
             } else if (ninputs < 2048)
                 inputs[ninputs++] = v;
             else
@@ -973,7 +1369,7 @@ int main(int argc, char **argv)
         return cli_exit(&cl);
     cli_free(&cl);
     if (!kind) {
-        fprintf(stderr, "sodnf-import: give the format (msr, utkinect or csv) first (see --help)\n");
+        fprintf(stderr, "sodnf-import: give the format (msr, utkinect, csv, bvh, azure or mediapipe) first (see --help)\n");
         return 2;
     }
     if (no_markers)
@@ -1019,7 +1415,8 @@ int main(int argc, char **argv)
         int nfiles = 1;
         const char *one[1] = {inputs[i]};
         if (is_dir(inputs[i])) {
-            nfiles = list_dir(inputs[i], k == 0 ? "_skeleton3D.txt" : k == 1 ? ".txt" : ".csv", &files);
+            static const char *suffix[] = {"_skeleton3D.txt", ".txt", ".csv", ".bvh", ".json", ".json"};
+            nfiles = list_dir(inputs[i], suffix[k], &files);
             if (nfiles <= 0) {
                 fprintf(stderr, "sodnf-import: %s: no input files\n", inputs[i]);
                 fails++;
@@ -1030,7 +1427,14 @@ int main(int argc, char **argv)
             const char *p = files ? files[j] : one[0];
             if (k == 1 && strstr(p, "actionLabel"))
                 continue;
-            int r = k == 0 ? msr_file(p, &o, &s) : k == 1 ? utk_file(p, &o, segs, nseg, &s) : csv_file(p, &o, &s);
+            int r;
+            if (k == 5 && strlen(p) > 4 && !strcasecmp(p + strlen(p) - 4, ".csv")) {
+                /* MediaPipe as CSV: the generic reader with its names */
+                snprintf(o.joint_set, sizeof o.joint_set, "mediapipe");
+                r = csv_file(p, &o, &s);
+            } else
+                r = k == 0 ? msr_file(p, &o, &s) : k == 1 ? utk_file(p, &o, segs, nseg, &s) : k == 2 ? csv_file(p, &o, &s)
+                    : k == 3 ? bvh_file(p, &o, &s) : body_json_file(p, &o, &s, k == 5);
             fails += r < 0;
         }
         if (files) {
