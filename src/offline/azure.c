@@ -6,13 +6,6 @@
 #include "sodnf/offline/bodyjson.h"
 #include "sodnf/offline/json.h"
 
-static int num(const sodnf_json_t *d, int node, double *out)
-{
-    if (sodnf_json_type(d, node) != SODNF_JSON_NUMBER)
-        return -1;
-    *out = sodnf_json_number(d, node);
-    return isfinite(*out) ? 0 : -1;
-}
 
 int sodnf_azure_read(const char *text, size_t len, double scale, sodnf_bodies_t *out, char *err,
                      size_t errlen)
@@ -65,7 +58,7 @@ int sodnf_azure_read(const char *text, size_t len, double scale, sodnf_bodies_t 
     int64_t last_t = INT64_MIN;
     for (int fr = sodnf_json_first(d, frames); fr >= 0; fr = sodnf_json_next(d, fr), fi++) {
         double ts;
-        if (num(d, sodnf_json_get(d, fr, "timestamp_usec"), &ts) < 0 || fabs(ts) > 9e15) {
+        if (sodnf_json_finite(d, sodnf_json_get(d, fr, "timestamp_usec"), &ts) < 0 || fabs(ts) > 9e15) {
             snprintf(err, errlen, "frame %d (line %d): no numeric \"timestamp_usec\"", fi + 1,
                      sodnf_json_line(d, fr));
             goto fail;
@@ -91,7 +84,7 @@ int sodnf_azure_read(const char *text, size_t len, double scale, sodnf_bodies_t 
         int bi = 0;
         for (int b = sodnf_json_first(d, bodies); b >= 0; b = sodnf_json_next(d, b), bi++) {
             double id;
-            if (num(d, sodnf_json_get(d, b, "body_id"), &id) < 0 || id != floor(id) || fabs(id) > 9e15) {
+            if (sodnf_json_finite(d, sodnf_json_get(d, b, "body_id"), &id) < 0 || id != floor(id) || fabs(id) > 9e15) {
                 snprintf(err, errlen, "frame %d, body %d: no integer \"body_id\"", fi + 1, bi + 1);
                 goto fail;
             }
@@ -114,7 +107,7 @@ int sodnf_azure_read(const char *text, size_t len, double scale, sodnf_bodies_t 
                 int j = col[c], ok = sodnf_json_type(d, p) == SODNF_JSON_ARRAY && sodnf_json_count(d, p) == 3;
                 int a = 0;
                 for (int v = sodnf_json_first(d, p); ok && v >= 0; v = sodnf_json_next(d, v), a++)
-                    ok = num(d, v, &pos[j][a]) == 0 && fabs(pos[j][a]) < 1e9;
+                    ok = sodnf_json_finite(d, v, &pos[j][a]) == 0 && fabs(pos[j][a]) < 1e9;
                 if (!ok) {
                     snprintf(err, errlen, "frame %d, body %d: joint %s is not [x, y, z] in numbers", fi + 1,
                              bi + 1, set->names[j]);
@@ -125,7 +118,7 @@ int sodnf_azure_read(const char *text, size_t len, double scale, sodnf_bodies_t 
                 st[j] = SODNF_JOINT_TRACKED;
                 if (conf >= 0) {
                     double lv;
-                    if (num(d, cn, &lv) < 0 || lv != floor(lv) || lv < 0 || lv > 3) {
+                    if (sodnf_json_finite(d, cn, &lv) < 0 || lv != floor(lv) || lv < 0 || lv > 3) {
                         snprintf(err, errlen, "frame %d, body %d: confidence_level of %s is not 0..3", fi + 1,
                                  bi + 1, set->names[j]);
                         goto fail;
@@ -134,14 +127,10 @@ int sodnf_azure_read(const char *text, size_t len, double scale, sodnf_bodies_t 
                     cn = sodnf_json_next(d, cn);
                 }
             }
-            sodnf_joints_frame_t *f = sodnf_bodies_add(out);
-            if (!f) {
+            if (sodnf_bodies_put(out, (const double(*)[3])pos, st, t, (int64_t)id) < 0) {
                 snprintf(err, errlen, "out of memory at frame %d", fi + 1);
                 goto fail;
             }
-            sodnf_remap_to_v2(set, (const double(*)[3])pos, st, f);
-            f->utime = t;
-            f->body_id = (int64_t)id;
         }
     }
     sodnf_json_destroy(d);

@@ -433,6 +433,15 @@ double sodnf_json_number(const sodnf_json_t *d, int node)
     return x && x->type == SODNF_JSON_NUMBER ? x->num : NAN;
 }
 
+int sodnf_json_finite(const sodnf_json_t *d, int node, double *out)
+{
+    const node_t *x = at(d, node);
+    if (!x || x->type != SODNF_JSON_NUMBER || !isfinite(x->num))
+        return -1;
+    *out = x->num;
+    return 0;
+}
+
 const char *sodnf_json_string(const sodnf_json_t *d, int node)
 {
     const node_t *x = at(d, node);

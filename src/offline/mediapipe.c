@@ -6,13 +6,6 @@
 #include "sodnf/offline/bodyjson.h"
 #include "sodnf/offline/json.h"
 
-static int num(const sodnf_json_t *d, int node, double *out)
-{
-    if (sodnf_json_type(d, node) != SODNF_JSON_NUMBER)
-        return -1;
-    *out = sodnf_json_number(d, node);
-    return isfinite(*out) ? 0 : -1;
-}
 
 /* a landmark: {"x","y","z"[,"visibility"]} or [x, y, z[, visibility]] */
 static int landmark(const sodnf_json_t *d, int lm, double p[3], double *vis)
@@ -21,10 +14,10 @@ static int landmark(const sodnf_json_t *d, int lm, double p[3], double *vis)
     if (sodnf_json_type(d, lm) == SODNF_JSON_OBJECT) {
         static const char *k[3] = {"x", "y", "z"};
         for (int a = 0; a < 3; a++)
-            if (num(d, sodnf_json_get(d, lm, k[a]), &p[a]) < 0)
+            if (sodnf_json_finite(d, sodnf_json_get(d, lm, k[a]), &p[a]) < 0)
                 return -1;
         int v = sodnf_json_get(d, lm, "visibility");
-        if (v >= 0 && num(d, v, vis) < 0)
+        if (v >= 0 && sodnf_json_finite(d, v, vis) < 0)
             return -1;
         return 0;
     }
@@ -32,7 +25,7 @@ static int landmark(const sodnf_json_t *d, int lm, double p[3], double *vis)
         return -1;
     int a = 0;
     for (int v = sodnf_json_first(d, lm); v >= 0; v = sodnf_json_next(d, v), a++)
-        if (num(d, v, a < 3 ? &p[a] : vis) < 0)
+        if (sodnf_json_finite(d, v, a < 3 ? &p[a] : vis) < 0)
             return -1;
     return 0;
 }
@@ -81,11 +74,11 @@ int sodnf_mediapipe_read(const char *text, size_t len, double scale, double min_
         double t;
         int k;
         if ((k = sodnf_json_get(d, fr, "timestamp_usec")) >= 0 || (k = sodnf_json_get(d, fr, "timestamp_us")) >= 0)
-            t = num(d, k, &t) < 0 ? NAN : t;
+            t = sodnf_json_finite(d, k, &t) < 0 ? NAN : t;
         else if ((k = sodnf_json_get(d, fr, "timestamp_ms")) >= 0)
-            t = num(d, k, &t) < 0 ? NAN : t * 1e3;
+            t = sodnf_json_finite(d, k, &t) < 0 ? NAN : t * 1e3;
         else if ((k = sodnf_json_get(d, fr, "time")) >= 0)
-            t = num(d, k, &t) < 0 ? NAN : t * 1e6;
+            t = sodnf_json_finite(d, k, &t) < 0 ? NAN : t * 1e6;
         else
             t = NAN;
         if (!isfinite(t) || fabs(t) > 9e15) {
@@ -159,14 +152,10 @@ int sodnf_mediapipe_read(const char *text, size_t len, double scale, double min_
                     pos[j][a] *= scale;
                 st[j] = vis >= min_visibility ? SODNF_JOINT_TRACKED : SODNF_JOINT_NOT_TRACKED;
             }
-            sodnf_joints_frame_t *f = sodnf_bodies_add(out);
-            if (!f) {
+            if (sodnf_bodies_put(out, (const double(*)[3])pos, st, ut, pi + 1) < 0) {
                 snprintf(err, errlen, "out of memory at frame %d", fi + 1);
                 goto fail;
             }
-            sodnf_remap_to_v2(set, (const double(*)[3])pos, st, f);
-            f->utime = ut;
-            f->body_id = pi + 1;
         }
     }
     sodnf_json_destroy(d);

@@ -130,6 +130,18 @@ sodnf_joints_frame_t *sodnf_bodies_add(sodnf_bodies_t *b)
     return f;
 }
 
+int sodnf_bodies_put(sodnf_bodies_t *b, const double (*pos)[3], const int *state, int64_t utime,
+                     int64_t body_id)
+{
+    sodnf_joints_frame_t *f = sodnf_bodies_add(b);
+    if (!f)
+        return -1;
+    sodnf_remap_to_v2(b->set, pos, state, f);
+    f->utime = utime;
+    f->body_id = body_id;
+    return 0;
+}
+
 void sodnf_bodies_set_have(sodnf_bodies_t *b, const int *present)
 {
     for (int k = 0; k < 25; k++) {

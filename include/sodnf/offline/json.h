@@ -42,6 +42,8 @@ const char *sodnf_json_key(const sodnf_json_t *d, int node);
 double sodnf_json_number(const sodnf_json_t *d, int node);
 const char *sodnf_json_string(const sodnf_json_t *d, int node);
 size_t sodnf_json_strlen(const sodnf_json_t *d, int node);
+/* *out = a NUMBER node's value if finite: 0; else -1 (any other node) */
+int sodnf_json_finite(const sodnf_json_t *d, int node, double *out);
 /* the line of the text a node starts on (1-based), for messages */
 int sodnf_json_line(const sodnf_json_t *d, int node);
 

@@ -63,6 +63,10 @@ typedef struct {
 void sodnf_bodies_free(sodnf_bodies_t *b);
 /* A frame appended (grown by doubling); NULL when out of memory. */
 sodnf_joints_frame_t *sodnf_bodies_add(sodnf_bodies_t *b);
+/* One body in b->set's layout appended as Kinect v2 (sodnf_remap_to_v2);
+ * 0, or -1 when out of memory. */
+int sodnf_bodies_put(sodnf_bodies_t *b, const double (*pos)[3], const int *state, int64_t utime,
+                     int64_t body_id);
 /* have[] from which of the set's joints the file holds (present[i]). */
 void sodnf_bodies_set_have(sodnf_bodies_t *b, const int *present);
 
