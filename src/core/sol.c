@@ -23,6 +23,8 @@ struct sodnf_sol {
     float *Gf;          /* the same rounded to single precision: what a step
                          * reads (half the bytes), every sum in double */
     double *p0, *gam, *del, *gw, *w, *row; /* n_som each */
+    double *diag;       /* G's diagonal beside it: a step reads |a_j|^2 of
+                         * every active column, one line of G each */
     double *scratch;    /* 4 x n_som: rows of an exact refresh */
     int *touched, n_touched; /* the columns the presentation changed */
     int *run_lo, *run_hi;    /* ... as runs of neighbours, at the end */
@@ -65,6 +67,7 @@ void sodnf_sol_destroy(sodnf_sol_t *s)
     free(s->gw);
     free(s->w);
     free(s->row);
+    free(s->diag);
     free(s->scratch);
     free(s->touched);
     free(s->run_lo);
@@ -228,12 +231,13 @@ int sodnf_sol_gram_enable(sodnf_sol_t *s, int refresh_every)
     s->gw = malloc(sizeof(double) * n);
     s->w = malloc(sizeof(double) * n);
     s->row = malloc(sizeof(double) * n);
+    s->diag = malloc(sizeof(double) * n);
     s->scratch = malloc(sizeof(double) * 4 * n);
     s->touched = malloc(sizeof(int) * n);
     s->run_lo = malloc(sizeof(int) * n);
     s->run_hi = malloc(sizeof(int) * n);
     s->is_touched = calloc(n, 1);
-    if (!s->G || !s->Gf || !s->p0 || !s->gam || !s->del || !s->gw || !s->w || !s->row || !s->scratch ||
+    if (!s->G || !s->Gf || !s->p0 || !s->gam || !s->del || !s->gw || !s->w || !s->row || !s->diag || !s->scratch ||
         !s->touched || !s->run_lo || !s->run_hi || !s->is_touched)
         return -1;
     s->refresh_every = refresh_every;
@@ -276,6 +280,8 @@ static double gram_refresh(sodnf_sol_t *s)
                         drift = d;
                 }
                 *gji = v;
+                if (i == j + r)
+                    s->diag[i] = v;
                 s->Gf[(size_t)(j + r) * n + i] = s->Gf[(size_t)i * n + j + r] = (float)v;
             }
         }
@@ -361,7 +367,7 @@ void sodnf_sol_gram_step(sodnf_sol_t *s, const double *up, const int *active, in
             int j = active[k];
             double h = eta * up[j];
             double aq = gam[j] * p0[j] + del[j] * qq;
-            double aa = gam[j] * gam[j] * s->G[(size_t)j * n + j] + 2 * gam[j] * del[j] * p0[j] +
+            double aa = gam[j] * gam[j] * s->diag[j] + 2 * gam[j] * del[j] * p0[j] +
                         del[j] * del[j] * qq;
             double n2 = aa + 2 * h * aq + h * h * qq;
             if (n2 > 1e-12 * (aa + h * h * qq)) {
@@ -428,6 +434,8 @@ void sodnf_sol_gram_end(sodnf_sol_t *s, const float *qhat)
                                di * del[j] * qq;
                     gi[j] = v;
                     fi[j] = Gf[(size_t)j * n + i] = (float)v;
+                    if (j == i)
+                        s->diag[i] = v;
                 }
         }
     for (int j = 0, ra = 0; j < n; j++) {
