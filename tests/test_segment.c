@@ -18,6 +18,8 @@ static void raw_params(sodnf_segment_params_t *p)
     p->speed_smooth = 1;
     p->noise_on = 0;
     p->noise_off = 0;
+    p->back_frames = 0; /* the raw mechanics: onsets and ends where crossed */
+    p->trim_frames = 0;
 }
 
 static sodnf_segment_t *make(int mode, int pad)
@@ -113,6 +115,72 @@ static void test_speed_onset_offset(void **state)
     assert_int_equal(g.n, 1);
     assert_true(abs(g.first[0] - 37) <= 1);
     assert_true(abs(g.last[0] - 93) <= 1);
+    sodnf_segment_destroy(s);
+}
+
+/* The onset walks back over a slow start (between the two thresholds),
+ * at most back_frames; trim_frames pulls the end in. */
+static void test_onset_walked_back_end_trimmed(void **state)
+{
+    (void)state;
+    double x[200], pos = 0;
+    for (int i = 0; i < 200; i++) {
+        if (i >= 40 && i < 50)
+            pos += 0.15 / HZ; /* above speed_off 0.10, below speed_on 0.25 */
+        else if (i >= 50 && i < 90)
+            pos += 0.6 / HZ;
+        x[i] = pos;
+    }
+    int backs[] = {0, 4, 15}, want[] = {50, 46, 40};
+    for (int k = 0; k < 3; k++) {
+        sodnf_segment_params_t p;
+        raw_params(&p);
+        p.mode = SODNF_SEGMENT_SPEED;
+        p.pad_frames = 0;
+        p.back_frames = backs[k];
+        p.trim_frames = k == 2 ? 3 : 0;
+        char err[128];
+        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+        got_t g = {0};
+        feed(s, x, 200, 1, &g);
+        assert_int_equal(g.n, 1);
+        if (abs(g.first[0] - want[k]) > 0)
+            fail_msg("back_frames %d: onset %d, want %d", backs[k], g.first[0], want[k]);
+        assert_int_equal(g.last[0], k == 2 ? 87 : 90);
+        sodnf_segment_destroy(s);
+    }
+}
+
+/* A windowed speed finds an end frames after it: the frames after the end
+ * stay as the look-back of the next movement, whose onset may lie there. */
+static void test_next_onset_in_the_last_ends_tail(void **state)
+{
+    (void)state;
+    double x[300], pos = 0;
+    for (int i = 0; i < 300; i++) {
+        if ((i >= 30 && i < 80) || (i >= 91 && i < 150))
+            pos += 0.6 / HZ;
+        x[i] = pos;
+    }
+    sodnf_segment_params_t p;
+    raw_params(&p);
+    p.mode = SODNF_SEGMENT_SPEED;
+    p.pad_frames = 0;
+    p.speed_window = 9; /* the speed of frame i is centred at i - 4 */
+    char err[128];
+    sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+    got_t g = {0};
+    feed(s, x, 300, 1, &g);
+    assert_int_equal(g.n, 2);
+    /* worked by hand (speed_off 0.10, speed_on 0.25, 0.02 m per moving
+     * frame, speed = |x_i - x_{i-9}| / 0.3 s): the first is slow from frame
+     * 87 (centre 83) and found at frame 91, five slow frames on, so it ends
+     * at 83; the second moves from frame 91, is fast from frame 94 (four
+     * steps in the window), centre 90: before frame 92, where the buffer
+     * would start had the first's tail been dropped */
+    assert_int_equal(g.last[0], 83);
+    if (g.first[1] != 90)
+        fail_msg("second onset %d, want 90 (92 would mean the tail was lost)", g.first[1]);
     sodnf_segment_destroy(s);
 }
 
@@ -524,6 +592,8 @@ int main(void)
         cmocka_unit_test(test_marker_limits),      cmocka_unit_test(test_auto_mode),
         cmocka_unit_test(test_speed_window_smooths_noise), cmocka_unit_test(test_speed_smooth_cancels_jitter),
         cmocka_unit_test(test_defaults_follow_noise_floor), cmocka_unit_test(test_jump_is_not_a_movement),
+        cmocka_unit_test(test_onset_walked_back_end_trimmed),
+        cmocka_unit_test(test_next_onset_in_the_last_ends_tail),
         cmocka_unit_test(test_bad_params),
     };
     return cmocka_run_group_tests_name("segment", tests, NULL, NULL);

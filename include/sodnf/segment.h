@@ -78,6 +78,14 @@ typedef struct {
     int on_frames;       /* consecutive frames above speed_on to start */
     int off_frames;      /* consecutive frames below speed_off to end */
     int pad_frames;      /* frames kept before the onset and after the offset */
+    /* The speed crosses speed_on well after the hand started (a movement
+     * starts slowly): the onset is walked back over at most back_frames
+     * frames while the speed is still above the end threshold. */
+    int back_frames;
+    /* A windowed speed falls below the end threshold about half a window
+     * after the hand stopped: the end is pulled in by trim_frames (the
+     * onset needs no trim once walked back). */
+    int trim_frames;
     int speed_window;    /* hand speed over this many frames (1: frame to frame) */
     int speed_smooth;    /* ... between means of this many positions (1: none) */
     /* The noise floor: the 20th percentile of the hand speeds of the last

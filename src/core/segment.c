@@ -14,8 +14,11 @@ struct sodnf_segment {
     double *theta;
     unsigned *valid;
     double *step; /* m: the hand's distance from the frame before (0: none) */
+    double *vel;  /* m/s: the speed known when the frame came (its centre is
+                   * lag frames back); NaN where none */
     int n, state, markers;
-    double last_hand[3], cur_step;
+    int tail_from, tail_n; /* after a speed end: frames past it, the next look-back */
+    double last_hand[3], cur_step, cur_vel;
     int have_hand;
     int have_last;    /* last frame: for speed, body and duplicates */
     int64_t last_utime, body;
@@ -49,6 +52,10 @@ static const sodnf_config_key_t keys[] = {
     K(on_frames, SODNF_CONFIG_INT, 1, 1000, "frames", "consecutive fast frames to start"),
     K(off_frames, SODNF_CONFIG_INT, 1, 1000, "frames", "consecutive slow frames to end"),
     K(pad_frames, SODNF_CONFIG_INT, 0, 1000, "frames", "frames kept before onset and after offset"),
+    K(back_frames, SODNF_CONFIG_INT, 0, 300, "frames",
+      "an onset is walked back this far at most while the speed stays above the end threshold"),
+    K(trim_frames, SODNF_CONFIG_INT, 0, SODNF_SEGMENT_MAX_WINDOW, "frames",
+      "the end pulled in by this much (the speed window's smear)"),
     K(speed_smooth, SODNF_CONFIG_INT, 1, SODNF_SEGMENT_MAX_WINDOW / 2, "frames",
       "the speed's two ends are the means of this many positions (1: single positions)"),
     K(speed_window, SODNF_CONFIG_INT, 1, SODNF_SEGMENT_MAX_WINDOW / 2, "frames",
@@ -97,13 +104,17 @@ void sodnf_segment_params_default(sodnf_segment_params_t *p)
     p->on_frames = 3;
     p->off_frames = 5;
     p->pad_frames = 3;
+    p->back_frames = 15; /* half a second */
+    p->trim_frames = 3;
     /* measured on simulated streams at 5-20 mm of tracker noise (make
      * eval-seg, docs/results.md): a speed over 10 frames between means of 5
-     * positions, thresholds 3 and 1.6 times the noise floor */
+     * positions, thresholds 2.5 and 1.2 times the noise floor (with the
+     * onset walked back to the end threshold, a high start threshold no
+     * longer costs the slow start of a movement) */
     p->speed_window = 10;
     p->speed_smooth = 5;
-    p->noise_on = 3;
-    p->noise_off = 1.6;
+    p->noise_on = 2.5;
+    p->noise_off = 1.2;
     p->noise_window = 90; /* 3 s at 30 Hz: spans a rest between movements */
     p->max_jump_share = 0.5;
 }
@@ -146,6 +157,7 @@ void sodnf_segment_destroy(sodnf_segment_t *s)
     free(s->theta);
     free(s->valid);
     free(s->step);
+    free(s->vel);
     free(s);
 }
 
@@ -160,13 +172,14 @@ sodnf_segment_t *sodnf_segment_create(const sodnf_segment_params_t *p, char *err
     /* the speed at a frame is centred (speed_window + speed_smooth - 1) / 2
      * frames back: onsets and offsets are moved back by that much */
     s->lag = (p->speed_window + p->speed_smooth - 1) / 2;
-    s->look = p->pad_frames + p->on_frames + s->lag;
+    s->look = p->pad_frames + p->on_frames + s->lag + p->back_frames;
     s->cap = p->max_frames + s->look;
     s->utime = malloc(sizeof(int64_t) * (size_t)s->cap);
     s->theta = malloc(sizeof(double) * SODNF_ARM_NUM_ANGLES * (size_t)s->cap);
     s->valid = malloc(sizeof(unsigned) * (size_t)s->cap);
     s->step = malloc(sizeof(double) * (size_t)s->cap);
-    if (!s->utime || !s->theta || !s->valid || !s->step)
+    s->vel = malloc(sizeof(double) * (size_t)s->cap);
+    if (!s->utime || !s->theta || !s->valid || !s->step || !s->vel)
         goto fail;
     s->markers = p->mode == SODNF_SEGMENT_MARKERS;
     return s;
@@ -180,6 +193,7 @@ static void drop(sodnf_segment_t *s, int reason)
 {
     s->count[reason]++;
     s->n = 0;
+    s->tail_n = 0;
     s->below = s->above = 0;
     /* markers in charge: the dropped demonstration's END is still coming */
     s->state = s->markers ? DISCARD : IDLE;
@@ -196,6 +210,7 @@ static void shift(sodnf_segment_t *s, int k)
             sizeof(double) * SODNF_ARM_NUM_ANGLES * (size_t)s->n);
     memmove(s->valid, s->valid + k, sizeof(unsigned) * (size_t)s->n);
     memmove(s->step, s->step + k, sizeof(double) * (size_t)s->n);
+    memmove(s->vel, s->vel + k, sizeof(double) * (size_t)s->n);
 }
 
 static void append(sodnf_segment_t *s, int64_t utime, const sodnf_arm_result_t *r)
@@ -204,14 +219,19 @@ static void append(sodnf_segment_t *s, int64_t utime, const sodnf_arm_result_t *
     memcpy(s->theta + (size_t)s->n * SODNF_ARM_NUM_ANGLES, r->theta, sizeof r->theta);
     s->valid[s->n] = r->valid;
     s->step[s->n] = s->cur_step;
+    s->vel[s->n] = s->cur_vel;
     s->n++;
 }
 
-/* Emit the first `keep` frames if long enough. */
+/* Emit the first `keep` frames if long enough. The frames after them
+ * (a speed end is found frames late) are the look-back of what follows:
+ * moved to the front at the next call, once the views are no longer read. */
 static int emit(sodnf_segment_t *s, int keep, sodnf_segment_demo_t *out)
 {
     s->state = IDLE;
     s->above = s->below = 0;
+    s->tail_from = keep;
+    s->tail_n = s->n - keep;
     double dur = keep > 0 ? (s->utime[keep - 1] - s->utime[0]) * 1e-6 : 0;
     if (keep < s->p.min_frames || dur < s->p.min_duration) {
         s->count[SODNF_SEGMENT_TOO_SHORT]++;
@@ -278,6 +298,12 @@ static double noise_floor(const sodnf_segment_t *s)
 int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const sodnf_arm_result_t *r,
                   sodnf_segment_demo_t *out)
 {
+    s->cur_vel = NAN;
+    if (s->tail_n > 0 && s->state == IDLE && s->n == 0) {
+        s->n = s->tail_from + s->tail_n;
+        shift(s, s->tail_from);
+    }
+    s->tail_n = 0;
     int64_t max_gap = (int64_t)(s->p.max_gap * 1e6);
     int speed_known = 0;
     double v = 0;
@@ -367,6 +393,7 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
         }
     }
     int fast = speed_known && v > on, slow = speed_known && v < off;
+    s->cur_vel = speed_known && isfinite(v) ? v : NAN;
     switch (s->state) {
     case IDLE:
         append(s, utime, r);
@@ -376,6 +403,11 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
             int onset = s->n - s->p.on_frames - s->lag; /* the first fast frame */
             if (onset < 0)
                 onset = 0;
+            /* back to where the hand started: the speed of centre c came
+             * with frame c + lag */
+            for (int k = 0; k < s->p.back_frames && onset > 0 && s->vel[onset - 1 + s->lag] > off; k++)
+                onset--;
+
             shift(s, onset - s->p.pad_frames);
             s->state = OPEN;
             s->below = 0;
@@ -397,7 +429,9 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
             int first_slow = s->n - s->p.off_frames - s->lag;
             if (first_slow < 0)
                 first_slow = 0;
-            int keep = first_slow + 1 + s->p.pad_frames;
+            int keep = first_slow + 1 + s->p.pad_frames - s->p.trim_frames;
+            if (keep < 1)
+                keep = 1;
             return emit(s, keep < s->n ? keep : s->n, out);
         }
         return 0;
@@ -415,6 +449,7 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
 int sodnf_segment_marker(sodnf_segment_t *s, int64_t utime, int event, const char *label,
                    sodnf_segment_demo_t *out)
 {
+    s->tail_n = 0; /* a speed end's look-back: markers need none */
     (void)utime;
     if (event != SODNF_SEGMENT_MARK_START && event != SODNF_SEGMENT_MARK_END)
         return -1;

@@ -39,7 +39,7 @@ echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for cfg in "defaults" "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8 0.20 0.08"; do
     set -- $cfg
     if [ "$1" = defaults ]; then
-        set -- "defaults (10, smooth 5, floor x3 / x1.6)" "0.25" "0.10"
+        set -- "defaults (10, smooth 5, floor x2.5 / x1.2, back 15, trim 3)" "0.25" "0.10"
         "$bin/sodnf-angles" --segment_mode speed --min_duration 0.3 --max_gap 1.0 \
             --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
     else
