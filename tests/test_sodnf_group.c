@@ -77,6 +77,74 @@ static void test_groups_and_scores(void **state)
     assert_non_null(strstr(s, "\"groups\": 3"));
 }
 
+/* The ring SOM baseline on four clear clusters, and the 1-NN ceiling on a
+ * hand-worked pair of subjects. */
+static void test_som_and_ceiling(void **state)
+{
+    (void)state;
+    char csv[128], vec[128], map[128], out[128], bin[256], cmd[2048];
+    snprintf(csv, sizeof csv, "%s/t2.csv", dir);
+    snprintf(vec, sizeof vec, "%s/v2.csv", dir);
+    snprintf(map, sizeof map, "%s/m2.csv", dir);
+    snprintf(out, sizeof out, "%s/out2.txt", dir);
+    write_inputs(csv, vec, map);
+    tool("sodnf-group", bin, sizeof bin);
+    /* the SOM matches directions as the field does: C (0,0,20) and D
+     * (0,0,30) are one direction, so judge it by side (C, D: middle) */
+    snprintf(cmd, sizeof cmd, "%s %s --criterion side=%s --baseline kmeans,som --vectors %s --format csv > %s", bin, csv,
+             map, vec, out);
+    assert_int_equal(run(cmd), 0);
+    char *s = slurp(out);
+    assert_non_null(strstr(s, ",ari_som,nmi_som,purity_som,ari_nn,accuracy_nn\n"));
+    /* field 24 of the row: the SOM ring's ARI; the directions are clear */
+    char *row = strchr(s, '\n') + 1, *p = row;
+    for (int k = 0; k < 23; k++)
+        p = strchr(p, ',') + 1;
+    double ari_som = atof(p);
+    if (!(ari_som > 0.9))
+        fail_msg("the SOM ring on three clear directions: ARI %.3f", ari_som);
+
+    /* two subjects, two classes: s1 and s2 alike, then s2 the other way
+     * round (its A where s1's B is): 1-NN from the other subject is right
+     * every time, then wrong every time, and the ARI, blind to names, is 1
+     * both times */
+    char sub[128], act[128];
+    snprintf(sub, sizeof sub, "%s/sub.csv", dir);
+    snprintf(act, sizeof act, "%s/act.csv", dir);
+    FILE *f = fopen(sub, "w");
+    fprintf(f, "A_s1,s1\nB_s1,s1\nA_s2,s2\nB_s2,s2\n");
+    fclose(f);
+    f = fopen(act, "w");
+    fprintf(f, "A_s1,A\nB_s1,B\nA_s2,A\nB_s2,B\n");
+    fclose(f);
+    for (int swap = 0; swap < 2; swap++) {
+        FILE *c = fopen(csv, "w"), *v = fopen(vec, "w");
+        fprintf(c, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+        fprintf(v, "label,x0,x1\n");
+        static const char *lab[4] = {"A_s1", "B_s1", "A_s2", "B_s2"};
+        for (int t = 0; t < 40; t++) {
+            int k = t % 4, e0 = (k % 2 == 0) != (swap && k >= 2);
+            fprintf(c, "%d,%d,%s,1,%d,%d,40,1,600\n", t, t * 1000, lab[k], 100 + 100 * k, 100 + 100 * k);
+            fprintf(v, "%s,%.3f,%.3f\n", lab[k], e0 ? 1.0 : 0.02 * (t % 3), e0 ? 0.02 * (t % 3) : 1.0);
+        }
+        fclose(c);
+        fclose(v);
+        snprintf(cmd, sizeof cmd, "%s %s --criterion action=%s --ceiling %s --vectors %s > %s", bin, csv, act, sub, vec,
+                 out);
+        assert_int_equal(run(cmd), 0);
+        s = slurp(out);
+        const char *want = swap ? "leave one subject out: ARI 1.000, accuracy 0.000"
+                                : "leave one subject out: ARI 1.000, accuracy 1.000";
+        if (!strstr(s, want))
+            fail_msg("swap %d: want '%s' in:\n%s", swap, want, s);
+    }
+    snprintf(cmd, sizeof cmd, "%s %s --ceiling %s 2> %s", bin, csv, sub, out);
+    assert_int_not_equal(run(cmd), 0); /* the ceiling needs the vectors */
+    snprintf(cmd, sizeof cmd, "%s %s --baseline tree --vectors %s 2> %s", bin, csv, vec, out);
+    assert_int_not_equal(run(cmd), 0);
+    assert_non_null(strstr(slurp(out), "is not kmeans, som or kmeans,som"));
+}
+
 static void test_bad_inputs(void **state)
 {
     (void)state;
@@ -109,6 +177,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_groups_and_scores),
+        cmocka_unit_test(test_som_and_ceiling),
         cmocka_unit_test(test_bad_inputs),
     };
     return cmocka_run_group_tests_name("sodnf-group", tests, setup, teardown);

@@ -24,6 +24,7 @@
 #include "sodnf/centroid.h"
 #include "sodnf/offline/group.h"
 #include "sodnf/offline/scores.h"
+#include "sodnf/offline/som.h"
 
 #define MAX_CRIT 16
 #define MAX_TRIALS 4096
@@ -40,8 +41,10 @@ typedef struct {
     int n, npop, kept, ngroups, exact, success_ok, disp_ok;
     double success, agreement;
     double ari_g, nmi_g, pur_g, ari_r, nmi_r, pur_r, ari_k, nmi_k, pur_k, ari_p, nmi_p, pur_p;
+    double ari_s, nmi_s, pur_s; /* the ring SOM's winners cut into k arcs */
+    double acc_nn, ari_nn;      /* supervised 1-NN, leave one subject out */
     int places;
-    int have_k;
+    int have_k, have_s, have_nn;
 } row_t;
 
 typedef struct {
@@ -49,9 +52,10 @@ typedef struct {
     int ncrit;
     long from, to;
     int format; /* 0 text, 1 csv, 2 json */
-    int baseline;
+    int baseline; /* bits: 1 k-means, 2 the ring SOM */
     const char *vectors[MAX_TRIALS];
     int nvectors;
+    sodnf_labelmap_t subjects; /* --ceiling: label -> subject (n 0: none) */
     unsigned long seed;
     sodnf_group_params_t gp;
 } opts_t;
@@ -62,7 +66,14 @@ static const char usage[] =
     "                          'label,value' lines (default: the label itself);\n"
     "                          repeat for several criteria\n"
     "  --from N --to M         scores over presentations N..M-1 only (e.g. the last pass)\n"
-    "  --baseline kmeans       also k-means on the input vectors (needs --vectors)\n"
+    "  --baseline kmeans|som|kmeans,som  also k-means on the input vectors (given k),\n"
+    "                          and/or a 1-D SOM ring of the field's size trained online on\n"
+    "                          every vector in presentation order (neighbourhood and learning\n"
+    "                          rate annealed), its winners cut into k arcs (needs --vectors)\n"
+    "  --ceiling SUBJECTS.csv  also the supervised ceiling: each scored vector takes the\n"
+    "                          criterion value of its nearest vector (cosine) among the\n"
+    "                          other subjects' (leave one subject out); SUBJECTS.csv maps\n"
+    "                          label -> subject (needs --vectors)\n"
     "  --vectors V.csv         the trial's input vectors (label, then values, one row\n"
     "                          per presentation; once for all trials or once per trial)\n"
     "  --seed S                seed of the ring k-means and the baseline (default 1)\n"
@@ -143,7 +154,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         return -1;
     }
     sodnf_vectors_t v = {0};
-    if (o->baseline) {
+    if (o->baseline || o->subjects.n) {
         if (sodnf_vectors_read(vec_path, &v, err, sizeof err) < 0) {
             fprintf(stderr, "sodnf-group: %s\n", err);
             sodnf_centroids_free(&c);
@@ -290,7 +301,88 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             free(pa);
             free(pl);
         }
-        if (o->baseline) {
+        if (o->baseline & 2) {
+            /* the SOM sees every presentation in order, as the field did,
+             * and is judged on its winners over the same range */
+            int *win = malloc(sizeof(int) * (size_t)v.n), *sa = malloc(sizeof(int) * (size_t)c.n);
+            double *sp = malloc(sizeof(double) * (size_t)c.n);
+            int *sl = malloc(sizeof(int) * (size_t)c.n);
+            sodnf_som_params_t sp_;
+            sodnf_som_params_default(&sp_, c.field_size[0] > 1 ? c.field_size[0] : 2);
+            sp_.seed = o->seed;
+            int ns = 0;
+            if (win && sa && sp && sl && sodnf_som_ring(&sp_, v.x, v.n, v.dim, win, err, sizeof err) == 0) {
+                for (int t = 0; t < c.n; t++)
+                    if (use[t] && win[t] >= 0)
+                        sp[ns++] = win[t];
+                if (ns >= nval && nval > 0 && sodnf_scores_ring_kmeans(sp, ns, sp_.units, nval, 10, o->seed, sa) == 0) {
+                    for (int t = 0, j = 0; t < c.n; t++)
+                        sl[t] = use[t] && win[t] >= 0 ? sa[j++] : nval;
+                    scores3(sl, truth, use, c.n, nval + 1, nval, &w->ari_s, &w->nmi_s, &w->pur_s);
+                    w->have_s = 1;
+                }
+            } else
+                fprintf(stderr, "sodnf-group: the SOM baseline failed on %s: %s\n", vec_path, err);
+            free(win);
+            free(sa);
+            free(sp);
+            free(sl);
+        }
+        if (o->subjects.n) {
+            /* the ceiling: what a supervised nearest neighbour reaches on
+             * the same vectors, never matching a subject with itself */
+            int *pred = malloc(sizeof(int) * (size_t)c.n), *uu = malloc(sizeof(int) * (size_t)c.n);
+            double *nrm = malloc(sizeof(double) * (size_t)c.n);
+            long hit = 0, tot = 0;
+            for (int t = 0; t < c.n; t++) {
+                double q = 0;
+                const float *xt = v.x + (size_t)t * v.dim;
+                for (int i = 0; i < v.dim; i++)
+                    q += (double)xt[i] * xt[i];
+                nrm[t] = sqrt(q);
+                uu[t] = 0;
+                pred[t] = nval;
+            }
+            for (int t = 0; t < c.n; t++) {
+                const char *st = use[t] ? sodnf_labelmap_get(&o->subjects, c.label[t]) : NULL;
+                if (!st || !(nrm[t] > 0))
+                    continue;
+                int best = -1;
+                double bd = -2;
+                for (int u2 = 0; u2 < c.n; u2++) {
+                    const char *su = use[u2] ? sodnf_labelmap_get(&o->subjects, c.label[u2]) : NULL;
+                    if (!su || !strcmp(su, st) || !(nrm[u2] > 0))
+                        continue;
+                    double d = 0;
+                    const float *a = v.x + (size_t)t * v.dim, *b = v.x + (size_t)u2 * v.dim;
+                    for (int i = 0; i < v.dim; i++)
+                        d += (double)a[i] * b[i];
+                    d /= nrm[t] * nrm[u2];
+                    if (d > bd) {
+                        bd = d;
+                        best = u2;
+                    }
+                }
+                if (best < 0)
+                    continue;
+                pred[t] = truth[best];
+                uu[t] = 1;
+                hit += pred[t] == truth[t];
+                tot++;
+            }
+            if (tot) {
+                double nmi, pur;
+                scores3(pred, truth, uu, c.n, nval + 1, nval, &w->ari_nn, &nmi, &pur);
+                w->acc_nn = (double)hit / tot;
+                w->have_nn = 1;
+            } else
+                fprintf(stderr, "sodnf-group: --ceiling: no scored vector has a subject in the map, or all "
+                                "are one subject's\n");
+            free(pred);
+            free(uu);
+            free(nrm);
+        }
+        if (o->baseline & 1) {
             /* fitted on the scored range only: the vectors the field was
              * judged on */
             int *kl = calloc((size_t)v.n, sizeof(int));
@@ -312,6 +404,11 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
                    w->pur_p);
             if (w->have_k)
                 printf("      k-means on the vectors (k %2d)  %6.3f %6.3f %6.3f\n", nval, w->ari_k, w->nmi_k, w->pur_k);
+            if (w->have_s)
+                printf("      SOM ring cut into %2d arcs      %6.3f %6.3f %6.3f\n", nval, w->ari_s, w->nmi_s, w->pur_s);
+            if (w->have_nn)
+                printf("      supervised 1-NN, leave one subject out: ARI %.3f, accuracy %.3f\n", w->ari_nn,
+                       w->acc_nn);
         }
         for (int i = 0; i < nval; i++)
             free(vals[i]);
@@ -353,7 +450,7 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
     if (o->format == 1) {
         printf("file,criterion,presentations,success,success_ok,populations,kept,groups,agreement,exact,"
                "ari_groups,nmi_groups,purity_groups,ari_ring,nmi_ring,purity_ring,ari_kmeans,nmi_kmeans,purity_kmeans,"
-               "places,ari_places,nmi_places,purity_places\n");
+               "places,ari_places,nmi_places,purity_places,ari_som,nmi_som,purity_som,ari_nn,accuracy_nn\n");
         for (int i = 0; i < n; i++) {
             row_t *w = &rows[i];
             sodnf_csv_put_string(stdout, w->file);
@@ -365,7 +462,15 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
                 printf("%.6f,%.6f,%.6f", w->ari_k, w->nmi_k, w->pur_k);
             else
                 printf(",,");
-            printf(",%d,%.6f,%.6f,%.6f\n", w->places, w->ari_p, w->nmi_p, w->pur_p);
+            printf(",%d,%.6f,%.6f,%.6f,", w->places, w->ari_p, w->nmi_p, w->pur_p);
+            if (w->have_s)
+                printf("%.6f,%.6f,%.6f,", w->ari_s, w->nmi_s, w->pur_s);
+            else
+                printf(",,,");
+            if (w->have_nn)
+                printf("%.6f,%.6f\n", w->ari_nn, w->acc_nn);
+            else
+                printf(",\n");
         }
         return;
     }
@@ -388,6 +493,11 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
                 printf(", \"kmeans\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_k, w->nmi_k, w->pur_k);
             printf(", \"places\": {\"found\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->places,
                    w->ari_p, w->nmi_p, w->pur_p);
+            if (w->have_s)
+                printf(", \"som_ring\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_s, w->nmi_s,
+                       w->pur_s);
+            if (w->have_nn)
+                printf(", \"nn_loso\": {\"ari\": %.6f, \"accuracy\": %.6f}", w->ari_nn, w->acc_nn);
             printf("}%s\n", i + 1 < n ? "," : "");
         }
         printf("]\n");
@@ -477,9 +587,16 @@ int main(int argc, char **argv)
             if (o.format < 0)
                 cli_fail(&cl, "--format: '%s' is not text, csv or json", v);
         } else if (cli_opt(&cl, "baseline", &v)) {
-            if (v && strcmp(v, "kmeans") != 0)
-                cli_fail(&cl, "--baseline: only 'kmeans'");
-            o.baseline = 1;
+            int b = !v ? 0 : !strcmp(v, "kmeans") ? 1 : !strcmp(v, "som") ? 2
+                    : (!strcmp(v, "kmeans,som") || !strcmp(v, "som,kmeans")) ? 3 : -1;
+            if (b < 0)
+                cli_fail(&cl, "--baseline: '%s' is not kmeans, som or kmeans,som", v);
+            else
+                o.baseline |= b;
+        } else if (cli_opt(&cl, "ceiling", &v)) {
+            sodnf_labelmap_free(&o.subjects);
+            if (v && sodnf_labelmap_read(v, &o.subjects, err, sizeof err) < 0)
+                cli_fail(&cl, "--ceiling %s: %s", v, err);
         } else if (cli_opt(&cl, "vectors", &v)) {
             if (v && o.nvectors < MAX_TRIALS)
                 o.vectors[o.nvectors++] = v;
@@ -502,8 +619,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "sodnf-group: %s\n", err);
         return 2;
     }
-    if (o.baseline && o.nvectors != 1 && o.nvectors != nfiles) {
-        fprintf(stderr, "sodnf-group: --baseline kmeans needs --vectors once, or once per trial (%d)\n", nfiles);
+    if ((o.baseline || o.subjects.n) && o.nvectors != 1 && o.nvectors != nfiles) {
+        fprintf(stderr, "sodnf-group: --baseline needs --vectors once, or once per trial (%d)\n", nfiles);
         return 2;
     }
     if (o.ncrit == 0)
@@ -517,7 +634,7 @@ int main(int argc, char **argv)
     row_t *rows = malloc(sizeof(row_t) * (size_t)nfiles * (size_t)o.ncrit);
     int nrows = 0, failed = 0;
     for (int i = 0; i < nfiles; i++)
-        if (analyse_trial(&o, files[i], o.baseline ? o.vectors[o.nvectors == 1 ? 0 : i] : NULL, rows,
+        if (analyse_trial(&o, files[i], o.baseline || o.subjects.n ? o.vectors[o.nvectors == 1 ? 0 : i] : NULL, rows,
                           &nrows) < 0)
             failed++;
     if (nrows)
@@ -525,6 +642,7 @@ int main(int argc, char **argv)
     free(rows);
     for (int c = 0; c < o.ncrit; c++)
         sodnf_labelmap_free(&o.crit[c].map);
+    sodnf_labelmap_free(&o.subjects);
     if (fflush(stdout) != 0 || ferror(stdout)) {
         fprintf(stderr, "sodnf-group: writing the results failed: %s\n", strerror(errno ? errno : EIO));
         return 1;

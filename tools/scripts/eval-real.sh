@@ -4,7 +4,10 @@
 # new seeded orders (sodnf-import --order shuffle --repeat 2) and the
 # second pass is scored by action (ARI of the ring cut into k arcs, and of
 # the field's own groups) beside k-means (given the true k) on the same
-# second-pass vectors. Prints Markdown tables of the means over TRIALS.
+# second-pass vectors, a 1-D SOM ring of the field's size trained on the
+# same presentations (sodnf-group --baseline som), and, for MSR Action3D,
+# the supervised ceiling: 1-NN leave one subject out on the same vectors.
+# Prints Markdown tables of the means over TRIALS.
 #   EXTRA="--k_bp 0.8 ..." sh tools/scripts/eval-real.sh build   for other settings
 #   EXTENSIONS=1 ...   adds the three opt-in extensions, annealed over the first pass
 set -e
@@ -17,6 +20,7 @@ trials=${TRIALS:-5}
 extra=${EXTRA:-}
 extensions=${EXTENSIONS:-0}
 mkdir -p "$d"
+: > "$d/msr.ceiling"
 for set in msr utk; do
     : > "$d/$set.scores"
     for s in $(seq 1 "$trials"); do
@@ -39,21 +43,43 @@ for set in msr utk; do
         "$bin/sodnf-log" --replay "$d/$set$s.out" --centroids "$d/$set$s.csv" 2>/dev/null
         "$bin/sodnf-angles" --vectors "$d/$set$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/$set$s.lcmlog" > /dev/null 2>&1
         n=$(grep -v '^#' "$d/$set$s.csv" | tail -n +2 | wc -l)
-        "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans --vectors "$d/$set$s.vec" \
+        "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans,som --vectors "$d/$set$s.vec" \
             --from $((n / 2)) --seed "$s" --format csv | tail -n +2 >> "$d/$set.scores"
+        if [ $set = msr ]; then
+            # the same trial with aNN_sSS_eEE labels (the same order: the
+            # shuffle does not see labels), for the subjects of the ceiling
+            "$bin/sodnf-import" msr "$data/msr_action3d/MSRAction3DSkeletonReal3D" --actions 1-12,17-20 --label full \
+                --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog" 2> /dev/null
+            rm -f "$d/full$s.out"
+            "$bin/sodnfd" --replay "$d/full$s.lcmlog" --out "$d/full$s.out" --publish_angles 0 \
+                --max_frames 2000 --max_duration 120 --seed "$s" $extra $ext 2>/dev/null
+            "$bin/sodnf-log" --replay "$d/full$s.out" --centroids "$d/full$s.csv" 2>/dev/null
+            "$bin/sodnf-angles" --vectors "$d/full$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/full$s.lcmlog" > /dev/null 2>&1
+            tail -n +2 "$d/full$s.vec" | cut -d, -f1 | sort -u > "$d/full.labels"
+            awk '{ print $1 "," substr($1, 1, 3) }' "$d/full.labels" > "$d/full_action.csv"
+            awk '{ print $1 "," substr($1, 5, 3) }' "$d/full.labels" > "$d/full_subject.csv"
+            "$bin/sodnf-group" "$d/full$s.csv" --criterion action="$d/full_action.csv" --ceiling "$d/full_subject.csv" \
+                --vectors "$d/full$s.vec" --from $((n / 2)) --seed "$s" --format csv | tail -n +2 >> "$d/$set.ceiling"
+        fi
         [ -t 2 ] && printf '\reval-real: %s trial %s of %s' "$set" "$s" "$trials" >&2
     done
 done
 [ -t 2 ] && printf '\n' >&2
-echo "| data | n (2nd pass) | ring arcs ARI | ring arcs NMI | field groups ARI | groups | k-free places ARI | places found | k-means ARI | k-means NMI |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| data | n (2nd pass) | ring arcs ARI | ring arcs NMI | field groups ARI | groups | k-free places ARI | places found | k-means ARI | k-means NMI | SOM ring arcs ARI | 1-NN LOSO ARI (accuracy) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 for set in msr utk; do
-    awk -F, -v set=$set '
-      { n++; N+=$3/2; r+=$14; rr+=$14*$14; rn+=$15; g+=$11; gr+=$8; k+=$17; kk+=$17*$17; kn+=$18; pl+=$20; pa+=$21 }
-      END { m=r/n; mk=k/n; sd=rr/n-m*m; sdk=kk/n-mk*mk;
-            printf "| %s | %d | %.3f +- %.3f | %.3f | %.3f | %.1f | %.3f | %.1f of %d | %.3f +- %.3f | %.3f |\n",
+    ceil="-"
+    if [ $set = msr ] && [ -s "$d/msr.ceiling" ]; then
+        ceil=$(awk -F, '{ a += $27; c += $28; n++ } END { printf "%.3f (%.3f)", a / n, c / n }' "$d/msr.ceiling")
+    fi
+    awk -F, -v set=$set -v ceil="$ceil" '
+      { n++; N+=$3/2; r+=$14; rr+=$14*$14; rn+=$15; g+=$11; gr+=$8; k+=$17; kk+=$17*$17; kn+=$18; pl+=$20; pa+=$21;
+        so+=$24; ss+=$24*$24 }
+      END { m=r/n; mk=k/n; ms=so/n; sd=rr/n-m*m; sdk=kk/n-mk*mk; sds=ss/n-ms*ms;
+            printf "| %s | %d | %.3f +- %.3f | %.3f | %.3f | %.1f | %.3f | %.1f of %d | %.3f +- %.3f | %.3f | %.3f +- %.3f | %s |\n",
               set == "msr" ? "MSR Action3D (16 arm actions)" : "UTKinect (7 arm actions)", N/n, m, sqrt(sd > 0 ? sd : 0),
-              rn/n, g/n, gr/n, pa/n, pl/n, set == "msr" ? 16 : 7, mk, sqrt(sdk > 0 ? sdk : 0), kn/n }' "$d/$set.scores"
+              rn/n, g/n, gr/n, pa/n, pl/n, set == "msr" ? 16 : 7, mk, sqrt(sdk > 0 ? sdk : 0), kn/n,
+              ms, sqrt(sds > 0 ? sds : 0), ceil }' "$d/$set.scores"
 done
 echo
 [ "$extensions" = 1 ] && extra="$extra + the three extensions (T_anneal = one pass)"

@@ -1,7 +1,8 @@
 #!/bin/sh
 # make eval-sim: the simulated scenarios, 5 trials (seeds 1-5: different
 # movements and orders), each scored by scenario and by target position,
-# beside k-means on the same vectors. Prints a Markdown table of the means
+# beside k-means on the same vectors and a 1-D SOM ring of the field's size
+# trained on the same presentations. Prints a Markdown table of the means
 # (and the spread over trials); docs/results.md quotes it.
 #   EXTRA="--init gaussian ..." sh tools/scripts/eval-sim.sh build   for other settings
 set -e
@@ -22,17 +23,19 @@ for s in $(seq 1 "$trials"); do
     n=$(grep -vc '^#' "$d/c$s.csv")
     half=$(( (n - 1) / 2 ))
     "$bin/sodnf-group" "$d/c$s.csv" --criterion scenario --criterion "position=$d/maps/scenario_position.csv" \
-        --baseline kmeans --vectors "$d/v$s.csv" --from "$half" --format csv | tail -n +2 >> "$d/scores.csv"
+        --baseline kmeans,som --vectors "$d/v$s.csv" --from "$half" --format csv | tail -n +2 >> "$d/scores.csv"
     [ -t 2 ] && printf '\reval-sim: trial %s of %s' "$s" "$trials" >&2
 done
 [ -t 2 ] && printf '\n' >&2
-echo "| criterion | field groups ARI | ring arcs ARI | ring arcs NMI | k-means ARI | k-means NMI | agreement | groups |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| criterion | field groups ARI | ring arcs ARI | ring arcs NMI | k-free places ARI | places found | k-means ARI | k-means NMI | SOM ring arcs ARI | agreement | groups |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 awk -F, '
-  { c=$2; n[c]++; g[c]+=$11; r[c]+=$14; rr[c]+=$14*$14; rn[c]+=$15; k[c]+=$17; kk[c]+=$17*$17; kn[c]+=$18; a[c]+=$9; gr[c]+=$8 }
-  END { for (c in n) { m=r[c]/n[c]; mk=k[c]/n[c];
-        printf "| %s | %.3f | %.3f +- %.3f | %.3f | %.3f +- %.3f | %.3f | %.0f%% | %.1f |\n", c, g[c]/n[c], m,
-               sqrt(rr[c]/n[c]-m*m > 0 ? rr[c]/n[c]-m*m : 0), rn[c]/n[c], mk, sqrt(kk[c]/n[c]-mk*mk > 0 ? kk[c]/n[c]-mk*mk : 0),
-               kn[c]/n[c], 100*a[c]/n[c], gr[c]/n[c] } }' "$d/scores.csv" | sort
+  { c=$2; n[c]++; g[c]+=$11; r[c]+=$14; rr[c]+=$14*$14; rn[c]+=$15; k[c]+=$17; kk[c]+=$17*$17; kn[c]+=$18; a[c]+=$9; gr[c]+=$8;
+    pa[c]+=$21; pl[c]+=$20; so[c]+=$24; ss[c]+=$24*$24 }
+  END { for (c in n) { m=r[c]/n[c]; mk=k[c]/n[c]; ms=so[c]/n[c];
+        printf "| %s | %.3f | %.3f +- %.3f | %.3f | %.3f | %.1f | %.3f +- %.3f | %.3f | %.3f +- %.3f | %.0f%% | %.1f |\n", c, g[c]/n[c], m,
+               sqrt(rr[c]/n[c]-m*m > 0 ? rr[c]/n[c]-m*m : 0), rn[c]/n[c], pa[c]/n[c], pl[c]/n[c], mk,
+               sqrt(kk[c]/n[c]-mk*mk > 0 ? kk[c]/n[c]-mk*mk : 0), kn[c]/n[c], ms,
+               sqrt(ss[c]/n[c]-ms*ms > 0 ? ss[c]/n[c]-ms*ms : 0), 100*a[c]/n[c], gr[c]/n[c] } }' "$d/scores.csv" | sort
 echo
 echo "($trials trials x $count movements per scenario, scores over the second half of each trial; settings: defaults $extra)"

@@ -1,0 +1,72 @@
+#!/bin/sh
+# make eval-capacity: how many places the ring holds. (1) MSR Action3D and
+# UTKinect (eval-real's protocol, TRIALS each, default 3) over a grid of
+# field sizes n_som and relative peak widths k_sigma_w (sigma_w = n_som /
+# k_sigma_w); (2) MSR Action3D presented PASSES times (default 4): each
+# pass's ring-arc and k-free ARI, and how many sequences keep their place
+# from one pass to the next (centre within half the field's median peak
+# width). Reads MSR Action3D and UTKinect from DATA (default ../shared/data).
+#   SKIP_GRID=1: part (2) only; NSOMS, KSIGMAS: the grid's values
+set -e
+build=${1:-build}
+bin="$build/bin"
+data=${DATA:-../shared/data}
+[ -d "$data/msr_action3d" ] || data=../../shared/data
+d="$build/eval-capacity"
+mkdir -p "$d"
+trials=${TRIALS:-3}
+passes=${PASSES:-4}
+if [ "${SKIP_GRID:-0}" != 1 ]; then
+echo "(1) the grid ($trials trials each; ARI of the ring cut into k arcs / the k-free places, places found):"
+echo "| n_som | k_sigma_w | sigma_w (neurons) | MSR arcs | MSR places | MSR found (of 16) | UTK arcs | UTK places | UTK found (of 7) |"
+echo "|---|---|---|---|---|---|---|---|---|"
+for ns in ${NSOMS:-600 1024 2048}; do
+    for ks in ${KSIGMAS:-13 26 52}; do
+        out=$(TRIALS=$trials DATA="$data" EXTRA="--n_som $ns --k_sigma_w $ks" sh tools/scripts/eval-real.sh "$build" 2>/dev/null)
+        msr=$(echo "$out" | grep '^| MSR' | awk -F'|' '{ split($4, a, " "); split($9, b, " "); printf "%s | %s | %s", a[1], $8, b[1] }')
+        utk=$(echo "$out" | grep '^| UTK' | awk -F'|' '{ split($4, a, " "); split($9, b, " "); printf "%s | %s | %s", a[1], $8, b[1] }')
+        echo "| $ns | $ks | $(awk -v n=$ns -v k=$ks 'BEGIN { printf "%.0f", n / k }') | $msr | $utk |"
+        [ -t 2 ] && printf '\reval-capacity: n_som %s k_sigma_w %s done' "$ns" "$ks" >&2
+    done
+done
+[ -t 2 ] && printf '\n' >&2
+echo
+fi
+echo "(2) MSR Action3D, $passes passes (seed 1..$trials, defaults), per pass:"
+echo "| pass | ring arcs ARI | k-free places ARI | sequences in the same place as the pass before |"
+echo "|---|---|---|---|"
+: > "$d/passes.txt"
+for s in $(seq 1 "$trials"); do
+    "$bin/sodnf-import" msr "$data/msr_action3d/MSRAction3DSkeletonReal3D" --actions 1-12,17-20 --label full \
+        --order shuffle --seed "$s" --repeat "$passes" --out "$d/p$s.lcmlog" 2> /dev/null
+    rm -f "$d/p$s.out"
+    "$bin/sodnfd" --replay "$d/p$s.lcmlog" --out "$d/p$s.out" --publish_angles 0 --max_frames 2000 \
+        --max_duration 120 --seed "$s" 2> /dev/null
+    "$bin/sodnf-log" --replay "$d/p$s.out" --centroids "$d/p$s.csv" 2> /dev/null
+    "$bin/sodnf-angles" --vectors "$d/p$s.vec" --max_frames 2000 --max_duration 120 "$d/p$s.lcmlog" > /dev/null 2>&1
+    tail -n +2 "$d/p$s.vec" | cut -d, -f1 | sort -u | awk '{ print $1 "," substr($1, 1, 3) }' > "$d/action.csv"
+    n=$(grep -v '^#' "$d/p$s.csv" | tail -n +2 | wc -l)
+    per=$((n / passes))
+    for p in $(seq 0 $((passes - 1))); do
+        sc=$("$bin/sodnf-group" "$d/p$s.csv" --criterion action="$d/action.csv" --from $((p * per)) \
+            --to $(((p + 1) * per)) --seed "$s" --format csv | tail -n +2 | awk -F, '{ print $14, $21 }')
+        # a sequence keeps its place: both valid, centres within half the
+        # median peak width on the ring
+        st=$(grep -v '^#' "$d/p$s.csv" | tail -n +2 | awk -F, -v per=$per -v p=$p '
+          { i = NR - 1; q = int(i / per); if (q == p - 1) { c0[$3] = $5; v0[$3] = $4 }
+            if (q == p) { c1[$3] = $5; v1[$3] = $4; rl[++m] = $7; N = $9 } }
+          END { if (p == 0) { print "-"; exit }
+                for (i = 2; i <= m; i++) for (j = i; j > 1 && rl[j - 1] > rl[j]; j--) { x = rl[j]; rl[j] = rl[j - 1]; rl[j - 1] = x }
+                w = rl[int((m + 1) / 2)] / 2; k = 0; t = 0
+                for (l in c1) if ((l in c0) && v0[l] == 1 && v1[l] == 1) {
+                  t++; dd = c1[l] - c0[l]; if (dd < 0) dd = -dd; if (N - dd < dd) dd = N - dd; if (dd <= w) k++ }
+                printf "%.3f", t ? k / t : 0 }')
+        echo "$p $sc $st" >> "$d/passes.txt"
+    done
+    [ -t 2 ] && printf '\reval-capacity: passes, trial %s of %s' "$s" "$trials" >&2
+done
+[ -t 2 ] && printf '\n' >&2
+awk '{ n[$1]++; a[$1] += $2; b[$1] += $3; if ($4 != "-") { c[$1] += $4; nc[$1]++ } }
+     END { for (p = 0; p in n; p++)
+             printf "| %d | %.3f | %.3f | %s |\n", p + 1, a[p] / n[p], b[p] / n[p], nc[p] ? sprintf("%.3f", c[p] / nc[p]) : "-" }' "$d/passes.txt"
+echo "(means over $trials trials)"
