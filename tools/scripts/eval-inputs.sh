@@ -15,7 +15,7 @@ d="$build/eval-inputs"
 trials=${TRIALS:-5}
 mkdir -p "$d"
 : > "$d/scores.txt"
-variants="angles|cat|1 alpha-x2|weight|2,1,1 beta-x2|weight|1,2,1 eps-x2|weight|1,1,2 alpha-x0.5|weight|0.5,1,1
+variants="angles|cat|1 unit-length|unit|1 alpha-x2|weight|2,1,1 beta-x2|weight|1,2,1 eps-x2|weight|1,1,2 alpha-x0.5|weight|0.5,1,1
 velocities-x0.5|velocity|0.5 velocities-x1|velocity|1"
 for set in msr utk; do
     for s in $(seq 1 "$trials"); do
@@ -36,6 +36,7 @@ for set in msr utk; do
             x="$d/$set$s.$name.vec"
             case $kind in
             cat) cp "$d/$set$s.vec" "$x" ;;
+            unit) awk -f tools/scripts/vec-unit.awk "$d/$set$s.vec" > "$x" ;;
             weight) awk -v A=3 -v W="$arg" -f tools/scripts/vec-weight.awk "$d/$set$s.vec" > "$x" ;;
             velocity) awk -v A=3 -v W="$arg" -f tools/scripts/vec-velocity.awk "$d/$set$s.vec" "$d/$set$s.vec" > "$x" ;;
             esac
