@@ -95,6 +95,12 @@ static void test_ring_modes(void **state)
     /* nothing: no place; one point: one place */
     assert_int_equal(sodnf_scores_ring_modes(x, 0, 600, 8, 0.1, a, modes, 16), 0);
     assert_int_equal(sodnf_scores_ring_modes(x, 1, 600, 8, 0.1, a, modes, 16), 1);
+    /* a kernel wider than the ring (sd 220 of 600 neurons): two hills (the
+     * places at 0 and 100 merge, 300 stays), not the comb of false modes
+     * a kernel cut at half the ring left at its steps (6 here, worked out
+     * beside the fix); at sd 90 one hill */
+    assert_int_equal(sodnf_scores_ring_modes(x, 60, 600, 220, 0.05, a, modes, 16), 2);
+    assert_int_equal(sodnf_scores_ring_modes(x, 60, 600, 90, 0.05, a, modes, 16), 1);
 }
 
 int main(void)

@@ -69,6 +69,17 @@ static void test_groups_and_scores(void **state)
     assert_close(ak, 1.0, 1e-9);
     /* the ring: C and D share a place, so 4 arcs cannot split them: ARI < 1 */
     assert_true(ar < 0.95 && ar > 0.4);
+    /* the k-free readout: A, B and C+D (one unit apart) are three places
+     * for a kernel a fifth of the 44-neuron peak; a kernel five peaks wide
+     * sees one */
+    snprintf(cmd, sizeof cmd, "%s %s > %s", bin, csv, out);
+    assert_int_equal(run(cmd), 0);
+    assert_non_null(strstr(slurp(out), "field's places (k-free:  3/ 4)"));
+    snprintf(cmd, sizeof cmd, "%s %s --places_width 5 > %s", bin, csv, out);
+    assert_int_equal(run(cmd), 0);
+    assert_non_null(strstr(slurp(out), "field's places (k-free:  1/ 4)"));
+    snprintf(cmd, sizeof cmd, "%s %s --places_width 0 2> %s", bin, csv, out);
+    assert_int_not_equal(run(cmd), 0);
     /* JSON */
     snprintf(cmd, sizeof cmd, "%s %s --format json > %s", bin, csv, out);
     assert_int_equal(run(cmd), 0);

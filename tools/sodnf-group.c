@@ -57,6 +57,7 @@ typedef struct {
     int nvectors;
     sodnf_labelmap_t subjects; /* --ceiling: label -> subject (n 0: none) */
     unsigned long seed;
+    double places_width, places_floor; /* the k-free readout's kernel (x median peak width) and noise floor */
     sodnf_group_params_t gp;
 } opts_t;
 
@@ -70,6 +71,9 @@ static const char usage[] =
     "                          and/or a 1-D SOM ring of the field's size trained online on\n"
     "                          every vector in presentation order (neighbourhood and learning\n"
     "                          rate annealed), its winners cut into k arcs (needs --vectors)\n"
+    "  --places_width F        the k-free readout's kernel sd, F x the median peak width\n"
+    "                          (default 0.2)\n"
+    "  --places_floor F        its modes under F x the highest are noise (default 0.05)\n"
     "  --ceiling SUBJECTS.csv  also the supervised ceiling: each scored vector takes the\n"
     "                          criterion value of its nearest vector (cosine) among the\n"
     "                          other subjects' (leave one subject out); SUBJECTS.csv maps\n"
@@ -276,7 +280,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         scores3(fc, truth, use, c.n, kf, nval, &w->ari_g, &w->nmi_g, &w->pur_g);
         scores3(ring, truth, use, c.n, nval + 1, nval, &w->ari_r, &w->nmi_r, &w->pur_r);
         /* the k-free readout: the modes of the centroids' density on the
-         * ring, the kernel a quarter of the field's median peak width */
+         * ring, the kernel a fifth of the field's median peak width */
         {
             int *rl = malloc(sizeof(int) * (size_t)(nv ? nv : 1)), nr = 0;
             for (int t = 0; t < c.n; t++)
@@ -288,11 +292,11 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
                     rl[j] = rl[j - 1];
                     rl[j - 1] = tmp;
                 }
-            double h = nr ? rl[nr / 2] / 4.0 : 1;
+            double h = nr ? rl[nr / 2] * o->places_width : 1;
             free(rl);
             static double modes[4096];
             int *pa = malloc(sizeof(int) * (size_t)(nv ? nv : 1));
-            int kp = sodnf_scores_ring_modes(vc, nv, c.field_size[0], h, 0.05, pa, modes, 4096);
+            int kp = sodnf_scores_ring_modes(vc, nv, c.field_size[0], h, o->places_floor, pa, modes, 4096);
             int *pl = malloc(sizeof(int) * (size_t)c.n);
             for (int t = 0, j = 0; t < c.n; t++)
                 pl[t] = use[t] && c.valid[t] ? pa[j++] : (kp > 0 ? kp : 0);
@@ -551,6 +555,8 @@ int main(int argc, char **argv)
     static opts_t o;
     sodnf_group_params_default(&o.gp);
     o.seed = 1;
+    o.places_width = 0.2; /* chosen on MSR Action3D and UTKinect (docs/results.md) */
+    o.places_floor = 0.05;
     o.from = o.to = -1;
     size_t nk;
     const sodnf_config_key_t *gk = sodnf_group_params_keys(&nk);
@@ -593,6 +599,8 @@ int main(int argc, char **argv)
                 cli_fail(&cl, "--baseline: '%s' is not kmeans, som or kmeans,som", v);
             else
                 o.baseline |= b;
+        } else if (cli_opt_double(&cl, "places_width", 0.01, 10, &o.places_width) ||
+                   cli_opt_double(&cl, "places_floor", 0, 0.99, &o.places_floor)) {
         } else if (cli_opt(&cl, "ceiling", &v)) {
             sodnf_labelmap_free(&o.subjects);
             if (v && sodnf_labelmap_read(v, &o.subjects, err, sizeof err) < 0)

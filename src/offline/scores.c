@@ -222,12 +222,12 @@ int sodnf_scores_ring_modes(const double *x, int m, int n, double h, double min_
     double *d = calloc((size_t)n, sizeof *d);
     if (!d)
         return -1;
-    int reach = (int)ceil(4 * h);
-    if (reach > n / 2)
-        reach = n / 2;
+    /* a kernel wider than the ring reaches every bin once: cutting it at
+     * half the ring would leave a step there, and a step is a false mode */
+    int reach = (int)ceil(4 * h), whole = 2 * reach + 1 >= n;
     for (int i = 0; i < m; i++) {
         int c = (int)floor(x[i]);
-        for (int k = -reach; k <= reach; k++) {
+        for (int k = whole ? 0 : -reach; whole ? k < n : k <= reach; k++) {
             int b = ((c + k) % n + n) % n;
             double e = fabs(b - x[i]);
             if (e > n / 2.0)
