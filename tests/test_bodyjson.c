@@ -130,6 +130,10 @@ static void test_mediapipe_details(void **state)
         {"[{\"time\": 1, \"pose_world_landmarks\": []}, {\"time\": 0, \"pose_world_landmarks\": []}]",
          "frame 2 (line 1): its time goes back"},
         {"[1, 2", "not JSON: line 1, column 6"},
+        {"[{\"time\": 0, \"pose_world_landmarks\": [[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],"
+         "[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],[],"
+         "[],[],[],[],[],[],[],[],[],[]]}]",
+         "65 people, more than 64"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         sodnf_bodies_t X;

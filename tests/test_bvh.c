@@ -183,6 +183,8 @@ static void test_refusals(void **state)
         {"MOTION\nFrames: 0\nFrame Time: 0.1\n", "Frames: 0, not 1.."},
         {"MOTION\nFrames: 1\nFrame Time: 0\n1 2 3\n", "Frame Time: 0 s"},
         {"MOTION\nFrames: 1.5\nFrame Time: 0.1\n1 2 3\n", "Frames: 1.5"},
+        /* a count the file cannot hold: refused before allocating for it */
+        {"MOTION\nFrames: 9000000\nFrame Time: 0.1\n1 2 3\n", "holds at most"},
         {"", "'MOTION' expected"},
     };
     char text[1024], err[256];

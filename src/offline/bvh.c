@@ -216,6 +216,14 @@ sodnf_bvh_t *sodnf_bvh_parse(const char *text, size_t len, char *err, size_t err
         fail(&x, "%g frames of %d channels: more than %.0f values", nf, b->nchan, MAX_VALUES);
         goto fail;
     }
+    /* every value takes two characters at least ("0 "): a count far
+     * beyond what the text can hold is refused before anything is
+     * allocated for it (a near miss gets the frame-by-frame message) */
+    if (nf * b->nchan > (double)(x.end - x.s) / 2 + 4096) {
+        fail(&x, "Frames: %g of %d channels, but the rest of the file holds at most %.0f values", nf, b->nchan,
+             (double)(x.end - x.s) / 2 + 1);
+        goto fail;
+    }
     b->nframes = (int)nf;
     b->dt = dt;
     b->v = malloc(sizeof(double) * ((size_t)b->nframes * (size_t)b->nchan + 1));

@@ -122,8 +122,11 @@ int sodnf_mediapipe_read(const char *text, size_t len, double scale, double min_
             np = 0;
         else if (is_landmark_list(d, lms))
             people[np++] = lms;
-        else
-            for (int p = sodnf_json_first(d, lms); p >= 0 && np < 64; p = sodnf_json_next(d, p))
+        else if (sodnf_json_count(d, lms) > 64) {
+            snprintf(err, errlen, "frame %d: %d people, more than 64", fi + 1, sodnf_json_count(d, lms));
+            goto fail;
+        } else
+            for (int p = sodnf_json_first(d, lms); p >= 0; p = sodnf_json_next(d, p))
                 people[np++] = p;
         out->frames++;
         if (!np)
