@@ -573,6 +573,46 @@ static int finish_file(const char *path, const opts_t *o, set_t *s, int first_de
     return 0;
 }
 
+/* What the file lacks of the joints the arm and the trunk need, in the
+ * file's own names (rm's when its set is carried as Kinect v2, else the
+ * Kinect set's), each once: columns "<name>_x" when with_axes, else joint
+ * names. have[j]: which axes (bits 0-2) the file holds of its joint j.
+ * Returns how many are missing. */
+static int list_missing(const sodnf_joint_set_t *set, const sodnf_remap_t *rm, int arm, const int *have,
+                        int with_axes, char *out, size_t len)
+{
+    int need[SODNF_JOINTS_REQUIRED], n = 0;
+    sodnf_joints_required(set, arm, need);
+    out[0] = 0;
+    for (int k = 0; k < SODNF_JOINTS_REQUIRED; k++) {
+        int src[4] = {need[k], -1, -1, -1};
+        if (rm)
+            sodnf_remap_sources(rm, need[k], src);
+        for (int i = 0; i < 4 && src[i] >= 0; i++)
+            for (int a = 0; a < (with_axes ? 3 : 1); a++) {
+                if (with_axes ? have[src[i]] >> a & 1 : have[src[i]] == 7)
+                    continue;
+                char tok[80];
+                const char *nm = rm ? rm->names[src[i]] : set->names[src[i]];
+                if (with_axes)
+                    snprintf(tok, sizeof tok, "%s_%c", nm, 'x' + a);
+                else
+                    snprintf(tok, sizeof tok, "%s", nm);
+                /* SpineMid and SpineShoulder may share sources: list once */
+                size_t tl = strlen(tok);
+                int listed = 0;
+                for (const char *q = strstr(out, tok); q && !listed; q = strstr(q + 1, tok))
+                    listed = (q == out || q[-1] == ' ') && (!q[tl] || q[tl] == ',');
+                if (listed)
+                    continue;
+                size_t l = strlen(out);
+                snprintf(out + l, len - l, "%s%s", n ? ", " : "", tok);
+                n++;
+            }
+    }
+    return n;
+}
+
 static int csv_file(const char *path, const opts_t *o, set_t *s)
 {
     FILE *f = fopen(path, "r");
@@ -713,33 +753,8 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                 goto done;
             }
             /* every joint the arm's angles and the trunk frame need */
-            const sodnf_joints_arm_t *J = &set->arm[o->arm];
-            int need[] = {J->spine_mid, J->spine_shoulder, J->shoulder, J->elbow, J->wrist};
-            char missing[1024] = "";
-            for (int k = 0; k < 5; k++)
-                for (int a = 0; a < 3; a++)
-                    if (!(have_col[need[k]] >> a & 1))
-                        snprintf(missing + strlen(missing), sizeof missing - strlen(missing), "%s%s_%c",
-                                 missing[0] ? ", " : "", set->names[need[k]], 'x' + a);
-            if (rm) { /* name the set's own columns */
-                missing[0] = 0;
-                for (int k = 0; k < 5; k++) {
-                    int src[4];
-                    sodnf_remap_sources(rm, need[k], src);
-                    for (int i = 0; i < 4 && src[i] >= 0; i++)
-                        for (int a = 0; a < 3; a++) {
-                            char col[80];
-                            snprintf(col, sizeof col, "%s_%c", rm->names[src[i]], 'x' + a);
-                            size_t cl = strlen(col);
-                            int listed = 0; /* SpineMid and SpineShoulder share sources */
-                            for (const char *q = strstr(missing, col); q && !listed; q = strstr(q + 1, col))
-                                listed = (q == missing || q[-1] == ' ') && (!q[cl] || q[cl] == ',');
-                            if (!(have_src[src[i]] >> a & 1) && !listed)
-                                snprintf(missing + strlen(missing), sizeof missing - strlen(missing), "%s%s",
-                                         missing[0] ? ", " : "", col);
-                        }
-                }
-            }
+            char missing[1024];
+            list_missing(set, rm, o->arm, rm ? have_src : have_col, 1, missing, sizeof missing);
             if (missing[0]) {
                 fprintf(stderr, "sodnf-import: %s:%d: missing column%s for the %s arm: %s\n", path, lineno,
                         strchr(missing, ',') ? "s" : "", o->arm == SODNF_ARM_LEFT ? "left" : "right", missing);
@@ -1051,18 +1066,11 @@ static int body_json_file(const char *path, const opts_t *o, set_t *s, int kind)
         return -1;
     }
     const sodnf_joint_set_t *v2 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
-    const sodnf_joints_arm_t *J = &v2->arm[o->arm];
-    int need[] = {J->spine_mid, J->spine_shoulder, J->shoulder, J->elbow, J->wrist};
-    char missing[512] = "";
-    for (int k = 0; k < 5; k++)
-        if (!B.have[need[k]]) {
-            int src[4];
-            sodnf_remap_sources(rm, need[k], src);
-            for (int i = 0; i < 4 && src[i] >= 0; i++)
-                if (!strstr(missing, rm->names[src[i]]))
-                    snprintf(missing + strlen(missing), sizeof missing - strlen(missing), "%s%s",
-                             missing[0] ? ", " : "", rm->names[src[i]]);
-        }
+    int have_src[SODNF_REMAP_MAX];
+    for (int j = 0; j < rm->num_joints; j++)
+        have_src[j] = B.present[j] ? 7 : 0;
+    char missing[512];
+    list_missing(v2, rm, o->arm, have_src, 0, missing, sizeof missing);
     if (missing[0]) {
         fprintf(stderr, "sodnf-import: %s: no %s in joint_names: the %s arm and the trunk need them\n", path,
                 missing, o->arm == SODNF_ARM_LEFT ? "left" : "right");

@@ -53,6 +53,12 @@ const sodnf_joint_set_t *sodnf_joints_by_name(const char *name);
 /* Index of the joint with this SDK name in the set, or -1. */
 int sodnf_joints_find(const sodnf_joint_set_t *set, const char *name);
 
+/* The joints the angle module cannot do without (docs/model.md §3): the
+ * trunk frame's SpineMid and SpineShoulder and the arm's shoulder, elbow
+ * and wrist, in that order, as indices into the set. */
+#define SODNF_JOINTS_REQUIRED 5
+void sodnf_joints_required(const sodnf_joint_set_t *set, int arm, int need[SODNF_JOINTS_REQUIRED]);
+
 #ifdef __cplusplus
 }
 #endif

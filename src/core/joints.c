@@ -46,3 +46,13 @@ int sodnf_joints_find(const sodnf_joint_set_t *set, const char *name)
             return i;
     return -1;
 }
+
+void sodnf_joints_required(const sodnf_joint_set_t *set, int arm, int need[SODNF_JOINTS_REQUIRED])
+{
+    const sodnf_joints_arm_t *J = &set->arm[arm];
+    need[0] = J->spine_mid;
+    need[1] = J->spine_shoulder;
+    need[2] = J->shoulder;
+    need[3] = J->elbow;
+    need[4] = J->wrist;
+}

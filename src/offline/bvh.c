@@ -425,25 +425,14 @@ static int tells(const sodnf_bvh_t *b, int naming)
     return 0;
 }
 
-/* the five joints of docs/model.md's trunk frame and arm chain */
-static void required(int arm, int need[5])
-{
-    const sodnf_joints_arm_t *J = &sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2)->arm[arm];
-    need[0] = J->spine_mid;
-    need[1] = J->spine_shoulder;
-    need[2] = J->shoulder;
-    need[3] = J->elbow;
-    need[4] = J->wrist;
-}
-
 int sodnf_bvh_map_missing(const sodnf_bvh_map_t *m, int arm, char *out, size_t outlen)
 {
     const sodnf_joint_set_t *v2 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
-    int need[5], n = 0;
-    required(arm, need);
+    int need[SODNF_JOINTS_REQUIRED], n = 0;
+    sodnf_joints_required(v2, arm, need);
     if (outlen)
         out[0] = 0;
-    for (int i = 0; i < 5; i++)
+    for (int i = 0; i < SODNF_JOINTS_REQUIRED; i++)
         if (m->joint[need[i]] < 0) {
             size_t l = strlen(out);
             snprintf(out + l, outlen - l, "%s%s", n ? ", " : "", v2->names[need[i]]);

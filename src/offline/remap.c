@@ -144,6 +144,8 @@ int sodnf_bodies_put(sodnf_bodies_t *b, const double (*pos)[3], const int *state
 
 void sodnf_bodies_set_have(sodnf_bodies_t *b, const int *present)
 {
+    for (int j = 0; j < b->set->num_joints; j++)
+        b->present[j] = present[j] != 0;
     for (int k = 0; k < 25; k++) {
         const int *s = maps[b->set->id][k];
         int ok = s[0] >= 0;

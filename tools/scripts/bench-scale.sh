@@ -7,8 +7,7 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-data=${DATA:-../shared/data}
-[ -d "$data/msr_action3d" ] || data=../../shared/data
+. tools/scripts/data.sh
 d=$(mktemp -d /tmp/sodnf_scale_XXXXXX)
 t0=$(date +%s)
 echo "the whole simulated set as one trial:"
@@ -23,7 +22,7 @@ done
 rm -f "$d/all.svec"
 if [ -d "$data/msr_action3d" ]; then
     echo "a sweep of 6 parameters x 3 values x 5 trials (mode each) on MSR Action3D, -j 2:"
-    "$bin/sodnf-import" msr "$data/msr_action3d/MSRAction3DSkeletonReal3D" --actions 1-12,17-20 --out "$d/msr.lcmlog" 2>/dev/null
+    "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --out "$d/msr.lcmlog" 2>/dev/null
     "$bin/sodnf-trial" --make "$d/msr.lcmlog" -o "$d/msr.svec" --max_frames 2000 --max_duration 120 2>/dev/null
     printf 'mode = each\ntrials = 5\npasses = 2\ncriterion = action\nk_sigma_w = 26 20 32\ntau_a = 3600 1800 7200\nr = -0.42 -0.36 -0.48\nC_som = 15 12 18\nk_bp = 0.5 0.3 0.7\nc_T = 60 40 80\n' > "$d/sweep6.txt"
     "$bin/sodnf-sweep" "$d/sweep6.txt" --vectors "$d/msr.svec" --out "$d/sw6" -j 2 2>&1 | sed 's/^/  /' | head -8

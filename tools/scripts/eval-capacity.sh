@@ -10,8 +10,7 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-data=${DATA:-../shared/data}
-[ -d "$data/msr_action3d" ] || data=../../shared/data
+. tools/scripts/data.sh
 d="$build/eval-capacity"
 mkdir -p "$d"
 trials=${TRIALS:-3}
@@ -37,7 +36,7 @@ echo "| pass | ring arcs ARI | k-free places ARI | sequences in the same place a
 echo "|---|---|---|---|"
 : > "$d/passes.txt"
 for s in $(seq 1 "$trials"); do
-    "$bin/sodnf-import" msr "$data/msr_action3d/MSRAction3DSkeletonReal3D" --actions 1-12,17-20 --label full \
+    "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --label full \
         --order shuffle --seed "$s" --repeat "$passes" --out "$d/p$s.lcmlog" 2> /dev/null
     rm -f "$d/p$s.out"
     "$bin/sodnfd" --replay "$d/p$s.lcmlog" --out "$d/p$s.out" --publish_angles 0 --max_frames 2000 \

@@ -11,8 +11,7 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-data=${DATA:-../shared/data}
-[ -d "$data/msr_action3d" ] || data=../../shared/data
+. tools/scripts/data.sh
 d="$build/eval-engines"
 trials=${TRIALS:-5}
 mkdir -p "$d"
@@ -36,11 +35,11 @@ maxdiff() {
 }
 
 echo "== making the vectors"
-"$bin/sodnf-import" msr "$data/msr_action3d/MSRAction3DSkeletonReal3D" --actions 1-12,17-20 \
+"$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" \
     --out "$d/msr.lcmlog" 2> "$d/msr.import"
 "$bin/sodnf-trial" --make "$d/msr.lcmlog" -o "$d/msr.svec" --max_frames 2000 --max_duration 120 2>&1 | sed 's/^/   /'
-"$bin/sodnf-import" utkinect "$data/utkinect/joints" --labels "$data/utkinect/joints/actionLabel_modified.txt" \
-    --actions pickUp,carry,throw,push,pull,waveHands,clapHands --out "$d/utk.lcmlog" 2> "$d/utk.import"
+"$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
+    --actions "$utk_arm_actions" --out "$d/utk.lcmlog" 2> "$d/utk.import"
 "$bin/sodnf-trial" --make "$d/utk.lcmlog" -o "$d/utk.svec" --max_frames 2000 --max_duration 120 2>&1 | sed 's/^/   /'
 "$bin/sodnf-sim" --out "$d/sim.lcmlog" --count 30 --seed 1 > /dev/null 2>&1
 "$bin/sodnf-trial" --make "$d/sim.lcmlog" -o "$d/sim.svec" 2>&1 | sed 's/^/   /'

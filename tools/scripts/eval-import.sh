@@ -7,8 +7,7 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-data=${DATA:-../shared/data}
-[ -d "$data/msr_action3d" ] || data=../../shared/data
+. tools/scripts/data.sh
 d="$build/eval-import"
 mkdir -p "$d"
 lcm="$build/lcmgen/sodnf_skeleton_t.h"
@@ -16,9 +15,9 @@ ${CC:-cc} -std=c11 -O2 -D_POSIX_C_SOURCE=200809L -Iinclude -I"$(dirname "$lcm")"
     "$build/lib/libsodnf-lcm.a" "$build/lib/libsodnf.a" -llcm -lfftw3 -lm -o "$d/eval_trunk"
 "$bin/sodnf-sim" --out "$d/sim5.lcmlog" --noise 0.005 --seed 1 2> /dev/null
 "$bin/sodnf-sim" --out "$d/sim20.lcmlog" --noise 0.02 --seed 1 2> /dev/null
-"$bin/sodnf-import" msr "$data/msr_action3d/MSRAction3DSkeletonReal3D" --actions 1-12,17-20 \
+"$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" \
     --out "$d/msr.lcmlog" 2> "$d/msr.import"
-"$bin/sodnf-import" utkinect "$data/utkinect/joints" --labels "$data/utkinect/joints/actionLabel_modified.txt" \
+"$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
     --out "$d/utk.lcmlog" 2> "$d/utk.import"
 echo "| data | frames both accept | trunk axes apart (deg, mean) | alpha | beta | gamma | eps | rho | phi | psi |"
 echo "|---|---|---|---|---|---|---|---|---|---|"

@@ -9,8 +9,7 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-data=${DATA:-../shared/data}
-[ -d "$data/msr_action3d" ] || data=../../shared/data
+. tools/scripts/data.sh
 d="$build/eval-inputs"
 trials=${TRIALS:-5}
 mkdir -p "$d"
@@ -20,11 +19,11 @@ velocities-x0.5|velocity|0.5 velocities-x1|velocity|1"
 for set in msr utk; do
     for s in $(seq 1 "$trials"); do
         if [ $set = msr ]; then
-            "$bin/sodnf-import" msr "$data/msr_action3d/MSRAction3DSkeletonReal3D" --actions 1-12,17-20 \
+            "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" \
                 --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog" 2> /dev/null
         else
-            "$bin/sodnf-import" utkinect "$data/utkinect/joints" --labels "$data/utkinect/joints/actionLabel_modified.txt" \
-                --actions pickUp,carry,throw,push,pull,waveHands,clapHands \
+            "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
+                --actions "$utk_arm_actions" \
                 --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog" 2> /dev/null
         fi
         "$bin/sodnf-angles" --vectors "$d/$set$s.vec" --max_frames 2000 --max_duration 120 "$d/$set$s.lcmlog" > /dev/null 2>&1

@@ -13,8 +13,7 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-data=${DATA:-../shared/data}
-[ -d "$data/msr_action3d" ] || data=../../shared/data
+. tools/scripts/data.sh
 d="$build/eval-real"
 trials=${TRIALS:-5}
 extra=${EXTRA:-}
@@ -25,11 +24,11 @@ for set in msr utk; do
     : > "$d/$set.scores"
     for s in $(seq 1 "$trials"); do
         if [ $set = msr ]; then
-            "$bin/sodnf-import" msr "$data/msr_action3d/MSRAction3DSkeletonReal3D" --actions 1-12,17-20 \
+            "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" \
                 --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog" 2> "$d/$set$s.import"
         else
-            "$bin/sodnf-import" utkinect "$data/utkinect/joints" --labels "$data/utkinect/joints/actionLabel_modified.txt" \
-                --actions pickUp,carry,throw,push,pull,waveHands,clapHands \
+            "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
+                --actions "$utk_arm_actions" \
                 --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog" 2> "$d/$set$s.import"
         fi
         ext=""
@@ -48,7 +47,7 @@ for set in msr utk; do
         if [ $set = msr ]; then
             # the same trial with aNN_sSS_eEE labels (the same order: the
             # shuffle does not see labels), for the subjects of the ceiling
-            "$bin/sodnf-import" msr "$data/msr_action3d/MSRAction3DSkeletonReal3D" --actions 1-12,17-20 --label full \
+            "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --label full \
                 --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog" 2> /dev/null
             rm -f "$d/full$s.out"
             "$bin/sodnfd" --replay "$d/full$s.lcmlog" --out "$d/full$s.out" --publish_angles 0 \

@@ -6,8 +6,7 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-data=${DATA:-../shared/data}
-[ -d "$data/utkinect" ] || data=../../shared/data
+. tools/scripts/data.sh
 d="$build/eval-seg"
 mkdir -p "$d"
 # Segments found (FOUND: start,end,... with a header) against the true ones
@@ -31,7 +30,7 @@ iou() {
       }' "$1" "$2"
 }
 
-"$bin/sodnf-import" utkinect "$data/utkinect/joints" --labels "$data/utkinect/joints/actionLabel_modified.txt" \
+"$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
     --no-markers --truth "$d/truth.csv" --out "$d/utk.lcmlog" 2>/dev/null
 cut -d, -f2,3 "$d/truth.csv" > "$d/truth_se.csv"
 echo "| speed_window | speed_on / off (m/s) | found | labelled | precision 0.5 s | recall 0.5 s | precision 1 s | recall 1 s | arm-action recall 1 s | precision IoU>=0.5 | recall IoU>=0.5 |"
@@ -106,7 +105,7 @@ echo "MSR Action3D streams (10 subjects, each subject's sequences back to back, 
 echo "their first and last pose), precision / recall at IoU >= 0.5, pooled over the subjects:"
 echo "| setting | found | true | precision | recall |"
 echo "|---|---|---|---|---|"
-msr="$data/msr_action3d/MSRAction3DSkeletonReal3D"
+msr="$msr_dir"
 for sub in 1 2 3 4 5 6 7 8 9 10; do
     "$bin/sodnf-import" msr "$msr" --subjects "$sub" --no-markers --rest 1.0 --truth "$d/msr_t$sub.csv" \
         --out "$d/msr$sub.lcmlog" 2>/dev/null

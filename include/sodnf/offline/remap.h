@@ -51,11 +51,13 @@ void sodnf_remap_sources(const sodnf_remap_t *r, int k, int src[4]);
 /* What a reader of a multi-body format gives: every body of every frame
  * in file order, in the Kinect v2 layout, metres, utime from the file
  * (microseconds), body_id from the file (1, 2, ... where it has none).
- * have[k] is 1 when the file holds what Kinect v2 joint k is made from. */
+ * present[j] is 1 when the file holds the set's joint j, have[k] when it
+ * holds everything Kinect v2 joint k is made from. */
 typedef struct {
     sodnf_joints_frame_t *f;
     int n, cap;
     int frames, empty_frames, max_bodies;
+    int present[SODNF_REMAP_MAX];
     int have[SODNF_JOINTS_MAX];
     const sodnf_remap_t *set;
 } sodnf_bodies_t;
@@ -67,7 +69,7 @@ sodnf_joints_frame_t *sodnf_bodies_add(sodnf_bodies_t *b);
  * 0, or -1 when out of memory. */
 int sodnf_bodies_put(sodnf_bodies_t *b, const double (*pos)[3], const int *state, int64_t utime,
                      int64_t body_id);
-/* have[] from which of the set's joints the file holds (present[i]). */
+/* present[] and have[] from which of the set's joints the file holds. */
 void sodnf_bodies_set_have(sodnf_bodies_t *b, const int *present);
 
 #ifdef __cplusplus
