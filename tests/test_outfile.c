@@ -140,12 +140,70 @@ static void test_failed_write(void **state)
     unlink(path);
 }
 
+/* A pid that no longer runs: a child that has been reaped. */
+static pid_t dead_pid(void)
+{
+    pid_t p = fork();
+    assert_true(p >= 0);
+    if (p == 0)
+        _exit(0);
+    assert_int_equal(waitpid(p, NULL, 0), p);
+    return p;
+}
+
+static int exists(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0;
+}
+
+/* What a SIGKILLed writer left is removed by the next commit of the same
+ * target, and nothing else: not a live writer's file, not ours, not
+ * another target's. */
+static void test_commit_sweeps_leftovers(void **state)
+{
+    (void)state;
+    char path[128], dead[192], dead2[192], other[192], live[192], own[192], err[512];
+    snprintf(path, sizeof path, "%s/r.ck", dir);
+    pid_t d = dead_pid();
+    snprintf(dead, sizeof dead, "%s/.tmp.%ld.3.r.ck", dir, (long)d);
+    snprintf(dead2, sizeof dead2, "%s/.tmp.%ld.17.r.ck", dir, (long)d);
+    snprintf(other, sizeof other, "%s/.tmp.%ld.3.r.ck2", dir, (long)d);
+    snprintf(live, sizeof live, "%s/.tmp.%ld.3.r.ck", dir, (long)getppid());
+    snprintf(own, sizeof own, "%s/.tmp.%ld.999.r.ck", dir, (long)getpid());
+    const char *all[] = {dead, dead2, other, live, own};
+    for (int i = 0; i < 5; i++)
+        put(all[i], "partial");
+    assert_int_equal(sodnf_outfile_leftover(strrchr(dead, '/') + 1, "r.ck"), 1);
+    assert_int_equal(sodnf_outfile_leftover(strrchr(other, '/') + 1, "r.ck"), 0);
+    assert_int_equal(sodnf_outfile_leftover(strrchr(live, '/') + 1, "r.ck"), 0);
+    assert_int_equal(sodnf_outfile_leftover(strrchr(own, '/') + 1, "r.ck"), 0);
+    assert_int_equal(sodnf_outfile_leftover(".tmp.x.3.r.ck", "r.ck"), 0);
+    assert_int_equal(sodnf_outfile_leftover("r.ck", "r.ck"), 0);
+    sodnf_outfile_t o;
+    FILE *f = sodnf_outfile_open(&o, path, NULL, 0, err, sizeof err);
+    assert_non_null(f);
+    fputs("whole\n", f);
+    assert_int_equal(sodnf_outfile_commit(&o, err, sizeof err), 0);
+    assert_string_equal(slurp(path), "whole\n");
+    assert_false(exists(dead));
+    assert_false(exists(dead2));
+    assert_true(exists(other));
+    assert_true(exists(live));
+    assert_true(exists(own));
+    for (int i = 2; i < 5; i++)
+        unlink(all[i]);
+    unlink(path);
+    assert_int_equal(entries(), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_commit_replaces_whole),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_failed_write),
+        cmocka_unit_test(test_commit_sweeps_leftovers),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

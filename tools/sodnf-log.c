@@ -6,7 +6,7 @@
  *
  * '#' lines above the header record the producing daemon's effective
  * config and seed, taken from its status messages. The tables are written
- * beside their paths (".NAME.tmp.PID.N"), every record flushed as it is
+ * beside their paths (".tmp.PID.N.NAME"), every record flushed as it is
  * written, so a crash loses nothing already received, and renamed into
  * place when the logger ends cleanly; a failed write or a damaged log
  * leaves no table that looks complete, and exits 1.

@@ -184,14 +184,8 @@ static int earlier_output(const char *out, char *path, size_t cap)
     time_t best = 0;
     int found = -1;
     while ((e = readdir(dp))) {
-        long pid;
-        unsigned long n;
-        int used = 0;
-        if (sscanf(e->d_name, ".tmp.%ld.%lu.%n", &pid, &n, &used) != 2 || used == 0 ||
-            strcmp(e->d_name + used, base) != 0)
+        if (!sodnf_outfile_leftover(e->d_name, base))
             continue;
-        if (kill((pid_t)pid, 0) == 0 || errno != ESRCH)
-            continue; /* its process still runs */
         char p[SODNF_PATH_MAX + 300];
         snprintf(p, sizeof p, "%s/%s", dirp, e->d_name);
         if (stat(p, &st) == 0 && S_ISREG(st.st_mode) && st.st_mtime >= best) {

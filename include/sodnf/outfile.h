@@ -14,7 +14,10 @@
  *     ending in the target's name so its extension is kept); _commit checks every write,
  *     flushes, fsyncs and renames it over the target; after a failure
  *     _abort removes the temporary file, so the target is either the old
- *     file or the complete new one.
+ *     file or the complete new one;
+ *   - a writer killed before _commit (SIGKILL, power loss) leaves its
+ *     temporary file; the next successful _commit of the same target
+ *     removes every such leftover whose process is gone.
  *
  * Errors: -1 (NULL) with "path: reason" in err.
  */
@@ -57,6 +60,14 @@ int sodnf_outfile_commit(sodnf_outfile_t *o, char *err, size_t errlen);
 /* Give up: close and remove the temporary file (safe to call twice, or
  * after _commit). */
 void sodnf_outfile_abort(sodnf_outfile_t *o);
+
+/* Is a directory entry NAME a temporary file of target BASE (a name
+ * without directories) left by a process that no longer runs? 1 or 0. */
+int sodnf_outfile_leftover(const char *name, const char *base);
+
+/* Remove the leftovers (see above) beside path. Returns how many were
+ * removed, or -1 if its directory cannot be read. */
+int sodnf_outfile_sweep(const char *path);
 
 /* Inputs too are refused when they are not regular files (a directory
  * reads as an empty file on Linux). 0 or -1. */

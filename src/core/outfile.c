@@ -3,7 +3,9 @@
 
 #include "sodnf/outfile.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <signal.h>
 #include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
@@ -100,6 +102,55 @@ int sodnf_outfile_check(const char *path, const char *const *inputs, int n, char
 
 static unsigned long counter;
 
+int sodnf_outfile_leftover(const char *name, const char *base)
+{
+    long pid;
+    unsigned long n;
+    int used = 0;
+    if (sscanf(name, ".tmp.%ld.%lu.%n", &pid, &n, &used) != 2 || used == 0 || strcmp(name + used, base) != 0)
+        return 0;
+    if (pid <= 0 || (pid_t)pid == getpid())
+        return 0; /* ours, still being written */
+    /* EPERM means it runs under another user: not ours to judge */
+    return kill((pid_t)pid, 0) != 0 && errno == ESRCH;
+}
+
+/* dir (without the trailing slash, "." for none) and base of a path */
+static void split(const char *path, char *dir, size_t cap, const char **base)
+{
+    const char *slash = strrchr(path, '/');
+    if (slash)
+        snprintf(dir, cap, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+    else
+        snprintf(dir, cap, ".");
+    *base = slash ? slash + 1 : path;
+}
+
+int sodnf_outfile_sweep(const char *path)
+{
+    char target[SODNF_PATH_MAX], dir[SODNF_PATH_MAX];
+    const char *base;
+    if (follow(path, target, sizeof target) < 0)
+        return -1;
+    split(target, dir, sizeof dir, &base);
+    DIR *dp = opendir(dir);
+    if (!dp)
+        return -1;
+    int removed = 0;
+    struct dirent *e;
+    while ((e = readdir(dp))) {
+        char p[2 * SODNF_PATH_MAX];
+        if (!sodnf_outfile_leftover(e->d_name, base))
+            continue;
+        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+        struct stat st;
+        if (lstat(p, &st) == 0 && S_ISREG(st.st_mode) && unlink(p) == 0)
+            removed++;
+    }
+    closedir(dp);
+    return removed;
+}
+
 int sodnf_outfile_begin(sodnf_outfile_t *o, const char *path, const char *const *inputs, int n,
                         char *err, size_t errlen)
 {
@@ -181,13 +232,12 @@ int sodnf_outfile_commit(sodnf_outfile_t *o, char *err, size_t errlen)
         return -1;
     }
     o->active = 0;
+    /* the target is complete: what killed writers of it left is obsolete */
+    sodnf_outfile_sweep(o->path);
     /* and the rename itself */
     char dir[SODNF_PATH_MAX];
-    const char *slash = strrchr(o->path, '/');
-    if (slash)
-        snprintf(dir, sizeof dir, "%.*s", slash == o->path ? 1 : (int)(slash - o->path), o->path);
-    else
-        snprintf(dir, sizeof dir, ".");
+    const char *base;
+    split(o->path, dir, sizeof dir, &base);
     int dfd = open(dir, O_RDONLY | O_CLOEXEC);
     if (dfd >= 0) {
         fsync(dfd);
