@@ -2,6 +2,7 @@
  * angles, the name maps and the refusals. */
 #include "testutil.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -175,8 +176,11 @@ static void test_refusals(void **state)
     static const struct {
         const char *motion, *says;
     } bad[] = {
-        {"MOTION\nFrames: 2\nFrame Time: 0.1\n1 2 3\n", "frame 2 of 2 has 0 of its 3 values"},
-        {"MOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3 4\n", "more values than 1 frames"},
+        {"MOTION\nFrames: 2\nFrame Time: 0.1\n1 2 3\n", "the file ends after 1 of its 2 frames"},
+        {"MOTION\nFrames: 2\nFrame Time: 0.1\n1 2 3\n4 5\n", "frame 2 of 2 has 2 of its 3 values"},
+        {"MOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3 4\n", "frame 1 has more than the hierarchy's 3 channels"},
+        /* past the count, only whole frames are taken */
+        {"MOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n4 5\n", "frame 2 (past the header's 1) has 2 of its 3"},
         {"MOTION\nFrames: 2\nFrame Time: 0.1\n1 2 3 4\n5 6\n", "more than the hierarchy's 3 channels"},
         {"MOTION\nFrames: 2\nFrame Time: 0.1\n1 2\n3 4 5 6\n", "frame 1 has 2 values"},
         {"MOTION\nFrames: 1\nFrame Time: 0.1\n1 nan 3\n", "'nan' is not a finite number"},
@@ -194,6 +198,13 @@ static void test_refusals(void **state)
         if (b || !strstr(err, bad[i].says))
             fail_msg("case %zu: %s (want '%s')", i, b ? "accepted" : err, bad[i].says);
     }
+    /* whole frame lines past the count are read (exporters write one more) */
+    snprintf(text, sizeof text, "%sMOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n4 5 6\n", head);
+    sodnf_bvh_t *more = parse(text, err);
+    assert_non_null(more);
+    assert_int_equal(sodnf_bvh_num_frames(more), 2);
+    assert_int_equal(sodnf_bvh_declared_frames(more), 1);
+    sodnf_bvh_destroy(more);
     static const struct {
         const char *text, *says;
     } hier[] = {
@@ -225,6 +236,97 @@ static void test_refusals(void **state)
     free(deep);
 }
 
+/* A whole file, malloc'ed and terminated. */
+static char *read_all(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        fail_msg("%s: cannot open (tests run from the repository's top)", path);
+    assert_int_equal(fseek(f, 0, SEEK_END), 0);
+    long n = ftell(f);
+    rewind(f);
+    char *t = malloc((size_t)n + 1);
+    assert_non_null(t);
+    assert_int_equal(fread(t, 1, (size_t)n, f), (size_t)n);
+    t[n] = 0;
+    fclose(f);
+    return t;
+}
+
+static sodnf_bvh_t *parse_file(const char *path)
+{
+    char *t = read_all(path), err[256];
+    assert_non_null(t);
+    sodnf_bvh_t *b = sodnf_bvh_parse(t, strlen(t), err, sizeof err);
+    if (!b)
+        fail_msg("%s: %s", path, err);
+    free(t);
+    return b;
+}
+
+static double dist(const double *a, const double *b)
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* Real files (tests/fixtures/README.md): the CMU conversion and assimp's
+ * boxing motion. Checked against the text itself: the root's position is
+ * its first three channel values (its OFFSET is 0); bones are rigid, so
+ * every frame's bone lengths are the first frame's (1e-9 of the length). */
+static void test_real_files(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *path, *naming, *shoulder, *elbow, *wrist;
+        int frames, declared;
+        double dt;
+    } f[] = {{"tests/fixtures/bvh/cmu_01_01.bvh", "cmu", "RightArm", "RightForeArm", "RightHand", 120, 120, 8 / 120.0},
+             {"tests/fixtures/bvh/boxing_toes.bvh", "collar", "RightShoulder", "RightElbow", "RightWrist", 120, 119,
+              0.04}};
+    for (int i = 0; i < 2; i++) {
+        sodnf_bvh_t *b = parse_file(f[i].path);
+        assert_int_equal(sodnf_bvh_num_frames(b), f[i].frames);
+        assert_int_equal(sodnf_bvh_declared_frames(b), f[i].declared);
+        assert_true(fabs(sodnf_bvh_frame_time(b) - f[i].dt) < 1e-6);
+        sodnf_bvh_map_t m;
+        char err[512];
+        for (int arm = 0; arm < 2; arm++)
+            if (sodnf_bvh_map_builtin(b, arm, &m, err, sizeof err) < 0)
+                fail_msg("%s, arm %d: %s", f[i].path, arm, err);
+        assert_int_equal(sodnf_bvh_map_builtin(b, SODNF_ARM_RIGHT, &m, err, sizeof err), 0);
+        assert_string_equal(m.name, f[i].naming);
+        int s = sodnf_bvh_find(b, f[i].shoulder), e = sodnf_bvh_find(b, f[i].elbow), w = sodnf_bvh_find(b, f[i].wrist);
+        assert_true(s >= 0 && e >= 0 && w >= 0);
+        assert_int_equal(m.joint[8], s);
+        assert_int_equal(m.joint[9], e);
+        assert_int_equal(m.joint[10], w);
+        /* the motion lines, read here on their own */
+        char *t = read_all(f[i].path), *line = strstr(t, "Frame Time:");
+        assert_non_null(line);
+        line = strchr(line, '\n') + 1;
+        int nj = sodnf_bvh_num_joints(b);
+        double(*pos)[3] = malloc(sizeof(double[3]) * (size_t)nj), upper0 = 0, fore0 = 0;
+        for (int k = 0; k < f[i].frames; k++) {
+            double root[3];
+            assert_int_equal(sscanf(line, "%lf %lf %lf", &root[0], &root[1], &root[2]), 3);
+            line = strchr(line, '\n') + 1;
+            sodnf_bvh_positions(b, k, pos);
+            assert_true(dist(pos[0], root) < 1e-9);
+            double upper = dist(pos[s], pos[e]), fore = dist(pos[e], pos[w]);
+            if (k == 0) {
+                upper0 = upper;
+                fore0 = fore;
+                assert_true(upper > 1 && fore > 1); /* cmu units and cm alike */
+            }
+            assert_true(fabs(upper - upper0) < 1e-9 * upper0);
+            assert_true(fabs(fore - fore0) < 1e-9 * fore0);
+        }
+        free(pos);
+        free(t);
+        sodnf_bvh_destroy(b);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -232,6 +334,7 @@ int main(void)
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_maps),
         cmocka_unit_test(test_refusals),
+        cmocka_unit_test(test_real_files),
     };
     return cmocka_run_group_tests_name("bvh", tests, NULL, NULL);
 }

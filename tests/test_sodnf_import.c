@@ -686,6 +686,110 @@ static void test_other_formats_refused(void **state)
     refused(a, "not all joints of one set");
 }
 
+static void copy_file(const char *from, const char *to)
+{
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "cp '%s' '%s'", from, to);
+    assert_int_equal(run(cmd), 0);
+}
+
+/* The real files of tests/fixtures (README there): each imports with the
+ * defaults, says the unit and naming it found, replays through the daemon
+ * with its defaults (>= 99 % of its frames accepted, one centroid); the
+ * MediaPipe JSON and CSV of the same frames give the same angles; and each
+ * is refused, with no output, in a wrong unit, without a joint's column,
+ * or read as another joint set. */
+static void test_real_files(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *kind, *path, *says, *also;
+        int frames;
+    } f[] = {
+        {"bvh", "tests/fixtures/bvh/cmu_01_01.bvh", "BVH (cmu naming)", "unit cmu (upper arm 5.24 cmu)", 120},
+        {"bvh", "tests/fixtures/bvh/boxing_toes.bvh", "BVH (collar naming)",
+         "its header says 119 frames, it holds 120 whole frame lines", 120},
+        {"mediapipe", "tests/fixtures/mediapipe/vtest_walk.json", "mediapipe joints carried as kinect_v2, unit m",
+         "40 camera frames", 40},
+        {"mediapipe", "tests/fixtures/mediapipe/vtest_walk.csv", "mediapipe joints carried as kinect_v2, unit m",
+         "40 body frames", 40},
+    };
+    char imp[256], d[256], lg[256], an[256], cmd[4096];
+    tool("sodnf-import", imp, sizeof imp);
+    tool("sodnfd", d, sizeof d);
+    tool("sodnf-log", lg, sizeof lg);
+    tool("sodnf-angles", an, sizeof an);
+    for (int i = 0; i < 4; i++) {
+        char out[128], o2[128], c2[128], err[128];
+        snprintf(out, sizeof out, "%s/real%d.lcmlog", dir, i);
+        snprintf(o2, sizeof o2, "%s/real%d.out", dir, i);
+        snprintf(c2, sizeof c2, "%s/real%d.csv", dir, i);
+        snprintf(err, sizeof err, "%s/real%d.err", dir, i);
+        snprintf(cmd, sizeof cmd, "%s %s %s --out %s > %s 2>&1", imp, f[i].kind, f[i].path, out, err);
+        int rc = run(cmd);
+        char *t = slurp(err);
+        if (rc != 0 || !strstr(t, f[i].says) || !strstr(t, f[i].also))
+            fail_msg("%s: exit %d, said '%s' (want '%s', '%s')", f[i].path, rc, t, f[i].says, f[i].also);
+        snprintf(cmd, sizeof cmd, "%s --replay %s --out %s 2> %s && %s --replay %s --centroids %s 2>/dev/null", d, out,
+                 o2, err, lg, o2, c2);
+        assert_int_equal(run(cmd), 0);
+        t = slurp(err);
+        long frames = -1, accepted = -1;
+        const char *fp = strstr(t, "frames ");
+        assert_non_null(fp);
+        assert_int_equal(sscanf(fp, "frames %ld (accepted %ld", &frames, &accepted), 2);
+        assert_int_equal(frames, f[i].frames);
+        if (accepted * 100 < 99 * frames)
+            fail_msg("%s: %ld of %ld frames accepted", f[i].path, accepted, frames);
+        assert_int_equal(count_rows(c2), 1);
+        char ang[160];
+        snprintf(ang, sizeof ang, "%s/real%d_a.csv", dir, i);
+        snprintf(cmd, sizeof cmd, "%s %s > %s 2>/dev/null", an, out, ang);
+        assert_int_equal(run(cmd), 0);
+    }
+    /* the same MediaPipe frames as JSON and as CSV: the same angles */
+    static double ja[64][7], ca[64][7];
+    char pj[160], pc[160];
+    snprintf(pj, sizeof pj, "%s/real2_a.csv", dir);
+    snprintf(pc, sizeof pc, "%s/real3_a.csv", dir);
+    assert_int_equal(read_angles(pj, -1, ja, 64), 40);
+    assert_int_equal(read_angles(pc, -1, ca, 64), 40);
+    int valid = 0;
+    for (int r = 0; r < 40; r++)
+        for (int k = 0; k < 7; k++) {
+            assert_int_equal(isnan(ja[r][k]), isnan(ca[r][k]));
+            if (!isnan(ja[r][k])) {
+                assert_true(fabs(ja[r][k] - ca[r][k]) < 1e-6);
+                valid++;
+            }
+        }
+    assert_true(valid >= 40 * 4); /* at least the shoulder and elbow angles of every frame */
+
+    /* refused with no output: a wrong unit, a missing column, another joint set */
+    char a[600], p[160];
+    snprintf(a, sizeof a, "bvh %s --units in", f[0].path);
+    refused(a, "it looks like cmu");
+    snprintf(a, sizeof a, "bvh %s --units mm", f[1].path);
+    refused(a, "it looks like cm");
+    snprintf(a, sizeof a, "mediapipe %s --units cm", f[2].path);
+    refused(a, "it looks like m");
+    snprintf(p, sizeof p, "%s/real.bvh", dir);
+    copy_file(f[0].path, p);
+    edit(p, "RightForeArm", "RightLowerLeg");
+    snprintf(a, sizeof a, "bvh %s", p);
+    refused(a, "no joint for ElbowRight");
+    snprintf(p, sizeof p, "%s/real.csv", dir);
+    copy_file(f[3].path, p);
+    edit(p, ",right_wrist_x", ",right_wrist_q");
+    snprintf(a, sizeof a, "mediapipe %s", p);
+    refused(a, "missing column for the right arm: right_wrist_x");
+    /* named the MediaPipe way, read as another joint set */
+    snprintf(a, sizeof a, "csv %s --joint-set kinect_v2", f[3].path);
+    refused(a, "missing columns for the right arm: SpineMid_x");
+    snprintf(a, sizeof a, "csv %s --joint-set openni", f[3].path);
+    refused(a, "missing columns for the right arm: Torso_x");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -696,6 +800,7 @@ int main(void)
         cmocka_unit_test(test_end_to_end_one_centroid_per_sequence),
         cmocka_unit_test(test_other_formats_replay),
         cmocka_unit_test(test_other_formats_refused),
+        cmocka_unit_test(test_real_files),
     };
     return cmocka_run_group_tests_name("sodnf-import", tests, setup, teardown);
 }

@@ -451,20 +451,25 @@ static int cmp_d(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-static const char *const unit_names[] = {"auto", "m", "cm", "mm", "in", "units"};
+/* --units: auto, the named ones, or M metres per unit (U_SCALE). "cmu" is
+ * the unit of the CMU motion capture database and of its widely used BVH
+ * conversions: ASF "length 0.45", i.e. 1/0.45 inch. */
+enum { U_AUTO, U_M, U_CM, U_MM, U_IN, U_CMU, U_SCALE };
+static const char *const unit_names[] = {"auto", "m", "cm", "mm", "in", "cmu", "units"};
+static const double unit_metres[] = {1, 1, 0.01, 0.001, 0.0254, 0.0254 / 0.45, 1};
 
-static double unit_scale(const opts_t *o, int u)
-{
-    static const double sc[] = {1, 1, 0.01, 0.001, 0.0254, 1};
-    return u == 5 ? o->unit_scale : sc[u];
-}
+static double unit_scale(const opts_t *o, int u) { return u == U_SCALE ? o->unit_scale : unit_metres[u]; }
 
-/* the first unit (m, cm, mm, in) in which this upper arm is 0.15..0.5 m */
-static int unit_looks(double med)
+static int arm_fits(double med, int u) { return med * unit_metres[u] >= 0.15 && med * unit_metres[u] <= 0.5; }
+
+/* The first unit (m, cm, mm, in, cmu) in which this upper arm is 0.15..0.5
+ * m; cmu before in (their ranges overlap) for a file named the CMU way. */
+static int unit_looks(double med, int cmu_named)
 {
-    static const double sc[] = {1, 1, 0.01, 0.001, 0.0254};
-    for (int u = 1; u <= 4; u++)
-        if (med * sc[u] >= 0.15 && med * sc[u] <= 0.5)
+    if (cmu_named && arm_fits(med, U_CMU))
+        return U_CMU;
+    for (int u = U_M; u <= U_CMU; u++)
+        if (arm_fits(med, u))
             return u;
     return 0;
 }
@@ -476,7 +481,7 @@ static int unit_looks(double med)
  * import. have[k]: the file holds Kinect joint k. source: the tracker's
  * joint set when it is carried as Kinect v2. */
 static int finish_file(const char *path, const opts_t *o, set_t *s, int first_demo, const sodnf_joint_set_t *set,
-                       const int *have, const char *source, double format_unit)
+                       const int *have, const char *source, double format_unit, int cmu_named)
 {
     const sodnf_joints_arm_t *J = &set->arm[o->arm];
     int n = 0, capl = 0;
@@ -512,12 +517,12 @@ static int finish_file(const char *path, const opts_t *o, set_t *s, int first_de
     qsort(len, (size_t)n, sizeof *len, cmp_d);
     double med = len[n / 2];
     free(len);
-    int looks = unit_looks(med), u = o->units;
+    int looks = unit_looks(med, cmu_named), u = o->units;
     double scale;
     char uname[32];
     if (u) {
         scale = unit_scale(o, u);
-        snprintf(uname, sizeof uname, "%s", u == 5 ? "units" : unit_names[u]);
+        snprintf(uname, sizeof uname, "%s", unit_names[u]);
     } else if (format_unit > 0) {
         scale = format_unit;
         snprintf(uname, sizeof uname, "%s", format_unit == 1 ? "m" : format_unit == 0.001 ? "mm" : "units");
@@ -885,7 +890,7 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
         goto done;
     }
     if (finish_file(path, o, s, first_demo, set, have_col, rm ? rm->name : NULL,
-                    rm && rm->id == SODNF_REMAP_MEDIAPIPE ? 1.0 : 0) < 0)
+                    rm && rm->id == SODNF_REMAP_MEDIAPIPE ? 1.0 : 0, 0) < 0)
         goto done;
     s->files++;
     rc = 0;
@@ -1020,6 +1025,9 @@ static int bvh_file(const char *path, const opts_t *o, set_t *s)
         goto done;
     }
     int nf = sodnf_bvh_num_frames(b);
+    if (nf != sodnf_bvh_declared_frames(b))
+        fprintf(stderr, "sodnf-import: %s: note: its header says %d frames, it holds %d whole frame lines: "
+                        "all %d read\n", path, sodnf_bvh_declared_frames(b), nf, nf);
     pos = malloc(sizeof(double[3]) * (size_t)sodnf_bvh_num_joints(b));
     fr = malloc(sizeof *fr * (size_t)nf);
     if (!pos || !fr) {
@@ -1035,7 +1043,8 @@ static int bvh_file(const char *path, const opts_t *o, set_t *s)
     fr = NULL;
     char src[64];
     snprintf(src, sizeof src, "BVH (%s naming)", m.name);
-    if (finish_file(path, o, s, first, sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2), have, src, 0) < 0) {
+    if (finish_file(path, o, s, first, sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2), have, src, 0,
+                    !strcmp(m.name, "cmu")) < 0) {
         free(s->d[--s->n].f);
         goto done;
     }
@@ -1087,7 +1096,7 @@ static int body_json_file(const char *path, const opts_t *o, set_t *s, int kind)
     add_file_demo(path, o, s, B.f, B.n, B.max_bodies > 1 ? 0 : B.f[0].body_id);
     int frames = B.frames, empty = B.empty_frames, maxb = B.max_bodies;
     B.f = NULL;
-    if (finish_file(path, o, s, first, v2, B.have, rm->name, rm->unit) < 0) {
+    if (finish_file(path, o, s, first, v2, B.have, rm->name, rm->unit, 0) < 0) {
         free(s->d[--s->n].f);
         return -1;
     }
@@ -1230,8 +1239,8 @@ static const char usage[] =
                "                    [--truth T.csv: with --no-markers, the label file's segments\n"
                "                    as label,start_utime,end_utime in the log's time]\n"
                "       sodnf-import csv FILE ... --out LOG [--joint-set kinect_v2|kinect_v1|openni|mediapipe]\n"
-               "                    [--units auto|m|cm|mm|in|M] [--arm right|left] [--flip-x]\n"
-               "       sodnf-import bvh FILE.bvh ... --out LOG [--map FILE] [--units auto|m|cm|mm|in|M]\n"
+               "                    [--units auto|m|cm|mm|in|cmu|M] [--arm right|left] [--flip-x]\n"
+               "       sodnf-import bvh FILE.bvh ... --out LOG [--map FILE] [--units auto|m|cm|mm|in|cmu|M]\n"
                "       sodnf-import azure FILE.json ... --out LOG    (Azure Kinect / Orbbec body tracking)\n"
                "       sodnf-import mediapipe FILE.json|FILE.csv ... --out LOG [--min-visibility 0.5]\n"
                "  bvh, azure, mediapipe: each file is one demonstration, labelled --tag TEXT or the\n"
@@ -1329,18 +1338,20 @@ int main(int argc, char **argv)
                 (!sodnf_remap_by_name(o.joint_set) || !strcmp(o.joint_set, "azure")))
                 cli_fail(&cl, "--joint-set: '%s' is not kinect_v2, kinect_v1, openni or mediapipe", o.joint_set);
         } else if (cli_opt(&cl, "units", &v)) {
-            o.units = !v ? 0 : !strcmp(v, "auto") ? 0 : !strcmp(v, "m") ? 1 : !strcmp(v, "cm") ? 2 : !strcmp(v, "mm") ? 3
-                      : !strcmp(v, "in") ? 4 : -1;
+            o.units = -1;
+            for (int u = U_AUTO; u < U_SCALE && v; u++)
+                if (!strcmp(v, unit_names[u]))
+                    o.units = u;
             if (o.units < 0 && v) {
                 char *e;
                 double m = strtod(v, &e);
                 if (e != v && !*e && m > 0 && m <= 10) {
-                    o.units = 5;
+                    o.units = U_SCALE;
                     o.unit_scale = m;
                 }
             }
             if (o.units < 0)
-                cli_fail(&cl, "--units: '%s' is not m, cm, mm, in, auto or metres per unit (0 < M <= 10)", v);
+                cli_fail(&cl, "--units: '%s' is not m, cm, mm, in, cmu, auto or metres per unit (0 < M <= 10)", v ? v : "");
         } else if (cli_opt(&cl, "map", &o.map) || cli_opt(&cl, "tag", &o.tag) ||
                    cli_flag(&cl, "flip_x", &o.flip_x) ||
                    cli_opt_double(&cl, "min_visibility", 0, 1, &o.min_visibility)) {

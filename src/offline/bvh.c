@@ -20,7 +20,7 @@ typedef struct {
 
 struct sodnf_bvh {
     joint_t *j;
-    int nj, nchan, nframes;
+    int nj, nchan, nframes, declared; /* frames read, and as the header says */
     double dt;
     double *v; /* nframes x nchan */
 };
@@ -224,22 +224,36 @@ sodnf_bvh_t *sodnf_bvh_parse(const char *text, size_t len, char *err, size_t err
              (double)(x.end - x.s) / 2 + 1);
         goto fail;
     }
-    b->nframes = (int)nf;
+    b->declared = (int)nf;
     b->dt = dt;
-    b->v = malloc(sizeof(double) * ((size_t)b->nframes * (size_t)b->nchan + 1));
+    size_t cap = (size_t)b->declared;
+    b->v = malloc(sizeof(double) * (cap * (size_t)b->nchan + 1));
     if (!b->v) {
-        snprintf(err, errlen, "out of memory for %d frames", b->nframes);
+        snprintf(err, errlen, "out of memory for %d frames", b->declared);
         goto fail;
     }
-    int last = x.line; /* frames are lines: a frame starts on a line of its own */
-    for (int f = 0; f < b->nframes; f++) {
+    /* Frames are lines. Exporters that write one line more than their
+     * Frames count are common (assimp's CMU-derived test files, among
+     * others), and other readers take every line: whole extra frames are
+     * read too (sodnf_bvh_declared_frames tells), while a file that ends
+     * before its count, or in the middle of a frame, is refused. */
+    int last = x.line, f = 0;
+    for (;; f++) {
         int line0 = x.line;
         for (int c = 0; c < b->nchan; c++) {
             if (next(&x) != 0) {
                 if (x.failed)
                     goto fail;
-                fail(&x, "frame %d of %d has %d of its %d values (the file ends)", f + 1, b->nframes, c,
-                     b->nchan);
+                if (c == 0 && f >= b->declared)
+                    goto done;
+                if (c == 0)
+                    fail(&x, "the file ends after %d of its %d frames", f, b->declared);
+                else if (f < b->declared)
+                    fail(&x, "frame %d of %d has %d of its %d values (the file ends)", f + 1, b->declared, c,
+                         b->nchan);
+                else
+                    fail(&x, "frame %d (past the header's %d) has %d of its %d values (the file ends)", f + 1,
+                         b->declared, c, b->nchan);
                 goto fail;
             }
             if (x.line != line0 && c > 0) {
@@ -249,6 +263,25 @@ sodnf_bvh_t *sodnf_bvh_parse(const char *text, size_t len, char *err, size_t err
             if (c == 0 && x.line == last) {
                 fail(&x, "frame %d has more than the hierarchy's %d channels", f, b->nchan);
                 goto fail;
+            }
+            if (c == 0 && (size_t)f == cap) {
+                /* past the count: grow (bounded like the count itself) */
+                size_t ncap = cap + cap / 2 + 16;
+                if ((double)ncap * b->nchan > MAX_VALUES || ncap > SODNF_BVH_MAX_FRAMES)
+                    ncap = (size_t)SODNF_BVH_MAX_FRAMES < (size_t)(MAX_VALUES / b->nchan)
+                               ? (size_t)SODNF_BVH_MAX_FRAMES
+                               : (size_t)(MAX_VALUES / b->nchan);
+                if (ncap <= cap) {
+                    fail(&x, "more than %zu frames of %d channels (Frames says %d)", cap, b->nchan, b->declared);
+                    goto fail;
+                }
+                double *nv = realloc(b->v, sizeof(double) * (ncap * (size_t)b->nchan + 1));
+                if (!nv) {
+                    snprintf(err, errlen, "out of memory for %zu frames", ncap);
+                    goto fail;
+                }
+                b->v = nv;
+                cap = ncap;
             }
             line0 = last = x.line;
             char *e;
@@ -260,10 +293,8 @@ sodnf_bvh_t *sodnf_bvh_parse(const char *text, size_t len, char *err, size_t err
             b->v[(size_t)f * b->nchan + c] = v;
         }
     }
-    if (next(&x) == 0 || x.failed) {
-        fail(&x, "more values than %d frames of %d channels", b->nframes, b->nchan);
-        goto fail;
-    }
+done:
+    b->nframes = f;
     return b;
 fail:
     sodnf_bvh_destroy(b);
@@ -283,6 +314,7 @@ int sodnf_bvh_num_joints(const sodnf_bvh_t *b) { return b->nj; }
 const char *sodnf_bvh_joint_name(const sodnf_bvh_t *b, int j) { return j >= 0 && j < b->nj ? b->j[j].name : NULL; }
 int sodnf_bvh_parent(const sodnf_bvh_t *b, int j) { return j >= 0 && j < b->nj ? b->j[j].parent : -1; }
 int sodnf_bvh_num_frames(const sodnf_bvh_t *b) { return b->nframes; }
+int sodnf_bvh_declared_frames(const sodnf_bvh_t *b) { return b->declared; }
 double sodnf_bvh_frame_time(const sodnf_bvh_t *b) { return b->dt; }
 
 static const char *bare(const char *s)
@@ -400,6 +432,19 @@ static const entry_t humanoid[] = {
     {16, "RightUpperLeg"}, {17, "RightLowerLeg"}, {18, "RightFoot"}, {19, "RightToes|RightToeBase"},
     {-1, NULL}};
 
+/* Biovision's own example files and the exporters that follow them
+ * (Motion Analysis, Poser-era tools): LeftCollar is the clavicle,
+ * LeftShoulder (or LeftUpArm) the shoulder joint, the hand an End Site. */
+static const entry_t collar[] = {
+    {0, "Hips"}, {1, "Chest|Ab"}, {20, "Neck"}, {3, "Head"},
+    {4, "LeftShoulder|LeftUpArm"}, {5, "LeftElbow|LeftLowArm"}, {6, "LeftWrist|LeftHand"},
+    {7, "LeftWrist_end|LeftHand_end"},
+    {12, "LeftHip|LeftUpLeg"}, {13, "LeftKnee|LeftLowLeg"}, {14, "LeftAnkle|LeftFoot"}, {15, "LeftToes|LeftFoot_end"},
+    {8, "RightShoulder|RightUpArm"}, {9, "RightElbow|RightLowArm"}, {10, "RightWrist|RightHand"},
+    {11, "RightWrist_end|RightHand_end"},
+    {16, "RightHip|RightUpLeg"}, {17, "RightKnee|RightLowLeg"}, {18, "RightAnkle|RightFoot"},
+    {19, "RightToes|RightFoot_end"}, {-1, NULL}};
+
 /* Namings share most names (Hips, LeftArm, ...); a tell is a joint only
  * that naming has, and decides between namings that map as many joints. */
 static const struct {
@@ -408,7 +453,8 @@ static const struct {
     const char *tells;
 } namings[] = {{"cmu", cmu, "LowerBack|LHipJoint|LeftFingerBase|LThumb"},
                {"mixamo", mixamo, "Spine2|LeftHandMiddle1|LeftHandThumb1|RightHandMiddle1"},
-               {"humanoid", humanoid, "UpperChest|LeftUpperArm|RightUpperArm"}};
+               {"humanoid", humanoid, "UpperChest|LeftUpperArm|RightUpperArm"},
+               {"collar", collar, "LeftCollar|RightCollar|LeftUpArm|LeftLowArm|LeftElbow|LeftWrist|Ab"}};
 
 static int tells(const sodnf_bvh_t *b, int naming)
 {

@@ -35,7 +35,10 @@ int sodnf_bvh_parent(const sodnf_bvh_t *b, int j); /* -1 for the root */
 /* A joint by name: exactly, else ignoring case and any "namespace:" or
  * "path|" prefix (mixamorig:LeftArm finds LeftArm). -1 if none. */
 int sodnf_bvh_find(const sodnf_bvh_t *b, const char *name);
+/* Frames read: every whole frame line, which can be more than the
+ * header's count (declared_frames) but never fewer (that is refused). */
 int sodnf_bvh_num_frames(const sodnf_bvh_t *b);
+int sodnf_bvh_declared_frames(const sodnf_bvh_t *b);
 double sodnf_bvh_frame_time(const sodnf_bvh_t *b); /* seconds */
 
 /* Every joint's position at a frame (0-based), pos[num_joints][3]. */
@@ -44,7 +47,7 @@ void sodnf_bvh_positions(const sodnf_bvh_t *b, int frame, double (*pos)[3]);
 /* A map onto the Kinect v2 joints: joint[k] is the BVH joint that gives
  * Kinect v2 joint k, or -1 (that joint is sent NOT_TRACKED). */
 typedef struct {
-    char name[32]; /* "cmu", "mixamo", "humanoid" or "file" */
+    char name[32]; /* "cmu", "mixamo", "humanoid", "collar" or "file" */
     int joint[SODNF_JOINTS_MAX];
 } sodnf_bvh_map_t;
 
