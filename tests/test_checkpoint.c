@@ -207,12 +207,41 @@ static void test_failed_save_keeps_old(void **state)
     sodnf_pipeline_destroy(b);
 }
 
+static uint64_t hash_with(double share, double floor_)
+{
+    sodnf_pipeline_params_t p;
+    sodnf_pipeline_params_default(&p);
+    p.eng.n_som = 64;
+    p.vec.path_share = share;
+    p.vec.path_floor = floor_;
+    char err[256];
+    sodnf_pipeline_t *pl = sodnf_pipeline_create(&p, err, sizeof err);
+    if (!pl)
+        fail_msg("%s", err);
+    uint64_t h = sodnf_checkpoint_params_hash(pl);
+    sodnf_pipeline_destroy(pl);
+    return h;
+}
+
+/* Where the samples lie is part of what a checkpoint was learnt from;
+ * with path_share 0 the floor does not matter and the two path keys are
+ * left out, as before they existed. */
+static void test_params_hash_and_path_keys(void **state)
+{
+    (void)state;
+    assert_true(hash_with(0.75, 0.02) != hash_with(0, 0.02));
+    assert_true(hash_with(0.75, 0.02) != hash_with(0.75, 0.03));
+    assert_true(hash_with(0.5, 0.02) != hash_with(0.75, 0.02));
+    assert_true(hash_with(0, 0.02) == hash_with(0, 0.5));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_continues_identically),
         cmocka_unit_test(test_refuses_corrupt_files),
         cmocka_unit_test(test_failed_save_keeps_old),
+        cmocka_unit_test(test_params_hash_and_path_keys),
     };
     return cmocka_run_group_tests_name("checkpoint", tests, setup, teardown);
 }

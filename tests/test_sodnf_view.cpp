@@ -44,26 +44,38 @@ static void test_replay_snapshots(void **)
         assert_int_equal(img.cols, 1000);
         assert_int_equal(img.rows, 700);
     }
-    // the last centroid, decoded here from the log
+    // the centroids, decoded here from the log: the picture checked is the
+    // last snapshot whose presentation formed a valid peak (the white mark
+    // is drawn for that one only)
     char err[512];
     sodnf_log_reader_t *r = sodnf_log_open(out.c_str(), 0, err, sizeof err);
     assert_non_null(r);
     sodnf_log_event_t ev;
-    double centre = -1;
-    int valid = 0, n = 0;
+    double cen[64] = {0};
+    int ok[64] = {0}, n = 0;
     while (sodnf_log_next(r, &ev, err, sizeof err) > 0)
         if (!std::strcmp(ev.channel, SODNF_MSG_CH_CENTROID)) {
             sodnf_centroid_t m;
             if (sodnf_msg_decode_centroid(ev.data, ev.datalen, &m) == SODNF_MSG_OK) {
-                centre = m.centre;
-                valid = m.valid;
+                if (m.demo_index >= 0 && m.demo_index < 64) {
+                    cen[m.demo_index] = m.centre;
+                    ok[m.demo_index] = m.valid;
+                }
                 n = m.field_size;
                 sodnf_centroid_t_decode_cleanup(&m);
             }
         }
     sodnf_log_close(r);
-    assert_true(valid && n == 600);
-    cv::Mat img = cv::imread(snap + "/view_000040.png");
+    assert_int_equal(n, 600);
+    int shot = 0;
+    for (int k = 10; k <= 40; k += 10)
+        if (ok[k - 1])
+            shot = k;
+    assert_true(shot > 0);
+    double centre = cen[shot - 1];
+    char sp[256];
+    std::snprintf(sp, sizeof sp, "%s/view_%06d.png", snap.c_str(), shot);
+    cv::Mat img = cv::imread(sp);
     // the ring panel: right half of the top half
     int W = 1000, H = 700, w2 = W / 2, h2 = H / 2;
     double cx = w2 + (W - w2) / 2.0, cy = 30 + (h2 - 40) / 2.0;

@@ -33,18 +33,23 @@ static void make_demo(demo_buf_t *b, int n, double (*f)(int k, double t), int ji
 
 static double sine(int k, double t) { return sin(2 * M_PI * t + k) * (1 + 0.1 * k); }
 
-static sodnf_vector_t *make(int M, int mask)
+static sodnf_vector_t *make_path(int M, int mask, double share, double floor_)
 {
     sodnf_vector_params_t p;
     sodnf_vector_params_default(&p);
     p.M = M;
     p.mask = mask;
+    p.path_share = share;
+    p.path_floor = floor_;
     char err[128];
     sodnf_vector_t *v = sodnf_vector_create(&p, err, sizeof err);
     if (!v)
         fail_msg("%s", err);
     return v;
 }
+
+/* the clock-time tests: samples equally spaced in time alone */
+static sodnf_vector_t *make(int M, int mask) { return make_path(M, mask, 0, 0); }
 
 static demo_buf_t B, C;
 
@@ -231,6 +236,24 @@ static void test_frozen_stats_file(void **state)
                      -1);
     assert_non_null(strstr(err, "malformed"));
     assert_false(sodnf_vector_frozen(x));
+    /* where the samples lay is part of the statistics: a file of the
+     * older layout (no path line) was made by time alone */
+    f = fopen(path, "w");
+    fprintf(f, "sodnf_vector_stats 1\nM 10\nmask 15\ncount 3\nstd 1 2 3 4\nmean");
+    for (int i = 0; i < 40; i++)
+        fprintf(f, " 0.5");
+    fprintf(f, "\nend\n");
+    fclose(f);
+    assert_int_equal(sodnf_vector_load_stats(x, path, err, sizeof err), 0);
+    sodnf_vector_destroy(x);
+    x = make_path(10, 0x0f, 0.75, 0.02);
+    assert_int_equal(sodnf_vector_load_stats(x, path, err, sizeof err), -1);
+    assert_non_null(strstr(err, "made with path_share 0 path_floor 0, this run uses path_share 0.75"));
+    assert_int_equal(sodnf_vector_save_stats(x, path, NULL, err, sizeof err), 0);
+    sodnf_vector_destroy(x);
+    x = make(10, 0x0f);
+    assert_int_equal(sodnf_vector_load_stats(x, path, err, sizeof err), -1);
+    assert_non_null(strstr(err, "made with path_share 0.75 path_floor 0.02"));
     unlink(path);
     assert_int_equal(sodnf_vector_load_stats(x, path, err, sizeof err), -1);
     sodnf_vector_destroy(x);
@@ -262,13 +285,111 @@ static void test_state_round_trip(void **state)
     sodnf_vector_destroy(w);
 }
 
+/* 9 frames 0.1 s apart; alpha rises 0.25 a frame over frames 0..4, then
+ * holds at 1 (plus wobble, if given, from frame 5 on). */
+static void ramp_then_hold(demo_buf_t *b, double wobble)
+{
+    for (int i = 0; i < 9; i++) {
+        b->utime[i] = (int64_t)i * 100000;
+        for (int k = 0; k < SODNF_ARM_NUM_ANGLES; k++)
+            b->theta[i * SODNF_ARM_NUM_ANGLES + k] = 0;
+        b->theta[i * SODNF_ARM_NUM_ANGLES] = (i < 4 ? i : 4) * 0.25 + (i > 4 && i % 2 ? wobble : 0);
+        b->valid[i] = 0x7f;
+    }
+    b->d = (sodnf_segment_demo_t){9, b->utime, b->theta, b->valid, "", 0, 0};
+}
+
+/* Worked by hand on ramp_then_hold. Frame i's position is (1 - c) i/8 +
+ * c min(i, 4)/4 (the last frame at 1), alpha = min(i, 4)/4, so sample s
+ * (m / 20) has alpha = s for c = 1, min(2s, 1) for c = 0 and
+ * min(4s/3, 1) for c = 0.5 (positions 3i/16 up to frame 4). */
+static void test_path_hand_worked(void **state)
+{
+    (void)state;
+    static const double share[] = {1, 0, 0.5};
+    double raw[21];
+    ramp_then_hold(&B, 0);
+    for (int c = 0; c < 3; c++) {
+        sodnf_vector_t *v = make_path(21, 0x01, share[c], 0);
+        assert_int_equal(sodnf_vector_resample(v, &B.d, raw), SODNF_VECTOR_OK);
+        for (int m = 0; m < 21; m++) {
+            double sm = m / 20.0, want = c == 0 ? sm : c == 1 ? fmin(2 * sm, 1) : fmin(4 * sm / 3, 1);
+            assert_close(raw[m], want, 1e-12);
+        }
+        sodnf_vector_destroy(v);
+    }
+    /* a wobble of 0.005 rad at the hold: with the floor (0.02) it is no
+     * path, and the samples are where they were; without it, the hold
+     * takes a share of the path and the ramp is sampled more coarsely */
+    ramp_then_hold(&B, 0.005);
+    sodnf_vector_t *v = make_path(21, 0x01, 1, 0.02);
+    assert_int_equal(sodnf_vector_resample(v, &B.d, raw), SODNF_VECTOR_OK);
+    for (int m = 0; m < 20; m++) /* the last sample is the last frame's value */
+        assert_close(raw[m], m / 20.0, 1e-12);
+    sodnf_vector_destroy(v);
+    v = make_path(21, 0x01, 1, 0);
+    assert_int_equal(sodnf_vector_resample(v, &B.d, raw), SODNF_VECTOR_OK);
+    /* the total path is 1 + 4 x 0.005: sample 10 lies at 0.51 of it */
+    assert_close(raw[10], 0.51, 1e-12);
+    sodnf_vector_destroy(v);
+}
+
+static double warp_fast(int k, double t) { return sine(k, t * t); }
+
+/* With share 1 the vector does not depend on how fast the movement went:
+ * the same curve traversed at two speed profiles gives the same samples
+ * (within the interpolation error of 1000 frames); with time it does not. */
+static void test_path_ignores_speed(void **state)
+{
+    (void)state;
+    double r1[100], r2[100];
+    make_demo(&B, 1000, sine, 0);
+    make_demo(&C, 1000, warp_fast, 0);
+    sodnf_vector_t *v = make_path(50, 0x03, 1, 0);
+    assert_int_equal(sodnf_vector_resample(v, &B.d, r1), SODNF_VECTOR_OK);
+    assert_int_equal(sodnf_vector_resample(v, &C.d, r2), SODNF_VECTOR_OK);
+    double worst = 0;
+    for (int i = 0; i < 100; i++)
+        worst = fmax(worst, fabs(r1[i] - r2[i]));
+    if (worst > 5e-3)
+        fail_msg("path-spaced samples differ by %.3g between the two speeds", worst);
+    sodnf_vector_destroy(v);
+    v = make(50, 0x03);
+    assert_int_equal(sodnf_vector_resample(v, &B.d, r1), SODNF_VECTOR_OK);
+    assert_int_equal(sodnf_vector_resample(v, &C.d, r2), SODNF_VECTOR_OK);
+    worst = 0;
+    for (int i = 0; i < 100; i++)
+        worst = fmax(worst, fabs(r1[i] - r2[i]));
+    assert_true(worst > 0.3);
+    sodnf_vector_destroy(v);
+}
+
+static double still(int k, double t) { return 0.3 * k + 0 * t; }
+
+/* A demonstration that does not move is placed by time (the same numbers
+ * as share 0), not divided by a zero path. */
+static void test_path_still_falls_back(void **state)
+{
+    (void)state;
+    double a[100], b[100];
+    make_demo(&B, 30, still, 1);
+    sodnf_vector_t *v = make_path(50, 0x03, 0.75, 0.02), *w = make(50, 0x03);
+    assert_int_equal(sodnf_vector_resample(v, &B.d, a), SODNF_VECTOR_OK);
+    assert_int_equal(sodnf_vector_resample(w, &B.d, b), SODNF_VECTOR_OK);
+    for (int i = 0; i < 100; i++)
+        assert_true(a[i] == b[i] && isfinite(a[i]));
+    sodnf_vector_destroy(v);
+    sodnf_vector_destroy(w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_resample_sine_bound), cmocka_unit_test(test_short_and_long_demos_agree),
         cmocka_unit_test(test_invalid_frames_skipped), cmocka_unit_test(test_rejects),
         cmocka_unit_test(test_online_equals_two_pass), cmocka_unit_test(test_frozen_stats_file),
-        cmocka_unit_test(test_state_round_trip),
+        cmocka_unit_test(test_state_round_trip), cmocka_unit_test(test_path_hand_worked),
+        cmocka_unit_test(test_path_ignores_speed), cmocka_unit_test(test_path_still_falls_back),
     };
     return cmocka_run_group_tests_name("vector", tests, NULL, NULL);
 }

@@ -328,26 +328,40 @@ static void bench_thesis_trial(int presentations, int engine)
 int main(int argc, char **argv)
 {
     double budget = 0.02;
-    int quick = 0, trial_only = 0;
+    int quick = 0, trial_only = 0, one_engine = -1;
+    const char *eng = NULL;
     static const char usage[] =
         "usage: sodnf-bench [--quick]\n"
         "  cost of one step of the field against the memory floor (one streaming read of\n"
         "  the weights, measured in the same run), the FFT convolution, ingest while\n"
         "  learning and a thesis-sized trial; figures are medians, ratios are what count\n"
         "  --quick               shorter budgets (a smoke test, not a measurement)\n"
-        "  --trial               only the thesis-sized trial (both engines)\n";
+        "  --trial               only the thesis-sized trial (both engines)\n"
+        "  --trial-engine E      only the trial, only engine E (direct or gram: for a profiler)\n";
     cli_spec_t spec = {"sodnf-bench", usage, NULL, NULL, 0, NULL};
     cli_t cl;
     if (cli_begin(&cl, &spec, argc, argv) != 0)
         return cli_exit(&cl);
     while (cli_more(&cl))
-        if (!cli_flag(&cl, "quick", &quick) && !cli_flag(&cl, "trial", &trial_only))
-            cli_param(&cl);
+        if (!cli_flag(&cl, "quick", &quick) && !cli_flag(&cl, "trial", &trial_only)) {
+            if (cli_opt(&cl, "trial_engine", &eng)) {
+                one_engine = !eng ? -1 : !strcmp(eng, "direct") ? SODNF_ENGINE_DIRECT
+                             : !strcmp(eng, "gram")             ? SODNF_ENGINE_GRAM
+                                                                : -1;
+                if (one_engine < 0)
+                    cli_fail(&cl, "--trial-engine: '%s' is not direct or gram", eng ? eng : "");
+            } else
+                cli_param(&cl);
+        }
     if (cli_end(&cl) != 0)
         return cli_exit(&cl);
     cli_free(&cl);
     if (quick)
         budget = 0.002;
+    if (one_engine >= 0) {
+        bench_thesis_trial(quick ? 500 : 15000, one_engine);
+        return 0;
+    }
     if (trial_only) {
         /* the two engines in one run: their ratio is the figure that travels */
         bench_thesis_trial(quick ? 500 : 15000, SODNF_ENGINE_DIRECT);

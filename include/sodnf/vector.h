@@ -4,7 +4,7 @@
  * From a demonstration to the engine's input vector (docs/model.md §4).
  *
  * Each angle in the joint mask is resampled at M equally spaced points of
- * normalised time [0, 1] (time from the frames' utime, so dropped frames do
+ * normalised time [0, 1] (or of a mix with normalised path length: path_share) (time from the frames' utime, so dropped frames do
  * not distort it; invalid frames of an angle are skipped and its ends held
  * flat; the trajectory shifted by the multiple of 2 pi that puts its first
  * value in (-pi, pi]), giving raw (n_obs = angles used x M, angle-major: angle a's M
@@ -34,7 +34,19 @@ typedef struct {
     double min_std; /* rad: smaller standard deviations count as this */
     int centre;     /* subtract the running mean (docs/model.md §4: on) */
     int scale;      /* divide by the per-angle standard deviation (on) */
+    double path_share; /* 0..1: where the M samples lie, (1 - share) x
+                        * normalised clock time + share x normalised path
+                        * (0.75; 0: time alone) */
+    double path_floor; /* rad: of each frame-to-frame step, this much is
+                        * tracker jitter and not counted as path (0.02) */
 } sodnf_vector_params_t;
+
+/* The path is the distance travelled in the space of the used angles (rad,
+ * Euclidean, summed over consecutive frames where both are valid, each
+ * step less path_floor and never below 0), so with
+ * share 1 a movement made slower in its middle gives the same vector; a
+ * demonstration that does not move (less than 1e-6 rad in all) is placed
+ * by time alone. */
 
 typedef enum {
     SODNF_VECTOR_OK = 0,

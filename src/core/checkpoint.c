@@ -32,7 +32,12 @@ uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl)
     for (const char *line = buf; line < buf + n;) {
         const char *nl = memchr(line, '\n', (size_t)(buf + n - line));
         size_t len = nl ? (size_t)(nl - line) + 1 : (size_t)(buf + n - line);
-        if (strncmp(line, "engine = ", 9) != 0 && strncmp(line, "gram_refresh = ", 15) != 0)
+        /* with path_share 0 the vectors are what they were before the
+         * path keys existed: their lines are left out, so checkpoints made
+         * then resume under --path_share 0 */
+        int timeonly = p.vec.path_share == 0 &&
+                       (!strncmp(line, "path_share = ", 13) || !strncmp(line, "path_floor = ", 13));
+        if (strncmp(line, "engine = ", 9) != 0 && strncmp(line, "gram_refresh = ", 15) != 0 && !timeonly)
             h = fnv(h, line, len);
         line += len;
     }
@@ -267,7 +272,8 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         return -1;
     }
     if (hash != sodnf_checkpoint_params_hash(pl)) {
-        why = "made with other engine or vector parameters (use the same config, or start fresh)";
+        why = "made with other engine or vector parameters (use the same config, or start fresh; "
+              "one saved before path_share existed resumes with path_share 0)";
         goto bad;
     }
     if (get(&r, &pres, 8) || get(&r, &demo, 8) || get(&r, rs, sizeof rs) ||

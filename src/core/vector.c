@@ -22,11 +22,15 @@ struct sodnf_vector {
 
 #define K(name, type, lo, hi, unit, doc) {#name, type, offsetof(sodnf_vector_params_t, name), lo, hi, unit, doc, NULL}
 static const sodnf_config_key_t keys[] = {
-    K(M, SODNF_CONFIG_INT, 2, 10000, "samples", "samples per angle over normalised time"),
+    K(M, SODNF_CONFIG_INT, 2, 10000, "samples", "samples per angle over normalised time (see path_share)"),
     K(mask, SODNF_CONFIG_INT, 1, 127, "bits", "angles used: bit k = alpha beta gamma eps rho phi psi (11 = alpha beta eps)"),
     K(min_std, SODNF_CONFIG_DOUBLE, 1e-12, 10, "rad", "floor of the per-angle standard deviation"),
     K(centre, SODNF_CONFIG_BOOL, 0, 1, "", "subtract the running mean of the vectors (docs/model.md)"),
     K(scale, SODNF_CONFIG_BOOL, 0, 1, "", "divide each angle by its standard deviation (docs/model.md)"),
+    K(path_share, SODNF_CONFIG_DOUBLE, 0, 1, "",
+      "where the samples lie: (1 - share) x normalised time + share x normalised distance travelled in angle space"),
+    K(path_floor, SODNF_CONFIG_DOUBLE, 0, 10, "rad",
+      "of each frame-to-frame step in angle space, this much is jitter, not path"),
 };
 #undef K
 
@@ -51,6 +55,8 @@ void sodnf_vector_params_default(sodnf_vector_params_t *p)
     p->min_std = 1e-3;
     p->centre = 1;
     p->scale = 1;
+    p->path_share = 0.75;
+    p->path_floor = 0.02;
 }
 
 int sodnf_vector_params_validate(const sodnf_vector_params_t *p, char *err, size_t errlen)
@@ -95,6 +101,74 @@ fail:
     return NULL;
 }
 
+/* Where frame i lies on [0, 1]: its clock time, or the distance the used
+ * angles have travelled up to it. Frames are visited in increasing order
+ * by each angle's walk, so the cumulative path is kept as a cursor and
+ * nothing is stored per frame. */
+typedef struct {
+    const sodnf_vector_t *v;
+    const sodnf_segment_demo_t *d;
+    double t0, span; /* clock */
+    double total;    /* path; 0: clock alone is used */
+    int at;          /* the cursor's frame */
+    double path;     /* the path up to it */
+} where_t;
+
+static double step_length(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, int i)
+{
+    double q = 0;
+    for (int a = 0; a < v->n_used; a++) {
+        int k = v->used[a];
+        unsigned bit = 1u << k;
+        if ((d->valid[i] & bit) && (d->valid[i - 1] & bit)) {
+            double dd = d->theta[i * SODNF_ARM_NUM_ANGLES + k] - d->theta[(i - 1) * SODNF_ARM_NUM_ANGLES + k];
+            q += dd * dd;
+        }
+    }
+    /* tracker jitter adds path where the arm is still: a step shorter
+     * than the floor counts as none, a longer one less the floor */
+    q = sqrt(q) - v->p.path_floor;
+    return q > 0 ? q : 0;
+}
+
+static void where_begin(where_t *w, const sodnf_vector_t *v, const sodnf_segment_demo_t *d)
+{
+    w->v = v;
+    w->d = d;
+    w->t0 = (double)d->utime[0];
+    w->span = (double)(d->utime[d->n - 1] - d->utime[0]);
+    w->total = 0;
+    if (v->p.path_share > 0) {
+        for (int i = 1; i < d->n; i++)
+            w->total += step_length(v, d, i);
+        if (!(w->total >= 1e-6))
+            w->total = 0; /* it does not move: clock time */
+    }
+    w->at = 0;
+    w->path = 0;
+}
+
+static void where_rewind(where_t *w)
+{
+    w->at = 0;
+    w->path = 0;
+}
+
+static double where_at(where_t *w, int i)
+{
+    double t = ((double)w->d->utime[i] - w->t0) / w->span;
+    if (w->total <= 0)
+        return t;
+    if (i < w->at)
+        where_rewind(w); /* not how the walk calls it; correct all the same */
+    while (w->at < i) {
+        w->at++;
+        w->path += step_length(w->v, w->d, w->at);
+    }
+    double c = w->v->p.path_share;
+    return i == w->d->n - 1 ? 1.0 : (1 - c) * t + c * (w->path / w->total);
+}
+
 int sodnf_vector_resample(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, double *raw)
 {
     if (d->n < 2)
@@ -102,8 +176,9 @@ int sodnf_vector_resample(const sodnf_vector_t *v, const sodnf_segment_demo_t *d
     for (int i = 1; i < d->n; i++)
         if (d->utime[i] <= d->utime[i - 1])
             return SODNF_VECTOR_REJECT_FRAMES;
-    double t0 = (double)d->utime[0], span = (double)(d->utime[d->n - 1] - d->utime[0]);
     int M = v->p.M;
+    where_t w;
+    where_begin(&w, v, d);
     for (int a = 0; a < v->n_used; a++) {
         int k = v->used[a];
         unsigned bit = 1u << k;
@@ -119,25 +194,32 @@ int sodnf_vector_resample(const sodnf_vector_t *v, const sodnf_segment_demo_t *d
         double shift = 2 * 3.14159265358979323846 *
                        floor(d->theta[first * SODNF_ARM_NUM_ANGLES + k] / (2 * 3.14159265358979323846) + 0.5);
         /* walk the valid frames once: lo is the last valid frame at or
-         * before the sample time, hi the next valid one after it */
+         * before the sample position, hi the next valid one after it; a
+         * still stretch of the path puts several frames at one position:
+         * lo moves to the last of them */
+        where_rewind(&w);
         int lo = first;
+        double tl = where_at(&w, lo);
         for (int m = 0; m < M; m++) {
             double s = (double)m / (M - 1);
+            int hi;
+            double th = 0;
             for (;;) {
-                int hi = lo + 1;
+                hi = lo + 1;
                 while (hi < d->n && !(d->valid[hi] & bit))
                     hi++;
-                if (hi >= d->n || (d->utime[hi] - t0) / span > s)
+                if (hi >= d->n)
+                    break;
+                th = where_at(&w, hi);
+                if (th > s)
                     break;
                 lo = hi;
+                tl = th;
             }
-            int hi = lo + 1;
-            while (hi < d->n && !(d->valid[hi] & bit))
-                hi++;
-            double tl = (d->utime[lo] - t0) / span, yl = d->theta[lo * SODNF_ARM_NUM_ANGLES + k];
+            double yl = d->theta[lo * SODNF_ARM_NUM_ANGLES + k];
             double y = yl;
-            if (s > tl && hi < d->n) {
-                double th = (d->utime[hi] - t0) / span, yh = d->theta[hi * SODNF_ARM_NUM_ANGLES + k];
+            if (s > tl && hi < d->n && th > tl) {
+                double yh = d->theta[hi * SODNF_ARM_NUM_ANGLES + k];
                 y = yl + (yh - yl) * (s - tl) / (th - tl);
             }
             raw[a * M + m] = y - shift;
@@ -211,8 +293,8 @@ int sodnf_vector_save_stats(const sodnf_vector_t *v, const char *path, const cha
         return -1;
     fprintf(f, "# sodnf vector statistics: per-angle std (rad) and the mean vector (rad)\n");
     fprintf(f, "# source: %s\n", source ? source : "");
-    fprintf(f, "sodnf_vector_stats 1\nM %d\nmask %d\ncount %" PRId64 "\nstd", v->p.M, v->p.mask,
-            v->count);
+    fprintf(f, "sodnf_vector_stats 1\nM %d\nmask %d\npath %.17g %.17g\ncount %" PRId64 "\nstd", v->p.M,
+            v->p.mask, v->p.path_share, v->p.path_floor, v->count);
     for (int a = 0; a < v->n_used; a++)
         fprintf(f, " %.17g", sodnf_vector_std(v, a));
     fprintf(f, "\nmean");
@@ -259,8 +341,28 @@ int sodnf_vector_load_stats(sodnf_vector_t *v, const char *path, char *err, size
                  mask, v->p.M, v->p.mask);
         return -1;
     }
+    /* "path SHARE FLOOR": where the samples lay (a file without it was
+     * made by time alone, before there was a choice) */
+    double share = 0, pfloor = 0;
+    char word[32];
     what = "count";
-    if (!expect_word(f, "count") || fscanf(f, "%lld", &count) != 1 || count < 1)
+    if (fscanf(f, "%31s", word) != 1)
+        goto bad;
+    if (!strcmp(word, "path")) {
+        what = "path";
+        if (fscanf(f, "%lf %lf", &share, &pfloor) != 2 || !(share >= 0 && share <= 1) || !(pfloor >= 0))
+            goto bad;
+        what = "count";
+        if (fscanf(f, "%31s", word) != 1)
+            goto bad;
+    }
+    if (share != v->p.path_share || (share > 0 && pfloor != v->p.path_floor)) {
+        fclose(f);
+        snprintf(err, errlen, "%s: made with path_share %g path_floor %g, this run uses path_share %g path_floor %g",
+                 path, share, pfloor, v->p.path_share, v->p.path_floor);
+        return -1;
+    }
+    if (strcmp(word, "count") != 0 || fscanf(f, "%lld", &count) != 1 || count < 1)
         goto bad;
     what = "std";
     if (!expect_word(f, "std"))
