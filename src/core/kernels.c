@@ -335,8 +335,20 @@ CLONES double sodnf_kern_gram_drive(double *s, const double *gam, const double *
                                     const double *gw, double D, double EqD, double qq, double g,
                                     size_t n)
 {
-    double mean = 0;
-    for (size_t i = 0; i < n; i++) {
+    /* four lanes of the sum: a single running sum in strict order keeps
+     * the loop scalar (the compiler may not reorder it) */
+    v4d acc = {0, 0, 0, 0};
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        v4d gm = ldd(gam + i), dl = ldd(del + i), p = ldd(p0 + i);
+        v4d aq = gm * p + dl * qq;
+        v4d ac = gm * (ldd(gw + i) + p * D) + dl * EqD;
+        v4d v = aq - g * ac;
+        *(v4d *)(s + i) = v;
+        acc += v;
+    }
+    double mean = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for (; i < n; i++) {
         double aq = gam[i] * p0[i] + del[i] * qq;
         double ac = gam[i] * (gw[i] + p0[i] * D) + del[i] * EqD;
         s[i] = aq - g * ac;

@@ -138,13 +138,31 @@ int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out)
     sodnf_dnf_reset(s->dnf);
     for (int step = 1; step <= s->p.c_T; step++) {
         const double *u = sodnf_dnf_u(s->dnf);
-        int na = 0;
-        /* branch-free: the field's edges would mispredict every step */
-        for (int j = 0; j < n; j++) {
-            int on = u[j] > 0;
-            s->up[j] = on ? u[j] : 0.0;
+        int na = 0, j = 0;
+        for (j = 0; j < n; j++)
+            s->up[j] = u[j] > 0 ? u[j] : 0.0;
+        /* in blocks of eight: most are all off or all on (one peak), and
+         * only the few at its edges take the branch-free path */
+        for (j = 0; j + 8 <= n; j += 8) {
+            const double *b = s->up + j;
+            int m = (b[0] > 0) | (b[1] > 0) << 1 | (b[2] > 0) << 2 | (b[3] > 0) << 3 | (b[4] > 0) << 4 |
+                    (b[5] > 0) << 5 | (b[6] > 0) << 6 | (b[7] > 0) << 7;
+            if (m == 0)
+                continue;
+            if (m == 0xff) {
+                for (int l = 0; l < 8; l++)
+                    s->active[na + l] = j + l;
+                na += 8;
+                continue;
+            }
+            for (int l = 0; l < 8; l++) {
+                s->active[na] = j + l;
+                na += m >> l & 1;
+            }
+        }
+        for (; j < n; j++) {
             s->active[na] = j;
-            na += on;
+            na += s->up[j] > 0;
         }
         /* Both updates read the state at the start of the step: sodnf_sol_step
          * computes the drive and the Hebbian term from the old u and old

@@ -2,7 +2,8 @@
 # make eval-inputs: what other input representations do, for the field and
 # for k-means (and the SOM ring) alike: a representation gain is not a
 # field gain. The daemon's own vectors of each eval-real trial (both passes,
-# in presentation order) are transformed (tools/scripts/vec-*.awk) and
+# in presentation order; also made with other path_share: time-only is the
+# thesis's time normalisation) are transformed (tools/scripts/vec-*.awk) and
 # presented as given (sodnf-trial --vectors), then scored like eval-real
 # (second pass, by action). Reads MSR Action3D and UTKinect from DATA
 # (default ../shared/data); TRIALS (default 5).
@@ -14,7 +15,7 @@ d="$build/eval-inputs"
 trials=${TRIALS:-5}
 mkdir -p "$d"
 : > "$d/scores.txt"
-variants="angles|cat|1 unit-length|unit|1 alpha-x2|weight|2,1,1 beta-x2|weight|1,2,1 eps-x2|weight|1,1,2 alpha-x0.5|weight|0.5,1,1
+variants="angles|cat|1 time-only|share|0 path-only|share|1 unit-length|unit|1 alpha-x2|weight|2,1,1 beta-x2|weight|1,2,1 eps-x2|weight|1,1,2 alpha-x0.5|weight|0.5,1,1
 velocities-x0.5|velocity|0.5 velocities-x1|velocity|1"
 for set in msr utk; do
     for s in $(seq 1 "$trials"); do
@@ -35,6 +36,8 @@ for set in msr utk; do
             x="$d/$set$s.$name.vec"
             case $kind in
             cat) cp "$d/$set$s.vec" "$x" ;;
+            share) "$bin/sodnf-angles" --vectors "$x" --path_share "$arg" --max_frames 2000 --max_duration 120 \
+                "$d/$set$s.lcmlog" > /dev/null 2>&1 ;;
             unit) awk -f tools/scripts/vec-unit.awk "$d/$set$s.vec" > "$x" ;;
             weight) awk -v A=3 -v W="$arg" -f tools/scripts/vec-weight.awk "$d/$set$s.vec" > "$x" ;;
             velocity) awk -v A=3 -v W="$arg" -f tools/scripts/vec-velocity.awk "$d/$set$s.vec" "$d/$set$s.vec" > "$x" ;;
