@@ -20,8 +20,8 @@ static void test_defaults_valid(void **state)
     char err[256];
     sodnf_params_default(&p);
     assert_int_equal(sodnf_params_validate(&p, err, sizeof err), 0);
-    assert_int_equal(p.n_som, 600);
-    assert_close(p.k_sigma_w, 26, 0);
+    assert_int_equal(p.n_som, 2048);
+    assert_close(p.k_sigma_w, 65, 0);
     assert_close(p.tau_a, 3600, 0);
     assert_int_equal(p.c_T, 60);
     /* the defaults carry the extensions; the faithful model is one call away */
@@ -32,6 +32,7 @@ static void test_defaults_valid(void **state)
     assert_int_equal(sodnf_params_validate(&p, err, sizeof err), 0);
     assert_false(p.anneal_sigma || p.anneal_lr || p.init);
     assert_close(p.k_bp, 0.7, 0);
+    assert_int_equal(p.n_som, 600);
     assert_close(p.k_sigma_w, 26, 0);
     assert_int_equal(sodnf_params_preset(&p, "faithful"), 0);
     assert_false(p.anneal_sigma);
@@ -71,13 +72,29 @@ static void test_every_bad_value_named(void **state)
     BAD(c_T, 0);
     BAD(q, -1);
     BAD(l_min, 0);
-    BAD(l_min, 601);
+    BAD(l_min, 2049); /* longer than the default field */
     BAD(init, 7);
     BAD(anneal_sigma_start, 0.5);
     sodnf_params_default(&p);
     p.anneal_sigma = 1;
     p.T_anneal = 0;
     expect_bad(&p, "T_anneal");
+}
+
+/* auto: gram where the weights are the larger read (4 n_obs >= n_som) */
+static void test_engine_auto(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    assert_int_equal(p.engine, SODNF_ENGINE_AUTO);
+    assert_int_equal(sodnf_engine_resolve(SODNF_ENGINE_AUTO, 150, 600), SODNF_ENGINE_GRAM);
+    assert_int_equal(sodnf_engine_resolve(SODNF_ENGINE_AUTO, 700, 600), SODNF_ENGINE_GRAM);
+    assert_int_equal(sodnf_engine_resolve(SODNF_ENGINE_AUTO, 150, 2048), SODNF_ENGINE_DIRECT);
+    assert_int_equal(sodnf_engine_resolve(SODNF_ENGINE_AUTO, 512, 2048), SODNF_ENGINE_GRAM);
+    assert_int_equal(sodnf_engine_resolve(SODNF_ENGINE_AUTO, 511, 2048), SODNF_ENGINE_DIRECT);
+    assert_int_equal(sodnf_engine_resolve(SODNF_ENGINE_GRAM, 150, 2048), SODNF_ENGINE_GRAM);
+    assert_int_equal(sodnf_engine_resolve(SODNF_ENGINE_DIRECT, 700, 600), SODNF_ENGINE_DIRECT);
 }
 
 static void test_hash(void **state)
@@ -140,6 +157,7 @@ int main(void)
         cmocka_unit_test(test_defaults_valid),
         cmocka_unit_test(test_every_bad_value_named),
         cmocka_unit_test(test_hash),
+        cmocka_unit_test(test_engine_auto),
         cmocka_unit_test(test_keys_cover_struct),
         cmocka_unit_test(test_docs_list_every_key),
     };

@@ -11,6 +11,7 @@ static sodnf_pipeline_t *make(int follow, uint64_t id, int learn)
     p.opts.follow_id = id;
     p.opts.learn = learn;
     p.eng.n_som = 128;
+    p.eng.k_sigma_w = 26; /* a peak about 5 neurons wide on this small ring */
     char err[256];
     sodnf_pipeline_t *pl = sodnf_pipeline_create(&p, err, sizeof err);
     if (!pl)

@@ -213,6 +213,23 @@ static void run_seeded(uint64_t seed, double q, float *w_out, double *centres)
     sodnf_destroy(s);
 }
 
+/* An engine of auto is resolved at create, and get_params says which. */
+static void test_auto_engine_resolved(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_obs = 150;
+    sodnf_t *s = make(&p); /* 2048 neurons: direct */
+    assert_int_equal(sodnf_get_params(s)->engine, SODNF_ENGINE_DIRECT);
+    sodnf_destroy(s);
+    p.n_som = 600;
+    p.k_sigma_w = 26;
+    s = make(&p);
+    assert_int_equal(sodnf_get_params(s)->engine, SODNF_ENGINE_GRAM);
+    sodnf_destroy(s);
+}
+
 static void test_bit_identical(void **state)
 {
     (void)state;
@@ -280,6 +297,8 @@ static void test_anneal_schedules(void **state)
     sodnf_params_t p;
     sodnf_params_default(&p);
     p.n_obs = 8;
+    p.n_som = 600;
+    p.k_sigma_w = 26;
     p.anneal_sigma = p.anneal_lr = 1;
     p.T_anneal = 100;
     sodnf_t *s = make(&p);
@@ -422,6 +441,7 @@ int main(void)
         cmocka_unit_test(test_matches_reference),
         cmocka_unit_test(test_engines_agree),
         cmocka_unit_test(test_bit_identical),
+        cmocka_unit_test(test_auto_engine_resolved),
         cmocka_unit_test(test_bad_input_changes_nothing),
         cmocka_unit_test(test_create_rejects_bad_params),
         cmocka_unit_test(test_anneal_schedules),

@@ -66,7 +66,7 @@ static void test_replay_snapshots(void **)
             }
         }
     sodnf_log_close(r);
-    assert_int_equal(n, 600);
+    assert_int_equal(n, 2048); /* the default field */
     int shot = 0;
     for (int k = 10; k <= 40; k += 10)
         if (ok[k - 1])

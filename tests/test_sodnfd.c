@@ -338,10 +338,16 @@ static void test_sigkill_resume_matches_uninterrupted(void **state)
     assert_int_equal(sodnf_checkpoint_load(ck, b, 0, NULL, NULL, err, sizeof err), 0);
     assert_int_equal(sodnf_pipeline_demo_index(a), ndemos);
     assert_int_equal(sodnf_pipeline_demo_index(b), ndemos);
-    static float wa[600 * 200], wb[600 * 200];
+    const sodnf_sol_t *sa = sodnf_sol(sodnf_pipeline_engine(a));
+    size_t nw = (size_t)sodnf_sol_n_obs(sa) * (size_t)sodnf_sol_n_som(sa);
+    float *wa = malloc(sizeof(float) * nw), *wb = malloc(sizeof(float) * nw);
+    assert_non_null(wa);
+    assert_non_null(wb);
     sodnf_sol_get_weights(sodnf_sol(sodnf_pipeline_engine(a)), wa);
     sodnf_sol_get_weights(sodnf_sol(sodnf_pipeline_engine(b)), wb);
-    assert_memory_equal(wa, wb, sizeof wa);
+    assert_memory_equal(wa, wb, sizeof(float) * nw);
+    free(wa);
+    free(wb);
     assert_memory_equal(sodnf_rng(sodnf_pipeline_engine(a)), sodnf_rng(sodnf_pipeline_engine(b)), sizeof(sodnf_rng_t));
     sodnf_pipeline_destroy(a);
     sodnf_pipeline_destroy(b);
@@ -384,7 +390,7 @@ static void test_refuses_bad_checkpoint_without_touching_it(void **state)
     assert_int_equal(run(cmd), 0);
     snprintf(cmd, sizeof cmd, "%s --bogus 1 2>/dev/null", bin);
     assert_int_equal(run(cmd), 2);
-    snprintf(cmd, sizeof cmd, "%s --print-config | grep -q '^n_som = 600$'", bin);
+    snprintf(cmd, sizeof cmd, "%s --print-config | grep -q '^n_som = 2048$'", bin);
     assert_int_equal(run(cmd), 0);
     /* the example config that make install ships is valid */
     snprintf(cmd, sizeof cmd, "%s --config dist/sodnfd.conf --print-config | grep -q '^checkpoint_every = 10$'", bin);
@@ -418,7 +424,7 @@ static void test_multicast_end_to_end(void **state)
     int rows = 0, header = 0, config = 0;
     while (fgets(line, sizeof line, f)) {
         if (line[0] == '#')
-            config |= strstr(line, "n_som = 600") != NULL;
+            config |= strstr(line, "n_som = 2048") != NULL;
         else if (!header)
             header = 1;
         else

@@ -468,7 +468,7 @@ int main(int argc, char **argv)
     getrusage(RUSAGE_SELF, &ru);
     fprintf(stderr, "sodnf-trial: %" PRId64 " presentations in %.2f s (%.1f us per step), peak memory %ld MB, centroids in %s\n",
             idx, el, idx ? el / ((double)idx * pp.eng.c_T) * 1e6 : 0, ru.ru_maxrss / 1024, centroids);
-    if (pp.eng.engine == SODNF_ENGINE_GRAM) {
+    if (sodnf_get_params(eng)->engine == SODNF_ENGINE_GRAM) {
         double last, max;
         int64_t nref;
         sodnf_sol_gram_stats(sodnf_sol(eng), &last, &max, &nref);

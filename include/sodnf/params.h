@@ -15,8 +15,14 @@ extern "C" {
 #endif
 
 typedef enum { SODNF_INIT_UNIFORM = 0, SODNF_INIT_GAUSSIAN = 1 } sodnf_init_t;
-/* How a presentation is computed: the same model either way. */
-typedef enum { SODNF_ENGINE_DIRECT = 0, SODNF_ENGINE_GRAM = 1 } sodnf_engine_t;
+/* How a presentation is computed: the same model either way. AUTO picks
+ * at create, by size: gram when 4 n_obs >= n_som (there the weights are the
+ * larger read), direct otherwise (the rows of G a step reads, and their
+ * write-back, outweigh the weights: docs/performance.md). */
+typedef enum { SODNF_ENGINE_DIRECT = 0, SODNF_ENGINE_GRAM = 1, SODNF_ENGINE_AUTO = 2 } sodnf_engine_t;
+
+/* The engine AUTO stands for at these sizes (any other value is returned). */
+int sodnf_engine_resolve(int engine, int n_obs, int n_som);
 
 typedef struct {
     int n_som;          /* field neurons on the ring */
@@ -40,8 +46,9 @@ typedef struct {
     int anneal_lr;      /* extension: 1/tau_a from anneal_lr_start x faster */
     double anneal_lr_start;
     int T_anneal;       /* presentations over which both anneal, geometric */
-    int engine;         /* sodnf_engine_t: direct (reads the weights every step)
-                         * or gram (the step in Gram space; docs/performance.md) */
+    int engine;         /* sodnf_engine_t: direct (reads the weights every step),
+                         * gram (the step in Gram space; docs/performance.md)
+                         * or auto (the default: the faster for the sizes) */
     int gram_refresh;   /* presentations between exact refreshes of G = a^T a */
 } sodnf_params_t;
 

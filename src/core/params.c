@@ -31,9 +31,9 @@ static const sodnf_config_key_t keys[] = {
     K(anneal_lr, SODNF_CONFIG_BOOL, 0, 1, "", "extension: anneal the learning rate from faster"),
     K(anneal_lr_start, SODNF_CONFIG_DOUBLE, 1, 1e3, "", "initial learning-rate factor when annealing"),
     K(T_anneal, SODNF_CONFIG_INT, 0, 1 << 30, "presentations", "length of both annealing schedules"),
-    {"engine", SODNF_CONFIG_ENUM, offsetof(sodnf_params_t, engine), 0, 1, "",
-     "how a step is computed: direct (reads the weights) or gram (Gram space; the same model)",
-     "direct|gram"},
+    {"engine", SODNF_CONFIG_ENUM, offsetof(sodnf_params_t, engine), 0, 2, "",
+     "how a step is computed: direct (reads the weights), gram (Gram space) or auto (gram when 4 n_obs >= n_som); the same model",
+     "direct|gram|auto"},
     K(gram_refresh, SODNF_CONFIG_INT, 1, 1 << 30, "presentations",
       "gram engine: presentations between exact refreshes of G = a^T a"),
 };
@@ -47,9 +47,13 @@ const sodnf_config_key_t *sodnf_params_keys(size_t *n)
 void sodnf_params_default(sodnf_params_t *p)
 {
     /* chosen on MSR Action3D and UTKinect (docs/results.md): the measured
-     * single-peak field with the three extensions on and a weaker
-     * back-propagation groups best there */
+     * single-peak field with the three extensions on, a weaker
+     * back-propagation and a ring of 2048 neurons group best there */
     sodnf_params_faithful(p);
+    /* a wider ring with the same peak shape in neurons holds more places
+     * (MSR's 16 actions need more than 600 neurons give: results.md) */
+    p->n_som = 2048;
+    p->k_sigma_w = 65;
     p->k_bp = 0.5;
     p->init = SODNF_INIT_GAUSSIAN;
     p->anneal_sigma = 1;
@@ -81,9 +85,9 @@ void sodnf_params_faithful(sodnf_params_t *p)
     p->anneal_lr = 0;
     p->anneal_lr_start = 4;
     p->T_anneal = 0;
-    /* the same model either way; the Gram-space step is the faster one
-     * (docs/performance.md) and agrees with the direct one (eval-engines) */
-    p->engine = SODNF_ENGINE_GRAM;
+    /* the same model either way (eval-engines); which is faster depends on
+     * the sizes (docs/performance.md) */
+    p->engine = SODNF_ENGINE_AUTO;
     p->gram_refresh = 1000;
 }
 
@@ -100,6 +104,16 @@ void sodnf_params_thesis(sodnf_params_t *p)
     p->k_bp = 1;
     p->tau_a = 600;
     p->c_T = 30;
+}
+
+int sodnf_engine_resolve(int engine, int n_obs, int n_som)
+{
+    if (engine != SODNF_ENGINE_AUTO)
+        return engine;
+    /* measured on MSR Action3D's vectors (n_obs 150): gram 1.4x faster at
+     * 600 neurons, direct 1.7x at 1024 and 3.5x at 2048; on the thesis's
+     * 600 x 700 gram 3-5x faster */
+    return 4 * (long)n_obs >= n_som ? SODNF_ENGINE_GRAM : SODNF_ENGINE_DIRECT;
 }
 
 int sodnf_params_preset(sodnf_params_t *p, const char *name)

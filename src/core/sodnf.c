@@ -64,11 +64,12 @@ sodnf_t *sodnf_create(const sodnf_params_t *p, char *err, size_t errlen)
         return NULL;
     }
     s->p = *p;
+    s->p.engine = sodnf_engine_resolve(p->engine, p->n_obs, p->n_som); /* get_params tells which */
     s->dnf = sodnf_dnf_create(p);
     s->sol = sodnf_sol_create(p->n_obs, p->n_som);
     if (!s->dnf || !s->sol)
         goto fail;
-    if (p->engine == SODNF_ENGINE_GRAM && sodnf_sol_gram_enable(s->sol, p->gram_refresh) < 0)
+    if (s->p.engine == SODNF_ENGINE_GRAM && sodnf_sol_gram_enable(s->sol, p->gram_refresh) < 0)
         goto fail;
     size_t m = sodnf_sol_stride(s->sol);
     s->qhat = aligned_alloc(64, (sizeof(float) * m + 63) / 64 * 64);
