@@ -388,7 +388,13 @@ int main(int argc, char **argv)
     int ns[] = {256, 600, 1024, 2048};
     for (int i = 0; i < 4; i++)
         bench_conv(ns[i]);
-    printf("\ningest while learning (defaults: n_som 600, n_obs 150, c_T 60), in-process daemon:\n");
+    {
+        sodnf_params_t dp;
+        sodnf_params_default(&dp);
+        printf("\ningest while learning (defaults: n_som %d, n_obs %d, c_T %d, engine %s), in-process daemon:\n",
+               dp.n_som, dp.n_obs, dp.c_T,
+               sodnf_engine_resolve(dp.engine, dp.n_obs, dp.n_som) == SODNF_ENGINE_GRAM ? "gram" : "direct");
+    }
     bench_ingest(quick ? 50 : 500);
     printf("\na thesis-sized trial (the thesis preset's field, synthetic vectors):\n");
     bench_thesis_trial(quick ? 500 : 15000, SODNF_ENGINE_DIRECT);
