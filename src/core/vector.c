@@ -101,10 +101,11 @@ fail:
     return NULL;
 }
 
-/* Where frame i lies on [0, 1]: its clock time, or the distance the used
- * angles have travelled up to it. Frames are visited in increasing order
- * by each angle's walk, so the cumulative path is kept as a cursor and
- * nothing is stored per frame. */
+/* Where frame i lies on [0, 1]: its normalised clock time, mixed
+ * (path_share) with the normalised distance the used angles have
+ * travelled up to it. Each angle's walk visits frames in increasing
+ * order, so the cumulative path is kept as a cursor and nothing is stored
+ * per frame (no allocation per demonstration). */
 typedef struct {
     const sodnf_vector_t *v;
     const sodnf_segment_demo_t *d;
