@@ -6,7 +6,9 @@
  */
 #include "testutil.h"
 
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -244,9 +246,44 @@ static void test_config_sets_options(void **state)
     assert_non_null(strstr(t, "status_every = 7\n"));
 }
 
+/* An allocation the tools cannot make ends the program with a message
+ * naming it (exit 1), never a NULL the caller forgot: here a count whose
+ * size overflows, in a child process. */
+static void test_xrealloc_refuses_loudly(void **state)
+{
+    (void)state;
+    int *p = cli_xrealloc("t", NULL, 4, sizeof(int));
+    p[3] = 7;
+    p = cli_xrealloc("t", p, 8, sizeof(int));
+    assert_int_equal(p[3], 7);
+    free(p);
+    fflush(NULL);
+    int fds[2];
+    assert_int_equal(pipe(fds), 0);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        dup2(fds[1], 2);
+        cli_xrealloc("sodnf-x", NULL, SIZE_MAX / 2, 4);
+        _exit(0); /* not reached */
+    }
+    close(fds[1]);
+    char buf[256] = "";
+    ssize_t n = read(fds[0], buf, sizeof buf - 1);
+    close(fds[0]);
+    int st;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), 1);
+    assert_true(n > 0);
+    assert_non_null(strstr(buf, "sodnf-x: out of memory"));
+    assert_non_null(strstr(buf, "nothing written"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_xrealloc_refuses_loudly),
         cmocka_unit_test(test_spellings),       cmocka_unit_test(test_precedence),
         cmocka_unit_test(test_errors),          cmocka_unit_test(test_print_config),
         cmocka_unit_test(test_every_program),   cmocka_unit_test(test_config_sets_options),

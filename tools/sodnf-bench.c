@@ -19,6 +19,9 @@
 #include "sodnf/sodnf.h"
 #include "sodnf/offline/synth.h"
 
+/* an allocation that cannot fail quietly: a message and exit 1 (tools/cli) */
+#define NEW(T, n) ((T *)cli_xrealloc("sodnf-bench", NULL, (size_t)(n), sizeof(T)))
+
 static double now(void)
 {
     struct timespec ts;
@@ -80,7 +83,7 @@ static void bench_size(int n_som, int n_obs, double budget)
     sodnf_t *s = make_engine(&p, SODNF_ENGINE_DIRECT), *g = make_engine(&p, SODNF_ENGINE_GRAM);
     sodnf_rng_t r, rg;
     sodnf_rng_seed(&r, 3);
-    float *protos = malloc(sizeof(float) * 4 * n_obs), *x = malloc(sizeof(float) * n_obs);
+    float *protos = NEW(float, 4 * n_obs), *x = NEW(float, n_obs);
     sodnf_synth_prototypes(protos, 4, n_obs, &r);
     rg = r;
     sodnf_peak_t c;
@@ -95,9 +98,9 @@ static void bench_size(int n_som, int n_obs, double budget)
     sodnf_sol_t *sol = sodnf_sol(s), *gsol = sodnf_sol(g);
     size_t stride = sodnf_sol_stride(sol), total = stride * (size_t)n_som;
     const float *a = sodnf_sol_column(sol, 0);
-    float *arow = malloc(sizeof(float) * (size_t)n_obs * n_som);
+    float *arow = NEW(float, (size_t)n_obs * n_som);
     float *qh = aligned_alloc(64, (sizeof(float) * stride + 63) / 64 * 64);
-    double *out = malloc(sizeof(double) * n_som);
+    double *out = NEW(double, n_som);
     for (int j = 0; j < n_som; j++)
         for (int i = 0; i < n_obs; i++)
             arow[(size_t)i * n_som + j] = a[(size_t)j * stride + i];
@@ -169,7 +172,7 @@ static void bench_conv(int n)
     sodnf_params_default(&p);
     p.n_som = n;
     sodnf_dnf_t *d = sodnf_dnf_create(&p);
-    double *f = malloc(sizeof(double) * n), *o = malloc(sizeof(double) * n);
+    double *f = NEW(double, n), *o = NEW(double, n);
     const double *w = sodnf_dnf_kernel(d);
     for (int i = 0; i < n; i++)
         f[i] = (i % 13) < 3;
@@ -222,8 +225,8 @@ static void bench_ingest(int demos)
     enum { NF = 40 };
     /* pre-encode every message: the bench measures the daemon, not us */
     int nmsg = demos * (NF + 2);
-    unsigned char(*buf)[512] = malloc(sizeof *buf * (size_t)nmsg);
-    int *len = malloc(sizeof(int) * (size_t)nmsg), *is_marker = malloc(sizeof(int) * (size_t)nmsg);
+    unsigned char(*buf)[512] = cli_xrealloc("sodnf-bench", NULL, (size_t)nmsg, sizeof *buf);
+    int *len = NEW(int, (size_t)nmsg), *is_marker = NEW(int, (size_t)nmsg);
     int64_t t = 0;
     int m = 0;
     for (int k = 0; k < demos; k++) {
@@ -247,7 +250,7 @@ static void bench_ingest(int demos)
         m++;
         t += 500000;
     }
-    double *lat = malloc(sizeof(double) * (size_t)demos);
+    double *lat = NEW(double, (size_t)demos);
     int nl = 0;
     double t0 = now();
     for (int i = 0; i < m; i++) {
@@ -285,7 +288,7 @@ static void bench_thesis_trial(int presentations, int engine)
     sodnf_t *s = make_engine(&p, engine);
     sodnf_rng_t r;
     sodnf_rng_seed(&r, 5);
-    float *protos = malloc(sizeof(float) * 10 * 700);
+    float *protos = NEW(float, 10 * 700);
     sodnf_synth_prototypes(protos, 10, 700, &r);
     sodnf_peak_t c;
     size_t total = sodnf_sol_stride(sodnf_sol(s)) * 600;
@@ -298,7 +301,7 @@ static void bench_thesis_trial(int presentations, int engine)
     }
     /* the inputs are made before the clock starts, as a trial reads them
      * from a file: the figure is the model's, not the generator's */
-    float *xs = malloc(sizeof(float) * 700 * (size_t)presentations);
+    float *xs = NEW(float, 700 * (size_t)presentations);
     for (int t = 0; t < presentations; t++)
         sodnf_synth_sample(protos + (t % 10) * 700, 700, 0.6, &r, xs + (size_t)t * 700);
     double floor_s = median(f, ROUNDS), t0 = now();

@@ -22,6 +22,9 @@
 #include "sodnf/sodnf.h"
 #include "sodnf/offline/synth.h"
 
+/* an allocation that cannot fail quietly: a message and exit 1 (tools/cli) */
+#define NEW(T, n) ((T *)cli_xrealloc("sodnf-demo-engine", NULL, (size_t)(n), sizeof(T)))
+
 typedef struct {
     int classes, per, passes;
     double noise;
@@ -82,9 +85,9 @@ int main(int argc, char **argv)
     int K = o.classes, n = K * o.per, nobs = p.n_obs, nsom = p.n_som;
     sodnf_rng_t r;
     sodnf_rng_seed(&r, o.data_seed);
-    float *protos = malloc(sizeof(float) * K * nobs), *x = malloc(sizeof(float) * nobs);
-    int *order = malloc(sizeof(int) * n), *lens = malloc(sizeof(int) * n * o.passes);
-    double *pos = malloc(sizeof(double) * n);
+    float *protos = NEW(float, K * nobs), *x = NEW(float, nobs);
+    int *order = NEW(int, n), *lens = NEW(int, n * o.passes);
+    double *pos = NEW(double, n);
     if (!protos || !x || !order || !pos || !lens)
         return 1;
     long single = 0, several = 0, none = 0, whole = 0, nlen = 0;

@@ -26,6 +26,9 @@
 #include "sodnf/offline/scores.h"
 #include "sodnf/offline/som.h"
 
+/* an allocation that cannot fail quietly: a message and exit 1 (tools/cli) */
+#define NEW(T, n) ((T *)cli_xrealloc("sodnf-group", NULL, (size_t)(n), sizeof(T)))
+
 #define MAX_CRIT 16
 #define MAX_TRIALS 4096
 #define PI 3.14159265358979323846
@@ -123,7 +126,7 @@ static void field_clusters(const sodnf_centroids_t *c, const int *pop, const sod
 static void scores3(const int *clu, const int *truth, const int *use, int n, int kc, int kt,
                     double *ari, double *nmi, double *pur)
 {
-    int *a = malloc(sizeof(int) * (size_t)(n ? n : 1)), *b = malloc(sizeof(int) * (size_t)(n ? n : 1)), m = 0;
+    int *a = NEW(int, (size_t)(n ? n : 1)), *b = NEW(int, (size_t)(n ? n : 1)), m = 0;
     for (int i = 0; i < n; i++)
         if (use[i]) {
             a[m] = clu[i];
@@ -189,7 +192,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     sodnf_group_input_t in = {c.n, pop, c.valid, c.centre, npop, c.field_size[0]};
     sodnf_group_analyse(&o->gp, &in, &r, NULL, NULL);
 
-    int *fc = malloc(sizeof(int) * (size_t)c.n), kf;
+    int *fc = NEW(int, (size_t)c.n), kf;
     field_clusters(&c, pop, &r, fc, &kf);
     long from = o->from > 0 ? o->from : 0, to = o->to > 0 && o->to < c.n ? o->to : c.n;
 
@@ -226,7 +229,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     for (int ci = 0; ci < o->ncrit; ci++) {
         const criterion_t *cr = &o->crit[ci];
         char **vals = NULL;
-        int nval = 0, *crit = malloc(sizeof(int) * (size_t)npop), bad = 0;
+        int nval = 0, *crit = NEW(int, (size_t)npop), bad = 0;
         for (int i = 0; i < npop; i++) {
             const char *val = cr->map.n ? sodnf_labelmap_get(&cr->map, pops[i]) : pops[i];
             if (!val) {
@@ -259,9 +262,9 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             w->kept += !r.pops[i].ignored;
         w->agreement = sodnf_group_agreement(&r, crit, &w->exact);
         /* demonstration-level scores over [from, to) */
-        int *truth = malloc(sizeof(int) * (size_t)c.n), *use = malloc(sizeof(int) * (size_t)c.n);
-        int *ring = malloc(sizeof(int) * (size_t)c.n);
-        double *vc = malloc(sizeof(double) * (size_t)c.n);
+        int *truth = NEW(int, (size_t)c.n), *use = NEW(int, (size_t)c.n);
+        int *ring = NEW(int, (size_t)c.n);
+        double *vc = NEW(double, (size_t)c.n);
         int nv = 0;
         for (int t = 0; t < c.n; t++) {
             use[t] = pop[t] >= 0 && t >= from && t < to;
@@ -269,7 +272,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             if (use[t] && c.valid[t])
                 vc[nv++] = c.centre[t];
         }
-        int *ra = malloc(sizeof(int) * (size_t)(nv ? nv : 1));
+        int *ra = NEW(int, (size_t)(nv ? nv : 1));
         if (nv >= nval && nval > 0)
             sodnf_scores_ring_kmeans(vc, nv, c.field_size[0], nval, 10, o->seed, ra);
         else
@@ -282,7 +285,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         /* the k-free readout: the modes of the centroids' density on the
          * ring, the kernel a fifth of the field's median peak width */
         {
-            int *rl = malloc(sizeof(int) * (size_t)(nv ? nv : 1)), nr = 0;
+            int *rl = NEW(int, (size_t)(nv ? nv : 1)), nr = 0;
             for (int t = 0; t < c.n; t++)
                 if (use[t] && c.valid[t])
                     rl[nr++] = c.region_length[t];
@@ -295,9 +298,9 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             double h = nr ? rl[nr / 2] * o->places_width : 1;
             free(rl);
             static double modes[4096];
-            int *pa = malloc(sizeof(int) * (size_t)(nv ? nv : 1));
+            int *pa = NEW(int, (size_t)(nv ? nv : 1));
             int kp = sodnf_scores_ring_modes(vc, nv, c.field_size[0], h, o->places_floor, pa, modes, 4096);
-            int *pl = malloc(sizeof(int) * (size_t)c.n);
+            int *pl = NEW(int, (size_t)c.n);
             for (int t = 0, j = 0; t < c.n; t++)
                 pl[t] = use[t] && c.valid[t] ? pa[j++] : (kp > 0 ? kp : 0);
             w->places = kp > 0 ? kp : 0;
@@ -308,9 +311,9 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         if (o->baseline & 2) {
             /* the SOM sees every presentation in order, as the field did,
              * and is judged on its winners over the same range */
-            int *win = malloc(sizeof(int) * (size_t)v.n), *sa = malloc(sizeof(int) * (size_t)c.n);
-            double *sp = malloc(sizeof(double) * (size_t)c.n);
-            int *sl = malloc(sizeof(int) * (size_t)c.n);
+            int *win = NEW(int, (size_t)v.n), *sa = NEW(int, (size_t)c.n);
+            double *sp = NEW(double, (size_t)c.n);
+            int *sl = NEW(int, (size_t)c.n);
             sodnf_som_params_t sp_;
             sodnf_som_params_default(&sp_, c.field_size[0] > 1 ? c.field_size[0] : 2);
             sp_.seed = o->seed;
@@ -335,8 +338,8 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         if (o->subjects.n) {
             /* the ceiling: what a supervised nearest neighbour reaches on
              * the same vectors, never matching a subject with itself */
-            int *pred = malloc(sizeof(int) * (size_t)c.n), *uu = malloc(sizeof(int) * (size_t)c.n);
-            double *nrm = malloc(sizeof(double) * (size_t)c.n);
+            int *pred = NEW(int, (size_t)c.n), *uu = NEW(int, (size_t)c.n);
+            double *nrm = NEW(double, (size_t)c.n);
             long hit = 0, tot = 0;
             for (int t = 0; t < c.n; t++) {
                 double q = 0;
@@ -508,7 +511,7 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
         return;
     }
     for (int ci = 0; ci < o->ncrit; ci++) {
-        row_t *sel = malloc(sizeof(row_t) * (size_t)n);
+        row_t *sel = NEW(row_t, (size_t)n);
         int m = 0;
         double sum[4] = {0}, sumk = 0;
         int nk = 0;
@@ -639,7 +642,7 @@ int main(int argc, char **argv)
                o.gp.p, o.gp.k_eta, o.gp.k_disp, o.gp.Q_window, o.gp.eval_window, o.gp.th_eval_window,
                o.gp.success_rate, o.gp.th_disp, o.gp.th_ignored, o.seed);
     }
-    row_t *rows = malloc(sizeof(row_t) * (size_t)nfiles * (size_t)o.ncrit);
+    row_t *rows = NEW(row_t, (size_t)nfiles * (size_t)o.ncrit);
     int nrows = 0, failed = 0;
     for (int i = 0; i < nfiles; i++)
         if (analyse_trial(&o, files[i], o.baseline || o.subjects.n ? o.vectors[o.nvectors == 1 ? 0 : i] : NULL, rows,

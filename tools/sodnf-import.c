@@ -38,6 +38,9 @@
 #include "sodnf/rng.h"
 #include "sodnf/segment.h"
 
+/* an allocation that cannot fail quietly: a message and exit 1 (tools/cli) */
+#define NEW(T, n) ((T *)cli_xrealloc("sodnf-import", NULL, (size_t)(n), sizeof(T)))
+
 /* MSR Action3D rows (1-based, our reading of the data, see its README) ->
  * Kinect v1 SDK indices (0-based) */
 static const int msr_to_v1[20] = {
@@ -250,9 +253,9 @@ static int list_dir(const char *dir, const char *suffix, char ***out)
             continue;
         if (n == cap) {
             cap = cap ? 2 * cap : 64;
-            *out = realloc(*out, sizeof(char *) * (size_t)cap);
+            *out = cli_xrealloc("sodnf-import", *out, (size_t)cap, sizeof(char *));
         }
-        char *p = malloc(strlen(dir) + l + 2);
+        char *p = NEW(char, strlen(dir) + l + 2);
         sprintf(p, "%s/%s", dir, e->d_name);
         (*out)[n++] = p;
     }
@@ -287,7 +290,7 @@ static int read_labels(const char *path, seg_t **out)
             continue;
         if (n == cap) {
             cap = cap ? 2 * cap : 256;
-            *out = realloc(*out, sizeof(seg_t) * (size_t)cap);
+            *out = cli_xrealloc("sodnf-import", *out, (size_t)cap, sizeof(seg_t));
         }
         seg_t *s = &(*out)[n++];
         snprintf(s->seq, sizeof s->seq, "%s", seq);
@@ -348,7 +351,7 @@ static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int ns
         }
         if (n == cap) {
             cap = cap ? 2 * cap : 1024;
-            rows = realloc(rows, sizeof(utk_row_t) * (size_t)cap);
+            rows = cli_xrealloc("sodnf-import", rows, (size_t)cap, sizeof(utk_row_t));
         }
         utk_row_t *r = &rows[n++];
         memset(r, 0, sizeof *r);
@@ -371,7 +374,7 @@ static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int ns
         demo_t *d = add_demo(s);
         snprintf(d->source, sizeof d->source, "%s", base);
         d->nf = n;
-        d->f = malloc(sizeof(sodnf_joints_frame_t) * (size_t)(n ? n : 1));
+        d->f = NEW(sodnf_joints_frame_t, n ? n : 1);
         for (int i = 0; i < n; i++) {
             d->f[i] = rows[i].f;
             d->f[i].utime = (int64_t)llround((rows[i].id - rows[0].id) * dt);
@@ -416,7 +419,7 @@ static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int ns
         snprintf(d->label, sizeof d->label, "%s", g->action);
         snprintf(d->source, sizeof d->source, "%s %ld-%ld", seq, g->first, g->last);
         d->nf = i1 - i0 + 1;
-        d->f = malloc(sizeof(sodnf_joints_frame_t) * (size_t)d->nf);
+        d->f = NEW(sodnf_joints_frame_t, d->nf);
         for (int i = i0; i <= i1; i++) {
             d->f[i - i0] = rows[i].f;
             d->f[i - i0].utime = (int64_t)llround((rows[i].id - rows[i0].id) * dt);
@@ -1028,8 +1031,8 @@ static int bvh_file(const char *path, const opts_t *o, set_t *s)
     if (nf != sodnf_bvh_declared_frames(b))
         fprintf(stderr, "sodnf-import: %s: note: its header says %d frames, it holds %d whole frame lines: "
                         "all %d read\n", path, sodnf_bvh_declared_frames(b), nf, nf);
-    pos = malloc(sizeof(double[3]) * (size_t)sodnf_bvh_num_joints(b));
-    fr = malloc(sizeof *fr * (size_t)nf);
+    pos = cli_xrealloc("sodnf-import", NULL, (size_t)sodnf_bvh_num_joints(b), sizeof(double[3]));
+    fr = NEW(sodnf_joints_frame_t, (size_t)nf);
     if (!pos || !fr) {
         fprintf(stderr, "sodnf-import: %s: out of memory\n", path);
         goto done;
@@ -1123,7 +1126,7 @@ static int write_log(const opts_t *o, set_t *s)
     int wbad = 0;
     sodnf_rng_t r;
     sodnf_rng_seed(&r, o->seed);
-    int *order = malloc(sizeof(int) * (size_t)(s->n ? s->n : 1));
+    int *order = NEW(int, s->n ? s->n : 1);
     int64_t t = 1000000;
     unsigned char buf[4096];
     FILE *tf = o->truth ? sodnf_outfile_open(&to, o->truth, NULL, 0, err, sizeof err) : NULL;

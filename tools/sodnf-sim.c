@@ -145,7 +145,7 @@ int main(int argc, char **argv)
     sodnf_rng_seed(&r, o.seed);
     /* plan */
     size_t cap = 1024, n = 0;
-    item_t *items = malloc(sizeof(item_t) * cap);
+    item_t *items = cli_xrealloc("sodnf-sim", NULL, (size_t)cap, sizeof(item_t));
     int per_scen[10] = {0}, infeasible[10] = {0};
     cli_progress_t prog;
     cli_progress_init(&prog, "sodnf-sim planning");

@@ -346,7 +346,8 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
         return -1;
     }
     fprintf(out, "combination,parameters,trial,criterion,agreement,exact,success,groups,ari_groups,ari_ring,nmi_ring\n");
-    double (*agg)[8] = calloc((size_t)nc * (s->ncrit ? s->ncrit : 1), sizeof *agg);
+    double (*agg)[8] = cli_xrealloc("sodnf-sweep", NULL, (size_t)nc * (s->ncrit ? s->ncrit : 1), sizeof *agg);
+    memset(agg, 0, (size_t)nc * (s->ncrit ? s->ncrit : 1) * sizeof *agg);
     for (int c = 0; c < nc; c++)
         for (int t = 0; t < s->trials; t++) {
             char f[4200];
@@ -447,7 +448,7 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
     int ncr = s->ncrit ? s->ncrit : 1;
     for (int k = 0; k < ncr; k++) {
         /* order the combinations by mean agreement, then ring ARI */
-        int *ord = malloc(sizeof(int) * (size_t)nc);
+        int *ord = cli_xrealloc("sodnf-sweep", NULL, (size_t)nc, sizeof(int));
         for (int c = 0; c < nc; c++)
             ord[c] = c;
         for (int i = 0; i < nc; i++)
@@ -622,8 +623,10 @@ int main(int argc, char **argv)
      * vector (no shell); a failed job says why (its stderr is kept in
      * DIR/jobs/cC_tT.err) */
     int ran = 0, skipped = 0, failed = 0, running = 0;
-    pid_t *pids = calloc((size_t)jobs, sizeof *pids);
-    int(*which)[2] = calloc((size_t)jobs, sizeof *which);
+    pid_t *pids = cli_xrealloc("sodnf-sweep", NULL, (size_t)jobs, sizeof *pids);
+    int(*which)[2] = cli_xrealloc("sodnf-sweep", NULL, (size_t)jobs, sizeof *which);
+    memset(pids, 0, (size_t)jobs * sizeof *pids);
+    memset(which, 0, (size_t)jobs * sizeof *which);
     cli_progress_t prog;
     cli_progress_init(&prog, "sodnf-sweep");
     double t0 = cli_now();

@@ -513,3 +513,16 @@ int cli_signals_read(int fd, int *buf, int cap)
         buf[i] = b[i];
     return n > 0 ? (int)n : 0;
 }
+
+void *cli_xrealloc(const char *prog, void *p, size_t n, size_t size)
+{
+    size_t bytes = n * size;
+    void *q = NULL;
+    if (size == 0 || bytes / size == n)
+        q = realloc(p, bytes ? bytes : 1);
+    if (!q) {
+        fprintf(stderr, "%s: out of memory (%zu x %zu bytes): nothing written\n", prog, n, size);
+        exit(1);
+    }
+    return q;
+}

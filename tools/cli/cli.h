@@ -105,6 +105,12 @@ int cli_parse_int(const char *s, long lo, long hi, int *out);
 /* Monotonic seconds. */
 double cli_now(void);
 
+/* realloc that does not return on failure: the batch tools write their
+ * outputs through temporary files at the end, so running out of memory
+ * prints "PROG: out of memory (N bytes): nothing written" and exits 1.
+ * p may be NULL (a fresh block); n x size is checked for overflow. */
+void *cli_xrealloc(const char *prog, void *p, size_t n, size_t size);
+
 /* Progress on stderr, only when it is a terminal, at most 4 times a
  * second; the caller prints its own summary at the end. */
 typedef struct {
