@@ -199,6 +199,14 @@ static void test_utkinect_segments(void **state)
     assert_non_null(strstr(line, "pickUp: no frames in the label file (NaN): skipped"));
     assert_non_null(strstr(line, "standUp: frames 704..752 not in the recording: skipped"));
     assert_non_null(strstr(line, "repeated frame ids dropped"));
+    /* --label full: the subject and repetition from the file's name */
+    snprintf(cmd, sizeof cmd, "%s utkinect tests/fixtures/utkinect --label full --out %s 2>/dev/null",
+             tool("sodnf-import", bin, sizeof bin), out);
+    assert_int_equal(run(cmd), 0);
+    read_log(out, &L);
+    assert_int_equal(L.nstart, 2);
+    assert_string_equal(L.labels[0], "walk_s01_e01");
+    assert_string_equal(L.labels[1], "sitDown_s01_e01");
     /* --no-markers: the whole recording, no markers */
     snprintf(cmd, sizeof cmd, "%s utkinect tests/fixtures/utkinect --no-markers --out %s 2>/dev/null",
              tool("sodnf-import", bin, sizeof bin), out);

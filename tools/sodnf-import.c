@@ -416,7 +416,10 @@ static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int ns
             continue;
         }
         demo_t *d = add_demo(s);
-        snprintf(d->label, sizeof d->label, "%s", g->action);
+        if (o->full_label) /* the subject too, for a leave-one-subject-out ceiling */
+            snprintf(d->label, sizeof d->label, "%s_%s", g->action, seq);
+        else
+            snprintf(d->label, sizeof d->label, "%s", g->action);
         snprintf(d->source, sizeof d->source, "%s %ld-%ld", seq, g->first, g->last);
         d->nf = i1 - i0 + 1;
         d->f = NEW(sodnf_joints_frame_t, d->nf);
@@ -1239,6 +1242,7 @@ static const char usage[] =
                "                    [--label action|full: aNN, or aNN_sSS_eEE with subject and repetition]\n"
                "       sodnf-import utkinect JOINTS_DIR --out LOG [--labels FILE] [--no-markers]\n"
                "                    [--actions pickUp,throw,...] [--fps 30]\n"
+               "                    [--label action|full: the action, or ACTION_sSS_eEE with subject]\n"
                "                    [--truth T.csv: with --no-markers, the label file's segments\n"
                "                    as label,start_utime,end_utime in the log's time]\n"
                "       sodnf-import csv FILE ... --out LOG [--joint-set kinect_v2|kinect_v1|openni|mediapipe]\n"

@@ -5,8 +5,9 @@
 # second pass is scored by action (ARI of the ring cut into k arcs, and of
 # the field's own groups) beside k-means (given the true k) on the same
 # second-pass vectors, a 1-D SOM ring of the field's size trained on the
-# same presentations (sodnf-group --baseline som), and, for MSR Action3D,
-# the supervised ceiling: 1-NN leave one subject out on the same vectors.
+# same presentations (sodnf-group --baseline som), and the supervised
+# ceiling: 1-NN leave one subject out on the same vectors (subjects from a
+# second import with them in the labels: MSR aNN_sSS_eEE, UTKinect ACTION_sSS_eEE).
 # Prints Markdown tables of the means over TRIALS.
 #   EXTRA="--k_bp 0.8 ..." sh tools/scripts/eval-real.sh build   for other settings
 #   EXTENSIONS=1 ...   adds the three opt-in extensions, annealed over the first pass
@@ -20,6 +21,7 @@ extra=${EXTRA:-}
 extensions=${EXTENSIONS:-0}
 mkdir -p "$d"
 : > "$d/msr.ceiling"
+: > "$d/utk.ceiling"
 for set in msr utk; do
     : > "$d/$set.scores"
     for s in $(seq 1 "$trials"); do
@@ -44,22 +46,26 @@ for set in msr utk; do
         n=$(grep -v '^#' "$d/$set$s.csv" | tail -n +2 | wc -l)
         "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans,som --vectors "$d/$set$s.vec" \
             --from $((n / 2)) --seed "$s" --format csv | tail -n +2 >> "$d/$set.scores"
+        # the same trial with the subject in the labels (the same order: the
+        # shuffle does not see labels), for the leave-one-subject-out ceiling
         if [ $set = msr ]; then
-            # the same trial with aNN_sSS_eEE labels (the same order: the
-            # shuffle does not see labels), for the subjects of the ceiling
             "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --label full \
                 --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog" 2> /dev/null
-            rm -f "$d/full$s.out"
-            "$bin/sodnfd" --replay "$d/full$s.lcmlog" --out "$d/full$s.out" --publish_angles 0 \
-                --max_frames 2000 --max_duration 120 --seed "$s" $extra $ext 2>/dev/null
-            "$bin/sodnf-log" --replay "$d/full$s.out" --centroids "$d/full$s.csv" 2>/dev/null
-            "$bin/sodnf-angles" --vectors "$d/full$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/full$s.lcmlog" > /dev/null 2>&1
-            tail -n +2 "$d/full$s.vec" | cut -d, -f1 | sort -u > "$d/full.labels"
-            awk '{ print $1 "," substr($1, 1, 3) }' "$d/full.labels" > "$d/full_action.csv"
-            awk '{ print $1 "," substr($1, 5, 3) }' "$d/full.labels" > "$d/full_subject.csv"
-            "$bin/sodnf-group" "$d/full$s.csv" --criterion action="$d/full_action.csv" --ceiling "$d/full_subject.csv" \
-                --vectors "$d/full$s.vec" --from $((n / 2)) --seed "$s" --format csv | tail -n +2 >> "$d/$set.ceiling"
+        else
+            "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_arm_actions" \
+                --label full --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog" 2> /dev/null
         fi
+        rm -f "$d/full$s.out"
+        "$bin/sodnfd" --replay "$d/full$s.lcmlog" --out "$d/full$s.out" --publish_angles 0 \
+            --max_frames 2000 --max_duration 120 --seed "$s" $extra $ext 2>/dev/null
+        "$bin/sodnf-log" --replay "$d/full$s.out" --centroids "$d/full$s.csv" 2>/dev/null
+        "$bin/sodnf-angles" --vectors "$d/full$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/full$s.lcmlog" > /dev/null 2>&1
+        tail -n +2 "$d/full$s.vec" | cut -d, -f1 | sort -u > "$d/full.labels"
+        # MSR aNN_sSS_eEE, UTKinect ACTION_sSS_eEE: the action and the subject
+        awk '{ a = $1; sub(/_s[0-9]+_e[0-9]+$/, "", a); s = $1; sub(/^.*_s/, "s", s); sub(/_e[0-9]+$/, "", s);
+               print $1 "," a > "'"$d"'/full_action.csv"; print $1 "," s > "'"$d"'/full_subject.csv" }' "$d/full.labels"
+        "$bin/sodnf-group" "$d/full$s.csv" --criterion action="$d/full_action.csv" --ceiling "$d/full_subject.csv" \
+            --vectors "$d/full$s.vec" --from $((n / 2)) --seed "$s" --format csv | tail -n +2 >> "$d/$set.ceiling"
         [ -t 2 ] && printf '\reval-real: %s trial %s of %s' "$set" "$s" "$trials" >&2
     done
 done
@@ -68,8 +74,8 @@ echo "| data | n (2nd pass) | ring arcs ARI | ring arcs NMI | field groups ARI |
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 for set in msr utk; do
     ceil="-"
-    if [ $set = msr ] && [ -s "$d/msr.ceiling" ]; then
-        ceil=$(awk -F, '{ a += $27; c += $28; n++ } END { printf "%.3f (%.3f)", a / n, c / n }' "$d/msr.ceiling")
+    if [ -s "$d/$set.ceiling" ]; then
+        ceil=$(awk -F, '{ a += $27; c += $28; n++ } END { printf "%.3f (%.3f)", a / n, c / n }' "$d/$set.ceiling")
     fi
     awk -F, -v set=$set -v ceil="$ceil" '
       { n++; N+=$3/2; r+=$14; rr+=$14*$14; rn+=$15; g+=$11; gr+=$8; k+=$17; kk+=$17*$17; kn+=$18; pl+=$20; pa+=$21;
