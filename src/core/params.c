@@ -50,7 +50,7 @@ void sodnf_params_default(sodnf_params_t *p)
      * single-peak field with the three extensions on, a weaker
      * back-propagation and a ring of 2048 neurons group best there */
     sodnf_params_faithful(p);
-    /* a wider ring with the same peak shape in neurons holds more places
+    /* a longer ring with a peak of about the same width in neurons holds more places
      * (MSR's 16 actions need more than 600 neurons give: results.md) */
     p->n_som = 2048;
     p->k_sigma_w = 65;
