@@ -88,8 +88,6 @@ int main(int argc, char **argv)
     float *protos = NEW(float, K * nobs), *x = NEW(float, nobs);
     int *order = NEW(int, n), *lens = NEW(int, n * o.passes);
     double *pos = NEW(double, n);
-    if (!protos || !x || !order || !pos || !lens)
-        return 1;
     long single = 0, several = 0, none = 0, whole = 0, nlen = 0;
     sodnf_synth_prototypes(protos, K, nobs, &r);
     for (int i = 0; i < n; i++)

@@ -1036,10 +1036,6 @@ static int bvh_file(const char *path, const opts_t *o, set_t *s)
                         "all %d read\n", path, sodnf_bvh_declared_frames(b), nf, nf);
     pos = cli_xrealloc("sodnf-import", NULL, (size_t)sodnf_bvh_num_joints(b), sizeof(double[3]));
     fr = NEW(sodnf_joints_frame_t, (size_t)nf);
-    if (!pos || !fr) {
-        fprintf(stderr, "sodnf-import: %s: out of memory\n", path);
-        goto done;
-    }
     for (int i = 0; i < nf; i++)
         sodnf_bvh_frame(b, &m, i, 1.0, pos, &fr[i]);
     int first = s->n, have[SODNF_JOINTS_MAX];

@@ -139,7 +139,7 @@ int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out)
     sodnf_dnf_reset(s->dnf);
     for (int step = 1; step <= s->p.c_T; step++) {
         const double *u = sodnf_dnf_u(s->dnf);
-        int na = 0, j = 0;
+        int na = 0, j;
         for (j = 0; j < n; j++)
             s->up[j] = u[j] > 0 ? u[j] : 0.0;
         /* in blocks of eight: most are all off or all on (one peak), and

@@ -265,12 +265,12 @@ sodnf_bvh_t *sodnf_bvh_parse(const char *text, size_t len, char *err, size_t err
                 goto fail;
             }
             if (c == 0 && (size_t)f == cap) {
-                /* past the count: grow (bounded like the count itself) */
-                size_t ncap = cap + cap / 2 + 16;
-                if ((double)ncap * b->nchan > MAX_VALUES || ncap > SODNF_BVH_MAX_FRAMES)
-                    ncap = (size_t)SODNF_BVH_MAX_FRAMES < (size_t)(MAX_VALUES / b->nchan)
-                               ? (size_t)SODNF_BVH_MAX_FRAMES
-                               : (size_t)(MAX_VALUES / b->nchan);
+                /* past the count: grow, bounded like the count itself */
+                size_t limit = (size_t)(MAX_VALUES / b->nchan), ncap = cap + cap / 2 + 16;
+                if (limit > SODNF_BVH_MAX_FRAMES)
+                    limit = SODNF_BVH_MAX_FRAMES;
+                if (ncap > limit)
+                    ncap = limit;
                 if (ncap <= cap) {
                     fail(&x, "more than %zu frames of %d channels (Frames says %d)", cap, b->nchan, b->declared);
                     goto fail;
