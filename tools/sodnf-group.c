@@ -19,12 +19,14 @@
 #include <string.h>
 
 #include "cli.h"
+#include "sodnf/outfile.h"
 #include "sodnf/offline/csv.h"
 #include "kmeans_cv.h"
 #include "sodnf/centroid.h"
 #include "sodnf/offline/group.h"
 #include "sodnf/offline/scores.h"
 #include "sodnf/offline/som.h"
+#include "sodnf/places.h"
 
 /* an allocation that cannot fail quietly: a message and exit 1 (tools/cli) */
 #define NEW(T, n) ((T *)cli_xrealloc("sodnf-group", NULL, (size_t)(n), sizeof(T)))
@@ -48,6 +50,10 @@ typedef struct {
     double acc_nn, ari_nn;      /* supervised 1-NN, leave one subject out */
     int places;
     int have_k, have_s, have_nn;
+    double ari_o, nmi_o, pur_o; /* the daemon's online places */
+    int online, have_o;
+    double auroc_nov, auroc_fit; /* --seen: novelty of the unseen labels */
+    int have_auroc;
 } row_t;
 
 typedef struct {
@@ -61,6 +67,10 @@ typedef struct {
     sodnf_labelmap_t subjects; /* --ceiling: label -> subject (n 0: none) */
     unsigned long seed;
     double places_width, places_floor; /* the k-free readout's kernel (x median peak width) and noise floor */
+    const char *assign;        /* --assign: per-demonstration CSV */
+    int recompute;             /* --recompute_places: the online places again, with pp */
+    sodnf_places_params_t pp;
+    sodnf_labelmap_t seen;     /* --seen: labels learnt from (novelty AUROC) */
     sodnf_group_params_t gp;
 } opts_t;
 
@@ -84,7 +94,19 @@ static const char usage[] =
     "  --vectors V.csv         the trial's input vectors (label, then values, one row\n"
     "                          per presentation; once for all trials or once per trial)\n"
     "  --seed S                seed of the ring k-means and the baseline (default 1)\n"
-    "  --format text|csv|json\n";
+    "  --recompute_places      the daemon's online places again from the table's centroids\n"
+    "                          (what the daemon would have said with other places_* keys):\n"
+    "                          --places_window N, --places_min_support N, --places_match F,\n"
+    "                          --places_capacity N, --online_width F, --online_floor F (the\n"
+    "                          daemon's places_width, places_floor); the daemon's defaults else\n"
+    "  --assign A.csv          also one row per presentation: its population (label, or\n"
+    "                          place), the daemon's place and novelty, and the group\n"
+    "  --seen SEEN.csv         the labels the field learnt from ('label,x' lines, x any\n"
+    "                          lines): how well novelty (and 1 - fit) tell the other\n"
+    "                          labels' presentations from these (AUROC)\n"
+    "  --format text|csv|json\n"
+    "A table without labels (an unlabelled recording) is grouped by the field's own\n"
+    "places: the daemon's online places, or in an older table the k-free readout's.\n";
 
 /* field groups as a clustering: each valid centre to the nearest group
  * (circular mean of its populations' centres); invalid ones a cluster of
@@ -140,6 +162,132 @@ static void scores3(const int *clu, const int *truth, const int *use, int n, int
     free(b);
 }
 
+static const char *json_num(double x, char *buf)
+{
+    if (isfinite(x))
+        snprintf(buf, 32, "%.6f", x);
+    else
+        snprintf(buf, 32, "null");
+    return buf;
+}
+
+/* One row per presentation: what it was (population), what the daemon
+ * said (place, novelty) and which group its population ended in. */
+static int write_assign(const char *path, const char *input, const sodnf_centroids_t *c, char **pops, const int *pop,
+                        const sodnf_group_result_t *r)
+{
+    char err[SODNF_PATH_MAX + 256];
+    sodnf_outfile_t of;
+    const char *ins[] = {input};
+    FILE *f = sodnf_outfile_open(&of, path, ins, 1, err, sizeof err);
+    if (!f) {
+        fprintf(stderr, "sodnf-group: %s\n", err);
+        return -1;
+    }
+    fprintf(f, "demo_index,utime,label,valid,centre,place,novelty,population,group\n");
+    for (int t = 0; t < c->n; t++) {
+        fprintf(f, "%" PRId64 ",%" PRId64 ",", c->demo_index[t], c->utime[t]);
+        sodnf_csv_put_string(f, c->label[t]);
+        fprintf(f, ",%d,%.6f,%d,", c->valid[t], c->centre[t], c->place[t]);
+        if (isfinite(c->novelty[t]))
+            fprintf(f, "%.6f", c->novelty[t]);
+        fputc(',', f);
+        if (pop[t] >= 0) {
+            sodnf_csv_put_string(f, pops[pop[t]]);
+            if (r->pops[pop[t]].group >= 0)
+                fprintf(f, ",%d", r->pops[pop[t]].group + 1);
+            else
+                fputc(',', f);
+        } else
+            fputc(',', f);
+        fputc('\n', f);
+    }
+    if (ferror(f)) {
+        sodnf_outfile_abort(&of);
+        fprintf(stderr, "sodnf-group: writing %s failed\n", path);
+        return -1;
+    }
+    if (sodnf_outfile_commit(&of, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-group: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* An unlabelled table: its places (the populations), their groups. */
+static void report_places(const opts_t *o, const char *file, const sodnf_centroids_t *c, int by, char **pops,
+                          int npop, const sodnf_group_result_t *r)
+{
+    const char *what = by == SODNF_POP_ONLINE ? "the daemon's online places"
+                                              : "the places of the k-free readout (an older table: no place column)";
+    int nov = 0;
+    double nsum = 0;
+    for (int t = 0; t < c->n; t++)
+        if (isfinite(c->novelty[t])) {
+            nov++;
+            nsum += c->novelty[t];
+        }
+    if (o->format == 1) {
+        printf("file,place,presentations,valid,median,iqr,qdist,centre,stable,group\n");
+        for (int i = 0; i < npop; i++) {
+            const sodnf_group_pop_t *g = &r->pops[i];
+            sodnf_csv_put_string(stdout, file);
+            printf(",%s,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,", pops[i], g->inputs, g->count, g->median, g->iqr, g->qdist,
+                   g->centre, g->stable_frac);
+            if (g->group >= 0)
+                printf("%d", g->group + 1);
+            printf("\n");
+        }
+        return;
+    }
+    if (o->format == 2) {
+        char b1[32], b2[32], b3[32];
+        printf("{\"file\": ");
+        sodnf_json_put_string(stdout, file);
+        printf(", \"labels\": false, \"populations\": \"%s\", \"presentations\": %d, \"success\": %.6f, "
+               "\"groups\": %d, \"places\": [",
+               by == SODNF_POP_ONLINE ? "online_places" : "readout_places", c->n, r->success, r->ngroups);
+        for (int i = 0; i < npop; i++) {
+            const sodnf_group_pop_t *g = &r->pops[i];
+            printf("%s{\"place\": ", i ? ", " : "");
+            sodnf_json_put_string(stdout, pops[i]);
+            printf(", \"presentations\": %d, \"valid\": %d, \"median\": %s, \"iqr\": %s, \"stable\": %s, \"group\": ",
+                   g->inputs, g->count, json_num(g->median, b1), json_num(g->iqr, b2), json_num(g->stable_frac, b3));
+            if (g->group >= 0)
+                printf("%d}", g->group + 1);
+            else
+                printf("null}");
+        }
+        printf("]}\n");
+        return;
+    }
+    printf("trial %s: %d presentations, %d valid (success %.3f), no labels: populations are %s (%d)\n", file, c->n,
+           (int)lround(r->success * c->n), r->success, what, npop);
+    if (nov)
+        printf("  novelty: mean %.2f peak widths over %d presentations\n", nsum / nov, nov);
+    printf("  %-16s %6s %6s %8s %7s %7s %7s %7s\n", "place", "inputs", "valid", "median", "IQR", "centre", "stable",
+           "group");
+    for (int i = 0; i < npop; i++) {
+        const sodnf_group_pop_t *g = &r->pops[i];
+        char grp[16];
+        snprintf(grp, sizeof grp, g->ignored ? "ignored" : "%d", g->group + 1);
+        printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs, g->count, g->median, g->iqr,
+               g->centre, g->stable_frac, grp);
+    }
+    printf("  the field's own groups (%d):", r->ngroups);
+    for (int gi = 0; gi < r->ngroups; gi++) {
+        printf(" {");
+        int first = 1;
+        for (int i = 0; i < npop; i++)
+            if (r->pops[i].group == gi) {
+                printf(first ? "%s" : ", %s", pops[i]);
+                first = 0;
+            }
+        printf("}");
+    }
+    printf("\n\n");
+}
+
 static int analyse_trial(const opts_t *o, const char *file, const char *vec_path, row_t *rows,
                          int *nrows)
 {
@@ -160,6 +308,23 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         sodnf_centroids_free(&c);
         return -1;
     }
+    if (o->recompute) {
+        /* as the daemon does it: every presentation in order */
+        sodnf_places_t *pl = sodnf_places_create(&o->pp, c.field_size[0], err, sizeof err);
+        if (!pl) {
+            fprintf(stderr, "sodnf-group: %s\n", err);
+            sodnf_centroids_free(&c);
+            return -1;
+        }
+        for (int t = 0; t < c.n; t++) {
+            sodnf_places_out_t po;
+            sodnf_places_update(pl, c.demo_index[t], c.valid[t], c.centre[t], c.region_length[t], &po);
+            c.place[t] = po.place;
+            c.novelty[t] = po.novelty;
+        }
+        c.old = 0;
+        sodnf_places_destroy(pl);
+    }
     sodnf_vectors_t v = {0};
     if (o->baseline || o->subjects.n) {
         if (sodnf_vectors_read(vec_path, &v, err, sizeof err) < 0) {
@@ -179,9 +344,11 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         }
     }
     char **pops = NULL;
-    int *pop = NULL, npop = sodnf_label_populations(&c, &pops, &pop);
-    if (npop == 0) {
-        fprintf(stderr, "sodnf-group: %s: no labelled presentations: nothing to group\n", file);
+    int by, *pop = NULL, npop = sodnf_centroids_populations(&c, o->places_width, o->places_floor, &pops, &pop, &by);
+    if (npop <= 0) {
+        fprintf(stderr, "sodnf-group: %s: %s\n", file,
+                npop < 0 ? "out of memory"
+                         : "no labels, and no valid centroid to find places in: nothing to group");
         sodnf_centroids_free(&c);
         sodnf_vectors_free(&v);
         free(pop);
@@ -192,10 +359,26 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     sodnf_group_input_t in = {c.n, pop, c.valid, c.centre, npop, c.field_size[0]};
     sodnf_group_analyse(&o->gp, &in, &r, NULL, NULL);
 
-    int *fc = NEW(int, (size_t)c.n), kf;
+    int *fc = NEW(int, (size_t)c.n), kf, failed_assign = 0;
     field_clusters(&c, pop, &r, fc, &kf);
     long from = o->from > 0 ? o->from : 0, to = o->to > 0 && o->to < c.n ? o->to : c.n;
 
+    if (o->assign && write_assign(o->assign, file, &c, pops, pop, &r) < 0) {
+        failed_assign = 1;
+    }
+    if (by != SODNF_POP_LABELS) {
+        /* no labels: the field's own places and groups are the answer */
+        report_places(o, file, &c, by, pops, npop, &r);
+        for (int i = 0; i < npop; i++)
+            free(pops[i]);
+        free(pops);
+        free(pop);
+        free(fc);
+        sodnf_group_free(&r);
+        sodnf_centroids_free(&c);
+        sodnf_vectors_free(&v);
+        return failed_assign ? -1 : 0;
+    }
     if (o->format == 0) {
         printf("trial %s: %d presentations, %d valid (success %.3f, needs %.2f: %s), %d populations\n",
                file, c.n, (int)lround(r.success * c.n), r.success, o->gp.success_rate,
@@ -308,6 +491,43 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             free(pa);
             free(pl);
         }
+        if (!c.old) {
+            /* the daemon's own places, as it gave them online: -1 and
+             * invalid ones are one cluster of their own */
+            int maxid = -1;
+            for (int t = 0; t < c.n; t++)
+                if (c.place[t] > maxid)
+                    maxid = c.place[t];
+            int *idx = NEW(int, (size_t)maxid + 2), *ol = NEW(int, (size_t)c.n), k = 0;
+            for (int i = 0; i <= maxid; i++)
+                idx[i] = -1;
+            for (int t = 0; t < c.n; t++)
+                if (use[t] && c.place[t] >= 0 && idx[c.place[t]] < 0)
+                    idx[c.place[t]] = k++;
+            for (int t = 0; t < c.n; t++)
+                ol[t] = use[t] && c.place[t] >= 0 ? idx[c.place[t]] : k;
+            w->online = k;
+            w->have_o = 1;
+            scores3(ol, truth, use, c.n, k + 1, nval, &w->ari_o, &w->nmi_o, &w->pur_o);
+            free(idx);
+            free(ol);
+            if (o->seen.n) {
+                double *sn = NEW(double, (size_t)c.n), *sf = NEW(double, (size_t)c.n);
+                int *unseen = NEW(int, (size_t)c.n), m = 0;
+                for (int t = 0; t < c.n; t++)
+                    if (use[t]) {
+                        sn[m] = c.novelty[t];
+                        sf[m] = isnan(c.fit[t]) ? NAN : 1 - c.fit[t];
+                        unseen[m++] = sodnf_labelmap_get(&o->seen, c.label[t]) == NULL;
+                    }
+                w->auroc_nov = sodnf_scores_auroc(sn, unseen, m);
+                w->auroc_fit = sodnf_scores_auroc(sf, unseen, m);
+                w->have_auroc = 1;
+                free(sn);
+                free(sf);
+                free(unseen);
+            }
+        }
         if (o->baseline & 2) {
             /* the SOM sees every presentation in order, as the field did,
              * and is judged on its winners over the same range */
@@ -409,6 +629,9 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             printf("      ring cut into %2d arcs          %6.3f %6.3f %6.3f\n", nval, w->ari_r, w->nmi_r, w->pur_r);
             printf("      field's places (k-free: %2d/%2d) %6.3f %6.3f %6.3f\n", w->places, nval, w->ari_p, w->nmi_p,
                    w->pur_p);
+            if (w->have_o)
+                printf("      daemon's online places (%2d/%2d) %6.3f %6.3f %6.3f\n", w->online, nval, w->ari_o, w->nmi_o,
+                       w->pur_o);
             if (w->have_k)
                 printf("      k-means on the vectors (k %2d)  %6.3f %6.3f %6.3f\n", nval, w->ari_k, w->nmi_k, w->pur_k);
             if (w->have_s)
@@ -416,6 +639,9 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             if (w->have_nn)
                 printf("      supervised 1-NN, leave one subject out: ARI %.3f, accuracy %.3f\n", w->ari_nn,
                        w->acc_nn);
+            if (w->have_auroc)
+                printf("    novelty of labels not in --seen: AUROC %.3f (1 - fit: %.3f)\n", w->auroc_nov,
+                       w->auroc_fit);
         }
         for (int i = 0; i < nval; i++)
             free(vals[i]);
@@ -457,7 +683,8 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
     if (o->format == 1) {
         printf("file,criterion,presentations,success,success_ok,populations,kept,groups,agreement,exact,"
                "ari_groups,nmi_groups,purity_groups,ari_ring,nmi_ring,purity_ring,ari_kmeans,nmi_kmeans,purity_kmeans,"
-               "places,ari_places,nmi_places,purity_places,ari_som,nmi_som,purity_som,ari_nn,accuracy_nn\n");
+               "places,ari_places,nmi_places,purity_places,ari_som,nmi_som,purity_som,ari_nn,accuracy_nn,"
+               "online_places,ari_online,nmi_online,purity_online,auroc_novelty,auroc_fit\n");
         for (int i = 0; i < n; i++) {
             row_t *w = &rows[i];
             sodnf_csv_put_string(stdout, w->file);
@@ -475,7 +702,15 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
             else
                 printf(",,,");
             if (w->have_nn)
-                printf("%.6f,%.6f\n", w->ari_nn, w->acc_nn);
+                printf("%.6f,%.6f,", w->ari_nn, w->acc_nn);
+            else
+                printf(",,");
+            if (w->have_o)
+                printf("%d,%.6f,%.6f,%.6f,", w->online, w->ari_o, w->nmi_o, w->pur_o);
+            else
+                printf(",,,,");
+            if (w->have_auroc)
+                printf("%.6f,%.6f\n", w->auroc_nov, w->auroc_fit);
             else
                 printf(",\n");
         }
@@ -485,6 +720,7 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
         printf("[\n");
         for (int i = 0; i < n; i++) {
             row_t *w = &rows[i];
+            char nb1[32], nb2[32];
             printf("  {\"file\": ");
             sodnf_json_put_string(stdout, w->file);
             printf(", \"criterion\": ");
@@ -505,6 +741,11 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
                        w->pur_s);
             if (w->have_nn)
                 printf(", \"nn_loso\": {\"ari\": %.6f, \"accuracy\": %.6f}", w->ari_nn, w->acc_nn);
+            if (w->have_o)
+                printf(", \"online_places\": {\"found\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->online,
+                       w->ari_o, w->nmi_o, w->pur_o);
+            if (w->have_auroc)
+                printf(", \"novelty_auroc\": %s, \"fit_auroc\": %s", json_num(w->auroc_nov, nb1), json_num(w->auroc_fit, nb2));
             printf("}%s\n", i + 1 < n ? "," : "");
         }
         printf("]\n");
@@ -560,6 +801,7 @@ int main(int argc, char **argv)
     o.seed = 1;
     o.places_width = 0.2; /* chosen on MSR Action3D and UTKinect (docs/results.md) */
     o.places_floor = 0.05;
+    sodnf_places_params_default(&o.pp);
     o.from = o.to = -1;
     size_t nk;
     const sodnf_config_key_t *gk = sodnf_group_params_keys(&nk);
@@ -613,6 +855,22 @@ int main(int argc, char **argv)
                 o.vectors[o.nvectors++] = v;
         } else if (cli_opt_u64(&cl, "seed", &u)) {
             o.seed = (unsigned long)u;
+        } else if (cli_flag(&cl, "recompute_places", &o.recompute)) {
+        } else if (cli_opt_u64(&cl, "places_window", &u)) {
+            o.pp.window = u > 1 << 16 ? 1 << 17 : (int)u;
+        } else if (cli_opt_u64(&cl, "places_min_support", &u)) {
+            o.pp.min_support = u > 1 << 16 ? 1 << 17 : (int)u;
+        } else if (cli_opt_u64(&cl, "places_capacity", &u)) {
+            o.pp.capacity = u > 1 << 16 ? 1 << 17 : (int)u;
+        } else if (cli_opt_double(&cl, "places_match", 0.05, 10, &o.pp.match) ||
+                   cli_opt_double(&cl, "online_width", 0.01, 10, &o.pp.width) ||
+                   cli_opt_double(&cl, "online_floor", 0, 0.99, &o.pp.floor)) {
+        } else if (cli_opt(&cl, "assign", &v)) {
+            o.assign = v;
+        } else if (cli_opt(&cl, "seen", &v)) {
+            sodnf_labelmap_free(&o.seen);
+            if (v && sodnf_labelmap_read(v, &o.seen, err, sizeof err) < 0)
+                cli_fail(&cl, "--seen %s: %s", v, err);
         } else if (cli_positional(&cl, &v)) {
             if (nfiles < MAX_TRIALS)
                 files[nfiles++] = v;
@@ -632,6 +890,15 @@ int main(int argc, char **argv)
     }
     if ((o.baseline || o.subjects.n) && o.nvectors != 1 && o.nvectors != nfiles) {
         fprintf(stderr, "sodnf-group: --baseline needs --vectors once, or once per trial (%d)\n", nfiles);
+        return 2;
+    }
+    if (o.recompute && sodnf_places_params_validate(&o.pp, err, sizeof err) < 0) {
+        fprintf(stderr, "sodnf-group: %s\n", err);
+        return 2;
+    }
+    if (o.assign && nfiles != 1) {
+        fprintf(stderr, "sodnf-group: --assign writes one trial's presentations: give one TRIAL.csv (%d given)\n",
+                nfiles);
         return 2;
     }
     if (o.ncrit == 0)
@@ -654,6 +921,7 @@ int main(int argc, char **argv)
     for (int c = 0; c < o.ncrit; c++)
         sodnf_labelmap_free(&o.crit[c].map);
     sodnf_labelmap_free(&o.subjects);
+    sodnf_labelmap_free(&o.seen);
     if (fflush(stdout) != 0 || ferror(stdout)) {
         fprintf(stderr, "sodnf-group: writing the results failed: %s\n", strerror(errno ? errno : EIO));
         return 1;

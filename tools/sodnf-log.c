@@ -14,6 +14,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
@@ -121,7 +122,7 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
         sodnf_status_t_decode_cleanup(&m);
     } else if (strcmp(ch, L->ch_cen) == 0 && L->cen.path) {
         sodnf_centroid_t m;
-        if (sodnf_msg_decode_centroid(data, len, &m) != SODNF_MSG_OK) {
+        if (sodnf_msg_decode_centroid_any(data, len, &m, NULL) != SODNF_MSG_OK) {
             L->bad++;
             return;
         }
@@ -129,18 +130,20 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             FILE *f = L->cen.f;
             if (sodnf_centroids_write_row(f, m.demo_index, m.utime, m.label, m.valid, m.centre,
                                           m.weighted_centroid, m.region_length, m.peak,
-                                          m.field_size) < 0 ||
+                                          m.field_size, m.place, m.novelty, m.fit) < 0 ||
                 fflush(f) != 0)
                 write_failed(L, &L->cen);
             L->cen.rows++;
         }
         if (L->follow) {
-            char safe[128];
+            char safe[128], place[24], nov[24];
+            snprintf(place, sizeof place, m.place >= 0 ? "place %d" : "no place", (int)m.place);
+            snprintf(nov, sizeof nov, isnan(m.novelty) ? "novelty -" : "novelty %.2f", m.novelty);
             printf("centroid   #%" PRId64 " t %.3f s label %s: %s centre %.1f of %d (weighted %.1f), region %d, "
-                   "peak %.2f\n",
+                   "peak %.2f, %s, %s\n",
                    m.demo_index, m.utime * 1e-6, sodnf_text_safe(m.label, safe, sizeof safe),
                    m.valid ? "valid," : "NOT VALID,", m.centre, m.field_size, m.weighted_centroid, m.region_length,
-                   m.peak);
+                   m.peak, place, nov);
             fflush(stdout);
         }
         sodnf_centroid_t_decode_cleanup(&m);

@@ -437,12 +437,16 @@ int main(int argc, char **argv)
             sodnf_peak_t cen;
             const char *label;
             int64_t ut;
+            int place = -1;
+            double novelty = NAN;
             if (svec_path) {
                 sodnf_pipeline_out_t o;
                 if (sodnf_pipeline_raw(pl, v.x + (size_t)i * n_obs, v.label[i], v.utime[i], &o) < 0 ||
                     !o.presented)
                     continue;
                 cen = o.centroid;
+                place = o.place;
+                novelty = o.novelty;
                 label = v.label[i];
                 ut = v.utime[i];
             } else {
@@ -453,7 +457,7 @@ int main(int argc, char **argv)
                 ut = i;
             }
             sodnf_centroids_write_row(cf, idx++, ut, label, cen.valid, cen.centre, cen.weighted,
-                                      cen.region_length, cen.peak, pp.eng.n_som);
+                                      cen.region_length, cen.peak, pp.eng.n_som, place, novelty, cen.fit);
             if ((idx & 63) == 0)
                 cli_progress_update(&prog, (double)idx, (double)m * passes, "presentations");
         }

@@ -226,7 +226,7 @@ static int merge_earlier(const char *old_out, const char *new_log, const char *o
             int64_t idx = -1;
             if (!strcmp(ea.channel, o->centroid_channel)) {
                 sodnf_centroid_t m;
-                if (sodnf_msg_decode_centroid(ea.data, ea.datalen, &m) == SODNF_MSG_OK) {
+                if (sodnf_msg_decode_centroid_any(ea.data, ea.datalen, &m, NULL) == SODNF_MSG_OK) {
                     idx = m.demo_index;
                     sodnf_centroid_t_decode_cleanup(&m);
                 }

@@ -6,11 +6,14 @@
  * counters) so that a restarted daemon resumes where it stopped.
  *
  * Layout (native byte order, little-endian on every supported robot):
- *   "SODNFCK\0", u32 version (1), u32 n_obs, u32 n_som, u64 params hash,
+ *   "SODNFCK\0", u32 version (2), u32 n_obs, u32 n_som, u64 params hash,
  *   i64 presentations, i64 demo_index, u64 rng[4], i32 has_spare, f64 spare,
  *   u32 nv, f64 vector state[nv], u32 nc, u64 counters[nc],
  *   u32 nx, u64 extra[nx], f32 weights[n_obs * n_som] (column per neuron),
+ *   u64 places_len, the places state (places_len bytes, sodnf/places.h),
  *   u64 FNV-1a hash of every byte before it.
+ * Version 1 (before places) has no places part; it loads with no places,
+ * which the next presentations build again.
  * The params hash covers the engine and vector parameters: a file made
  * with other ones is refused (its weights would mean something else).
  *

@@ -26,6 +26,7 @@
 #include "sodnf/centroid.h"
 #include "sodnf/config.h"
 #include "sodnf/params.h"
+#include "sodnf/places.h"
 #include "sodnf/segment.h"
 #include "sodnf/sodnf.h"
 #include "sodnf/vector.h"
@@ -41,6 +42,9 @@ typedef struct {
     uint64_t follow_id;  /* body id for SODNF_FOLLOW_ID */
     double body_timeout; /* s */
     int learn;           /* 0: angles, segments and vectors only (no engine) */
+    int adapt;           /* 0: recognise only: present and read out (place,
+                          * novelty), but the weights, the schedules, the
+                          * vector statistics and the places do not change */
 } sodnf_pipeline_opts_t;
 
 typedef struct {
@@ -49,6 +53,7 @@ typedef struct {
     sodnf_segment_params_t seg;
     sodnf_vector_params_t vec;
     sodnf_params_t eng; /* n_obs is set from the vector layout */
+    sodnf_places_params_t places;
 } sodnf_pipeline_params_t;
 
 /* What one input produced. */
@@ -69,6 +74,9 @@ typedef struct {
     const float *vector;   /* the input vector (n_obs), valid until the next call */
     const double *raw;     /* ... and the resampled one before scaling and centring */
     int skipped;           /* a vector the resumed checkpoint already holds */
+    int32_t place;         /* presented: its place id (sodnf/places.h), -1 none */
+    double novelty;        /* presented: peak widths to the nearest known place; NaN: undefined */
+    int places_changed;    /* presented, and the place table changed */
 } sodnf_pipeline_out_t;
 
 typedef enum {
@@ -90,8 +98,8 @@ typedef struct sodnf_pipeline sodnf_pipeline_t;
 void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p);
 const sodnf_config_key_t *sodnf_pipeline_opts_keys(size_t *n);
 
-/* Config groups over p: opts, arm, segment, vector, engine (5 groups). */
-#define SODNF_PIPELINE_GROUPS 5
+/* Config groups over p: opts, arm, segment, vector, engine, places (6 groups). */
+#define SODNF_PIPELINE_GROUPS 6
 void sodnf_pipeline_config_groups(sodnf_pipeline_params_t *p, sodnf_config_group_t g[SODNF_PIPELINE_GROUPS]);
 
 sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *err, size_t errlen);
@@ -126,6 +134,7 @@ sodnf_arm_t *sodnf_pipeline_arm(sodnf_pipeline_t *pl);
 sodnf_segment_t *sodnf_pipeline_segment(sodnf_pipeline_t *pl);
 sodnf_vector_t *sodnf_pipeline_vector(sodnf_pipeline_t *pl);
 sodnf_t *sodnf_pipeline_engine(sodnf_pipeline_t *pl); /* NULL when learn = 0 */
+sodnf_places_t *sodnf_pipeline_places(sodnf_pipeline_t *pl); /* NULL when learn = 0 */
 
 /* Presentations so far (restored from a checkpoint together with the engine). */
 int64_t sodnf_pipeline_demo_index(const sodnf_pipeline_t *pl);

@@ -39,6 +39,11 @@ const sodnf_params_t *sodnf_get_params(const sodnf_t *s);
  * vector gives no input drive). Returns 0, or -1 without changing any state
  * if q holds a NaN or infinity. */
 int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out);
+/* The same presentation without learning (recognition): the field's
+ * dynamics and centroid as sodnf_present would give them, but the weights,
+ * the presentation count (the schedules) and the gram engine's G do not
+ * change. The noise, if q > 0, still draws from the generator. */
+int sodnf_recognise(sodnf_t *s, const float *q, sodnf_peak_t *out);
 
 void sodnf_set_step_hook(sodnf_t *s, sodnf_step_fn fn, void *user);
 

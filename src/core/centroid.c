@@ -22,6 +22,7 @@ void sodnf_centroid_find(const double *u, int n, int l_min, sodnf_peak_t *out)
     out->centre = -1;
     out->weighted = -1;
     out->peak = u[0];
+    out->fit = 0;
 
     double sx = 0, sy = 0, w = 2 * 3.14159265358979323846 / n;
     int first_inactive = -1;

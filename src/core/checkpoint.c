@@ -11,7 +11,8 @@
 #include <unistd.h>
 
 static const char MAGIC[8] = {'S', 'O', 'D', 'N', 'F', 'C', 'K', 0};
-#define VERSION 1u
+/* 2: the places state after the weights; 1 (no places) still loads */
+#define VERSION 2u
 
 #define fnv sodnf_fnv1a
 #define FNV0 SODNF_FNV_INIT
@@ -126,6 +127,17 @@ int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t
         put(&w, extra, sizeof(uint64_t) * (size_t)nx);
     for (int j = 0; j < n_som; j++)
         put(&w, sodnf_sol_column(sol, j), sizeof(float) * (size_t)n_obs);
+    sodnf_places_t *places = sodnf_pipeline_places(pl);
+    uint64_t plen = sodnf_places_state_size(places);
+    unsigned char *pb = malloc(plen);
+    put_u64(&w, plen);
+    if (!pb)
+        w.bad = 1;
+    else {
+        sodnf_places_state_get(places, pb);
+        put(&w, pb, plen);
+        free(pb);
+    }
     uint64_t h = w.h;
     put(&w, &h, sizeof h);
     if (w.bad) {
@@ -257,7 +269,7 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         why = "checksum mismatch: the file is corrupt or truncated";
         goto bad;
     }
-    if (get(&r, &version, 4) || version != VERSION) {
+    if (get(&r, &version, 4) || (version != 1 && version != VERSION)) {
         why = "unsupported version";
         goto bad;
     }
@@ -294,10 +306,35 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         goto bad;
     }
     uint64_t ex[SODNF_CHECKPOINT_MAX_EXTRA];
-    if (get(&r, ex, sizeof(uint64_t) * nxx) ||
-        r.left != sizeof(float) * (size_t)n_obs * n_som) {
+    size_t wbytes = sizeof(float) * (size_t)n_obs * n_som;
+    if (get(&r, ex, sizeof(uint64_t) * nxx) || r.left < wbytes || (version == 1 && r.left != wbytes)) {
         why = "truncated weights";
         goto bad;
+    }
+    const unsigned char *weights = r.p;
+    r.p += wbytes;
+    r.left -= wbytes;
+    /* the places: checked by their module before anything changes (a
+     * scratch table of the same shape), then copied in */
+    sodnf_places_t *places = sodnf_pipeline_places(pl);
+    uint64_t plen = 0;
+    const unsigned char *pstate = NULL;
+    if (version >= 2) {
+        if (get(&r, &plen, 8) || plen != r.left) {
+            why = "truncated or inconsistent places";
+            goto bad;
+        }
+        pstate = r.p;
+        char perr[256];
+        sodnf_places_t *check = sodnf_places_create(sodnf_places_params(places), sodnf_places_field_size(places),
+                                                    perr, sizeof perr);
+        int ok = check && sodnf_places_state_set(check, pstate, plen, perr, sizeof perr) == 0;
+        sodnf_places_destroy(check);
+        if (!ok) {
+            snprintf(err, errlen, "%s: %s", path, perr);
+            free(buf);
+            return -1;
+        }
     }
     /* everything checked: now change pl (sodnf_vector_state_set checks its
      * values before it changes anything) */
@@ -305,7 +342,11 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         why = "invalid vector statistics";
         goto bad;
     }
-    sodnf_sol_set_weights(sol, (const float *)r.p);
+    sodnf_sol_set_weights(sol, (const float *)weights);
+    if (pstate) {
+        char perr[256];
+        sodnf_places_state_set(places, pstate, plen, perr, sizeof perr); /* checked above */
+    }
     sodnf_rng_t *rng = sodnf_rng(eng);
     memcpy(rng->s, rs, sizeof rs);
     rng->has_spare = has_spare;

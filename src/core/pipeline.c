@@ -11,6 +11,7 @@ struct sodnf_pipeline {
     sodnf_segment_t *seg;
     sodnf_vector_t *vec;
     sodnf_t *eng;
+    sodnf_places_t *places;
     float *q;    /* n_obs */
     double *raw; /* n_obs */
     int have_body;
@@ -36,6 +37,9 @@ static const sodnf_config_key_t keys[] = {
      "switch bodies after the followed one is gone this long", NULL},
     {"learn", SODNF_CONFIG_BOOL, offsetof(sodnf_pipeline_opts_t, learn), 0, 1, "",
      "present demonstrations to the engine", NULL},
+    {"adapt", SODNF_CONFIG_BOOL, offsetof(sodnf_pipeline_opts_t, adapt), 0, 1, "",
+     "learn from what is presented (0: recognise only: weights, schedules, statistics and places stay)",
+     NULL},
 };
 
 static const char *names[SODNF_PIPE_COUNT] = {"frames",         "accepted",        "rejected",
@@ -58,6 +62,7 @@ sodnf_arm_t *sodnf_pipeline_arm(sodnf_pipeline_t *pl) { return pl->arm; }
 sodnf_segment_t *sodnf_pipeline_segment(sodnf_pipeline_t *pl) { return pl->seg; }
 sodnf_vector_t *sodnf_pipeline_vector(sodnf_pipeline_t *pl) { return pl->vec; }
 sodnf_t *sodnf_pipeline_engine(sodnf_pipeline_t *pl) { return pl->eng; }
+sodnf_places_t *sodnf_pipeline_places(sodnf_pipeline_t *pl) { return pl->places; }
 int64_t sodnf_pipeline_demo_index(const sodnf_pipeline_t *pl) { return pl->demo_index; }
 void sodnf_pipeline_set_demo_index(sodnf_pipeline_t *pl, int64_t n) { pl->demo_index = n; }
 void sodnf_pipeline_skip(sodnf_pipeline_t *pl, int64_t n) { pl->skip = n; }
@@ -77,6 +82,8 @@ void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p)
     p->opts.follow_id = 0;
     p->opts.body_timeout = 2.0;
     p->opts.learn = 1;
+    p->opts.adapt = 1;
+    sodnf_places_params_default(&p->places);
     sodnf_arm_params_default(&p->arm);
     sodnf_segment_params_default(&p->seg);
     sodnf_vector_params_default(&p->vec);
@@ -97,6 +104,8 @@ void sodnf_pipeline_config_groups(sodnf_pipeline_params_t *p, sodnf_config_group
     g[3] = (sodnf_config_group_t){k, n, &p->vec};
     k = sodnf_params_keys(&n);
     g[4] = (sodnf_config_group_t){k, n, &p->eng};
+    k = sodnf_places_params_keys(&n);
+    g[5] = (sodnf_config_group_t){k, n, &p->places};
 }
 
 void sodnf_pipeline_destroy(sodnf_pipeline_t *pl)
@@ -107,6 +116,7 @@ void sodnf_pipeline_destroy(sodnf_pipeline_t *pl)
     sodnf_segment_destroy(pl->seg);
     sodnf_vector_destroy(pl->vec);
     sodnf_destroy(pl->eng);
+    sodnf_places_destroy(pl->places);
     free(pl->q);
     free(pl->raw);
     free(pl);
@@ -138,7 +148,8 @@ sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *
         goto fail;
     }
     pl->p.eng.n_obs = sodnf_vector_n_obs(pl->vec);
-    if (p->opts.learn && !(pl->eng = sodnf_create(&pl->p.eng, err, errlen)))
+    if (p->opts.learn && (!(pl->eng = sodnf_create(&pl->p.eng, err, errlen)) ||
+                          !(pl->places = sodnf_places_create(&p->places, pl->p.eng.n_som, err, errlen))))
         goto fail;
     pl->q = malloc(sizeof(float) * (size_t)pl->p.eng.n_obs);
     pl->raw = malloc(sizeof(double) * (size_t)pl->p.eng.n_obs);
@@ -216,26 +227,41 @@ static void clear(sodnf_pipeline_out_t *out)
 {
     memset(out, 0, sizeof *out);
     out->label = "";
+    out->place = -1;
+    out->novelty = NAN;
 }
 
 /* pl->raw holds a resampled vector: statistics, scaling and centring,
  * then the engine. */
 static void present(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
 {
-    /* sodnf_vector_build, in its two halves, so the raw vector is kept too */
-    sodnf_vector_observe(pl->vec, pl->raw);
+    /* sodnf_vector_build, in its two halves, so the raw vector is kept
+     * too; recognising, the statistics stay as they were learnt */
+    int adapt = pl->p.opts.adapt;
+    if (adapt || !pl->eng)
+        sodnf_vector_observe(pl->vec, pl->raw);
     sodnf_vector_apply(pl->vec, pl->raw, pl->q);
     out->vector = pl->q;
     out->raw = pl->raw;
     if (!pl->eng)
         return;
-    if (sodnf_present(pl->eng, pl->q, &out->centroid) < 0) {
+    int r = adapt ? sodnf_present(pl->eng, pl->q, &out->centroid) : sodnf_recognise(pl->eng, pl->q, &out->centroid);
+    if (r < 0) {
         pl->count[SODNF_PIPE_VECTOR_REJECTED]++;
         return;
     }
     out->presented = 1;
     out->demo_index = pl->demo_index++;
     pl->count[SODNF_PIPE_PRESENTATIONS]++;
+    const sodnf_peak_t *c = &out->centroid;
+    sodnf_places_out_t po;
+    if (adapt)
+        sodnf_places_update(pl->places, out->demo_index, c->valid, c->centre, c->region_length, &po);
+    else
+        sodnf_places_classify(pl->places, c->valid, c->centre, &po);
+    out->place = po.place;
+    out->novelty = po.novelty;
+    out->places_changed = po.changed;
 }
 
 /* A demonstration finished: vector, then (unless skipped) the engine. */

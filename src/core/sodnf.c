@@ -16,6 +16,7 @@ struct sodnf {
     double *up;    /* n_som */
     double *drive; /* n_som */
     int *active;   /* n_som */
+    int n_fit;     /* active neurons after the last step (in active) */
     sodnf_step_fn hook;
     void *hook_user;
 };
@@ -115,7 +116,33 @@ double sodnf_eta_for(const sodnf_t *s, int64_t t)
     return eta * schedule(s->p.anneal_lr_start, s->p.T_anneal, t);
 }
 
-int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out)
+/* cos(q^, a [u]+): how well the active region's weights give the input
+ * back (one read of the active columns, after the presentation) */
+static double readout_fit(sodnf_t *s)
+{
+    const double *u = sodnf_dnf_u(s->dnf);
+    int nobs = s->p.n_obs;
+    double cq = 0, cc = 0;
+    /* c one component at a time: no buffer, and the active columns (a few
+     * dozen) stay in cache */
+    for (int i = 0; i < nobs; i++) {
+        double ci = 0;
+        for (int k = 0; k < s->n_fit; k++) {
+            int j = s->active[k];
+            ci += u[j] * sodnf_sol_column(s->sol, j)[i];
+        }
+        cq += ci * s->qhat[i];
+        cc += ci * ci;
+    }
+    return cc > 0 ? cq / sqrt(cc) : 0.0;
+}
+
+static int present(sodnf_t *s, const float *q, int learn, sodnf_peak_t *out);
+
+int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out) { return present(s, q, 1, out); }
+int sodnf_recognise(sodnf_t *s, const float *q, sodnf_peak_t *out) { return present(s, q, 0, out); }
+
+static int present(sodnf_t *s, const float *q, int learn, sodnf_peak_t *out)
 {
     int n = s->p.n_som, nobs = s->p.n_obs;
     double norm2 = 0;
@@ -131,7 +158,7 @@ int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out)
     double sigma = sodnf_sigma_for(s, s->presentations);
     if (sigma != sodnf_dnf_sigma(s->dnf))
         sodnf_dnf_set_sigma(s->dnf, sigma);
-    double eta = sodnf_eta_for(s, s->presentations);
+    double eta = learn ? sodnf_eta_for(s, s->presentations) : 0.0;
 
     int gram = s->p.engine == SODNF_ENGINE_GRAM;
     if (gram)
@@ -177,9 +204,17 @@ int sodnf_present(sodnf_t *s, const float *q, sodnf_peak_t *out)
         if (s->hook)
             s->hook(step, sodnf_dnf_u(s->dnf), n, s->hook_user);
     }
-    if (gram)
+    /* without learning nothing was touched: G and the weights stand */
+    if (gram && learn)
         sodnf_sol_gram_end(s->sol, s->qhat);
-    sodnf_centroid_find(sodnf_dnf_u(s->dnf), n, s->p.l_min, out);
-    s->presentations++;
+    const double *u = sodnf_dnf_u(s->dnf);
+    sodnf_centroid_find(u, n, s->p.l_min, out);
+    s->n_fit = 0;
+    for (int j = 0; j < n; j++)
+        if (u[j] > 0)
+            s->active[s->n_fit++] = j;
+    out->fit = readout_fit(s);
+    if (learn)
+        s->presentations++;
     return 0;
 }

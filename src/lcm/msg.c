@@ -2,10 +2,12 @@
 
 #include "sodnf_arm_angles_t.h"
 #include "sodnf_centroid_t.h"
+#include "sodnf_centroid_v1_t.h"
 #include "sodnf_field_t.h"
 #include "sodnf_status_t.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -189,6 +191,54 @@ int sodnf_msg_decode_field(const void *data, int len, sodnf_field_t *m)
         return SODNF_MSG_BAD_DECODE;
     int32_t n = (int32_t)((uint32_t)p[28] << 24 | (uint32_t)p[29] << 16 | (uint32_t)p[30] << 8 | p[31]);
     if (n < 0 || n > (len - 32) / 4 || sodnf_field_t_decode(data, 0, len, m) < 0)
+        return SODNF_MSG_BAD_DECODE;
+    return SODNF_MSG_OK;
+}
+
+int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m, int *old)
+{
+    if (old)
+        *old = 0;
+    if (len >= 8 && be64(data) == __sodnf_centroid_v1_t_get_hash()) {
+        sodnf_centroid_v1_t v;
+        if (strings_end(data, len, 24, 1) < 0 || sodnf_centroid_v1_t_decode(data, 0, len, &v) < 0)
+            return SODNF_MSG_BAD_DECODE;
+        /* the label changes hands: released by sodnf_centroid_t_decode_cleanup */
+        *m = (sodnf_centroid_t){v.utime, v.demo_index, v.label, v.field_size, v.valid, v.centre,
+                                v.weighted_centroid, v.region_length, v.num_regions, v.peak, -1, NAN, NAN};
+        if (old)
+            *old = 1;
+        return SODNF_MSG_OK;
+    }
+    return sodnf_msg_decode_centroid(data, len, m);
+}
+
+static int32_t be32(const unsigned char *p)
+{
+    return (int32_t)((uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3]);
+}
+
+int sodnf_msg_decode_places(const void *data, int len, sodnf_place_table_t *m)
+{
+    /* hash, utime, demo_index, field_size, peak_width, num_places, then 6
+     * arrays (4 + 8 + 8 + 8 + 8 + 1 bytes an entry), num_events, 3 arrays
+     * (1 + 4 + 4), 4 int64: each length is checked against what is left
+     * before lcm-gen's decoder allocates by it */
+    const unsigned char *p = data;
+    long off = 8 + 8 + 8 + 4 + 8;
+    if (len < off + 4)
+        return SODNF_MSG_BAD_DECODE;
+    int32_t np = be32(p + off);
+    off += 4;
+    if (np < 0 || np > (len - off) / 37)
+        return SODNF_MSG_BAD_DECODE;
+    off += 37L * np;
+    if (len < off + 4)
+        return SODNF_MSG_BAD_DECODE;
+    int32_t ne = be32(p + off);
+    off += 4;
+    if (ne < 0 || ne > (len - off) / 9 || len - off - 9L * ne < 32 ||
+        sodnf_place_table_t_decode(data, 0, len, m) < 0)
         return SODNF_MSG_BAD_DECODE;
     return SODNF_MSG_OK;
 }

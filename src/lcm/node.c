@@ -1,6 +1,7 @@
 #include "sodnf/lcm/node.h"
 
 #include <errno.h>
+#include <math.h>
 #include <inttypes.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +13,7 @@
 #include "sodnf_arm_angles_t.h"
 #include "sodnf_centroid_t.h"
 #include "sodnf_field_t.h"
+#include "sodnf_place_table_t.h"
 #include "sodnf_status_t.h"
 
 struct sodnf_node {
@@ -37,6 +39,12 @@ struct sodnf_node {
     double last_line_wall;    /* the last status line on stderr */
     uint64_t last_line_frames;
     sodnf_node_source_t src, resumed_src; /* what is learnt from; what a checkpoint said */
+    /* the place table's message, in arrays made at create */
+    int32_t *pl_id, *ev_place, *ev_other;
+    double *pl_centre, *pl_width;
+    int64_t *pl_count, *pl_last;
+    int8_t *pl_active, *ev_kind;
+    int64_t places_utime, places_demo;
 };
 
 /* A checkpoint's extra counters: the node's counters, then the source. */
@@ -93,6 +101,7 @@ static const sodnf_config_key_t keys[] = {
     S(centroid_channel, "channel of centroid_t output"),
     S(field_channel, "channel of field_t snapshots"),
     S(status_channel, "channel of status_t output"),
+    S(places_channel, "channel of places_t output (the field's place table)"),
     K(publish_angles, SODNF_CONFIG_BOOL, 0, 1, "", "publish the arm angles of every frame"),
     K(field_every, SODNF_CONFIG_INT, 0, 1 << 20, "steps", "field snapshot every this many steps (0: none)"),
     K(field_max_rate, SODNF_CONFIG_DOUBLE, 0, 1e6, "Hz",
@@ -124,6 +133,7 @@ void sodnf_node_opts_default(sodnf_node_opts_t *o)
     snprintf(o->centroid_channel, sizeof o->centroid_channel, "%s", SODNF_MSG_CH_CENTROID);
     snprintf(o->field_channel, sizeof o->field_channel, "%s", SODNF_MSG_CH_FIELD);
     snprintf(o->status_channel, sizeof o->status_channel, "%s", SODNF_MSG_CH_STATUS);
+    snprintf(o->places_channel, sizeof o->places_channel, "%s", SODNF_MSG_CH_PLACES);
     o->publish_angles = 1;
     o->field_every = 0;
     o->field_max_rate = 30;
@@ -184,6 +194,36 @@ static void on_step(int step, const double *u, int n, void *user)
     publish(d, d->o.field_channel, sodnf_field_t_encode(d->buf, 0, d->bufcap, &m));
 }
 
+static void publish_places(sodnf_node_t *d)
+{
+    sodnf_places_t *pl = sodnf_pipeline_places(d->pl);
+    int n = sodnf_places_count(pl);
+    const sodnf_place_t *t = sodnf_places_table(pl);
+    for (int i = 0; i < n; i++) {
+        d->pl_id[i] = t[i].id;
+        d->pl_centre[i] = t[i].centre;
+        d->pl_width[i] = t[i].width;
+        d->pl_count[i] = t[i].count;
+        d->pl_last[i] = t[i].last;
+        d->pl_active[i] = (int8_t)t[i].active;
+    }
+    const sodnf_place_event_t *ev;
+    int ne = sodnf_places_events(pl, &ev);
+    for (int i = 0; i < ne; i++) {
+        d->ev_kind[i] = (int8_t)ev[i].kind;
+        d->ev_place[i] = ev[i].place;
+        d->ev_other[i] = ev[i].other;
+    }
+    sodnf_place_table_t m = {d->places_utime, d->places_demo, sodnf_places_field_size(pl), sodnf_places_peak_width(pl),
+                        n, d->pl_id, d->pl_centre, d->pl_width, d->pl_count, d->pl_last, d->pl_active,
+                        ne, d->ev_kind, d->ev_place, d->ev_other,
+                        (int64_t)sodnf_places_total(pl, SODNF_PLACE_NEW) + (int64_t)sodnf_places_total(pl, SODNF_PLACE_SPLIT),
+                        (int64_t)sodnf_places_total(pl, SODNF_PLACE_MERGE),
+                        (int64_t)sodnf_places_total(pl, SODNF_PLACE_SPLIT),
+                        (int64_t)sodnf_places_total(pl, SODNF_PLACE_FORGET)};
+    publish(d, d->o.places_channel, sodnf_place_table_t_encode(d->buf, 0, d->bufcap, &m));
+}
+
 static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int64_t body)
 {
     if (o->followed && d->o.publish_angles) {
@@ -203,9 +243,16 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
         const sodnf_peak_t *c = &o->centroid;
         sodnf_centroid_t m = {o->demo_utime, o->demo_index, (char *)o->label,
                               d->pp.eng.n_som, c->valid, c->centre, c->weighted,
-                              c->region_length, c->num_regions, c->peak};
+                              c->region_length, c->num_regions, c->peak,
+                              o->place, o->novelty, c->fit};
         publish(d, d->o.centroid_channel, sodnf_centroid_t_encode(d->buf, 0, d->bufcap, &m));
-        if (d->o.checkpoint[0] && ++d->since_checkpoint >= d->o.checkpoint_every) {
+        if (o->places_changed) {
+            d->places_utime = o->demo_utime;
+            d->places_demo = o->demo_index;
+            publish_places(d);
+        }
+        /* recognising learns nothing: the checkpoint stays as loaded */
+        if (d->o.checkpoint[0] && d->pp.opts.adapt && ++d->since_checkpoint >= d->o.checkpoint_every) {
             checkpoint_now(d, "; learning goes on");
             d->since_checkpoint = 0;
         }
@@ -270,6 +317,7 @@ static void publish_status(sodnf_node_t *d)
     m.checkpoints = (int64_t)d->count[SODNF_NODE_CHECKPOINTS];
     m.checkpoint_utime = d->checkpoint_utime;
     publish(d, d->o.status_channel, sodnf_status_t_encode(d->buf, 0, d->bufcap, &m));
+    publish_places(d);
 }
 
 void sodnf_node_destroy(sodnf_node_t *d)
@@ -281,6 +329,15 @@ void sodnf_node_destroy(sodnf_node_t *d)
     free(d->config);
     free(d->buf);
     free(d->field);
+    free(d->pl_id);
+    free(d->pl_centre);
+    free(d->pl_width);
+    free(d->pl_count);
+    free(d->pl_last);
+    free(d->pl_active);
+    free(d->ev_kind);
+    free(d->ev_place);
+    free(d->ev_other);
     free(d);
 }
 
@@ -301,11 +358,11 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
     /* one channel for two kinds of message would feed markers to the
      * skeleton decoder and back: every message would be refused */
     const char *chans[] = {o->skeleton_channel, o->marker_channel, o->angles_channel,
-                           o->centroid_channel, o->field_channel, o->status_channel};
+                           o->centroid_channel, o->field_channel, o->status_channel, o->places_channel};
     static const char *names[] = {"skeleton_channel", "marker_channel", "angles_channel",
-                                  "centroid_channel", "field_channel", "status_channel"};
-    for (int a = 0; a < 6; a++)
-        for (int b = a + 1; b < 6; b++)
+                                  "centroid_channel", "field_channel", "status_channel", "places_channel"};
+    for (int a = 0; a < 7; a++)
+        for (int b = a + 1; b < 7; b++)
             if (!strcmp(chans[a], chans[b])) {
                 snprintf(err, errlen, "%s and %s are both '%s': every channel needs its own name",
                          names[a], names[b], chans[a]);
@@ -342,11 +399,24 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
     sodnf_node_config_groups(&oc, &pc, g);
     size_t need = sodnf_config_snprint(NULL, 0, g, SODNF_NODE_GROUPS) + 1;
     d->config = malloc(need);
-    int n_som = d->pp.eng.n_som;
-    d->bufcap = 4096 + (int)need + 4 * n_som + 8 * SODNF_SEGMENT_LABEL_MAX;
+    int n_som = d->pp.eng.n_som, cap = d->pp.places.capacity;
+    /* the place table's events: two a mode (forget, new), one a place */
+    int ncap_ev = 2 * (n_som / 2 + 1) + cap;
+    d->bufcap = 4096 + (int)need + 4 * n_som + 8 * SODNF_SEGMENT_LABEL_MAX + 37 * cap + 9 * ncap_ev;
     d->buf = malloc((size_t)d->bufcap);
     d->field = malloc(sizeof(float) * (size_t)n_som);
-    if (!d->config || !d->buf || !d->field) {
+    d->pl_id = malloc(sizeof(int32_t) * (size_t)cap);
+    d->pl_centre = malloc(sizeof(double) * (size_t)cap);
+    d->pl_width = malloc(sizeof(double) * (size_t)cap);
+    d->pl_count = malloc(sizeof(int64_t) * (size_t)cap);
+    d->pl_last = malloc(sizeof(int64_t) * (size_t)cap);
+    d->pl_active = malloc((size_t)cap);
+    d->ev_kind = malloc((size_t)ncap_ev);
+    d->ev_place = malloc(sizeof(int32_t) * (size_t)ncap_ev);
+    d->ev_other = malloc(sizeof(int32_t) * (size_t)ncap_ev);
+    d->places_demo = -1;
+    if (!d->config || !d->buf || !d->field || !d->pl_id || !d->pl_centre || !d->pl_width || !d->pl_count ||
+        !d->pl_last || !d->pl_active || !d->ev_kind || !d->ev_place || !d->ev_other) {
         snprintf(err, errlen, "out of memory");
         goto fail;
     }
@@ -389,7 +459,9 @@ int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_
         d->resumed_src.events = (int64_t)extra[SODNF_NODE_COUNT + 1];
         d->resumed_src.hash = extra[SODNF_NODE_COUNT + 2];
     }
-    if (d->replay) /* the log is read again from its start */
+    /* the log is read again from its start; recognising, every
+     * demonstration is presented (nothing of it is in the checkpoint) */
+    if (d->replay && d->pp.opts.adapt)
         sodnf_pipeline_skip(d->pl, sodnf_pipeline_demo_index(d->pl));
     else
         memcpy(d->count, extra, sizeof(uint64_t) * (size_t)(nx < SODNF_NODE_COUNT ? nx : SODNF_NODE_COUNT));
@@ -415,11 +487,41 @@ static void say_demo(sodnf_node_t *d, const sodnf_pipeline_out_t *o, double took
         if ((unsigned char)*c < 0x20 || *c == 0x7f)
             *c = '?';
     double dur = (o->demo_utime - o->demo_start) * 1e-6;
-    if (o->presented)
+    if (o->presented) {
+        /* which movement type, and whether it is new: what the robot saw */
+        char what[96], nov[32], evs[160] = "";
+        if (isnan(o->novelty))
+            snprintf(nov, sizeof nov, "novelty -");
+        else
+            snprintf(nov, sizeof nov, "novelty %.2f", o->novelty);
+        if (o->place >= 0)
+            snprintf(what, sizeof what, "place %d (%s)", (int)o->place, nov);
+        else
+            snprintf(what, sizeof what, "no place (%s)", nov);
+        if (o->places_changed) {
+            const sodnf_place_event_t *ev;
+            int ne = sodnf_places_events(sodnf_pipeline_places(d->pl), &ev);
+            size_t len = 0;
+            for (int i = 0; i < ne && len + 40 < sizeof evs; i++) {
+                int w = 0;
+                switch (ev[i].kind) {
+                case SODNF_PLACE_NEW: w = snprintf(evs + len, sizeof evs - len, "; new place %d", (int)ev[i].place); break;
+                case SODNF_PLACE_SPLIT:
+                    w = snprintf(evs + len, sizeof evs - len, "; place %d split from %d", (int)ev[i].place, (int)ev[i].other);
+                    break;
+                case SODNF_PLACE_MERGE:
+                    w = snprintf(evs + len, sizeof evs - len, "; place %d merged into %d", (int)ev[i].place, (int)ev[i].other);
+                    break;
+                default: w = snprintf(evs + len, sizeof evs - len, "; place %d forgotten", (int)ev[i].place); break;
+                }
+                len += w > 0 ? (size_t)w : 0;
+            }
+        }
         fprintf(stderr, "sodnfd: demo %" PRId64 " %s body %" PRId64 ": %d frames, %.2f s -> centroid %s%.1f, "
-                        "region %d, peak %.2f, presented in %.1f ms\n",
+                        "region %d, peak %.2f, %s%s, presented in %.1f ms\n",
                 o->demo_index, safe, o->demo_body, o->demo_frames, dur, o->centroid.valid ? "" : "(no valid peak) ",
-                o->centroid.centre, o->centroid.region_length, o->centroid.peak, took * 1e3);
+                o->centroid.centre, o->centroid.region_length, o->centroid.peak, what, evs, took * 1e3);
+    }
     else if (o->skipped)
         fprintf(stderr, "sodnfd: demo %s body %" PRId64 ": %d frames, %.2f s: already in the checkpoint\n", safe,
                 o->demo_body, o->demo_frames, dur);
@@ -496,7 +598,7 @@ void sodnf_node_tick(sodnf_node_t *d, double now)
 void sodnf_node_finish(sodnf_node_t *d, int save)
 {
     sodnf_pipeline_finish(d->pl);
-    if (save && d->o.checkpoint[0] && !sodnf_pipeline_skipping(d->pl))
+    if (save && d->o.checkpoint[0] && d->pp.opts.adapt && !sodnf_pipeline_skipping(d->pl))
         checkpoint_now(d, "");
     publish_status(d);
 }

@@ -1,5 +1,6 @@
 #include "sodnf/offline/csv.h"
 #include "sodnf/outfile.h"
+#include "sodnf/offline/scores.h"
 
 #include <errno.h>
 #include <math.h>
@@ -106,6 +107,7 @@ void sodnf_centroids_free(sodnf_centroids_t *c)
         free(c->label[i]);
     free(c->demo_index), free(c->utime), free(c->label), free(c->valid), free(c->centre);
     free(c->weighted), free(c->peak), free(c->region_length), free(c->field_size), free(c->comments);
+    free(c->place), free(c->novelty), free(c->fit);
     memset(c, 0, sizeof *c);
 }
 
@@ -138,18 +140,19 @@ int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size
         if (!line[0])
             continue;
         if (!header) {
-            if (strcmp(line, CEN_HEADER) != 0) {
+            if (strcmp(line, CEN_HEADER) != 0 && strcmp(line, SODNF_CENTROIDS_HEADER_V1) != 0) {
                 snprintf(err, errlen, "%s:%d: not a centroid CSV (expected the header '%s')", path,
                          lineno, CEN_HEADER);
                 goto fail;
             }
+            c->old = strcmp(line, CEN_HEADER) != 0;
             header = 1;
             continue;
         }
-        char *fl[10];
-        int nf = sodnf_csv_split(line, fl, 10);
-        if (nf != 9) {
-            snprintf(err, errlen, "%s:%d: %d fields, expected 9", path, lineno, nf);
+        char *fl[13];
+        int nf = sodnf_csv_split(line, fl, 13), want = c->old ? 9 : 12;
+        if (nf != want) {
+            snprintf(err, errlen, "%s:%d: %d fields, expected %d", path, lineno, nf, want);
             goto fail;
         }
         if (c->n == cap) {
@@ -169,6 +172,9 @@ int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size
             GROW(peak);
             GROW(region_length);
             GROW(field_size);
+            GROW(place);
+            GROW(novelty);
+            GROW(fit);
 #undef GROW
         }
         int i = c->n;
@@ -187,6 +193,20 @@ int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size
             snprintf(err, errlen, "%s:%d: valid centre %g outside [0, %lld)", path, lineno,
                      c->centre[i], (long long)fs);
             goto fail;
+        }
+        c->place[i] = -1;
+        c->novelty[i] = c->fit[i] = NAN;
+        if (!c->old) {
+            int64_t pv;
+            /* empty novelty or fit: undefined; otherwise a finite number */
+            if (parse_i64(fl[9], &pv) || pv < -1 || pv > INT32_MAX ||
+                (fl[10][0] && (parse_d(fl[10], &c->novelty[i]) || !(c->novelty[i] >= 0) || !isfinite(c->novelty[i]))) ||
+                (fl[11][0] && (parse_d(fl[11], &c->fit[i]) || !(fabs(c->fit[i]) <= 1 + 1e-6)))) {
+                snprintf(err, errlen, "%s:%d: place, novelty or fit is not a number of its kind "
+                                      "(place >= -1, novelty >= 0, fit in [-1, 1], or empty)", path, lineno);
+                goto fail;
+            }
+            c->place[i] = (int)pv;
         }
         c->label[i] = safe_dup(fl[2]);
         if (!c->label[i])
@@ -436,6 +456,79 @@ int sodnf_label_populations(const sodnf_centroids_t *c, char ***names, int **pop
     return n;
 }
 
+static int cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return x < y ? -1 : x > y;
+}
+
+int sodnf_centroids_populations(const sodnf_centroids_t *c, double width, double floor, char ***names, int **pop,
+                                int *by)
+{
+    *by = SODNF_POP_LABELS;
+    int n = sodnf_label_populations(c, names, pop);
+    if (!*pop)
+        return -1;
+    if (n > 0)
+        return n;
+    free(*names);
+    *names = NULL;
+    char name[32];
+    int any = 0;
+    for (int t = 0; t < c->n && !any; t++)
+        any = c->place[t] >= 0;
+    if (!c->old && any) {
+        *by = SODNF_POP_ONLINE;
+        /* ids in ascending order: intern them so */
+        int maxid = -1;
+        for (int t = 0; t < c->n; t++)
+            if (c->place[t] > maxid)
+                maxid = c->place[t];
+        int *idx = malloc(sizeof(int) * (size_t)(maxid + 1));
+        if (!idx)
+            return -1;
+        for (int i = 0; i <= maxid; i++)
+            idx[i] = -1;
+        for (int t = 0; t < c->n; t++)
+            if (c->place[t] >= 0)
+                idx[c->place[t]] = 1;
+        for (int i = 0; i <= maxid; i++)
+            if (idx[i] > 0) {
+                snprintf(name, sizeof name, "place %d", i);
+                idx[i] = sodnf_csv_intern(names, &n, name);
+            }
+        for (int t = 0; t < c->n; t++)
+            (*pop)[t] = c->place[t] >= 0 ? idx[c->place[t]] : -1;
+        free(idx);
+        return n;
+    }
+    *by = SODNF_POP_READOUT;
+    int nv = 0, *rl = malloc(sizeof(int) * (size_t)(c->n ? c->n : 1)), *as = malloc(sizeof(int) * (size_t)(c->n ? c->n : 1));
+    double *x = malloc(sizeof(double) * (size_t)(c->n ? c->n : 1)), *modes = malloc(sizeof(double) * 4096);
+    if (!rl || !as || !x || !modes) {
+        free(rl), free(as), free(x), free(modes);
+        return -1;
+    }
+    for (int t = 0; t < c->n; t++)
+        if (c->valid[t]) {
+            rl[nv] = c->region_length[t];
+            x[nv++] = c->centre[t];
+        }
+    int k = 0;
+    if (nv > 0) {
+        qsort(rl, (size_t)nv, sizeof *rl, cmp_int); /* the median as the readout takes it */
+        k = sodnf_scores_ring_modes(x, nv, c->field_size[0], rl[nv / 2] * width, floor, as, modes, 4096);
+    }
+    for (int i = 0; i < k; i++) {
+        snprintf(name, sizeof name, "place %d", i);
+        sodnf_csv_intern(names, &n, name);
+    }
+    for (int t = 0, j = 0; t < c->n; t++)
+        (*pop)[t] = c->valid[t] && k > 0 ? as[j++] : -1;
+    free(rl), free(as), free(x), free(modes);
+    return k < 0 ? -1 : n;
+}
+
 void sodnf_csv_free_names(char **names, int n)
 {
     for (int i = 0; i < n; i++)
@@ -445,12 +538,18 @@ void sodnf_csv_free_names(char **names, int n)
 
 int sodnf_centroids_write_row(FILE *f, int64_t demo_index, int64_t utime, const char *label,
                               int valid, double centre, double weighted, int region_length,
-                              double peak, int field_size)
+                              double peak, int field_size, int place, double novelty, double fit)
 {
     fprintf(f, "%" PRId64 ",%" PRId64 ",", demo_index, utime);
     sodnf_csv_put_string(f, label ? label : "");
-    fprintf(f, ",%d,%.6f,%.6f,%d,%.6f,%d\n", valid ? 1 : 0, centre, weighted, region_length, peak,
-            field_size);
+    fprintf(f, ",%d,%.6f,%.6f,%d,%.6f,%d,%d,", valid ? 1 : 0, centre, weighted, region_length, peak,
+            field_size, place);
+    if (isfinite(novelty))
+        fprintf(f, "%.6f", novelty);
+    fputc(',', f);
+    if (isfinite(fit))
+        fprintf(f, "%.6f", fit);
+    fputc('\n', f);
     return ferror(f) ? -1 : 0;
 }
 

@@ -265,3 +265,48 @@ int sodnf_scores_ring_modes(const double *x, int m, int n, double h, double min_
     free(d);
     return k;
 }
+
+typedef struct {
+    double s;
+    int pos;
+} scored_t;
+
+static int cmp_scored(const void *a, const void *b)
+{
+    double x = ((const scored_t *)a)->s, y = ((const scored_t *)b)->s;
+    return x < y ? -1 : x > y;
+}
+
+double sodnf_scores_auroc(const double *score, const int *pos, int n)
+{
+    scored_t *v = malloc(sizeof *v * (size_t)(n > 0 ? n : 1));
+    if (!v)
+        return -1;
+    int m = 0;
+    double np = 0, nn = 0;
+    for (int i = 0; i < n; i++)
+        if (!isnan(score[i])) {
+            v[m++] = (scored_t){score[i], pos[i] != 0};
+            np += pos[i] != 0;
+            nn += pos[i] == 0;
+        }
+    if (np == 0 || nn == 0) {
+        free(v);
+        return NAN;
+    }
+    qsort(v, (size_t)m, sizeof *v, cmp_scored);
+    /* the positives' rank sum, ties at their mean rank */
+    double rank_sum = 0;
+    for (int i = 0; i < m;) {
+        int j = i;
+        while (j < m && v[j].s == v[i].s)
+            j++;
+        double mean_rank = (i + 1 + j) / 2.0;
+        for (int k = i; k < j; k++)
+            if (v[k].pos)
+                rank_sum += mean_rank;
+        i = j;
+    }
+    free(v);
+    return (rank_sum - np * (np + 1) / 2) / (np * nn);
+}

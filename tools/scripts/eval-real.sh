@@ -70,8 +70,8 @@ for set in msr utk; do
     done
 done
 [ -t 2 ] && printf '\n' >&2
-echo "| data | n (2nd pass) | ring arcs ARI | ring arcs NMI | field groups ARI | groups | k-free places ARI | places found | k-means ARI | k-means NMI | SOM ring arcs ARI | 1-NN LOSO ARI (accuracy) |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| data | n (2nd pass) | ring arcs ARI | ring arcs NMI | field groups ARI | groups | k-free places ARI | places found | online places ARI | online places | k-means ARI | k-means NMI | SOM ring arcs ARI | 1-NN LOSO ARI (accuracy) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for set in msr utk; do
     ceil="-"
     if [ -s "$d/$set.ceiling" ]; then
@@ -79,11 +79,12 @@ for set in msr utk; do
     fi
     awk -F, -v set=$set -v ceil="$ceil" '
       { n++; N+=$3/2; r+=$14; rr+=$14*$14; rn+=$15; g+=$11; gr+=$8; k+=$17; kk+=$17*$17; kn+=$18; pl+=$20; pa+=$21;
-        so+=$24; ss+=$24*$24 }
+        so+=$24; ss+=$24*$24; on+=$29; oa+=$30; oo+=$30*$30 }
       END { m=r/n; mk=k/n; ms=so/n; sd=rr/n-m*m; sdk=kk/n-mk*mk; sds=ss/n-ms*ms;
-            printf "| %s | %d | %.3f +- %.3f | %.3f | %.3f | %.1f | %.3f | %.1f of %d | %.3f +- %.3f | %.3f | %.3f +- %.3f | %s |\n",
+            mo=oa/n; sdo=oo/n-mo*mo;
+            printf "| %s | %d | %.3f +- %.3f | %.3f | %.3f | %.1f | %.3f | %.1f of %d | %.3f +- %.3f | %.1f | %.3f +- %.3f | %.3f | %.3f +- %.3f | %s |\n",
               set == "msr" ? "MSR Action3D (16 arm actions)" : "UTKinect (7 arm actions)", N/n, m, sqrt(sd > 0 ? sd : 0),
-              rn/n, g/n, gr/n, pa/n, pl/n, set == "msr" ? 16 : 7, mk, sqrt(sdk > 0 ? sdk : 0), kn/n,
+              rn/n, g/n, gr/n, pa/n, pl/n, set == "msr" ? 16 : 7, mo, sqrt(sdo > 0 ? sdo : 0), on/n, mk, sqrt(sdk > 0 ? sdk : 0), kn/n,
               ms, sqrt(sds > 0 ? sds : 0), ceil }' "$d/$set.scores"
 done
 echo

@@ -15,6 +15,7 @@
 #include "sodnf_centroid_t.h"
 #include "sodnf_field_t.h"
 #include "sodnf_marker_t.h"
+#include "sodnf_place_table_t.h"
 #include "sodnf_skeleton_t.h"
 #include "sodnf_status_t.h"
 
@@ -28,6 +29,7 @@ extern "C" {
 #define SODNF_MSG_CH_CENTROID "SODNF_CENTROID"
 #define SODNF_MSG_CH_FIELD "SODNF_FIELD"
 #define SODNF_MSG_CH_STATUS "SODNF_STATUS"
+#define SODNF_MSG_CH_PLACES "SODNF_PLACES"
 
 /* Decode failures and semantic refusals, for counters. */
 typedef enum {
@@ -62,6 +64,12 @@ int sodnf_msg_encode_marker(int64_t utime, int64_t body_id, int event, const cha
  * asks for ~2^64 bytes). SODNF_MSG_OK (release m with the type's
  * _decode_cleanup) or SODNF_MSG_BAD_DECODE (nothing to release). */
 int sodnf_msg_decode_centroid(const void *data, int len, sodnf_centroid_t *m);
+/* ... a centroid_t of either layout: the current one, or the one before
+ * place, novelty and fit (older logs), which gives place -1, novelty and
+ * fit NaN. *old (may be NULL) says which. */
+int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m, int *old);
+/* A place table; its array lengths are checked against the bytes first. */
+int sodnf_msg_decode_places(const void *data, int len, sodnf_place_table_t *m);
 int sodnf_msg_decode_angles(const void *data, int len, sodnf_arm_angles_t *m);
 int sodnf_msg_decode_status(const void *data, int len, sodnf_status_t *m);
 int sodnf_msg_decode_field(const void *data, int len, sodnf_field_t *m);

@@ -7,10 +7,13 @@
  * In: skeleton_t and marker_t, decoded without allocation (markers free
  * their label at once). Every message that cannot be used is counted by
  * why (msg.* counters) and otherwise ignored; the daemon keeps running.
- * Out: arm_angles_t per frame of the followed body, sodnf_peak_t per
- * presentation, field_t snapshots every field_every steps, status_t every
- * status_every seconds (of wall time live, of log time in replay, so that
- * replays are reproducible) and at exit. Everything is encoded into
+ * Out: arm_angles_t per frame of the followed body, centroid_t per
+ * presentation (with its place and novelty), places_t after every
+ * presentation that changed the place table and with every status,
+ * field_t snapshots every field_every steps, status_t every status_every
+ * seconds (of wall time live, of log time in replay, so that replays are
+ * reproducible) and at exit. With adapt = 0 (recognition) nothing is
+ * learnt, so no checkpoint is written: the loaded one stays as it was. Everything is encoded into
  * buffers allocated at create and published with lcm_publish, or written
  * to an event log in replay.
  */
@@ -33,6 +36,7 @@ typedef struct {
     char centroid_channel[SODNF_CONFIG_STRING_MAX];
     char field_channel[SODNF_CONFIG_STRING_MAX];
     char status_channel[SODNF_CONFIG_STRING_MAX];
+    char places_channel[SODNF_CONFIG_STRING_MAX];
     int publish_angles;   /* one arm_angles_t per frame of the followed body */
     int field_every;      /* steps between field snapshots; 0: none */
     double field_max_rate; /* live: snapshots per second at most (0: any) */

@@ -20,19 +20,26 @@ typedef struct {
     int *valid;
     double *centre, *weighted, *peak;
     int *region_length, *field_size;
+    int *place;              /* the online place id, -1: none (and in older tables) */
+    double *novelty, *fit;   /* NaN: undefined (and in older tables) */
+    int old;                 /* the table is of the layout before place, novelty and fit */
     char *comments; /* the '#' lines, joined */
 } sodnf_centroids_t;
 
 /* The header rows of the two tables (the '#' lines go above them). */
-#define SODNF_CENTROIDS_HEADER \
+#define SODNF_CENTROIDS_HEADER_V1 \
     "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size"
+/* place: the daemon's online place id (-1 none); novelty: peak widths to
+ * the nearest place known before (empty: undefined); fit: the readout's
+ * cosine with the input (empty: undefined). Older tables (V1) still read. */
+#define SODNF_CENTROIDS_HEADER SODNF_CENTROIDS_HEADER_V1 ",place,novelty,fit"
 #define SODNF_ANGLES_HEADER "utime,body_id,side,alpha,beta,gamma,eps,rho,phi,psi,valid_mask,reject"
 
 /* The one writer of each table, beside its reader: one row, the label
  * quoted where it must be. Returns 0, or -1 if the stream has failed. */
 int sodnf_centroids_write_row(FILE *f, int64_t demo_index, int64_t utime, const char *label,
                               int valid, double centre, double weighted, int region_length,
-                              double peak, int field_size);
+                              double peak, int field_size, int place, double novelty, double fit);
 /* theta: radians, alpha beta gamma eps rho phi psi; written where reject is
  * "ok" and the bit of valid_mask is set, empty otherwise. */
 int sodnf_angles_write_row(FILE *f, int64_t utime, int64_t body_id, int left,
@@ -95,6 +102,20 @@ int sodnf_csv_intern(char ***names, int *n, const char *s);
  * before "c10"), and each presentation's index into them (-1 for an empty
  * label). Returns the count; *names and *pop are malloc'd. */
 int sodnf_label_populations(const sodnf_centroids_t *c, char ***names, int **pop);
+
+/* What the populations of a table are (sodnf_centroids_populations). */
+enum { SODNF_POP_LABELS = 0, SODNF_POP_ONLINE = 1, SODNF_POP_READOUT = 2 };
+
+/* The populations a table is analysed by: its labels; in a table without
+ * any label, the daemon's online places ("place N", in id order); in an
+ * older unlabelled table (no place column), the places of the k-free
+ * readout of all its valid centroids (sodnf_scores_ring_modes, kernel sd
+ * width x the median region length, modes under floor x the highest
+ * dropped: "place N" numbered from 0 round the ring). pop[t] is -1 for a
+ * presentation in none. *by says which. Returns the count (0: none), or -1
+ * without memory; *names and *pop are malloc'd (sodnf_csv_free_names). */
+int sodnf_centroids_populations(const sodnf_centroids_t *c, double width, double floor, char ***names, int **pop,
+                                int *by);
 void sodnf_csv_free_names(char **names, int n);
 
 #ifdef __cplusplus

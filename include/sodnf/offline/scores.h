@@ -36,6 +36,12 @@ int sodnf_scores_ring_kmeans(const double *x, int m, double n, int k, int restar
 int sodnf_scores_ring_modes(const double *x, int m, int n, double h, double min_frac, int *assign,
                             double *modes, int max_modes);
 
+/* Area under the ROC curve of score for telling pos[i] = 1 from pos[i] =
+ * 0 (higher score: more likely positive): the Mann-Whitney statistic, ties
+ * counted half. Items with a NaN score are left out. NaN when either side
+ * is empty; -1 without memory (never otherwise). */
+double sodnf_scores_auroc(const double *score, const int *pos, int n);
+
 #ifdef __cplusplus
 }
 #endif
