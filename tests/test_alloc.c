@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "sodnf/sodnf.h"
+#include "sodnf/pipeline.h"
 #include "sodnf/offline/synth.h"
 
 extern void *__libc_malloc(size_t);
@@ -107,6 +108,50 @@ static void test_no_alloc_extensions_and_noise(void **state)
     run(&p, 40);
 }
 
+/* The pipeline's presentation path, the online places included, and the
+ * same under adapt 0 (recognition): vectors, engine, places, nothing
+ * allocated. Small ring and window so that places form and the window
+ * wraps within the run. */
+static void test_no_alloc_pipeline_with_places(void **state)
+{
+    (void)state;
+    for (int adapt = 1; adapt >= 0; adapt--) {
+        sodnf_pipeline_params_t p;
+        sodnf_pipeline_params_default(&p);
+        p.eng.n_som = 256;
+        p.places.window = 16;
+        p.opts.adapt = adapt;
+        char err[256];
+        sodnf_pipeline_t *pl = sodnf_pipeline_create(&p, err, sizeof err);
+        assert_non_null(pl);
+        int n = sodnf_pipeline_params(pl)->eng.n_obs;
+        sodnf_rng_t r;
+        sodnf_rng_seed(&r, 2);
+        float *protos = malloc(sizeof(float) * 3 * (size_t)n), *x = malloc(sizeof(float) * (size_t)n);
+        double *raw = malloc(sizeof(double) * (size_t)n);
+        sodnf_synth_prototypes(protos, 3, n, &r);
+        long before = calls;
+        counting = 1;
+        int placed = 0;
+        for (int t = 0; t < 60; t++) {
+            sodnf_synth_sample(protos + (t % 3) * n, n, 0.3, &r, x);
+            for (int i = 0; i < n; i++)
+                raw[i] = x[i];
+            sodnf_pipeline_out_t o;
+            sodnf_pipeline_raw(pl, raw, "x", t, &o);
+            placed += o.place >= 0;
+        }
+        counting = 0;
+        assert_int_equal(calls - before, 0);
+        if (adapt)
+            assert_true(placed > 0); /* the places' update paths ran */
+        free(protos);
+        free(x);
+        free(raw);
+        sodnf_pipeline_destroy(pl);
+    }
+}
+
 /* The counter itself works: an allocation while counting is seen. */
 static void test_counter_sees_allocations(void **state)
 {
@@ -125,6 +170,7 @@ int main(void)
         cmocka_unit_test(test_counter_sees_allocations),
         cmocka_unit_test(test_no_alloc_default),
         cmocka_unit_test(test_no_alloc_extensions_and_noise),
+        cmocka_unit_test(test_no_alloc_pipeline_with_places),
     };
     return cmocka_run_group_tests_name("alloc", tests, NULL, NULL);
 }

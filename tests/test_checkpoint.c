@@ -5,6 +5,7 @@
 
 #include "fk.h"
 #include "sodnf/checkpoint.h"
+#include "sodnf/hash.h"
 #include "toolutil.h"
 
 static sodnf_pipeline_t *make(int n_som, double k_bp)
@@ -46,6 +47,36 @@ static int feed(sodnf_pipeline_t *pl, const char *path, int max_demos, double *o
             out[n++] = o.centroid.weighted;
         if (o.demo && ++demos == max_demos)
             break;
+    }
+    lcm_eventlog_destroy(log);
+    return n;
+}
+
+/* As feed, recording each presentation's place and novelty. */
+static int feed_places(sodnf_pipeline_t *pl, const char *path, int skip_demos, int32_t *place, double *nov)
+{
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+    lcm_eventlog_event_t *ev;
+    int n = 0;
+    sodnf_pipeline_skip(pl, skip_demos);
+    while ((ev = lcm_eventlog_read_next_event(log))) {
+        sodnf_pipeline_out_t o;
+        if (!strcmp(ev->channel, SODNF_MSG_CH_SKELETON)) {
+            sodnf_joints_frame_t f;
+            sodnf_msg_decode_frame(ev->data, ev->datalen, &f);
+            sodnf_pipeline_frame(pl, &f, &o);
+        } else {
+            int64_t ut, body;
+            int e;
+            char label[64];
+            sodnf_msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label);
+            sodnf_pipeline_marker(pl, ut, body, e, label, &o);
+        }
+        lcm_eventlog_free_event(ev);
+        if (o.presented) {
+            place[n] = o.place;
+            nov[n++] = o.place_distance;
+        }
     }
     lcm_eventlog_destroy(log);
     return n;
@@ -117,6 +148,88 @@ static void test_round_trip_continues_identically(void **state)
     weights(a, w1);
     weights(b, w2);
     assert_memory_equal(w1, w2, sizeof w1);
+    sodnf_pipeline_destroy(a);
+    sodnf_pipeline_destroy(b);
+}
+
+/* The places are part of what is learnt: a run resumed from a checkpoint
+ * gives every later presentation the same place and novelty, bit for bit,
+ * as the run that saved it; and the table itself is the same. */
+static void test_places_resume_identically(void **state)
+{
+    (void)state;
+    char err[512];
+    int32_t pa[64], pb[64];
+    double na[64], nb[64];
+    sodnf_pipeline_t *a = make(600, 0.7);
+    double c[64];
+    assert_int_equal(feed(a, logp, 12, c), 12);
+    assert_true(sodnf_places_count(sodnf_pipeline_places(a)) > 0);
+    assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
+    sodnf_pipeline_t *b = make(600, 0.7);
+    assert_int_equal(sodnf_checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), 0);
+    sodnf_places_t *qa = sodnf_pipeline_places(a), *qb = sodnf_pipeline_places(b);
+    assert_int_equal(sodnf_places_count(qa), sodnf_places_count(qb));
+    assert_memory_equal(sodnf_places_table(qa), sodnf_places_table(qb), sizeof(sodnf_place_t) * (size_t)sodnf_places_count(qa));
+    /* a goes on with the rest of the log; b reads it all, skipping 12 */
+    sodnf_pipeline_destroy(a);
+    a = make(600, 0.7);
+    feed(a, logp, 12, c);
+    int n1 = feed_places(a, logp, 12, pa, na), n2 = feed_places(b, logp, 12, pb, nb);
+    assert_int_equal(n1, 18 - 12); /* the log holds 3 x 6 demonstrations */
+    assert_int_equal(n2, n1);
+    assert_memory_equal(pa, pb, sizeof(int32_t) * (size_t)n1);
+    assert_memory_equal(na, nb, sizeof(double) * (size_t)n1);
+    int known = 0;
+    for (int i = 0; i < n1; i++)
+        known += pa[i] >= 0;
+    assert_true(known > 0);
+    sodnf_pipeline_destroy(a);
+    sodnf_pipeline_destroy(b);
+}
+
+/* A checkpoint of the release before places (version 1: no places part)
+ * still loads, with an empty place table that the next presentations fill. */
+static void test_version1_checkpoint_loads(void **state)
+{
+    (void)state;
+    char err[512], v1[160];
+    snprintf(v1, sizeof v1, "%s/v1.ck", dir);
+    sodnf_pipeline_t *a = make(600, 0.7);
+    double c[64];
+    feed(a, logp, 8, c);
+    assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
+    /* version 1 is version 2 without the places part */
+    struct stat st;
+    assert_int_equal(stat(ck, &st), 0);
+    size_t n = (size_t)st.st_size, plen = sodnf_places_state_size(sodnf_pipeline_places(a));
+    unsigned char *buf = malloc(n);
+    FILE *f = fopen(ck, "rb");
+    assert_int_equal(fread(buf, 1, n, f), n);
+    fclose(f);
+    size_t m = n - 8 - 8 - plen;
+    uint32_t one = 1;
+    memcpy(buf + 8, &one, 4);
+    uint64_t h = sodnf_fnv1a(SODNF_FNV_INIT, buf, m);
+    memcpy(buf + m, &h, 8);
+    f = fopen(v1, "wb");
+    assert_int_equal(fwrite(buf, 1, m + 8, f), m + 8);
+    fclose(f);
+    sodnf_pipeline_t *b = make(600, 0.7);
+    assert_int_equal(sodnf_checkpoint_load(v1, b, 1, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(sodnf_pipeline_demo_index(b), 8);
+    assert_int_equal(sodnf_places_count(sodnf_pipeline_places(b)), 0);
+    static float w1[600 * 200], w2[600 * 200];
+    weights(a, w1);
+    weights(b, w2);
+    assert_memory_equal(w1, w2, sizeof w1);
+    /* a version 2 file cut short in its places part is refused */
+    buf[8] = 2;
+    f = fopen(v1, "wb");
+    assert_int_equal(fwrite(buf, 1, m + 8, f), m + 8);
+    fclose(f);
+    assert_int_equal(sodnf_checkpoint_load(v1, b, 1, NULL, NULL, err, sizeof err), -1);
+    free(buf);
     sodnf_pipeline_destroy(a);
     sodnf_pipeline_destroy(b);
 }
@@ -239,6 +352,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_continues_identically),
+        cmocka_unit_test(test_places_resume_identically),
+        cmocka_unit_test(test_version1_checkpoint_loads),
         cmocka_unit_test(test_refuses_corrupt_files),
         cmocka_unit_test(test_failed_save_keeps_old),
         cmocka_unit_test(test_params_hash_and_path_keys),

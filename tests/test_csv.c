@@ -21,7 +21,7 @@ static void test_centroids_round_trip(void **state)
     static const char *labels[] = {"a", "with, comma", "say \"hi\"", ""};
     for (int i = 0; i < 4; i++)
         assert_int_equal(sodnf_centroids_write_row(f, i, 1000 + i, labels[i], i != 2, 10.5 + i,
-                                                   10.25 + i, 40 + i, 1.125 * i, 600, i == 2 ? -1 : i, i == 2 ? NAN : 0.25 * i, i == 2 ? NAN : 0.5),
+                                                   10.25 + i, 40 + i, 1.125 * i, 600, i == 2 ? -1 : i, i == 2 ? NAN : 0.25 * i, i == 2 ? NAN : 0.5 * i),
                          0);
     assert_int_equal(fclose(f), 0);
     sodnf_centroids_t c;

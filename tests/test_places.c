@@ -71,7 +71,7 @@ static void test_support_makes_a_place(void **state)
     sodnf_places_t *pl = make(6, 8);
     sodnf_places_out_t o = put(pl, 100);
     assert_int_equal(o.place, -1);
-    assert_true(isnan(o.novelty)); /* nothing known yet */
+    assert_true(isnan(o.distance)); /* nothing known yet */
     assert_int_equal(put(pl, 100).place, -1);
     o = put(pl, 100);
     assert_int_equal(o.place, 0);
@@ -84,11 +84,11 @@ static void test_support_makes_a_place(void **state)
     assert_close(sodnf_places_peak_width(pl), RL, 0);
     /* on the place: novelty 0; invalid centroids change nothing */
     o = put(pl, 100);
-    assert_close(o.novelty, 0, 1e-12);
+    assert_close(o.distance, 0, 1e-12);
     assert_int_equal(o.place, 0);
     sodnf_places_update(pl, idx++, 0, -1, 0, &o);
     assert_int_equal(o.place, -1);
-    assert_true(isnan(o.novelty));
+    assert_true(isnan(o.distance));
     assert_int_equal(o.changed, 0);
     assert_int_equal(find_id(pl, 0)->count, 2);
     sodnf_places_destroy(pl);
@@ -123,7 +123,7 @@ static void test_drift_keeps_id_new_gets_new(void **state)
     assert_int_equal(sodnf_places_total(pl, SODNF_PLACE_MERGE), 0);
     /* a third movement: 150 neurons from place 1, the peak 20 wide */
     sodnf_places_out_t c = put(pl, 450);
-    assert_close(c.novelty, 150.0 / RL, 1e-12);
+    assert_close(c.distance, 150.0 / RL, 1e-12);
     assert_int_equal(c.place, -1);
     put(pl, 450);
     c = put(pl, 450);
@@ -193,7 +193,7 @@ static void test_dormant_returns_and_full_forgets(void **state)
     assert_int_equal(find_id(pl, 0)->active, 0);
     assert_int_equal(find_id(pl, 1)->active, 1);
     sodnf_places_out_t o = put(pl, 102);
-    assert_close(o.novelty, 2.0 / RL, 1e-12);
+    assert_close(o.distance, 2.0 / RL, 1e-12);
     put(pl, 102);
     o = put(pl, 102);
     assert_int_equal(o.place, 0); /* its old id, 2 neurons on */
@@ -233,16 +233,16 @@ static void test_classify_changes_nothing(void **state)
     sodnf_places_out_t o;
     sodnf_places_classify(pl, 1, 105, &o);
     assert_int_equal(o.place, 0);
-    assert_close(o.novelty, 5.0 / RL, 1e-12);
+    assert_close(o.distance, 5.0 / RL, 1e-12);
     assert_int_equal(o.changed, 0);
     sodnf_places_classify(pl, 1, 200, &o); /* 5 peak widths from both */
     assert_int_equal(o.place, -1);
-    assert_close(o.novelty, 5.0, 1e-12);
+    assert_close(o.distance, 5.0, 1e-12);
     sodnf_places_classify(pl, 1, 599.5, &o); /* round the ring: 100.5 to place 0 */
-    assert_close(o.novelty, 100.5 / RL, 1e-12);
+    assert_close(o.distance, 100.5 / RL, 1e-12);
     sodnf_places_classify(pl, 0, 100, &o);
     assert_int_equal(o.place, -1);
-    assert_true(isnan(o.novelty));
+    assert_true(isnan(o.distance));
     assert_int_equal(sodnf_places_state_size(pl), n);
     sodnf_places_state_get(pl, after);
     assert_memory_equal(before, after, n);
@@ -318,7 +318,7 @@ static void test_state_round_trip_and_refusals(void **state)
         sodnf_places_update(a, 30 + i, 1, x, RL, &oa);
         sodnf_places_update(b, 30 + i, 1, x, RL, &ob);
         assert_int_equal(oa.place, ob.place);
-        assert_memory_equal(&oa.novelty, &ob.novelty, sizeof(double));
+        assert_memory_equal(&oa.distance, &ob.distance, sizeof(double));
     }
     size_t na = sodnf_places_state_size(a);
     unsigned char *sa = malloc(na), *sb = malloc(na);

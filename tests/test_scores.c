@@ -103,9 +103,25 @@ static void test_ring_modes(void **state)
     assert_int_equal(sodnf_scores_ring_modes(x, 60, 600, 90, 0.05, a, modes, 16), 1);
 }
 
+/* AUROC worked by hand: positives 0.9, 0.5; negatives 0.1, 0.5, 0.3.
+ * Pairs (pos > neg): 0.9 beats all three (3), 0.5 beats 0.1 and 0.3 and ties
+ * 0.5 (2.5): 5.5 of 6. NaN scores are left out; one-sided input is NaN. */
+static void test_auroc_hand_worked(void **state)
+{
+    (void)state;
+    double s[6] = {0.9, 0.1, 0.5, 0.5, 0.3, NAN};
+    int pos[6] = {1, 0, 1, 0, 0, 1};
+    assert_close(sodnf_scores_auroc(s, pos, 6), 5.5 / 6, 1e-12);
+    int flip[6] = {0, 1, 0, 1, 1, 0};
+    assert_close(sodnf_scores_auroc(s, flip, 6), 0.5 / 6, 1e-12);
+    int none[6] = {0};
+    assert_true(isnan(sodnf_scores_auroc(s, none, 6)));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_auroc_hand_worked),
         cmocka_unit_test(test_ring_modes),
         cmocka_unit_test(test_hand_worked),
         cmocka_unit_test(test_identities),

@@ -106,7 +106,8 @@ static void test_som_and_ceiling(void **state)
              map, vec, out);
     assert_int_equal(run(cmd), 0);
     char *s = slurp(out);
-    assert_non_null(strstr(s, ",ari_som,nmi_som,purity_som,ari_nn,accuracy_nn\n"));
+    assert_non_null(strstr(s, ",ari_som,nmi_som,purity_som,ari_nn,accuracy_nn,online_places,ari_online,nmi_online,"
+                              "purity_online,auroc_novelty,auroc_place_distance\n"));
     /* field 24 of the row: the SOM ring's ARI; the directions are clear */
     char *row = strchr(s, '\n') + 1, *p = row;
     for (int k = 0; k < 23; k++)
@@ -184,9 +185,114 @@ static void test_bad_inputs(void **state)
     assert_int_equal(run(cmd), 2);
 }
 
+/* An unlabelled table (what a robot records): grouped by the daemon's
+ * online places, a table of them, their groups, one row per presentation,
+ * exit 0. Three places, one of them (2) far from 0 and 1, which touch. */
+/* strstr, saying what was there when it is not */
+#define want(text, needle)                                                   \
+    do {                                                                     \
+        const char *t_ = (text);                                             \
+        if (!strstr(t_, needle))                                             \
+            fail_msg("want '%s' in:\n%s", needle, t_);                       \
+    } while (0)
+
+static void write_unlabelled(const char *csv, int labelled)
+{
+    FILE *f = fopen(csv, "w");
+    fprintf(f, "# made by a test\n"
+               "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size,"
+               "place,novelty,place_distance\n");
+    double mu[3] = {100, 100.3, 400};
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 5);
+    for (int t = 0; t < 120; t++) {
+        int k = t % 3;
+        double c = mu[k] + 1.0 * sodnf_rng_normal(&r);
+        /* the last presentation's centroid is invalid: no place */
+        int valid = t != 119;
+        fprintf(f, "%d,%d,%s,%d,%.3f,%.3f,40,1.1,600,%d,%.3f,%s\n", t, t * 1000,
+                labelled ? (k == 2 ? "far" : "near") : "", valid, valid ? c : -1.0, valid ? c : -1.0,
+                valid ? k : -1, k == 2 ? 0.4 : 0.1, t < 3 ? "" : "0.2");
+    }
+    fclose(f);
+}
+
+static void test_unlabelled_table_groups_by_place(void **state)
+{
+    (void)state;
+    char csv[128], out[128], as[128], bin[256], cmd[2048];
+    snprintf(csv, sizeof csv, "%s/u.csv", dir);
+    snprintf(out, sizeof out, "%s/u.txt", dir);
+    snprintf(as, sizeof as, "%s/assign.csv", dir);
+    write_unlabelled(csv, 0);
+    tool("sodnf-group", bin, sizeof bin);
+    snprintf(cmd, sizeof cmd, "%s %s --assign %s > %s", bin, csv, as, out);
+    assert_int_equal(run(cmd), 0);
+    char *s = slurp(out);
+    want(s, "no labels: populations are the daemon's online places (3)");
+    want(s, "the field's own groups (2): {place 0, place 1} {place 2}");
+    char *a = slurp(as);
+    want(a, "demo_index,utime,label,valid,centre,place,novelty,place_distance,population,group\n");
+    want(a, "\n2,2000,,1,");
+    want(a, ",2,0.400000,,place 2,2\n");  /* t = 2: no place known yet */
+    want(a, "\n119,119000,,0,-1.000000,-1,0.400000,0.200000,,\n");
+    int rows = 0;
+    for (char *p = a; (p = strchr(p, '\n')); p++)
+        rows++;
+    assert_int_equal(rows, 121);
+    /* an older unlabelled table (no place column): the k-free readout's places */
+    FILE *f = fopen(csv, "w");
+    fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+    for (int t = 0; t < 60; t++)
+        fprintf(f, "%d,%d,,1,%d,%d,40,1,600\n", t, t, t % 2 ? 100 : 400, t % 2 ? 100 : 400);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s %s > %s", bin, csv, out);
+    assert_int_equal(run(cmd), 0);
+    s = slurp(out);
+    want(s, "populations are the places of the k-free readout");
+    want(s, "the field's own groups (2): {place 0} {place 1}");
+    /* nothing valid, nothing labelled: nothing to group, exit 1 */
+    f = fopen(csv, "w");
+    fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n"
+               "0,0,,0,-1,-1,0,0,600\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s %s > %s 2>&1", bin, csv, out);
+    assert_int_equal(run(cmd), 1);
+    want(slurp(out), "nothing to group");
+}
+
+/* With labels, the online places are scored beside the rest, and --seen
+ * measures novelty: here the unseen label's novelty is always higher. */
+static void test_online_places_scored_and_novelty_auroc(void **state)
+{
+    (void)state;
+    char csv[128], out[128], seen[128], bin[256], cmd[2048];
+    snprintf(csv, sizeof csv, "%s/l.csv", dir);
+    snprintf(out, sizeof out, "%s/l.txt", dir);
+    snprintf(seen, sizeof seen, "%s/seen.csv", dir);
+    write_unlabelled(csv, 1);
+    FILE *f = fopen(seen, "w");
+    fprintf(f, "near,seen\n");
+    fclose(f);
+    tool("sodnf-group", bin, sizeof bin);
+    snprintf(cmd, sizeof cmd, "%s %s --seen %s > %s", bin, csv, seen, out);
+    assert_int_equal(run(cmd), 0);
+    char *s = slurp(out);
+    /* places 0 and 1 are both "near": 3 places for 2 labels */
+    want(s, "daemon's online places ( 3/ 2)");
+    want(s, "novelty of labels not in --seen: AUROC 1.000 (place_distance: 0.500)");
+    snprintf(cmd, sizeof cmd, "%s %s --seen %s --format json > %s", bin, csv, seen, out);
+    assert_int_equal(run(cmd), 0);
+    s = slurp(out);
+    want(s, "\"online_places\": {\"found\": 3,");
+    want(s, "\"novelty_auroc\": 1.000000");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_unlabelled_table_groups_by_place),
+        cmocka_unit_test(test_online_places_scored_and_novelty_auroc),
         cmocka_unit_test(test_groups_and_scores),
         cmocka_unit_test(test_som_and_ceiling),
         cmocka_unit_test(test_bad_inputs),

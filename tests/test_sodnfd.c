@@ -12,6 +12,7 @@
 #include "fk.h"
 #include "sodnf/checkpoint.h"
 #include "sodnf_centroid_t.h"
+#include "sodnf_centroid_v1_t.h"
 #include "sodnf_status_t.h"
 #include "toolutil.h"
 
@@ -268,7 +269,8 @@ static void test_replay_deterministic_and_logged(void **state)
             kbp_line |= strstr(line, "k_bp = 0.5") != NULL;
             assert_int_equal(header, 0);
         } else if (!header) {
-            assert_string_equal(line, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+            assert_string_equal(line, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size,"
+                                      "place,novelty,place_distance\n");
             header = 1;
         } else {
             int idx;
@@ -282,6 +284,156 @@ static void test_replay_deterministic_and_logged(void **state)
     fclose(f);
     assert_true(seed_line && kbp_line);
     assert_int_equal(rows, ndemos); /* one centroid per demonstration */
+}
+
+/* Every presentation's centroid carries its place and novelty, and the
+ * place table that follows it holds that place; the logger writes both. */
+static void test_places_published_and_logged(void **state)
+{
+    (void)state;
+    char bin[256], logbin[256], cmd[2048], out[200], csv[200];
+    tool("sodnfd", bin, sizeof bin);
+    tool("sodnf-log", logbin, sizeof logbin);
+    snprintf(out, sizeof out, "%s/places.lcmlog", dir);
+    snprintf(csv, sizeof csv, "%s/places.csv", dir);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --seed 3 2>/dev/null", bin, logp, out);
+    assert_int_equal(run(cmd), 0);
+    lcm_eventlog_t *log = lcm_eventlog_create(out, "r");
+    lcm_eventlog_event_t *ev;
+    int centroids = 0, tables = 0, placed = 0, checked = 0, pending = -1;
+    int32_t places[256];
+    while ((ev = lcm_eventlog_read_next_event(log))) {
+        if (!strcmp(ev->channel, SODNF_MSG_CH_CENTROID)) {
+            sodnf_centroid_t m;
+            assert_int_equal(sodnf_msg_decode_centroid(ev->data, ev->datalen, &m), SODNF_MSG_OK);
+            assert_true(m.place >= -1);
+            assert_true(m.novelty >= 0 && m.novelty <= 2);
+            assert_true(isnan(m.place_distance) || m.place_distance >= 0);
+            places[centroids++ & 255] = m.place;
+            placed += m.place >= 0;
+            pending = m.place;
+            sodnf_centroid_t_decode_cleanup(&m);
+        } else if (!strcmp(ev->channel, SODNF_MSG_CH_PLACES)) {
+            sodnf_place_table_t t;
+            assert_int_equal(sodnf_msg_decode_places(ev->data, ev->datalen, &t), SODNF_MSG_OK);
+            tables++;
+            for (int i = 1; i < t.num_places; i++)
+                assert_true(t.id[i] > t.id[i - 1]);
+            if (pending >= 0) { /* the table right after a placed centroid holds it */
+                int found = 0;
+                for (int i = 0; i < t.num_places; i++)
+                    found |= t.id[i] == pending;
+                assert_true(found);
+                checked++;
+            }
+            pending = -1;
+            sodnf_place_table_t_decode_cleanup(&t);
+        }
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    assert_int_equal(centroids, ndemos);
+    assert_true(tables >= placed);
+    assert_true(placed >= ndemos / 2); /* 4 movements, 10 of each: most find a place */
+    assert_int_equal(checked, placed);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s 2>/dev/null", logbin, out, csv);
+    assert_int_equal(run(cmd), 0);
+    FILE *f = fopen(csv, "r");
+    char line[1024];
+    int row = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (line[0] == '#' || !strncmp(line, "demo_index", 10))
+            continue;
+        /* the place is the 10th field */
+        char *p = line;
+        for (int k = 0; k < 9; k++)
+            p = strchr(p, ',') + 1;
+        assert_int_equal(atoi(p), places[row++ & 255]);
+    }
+    fclose(f);
+    assert_int_equal(row, ndemos);
+}
+
+static char *read_whole(const char *path, long n)
+{
+    char *b = malloc((size_t)n);
+    FILE *f = fopen(path, "rb");
+    assert_non_null(b);
+    assert_non_null(f);
+    assert_int_equal(fread(b, 1, (size_t)n, f), (size_t)n);
+    fclose(f);
+    return b;
+}
+
+/* adapt 0 recognises without learning: every demonstration is presented
+ * and given a place, and the checkpoint it resumed from stays byte for
+ * byte what it was. */
+static void test_adapt0_recognises_without_learning(void **state)
+{
+    (void)state;
+    char bin[256], cmd[2048], out[200], ck[200];
+    tool("sodnfd", bin, sizeof bin);
+    snprintf(out, sizeof out, "%s/recog.lcmlog", dir);
+    snprintf(ck, sizeof ck, "%s/recog.ck", dir);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --seed 3 --checkpoint %s 2>/dev/null", bin, logp, out, ck);
+    assert_int_equal(run(cmd), 0);
+    long n = file_size(ck);
+    assert_true(n > 0);
+    char *copy = read_whole(ck, n), *now;
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --seed 3 --checkpoint %s --adapt 0 --checkpoint_every 1 "
+                              "2>/dev/null", bin, logp, out, ck);
+    assert_int_equal(run(cmd), 0);
+    assert_int_equal(file_size(ck), n);
+    now = read_whole(ck, n);
+    assert_memory_equal(now, copy, (size_t)n);
+    free(now);
+    lcm_eventlog_t *log = lcm_eventlog_create(out, "r");
+    lcm_eventlog_event_t *ev;
+    int centroids = 0, placed = 0;
+    while ((ev = lcm_eventlog_read_next_event(log))) {
+        if (!strcmp(ev->channel, SODNF_MSG_CH_CENTROID)) {
+            sodnf_centroid_t m;
+            assert_int_equal(sodnf_msg_decode_centroid(ev->data, ev->datalen, &m), SODNF_MSG_OK);
+            assert_int_equal(m.demo_index, ndemos + centroids); /* counted on from the checkpoint */
+            centroids++;
+            placed += m.place >= 0;
+            assert_true(m.place < 0 || m.place_distance <= 1.0);
+            assert_true(m.novelty >= 0 && m.novelty <= 2);
+            sodnf_centroid_t_decode_cleanup(&m);
+        }
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    assert_int_equal(centroids, ndemos); /* nothing skipped: all recognised */
+    assert_true(placed >= ndemos / 2);
+    free(copy);
+}
+
+/* A centroid log from before place and novelty still reads: the logger
+ * writes place -1 and empty novelty and fit. */
+static void test_old_centroid_log_reads(void **state)
+{
+    (void)state;
+    char logbin[256], cmd[2048], old[200], csv[200];
+    tool("sodnf-log", logbin, sizeof logbin);
+    snprintf(old, sizeof old, "%s/old.lcmlog", dir);
+    snprintf(csv, sizeof csv, "%s/old.csv", dir);
+    lcm_eventlog_t *log = lcm_eventlog_create(old, "w");
+    unsigned char buf[512];
+    for (int i = 0; i < 3; i++) {
+        sodnf_centroid_v1_t m = {1000 + i, i, (char *)"wave", 600, 1, 100.5 + i, 100.25 + i, 40, 1, 2.5};
+        int len = sodnf_centroid_v1_t_encode(buf, 0, sizeof buf, &m);
+        assert_true(len > 0);
+        lcm_eventlog_event_t e = {0, 1000 + i, (int32_t)strlen(SODNF_MSG_CH_CENTROID), len,
+                                  (char *)SODNF_MSG_CH_CENTROID, buf};
+        assert_int_equal(lcm_eventlog_write_event(log, &e), 0);
+    }
+    lcm_eventlog_destroy(log);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s 2>/dev/null", logbin, old, csv);
+    assert_int_equal(run(cmd), 0);
+    char *t = slurp(csv);
+    assert_non_null(strstr(t, "0,1000,wave,1,100.500000,100.250000,40,2.500000,600,-1,,\n"));
+    assert_non_null(strstr(t, "2,1002,wave,1,102.500000,102.250000,40,2.500000,600,-1,,\n"));
 }
 
 static void test_sigkill_resume_matches_uninterrupted(void **state)
@@ -495,6 +647,9 @@ int main(void)
         cmocka_unit_test(test_bad_messages_counted_daemon_keeps_running),
         cmocka_unit_test(test_field_rate_limited_live),
         cmocka_unit_test(test_replay_deterministic_and_logged),
+        cmocka_unit_test(test_places_published_and_logged),
+        cmocka_unit_test(test_adapt0_recognises_without_learning),
+        cmocka_unit_test(test_old_centroid_log_reads),
         cmocka_unit_test(test_sigkill_resume_matches_uninterrupted),
         cmocka_unit_test(test_refuses_bad_checkpoint_without_touching_it),
         cmocka_unit_test(test_multicast_end_to_end),

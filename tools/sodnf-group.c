@@ -52,7 +52,7 @@ typedef struct {
     int have_k, have_s, have_nn;
     double ari_o, nmi_o, pur_o; /* the daemon's online places */
     int online, have_o;
-    double auroc_nov, auroc_fit; /* --seen: novelty of the unseen labels */
+    double auroc_nov, auroc_dist; /* --seen: novelty (and place distance) of the unseen labels */
     int have_auroc;
 } row_t;
 
@@ -102,7 +102,7 @@ static const char usage[] =
     "  --assign A.csv          also one row per presentation: its population (label, or\n"
     "                          place), the daemon's place and novelty, and the group\n"
     "  --seen SEEN.csv         the labels the field learnt from ('label,x' lines, x any\n"
-    "                          lines): how well novelty (and 1 - fit) tell the other\n"
+    "                          lines): how well novelty (and place_distance) tell the other\n"
     "                          labels' presentations from these (AUROC)\n"
     "  --format text|csv|json\n"
     "A table without labels (an unlabelled recording) is grouped by the field's own\n"
@@ -184,13 +184,16 @@ static int write_assign(const char *path, const char *input, const sodnf_centroi
         fprintf(stderr, "sodnf-group: %s\n", err);
         return -1;
     }
-    fprintf(f, "demo_index,utime,label,valid,centre,place,novelty,population,group\n");
+    fprintf(f, "demo_index,utime,label,valid,centre,place,novelty,place_distance,population,group\n");
     for (int t = 0; t < c->n; t++) {
         fprintf(f, "%" PRId64 ",%" PRId64 ",", c->demo_index[t], c->utime[t]);
         sodnf_csv_put_string(f, c->label[t]);
         fprintf(f, ",%d,%.6f,%d,", c->valid[t], c->centre[t], c->place[t]);
         if (isfinite(c->novelty[t]))
             fprintf(f, "%.6f", c->novelty[t]);
+        fputc(',', f);
+        if (isfinite(c->place_distance[t]))
+            fprintf(f, "%.6f", c->place_distance[t]);
         fputc(',', f);
         if (pop[t] >= 0) {
             sodnf_csv_put_string(f, pops[pop[t]]);
@@ -264,7 +267,7 @@ static void report_places(const opts_t *o, const char *file, const sodnf_centroi
     printf("trial %s: %d presentations, %d valid (success %.3f), no labels: populations are %s (%d)\n", file, c->n,
            (int)lround(r->success * c->n), r->success, what, npop);
     if (nov)
-        printf("  novelty: mean %.2f peak widths over %d presentations\n", nsum / nov, nov);
+        printf("  novelty: mean %.3f over %d presentations\n", nsum / nov, nov);
     printf("  %-16s %6s %6s %8s %7s %7s %7s %7s\n", "place", "inputs", "valid", "median", "IQR", "centre", "stable",
            "group");
     for (int i = 0; i < npop; i++) {
@@ -320,7 +323,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             sodnf_places_out_t po;
             sodnf_places_update(pl, c.demo_index[t], c.valid[t], c.centre[t], c.region_length[t], &po);
             c.place[t] = po.place;
-            c.novelty[t] = po.novelty;
+            c.place_distance[t] = po.distance; /* novelty needs the weights: as the daemon said */
         }
         c.old = 0;
         sodnf_places_destroy(pl);
@@ -517,11 +520,11 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
                 for (int t = 0; t < c.n; t++)
                     if (use[t]) {
                         sn[m] = c.novelty[t];
-                        sf[m] = isnan(c.fit[t]) ? NAN : 1 - c.fit[t];
+                        sf[m] = c.place_distance[t];
                         unseen[m++] = sodnf_labelmap_get(&o->seen, c.label[t]) == NULL;
                     }
                 w->auroc_nov = sodnf_scores_auroc(sn, unseen, m);
-                w->auroc_fit = sodnf_scores_auroc(sf, unseen, m);
+                w->auroc_dist = sodnf_scores_auroc(sf, unseen, m);
                 w->have_auroc = 1;
                 free(sn);
                 free(sf);
@@ -640,8 +643,8 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
                 printf("      supervised 1-NN, leave one subject out: ARI %.3f, accuracy %.3f\n", w->ari_nn,
                        w->acc_nn);
             if (w->have_auroc)
-                printf("    novelty of labels not in --seen: AUROC %.3f (1 - fit: %.3f)\n", w->auroc_nov,
-                       w->auroc_fit);
+                printf("    novelty of labels not in --seen: AUROC %.3f (place_distance: %.3f)\n", w->auroc_nov,
+                       w->auroc_dist);
         }
         for (int i = 0; i < nval; i++)
             free(vals[i]);
@@ -684,7 +687,7 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
         printf("file,criterion,presentations,success,success_ok,populations,kept,groups,agreement,exact,"
                "ari_groups,nmi_groups,purity_groups,ari_ring,nmi_ring,purity_ring,ari_kmeans,nmi_kmeans,purity_kmeans,"
                "places,ari_places,nmi_places,purity_places,ari_som,nmi_som,purity_som,ari_nn,accuracy_nn,"
-               "online_places,ari_online,nmi_online,purity_online,auroc_novelty,auroc_fit\n");
+               "online_places,ari_online,nmi_online,purity_online,auroc_novelty,auroc_place_distance\n");
         for (int i = 0; i < n; i++) {
             row_t *w = &rows[i];
             sodnf_csv_put_string(stdout, w->file);
@@ -710,7 +713,7 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
             else
                 printf(",,,,");
             if (w->have_auroc)
-                printf("%.6f,%.6f\n", w->auroc_nov, w->auroc_fit);
+                printf("%.6f,%.6f\n", w->auroc_nov, w->auroc_dist);
             else
                 printf(",\n");
         }
@@ -745,7 +748,7 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
                 printf(", \"online_places\": {\"found\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->online,
                        w->ari_o, w->nmi_o, w->pur_o);
             if (w->have_auroc)
-                printf(", \"novelty_auroc\": %s, \"fit_auroc\": %s", json_num(w->auroc_nov, nb1), json_num(w->auroc_fit, nb2));
+                printf(", \"novelty_auroc\": %s, \"place_distance_auroc\": %s", json_num(w->auroc_nov, nb1), json_num(w->auroc_dist, nb2));
             printf("}%s\n", i + 1 < n ? "," : "");
         }
         printf("]\n");

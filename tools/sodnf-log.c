@@ -130,15 +130,21 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             FILE *f = L->cen.f;
             if (sodnf_centroids_write_row(f, m.demo_index, m.utime, m.label, m.valid, m.centre,
                                           m.weighted_centroid, m.region_length, m.peak,
-                                          m.field_size, m.place, m.novelty, m.fit) < 0 ||
+                                          m.field_size, m.place, m.novelty, m.place_distance) < 0 ||
                 fflush(f) != 0)
                 write_failed(L, &L->cen);
             L->cen.rows++;
         }
         if (L->follow) {
-            char safe[128], place[24], nov[24];
+            char safe[128], place[24], nov[64];
             snprintf(place, sizeof place, m.place >= 0 ? "place %d" : "no place", (int)m.place);
-            snprintf(nov, sizeof nov, isnan(m.novelty) ? "novelty -" : "novelty %.2f", m.novelty);
+            if (isnan(m.novelty))
+                snprintf(nov, sizeof nov, "novelty -");
+            else if (isnan(m.place_distance))
+                snprintf(nov, sizeof nov, "novelty %.3f, no place known yet", m.novelty);
+            else
+                snprintf(nov, sizeof nov, "novelty %.3f, %.2f peak widths from a known place", m.novelty,
+                         m.place_distance);
             printf("centroid   #%" PRId64 " t %.3f s label %s: %s centre %.1f of %d (weighted %.1f), region %d, "
                    "peak %.2f, %s, %s\n",
                    m.demo_index, m.utime * 1e-6, sodnf_text_safe(m.label, safe, sizeof safe),

@@ -438,7 +438,7 @@ int main(int argc, char **argv)
             const char *label;
             int64_t ut;
             int place = -1;
-            double novelty = NAN;
+            double dist = NAN;
             if (svec_path) {
                 sodnf_pipeline_out_t o;
                 if (sodnf_pipeline_raw(pl, v.x + (size_t)i * n_obs, v.label[i], v.utime[i], &o) < 0 ||
@@ -446,7 +446,7 @@ int main(int argc, char **argv)
                     continue;
                 cen = o.centroid;
                 place = o.place;
-                novelty = o.novelty;
+                dist = o.place_distance;
                 label = v.label[i];
                 ut = v.utime[i];
             } else {
@@ -457,7 +457,7 @@ int main(int argc, char **argv)
                 ut = i;
             }
             sodnf_centroids_write_row(cf, idx++, ut, label, cen.valid, cen.centre, cen.weighted,
-                                      cen.region_length, cen.peak, pp.eng.n_som, place, novelty, cen.fit);
+                                      cen.region_length, cen.peak, pp.eng.n_som, place, 1 - cen.fit, dist);
             if ((idx & 63) == 0)
                 cli_progress_update(&prog, (double)idx, (double)m * passes, "presentations");
         }

@@ -97,10 +97,17 @@ static sodnf_node_t *start_node(const sodnf_node_opts_t *o, const sodnf_pipeline
         sodnf_node_destroy(d);
         return NULL;
     }
-    if (resumed)
+    if (resumed && !pp->opts.adapt)
+        fprintf(stderr, "sodnfd: recognising with %s (%" PRId64 " presentations learnt, %d places): adapt 0 "
+                        "learns nothing, the checkpoint stays as it is\n",
+                o->checkpoint, sodnf_pipeline_demo_index(sodnf_node_pipeline(d)),
+                sodnf_places_count(sodnf_pipeline_places(sodnf_node_pipeline(d))));
+    else if (resumed)
         fprintf(stderr, "sodnfd: resumed from %s: %" PRId64 " presentations learnt%s\n",
                 o->checkpoint, sodnf_pipeline_demo_index(sodnf_node_pipeline(d)),
                 replay ? " (skipped again in this replay)" : "");
+    else if (!pp->opts.adapt)
+        fprintf(stderr, "sodnfd: adapt 0 without a learnt checkpoint: recognising with the initial weights\n");
     return d;
 }
 
@@ -471,7 +478,7 @@ int main(int argc, char **argv)
     cli_free(&c);
     if (markdown) {
         const char *titles[SODNF_NODE_GROUPS] = {"daemon", "bodies", "arm angles", "demonstrations",
-                                                 "input vector", "engine"};
+                                                 "input vector", "engine", "places (docs/model.md §6a)"};
         for (int k = 0; k < SODNF_NODE_GROUPS; k++) {
             printf("\n#### %s\n\n", titles[k]);
             sodnf_config_markdown(stdout, &g[k], 1);

@@ -27,7 +27,7 @@
  * Every change is an event (new, merge, split, forget) of the update that
  * made it; nothing is renumbered silently.
  *
- * Novelty of a centroid: its ring distance to the nearest place of the
+ * Distance of a centroid: its ring distance to the nearest place of the
  * table before it (active or dormant), in peak widths. NaN when the
  * centroid is invalid or there is no place yet.
  *
@@ -80,7 +80,7 @@ typedef struct {
 /* What one centroid gave. */
 typedef struct {
     int32_t place;   /* id, -1: none (invalid centroid, or not part of a place yet) */
-    double novelty;  /* peak widths to the nearest place before it; NaN: undefined */
+    double distance; /* peak widths to the nearest place before it; NaN: undefined */
     int changed;     /* the table changed (any place's centre, count or state) */
 } sodnf_places_out_t;
 
@@ -96,11 +96,11 @@ void sodnf_places_destroy(sodnf_places_t *pl);
 
 /* Learn from one presentation's centroid (index: its presentation index;
  * region_length: its active neurons). An invalid centroid changes nothing
- * (out->place -1, novelty NaN). */
+ * (out->place -1, distance NaN). */
 void sodnf_places_update(sodnf_places_t *pl, int64_t index, int valid, double centre, int region_length,
                          sodnf_places_out_t *out);
 /* Read without learning: place = the nearest place within one peak width
- * (else -1), novelty as in update; nothing changes. */
+ * (else -1), distance as in update; nothing changes. */
 void sodnf_places_classify(const sodnf_places_t *pl, int valid, double centre, sodnf_places_out_t *out);
 
 /* The table (valid until the next update or state_set), in id order. */

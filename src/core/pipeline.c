@@ -228,7 +228,7 @@ static void clear(sodnf_pipeline_out_t *out)
     memset(out, 0, sizeof *out);
     out->label = "";
     out->place = -1;
-    out->novelty = NAN;
+    out->novelty = out->place_distance = NAN;
 }
 
 /* pl->raw holds a resampled vector: statistics, scaling and centring,
@@ -260,7 +260,8 @@ static void present(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
     else
         sodnf_places_classify(pl->places, c->valid, c->centre, &po);
     out->place = po.place;
-    out->novelty = po.novelty;
+    out->novelty = 1 - c->fit;
+    out->place_distance = po.distance;
     out->places_changed = po.changed;
 }
 

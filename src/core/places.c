@@ -276,7 +276,7 @@ static void event(sodnf_places_t *pl, int kind, int32_t place, int32_t other)
     pl->totals[kind]++;
 }
 
-static double novelty_of(const sodnf_places_t *pl, double centre, int region_length, int *nearest)
+static double distance_of(const sodnf_places_t *pl, double centre, int region_length, int *nearest)
 {
     *nearest = -1;
     if (pl->nplaces == 0)
@@ -296,13 +296,13 @@ static double novelty_of(const sodnf_places_t *pl, double centre, int region_len
 void sodnf_places_classify(const sodnf_places_t *pl, int valid, double centre, sodnf_places_out_t *out)
 {
     out->place = -1;
-    out->novelty = NAN;
+    out->distance = NAN;
     out->changed = 0;
     if (!valid || !isfinite(centre))
         return;
     int near;
-    out->novelty = novelty_of(pl, centre, 0, &near);
-    if (near >= 0 && out->novelty <= 1.0)
+    out->distance = distance_of(pl, centre, 0, &near);
+    if (near >= 0 && out->distance <= 1.0)
         out->place = pl->places[near].id;
 }
 
@@ -350,13 +350,13 @@ void sodnf_places_update(sodnf_places_t *pl, int64_t index, int valid, double ce
 {
     pl->nevents = 0;
     out->place = -1;
-    out->novelty = NAN;
+    out->distance = NAN;
     out->changed = 0;
     if (!valid || !isfinite(centre))
         return;
     int n = pl->n, near;
     centre = fmod(fmod(centre, n) + n, n);
-    out->novelty = novelty_of(pl, centre, region_length, &near);
+    out->distance = distance_of(pl, centre, region_length, &near);
 
     /* the window */
     int s = pl->win_head;

@@ -101,7 +101,7 @@ static const sodnf_config_key_t keys[] = {
     S(centroid_channel, "channel of centroid_t output"),
     S(field_channel, "channel of field_t snapshots"),
     S(status_channel, "channel of status_t output"),
-    S(places_channel, "channel of places_t output (the field's place table)"),
+    S(places_channel, "channel of place_table_t output (the field's place table)"),
     K(publish_angles, SODNF_CONFIG_BOOL, 0, 1, "", "publish the arm angles of every frame"),
     K(field_every, SODNF_CONFIG_INT, 0, 1 << 20, "steps", "field snapshot every this many steps (0: none)"),
     K(field_max_rate, SODNF_CONFIG_DOUBLE, 0, 1e6, "Hz",
@@ -244,7 +244,7 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
         sodnf_centroid_t m = {o->demo_utime, o->demo_index, (char *)o->label,
                               d->pp.eng.n_som, c->valid, c->centre, c->weighted,
                               c->region_length, c->num_regions, c->peak,
-                              o->place, o->novelty, c->fit};
+                              o->place, o->novelty, o->place_distance};
         publish(d, d->o.centroid_channel, sodnf_centroid_t_encode(d->buf, 0, d->bufcap, &m));
         if (o->places_changed) {
             d->places_utime = o->demo_utime;
@@ -489,11 +489,12 @@ static void say_demo(sodnf_node_t *d, const sodnf_pipeline_out_t *o, double took
     double dur = (o->demo_utime - o->demo_start) * 1e-6;
     if (o->presented) {
         /* which movement type, and whether it is new: what the robot saw */
-        char what[96], nov[32], evs[160] = "";
-        if (isnan(o->novelty))
-            snprintf(nov, sizeof nov, "novelty -");
+        char what[128], nov[64], evs[160] = "";
+        if (isnan(o->place_distance))
+            snprintf(nov, sizeof nov, "novelty %.3f, no place known yet", o->novelty);
         else
-            snprintf(nov, sizeof nov, "novelty %.2f", o->novelty);
+            snprintf(nov, sizeof nov, "novelty %.3f, %.2f peak widths from a known place", o->novelty,
+                     o->place_distance);
         if (o->place >= 0)
             snprintf(what, sizeof what, "place %d (%s)", (int)o->place, nov);
         else

@@ -107,7 +107,7 @@ void sodnf_centroids_free(sodnf_centroids_t *c)
         free(c->label[i]);
     free(c->demo_index), free(c->utime), free(c->label), free(c->valid), free(c->centre);
     free(c->weighted), free(c->peak), free(c->region_length), free(c->field_size), free(c->comments);
-    free(c->place), free(c->novelty), free(c->fit);
+    free(c->place), free(c->novelty), free(c->place_distance);
     memset(c, 0, sizeof *c);
 }
 
@@ -174,7 +174,7 @@ int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size
             GROW(field_size);
             GROW(place);
             GROW(novelty);
-            GROW(fit);
+            GROW(place_distance);
 #undef GROW
         }
         int i = c->n;
@@ -195,15 +195,16 @@ int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size
             goto fail;
         }
         c->place[i] = -1;
-        c->novelty[i] = c->fit[i] = NAN;
+        c->novelty[i] = c->place_distance[i] = NAN;
         if (!c->old) {
             int64_t pv;
-            /* empty novelty or fit: undefined; otherwise a finite number */
+            /* empty novelty or distance: undefined; otherwise a finite number */
             if (parse_i64(fl[9], &pv) || pv < -1 || pv > INT32_MAX ||
-                (fl[10][0] && (parse_d(fl[10], &c->novelty[i]) || !(c->novelty[i] >= 0) || !isfinite(c->novelty[i]))) ||
-                (fl[11][0] && (parse_d(fl[11], &c->fit[i]) || !(fabs(c->fit[i]) <= 1 + 1e-6)))) {
-                snprintf(err, errlen, "%s:%d: place, novelty or fit is not a number of its kind "
-                                      "(place >= -1, novelty >= 0, fit in [-1, 1], or empty)", path, lineno);
+                (fl[10][0] && (parse_d(fl[10], &c->novelty[i]) || !(c->novelty[i] >= -1e-6 && c->novelty[i] <= 2 + 1e-6))) ||
+                (fl[11][0] && (parse_d(fl[11], &c->place_distance[i]) || !(c->place_distance[i] >= 0) ||
+                               !isfinite(c->place_distance[i])))) {
+                snprintf(err, errlen, "%s:%d: place, novelty or place_distance is not a number of its kind "
+                                      "(place >= -1, novelty in [0, 2], place_distance >= 0, or empty)", path, lineno);
                 goto fail;
             }
             c->place[i] = (int)pv;
@@ -538,7 +539,7 @@ void sodnf_csv_free_names(char **names, int n)
 
 int sodnf_centroids_write_row(FILE *f, int64_t demo_index, int64_t utime, const char *label,
                               int valid, double centre, double weighted, int region_length,
-                              double peak, int field_size, int place, double novelty, double fit)
+                              double peak, int field_size, int place, double novelty, double place_distance)
 {
     fprintf(f, "%" PRId64 ",%" PRId64 ",", demo_index, utime);
     sodnf_csv_put_string(f, label ? label : "");
@@ -547,8 +548,8 @@ int sodnf_centroids_write_row(FILE *f, int64_t demo_index, int64_t utime, const 
     if (isfinite(novelty))
         fprintf(f, "%.6f", novelty);
     fputc(',', f);
-    if (isfinite(fit))
-        fprintf(f, "%.6f", fit);
+    if (isfinite(place_distance))
+        fprintf(f, "%.6f", place_distance);
     fputc('\n', f);
     return ferror(f) ? -1 : 0;
 }

@@ -21,25 +21,26 @@ typedef struct {
     double *centre, *weighted, *peak;
     int *region_length, *field_size;
     int *place;              /* the online place id, -1: none (and in older tables) */
-    double *novelty, *fit;   /* NaN: undefined (and in older tables) */
-    int old;                 /* the table is of the layout before place, novelty and fit */
+    double *novelty, *place_distance; /* NaN: undefined (and in older tables) */
+    int old;                 /* the table is of the layout before place, novelty, place_distance */
     char *comments; /* the '#' lines, joined */
 } sodnf_centroids_t;
 
 /* The header rows of the two tables (the '#' lines go above them). */
 #define SODNF_CENTROIDS_HEADER_V1 \
     "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size"
-/* place: the daemon's online place id (-1 none); novelty: peak widths to
- * the nearest place known before (empty: undefined); fit: the readout's
- * cosine with the input (empty: undefined). Older tables (V1) still read. */
-#define SODNF_CENTROIDS_HEADER SODNF_CENTROIDS_HEADER_V1 ",place,novelty,fit"
+/* place: the daemon's online place id (-1 none); novelty: 1 - the
+ * readout's cosine with the input, in [0, 2]; place_distance: peak widths
+ * to the nearest place known before (empty: none yet). Older tables (V1)
+ * still read. */
+#define SODNF_CENTROIDS_HEADER SODNF_CENTROIDS_HEADER_V1 ",place,novelty,place_distance"
 #define SODNF_ANGLES_HEADER "utime,body_id,side,alpha,beta,gamma,eps,rho,phi,psi,valid_mask,reject"
 
 /* The one writer of each table, beside its reader: one row, the label
  * quoted where it must be. Returns 0, or -1 if the stream has failed. */
 int sodnf_centroids_write_row(FILE *f, int64_t demo_index, int64_t utime, const char *label,
                               int valid, double centre, double weighted, int region_length,
-                              double peak, int field_size, int place, double novelty, double fit);
+                              double peak, int field_size, int place, double novelty, double place_distance);
 /* theta: radians, alpha beta gamma eps rho phi psi; written where reject is
  * "ok" and the bit of valid_mask is set, empty otherwise. */
 int sodnf_angles_write_row(FILE *f, int64_t utime, int64_t body_id, int left,
