@@ -80,7 +80,7 @@ SHARED = $(L)/libsodnf.so $(L)/libsodnf-offline.so $(L)/libsodnf-lcm.so
 # programs link the archives: they run from the build tree as they are
 LINK_PROGS = $(L)/libsodnf-cli.a $(L)/libsodnf-lcm.a $(L)/libsodnf-offline.a $(L)/libsodnf.a
 
-.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg eval-import eval-capacity eval-inputs eval-engines fuzz fuzz-long java spy test-interop \
+.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg eval-import eval-capacity eval-inputs eval-engines eval-places eval-novelty fuzz fuzz-long java spy test-interop \
         reliability install install-stage man clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
@@ -265,6 +265,15 @@ eval-capacity: deps all
 # other input representations, for the field and k-means alike (reads DATA)
 eval-inputs: deps all
 	sh tools/scripts/eval-inputs.sh $(BUILD)
+
+# the daemon's online places against labels for a grid of the places_*
+# keys, on eval-real's trials (runs eval-real first if needed; reads DATA)
+eval-places: deps all
+	sh tools/scripts/eval-places.sh $(BUILD)
+
+# does novelty tell movement types the field never saw? (reads DATA)
+eval-novelty: deps all
+	sh tools/scripts/eval-novelty.sh $(BUILD)
 
 # the Gram-space engine against the direct one (reads DATA too)
 eval-engines: deps all

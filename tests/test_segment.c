@@ -18,6 +18,8 @@ static void raw_params(sodnf_segment_params_t *p)
     p->speed_smooth = 1;
     p->noise_on = 0;
     p->noise_off = 0;
+    p->speed_on = 0.25; /* the thresholds the cases were worked with */
+    p->speed_off = 0.10;
     p->back_frames = 0; /* the raw mechanics: onsets and ends where crossed */
     p->trim_frames = 0;
 }
@@ -206,6 +208,37 @@ static void test_speed_hysteresis_and_sequence(void **state)
     assert_true(abs(g.first[0] - 30) <= 1 && abs(g.last[0] - 80) <= 1);
     assert_true(abs(g.first[1] - 200) <= 1 && abs(g.last[1] - 260) <= 1);
     assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_TOO_SHORT), 1);
+    sodnf_segment_destroy(s);
+}
+
+/* A pause inside a movement: the hand still for 9 frames (0.3 s at 30 Hz)
+ * between two strokes. With off_frames alone (5) the pause ends the
+ * movement: two demonstrations. With min_rest 0.4 s a pause of 0.3 s is no
+ * end: one demonstration from the first stroke's onset to the second's
+ * end; and a rest of 0.5 s still ends it. */
+static void test_min_rest_keeps_a_pause_inside(void **state)
+{
+    (void)state;
+    double x[300], pos = 0;
+    for (int i = 0; i < 300; i++) {
+        if ((i >= 30 && i < 70) || (i >= 79 && i < 120) || (i >= 135 && i < 170))
+            pos += 0.5 / HZ; /* strokes; still 70..78 (9 frames) and 120..134 (15) */
+        x[i] = pos;
+    }
+    sodnf_segment_params_t p;
+    raw_params(&p);
+    p.mode = SODNF_SEGMENT_SPEED;
+    p.pad_frames = 0;
+    got_t g;
+    sodnf_segment_t *s = feed_new(&p, x, 300, &g);
+    assert_int_equal(g.n, 3);
+    sodnf_segment_destroy(s);
+    p.min_rest = 0.4;
+    s = feed_new(&p, x, 300, &g);
+    assert_int_equal(g.n, 2);
+    assert_true(abs(g.first[0] - 30) <= 1);
+    assert_true(abs(g.last[0] - 120) <= 1); /* the end at the first slow frame of the 0.5 s rest */
+    assert_true(abs(g.first[1] - 135) <= 1 && abs(g.last[1] - 170) <= 1);
     sodnf_segment_destroy(s);
 }
 
@@ -588,6 +621,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_speed_onset_offset), cmocka_unit_test(test_speed_hysteresis_and_sequence),
+        cmocka_unit_test(test_min_rest_keeps_a_pause_inside),
         cmocka_unit_test(test_speed_too_long),     cmocka_unit_test(test_markers),
         cmocka_unit_test(test_marker_limits),      cmocka_unit_test(test_auto_mode),
         cmocka_unit_test(test_speed_window_smooths_noise), cmocka_unit_test(test_speed_smooth_cancels_jitter),

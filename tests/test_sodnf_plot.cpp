@@ -67,6 +67,39 @@ static void test_centroid_picture(void **)
     }
 }
 
+// An unlabelled table is drawn by the daemon's places: place 0 (the
+// palette's first colour) low, place 1 (the second) high; the groups
+// picture draws them too, where before it refused.
+static void test_unlabelled_drawn_by_place(void **)
+{
+    std::string csv = dir + "/u.csv", png = dir + "/u.png", gpng = dir + "/g.png";
+    FILE *f = std::fopen(csv.c_str(), "w");
+    std::fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size,"
+                    "place,novelty,place_distance\n");
+    for (int t = 0; t < 60; t++)
+        std::fprintf(f, "%d,%d,,1,%.1f,%.1f,44,1.2,600,%d,0.1,0.2\n", t, t * 1000, t % 2 ? 450.0 + t % 3 : 120.0 - t % 3,
+                     t % 2 ? 450.0 : 120.0, t % 2);
+    std::fclose(f);
+    assert_int_equal(run(bin("sodnf-plot") + " centroids " + csv + " -o " + png + " --width 640 --height 360 2>/dev/null"), 0);
+    cv::Mat img = cv::imread(png);
+    assert_false(img.empty());
+    double rows[2] = {0, 0};
+    int counts[2] = {0, 0};
+    for (int y = 0; y < img.rows; y++)
+        for (int x = 0; x < img.cols - 146; x++) {
+            cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+            for (int k = 0; k < 2; k++)
+                if (std::abs(p[0] - kCol[k][0]) < 8 && std::abs(p[1] - kCol[k][1]) < 8 && std::abs(p[2] - kCol[k][2]) < 8) {
+                    rows[k] += y;
+                    counts[k]++;
+                }
+        }
+    assert_true(counts[0] >= 20 && counts[1] >= 20);
+    assert_true(rows[0] / counts[0] > rows[1] / counts[1]); // place 0 at 120 lies lower
+    assert_int_equal(run(bin("sodnf-plot") + " groups " + csv + " -o " + gpng + " 2>/dev/null"), 0);
+    assert_false(cv::imread(gpng).empty());
+}
+
 static void test_bad_input_fails_clearly(void **)
 {
     std::string empty = dir + "/empty.csv", bad = dir + "/bad.csv", err = dir + "/err.txt";
@@ -87,6 +120,7 @@ int main()
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_centroid_picture),
+        cmocka_unit_test(test_unlabelled_drawn_by_place),
         cmocka_unit_test(test_bad_input_fails_clearly),
     };
     return cmocka_run_group_tests_name("sodnf-plot", tests, setup, teardown);

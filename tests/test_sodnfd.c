@@ -436,6 +436,59 @@ static void test_old_centroid_log_reads(void **state)
     assert_non_null(strstr(t, "2,1002,wave,1,102.500000,102.250000,40,2.500000,600,-1,,\n"));
 }
 
+/* The place table decoder: an empty table and a full one round trip;
+ * forged counts (negative, past the bytes) and every truncation are
+ * refused before anything is allocated by them. */
+static void test_places_decoder_refuses_hostile(void **state)
+{
+    (void)state;
+    unsigned char buf[4096];
+    int32_t id[3] = {0, 4, 9}, ep[1] = {9}, eo[1] = {-1};
+    double ce[3] = {10, 500.5, 1999}, wi[3] = {3, 4, 5};
+    int64_t co[3] = {7, 8, 9}, la[3] = {6, 7, 8};
+    int8_t ac[3] = {1, 0, 1}, ev[1] = {SODNF_PLACE_TABLE_T_NEW};
+    sodnf_place_table_t full = {100, 8, 2048, 65.5, 3, id, ce, wi, co, la, ac, 1, ev, ep, eo, 10, 1, 2, 3};
+    sodnf_place_table_t none = {100, -1, 2048, 0, 0, id, ce, wi, co, la, ac, 0, ev, ep, eo, 0, 0, 0, 0};
+    for (int k = 0; k < 2; k++) {
+        sodnf_place_table_t *in = k ? &full : &none, out;
+        int len = sodnf_place_table_t_encode(buf, 0, sizeof buf, in);
+        assert_true(len > 0);
+        assert_int_equal(sodnf_msg_decode_places(buf, len, &out), SODNF_MSG_OK);
+        assert_int_equal(out.num_places, in->num_places);
+        assert_int_equal(out.num_events, in->num_events);
+        assert_int_equal(out.forgotten, in->forgotten);
+        for (int i = 0; i < out.num_places; i++) {
+            assert_int_equal(out.id[i], id[i]);
+            assert_close(out.centre[i], ce[i], 0);
+            assert_int_equal(out.last[i], la[i]);
+            assert_int_equal(out.active[i], ac[i]);
+        }
+        if (k) {
+            assert_int_equal(out.event_place[0], 9);
+            assert_int_equal(out.event_other[0], -1);
+        }
+        sodnf_place_table_t_decode_cleanup(&out);
+        for (int cut = 0; cut < len; cut++)
+            if (sodnf_msg_decode_places(buf, cut, &out) == SODNF_MSG_OK)
+                fail_msg("a message cut to %d of %d bytes decoded", cut, len);
+    }
+    int len = sodnf_place_table_t_encode(buf, 0, sizeof buf, &full);
+    sodnf_place_table_t out;
+    unsigned char bad[4096];
+    int32_t forged[] = {-1, 1 << 30, 4};
+    for (int f = 0; f < 3; f++) {
+        memcpy(bad, buf, (size_t)len);
+        bad[36] = (unsigned char)(forged[f] >> 24); /* num_places: after hash, utime, demo_index, field_size, peak_width */
+        bad[37] = (unsigned char)(forged[f] >> 16);
+        bad[38] = (unsigned char)(forged[f] >> 8);
+        bad[39] = (unsigned char)forged[f];
+        assert_int_equal(sodnf_msg_decode_places(bad, len, &out), SODNF_MSG_BAD_DECODE);
+    }
+    memcpy(bad, buf, (size_t)len);
+    bad[0] ^= 1; /* another type's fingerprint */
+    assert_int_equal(sodnf_msg_decode_places(bad, len, &out), SODNF_MSG_BAD_DECODE);
+}
+
 static void test_sigkill_resume_matches_uninterrupted(void **state)
 {
     (void)state;
@@ -650,6 +703,7 @@ int main(void)
         cmocka_unit_test(test_places_published_and_logged),
         cmocka_unit_test(test_adapt0_recognises_without_learning),
         cmocka_unit_test(test_old_centroid_log_reads),
+        cmocka_unit_test(test_places_decoder_refuses_hostile),
         cmocka_unit_test(test_sigkill_resume_matches_uninterrupted),
         cmocka_unit_test(test_refuses_bad_checkpoint_without_touching_it),
         cmocka_unit_test(test_multicast_end_to_end),

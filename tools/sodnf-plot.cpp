@@ -167,13 +167,25 @@ int read_centroids(const Opts &o, sodnf_centroids_t &c)
     return 0;
 }
 
+// The populations a table is drawn by: its labels, or in an unlabelled
+// table the field's places (sodnf-group's rule, the offline readout's
+// defaults for an older table).
+int populations(const sodnf_centroids_t &c, char ***names, int **pop, int *by)
+{
+    return sodnf_centroids_populations(&c, 0.2, 0.05, names, pop, by);
+}
+
 int plot_centroids(const Opts &o)
 {
     sodnf_centroids_t c;
     if (read_centroids(o, c))
         return 1;
     char **pn = nullptr;
-    int *pp = nullptr, np = sodnf_label_populations(&c, &pn, &pp), invalid = 0;
+    int by, *pp = nullptr, np = populations(c, &pn, &pp, &by), invalid = 0;
+    if (np < 0) {
+        sodnf_centroids_free(&c);
+        return fail("out of memory");
+    }
     std::vector<std::string> names(pn, pn + np);
     bool unlabelled = false;
     for (int t = 0; t < c.n; t++) {
@@ -181,9 +193,12 @@ int plot_centroids(const Opts &o)
         unlabelled |= pp[t] < 0;
     }
     if (unlabelled)
-        names.push_back("(no label)");
+        names.push_back(by == SODNF_POP_LABELS ? "(no label)" : "(no place)");
     int N = c.field_size[0];
-    std::string title = o.title.empty() ? "centroid positions: " + o.input : o.title;
+    std::string title = o.title.empty() ? std::string(by == SODNF_POP_LABELS ? "centroid positions: "
+                                                                             : "centroid positions by place: ") +
+                                              o.input
+                                        : o.title;
     char sub[96];
     std::snprintf(sub, sizeof sub, "  (%d presentations, %d without a peak)", c.n, invalid);
     Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, 0, N, 130);
@@ -241,13 +256,14 @@ int plot_groups(const Opts &o)
     if (read_centroids(o, c))
         return 1;
     char **pops = nullptr;
-    int *pp = nullptr, npop = sodnf_label_populations(&c, &pops, &pp);
+    int by, *pp = nullptr, npop = populations(c, &pops, &pp, &by);
+    if (npop <= 0) {
+        std::free(pp);
+        sodnf_centroids_free(&c);
+        return fail(o.input + (npop < 0 ? ": out of memory" : ": no labels and no valid centroid: nothing to draw"));
+    }
     std::vector<int> pop(pp, pp + c.n);
     std::free(pp);
-    if (npop == 0) {
-        sodnf_centroids_free(&c);
-        return fail(o.input + ": no labelled presentations: no populations to draw");
-    }
     sodnf_group_result_t r;
     sodnf_group_alloc(&r, npop);
     sodnf_group_input_t in = {c.n, pop.data(), c.valid, c.centre, npop, c.field_size[0]};
@@ -256,7 +272,10 @@ int plot_groups(const Opts &o)
     std::vector<int> g(npop);
     for (int i = 0; i < npop; i++)
         g[i] = r.pops[i].group;
-    std::string title = o.title.empty() ? "dispersion areas by final group: " + o.input : o.title;
+    std::string title = o.title.empty() ? std::string(by == SODNF_POP_LABELS ? "dispersion areas by final group: "
+                                                                             : "places' dispersion areas by final group: ") +
+                                              o.input
+                                        : o.title;
     char sub[64];
     std::snprintf(sub, sizeof sub, "  (%d groups)", r.ngroups);
     Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, 0,

@@ -53,6 +53,7 @@ const char usage[] =
     "  --width W --height H picture size (default 1200 x 800)\n"
     "  --history N          presentations kept on the ring (default 600)\n"
     "  --field_channel CH --centroid_channel CH --angles_channel CH --status_channel CH\n"
+    "  --places_channel CH  (default SODNF_PLACES: the daemon's place table, drawn on the ring)\n"
     "  keys in the window: space pause, s save a PNG, q or Esc quit\n";
 
 const cv::Scalar palette[] = {{60, 60, 230},  {230, 120, 40}, {60, 190, 60},  {200, 60, 200},
@@ -64,6 +65,15 @@ struct Centroid {
     double centre;
     bool valid;
     int label;
+    int place;
+    double novelty, place_distance;
+};
+
+struct Place {
+    int id;
+    double centre, width;
+    long count;
+    bool active;
 };
 
 struct View {
@@ -83,6 +93,8 @@ struct View {
     int64_t status_utime = 0, checkpoint_utime = 0;
     std::vector<std::pair<std::string, long>> reasons;
     long presented = 0;
+    std::vector<Place> places; // the daemon's last place table
+    double peak_width = 0;
 };
 
 int label_of(View &v, const std::string &l)
@@ -140,7 +152,7 @@ void draw_field(const View &v, cv::Mat &img, cv::Rect r)
 
 void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
 {
-    text(img, "centroids on the ring, by label (arcs: each label's central half)", {r.x + 8, r.y + 18});
+    text(img, "centroids by label (arcs: a label's central half); Pn: places", {r.x + 8, r.y + 18});
     if (v.n_som <= 0)
         return;
     cv::Point c(r.x + r.width / 2, r.y + 30 + (r.height - 40) / 2);
@@ -171,6 +183,18 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
         for (double e = q1; e <= q3; e += 0.5)
             cv::circle(img, ring_point(c, rr, mean + e, v.n_som), 2, col, -1);
     }
+    // the daemon's places: a tick outside the ring at each centre, its id,
+    // and an arc of +- its spread; dormant places (not seen lately) grey
+    for (auto &pl : v.places) {
+        cv::Scalar col = pl.active ? cv::Scalar(80, 220, 255) : cv::Scalar(120, 120, 120);
+        double half = std::max(2.0, pl.width);
+        for (double e = -half; e <= half; e += 0.5)
+            cv::circle(img, ring_point(c, R + 4, pl.centre + e, v.n_som), 1, col, -1);
+        cv::line(img, ring_point(c, R - 4, pl.centre, v.n_som), ring_point(c, R + 8, pl.centre, v.n_som), col, 2,
+                 cv::LINE_AA);
+        cv::Point t = ring_point(c, R + 22, pl.centre, v.n_som);
+        text(img, "P" + std::to_string(pl.id), {t.x - 8, t.y + 4}, 0.38, col);
+    }
     // every centroid, the later ones further in
     int n = (int)v.cens.size(), k = 0;
     for (auto &x : v.cens) {
@@ -185,9 +209,13 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
         const Centroid &last = v.cens.back();
         if (last.valid) // the last presentation's peak: white, on the ring itself
             cv::circle(img, ring_point(c, R, last.centre, v.n_som), 7, {255, 255, 255}, -1, cv::LINE_AA);
-        char buf[128];
-        std::snprintf(buf, sizeof buf, "presentation %ld: %s %.1f", last.index,
-                      last.valid ? "centre" : "no valid peak", last.centre);
+        char buf[192], where[48];
+        if (last.place >= 0)
+            std::snprintf(where, sizeof where, "place P%d", last.place);
+        else
+            std::snprintf(where, sizeof where, "no place");
+        std::snprintf(buf, sizeof buf, "presentation %ld: %s %.1f, %s, novelty %.3f", last.index,
+                      last.valid ? "centre" : "no valid peak", last.centre, where, last.novelty);
         text(img, buf, {r.x + 8, r.y + r.height - 2}, 0.4);
     }
     int y = r.y + 40;
@@ -285,7 +313,7 @@ cv::Mat render(const View &v)
 
 struct Channels {
     const char *field = SODNF_MSG_CH_FIELD, *centroid = SODNF_MSG_CH_CENTROID, *angles = SODNF_MSG_CH_ANGLES,
-               *status = SODNF_MSG_CH_STATUS;
+               *status = SODNF_MSG_CH_STATUS, *places = SODNF_MSG_CH_PLACES;
 };
 
 // One message into the view. Returns 1 for a centroid (a presentation).
@@ -306,17 +334,27 @@ int take(View &v, const Channels &ch, const char *channel, const void *data, int
         sodnf_field_t_decode_cleanup(&m);
     } else if (!std::strcmp(channel, ch.centroid)) {
         sodnf_centroid_t m;
-        if (sodnf_msg_decode_centroid(data, len, &m) != SODNF_MSG_OK)
+        if (sodnf_msg_decode_centroid_any(data, len, &m, nullptr) != SODNF_MSG_OK)
             return 0;
         if (m.field_size > 0)
             v.n_som = m.field_size;
         std::string l = m.label ? m.label : "";
-        v.cens.push_back({(long)m.demo_index, m.centre, m.valid != 0, l.empty() ? -1 : label_of(v, l)});
+        v.cens.push_back({(long)m.demo_index, m.centre, m.valid != 0, l.empty() ? -1 : label_of(v, l), (int)m.place,
+                          m.novelty, m.place_distance});
         while ((int)v.cens.size() > v.history)
             v.cens.pop_front();
         sodnf_centroid_t_decode_cleanup(&m);
         v.presented++;
         return 1;
+    } else if (!std::strcmp(channel, ch.places)) {
+        sodnf_place_table_t m;
+        if (sodnf_msg_decode_places(data, len, &m) != SODNF_MSG_OK)
+            return 0;
+        v.places.clear();
+        for (int i = 0; i < m.num_places; i++)
+            v.places.push_back({(int)m.id[i], m.centre[i], m.width[i], (long)m.count[i], m.active[i] != 0});
+        v.peak_width = m.peak_width;
+        sodnf_place_table_t_decode_cleanup(&m);
     } else if (!std::strcmp(channel, ch.angles)) {
         sodnf_arm_angles_t m;
         if (sodnf_msg_decode_angles(data, len, &m) != SODNF_MSG_OK)
@@ -407,7 +445,8 @@ int main(int argc, char **argv)
               cli_opt_int(&cl, "every", 1, 1 << 20, &every) || cli_opt_int(&cl, "width", 400, 8000, &v.W) ||
               cli_opt_int(&cl, "height", 300, 8000, &v.H) || cli_opt_int(&cl, "history", 1, 100000, &v.history) ||
               cli_opt(&cl, "field_channel", &ch.field) || cli_opt(&cl, "centroid_channel", &ch.centroid) ||
-              cli_opt(&cl, "angles_channel", &ch.angles) || cli_opt(&cl, "status_channel", &ch.status)))
+              cli_opt(&cl, "angles_channel", &ch.angles) || cli_opt(&cl, "status_channel", &ch.status) ||
+              cli_opt(&cl, "places_channel", &ch.places)))
             cli_param(&cl);
     if (cli_end(&cl) != 0)
         return cli_exit(&cl);
@@ -464,7 +503,7 @@ int main(int argc, char **argv)
         return 1;
     }
     Live L{&v, &ch};
-    const char *chans[] = {ch.field, ch.centroid, ch.angles, ch.status};
+    const char *chans[] = {ch.field, ch.centroid, ch.angles, ch.status, ch.places};
     for (const char *c : chans) {
         lcm_subscription_t *s = lcm_subscribe(lcm, c, on_raw, &L);
         // what cannot be drawn in time is dropped, never queued

@@ -77,6 +77,8 @@ typedef struct {
     double speed_off;    /* m/s: slower than this ends it (< speed_on) */
     int on_frames;       /* consecutive frames above speed_on to start */
     int off_frames;      /* consecutive frames below speed_off to end */
+    double min_rest;     /* s: and the hand slow for this long (a pause inside a
+                          * movement is no end; in seconds, whatever the rate) */
     int pad_frames;      /* frames kept before the onset and after the offset */
     /* The speed crosses speed_on well after the hand started (a movement
      * starts slowly): the onset is walked back over at most back_frames

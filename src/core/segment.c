@@ -51,6 +51,8 @@ static const sodnf_config_key_t keys[] = {
     K(speed_off, SODNF_CONFIG_DOUBLE, 0, 100, "m/s", "hand speed that ends it"),
     K(on_frames, SODNF_CONFIG_INT, 1, 1000, "frames", "consecutive fast frames to start"),
     K(off_frames, SODNF_CONFIG_INT, 1, 1000, "frames", "consecutive slow frames to end"),
+    K(min_rest, SODNF_CONFIG_DOUBLE, 0, 60, "s",
+      "and slow for this long: a shorter pause inside a movement is no end (0: off_frames alone)"),
     K(pad_frames, SODNF_CONFIG_INT, 0, 1000, "frames", "frames kept before onset and after offset"),
     K(back_frames, SODNF_CONFIG_INT, 0, 300, "frames",
       "an onset is walked back this far at most while the speed stays above the end threshold"),
@@ -100,9 +102,10 @@ void sodnf_segment_params_default(sodnf_segment_params_t *p)
     p->max_duration = 20;
     p->max_gap = 0.5;
     p->speed_on = 0.25;
-    p->speed_off = 0.10;
+    p->speed_off = 0.06; /* chosen on MSR Action3D and UTKinect streams (docs/results.md) */
     p->on_frames = 3;
     p->off_frames = 5;
+    p->min_rest = 0;
     p->pad_frames = 3;
     p->back_frames = 15; /* half a second */
     p->trim_frames = 3;
@@ -114,7 +117,7 @@ void sodnf_segment_params_default(sodnf_segment_params_t *p)
     p->speed_window = 10;
     p->speed_smooth = 5;
     p->noise_on = 2.5;
-    p->noise_off = 1.2;
+    p->noise_off = 1.5;
     p->noise_window = 90; /* 3 s at 30 Hz: spans a rest between movements */
     p->max_jump_share = 0.5;
 }
@@ -425,8 +428,12 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
         }
         append(s, utime, r);
         s->below = slow ? s->below + 1 : 0;
-        if (s->below >= s->p.off_frames) {
-            int first_slow = s->n - s->p.off_frames - s->lag;
+        /* slow long enough, in frames and in time: the slow run began at
+         * frame n - below (its speed came lag frames later) */
+        if (s->below >= s->p.off_frames &&
+            (s->p.min_rest <= 0 || s->below >= s->n ||
+             (utime - s->utime[s->n - s->below]) * 1e-6 >= s->p.min_rest)) {
+            int first_slow = s->n - s->below - s->lag;
             if (first_slow < 0)
                 first_slow = 0;
             int keep = first_slow + 1 + s->p.pad_frames - s->p.trim_frames;

@@ -218,27 +218,76 @@ static int32_t be32(const unsigned char *p)
     return (int32_t)((uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3]);
 }
 
+static double bed(const unsigned char *p)
+{
+    uint64_t v = (uint64_t)be64(p);
+    double d;
+    memcpy(&d, &v, sizeof d);
+    return d;
+}
+
+/* By hand, not by lcm-gen's decoder: LCM 1.3.1's hands memcpy a NULL
+ * pointer for an empty array (no places yet, no events), which is
+ * undefined behaviour; and every length is checked against the bytes
+ * before anything is allocated by it. */
 int sodnf_msg_decode_places(const void *data, int len, sodnf_place_table_t *m)
 {
-    /* hash, utime, demo_index, field_size, peak_width, num_places, then 6
-     * arrays (4 + 8 + 8 + 8 + 8 + 1 bytes an entry), num_events, 3 arrays
-     * (1 + 4 + 4), 4 int64: each length is checked against what is left
-     * before lcm-gen's decoder allocates by it */
     const unsigned char *p = data;
+    memset(m, 0, sizeof *m);
     long off = 8 + 8 + 8 + 4 + 8;
-    if (len < off + 4)
+    if (len < off + 4 || be64(p) != __sodnf_place_table_t_get_hash())
         return SODNF_MSG_BAD_DECODE;
     int32_t np = be32(p + off);
     off += 4;
     if (np < 0 || np > (len - off) / 37)
         return SODNF_MSG_BAD_DECODE;
-    off += 37L * np;
-    if (len < off + 4)
+    long pe = off + 37L * np;
+    if (len < pe + 4)
         return SODNF_MSG_BAD_DECODE;
-    int32_t ne = be32(p + off);
-    off += 4;
-    if (ne < 0 || ne > (len - off) / 9 || len - off - 9L * ne < 32 ||
-        sodnf_place_table_t_decode(data, 0, len, m) < 0)
+    int32_t ne = be32(p + pe);
+    /* every byte accounted for: a count forged to fit is refused too */
+    if (ne < 0 || ne > (len - pe - 4) / 9 || len - pe - 4 - 9L * ne != 32)
         return SODNF_MSG_BAD_DECODE;
+    size_t a = (size_t)(np ? np : 1), e = (size_t)(ne ? ne : 1);
+    m->id = malloc(sizeof(int32_t) * a);
+    m->centre = malloc(sizeof(double) * a);
+    m->width = malloc(sizeof(double) * a);
+    m->count = malloc(sizeof(int64_t) * a);
+    m->last = malloc(sizeof(int64_t) * a);
+    m->active = malloc(a);
+    m->event = malloc(e);
+    m->event_place = malloc(sizeof(int32_t) * e);
+    m->event_other = malloc(sizeof(int32_t) * e);
+    if (!m->id || !m->centre || !m->width || !m->count || !m->last || !m->active || !m->event || !m->event_place ||
+        !m->event_other) {
+        sodnf_place_table_t_decode_cleanup(m);
+        memset(m, 0, sizeof *m);
+        return SODNF_MSG_BAD_DECODE;
+    }
+    m->utime = be64(p + 8);
+    m->demo_index = be64(p + 16);
+    m->field_size = be32(p + 24);
+    m->peak_width = bed(p + 28);
+    m->num_places = np;
+    for (int i = 0; i < np; i++) {
+        m->id[i] = be32(p + off + 4L * i);
+        m->centre[i] = bed(p + off + 4L * np + 8L * i);
+        m->width[i] = bed(p + off + 12L * np + 8L * i);
+        m->count[i] = be64(p + off + 20L * np + 8L * i);
+        m->last[i] = be64(p + off + 28L * np + 8L * i);
+        m->active[i] = (int8_t)p[off + 36L * np + i];
+    }
+    off = pe + 4;
+    m->num_events = ne;
+    for (int i = 0; i < ne; i++) {
+        m->event[i] = (int8_t)p[off + i];
+        m->event_place[i] = be32(p + off + ne + 4L * i);
+        m->event_other[i] = be32(p + off + 5L * ne + 4L * i);
+    }
+    off += 9L * ne;
+    m->created = be64(p + off);
+    m->merged = be64(p + off + 8);
+    m->split = be64(p + off + 16);
+    m->forgotten = be64(p + off + 24);
     return SODNF_MSG_OK;
 }

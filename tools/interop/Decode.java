@@ -2,6 +2,8 @@
 // jar make builds) and LCM's own Java log reader; print how many of each
 // type decoded, and fail on any that does not.
 import java.io.IOException;
+import java.io.PrintWriter;
+import java.util.Locale;
 import java.util.TreeMap;
 
 import lcm.logging.Log;
@@ -9,8 +11,14 @@ import lcm.logging.Log;
 public class Decode {
     public static void main(String[] args) throws IOException {
         TreeMap<String, Integer> counts = new TreeMap<>();
-        int bad = 0;
-        for (String path : args) {
+        int bad = 0, first = 0;
+        PrintWriter rows = null;
+        if (args.length >= 2 && args[0].equals("--centroids")) {
+            rows = new PrintWriter(args[1]);
+            first = 2;
+        }
+        for (int a = first; a < args.length; a++) {
+            String path = args[a];
             Log log = new Log(path, "r");
             while (true) {
                 Log.Event ev;
@@ -27,9 +35,19 @@ public class Decode {
                     case "SODNF_ANGLES": new sodnf.arm_angles_t(ev.data); name = "arm_angles_t"; break;
                     case "SODNF_CENTROID": {
                         sodnf.centroid_t m = new sodnf.centroid_t(ev.data);
-                        if (m.field_size <= 0)
+                        if (m.field_size <= 0 || m.place < -1 || !(m.novelty >= 0 && m.novelty <= 2))
                             bad++;
+                        if (rows != null)
+                            rows.println(m.demo_index + "," + m.place + "," + num(m.novelty) + "," + num(m.place_distance));
                         name = "centroid_t";
+                        break;
+                    }
+                    case "SODNF_PLACES": {
+                        sodnf.place_table_t m = new sodnf.place_table_t(ev.data);
+                        for (int i = 1; i < m.num_places; i++)
+                            if (m.id[i] <= m.id[i - 1])
+                                bad++;
+                        name = "place_table_t";
                         break;
                     }
                     case "SODNF_FIELD": new sodnf.field_t(ev.data); name = "field_t"; break;
@@ -47,6 +65,10 @@ public class Decode {
         for (String k : counts.keySet())
             System.out.println("java " + k + " " + counts.get(k));
         System.out.println("java undecodable " + bad);
-        System.exit(bad > 0 || counts.size() < 6 ? 1 : 0);
+        if (rows != null)
+            rows.close();
+        System.exit(bad > 0 || counts.size() < 7 ? 1 : 0);
     }
+
+    static String num(double x) { return Double.isNaN(x) ? "" : String.format(Locale.ROOT, "%.6f", x); }
 }

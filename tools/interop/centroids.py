@@ -23,7 +23,9 @@ def main():
         m = centroid_t.decode(data)
         seen["centroids"] += 1
         state = "centre %.1f of %d" % (m.centre, m.field_size) if m.valid else "no valid peak"
-        print("presentation %d (%s): %s, region %d" % (m.demo_index, m.label or "-", state, m.region_length))
+        place = "place %d" % m.place if m.place >= 0 else "no place"
+        print("presentation %d (%s): %s, region %d, %s, novelty %.3f"
+              % (m.demo_index, m.label or "-", state, m.region_length, place, m.novelty))
         sys.stdout.flush()
 
     def on_status(channel, data):

@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """Decode every message of an LCM log with the generated Python classes;
-print how many of each type decoded, and fail on any that does not."""
+print how many of each type decoded, and fail on any that does not.
+With --centroids FILE, also write each centroid's demo_index, place,
+novelty and place_distance (as the C logger writes them) for comparison."""
+import math
 import sys
 
 import lcm
@@ -8,11 +11,23 @@ import lcm
 import sodnf
 
 TYPES = {"SKELETON": sodnf.skeleton_t, "SODNF_MARKER": sodnf.marker_t, "SODNF_ANGLES": sodnf.arm_angles_t,
-         "SODNF_CENTROID": sodnf.centroid_t, "SODNF_FIELD": sodnf.field_t, "SODNF_STATUS": sodnf.status_t}
+         "SODNF_CENTROID": sodnf.centroid_t, "SODNF_FIELD": sodnf.field_t, "SODNF_STATUS": sodnf.status_t,
+         "SODNF_PLACES": sodnf.place_table_t}
+
+args = sys.argv[1:]
+rows = None
+if len(args) >= 2 and args[0] == "--centroids":
+    rows = open(args[1], "w")
+    args = args[2:]
+
+
+def num(x):
+    return "" if math.isnan(x) else "%.6f" % x
+
 
 counts = {}
 bad = 0
-for path in sys.argv[1:]:
+for path in args:
     for ev in lcm.EventLog(path, "r"):
         t = TYPES.get(ev.channel)
         if t is None:
@@ -23,9 +38,16 @@ for path in sys.argv[1:]:
             bad += 1
             continue
         counts[t.__name__] = counts.get(t.__name__, 0) + 1
-        if t is sodnf.centroid_t and m.field_size <= 0:
+        if t is sodnf.centroid_t:
+            if m.field_size <= 0 or m.place < -1 or not 0 <= m.novelty <= 2:
+                bad += 1
+            if rows:
+                rows.write("%d,%d,%s,%s\n" % (m.demo_index, m.place, num(m.novelty), num(m.place_distance)))
+        if t is sodnf.place_table_t and (m.num_places != len(m.id) or any(b <= a for a, b in zip(m.id, m.id[1:]))):
             bad += 1
 for name in sorted(counts):
     print("python %s %d" % (name, counts[name]))
 print("python undecodable %d" % bad)
+if rows:
+    rows.close()
 sys.exit(1 if bad or len(counts) < len(TYPES) else 0)

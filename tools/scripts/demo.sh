@@ -18,8 +18,10 @@ rm -f "$d/sodnf.ck"
 "$bin/sodnfd" --replay "$d/sim.lcmlog" --out "$d/out.lcmlog" --field_every 10 \
     --checkpoint "$d/sodnf.ck" 2>&1 | sed 's/^/   /'
 
-echo "== 3. the centroids, as the logger writes them"
-"$bin/sodnf-log" --replay "$d/out.lcmlog" --centroids "$d/centroids.csv" 2>&1 | sed 's/^/   /'
+echo "== 3. the centroids, as the logger writes them; the last three as the logger's --follow shows them"
+"$bin/sodnf-log" --replay "$d/out.lcmlog" --centroids "$d/centroids.csv" --follow 2> "$d/log.txt" |
+    grep '^centroid' | tail -n 3 | sed 's/^/   /'
+sed 's/^/   /' "$d/log.txt"
 "$bin/sodnf-angles" --vectors "$d/vectors.csv" "$d/sim.lcmlog" > "$d/angles.csv" 2>/dev/null
 
 echo "== 4. grouping analysis by scenario, target position and object, beside k-means on the same vectors"
@@ -28,9 +30,14 @@ echo "== 4. grouping analysis by scenario, target position and object, beside k-
     --criterion "object=$d/maps/scenario_object.csv" \
     --baseline kmeans --vectors "$d/vectors.csv" | sed -n '/^trial/,/^ranking/p' | sed '$d'
 
-echo "== 5. pictures"
+echo "== 5. the same presentations without labels, as a robot records them: the field's own places and groups"
+awk -F, -v OFS=, '/^#/ { print; next } !h { h = 1; print; next } { $3 = ""; print }' "$d/centroids.csv" > "$d/unlabelled.csv"
+"$bin/sodnf-group" "$d/unlabelled.csv" --assign "$d/places.csv" | sed -n '/^trial/,$p'
+
+echo "== 6. pictures"
 "$bin/sodnf-plot" centroids "$d/centroids.csv" -o "$d/centroids.png" --title "centroid of every presentation, by scenario (make demo)"
 "$bin/sodnf-plot" groups "$d/centroids.csv" -o "$d/groups.png"
+"$bin/sodnf-plot" centroids "$d/unlabelled.csv" -o "$d/places.png" --title "centroid of every presentation, by the daemon's place (make demo)"
 "$bin/sodnf-plot" field "$d/out.lcmlog" -o "$d/field.png" --from 20 --count 6
 "$bin/sodnf-view" --replay "$d/out.lcmlog" --snapshot "$d/view" --every 300 2>&1 | sed 's/^/   /'
-echo "demo done: tables above, pictures in $d/centroids.png, $d/groups.png, $d/field.png, $d/view/view_000300.png"
+echo "demo done: tables above, places of each presentation in $d/places.csv, pictures in $d/centroids.png, $d/groups.png, $d/places.png, $d/field.png, $d/view/view_000300.png"

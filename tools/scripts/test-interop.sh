@@ -22,15 +22,22 @@ py="$venv/bin/python"
 export PYTHONPATH="$build/lcmgen/python"
 # a log of every type: skeletons and markers in, angles, centroids, field
 # snapshots and status out
-"$bin/sodnf-sim" --out "$d/in.lcmlog" --count 2 2>/dev/null
+"$bin/sodnf-sim" --out "$d/in.lcmlog" --count 4 2>/dev/null
 "$bin/sodnfd" --replay "$d/in.lcmlog" --out "$d/out.lcmlog" --field_every 20 2>/dev/null
 pass=0
 fail=0
 check() { if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "interop: FAILED: $*"; fi; }
 mkdir -p "$d/classes"
 javac -d "$d/classes" -cp "$build/lib/sodnf-lcmtypes.jar:/usr/share/java/lcm.jar" tools/interop/Decode.java
-check java -cp "$d/classes:$build/lib/sodnf-lcmtypes.jar:/usr/share/java/lcm.jar" Decode "$d/in.lcmlog" "$d/out.lcmlog"
-check "$py" tools/interop/decode.py "$d/in.lcmlog" "$d/out.lcmlog"
+check java -cp "$d/classes:$build/lib/sodnf-lcmtypes.jar:/usr/share/java/lcm.jar" Decode --centroids "$d/java.csv" \
+    "$d/in.lcmlog" "$d/out.lcmlog"
+check "$py" tools/interop/decode.py --centroids "$d/py.csv" "$d/in.lcmlog" "$d/out.lcmlog"
+# the round trip: what C wrote, Java and Python read the same (place,
+# novelty, place_distance of every centroid, to the logger's 6 decimals)
+"$bin/sodnf-log" --replay "$d/out.lcmlog" --centroids "$d/c.csv" 2>/dev/null
+grep -v '^#' "$d/c.csv" | tail -n +2 | cut -d, -f1,10,11,12 > "$d/c.cols"
+check cmp -s "$d/c.cols" "$d/py.csv"
+check cmp -s "$d/c.cols" "$d/java.csv"
 # the example, on the recorded session: one line per centroid
 "$py" tools/interop/centroids.py "file://$(cd "$d" && pwd)/out.lcmlog" > "$d/example.txt" 2>&1 || true
 n=$("$bin/sodnf-log" --replay "$d/out.lcmlog" --centroids "$d/c.csv" 2>&1 | sed -n 's/^sodnf-log: \([0-9]*\) centroids.*/\1/p')
