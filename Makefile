@@ -31,7 +31,8 @@ SAY = @printf '  %-4s %s\n'
 endif
 
 WARN      = -std=c11 -Wall -Wextra -Wpedantic -Werror
-CPPFLAGS += -Iinclude -I$(BUILD)/lcmgen -D_POSIX_C_SOURCE=200809L
+# large files on 32-bit targets too (armhf's off_t is 32 bits without it)
+CPPFLAGS += -Iinclude -I$(BUILD)/lcmgen -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64
 # ISO C mode already forbids fma contraction; say so, since the kernels'
 # bit-identical dispatch depends on it.
 ALLCFLAGS = $(WARN) $(CFLAGS) -ffp-contract=off $(SAN)
@@ -146,8 +147,11 @@ $(BUILD)/obj/lcmgen/%.o: $(BUILD)/lcmgen/%.c
 	$(SAY) CC $@
 	$(Q)$(CC) $(CPPFLAGS) -std=gnu11 $(CFLAGS) $(SAN) -fPIC -w -c $< -o $@
 
-# The kernels may contract into FMA (see src/core/kernels.h).
-$(BUILD)/obj/core/kernels.o: ALLCFLAGS += -ffp-contract=fast
+# The kernels may contract into FMA (see src/core/kernels.h), except in a
+# SODNF_NO_CLONES build, whose point is the same bits on every target: an
+# FMA rounds once where a multiply and an add round twice, and whether the
+# compiler fuses depends on the target (aarch64 always can).
+$(BUILD)/obj/core/kernels.o: ALLCFLAGS += $(if $(findstring SODNF_NO_CLONES,$(CFLAGS) $(CPPFLAGS)),-ffp-contract=off,-ffp-contract=fast)
 
 define archive
 	@mkdir -p $(dir $@)

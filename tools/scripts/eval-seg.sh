@@ -38,7 +38,7 @@ echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for cfg in "defaults" "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8 0.20 0.08"; do
     set -- $cfg
     if [ "$1" = defaults ]; then
-        set -- "defaults (10, smooth 5, floor x2.5 / x1.2, back 15, trim 3)" "0.25" "0.10"
+        set -- "defaults (10, smooth 5, floor x2.5 / x1.5, back 15, trim 3)" "0.25" "0.06"
         "$bin/sodnf-angles" --segment_mode speed --min_duration 0.3 --max_gap 1.0 \
             --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
     else
@@ -89,7 +89,7 @@ for noise in 0.005 0.010 0.020; do
 $(iou "$d/sim_truth.csv" "$d/sim_found.csv")
 EOT
         "$bin/sodnf-angles" --segment_mode speed --speed_window 1 --speed_smooth 1 --noise_on 0 \
-            --noise_off 0 --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+            --noise_off 0 --speed_on 0.25 --speed_off 0.10 --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
         read m0 n0 h0 p0 r0 <<EOT
 $(iou "$d/sim_truth.csv" "$d/sim_found.csv")
 EOT
@@ -101,8 +101,8 @@ done
 # 20 actions), each sequence's first and last pose held 1 s (sodnf-import
 # --rest), no markers; the sequences' own boundaries are the truth.
 echo
-echo "MSR Action3D streams (10 subjects, each subject's sequences back to back, rests of 1 s held at"
-echo "their first and last pose), precision / recall at IoU >= 0.5, pooled over the subjects:"
+echo "Real streams (MSR Action3D and UTKinect, 10 subjects each, each subject's sequences back to back,"
+echo "rests of 1 s held at their first and last pose), precision / recall at IoU >= 0.5, pooled:"
 echo "| setting | found | true | precision | recall |"
 echo "|---|---|---|---|---|"
 msr="$msr_dir"
@@ -111,20 +111,38 @@ for sub in 1 2 3 4 5 6 7 8 9 10; do
         --out "$d/msr$sub.lcmlog" 2>/dev/null
     cut -d, -f2,3 "$d/msr_t$sub.csv" > "$d/msr_tt$sub.csv"
 done
+# UTKinect the same way: each subject's labelled segments (all 10 actions)
+# back to back, first and last pose held 1 s (the markers are in the log;
+# segment_mode speed ignores them)
+for sub in 1 2 3 4 5 6 7 8 9 10; do
+    "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --subjects "$sub" --rest 1.0 \
+        --truth "$d/utk_t$sub.csv" --out "$d/utks$sub.lcmlog" 2>/dev/null
+    cut -d, -f2,3 "$d/utk_t$sub.csv" > "$d/utk_tt$sub.csv"
+done
+echo "| setting | MSR found | MSR true | MSR precision | MSR recall | UTKinect found | UTKinect true | UTKinect precision | UTKinect recall |"
+echo "|---|---|---|---|---|---|---|---|---|"
 for cfg in "defaults|" "window 5, smooth 3|--speed_window 5 --speed_smooth 3" \
-           "fixed 0.25 / 0.10 m/s, window 1|--speed_window 1 --speed_smooth 1 --noise_on 0 --noise_off 0"; do
+           "min_rest 0.3 s|--min_rest 0.3" \
+           "before (speed_off 0.10, noise_off 1.2)|--speed_off 0.10 --noise_off 1.2" \
+           "fixed 0.25 / 0.10 m/s, window 1|--speed_window 1 --speed_smooth 1 --noise_on 0 --noise_off 0 --speed_on 0.25 --speed_off 0.10"; do
     name=${cfg%%|*}
     opts=${cfg#*|}
-    tm=0 tn=0 th=0
-    for sub in 1 2 3 4 5 6 7 8 9 10; do
-        # shellcheck disable=SC2086 # opts is a list of options
-        "$bin/sodnf-angles" --segment_mode speed $opts --segments "$d/msr_f$sub.csv" "$d/msr$sub.lcmlog" > /dev/null 2>&1
-        read m n h p r <<EOT
-$(iou "$d/msr_tt$sub.csv" "$d/msr_f$sub.csv")
+    line="| $name"
+    for set in msr utks; do
+        tm=0 tn=0 th=0
+        t=msr_tt; [ $set = utks ] && t=utk_tt
+        for sub in 1 2 3 4 5 6 7 8 9 10; do
+            rm -f "$d/${set}_f$sub.csv"
+            # shellcheck disable=SC2086 # opts is a list of options
+            "$bin/sodnf-angles" --segment_mode speed $opts --segments "$d/${set}_f$sub.csv" "$d/$set$sub.lcmlog" > /dev/null 2>&1
+            read m n h p r <<EOT
+$(iou "$d/$t$sub.csv" "$d/${set}_f$sub.csv")
 EOT
-        tm=$((tm + m)) tn=$((tn + n)) th=$((th + h))
+            tm=$((tm + m)) tn=$((tn + n)) th=$((th + h))
+        done
+        line="$line | $tm | $tn | $(awk -v h=$th -v m=$tm 'BEGIN { printf "%.3f", m ? h / m : 0 }') | $(awk -v h=$th -v n=$tn 'BEGIN { printf "%.3f", n ? h / n : 0 }')"
     done
-    echo "| $name | $tm | $tn | $(awk -v h=$th -v m=$tm 'BEGIN { printf "%.3f", m ? h / m : 0 }') | $(awk -v h=$th -v n=$tn 'BEGIN { printf "%.3f", n ? h / n : 0 }') |"
+    echo "$line |"
 done
 
 # What the field makes of it: the 16 arm actions of all subjects, shuffled,
