@@ -12,6 +12,12 @@
 
 #include "sodnf/sodnf.h"
 #include "sodnf/pipeline.h"
+#include "sodnf/lcm/node.h"
+#include "fk.h"
+#include "toolutil.h"
+
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include "sodnf/offline/synth.h"
 
 extern void *__libc_malloc(size_t);
@@ -152,6 +158,58 @@ static void test_no_alloc_pipeline_with_places(void **state)
     }
 }
 
+/* The daemon's frame path with checkpoints: every presentation saves (a
+ * forked writer, in the background), and the daemon process allocates
+ * nothing for it, nor for the frames, markers, presentations, places and
+ * outputs around it. The log's events are read into memory first (the
+ * reader allocates); the outputs go to an event log. */
+static void test_no_alloc_daemon_saving(void **state)
+{
+    (void)state;
+    char dir[64], in[128], outp[128], ck[128], err[512];
+    tmpdir(dir, sizeof dir);
+    snprintf(in, sizeof in, "%s/in.lcmlog", dir);
+    snprintf(outp, sizeof outp, "%s/out.lcmlog", dir);
+    snprintf(ck, sizeof ck, "%s/s.ck", dir);
+    int n = write_class_log(in, 3, 4, 3, 0.2);
+    lcm_eventlog_t *log = lcm_eventlog_create(in, "r");
+    lcm_eventlog_event_t *ev[4096];
+    int ne = 0;
+    while (ne < 4096 && (ev[ne] = lcm_eventlog_read_next_event(log)))
+        ne++;
+    lcm_eventlog_destroy(log);
+    sodnf_node_opts_t o;
+    sodnf_pipeline_params_t p;
+    sodnf_node_opts_default(&o);
+    sodnf_pipeline_params_default(&p);
+    p.eng.n_som = 256;
+    snprintf(o.checkpoint, sizeof o.checkpoint, "%s", ck);
+    o.checkpoint_every = 1;
+    lcm_eventlog_t *out = lcm_eventlog_create(outp, "w");
+    sodnf_node_t *d = sodnf_node_create(&o, &p, NULL, out, 1, err, sizeof err);
+    assert_non_null(d);
+    /* the first event outside the count: stdio's output buffer is made at the first write */
+    sodnf_node_handle(d, ev[0]->channel, ev[0]->data, ev[0]->datalen);
+    long before = calls;
+    counting = 1;
+    for (int i = 1; i < ne; i++)
+        sodnf_node_handle(d, ev[i]->channel, ev[i]->data, ev[i]->datalen);
+    counting = 0;
+    long during = calls - before;
+    sodnf_node_finish(d, 0);
+    assert_true(sodnf_node_count(d, SODNF_NODE_CHECKPOINTS) + sodnf_node_count(d, SODNF_NODE_CHECKPOINT_FAILED) > 0);
+    assert_int_equal(sodnf_node_count(d, SODNF_NODE_CHECKPOINT_FAILED), 0);
+    sodnf_node_destroy(d);
+    lcm_eventlog_destroy(out);
+    struct stat st;
+    assert_int_equal(stat(ck, &st), 0); /* the background writer wrote it */
+    for (int i = 0; i < ne; i++)
+        lcm_eventlog_free_event(ev[i]);
+    rmtree(dir);
+    print_message("%d demonstrations, a checkpoint after each\n", n);
+    assert_int_equal(during, 0);
+}
+
 /* The counter itself works: an allocation while counting is seen. */
 static void test_counter_sees_allocations(void **state)
 {
@@ -171,6 +229,7 @@ int main(void)
         cmocka_unit_test(test_no_alloc_default),
         cmocka_unit_test(test_no_alloc_extensions_and_noise),
         cmocka_unit_test(test_no_alloc_pipeline_with_places),
+        cmocka_unit_test(test_no_alloc_daemon_saving),
     };
     return cmocka_run_group_tests_name("alloc", tests, NULL, NULL);
 }

@@ -188,6 +188,54 @@ static void test_places_resume_identically(void **state)
     sodnf_pipeline_destroy(b);
 }
 
+/* Saving changes nothing of what is learnt: a run that saves after every
+ * presentation and one that never saves give the same centroids and
+ * weights, bit for bit, with either engine (the gram engine's G goes into
+ * the file as it is; refresh sweeps of 5 presentations run inside), and a
+ * run resumed from any of those checkpoints goes on identically. */
+static void test_saving_changes_nothing(void **state)
+{
+    (void)state;
+    for (int gram = 0; gram < 2; gram++) {
+        sodnf_pipeline_params_t p;
+        sodnf_pipeline_params_default(&p);
+        p.eng.n_som = 600;
+        p.eng.q = 0.02;
+        p.eng.engine = gram ? SODNF_ENGINE_GRAM : SODNF_ENGINE_DIRECT;
+        p.eng.gram_refresh = 5;
+        char err[512];
+        sodnf_pipeline_t *a = sodnf_pipeline_create(&p, err, sizeof err), *b = sodnf_pipeline_create(&p, err, sizeof err);
+        assert_non_null(a);
+        assert_non_null(b);
+        double ca[64], cb[64];
+        int na = 0;
+        /* a: one demonstration at a time, saving after each */
+        for (int k = 1; k <= 18; k++) {
+            sodnf_pipeline_destroy(a);
+            a = sodnf_pipeline_create(&p, err, sizeof err);
+            if (k > 1)
+                assert_int_equal(sodnf_checkpoint_load(ck, a, 1, NULL, NULL, err, sizeof err), 0);
+            sodnf_pipeline_skip(a, k - 1);
+            double c[64];
+            int n = feed(a, logp, k, c);
+            assert_int_equal(n, 1);
+            ca[na++] = c[0];
+            assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
+        }
+        int nb = feed(b, logp, 0, cb);
+        assert_int_equal(nb, 18);
+        assert_memory_equal(ca, cb, sizeof(double) * 18);
+        static float w1[600 * 200], w2[600 * 200];
+        weights(a, w1);
+        weights(b, w2);
+        assert_memory_equal(w1, w2, sizeof(float) * 600 * 150);
+        if (gram)
+            assert_true(sodnf_sol_gram_state_size(sodnf_sol(sodnf_pipeline_engine(a))) > 0);
+        sodnf_pipeline_destroy(a);
+        sodnf_pipeline_destroy(b);
+    }
+}
+
 /* A checkpoint of the release before places (version 1: no places part)
  * still loads, with an empty place table that the next presentations fill. */
 static void test_version1_checkpoint_loads(void **state)
@@ -199,15 +247,16 @@ static void test_version1_checkpoint_loads(void **state)
     double c[64];
     feed(a, logp, 8, c);
     assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
-    /* version 1 is version 2 without the places part */
+    /* version 1 is version 2 without the places and G parts */
     struct stat st;
     assert_int_equal(stat(ck, &st), 0);
     size_t n = (size_t)st.st_size, plen = sodnf_places_state_size(sodnf_pipeline_places(a));
+    size_t glen = sodnf_sol_gram_state_size(sodnf_sol(sodnf_pipeline_engine(a)));
     unsigned char *buf = malloc(n);
     FILE *f = fopen(ck, "rb");
     assert_int_equal(fread(buf, 1, n, f), n);
     fclose(f);
-    size_t m = n - 8 - 8 - plen;
+    size_t m = n - 8 - 8 - glen - 8 - plen; /* hash, G, places */
     uint32_t one = 1;
     memcpy(buf + 8, &one, 4);
     uint64_t h = sodnf_fnv1a(SODNF_FNV_INIT, buf, m);
@@ -353,6 +402,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_continues_identically),
         cmocka_unit_test(test_places_resume_identically),
+        cmocka_unit_test(test_saving_changes_nothing),
         cmocka_unit_test(test_version1_checkpoint_loads),
         cmocka_unit_test(test_refuses_corrupt_files),
         cmocka_unit_test(test_failed_save_keeps_old),

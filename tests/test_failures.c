@@ -370,6 +370,65 @@ static void test_resume_knows_what_it_resumes(void **state)
     assert_int_equal(centroids_in(o2), 40);
 }
 
+/* The checkpoint is never ahead of the outputs really written. A write
+ * that fails stops the checkpoints (and fails the run); the same command
+ * again then gives every centroid. An OUT that is not the one the
+ * checkpoint was saved with (another run's, or gone) is never merged:
+ * learning starts again from the start, and OUT holds every centroid,
+ * exactly what an uninterrupted run writes. */
+static void test_checkpoint_never_ahead_of_outputs(void **state)
+{
+    (void)state;
+    char ck[160], out[160], ref[160], cmd[3000];
+    snprintf(ck, sizeof ck, "%s/c.ck", dir);
+    snprintf(out, sizeof out, "%s/c.lcmlog", dir);
+    snprintf(ref, sizeof ref, "%s/ref.lcmlog", dir);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --seed 5", d_bin, logp, ref);
+    assert_int_equal(run_err(cmd), 0);
+    /* a full disk part of the way: outputs lost, checkpoints written before it */
+    snprintf(cmd, sizeof cmd, "rm -f '%s' '%s'; trap '' XFSZ; ulimit -f 200; '%s' --replay '%s' --out '%s' --seed 5 "
+                              "--checkpoint '%s' --checkpoint_every 2",
+             ck, out, d_bin, logp, out, ck);
+    assert_int_equal(run_err(cmd), 1);
+    assert_non_null(strstr(err_text(), "no checkpoint from now on"));
+    assert_false(exists(out));
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --seed 5 --checkpoint '%s' --checkpoint_every 2", d_bin, logp,
+             out, ck);
+    assert_int_equal(run_err(cmd), 0);
+    assert_int_equal(centroids_in(out), 40);
+    int count[64];
+    centroid_indices(out, count, 64);
+    for (int k = 0; k < 40; k++)
+        assert_int_equal(count[k], 1);
+    /* and the same centroids as a run that never failed: the table rows */
+    char a[200], b[200];
+    snprintf(a, sizeof a, "%s/ref.csv", dir);
+    snprintf(b, sizeof b, "%s/c.csv", dir);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --centroids '%s' && '%s' --replay '%s' --centroids '%s' && "
+                              "cmp -s <(grep -v '^#' '%s') <(grep -v '^#' '%s')",
+             log_bin, ref, a, log_bin, out, b, a, b);
+    char bash[4200];
+    snprintf(bash, sizeof bash, "bash -c \"%s\"", cmd); /* process substitution: bash */
+    assert_int_equal(run_status(bash), 0);
+    /* a foreign OUT: an interrupted run's checkpoint, then OUT replaced by
+     * another run's output of the same length */
+    snprintf(cmd, sizeof cmd, "rm -f '%s' '%s' && '%s' --replay '%s' --out '%s' --seed 5 --checkpoint '%s' "
+                              "--checkpoint_every 1 --speed 20 & p=$!; sleep 0.8; kill -INT $p; wait $p",
+             out, ck, d_bin, logp, out, ck);
+    assert_int_equal(run_err(cmd), 128 + SIGINT);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --seed 6", d_bin, logp, out);
+    assert_int_equal(run_status(cmd), 0); /* another seed: other centroids */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --seed 5 --checkpoint '%s' --checkpoint_every 1", d_bin,
+             logp, out, ck);
+    assert_int_equal(run_err(cmd), 0);
+    assert_non_null(strstr(err_text(), "learning again from the start"));
+    centroid_indices(out, count, 64);
+    for (int k = 0; k < 40; k++)
+        if (count[k] != 1)
+            fail_msg("after a foreign OUT: centroid %d appears %d times", k, count[k]);
+    assert_int_equal(run_status(bash), 0); /* the same table as the run that never stopped */
+}
+
 /* What the daemon says: a line per demonstration (live by default, here
  * asked for in a replay), with its figures. */
 static void test_a_line_per_demonstration(void **state)
@@ -401,6 +460,7 @@ int main(void)
         cmocka_unit_test(test_failed_writes_fail),
         cmocka_unit_test(test_config_files_validated),
         cmocka_unit_test(test_resume_knows_what_it_resumes),
+        cmocka_unit_test(test_checkpoint_never_ahead_of_outputs),
         cmocka_unit_test(test_a_line_per_demonstration),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

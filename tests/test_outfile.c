@@ -8,6 +8,7 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "sodnf/outfile.h"
@@ -197,6 +198,34 @@ static void test_commit_sweeps_leftovers(void **state)
     assert_int_equal(entries(), 0);
 }
 
+/* A writer that was killed and whose parent is gone can stay a zombie
+ * (nobody reaps it); kill(pid, 0) still finds it, but it writes nothing
+ * more: its leftover is a leftover. Here a child of ours that exited and
+ * is not reaped yet. */
+static void test_zombie_writer_is_gone(void **state)
+{
+    (void)state;
+    pid_t z = fork();
+    if (z == 0)
+        _exit(0);
+    assert_true(z > 0);
+    char name[64], st[64];
+    snprintf(name, sizeof name, ".tmp.%ld.1.r.ck", (long)z);
+    snprintf(st, sizeof st, "/proc/%ld/stat", (long)z);
+    /* until it has exited it is a live writer */
+    for (int i = 0; i < 200; i++) {
+        char *t = slurp(st);
+        const char *c = t ? strrchr(t, ')') : NULL;
+        if (c && c[2] == 'Z')
+            break;
+        nanosleep(&(struct timespec){0, 5000000}, NULL);
+    }
+    assert_int_equal(kill(z, 0), 0); /* still there, as a zombie */
+    assert_int_equal(sodnf_outfile_leftover(name, "r.ck"), 1);
+    int stt;
+    waitpid(z, &stt, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -204,6 +233,7 @@ int main(void)
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_failed_write),
         cmocka_unit_test(test_commit_sweeps_leftovers),
+        cmocka_unit_test(test_zombie_writer_is_gone),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -25,6 +25,7 @@
 #include "cli.h"
 #include "sodnf/lcm/msg.h"
 #include "sodnf/lcm/log.h"
+#include "sodnf/hash.h"
 #include "sodnf/lcm/node.h"
 #include "sodnf/outfile.h"
 
@@ -144,11 +145,11 @@ static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p
     }
     if (stop)
         fprintf(stderr, "sodnfd: stopping on %s\n", stop == SIGINT ? "SIGINT" : "SIGTERM");
-    sodnf_node_finish(d, 1);
+    int fin = sodnf_node_finish(d, 1);
     sodnf_node_print_counters(d, stderr);
     sodnf_node_destroy(d);
     lcm_destroy(lcm);
-    return 0;
+    return fin < 0 ? 1 : 0;
 }
 
 /* Sleep until the monotonic time t; signals do not cut it short unless
@@ -203,6 +204,36 @@ static int earlier_output(const char *out, char *path, size_t cap)
     }
     closedir(dp);
     return found;
+}
+
+/* Does the earlier output hold, first, the very centroids the checkpoint
+ * was saved after (their count and digest)? A checkpoint of an older
+ * release recorded no digest: then the count of centroids before it must
+ * be there. 1 yes, 0 no. */
+static int earlier_matches(const char *path, const sodnf_node_source_t *src, int64_t learnt,
+                           const sodnf_node_opts_t *o)
+{
+    char err[SODNF_PATH_MAX + 256];
+    sodnf_log_reader_t *r = sodnf_log_open(path, 0, err, sizeof err);
+    if (!r)
+        return 0;
+    int64_t want = src->out_count >= 0 ? src->out_count : learnt, n = 0, below = 0;
+    uint64_t h = SODNF_FNV_INIT;
+    sodnf_log_event_t ev;
+    while (n < want && sodnf_log_next(r, &ev, err, sizeof err) > 0)
+        if (!strcmp(ev.channel, o->centroid_channel)) {
+            h = sodnf_node_outputs_digest(h, ev.data, ev.datalen);
+            n++;
+            sodnf_centroid_t m;
+            if (sodnf_msg_decode_centroid_any(ev.data, ev.datalen, &m, NULL) == SODNF_MSG_OK) {
+                below += m.demo_index < learnt;
+                sodnf_centroid_t_decode_cleanup(&m);
+            }
+        }
+    sodnf_log_close(r);
+    if (n < want)
+        return 0;
+    return src->out_count >= 0 ? h == src->out_hash : below == learnt;
 }
 
 /* A resumed replay writes its outputs anew from the checkpoint on; the
@@ -353,6 +384,26 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         } else if (src.kind == SODNF_SOURCE_UNKNOWN)
             fprintf(stderr, "sodnfd: the checkpoint does not record its recording (an older release): "
                             "taken to be %s\n", op->replay);
+        /* the centroids before the checkpoint come from the earlier OUT:
+         * it must be the one the checkpoint was saved with. Missing (a
+         * failed write left none) or another run's: learn again from the
+         * start, so that OUT holds every centroid, never a merge */
+        char prev[SODNF_PATH_MAX + 320];
+        if (learnt > 0 && !(earlier_output(op->out, prev, sizeof prev) == 0 && earlier_matches(prev, &src, learnt, o))) {
+            fprintf(stderr, "sodnfd: the checkpoint holds %" PRId64 " presentations, but %s does not hold their "
+                            "centroids (missing, or another run's output): learning again from the start of %s\n",
+                    learnt, op->out, op->replay);
+            sodnf_node_destroy(d);
+            opts_t fresh = *op;
+            fresh.fresh = 1;
+            if (!(d = start_node(o, pp, &fresh, NULL, out, 1))) {
+                sodnf_log_close(rd);
+                lcm_eventlog_destroy(out);
+                sodnf_outfile_abort(&of);
+                return 2;
+            }
+            learnt = 0;
+        }
     }
     fprintf(stderr, "sodnfd: replaying %s, n_som %d, n_obs %d, seed %" PRIu64 "\n", op->replay,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
@@ -387,7 +438,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
     cli_progress_end(&prog);
     /* learning is saved on a stop (to resume), not after damage: the
      * checkpoint would claim a log that was not read */
-    sodnf_node_finish(d, !damaged);
+    int fin = sodnf_node_finish(d, !damaged);
     sodnf_node_print_counters(d, stderr);
     uint64_t failed = sodnf_node_count(d, SODNF_NODE_PUBLISH_FAILED);
     int64_t events = sodnf_log_count(rd), skipped = sodnf_log_damaged(rd);
@@ -404,8 +455,8 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
     }
     if (write_bad || failed) {
         sodnf_outfile_abort(&of);
-        fprintf(stderr, "sodnfd: writing %s failed (%" PRIu64 " outputs not written): no output left\n",
-                op->out, failed);
+        fprintf(stderr, "sodnfd: writing %s failed (%" PRIu64 " outputs not written): no output left%s\n",
+                op->out, failed, o->checkpoint[0] ? "; the same command again learns anew from the start" : "");
         return 1;
     }
     char earlier[SODNF_PATH_MAX + 320];
@@ -431,13 +482,17 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
                         "outputs so far in %s\n",
                 stop == SIGINT ? "SIGINT" : "SIGTERM", events, cli_now() - t0,
                 o->checkpoint[0] ? "what was learnt is in the checkpoint, " : "", op->out);
-        return 128 + stop;
+        return fin < 0 ? 1 : 128 + stop;
     }
     fprintf(stderr, "sodnfd: replay done: %" PRId64 " events%s in %.2f s, outputs in %s\n", events,
             skipped ? " (damaged stretches skipped: see above)" : "", cli_now() - t0, op->out);
     if (skipped)
         fprintf(stderr, "sodnfd: %" PRId64 " damaged stretches (%" PRId64 " bytes) skipped\n",
                 skipped, skipped_bytes);
+    if (fin < 0) {
+        fprintf(stderr, "sodnfd: the final checkpoint %s was not written (see above)\n", o->checkpoint);
+        return 1;
+    }
     return 0;
 }
 

@@ -11,6 +11,8 @@
  *   u32 nv, f64 vector state[nv], u32 nc, u64 counters[nc],
  *   u32 nx, u64 extra[nx], f32 weights[n_obs * n_som] (column per neuron),
  *   u64 places_len, the places state (places_len bytes, sodnf/places.h),
+ *   u64 gram_len, the gram engine's G and refresh position (gram_len
+ *   bytes, sodnf_sol_gram_state_*; 0 for the direct engine),
  *   u64 FNV-1a hash of every byte before it.
  * Version 1 (before places) has no places part; it loads with no places,
  * which the next presentations build again.
@@ -37,9 +39,10 @@ extern "C" {
 uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl);
 
 /* Save pl's learning state and nx extra counters (the caller's). Returns 0
- * or -1 with the reason in err (nothing replaced). It first calls
- * sodnf_resync on the engine, so that this run and one resumed from the
- * file continue identically (the only change to pl). */
+ * or -1 with the reason in err (nothing replaced). pl is not changed: the
+ * gram engine's G is saved as it is, so this run and one resumed from the
+ * file continue identically, and a run that saves learns exactly what one
+ * that never saves does. */
 int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t *extra, int nx,
                     char *err, size_t errlen);
 

@@ -71,11 +71,15 @@ const float *sodnf_sol_last_z(const sodnf_sol_t *s);
  * presentation). A step costs O(n_active x n_som), independent of n_obs.
  *
  * sodnf_sol_gram_enable allocates G and its buffers (once, at create; -1 on
- * no memory or refresh_every < 1). Per presentation: _begin (p0; an exact
- * refresh G = a^T a if G is stale or refresh_every presentations have
- * passed), c_T x _step (arguments and s_out as sodnf_sol_step), _end (the
- * touched columns written back, G brought up to date). Changing the
- * weights otherwise (init, set_weights) makes G stale.
+ * no memory or refresh_every < 1). Per presentation: _begin (p0, and a
+ * slice of the exact refresh G = a^T a: rows from where the last slice
+ * ended, about 1/refresh_every of the pairs, so every pair is refreshed
+ * once every refresh_every presentations and no presentation pays for a
+ * whole refresh), c_T x _step (arguments and s_out as sodnf_sol_step),
+ * _end (the touched columns written back, G brought up to date). Changing
+ * the weights otherwise (init, set_weights) makes G stale: rebuild it at
+ * once with _build (create and checkpoint loads do), or the next _begin
+ * does it.
  */
 int sodnf_sol_gram_enable(sodnf_sol_t *s, int refresh_every);
 void sodnf_sol_gram_begin(sodnf_sol_t *s, const float *qhat);
@@ -87,6 +91,17 @@ double sodnf_sol_gram_refresh(sodnf_sol_t *s);
 /* Refresh if a presentation changed G since the last refresh (see
  * sodnf_resync). */
 void sodnf_sol_gram_resync(sodnf_sol_t *s);
+/* Build G now if it is stale (a whole refresh; nothing otherwise). */
+void sodnf_sol_gram_build(sodnf_sol_t *s);
+/* G and the refresh's place, for checkpoints, so that a resumed run goes
+ * on with the very G the saving run had (no refresh at a save): size 0
+ * when there is none (direct engine, or stale); check refuses a state of
+ * another size, out-of-range counters or a non-finite entry (-1); set
+ * checks, then copies (-1 and nothing changed on a bad state). */
+size_t sodnf_sol_gram_state_size(const sodnf_sol_t *s);
+void sodnf_sol_gram_state_get(const sodnf_sol_t *s, unsigned char *out);
+int sodnf_sol_gram_state_check(const sodnf_sol_t *s, const unsigned char *in, size_t len);
+int sodnf_sol_gram_state_set(sodnf_sol_t *s, const unsigned char *in, size_t len);
 /* The drift corrected by the last refresh and the largest so far, and the
  * number of refreshes (any may be NULL). */
 void sodnf_sol_gram_stats(const sodnf_sol_t *s, double *last_drift, double *max_drift,

@@ -72,9 +72,8 @@ int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t
         snprintf(err, errlen, "checkpoint: no engine to save (learn = 0)");
         return -1;
     }
-    /* the state a resumed run rebuilds from the weights (the Gram matrix)
-     * is rebuilt here too, so both continue bit for bit */
-    sodnf_resync(eng);
+    /* nothing is refreshed for the save: the gram engine's G goes into
+     * the file as it is, so saving changes nothing of what is learnt */
     if (nx < 0 || nx > SODNF_CHECKPOINT_MAX_EXTRA) {
         snprintf(err, errlen, "checkpoint: %d extra counters (at most %d)", nx,
                  SODNF_CHECKPOINT_MAX_EXTRA);
@@ -128,14 +127,19 @@ int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t
     for (int j = 0; j < n_som; j++)
         put(&w, sodnf_sol_column(sol, j), sizeof(float) * (size_t)n_obs);
     sodnf_places_t *places = sodnf_pipeline_places(pl);
-    uint64_t plen = sodnf_places_state_size(places);
-    unsigned char *pb = malloc(plen);
-    put_u64(&w, plen);
+    uint64_t plen = sodnf_places_state_size(places), glen = sodnf_sol_gram_state_size(sol);
+    unsigned char *pb = malloc(plen > glen ? plen : glen ? glen : 1);
     if (!pb)
         w.bad = 1;
     else {
+        put_u64(&w, plen);
         sodnf_places_state_get(places, pb);
         put(&w, pb, plen);
+        put_u64(&w, glen);
+        if (glen) {
+            sodnf_sol_gram_state_get(sol, pb);
+            put(&w, pb, glen);
+        }
         free(pb);
     }
     uint64_t h = w.h;
@@ -319,12 +323,28 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
     sodnf_places_t *places = sodnf_pipeline_places(pl);
     uint64_t plen = 0;
     const unsigned char *pstate = NULL;
+    uint64_t glen = 0;
+    const unsigned char *gstate = NULL;
     if (version >= 2) {
-        if (get(&r, &plen, 8) || plen != r.left) {
+        if (get(&r, &plen, 8) || plen > r.left) {
             why = "truncated or inconsistent places";
             goto bad;
         }
         pstate = r.p;
+        r.p += plen;
+        r.left -= plen;
+        if (get(&r, &glen, 8) || glen != r.left) {
+            why = "truncated or inconsistent Gram matrix";
+            goto bad;
+        }
+        gstate = glen ? r.p : NULL;
+        /* G of a gram run: used by a gram run (checked), ignored by a
+         * direct one, which needs none */
+        if (gstate && sodnf_get_params(eng)->engine == SODNF_ENGINE_GRAM &&
+            sodnf_sol_gram_state_check(sol, gstate, glen) < 0) {
+            why = "invalid Gram matrix (another field size, or non-finite values)";
+            goto bad;
+        }
         char perr[256];
         sodnf_places_t *check = sodnf_places_create(sodnf_places_params(places), sodnf_places_field_size(places),
                                                     perr, sizeof perr);
@@ -343,6 +363,11 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         goto bad;
     }
     sodnf_sol_set_weights(sol, (const float *)weights);
+    /* the gram engine's G: as the saving run had it, else built now from
+     * the weights (never in the first presentation) */
+    if (sodnf_get_params(eng)->engine == SODNF_ENGINE_GRAM &&
+        !(gstate && sodnf_sol_gram_state_set(sol, gstate, glen) == 0))
+        sodnf_sol_gram_build(sol);
     if (pstate) {
         char perr[256];
         sodnf_places_state_set(places, pstate, plen, perr, sizeof perr); /* checked above */

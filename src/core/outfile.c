@@ -112,7 +112,20 @@ int sodnf_outfile_leftover(const char *name, const char *base)
     if (pid <= 0 || (pid_t)pid == getpid())
         return 0; /* ours, still being written */
     /* EPERM means it runs under another user: not ours to judge */
-    return kill((pid_t)pid, 0) != 0 && errno == ESRCH;
+    if (kill((pid_t)pid, 0) != 0)
+        return errno == ESRCH;
+    /* a zombie writes nothing more: a killed writer whose parent is gone
+     * may wait for a reaper that never comes (Linux: its state is Z) */
+    char sp[64], buf[256];
+    snprintf(sp, sizeof sp, "/proc/%ld/stat", pid);
+    FILE *f = fopen(sp, "r");
+    if (!f)
+        return 0;
+    size_t got = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[got] = 0;
+    const char *close = strrchr(buf, ')'); /* the name may hold spaces and ')' */
+    return close && close[1] == ' ' && close[2] == 'Z';
 }
 
 /* dir (without the trailing slash, "." for none) and base of a path */

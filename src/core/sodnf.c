@@ -85,6 +85,9 @@ sodnf_t *sodnf_create(const sodnf_params_t *p, char *err, size_t errlen)
         sodnf_sol_init_gaussian(s->sol, &s->rng);
     else
         sodnf_sol_init_uniform(s->sol, &s->rng);
+    /* the gram engine's G now, not in the first presentation */
+    if (s->p.engine == SODNF_ENGINE_GRAM)
+        sodnf_sol_gram_build(s->sol);
     return s;
 fail:
     snprintf(err, errlen, "out of memory (n_som %d, n_obs %d)", p->n_som, p->n_obs);

@@ -31,6 +31,11 @@ struct sodnf_sol {
     unsigned char *is_touched;
     double qq;
     int gram_valid, refresh_every, since_refresh;
+    /* the exact refresh, spread: each presentation refreshes rows from
+     * refresh_row on, about a refresh_every'th of the pairs, so a sweep of
+     * every row takes refresh_every presentations and none pays for all */
+    int refresh_row;
+    double sweep_drift; /* the largest correction of the sweep so far */
     double drift, drift_max;
     int64_t refreshes;
 };
@@ -245,17 +250,18 @@ int sodnf_sol_gram_enable(sodnf_sol_t *s, int refresh_every)
     return 0;
 }
 
-/* G = a^T a in double, from the weights as stored; returns the largest
- * change from the G it replaces (the drift) when that one was valid. */
-static double gram_refresh(sodnf_sol_t *s)
+/* Rows lo..hi-1 of G = a^T a in double, from the weights as stored (each
+ * row from its diagonal on; the rest by symmetry). Returns the largest
+ * change from the values they replace, when G was valid. */
+static double refresh_rows(sodnf_sol_t *s, int lo, int hi)
 {
     int n = s->n_som;
     size_t m = s->stride;
     double drift = 0;
-    /* rows j..j+3 from column j on (the rest by symmetry), four rows per
-     * pass over the weights; s->gw holds the four partial rows */
-    for (int j = 0; j < n; j += 4) {
-        int rows = n - j < 4 ? n - j : 4, cols = n - j;
+    /* rows j..j+3 from column j on, four rows per pass over the weights;
+     * s->scratch holds the four partial rows */
+    for (int j = lo; j < hi; j += 4) {
+        int rows = hi - j < 4 ? hi - j : 4, cols = n - j;
         if (rows == 4)
             sodnf_kern_dots_exact4(s->a + (size_t)j * m, m, cols, s->a + (size_t)j * m, s->scratch);
         for (int r = 0; r < rows; r++) {
@@ -286,16 +292,56 @@ static double gram_refresh(sodnf_sol_t *s)
             }
         }
     }
-    int was = s->gram_valid;
-    s->gram_valid = 1;
-    s->since_refresh = 0;
+    return drift;
+}
+
+static void sweep_done(sodnf_sol_t *s, double drift)
+{
     s->refreshes++;
-    if (was) {
-        s->drift = drift;
-        if (drift > s->drift_max)
-            s->drift_max = drift;
+    s->drift = drift;
+    if (drift > s->drift_max)
+        s->drift_max = drift;
+    s->sweep_drift = 0;
+    s->refresh_row = 0;
+    s->since_refresh = 0;
+}
+
+/* The whole of G at once (a build, or sodnf_sol_gram_refresh). */
+static double gram_refresh(sodnf_sol_t *s)
+{
+    int was = s->gram_valid;
+    double drift = refresh_rows(s, 0, s->n_som);
+    s->gram_valid = 1;
+    if (was)
+        sweep_done(s, drift);
+    else {
+        s->refresh_row = 0;
+        s->sweep_drift = 0;
+        s->since_refresh = 0;
     }
     return drift;
+}
+
+/* This presentation's share of the sweep: rows from refresh_row on until
+ * about 1/refresh_every of the n (n + 1) / 2 pairs are done (whole blocks
+ * of four rows, at least one row). */
+static void refresh_slice(sodnf_sol_t *s)
+{
+    int n = s->n_som;
+    double budget = (double)n * (n + 1) / 2 / s->refresh_every, work = 0;
+    int lo = s->refresh_row, hi = lo;
+    while (hi < n && (hi == lo || work < budget)) {
+        int rows = n - hi < 4 ? n - hi : 4;
+        for (int r = 0; r < rows; r++)
+            work += n - hi - r;
+        hi += rows;
+    }
+    double d = refresh_rows(s, lo, hi);
+    if (d > s->sweep_drift)
+        s->sweep_drift = d;
+    s->refresh_row = hi;
+    if (hi >= n)
+        sweep_done(s, s->sweep_drift);
 }
 
 double sodnf_sol_gram_refresh(sodnf_sol_t *s) { return s->G ? gram_refresh(s) : 0; }
@@ -305,6 +351,86 @@ void sodnf_sol_gram_resync(sodnf_sol_t *s)
     /* stale G is rebuilt at the next presentation anyway, exactly like this */
     if (s->G && s->gram_valid && s->since_refresh > 0)
         gram_refresh(s);
+}
+
+void sodnf_sol_gram_build(sodnf_sol_t *s)
+{
+    if (s->G && !s->gram_valid)
+        gram_refresh(s);
+}
+
+/* The state: n, gram_valid, refresh_row, since_refresh, refreshes, drift,
+ * drift_max, sweep_drift, then G's upper triangle row by row. */
+#define GRAM_HEAD (4 * 8)
+size_t sodnf_sol_gram_state_size(const sodnf_sol_t *s)
+{
+    size_t n = (size_t)s->n_som;
+    return s->G && s->gram_valid ? GRAM_HEAD + 4 * 8 + sizeof(double) * n * (n + 1) / 2 : 0;
+}
+
+void sodnf_sol_gram_state_get(const sodnf_sol_t *s, unsigned char *out)
+{
+    int64_t h[4] = {s->n_som, s->refresh_row, s->since_refresh, s->refreshes};
+    double d[4] = {s->drift, s->drift_max, s->sweep_drift, 0};
+    memcpy(out, h, sizeof h);
+    memcpy(out + sizeof h, d, sizeof d);
+    out += sizeof h + sizeof d;
+    size_t n = (size_t)s->n_som;
+    for (size_t i = 0; i < n; i++) {
+        memcpy(out, s->G + i * n + i, sizeof(double) * (n - i));
+        out += sizeof(double) * (n - i);
+    }
+}
+
+int sodnf_sol_gram_state_check(const sodnf_sol_t *s, const unsigned char *in, size_t len)
+{
+    size_t n = (size_t)s->n_som;
+    if (len != GRAM_HEAD + 4 * 8 + sizeof(double) * n * (n + 1) / 2)
+        return -1;
+    int64_t h[4];
+    double d[4];
+    memcpy(h, in, sizeof h);
+    memcpy(d, in + sizeof h, sizeof d);
+    if (h[0] != s->n_som || h[1] < 0 || h[1] > s->n_som || h[2] < 0 || h[3] < 0)
+        return -1;
+    for (int k = 0; k < 3; k++)
+        if (!(d[k] >= 0) || !isfinite(d[k]))
+            return -1;
+    const unsigned char *g = in + sizeof h + sizeof d;
+    for (size_t k = 0; k < n * (n + 1) / 2; k++) {
+        double v;
+        memcpy(&v, g + k * sizeof v, sizeof v);
+        if (!isfinite(v))
+            return -1;
+    }
+    return 0;
+}
+
+int sodnf_sol_gram_state_set(sodnf_sol_t *s, const unsigned char *in, size_t len)
+{
+    if (!s->G || sodnf_sol_gram_state_check(s, in, len) < 0)
+        return -1;
+    int64_t h[4];
+    double d[4];
+    memcpy(h, in, sizeof h);
+    memcpy(d, in + sizeof h, sizeof d);
+    in += sizeof h + sizeof d;
+    size_t n = (size_t)s->n_som;
+    for (size_t i = 0; i < n; i++) {
+        memcpy(s->G + i * n + i, in, sizeof(double) * (n - i));
+        in += sizeof(double) * (n - i);
+        s->diag[i] = s->G[i * n + i];
+        for (size_t j = i; j < n; j++)
+            s->Gf[i * n + j] = s->Gf[j * n + i] = (float)s->G[i * n + j];
+    }
+    s->refresh_row = (int)h[1];
+    s->since_refresh = (int)h[2];
+    s->refreshes = h[3];
+    s->drift = d[0];
+    s->drift_max = d[1];
+    s->sweep_drift = d[2];
+    s->gram_valid = 1;
+    return 0;
 }
 
 void sodnf_sol_gram_stats(const sodnf_sol_t *s, double *last_drift, double *max_drift,
@@ -320,8 +446,12 @@ void sodnf_sol_gram_stats(const sodnf_sol_t *s, double *last_drift, double *max_
 
 void sodnf_sol_gram_begin(sodnf_sol_t *s, const float *qhat)
 {
-    if (!s->gram_valid || s->since_refresh >= s->refresh_every)
+    /* G is built when the weights are set (sodnf_sol_gram_build); a build
+     * here only if nobody did */
+    if (!s->gram_valid)
         gram_refresh(s);
+    else
+        refresh_slice(s);
     /* the one read of the weights in a presentation; the same float
      * kernel as the direct step's drive */
     sodnf_kern_dots(s->a, s->stride, s->n_som, qhat, s->p0);

@@ -1,6 +1,9 @@
 #include "sodnf/lcm/node.h"
 
 #include <errno.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <math.h>
 #include <inttypes.h>
 #include <stdlib.h>
@@ -10,6 +13,7 @@
 
 #include "sodnf/lcm/msg.h"
 #include "sodnf/checkpoint.h"
+#include "sodnf/hash.h"
 #include "sodnf_arm_angles_t.h"
 #include "sodnf_centroid_t.h"
 #include "sodnf_field_t.h"
@@ -45,38 +49,127 @@ struct sodnf_node {
     int64_t *pl_count, *pl_last;
     int8_t *pl_active, *ev_kind;
     int64_t places_utime, places_demo;
+    /* saving off the frame path: a forked child writes the checkpoint */
+    pid_t saver;             /* the child writing one, 0 if none */
+    int64_t saver_utime;     /* the message time its snapshot was taken at */
+    int save_due;            /* a save came due while one ran: at the next presentation */
+    int outputs_failed;      /* an output write failed: no checkpoint may claim more */
+    uint64_t withheld;       /* checkpoints not written because of that */
+    uint64_t out_count, out_hash; /* centroid outputs written to the log so far, their digest */
 };
 
-/* A checkpoint's extra counters: the node's counters, then the source. */
-#define EXTRA_N (SODNF_NODE_COUNT + 3)
+/* A checkpoint's extra counters: the node's counters, then the source,
+ * then the centroid outputs written so far (count and digest). New
+ * entries go at the end, so older checkpoints still read. */
+#define EXTRA_N (SODNF_NODE_COUNT + 5)
 
-static int save_checkpoint(sodnf_node_t *d, char *err, size_t errlen)
+/* The whole save, outputs first: a checkpoint must never claim
+ * presentations whose centroids a kill -9 or a power cut could still take
+ * from the log. In the child when saving in the background. */
+static int save_checkpoint(sodnf_node_t *d, const uint64_t *extra, char *err, size_t errlen)
 {
-    /* the outputs first: a checkpoint must never claim presentations whose
-     * centroids a kill -9 or a power cut could still take from the log */
     if (d->out && (fflush(d->out->f) != 0 || fsync(fileno(d->out->f)) != 0)) {
         snprintf(err, errlen, "checkpoint not written: flushing the outputs failed: %s", strerror(errno));
         return -1;
     }
-    uint64_t extra[EXTRA_N];
+    return sodnf_checkpoint_save(d->o.checkpoint, d->pl, extra, EXTRA_N, err, errlen);
+}
+
+static void snapshot_extra(const sodnf_node_t *d, uint64_t *extra)
+{
     memcpy(extra, d->count, sizeof d->count);
     extra[SODNF_NODE_COUNT] = (uint64_t)d->src.kind;
     extra[SODNF_NODE_COUNT + 1] = (uint64_t)d->src.events;
     extra[SODNF_NODE_COUNT + 2] = d->src.hash;
-    return sodnf_checkpoint_save(d->o.checkpoint, d->pl, extra, EXTRA_N, err, errlen);
+    extra[SODNF_NODE_COUNT + 3] = d->out_count;
+    extra[SODNF_NODE_COUNT + 4] = d->out_hash;
 }
 
-/* Save, count and say: a failed save is reported and learning goes on. */
-static void checkpoint_now(sodnf_node_t *d, const char *then)
+static void saved(sodnf_node_t *d, int ok, int64_t utime)
+{
+    if (ok) {
+        d->count[SODNF_NODE_CHECKPOINTS]++;
+        d->checkpoint_utime = utime;
+    } else
+        d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
+}
+
+/* The background writer's end, if it has ended (block: wait for it). */
+static void reap(sodnf_node_t *d, int block)
+{
+    if (d->saver <= 0)
+        return;
+    int st = 0;
+    pid_t r;
+    do
+        r = waitpid(d->saver, &st, block ? 0 : WNOHANG);
+    while (r < 0 && errno == EINTR);
+    if (r == 0)
+        return; /* still writing */
+    int ok = r == d->saver && WIFEXITED(st) && WEXITSTATUS(st) == 0;
+    if (r == d->saver && WIFSIGNALED(st))
+        fprintf(stderr, "sodnfd: the checkpoint writer was killed by signal %d (the previous checkpoint is "
+                        "kept); learning goes on\n", WTERMSIG(st));
+    saved(d, ok, d->saver_utime);
+    d->saver = 0;
+}
+
+/* Save, count and say: a failed save is reported and learning goes on.
+ * background: a snapshot taken now, between two messages, by fork (the
+ * child has this instant's memory, copy on write), written, synced and
+ * renamed by the child while the daemon goes on: the frame path pays for
+ * the fork only. At most one writer at a time: a save that comes due
+ * while one runs is made at the next presentation after it ended. */
+static void checkpoint_now(sodnf_node_t *d, int background, const char *then)
 {
     char err[512];
-    if (save_checkpoint(d, err, sizeof err) == 0) {
-        d->count[SODNF_NODE_CHECKPOINTS]++;
-        d->checkpoint_utime = d->now_utime;
-    } else {
-        d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
-        fprintf(stderr, "sodnfd: %s%s\n", err, then);
+    if (d->outputs_failed) {
+        /* its presentations' centroids are not all in the log */
+        d->withheld++;
+        return;
     }
+    reap(d, 0);
+    if (d->saver > 0) {
+        d->save_due = 1;
+        return;
+    }
+    d->save_due = 0;
+    uint64_t extra[EXTRA_N];
+    snapshot_extra(d, extra);
+    /* the child syncs what is in the kernel: the buffered outputs go there first */
+    if (d->out && fflush(d->out->f) != 0) {
+        saved(d, 0, 0);
+        fprintf(stderr, "sodnfd: checkpoint not written: flushing the outputs failed: %s%s\n", strerror(errno), then);
+        return;
+    }
+    if (background) {
+        pid_t parent = getpid(), pid = fork();
+        if (pid == 0) {
+            /* the writer dies with the daemon: a late rename by an orphan
+             * would put an older state over a newer run's */
+            prctl(PR_SET_PDEATHSIG, SIGKILL);
+            if (getppid() != parent)
+                _exit(3);
+            signal(SIGINT, SIG_DFL);
+            signal(SIGTERM, SIG_DFL);
+            signal(SIGHUP, SIG_DFL);
+            signal(SIGUSR1, SIG_DFL);
+            int rc = save_checkpoint(d, extra, err, sizeof err);
+            if (rc != 0)
+                fprintf(stderr, "sodnfd: %s%s\n", err, then);
+            _exit(rc == 0 ? 0 : 1);
+        }
+        if (pid > 0) {
+            d->saver = pid;
+            d->saver_utime = d->now_utime;
+            return;
+        }
+        fprintf(stderr, "sodnfd: cannot start the checkpoint writer (fork: %s): saving in place\n", strerror(errno));
+    }
+    int ok = save_checkpoint(d, extra, err, sizeof err) == 0;
+    saved(d, ok, d->now_utime);
+    if (!ok)
+        fprintf(stderr, "sodnfd: %s%s\n", err, then);
 }
 
 void sodnf_node_set_source(sodnf_node_t *d, int64_t events, uint64_t hash)
@@ -113,6 +206,8 @@ static const sodnf_config_key_t keys[] = {
     K(log_every, SODNF_CONFIG_DOUBLE, 0, 86400, "s", "status line period on stderr while frames arrive (0: none)"),
     S(checkpoint, "learning state file (empty: none)"),
     K(checkpoint_every, SODNF_CONFIG_INT, 1, 1 << 30, "presentations", "checkpoint period"),
+    K(checkpoint_background, SODNF_CONFIG_BOOL, 0, 1, "",
+      "write checkpoints from a forked child, off the frame path (0: in place, the frame path waits)"),
     K(queue, SODNF_CONFIG_INT, 1, 1 << 20, "messages", "LCM receive queue per input channel"),
 };
 #undef S
@@ -141,6 +236,7 @@ void sodnf_node_opts_default(sodnf_node_opts_t *o)
     o->log_demos = 0;
     o->log_every = 10;
     o->checkpoint_every = 10;
+    o->checkpoint_background = 1;
     o->queue = 1000; /* 30 s of a 30 Hz tracker */
 }
 
@@ -166,6 +262,16 @@ static void publish(sodnf_node_t *d, const char *ch, int len)
     else
         r = lcm_publish(d->lcm, ch, d->buf, len);
     d->count[r == 0 ? SODNF_NODE_PUBLISHED : SODNF_NODE_PUBLISH_FAILED]++;
+    if (d->out && r != 0 && !d->outputs_failed) {
+        d->outputs_failed = 1;
+        fprintf(stderr, "sodnfd: writing an output to the log failed: no checkpoint from now on (it would "
+                        "claim presentations whose centroids are not in the log)\n");
+    }
+    /* the digest a resumed replay checks its earlier outputs against */
+    if (d->out && r == 0 && ch == d->o.centroid_channel) {
+        d->out_count++;
+        d->out_hash = sodnf_node_outputs_digest(d->out_hash, d->buf, len);
+    }
 }
 
 static double wall_now(void)
@@ -252,9 +358,11 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
             publish_places(d);
         }
         /* recognising learns nothing: the checkpoint stays as loaded */
-        if (d->o.checkpoint[0] && d->pp.opts.adapt && ++d->since_checkpoint >= d->o.checkpoint_every) {
-            checkpoint_now(d, "; learning goes on");
-            d->since_checkpoint = 0;
+        if (d->o.checkpoint[0] && d->pp.opts.adapt &&
+            (++d->since_checkpoint >= d->o.checkpoint_every || d->save_due)) {
+            checkpoint_now(d, d->o.checkpoint_background, "; learning goes on");
+            if (!d->save_due)
+                d->since_checkpoint = 0;
         }
     }
 }
@@ -286,6 +394,10 @@ static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
     if (n < 32) {
         snprintf(name_store[n], sizeof name_store[n], "checkpoint.failed");
         counts[n++] = (int64_t)d->count[SODNF_NODE_CHECKPOINT_FAILED];
+    }
+    if (n < 32) {
+        snprintf(name_store[n], sizeof name_store[n], "checkpoint.withheld");
+        counts[n++] = (int64_t)d->withheld;
     }
     for (int i = 0; i < n; i++)
         names[i] = name_store[i];
@@ -324,6 +436,7 @@ void sodnf_node_destroy(sodnf_node_t *d)
 {
     if (!d)
         return;
+    reap(d, 1);
     sodnf_checkpoint_unlock(d->lock_fd);
     sodnf_pipeline_destroy(d->pl);
     free(d->config);
@@ -415,6 +528,7 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
     d->ev_place = malloc(sizeof(int32_t) * (size_t)ncap_ev);
     d->ev_other = malloc(sizeof(int32_t) * (size_t)ncap_ev);
     d->places_demo = -1;
+    d->out_hash = SODNF_FNV_INIT;
     if (!d->config || !d->buf || !d->field || !d->pl_id || !d->pl_centre || !d->pl_width || !d->pl_count ||
         !d->pl_last || !d->pl_active || !d->ev_kind || !d->ev_place || !d->ev_other) {
         snprintf(err, errlen, "out of memory");
@@ -454,10 +568,15 @@ int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_
         return -1;
     *resumed = 1;
     memset(&d->resumed_src, 0, sizeof d->resumed_src);
-    if (nx >= EXTRA_N) {
+    d->resumed_src.out_count = -1;
+    if (nx >= SODNF_NODE_COUNT + 3) {
         d->resumed_src.kind = (int)extra[SODNF_NODE_COUNT];
         d->resumed_src.events = (int64_t)extra[SODNF_NODE_COUNT + 1];
         d->resumed_src.hash = extra[SODNF_NODE_COUNT + 2];
+    }
+    if (nx >= SODNF_NODE_COUNT + 5) {
+        d->resumed_src.out_count = (int64_t)extra[SODNF_NODE_COUNT + 3];
+        d->resumed_src.out_hash = extra[SODNF_NODE_COUNT + 4];
     }
     /* the log is read again from its start; recognising, every
      * demonstration is presented (nothing of it is in the checkpoint) */
@@ -534,6 +653,8 @@ static void say_demo(sodnf_node_t *d, const sodnf_pipeline_out_t *o, double took
 void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, int len)
 {
     sodnf_pipeline_out_t o;
+    if (d->saver > 0)
+        reap(d, 0);
     if (strcmp(channel, d->o.skeleton_channel) == 0) {
         sodnf_joints_frame_t f;
         int s = sodnf_msg_decode_frame(data, len, &f);
@@ -582,6 +703,7 @@ static void replay_status(sodnf_node_t *d, int64_t utime)
 
 void sodnf_node_tick(sodnf_node_t *d, double now)
 {
+    reap(d, 0);
     if (d->last_status_wall == 0 || now - d->last_status_wall >= d->o.status_every) {
         d->last_status_wall = now;
         publish_status(d);
@@ -596,12 +718,25 @@ void sodnf_node_tick(sodnf_node_t *d, double now)
     }
 }
 
-void sodnf_node_finish(sodnf_node_t *d, int save)
+int sodnf_node_finish(sodnf_node_t *d, int save)
 {
     sodnf_pipeline_finish(d->pl);
-    if (save && d->o.checkpoint[0] && d->pp.opts.adapt && !sodnf_pipeline_skipping(d->pl))
-        checkpoint_now(d, "");
+    reap(d, 1);
+    int rc = 0;
+    if (save && d->o.checkpoint[0] && d->pp.opts.adapt && !sodnf_pipeline_skipping(d->pl)) {
+        uint64_t before = d->count[SODNF_NODE_CHECKPOINTS];
+        checkpoint_now(d, 0, "");
+        if (d->count[SODNF_NODE_CHECKPOINTS] == before) {
+            rc = -1;
+            if (d->outputs_failed)
+                fprintf(stderr, "sodnfd: no final checkpoint: an output could not be written (%s is as the last "
+                                "checkpoint before that left it)\n", d->o.checkpoint);
+        } else
+            fprintf(stderr, "sodnfd: checkpoint written to %s (%" PRId64 " presentations)\n", d->o.checkpoint,
+                    sodnf_pipeline_demo_index(d->pl));
+    }
     publish_status(d);
+    return rc;
 }
 
 void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
@@ -628,4 +763,9 @@ void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
         fprintf(f, "\n");
     if (d->count[SODNF_NODE_PUBLISH_FAILED])
         fprintf(f, "sodnfd: %" PRIu64 " publications failed\n", d->count[SODNF_NODE_PUBLISH_FAILED]);
+}
+
+uint64_t sodnf_node_outputs_digest(uint64_t h, const void *data, int len)
+{
+    return sodnf_fnv1a(h, data, (size_t)(len > 0 ? len : 0));
 }

@@ -103,8 +103,6 @@ done
 echo
 echo "Real streams (MSR Action3D and UTKinect, 10 subjects each, each subject's sequences back to back,"
 echo "rests of 1 s held at their first and last pose), precision / recall at IoU >= 0.5, pooled:"
-echo "| setting | found | true | precision | recall |"
-echo "|---|---|---|---|---|"
 msr="$msr_dir"
 for sub in 1 2 3 4 5 6 7 8 9 10; do
     "$bin/sodnf-import" msr "$msr" --subjects "$sub" --no-markers --rest 1.0 --truth "$d/msr_t$sub.csv" \

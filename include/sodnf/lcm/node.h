@@ -45,6 +45,7 @@ typedef struct {
     double log_every;     /* s between status lines on stderr while frames arrive; 0: none */
     char checkpoint[SODNF_CONFIG_STRING_MAX]; /* "" = none */
     int checkpoint_every; /* presentations between checkpoints */
+    int checkpoint_background; /* written by a forked child, off the frame path */
     int queue;            /* LCM receive queue per subscription, messages */
 } sodnf_node_opts_t;
 
@@ -65,6 +66,11 @@ typedef struct {
     int kind;
     int64_t events;
     uint64_t hash;
+    /* the centroid outputs the run had written when it saved: their count
+     * (-1: not recorded, an older checkpoint) and FNV-1a digest of the
+     * encoded messages in order (sodnf_node_outputs_digest) */
+    int64_t out_count;
+    uint64_t out_hash;
 } sodnf_node_source_t;
 
 typedef struct sodnf_node sodnf_node_t;
@@ -101,10 +107,18 @@ void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, i
 
 /* Live: publish status when due (now: wall seconds). */
 void sodnf_node_tick(sodnf_node_t *d, double now);
-/* End of input or shutdown: drop an open demonstration, checkpoint (if
- * save: not after a damaged log, whose checkpoint would claim what was not
- * read), final status. */
-void sodnf_node_finish(sodnf_node_t *d, int save);
+/* End of input or shutdown: drop an open demonstration, wait for a
+ * checkpoint being written, checkpoint (if save: not after a damaged log,
+ * whose checkpoint would claim what was not read; not after a failed
+ * output write), final status. -1 if a final checkpoint was asked for and
+ * not written, else 0. */
+int sodnf_node_finish(sodnf_node_t *d, int save);
+
+/* The digest a checkpoint records of the centroid outputs written: FNV-1a
+ * over each encoded centroid_t message in order, from SODNF_FNV_INIT. A
+ * resumed replay recomputes it over the earlier output's first out_count
+ * centroids to know that output is the one the checkpoint was saved with. */
+uint64_t sodnf_node_outputs_digest(uint64_t h, const void *data, int len);
 
 void sodnf_node_print_counters(sodnf_node_t *d, FILE *f);
 uint64_t sodnf_node_count(const sodnf_node_t *d, int which);
