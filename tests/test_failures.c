@@ -429,6 +429,39 @@ static void test_checkpoint_never_ahead_of_outputs(void **state)
     assert_int_equal(run_status(bash), 0); /* the same table as the run that never stopped */
 }
 
+/* Real-time options: each one not permitted stops the daemon at start
+ * (exit 2) with what would permit it; nothing learnt, no output. Here
+ * without any capability and with zero limits (what an unprivileged
+ * service has); as root they are permitted. */
+static void test_realtime_refused_cleanly(void **state)
+{
+    (void)state;
+    char out[160], cmd[2048];
+    snprintf(out, sizeof out, "%s/rt.lcmlog", dir);
+    const char *drop = "prlimit --rtprio=0:0 --memlock=0:0 setpriv --bounding-set=-all --inh-caps=-all";
+    struct {
+        const char *opt, *says;
+    } cases[] = {{"--rt_priority 20", "needs CAP_SYS_NICE"},
+                 {"--lock_memory 1", "needs CAP_IPC_LOCK"},
+                 {"--cpu_affinity 4096", "does not exist here"},
+                 {"--cpu_affinity 0-x", "not a list of CPUs"}};
+    for (int i = 0; i < 4; i++) {
+        snprintf(cmd, sizeof cmd, "rm -f '%s'; %s '%s' --replay '%s' --out '%s' %s", out, drop, d_bin, logp, out,
+                 cases[i].opt);
+        assert_int_equal(run_err(cmd), 2);
+        if (!strstr(err_text(), cases[i].says))
+            fail_msg("%s: want '%s' in:\n%s", cases[i].opt, cases[i].says, err_text());
+        assert_false(exists(out));
+    }
+    if (geteuid() == 0) {
+        snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --rt_priority 5 --cpu_affinity 0 --lock_memory 1",
+                 d_bin, logp, out);
+        assert_int_equal(run_err(cmd), 0);
+        assert_non_null(strstr(err_text(), "real-time: SCHED_FIFO"));
+        assert_int_equal(centroids_in(out), 40);
+    }
+}
+
 /* What the daemon says: a line per demonstration (live by default, here
  * asked for in a replay), with its figures. */
 static void test_a_line_per_demonstration(void **state)
@@ -461,6 +494,7 @@ int main(void)
         cmocka_unit_test(test_config_files_validated),
         cmocka_unit_test(test_resume_knows_what_it_resumes),
         cmocka_unit_test(test_checkpoint_never_ahead_of_outputs),
+        cmocka_unit_test(test_realtime_refused_cleanly),
         cmocka_unit_test(test_a_line_per_demonstration),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

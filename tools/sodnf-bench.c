@@ -7,10 +7,12 @@
  * machine noise hits both; figures are medians and the ratio is what counts.
  */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "sodnf/lcm/node.h"
@@ -278,6 +280,152 @@ static void bench_ingest(int demos)
     lcm_destroy(lcm);
 }
 
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static double pct(double *v, int n, double q)
+{
+    if (n <= 0)
+        return NAN;
+    int k = (int)ceil(q * n) - 1;
+    return v[k < 0 ? 0 : k >= n ? n - 1 : k];
+}
+
+static void latency_line(const char *what, double *wall, double *cpu, int n)
+{
+    if (n <= 0) {
+        printf("  %-34s (none)\n", what);
+        return;
+    }
+    qsort(wall, (size_t)n, sizeof *wall, cmp);
+    qsort(cpu, (size_t)n, sizeof *cpu, cmp);
+    printf("  %-34s %6d  %8.3f %8.3f %8.3f %8.3f | %8.3f %8.3f %8.3f\n", what, n, pct(wall, n, 0.5) * 1e3,
+           pct(wall, n, 0.99) * 1e3, pct(wall, n, 0.999) * 1e3, wall[n - 1] * 1e3, pct(cpu, n, 0.5) * 1e3,
+           pct(cpu, n, 0.99) * 1e3, cpu[n - 1] * 1e3);
+}
+
+/* Latency of the daemon's own path at the given parameters, as a robot
+ * sees it: every message handled in-process (memq://, nobody listening),
+ * wall and CPU time of each frame and of each END marker (the
+ * presentation, its outputs and, when one is due, the checkpoint's save).
+ * Run once without a checkpoint and once with one (in a temporary
+ * directory), in the same process: the ratios are what count. */
+static void bench_latency(const sodnf_node_opts_t *o0, const sodnf_pipeline_params_t *p, int demos)
+{
+    sodnf_kin_body_t b;
+    sodnf_kin_body_default(&b);
+    enum { NF = 40 };
+    int nmsg = demos * (NF + 2);
+    unsigned char(*buf)[512] = cli_xrealloc("sodnf-bench", NULL, (size_t)nmsg, sizeof *buf);
+    int *len = NEW(int, (size_t)nmsg), *kind = NEW(int, (size_t)nmsg);
+    int64_t t = 0;
+    int m = 0;
+    for (int k = 0; k < demos; k++) {
+        kind[m] = 1;
+        len[m] = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_START, "x", buf[m], 512);
+        m++;
+        for (int i = 0; i < NF; i++, t += 33333) {
+            double s2 = (double)i / (NF - 1), th[7];
+            for (int j = 0; j < 7; j++)
+                th[j] = 0.3 + (j == 3) + 0.4 * sin(3.14159 * s2 + j + (k % 6)) + 0.05 * sin(k * 0.7 + j);
+            sodnf_arm_points_t pts;
+            sodnf_joints_frame_t f;
+            sodnf_kin_pose(&b, th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, &pts);
+            sodnf_kin_to_frame(&pts, t, 1, &f);
+            kind[m] = 0;
+            len[m] = sodnf_msg_encode_frame(&f, buf[m], 512);
+            m++;
+        }
+        kind[m] = 2;
+        len[m] = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_END, "", buf[m], 512);
+        m++;
+        t += 500000;
+    }
+    double *fw = NEW(double, (size_t)m), *fc = NEW(double, (size_t)m);
+    double *ew = NEW(double, (size_t)demos), *ec = NEW(double, (size_t)demos);
+    double *sw = NEW(double, (size_t)demos), *sc = NEW(double, (size_t)demos);
+    char dir[] = "/tmp/sodnf-bench-XXXXXX";
+    if (!mkdtemp(dir)) {
+        perror("sodnf-bench: mkdtemp");
+        exit(1);
+    }
+    printf("%d demonstrations of %d frames; times in ms: wall p50 p99 p99.9 max | CPU p50 p99 max\n", demos, NF);
+    double p99_end[2] = {0, 0};
+    for (int with = 0; with < 2; with++) {
+        sodnf_node_opts_t o = *o0;
+        o.log_demos = 2;
+        if (with)
+            snprintf(o.checkpoint, sizeof o.checkpoint, "%s/bench.ck", dir);
+        else
+            o.checkpoint[0] = 0;
+        char err[512];
+        lcm_t *lcm = lcm_create("memq://");
+        sodnf_node_t *d = lcm ? sodnf_node_create(&o, p, lcm, NULL, 0, err, sizeof err) : NULL;
+        if (!d) {
+            fprintf(stderr, "sodnf-bench: %s\n", lcm ? err : "memq:// failed");
+            exit(1);
+        }
+        int nf = 0, ne = 0, ns = 0;
+        for (int i = 0; i < m; i++) {
+            double a = now(), ac = cpu_now();
+            sodnf_node_handle(d, kind[i] ? SODNF_MSG_CH_MARKER : SODNF_MSG_CH_SKELETON, buf[i], len[i]);
+            double w = now() - a, c = cpu_now() - ac;
+            if (kind[i] == 0) {
+                fw[nf] = w;
+                fc[nf++] = c;
+            } else if (kind[i] == 2) {
+                int64_t pres = (int64_t)sodnf_pipeline_count(sodnf_node_pipeline(d), SODNF_PIPE_PRESENTATIONS);
+                if (with && pres % o.checkpoint_every == 0) {
+                    sw[ns] = w;
+                    sc[ns++] = c;
+                } else {
+                    ew[ne] = w;
+                    ec[ne++] = c;
+                }
+            }
+        }
+        sodnf_node_finish(d, 0);
+        printf("%s:\n", with ? (o.checkpoint_background ? "with a checkpoint every checkpoint_every presentations "
+                                                           "(written in the background)"
+                                                         : "with a checkpoint every checkpoint_every presentations "
+                                                           "(written in place)")
+                              : "without checkpoints");
+        latency_line("frame (not ending a movement)", fw, fc, nf);
+        latency_line(with ? "END -> centroid, no save" : "END -> centroid", ew, ec, ne);
+        if (with)
+            latency_line("END -> centroid, the one that saves", sw, sc, ns);
+        /* every END together, for the p99 with and without */
+        for (int i = 0; i < ns; i++) {
+            ew[ne] = sw[i];
+            ec[ne++] = sc[i];
+        }
+        qsort(ew, (size_t)ne, sizeof *ew, cmp);
+        p99_end[with] = pct(ew, ne, 0.99);
+        if (with) {
+            printf("  checkpoints written %llu, failed %llu\n",
+                   (unsigned long long)sodnf_node_count(d, SODNF_NODE_CHECKPOINTS),
+                   (unsigned long long)sodnf_node_count(d, SODNF_NODE_CHECKPOINT_FAILED));
+            qsort(sw, (size_t)ns, sizeof *sw, cmp);
+            double nosave = pct(ew, ne, 0.5);
+            printf("  the save's END against a median END: %.2fx (p50); p99 of every END with/without: %.2fx\n",
+                   ns ? pct(sw, ns, 0.5) / nosave : NAN, p99_end[1] / p99_end[0]);
+        }
+        sodnf_node_destroy(d);
+        lcm_destroy(lcm);
+    }
+    char ck[sizeof dir + 32];
+    snprintf(ck, sizeof ck, "%s/bench.ck", dir);
+    unlink(ck);
+    snprintf(ck, sizeof ck, "%s/bench.ck.lock", dir);
+    unlink(ck);
+    rmdir(dir);
+    free(buf), free(len), free(kind), free(fw), free(fc), free(ew), free(ec), free(sw), free(sc);
+}
+
 /* A thesis-sized trial: 15,000 presentations, c_T 30, n_som 600, n_obs 700
  * (the thesis's field, Table 4.1), 10 classes of synthetic vectors. */
 static void bench_thesis_trial(int presentations, int engine)
@@ -331,8 +479,14 @@ static void bench_thesis_trial(int presentations, int engine)
 int main(int argc, char **argv)
 {
     double budget = 0.02;
-    int quick = 0, trial_only = 0, one_engine = -1;
+    int quick = 0, trial_only = 0, one_engine = -1, latency = 0, demos = 0;
     const char *eng = NULL;
+    static sodnf_node_opts_t no;
+    static sodnf_pipeline_params_t pp;
+    sodnf_node_opts_default(&no);
+    sodnf_pipeline_params_default(&pp);
+    sodnf_config_group_t g[SODNF_NODE_GROUPS];
+    sodnf_node_config_groups(&no, &pp, g);
     static const char usage[] =
         "usage: sodnf-bench [--quick]\n"
         "  cost of one step of the field against the memory floor (one streaming read of\n"
@@ -340,13 +494,19 @@ int main(int argc, char **argv)
         "  learning and a thesis-sized trial; figures are medians, ratios are what count\n"
         "  --quick               shorter budgets (a smoke test, not a measurement)\n"
         "  --trial               only the thesis-sized trial (both engines)\n"
-        "  --trial-engine E      only the trial, only engine E (direct or gram: for a profiler)\n";
-    cli_spec_t spec = {"sodnf-bench", usage, NULL, NULL, 0, NULL};
+        "  --trial-engine E      only the trial, only engine E (direct or gram: for a profiler)\n"
+        "  --latency             only the daemon's latency, at any parameters below (--preset,\n"
+        "                        --n_som, --engine, --gram_refresh, --checkpoint_every,\n"
+        "                        --checkpoint_background, ...): frames and END -> centroid,\n"
+        "                        p50 / p99 / p99.9 / max, wall and CPU, without and with checkpoints\n"
+        "  --demos N             demonstrations for --latency (default 600)\n";
+    cli_spec_t spec = {"sodnf-bench", usage, "parameters of the daemon (--latency)", g, SODNF_NODE_GROUPS, &pp.eng};
     cli_t cl;
     if (cli_begin(&cl, &spec, argc, argv) != 0)
         return cli_exit(&cl);
     while (cli_more(&cl))
-        if (!cli_flag(&cl, "quick", &quick) && !cli_flag(&cl, "trial", &trial_only)) {
+        if (!cli_flag(&cl, "quick", &quick) && !cli_flag(&cl, "trial", &trial_only) &&
+            !cli_flag(&cl, "latency", &latency) && !cli_opt_int(&cl, "demos", 1, 1000000, &demos)) {
             if (cli_opt(&cl, "trial_engine", &eng)) {
                 one_engine = !eng ? -1 : !strcmp(eng, "direct") ? SODNF_ENGINE_DIRECT
                              : !strcmp(eng, "gram")             ? SODNF_ENGINE_GRAM
@@ -361,6 +521,10 @@ int main(int argc, char **argv)
     cli_free(&cl);
     if (quick)
         budget = 0.002;
+    if (latency) {
+        bench_latency(&no, &pp, demos ? demos : quick ? 60 : 600);
+        return 0;
+    }
     if (one_engine >= 0) {
         bench_thesis_trial(quick ? 500 : 15000, one_engine);
         return 0;

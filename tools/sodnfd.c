@@ -9,7 +9,10 @@
  * SIGINT/SIGTERM stop cleanly (final checkpoint and status), SIGHUP reopens
  * --logfile, SIGUSR1 prints the counters.
  */
+#define _GNU_SOURCE
 #include <errno.h>
+#include <sched.h>
+#include <sys/mman.h>
 #include <fcntl.h>
 #include <inttypes.h>
 #include <poll.h>
@@ -112,6 +115,87 @@ static sodnf_node_t *start_node(const sodnf_node_opts_t *o, const sodnf_pipeline
     return d;
 }
 
+/* "0,2-3" -> set; -1 with the reason for a malformed list or a CPU this
+ * machine does not have */
+static int parse_cpus(const char *s, cpu_set_t *set, char *err, size_t errlen)
+{
+    CPU_ZERO(set);
+    long ncpu = sysconf(_SC_NPROCESSORS_CONF);
+    const char *p = s;
+    while (*p) {
+        char *e;
+        long a = strtol(p, &e, 10), b = a;
+        if (e == p || a < 0)
+            goto bad;
+        if (*e == '-') {
+            p = e + 1;
+            b = strtol(p, &e, 10);
+            if (e == p || b < a)
+                goto bad;
+        }
+        if (b >= ncpu || b >= CPU_SETSIZE) {
+            snprintf(err, errlen, "cpu_affinity %s: CPU %ld does not exist here (CPUs 0-%ld)", s, b, ncpu - 1);
+            return -1;
+        }
+        for (long c = a; c <= b; c++)
+            CPU_SET((int)c, set);
+        if (*e == ',')
+            e++;
+        else if (*e)
+            goto bad;
+        p = e;
+    }
+    return 0;
+bad:
+    snprintf(err, errlen, "cpu_affinity %s: not a list of CPUs like 2 or 0,2-3", s);
+    return -1;
+}
+
+/* The real-time options, after everything is allocated: each one asked
+ * for and not permitted is an error that says what would permit it. */
+static int apply_realtime(const sodnf_node_opts_t *o)
+{
+    char err[512];
+    if (o->cpu_affinity[0]) {
+        cpu_set_t set;
+        if (parse_cpus(o->cpu_affinity, &set, err, sizeof err) < 0) {
+            fprintf(stderr, "sodnfd: %s\n", err);
+            return -1;
+        }
+        if (sched_setaffinity(0, sizeof set, &set) != 0) {
+            fprintf(stderr, "sodnfd: cpu_affinity %s: %s (a cpuset or the unit's CPUAffinity= may forbid "
+                            "these CPUs)\n", o->cpu_affinity, strerror(errno));
+            return -1;
+        }
+    }
+    if (o->lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+        int e = errno;
+        fprintf(stderr, "sodnfd: lock_memory: mlockall: %s (%s)\n", strerror(e),
+                e == EPERM || e == ENOMEM ? "needs CAP_IPC_LOCK, or RLIMIT_MEMLOCK as large as the daemon: "
+                                            "ulimit -l unlimited, or LimitMEMLOCK=infinity in the unit"
+                                          : "see mlockall(2)");
+        return -1;
+    }
+    if (o->rt_priority > 0) {
+        struct sched_param sp;
+        memset(&sp, 0, sizeof sp);
+        sp.sched_priority = o->rt_priority;
+        if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+            int e = errno;
+            fprintf(stderr, "sodnfd: rt_priority %d: SCHED_FIFO: %s (%s)\n", o->rt_priority, strerror(e),
+                    e == EPERM ? "needs CAP_SYS_NICE, or a hard RLIMIT_RTPRIO of at least this: ulimit -r, or "
+                                 "LimitRTPRIO= in the unit"
+                               : "see sched_setscheduler(2)");
+            return -1;
+        }
+    }
+    if (o->rt_priority > 0 || o->cpu_affinity[0] || o->lock_memory)
+        fprintf(stderr, "sodnfd: real-time: %s%s%s%s%s\n", o->rt_priority > 0 ? "SCHED_FIFO " : "",
+                o->rt_priority > 0 ? "priority set" : "", o->cpu_affinity[0] ? ", CPUs " : "", o->cpu_affinity,
+                o->lock_memory ? ", memory locked" : "");
+    return 0;
+}
+
 static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *pp, const opts_t *op,
                     int sig_fd)
 {
@@ -122,6 +206,11 @@ static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p
     }
     sodnf_node_t *d = start_node(o, pp, op, lcm, NULL, 0);
     if (!d) {
+        lcm_destroy(lcm);
+        return 2;
+    }
+    if (apply_realtime(o) < 0) {
+        sodnf_node_destroy(d);
         lcm_destroy(lcm);
         return 2;
     }
@@ -349,7 +438,8 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         return 1;
     }
     sodnf_node_t *d = start_node(o, pp, op, NULL, out, 1);
-    if (!d) {
+    if (!d || apply_realtime(o) < 0) {
+        sodnf_node_destroy(d);
         sodnf_log_close(rd);
         lcm_eventlog_destroy(out);
         sodnf_outfile_abort(&of);

@@ -46,6 +46,18 @@ uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl);
 int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t *extra, int nx,
                     char *err, size_t errlen);
 
+/* The save in its two halves, for a snapshot taken on the frame path and
+ * written elsewhere (the daemon's background writer): encode pl's state
+ * into buf (cap bytes, 8-aligned; sodnf_checkpoint_size_max is always
+ * enough; allocates nothing; copies, no checksum) and set *len; then write
+ * those bytes and their checksum as the checkpoint at path (temporary
+ * file, fsync, rename, directory fsync).
+ * Both 0, or -1 with the reason in err. */
+size_t sodnf_checkpoint_size_max(const sodnf_pipeline_t *pl, int nx);
+int sodnf_checkpoint_encode(const sodnf_pipeline_t *pl, const uint64_t *extra, int nx, unsigned char *buf,
+                            size_t cap, size_t *len, char *err, size_t errlen);
+int sodnf_checkpoint_write(const char *path, const unsigned char *buf, size_t len, char *err, size_t errlen);
+
 /* One owner per checkpoint: take an exclusive lock (on PATH.lock, which
  * records the owner's PID) for as long as the returned descriptor is open;
  * a second process gets -1 and err names the holder's PID. The kernel

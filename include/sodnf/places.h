@@ -122,6 +122,7 @@ const sodnf_places_params_t *sodnf_places_params(const sodnf_places_t *pl);
  * values) before it changes anything: 0, or -1 with the reason in err.
  * A state saved with a larger window keeps its newest entries. */
 size_t sodnf_places_state_size(const sodnf_places_t *pl);
+size_t sodnf_places_state_size_max(const sodnf_places_t *pl); /* a full window and table */
 void sodnf_places_state_get(const sodnf_places_t *pl, unsigned char *out);
 int sodnf_places_state_set(sodnf_places_t *pl, const unsigned char *in, size_t len, char *err, size_t errlen);
 

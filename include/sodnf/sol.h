@@ -99,6 +99,13 @@ void sodnf_sol_gram_build(sodnf_sol_t *s);
  * another size, out-of-range counters or a non-finite entry (-1); set
  * checks, then copies (-1 and nothing changed on a bad state). */
 size_t sodnf_sol_gram_state_size(const sodnf_sol_t *s);
+size_t sodnf_sol_gram_state_size_max(const sodnf_sol_t *s); /* 0 for the direct engine */
+/* Keep the large buffers that learning writes (the weights, G and its
+ * float copy) out of forked children (Linux MADV_DONTFORK; nothing
+ * elsewhere), or put them back (on 0): a child that writes a snapshot
+ * made before it forked then costs the parent no copy-on-write faults
+ * while it runs. The child must not touch them. */
+void sodnf_sol_keep_from_children(sodnf_sol_t *s, int on);
 void sodnf_sol_gram_state_get(const sodnf_sol_t *s, unsigned char *out);
 int sodnf_sol_gram_state_check(const sodnf_sol_t *s, const unsigned char *in, size_t len);
 int sodnf_sol_gram_state_set(sodnf_sol_t *s, const unsigned char *in, size_t len);

@@ -45,49 +45,70 @@ uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl)
     return h;
 }
 
+/* The encoder: into the caller's buffer, refusing rather than growing. */
 typedef struct {
-    FILE *f;
-    uint64_t h;
+    unsigned char *p;
+    size_t n, cap;
     int bad;
-} wr_t;
+} enc_t;
 
-static void put(wr_t *w, const void *data, size_t n)
+static void put(enc_t *w, const void *data, size_t n)
 {
-    if (w->bad)
-        return;
-    if (fwrite(data, 1, n, w->f) != n)
+    if (w->bad || n > w->cap - w->n) {
         w->bad = 1;
-    w->h = fnv(w->h, data, n);
+        return;
+    }
+    memcpy(w->p + w->n, data, n);
+    w->n += n;
 }
 
-static void put_u32(wr_t *w, uint32_t v) { put(w, &v, sizeof v); }
-static void put_u64(wr_t *w, uint64_t v) { put(w, &v, sizeof v); }
-static void put_i64(wr_t *w, int64_t v) { put(w, &v, sizeof v); }
+static void put_u32(enc_t *w, uint32_t v) { put(w, &v, sizeof v); }
+static void put_u64(enc_t *w, uint64_t v) { put(w, &v, sizeof v); }
+static void put_i64(enc_t *w, int64_t v) { put(w, &v, sizeof v); }
 
-int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t *extra, int nx,
-                    char *err, size_t errlen)
+/* the vector state goes through an aligned scratch at the buffer's end */
+static size_t scratch_bytes(const sodnf_pipeline_t *pl)
 {
+    return sizeof(double) * (sodnf_vector_state_len(sodnf_pipeline_vector((sodnf_pipeline_t *)pl)) + 1);
+}
+
+size_t sodnf_checkpoint_size_max(const sodnf_pipeline_t *cpl, int nx)
+{
+    sodnf_pipeline_t *pl = (sodnf_pipeline_t *)cpl;
+    sodnf_t *eng = sodnf_pipeline_engine(pl);
+    if (!eng)
+        return 0;
+    sodnf_sol_t *sol = sodnf_sol(eng);
+    size_t nv = sodnf_vector_state_len(sodnf_pipeline_vector(pl));
+    return 8 + 3 * 4 + 8 + 2 * 8 + 4 * 8 + 4 + 8 + 4 + sizeof(double) * nv + 4 + 8 * SODNF_PIPE_COUNT + 4 +
+           8 * (size_t)(nx > 0 ? nx : 0) + sizeof(float) * (size_t)sodnf_sol_n_obs(sol) * (size_t)sodnf_sol_n_som(sol) +
+           8 + sodnf_places_state_size_max(sodnf_pipeline_places(pl)) + 8 + sodnf_sol_gram_state_size_max(sol) + 8 +
+           scratch_bytes(pl) + 8;
+}
+
+int sodnf_checkpoint_encode(const sodnf_pipeline_t *cpl, const uint64_t *extra, int nx, unsigned char *buf,
+                            size_t cap, size_t *len, char *err, size_t errlen)
+{
+    sodnf_pipeline_t *pl = (sodnf_pipeline_t *)cpl;
     sodnf_t *eng = sodnf_pipeline_engine(pl);
     if (!eng) {
         snprintf(err, errlen, "checkpoint: no engine to save (learn = 0)");
         return -1;
     }
+    if (nx < 0 || nx > SODNF_CHECKPOINT_MAX_EXTRA) {
+        snprintf(err, errlen, "checkpoint: %d extra counters (at most %d)", nx, SODNF_CHECKPOINT_MAX_EXTRA);
+        return -1;
+    }
+    size_t sb = scratch_bytes(pl);
+    if (cap < sb + 64) {
+        snprintf(err, errlen, "checkpoint: a buffer of %zu bytes is too small", cap);
+        return -1;
+    }
     /* nothing is refreshed for the save: the gram engine's G goes into
      * the file as it is, so saving changes nothing of what is learnt */
-    if (nx < 0 || nx > SODNF_CHECKPOINT_MAX_EXTRA) {
-        snprintf(err, errlen, "checkpoint: %d extra counters (at most %d)", nx,
-                 SODNF_CHECKPOINT_MAX_EXTRA);
-        return -1;
-    }
-    /* a unique temporary file beside it, renamed over it only when every
-     * byte is written and synced (src/core/outfile.c) */
-    sodnf_outfile_t of;
-    char why[SODNF_PATH_MAX + 128];
-    if (!sodnf_outfile_open(&of, path, NULL, 0, why, sizeof why)) {
-        snprintf(err, errlen, "checkpoint %s (the previous checkpoint is kept)", why);
-        return -1;
-    }
-    wr_t w = {of.f, FNV0, 0};
+    size_t room = (cap - sb) & ~(size_t)7;
+    double *vs = (double *)(void *)(buf + room); /* 8-aligned when buf is */
+    enc_t w = {buf, 0, room, 0};
     sodnf_sol_t *sol = sodnf_sol(eng);
     int n_obs = sodnf_sol_n_obs(sol), n_som = sodnf_sol_n_som(sol);
     const sodnf_rng_t *r = sodnf_rng(eng);
@@ -109,16 +130,8 @@ int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t
     put(&w, &r->spare, sizeof r->spare);
     uint32_t nv = (uint32_t)sodnf_vector_state_len(v);
     put_u32(&w, nv);
-    /* a checkpoint is written every few demonstrations, never per frame:
-     * a temporary buffer here costs nothing that matters */
-    double *vs = malloc(sizeof(double) * nv);
-    if (!vs)
-        w.bad = 1;
-    else {
-        sodnf_vector_state_get(v, vs);
-        put(&w, vs, sizeof(double) * nv);
-        free(vs);
-    }
+    sodnf_vector_state_get(v, vs);
+    put(&w, vs, sizeof(double) * nv);
     put_u32(&w, SODNF_PIPE_COUNT);
     put(&w, counts, sizeof counts);
     put_u32(&w, (uint32_t)nx);
@@ -128,27 +141,45 @@ int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t
         put(&w, sodnf_sol_column(sol, j), sizeof(float) * (size_t)n_obs);
     sodnf_places_t *places = sodnf_pipeline_places(pl);
     uint64_t plen = sodnf_places_state_size(places), glen = sodnf_sol_gram_state_size(sol);
-    unsigned char *pb = malloc(plen > glen ? plen : glen ? glen : 1);
-    if (!pb)
+    put_u64(&w, plen);
+    if (!w.bad && plen <= w.cap - w.n) {
+        sodnf_places_state_get(places, w.p + w.n);
+        w.n += plen;
+    } else
         w.bad = 1;
-    else {
-        put_u64(&w, plen);
-        sodnf_places_state_get(places, pb);
-        put(&w, pb, plen);
-        put_u64(&w, glen);
-        if (glen) {
-            sodnf_sol_gram_state_get(sol, pb);
-            put(&w, pb, glen);
-        }
-        free(pb);
-    }
-    uint64_t h = w.h;
-    put(&w, &h, sizeof h);
+    put_u64(&w, glen);
+    if (!w.bad && glen <= w.cap - w.n) {
+        if (glen)
+            sodnf_sol_gram_state_get(sol, w.p + w.n);
+        w.n += glen;
+    } else
+        w.bad = 1;
+    /* the checksum is the writer's (sodnf_checkpoint_write): a byte at a
+     * time over megabytes, it does not belong on the frame path */
     if (w.bad) {
+        snprintf(err, errlen, "checkpoint: a buffer of %zu bytes is too small", cap);
+        return -1;
+    }
+    *len = w.n;
+    return 0;
+}
+
+int sodnf_checkpoint_write(const char *path, const unsigned char *buf, size_t len, char *err, size_t errlen)
+{
+    /* a unique temporary file beside it, renamed over it only when every
+     * byte is written and synced (src/core/outfile.c) */
+    sodnf_outfile_t of;
+    char why[SODNF_PATH_MAX + 128];
+    if (!sodnf_outfile_open(&of, path, NULL, 0, why, sizeof why)) {
+        snprintf(err, errlen, "checkpoint %s (the previous checkpoint is kept)", why);
+        return -1;
+    }
+    errno = 0;
+    uint64_t h = fnv(FNV0, buf, len);
+    if (fwrite(buf, 1, len, of.f) != len || fwrite(&h, 1, sizeof h, of.f) != sizeof h) {
         int e = errno ? errno : EIO;
         sodnf_outfile_abort(&of);
-        snprintf(err, errlen, "checkpoint %s: write failed: %s (the previous checkpoint is kept)",
-                 path, strerror(e));
+        snprintf(err, errlen, "checkpoint %s: write failed: %s (the previous checkpoint is kept)", path, strerror(e));
         return -1;
     }
     if (sodnf_outfile_commit(&of, why, sizeof why) < 0) {
@@ -156,6 +187,26 @@ int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t
         return -1;
     }
     return 0;
+}
+
+int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t *extra, int nx,
+                    char *err, size_t errlen)
+{
+    size_t cap = sodnf_checkpoint_size_max(pl, nx), len = 0;
+    if (!cap) {
+        snprintf(err, errlen, "checkpoint: no engine to save (learn = 0)");
+        return -1;
+    }
+    unsigned char *buf = malloc(cap);
+    if (!buf) {
+        snprintf(err, errlen, "checkpoint %s: out of memory (%zu bytes; the previous checkpoint is kept)", path, cap);
+        return -1;
+    }
+    int rc = sodnf_checkpoint_encode(pl, extra, nx, buf, cap, &len, err, errlen);
+    if (rc == 0)
+        rc = sodnf_checkpoint_write(path, buf, len, err, errlen);
+    free(buf);
+    return rc;
 }
 
 int sodnf_checkpoint_lock(const char *path, char *err, size_t errlen)

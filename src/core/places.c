@@ -526,6 +526,12 @@ size_t sodnf_places_state_size(const sodnf_places_t *pl)
            sizeof(state_place_t) * (size_t)pl->nplaces;
 }
 
+size_t sodnf_places_state_size_max(const sodnf_places_t *pl)
+{
+    return sizeof(state_head_t) + sizeof(state_win_t) * (size_t)pl->p.window +
+           sizeof(state_place_t) * (size_t)pl->p.capacity;
+}
+
 void sodnf_places_state_get(const sodnf_places_t *pl, unsigned char *out)
 {
     state_head_t h;

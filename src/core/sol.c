@@ -1,8 +1,11 @@
+#define _DEFAULT_SOURCE /* MADV_DONTFORK */
 #include "sodnf/sol.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include "kernels.h"
 
@@ -38,6 +41,7 @@ struct sodnf_sol {
     double sweep_drift; /* the largest correction of the sweep so far */
     double drift, drift_max;
     int64_t refreshes;
+    int kept_from_children; /* the large buffers are MADV_DONTFORK */
 };
 
 static void *alloc_aligned(size_t bytes)
@@ -59,6 +63,9 @@ void sodnf_sol_destroy(sodnf_sol_t *s)
 {
     if (!s)
         return;
+    /* heap pages go back to the heap: forkable again, as it expects */
+    if (s->kept_from_children)
+        sodnf_sol_keep_from_children(s, 0);
     free(s->a);
     free(s->c);
     free(s->z);
@@ -362,6 +369,39 @@ void sodnf_sol_gram_build(sodnf_sol_t *s)
 /* The state: n, gram_valid, refresh_row, since_refresh, refreshes, drift,
  * drift_max, sweep_drift, then G's upper triangle row by row. */
 #define GRAM_HEAD (4 * 8)
+size_t sodnf_sol_gram_state_size_max(const sodnf_sol_t *s)
+{
+    size_t n = (size_t)s->n_som;
+    return s->G ? GRAM_HEAD + 4 * 8 + sizeof(double) * n * (n + 1) / 2 : 0;
+}
+
+/* madvise the whole pages inside [p, p + bytes): they hold nothing but it */
+static void advise_inside(void *p, size_t bytes, int advice)
+{
+    if (!p)
+        return;
+    long pg = sysconf(_SC_PAGESIZE);
+    uintptr_t lo = ((uintptr_t)p + (uintptr_t)pg - 1) & ~((uintptr_t)pg - 1);
+    uintptr_t hi = ((uintptr_t)p + bytes) & ~((uintptr_t)pg - 1);
+    if (pg > 0 && hi > lo)
+        (void)madvise((void *)lo, hi - lo, advice);
+}
+
+void sodnf_sol_keep_from_children(sodnf_sol_t *s, int on)
+{
+#ifdef MADV_DONTFORK
+    int adv = on ? MADV_DONTFORK : MADV_DOFORK;
+    size_t n = (size_t)s->n_som;
+    advise_inside(s->a, sizeof(float) * s->stride * n, adv);
+    advise_inside(s->G, sizeof(double) * n * n, adv);
+    advise_inside(s->Gf, sizeof(float) * n * n, adv);
+    s->kept_from_children = on;
+#else
+    (void)s;
+    (void)on;
+#endif
+}
+
 size_t sodnf_sol_gram_state_size(const sodnf_sol_t *s)
 {
     size_t n = (size_t)s->n_som;

@@ -56,6 +56,8 @@ struct sodnf_node {
     int outputs_failed;      /* an output write failed: no checkpoint may claim more */
     uint64_t withheld;       /* checkpoints not written because of that */
     uint64_t out_count, out_hash; /* centroid outputs written to the log so far, their digest */
+    unsigned char *snap;     /* the checkpoint's bytes, encoded between two messages */
+    size_t snap_cap, snap_len;
 };
 
 /* A checkpoint's extra counters: the node's counters, then the source,
@@ -63,16 +65,18 @@ struct sodnf_node {
  * entries go at the end, so older checkpoints still read. */
 #define EXTRA_N (SODNF_NODE_COUNT + 5)
 
-/* The whole save, outputs first: a checkpoint must never claim
- * presentations whose centroids a kill -9 or a power cut could still take
- * from the log. In the child when saving in the background. */
-static int save_checkpoint(sodnf_node_t *d, const uint64_t *extra, char *err, size_t errlen)
+/* The snapshot's bytes to disk, outputs first: a checkpoint must never
+ * claim presentations whose centroids a kill -9 or a power cut could still
+ * take from the log. In the child when saving in the background: it
+ * touches the snapshot and the output's descriptor, nothing of the model
+ * (whose large buffers it does not even have: sodnf_sol_keep_from_children). */
+static int write_snapshot(sodnf_node_t *d, char *err, size_t errlen)
 {
-    if (d->out && (fflush(d->out->f) != 0 || fsync(fileno(d->out->f)) != 0)) {
-        snprintf(err, errlen, "checkpoint not written: flushing the outputs failed: %s", strerror(errno));
+    if (d->out && fsync(fileno(d->out->f)) != 0) {
+        snprintf(err, errlen, "checkpoint not written: syncing the outputs failed: %s", strerror(errno));
         return -1;
     }
-    return sodnf_checkpoint_save(d->o.checkpoint, d->pl, extra, EXTRA_N, err, errlen);
+    return sodnf_checkpoint_write(d->o.checkpoint, d->snap, d->snap_len, err, errlen);
 }
 
 static void snapshot_extra(const sodnf_node_t *d, uint64_t *extra)
@@ -136,6 +140,14 @@ static void checkpoint_now(sodnf_node_t *d, int background, const char *then)
     d->save_due = 0;
     uint64_t extra[EXTRA_N];
     snapshot_extra(d, extra);
+    /* the snapshot: this instant's state into memory made at start-up (a
+     * copy of the weights and the rest: no allocation, a fraction of a
+     * presentation) */
+    if (sodnf_checkpoint_encode(d->pl, extra, EXTRA_N, d->snap, d->snap_cap, &d->snap_len, err, sizeof err) < 0) {
+        saved(d, 0, 0);
+        fprintf(stderr, "sodnfd: %s%s\n", err, then);
+        return;
+    }
     /* the child syncs what is in the kernel: the buffered outputs go there first */
     if (d->out && fflush(d->out->f) != 0) {
         saved(d, 0, 0);
@@ -154,7 +166,7 @@ static void checkpoint_now(sodnf_node_t *d, int background, const char *then)
             signal(SIGTERM, SIG_DFL);
             signal(SIGHUP, SIG_DFL);
             signal(SIGUSR1, SIG_DFL);
-            int rc = save_checkpoint(d, extra, err, sizeof err);
+            int rc = write_snapshot(d, err, sizeof err);
             if (rc != 0)
                 fprintf(stderr, "sodnfd: %s%s\n", err, then);
             _exit(rc == 0 ? 0 : 1);
@@ -166,7 +178,7 @@ static void checkpoint_now(sodnf_node_t *d, int background, const char *then)
         }
         fprintf(stderr, "sodnfd: cannot start the checkpoint writer (fork: %s): saving in place\n", strerror(errno));
     }
-    int ok = save_checkpoint(d, extra, err, sizeof err) == 0;
+    int ok = write_snapshot(d, err, sizeof err) == 0;
     saved(d, ok, d->now_utime);
     if (!ok)
         fprintf(stderr, "sodnfd: %s%s\n", err, then);
@@ -209,6 +221,11 @@ static const sodnf_config_key_t keys[] = {
     K(checkpoint_background, SODNF_CONFIG_BOOL, 0, 1, "",
       "write checkpoints from a forked child, off the frame path (0: in place, the frame path waits)"),
     K(queue, SODNF_CONFIG_INT, 1, 1 << 20, "messages", "LCM receive queue per input channel"),
+    K(rt_priority, SODNF_CONFIG_INT, 0, 99, "",
+      "real-time: SCHED_FIFO at this priority (1-99; needs CAP_SYS_NICE or RLIMIT_RTPRIO); 0: normal scheduling"),
+    S(cpu_affinity, "real-time: run on these CPUs only, e.g. 2 or 0,2-3 (empty: any)"),
+    K(lock_memory, SODNF_CONFIG_BOOL, 0, 1, "",
+      "real-time: mlockall, so no page of the daemon is paged out (needs CAP_IPC_LOCK or RLIMIT_MEMLOCK)"),
 };
 #undef S
 #undef K
@@ -451,6 +468,7 @@ void sodnf_node_destroy(sodnf_node_t *d)
     free(d->ev_kind);
     free(d->ev_place);
     free(d->ev_other);
+    free(d->snap);
     free(d);
 }
 
@@ -535,6 +553,17 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
         goto fail;
     }
     sodnf_config_snprint(d->config, need, g, SODNF_NODE_GROUPS);
+    if (o->checkpoint[0]) {
+        d->snap_cap = sodnf_checkpoint_size_max(d->pl, EXTRA_N);
+        if (!(d->snap = malloc(d->snap_cap))) {
+            snprintf(err, errlen, "out of memory (a checkpoint snapshot of %zu bytes)", d->snap_cap);
+            goto fail;
+        }
+        /* a writer child does not share what learning writes: no
+         * copy-on-write for the daemon while it runs */
+        if (o->checkpoint_background)
+            sodnf_sol_keep_from_children(sodnf_sol(sodnf_pipeline_engine(d->pl)), 1);
+    }
     sodnf_set_step_hook(sodnf_pipeline_engine(d->pl), on_step, d);
     if (lcm) {
         lcm_subscription_t *s1 = lcm_subscribe(lcm, o->skeleton_channel, on_raw, d);

@@ -47,6 +47,11 @@ typedef struct {
     int checkpoint_every; /* presentations between checkpoints */
     int checkpoint_background; /* written by a forked child, off the frame path */
     int queue;            /* LCM receive queue per subscription, messages */
+    /* real-time: applied by the program (tools/sodnfd.c) after everything
+     * is allocated; the node itself never reads them */
+    int rt_priority;      /* SCHED_FIFO priority 1..99, 0: the normal scheduler */
+    char cpu_affinity[SODNF_CONFIG_STRING_MAX]; /* CPUs "0,2-3", "": any */
+    int lock_memory;      /* mlockall(current and future): no page faults to disk */
 } sodnf_node_opts_t;
 
 enum {
