@@ -12,6 +12,7 @@
 
 CC       ?= cc
 CXX      ?= g++
+AR       ?= ar
 PREFIX   ?= /usr/local
 DESTDIR  ?=
 CFLAGS   ?= -O3 -g
@@ -32,7 +33,7 @@ endif
 
 WARN      = -std=c11 -Wall -Wextra -Wpedantic -Werror
 # large files on 32-bit targets too (armhf's off_t is 32 bits without it)
-CPPFLAGS += -Iinclude -I$(BUILD)/lcmgen -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64
+CPPFLAGS += -Iinclude -I$(BUILD)/lcmgen -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64 $(CROSS_CPPFLAGS)
 # ISO C mode already forbids fma contraction; say so, since the kernels'
 # bit-identical dispatch depends on it.
 ALLCFLAGS = $(WARN) $(CFLAGS) -ffp-contract=off $(SAN)
@@ -81,7 +82,7 @@ SHARED = $(L)/libsodnf.so $(L)/libsodnf-offline.so $(L)/libsodnf-lcm.so
 # programs link the archives: they run from the build tree as they are
 LINK_PROGS = $(L)/libsodnf-cli.a $(L)/libsodnf-lcm.a $(L)/libsodnf-offline.a $(L)/libsodnf.a
 
-.PHONY: all deps test test-plain test-san bench demo regimes eval-sim eval-real eval-seg eval-import eval-capacity eval-inputs eval-engines eval-places eval-novelty fuzz fuzz-long java spy test-interop \
+.PHONY: all deps test test-plain test-san cross-check deps-cross cross cross-all cross-test bench demo regimes eval-sim eval-real eval-seg eval-import eval-capacity eval-inputs eval-engines eval-places eval-novelty fuzz fuzz-long java spy test-interop \
         reliability install install-stage man clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
@@ -157,7 +158,7 @@ define archive
 	@mkdir -p $(dir $@)
 	@rm -f $@
 	$(SAY) AR $@
-	$(Q)ar rcs $@ $^
+	$(Q)$(AR) rcs $@ $^
 endef
 $(L)/libsodnf.a: $(CORE_OBJ) ; $(archive)
 $(L)/libsodnf-offline.a: $(OFFLINE_OBJ) ; $(archive)
@@ -293,6 +294,40 @@ fuzz: deps all
 fuzz-long: deps all
 	@sh tools/scripts/deps.sh clang libclang-rt-14-dev
 	FUZZ_RUNS=$${FUZZ_RUNS:-10000000} FUZZ_SECONDS=$${FUZZ_SECONDS:-7200} FUZZ_KEEP=1 sh tools/scripts/fuzz.sh $(BUILD)
+
+# ---- cross builds (README "Building elsewhere") ----
+# make cross CROSS=aarch64-linux-gnu (or arm-linux-gnueabihf): the three
+# libraries, sodnfd and the C programs and tests for the target, against a
+# sysroot of the target's Debian libraries that make deps-cross fills
+# without installing them on the host; make cross-test runs the tests and
+# a replay under qemu-user and compares the centroids with the host's.
+CROSS ?=
+SYSROOT ?= $(abspath build/sysroot-$(CROSS))
+CROSS_BUILD = build/cross-$(CROSS)
+# sodnf-group links the OpenCV k-means baseline, sodnf-plot and sodnf-view
+# are C++ with OpenCV: built on the target, not here
+CROSS_PROGS = $(filter-out $(BUILD)/bin/sodnf-group,$(PROGS_C:tools/%.c=$(BUILD)/bin/%))
+CROSS_TESTS = $(filter-out $(BUILD)/tests/test_sodnf_group $(BUILD)/tests/test_install,$(TEST_SRC:tests/%.c=$(BUILD)/tests/%))
+
+cross-check:
+	@case "$(CROSS)" in aarch64-linux-gnu|arm-linux-gnueabihf) ;; \
+	  *) echo "make $(MAKECMDGOALS): give CROSS=aarch64-linux-gnu or CROSS=arm-linux-gnueabihf" >&2; exit 2 ;; esac
+
+deps-cross: cross-check
+	sh tools/scripts/deps-cross.sh $(CROSS) $(SYSROOT)
+
+cross: deps-cross
+	@echo "cross: $(CROSS) into $(CROSS_BUILD): the libraries, sodnfd and the C programs and tests;" \
+	      "not built: sodnf-group, sodnf-plot, sodnf-view (they link OpenCV: build them on the target)"
+	@$(MAKE) --no-print-directory BUILD=$(CROSS_BUILD) CC=$(CROSS)-gcc AR=$(CROSS)-ar \
+	    CROSS_CPPFLAGS="-isystem $(SYSROOT)/usr/include -isystem $(SYSROOT)/usr/include/$(CROSS)" \
+	    LDFLAGS="-L$(SYSROOT)/usr/lib/$(CROSS) -L$(SYSROOT)/lib/$(CROSS) -Wl,-rpath-link,$(SYSROOT)/usr/lib/$(CROSS):$(SYSROOT)/lib/$(CROSS)" \
+	    cross-all
+
+cross-all: $(STATIC) $(SHARED) $(CROSS_PROGS) $(CROSS_TESTS)
+
+cross-test: cross all
+	sh tools/scripts/cross-test.sh $(CROSS) $(SYSROOT) $(CROSS_BUILD) $(BUILD)
 
 reliability: deps all
 	sh tools/scripts/reliability.sh $(BUILD)

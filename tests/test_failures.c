@@ -446,6 +446,12 @@ static void test_realtime_refused_cleanly(void **state)
                  {"--cpu_affinity 4096", "does not exist here"},
                  {"--cpu_affinity 0-x", "not a list of CPUs"}};
     for (int i = 0; i < 4; i++) {
+#ifdef __SANITIZE_ADDRESS__
+        /* AddressSanitizer replaces mlockall with a no-op that succeeds
+         * (it cannot lock its shadow memory): the plain build checks it */
+        if (i == 1)
+            continue;
+#endif
         snprintf(cmd, sizeof cmd, "rm -f '%s'; %s '%s' --replay '%s' --out '%s' %s", out, drop, d_bin, logp, out,
                  cases[i].opt);
         assert_int_equal(run_err(cmd), 2);

@@ -614,14 +614,19 @@ static void test_multicast_end_to_end(void **state)
     tool("sodnf-log", logbin, sizeof logbin);
     snprintf(csv, sizeof csv, "%s/udpm.csv", dir);
     const char *url = "udpm://239.255.76.67:7667?ttl=0";
+    /* the time the programs are given to start and to finish: a second
+     * natively; an emulated target (make cross-test) runs tens of times
+     * slower and says so in SODNF_TEST_SLOW (the factor) */
+    const char *slow = getenv("SODNF_TEST_SLOW");
+    double k = slow && atof(slow) >= 1 ? atof(slow) : 1;
     snprintf(cmd, sizeof cmd,
              "unshare -n sh -c '"
              "{ ip link set lo up && ip route add 224.0.0.0/4 dev lo; } || exit 3; "
              "%s -u \"%s\" 2>%s/d.err & D=$!; "
              "%s -u \"%s\" --centroids %s 2>%s/l.err & L=$!; "
-             "sleep 1; lcm-logplayer -s 20 -l \"%s\" %s >/dev/null 2>&1; sleep 0.5; "
+             "sleep %.1f; lcm-logplayer -s %.1f -l \"%s\" %s >/dev/null 2>&1; sleep %.1f; "
              "kill -TERM $D; wait $D; D_RC=$?; kill -TERM $L; wait $L; exit $D_RC'",
-             bin, url, dir, logbin, url, csv, dir, url, logp);
+             bin, url, dir, logbin, url, csv, dir, k, 20 / k, url, logp, 0.5 * k);
     assert_int_equal(run(cmd), 0);
     FILE *f = fopen(csv, "r");
     assert_non_null(f);

@@ -323,8 +323,16 @@ static pid_t spawn(char *const *argv, int out_fd, const char *err_path)
     _exit(127);
 }
 
+/* Where sodnf-trial and sodnf-group are: $SODNF_BIN when it is an
+ * absolute path (the directory of the sodnf programs: make cross-test puts
+ * an emulated target's wrappers there), else beside this program. */
 static void sibling(const char *argv0, const char *name, char *out, size_t len)
 {
+    const char *bin = getenv("SODNF_BIN");
+    if (bin && bin[0] == '/') {
+        snprintf(out, len, "%s/%s", bin, name);
+        return;
+    }
     const char *sl = strrchr(argv0, '/');
     if (sl)
         snprintf(out, len, "%.*s/%s", (int)(sl - argv0), argv0, name);

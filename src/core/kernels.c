@@ -306,6 +306,12 @@ CLONES void sodnf_kern_gram_rows(double *y, const float *G, size_t n, const int 
             x[r] = G + (size_t)rows[k0 + r] * n;
             c[r] = (float)w[k0 + r];
         }
+        /* the slots a short last group leaves are defined too (a row that
+         * exists, weight 0): no path can read an indeterminate value */
+        for (int r = m; r < 8; r++) {
+            x[r] = x[0];
+            c[r] = 0;
+        }
         if (m == 8)
             rows_group(y, x, c, 8, n, k0 == 0);
         else
