@@ -22,9 +22,11 @@ static sodnf_pipeline_t *make(int n_som, double k_bp)
     return pl;
 }
 
-/* Feed a log's events into pl; from event `from` on, up to `to`. Returns
- * the centroids' weighted positions of presented demos in out. */
-static int feed(sodnf_pipeline_t *pl, const char *path, int max_demos, double *out)
+/* Feed a log's events into pl, up to max_demos demonstrations (0: all).
+ * Each presented demonstration's weighted position, place and place
+ * distance go to out, place, dist (any may be NULL). Returns how many. */
+static int feed_rec(sodnf_pipeline_t *pl, const char *path, int max_demos, double *out, int32_t *place,
+                    double *dist)
 {
     lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
     lcm_eventlog_event_t *ev;
@@ -43,8 +45,15 @@ static int feed(sodnf_pipeline_t *pl, const char *path, int max_demos, double *o
             sodnf_pipeline_marker(pl, ut, body, e, label, &o);
         }
         lcm_eventlog_free_event(ev);
-        if (o.presented)
-            out[n++] = o.centroid.weighted;
+        if (o.presented) {
+            if (out)
+                out[n] = o.centroid.weighted;
+            if (place)
+                place[n] = o.place;
+            if (dist)
+                dist[n] = o.place_distance;
+            n++;
+        }
         if (o.demo && ++demos == max_demos)
             break;
     }
@@ -52,34 +61,17 @@ static int feed(sodnf_pipeline_t *pl, const char *path, int max_demos, double *o
     return n;
 }
 
-/* As feed, recording each presentation's place and novelty. */
-static int feed_places(sodnf_pipeline_t *pl, const char *path, int skip_demos, int32_t *place, double *nov)
+static int feed(sodnf_pipeline_t *pl, const char *path, int max_demos, double *out)
 {
-    lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
-    lcm_eventlog_event_t *ev;
-    int n = 0;
+    return feed_rec(pl, path, max_demos, out, NULL, NULL);
+}
+
+/* Feed the whole log after skipping what pl's checkpoint holds, recording
+ * each presentation's place and place distance. */
+static int feed_places(sodnf_pipeline_t *pl, const char *path, int skip_demos, int32_t *place, double *dist)
+{
     sodnf_pipeline_skip(pl, skip_demos);
-    while ((ev = lcm_eventlog_read_next_event(log))) {
-        sodnf_pipeline_out_t o;
-        if (!strcmp(ev->channel, SODNF_MSG_CH_SKELETON)) {
-            sodnf_joints_frame_t f;
-            sodnf_msg_decode_frame(ev->data, ev->datalen, &f);
-            sodnf_pipeline_frame(pl, &f, &o);
-        } else {
-            int64_t ut, body;
-            int e;
-            char label[64];
-            sodnf_msg_decode_marker(ev->data, ev->datalen, &ut, &body, &e, label, sizeof label);
-            sodnf_pipeline_marker(pl, ut, body, e, label, &o);
-        }
-        lcm_eventlog_free_event(ev);
-        if (o.presented) {
-            place[n] = o.place;
-            nov[n++] = o.place_distance;
-        }
-    }
-    lcm_eventlog_destroy(log);
-    return n;
+    return feed_rec(pl, path, 0, NULL, place, dist);
 }
 
 static void weights(sodnf_pipeline_t *pl, float *w)

@@ -205,6 +205,45 @@ static void bench_conv(int n)
     sodnf_dnf_destroy(d);
 }
 
+/* Pre-encoded messages for `demos` demonstrations of nf frames each,
+ * START, frames, END: the benches measure the daemon, not the encoding.
+ * kind: 0 frame, 1 START, 2 END. `vary` adds a little per demonstration
+ * so that not every one of a kind is the same. Returns the count. */
+static int encode_demos(int demos, int nf, int vary, unsigned char (**buf)[512], int **len, int **kind)
+{
+    sodnf_kin_body_t b;
+    sodnf_kin_body_default(&b);
+    int nmsg = demos * (nf + 2);
+    *buf = cli_xrealloc("sodnf-bench", NULL, (size_t)nmsg, sizeof **buf);
+    *len = NEW(int, (size_t)nmsg);
+    *kind = NEW(int, (size_t)nmsg);
+    int64_t t = 0;
+    int m = 0;
+    for (int k = 0; k < demos; k++) {
+        (*kind)[m] = 1;
+        (*len)[m] = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_START, "x", (*buf)[m], 512);
+        m++;
+        for (int i = 0; i < nf; i++, t += 33333) {
+            double s2 = (double)i / (nf - 1), th[7];
+            for (int j = 0; j < 7; j++)
+                th[j] = 0.3 + (j == 3) + 0.4 * sin(3.14159 * s2 + j + (k % (vary ? 6 : 4))) +
+                        (vary ? 0.05 * sin(k * 0.7 + j) : 0);
+            sodnf_arm_points_t pts;
+            sodnf_joints_frame_t f;
+            sodnf_kin_pose(&b, th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, &pts);
+            sodnf_kin_to_frame(&pts, t, 1, &f);
+            (*kind)[m] = 0;
+            (*len)[m] = sodnf_msg_encode_frame(&f, (*buf)[m], 512);
+            m++;
+        }
+        (*kind)[m] = 2;
+        (*len)[m] = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_END, "", (*buf)[m], 512);
+        m++;
+        t += 500000;
+    }
+    return m;
+}
+
 /* Ingest while learning: the daemon's whole path for encoded messages
  * (decode, angles, segmentation, vector, presentation, encode, publish on
  * memq:// with nobody listening), 40-frame demonstrations of 4 kinds. */
@@ -222,36 +261,9 @@ static void bench_ingest(int demos)
         fprintf(stderr, "sodnf-bench: %s\n", err);
         exit(1);
     }
-    sodnf_kin_body_t b;
-    sodnf_kin_body_default(&b);
     enum { NF = 40 };
-    /* pre-encode every message: the bench measures the daemon, not us */
-    int nmsg = demos * (NF + 2);
-    unsigned char(*buf)[512] = cli_xrealloc("sodnf-bench", NULL, (size_t)nmsg, sizeof *buf);
-    int *len = NEW(int, (size_t)nmsg), *is_marker = NEW(int, (size_t)nmsg);
-    int64_t t = 0;
-    int m = 0;
-    for (int k = 0; k < demos; k++) {
-        is_marker[m] = 1;
-        len[m] = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_START, "x", buf[m], 512);
-        m++;
-        for (int i = 0; i < NF; i++, t += 33333) {
-            double s2 = (double)i / (NF - 1), th[7];
-            for (int j = 0; j < 7; j++)
-                th[j] = 0.3 + (j == 3) + 0.4 * sin(3.14159 * s2 + j + (k % 4));
-            sodnf_arm_points_t pts;
-            sodnf_joints_frame_t f;
-            sodnf_kin_pose(&b, th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, &pts);
-            sodnf_kin_to_frame(&pts, t, 1, &f);
-            is_marker[m] = 0;
-            len[m] = sodnf_msg_encode_frame(&f, buf[m], 512);
-            m++;
-        }
-        is_marker[m] = 2;
-        len[m] = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_END, "", buf[m], 512);
-        m++;
-        t += 500000;
-    }
+    unsigned char(*buf)[512];
+    int *len, *is_marker, m = encode_demos(demos, NF, 0, &buf, &len, &is_marker);
     double *lat = NEW(double, (size_t)demos);
     int nl = 0;
     double t0 = now();
@@ -316,35 +328,9 @@ static void latency_line(const char *what, double *wall, double *cpu, int n)
  * directory), in the same process: the ratios are what count. */
 static void bench_latency(const sodnf_node_opts_t *o0, const sodnf_pipeline_params_t *p, int demos)
 {
-    sodnf_kin_body_t b;
-    sodnf_kin_body_default(&b);
     enum { NF = 40 };
-    int nmsg = demos * (NF + 2);
-    unsigned char(*buf)[512] = cli_xrealloc("sodnf-bench", NULL, (size_t)nmsg, sizeof *buf);
-    int *len = NEW(int, (size_t)nmsg), *kind = NEW(int, (size_t)nmsg);
-    int64_t t = 0;
-    int m = 0;
-    for (int k = 0; k < demos; k++) {
-        kind[m] = 1;
-        len[m] = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_START, "x", buf[m], 512);
-        m++;
-        for (int i = 0; i < NF; i++, t += 33333) {
-            double s2 = (double)i / (NF - 1), th[7];
-            for (int j = 0; j < 7; j++)
-                th[j] = 0.3 + (j == 3) + 0.4 * sin(3.14159 * s2 + j + (k % 6)) + 0.05 * sin(k * 0.7 + j);
-            sodnf_arm_points_t pts;
-            sodnf_joints_frame_t f;
-            sodnf_kin_pose(&b, th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, &pts);
-            sodnf_kin_to_frame(&pts, t, 1, &f);
-            kind[m] = 0;
-            len[m] = sodnf_msg_encode_frame(&f, buf[m], 512);
-            m++;
-        }
-        kind[m] = 2;
-        len[m] = sodnf_msg_encode_marker(t, 1, SODNF_SEGMENT_MARK_END, "", buf[m], 512);
-        m++;
-        t += 500000;
-    }
+    unsigned char(*buf)[512];
+    int *len, *kind, m = encode_demos(demos, NF, 1, &buf, &len, &kind);
     double *fw = NEW(double, (size_t)m), *fc = NEW(double, (size_t)m);
     double *ew = NEW(double, (size_t)demos), *ec = NEW(double, (size_t)demos);
     double *sw = NEW(double, (size_t)demos), *sc = NEW(double, (size_t)demos);

@@ -372,15 +372,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     if (by != SODNF_POP_LABELS) {
         /* no labels: the field's own places and groups are the answer */
         report_places(o, file, &c, by, pops, npop, &r);
-        for (int i = 0; i < npop; i++)
-            free(pops[i]);
-        free(pops);
-        free(pop);
-        free(fc);
-        sodnf_group_free(&r);
-        sodnf_centroids_free(&c);
-        sodnf_vectors_free(&v);
-        return failed_assign ? -1 : 0;
+        goto done;
     }
     if (o->format == 0) {
         printf("trial %s: %d presentations, %d valid (success %.3f, needs %.2f: %s), %d populations\n",
@@ -658,6 +650,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     }
     if (o->format == 0)
         printf("\n");
+done:
     for (int i = 0; i < npop; i++)
         free(pops[i]);
     free(pops);
@@ -666,7 +659,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     sodnf_group_free(&r);
     sodnf_centroids_free(&c);
     sodnf_vectors_free(&v);
-    return 0;
+    return failed_assign ? -1 : 0;
 }
 
 static int by_rank(const void *a, const void *b)
