@@ -468,6 +468,20 @@ static void test_realtime_refused_cleanly(void **state)
     }
 }
 
+/* sodnf-log given the daemon's input instead of its output says so: exit
+ * 1, what the log holds and which log is wanted, no table. */
+static void test_logger_told_the_input(void **state)
+{
+    (void)state;
+    char table[160], cmd[1024];
+    snprintf(table, sizeof table, "%s/wrong.csv", dir);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --centroids '%s'", log_bin, logp, table);
+    assert_int_equal(run_err(cmd), 1);
+    assert_non_null(strstr(err_text(), "a log the daemon reads"));
+    assert_non_null(strstr(err_text(), "sodnfd --replay"));
+    assert_false(exists(table));
+}
+
 /* What the daemon says: a line per demonstration (live by default, here
  * asked for in a replay), with its figures. */
 static void test_a_line_per_demonstration(void **state)
@@ -501,6 +515,7 @@ int main(void)
         cmocka_unit_test(test_resume_knows_what_it_resumes),
         cmocka_unit_test(test_checkpoint_never_ahead_of_outputs),
         cmocka_unit_test(test_realtime_refused_cleanly),
+        cmocka_unit_test(test_logger_told_the_input),
         cmocka_unit_test(test_a_line_per_demonstration),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

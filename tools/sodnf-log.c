@@ -228,6 +228,7 @@ int main(int argc, char **argv)
         return 2;
     }
     int damaged = 0;
+    uint64_t inputs = 0;
     if (replay) {
         sodnf_log_reader_t *rd = sodnf_log_open(replay, 0, err, sizeof err);
         if (!rd) {
@@ -236,8 +237,11 @@ int main(int argc, char **argv)
         }
         sodnf_log_event_t ev;
         int r;
-        while ((r = sodnf_log_next(rd, &ev, err, sizeof err)) > 0)
+        while ((r = sodnf_log_next(rd, &ev, err, sizeof err)) > 0) {
+            /* the daemon's input, not its output: said at the end */
+            inputs += !strcmp(ev.channel, SODNF_MSG_CH_SKELETON) || !strcmp(ev.channel, SODNF_MSG_CH_MARKER);
             handle(&L, ev.channel, ev.data, ev.datalen);
+        }
         if (r < 0) {
             fprintf(stderr, "sodnf-log: %s\n", err);
             damaged = 1;
@@ -289,6 +293,16 @@ int main(int argc, char **argv)
         sodnf_outfile_abort(&L.cen.of);
         sodnf_outfile_abort(&L.ang.of);
         fprintf(stderr, "sodnf-log: the log is damaged: no table written\n");
+        free(L.config);
+        return 1;
+    }
+    if (replay && L.cen.rows == 0 && L.statuses == 0 && inputs > 0) {
+        sodnf_outfile_abort(&L.cen.of);
+        sodnf_outfile_abort(&L.ang.of);
+        fprintf(stderr, "sodnf-log: %s holds %" PRIu64 " skeleton and marker messages and no output of the daemon: "
+                        "it is a log the daemon reads (a tracker's, or sodnf-import's); give the log that "
+                        "'sodnfd --replay %s --out OUT.lcmlog' writes. No table written\n",
+                replay, inputs, replay);
         free(L.config);
         return 1;
     }
