@@ -707,6 +707,36 @@ static void copy_file(const char *from, const char *to)
  * MediaPipe JSON and CSV of the same frames give the same angles; and each
  * is refused, with no output, in a wrong unit, without a joint's column,
  * or read as another joint set. */
+/* A file longer than the daemon takes as one demonstration: with markers
+ * the importer says it will be dropped; without, the daemon cuts the
+ * stream by speed itself, so no such warning and nothing counted. */
+static void test_long_file_without_markers(void **state)
+{
+    (void)state;
+    static sf_poses_t P;
+    sf_make(&P, 400, SODNF_ARM_RIGHT, 0, 11);
+    P.dt = 0.06; /* 400 frames, 24 s: past max_duration 20 s */
+    char bvh[160], out[160], cmd[1024], err[160];
+    snprintf(bvh, sizeof bvh, "%s/long.bvh", dir);
+    snprintf(out, sizeof out, "%s/long.lcmlog", dir);
+    snprintf(err, sizeof err, "%s/long.err", dir);
+    FILE *f = fopen(bvh, "w");
+    assert_int_equal(sf_write_bvh(&P, 100, f), 0);
+    fclose(f);
+    char bin[256];
+    tool("sodnf-import", bin, sizeof bin);
+    snprintf(cmd, sizeof cmd, "%s bvh %s --units cm --out %s 2> %s", bin, bvh, out, err);
+    assert_int_equal(run_status(cmd), 0);
+    assert_non_null(strstr(slurp(err), "will be dropped unless"));
+    assert_non_null(strstr(slurp(err), "1 too long"));
+    snprintf(cmd, sizeof cmd, "%s bvh %s --units cm --no-markers --out %s 2> %s", bin, bvh, out, err);
+    assert_int_equal(run_status(cmd), 0);
+    assert_null(strstr(slurp(err), "will be dropped"));
+    assert_non_null(strstr(slurp(err), "0 too long"));
+    snprintf(cmd, sizeof cmd, "%s --help | grep -q -- '--no-markers: no START/END markers'", bin);
+    assert_int_equal(run_status(cmd), 0);
+}
+
 static void test_real_files(void **state)
 {
     (void)state;
@@ -808,6 +838,7 @@ int main(void)
         cmocka_unit_test(test_end_to_end_one_centroid_per_sequence),
         cmocka_unit_test(test_other_formats_replay),
         cmocka_unit_test(test_other_formats_refused),
+        cmocka_unit_test(test_long_file_without_markers),
         cmocka_unit_test(test_real_files),
     };
     return cmocka_run_group_tests_name("sodnf-import", tests, setup, teardown);

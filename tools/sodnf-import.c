@@ -1145,6 +1145,10 @@ static int write_log(const opts_t *o, set_t *s)
     for (int i = 0; i < s->n; i++) {
         demo_t *d = &s->d[i];
         double dur = d->nf ? d->f[d->nf - 1].utime * 1e-6 : 0;
+        /* without markers the daemon cuts the stream by hand speed itself:
+         * a file is not a demonstration then, whatever its length */
+        if (!o->markers)
+            continue;
         if (d->label[0] && d->nf < sp.min_frames) {
             fprintf(stderr, "sodnf-import: %s: %d frames, fewer than the daemon's default min_frames %d: it will be dropped\n",
                     d->source, d->nf, sp.min_frames);
@@ -1253,6 +1257,8 @@ static const char usage[] =
                "            number of metres per unit; auto takes the first of m, cm, mm, in, cmu that\n"
                "            gives an upper arm of 0.15..0.5 m (cmu before in for CMU-named BVH files)\n"
                "  common: --order file|shuffle  --seed S  --repeat N (passes)  --subjects 1,3,5-7\n"
+               "  --no-markers: no START/END markers: the daemon finds the movements by hand speed (any\n"
+               "            format; a file is then not one demonstration, so its length does not matter)\n"
                "  --rest S: hold each demonstration's first and last pose S seconds (at --fps), back to\n"
                "            back with no gaps; with --no-markers --truth T.csv, T.csv gets each\n"
                "            demonstration as label,start_utime,end_utime (a marker-less test stream)\n"
