@@ -217,6 +217,11 @@ static void test_signals_never_end_work(void **state)
         execl(d_bin, d_bin, "--replay", logp, "--out", out, "--speed", "40", (char *)NULL);
         _exit(127);
     }
+    /* the signals once it runs (its handlers in place): at once natively,
+     * later on an emulated target */
+    double k = test_slow();
+    struct timespec start = {(time_t)(0.1 * (k - 1)), (long)(fmod(0.1 * (k - 1), 1) * 1e9)};
+    nanosleep(&start, NULL);
     for (int i = 0; i < 20; i++) {
         struct timespec ts = {0, 60 * 1000 * 1000};
         nanosleep(&ts, NULL);
@@ -228,8 +233,8 @@ static void test_signals_never_end_work(void **state)
     assert_int_equal(WEXITSTATUS(st), 0);
     assert_int_equal(centroids_in(out), 40);
     /* SIGINT stops it, and it says so */
-    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --speed 20 & p=$!; sleep 0.5; kill -INT $p; wait $p", d_bin,
-             logp, out);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --speed 20 & p=$!; sleep %.1f; kill -INT $p; wait $p",
+             d_bin, logp, out, 0.5 * k);
     assert_int_equal(run_err(cmd), 128 + SIGINT);
     assert_non_null(strstr(err_text(), "stopped by SIGINT"));
 }
@@ -323,9 +328,9 @@ static void test_resume_knows_what_it_resumes(void **state)
     snprintf(out, sizeof out, "%s/r.lcmlog", dir);
     snprintf(other, sizeof other, "%s/other.lcmlog", dir);
     /* an interrupted replay, then the same command again */
-    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s' --speed 20 & p=$!; sleep 0.8; "
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s' --speed 20 & p=$!; sleep %.1f; "
                               "kill -INT $p; wait $p",
-             d_bin, logp, out, ck);
+             d_bin, logp, out, ck, 0.8 * test_slow());
     assert_int_equal(run_err(cmd), 128 + SIGINT);
     int count[64];
     centroid_indices(out, count, 64);
@@ -343,8 +348,8 @@ static void test_resume_knows_what_it_resumes(void **state)
     assert_int_equal(count[40], 0);
     /* killed with SIGKILL: the killed run's unfinished output is merged */
     snprintf(cmd, sizeof cmd, "rm -f '%s' '%s' && '%s' --replay '%s' --out '%s' --checkpoint '%s' --checkpoint_every 1 "
-                              "--speed 20 & p=$!; sleep 0.8; kill -KILL $p; wait $p",
-             out, ck, d_bin, logp, out, ck);
+                              "--speed 20 & p=$!; sleep %.1f; kill -KILL $p; wait $p",
+             out, ck, d_bin, logp, out, ck, 0.8 * test_slow());
     run_err(cmd);
     snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s' --checkpoint_every 1", d_bin, logp, out,
              ck);
@@ -413,8 +418,8 @@ static void test_checkpoint_never_ahead_of_outputs(void **state)
     /* a foreign OUT: an interrupted run's checkpoint, then OUT replaced by
      * another run's output of the same length */
     snprintf(cmd, sizeof cmd, "rm -f '%s' '%s' && '%s' --replay '%s' --out '%s' --seed 5 --checkpoint '%s' "
-                              "--checkpoint_every 1 --speed 20 & p=$!; sleep 0.8; kill -INT $p; wait $p",
-             out, ck, d_bin, logp, out, ck);
+                              "--checkpoint_every 1 --speed 20 & p=$!; sleep %.1f; kill -INT $p; wait $p",
+             out, ck, d_bin, logp, out, ck, 0.8 * test_slow());
     assert_int_equal(run_err(cmd), 128 + SIGINT);
     snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --seed 6", d_bin, logp, out);
     assert_int_equal(run_status(cmd), 0); /* another seed: other centroids */

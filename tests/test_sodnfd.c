@@ -617,8 +617,7 @@ static void test_multicast_end_to_end(void **state)
     /* the time the programs are given to start and to finish: a second
      * natively; an emulated target (make cross-test) runs tens of times
      * slower and says so in SODNF_TEST_SLOW (the factor) */
-    const char *slow = getenv("SODNF_TEST_SLOW");
-    double k = slow && atof(slow) >= 1 ? atof(slow) : 1;
+    double k = test_slow();
     snprintf(cmd, sizeof cmd,
              "unshare -n sh -c '"
              "{ ip link set lo up && ip route add 224.0.0.0/4 dev lo; } || exit 3; "

@@ -19,6 +19,16 @@ static inline const char *tool(const char *name, char *buf, size_t len)
     return buf;
 }
 
+/* How much slower than native the programs run: 1, or SODNF_TEST_SLOW
+ * for an emulated target (make cross-test). Waits for a program to start
+ * or to get somewhere are multiplied by it. */
+static inline double test_slow(void)
+{
+    const char *s = getenv("SODNF_TEST_SLOW");
+    double k = s ? atof(s) : 1;
+    return k >= 1 ? k : 1;
+}
+
 /* A fresh temporary directory for one test; its path in dir. */
 static inline void tmpdir(char *dir, size_t len)
 {
