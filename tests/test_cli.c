@@ -246,6 +246,33 @@ static void test_config_sets_options(void **state)
     assert_non_null(strstr(t, "status_every = 7\n"));
 }
 
+/* A mistyped option or config key gets the nearest known name (two
+ * edits at most); a word far from every name gets none. */
+static void test_did_you_mean(void **state)
+{
+    (void)state;
+    char bin[512], cmd[2048], cfg[160], out[160];
+    snprintf(cfg, sizeof cfg, "%s/typo.conf", dir);
+    snprintf(out, sizeof out, "%s/typo.txt", dir);
+    tool("sodnfd", bin, sizeof bin);
+    snprintf(cmd, sizeof cmd, "'%s' --speeed 2 2> '%s'", bin, out);
+    assert_int_equal(run_status(cmd), 2);
+    assert_non_null(strstr(slurp(out), "unknown option '--speeed' (did you mean --speed?"));
+    snprintf(cmd, sizeof cmd, "'%s' --k_bpp 0.5 2> '%s'", bin, out); /* a config key on the command line */
+    assert_int_equal(run_status(cmd), 2);
+    assert_non_null(strstr(slurp(out), "did you mean --k_bp?"));
+    write_text(cfg, "segment_mod = speed\n");
+    snprintf(cmd, sizeof cmd, "'%s' --config '%s' 2> '%s'", bin, cfg, out);
+    assert_int_equal(run_status(cmd), 2);
+    assert_non_null(strstr(slurp(out), "segment_mod: unknown key (did you mean segment_mode?"));
+    snprintf(cmd, sizeof cmd, "'%s' --frobnicate 2> '%s'", bin, out);
+    assert_int_equal(run_status(cmd), 2);
+    assert_null(strstr(slurp(out), "did you mean"));
+    snprintf(cmd, sizeof cmd, "'%s' --centroid x.csv 2> '%s'", tool("sodnf-log", bin, sizeof bin), out);
+    assert_int_equal(run_status(cmd), 2);
+    assert_non_null(strstr(slurp(out), "did you mean --centroids?"));
+}
+
 /* An allocation the tools cannot make ends the program with a message
  * naming it (exit 1), never a NULL the caller forgot: here a count whose
  * size overflows, in a child process. */
@@ -284,6 +311,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_xrealloc_refuses_loudly),
+        cmocka_unit_test(test_did_you_mean),
         cmocka_unit_test(test_spellings),       cmocka_unit_test(test_precedence),
         cmocka_unit_test(test_errors),          cmocka_unit_test(test_print_config),
         cmocka_unit_test(test_every_program),   cmocka_unit_test(test_config_sets_options),

@@ -246,9 +246,76 @@ int cli_more(cli_t *c)
     return 0;
 }
 
+/* Remember an option name the program knows (for a suggestion when an
+ * argument matches none): every name is asked about before cli_param. */
+static void tried(cli_t *c, const char *name)
+{
+    for (int k = 0; k < c->ntried; k++)
+        if (c->tried[k] == name || !strcmp(c->tried[k], name))
+            return;
+    if (c->ntried < (int)(sizeof c->tried / sizeof c->tried[0]))
+        c->tried[c->ntried++] = name;
+}
+
+/* Edit distance of a[0..la) and b (Levenshtein), capped: above cap it
+ * returns cap + 1 (the rows of a small table, no allocation) */
+static int distance(const char *a, size_t la, const char *b, int cap)
+{
+    size_t lb = strlen(b);
+    if (la > 63 || lb > 63)
+        return cap + 1;
+    int prev[64], cur[64];
+    for (size_t j = 0; j <= lb; j++)
+        prev[j] = (int)j;
+    for (size_t i = 1; i <= la; i++) {
+        cur[0] = (int)i;
+        int best = cur[0];
+        for (size_t j = 1; j <= lb; j++) {
+            int d = prev[j - 1] + (a[i - 1] != b[j - 1]);
+            if (prev[j] + 1 < d)
+                d = prev[j] + 1;
+            if (cur[j - 1] + 1 < d)
+                d = cur[j - 1] + 1;
+            cur[j] = d;
+            if (d < best)
+                best = d;
+        }
+        if (best > cap)
+            return cap + 1;
+        memcpy(prev, cur, sizeof(int) * (lb + 1));
+    }
+    return prev[lb];
+}
+
+/* The known option or key nearest to word[0..len) if it is near enough
+ * to be a typo (at most 2 edits, and fewer than half its letters), else NULL. */
+static const char *nearest(const cli_t *c, const char *word, size_t len)
+{
+    const char *best = NULL;
+    int bd = 3;
+    for (int k = 0; k < c->ntried; k++) {
+        int d = distance(word, len, c->tried[k], bd - 1);
+        if (d < bd && (size_t)(2 * d) < strlen(c->tried[k])) {
+            bd = d;
+            best = c->tried[k];
+        }
+    }
+    for (size_t g = 0; g < c->spec->ngroups; g++)
+        for (size_t k = 0; k < c->spec->groups[g].nkeys; k++) {
+            const char *n = c->spec->groups[g].keys[k].name;
+            int d = distance(word, len, n, bd - 1);
+            if (d < bd && (size_t)(2 * d) < strlen(n)) {
+                bd = d;
+                best = n;
+            }
+        }
+    return best;
+}
+
 int cli_opt(cli_t *c, const char *name, const char **value)
 {
     const char *v;
+    tried(c, name);
     if (c->failed || c->rest || c->i >= c->argc || !name_match(c->argv[c->i], name, &v))
         return 0;
     if (!v) {
@@ -309,6 +376,7 @@ int cli_opt_double(cli_t *c, const char *name, double lo, double hi, double *out
 int cli_flag(cli_t *c, const char *name, int *out)
 {
     const char *v;
+    tried(c, name);
     if (c->failed || c->rest || c->i >= c->argc || !name_match(c->argv[c->i], name, &v))
         return 0;
     if (!v) {
@@ -370,10 +438,19 @@ int cli_param(cli_t *c)
         const char *a = c->argv[c->i];
         if (c->origin[c->i]) {
             const char *k = a + 2, *eq = strchr(k, '=');
-            cli_fail(c, "%.*s: unknown key (see %s --help)", (int)(eq ? eq - k : (long)strlen(k)), k,
-                     c->spec->prog);
+            size_t kl = eq ? (size_t)(eq - k) : strlen(k);
+            const char *near = nearest(c, k, kl);
+            char hint[96] = "";
+            if (near)
+                snprintf(hint, sizeof hint, "did you mean %s? ", near);
+            cli_fail(c, "%.*s: unknown key (%ssee %s --help)", (int)kl, k, hint, c->spec->prog);
         } else if (a[0] == '-' && !c->rest) {
-            cli_fail(c, "unknown option '%s' (see --help)", a);
+            const char *k = a + (a[1] == '-' ? 2 : 1), *eq = strchr(k, '=');
+            const char *near = nearest(c, k, eq ? (size_t)(eq - k) : strlen(k));
+            if (near)
+                cli_fail(c, "unknown option '%s' (did you mean --%s? see --help)", a, near);
+            else
+                cli_fail(c, "unknown option '%s' (see --help)", a);
         } else {
             cli_fail(c, "unexpected argument '%s' (see --help)", a);
         }

@@ -65,6 +65,9 @@ typedef struct {
     int rest;           /* past "--": every argument is positional */
     char *store;        /* the text the file tokens point into */
     size_t store_len, store_cap;
+    /* the option names the program asked about: for "did you mean" */
+    const char *tried[160];
+    int ntried;
 } cli_t;
 
 /* 0: go on; 1: --help or --version was printed (exit 0); -1: an error was
