@@ -268,6 +268,10 @@ static void test_did_you_mean(void **state)
     snprintf(cmd, sizeof cmd, "'%s' --frobnicate 2> '%s'", bin, out);
     assert_int_equal(run_status(cmd), 2);
     assert_null(strstr(slurp(out), "did you mean"));
+    /* ranges are printed as the numbers they are, not as 1.04858e+06 */
+    snprintf(cmd, sizeof cmd, "'%s' --max_frames 0 --print-config 2> '%s'", bin, out);
+    assert_int_equal(run_status(cmd), 2);
+    assert_non_null(strstr(slurp(out), "max_frames: '0' is not an integer in [2, 1048576]"));
     snprintf(cmd, sizeof cmd, "'%s' --centroid x.csv 2> '%s'", tool("sodnf-log", bin, sizeof bin), out);
     assert_int_equal(run_status(cmd), 2);
     assert_non_null(strstr(slurp(out), "did you mean --centroids?"));

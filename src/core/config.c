@@ -71,7 +71,7 @@ static int set_one(const sodnf_config_key_t *k, void *base, const char *value, c
     case SODNF_CONFIG_INT: {
         long v = strtol(value, &end, 10);
         if (end == value || *end || errno || v < k->min || v > k->max) {
-            snprintf(err, errlen, "%s: '%s' is not an integer in [%g, %g]", k->name, value,
+            snprintf(err, errlen, "%s: '%s' is not an integer in [%.15g, %.15g]", k->name, value,
                      k->min, k->max);
             return -1;
         }
@@ -95,7 +95,7 @@ static int set_one(const sodnf_config_key_t *k, void *base, const char *value, c
     case SODNF_CONFIG_DOUBLE: {
         double v = strtod(value, &end);
         if (end == value || *end || errno || !isfinite(v) || v < k->min || v > k->max) {
-            snprintf(err, errlen, "%s: '%s' is not a finite number in [%g, %g]", k->name,
+            snprintf(err, errlen, "%s: '%s' is not a finite number in [%.15g, %.15g]", k->name,
                      value, k->min, k->max);
             return -1;
         }
@@ -384,7 +384,7 @@ int sodnf_config_check_ranges(const sodnf_config_key_t *keys, size_t nkeys, cons
         else
             continue;
         if (!isfinite(v) || v < k->min || v > k->max) {
-            snprintf(err, errlen, "%s: %g is outside [%g, %g]", k->name, v, k->min, k->max);
+            snprintf(err, errlen, "%s: %g is outside [%.15g, %.15g]", k->name, v, k->min, k->max);
             return -1;
         }
     }

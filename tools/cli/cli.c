@@ -366,7 +366,7 @@ int cli_opt_double(cli_t *c, const char *name, double lo, double hi, double *out
     double x = strtod(v, &e);
     if (e == v || *e || errno || !(x >= lo && x <= hi)) {
         c->i--;
-        cli_fail(c, "--%s: '%s' is not a number in [%g, %g]", name, v, lo, hi);
+        cli_fail(c, "--%s: '%s' is not a number in [%.15g, %.15g]", name, v, lo, hi);
         return 1;
     }
     *out = x;
