@@ -45,7 +45,8 @@ static const char usage[] =
     "usage: sodnfd [-u URL] [options]                      live, on LCM\n"
     "       sodnfd --replay IN.lcmlog --out OUT.lcmlog [--speed X] [options]\n"
     "  -u URL               LCM URL (else $LCM_DEFAULT_URL, else LCM's default)\n"
-    "  --replay IN          read IN through LCM's file provider; ends at its end\n"
+    "  --replay IN          read IN with the project's log reader (damage is an error with its\n"
+    "                       offset, never taken for the end); ends at its end\n"
     "  --out OUT            write everything the daemon publishes to the log OUT\n"
     "  --speed X            replay speed (0: as fast as possible, the default)\n"
     "  --preset NAME        engine parameters: default (with the extensions), faithful\n"
@@ -196,6 +197,21 @@ static int apply_realtime(const sodnf_node_opts_t *o)
     return 0;
 }
 
+/* The URL the daemon listens on, as LCM takes it: -u, else
+ * $LCM_DEFAULT_URL, else LCM's own default */
+static const char *url_said(const char *url)
+{
+    static char buf[SODNF_CONFIG_STRING_MAX + 64];
+    const char *env = getenv("LCM_DEFAULT_URL");
+    if (url[0])
+        return url;
+    if (env && env[0]) {
+        snprintf(buf, sizeof buf, "%s (from LCM_DEFAULT_URL)", env);
+        return buf;
+    }
+    return "LCM's default (udpm://239.255.76.67:7667?ttl=0)";
+}
+
 static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *pp, const opts_t *op,
                     int sig_fd)
 {
@@ -215,7 +231,7 @@ static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p
         return 2;
     }
     fprintf(stderr, "sodnfd: listening on %s, n_som %d, n_obs %d, seed %" PRIu64 "\n",
-            op->url[0] ? op->url : "LCM default", sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
+            url_said(op->url), sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_obs, pp->eng.seed);
     int fd = lcm_get_fileno(lcm), stop = 0;
     sodnf_node_tick(d, cli_now()); /* the config goes out at once */
