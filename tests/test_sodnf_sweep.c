@@ -116,9 +116,9 @@ static void test_resume_after_kill(void **state)
     /* in its own process group, so the kill takes the running trial too */
     snprintf(cmd, sizeof cmd,
              "setsid %s %s/k.txt --vectors %s --out %s -j 1 > /dev/null 2>&1 & P=$!; "
-             "for i in $(seq 1 200); do n=$(ls %s/jobs/*.csv 2>/dev/null | wc -l); [ $n -ge 3 ] && break; sleep 0.02; done; "
+             "for i in $(seq 1 %d); do n=$(ls %s/jobs/*.csv 2>/dev/null | wc -l); [ $n -ge 3 ] && break; sleep 0.02; done; "
              "kill -9 -$P; wait $P 2>/dev/null; n=$(ls %s/jobs/*.csv | wc -l); test $n -ge 1 -a $n -lt 12",
-             sweep, dir, vec, out, out, out);
+             sweep, dir, vec, out, (int)(200 * test_slow()), out, out);
     assert_int_equal(run(cmd), 0);
     snprintf(cmd, sizeof cmd, "%s %s/k.txt --vectors %s --out %s -j 2 2>&1 >/dev/null | grep -q 'already done, 0 failed' && "
                               "cmp -s %s/scores.csv %s/scores.csv",
