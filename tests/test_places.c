@@ -43,6 +43,15 @@ static sodnf_places_out_t put(sodnf_places_t *pl, double x)
     return o;
 }
 
+/* Two movements alternating three times: places 0 (at 100) and 1 (at 300). */
+static void two_places(sodnf_places_t *pl)
+{
+    for (int k = 0; k < 3; k++) {
+        put(pl, 100);
+        put(pl, 300);
+    }
+}
+
 static const sodnf_place_t *find_id(const sodnf_places_t *pl, int id)
 {
     for (int i = 0; i < sodnf_places_count(pl); i++)
@@ -102,10 +111,7 @@ static void test_drift_keeps_id_new_gets_new(void **state)
     (void)state;
     idx = 0;
     sodnf_places_t *pl = make(6, 8);
-    for (int k = 0; k < 3; k++) {
-        put(pl, 100);
-        put(pl, 300);
-    }
+    two_places(pl);
     assert_int_equal(sodnf_places_count(pl), 2);
     assert_non_null(find_id(pl, 0));
     assert_close(find_id(pl, 0)->centre, 100, 0);
@@ -184,10 +190,7 @@ static void test_dormant_returns_and_full_forgets(void **state)
     (void)state;
     idx = 0;
     sodnf_places_t *pl = make(6, 2);
-    for (int k = 0; k < 3; k++) {
-        put(pl, 100);
-        put(pl, 300);
-    }
+    two_places(pl);
     for (int k = 0; k < 6; k++)
         put(pl, 300);
     assert_int_equal(find_id(pl, 0)->active, 0);
@@ -223,10 +226,7 @@ static void test_classify_changes_nothing(void **state)
     (void)state;
     idx = 0;
     sodnf_places_t *pl = make(6, 8);
-    for (int k = 0; k < 3; k++) {
-        put(pl, 100);
-        put(pl, 300);
-    }
+    two_places(pl);
     size_t n = sodnf_places_state_size(pl);
     unsigned char *before = malloc(n), *after = malloc(n);
     sodnf_places_state_get(pl, before);
