@@ -3,6 +3,8 @@
 # programs they start run under qemu too, through wrappers), then a
 # replay of the same recording through the target's sodnfd and the host's,
 # their centroid tables compared. Ends with "cross-test: N passed, N failed".
+# TESTS="test_cli test_failures" runs only those (an emulated run of all
+# takes tens of minutes).
 set -e
 cross=$1
 sysroot=$2
@@ -35,6 +37,9 @@ log="$cb/cross-test.log"
 pass=0
 fail=0
 for t in "$cb"/tests/test_*; do
+    if [ -n "${TESTS:-}" ]; then
+        case " $TESTS " in *" $(basename "$t") "*) ;; *) continue ;; esac
+    fi
     echo "== $t" | tee -a "$log"
     # emulation runs tens of times slower: the live test's waits stretch
     if SODNF_BIN="$w" SODNF_TEST_SLOW=8 run_target "$t" >> "$log" 2>&1; then
