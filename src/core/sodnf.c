@@ -16,7 +16,6 @@ struct sodnf {
     double *up;    /* n_som */
     double *drive; /* n_som */
     int *active;   /* n_som */
-    int n_fit;     /* active neurons after the last step (in active) */
     sodnf_step_fn hook;
     void *hook_user;
 };
@@ -121,7 +120,7 @@ double sodnf_eta_for(const sodnf_t *s, int64_t t)
 
 /* cos(q^, a [u]+): how well the active region's weights give the input
  * back (one read of the active columns, after the presentation) */
-static double readout_fit(sodnf_t *s)
+static double readout_fit(sodnf_t *s, int n_active)
 {
     const double *u = sodnf_dnf_u(s->dnf);
     int nobs = s->p.n_obs;
@@ -130,7 +129,7 @@ static double readout_fit(sodnf_t *s)
      * dozen) stay in cache */
     for (int i = 0; i < nobs; i++) {
         double ci = 0;
-        for (int k = 0; k < s->n_fit; k++) {
+        for (int k = 0; k < n_active; k++) {
             int j = s->active[k];
             ci += u[j] * sodnf_sol_column(s->sol, j)[i];
         }
@@ -212,11 +211,11 @@ static int present(sodnf_t *s, const float *q, int learn, sodnf_peak_t *out)
         sodnf_sol_gram_end(s->sol, s->qhat);
     const double *u = sodnf_dnf_u(s->dnf);
     sodnf_centroid_find(u, n, s->p.l_min, out);
-    s->n_fit = 0;
+    int na = 0;
     for (int j = 0; j < n; j++)
         if (u[j] > 0)
-            s->active[s->n_fit++] = j;
-    out->fit = readout_fit(s);
+            s->active[na++] = j;
+    out->fit = readout_fit(s, na);
     if (learn)
         s->presentations++;
     return 0;
