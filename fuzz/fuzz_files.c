@@ -2,7 +2,10 @@
  * vector statistics, centroid CSVs, vector CSVs, label maps, weights
  * files and LCM event logs (the project's reader, with and without
  * skipping damage); a first byte of 240..243 selects the importers'
- * readers of BVH (with its name maps), Azure Kinect and MediaPipe JSON. */
+ * readers of BVH (with its name maps), Azure Kinect and MediaPipe JSON;
+ * 244..250 the import interface (sodnf/offline/import.h) on a file of each
+ * format (MSR, UTKinect unmarked, CSV, BVH, Azure, MediaPipe, KARD), as
+ * sodnf-import reads it. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,6 +15,7 @@
 #include "sodnf/offline/bodyjson.h"
 #include "sodnf/offline/bvh.h"
 #include "sodnf/offline/csv.h"
+#include "sodnf/offline/import.h"
 #include "sodnf/checkpoint.h"
 #include "sodnf/lcm/log.h"
 #include "sodnf/pipeline.h"
@@ -61,6 +65,31 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 sodnf_bodies_free(&B);
         } else if (sodnf_mediapipe_read(text, len, 1, 0.5, &B, err, sizeof err) == 0)
             sodnf_bodies_free(&B);
+        return 0;
+    }
+    if (data[0] >= 244 && data[0] <= 250) {
+        static const char *names[] = {"a01_s01_e01_skeleton3D.txt", "joints_s01_e01.txt", "x.csv", "x.bvh",
+                                      "x.json", "x.json", "a15_s01_e01_realworld.txt"};
+        int fmt = data[0] - 244;
+        char fp[128];
+        snprintf(fp, sizeof fp, "%s_%s", path, names[fmt]);
+        /* the readers take the name's pattern from its last component */
+        char *slash = strrchr(fp, '/');
+        memmove(slash + 1, slash + 1 + strlen(slash + 1) - strlen(names[fmt]), strlen(names[fmt]) + 1);
+        FILE *f = fopen(fp, "wb");
+        if (!f)
+            return 0;
+        fwrite(data + 1, 1, size - 1, f);
+        fclose(f);
+        sodnf_import_opts_t o;
+        sodnf_import_opts_default(&o);
+        o.markers = 0;
+        sodnf_import_t *im = sodnf_import_create(fmt, &o, NULL, NULL, err, sizeof err);
+        if (im) {
+            sodnf_import_file(im, fp, err, sizeof err);
+            sodnf_import_destroy(im);
+        }
+        unlink(fp);
         return 0;
     }
     FILE *f = fopen(path, "wb");

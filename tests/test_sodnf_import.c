@@ -751,13 +751,22 @@ static void test_real_files(void **state)
          "40 camera frames", 40},
         {"mediapipe", "tests/fixtures/mediapipe/vtest_walk.csv", "mediapipe joints carried as kinect_v2, unit m",
          "40 body frames", 40},
+        {"azure", "tests/fixtures/azure/pymocapviewer_azure_f150-239.json",
+         "azure joints carried as kinect_v2, unit mm (upper arm 310 mm)", "90 camera frames", 90},
+        {"csv", "tests/fixtures/kinect_v2/kinect_get_joint_f240-359.csv", "kinect_v2, unit m (upper arm 0.239 m)",
+         "120 body frames", 120},
+        {"kard", "tests/fixtures/kard/a15_s01_e01_realworld.txt", "OpenNI (KARD layout) joints carried as kinect_v2",
+         "unit mm (upper arm 256 mm), 167 body frames", 167},
+        {"kard", "tests/fixtures/kard/a15_s02_e01_realworld.txt", "OpenNI (KARD layout) joints carried as kinect_v2",
+         "unit mm (upper arm 282 mm), 201 body frames", 201},
     };
+    const int nf = (int)(sizeof f / sizeof f[0]);
     char imp[256], d[256], lg[256], an[256], cmd[4096];
     tool("sodnf-import", imp, sizeof imp);
     tool("sodnfd", d, sizeof d);
     tool("sodnf-log", lg, sizeof lg);
     tool("sodnf-angles", an, sizeof an);
-    for (int i = 0; i < 4; i++) {
+    for (int i = 0; i < nf; i++) {
         char out[128], o2[128], c2[128], err[128];
         snprintf(out, sizeof out, "%s/real%d.lcmlog", dir, i);
         snprintf(o2, sizeof o2, "%s/real%d.out", dir, i);
@@ -826,6 +835,102 @@ static void test_real_files(void **state)
     refused(a, "missing columns for the right arm: SpineMid_x");
     snprintf(a, sizeof a, "csv %s --joint-set openni", f[3].path);
     refused(a, "missing columns for the right arm: Torso_x");
+
+    /* Azure Kinect: mm by its format, its joint names, not MediaPipe */
+    snprintf(a, sizeof a, "azure %s --units m", f[4].path);
+    refused(a, "it looks like mm");
+    snprintf(p, sizeof p, "%s/real_az.json", dir);
+    copy_file(f[4].path, p);
+    edit(p, "\"ELBOW_RIGHT\"", "\"ELBOW_RIGHTISH\"");
+    snprintf(a, sizeof a, "azure %s", p);
+    refused(a, "joint_names: 'ELBOW_RIGHTISH' is not one of the body tracking SDK");
+    snprintf(a, sizeof a, "mediapipe %s", f[4].path);
+    refused(a, f[4].path);
+    /* Kinect v2 CSV: metres, its columns, not Kinect v1 */
+    snprintf(a, sizeof a, "csv %s --units mm", f[5].path);
+    refused(a, "it looks like m");
+    snprintf(p, sizeof p, "%s/real_k2.csv", dir);
+    copy_file(f[5].path, p);
+    edit(p, ",ElbowRight_y", ",ElbowRight_q");
+    snprintf(a, sizeof a, "csv %s", p);
+    refused(a, "missing column for the right arm: ElbowRight_y");
+    snprintf(a, sizeof a, "csv %s --joint-set kinect_v1", f[5].path);
+    refused(a, "missing columns for the right arm: Spine_x");
+    /* KARD: mm, whole lines of three numbers, the arms not mirrored */
+    snprintf(a, sizeof a, "kard %s --units m", f[6].path);
+    refused(a, "it looks like mm");
+    snprintf(p, sizeof p, "%s/a15_s01_e01_realworld.txt", dir);
+    copy_file(f[6].path, p);
+    edit(p, "-711.3113 90.73904 2740.2034", "-711.3113 90.73904");
+    snprintf(a, sizeof a, "kard %s", p);
+    refused(a, "a15_s01_e01_realworld.txt:4: not three numbers");
+    snprintf(cmd, sizeof cmd, "awk '{ printf \"%%.4f %%s %%s\\n\", -$1, $2, $3 }' %s > %s", f[6].path, p);
+    assert_int_equal(run(cmd), 0);
+    snprintf(a, sizeof a, "kard %s", p);
+    refused(a, "faces away from the sensor");
+    snprintf(a, sizeof a, "msr %s", f[6].path);
+    refused(a, "not an MSR Action3D skeleton file name");
+}
+
+/* KARD frame by frame: OpenNI's x negated into Kinect axes, mm to m, its
+ * torso and neck as the trunk, its hand as the wrist; the arm it calls
+ * right is the one that goes to the ear in "phone call" (the person's
+ * right, as right-handed callers do), and the person faces the sensor. */
+static void test_kard_frame_by_frame(void **state)
+{
+    (void)state;
+    char bin[256], out[128], cmd[1024], err[128];
+    const char *src = "tests/fixtures/kard/a15_s01_e01_realworld.txt";
+    snprintf(out, sizeof out, "%s/kard.lcmlog", dir);
+    snprintf(err, sizeof err, "%s/kard.txt", dir);
+    snprintf(cmd, sizeof cmd, "%s kard %s --out %s --label full 2> %s", tool("sodnf-import", bin, sizeof bin), src, out,
+             err);
+    assert_int_equal(run(cmd), 0);
+    static log_t L;
+    read_log(out, &L);
+    assert_int_equal(L.nstart, 1);
+    assert_string_equal(L.labels[0], "a15_s01_e01");
+    assert_int_equal(L.nframes, 167);
+    const sodnf_joint_set_t *v2 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
+    /* KARD line (0-based) of each Kinect joint compared */
+    static const struct { const char *kinect; int line; } m[] = {
+        {"Head", 0}, {"SpineShoulder", 1}, {"ShoulderRight", 2}, {"ElbowRight", 3}, {"WristRight", 4},
+        {"ShoulderLeft", 5}, {"ElbowLeft", 6}, {"WristLeft", 7}, {"SpineMid", 8}, {"KneeRight", 10}};
+    FILE *f = fopen(src, "r");
+    assert_non_null(f);
+    double minr = 1e9, minl = 1e9;
+    for (int fi = 0; fi < 167; fi++) {
+        double v[15][3];
+        for (int r = 0; r < 15; r++)
+            assert_int_equal(fscanf(f, "%lf %lf %lf", &v[r][0], &v[r][1], &v[r][2]), 3);
+        const sodnf_joints_frame_t *fr = &L.frames[fi];
+        assert_int_equal(fr->joint_set, SODNF_JOINT_SET_KINECT_V2);
+        assert_close((fr->utime - L.frames[0].utime) * 1e-6, fi / 30.0, 1e-6); /* 30 fps */
+        for (size_t k = 0; k < sizeof m / sizeof m[0]; k++) {
+            int j = sodnf_joints_find(v2, m[k].kinect);
+            assert_true(j >= 0);
+            assert_int_equal(fr->state[j], SODNF_JOINT_TRACKED);
+            /* float positions: 1e-6 m is well above their rounding at 3 m */
+            assert_close(fr->position[j][0], -v[m[k].line][0] * 1e-3, 1e-6);
+            assert_close(fr->position[j][1], v[m[k].line][1] * 1e-3, 1e-6);
+            assert_close(fr->position[j][2], v[m[k].line][2] * 1e-3, 1e-6);
+        }
+        int hd = sodnf_joints_find(v2, "Head"), wr = sodnf_joints_find(v2, "WristRight"),
+            wl = sodnf_joints_find(v2, "WristLeft");
+        double dr = 0, dl = 0;
+        for (int a = 0; a < 3; a++) {
+            dr += pow(fr->position[wr][a] - fr->position[hd][a], 2);
+            dl += pow(fr->position[wl][a] - fr->position[hd][a], 2);
+        }
+        minr = fmin(minr, sqrt(dr));
+        minl = fmin(minl, sqrt(dl));
+        /* the right shoulder on the sensor's left (+x) of the left one */
+        assert_true(fr->position[sodnf_joints_find(v2, "ShoulderRight")][0] >
+                    fr->position[sodnf_joints_find(v2, "ShoulderLeft")][0]);
+    }
+    fclose(f);
+    assert_true(minr < 0.2); /* the right hand at the ear */
+    assert_true(minl > 0.6); /* the left one stays down */
 }
 
 int main(void)
@@ -840,6 +945,7 @@ int main(void)
         cmocka_unit_test(test_other_formats_refused),
         cmocka_unit_test(test_long_file_without_markers),
         cmocka_unit_test(test_real_files),
+        cmocka_unit_test(test_kard_frame_by_frame),
     };
     return cmocka_run_group_tests_name("sodnf-import", tests, setup, teardown);
 }
