@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "sodnf/sodnf.h"
 #include "toolutil.h"
@@ -177,6 +178,70 @@ static void test_lcm_program_with_pkg_config(void **state)
     assert_non_null(strstr(got, "round trip ok, fingerprint checked"));
 }
 
+/* The README's example program (docs/examples/learn_from_files.c), built
+ * exactly as its comment says: pkg-config and an rpath, no
+ * LD_LIBRARY_PATH. Its centres must be the daemon's for the same files
+ * (sodnf-import, sodnfd --replay, sodnf-log), to the 6 decimals both print. */
+static void test_example_program(void **state)
+{
+    (void)state;
+    char cmd[16384], exe[200], out[260], imp[256], d[256], lg[256], cwd[4096];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    snprintf(exe, sizeof exe, "%s/learn_from_files", dir);
+    snprintf(out, sizeof out, "%s/example.csv", dir);
+    static const char *runs[][2] = {{"bvh", "tests/fixtures/bvh/boxing_toes.bvh tests/fixtures/bvh/cmu_01_01.bvh"},
+                                    {"kard", "tests/fixtures/kard/a15_s01_e01_realworld.txt tests/fixtures/kard/a15_s02_e01_realworld.txt"}};
+    snprintf(cmd, sizeof cmd,
+             "PKG_CONFIG_PATH='%s/lib/pkgconfig' && export PKG_CONFIG_PATH && unset LD_LIBRARY_PATH && "
+             "cc -std=c11 -Wall -Wextra -Wpedantic -Werror docs/examples/learn_from_files.c -o '%s' "
+             "$(pkg-config --cflags --libs sodnf-offline) -Wl,-rpath,$(pkg-config --variable=libdir sodnf) && "
+             "'%s' %s %s > '%s' 2>/dev/null && '%s' %s %s >> '%s' 2>/dev/null",
+             stage, exe, exe, runs[0][0], runs[0][1], out, exe, runs[1][0], runs[1][1], out);
+    assert_int_equal(run_status(cmd), 0);
+    /* the daemon's centres for the same files */
+    tool("sodnf-import", imp, sizeof imp);
+    tool("sodnfd", d, sizeof d);
+    tool("sodnf-log", lg, sizeof lg);
+    for (int r = 0; r < 2; r++) {
+        snprintf(cmd, sizeof cmd,
+                 "cd '%s' && '%s' %s %s --out '%s/i.lcm' 2>/dev/null && '%s' --replay '%s/i.lcm' --out '%s/o.lcm' "
+                 "2>/dev/null && '%s' --replay '%s/o.lcm' --centroids '%s/c.csv' 2>/dev/null && "
+                 "grep -v '^#' '%s/c.csv' | tail -n +2 >> '%s/daemon.csv' && rm -f '%s/i.lcm' '%s/o.lcm' '%s/c.csv'",
+                 cwd, imp, runs[r][0], runs[r][1], dir, d, dir, dir, lg, dir, dir, dir, dir, dir, dir, dir);
+        assert_int_equal(run_status(cmd), 0);
+    }
+    char dp[300];
+    snprintf(dp, sizeof dp, "%s/daemon.csv", dir);
+    FILE *e = fopen(out, "r"), *g = fopen(dp, "r");
+    assert_non_null(e);
+    assert_non_null(g);
+    char a[4096], b[4096];
+    int rows = 0, valid = 0;
+    while (fgets(a, sizeof a, e)) {
+        if (!strncmp(a, "label,", 6))
+            continue;
+        assert_non_null(fgets(b, sizeof b, g));
+        /* daemon: demo_index,utime,label,valid,centre,... */
+        char label[256], dl[256];
+        double c = -1, dc;
+        int dv;
+        int n = sscanf(a, "%255[^,],%lf", label, &c);
+        assert_int_equal(sscanf(b, "%*d,%*d,%255[^,],%d,%lf", dl, &dv, &dc), 3);
+        assert_string_equal(label, dl);
+        assert_int_equal(n == 2, dv);
+        if (dv) {
+            assert_true(fabs(c - dc) < 5e-7);
+            valid++;
+        }
+        rows++;
+    }
+    assert_null(fgets(b, sizeof b, g));
+    fclose(e);
+    fclose(g);
+    assert_int_equal(rows, 4);
+    assert_true(valid >= 2); /* a fresh field's first presentation may form no peak */
+}
+
 static void test_installed_files(void **state)
 {
     (void)state;
@@ -314,6 +379,7 @@ int main(void)
         cmocka_unit_test(test_installed_files),
         cmocka_unit_test(test_core_program_with_pkg_config),
         cmocka_unit_test(test_lcm_program_with_pkg_config),
+        cmocka_unit_test(test_example_program),
         cmocka_unit_test(test_exported_symbols_are_prefixed),
         cmocka_unit_test(test_headers_stand_alone),
         cmocka_unit_test(test_includes_point_downward),
