@@ -1,5 +1,10 @@
 #include "testutil.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include "sodnf/error.h"
+
 #include <stdio.h>
 #include <sys/stat.h>
 
@@ -296,6 +301,7 @@ static void corrupt_and_expect(const char *how, long offset, int truncate_to, co
     static float w0[600 * 200], w1[600 * 200];
     weights(b, w0);
     assert_int_equal(sodnf_checkpoint_load(path, b, 1, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(sodnf_err_kind(errno), SODNF_ERR_DAMAGED); /* the kind, as a code */
     if (!strstr(err, needle))
         fail_msg("%s: '%s' lacks '%s'", how, err, needle);
     weights(b, w1);
@@ -321,11 +327,33 @@ static void test_refuses_corrupt_files(void **state)
     /* other dimensions, other parameters, no file */
     sodnf_pipeline_t *b = make(300, 0.7);
     assert_int_equal(sodnf_checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(sodnf_err_kind(errno), SODNF_ERR_OTHER);
     assert_non_null(strstr(err, "n_som 600"));
     sodnf_pipeline_destroy(b);
     b = make(600, 0.5);
     assert_int_equal(sodnf_checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(sodnf_err_kind(errno), SODNF_ERR_OTHER);
     assert_non_null(strstr(err, "other engine or vector parameters"));
+    sodnf_pipeline_destroy(b);
+    /* a good checkpoint with no file descriptor left to open it: a
+     * resource limit, not a bad file */
+    b = make(600, 0.7);
+    struct rlimit old, tight;
+    assert_int_equal(getrlimit(RLIMIT_NOFILE, &old), 0);
+    /* dup gives the lowest free descriptor: every one below it is taken,
+     * so with it held and the limit just above it, none is free */
+    int probe = dup(0);
+    assert_true(probe >= 0);
+    tight = old;
+    tight.rlim_cur = (rlim_t)probe + 1;
+    assert_int_equal(setrlimit(RLIMIT_NOFILE, &tight), 0);
+    int r = sodnf_checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err);
+    int e = errno;
+    assert_int_equal(setrlimit(RLIMIT_NOFILE, &old), 0);
+    close(probe);
+    assert_int_equal(r, -1);
+    assert_int_equal(sodnf_err_kind(e), SODNF_ERR_RESOURCE);
+    assert_int_equal(sodnf_pipeline_demo_index(b), 0);
     char missing[160];
     snprintf(missing, sizeof missing, "%s/none.ck", dir);
     assert_int_equal(sodnf_checkpoint_load(missing, b, 1, NULL, NULL, err, sizeof err),

@@ -142,6 +142,24 @@ static void test_print_roundtrip(void **state)
     assert_memory_equal(&o, &saved, sizeof o);
 }
 
+/* --help lines: an empty string default reads "none", never "(default )" */
+static void test_help_defaults(void **state)
+{
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.n = 7;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_non_null(f);
+    sodnf_config_help(f, &g, 1);
+    assert_int_equal(fclose(f), 0);
+    assert_non_null(strstr(buf, "--n                    count (default 7)\n"));
+    assert_non_null(strstr(buf, "--name                 name (default none)\n"));
+    assert_null(strstr(buf, "(default )"));
+    free(buf);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -149,6 +167,7 @@ int main(void)
         cmocka_unit_test(test_bad_values_named),
         cmocka_unit_test(test_file_and_args),
         cmocka_unit_test(test_print_roundtrip),
+        cmocka_unit_test(test_help_defaults),
     };
     return cmocka_run_group_tests_name("config", tests, NULL, NULL);
 }

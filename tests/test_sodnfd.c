@@ -583,9 +583,30 @@ static void test_refuses_bad_checkpoint_without_touching_it(void **state)
     fclose(f);
     snprintf(cmd, sizeof cmd, "cp %s %s", ck, before);
     assert_int_equal(run(cmd), 0);
-    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --checkpoint %s 2>/dev/null", bin, logp, out, ck);
-    assert_int_equal(run(cmd), 2);
+    char said[240];
+    snprintf(said, sizeof said, "%s/said.txt", dir);
+    /* a failure (1), not a wrong command line (2); the advice fits a
+     * damaged file, and "resumed" is never said */
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --checkpoint %s 2>%s", bin, logp, out, ck, said);
+    assert_int_equal(run(cmd), 1);
     assert_true(same_file(ck, before));
+    assert_non_null(strstr(slurp(said), "it is damaged and left as it is; --fresh starts learning anew"));
+    assert_null(strstr(slurp(said), "resumed"));
+    /* a good checkpoint that cannot be opened for a resource reason (too
+     * few file descriptors: the smallest limit at which the daemon gets as
+     * far as its checkpoint) is refused without "--fresh" */
+    char good[240];
+    snprintf(good, sizeof good, "%s/good.ck", dir);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --checkpoint %s 2>/dev/null", bin, logp, out, good);
+    assert_int_equal(run(cmd), 0);
+    snprintf(cmd, sizeof cmd,
+             "for n in 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20; do (ulimit -n $n; exec %s --replay %s --out %s.x "
+             "--checkpoint %s) 2>%s; rc=$?; grep -q 'refusing checkpoint' %s && exit $rc; done; exit 99",
+             bin, logp, out, good, said, said);
+    assert_int_equal(run(cmd), 1);
+    char *t = slurp(said);
+    if (!strstr(t, "a resource limit (open files, memory), not a bad checkpoint") || strstr(t, "--fresh"))
+        fail_msg("advice for EMFILE: %s", t);
     /* --fresh starts anew and replaces it */
     snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --checkpoint %s --fresh 2>/dev/null", bin, logp, out, ck);
     assert_int_equal(run(cmd), 0);

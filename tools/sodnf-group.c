@@ -823,7 +823,8 @@ int main(int argc, char **argv)
             criterion_t *c = &o.crit[o.ncrit++];
             const char *eq = strchr(v, '=');
             snprintf(c->name, sizeof c->name, "%.*s", eq ? (int)(eq - v) : (int)strlen(v), v);
-            if (eq && sodnf_labelmap_read(eq + 1, &c->map, err, sizeof err) < 0)
+            if (eq && cli_readable(&cl, "--criterion", eq + 1) == 0 &&
+                sodnf_labelmap_read(eq + 1, &c->map, err, sizeof err) < 0)
                 cli_fail(&cl, "--criterion %s: %s", c->name, err);
         } else if (cli_opt_u64(&cl, "from", &u)) {
             o.from = u < (uint64_t)1 << 40 ? (long)u : 1L << 40;
@@ -844,7 +845,7 @@ int main(int argc, char **argv)
                    cli_opt_double(&cl, "places_floor", 0, 0.99, &o.places_floor)) {
         } else if (cli_opt(&cl, "ceiling", &v)) {
             sodnf_labelmap_free(&o.subjects);
-            if (v && sodnf_labelmap_read(v, &o.subjects, err, sizeof err) < 0)
+            if (v && cli_readable(&cl, "--subjects", v) == 0 && sodnf_labelmap_read(v, &o.subjects, err, sizeof err) < 0)
                 cli_fail(&cl, "--ceiling %s: %s", v, err);
         } else if (cli_opt(&cl, "vectors", &v)) {
             if (v && o.nvectors < MAX_TRIALS)
@@ -865,7 +866,7 @@ int main(int argc, char **argv)
             o.assign = v;
         } else if (cli_opt(&cl, "seen", &v)) {
             sodnf_labelmap_free(&o.seen);
-            if (v && sodnf_labelmap_read(v, &o.seen, err, sizeof err) < 0)
+            if (v && cli_readable(&cl, "--seen", v) == 0 && sodnf_labelmap_read(v, &o.seen, err, sizeof err) < 0)
                 cli_fail(&cl, "--seen %s: %s", v, err);
         } else if (cli_positional(&cl, &v)) {
             if (nfiles < MAX_TRIALS)

@@ -44,7 +44,7 @@ static const sodnf_config_key_t keys[] = {
     {"inferred", SODNF_CONFIG_DOUBLE, offsetof(opts_t, inferred), 0, 1, "", "probability that an arm joint is only inferred (3x noise)", NULL},
     {"rate", SODNF_CONFIG_DOUBLE, offsetof(opts_t, rate), 1, 1000, "Hz", "tracker frame rate", NULL},
     {"rest", SODNF_CONFIG_DOUBLE, offsetof(opts_t, rest), 0, 60, "s", "resting frames between movements", NULL},
-    {"scenarios", SODNF_CONFIG_STRING, offsetof(opts_t, scenarios), 0, 0, "", "comma-separated scenario labels (default a-j)", NULL},
+    {"scenarios", SODNF_CONFIG_STRING, offsetof(opts_t, scenarios), 0, 0, "", "comma-separated scenario labels (default: empty, every one of a-j)", NULL},
 };
 
 typedef struct {

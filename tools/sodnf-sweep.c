@@ -539,6 +539,12 @@ int main(int argc, char **argv)
     }
     spec_t s;
     char err[1024];
+    FILE *probe = fopen(specp, "r");
+    if (!probe) { /* a file that cannot be read: a failure, 1; a bad spec: usage, 2 */
+        fprintf(stderr, "sodnf-sweep: %s: %s\n", specp, strerror(errno));
+        return 1;
+    }
+    fclose(probe);
     if (parse_spec(specp, &s, err, sizeof err) < 0) {
         fprintf(stderr, "sodnf-sweep: %s\n", err);
         return 2;
@@ -556,7 +562,7 @@ int main(int argc, char **argv)
         snprintf(trial_bin, sizeof trial_bin, "%s", abs_trial);
     if (!realpath(vec, abs_vec)) {
         fprintf(stderr, "sodnf-sweep: --vectors %s: %s\n", vec, strerror(errno));
-        return 2;
+        return 1;
     }
     vec = abs_vec;
     if (realpath(dir, abs_dir))

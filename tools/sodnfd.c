@@ -29,6 +29,7 @@
 #include "sodnf/lcm/msg.h"
 #include "sodnf/lcm/log.h"
 #include "sodnf/hash.h"
+#include "sodnf/error.h"
 #include "sodnf/lcm/node.h"
 #include "sodnf/outfile.h"
 
@@ -87,8 +88,9 @@ static int handle_signals(int sig_fd, sodnf_node_t *d, const opts_t *op)
 }
 
 static sodnf_node_t *start_node(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *pp,
-                                const opts_t *op, lcm_t *lcm, lcm_eventlog_t *out, int replay)
+                                const opts_t *op, lcm_t *lcm, lcm_eventlog_t *out, int replay, int *resumed_out)
 {
+    *resumed_out = 0;
     char err[1024];
     sodnf_node_t *d = sodnf_node_create(o, pp, lcm, out, replay, err, sizeof err);
     if (!d) {
@@ -97,11 +99,33 @@ static sodnf_node_t *start_node(const sodnf_node_opts_t *o, const sodnf_pipeline
     }
     int resumed = 0;
     if (sodnf_node_resume(d, op->fresh, &resumed, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnfd: refusing checkpoint %s\nsodnfd: it is left as it is; use --fresh "
-                        "to start learning anew (and overwrite it)\n", err);
+        /* the advice follows the kind of failure, never "--fresh" for a
+         * checkpoint that may be good */
+        sodnf_err_kind_t k = sodnf_err_kind(errno);
+        static const char *const advice[] = {
+            [SODNF_ERR_DAMAGED] = "it is damaged and left as it is; --fresh starts learning anew (and overwrites it)",
+            [SODNF_ERR_OTHER] = "it is left as it is: run with the configuration it was made with, or --fresh to "
+                                "start anew (overwriting it)",
+            [SODNF_ERR_MISSING] = "it could not be opened; nothing was changed",
+            [SODNF_ERR_ACCESS] = "this user may not read it (permission); it is left as it is",
+            [SODNF_ERR_RESOURCE] = "a resource limit (open files, memory), not a bad checkpoint: it is left as "
+                                   "it is; run again when the resource is free",
+            [SODNF_ERR_IO] = "it could not be read (an I/O error); it is left as it is",
+        };
+        fprintf(stderr, "sodnfd: refusing checkpoint %s\nsodnfd: %s\n", err, advice[k]);
         sodnf_node_destroy(d);
         return NULL;
     }
+    *resumed_out = resumed;
+    return d;
+}
+
+/* Said only once every check of the checkpoint has passed (a replay
+ * checks its recording after start_node): "resumed" is never followed by
+ * a refusal. */
+static void say_resumed(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *pp, sodnf_node_t *d,
+                        int resumed, int replay)
+{
     if (resumed && !pp->opts.adapt)
         fprintf(stderr, "sodnfd: recognising with %s (%" PRId64 " presentations learnt, %d places): adapt 0 "
                         "learns nothing, the checkpoint stays as it is\n",
@@ -113,7 +137,6 @@ static sodnf_node_t *start_node(const sodnf_node_opts_t *o, const sodnf_pipeline
                 replay ? " (skipped again in this replay)" : "");
     else if (!pp->opts.adapt)
         fprintf(stderr, "sodnfd: adapt 0 without a learnt checkpoint: recognising with the initial weights\n");
-    return d;
 }
 
 /* "0,2-3" -> set; -1 with the reason for a malformed list or a CPU this
@@ -220,16 +243,18 @@ static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p
         fprintf(stderr, "sodnfd: cannot open LCM %s\n", op->url[0] ? op->url : "(default URL)");
         return 1;
     }
-    sodnf_node_t *d = start_node(o, pp, op, lcm, NULL, 0);
+    int resumed;
+    sodnf_node_t *d = start_node(o, pp, op, lcm, NULL, 0, &resumed);
     if (!d) {
         lcm_destroy(lcm);
-        return 2;
+        return 1;
     }
     if (apply_realtime(o) < 0) {
         sodnf_node_destroy(d);
         lcm_destroy(lcm);
         return 2;
     }
+    say_resumed(o, pp, d, resumed, 0);
     fprintf(stderr, "sodnfd: listening on %s, n_som %d, n_obs %d, seed %" PRIu64 "\n",
             url_said(op->url), sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_obs, pp->eng.seed);
@@ -430,8 +455,9 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
     /* the whole log's structure first: a damaged log is refused before
      * anything is learnt or written */
     if (!op->skip_damaged && sodnf_log_check(op->replay, &total, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnfd: %s\nsodnfd: nothing learnt, nothing written (--skip_damaged "
-                        "skips damaged stretches and counts them)\n", err);
+        int damaged = sodnf_err_kind(errno) == SODNF_ERR_DAMAGED;
+        fprintf(stderr, "sodnfd: %s\nsodnfd: nothing learnt, nothing written%s\n", err,
+                damaged ? " (--skip_damaged skips damaged stretches and counts them)" : "");
         return 1;
     }
     const char *inputs[] = {op->replay, o->checkpoint[0] ? o->checkpoint : NULL};
@@ -453,13 +479,15 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         sodnf_outfile_abort(&of);
         return 1;
     }
-    sodnf_node_t *d = start_node(o, pp, op, NULL, out, 1);
-    if (!d || apply_realtime(o) < 0) {
+    int resumed;
+    sodnf_node_t *d = start_node(o, pp, op, NULL, out, 1, &resumed);
+    int rt = d ? apply_realtime(o) : 0;
+    if (!d || rt < 0) {
         sodnf_node_destroy(d);
         sodnf_log_close(rd);
         lcm_eventlog_destroy(out);
         sodnf_outfile_abort(&of);
-        return 2;
+        return d ? 2 : 1;
     }
     /* resume knows what it resumes: the checkpoint names the events it was
      * learnt from; skipping them is only right on the same recording */
@@ -471,17 +499,31 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         const char *why = NULL;
         if (src.kind == SODNF_SOURCE_LIVE)
             why = "it was learnt live, not from this recording";
-        else if (src.kind == SODNF_SOURCE_LOG &&
-                 (sodnf_log_prefix_hash(op->replay, src.events, &h, err, sizeof err) < 0 || h != src.hash))
-            why = "it was learnt from another recording (the first events differ)";
+        else if (src.kind == SODNF_SOURCE_LOG) {
+            if (sodnf_log_prefix_hash(op->replay, src.events, &h, err, sizeof err) < 0 &&
+                sodnf_err_kind(errno) != SODNF_ERR_DAMAGED) {
+                /* the recording could not be read again: that says
+                 * nothing about the checkpoint */
+                fprintf(stderr, "sodnfd: %s\nsodnfd: nothing learnt, nothing written; the checkpoint is left "
+                                "as it is\n", err);
+                sodnf_node_destroy(d);
+                sodnf_log_close(rd);
+                lcm_eventlog_destroy(out);
+                sodnf_outfile_abort(&of);
+                return 1;
+            }
+            if (h != src.hash)
+                why = "it was learnt from another recording (the first events differ)";
+        }
         if (why && !op->resume_other) {
-            fprintf(stderr, "sodnfd: refusing checkpoint %s: %s\nsodnfd: --resume_other goes on learning "
-                            "from %s (skipping nothing), --fresh starts anew\n", o->checkpoint, why, op->replay);
+            fprintf(stderr, "sodnfd: refusing checkpoint %s: %s\nsodnfd: it is left as it is; --resume_other "
+                            "goes on learning from %s (skipping nothing), --fresh starts anew\n",
+                    o->checkpoint, why, op->replay);
             sodnf_node_destroy(d);
             sodnf_log_close(rd);
             lcm_eventlog_destroy(out);
             sodnf_outfile_abort(&of);
-            return 2;
+            return 1;
         }
         if (why) {
             fprintf(stderr, "sodnfd: %s; learning goes on from the start of %s\n", why, op->replay);
@@ -502,15 +544,16 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
             sodnf_node_destroy(d);
             opts_t fresh = *op;
             fresh.fresh = 1;
-            if (!(d = start_node(o, pp, &fresh, NULL, out, 1))) {
+            if (!(d = start_node(o, pp, &fresh, NULL, out, 1, &resumed))) {
                 sodnf_log_close(rd);
                 lcm_eventlog_destroy(out);
                 sodnf_outfile_abort(&of);
-                return 2;
+                return 1;
             }
             learnt = 0;
         }
     }
+    say_resumed(o, pp, d, resumed, 1);
     fprintf(stderr, "sodnfd: replaying %s, n_som %d, n_obs %d, seed %" PRIu64 "\n", op->replay,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_obs, pp->eng.seed);

@@ -75,7 +75,10 @@ void sodnf_checkpoint_unlock(int fd);
  * and copies up to *nx extra counters (*nx set to how many). Returns
  * SODNF_CHECKPOINT_MISSING when the file does not exist (a first run:
  * nothing changed, err names the path), and -1 with the reason in err, pl
- * untouched, for an unreadable, truncated, corrupt or mismatched file. */
+ * untouched, for an unreadable, truncated, corrupt or mismatched file;
+ * errno then says the kind (sodnf/error.h): SODNF_EDAMAGED corrupt or
+ * truncated, SODNF_EOTHER made for another configuration, else the
+ * system's errno of the read (a resource limit is not a bad checkpoint). */
 int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_counters, uint64_t *extra,
                     int *nx, char *err, size_t errlen);
 

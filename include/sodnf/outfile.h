@@ -70,7 +70,8 @@ int sodnf_outfile_leftover(const char *name, const char *base);
 int sodnf_outfile_sweep(const char *path);
 
 /* Inputs too are refused when they are not regular files (a directory
- * reads as an empty file on Linux). 0 or -1. */
+ * reads as an empty file on Linux). 0 or -1; errno says the kind
+ * (sodnf/error.h: stat's errno, EISDIR, or ENXIO for a FIFO or device). */
 int sodnf_input_check(const char *path, char *err, size_t errlen);
 
 #ifdef __cplusplus

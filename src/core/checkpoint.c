@@ -1,4 +1,6 @@
 #include "sodnf/checkpoint.h"
+
+#include "sodnf/error.h"
 #include "sodnf/hash.h"
 #include "sodnf/outfile.h"
 
@@ -280,30 +282,43 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
     sodnf_t *eng = sodnf_pipeline_engine(pl);
     if (!eng) {
         snprintf(err, errlen, "checkpoint: no engine to load into (learn = 0)");
+        errno = SODNF_EOTHER;
         return -1;
     }
     FILE *f = fopen(path, "rb");
     if (!f) {
-        int missing = errno == ENOENT;
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        int e = errno, missing = e == ENOENT;
+        snprintf(err, errlen, "%s: %s", path, strerror(e));
+        errno = e;
         return missing ? SODNF_CHECKPOINT_MISSING : -1;
     }
     struct stat st;
-    if (fstat(fileno(f), &st) != 0 || st.st_size < 64 || st.st_size > (1LL << 34)) {
+    if (fstat(fileno(f), &st) != 0) {
+        int e = errno;
+        fclose(f);
+        snprintf(err, errlen, "%s: %s", path, strerror(e));
+        errno = e;
+        return -1;
+    }
+    if (st.st_size < 64 || st.st_size > (1LL << 34)) {
         fclose(f);
         snprintf(err, errlen, "%s: not a checkpoint (size %lld)", path, (long long)st.st_size);
+        errno = SODNF_EDAMAGED;
         return -1;
     }
     size_t size = (size_t)st.st_size;
     unsigned char *buf = malloc(size);
     if (!buf || fread(buf, 1, size, f) != size) {
+        int e = !buf ? ENOMEM : ferror(f) && errno ? errno : EIO;
         fclose(f);
         free(buf);
-        snprintf(err, errlen, "%s: read failed", path);
+        snprintf(err, errlen, "%s: %s", path, !buf ? "out of memory" : strerror(e));
+        errno = e;
         return -1;
     }
     fclose(f);
     const char *why = NULL;
+    int other = 0; /* sound, but made for another configuration */
     uint64_t stored;
     memcpy(&stored, buf + size - 8, 8);
     sodnf_sol_t *sol = sodnf_sol(eng);
@@ -336,9 +351,11 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         snprintf(err, errlen, "%s: made for n_obs %u n_som %u, this run has n_obs %d n_som %d",
                  path, n_obs, n_som, sodnf_sol_n_obs(sol), sodnf_sol_n_som(sol));
         free(buf);
+        errno = SODNF_EOTHER;
         return -1;
     }
     if (hash != sodnf_checkpoint_params_hash(pl)) {
+        other = 1;
         why = "made with other engine or vector parameters (use the same config, or start fresh; "
               "one saved before path_share existed resumes with path_share 0)";
         goto bad;
@@ -404,6 +421,7 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         if (!ok) {
             snprintf(err, errlen, "%s: %s", path, perr);
             free(buf);
+            errno = SODNF_EDAMAGED;
             return -1;
         }
     }
@@ -443,5 +461,6 @@ bad:
     snprintf(err, errlen, "%s: %s", path, why);
     free(vs);
     free(buf);
+    errno = other ? SODNF_EOTHER : SODNF_EDAMAGED;
     return -1;
 }

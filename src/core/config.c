@@ -366,7 +366,12 @@ void sodnf_config_help(FILE *f, const sodnf_config_group_t *groups, size_t ngrou
                 fprintf(f, " [%s]", k->unit);
             if (k->type == SODNF_CONFIG_ENUM)
                 fprintf(f, " (%s)", k->choices);
-            fprintf(f, " (default %s)\n", v);
+            /* a doc that says its own default (what empty means) is not
+             * followed by an empty "(default )" */
+            if (strstr(k->doc, "(default"))
+                fprintf(f, "\n");
+            else
+                fprintf(f, " (default %s)\n", v[0] ? v : "none");
         }
 }
 

@@ -29,11 +29,14 @@ int sodnf_input_check(const char *path, char *err, size_t errlen)
 {
     struct stat st;
     if (stat(path, &st) != 0) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        int e = errno;
+        snprintf(err, errlen, "%s: %s", path, strerror(e));
+        errno = e;
         return -1;
     }
     if (!S_ISREG(st.st_mode)) {
         snprintf(err, errlen, "%s: is %s, not a file to read", path, kind(st.st_mode));
+        errno = S_ISDIR(st.st_mode) ? EISDIR : ENXIO;
         return -1;
     }
     return 0;

@@ -1,5 +1,7 @@
 #include "sodnf/lcm/log.h"
 
+#include "sodnf/error.h"
+
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,8 +52,10 @@ sodnf_log_reader_t *sodnf_log_open(const char *path, int skip_damaged, char *err
     struct stat st;
     r->chan = malloc(CHANNEL_MAX + 1);
     if (!r->f || fstat(fileno(r->f), &st) != 0 || !r->chan) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno ? errno : ENOMEM));
+        int e = errno ? errno : ENOMEM;
+        snprintf(err, errlen, "%s: %s", path, strerror(e));
         sodnf_log_close(r);
+        errno = e;
         return NULL;
     }
     r->size = (int64_t)st.st_size;
@@ -84,10 +88,13 @@ int sodnf_log_prefix_hash(const char *path, int64_t events, uint64_t *hash, char
         ;
     if (rc == 0 && r->count < events) {
         snprintf(err, errlen, "%s: %lld events, fewer than %lld", path, (long long)r->count, (long long)events);
+        errno = SODNF_EDAMAGED; /* not the recording it names */
         rc = -1;
     }
     *hash = r->hash;
+    int e = errno;
     sodnf_log_close(r);
+    errno = e;
     return rc < 0 ? -1 : 0;
 }
 int64_t sodnf_log_damaged(const sodnf_log_reader_t *r) { return r->damaged; }
@@ -142,6 +149,7 @@ int sodnf_log_next(sodnf_log_reader_t *r, sodnf_log_event_t *ev, char *err, size
         if (!r->skip) {
             snprintf(err, errlen, "%s: damaged at byte %lld, after event %lld of those read: %s",
                      r->path, (long long)r->pos, (long long)r->count, why);
+            errno = SODNF_EDAMAGED;
             return -1;
         }
         /* skip to the next offset where a whole plausible event starts */
@@ -162,6 +170,7 @@ int sodnf_log_next(sodnf_log_reader_t *r, sodnf_log_event_t *ev, char *err, size
         unsigned char *d = realloc(r->data, cap);
         if (!d) {
             snprintf(err, errlen, "%s: out of memory for an event of %d bytes", r->path, dl);
+            errno = ENOMEM;
             return -1;
         }
         r->data = d;
@@ -169,8 +178,9 @@ int sodnf_log_next(sodnf_log_reader_t *r, sodnf_log_event_t *ev, char *err, size
     }
     if (fread(r->chan, 1, (size_t)cl, r->f) != (size_t)cl ||
         (dl && fread(r->data, 1, (size_t)dl, r->f) != (size_t)dl)) {
-        snprintf(err, errlen, "%s: read error at byte %lld: %s", r->path, (long long)r->pos,
-                 strerror(errno ? errno : EIO));
+        int e = errno ? errno : EIO;
+        snprintf(err, errlen, "%s: read error at byte %lld: %s", r->path, (long long)r->pos, strerror(e));
+        errno = e;
         return -1;
     }
     r->fpos += cl + dl;
@@ -203,6 +213,7 @@ int sodnf_log_check(const char *path, int64_t *events, char *err, size_t errlen)
             snprintf(err, errlen, "%s: damaged at byte %lld, after event %lld: %s", r->path,
                      (long long)r->pos, (long long)n, why);
             rc = -1;
+            errno = SODNF_EDAMAGED;
             break;
         }
         /* headers only: the payloads are skipped, not read */
@@ -211,6 +222,8 @@ int sodnf_log_check(const char *path, int64_t *events, char *err, size_t errlen)
     }
     if (events)
         *events = n;
+    int e = errno;
     sodnf_log_close(r);
+    errno = e;
     return rc;
 }

@@ -53,6 +53,18 @@ void cli_fail(cli_t *c, const char *fmt, ...)
     va_end(ap);
 }
 
+int cli_readable(cli_t *c, const char *what, const char *path)
+{
+    FILE *f = path ? fopen(path, "r") : NULL;
+    if (f) {
+        fclose(f);
+        return 0;
+    }
+    cli_fail(c, "%s %s: %s", what, path ? path : "", path ? strerror(errno) : "no file given");
+    c->file_failed = 1;
+    return -1;
+}
+
 /* Tokens from files are kept as offsets into one growing buffer until
  * every file is read; pointers are made once it no longer moves. */
 typedef struct {
@@ -190,6 +202,16 @@ int cli_begin(cli_t *c, const cli_spec_t *spec, int argc, char **argv)
             rc = -1;
             break;
         }
+        FILE *probe = fopen(v, "r");
+        if (!probe) {
+            /* a file that cannot be read is a failure (exit 1), not a
+             * wrong command line (2): the one rule of every program */
+            cli_fail(c, "--config %s: %s", v, strerror(errno));
+            c->file_failed = 1;
+            rc = -1;
+            break;
+        }
+        fclose(probe);
         if (sodnf_config_read_file(v, file_line, &t, err, sizeof err) < 0) {
             cli_fail(c, "--config %s", err);
             rc = -1;
@@ -472,7 +494,7 @@ int cli_end(cli_t *c)
     return 0;
 }
 
-int cli_exit(const cli_t *c) { return c->failed ? 2 : 0; }
+int cli_exit(const cli_t *c) { return c->file_failed ? 1 : c->failed ? 2 : 0; }
 
 void cli_free(cli_t *c)
 {

@@ -30,7 +30,9 @@
  *     }
  *     if (cli_end(&c) != 0) return cli_exit(&c);
  *
- * Errors are printed once, as "PROG: message", and cli_exit() is then 2.
+ * Errors are printed once, as "PROG: message", and cli_exit() is then 2
+ * (usage), or 1 when the error is a named file that cannot be read: one
+ * rule for every program, 2 for a wrong command line, 1 for a failure.
  */
 #include <stddef.h>
 #include <stdint.h>
@@ -62,6 +64,7 @@ typedef struct {
     const char **origin; /* "path:line" of file tokens, NULL for argv */
     int i;
     int failed, done, print_config;
+    int file_failed; /* the error was a file that cannot be read: exit 1 */
     int rest;           /* past "--": every argument is positional */
     char *store;        /* the text the file tokens point into */
     size_t store_len, store_cap;
@@ -98,6 +101,9 @@ void cli_fail(cli_t *c, const char *fmt, ...)
 int cli_end(cli_t *c);
 /* Exit status after cli_begin/cli_end returned non-zero: 0 or 2. */
 int cli_exit(const cli_t *c);
+/* 0 if path can be opened for reading; else the error "WHAT PATH: reason"
+ * as a failure (cli_exit 1, not 2) and -1. */
+int cli_readable(cli_t *c, const char *what, const char *path);
 void cli_free(cli_t *c);
 
 /* Whole numbers, strictly: the whole text, in range. 0, or -1 (out

@@ -31,7 +31,8 @@ typedef struct sodnf_log_reader sodnf_log_reader_t;
 
 /* Opens a regular file (a directory, FIFO or device is refused). With
  * skip_damaged, damaged stretches are skipped up to the next good event
- * and counted instead of ending the read. NULL with the reason in err. */
+ * and counted instead of ending the read. NULL with the reason in err;
+ * errno says the kind (sodnf/error.h). */
 sodnf_log_reader_t *sodnf_log_open(const char *path, int skip_damaged, char *err, size_t errlen);
 void sodnf_log_close(sodnf_log_reader_t *r);
 
@@ -43,7 +44,8 @@ int sodnf_log_next(sodnf_log_reader_t *r, sodnf_log_event_t *ev, char *err, size
 
 /* Check a whole log's structure without reading its payloads (fast: the
  * headers only). 0 with the number of events, or -1 with where it is
- * damaged in err. */
+ * damaged in err; errno says the kind (sodnf/error.h: SODNF_EDAMAGED for
+ * damage, the system's errno when the file could not be read). */
 int sodnf_log_check(const char *path, int64_t *events, char *err, size_t errlen);
 
 int64_t sodnf_log_count(const sodnf_log_reader_t *r);   /* events read so far */

@@ -97,6 +97,8 @@ void sodnf_node_destroy(sodnf_node_t *d);
 
 /* Load the checkpoint if there is one (unless fresh). 0: resumed or
  * nothing to resume (*resumed says which), -1: refused, err says why. */
+/* Loads the checkpoint (none, or --fresh: nothing). -1 with the reason in
+ * err and errno the kind (sodnf_checkpoint_load). */
 int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_t errlen);
 
 /* Replay: the events consumed so far (count and sodnf_log_hash), called
