@@ -68,7 +68,7 @@ PROGS_C   = $(wildcard tools/*.c)
 PROGS_CXX = $(wildcard tools/*.cpp)
 PROGS     = $(PROGS_C:tools/%.c=$(BUILD)/bin/%) $(PROGS_CXX:tools/%.cpp=$(BUILD)/bin/%)
 # bench and the engine demo are development programs: built, not installed
-INSTALL_PROGS = $(filter-out $(BUILD)/bin/sodnf-bench $(BUILD)/bin/sodnf-demo-engine,$(PROGS))
+INSTALL_PROGS = $(PROGS)
 TEST_SRC  = $(wildcard tests/test_*.c)
 TEST_CXX  = $(wildcard tests/test_*.cpp)
 TESTS     = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%) $(TEST_CXX:tests/%.cpp=$(BUILD)/tests/%)
@@ -369,6 +369,8 @@ install: all man
 	    sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' dist/$$p.pc.in > $(PCDIR)/$$p.pc || exit 1; done
 	sed 's|/usr/local/bin/|$(PREFIX)/bin/|' dist/sodnfd.service > $(DESTDIR)$(PREFIX)/lib/systemd/system/sodnfd.service
 	install -m 644 dist/sodnfd.conf $(DESTDIR)$(PREFIX)/share/sodnf/sodnfd.conf.example
+	install -d $(DESTDIR)$(PREFIX)/share/doc/sodnf/examples
+	install -m 644 docs/examples/*.c $(DESTDIR)$(PREFIX)/share/doc/sodnf/examples/
 
 clean:
 	rm -rf build

@@ -254,7 +254,10 @@ static void test_installed_files(void **state)
         "share/sodnf/lcmtypes/sodnf_skeleton_t.lcm", "share/sodnf/lcmtypes/sodnf_marker_t.lcm",
         "share/sodnf/python/sodnf/centroid_t.py", "bin/sodnf-view", "share/man/man1/sodnf-view.1",
         "share/man/man1/sodnfd.1", "share/man/man1/sodnf-log.1", "share/man/man1/sodnf-trial.1",
-        "lib/systemd/system/sodnfd.service"};
+        "lib/systemd/system/sodnfd.service", "bin/sodnf-bench", "bin/sodnf-demo-engine",
+        "share/man/man1/sodnf-bench.1", "share/man/man1/sodnf-demo-engine.1", "bin/sodnf-import",
+        "include/sodnf/offline/import.h", "include/sodnf/error.h",
+        "share/doc/sodnf/examples/learn_from_files.c"};
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++)
         if (!exists(want[i]))
             fail_msg("not installed: %s/%s", stage, want[i]);

@@ -243,11 +243,6 @@ static int msr_file(const char *path, const opts_t *o, set_t *s)
     return 0;
 }
 
-static int is_dir(const char *p)
-{
-    struct stat st;
-    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
-}
 
 static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 
@@ -1414,8 +1409,9 @@ int sodnf_import_file(sodnf_import_t *s, const char *path, char *err, size_t err
     err[0] = 0;
     s->err = err;
     s->errlen = errlen;
-    if (is_dir(path)) {
-        REFUSE(s, "%s: a directory (its files: sodnf_import_list)", path);
+    char why[SODNF_PATH_MAX + 128];
+    if (sodnf_input_check(path, why, sizeof why) < 0) { /* missing, a directory, a FIFO: before its name */
+        REFUSE(s, "%s", why);
         return -1;
     }
     int first = s->n, files = s->c.files, r;
