@@ -642,12 +642,21 @@ static void test_multicast_end_to_end(void **state)
     snprintf(cmd, sizeof cmd,
              "unshare -n sh -c '"
              "{ ip link set lo up && ip route add 224.0.0.0/4 dev lo; } || exit 3; "
-             "%s -u \"%s\" 2>%s/d.err & D=$!; "
+             "%s -u \"%s\" --checkpoint %s/live.ck --checkpoint_every 3 2>%s/d.err & D=$!; "
              "%s -u \"%s\" --centroids %s 2>%s/l.err & L=$!; "
              "sleep %.1f; lcm-logplayer -s %.1f -l \"%s\" %s >/dev/null 2>&1; sleep %.1f; "
-             "kill -TERM $D; wait $D; D_RC=$?; kill -TERM $L; wait $L; exit $D_RC'",
-             bin, url, dir, logbin, url, csv, dir, k, 20 / k, url, logp, 0.5 * k);
+             "kill -INT $D; wait $D; D_RC=$?; kill -TERM $L; wait $L; exit $D_RC'",
+             bin, url, dir, dir, logbin, url, csv, dir, k, 20 / k, url, logp, 0.5 * k);
     assert_int_equal(run(cmd), 0);
+    /* Ctrl-C says what it kept: where, how much, and how old the
+     * checkpoint before it was */
+    char errp[240], want[400];
+    snprintf(errp, sizeof errp, "%s/d.err", dir);
+    char *said = slurp(errp);
+    snprintf(want, sizeof want, "checkpoint written to %s/live.ck (%d presentations; the one before was written ", dir,
+             ndemos);
+    if (!strstr(said, "sodnfd: stopping on SIGINT") || !strstr(said, want) || !strstr(said, " s ago, at "))
+        fail_msg("on SIGINT the daemon said '%s' (want '%s')", said, want);
     FILE *f = fopen(csv, "r");
     assert_non_null(f);
     char line[1024];

@@ -52,6 +52,9 @@ struct sodnf_node {
     /* saving off the frame path: a forked child writes the checkpoint */
     pid_t saver;             /* the child writing one, 0 if none */
     int64_t saver_utime;     /* the message time its snapshot was taken at */
+    int64_t saver_demo;      /* ... and the presentations it holds */
+    double ck_wall;          /* monotonic s of the last checkpoint written (0: none yet) */
+    int64_t ck_demo;         /* presentations it holds */
     int save_due;            /* a save came due while one ran: at the next presentation */
     int outputs_failed;      /* an output write failed: no checkpoint may claim more */
     uint64_t withheld;       /* checkpoints not written because of that */
@@ -89,11 +92,15 @@ static void snapshot_extra(const sodnf_node_t *d, uint64_t *extra)
     extra[SODNF_NODE_COUNT + 4] = d->out_hash;
 }
 
-static void saved(sodnf_node_t *d, int ok, int64_t utime)
+static double wall_now(void);
+
+static void saved(sodnf_node_t *d, int ok, int64_t utime, int64_t demo)
 {
     if (ok) {
         d->count[SODNF_NODE_CHECKPOINTS]++;
         d->checkpoint_utime = utime;
+        d->ck_wall = wall_now();
+        d->ck_demo = demo;
     } else
         d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
 }
@@ -114,7 +121,7 @@ static void reap(sodnf_node_t *d, int block)
     if (r == d->saver && WIFSIGNALED(st))
         fprintf(stderr, "sodnfd: the checkpoint writer was killed by signal %d (the previous checkpoint is "
                         "kept); learning goes on\n", WTERMSIG(st));
-    saved(d, ok, d->saver_utime);
+    saved(d, ok, d->saver_utime, d->saver_demo);
     d->saver = 0;
 }
 
@@ -144,13 +151,13 @@ static void checkpoint_now(sodnf_node_t *d, int background, const char *then)
      * copy of the weights and the rest: no allocation, a fraction of a
      * presentation) */
     if (sodnf_checkpoint_encode(d->pl, extra, EXTRA_N, d->snap, d->snap_cap, &d->snap_len, err, sizeof err) < 0) {
-        saved(d, 0, 0);
+        saved(d, 0, 0, 0);
         fprintf(stderr, "sodnfd: %s%s\n", err, then);
         return;
     }
     /* the child syncs what is in the kernel: the buffered outputs go there first */
     if (d->out && fflush(d->out->f) != 0) {
-        saved(d, 0, 0);
+        saved(d, 0, 0, 0);
         fprintf(stderr, "sodnfd: checkpoint not written: flushing the outputs failed: %s%s\n", strerror(errno), then);
         return;
     }
@@ -174,12 +181,13 @@ static void checkpoint_now(sodnf_node_t *d, int background, const char *then)
         if (pid > 0) {
             d->saver = pid;
             d->saver_utime = d->now_utime;
+            d->saver_demo = sodnf_pipeline_demo_index(d->pl);
             return;
         }
         fprintf(stderr, "sodnfd: cannot start the checkpoint writer (fork: %s): saving in place\n", strerror(errno));
     }
     int ok = write_snapshot(d, err, sizeof err) == 0;
-    saved(d, ok, d->now_utime);
+    saved(d, ok, d->now_utime, sodnf_pipeline_demo_index(d->pl));
     if (!ok)
         fprintf(stderr, "sodnfd: %s%s\n", err, then);
 }
@@ -752,6 +760,12 @@ int sodnf_node_finish(sodnf_node_t *d, int save)
     sodnf_pipeline_finish(d->pl);
     reap(d, 1);
     int rc = 0;
+    /* what a stop keeps: said every time, so that nobody has to guess
+     * after a Ctrl-C */
+    char last[160] = "";
+    if (d->ck_wall > 0)
+        snprintf(last, sizeof last, "; the one before was written %.0f s ago, at %" PRId64 " presentations",
+                 wall_now() - d->ck_wall, d->ck_demo);
     if (save && d->o.checkpoint[0] && d->pp.opts.adapt && !sodnf_pipeline_skipping(d->pl)) {
         uint64_t before = d->count[SODNF_NODE_CHECKPOINTS];
         checkpoint_now(d, 0, "");
@@ -759,11 +773,19 @@ int sodnf_node_finish(sodnf_node_t *d, int save)
             rc = -1;
             if (d->outputs_failed)
                 fprintf(stderr, "sodnfd: no final checkpoint: an output could not be written (%s is as the last "
-                                "checkpoint before that left it)\n", d->o.checkpoint);
+                                "checkpoint before that left it%s)\n", d->o.checkpoint, last);
+            else if (last[0])
+                fprintf(stderr, "sodnfd: the final checkpoint was not written; %s holds the last one%s\n",
+                        d->o.checkpoint, last);
         } else
-            fprintf(stderr, "sodnfd: checkpoint written to %s (%" PRId64 " presentations)\n", d->o.checkpoint,
-                    sodnf_pipeline_demo_index(d->pl));
-    }
+            fprintf(stderr, "sodnfd: checkpoint written to %s (%" PRId64 " presentations%s)\n", d->o.checkpoint,
+                    sodnf_pipeline_demo_index(d->pl), last);
+    } else if (!d->o.checkpoint[0] && d->pp.opts.adapt && sodnf_pipeline_demo_index(d->pl) > 0)
+        fprintf(stderr, "sodnfd: no checkpoint: what was learnt (%" PRId64 " presentations) is not kept "
+                        "(--checkpoint FILE keeps it)\n", sodnf_pipeline_demo_index(d->pl));
+    else if (d->o.checkpoint[0] && !save)
+        fprintf(stderr, "sodnfd: no final checkpoint (the input was damaged); %s holds %s\n", d->o.checkpoint,
+                last[0] ? last + 2 : "what it held before this run");
     publish_status(d);
     return rc;
 }
