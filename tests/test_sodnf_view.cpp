@@ -113,10 +113,47 @@ static void test_replay_snapshots(void **)
     assert_int_equal(run("DISPLAY= WAYLAND_DISPLAY= " + bin("sodnf-view") + " -u memq:// 2>/dev/null"), 2);
 }
 
+// Live and headless, over UDP multicast in a private network namespace:
+// it says where it listens, each picture as it writes it, and at the stop
+// how many it saw and wrote.
+static void test_live_headless_says_what_it_does(void **)
+{
+    if (run("unshare -n true 2>/dev/null") != 0)
+        fail_msg("cannot create a network namespace (unshare -n): run the tests as root");
+    std::string sim = dir + "/lsim.lcmlog", out = dir + "/lout.lcmlog", snap = dir + "/live", err = dir + "/v.err";
+    assert_int_equal(run(bin("sodnf-sim") + " --out " + sim + " --count 2 2>/dev/null"), 0);
+    assert_int_equal(run(bin("sodnfd") + " --replay " + sim + " --out " + out + " 2>/dev/null"), 0);
+    const char *slow = std::getenv("SODNF_TEST_SLOW");
+    double k = slow ? std::atof(slow) : 1;
+    if (!(k >= 1))
+        k = 1;
+    char cmd[4096];
+    std::snprintf(cmd, sizeof cmd,
+                  "unshare -n sh -c '{ ip link set lo up && ip route add 224.0.0.0/4 dev lo; } || exit 3; "
+                  "%s -u udpm://239.255.76.67:7667?ttl=0 --snapshot %s --every 5 2>%s & V=$!; sleep %.1f; "
+                  "lcm-logplayer -s %.1f -l udpm://239.255.76.67:7667?ttl=0 %s >/dev/null 2>&1; sleep %.1f; "
+                  "kill -INT $V; wait $V'",
+                  bin("sodnf-view").c_str(), snap.c_str(), err.c_str(), k, 40 / k, out.c_str(), 0.5 * k);
+    assert_int_equal(run(cmd), 0);
+    FILE *f = std::fopen(err.c_str(), "r");
+    assert_non_null(f);
+    char text[8192];
+    size_t n = std::fread(text, 1, sizeof text - 1, f);
+    text[n] = 0;
+    std::fclose(f);
+    std::string want_pic = "sodnf-view: presentation 5: " + snap + "/view_000005.png";
+    if (!std::strstr(text, "sodnf-view: listening on udpm://239.255.76.67:7667?ttl=0, a picture every 5") ||
+        !std::strstr(text, want_pic.c_str()) ||
+        !std::strstr(text, "sodnf-view: stopped on SIGINT: 20 presentations seen, 4 pictures in"))
+        fail_msg("sodnf-view live said '%s'", text);
+    assert_int_equal(access((snap + "/view_000020.png").c_str(), F_OK), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_replay_snapshots),
+        cmocka_unit_test(test_live_headless_says_what_it_does),
     };
     return cmocka_run_group_tests_name("sodnf-view", tests, setup, teardown);
 }

@@ -510,24 +510,36 @@ int main(int argc, char **argv)
         if (s)
             lcm_subscription_set_queue_capacity(s, c == ch.field ? 4 : 64);
     }
-    if (!snap)
+    const char *shown = url ? url : std::getenv("LCM_DEFAULT_URL");
+    if (snap)
+        std::fprintf(stderr, "sodnf-view: listening on %s, a picture every %d presentation%s into %s (Ctrl-C stops)\n",
+                     shown && *shown ? shown : "LCM's default URL", every, every == 1 ? "" : "s", snap);
+    else
         cv::namedWindow("sodnf-view", cv::WINDOW_AUTOSIZE);
     bool paused = false, stop = false;
-    long saved = 0, last_drawn = -1;
+    long saved = 0, last_drawn = 0, pictures = 0; // pictures at multiples of --every, as a replay
+    int stop_sig = 0;
     double last_draw = 0;
     while (!stop) {
         struct pollfd pf[2] = {{lcm_get_fileno(lcm), POLLIN, 0}, {sig_fd, POLLIN, 0}};
         int r = poll(pf, 2, 30);
         if (r > 0 && (pf[0].revents & POLLIN))
             lcm_handle(lcm);
-        if (r > 0 && (pf[1].revents & POLLIN))
+        if (r > 0 && (pf[1].revents & POLLIN)) {
             stop = true;
+            int got[8];
+            int n = cli_signals_read(sig_fd, got, 8);
+            stop_sig = n > 0 ? got[0] : 0;
+        }
         double now = cli_now();
         if (snap) {
             if (L.centroids / every > last_drawn && L.centroids > 0) {
                 last_drawn = L.centroids / every;
-                if (save_png(v, snap, L.centroids) < 0)
+                std::string path;
+                if (save_png(v, snap, L.centroids, &path) < 0)
                     break;
+                pictures++;
+                std::fprintf(stderr, "sodnf-view: presentation %d: %s\n", L.centroids, path.c_str());
             }
         } else if (!paused && now - last_draw > 1.0 / 25) {
             last_draw = now;
@@ -546,5 +558,9 @@ int main(int argc, char **argv)
         }
     }
     lcm_destroy(lcm);
+    if (snap)
+        std::fprintf(stderr, "sodnf-view: stopped%s%s: %d presentations seen, %ld pictures in %s\n",
+                     stop_sig ? " on " : "", stop_sig == SIGINT ? "SIGINT" : stop_sig == SIGTERM ? "SIGTERM" : "",
+                     L.centroids, pictures, snap);
     return 0;
 }
