@@ -4,8 +4,11 @@
     PYTHONPATH=$(PREFIX)/share/sodnf/python python3 centroids.py [LCM_URL]
 
 The URL defaults to LCM's own (or $LCM_DEFAULT_URL); a recorded session
-reads as file:///path/to/out.lcmlog. Needs the `lcm` Python module
-(pip install lcm) and the message classes `make install` puts beside it.
+reads as file:///path/to/out.lcmlog and the program ends at its end (the
+log is read with lcm.EventLog: LCM's file:// provider does not end
+handle() at the end of a log in every release). Needs the `lcm` Python
+module (pip install lcm) and the message classes `make install` puts
+beside it.
 """
 import sys
 
@@ -16,7 +19,7 @@ from sodnf import centroid_t, status_t
 
 def main():
     url = sys.argv[1] if len(sys.argv) > 1 else None
-    lc = lcm.LCM(url) if url else lcm.LCM()
+    lc = None if url and url.startswith("file://") else lcm.LCM(url) if url else lcm.LCM()
     seen = {"centroids": 0}
 
     def on_centroid(channel, data):
@@ -32,6 +35,17 @@ def main():
         m = status_t.decode(data)
         print("status: %d frames, %d presentations" % (m.frames_received, m.presentations))
 
+    if url and url.startswith("file://"):
+        path = url[len("file://"):].split("?", 1)[0]
+        handlers = {"SODNF_CENTROID": on_centroid, "SODNF_STATUS": on_status}
+        try:
+            for ev in lcm.EventLog(path, "r"):
+                if ev.channel in handlers:
+                    handlers[ev.channel](ev.channel, ev.data)
+        except KeyboardInterrupt:
+            pass
+        print("%d centroids" % seen["centroids"])
+        return
     lc.subscribe("SODNF_CENTROID", on_centroid)
     lc.subscribe("SODNF_STATUS", on_status)
     try:

@@ -39,7 +39,10 @@ grep -v '^#' "$d/c.csv" | tail -n +2 | cut -d, -f1,10,11,12 > "$d/c.cols"
 check cmp -s "$d/c.cols" "$d/py.csv"
 check cmp -s "$d/c.cols" "$d/java.csv"
 # the example, on the recorded session: one line per centroid
-"$py" tools/interop/centroids.py "file://$(cd "$d" && pwd)/out.lcmlog" > "$d/example.txt" 2>&1 || true
+# (and it ends at the log's end: a hang would be timeout's 124)
+rc=0
+timeout 60 "$py" tools/interop/centroids.py "file://$(cd "$d" && pwd)/out.lcmlog" > "$d/example.txt" 2>&1 || rc=$?
+check test "$rc" -eq 0
 n=$("$bin/sodnf-log" --replay "$d/out.lcmlog" --centroids "$d/c.csv" 2>&1 | sed -n 's/^sodnf-log: \([0-9]*\) centroids.*/\1/p')
 got=$(grep -c '^presentation ' "$d/example.txt" || true)
 check test "$got" -eq "$n" -a "$n" -gt 0
