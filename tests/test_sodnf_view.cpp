@@ -78,8 +78,9 @@ static void test_replay_snapshots(void **)
     cv::Mat img = cv::imread(sp);
     // the ring panel: right half of the top half
     int W = 1000, H = 700, w2 = W / 2, h2 = H / 2;
-    double cx = w2 + (W - w2) / 2.0, cy = 30 + (h2 - 40) / 2.0;
-    double R = std::min(W - w2, h2 - 40) / 2.0 - 30, a = 2 * M_PI * centre / n - M_PI / 2;
+    // (its legend takes 76 px at the panel's foot)
+    double cx = w2 + (W - w2) / 2.0, cy = 30 + (h2 - 40 - 76) / 2;
+    double R = std::min(W - w2, h2 - 40 - 76) / 2.0 - 30, a = 2 * M_PI * centre / n - M_PI / 2;
     int x = (int)lround(cx + R * cos(a)), y = (int)lround(cy + R * sin(a));
     cv::Vec3b px = img.at<cv::Vec3b>(y, x);
     if (!(px[0] > 240 && px[1] > 240 && px[2] > 240))
@@ -89,7 +90,7 @@ static void test_replay_snapshots(void **)
     cv::Vec3b po = img.at<cv::Vec3b>(yo, xo);
     assert_false(po[0] > 240 && po[1] > 240 && po[2] > 240);
     // the field's last column: its brightest rows are around the centre
-    cv::Rect area(8, 28, w2 - 16, h2 - 36);
+    cv::Rect area(44, 28, w2 - 44 - 46, h2 - 36 - 14); // neuron ticks left, the colour bar right
     int col = area.x + area.width - 2, best = -1, besty = 0;
     for (int yy = area.y; yy < area.y + area.height; yy++) {
         cv::Vec3b q = img.at<cv::Vec3b>(yy, col);

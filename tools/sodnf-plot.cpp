@@ -25,6 +25,7 @@
 
 extern "C" {
 #include "cli.h"
+#include "palette.h"
 #include "sodnf/offline/csv.h"
 #include "sodnf/offline/group.h"
 #include "sodnf/lcm/log.h"
@@ -34,13 +35,7 @@ extern "C" {
 
 namespace {
 
-const cv::Scalar kPalette[20] = {
-    {180, 119, 31},  {14, 127, 255},  {44, 160, 44},   {40, 39, 214},   {189, 103, 148},
-    {75, 86, 140},   {194, 119, 227}, {127, 127, 127}, {34, 189, 188},  {207, 190, 23},
-    {232, 199, 174}, {120, 187, 255}, {138, 223, 152}, {150, 152, 255}, {213, 176, 197},
-    {148, 156, 196}, {210, 182, 247}, {199, 199, 199}, {141, 219, 219}, {229, 218, 158}};
-
-cv::Scalar colour(int i) { return i < 0 ? cv::Scalar(170, 170, 170) : kPalette[i % 20]; }
+cv::Scalar colour(int i) { return sodnf_colour(i); }
 
 double nice_step(double range, int ticks)
 {
@@ -106,10 +101,12 @@ Frame axes(int w, int h, const std::string &title, const std::string &xl, const 
     return f;
 }
 
-void legend(Frame &f, const std::vector<std::string> &names, const std::vector<int> &cols)
+// The legend right of the plot; reserve rows at its foot for the marks
+// every plot of this kind has (returns the y of the first of them).
+int legend(Frame &f, const std::vector<std::string> &names, const std::vector<int> &cols, int reserve = 0)
 {
     int x = f.area.x + f.area.width + 10, y = f.area.y + 6;
-    size_t shown = std::min<size_t>(names.size(), (size_t)std::max(1, (f.area.height - 10) / 16));
+    size_t shown = std::min<size_t>(names.size(), (size_t)std::max(1, (f.area.height - 10) / 16 - reserve));
     for (size_t i = 0; i < shown; i++, y += 16) {
         cv::rectangle(f.img, cv::Rect(x, y, 10, 10), colour(cols[i]), cv::FILLED);
         std::string s = names[i].size() > 16 ? names[i].substr(0, 15) + "~" : names[i];
@@ -117,6 +114,17 @@ void legend(Frame &f, const std::vector<std::string> &names, const std::vector<i
             s = "... +" + std::to_string(names.size() - shown + 1);
         text(f.img, s, {x + 14, y + 9});
     }
+    return y + 6;
+}
+
+// A place's colour is its id's (as sodnf-view draws it); a label's its
+// index in order of first appearance.
+int colour_index(int by, char **names, int k)
+{
+    int id;
+    if (by == SODNF_POP_ONLINE && k >= 0 && std::sscanf(names[k], "place %d", &id) == 1)
+        return id;
+    return k;
 }
 
 struct Opts {
@@ -203,7 +211,7 @@ int plot_centroids(const Opts &o)
     std::snprintf(sub, sizeof sub, "  (%d presentations, %d without a peak)", c.n, invalid);
     Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, 0, N, 130);
     for (int t = 0; t < c.n; t++) {
-        int k = pp[t] >= 0 ? pp[t] : np;
+        int k = pp[t] >= 0 ? colour_index(by, pn, pp[t]) : -1;
         if (c.valid[t])
             cv::circle(f.img, {f.x(t), f.y(c.centre[t])}, 2, colour(k), cv::FILLED, cv::LINE_AA);
         else // no peak: a grey tick under the axis
@@ -212,8 +220,13 @@ int plot_centroids(const Opts &o)
     }
     std::vector<int> cols(names.size());
     for (size_t i = 0; i < cols.size(); i++)
-        cols[i] = (int)i;
-    legend(f, names, cols);
+        cols[i] = (int)i < np ? colour_index(by, pn, (int)i) : -1;
+    int y = legend(f, names, cols, 2);
+    int x = f.area.x + f.area.width + 10;
+    if (invalid) { // every mark in the legend
+        cv::line(f.img, {x + 5, y + 4}, {x + 5, y + 10}, cv::Scalar(150, 150, 150));
+        text(f.img, "no peak (tick)", {x + 14, y + 9});
+    }
     sodnf_csv_free_names(pn, np);
     std::free(pp);
     sodnf_centroids_free(&c);
@@ -293,7 +306,15 @@ int plot_groups(const Opts &o)
         std::free(pops[i]);
     }
     std::free(pops);
-    legend(f, names, cols);
+    int y = legend(f, names, cols, 3);
+    // the other marks: pale bands, the dots
+    int x = f.area.x + f.area.width + 10;
+    cv::Scalar pale = colour(0) * 0.5 + cv::Scalar(127, 127, 127);
+    cv::rectangle(f.img, cv::Rect(x, y, 10, 10), pale, cv::FILLED);
+    text(f.img, "pale: not stable", {x + 14, y + 9});
+    text(f.img, "then (k_disp)", {x + 14, y + 25});
+    cv::circle(f.img, {x + 5, y + 37}, 1, cv::Scalar(0, 0, 0), cv::FILLED);
+    text(f.img, "a centroid", {x + 14, y + 41});
     sodnf_group_free(&r);
     sodnf_centroids_free(&c);
     return save(o, f.img);

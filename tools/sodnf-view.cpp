@@ -35,6 +35,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli.h"
+#include "palette.h"
 #include "sodnf/lcm/log.h"
 #include "sodnf/lcm/msg.h"
 #include "sodnf/offline/csv.h"
@@ -56,9 +57,6 @@ const char usage[] =
     "  --places_channel CH  (default SODNF_PLACES: the daemon's place table, drawn on the ring)\n"
     "  keys in the window: space pause, s save a PNG, q or Esc quit\n";
 
-const cv::Scalar palette[] = {{60, 60, 230},  {230, 120, 40}, {60, 190, 60},  {200, 60, 200},
-                              {40, 200, 230}, {150, 150, 40}, {230, 60, 140}, {100, 100, 255},
-                              {40, 140, 255}, {180, 180, 180}};
 
 struct Centroid {
     long index;
@@ -93,6 +91,7 @@ struct View {
     int64_t status_utime = 0, checkpoint_utime = 0;
     std::vector<std::pair<std::string, long>> reasons;
     long presented = 0;
+    int64_t last_centroid_utime = 0; // the utime of the last centroid's demonstration
     std::vector<Place> places; // the daemon's last place table
     double peak_width = 0;
 };
@@ -124,7 +123,8 @@ cv::Point ring_point(cv::Point centre, double radius, double x, int n)
 void draw_field(const View &v, cv::Mat &img, cv::Rect r)
 {
     text(img, "field u over the snapshots (neurons down, time right)", {r.x + 8, r.y + 18});
-    cv::Rect area(r.x + 8, r.y + 28, r.width - 16, r.height - 36);
+    // left: neuron ticks; right: the colour bar of u
+    cv::Rect area(r.x + 44, r.y + 28, r.width - 44 - 46, r.height - 36 - 14);
     cv::rectangle(img, area, {80, 80, 80});
     if (v.field.empty() || v.n_som <= 0)
         return;
@@ -146,18 +146,59 @@ void draw_field(const View &v, cv::Mat &img, cv::Rect r)
     cv::resize(col, big, area.size(), 0, 0, cv::INTER_NEAREST);
     big.copyTo(img(area));
     char buf[96];
-    std::snprintf(buf, sizeof buf, "u from %.2f to %.2f, %d snapshots, %d neurons", lo, hi, ncol, v.n_som);
+    for (int q = 0; q <= 4; q++) { // neuron index at 0, 1/4, ..., n
+        int i = q * v.n_som / 4, y = area.y + (int)lround((double)q / 4 * (area.height - 1));
+        cv::line(img, {area.x - 5, y}, {area.x - 1, y}, {200, 200, 200});
+        std::snprintf(buf, sizeof buf, "%d", i);
+        text(img, buf, {r.x + 4, y + 4}, 0.35);
+    }
+    // the colour bar: u from lo (bottom) to hi (top)
+    cv::Rect bar(area.x + area.width + 8, area.y, 10, area.height);
+    cv::Mat ramp(bar.height, 1, CV_8UC1), rc;
+    for (int y = 0; y < bar.height; y++)
+        ramp.at<uint8_t>(y, 0) = (uint8_t)lround(255.0 * (bar.height - 1 - y) / std::max(1, bar.height - 1));
+    cv::applyColorMap(ramp, rc, cv::COLORMAP_INFERNO);
+    cv::Mat rb;
+    cv::resize(rc, rb, bar.size(), 0, 0, cv::INTER_NEAREST);
+    rb.copyTo(img(bar));
+    std::snprintf(buf, sizeof buf, "%.1f", hi);
+    text(img, buf, {bar.x - 2, bar.y - 3}, 0.33);
+    std::snprintf(buf, sizeof buf, "%.1f", lo);
+    text(img, buf, {bar.x - 2, bar.y + bar.height + 11}, 0.33);
+    text(img, "u", {bar.x + 13, bar.y + bar.height / 2}, 0.4);
+    std::snprintf(buf, sizeof buf, "u from %.2f to %.2f, %d snapshots (one column each), %d neurons", lo, hi, ncol,
+                  v.n_som);
     text(img, buf, {r.x + 8, r.y + r.height - 2}, 0.4);
 }
 
 void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
 {
-    text(img, "centroids by label (arcs: a label's central half); Pn: places", {r.x + 8, r.y + 18});
+    text(img, "the ring of neurons (0 at the top, clockwise): centroids by label", {r.x + 8, r.y + 18});
+    // what every mark is, in the panel's lower left
+    {
+        int ly = r.y + r.height - 76, lx = r.x + 8;
+        cv::circle(img, {lx + 4, ly}, 2, sodnf_colour(0), -1);
+        text(img, "a centroid, coloured by label: older ones further in", {lx + 12, ly + 4}, 0.36);
+        cv::circle(img, {lx + 4, ly + 14}, 5, {255, 255, 255}, -1, cv::LINE_AA);
+        text(img, "the last presentation's peak", {lx + 12, ly + 18}, 0.36);
+        cv::line(img, {lx, ly + 28}, {lx + 8, ly + 28}, sodnf_colour(1), 3);
+        text(img, "outer arcs: each label's central half (quartiles)", {lx + 12, ly + 32}, 0.36);
+        cv::line(img, {lx + 4, ly + 38}, {lx + 4, ly + 46}, sodnf_colour(2), 2);
+        text(img, "Pn: the daemon's places, tick and spread, in the place's colour (grey: dormant)", {lx + 12, ly + 46},
+             0.36);
+    }
     if (v.n_som <= 0)
         return;
-    cv::Point c(r.x + r.width / 2, r.y + 30 + (r.height - 40) / 2);
-    double R = std::min(r.width, r.height - 40) / 2.0 - 30;
+    // the ring above the legend (76 px at the panel's foot)
+    cv::Point c(r.x + r.width / 2, r.y + 30 + (r.height - 40 - 76) / 2);
+    double R = std::max(20.0, std::min(r.width, r.height - 40 - 76) / 2.0 - 30);
     cv::circle(img, c, (int)R, {90, 90, 90}, 1, cv::LINE_AA);
+    for (int q = 0; q < 4; q++) { // neuron indices round the ring
+        char nb[16];
+        std::snprintf(nb, sizeof nb, "%d", q * v.n_som / 4);
+        cv::Point t = ring_point(c, R + 36, q * v.n_som / 4.0, v.n_som);
+        text(img, nb, {t.x - 12, t.y + 4}, 0.33, {150, 150, 150});
+    }
     // each label's dispersion arc: the central half of its last centroids
     std::map<int, std::vector<double>> by;
     for (auto &x : v.cens)
@@ -178,7 +219,7 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
         }
         std::sort(d.begin(), d.end());
         double q1 = d[d.size() / 4], q3 = d[(3 * d.size()) / 4];
-        cv::Scalar col = palette[kv.first % 10];
+        cv::Scalar col = sodnf_colour(kv.first);
         double rr = R + 10 + 5 * (kv.first % 4);
         for (double e = q1; e <= q3; e += 0.5)
             cv::circle(img, ring_point(c, rr, mean + e, v.n_som), 2, col, -1);
@@ -186,7 +227,7 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
     // the daemon's places: a tick outside the ring at each centre, its id,
     // and an arc of +- its spread; dormant places (not seen lately) grey
     for (auto &pl : v.places) {
-        cv::Scalar col = pl.active ? cv::Scalar(80, 220, 255) : cv::Scalar(120, 120, 120);
+        cv::Scalar col = pl.active ? sodnf_colour(pl.id) : cv::Scalar(120, 120, 120);
         double half = std::max(2.0, pl.width);
         for (double e = -half; e <= half; e += 0.5)
             cv::circle(img, ring_point(c, R + 4, pl.centre + e, v.n_som), 1, col, -1);
@@ -203,7 +244,7 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
         if (!x.valid)
             continue;
         cv::circle(img, ring_point(c, rr, x.centre, v.n_som), 2,
-                   x.label >= 0 ? palette[x.label % 10] : cv::Scalar(150, 150, 150), -1);
+                   x.label >= 0 ? sodnf_colour(x.label) : cv::Scalar(150, 150, 150), -1);
     }
     if (!v.cens.empty()) {
         const Centroid &last = v.cens.back();
@@ -222,7 +263,7 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
     for (size_t i = 0; i < v.label_names.size() && i < 16; i++, y += 16) {
         char safe[64];
         text(img, sodnf_text_safe(v.label_names[i].c_str(), safe, sizeof safe), {r.x + r.width - 120, y}, 0.4,
-             palette[i % 10]);
+             sodnf_colour((int)i));
     }
 }
 
@@ -274,9 +315,17 @@ void draw_status(const View &v, cv::Mat &img, cv::Rect r)
         text(img, s, {r.x + 12, y}, 0.45);
         y += 19;
     };
+    // presentations from the centroids (as current as the picture); the
+    // rest is the daemon's last status message, whose age is said
+    long pres = v.cens.empty() ? v.presentations : std::max(v.presentations, v.cens.back().index + 1);
+    std::snprintf(buf, sizeof buf, "presentations %ld (the last: its centroid, left)", pres);
+    line(buf);
+    double age = v.cens.empty() || !v.status_utime ? 0 : (double)(v.last_centroid_utime - v.status_utime) * 1e-6;
+    std::snprintf(buf, sizeof buf, "as of the daemon's status %.1f s before that presentation:", age > 0 ? age : 0.0);
+    line(buf);
     std::snprintf(buf, sizeof buf, "frames %ld: accepted %ld, rejected %ld", v.frames, v.accepted, v.rejected);
     line(buf);
-    std::snprintf(buf, sizeof buf, "demonstrations %ld, presentations %ld", v.demos, v.presentations);
+    std::snprintf(buf, sizeof buf, "demonstrations %ld", std::max(v.demos, pres));
     line(buf);
     std::snprintf(buf, sizeof buf, "bad messages %ld", v.bad);
     line(buf);
@@ -341,6 +390,7 @@ int take(View &v, const Channels &ch, const char *channel, const void *data, int
         std::string l = m.label ? m.label : "";
         v.cens.push_back({(long)m.demo_index, m.centre, m.valid != 0, l.empty() ? -1 : label_of(v, l), (int)m.place,
                           m.novelty, m.place_distance});
+        v.last_centroid_utime = m.utime;
         while ((int)v.cens.size() > v.history)
             v.cens.pop_front();
         sodnf_centroid_t_decode_cleanup(&m);
