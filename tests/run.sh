@@ -15,13 +15,13 @@ for t in "$@"; do
     if ! "$t" > "$one" 2>&1; then
         status=1
         echo "FAILED: $t" | tee -a "$one"
-        grep -E '^\[  (ERROR|FAILED)  \]|^\[   LINE   \]|^ERROR: |runtime error|ERROR: (Address|Leak)Sanitizer|^SUMMARY: ' "$one" |
+        grep -a -E '^\[  (ERROR|FAILED)  \]|^\[   LINE   \]|^ERROR: |runtime error|ERROR: (Address|Leak)Sanitizer|^SUMMARY: ' "$one" |
             head -n 30 | sed 's/^/    /'
     fi
     cat "$one" >> "$log"
 done
 rm -f "$one"
-grep -E '^\[  (PASSED|FAILED)  \]|^\[  ERROR   \]|FAILED:|ERROR: |runtime error' "$log" || true
+grep -a -E '^\[  (PASSED|FAILED)  \]|^\[  ERROR   \]|FAILED:|ERROR: |runtime error' "$log" || true
 awk -v path="$log" '
   /^\[ +PASSED +\] [0-9]+ test/ { p += $4 }
   /^\[ +FAILED +\] [0-9]+ test/ { f += $4 }

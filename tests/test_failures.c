@@ -91,7 +91,7 @@ static void test_one_owner_per_checkpoint(void **state)
     nanosleep(&ts, NULL);
     /* ... a second process is refused, naming it, and changes nothing */
     snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s'", d_bin, logp, out2, ck);
-    assert_int_equal(run_err(cmd), 2);
+    assert_int_equal(run_err(cmd), 1); /* a failure, not a wrong command line */
     char want[64];
     snprintf(want, sizeof want, "in use by process %ld", (long)pid);
     if (!strstr(err_text(), want))
@@ -364,8 +364,9 @@ static void test_resume_knows_what_it_resumes(void **state)
     /* a checkpoint of this recording does not resume another one */
     write_class_log(other, 4, 10, 99, 0.3);
     snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s/o2.lcmlog' --checkpoint '%s'", d_bin, other, dir, ck);
-    assert_int_equal(run_err(cmd), 2);
+    assert_int_equal(run_err(cmd), 1);
     assert_non_null(strstr(err_text(), "another recording"));
+    assert_null(strstr(err_text(), "resumed")); /* never said before a refusal */
     /* unless told: then nothing of it is skipped */
     snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s/o2.lcmlog' --checkpoint '%s' --resume_other", d_bin, other,
              dir, ck);

@@ -18,12 +18,12 @@ static void test_values(void **state)
     (void)state;
     char err[256];
     sodnf_json_t *d = parse("\xEF\xBB\xBF {\"a\": [1, -2.5e2, 0.125, true, false, null],\n"
-                            " \"b\": {\"c\": \"x\\ny\\u00e9\\ud83d\\ude00\"}, \"a\": 7}",
+                            " \"b\": {\"c\": \"x\\ny\\u00e9\\ud83d\\ude00\"}, \"A\": 7}",
                             err);
     assert_non_null(d);
     assert_int_equal(sodnf_json_type(d, 0), SODNF_JSON_OBJECT);
     assert_int_equal(sodnf_json_count(d, 0), 3);
-    int a = sodnf_json_get(d, 0, "a"); /* the first of a repeated key */
+    int a = sodnf_json_get(d, 0, "a"); /* keys are case-sensitive: "A" is another */
     assert_int_equal(sodnf_json_type(d, a), SODNF_JSON_ARRAY);
     assert_int_equal(sodnf_json_count(d, a), 6);
     double want[] = {1, -250, 0.125};
@@ -85,6 +85,9 @@ static void test_refusals(void **state)
         {"NaN", "not a value"},
         {"[1] x", "more text"},
         {"{\"a\":\n  [1, }", "line 2, column 7"},
+        /* a key twice in one object (which value is meant?), however deep */
+        {"{\"a\": 1, \"b\": 2, \"a\": 3}", "key \"a\" given twice in one object"},
+        {"[{\"x\": {\"k\": 1,\n \"k\": 1}}]", "line 2: key \"k\" given twice"},
     };
     char err[256];
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {

@@ -872,6 +872,62 @@ static void test_real_files(void **state)
     refused(a, "not an MSR Action3D skeleton file name");
 }
 
+/* Files that parse but mean nothing (a column twice, a key twice, times
+ * out of the clock's range, constant or backward, a coordinate of 1e308,
+ * a unit that changes inside the file): refused with the file and line or
+ * frame, nothing written. Each starts from a real recording. */
+static void test_meaning_refused(void **state)
+{
+    (void)state;
+    const char *k2 = "tests/fixtures/kinect_v2/kinect_get_joint_f240-359.csv";
+    char p[200], a[600], cmd[2048];
+    snprintf(p, sizeof p, "%s/m.csv", dir);
+    /* a column twice */
+    copy_file(k2, p);
+    edit(p, ",ElbowLeft_state", ",ElbowRight_x");
+    snprintf(a, sizeof a, "csv %s", p);
+    refused(a, "m.csv:1: column 'ElbowRight_x' given twice");
+    /* two spellings of one joint's axis (OpenNI's names) */
+    snprintf(cmd, sizeof cmd,
+             "printf 'time,label,Torso_x,Torso_y,Torso_z,Neck_x,Neck_y,Neck_z,RightShoulder_x,RightShoulder_y,"
+             "RightShoulder_z,RightElbow_x,RightElbow_y,RightElbow_z,RightHand_x,RightHand_y,RightHand_z,"
+             "JOINT_RIGHT_HAND_x\n' > %s",
+             p);
+    assert_int_equal(run(cmd), 0);
+    refused(a, "column 'JOINT_RIGHT_HAND_x' is a second column for the same joint and axis");
+    /* times: beyond the clock, repeated, backwards */
+    copy_file(k2, p);
+    edit(p, "\n08.0453833,", "\n1e300,");
+    refused(a, "m.csv:3: time 1e+300 s is beyond the clock's range");
+    copy_file(k2, p);
+    edit(p, "\n08.0453833,", "\n08.0124628,");
+    refused(a, "m.csv:3: time 8.0124628 s repeats the previous frame's");
+    copy_file(k2, p);
+    edit(p, "\n08.0780298,", "\n08.0200000,");
+    refused(a, "m.csv:4: time 8.02 s goes back from the previous frame's");
+    /* a coordinate that float would make infinite */
+    copy_file(k2, p);
+    edit(p, "08.0453833,kinect_get_joint_sample,0.245396271,", "08.0453833,kinect_get_joint_sample,1e308,");
+    refused(a, "frame 2: a joint at inf m on axis x is not a position");
+    /* metres for 60 frames, then millimetres */
+    snprintf(cmd, sizeof cmd,
+             "awk -F, -v OFS=, 'NR > 61 { for (i = 3; i <= NF; i++) if ((i - 3) %% 4 != 3) $i = $i * 1000 } "
+             "{ print }' %s > %s",
+             k2, p);
+    assert_int_equal(run(cmd), 0);
+    refused(a, "its unit changes inside it");
+    /* JSON: a key twice; constant times */
+    snprintf(p, sizeof p, "%s/m.json", dir);
+    copy_file("tests/fixtures/azure/pymocapviewer_azure_f150-239.json", p);
+    edit(p, "\"num_bodies\":1", "\"num_bodies\":1,\"num_bodies\":2");
+    snprintf(a, sizeof a, "azure %s", p);
+    refused(a, "key \"num_bodies\" given twice in one object");
+    copy_file("tests/fixtures/mediapipe/vtest_walk.json", p);
+    edit(p, "\"timestamp_ms\": 56600.0", "\"timestamp_ms\": 56500.0");
+    snprintf(a, sizeof a, "mediapipe %s", p);
+    refused(a, "frame 2 (body 1): time 0.000000 s repeats the previous frame's");
+}
+
 /* KARD frame by frame: OpenNI's x negated into Kinect axes, mm to m, its
  * torso and neck as the trunk, its hand as the wrist; the arm it calls
  * right is the one that goes to the ear in "phone call" (the person's
@@ -946,6 +1002,7 @@ int main(void)
         cmocka_unit_test(test_long_file_without_markers),
         cmocka_unit_test(test_real_files),
         cmocka_unit_test(test_kard_frame_by_frame),
+        cmocka_unit_test(test_meaning_refused),
     };
     return cmocka_run_group_tests_name("sodnf-import", tests, setup, teardown);
 }

@@ -120,6 +120,12 @@ static void test_plain_files(void **state)
     assert_int_equal(run(cmd), 0);
     snprintf(cmd, sizeof cmd, "%s --print-config | grep -q '^k_bp = 0.5$'", b3);
     assert_int_equal(run(cmd), 0);
+    /* a value a float cannot hold (it would be infinite): refused with its
+     * line, nothing written (today's trial dropped that vector silently) */
+    snprintf(cmd, sizeof cmd, "rm -f %s; sed -i '5s/,[^,]*/,1e300/' %s && %s --vectors %s --centroids %s --n_som %d "
+                              "2>&1 | grep -q ':5: value 1 (1e+300) is beyond a float' && test ! -e %s",
+             cp, vp, b3, vp, cp, n_som, cp);
+    assert_int_equal(run(cmd), 0);
 }
 
 int main(void)

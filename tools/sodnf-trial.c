@@ -422,7 +422,7 @@ int main(int argc, char **argv)
     cli_progress_t prog;
     cli_progress_init(&prog, "sodnf-trial");
     double t0 = cli_now();
-    int m = subset && subset < n ? subset : n;
+    int m = subset && subset < n ? subset : n, dropped = 0, first_dropped = -1;
     for (int pass = 0; pass < passes; pass++) {
         for (int i = 0; i < n; i++)
             order[i] = i;
@@ -442,8 +442,11 @@ int main(int argc, char **argv)
             if (svec_path) {
                 sodnf_pipeline_out_t o;
                 if (sodnf_pipeline_raw(pl, v.x + (size_t)i * n_obs, v.label[i], v.utime[i], &o) < 0 ||
-                    !o.presented)
+                    !o.presented) {
+                    if (!dropped++)
+                        first_dropped = i;
                     continue;
+                }
                 cen = o.centroid;
                 place = o.place;
                 dist = o.place_distance;
@@ -451,8 +454,11 @@ int main(int argc, char **argv)
                 ut = v.utime[i];
             } else {
                 memcpy(q, cv.x + (size_t)i * n_obs, sizeof(float) * (size_t)n_obs);
-                if (sodnf_present(eng, q, &cen) < 0)
+                if (sodnf_present(eng, q, &cen) < 0) {
+                    if (!dropped++)
+                        first_dropped = i;
                     continue;
+                }
                 label = cv.label[i];
                 ut = i;
             }
@@ -463,6 +469,16 @@ int main(int argc, char **argv)
         }
     }
     cli_progress_end(&prog);
+    if (dropped) {
+        char safe[128];
+        /* a trial that skipped some of its vectors is not the trial asked for */
+        fprintf(stderr, "sodnf-trial: %d presentation%s refused by the field (the first: vector %d, '%s': a value "
+                        "that is not finite once scaled); nothing written\n",
+                dropped, dropped > 1 ? "s" : "", first_dropped + 1,
+                sodnf_text_safe(svec_path ? v.label[first_dropped] : cv.label[first_dropped], safe, sizeof safe));
+        sodnf_outfile_abort(&cof);
+        return 1;
+    }
     if (sodnf_outfile_commit(&cof, err, sizeof err) < 0) {
         fprintf(stderr, "sodnf-trial: %s\n", err);
         return 1;

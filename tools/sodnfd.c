@@ -88,12 +88,15 @@ static int handle_signals(int sig_fd, sodnf_node_t *d, const opts_t *op)
 }
 
 static sodnf_node_t *start_node(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *pp,
-                                const opts_t *op, lcm_t *lcm, lcm_eventlog_t *out, int replay, int *resumed_out)
+                                const opts_t *op, lcm_t *lcm, lcm_eventlog_t *out, int replay, int *resumed_out,
+                                int *usage_out)
 {
     *resumed_out = 0;
+    *usage_out = 0;
     char err[1024];
     sodnf_node_t *d = sodnf_node_create(o, pp, lcm, out, replay, err, sizeof err);
     if (!d) {
+        *usage_out = sodnf_err_kind(errno) == SODNF_ERR_CONFIG; /* exit 2: the configuration; else 1 */
         fprintf(stderr, "sodnfd: %s\n", err);
         return NULL;
     }
@@ -111,6 +114,8 @@ static sodnf_node_t *start_node(const sodnf_node_opts_t *o, const sodnf_pipeline
             [SODNF_ERR_RESOURCE] = "a resource limit (open files, memory), not a bad checkpoint: it is left as "
                                    "it is; run again when the resource is free",
             [SODNF_ERR_IO] = "it could not be read (an I/O error); it is left as it is",
+            [SODNF_ERR_CONFIG] = "it is left as it is",
+            [SODNF_ERR_BUSY] = "it is left as it is",
         };
         fprintf(stderr, "sodnfd: refusing checkpoint %s\nsodnfd: %s\n", err, advice[k]);
         sodnf_node_destroy(d);
@@ -243,11 +248,11 @@ static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p
         fprintf(stderr, "sodnfd: cannot open LCM %s\n", op->url[0] ? op->url : "(default URL)");
         return 1;
     }
-    int resumed;
-    sodnf_node_t *d = start_node(o, pp, op, lcm, NULL, 0, &resumed);
+    int resumed, usage;
+    sodnf_node_t *d = start_node(o, pp, op, lcm, NULL, 0, &resumed, &usage);
     if (!d) {
         lcm_destroy(lcm);
-        return 1;
+        return usage ? 2 : 1;
     }
     if (apply_realtime(o) < 0) {
         sodnf_node_destroy(d);
@@ -479,15 +484,15 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         sodnf_outfile_abort(&of);
         return 1;
     }
-    int resumed;
-    sodnf_node_t *d = start_node(o, pp, op, NULL, out, 1, &resumed);
+    int resumed, usage;
+    sodnf_node_t *d = start_node(o, pp, op, NULL, out, 1, &resumed, &usage);
     int rt = d ? apply_realtime(o) : 0;
     if (!d || rt < 0) {
         sodnf_node_destroy(d);
         sodnf_log_close(rd);
         lcm_eventlog_destroy(out);
         sodnf_outfile_abort(&of);
-        return d ? 2 : 1;
+        return d || usage ? 2 : 1;
     }
     /* resume knows what it resumes: the checkpoint names the events it was
      * learnt from; skipping them is only right on the same recording */
@@ -544,7 +549,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
             sodnf_node_destroy(d);
             opts_t fresh = *op;
             fresh.fresh = 1;
-            if (!(d = start_node(o, pp, &fresh, NULL, out, 1, &resumed))) {
+            if (!(d = start_node(o, pp, &fresh, NULL, out, 1, &resumed, &usage))) {
                 sodnf_log_close(rd);
                 lcm_eventlog_destroy(out);
                 sodnf_outfile_abort(&of);

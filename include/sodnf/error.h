@@ -18,6 +18,8 @@ extern "C" {
 #define SODNF_EDAMAGED EBADMSG
 /* content sound but made for something else (another configuration) */
 #define SODNF_EOTHER EINVAL
+/* a parameter value or combination refused: the caller's configuration */
+#define SODNF_ECONFIG EDOM
 
 typedef enum {
     SODNF_ERR_DAMAGED = 1, /* SODNF_EDAMAGED */
@@ -25,12 +27,14 @@ typedef enum {
     SODNF_ERR_MISSING,     /* ENOENT, ENOTDIR */
     SODNF_ERR_ACCESS,      /* EACCES, EPERM, EROFS */
     SODNF_ERR_RESOURCE,    /* EMFILE, ENFILE, ENOMEM, EAGAIN, ENOSPC, EDQUOT, EFBIG */
-    SODNF_ERR_IO           /* anything else: EIO, EISDIR, ... */
+    SODNF_ERR_IO,          /* anything else: EIO, EISDIR, ... */
+    SODNF_ERR_CONFIG,      /* SODNF_ECONFIG */
+    SODNF_ERR_BUSY         /* EBUSY, EWOULDBLOCK: held by another process */
 } sodnf_err_kind_t;
 
 sodnf_err_kind_t sodnf_err_kind(int errnum);
 /* "damaged", "made for another configuration", "missing", "permission",
- * "resource limit", "I/O error" */
+ * "resource limit", "I/O error", "configuration", "in use" */
 const char *sodnf_err_kind_name(sodnf_err_kind_t k);
 
 #ifdef __cplusplus

@@ -237,7 +237,8 @@ int sodnf_checkpoint_lock(const char *path, char *err, size_t errlen)
         memset(&who, 0, sizeof who);
         who.l_type = F_WRLCK;
         who.l_whence = SEEK_SET;
-        if ((e == EACCES || e == EAGAIN) && fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK)
+        int held = (e == EACCES || e == EAGAIN) && fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK;
+        if (held)
             snprintf(err, errlen,
                      "checkpoint %s is in use by process %ld (lock %s); give this run another checkpoint "
                      "path, or stop that process",
@@ -245,6 +246,7 @@ int sodnf_checkpoint_lock(const char *path, char *err, size_t errlen)
         else
             snprintf(err, errlen, "checkpoint lock %s: %s", lp, strerror(e));
         close(fd);
+        errno = held ? EBUSY : e;
         return -1;
     }
     char pid[32];

@@ -10,10 +10,12 @@ sodnf_err_kind_t sodnf_err_kind(int e)
     case EACCES:
     case EPERM:
     case EROFS: return SODNF_ERR_ACCESS;
+    case SODNF_ECONFIG: return SODNF_ERR_CONFIG;
+    case EBUSY:
+    case EAGAIN: return SODNF_ERR_BUSY;
     case EMFILE:
     case ENFILE:
     case ENOMEM:
-    case EAGAIN:
     case ENOSPC:
     case EDQUOT:
     case EFBIG: return SODNF_ERR_RESOURCE;
@@ -23,7 +25,8 @@ sodnf_err_kind_t sodnf_err_kind(int e)
 
 const char *sodnf_err_kind_name(sodnf_err_kind_t k)
 {
-    static const char *const names[] = {"", "damaged", "made for another configuration", "missing", "permission",
-                                        "resource limit", "I/O error"};
-    return k >= SODNF_ERR_DAMAGED && k <= SODNF_ERR_IO ? names[k] : "unknown";
+    static const char *const names[] = {"",           "damaged",        "made for another configuration",
+                                        "missing",    "permission",     "resource limit",
+                                        "I/O error",  "configuration",  "in use"};
+    return k >= SODNF_ERR_DAMAGED && k <= SODNF_ERR_BUSY ? names[k] : "unknown";
 }

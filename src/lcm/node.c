@@ -1,5 +1,7 @@
 #include "sodnf/lcm/node.h"
 
+#include "sodnf/error.h"
+
 #include <errno.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -488,10 +490,15 @@ static void on_raw(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p, lcm_t *lcm,
                         lcm_eventlog_t *out, int replay, char *err, size_t errlen)
 {
-    if (sodnf_config_check_ranges(keys, sizeof keys / sizeof keys[0], o, err, errlen) < 0)
+    /* errno says the kind on NULL (sodnf/error.h): SODNF_ECONFIG for a
+     * refused configuration, EBUSY for a checkpoint another process holds */
+    if (sodnf_config_check_ranges(keys, sizeof keys / sizeof keys[0], o, err, errlen) < 0) {
+        errno = SODNF_ECONFIG;
         return NULL;
+    }
     if (!o->skeleton_channel[0] || !o->marker_channel[0]) {
         snprintf(err, errlen, "skeleton_channel, marker_channel: must not be empty");
+        errno = SODNF_ECONFIG;
         return NULL;
     }
     /* one channel for two kinds of message would feed markers to the
@@ -505,11 +512,14 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
             if (!strcmp(chans[a], chans[b])) {
                 snprintf(err, errlen, "%s and %s are both '%s': every channel needs its own name",
                          names[a], names[b], chans[a]);
+                errno = SODNF_ECONFIG;
                 return NULL;
             }
     sodnf_node_t *d = calloc(1, sizeof *d);
+    int fail_errno = ENOMEM;
     if (!d) {
         snprintf(err, errlen, "out of memory");
+        errno = ENOMEM;
         return NULL;
     }
     d->o = *o;
@@ -520,17 +530,24 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
         snprintf(err, errlen, "learn = 0: the daemon always learns (sodnf-angles gives the angles, "
                               "demonstrations and vectors without learning)");
         free(d);
+        errno = SODNF_ECONFIG;
         return NULL;
     }
     d->lcm = lcm;
     d->out = out;
     d->replay = replay;
     d->last_status_utime = INT64_MIN;
-    if (!(d->pl = sodnf_pipeline_create(&d->pp, err, errlen)))
+    errno = 0;
+    if (!(d->pl = sodnf_pipeline_create(&d->pp, err, errlen))) {
+        /* its refusals are of parameter values; only allocation is not */
+        fail_errno = errno == ENOMEM ? ENOMEM : SODNF_ECONFIG;
         goto fail;
+    }
     /* one owner per checkpoint, for the node's lifetime */
-    if (o->checkpoint[0] && (d->lock_fd = sodnf_checkpoint_lock(o->checkpoint, err, errlen)) < 0)
+    if (o->checkpoint[0] && (d->lock_fd = sodnf_checkpoint_lock(o->checkpoint, err, errlen)) < 0) {
+        fail_errno = errno;
         goto fail;
+    }
     d->pp = *sodnf_pipeline_params(d->pl); /* with n_obs filled in */
     sodnf_node_opts_t oc = d->o;
     sodnf_pipeline_params_t pc = d->pp;
@@ -588,6 +605,7 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
     return d;
 fail:
     sodnf_node_destroy(d);
+    errno = fail_errno;
     return NULL;
 }
 

@@ -3,6 +3,7 @@
 #include "sodnf/offline/scores.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <inttypes.h>
@@ -313,6 +314,12 @@ int sodnf_vectors_read(const char *path, sodnf_vectors_t *v, char *err, size_t e
             double d;
             if (parse_d(fl[k + 1], &d) || !isfinite(d)) {
                 snprintf(err, errlen, "%s:%d: value %d is not a finite number", path, lineno, k + 1);
+                goto fail;
+            }
+            /* stored as float: beyond its range it would be infinite */
+            if (fabs(d) > FLT_MAX) {
+                snprintf(err, errlen, "%s:%d: value %d (%g) is beyond a float's range (%g)", path, lineno, k + 1, d,
+                         (double)FLT_MAX);
                 goto fail;
             }
             v->x[(size_t)v->n * v->dim + k] = (float)d;

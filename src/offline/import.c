@@ -117,6 +117,8 @@ static const char *msr_names[20] = {"high arm wave", "horizontal arm wave", "ham
                                     "side kick", "jogging", "tennis swing", "tennis serve", "golf swing",
                                     "pick up & throw"};
 
+static int check_frames(set_t *s, int first_demo);
+
 static int in_list(const char *list, int v, const char *name)
 {
     if (!list[0])
@@ -239,6 +241,8 @@ static int msr_file(const char *path, const opts_t *o, set_t *s)
     d->nf = rows / 20;
     for (int i = 0; i < d->nf; i++)
         mark_zero(&d->f[i], s);
+    if (check_frames(s, s->n - 1) < 0)
+        return -1;
     s->c.files++;
     return 0;
 }
@@ -335,7 +339,15 @@ typedef struct {
     sodnf_joints_frame_t f;
 } utk_row_t;
 
+static int utk_read(const char *path, const opts_t *o, const seg_t *segs, int nseg, set_t *s);
+
 static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int nseg, set_t *s)
+{
+    int first = s->n;
+    return utk_read(path, o, segs, nseg, s) < 0 || check_frames(s, first) < 0 ? -1 : 0;
+}
+
+static int utk_read(const char *path, const opts_t *o, const seg_t *segs, int nseg, set_t *s)
 {
     const char *base = strrchr(path, '/');
     base = base ? base + 1 : path;
@@ -514,6 +526,54 @@ static int unit_looks(double med, int cmu_named)
     return 0;
 }
 
+/* What every reader's frames must mean, once they are in metres: a
+ * tracked or inferred joint at a finite position within
+ * SODNF_IMPORT_MAX_METRES of the sensor (1e308 would be sent as a tracked
+ * infinity), and each body's times increasing within a demonstration
+ * (constant or backward times have no speed, no order). Refused naming
+ * the demonstration (its source) and the frame. */
+static int check_frames(set_t *s, int first_demo)
+{
+    for (int k = first_demo; k < s->n; k++) {
+        const demo_t *d = &s->d[k];
+        int64_t body[16], last[16];
+        int nb = 0;
+        for (int i = 0; i < d->nf; i++) {
+            const sodnf_joints_frame_t *f = &d->f[i];
+            for (int j = 0; j < f->num_joints && j < SODNF_JOINTS_MAX; j++) {
+                if (f->state[j] == SODNF_JOINT_NOT_TRACKED)
+                    continue;
+                for (int a = 0; a < 3; a++)
+                    if (!(fabsf(f->position[j][a]) <= (float)SODNF_IMPORT_MAX_METRES)) {
+                        REFUSE(s, "%s: frame %d: a joint at %g m on axis %c is not a position (more than %g m "
+                                  "from the sensor: a corrupt number, or the wrong --units)",
+                               d->source, i + 1, (double)f->position[j][a], 'x' + a, SODNF_IMPORT_MAX_METRES);
+                        return -1;
+                    }
+            }
+            int b = 0;
+            while (b < nb && body[b] != f->body_id)
+                b++;
+            if (b == nb) {
+                if (nb == 16)
+                    continue; /* more people than anyone films: their order unchecked */
+                body[nb] = f->body_id;
+                last[nb++] = f->utime;
+                continue;
+            }
+            if (f->utime <= last[b]) {
+                REFUSE(s, "%s: frame %d (body %lld): time %.6f s %s the previous frame's %.6f s: frames need "
+                          "increasing times",
+                       d->source, i + 1, (long long)f->body_id, f->utime * 1e-6,
+                       f->utime == last[b] ? "repeats" : "goes back from", last[b] * 1e-6);
+                return -1;
+            }
+            last[b] = f->utime;
+        }
+    }
+    return 0;
+}
+
 /* After a file's demonstrations [first_demo, s->n) are read in its own
  * unit and axes: the unit (--units, else the format's own, else from the
  * upper arm's median length: an implausible one is an error naming the
@@ -554,7 +614,36 @@ static int finish_file(const char *path, const opts_t *o, set_t *s, int first_de
         free(len);
         return -1;
     }
-    qsort(len, (size_t)n, sizeof *len, cmp_d);
+    /* one unit for the whole file: the upper arm's median over every run
+     * of UNIT_RUN consecutive measured frames must stay within a factor 3
+     * of the file's (a tracker's glitch moves a few frames, a unit change
+     * all that follow: cm to mm is 10x, m to mm 1000x) */
+    enum { UNIT_RUN = 15 };
+    double *sorted = malloc(sizeof(double) * (size_t)n);
+    if (!sorted) {
+        free(len);
+        REFUSE(s, "out of memory");
+        return -1;
+    }
+    memcpy(sorted, len, sizeof(double) * (size_t)n);
+    qsort(sorted, (size_t)n, sizeof *sorted, cmp_d);
+    double whole = sorted[n / 2];
+    for (int r0 = 0; r0 + UNIT_RUN <= n && whole > 0; r0 += UNIT_RUN) {
+        double run[UNIT_RUN];
+        memcpy(run, len + r0, sizeof run);
+        qsort(run, UNIT_RUN, sizeof *run, cmp_d);
+        double m = run[UNIT_RUN / 2];
+        if (!(m <= 3 * whole && m >= whole / 3)) {
+            REFUSE(s, "%s: the upper arm is %.4g units long in measured frames %d..%d but %.4g over the whole "
+                      "file: its unit changes inside it (give one unit per file)",
+                   path, m, r0 + 1, r0 + UNIT_RUN, whole);
+            free(sorted);
+            free(len);
+            return -1;
+        }
+    }
+    free(len);
+    len = sorted;
     double med = len[n / 2];
     free(len);
     int looks = unit_looks(med, cmu_named), u = o->units;
@@ -587,6 +676,8 @@ static int finish_file(const char *path, const opts_t *o, set_t *s, int first_de
                 p[1] = (float)(p[1] * scale);
                 p[2] = (float)(p[2] * scale);
             }
+    if (check_frames(s, first_demo) < 0)
+        return -1;
     int frames = 0, tr[SODNF_JOINTS_MAX] = {0}, inf[SODNF_JOINTS_MAX] = {0}, mis[SODNF_JOINTS_MAX] = {0};
     for (int k = first_demo; k < s->n; k++)
         for (int i = 0; i < s->d[k].nf; i++, frames++)
@@ -687,7 +778,7 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
     int have_src[SODNF_REMAP_MAX] = {0};
     demo_t *d = NULL;
     int cap = 0, rc = -1;
-    double t0 = NAN;
+    double t0 = NAN, tprev = NAN;
     char cur[1024] = "", cur_demo[64] = "";
     int have_col[SODNF_JOINTS_MAX] = {0}, ti = -1, li = -1, di = -1;
     while (fgets(line, LINE_MAX_BYTES, f)) {
@@ -749,6 +840,18 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                         path, lineno);
                 goto done;
             }
+            /* a column named twice: which of the two is meant cannot be
+             * known, so the file is refused (names compared as they are
+             * matched: case and the joint names' spellings aside) */
+            for (int c = 0; c < nf; c++)
+                for (int c2 = 0; c2 < c; c2++)
+                    if (!strcasecmp(fl[c], fl[c2]) && fl[c][0]) {
+                        char safe[64];
+                        REFUSE(s, "%s:%d: column '%s' given twice (columns %d and %d)", path, lineno,
+                               sodnf_text_safe(fl[c], safe, sizeof safe), c2 + 1, c + 1);
+                        goto done;
+                    }
+            int seen_axis[SODNF_REMAP_MAX > SODNF_JOINTS_MAX ? SODNF_REMAP_MAX : SODNF_JOINTS_MAX][8] = {{0}};
             for (int c = 0; c < nf; c++) {
                 kind[c] = C_OTHER;
                 char nm[128];
@@ -776,6 +879,16 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                 if (j < 0)
                     continue;
                 cj[c] = j;
+                /* two spellings of one joint (JOINT_LEFT_HAND_x and LeftHand_x) */
+                int slot = !strcmp(us + 1, "x") ? 0 : !strcmp(us + 1, "y") ? 1 : !strcmp(us + 1, "z") ? 2
+                         : !strcmp(us + 1, "state") ? 3 : !strcmp(us + 1, "conf") || !strcmp(us + 1, "confidence") ? 4
+                         : !strcmp(us + 1, "visibility") ? 5 : -1;
+                if (slot >= 0 && seen_axis[j][slot]++) {
+                    char safe[64];
+                    REFUSE(s, "%s:%d: column '%s' is a second column for the same joint and axis", path, lineno,
+                           sodnf_text_safe(fl[c], safe, sizeof safe));
+                    goto done;
+                }
                 if (!strcmp(us + 1, "x") || !strcmp(us + 1, "y") || !strcmp(us + 1, "z")) {
                     kind[c] = C_POS;
                     ca[c] = us[1] - 'x';
@@ -822,7 +935,16 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
         char *e;
         double t = strtod(fl[ti], &e);
         if (e == fl[ti] || *e || !isfinite(t)) {
-            REFUSE(s, "%s:%d: time '%s' is not a number of seconds", path, lineno, fl[ti]);
+            char safe[64];
+            REFUSE(s, "%s:%d: time '%s' is not a number of seconds", path, lineno,
+                   sodnf_text_safe(fl[ti], safe, sizeof safe));
+            goto done;
+        }
+        /* the log's clock is int64 microseconds: 1e9 s (31 years) is far
+         * beyond any recording, and t * 1e6 stays exact there */
+        if (fabs(t) > SODNF_IMPORT_MAX_SECONDS) {
+            REFUSE(s, "%s:%d: time %g s is beyond the clock's range (|t| <= %g s)", path, lineno, t,
+                   SODNF_IMPORT_MAX_SECONDS);
             goto done;
         }
         /* a new demonstration at each change of label (or of demo) and at
@@ -847,6 +969,12 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                     lineno, t, t0);
             goto done;
         }
+        if (d->nf && t <= tprev) {
+            REFUSE(s, "%s:%d: time %.9g s %s the previous frame's (%.9g s): frames need increasing times", path,
+                   lineno, t, t == tprev ? "repeats" : "goes back from", tprev);
+            goto done;
+        }
+        tprev = t;
         if (d->nf == cap) {
             cap = cap ? 2 * cap : 64;
             sodnf_joints_frame_t *nfp = grow(s, d->f, (size_t)cap, sizeof(sodnf_joints_frame_t));

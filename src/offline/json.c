@@ -257,6 +257,51 @@ static void append(sodnf_json_t *d, int parent, int child)
     x->count++;
 }
 
+/* qsort over key offsets into one pool: no globals, the pool rides along */
+typedef struct {
+    const char *key;
+    int node;
+} keyref_t;
+
+static int cmp_key(const void *a, const void *b)
+{
+    return strcmp(((const keyref_t *)a)->key, ((const keyref_t *)b)->key);
+}
+
+/* A key given twice in one object is refused: which of the two values a
+ * reader takes would otherwise be an accident of the reader (the first,
+ * here). Sorted, so that a hostile object of many keys stays
+ * O(k log k). */
+static int unique_keys(parser_t *p, int obj)
+{
+    node_t *x = &p->d->n[obj];
+    if (x->count < 2)
+        return 0;
+    keyref_t *k = malloc(sizeof *k * (size_t)x->count);
+    if (!k)
+        return fail(p, "out of memory");
+    int n = 0;
+    for (int c = x->first; c >= 0; c = p->d->n[c].next)
+        k[n++] = (keyref_t){p->d->pool + p->d->n[c].key, c};
+    qsort(k, (size_t)n, sizeof *k, cmp_key);
+    for (int i = 1; i < n; i++)
+        if (!strcmp(k[i].key, k[i - 1].key)) {
+            char shown[64];
+            snprintf(shown, sizeof shown, "%s", k[i].key);
+            for (char *q = shown; *q; q++)
+                if ((unsigned char)*q < 32 || *q == 127)
+                    *q = '?';
+            int line = p->d->n[k[i].node].line > p->d->n[k[i - 1].node].line ? p->d->n[k[i].node].line
+                                                                                : p->d->n[k[i - 1].node].line;
+            free(k);
+            p->failed = 1;
+            snprintf(p->err, p->errlen, "line %d: key \"%s\" given twice in one object", line, shown);
+            return -1;
+        }
+    free(k);
+    return 0;
+}
+
 static int container(parser_t *p, int depth, int is_obj)
 {
     int me = new_node(p, is_obj ? SODNF_JSON_OBJECT : SODNF_JSON_ARRAY);
@@ -295,7 +340,7 @@ static int container(parser_t *p, int depth, int is_obj)
         }
         if (p->s < p->end && *p->s == close) {
             p->s++;
-            return me;
+            return is_obj && unique_keys(p, me) < 0 ? -1 : me;
         }
         return fail(p, "',' or '%c' expected", close);
     }

@@ -29,6 +29,13 @@
 extern "C" {
 #endif
 
+/* Times beyond this many seconds are refused (the log's clock is int64
+ * microseconds). */
+#define SODNF_IMPORT_MAX_SECONDS 1e9
+/* Positions beyond this many metres from the sensor are refused: no tracker
+ * sees that far, and float would turn 1e308 into infinity. */
+#define SODNF_IMPORT_MAX_METRES 1000.0
+
 typedef enum {
     SODNF_IMPORT_MSR = 0,       /* MSR Action3D aAA_sSS_eEE_skeleton3D.txt, one demonstration a file */
     SODNF_IMPORT_UTKINECT = 1,  /* UTKinect joints_sSS_eEE.txt with actionLabel.txt segments */
