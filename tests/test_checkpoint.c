@@ -362,6 +362,86 @@ static void test_refuses_corrupt_files(void **state)
     sodnf_pipeline_destroy(b);
 }
 
+/* A checkpoint patched and given a correct checksum again, as a hand-made
+ * or forged file would be: the values are checked, not only the bytes. */
+static void forge(const char *from, const char *to, size_t off, const void *bytes, size_t n)
+{
+    FILE *f = fopen(from, "rb");
+    assert_non_null(f);
+    static unsigned char buf[8 << 20];
+    size_t size = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    assert_true(size > off + n + 8 && size < sizeof buf);
+    memcpy(buf + off, bytes, n);
+    uint64_t h = sodnf_fnv1a(SODNF_FNV_INIT, buf, size - 8);
+    memcpy(buf + size - 8, &h, 8);
+    f = fopen(to, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(buf, 1, size, f), size);
+    assert_int_equal(fclose(f), 0);
+}
+
+static void test_refuses_forged_values(void **state)
+{
+    (void)state;
+    char err[512], path[160];
+    sodnf_pipeline_t *a = make(600, 0.7);
+    double c[64];
+    feed(a, logp, 4, c);
+    assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
+    sodnf_pipeline_destroy(a);
+    snprintf(path, sizeof path, "%s/forged.ck", dir);
+    /* the layout (checkpoint.c): magic 8, version 4, n_obs 4, n_som 4,
+     * params hash 8, presentations 8 at 28, demo index 8 at 36, rng 32,
+     * spare 4 + 8, nv 4 at 88, the vector state, counters, extras, then
+     * the weights */
+    FILE *f = fopen(ck, "rb");
+    unsigned char head[128];
+    assert_int_equal(fread(head, 1, sizeof head, f), sizeof head);
+    fclose(f);
+    uint32_t nv, n_obs;
+    memcpy(&nv, head + 88, 4);
+    memcpy(&n_obs, head + 12, 4);
+    size_t at = 92 + 8 * (size_t)nv;
+    f = fopen(ck, "rb");
+    uint32_t nc, nxx;
+    assert_int_equal(fseek(f, (long)at, SEEK_SET), 0);
+    assert_int_equal(fread(&nc, 4, 1, f), 1);
+    at += 4 + 8 * (size_t)nc;
+    assert_int_equal(fseek(f, (long)at, SEEK_SET), 0);
+    assert_int_equal(fread(&nxx, 4, 1, f), 1);
+    fclose(f);
+    size_t weights = at + 4 + 8 * (size_t)nxx;
+    static const struct {
+        const char *how;
+        size_t off;
+        int kind; /* 0 int64 max, 1 float NaN, 2 float 2.0 */
+        const char *says;
+    } cases[] = {
+        {"INT64_MAX demonstration index", 36, 0, "presentation counts out of range"},
+        {"INT64_MAX presentations", 28, 0, "presentation counts out of range"},
+        {"a NaN weight", 0, 1, "weight column 0 has norm nan"},
+        {"a weight column of norm about 2", 0, 2, "weight column 1 has norm"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        int64_t big = INT64_MAX;
+        float nan_ = NAN, two = 2.0f;
+        /* kind 1: column 0's first weight; kind 2: column 1's first */
+        size_t off = cases[i].kind == 0 ? cases[i].off : weights + sizeof(float) * (cases[i].kind == 2 ? n_obs : 0);
+        forge(ck, path, off, cases[i].kind == 0 ? (const void *)&big : cases[i].kind == 1 ? (const void *)&nan_
+                                                                                          : (const void *)&two,
+              cases[i].kind == 0 ? 8 : 4);
+        sodnf_pipeline_t *b = make(600, 0.7);
+        int r = sodnf_checkpoint_load(path, b, 1, NULL, NULL, err, sizeof err);
+        int e = errno;
+        if (r != -1 || !strstr(err, cases[i].says))
+            fail_msg("%s: load returned %d, said '%s' (want '%s')", cases[i].how, r, err, cases[i].says);
+        assert_int_equal(sodnf_err_kind(e), SODNF_ERR_DAMAGED);
+        assert_int_equal(sodnf_pipeline_demo_index(b), 0); /* untouched */
+        sodnf_pipeline_destroy(b);
+    }
+}
+
 static void test_failed_save_keeps_old(void **state)
 {
     (void)state;
@@ -425,6 +505,7 @@ int main(void)
         cmocka_unit_test(test_saving_changes_nothing),
         cmocka_unit_test(test_version1_checkpoint_loads),
         cmocka_unit_test(test_refuses_corrupt_files),
+        cmocka_unit_test(test_refuses_forged_values),
         cmocka_unit_test(test_failed_save_keeps_old),
         cmocka_unit_test(test_params_hash_and_path_keys),
     };

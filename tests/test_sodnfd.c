@@ -570,6 +570,46 @@ static void test_sigkill_resume_matches_uninterrupted(void **state)
     (void)learnt;
 }
 
+/* A checkpoint of an older release records no recording: resumed as the
+ * same recording, unless --resume_other says it is another (then nothing
+ * is skipped: every demonstration of the log is presented). */
+static void test_old_checkpoint_resume_other(void **state)
+{
+    (void)state;
+    char bin[256], cmd[2048], ck[200], out[200], said[200], err[512];
+    tool("sodnfd", bin, sizeof bin);
+    snprintf(ck, sizeof ck, "%s/old.ck", dir);
+    snprintf(out, sizeof out, "%s/old_out.lcmlog", dir);
+    snprintf(said, sizeof said, "%s/old.txt", dir);
+    snprintf(cmd, sizeof cmd, "rm -f %s; %s --replay %s --out %s --checkpoint %s 2>/dev/null", ck, bin, logp, out, ck);
+    assert_int_equal(run(cmd), 0);
+    /* re-saved as an older release wrote it: no node record at all */
+    sodnf_pipeline_params_t pp;
+    sodnf_pipeline_params_default(&pp);
+    sodnf_pipeline_t *pl = sodnf_pipeline_create(&pp, err, sizeof err);
+    assert_non_null(pl);
+    assert_int_equal(sodnf_checkpoint_load(ck, pl, 0, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(sodnf_checkpoint_save(ck, pl, NULL, 0, err, sizeof err), 0);
+    sodnf_pipeline_destroy(pl);
+    char other[200];
+    snprintf(other, sizeof other, "%s/other_rec.lcmlog", dir);
+    int nother = write_class_log(other, 3, 4, 77, 0.3);
+    snprintf(cmd, sizeof cmd, "rm -f %s; %s --replay %s --out %s --checkpoint %s --resume_other 2>%s", out, bin, other,
+             out, ck, said);
+    assert_int_equal(run(cmd), 0);
+    assert_non_null(strstr(slurp(said), "--resume_other: learning goes on from the start of"));
+    int centroids = 0;
+    lcm_eventlog_t *log = lcm_eventlog_create(out, "r");
+    assert_non_null(log);
+    lcm_eventlog_event_t *ev;
+    while ((ev = lcm_eventlog_read_next_event(log))) {
+        centroids += !strcmp(ev->channel, SODNF_MSG_CH_CENTROID);
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    assert_int_equal(centroids, nother); /* none skipped */
+}
+
 static void test_refuses_bad_checkpoint_without_touching_it(void **state)
 {
     (void)state;
@@ -703,6 +743,68 @@ static void test_readme_lists_every_key(void **state)
 /* A forged message with a negative string length on the logger's
  * channels: counted as undecodable, not a crash (LCM 1.3.1's decoder
  * would ask malloc for 2^64 bytes). */
+/* Control characters from messages (a forged status's config, a label)
+ * and from file names never reach a table cell or the terminal: no CR,
+ * LF or ESC inside a row, no extra row, no escape sequence on stderr. */
+static void test_control_characters_cleaned(void **state)
+{
+    (void)state;
+    char lp[200], csv[200], bin[256], cmd[2048], errp[200];
+    snprintf(lp, sizeof lp, "%s/ctl.lcmlog", dir);
+    snprintf(csv, sizeof csv, "%s/ctl.csv", dir);
+    snprintf(errp, sizeof errp, "%s/ctl.err", dir);
+    lcm_eventlog_t *log = lcm_eventlog_create(lp, "w");
+    assert_non_null(log);
+    static unsigned char buf[8192];
+    sodnf_status_t st;
+    memset(&st, 0, sizeof st);
+    for (int i = 0; i < 32; i++)
+        st.reason_name[i] = (char *)"";
+    st.utime = 1;
+    st.config = (char *)"n_som = 64\r7,8,forged,1,1.0,1.0,1,1.0,64,-1,,\n\x1b[2Jseed = 1";
+    int n = sodnf_status_t_encode(buf, 0, sizeof buf, &st);
+    assert_true(n > 0);
+    assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_STATUS, 1, buf, n), 0);
+    sodnf_centroid_t c = {2, 0, (char *)"a\r\nb,\x1b[31mc", 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN};
+    n = sodnf_centroid_t_encode(buf, 0, sizeof buf, &c);
+    assert_true(n > 0);
+    assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_CENTROID, 2, buf, n), 0);
+    lcm_eventlog_destroy(log);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s --follow > %s.out 2> %s", tool("sodnf-log", bin, sizeof bin),
+             lp, csv, csv, errp);
+    assert_int_equal(run(cmd), 0);
+    FILE *f = fopen(csv, "rb");
+    assert_non_null(f);
+    int ch, rows = 0, bad = 0, at_start = 1, comment = 0;
+    while ((ch = fgetc(f)) != EOF) {
+        if (at_start)
+            comment = ch == '#';
+        at_start = ch == '\n';
+        if (ch == '\n')
+            rows += !comment;
+        else if (ch < 0x20 || ch == 0x7f)
+            bad++;
+    }
+    fclose(f);
+    assert_int_equal(bad, 0);
+    assert_int_equal(rows, 2); /* the header and the one centroid: no forged row */
+    char *t = slurp(csv);
+    assert_non_null(strstr(t, "\"a??b,?[31mc\""));
+    /* the terminal: the --follow line and a file name with ESC in an error */
+    snprintf(cmd, sizeof cmd, "%s --replay '%s/no\033[2Jsuch' --centroids %s/x.csv 2>> %s; cat %s.out >> %s",
+             bin, dir, dir, errp, csv, errp);
+    run(cmd);
+    f = fopen(errp, "rb");
+    assert_non_null(f);
+    bad = 0;
+    while ((ch = fgetc(f)) != EOF)
+        bad += (ch < 0x20 && ch != '\n' && ch != '\t') || ch == 0x7f;
+    fclose(f);
+    if (bad)
+        fail_msg("%d control characters reached the terminal: %s", bad, slurp(errp));
+    assert_non_null(strstr(slurp(errp), "no?[2Jsuch"));
+}
+
 static void test_logger_survives_forged_strings(void **state)
 {
     (void)state;
@@ -731,6 +833,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_readme_lists_every_key),
         cmocka_unit_test(test_logger_survives_forged_strings),
+        cmocka_unit_test(test_control_characters_cleaned),
         cmocka_unit_test(test_bad_messages_counted_daemon_keeps_running),
         cmocka_unit_test(test_field_rate_limited_live),
         cmocka_unit_test(test_replay_deterministic_and_logged),
@@ -740,6 +843,7 @@ int main(void)
         cmocka_unit_test(test_places_decoder_refuses_hostile),
         cmocka_unit_test(test_sigkill_resume_matches_uninterrupted),
         cmocka_unit_test(test_refuses_bad_checkpoint_without_touching_it),
+        cmocka_unit_test(test_old_checkpoint_resume_other),
         cmocka_unit_test(test_multicast_end_to_end),
     };
     return cmocka_run_group_tests_name("sodnfd", tests, setup, teardown);

@@ -78,12 +78,12 @@ int main(int argc, char **argv)
     if (cli_end(&c) != 0)
         return cli_exit(&c);
     if (!log_path) {
-        fprintf(stderr, "sodnf-angles: give a LOG (see --help)\n");
+        cli_eprintf("sodnf-angles: give a LOG (see --help)\n");
         return 2;
     }
     sodnf_pipeline_t *pl = sodnf_pipeline_create(&pp, err, sizeof err);
     if (!pl) {
-        fprintf(stderr, "sodnf-angles: %s\n", err);
+        cli_eprintf("sodnf-angles: %s\n", err);
         return 2;
     }
     char ferr[SODNF_PATH_MAX + 256];
@@ -92,18 +92,18 @@ int main(int argc, char **argv)
     for (int i = 0; i < 3; i++)
         for (int k = i + 1; k < 3; k++)
             if (outs[i] && outs[k] && !strcmp(outs[i], outs[k])) {
-                fprintf(stderr, "sodnf-angles: two outputs are both %s\n", outs[i]);
+                cli_eprintf("sodnf-angles: two outputs are both %s\n", outs[i]);
                 return 2;
             }
     for (int i = 0; i < 3; i++)
         if (outs[i] && sodnf_outfile_check(outs[i], in, 1, ferr, sizeof ferr) < 0) {
-            fprintf(stderr, "sodnf-angles: %s\n", ferr);
+            cli_eprintf("sodnf-angles: %s\n", ferr);
             sodnf_pipeline_destroy(pl);
             return 2;
         }
     sodnf_log_reader_t *log = sodnf_log_open(log_path, 0, ferr, sizeof ferr);
     if (!log) {
-        fprintf(stderr, "sodnf-angles: %s\n", ferr);
+        cli_eprintf("sodnf-angles: %s\n", ferr);
         sodnf_pipeline_destroy(pl);
         return 1;
     }
@@ -112,7 +112,7 @@ int main(int argc, char **argv)
     memset(&so, 0, sizeof so);
     if ((vectors_path && !(vf = sodnf_outfile_open(&vo, vectors_path, in, 1, ferr, sizeof ferr))) ||
         (segments_path && !(sf = sodnf_outfile_open(&so, segments_path, in, 1, ferr, sizeof ferr)))) {
-        fprintf(stderr, "sodnf-angles: %s\n", ferr);
+        cli_eprintf("sodnf-angles: %s\n", ferr);
         sodnf_outfile_abort(&vo);
         sodnf_log_close(log);
         sodnf_pipeline_destroy(pl);
@@ -125,9 +125,9 @@ int main(int argc, char **argv)
         sodnf_vectors_write_header(vf, n_obs);
     double total = (double)sodnf_log_size(log);
 
-    printf("# sodnf-angles %s\n# log: %s\n", "1", log_path);
+    cli_printf("# sodnf-angles %s\n# log: %s\n", "1", log_path);
     sodnf_config_print(stdout, g, SODNF_PIPELINE_GROUPS, "# ");
-    printf("%s\n", SODNF_ANGLES_HEADER);
+    cli_printf("%s\n", SODNF_ANGLES_HEADER);
 
     uint64_t bad[SODNF_MSG_BAD_COUNT] = {0}, events = 0, other_channels = 0;
     cli_progress_t prog;
@@ -176,11 +176,11 @@ int main(int argc, char **argv)
     sodnf_pipeline_finish(pl);
     int failed = 0;
     if (lr < 0) {
-        fprintf(stderr, "sodnf-angles: %s\n", ferr);
+        cli_eprintf("sodnf-angles: %s\n", ferr);
         failed = 1;
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "sodnf-angles: writing the angles to stdout failed: %s\n",
+        cli_eprintf("sodnf-angles: writing the angles to stdout failed: %s\n",
                 strerror(errno ? errno : EIO));
         failed = 1;
     }
@@ -192,13 +192,13 @@ int main(int argc, char **argv)
     }
     if ((vf && sodnf_outfile_commit(&vo, ferr, sizeof ferr) < 0) ||
         (sf && sodnf_outfile_commit(&so, ferr, sizeof ferr) < 0)) {
-        fprintf(stderr, "sodnf-angles: %s\n", ferr);
+        cli_eprintf("sodnf-angles: %s\n", ferr);
         sodnf_outfile_abort(&so);
         sodnf_pipeline_destroy(pl);
         return 1;
     }
 
-    fprintf(stderr, "sodnf-angles: %" PRIu64 " events, %" PRIu64 " frames: %" PRIu64
+    cli_eprintf("sodnf-angles: %" PRIu64 " events, %" PRIu64 " frames: %" PRIu64
                     " accepted, %" PRIu64 " rejected, %" PRIu64 " of other bodies; %" PRIu64
                     " markers, %" PRIu64 " on other channels\n",
             events, sodnf_pipeline_count(pl, SODNF_PIPE_FRAMES), sodnf_pipeline_count(pl, SODNF_PIPE_ACCEPTED),
@@ -206,28 +206,28 @@ int main(int argc, char **argv)
             sodnf_pipeline_count(pl, SODNF_PIPE_MARKERS), other_channels);
     for (int r = 1; r < SODNF_ARM_REJECT_COUNT; r++)
         if (sodnf_arm_rejected(sodnf_pipeline_arm(pl), r))
-            fprintf(stderr, "  rejected %-12s %" PRIu64 "\n", sodnf_arm_reject_name(r),
+            cli_eprintf("  rejected %-12s %" PRIu64 "\n", sodnf_arm_reject_name(r),
                     sodnf_arm_rejected(sodnf_pipeline_arm(pl), r));
     for (int s = 1; s < SODNF_MSG_BAD_COUNT; s++)
         if (bad[s])
-            fprintf(stderr, "  bad message %-12s %" PRIu64 "\n", sodnf_msg_status_name(s), bad[s]);
+            cli_eprintf("  bad message %-12s %" PRIu64 "\n", sodnf_msg_status_name(s), bad[s]);
     int rc = 0;
     if (stats_path) {
         sodnf_segment_t *sg = sodnf_pipeline_segment(pl);
-        fprintf(stderr, "sodnf-angles: %" PRIu64 " demonstrations", sodnf_pipeline_count(pl, SODNF_PIPE_DEMOS));
+        cli_eprintf("sodnf-angles: %" PRIu64 " demonstrations", sodnf_pipeline_count(pl, SODNF_PIPE_DEMOS));
         for (int r = 1; r < SODNF_SEGMENT_REASON_COUNT; r++)
             if (sodnf_segment_count(sg, r))
-                fprintf(stderr, ", %s %" PRIu64, sodnf_segment_reason_name(r), sodnf_segment_count(sg, r));
-        fprintf(stderr, "; %" PRIu64 " without a vector\n", sodnf_pipeline_count(pl, SODNF_PIPE_VECTOR_REJECTED));
+                cli_eprintf(", %s %" PRIu64, sodnf_segment_reason_name(r), sodnf_segment_count(sg, r));
+        cli_eprintf("; %" PRIu64 " without a vector\n", sodnf_pipeline_count(pl, SODNF_PIPE_VECTOR_REJECTED));
         sodnf_vector_t *v = sodnf_pipeline_vector(pl);
         if (sodnf_vector_count(v) == 0) {
-            fprintf(stderr, "sodnf-angles: no demonstrations in %s: no statistics written\n", log_path);
+            cli_eprintf("sodnf-angles: no demonstrations in %s: no statistics written\n", log_path);
             rc = 1;
         } else if (sodnf_vector_save_stats(v, stats_path, log_path, err, sizeof err) < 0) {
-            fprintf(stderr, "sodnf-angles: %s\n", err);
+            cli_eprintf("sodnf-angles: %s\n", err);
             rc = 1;
         } else
-            fprintf(stderr, "sodnf-angles: statistics of %" PRId64 " vectors written to %s\n",
+            cli_eprintf("sodnf-angles: statistics of %" PRId64 " vectors written to %s\n",
                     sodnf_vector_count(v), stats_path);
     }
     sodnf_pipeline_destroy(pl);

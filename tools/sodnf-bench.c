@@ -65,7 +65,7 @@ static sodnf_t *make_engine(const sodnf_params_t *p, int engine)
     char err[256];
     sodnf_t *s = sodnf_create(&q, err, sizeof err);
     if (!s) {
-        fprintf(stderr, "sodnf-bench: %s\n", err);
+        cli_eprintf("sodnf-bench: %s\n", err);
         exit(1);
     }
     return s;
@@ -258,7 +258,7 @@ static void bench_ingest(int demos)
     char err[512];
     sodnf_node_t *d = sodnf_node_create(&o, &p, lcm, NULL, 0, err, sizeof err);
     if (!d) {
-        fprintf(stderr, "sodnf-bench: %s\n", err);
+        cli_eprintf("sodnf-bench: %s\n", err);
         exit(1);
     }
     enum { NF = 40 };
@@ -352,7 +352,7 @@ static void bench_latency(const sodnf_node_opts_t *o0, const sodnf_pipeline_para
         lcm_t *lcm = lcm_create("memq://");
         sodnf_node_t *d = lcm ? sodnf_node_create(&o, p, lcm, NULL, 0, err, sizeof err) : NULL;
         if (!d) {
-            fprintf(stderr, "sodnf-bench: %s\n", lcm ? err : "memq:// failed");
+            cli_eprintf("sodnf-bench: %s\n", lcm ? err : "memq:// failed");
             exit(1);
         }
         int nf = 0, ne = 0, ns = 0;

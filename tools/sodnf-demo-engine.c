@@ -79,7 +79,7 @@ int main(int argc, char **argv)
     }
     sodnf_t *s = sodnf_create(&p, err, sizeof err);
     if (!s) {
-        fprintf(stderr, "sodnf-demo-engine: %s\n", err);
+        cli_eprintf("sodnf-demo-engine: %s\n", err);
         return 2;
     }
     int K = o.classes, n = K * o.per, nobs = p.n_obs, nsom = p.n_som;

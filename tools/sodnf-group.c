@@ -181,7 +181,7 @@ static int write_assign(const char *path, const char *input, const sodnf_centroi
     const char *ins[] = {input};
     FILE *f = sodnf_outfile_open(&of, path, ins, 1, err, sizeof err);
     if (!f) {
-        fprintf(stderr, "sodnf-group: %s\n", err);
+        cli_eprintf("sodnf-group: %s\n", err);
         return -1;
     }
     fprintf(f, "demo_index,utime,label,valid,centre,place,novelty,place_distance,population,group\n");
@@ -207,11 +207,11 @@ static int write_assign(const char *path, const char *input, const sodnf_centroi
     }
     if (ferror(f)) {
         sodnf_outfile_abort(&of);
-        fprintf(stderr, "sodnf-group: writing %s failed\n", path);
+        cli_eprintf("sodnf-group: writing %s failed\n", path);
         return -1;
     }
     if (sodnf_outfile_commit(&of, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-group: %s\n", err);
+        cli_eprintf("sodnf-group: %s\n", err);
         return -1;
     }
     return 0;
@@ -231,64 +231,66 @@ static void report_places(const opts_t *o, const char *file, const sodnf_centroi
             nsum += c->novelty[t];
         }
     if (o->format == 1) {
-        printf("file,place,presentations,valid,median,iqr,qdist,centre,stable,group\n");
+        cli_printf("file,place,presentations,valid,median,iqr,qdist,centre,stable,group\n");
         for (int i = 0; i < npop; i++) {
             const sodnf_group_pop_t *g = &r->pops[i];
             sodnf_csv_put_string(stdout, file);
-            printf(",%s,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,", pops[i], g->inputs, g->count, g->median, g->iqr, g->qdist,
+            cli_printf(",");
+            sodnf_csv_put_string(stdout, pops[i]);
+            cli_printf(",%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,", g->inputs, g->count, g->median, g->iqr, g->qdist,
                    g->centre, g->stable_frac);
             if (g->group >= 0)
-                printf("%d", g->group + 1);
-            printf("\n");
+                cli_printf("%d", g->group + 1);
+            cli_printf("\n");
         }
         return;
     }
     if (o->format == 2) {
         char b1[32], b2[32], b3[32];
-        printf("{\"file\": ");
+        cli_printf("{\"file\": ");
         sodnf_json_put_string(stdout, file);
-        printf(", \"labels\": false, \"populations\": \"%s\", \"presentations\": %d, \"success\": %.6f, "
+        cli_printf(", \"labels\": false, \"populations\": \"%s\", \"presentations\": %d, \"success\": %.6f, "
                "\"groups\": %d, \"places\": [",
                by == SODNF_POP_ONLINE ? "online_places" : "readout_places", c->n, r->success, r->ngroups);
         for (int i = 0; i < npop; i++) {
             const sodnf_group_pop_t *g = &r->pops[i];
-            printf("%s{\"place\": ", i ? ", " : "");
+            cli_printf("%s{\"place\": ", i ? ", " : "");
             sodnf_json_put_string(stdout, pops[i]);
-            printf(", \"presentations\": %d, \"valid\": %d, \"median\": %s, \"iqr\": %s, \"stable\": %s, \"group\": ",
+            cli_printf(", \"presentations\": %d, \"valid\": %d, \"median\": %s, \"iqr\": %s, \"stable\": %s, \"group\": ",
                    g->inputs, g->count, json_num(g->median, b1), json_num(g->iqr, b2), json_num(g->stable_frac, b3));
             if (g->group >= 0)
-                printf("%d}", g->group + 1);
+                cli_printf("%d}", g->group + 1);
             else
-                printf("null}");
+                cli_printf("null}");
         }
-        printf("]}\n");
+        cli_printf("]}\n");
         return;
     }
-    printf("trial %s: %d presentations, %d valid (success %.3f), no labels: populations are %s (%d)\n", file, c->n,
+    cli_printf("trial %s: %d presentations, %d valid (success %.3f), no labels: populations are %s (%d)\n", file, c->n,
            (int)lround(r->success * c->n), r->success, what, npop);
     if (nov)
-        printf("  novelty: mean %.3f over %d presentations\n", nsum / nov, nov);
-    printf("  %-16s %6s %6s %8s %7s %7s %7s %7s\n", "place", "inputs", "valid", "median", "IQR", "centre", "stable",
+        cli_printf("  novelty: mean %.3f over %d presentations\n", nsum / nov, nov);
+    cli_printf("  %-16s %6s %6s %8s %7s %7s %7s %7s\n", "place", "inputs", "valid", "median", "IQR", "centre", "stable",
            "group");
     for (int i = 0; i < npop; i++) {
         const sodnf_group_pop_t *g = &r->pops[i];
         char grp[16];
         snprintf(grp, sizeof grp, g->ignored ? "ignored" : "%d", g->group + 1);
-        printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs, g->count, g->median, g->iqr,
+        cli_printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs, g->count, g->median, g->iqr,
                g->centre, g->stable_frac, grp);
     }
-    printf("  the field's own groups (%d):", r->ngroups);
+    cli_printf("  the field's own groups (%d):", r->ngroups);
     for (int gi = 0; gi < r->ngroups; gi++) {
-        printf(" {");
+        cli_printf(" {");
         int first = 1;
         for (int i = 0; i < npop; i++)
             if (r->pops[i].group == gi) {
-                printf(first ? "%s" : ", %s", pops[i]);
+                cli_printf(first ? "%s" : ", %s", pops[i]);
                 first = 0;
             }
-        printf("}");
+        cli_printf("}");
     }
-    printf("\n\n");
+    cli_printf("\n\n");
 }
 
 static int analyse_trial(const opts_t *o, const char *file, const char *vec_path, row_t *rows,
@@ -297,16 +299,16 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     char err[1024];
     sodnf_centroids_t c;
     if (sodnf_centroids_read(file, &c, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-group: %s\n", err);
+        cli_eprintf("sodnf-group: %s\n", err);
         return -1;
     }
     if (c.n == 0) {
-        fprintf(stderr, "sodnf-group: %s: no centroids\n", file);
+        cli_eprintf("sodnf-group: %s: no centroids\n", file);
         sodnf_centroids_free(&c);
         return -1;
     }
     if (o->from >= c.n || (o->to >= 0 && o->to <= (o->from > 0 ? o->from : 0))) {
-        fprintf(stderr, "sodnf-group: %s: presentations %ld..%ld: past its %d presentations, or empty\n", file,
+        cli_eprintf("sodnf-group: %s: presentations %ld..%ld: past its %d presentations, or empty\n", file,
                 o->from > 0 ? o->from : 0, o->to >= 0 ? o->to - 1 : (long)c.n - 1, c.n);
         sodnf_centroids_free(&c);
         return -1;
@@ -315,7 +317,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         /* as the daemon does it: every presentation in order */
         sodnf_places_t *pl = sodnf_places_create(&o->pp, c.field_size[0], err, sizeof err);
         if (!pl) {
-            fprintf(stderr, "sodnf-group: %s\n", err);
+            cli_eprintf("sodnf-group: %s\n", err);
             sodnf_centroids_free(&c);
             return -1;
         }
@@ -331,7 +333,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     sodnf_vectors_t v = {0};
     if (o->baseline || o->subjects.n) {
         if (sodnf_vectors_read(vec_path, &v, err, sizeof err) < 0) {
-            fprintf(stderr, "sodnf-group: %s\n", err);
+            cli_eprintf("sodnf-group: %s\n", err);
             sodnf_centroids_free(&c);
             return -1;
         }
@@ -339,7 +341,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         for (int i = 0; i < c.n && !bad; i++)
             bad = strcmp(v.label[i], c.label[i]) != 0;
         if (bad) {
-            fprintf(stderr, "sodnf-group: %s has %d vectors, %s %d centroids, or their labels differ: "
+            cli_eprintf("sodnf-group: %s has %d vectors, %s %d centroids, or their labels differ: "
                             "they are not the same presentations\n", vec_path, v.n, file, c.n);
             sodnf_centroids_free(&c);
             sodnf_vectors_free(&v);
@@ -349,7 +351,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     char **pops = NULL;
     int by, *pop = NULL, npop = sodnf_centroids_populations(&c, o->places_width, o->places_floor, &pops, &pop, &by);
     if (npop <= 0) {
-        fprintf(stderr, "sodnf-group: %s: %s\n", file,
+        cli_eprintf("sodnf-group: %s: %s\n", file,
                 npop < 0 ? "out of memory"
                          : "no labels, and no valid centroid to find places in: nothing to group");
         sodnf_centroids_free(&c);
@@ -375,33 +377,33 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         goto done;
     }
     if (o->format == 0) {
-        printf("trial %s: %d presentations, %d valid (success %.3f, needs %.2f: %s), %d populations\n",
+        cli_printf("trial %s: %d presentations, %d valid (success %.3f, needs %.2f: %s), %d populations\n",
                file, c.n, (int)lround(r.success * c.n), r.success, o->gp.success_rate,
                r.success_ok ? "ok" : "FAILED", npop);
-        printf("  %-16s %6s %6s %8s %7s %7s %7s %7s %7s\n", "population", "inputs", "valid", "median",
+        cli_printf("  %-16s %6s %6s %8s %7s %7s %7s %7s %7s\n", "population", "inputs", "valid", "median",
                "IQR", "qdist", "centre", "stable", "group");
         for (int i = 0; i < npop; i++) {
             sodnf_group_pop_t *g = &r.pops[i];
             char grp[16];
             snprintf(grp, sizeof grp, g->ignored ? "ignored" : "%d", g->group + 1);
-            printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs,
+            cli_printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs,
                    g->count, g->median, g->iqr, g->qdist, g->centre, g->stable_frac, grp);
         }
-        printf("  groups (%d):", r.ngroups);
+        cli_printf("  groups (%d):", r.ngroups);
         for (int gi = 0; gi < r.ngroups; gi++) {
-            printf(" {");
+            cli_printf(" {");
             int first = 1;
             for (int i = 0; i < npop; i++)
                 if (r.pops[i].group == gi) {
-                    printf(first ? "%s" : " %s", pops[i]);
+                    cli_printf(first ? "%s" : " %s", pops[i]);
                     first = 0;
                 }
-            printf("}");
+            cli_printf("}");
         }
         int ign = 0;
         for (int i = 0; i < npop; i++)
             ign += r.pops[i].ignored;
-        printf("%s%d ignored (needs at most %.0f%%: %s)\n", r.ngroups ? "; " : " ", ign,
+        cli_printf("%s%d ignored (needs at most %.0f%%: %s)\n", r.ngroups ? "; " : " ", ign,
                100 * (1 - o->gp.th_disp), r.disp_ok ? "ok" : "FAILED");
     }
     for (int ci = 0; ci < o->ncrit; ci++) {
@@ -411,7 +413,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         for (int i = 0; i < npop; i++) {
             const char *val = cr->map.n ? sodnf_labelmap_get(&cr->map, pops[i]) : pops[i];
             if (!val) {
-                fprintf(stderr, "sodnf-group: criterion %s has no value for label '%s'\n", cr->name, pops[i]);
+                cli_eprintf("sodnf-group: criterion %s has no value for label '%s'\n", cr->name, pops[i]);
                 bad = 1;
                 break;
             }
@@ -544,7 +546,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
                     w->have_s = 1;
                 }
             } else
-                fprintf(stderr, "sodnf-group: the SOM baseline failed on %s: %s\n", vec_path, err);
+                cli_eprintf("sodnf-group: the SOM baseline failed on %s: %s\n", vec_path, err);
             free(win);
             free(sa);
             free(sp);
@@ -598,7 +600,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
                 w->acc_nn = (double)hit / tot;
                 w->have_nn = 1;
             } else
-                fprintf(stderr, "sodnf-group: --ceiling: no scored vector has a subject in the map, or all "
+                cli_eprintf("sodnf-group: --ceiling: no scored vector has a subject in the map, or all "
                                 "are one subject's\n");
             free(pred);
             free(uu);
@@ -613,29 +615,29 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
                 w->have_k = 1;
                 scores3(kl, truth, use, c.n, nval, nval, &w->ari_k, &w->nmi_k, &w->pur_k);
             } else
-                fprintf(stderr, "sodnf-group: k-means failed on %s (k %d, %d vectors)\n", vec_path, nval, v.n);
+                cli_eprintf("sodnf-group: k-means failed on %s (k %d, %d vectors)\n", vec_path, nval, v.n);
             free(kl);
         }
         if (o->format == 0) {
-            printf("  criterion %s (%d values): groups agree on %.0f%% of population pairs%s\n",
+            cli_printf("  criterion %s (%d values): groups agree on %.0f%% of population pairs%s\n",
                    cr->name, nval, 100 * w->agreement, w->exact ? " (exact)" : "");
-            printf("    scores over presentations %ld..%ld:     ARI    NMI  purity\n", from, to - 1);
-            printf("      field's own groups (%2d)        %6.3f %6.3f %6.3f\n", r.ngroups, w->ari_g, w->nmi_g, w->pur_g);
-            printf("      ring cut into %2d arcs          %6.3f %6.3f %6.3f\n", nval, w->ari_r, w->nmi_r, w->pur_r);
-            printf("      field's places (k-free: %2d/%2d) %6.3f %6.3f %6.3f\n", w->places, nval, w->ari_p, w->nmi_p,
+            cli_printf("    scores over presentations %ld..%ld:     ARI    NMI  purity\n", from, to - 1);
+            cli_printf("      field's own groups (%2d)        %6.3f %6.3f %6.3f\n", r.ngroups, w->ari_g, w->nmi_g, w->pur_g);
+            cli_printf("      ring cut into %2d arcs          %6.3f %6.3f %6.3f\n", nval, w->ari_r, w->nmi_r, w->pur_r);
+            cli_printf("      field's places (k-free: %2d/%2d) %6.3f %6.3f %6.3f\n", w->places, nval, w->ari_p, w->nmi_p,
                    w->pur_p);
             if (w->have_o)
-                printf("      daemon's online places (%2d/%2d) %6.3f %6.3f %6.3f\n", w->online, nval, w->ari_o, w->nmi_o,
+                cli_printf("      daemon's online places (%2d/%2d) %6.3f %6.3f %6.3f\n", w->online, nval, w->ari_o, w->nmi_o,
                        w->pur_o);
             if (w->have_k)
-                printf("      k-means on the vectors (k %2d)  %6.3f %6.3f %6.3f\n", nval, w->ari_k, w->nmi_k, w->pur_k);
+                cli_printf("      k-means on the vectors (k %2d)  %6.3f %6.3f %6.3f\n", nval, w->ari_k, w->nmi_k, w->pur_k);
             if (w->have_s)
-                printf("      SOM ring cut into %2d arcs      %6.3f %6.3f %6.3f\n", nval, w->ari_s, w->nmi_s, w->pur_s);
+                cli_printf("      SOM ring cut into %2d arcs      %6.3f %6.3f %6.3f\n", nval, w->ari_s, w->nmi_s, w->pur_s);
             if (w->have_nn)
-                printf("      supervised 1-NN, leave one subject out: ARI %.3f, accuracy %.3f\n", w->ari_nn,
+                cli_printf("      supervised 1-NN, leave one subject out: ARI %.3f, accuracy %.3f\n", w->ari_nn,
                        w->acc_nn);
             if (w->have_auroc)
-                printf("    novelty of labels not in --seen: AUROC %.3f (place_distance: %.3f)\n", w->auroc_nov,
+                cli_printf("    novelty of labels not in --seen: AUROC %.3f (place_distance: %.3f)\n", w->auroc_nov,
                        w->auroc_dist);
         }
         for (int i = 0; i < nval; i++)
@@ -649,7 +651,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         free(ra);
     }
     if (o->format == 0)
-        printf("\n");
+        cli_printf("\n");
 done:
     for (int i = 0; i < npop; i++)
         free(pops[i]);
@@ -677,7 +679,7 @@ static int by_rank(const void *a, const void *b)
 static void print_rows(const opts_t *o, row_t *rows, int n)
 {
     if (o->format == 1) {
-        printf("file,criterion,presentations,success,success_ok,populations,kept,groups,agreement,exact,"
+        cli_printf("file,criterion,presentations,success,success_ok,populations,kept,groups,agreement,exact,"
                "ari_groups,nmi_groups,purity_groups,ari_ring,nmi_ring,purity_ring,ari_kmeans,nmi_kmeans,purity_kmeans,"
                "places,ari_places,nmi_places,purity_places,ari_som,nmi_som,purity_som,ari_nn,accuracy_nn,"
                "online_places,ari_online,nmi_online,purity_online,auroc_novelty,auroc_place_distance\n");
@@ -686,42 +688,42 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
             sodnf_csv_put_string(stdout, w->file);
             putchar(',');
             sodnf_csv_put_string(stdout, o->crit[w->crit].name);
-            printf(",%d,%.6f,%d,%d,%d,%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", w->n, w->success, w->success_ok, w->npop, w->kept, w->ngroups,
+            cli_printf(",%d,%.6f,%d,%d,%d,%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", w->n, w->success, w->success_ok, w->npop, w->kept, w->ngroups,
                    w->agreement, w->exact, w->ari_g, w->nmi_g, w->pur_g, w->ari_r, w->nmi_r, w->pur_r);
             if (w->have_k)
-                printf("%.6f,%.6f,%.6f", w->ari_k, w->nmi_k, w->pur_k);
+                cli_printf("%.6f,%.6f,%.6f", w->ari_k, w->nmi_k, w->pur_k);
             else
-                printf(",,");
-            printf(",%d,%.6f,%.6f,%.6f,", w->places, w->ari_p, w->nmi_p, w->pur_p);
+                cli_printf(",,");
+            cli_printf(",%d,%.6f,%.6f,%.6f,", w->places, w->ari_p, w->nmi_p, w->pur_p);
             if (w->have_s)
-                printf("%.6f,%.6f,%.6f,", w->ari_s, w->nmi_s, w->pur_s);
+                cli_printf("%.6f,%.6f,%.6f,", w->ari_s, w->nmi_s, w->pur_s);
             else
-                printf(",,,");
+                cli_printf(",,,");
             if (w->have_nn)
-                printf("%.6f,%.6f,", w->ari_nn, w->acc_nn);
+                cli_printf("%.6f,%.6f,", w->ari_nn, w->acc_nn);
             else
-                printf(",,");
+                cli_printf(",,");
             if (w->have_o)
-                printf("%d,%.6f,%.6f,%.6f,", w->online, w->ari_o, w->nmi_o, w->pur_o);
+                cli_printf("%d,%.6f,%.6f,%.6f,", w->online, w->ari_o, w->nmi_o, w->pur_o);
             else
-                printf(",,,,");
+                cli_printf(",,,,");
             if (w->have_auroc)
-                printf("%.6f,%.6f\n", w->auroc_nov, w->auroc_dist);
+                cli_printf("%.6f,%.6f\n", w->auroc_nov, w->auroc_dist);
             else
-                printf(",\n");
+                cli_printf(",\n");
         }
         return;
     }
     if (o->format == 2) {
-        printf("[\n");
+        cli_printf("[\n");
         for (int i = 0; i < n; i++) {
             row_t *w = &rows[i];
             char nb1[32], nb2[32];
-            printf("  {\"file\": ");
+            cli_printf("  {\"file\": ");
             sodnf_json_put_string(stdout, w->file);
-            printf(", \"criterion\": ");
+            cli_printf(", \"criterion\": ");
             sodnf_json_put_string(stdout, o->crit[w->crit].name);
-            printf(", \"presentations\": %d, \"success\": %.6f, "
+            cli_printf(", \"presentations\": %d, \"success\": %.6f, "
                    "\"success_ok\": %s, \"populations\": %d, \"kept\": %d, \"groups\": %d, \"agreement\": %.6f, "
                    "\"exact\": %s, \"field_groups\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}, "
                    "\"ring_arcs\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}",
@@ -729,22 +731,22 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
                    w->npop, w->kept, w->ngroups, w->agreement, w->exact ? "true" : "false", w->ari_g,
                    w->nmi_g, w->pur_g, w->ari_r, w->nmi_r, w->pur_r);
             if (w->have_k)
-                printf(", \"kmeans\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_k, w->nmi_k, w->pur_k);
-            printf(", \"places\": {\"found\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->places,
+                cli_printf(", \"kmeans\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_k, w->nmi_k, w->pur_k);
+            cli_printf(", \"places\": {\"found\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->places,
                    w->ari_p, w->nmi_p, w->pur_p);
             if (w->have_s)
-                printf(", \"som_ring\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_s, w->nmi_s,
+                cli_printf(", \"som_ring\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_s, w->nmi_s,
                        w->pur_s);
             if (w->have_nn)
-                printf(", \"nn_loso\": {\"ari\": %.6f, \"accuracy\": %.6f}", w->ari_nn, w->acc_nn);
+                cli_printf(", \"nn_loso\": {\"ari\": %.6f, \"accuracy\": %.6f}", w->ari_nn, w->acc_nn);
             if (w->have_o)
-                printf(", \"online_places\": {\"found\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->online,
+                cli_printf(", \"online_places\": {\"found\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->online,
                        w->ari_o, w->nmi_o, w->pur_o);
             if (w->have_auroc)
-                printf(", \"novelty_auroc\": %s, \"place_distance_auroc\": %s", json_num(w->auroc_nov, nb1), json_num(w->auroc_dist, nb2));
-            printf("}%s\n", i + 1 < n ? "," : "");
+                cli_printf(", \"novelty_auroc\": %s, \"place_distance_auroc\": %s", json_num(w->auroc_nov, nb1), json_num(w->auroc_dist, nb2));
+            cli_printf("}%s\n", i + 1 < n ? "," : "");
         }
-        printf("]\n");
+        cli_printf("]\n");
         return;
     }
     for (int ci = 0; ci < o->ncrit; ci++) {
@@ -756,15 +758,15 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
             if (rows[i].crit == ci)
                 sel[m++] = rows[i];
         qsort(sel, (size_t)m, sizeof(row_t), by_rank);
-        printf("ranking by %s (%d trials):\n", o->crit[ci].name, m);
-        printf("  %4s %-36s %9s %5s %7s %6s %8s %8s %8s\n", "rank", "trial", "agreement", "exact",
+        cli_printf("ranking by %s (%d trials):\n", o->crit[ci].name, m);
+        cli_printf("  %4s %-36s %9s %5s %7s %6s %8s %8s %8s\n", "rank", "trial", "agreement", "exact",
                "success", "groups", "ARI_grp", "ARI_ring", "ARI_km");
         for (int i = 0; i < m && i < 20; i++) {
             row_t *w = &sel[i];
             char km[16] = "-";
             if (w->have_k)
                 snprintf(km, sizeof km, "%.3f", w->ari_k);
-            printf("  %4d %-36.36s %8.0f%% %5s %7.3f %6d %8.3f %8.3f %8s\n", i + 1, w->file,
+            cli_printf("  %4d %-36.36s %8.0f%% %5s %7.3f %6d %8.3f %8.3f %8s\n", i + 1, w->file,
                    100 * w->agreement, w->exact ? "yes" : "no", w->success, w->ngroups, w->ari_g,
                    w->ari_r, km);
         }
@@ -782,10 +784,10 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
             char km[16] = "-";
             if (nk)
                 snprintf(km, sizeof km, "%.3f", sumk / nk);
-            printf("  %4s %-36s %8.0f%% %5s %7.3f %6s %8.3f %8.3f %8s\n", "", "mean", 100 * sum[0] / m,
+            cli_printf("  %4s %-36s %8.0f%% %5s %7.3f %6s %8.3f %8.3f %8s\n", "", "mean", 100 * sum[0] / m,
                    "", sum[1] / m, "", sum[2] / m, sum[3] / m, km);
         }
-        printf("\n");
+        cli_printf("\n");
         free(sel);
     }
 }
@@ -878,30 +880,30 @@ int main(int argc, char **argv)
         return cli_exit(&cl);
     cli_free(&cl);
     if (!nfiles) {
-        fprintf(stderr, "sodnf-group: give TRIAL.csv (see --help)\n");
+        cli_eprintf("sodnf-group: give TRIAL.csv (see --help)\n");
         return 2;
     }
     if (sodnf_group_params_validate(&o.gp, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-group: %s\n", err);
+        cli_eprintf("sodnf-group: %s\n", err);
         return 2;
     }
     if ((o.baseline || o.subjects.n) && o.nvectors != 1 && o.nvectors != nfiles) {
-        fprintf(stderr, "sodnf-group: --baseline needs --vectors once, or once per trial (%d)\n", nfiles);
+        cli_eprintf("sodnf-group: --baseline needs --vectors once, or once per trial (%d)\n", nfiles);
         return 2;
     }
     if (o.recompute && sodnf_places_params_validate(&o.pp, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-group: %s\n", err);
+        cli_eprintf("sodnf-group: %s\n", err);
         return 2;
     }
     if (o.assign && nfiles != 1) {
-        fprintf(stderr, "sodnf-group: --assign writes one trial's presentations: give one TRIAL.csv (%d given)\n",
+        cli_eprintf("sodnf-group: --assign writes one trial's presentations: give one TRIAL.csv (%d given)\n",
                 nfiles);
         return 2;
     }
     if (o.ncrit == 0)
         snprintf(o.crit[o.ncrit++].name, sizeof o.crit[0].name, "label");
     if (o.format == 0) {
-        printf("# sodnf-group: p %g, k_eta %g, k_disp %g, Q_window %d, eval_window %d, "
+        cli_printf("# sodnf-group: p %g, k_eta %g, k_disp %g, Q_window %d, eval_window %d, "
                "th_eval_window %g, success_rate %g, th_disp %g, th_ignored %g, seed %lu\n\n",
                o.gp.p, o.gp.k_eta, o.gp.k_disp, o.gp.Q_window, o.gp.eval_window, o.gp.th_eval_window,
                o.gp.success_rate, o.gp.th_disp, o.gp.th_ignored, o.seed);
@@ -920,7 +922,7 @@ int main(int argc, char **argv)
     sodnf_labelmap_free(&o.subjects);
     sodnf_labelmap_free(&o.seen);
     if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "sodnf-group: writing the results failed: %s\n", strerror(errno ? errno : EIO));
+        cli_eprintf("sodnf-group: writing the results failed: %s\n", strerror(errno ? errno : EIO));
         return 1;
     }
     return failed ? 1 : 0;

@@ -30,6 +30,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "sodnf/offline/csv.h"
 #include "sodnf/offline/import.h"
 #include "sodnf/offline/remap.h"
 #include "sodnf/lcm/msg.h"
@@ -55,7 +56,7 @@ static const char *const unit_names[] = {"auto", "m", "cm", "mm", "in", "cmu", "
 static void note(void *user, const char *line)
 {
     (void)user;
-    fprintf(stderr, "%s%s\n", line[0] == ' ' ? "" : "sodnf-import: ", line);
+    cli_eprintf("%s%s\n", line[0] == ' ' ? "" : "sodnf-import: ", line);
 }
 
 static int write_log(const opts_t *o, const sodnf_import_t *im)
@@ -69,7 +70,7 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
     lcm_eventlog_t *log = NULL;
     if (sodnf_outfile_begin(&lo, o->out, NULL, 0, err, sizeof err) < 0 ||
         !(log = lcm_eventlog_create(lo.tmp, "w"))) {
-        fprintf(stderr, "sodnf-import: %s\n", lo.active ? strerror(errno) : err);
+        cli_eprintf("sodnf-import: %s\n", lo.active ? strerror(errno) : err);
         sodnf_outfile_abort(&lo);
         return -1;
     }
@@ -81,7 +82,7 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
     unsigned char buf[4096];
     FILE *tf = o->truth ? sodnf_outfile_open(&to, o->truth, NULL, 0, err, sizeof err) : NULL;
     if (o->truth && !tf) {
-        fprintf(stderr, "sodnf-import: %s\n", err);
+        cli_eprintf("sodnf-import: %s\n", err);
         lcm_eventlog_destroy(log);
         sodnf_outfile_abort(&lo);
         free(order);
@@ -101,12 +102,12 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
         if (!o->markers)
             continue;
         if (d->label[0] && d->nf < sp.min_frames) {
-            fprintf(stderr, "sodnf-import: %s: %d frames, fewer than the daemon's default min_frames %d: it will be dropped\n",
+            cli_eprintf("sodnf-import: %s: %d frames, fewer than the daemon's default min_frames %d: it will be dropped\n",
                     d->source, d->nf, sp.min_frames);
             short_++;
         }
         if (d->label[0] && (d->nf > sp.max_frames || dur > sp.max_duration)) {
-            fprintf(stderr, "sodnf-import: %s: %d frames (%.1f s), more than the daemon's defaults allow "
+            cli_eprintf("sodnf-import: %s: %d frames (%.1f s), more than the daemon's defaults allow "
                             "(max_frames %d, max_duration %g s): it will be dropped unless they are raised\n",
                     d->source, d->nf, dur, sp.max_frames, sp.max_duration);
             long_++;
@@ -137,11 +138,14 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
             int nrest = (int)llround(o->rest * o->fps);
             int64_t dt = (int64_t)llround(1e6 / o->fps);
             int64_t base = t + (int64_t)nrest * dt;
-            for (int q = 0; tf && q < d->ntruth; q++)
-                fprintf(tf, "%s,%" PRId64 ",%" PRId64 "\n", d->truth[q].label, base + d->truth[q].t0, base + d->truth[q].t1);
-            if (tf && !d->ntruth && d->label[0])
-                fprintf(tf, "%s,%" PRId64 ",%" PRId64 "\n", d->label, base + d->f[0].utime,
-                        base + d->f[d->nf - 1].utime);
+            for (int q = 0; tf && q < d->ntruth; q++) {
+                sodnf_csv_put_string(tf, d->truth[q].label);
+                fprintf(tf, ",%" PRId64 ",%" PRId64 "\n", base + d->truth[q].t0, base + d->truth[q].t1);
+            }
+            if (tf && !d->ntruth && d->label[0]) {
+                sodnf_csv_put_string(tf, d->label);
+                fprintf(tf, ",%" PRId64 ",%" PRId64 "\n", base + d->f[0].utime, base + d->f[d->nf - 1].utime);
+            }
             for (int i = -nrest; i < d->nf + nrest; i++) {
                 int k = i < 0 ? 0 : i < d->nf ? i : d->nf - 1; /* the frame shown (held outside) */
                 sodnf_joints_frame_t fr = d->f[k];
@@ -149,7 +153,7 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
                 t = fr.utime;
                 int len = sodnf_msg_encode_frame(&fr, buf, sizeof buf);
                 if (wbad || len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, fr.utime, buf, len) < 0) {
-                    fprintf(stderr, "sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
+                    cli_eprintf("sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
                             strerror(errno ? errno : EIO));
                     lcm_eventlog_destroy(log);
                     sodnf_outfile_abort(&lo);
@@ -168,21 +172,21 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
     }
     free(order);
     if (sodnf_msg_log_finish(log) < 0 || wbad) {
-        fprintf(stderr, "sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
+        cli_eprintf("sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
                 strerror(errno ? errno : EIO));
         sodnf_outfile_abort(&lo);
         sodnf_outfile_abort(&to);
         return -1;
     }
     if (sodnf_outfile_commit(&lo, err, sizeof err) < 0 || (tf && sodnf_outfile_commit(&to, err, sizeof err) < 0)) {
-        fprintf(stderr, "sodnf-import: %s\n", err);
+        cli_eprintf("sodnf-import: %s\n", err);
         sodnf_outfile_abort(&to);
         return -1;
     }
-    fprintf(stderr, "sodnf-import: %d files, %d demonstrations x %d pass%s, %" PRIu64 " frames to %s (%s order, seed %" PRIu64 ")\n",
+    cli_eprintf("sodnf-import: %d files, %d demonstrations x %d pass%s, %" PRIu64 " frames to %s (%s order, seed %" PRIu64 ")\n",
             c.files, nd, o->repeat, o->repeat > 1 ? "es" : "", frames, o->out, o->shuffle ? "shuffled" : "file",
             o->seed);
-    fprintf(stderr, "sodnf-import: defects: %d all-zero frames, %d NaN joints (both sent as not tracked), "
+    cli_eprintf("sodnf-import: defects: %d all-zero frames, %d NaN joints (both sent as not tracked), "
                     "%d repeated frame ids dropped, %d label segments skipped, %d too short, %d too long\n",
             c.zero_frames, c.nan_joints, c.dup_ids, c.skipped_segments, short_, long_);
     return 0;
@@ -349,7 +353,7 @@ int main(int argc, char **argv)
         return cli_exit(&cl);
     cli_free(&cl);
     if (!kind) {
-        fprintf(stderr, "sodnf-import: give the format (msr, utkinect, csv, bvh, azure, mediapipe or kard) first (see --help)\n");
+        cli_eprintf("sodnf-import: give the format (msr, utkinect, csv, bvh, azure, mediapipe or kard) first (see --help)\n");
         return 2;
     }
     if (no_markers)
@@ -357,7 +361,7 @@ int main(int argc, char **argv)
     if (o.fps < 0)
         o.fps = k == 0 ? 15 : 30;
     if (!o.out || !ninputs) {
-        fprintf(stderr, "sodnf-import: give the input files and --out LOG (see --help)\n");
+        cli_eprintf("sodnf-import: give the input files and --out LOG (see --help)\n");
         return 2;
     }
     {
@@ -365,11 +369,11 @@ int main(int argc, char **argv)
         const char *outs[] = {o.out, o.truth};
         for (int q = 0; q < 2; q++)
             if (outs[q] && sodnf_outfile_check(outs[q], inputs, ninputs, err, sizeof err) < 0) {
-                fprintf(stderr, "sodnf-import: %s\n", err);
+                cli_eprintf("sodnf-import: %s\n", err);
                 return 2;
             }
         if (o.truth && !strcmp(o.truth, o.out)) {
-            fprintf(stderr, "sodnf-import: --out and --truth are both %s\n", o.out);
+            cli_eprintf("sodnf-import: --out and --truth are both %s\n", o.out);
             return 2;
         }
     }
@@ -381,7 +385,7 @@ int main(int argc, char **argv)
     char err[SODNF_PATH_MAX + 1024];
     sodnf_import_t *im = sodnf_import_create(k, &o.r, note, NULL, err, sizeof err);
     if (!im) {
-        fprintf(stderr, "sodnf-import: %s\n", err);
+        cli_eprintf("sodnf-import: %s\n", err);
         return 1;
     }
     int fails = 0;
@@ -392,14 +396,14 @@ int main(int argc, char **argv)
         if (stat(inputs[i], &st) == 0 && S_ISDIR(st.st_mode)) {
             nfiles = sodnf_import_list(k, inputs[i], &files);
             if (nfiles <= 0) {
-                fprintf(stderr, "sodnf-import: %s: %s\n", inputs[i], nfiles < 0 ? strerror(errno) : "no input files");
+                cli_eprintf("sodnf-import: %s: %s\n", inputs[i], nfiles < 0 ? strerror(errno) : "no input files");
                 fails++;
                 continue;
             }
         }
         for (int j = 0; j < nfiles; j++)
             if (sodnf_import_file(im, files ? files[j] : inputs[i], err, sizeof err) < 0) {
-                fprintf(stderr, "sodnf-import: %s\n", err);
+                cli_eprintf("sodnf-import: %s\n", err);
                 fails++;
             }
         if (files) {
@@ -420,21 +424,21 @@ int main(int argc, char **argv)
                 fprintf(f, "a%02d,%s\n", a + 1, sodnf_import_msr_action(a + 1));
         }
         if (!f || sodnf_outfile_commit(&mo, err, sizeof err) < 0) {
-            fprintf(stderr, "sodnf-import: --maps %s\n", err);
+            cli_eprintf("sodnf-import: --maps %s\n", err);
             fails++;
         }
     }
     /* one refused file refuses the import: a log missing a file's
      * demonstrations must not look complete */
     if (fails) {
-        fprintf(stderr, "sodnf-import: %d input file%s refused (above): nothing written\n", fails, fails > 1 ? "s" : "");
+        cli_eprintf("sodnf-import: %d input file%s refused (above): nothing written\n", fails, fails > 1 ? "s" : "");
         sodnf_import_destroy(im);
         return 1;
     }
     int nd = sodnf_import_num_demos(im);
     int rc = nd ? write_log(&o, im) : -1;
     if (!nd)
-        fprintf(stderr, "sodnf-import: nothing to write (no demonstrations selected)\n");
+        cli_eprintf("sodnf-import: nothing to write (no demonstrations selected)\n");
     sodnf_import_destroy(im);
     return rc < 0 ? 1 : fails ? 1 : 0;
 }

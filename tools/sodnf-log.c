@@ -59,7 +59,12 @@ static void write_config(logger_t *L, FILE *f, const char *why)
     while (*p) {
         const char *nl = strchr(p, '\n');
         int len = nl ? (int)(nl - p) : (int)strlen(p);
-        fprintf(f, "# %.*s\n", len, p);
+        /* the config comes from a message: a line of it holds no control
+         * character in the table (a CR would start a row of its own) */
+        fputs("# ", f);
+        for (int i = 0; i < len; i++)
+            fputc((unsigned char)p[i] < 0x20 || p[i] == 0x7f ? '?' : p[i], f);
+        fputc('\n', f);
         p += len + (nl ? 1 : 0);
     }
 }
@@ -72,7 +77,7 @@ static int open_out(logger_t *L, out_t *o)
     const char *in[] = {L->input};
     o->f = sodnf_outfile_open(&o->of, o->path, in, 1, err, sizeof err);
     if (!o->f) {
-        fprintf(stderr, "sodnf-log: %s\n", err);
+        cli_eprintf("sodnf-log: %s\n", err);
         L->failed = 1;
         return -1;
     }
@@ -86,7 +91,7 @@ static int open_out(logger_t *L, out_t *o)
 static void write_failed(logger_t *L, out_t *o)
 {
     if (!L->failed)
-        fprintf(stderr, "sodnf-log: writing %s failed: %s\n", o->path, strerror(errno ? errno : EIO));
+        cli_eprintf("sodnf-log: writing %s failed: %s\n", o->path, strerror(errno ? errno : EIO));
     L->failed = 1;
 }
 
@@ -100,7 +105,7 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
         }
         L->statuses++;
         if (L->follow) {
-            printf("status     t %.3f s: frames %" PRId64 " (accepted %" PRId64 ", rejected %" PRId64
+            cli_printf("status     t %.3f s: frames %" PRId64 " (accepted %" PRId64 ", rejected %" PRId64
                    "), demonstrations %" PRId64 ", presentations %" PRId64 ", bad messages %" PRId64
                    ", checkpoints %" PRId64 "\n",
                    m.utime * 1e-6, m.frames_received, m.frames_accepted, m.frames_rejected, m.demonstrations,
@@ -145,7 +150,7 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             else
                 snprintf(nov, sizeof nov, "novelty %.3f, %.2f peak widths from a known place", m.novelty,
                          m.place_distance);
-            printf("centroid   #%" PRId64 " t %.3f s label %s: %s centre %.1f of %d (weighted %.1f), region %d, "
+            cli_printf("centroid   #%" PRId64 " t %.3f s label %s: %s centre %.1f of %d (weighted %.1f), region %d, "
                    "peak %.2f, %s, %s\n",
                    m.demo_index, m.utime * 1e-6, sodnf_text_safe(m.label, safe, sizeof safe),
                    m.valid ? "valid," : "NOT VALID,", m.centre, m.field_size, m.weighted_centroid, m.region_length,
@@ -211,7 +216,7 @@ int main(int argc, char **argv)
     if (cli_end(&c) != 0)
         return cli_exit(&c);
     if (!L.cen.path) {
-        fprintf(stderr, "sodnf-log: --centroids C.csv is required\n");
+        cli_eprintf("sodnf-log: --centroids C.csv is required\n");
         return 2;
     }
     char err[SODNF_PATH_MAX + 256];
@@ -220,11 +225,11 @@ int main(int argc, char **argv)
     const char *in[] = {replay};
     if (sodnf_outfile_check(L.cen.path, in, 1, err, sizeof err) < 0 ||
         (L.ang.path && sodnf_outfile_check(L.ang.path, in, 1, err, sizeof err) < 0)) {
-        fprintf(stderr, "sodnf-log: %s\n", err);
+        cli_eprintf("sodnf-log: %s\n", err);
         return 2;
     }
     if (L.ang.path && !strcmp(L.ang.path, L.cen.path)) {
-        fprintf(stderr, "sodnf-log: --centroids and --angles are both %s\n", L.cen.path);
+        cli_eprintf("sodnf-log: --centroids and --angles are both %s\n", L.cen.path);
         return 2;
     }
     int damaged = 0;
@@ -232,7 +237,7 @@ int main(int argc, char **argv)
     if (replay) {
         sodnf_log_reader_t *rd = sodnf_log_open(replay, 0, err, sizeof err);
         if (!rd) {
-            fprintf(stderr, "sodnf-log: %s\n", err);
+            cli_eprintf("sodnf-log: %s\n", err);
             return 1;
         }
         sodnf_log_event_t ev;
@@ -243,7 +248,7 @@ int main(int argc, char **argv)
             handle(&L, ev.channel, ev.data, ev.datalen);
         }
         if (r < 0) {
-            fprintf(stderr, "sodnf-log: %s\n", err);
+            cli_eprintf("sodnf-log: %s\n", err);
             damaged = 1;
         }
         sodnf_log_close(rd);
@@ -252,12 +257,12 @@ int main(int argc, char **argv)
         static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGUSR1};
         int sig_fd = cli_signals_install(sigs, 4);
         if (sig_fd < 0) {
-            fprintf(stderr, "sodnf-log: signals: %s\n", strerror(errno));
+            cli_eprintf("sodnf-log: signals: %s\n", strerror(errno));
             return 1;
         }
         lcm_t *lcm = lcm_create(url);
         if (!lcm) {
-            fprintf(stderr, "sodnf-log: cannot open LCM %s\n", url ? url : "(default URL)");
+            cli_eprintf("sodnf-log: cannot open LCM %s\n", url ? url : "(default URL)");
             return 1;
         }
         lcm_subscribe(lcm, L.ch_cen, on_raw, &L);
@@ -280,7 +285,7 @@ int main(int argc, char **argv)
                     if (got[i] == SIGINT || got[i] == SIGTERM)
                         stop = 1;
                     else
-                        fprintf(stderr, "sodnf-log: %" PRIu64 " centroids, %" PRIu64 " angle rows so far\n",
+                        cli_eprintf("sodnf-log: %" PRIu64 " centroids, %" PRIu64 " angle rows so far\n",
                                 L.cen.rows, L.ang.rows);
                 }
                 if (stop)
@@ -292,14 +297,14 @@ int main(int argc, char **argv)
     if (damaged) {
         sodnf_outfile_abort(&L.cen.of);
         sodnf_outfile_abort(&L.ang.of);
-        fprintf(stderr, "sodnf-log: the log is damaged: no table written\n");
+        cli_eprintf("sodnf-log: the log is damaged: no table written\n");
         free(L.config);
         return 1;
     }
     if (replay && L.cen.rows == 0 && L.statuses == 0 && inputs > 0) {
         sodnf_outfile_abort(&L.cen.of);
         sodnf_outfile_abort(&L.ang.of);
-        fprintf(stderr, "sodnf-log: %s holds %" PRIu64 " skeleton and marker messages and no output of the daemon: "
+        cli_eprintf("sodnf-log: %s holds %" PRIu64 " skeleton and marker messages and no output of the daemon: "
                         "it is a log the daemon reads (a tracker's, or sodnf-import's); give the log that "
                         "'sodnfd --replay %s --out OUT.lcmlog' writes. No table written\n",
                 replay, inputs, replay);
@@ -313,20 +318,20 @@ int main(int argc, char **argv)
     out_t *outs[2] = {&L.cen, &L.ang};
     for (int i = 0; i < 2; i++)
         if (outs[i]->f && sodnf_outfile_commit(&outs[i]->of, err, sizeof err) < 0) {
-            fprintf(stderr, "sodnf-log: %s\n", err);
+            cli_eprintf("sodnf-log: %s\n", err);
             L.failed = 1;
         }
     if (L.failed) {
         sodnf_outfile_abort(&L.cen.of);
         sodnf_outfile_abort(&L.ang.of);
-        fprintf(stderr, "sodnf-log: failed: no complete table written\n");
+        cli_eprintf("sodnf-log: failed: no complete table written\n");
         free(L.config);
         return 1;
     }
-    fprintf(stderr, "sodnf-log: %" PRIu64 " centroids to %s", L.cen.rows, L.cen.path);
+    cli_eprintf("sodnf-log: %" PRIu64 " centroids to %s", L.cen.rows, L.cen.path);
     if (L.ang.path)
-        fprintf(stderr, ", %" PRIu64 " angle rows to %s", L.ang.rows, L.ang.path);
-    fprintf(stderr, "; %" PRIu64 " status messages, %" PRIu64 " undecodable\n", L.statuses, L.bad);
+        cli_eprintf(", %" PRIu64 " angle rows to %s", L.ang.rows, L.ang.path);
+    cli_eprintf("; %" PRIu64 " status messages, %" PRIu64 " undecodable\n", L.statuses, L.bad);
     free(L.config);
     cli_free(&c);
     return 0;

@@ -135,7 +135,7 @@ struct Opts {
 
 int fail(const std::string &m)
 {
-    std::fprintf(stderr, "sodnf-plot: %s\n", m.c_str());
+    cli_eprintf("sodnf-plot: %s\n", m.c_str());
     return 1;
 }
 
@@ -159,7 +159,7 @@ int save(const Opts &o, const cv::Mat &img)
     }
     if (sodnf_outfile_commit(&of, err, sizeof err) < 0)
         return fail(err);
-    std::fprintf(stderr, "sodnf-plot: wrote %s (%dx%d)\n", o.out.c_str(), img.cols, img.rows);
+    cli_eprintf("sodnf-plot: wrote %s (%dx%d)\n", o.out.c_str(), img.cols, img.rows);
     return 0;
 }
 
@@ -435,7 +435,7 @@ int main(int argc, char **argv)
         return cli_exit(&cl);
     cli_free(&cl);
     if (o.mode.empty() || o.input.empty() || o.out.empty()) {
-        std::fprintf(stderr, "sodnf-plot: give what to draw, its input and -o OUT.png (see --help)\n");
+        cli_eprintf("sodnf-plot: give what to draw, its input and -o OUT.png (see --help)\n");
         return 2;
     }
     if (o.mode == "centroids")
@@ -444,6 +444,6 @@ int main(int argc, char **argv)
         return plot_groups(o);
     if (o.mode == "field")
         return plot_field(o);
-    std::fprintf(stderr, "sodnf-plot: '%s' is not centroids, groups or field\n", o.mode.c_str());
+    cli_eprintf("sodnf-plot: '%s' is not centroids, groups or field\n", o.mode.c_str());
     return 2;
 }

@@ -64,7 +64,7 @@ static int write_maps(const char *dir)
         sodnf_outfile_t of;
         FILE *f = sodnf_outfile_open(&of, path, NULL, 0, err, sizeof err);
         if (!f) {
-            fprintf(stderr, "sodnf-sim: %s\n", err);
+            cli_eprintf("sodnf-sim: %s\n", err);
             return -1;
         }
         fprintf(f, "# scenario -> %s (sodnf-sim)\n", names[m]);
@@ -80,7 +80,7 @@ static int write_maps(const char *dir)
                 fprintf(f, "%s,%s at %s\n", s->label, s->object, s->position);
         }
         if (sodnf_outfile_commit(&of, err, sizeof err) < 0) {
-            fprintf(stderr, "sodnf-sim: %s\n", err);
+            cli_eprintf("sodnf-sim: %s\n", err);
             return -1;
         }
     }
@@ -114,7 +114,7 @@ int main(int argc, char **argv)
         return cli_exit(&cl);
     cli_free(&cl);
     if (!out) {
-        fprintf(stderr, "sodnf-sim: --out LOG is required (see --help)\n");
+        cli_eprintf("sodnf-sim: --out LOG is required (see --help)\n");
         return 2;
     }
     int use[10] = {0}, nuse = 0;
@@ -124,7 +124,7 @@ int main(int argc, char **argv)
         for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
             int k = sodnf_sim_scenario_find(t);
             if (k < 0) {
-                fprintf(stderr, "sodnf-sim: scenarios: '%s' is not one of a-j\n", t);
+                cli_eprintf("sodnf-sim: scenarios: '%s' is not one of a-j\n", t);
                 return 2;
             }
             use[k] = 1;
@@ -135,7 +135,7 @@ int main(int argc, char **argv)
     for (int k = 0; k < 10; k++)
         nuse += use[k];
     if (maps && write_maps(maps) < 0) {
-        fprintf(stderr, "sodnf-sim: cannot write the maps in %s: %s\n", maps, strerror(errno));
+        cli_eprintf("sodnf-sim: cannot write the maps in %s: %s\n", maps, strerror(errno));
         return 1;
     }
 
@@ -176,7 +176,7 @@ int main(int argc, char **argv)
                 if (n == cap) {
                     item_t *ni = realloc(items, sizeof(item_t) * (cap *= 2));
                     if (!ni) {
-                        fprintf(stderr, "sodnf-sim: out of memory\n");
+                        cli_eprintf("sodnf-sim: out of memory\n");
                         return 1;
                     }
                     items = ni;
@@ -203,19 +203,19 @@ int main(int argc, char **argv)
     sodnf_outfile_t lo, to;
     memset(&to, 0, sizeof to);
     if (traj && !strcmp(traj, out)) {
-        fprintf(stderr, "sodnf-sim: --out and --trajectories are both %s\n", out);
+        cli_eprintf("sodnf-sim: --out and --trajectories are both %s\n", out);
         return 2;
     }
     lcm_eventlog_t *log = NULL;
     if (sodnf_outfile_begin(&lo, out, NULL, 0, err, sizeof err) < 0 ||
         !(log = lcm_eventlog_create(lo.tmp, "w"))) {
-        fprintf(stderr, "sodnf-sim: %s\n", log ? err : (lo.active ? strerror(errno) : err));
+        cli_eprintf("sodnf-sim: %s\n", log ? err : (lo.active ? strerror(errno) : err));
         sodnf_outfile_abort(&lo);
         return 1;
     }
     FILE *tf = traj ? sodnf_outfile_open(&to, traj, NULL, 0, err, sizeof err) : NULL;
     if (traj && !tf) {
-        fprintf(stderr, "sodnf-sim: %s\n", err);
+        cli_eprintf("sodnf-sim: %s\n", err);
         lcm_eventlog_destroy(log);
         sodnf_outfile_abort(&lo);
         return 1;
@@ -274,7 +274,7 @@ int main(int argc, char **argv)
             sodnf_kin_to_frame(&p, t, 1, &fr);
             int len = sodnf_msg_encode_frame(&fr, buf, sizeof buf);
             if (wbad || len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, t, buf, len) < 0) {
-                fprintf(stderr, "sodnf-sim: writing %s failed: %s (nothing written there)\n", out,
+                cli_eprintf("sodnf-sim: writing %s failed: %s (nothing written there)\n", out,
                         strerror(errno ? errno : EIO));
                 lcm_eventlog_destroy(log);
                 sodnf_outfile_abort(&lo);
@@ -292,7 +292,7 @@ int main(int argc, char **argv)
     }
     cli_progress_end(&prog);
     if (sodnf_msg_log_finish(log) < 0 || wbad) {
-        fprintf(stderr, "sodnf-sim: writing %s failed: %s (nothing written there)\n", out,
+        cli_eprintf("sodnf-sim: writing %s failed: %s (nothing written there)\n", out,
                 strerror(errno ? errno : EIO));
         sodnf_outfile_abort(&lo);
         sodnf_outfile_abort(&to);
@@ -300,20 +300,20 @@ int main(int argc, char **argv)
     }
     if (sodnf_outfile_commit(&lo, err, sizeof err) < 0 ||
         (tf && sodnf_outfile_commit(&to, err, sizeof err) < 0)) {
-        fprintf(stderr, "sodnf-sim: %s\n", err);
+        cli_eprintf("sodnf-sim: %s\n", err);
         sodnf_outfile_abort(&to);
         return 1;
     }
-    fprintf(stderr, "sodnf-sim: %zu movements, %" PRIu64 " frames (%" PRIu64 " dropped) to %s in %.1f s "
+    cli_eprintf("sodnf-sim: %zu movements, %" PRIu64 " frames (%" PRIu64 " dropped) to %s in %.1f s "
                     "(planning %.1f s), seed %" PRIu64 "\n",
             n, frames, dropped, out, cli_now() - t0, t_plan, o.seed);
     for (int k = 0; k < 10; k++) {
         if (!use[k])
             continue;
-        fprintf(stderr, "  %s %-24s %7d movements", sodnf_sim_scenario(k)->label, sodnf_sim_scenario(k)->name, per_scen[k]);
+        cli_eprintf("  %s %-24s %7d movements", sodnf_sim_scenario(k)->label, sodnf_sim_scenario(k)->name, per_scen[k]);
         if (infeasible[k])
-            fprintf(stderr, " (%d lambda combinations drawn could not grasp without a collision)", infeasible[k]);
-        fprintf(stderr, "\n");
+            cli_eprintf(" (%d lambda combinations drawn could not grasp without a collision)", infeasible[k]);
+        cli_eprintf("\n");
     }
     free(items);
     return 0;

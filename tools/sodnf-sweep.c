@@ -350,7 +350,7 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
     sodnf_outfile_t so, ro;
     FILE *out = sodnf_outfile_open(&so, path, NULL, 0, err, sizeof err);
     if (!out) {
-        fprintf(stderr, "sodnf-sweep: %s\n", err);
+        cli_eprintf("sodnf-sweep: %s\n", err);
         return -1;
     }
     fprintf(out, "combination,parameters,trial,criterion,agreement,exact,success,groups,ari_groups,ari_ring,nmi_ring\n");
@@ -442,14 +442,14 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
                 ;
         }
     if (sodnf_outfile_commit(&so, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-sweep: %s\n", err);
+        cli_eprintf("sodnf-sweep: %s\n", err);
         free(agg);
         return -1;
     }
     snprintf(path, sizeof path, "%s/ranking.txt", dir);
     FILE *r = sodnf_outfile_open(&ro, path, NULL, 0, err, sizeof err);
     if (!r) {
-        fprintf(stderr, "sodnf-sweep: %s\n", err);
+        cli_eprintf("sodnf-sweep: %s\n", err);
         free(agg);
         return -1;
     }
@@ -490,11 +490,11 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
     }
     free(agg);
     if (sodnf_outfile_commit(&ro, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-sweep: %s\n", err);
+        cli_eprintf("sodnf-sweep: %s\n", err);
         return -1;
     }
     if (missing)
-        fprintf(stderr, "sodnf-sweep: %d jobs not done yet: the rankings cover the others\n", missing);
+        cli_eprintf("sodnf-sweep: %d jobs not done yet: the rankings cover the others\n", missing);
     return 0;
 }
 
@@ -534,25 +534,25 @@ int main(int argc, char **argv)
         return cli_exit(&cl);
     cli_free(&cl);
     if (!specp || !vec || !dir) {
-        fprintf(stderr, "sodnf-sweep: give SPEC, --vectors V.svec and --out DIR (see --help)\n");
+        cli_eprintf("sodnf-sweep: give SPEC, --vectors V.svec and --out DIR (see --help)\n");
         return 2;
     }
     spec_t s;
     char err[1024];
     FILE *probe = fopen(specp, "r");
     if (!probe) { /* a file that cannot be read: a failure, 1; a bad spec: usage, 2 */
-        fprintf(stderr, "sodnf-sweep: %s: %s\n", specp, strerror(errno));
+        cli_eprintf("sodnf-sweep: %s: %s\n", specp, strerror(errno));
         return 1;
     }
     fclose(probe);
     if (parse_spec(specp, &s, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-sweep: %s\n", err);
+        cli_eprintf("sodnf-sweep: %s\n", err);
         return 2;
     }
     char jd[4200], trial_bin[4096];
     snprintf(jd, sizeof jd, "%s/jobs", dir);
     if ((mkdir(dir, 0755) && errno != EEXIST) || (mkdir(jd, 0755) && errno != EEXIST)) {
-        fprintf(stderr, "sodnf-sweep: cannot create %s: %s\n", jd, strerror(errno));
+        cli_eprintf("sodnf-sweep: cannot create %s: %s\n", jd, strerror(errno));
         return 1;
     }
     sibling(argv[0], "sodnf-trial", trial_bin, sizeof trial_bin);
@@ -561,7 +561,7 @@ int main(int argc, char **argv)
     if (strchr(trial_bin, '/') && realpath(trial_bin, abs_trial))
         snprintf(trial_bin, sizeof trial_bin, "%s", abs_trial);
     if (!realpath(vec, abs_vec)) {
-        fprintf(stderr, "sodnf-sweep: --vectors %s: %s\n", vec, strerror(errno));
+        cli_eprintf("sodnf-sweep: --vectors %s: %s\n", vec, strerror(errno));
         return 1;
     }
     vec = abs_vec;
@@ -576,7 +576,7 @@ int main(int argc, char **argv)
         sodnf_outfile_t jo, slo;
         FILE *f = sodnf_outfile_open(&jo, jl, NULL, 0, err, sizeof err);
         if (!f) {
-            fprintf(stderr, "sodnf-sweep: --emit: %s\n", err);
+            cli_eprintf("sodnf-sweep: --emit: %s\n", err);
             return 1;
         }
         int n = 0;
@@ -596,19 +596,19 @@ int main(int argc, char **argv)
                 n++;
             }
         if (sodnf_outfile_commit(&jo, err, sizeof err) < 0) {
-            fprintf(stderr, "sodnf-sweep: --emit: %s\n", err);
+            cli_eprintf("sodnf-sweep: --emit: %s\n", err);
             return 1;
         }
         if (!strcmp(emit, "parallel")) {
-            printf("# %d jobs not done yet; run them with:\nparallel < ", n);
+            cli_printf("# %d jobs not done yet; run them with:\nparallel < ", n);
             put_quoted(stdout, jl);
-            printf("\n# then: ");
+            cli_printf("\n# then: ");
         } else {
             char sp[4200];
             snprintf(sp, sizeof sp, "%s/sweep.slurm", dir);
             FILE *sl = sodnf_outfile_open(&slo, sp, NULL, 0, err, sizeof err);
             if (!sl) {
-                fprintf(stderr, "sodnf-sweep: --emit: %s\n", err);
+                cli_eprintf("sodnf-sweep: --emit: %s\n", err);
                 return 1;
             }
             fprintf(sl, "#!/bin/sh\n#SBATCH --job-name=sodnf-sweep\n#SBATCH --array=1-%d\n#SBATCH --cpus-per-task=1\n"
@@ -617,12 +617,12 @@ int main(int argc, char **argv)
             put_quoted(sl, jl);
             fprintf(sl, "\nsh -c \"$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" \"$jobs\")\"\n");
             if (sodnf_outfile_commit(&slo, err, sizeof err) < 0) {
-                fprintf(stderr, "sodnf-sweep: --emit: %s\n", err);
+                cli_eprintf("sodnf-sweep: --emit: %s\n", err);
                 return 1;
             }
-            printf("# %d jobs in the list: sbatch ", n);
+            cli_printf("# %d jobs in the list: sbatch ", n);
             put_quoted(stdout, sp);
-            printf("\n# then: ");
+            cli_printf("\n# then: ");
         }
         const char *again[] = {argv[0], specp, "--vectors", vec, "--out", dir, "--merge"};
         for (int i = 0; i < 7; i++) {
@@ -680,7 +680,7 @@ int main(int argc, char **argv)
                                 fclose(ef);
                             }
                             why[strcspn(why, "\n")] = 0;
-                            fprintf(stderr, "\nsodnf-sweep: job c%d_t%d failed (%s %d): %s\n", which[k][0],
+                            cli_eprintf("\nsodnf-sweep: job c%d_t%d failed (%s %d): %s\n", which[k][0],
                                     which[k][1], WIFEXITED(st) ? "exit" : "signal",
                                     WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), why[0] ? why : "(no message)");
                         }
@@ -689,14 +689,14 @@ int main(int argc, char **argv)
             if (c == nc)
                 break;
             if (job_argv(&s, trial_bin, vec, dir, c, t, store, sizeof store, av) < 0) {
-                fprintf(stderr, "sodnf-sweep: job c%d_t%d: arguments too long\n", c, t);
+                cli_eprintf("sodnf-sweep: job c%d_t%d: arguments too long\n", c, t);
                 failed++;
                 continue;
             }
             snprintf(ep, sizeof ep, "%s/jobs/c%d_t%d.err", dir, c, t);
             pid_t pid = spawn(av, -1, ep);
             if (pid < 0) {
-                fprintf(stderr, "sodnf-sweep: fork: %s\n", strerror(errno));
+                cli_eprintf("sodnf-sweep: fork: %s\n", strerror(errno));
                 return 1;
             }
             for (int k = 0; k < jobs; k++)
@@ -713,7 +713,7 @@ int main(int argc, char **argv)
     free(pids);
     free(which);
     cli_progress_end(&prog);
-    fprintf(stderr, "sodnf-sweep: %d combinations x %d trials: ran %d, %d already done, %d failed, in %.1f s with -j %d\n",
+    cli_eprintf("sodnf-sweep: %d combinations x %d trials: ran %d, %d already done, %d failed, in %.1f s with -j %d\n",
             nc, s.trials, ran, skipped, failed, cli_now() - t0, jobs);
     if (merge(&s, argv[0], vec, dir) < 0)
         return 1;

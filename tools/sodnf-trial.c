@@ -168,7 +168,7 @@ static int make_vectors(int nlogs, char **logs, const char *out, sodnf_pipeline_
     pp->opts.learn = 0;
     sodnf_pipeline_t *pl = sodnf_pipeline_create(pp, err, sizeof err);
     if (!pl) {
-        fprintf(stderr, "sodnf-trial: %s\n", err);
+        cli_eprintf("sodnf-trial: %s\n", err);
         return 2;
     }
     svec_t v = {0};
@@ -180,7 +180,7 @@ static int make_vectors(int nlogs, char **logs, const char *out, sodnf_pipeline_
         snprintf(v.source + strlen(v.source), sizeof v.source - strlen(v.source), "%s%s", L ? " " : "", logs[L]);
         sodnf_log_reader_t *log = sodnf_log_open(logs[L], 0, err, sizeof err);
         if (!log) {
-            fprintf(stderr, "sodnf-trial: %s\n", err);
+            cli_eprintf("sodnf-trial: %s\n", err);
             return 1;
         }
         sodnf_log_event_t e_;
@@ -216,7 +216,7 @@ static int make_vectors(int nlogs, char **logs, const char *out, sodnf_pipeline_
         sodnf_log_close(log);
         sodnf_pipeline_finish(pl);
         if (lr < 0) {
-            fprintf(stderr, "sodnf-trial: %s\nsodnf-trial: no vectors written\n", err);
+            cli_eprintf("sodnf-trial: %s\nsodnf-trial: no vectors written\n", err);
             svec_free(&v);
             sodnf_pipeline_destroy(pl);
             return 1;
@@ -224,9 +224,9 @@ static int make_vectors(int nlogs, char **logs, const char *out, sodnf_pipeline_
     }
     int rc = svec_write(out, &v, (const char *const *)logs, nlogs, err, sizeof err);
     if (rc)
-        fprintf(stderr, "sodnf-trial: %s\n", err);
+        cli_eprintf("sodnf-trial: %s\n", err);
     else
-        fprintf(stderr, "sodnf-trial: %d vectors (n_obs %d) from %d log%s to %s\n", v.n, v.n_obs, nlogs,
+        cli_eprintf("sodnf-trial: %d vectors (n_obs %d) from %d log%s to %s\n", v.n, v.n_obs, nlogs,
                 nlogs > 1 ? "s" : "", out);
     svec_free(&v);
     sodnf_pipeline_destroy(pl);
@@ -324,13 +324,13 @@ int main(int argc, char **argv)
         return cli_exit(&c);
     if (make) {
         if (!out || !nlogs) {
-            fprintf(stderr, "sodnf-trial: --make needs logs and -o V.svec\n");
+            cli_eprintf("sodnf-trial: --make needs logs and -o V.svec\n");
             return 2;
         }
         return make_vectors(nlogs, logs, out, &pp);
     }
     if ((!svec_path && !csv_vectors) || !centroids) {
-        fprintf(stderr, "sodnf-trial: give V.svec or --vectors V.csv, and --centroids C.csv (see --help)\n");
+        cli_eprintf("sodnf-trial: give V.svec or --vectors V.csv, and --centroids C.csv (see --help)\n");
         return 2;
     }
     /* the inputs */
@@ -339,11 +339,11 @@ int main(int argc, char **argv)
     int n, n_obs;
     if (svec_path) {
         if (svec_read(svec_path, &v, err, sizeof err) < 0) {
-            fprintf(stderr, "sodnf-trial: %s\n", err);
+            cli_eprintf("sodnf-trial: %s\n", err);
             return 1;
         }
         if (v.M != pp.vec.M || v.mask != pp.vec.mask) {
-            fprintf(stderr, "sodnf-trial: %s was made with M %d mask %d; this run has M %d mask %d\n", svec_path, v.M,
+            cli_eprintf("sodnf-trial: %s was made with M %d mask %d; this run has M %d mask %d\n", svec_path, v.M,
                     v.mask, pp.vec.M, pp.vec.mask);
             return 2;
         }
@@ -351,7 +351,7 @@ int main(int argc, char **argv)
         n_obs = v.n_obs;
     } else {
         if (sodnf_vectors_read(csv_vectors, &cv, err, sizeof err) < 0) {
-            fprintf(stderr, "sodnf-trial: %s\n", err);
+            cli_eprintf("sodnf-trial: %s\n", err);
             return 1;
         }
         n = cv.n;
@@ -374,38 +374,38 @@ int main(int argc, char **argv)
         eng = sodnf_create(&pp.eng, err, sizeof err);
     }
     if (!eng) {
-        fprintf(stderr, "sodnf-trial: %s\n", err);
+        cli_eprintf("sodnf-trial: %s\n", err);
         return 2;
     }
     if (svec_path && sodnf_vector_n_obs(vec) != n_obs) {
-        fprintf(stderr, "sodnf-trial: %s has n_obs %d, the vector layout gives %d\n", svec_path, n_obs, sodnf_vector_n_obs(vec));
+        cli_eprintf("sodnf-trial: %s has n_obs %d, the vector layout gives %d\n", svec_path, n_obs, sodnf_vector_n_obs(vec));
         return 2;
     }
     if (stats && !vec) {
-        fprintf(stderr, "sodnf-trial: --stats applies to .svec vectors, not to --vectors\n");
+        cli_eprintf("sodnf-trial: --stats applies to .svec vectors, not to --vectors\n");
         return 2;
     }
     if (stats && sodnf_vector_load_stats(vec, stats, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-trial: %s\n", err);
+        cli_eprintf("sodnf-trial: %s\n", err);
         return 2;
     }
     if (win && read_weights(win, eng, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-trial: %s\n", err);
+        cli_eprintf("sodnf-trial: %s\n", err);
         return 2;
     }
     const char *ins[] = {svec_path, csv_vectors, win, stats};
     if (wout && !strcmp(wout, centroids)) {
-        fprintf(stderr, "sodnf-trial: --centroids and --weights_out are both %s\n", centroids);
+        cli_eprintf("sodnf-trial: --centroids and --weights_out are both %s\n", centroids);
         return 2;
     }
     if (wout && sodnf_outfile_check(wout, ins, 4, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-trial: %s\n", err);
+        cli_eprintf("sodnf-trial: %s\n", err);
         return 2;
     }
     sodnf_outfile_t cof;
     FILE *cf = sodnf_outfile_open(&cof, centroids, ins, 4, err, sizeof err);
     if (!cf) {
-        fprintf(stderr, "sodnf-trial: %s\n", err);
+        cli_eprintf("sodnf-trial: %s\n", err);
         return 1;
     }
     fprintf(cf, "# sodnf-trial %s, %d vectors, order %s (seed %" PRIu64 "), %d pass%s%s\n",
@@ -472,7 +472,7 @@ int main(int argc, char **argv)
     if (dropped) {
         char safe[128];
         /* a trial that skipped some of its vectors is not the trial asked for */
-        fprintf(stderr, "sodnf-trial: %d presentation%s refused by the field (the first: vector %d, '%s': a value "
+        cli_eprintf("sodnf-trial: %d presentation%s refused by the field (the first: vector %d, '%s': a value "
                         "that is not finite once scaled); nothing written\n",
                 dropped, dropped > 1 ? "s" : "", first_dropped + 1,
                 sodnf_text_safe(svec_path ? v.label[first_dropped] : cv.label[first_dropped], safe, sizeof safe));
@@ -480,24 +480,24 @@ int main(int argc, char **argv)
         return 1;
     }
     if (sodnf_outfile_commit(&cof, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnf-trial: %s\n", err);
+        cli_eprintf("sodnf-trial: %s\n", err);
         return 1;
     }
     double el = cli_now() - t0;
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
-    fprintf(stderr, "sodnf-trial: %" PRId64 " presentations in %.2f s (%.1f us per step), peak memory %ld MB, centroids in %s\n",
+    cli_eprintf("sodnf-trial: %" PRId64 " presentations in %.2f s (%.1f us per step), peak memory %ld MB, centroids in %s\n",
             idx, el, idx ? el / ((double)idx * pp.eng.c_T) * 1e6 : 0, ru.ru_maxrss / 1024, centroids);
     if (sodnf_get_params(eng)->engine == SODNF_ENGINE_GRAM) {
         double last, max;
         int64_t nref;
         sodnf_sol_gram_stats(sodnf_sol(eng), &last, &max, &nref);
-        fprintf(stderr, "sodnf-trial: gram engine: %" PRId64 " exact refreshes of G (every %d presentations), "
+        cli_eprintf("sodnf-trial: gram engine: %" PRId64 " exact refreshes of G (every %d presentations), "
                         "largest drift |G - a^T a| corrected %.3g\n",
                 nref, pp.eng.gram_refresh, max);
     }
     if (wout && write_weights(wout, eng, ins, 4, err, sizeof err) != 0) {
-        fprintf(stderr, "sodnf-trial: %s\n", err);
+        cli_eprintf("sodnf-trial: %s\n", err);
         return 1;
     }
     free(order);

@@ -446,7 +446,7 @@ int save_png(const View &v, const std::string &dir, long n, std::string *path_ou
     sodnf_outfile_t of;
     char err[SODNF_PATH_MAX + 256];
     if (sodnf_outfile_begin(&of, p, nullptr, 0, err, sizeof err) < 0) {
-        std::fprintf(stderr, "sodnf-view: %s\n", err);
+        cli_eprintf("sodnf-view: %s\n", err);
         return -1;
     }
     cv::Mat img = render(v);
@@ -458,7 +458,7 @@ int save_png(const View &v, const std::string &dir, long n, std::string *path_ou
     }
     if (!ok || sodnf_outfile_commit(&of, err, sizeof err) < 0) {
         sodnf_outfile_abort(&of);
-        std::fprintf(stderr, "sodnf-view: cannot write %s\n", p);
+        cli_eprintf("sodnf-view: cannot write %s\n", p);
         return -1;
     }
     if (path_out)
@@ -504,19 +504,19 @@ int main(int argc, char **argv)
     if (snap) {
         struct stat st;
         if (stat(snap, &st) != 0 && mkdir(snap, 0755) != 0) {
-            std::fprintf(stderr, "sodnf-view: --snapshot %s: %s\n", snap, std::strerror(errno));
+            cli_eprintf("sodnf-view: --snapshot %s: %s\n", snap, std::strerror(errno));
             return 1;
         }
     }
     if (replay) {
         if (!snap) {
-            std::fprintf(stderr, "sodnf-view: --replay draws into --snapshot DIR\n");
+            cli_eprintf("sodnf-view: --replay draws into --snapshot DIR\n");
             return 2;
         }
         char err[SODNF_PATH_MAX + 256];
         sodnf_log_reader_t *rd = sodnf_log_open(replay, 0, err, sizeof err);
         if (!rd) {
-            std::fprintf(stderr, "sodnf-view: %s\n", err);
+            cli_eprintf("sodnf-view: %s\n", err);
             return 1;
         }
         sodnf_log_event_t ev;
@@ -532,24 +532,24 @@ int main(int argc, char **argv)
             }
         sodnf_log_close(rd);
         if (r < 0) {
-            std::fprintf(stderr, "sodnf-view: %s\n", err);
+            cli_eprintf("sodnf-view: %s\n", err);
             return 1;
         }
-        std::fprintf(stderr, "sodnf-view: %ld presentations in %s, %ld pictures in %s\n", pres, replay, written,
+        cli_eprintf("sodnf-view: %ld presentations in %s, %ld pictures in %s\n", pres, replay, written,
                      snap);
         return 0;
     }
     // live
     const char *disp = std::getenv("DISPLAY"), *way = std::getenv("WAYLAND_DISPLAY");
     if (!snap && !(disp && *disp) && !(way && *way)) {
-        std::fprintf(stderr, "sodnf-view: no display: give --snapshot DIR for pictures instead\n");
+        cli_eprintf("sodnf-view: no display: give --snapshot DIR for pictures instead\n");
         return 2;
     }
     static const int sigs[] = {SIGINT, SIGTERM};
     int sig_fd = cli_signals_install(sigs, 2);
     lcm_t *lcm = lcm_create(url);
     if (!lcm || sig_fd < 0) {
-        std::fprintf(stderr, "sodnf-view: cannot open LCM %s\n", url ? url : "(default URL)");
+        cli_eprintf("sodnf-view: cannot open LCM %s\n", url ? url : "(default URL)");
         return 1;
     }
     Live L{&v, &ch};
@@ -562,7 +562,7 @@ int main(int argc, char **argv)
     }
     const char *shown = url ? url : std::getenv("LCM_DEFAULT_URL");
     if (snap)
-        std::fprintf(stderr, "sodnf-view: listening on %s, a picture every %d presentation%s into %s (Ctrl-C stops)\n",
+        cli_eprintf("sodnf-view: listening on %s, a picture every %d presentation%s into %s (Ctrl-C stops)\n",
                      shown && *shown ? shown : "LCM's default URL", every, every == 1 ? "" : "s", snap);
     else
         cv::namedWindow("sodnf-view", cv::WINDOW_AUTOSIZE);
@@ -589,7 +589,7 @@ int main(int argc, char **argv)
                 if (save_png(v, snap, L.centroids, &path) < 0)
                     break;
                 pictures++;
-                std::fprintf(stderr, "sodnf-view: presentation %d: %s\n", L.centroids, path.c_str());
+                cli_eprintf("sodnf-view: presentation %d: %s\n", L.centroids, path.c_str());
             }
         } else if (!paused && now - last_draw > 1.0 / 25) {
             last_draw = now;
@@ -603,13 +603,13 @@ int main(int argc, char **argv)
                 paused = !paused;
             else if (k == 's') {
                 save_png(v, ".", ++saved);
-                std::fprintf(stderr, "sodnf-view: saved ./view_%06ld.png\n", saved);
+                cli_eprintf("sodnf-view: saved ./view_%06ld.png\n", saved);
             }
         }
     }
     lcm_destroy(lcm);
     if (snap)
-        std::fprintf(stderr, "sodnf-view: stopped%s%s: %d presentations seen, %ld pictures in %s\n",
+        cli_eprintf("sodnf-view: stopped%s%s: %d presentations seen, %ld pictures in %s\n",
                      stop_sig ? " on " : "", stop_sig == SIGINT ? "SIGINT" : stop_sig == SIGTERM ? "SIGTERM" : "",
                      L.centroids, pictures, snap);
     return 0;

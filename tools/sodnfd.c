@@ -97,7 +97,7 @@ static sodnf_node_t *start_node(const sodnf_node_opts_t *o, const sodnf_pipeline
     sodnf_node_t *d = sodnf_node_create(o, pp, lcm, out, replay, err, sizeof err);
     if (!d) {
         *usage_out = sodnf_err_kind(errno) == SODNF_ERR_CONFIG; /* exit 2: the configuration; else 1 */
-        fprintf(stderr, "sodnfd: %s\n", err);
+        cli_eprintf("sodnfd: %s\n", err);
         return NULL;
     }
     int resumed = 0;
@@ -117,7 +117,7 @@ static sodnf_node_t *start_node(const sodnf_node_opts_t *o, const sodnf_pipeline
             [SODNF_ERR_CONFIG] = "it is left as it is",
             [SODNF_ERR_BUSY] = "it is left as it is",
         };
-        fprintf(stderr, "sodnfd: refusing checkpoint %s\nsodnfd: %s\n", err, advice[k]);
+        cli_eprintf("sodnfd: refusing checkpoint %s\nsodnfd: %s\n", err, advice[k]);
         sodnf_node_destroy(d);
         return NULL;
     }
@@ -132,16 +132,16 @@ static void say_resumed(const sodnf_node_opts_t *o, const sodnf_pipeline_params_
                         int resumed, int replay)
 {
     if (resumed && !pp->opts.adapt)
-        fprintf(stderr, "sodnfd: recognising with %s (%" PRId64 " presentations learnt, %d places): adapt 0 "
+        cli_eprintf("sodnfd: recognising with %s (%" PRId64 " presentations learnt, %d places): adapt 0 "
                         "learns nothing, the checkpoint stays as it is\n",
                 o->checkpoint, sodnf_pipeline_demo_index(sodnf_node_pipeline(d)),
                 sodnf_places_count(sodnf_pipeline_places(sodnf_node_pipeline(d))));
     else if (resumed)
-        fprintf(stderr, "sodnfd: resumed from %s: %" PRId64 " presentations learnt%s\n",
+        cli_eprintf("sodnfd: resumed from %s: %" PRId64 " presentations learnt%s\n",
                 o->checkpoint, sodnf_pipeline_demo_index(sodnf_node_pipeline(d)),
                 replay ? " (skipped again in this replay)" : "");
     else if (!pp->opts.adapt)
-        fprintf(stderr, "sodnfd: adapt 0 without a learnt checkpoint: recognising with the initial weights\n");
+        cli_eprintf("sodnfd: adapt 0 without a learnt checkpoint: recognising with the initial weights\n");
 }
 
 /* "0,2-3" -> set; -1 with the reason for a malformed list or a CPU this
@@ -188,18 +188,18 @@ static int apply_realtime(const sodnf_node_opts_t *o)
     if (o->cpu_affinity[0]) {
         cpu_set_t set;
         if (parse_cpus(o->cpu_affinity, &set, err, sizeof err) < 0) {
-            fprintf(stderr, "sodnfd: %s\n", err);
+            cli_eprintf("sodnfd: %s\n", err);
             return -1;
         }
         if (sched_setaffinity(0, sizeof set, &set) != 0) {
-            fprintf(stderr, "sodnfd: cpu_affinity %s: %s (a cpuset or the unit's CPUAffinity= may forbid "
+            cli_eprintf("sodnfd: cpu_affinity %s: %s (a cpuset or the unit's CPUAffinity= may forbid "
                             "these CPUs)\n", o->cpu_affinity, strerror(errno));
             return -1;
         }
     }
     if (o->lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
         int e = errno;
-        fprintf(stderr, "sodnfd: lock_memory: mlockall: %s (%s)\n", strerror(e),
+        cli_eprintf("sodnfd: lock_memory: mlockall: %s (%s)\n", strerror(e),
                 e == EPERM || e == ENOMEM ? "needs CAP_IPC_LOCK, or RLIMIT_MEMLOCK as large as the daemon: "
                                             "ulimit -l unlimited, or LimitMEMLOCK=infinity in the unit"
                                           : "see mlockall(2)");
@@ -211,7 +211,7 @@ static int apply_realtime(const sodnf_node_opts_t *o)
         sp.sched_priority = o->rt_priority;
         if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
             int e = errno;
-            fprintf(stderr, "sodnfd: rt_priority %d: SCHED_FIFO: %s (%s)\n", o->rt_priority, strerror(e),
+            cli_eprintf("sodnfd: rt_priority %d: SCHED_FIFO: %s (%s)\n", o->rt_priority, strerror(e),
                     e == EPERM ? "needs CAP_SYS_NICE, or a hard RLIMIT_RTPRIO of at least this: ulimit -r, or "
                                  "LimitRTPRIO= in the unit"
                                : "see sched_setscheduler(2)");
@@ -219,7 +219,7 @@ static int apply_realtime(const sodnf_node_opts_t *o)
         }
     }
     if (o->rt_priority > 0 || o->cpu_affinity[0] || o->lock_memory)
-        fprintf(stderr, "sodnfd: real-time: %s%s%s%s%s\n", o->rt_priority > 0 ? "SCHED_FIFO " : "",
+        cli_eprintf("sodnfd: real-time: %s%s%s%s%s\n", o->rt_priority > 0 ? "SCHED_FIFO " : "",
                 o->rt_priority > 0 ? "priority set" : "", o->cpu_affinity[0] ? ", CPUs " : "", o->cpu_affinity,
                 o->lock_memory ? ", memory locked" : "");
     return 0;
@@ -245,7 +245,7 @@ static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p
 {
     lcm_t *lcm = lcm_create(op->url[0] ? op->url : NULL);
     if (!lcm) {
-        fprintf(stderr, "sodnfd: cannot open LCM %s\n", op->url[0] ? op->url : "(default URL)");
+        cli_eprintf("sodnfd: cannot open LCM %s\n", op->url[0] ? op->url : "(default URL)");
         return 1;
     }
     int resumed, usage;
@@ -260,7 +260,7 @@ static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p
         return 2;
     }
     say_resumed(o, pp, d, resumed, 0);
-    fprintf(stderr, "sodnfd: listening on %s, n_som %d, n_obs %d, seed %" PRIu64 "\n",
+    cli_eprintf("sodnfd: listening on %s, n_som %d, n_obs %d, seed %" PRIu64 "\n",
             url_said(op->url), sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_obs, pp->eng.seed);
     int fd = lcm_get_fileno(lcm), stop = 0;
@@ -269,7 +269,7 @@ static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p
         struct pollfd pf[2] = {{fd, POLLIN, 0}, {sig_fd, POLLIN, 0}};
         int r = poll(pf, 2, 200);
         if (r < 0 && errno != EINTR) {
-            fprintf(stderr, "sodnfd: poll: %s\n", strerror(errno));
+            cli_eprintf("sodnfd: poll: %s\n", strerror(errno));
             break;
         }
         if (r > 0 && (pf[0].revents & POLLIN))
@@ -279,7 +279,7 @@ static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p
             stop = handle_signals(sig_fd, d, op);
     }
     if (stop)
-        fprintf(stderr, "sodnfd: stopping on %s\n", stop == SIGINT ? "SIGINT" : "SIGTERM");
+        cli_eprintf("sodnfd: stopping on %s\n", stop == SIGINT ? "SIGINT" : "SIGTERM");
     int fin = sodnf_node_finish(d, 1);
     sodnf_node_print_counters(d, stderr);
     sodnf_node_destroy(d);
@@ -461,24 +461,24 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
      * anything is learnt or written */
     if (!op->skip_damaged && sodnf_log_check(op->replay, &total, err, sizeof err) < 0) {
         int damaged = sodnf_err_kind(errno) == SODNF_ERR_DAMAGED;
-        fprintf(stderr, "sodnfd: %s\nsodnfd: nothing learnt, nothing written%s\n", err,
+        cli_eprintf("sodnfd: %s\nsodnfd: nothing learnt, nothing written%s\n", err,
                 damaged ? " (--skip_damaged skips damaged stretches and counts them)" : "");
         return 1;
     }
     const char *inputs[] = {op->replay, o->checkpoint[0] ? o->checkpoint : NULL};
     if (o->checkpoint[0] && sodnf_outfile_check(o->checkpoint, inputs, 1, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnfd: checkpoint %s\n", err);
+        cli_eprintf("sodnfd: checkpoint %s\n", err);
         return 2;
     }
     sodnf_outfile_t of;
     if (sodnf_outfile_begin(&of, op->out, inputs, 2, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnfd: --out %s\n", err);
+        cli_eprintf("sodnfd: --out %s\n", err);
         return 2;
     }
     lcm_eventlog_t *out = lcm_eventlog_create(of.tmp, "w");
     sodnf_log_reader_t *rd = out ? sodnf_log_open(op->replay, op->skip_damaged, err, sizeof err) : NULL;
     if (!out || !rd) {
-        fprintf(stderr, "sodnfd: %s\n", out ? err : strerror(errno));
+        cli_eprintf("sodnfd: %s\n", out ? err : strerror(errno));
         if (out)
             lcm_eventlog_destroy(out);
         sodnf_outfile_abort(&of);
@@ -509,7 +509,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
                 sodnf_err_kind(errno) != SODNF_ERR_DAMAGED) {
                 /* the recording could not be read again: that says
                  * nothing about the checkpoint */
-                fprintf(stderr, "sodnfd: %s\nsodnfd: nothing learnt, nothing written; the checkpoint is left "
+                cli_eprintf("sodnfd: %s\nsodnfd: nothing learnt, nothing written; the checkpoint is left "
                                 "as it is\n", err);
                 sodnf_node_destroy(d);
                 sodnf_log_close(rd);
@@ -521,7 +521,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
                 why = "it was learnt from another recording (the first events differ)";
         }
         if (why && !op->resume_other) {
-            fprintf(stderr, "sodnfd: refusing checkpoint %s: %s\nsodnfd: it is left as it is; --resume_other "
+            cli_eprintf("sodnfd: refusing checkpoint %s: %s\nsodnfd: it is left as it is; --resume_other "
                             "goes on learning from %s (skipping nothing), --fresh starts anew\n",
                     o->checkpoint, why, op->replay);
             sodnf_node_destroy(d);
@@ -531,19 +531,26 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
             return 1;
         }
         if (why) {
-            fprintf(stderr, "sodnfd: %s; learning goes on from the start of %s\n", why, op->replay);
+            cli_eprintf("sodnfd: %s; learning goes on from the start of %s\n", why, op->replay);
+            sodnf_node_resume_other(d);
+            learnt = 0;
+        } else if (src.kind == SODNF_SOURCE_UNKNOWN && op->resume_other) {
+            /* an older release's checkpoint says nothing of its recording:
+             * --resume_other is then taken at its word */
+            cli_eprintf("sodnfd: the checkpoint does not record its recording (an older release); "
+                            "--resume_other: learning goes on from the start of %s\n", op->replay);
             sodnf_node_resume_other(d);
             learnt = 0;
         } else if (src.kind == SODNF_SOURCE_UNKNOWN)
-            fprintf(stderr, "sodnfd: the checkpoint does not record its recording (an older release): "
-                            "taken to be %s\n", op->replay);
+            cli_eprintf("sodnfd: the checkpoint does not record its recording (an older release): "
+                            "taken to be %s (--resume_other if it is another)\n", op->replay);
         /* the centroids before the checkpoint come from the earlier OUT:
          * it must be the one the checkpoint was saved with. Missing (a
          * failed write left none) or another run's: learn again from the
          * start, so that OUT holds every centroid, never a merge */
         char prev[SODNF_PATH_MAX + 320];
         if (learnt > 0 && !(earlier_output(op->out, prev, sizeof prev) == 0 && earlier_matches(prev, &src, learnt, o))) {
-            fprintf(stderr, "sodnfd: the checkpoint holds %" PRId64 " presentations, but %s does not hold their "
+            cli_eprintf("sodnfd: the checkpoint holds %" PRId64 " presentations, but %s does not hold their "
                             "centroids (missing, or another run's output): learning again from the start of %s\n",
                     learnt, op->out, op->replay);
             sodnf_node_destroy(d);
@@ -559,7 +566,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         }
     }
     say_resumed(o, pp, d, resumed, 1);
-    fprintf(stderr, "sodnfd: replaying %s, n_som %d, n_obs %d, seed %" PRIu64 "\n", op->replay,
+    cli_eprintf("sodnfd: replaying %s, n_som %d, n_obs %d, seed %" PRIu64 "\n", op->replay,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_obs, pp->eng.seed);
     cli_progress_t prog;
@@ -603,13 +610,13 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
     lcm_eventlog_destroy(out);
     if (damaged) {
         sodnf_outfile_abort(&of);
-        fprintf(stderr, "sodnfd: %s\nsodnfd: replay failed after %" PRId64 " events: no output "
+        cli_eprintf("sodnfd: %s\nsodnfd: replay failed after %" PRId64 " events: no output "
                         "written, no final checkpoint\n", err, events);
         return 1;
     }
     if (write_bad || failed) {
         sodnf_outfile_abort(&of);
-        fprintf(stderr, "sodnfd: writing %s failed (%" PRIu64 " outputs not written): no output left%s\n",
+        cli_eprintf("sodnfd: writing %s failed (%" PRIu64 " outputs not written): no output left%s\n",
                 op->out, failed, o->checkpoint[0] ? "; the same command again learns anew from the start" : "");
         return 1;
     }
@@ -619,32 +626,32 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         err[0] = 0;
         if (merge_earlier(earlier, of.tmp, op->out, op->replay, learnt, o, err, sizeof err) < 0) {
             sodnf_outfile_abort(&of);
-            fprintf(stderr, "sodnfd: %s\n", err);
+            cli_eprintf("sodnfd: %s\n", err);
             return 1;
         }
         sodnf_outfile_abort(&of);
         if (strcmp(earlier, op->out) != 0)
             unlink(earlier); /* a killed run's leftover, now merged */
-        fprintf(stderr, "sodnfd: the centroids of the %" PRId64 " presentations before the checkpoint kept "
+        cli_eprintf("sodnfd: the centroids of the %" PRId64 " presentations before the checkpoint kept "
                         "from %s\n", learnt, earlier);
     } else if (sodnf_outfile_commit(&of, err, sizeof err) < 0) {
-        fprintf(stderr, "sodnfd: %s\n", err);
+        cli_eprintf("sodnfd: %s\n", err);
         return 1;
     }
     if (stop) {
-        fprintf(stderr, "sodnfd: replay stopped by %s after %" PRId64 " events in %.2f s; %s"
+        cli_eprintf("sodnfd: replay stopped by %s after %" PRId64 " events in %.2f s; %s"
                         "outputs so far in %s\n",
                 stop == SIGINT ? "SIGINT" : "SIGTERM", events, cli_now() - t0,
                 o->checkpoint[0] ? "what was learnt is in the checkpoint, " : "", op->out);
         return fin < 0 ? 1 : 128 + stop;
     }
-    fprintf(stderr, "sodnfd: replay done: %" PRId64 " events%s in %.2f s, outputs in %s\n", events,
+    cli_eprintf("sodnfd: replay done: %" PRId64 " events%s in %.2f s, outputs in %s\n", events,
             skipped ? " (damaged stretches skipped: see above)" : "", cli_now() - t0, op->out);
     if (skipped)
-        fprintf(stderr, "sodnfd: %" PRId64 " damaged stretches (%" PRId64 " bytes) skipped\n",
+        cli_eprintf("sodnfd: %" PRId64 " damaged stretches (%" PRId64 " bytes) skipped\n",
                 skipped, skipped_bytes);
     if (fin < 0) {
-        fprintf(stderr, "sodnfd: the final checkpoint %s was not written (see above)\n", o->checkpoint);
+        cli_eprintf("sodnfd: the final checkpoint %s was not written (see above)\n", o->checkpoint);
         return 1;
     }
     return 0;
@@ -689,24 +696,24 @@ int main(int argc, char **argv)
         const char *titles[SODNF_NODE_GROUPS] = {"daemon", "bodies", "arm angles", "demonstrations",
                                                  "input vector", "engine", "places (docs/model.md §6a)"};
         for (int k = 0; k < SODNF_NODE_GROUPS; k++) {
-            printf("\n#### %s\n\n", titles[k]);
+            cli_printf("\n#### %s\n\n", titles[k]);
             sodnf_config_markdown(stdout, &g[k], 1);
         }
         return 0;
     }
     int replay = op.replay[0] != 0;
     if (replay && !op.out[0]) {
-        fprintf(stderr, "sodnfd: --replay needs --out OUT.lcmlog (where every output goes)\n");
+        cli_eprintf("sodnfd: --replay needs --out OUT.lcmlog (where every output goes)\n");
         return 2;
     }
     if (reopen_log(op.logfile) < 0) {
-        fprintf(stderr, "sodnfd: --logfile %s: %s\n", op.logfile, strerror(errno));
+        cli_eprintf("sodnfd: --logfile %s: %s\n", op.logfile, strerror(errno));
         return 2;
     }
     static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGUSR1};
     int sig_fd = cli_signals_install(sigs, 4);
     if (sig_fd < 0) {
-        fprintf(stderr, "sodnfd: signals: %s\n", strerror(errno));
+        cli_eprintf("sodnfd: signals: %s\n", strerror(errno));
         return 1;
     }
     return replay ? run_replay(&o, &pp, &op, sig_fd) : run_live(&o, &pp, &op, sig_fd);

@@ -67,6 +67,14 @@ int sodnf_checkpoint_write(const char *path, const unsigned char *buf, size_t le
 int sodnf_checkpoint_lock(const char *path, char *err, size_t errlen);
 void sodnf_checkpoint_unlock(int fd);
 
+/* What a checkpoint may hold (sodnf_checkpoint_load refuses the rest): counts
+ * of presentations and of the pipeline's counters up to 1e15 (a million
+ * years at 30 frames a second), weight columns of unit norm within 1e-3
+ * (the layer renormalises every column it changes; float rounding stays
+ * near 1e-6). */
+#define SODNF_CHECKPOINT_MAX_COUNT 1000000000000000LL
+#define SODNF_CHECKPOINT_NORM_TOL 1e-3
+
 /* What sodnf_checkpoint_load returns besides 0 and -1. */
 #define SODNF_CHECKPOINT_MISSING 1
 

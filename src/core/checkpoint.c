@@ -6,6 +6,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -367,8 +368,15 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         why = "truncated state";
         goto bad;
     }
-    if (nv != sodnf_vector_state_len(v) || pres < 0 || demo < 0) {
+    if (nv != sodnf_vector_state_len(v)) {
         why = "inconsistent vector state";
+        goto bad;
+    }
+    /* a checksum finds corruption, not a forged or hand-made file: the
+     * values themselves must be this model's (a count near INT64_MAX would
+     * wrap at the next presentation) */
+    if (pres < 0 || demo < 0 || pres > SODNF_CHECKPOINT_MAX_COUNT || demo > SODNF_CHECKPOINT_MAX_COUNT) {
+        why = "presentation counts out of range (0..1e15)";
         goto bad;
     }
     vs = (double *)malloc(sizeof(double) * nv);
@@ -379,6 +387,11 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         why = "truncated or inconsistent counters";
         goto bad;
     }
+    for (uint32_t i = 0; i < nc; i++)
+        if (counts[i] > (uint64_t)SODNF_CHECKPOINT_MAX_COUNT) {
+            why = "a counter out of range (0..1e15)";
+            goto bad;
+        }
     uint64_t ex[SODNF_CHECKPOINT_MAX_EXTRA];
     size_t wbytes = sizeof(float) * (size_t)n_obs * n_som;
     if (get(&r, ex, sizeof(uint64_t) * nxx) || r.left < wbytes || (version == 1 && r.left != wbytes)) {
@@ -388,6 +401,25 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
     const unsigned char *weights = r.p;
     r.p += wbytes;
     r.left -= wbytes;
+    /* every column finite and of unit norm: the layer renormalises each
+     * column it changes, so a learnt state has no other */
+    for (uint32_t j = 0; j < n_som; j++) {
+        double q = 0;
+        for (uint32_t i = 0; i < n_obs; i++) {
+            float w;
+            memcpy(&w, weights + sizeof(float) * ((size_t)j * n_obs + i), sizeof w);
+            q += (double)w * w;
+        }
+        if (!(fabs(sqrt(q) - 1) <= SODNF_CHECKPOINT_NORM_TOL)) {
+            snprintf(err, errlen, "%s: weight column %u has norm %g, not 1 within %g (not a state this model "
+                                  "learns: hand-made or corrupt)",
+                     path, j, sqrt(q), SODNF_CHECKPOINT_NORM_TOL);
+            free(vs);
+            free(buf);
+            errno = SODNF_EDAMAGED;
+            return -1;
+        }
+    }
     /* the places: checked by their module before anything changes (a
      * scratch table of the same shape), then copied in */
     sodnf_places_t *places = sodnf_pipeline_places(pl);

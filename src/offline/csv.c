@@ -414,17 +414,19 @@ const char *sodnf_labelmap_get(const sodnf_labelmap_t *m, const char *label)
 
 void sodnf_csv_put_string(FILE *f, const char *s)
 {
-    if (!strpbrk(s, ",\"\r\n")) {
-        fputs(s, f);
-        return;
-    }
-    fputc('"', f);
-    for (; *s; s++) {
-        if (*s == '"')
+    /* no cell holds a control character (CR, LF, ESC, ...): each is
+     * written '?', so a label or a file name from anywhere can neither
+     * start a row of its own nor reach a terminal that shows the table */
+    int quote = strpbrk(s, ",\"") != NULL;
+    if (quote)
+        fputc('"', f);
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p == '"')
             fputc('"', f);
-        fputc(*s, f);
+        fputc(*p < 0x20 || *p == 0x7f ? '?' : *p, f);
     }
-    fputc('"', f);
+    if (quote)
+        fputc('"', f);
 }
 
 /* natural order: digit runs compare as numbers */

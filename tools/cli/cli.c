@@ -33,15 +33,56 @@ static int name_match(const char *arg, const char *name, const char **inline_val
     return 1;
 }
 
+/* The one way text reaches the terminal from the programs: formatted,
+ * then every control character but newline and tab shown as '?', so that
+ * a file name, a label or a string from a message cannot move the cursor,
+ * rewrite a line (CR) or send escape sequences (ESC). */
+static void vsay(FILE *f, const char *fmt, va_list ap)
+{
+    char small[4096], *buf = small;
+    va_list aq;
+    va_copy(aq, ap);
+    int n = vsnprintf(small, sizeof small, fmt, aq);
+    va_end(aq);
+    if (n < 0)
+        return;
+    if ((size_t)n >= sizeof small && (buf = malloc((size_t)n + 1)) != NULL)
+        vsnprintf(buf, (size_t)n + 1, fmt, ap);
+    if (!buf)
+        buf = small; /* out of memory: the first 4 KiB */
+    for (unsigned char *p = (unsigned char *)buf; *p; p++)
+        if ((*p < 0x20 && *p != '\n' && *p != '\t') || *p == 0x7f)
+            *p = '?';
+    fputs(buf, f);
+    if (buf != small)
+        free(buf);
+}
+
+void cli_eprintf(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsay(stderr, fmt, ap);
+    va_end(ap);
+}
+
+void cli_printf(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsay(stdout, fmt, ap);
+    va_end(ap);
+}
+
 static void vfail(cli_t *c, const char *fmt, va_list ap)
 {
     if (c->failed)
         return;
     c->failed = 1;
-    fprintf(stderr, "%s: ", c->spec->prog);
+    cli_eprintf("%s: ", c->spec->prog);
     if (c->origin && c->i < c->argc && c->origin[c->i])
-        fprintf(stderr, "%s: ", c->origin[c->i]);
-    vfprintf(stderr, fmt, ap);
+        cli_eprintf("%s: ", c->origin[c->i]);
+    vsay(stderr, fmt, ap);
     fputc('\n', stderr);
 }
 

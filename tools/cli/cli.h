@@ -101,6 +101,11 @@ void cli_fail(cli_t *c, const char *fmt, ...)
 int cli_end(cli_t *c);
 /* Exit status after cli_begin/cli_end returned non-zero: 0 or 2. */
 int cli_exit(const cli_t *c);
+/* fprintf to stderr / printf, with every control character of the result
+ * but newline and tab shown as '?' (tools/cli/cli.c): how the programs
+ * write anything that may hold a file name, a label or message text. */
+void cli_eprintf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+void cli_printf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* 0 if path can be opened for reading; else the error "WHAT PATH: reason"
  * as a failure (cli_exit 1, not 2) and -1. */
 int cli_readable(cli_t *c, const char *what, const char *path);

@@ -79,8 +79,9 @@ void sodnf_labelmap_free(sodnf_labelmap_t *m);
  * quote. */
 int sodnf_csv_split(char *line, char **fields, int max);
 
-/* Write s as one CSV field, quoted (RFC 4180) if it holds a comma, a quote
- * or a line break. */
+/* Write s as one CSV field, quoted (RFC 4180) if it holds a comma or a
+ * quote; every control character (CR, LF, ESC, ...) is written '?', so
+ * that no cell spans rows or reaches a terminal as a sequence. */
 void sodnf_csv_put_string(FILE *f, const char *s);
 
 /* A weights file: n_obs rows of n_som values (row i: weight i of every
