@@ -1,5 +1,6 @@
 #include "testutil.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 #include "sodnf/offline/group.h"
@@ -157,12 +158,131 @@ static void test_quantiles_and_success(void **state)
     sodnf_group_free(&r);
 }
 
+/* The analysis as the thesis states it, every pair at every evaluation
+ * (O(n P^2)), written here independently: the library's lazy version
+ * must make the same decisions on random tables. */
+static double rdiff(double a, double b, double n)
+{
+    double d = fmod(b - a, n);
+    if (d > n / 2)
+        d -= n;
+    if (d < -n / 2)
+        d += n;
+    return d;
+}
+
+static void direct(const sodnf_group_params_t *p, const sodnf_group_input_t *in, uint8_t *sep, int *stable_end)
+{
+    int P = in->npop, Q = p->Q_window, W = p->eval_window;
+    double NN = in->field_size, qs[2] = {(1 - p->p) / 2, (1 + p->p) / 2};
+    double *ring = calloc((size_t)P * Q, sizeof(double)), scratch[64], qd[64], ce[64];
+    int cnt[64] = {0}, def[64] = {0}, st[64] = {0};
+    int *hist = calloc((size_t)P * P * W, sizeof(int)), *hn = calloc((size_t)P * P, sizeof(int)),
+        *hp = calloc((size_t)P * P, sizeof(int));
+    assert_true(P <= 64 && Q <= 64);
+    for (int t = 0; t < in->n; t++) {
+        int i = in->pop[t];
+        if (i < 0 || !in->valid[t])
+            continue;
+        ring[i * Q + cnt[i] % Q] = in->centre[t];
+        cnt[i]++;
+        int m = cnt[i] < Q ? cnt[i] : Q;
+        if (m >= 2) {
+            double out[2];
+            sodnf_group_circular_quantiles(ring + i * Q, m, NN, qs, 2, out, scratch);
+            qd[i] = out[1] - out[0];
+            ce[i] = fmod(fmod((out[0] + out[1]) / 2, NN) + NN, NN);
+            def[i] = 1;
+        }
+        int nd = 0;
+        double mean = 0, var = 0;
+        for (int k = 0; k < P; k++)
+            if (def[k]) {
+                nd++;
+                mean += qd[k];
+            }
+        if (!nd)
+            continue;
+        mean /= nd;
+        for (int k = 0; k < P; k++)
+            if (def[k])
+                var += (qd[k] - mean) * (qd[k] - mean);
+        double lim = mean + p->k_disp * (nd > 1 ? sqrt(var / nd) : 0);
+        for (int k = 0; k < P; k++)
+            if (def[k])
+                st[k] = qd[k] <= lim + 1e-12;
+        for (int a = 0; a < P; a++)
+            for (int b = a + 1; b < P; b++)
+                if (def[a] && def[b] && st[a] && st[b]) {
+                    int idx = a * P + b;
+                    hist[idx * W + hp[idx]] = fabs(rdiff(ce[a], ce[b], NN)) >= p->k_eta * (qd[a] + qd[b]) / 2;
+                    hp[idx] = (hp[idx] + 1) % W;
+                    hn[idx] += hn[idx] < W;
+                }
+    }
+    for (int a = 0; a < P; a++) {
+        stable_end[a] = def[a] && st[a];
+        for (int b = a + 1; b < P; b++) {
+            int idx = a * P + b, ap = 0;
+            for (int k = 0; k < hn[idx]; k++)
+                ap += hist[idx * W + k];
+            sep[a * P + b] = sep[b * P + a] = hn[idx] == 0 || ap >= p->th_eval_window * hn[idx];
+        }
+    }
+    free(ring);
+    free(hist);
+    free(hn);
+    free(hp);
+}
+
+static void test_lazy_equals_direct(void **state)
+{
+    (void)state;
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 5);
+    for (int trial = 0; trial < 40; trial++) {
+        int P = 2 + (int)sodnf_rng_below(&r, 30), n = 50 + (int)sodnf_rng_below(&r, 400);
+        double NN = 512;
+        int *pop = malloc(sizeof(int) * (size_t)n), *valid = malloc(sizeof(int) * (size_t)n);
+        double *centre = malloc(sizeof(double) * (size_t)n), *mu = malloc(sizeof(double) * (size_t)P);
+        for (int k = 0; k < P; k++)
+            mu[k] = sodnf_rng_uniform(&r) * NN;
+        for (int t = 0; t < n; t++) {
+            pop[t] = (int)sodnf_rng_below(&r, (uint64_t)P + 1) - 1; /* some unlabelled */
+            valid[t] = sodnf_rng_uniform(&r) < 0.9;
+            double sd = pop[t] >= 0 ? 2 + 40 * (double)(pop[t] % 5) : 10;
+            centre[t] = fmod(fmod((pop[t] >= 0 ? mu[pop[t]] : 0) + sd * sodnf_rng_normal(&r), NN) + NN, NN);
+        }
+        sodnf_group_params_t gp;
+        sodnf_group_params_default(&gp);
+        gp.Q_window = 4 + (int)sodnf_rng_below(&r, 20);
+        gp.eval_window = 1 + (int)sodnf_rng_below(&r, 30);
+        sodnf_group_input_t in = {n, pop, valid, centre, P, (int)NN};
+        sodnf_group_result_t res;
+        assert_int_equal(sodnf_group_alloc(&res, P), 0);
+        assert_int_equal(sodnf_group_analyse(&gp, &in, &res, NULL, NULL), 0);
+        uint8_t sep[64 * 64];
+        int se[64];
+        direct(&gp, &in, sep, se);
+        for (int a = 0; a < P; a++) {
+            assert_int_equal(res.pops[a].stable_end, se[a]);
+            for (int b = 0; b < P; b++)
+                if (a != b && res.separated[a * P + b] != sep[a * P + b])
+                    fail_msg("trial %d (P %d, n %d): pair %d,%d separated %d, direct %d", trial, P, n, a, b,
+                             res.separated[a * P + b], sep[a * P + b]);
+        }
+        sodnf_group_free(&res);
+        free(pop), free(valid), free(centre), free(mu);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_far_apart_are_separate), cmocka_unit_test(test_overlapping_are_grouped),
         cmocka_unit_test(test_chain_is_one_group),     cmocka_unit_test(test_dispersed_population_ignored),
         cmocka_unit_test(test_wrap_point),             cmocka_unit_test(test_quantiles_and_success),
+        cmocka_unit_test(test_lazy_equals_direct),
     };
     return cmocka_run_group_tests_name("group", tests, NULL, NULL);
 }

@@ -2,6 +2,7 @@
 #include "sodnf/offline/group.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -101,6 +102,35 @@ static int find(int *parent, int i)
     return i;
 }
 
+/* The last update of population k at or before time t (its ce, qd then):
+ * upd[off[k] .. off[k+1]) holds its update times in order. */
+static int last_update(const int *ut, int lo, int hi, int t)
+{
+    int ans = -1;
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (ut[mid] <= t) {
+            ans = mid;
+            lo = mid + 1;
+        } else
+            hi = mid;
+    }
+    return ans;
+}
+
+/*
+ * The thesis's analysis evaluates every pair of populations after every
+ * presentation: O(n P^2) done as written, an hour for 100,000 rows of 500
+ * labels. The same decisions, computed lazily: a pair's entry at an
+ * evaluation depends only on the two populations' areas then, which
+ * change only when one of them is presented, and on both being stable
+ * then. So the forward pass records each population's updates and, per
+ * evaluation, which populations are stable (one bit each: O(n P) bits);
+ * at the end each pair finds its last W evaluations with both stable in
+ * those bits (64 at a time) and looks the two areas up (binary search).
+ * Every quantity is computed as the direct version computes it, so the
+ * decisions are identical (tests/test_group.c compares both).
+ */
 int sodnf_group_analyse(const sodnf_group_params_t *p, const sodnf_group_input_t *in, sodnf_group_result_t *r,
                   sodnf_group_band_fn band, void *user)
 {
@@ -111,27 +141,33 @@ int sodnf_group_analyse(const sodnf_group_params_t *p, const sodnf_group_input_t
     for (int t = 0; t < in->n; t++)
         if (in->pop[t] >= P || (in->valid[t] && !isfinite(in->centre[t])))
             return -1;
+    int n = in->n, words = (n + 63) / 64 + 1;
     double *ring = calloc((size_t)P * Q, sizeof(double)), *scratch = malloc(sizeof(double) * Q);
     int *cnt = calloc((size_t)P, sizeof(int)), *defined = calloc((size_t)P, sizeof(int));
     double *qd = calloc((size_t)P, sizeof(double)), *ce = calloc((size_t)P, sizeof(double));
     double *lo = calloc((size_t)P, sizeof(double)), *hi = calloc((size_t)P, sizeof(double));
     int *evals = calloc((size_t)P, sizeof(int)), *stab = calloc((size_t)P, sizeof(int));
     int *stable = calloc((size_t)P, sizeof(int));
-    uint8_t *hist = calloc((size_t)P * P * W, 1);
-    int *hn = calloc((size_t)P * P, sizeof(int)), *hpos = calloc((size_t)P * P, sizeof(int));
     int *parent = malloc(sizeof(int) * (size_t)P);
-    if (!ring || !scratch || !cnt || !defined || !qd || !ce || !lo || !hi || !evals || !stab ||
-        !stable || !hist || !hn || !hpos || !parent) {
-        free(ring), free(scratch), free(cnt), free(defined), free(qd), free(ce), free(lo), free(hi);
-        free(evals), free(stab), free(stable), free(hist), free(hn), free(hpos), free(parent);
-        return -1;
-    }
+    /* per presentation: the population it updated (-1 none) and its area
+     * after; per evaluation: its presentation and the stable bits */
+    int *up = malloc(sizeof(int) * (size_t)(n + 1)), *eval_t = malloc(sizeof(int) * (size_t)(n + 1));
+    double *up_ce = malloc(sizeof(double) * (size_t)(n + 1)), *up_qd = malloc(sizeof(double) * (size_t)(n + 1));
+    uint64_t *bits = calloc((size_t)P * (size_t)words, sizeof(uint64_t));
+    int *off = calloc((size_t)P + 1, sizeof(int)), *ut = malloc(sizeof(int) * (size_t)(n + 1));
+    double *uce = malloc(sizeof(double) * (size_t)(n + 1)), *uqd = malloc(sizeof(double) * (size_t)(n + 1));
+    int *fill = calloc((size_t)P, sizeof(int));
+    int rc = -1;
+    if (!ring || !scratch || !cnt || !defined || !qd || !ce || !lo || !hi || !evals || !stab || !stable ||
+        !parent || !up || !eval_t || !up_ce || !up_qd || !bits || !off || !ut || !uce || !uqd || !fill)
+        goto done;
     memset(r->pops, 0, sizeof(sodnf_group_pop_t) * (size_t)P);
     double qs[2] = {(1 - p->p) / 2, (1 + p->p) / 2};
-    int valid = 0;
+    int valid = 0, E = 0;
     r->evaluations = 0;
-    for (int t = 0; t < in->n; t++) {
+    for (int t = 0; t < n; t++) {
         int i = in->pop[t];
+        up[t] = -1;
         valid += in->valid[t] != 0;
         if (i < 0)
             continue;
@@ -149,8 +185,11 @@ int sodnf_group_analyse(const sodnf_group_params_t *p, const sodnf_group_input_t
             qd[i] = out[1] - out[0];
             ce[i] = fmod(fmod((out[0] + out[1]) / 2, N) + N, N);
             defined[i] = 1;
+            up[t] = i;
+            up_ce[t] = ce[i];
+            up_qd[t] = qd[i];
         }
-        /* evaluate: stability over the defined populations, then pairs */
+        /* evaluate: stability over the defined populations */
         int nd = 0;
         double mean = 0, var = 0;
         for (int k = 0; k < P; k++)
@@ -172,22 +211,26 @@ int sodnf_group_analyse(const sodnf_group_params_t *p, const sodnf_group_input_t
             stable[k] = qd[k] <= lim + 1e-12;
             evals[k]++;
             stab[k] += stable[k];
+            if (stable[k])
+                bits[(size_t)k * words + E / 64] |= 1ULL << (E % 64);
             if (band)
                 band(t, k, lo[k], hi[k], stable[k], user);
         }
-        for (int a = 0; a < P; a++)
-            for (int b = a + 1; b < P; b++) {
-                if (!defined[a] || !defined[b] || !stable[a] || !stable[b])
-                    continue;
-                double d = fabs(ring_diff(ce[a], ce[b], N));
-                int apart = d >= p->k_eta * (qd[a] + qd[b]) / 2;
-                int idx = a * P + b;
-                hist[(size_t)idx * W + hpos[idx]] = (uint8_t)apart;
-                hpos[idx] = (hpos[idx] + 1) % W;
-                if (hn[idx] < W)
-                    hn[idx]++;
-            }
+        eval_t[E++] = t;
     }
+    /* each population's updates, in time order */
+    for (int t = 0; t < n; t++)
+        if (up[t] >= 0)
+            off[up[t] + 1]++;
+    for (int k = 0; k < P; k++)
+        off[k + 1] += off[k];
+    for (int t = 0; t < n; t++)
+        if (up[t] >= 0) {
+            int k = up[t], at = off[k] + fill[k]++;
+            ut[at] = t;
+            uce[at] = up_ce[t];
+            uqd[at] = up_qd[t];
+        }
     /* final decisions */
     int kept = 0;
     for (int i = 0; i < P; i++) {
@@ -214,10 +257,24 @@ int sodnf_group_analyse(const sodnf_group_params_t *p, const sodnf_group_input_t
             r->separated[a * P + b] = a != b;
     for (int a = 0; a < P; a++)
         for (int b = a + 1; b < P; b++) {
-            int idx = a * P + b, n = hn[idx], apart = 0;
-            for (int k = 0; k < n; k++)
-                apart += hist[(size_t)idx * W + k];
-            int sep = n == 0 || apart >= p->th_eval_window * n;
+            /* the pair's last W evaluations with both stable, newest first */
+            const uint64_t *ba = bits + (size_t)a * words, *bb = bits + (size_t)b * words;
+            int found = 0, apart = 0;
+            for (int w = (E - 1) / 64; w >= 0 && found < W && E > 0; w--) {
+                uint64_t both = ba[w] & bb[w];
+                while (both && found < W) {
+                    int bit = 63 - __builtin_clzll(both);
+                    both &= ~(1ULL << bit);
+                    int t = eval_t[w * 64 + bit];
+                    int ia = last_update(ut, off[a], off[a + 1], t), ib = last_update(ut, off[b], off[b + 1], t);
+                    if (ia < 0 || ib < 0)
+                        continue; /* cannot happen: stable means defined */
+                    double d = fabs(ring_diff(uce[ia], uce[ib], N));
+                    apart += d >= p->k_eta * (uqd[ia] + uqd[ib]) / 2;
+                    found++;
+                }
+            }
+            int sep = found == 0 || apart >= p->th_eval_window * found;
             r->separated[a * P + b] = r->separated[b * P + a] = (uint8_t)sep;
             if (!sep && !r->pops[a].ignored && !r->pops[b].ignored)
                 parent[find(parent, a)] = find(parent, b);
@@ -225,21 +282,28 @@ int sodnf_group_analyse(const sodnf_group_params_t *p, const sodnf_group_input_t
     r->ngroups = 0;
     for (int i = 0; i < P; i++)
         r->pops[i].group = -1;
-    for (int i = 0; i < P; i++) { /* number groups in order of first member */
+    /* number groups in order of first member: a root's group is given by
+     * its first member */
+    int *root_group = fill; /* reused: P ints */
+    for (int i = 0; i < P; i++)
+        root_group[i] = -1;
+    for (int i = 0; i < P; i++) {
         if (r->pops[i].ignored)
             continue;
-        int root = find(parent, i), gid = -1;
-        for (int j = 0; j < i && gid < 0; j++)
-            if (!r->pops[j].ignored && find(parent, j) == root)
-                gid = r->pops[j].group;
-        r->pops[i].group = gid >= 0 ? gid : r->ngroups++;
+        int root = find(parent, i);
+        if (root_group[root] < 0)
+            root_group[root] = r->ngroups++;
+        r->pops[i].group = root_group[root];
     }
-    r->success = in->n ? (double)valid / in->n : 0;
+    r->success = n ? (double)valid / n : 0;
     r->success_ok = r->success >= p->success_rate;
     r->disp_ok = kept >= p->th_disp * P;
+    rc = 0;
+done:
     free(ring), free(scratch), free(cnt), free(defined), free(qd), free(ce), free(lo), free(hi);
-    free(evals), free(stab), free(stable), free(hist), free(hn), free(hpos), free(parent);
-    return 0;
+    free(evals), free(stab), free(stable), free(parent), free(up), free(eval_t), free(up_ce), free(up_qd);
+    free(bits), free(off), free(ut), free(uce), free(uqd), free(fill);
+    return rc;
 }
 
 double sodnf_group_agreement(const sodnf_group_result_t *r, const int *crit, int *exact)

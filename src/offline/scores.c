@@ -123,6 +123,23 @@ double sodnf_scores_purity(const int *c, const int *tr, int n, int kc, int kt)
     return (double)s / n;
 }
 
+typedef struct {
+    double x;
+    int i;
+} xi_t;
+
+static int cmp_xi(const void *a, const void *b)
+{
+    double p = ((const xi_t *)a)->x, q = ((const xi_t *)b)->x;
+    return p < q ? -1 : p > q;
+}
+
+/* Lloyd's k-means on the ring (points as unit vectors), k-means++ starts.
+ * Centroid positions repeat (a field's peak sits on a half-neuron grid),
+ * so each distinct position is assigned once and its points take that
+ * answer; every sum still runs over the points in their order, so the
+ * result is the plain algorithm's to the bit, in O(u k + m) a step for u
+ * distinct positions instead of O(m k). */
 int sodnf_scores_ring_kmeans(const double *x, int m, double n, int k, int restarts, unsigned long seed,
                        int *assign)
 {
@@ -130,76 +147,134 @@ int sodnf_scores_ring_kmeans(const double *x, int m, double n, int k, int restar
         return -1;
     double *px = malloc(sizeof(double) * (size_t)m), *py = malloc(sizeof(double) * (size_t)m);
     double *cx = malloc(sizeof(double) * (size_t)k), *cy = malloc(sizeof(double) * (size_t)k);
-    double *d2 = malloc(sizeof(double) * (size_t)m);
-    int *as = malloc(sizeof(int) * (size_t)m);
-    if (!px || !py || !cx || !cy || !d2 || !as) {
-        free(px), free(py), free(cx), free(cy), free(d2), free(as);
-        return -1;
-    }
+    double *sx = malloc(sizeof(double) * (size_t)k), *sy = malloc(sizeof(double) * (size_t)k);
+    int *sc = malloc(sizeof(int) * (size_t)k);
+    double *d2 = malloc(sizeof(double) * (size_t)m), *ubd = malloc(sizeof(double) * (size_t)m);
+    int *as = malloc(sizeof(int) * (size_t)m), *uid = malloc(sizeof(int) * (size_t)m);
+    int *ubj = malloc(sizeof(int) * (size_t)m), *urep = malloc(sizeof(int) * (size_t)m);
+    xi_t *ord = malloc(sizeof(xi_t) * (size_t)m);
+    double *lb = malloc(sizeof(double) * (size_t)m), *mv = malloc(sizeof(double) * (size_t)k),
+           *half = malloc(sizeof(double) * (size_t)k);
+    int rc = -1;
+    if (!px || !py || !cx || !cy || !sx || !sy || !sc || !d2 || !ubd || !as || !uid || !ubj || !urep || !ord || !lb ||
+        !mv || !half)
+        goto done;
     for (int i = 0; i < m; i++) {
         px[i] = cos(2 * PI * x[i] / n);
         py[i] = sin(2 * PI * x[i] / n);
+        ord[i] = (xi_t){x[i], i};
+    }
+    qsort(ord, (size_t)m, sizeof *ord, cmp_xi);
+    int u = 0;
+    for (int r0 = 0; r0 < m; r0++) {
+        if (r0 == 0 || ord[r0].x != ord[r0 - 1].x)
+            urep[u++] = ord[r0].i; /* a point standing for its position */
+        uid[ord[r0].i] = u - 1;
     }
     sodnf_rng_t r;
     sodnf_rng_seed(&r, seed);
     double best = INFINITY;
     for (int run = 0; run < (restarts > 0 ? restarts : 1); run++) {
-        /* k-means++ */
+        /* k-means++: each point's distance to the nearest centre so far,
+         * updated with each new centre */
         int c0 = (int)sodnf_rng_below(&r, (uint64_t)m);
         cx[0] = px[c0];
         cy[0] = py[c0];
+        for (int i = 0; i < m; i++)
+            d2[i] = INFINITY;
         for (int c = 1; c < k; c++) {
             double sum = 0;
             for (int i = 0; i < m; i++) {
-                double dm = INFINITY;
-                for (int j = 0; j < c; j++) {
-                    double dd = (px[i] - cx[j]) * (px[i] - cx[j]) + (py[i] - cy[j]) * (py[i] - cy[j]);
-                    dm = dd < dm ? dd : dm;
-                }
-                d2[i] = dm;
-                sum += dm;
+                double dd = (px[i] - cx[c - 1]) * (px[i] - cx[c - 1]) + (py[i] - cy[c - 1]) * (py[i] - cy[c - 1]);
+                d2[i] = dd < d2[i] ? dd : d2[i];
+                sum += d2[i];
             }
             int pick = (int)sodnf_rng_below(&r, (uint64_t)m);
             if (sum > 0) {
-                double u = sodnf_rng_uniform(&r) * sum;
-                for (pick = 0; pick < m - 1 && (u -= d2[pick]) > 0; pick++)
+                double uu = sodnf_rng_uniform(&r) * sum;
+                for (pick = 0; pick < m - 1 && (uu -= d2[pick]) > 0; pick++)
                     ;
             }
             cx[c] = px[pick];
             cy[c] = py[pick];
         }
         double inertia = 0;
+        /* Hamerly's bounds on the distinct positions: an upper bound on
+         * the distance to its centre, a lower bound on the second
+         * nearest; a position is scanned only when they do not settle it.
+         * Settled means strictly (a tie would go to the lower index in a
+         * full scan) with a margin for rounding, so the assignments are
+         * the full scan's; the distance to the assigned centre is always
+         * computed exactly (the inertia sums it). */
         for (int it = 0; it < 100; it++) {
-            int changed = 0;
-            inertia = 0;
-            for (int i = 0; i < m; i++) {
+            if (it > 0) {
+                double dmax = 0;
+                for (int j = 0; j < k; j++)
+                    dmax = mv[j] > dmax ? mv[j] : dmax;
+                for (int j = 0; j < k; j++) { /* half the distance to the nearest other centre */
+                    double s = INFINITY;
+                    for (int j2 = 0; j2 < k; j2++)
+                        if (j2 != j) {
+                            double dd = (cx[j] - cx[j2]) * (cx[j] - cx[j2]) + (cy[j] - cy[j2]) * (cy[j] - cy[j2]);
+                            s = dd < s ? dd : s;
+                        }
+                    half[j] = 0.5 * sqrt(s);
+                }
+                for (int q = 0; q < u; q++)
+                    lb[q] -= dmax;
+            }
+            for (int q = 0; q < u; q++) {
+                int i = urep[q];
+                if (it > 0) {
+                    int a = ubj[q];
+                    double dd = (px[i] - cx[a]) * (px[i] - cx[a]) + (py[i] - cy[a]) * (py[i] - cy[a]);
+                    double ub = sqrt(dd), bound = lb[q] > half[a] ? lb[q] : half[a];
+                    if (ub * (1 + 1e-9) + 1e-12 < bound) {
+                        ubd[q] = dd;
+                        continue;
+                    }
+                }
                 int bj = 0;
-                double bd = INFINITY;
+                double bd = INFINITY, second = INFINITY;
                 for (int j = 0; j < k; j++) {
                     double dd = (px[i] - cx[j]) * (px[i] - cx[j]) + (py[i] - cy[j]) * (py[i] - cy[j]);
                     if (dd < bd) {
+                        second = bd;
                         bd = dd;
                         bj = j;
-                    }
+                    } else if (dd < second)
+                        second = dd;
                 }
+                ubj[q] = bj;
+                ubd[q] = bd;
+                lb[q] = sqrt(second);
+            }
+            int changed = 0;
+            inertia = 0;
+            for (int i = 0; i < m; i++) {
+                int bj = ubj[uid[i]];
                 changed += it == 0 || as[i] != bj;
                 as[i] = bj;
-                inertia += bd;
+                inertia += ubd[uid[i]];
             }
             if (!changed)
                 break;
             for (int j = 0; j < k; j++) {
-                double sx = 0, sy = 0;
-                int c = 0;
-                for (int i = 0; i < m; i++)
-                    if (as[i] == j) {
-                        sx += px[i];
-                        sy += py[i];
-                        c++;
-                    }
-                if (c) {
-                    cx[j] = sx / c;
-                    cy[j] = sy / c;
+                sx[j] = sy[j] = 0;
+                sc[j] = 0;
+            }
+            for (int i = 0; i < m; i++) {
+                sx[as[i]] += px[i];
+                sy[as[i]] += py[i];
+                sc[as[i]]++;
+            }
+            for (int j = 0; j < k; j++) {
+                mv[j] = 0;
+                if (sc[j]) {
+                    double nx = sx[j] / sc[j], ny = sy[j] / sc[j];
+                    mv[j] = sqrt((nx - cx[j]) * (nx - cx[j]) + (ny - cy[j]) * (ny - cy[j]));
+                    cx[j] = nx;
+                    cy[j] = ny;
                 }
             }
         }
@@ -208,8 +283,11 @@ int sodnf_scores_ring_kmeans(const double *x, int m, double n, int k, int restar
             memcpy(assign, as, sizeof(int) * (size_t)m);
         }
     }
-    free(px), free(py), free(cx), free(cy), free(d2), free(as);
-    return 0;
+    rc = 0;
+done:
+    free(px), free(py), free(cx), free(cy), free(sx), free(sy), free(sc), free(d2), free(ubd);
+    free(as), free(uid), free(ubj), free(urep), free(ord), free(lb), free(mv), free(half);
+    return rc;
 }
 
 int sodnf_scores_ring_modes(const double *x, int m, int n, double h, double min_frac, int *assign,

@@ -29,5 +29,14 @@ if [ -d "$data/msr_action3d" ]; then
 else
     echo "(no ../shared/data: the sweep on MSR Action3D is skipped)"
 fi
+echo "the analysis at scale: sodnf-group on 100,000 presentations of 10 and of 500 labels (seeded table):"
+for L in 10 500; do
+    awk -v L=$L 'BEGIN { srand(1); print "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size,place,novelty,place_distance";
+        for (i = 0; i < 100000; i++) { l = int(rand() * L); c = (l * int(2048 / L) + int(rand() * 8)) % 2048;
+            printf "%d,%d,lab%03d,1,%.1f,%.1f,60,20.0,2048,-1,0.1,\n", i, i * 1000, l, c, c } }' > "$d/g$L.csv"
+    s=$(date +%s.%N)
+    "$bin/sodnf-group" "$d/g$L.csv" > /dev/null
+    echo "  $L labels: $(awk -v a="$s" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }') s"
+done
 rm -rf "$d"
 echo "scale measurements: $(( $(date +%s) - t0 )) s"
