@@ -258,6 +258,30 @@ static void test_failed_writes_fail(void **state)
     snprintf(cmd, sizeof cmd, "trap '' XFSZ; ulimit -f 4; '%s' '%s' > '%s'", tool("sodnf-angles", out, sizeof out),
              logp, table);
     assert_int_equal(run_err(cmd), 1);
+    /* the same without the shell's help: the programs handle SIGXFSZ
+     * themselves (the default action would kill them, temporaries left) */
+    snprintf(out, sizeof out, "%s/full.lcmlog", dir);
+    snprintf(cmd, sizeof cmd, "rm -f '%s'; (ulimit -f 64; exec '%s' --replay '%s' --out '%s')", out, d_bin, logp, out);
+    assert_int_equal(run_err(cmd), 1);
+    assert_false(exists(out));
+    snprintf(cmd, sizeof cmd, "ls -A '%s' | grep -q '^\\.tmp\\.'", dir);
+    assert_int_equal(run_status(cmd), 1); /* no temporary left */
+    /* a closed pipe: the --follow lines stop, the table is still whole */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' 2>/dev/null", d_bin, logp, out);
+    assert_int_equal(run_status(cmd), 0);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --centroids '%s' --follow 2>/dev/null | head -1 > /dev/null; "
+                              "test \"$(grep -v '^#' '%s' | wc -l)\" -eq 41",
+             log_bin, out, table, table);
+    assert_int_equal(run_status(cmd), 0); /* the header and 40 centroids */
+    /* one table that cannot be created: refused at the start, and the
+     * other is not left header-only (it was, with a retry per message) */
+    snprintf(cmd, sizeof cmd, "rm -f '%s'; '%s' --replay '%s' --centroids '%s' --angles '%s/no/such/dir/a.csv'", table,
+             log_bin, out, table, dir);
+    assert_int_equal(run_err(cmd), 1);
+    assert_false(exists(table));
+    assert_true(strlen(err_text()) < 400); /* said once */
+    snprintf(cmd, sizeof cmd, "ls -A '%s' | grep -q '^\\.tmp\\.'", dir);
+    assert_int_equal(run_status(cmd), 1);
 }
 
 static void test_config_files_validated(void **state)

@@ -68,6 +68,28 @@ static void test_bad_specs(void **state)
     expect_refused("mode = random\nk_bp = 0.5\n", "mode:");
     expect_refused("trials = 0\nk_bp = 0.5\n", "trials:");
     expect_refused("trials = 5\n", "no parameter to sweep");
+    expect_refused("k_bp = 0.5 0.7\nk_bp = 0.3\n", "bad.txt:2: k_bp already given on line 1");
+    expect_refused("trials = 2\ntrials = 3\nk_bp = 0.5\n", "trials already given on line 1");
+    expect_refused("k_bp = 0.5\ncriterion = label\ncriterion = label\n", "criterion label given twice");
+}
+
+/* A sweep that scores nothing fails (exit 1) and writes no scores: a
+ * criterion map that cannot be read, a score_from past the data. */
+static void test_no_results_fail(void **state)
+{
+    (void)state;
+    static const char *specs[] = {"k_bp = 0.5 0.7\ntrials = 1\ncriterion = x=/no/such/map.csv\n",
+                                  "k_bp = 0.5 0.7\ntrials = 1\nscore_from = 100000\n"};
+    for (int i = 0; i < 2; i++) {
+        char cmd[1024];
+        spec("none.txt", specs[i]);
+        snprintf(cmd, sizeof cmd, "rm -rf %s/none; %s %s/none.txt --vectors %s --out %s/none > %s/none.out 2>&1", dir,
+                 sweep, dir, vec, dir, dir);
+        assert_int_equal(run(cmd), 1);
+        snprintf(cmd, sizeof cmd, "grep -q 'no scores or ranking written' %s/none.out && test ! -e %s/none/scores.csv",
+                 dir, dir);
+        assert_int_equal(run(cmd), 0);
+    }
 }
 
 static int count_jobs(const char *out)
@@ -222,6 +244,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_specs),
+        cmocka_unit_test(test_no_results_fail),
         cmocka_unit_test(test_resume_and_parallel),
         cmocka_unit_test(test_resume_after_kill),
         cmocka_unit_test(test_emit),

@@ -33,6 +33,7 @@ typedef struct {
     FILE *f;
     const char *header;
     uint64_t rows;
+    int headed;         /* its header is written (at the first row: with the config) */
     sodnf_outfile_t of; /* written beside path, renamed into place at the end */
 } out_t;
 
@@ -69,22 +70,44 @@ static void write_config(logger_t *L, FILE *f, const char *why)
     }
 }
 
+/* Every output is created at the start (create_outputs): here only its
+ * header, once, at its first row, when the config may be known. */
 static int open_out(logger_t *L, out_t *o)
 {
-    if (o->f || !o->path)
-        return o->f ? 0 : -1;
-    char err[SODNF_PATH_MAX + 256];
-    const char *in[] = {L->input};
-    o->f = sodnf_outfile_open(&o->of, o->path, in, 1, err, sizeof err);
-    if (!o->f) {
-        cli_eprintf("sodnf-log: %s\n", err);
-        L->failed = 1;
+    if (!o->f)
         return -1;
-    }
+    if (o->headed)
+        return 0;
+    o->headed = 1;
+    (void)L;
     fprintf(o->f, "# sodnf-log\n");
     write_config(L, o->f, "");
     fprintf(o->f, "%s\n", o->header);
     fflush(o->f);
+    return 0;
+}
+
+/* All outputs or none: a table that cannot be created fails the logger
+ * before it reads anything, and leaves none of the others behind. */
+static int create_outputs(logger_t *L)
+{
+    out_t *outs[2] = {&L->cen, &L->ang};
+    char err[SODNF_PATH_MAX + 256];
+    const char *in[] = {L->input};
+    for (int i = 0; i < 2; i++) {
+        if (!outs[i]->path)
+            continue;
+        outs[i]->f = sodnf_outfile_open(&outs[i]->of, outs[i]->path, in, 1, err, sizeof err);
+        if (!outs[i]->f) {
+            cli_eprintf("sodnf-log: %s: nothing written\n", err);
+            for (int j = 0; j < i; j++)
+                if (outs[j]->f) {
+                    sodnf_outfile_abort(&outs[j]->of);
+                    outs[j]->f = NULL;
+                }
+            return -1;
+        }
+    }
     return 0;
 }
 
@@ -234,6 +257,8 @@ int main(int argc, char **argv)
     }
     int damaged = 0;
     uint64_t inputs = 0;
+    if (create_outputs(&L) < 0)
+        return 1;
     if (replay) {
         sodnf_log_reader_t *rd = sodnf_log_open(replay, 0, err, sizeof err);
         if (!rd) {
@@ -316,7 +341,11 @@ int main(int argc, char **argv)
     if (L.ang.path)
         open_out(&L, &L.ang);
     out_t *outs[2] = {&L.cen, &L.ang};
-    for (int i = 0; i < 2; i++)
+    /* written whole first (flushed, checked), then committed */
+    for (int i = 0; i < 2 && !L.failed; i++)
+        if (outs[i]->f && (fflush(outs[i]->f) != 0 || ferror(outs[i]->f)))
+            write_failed(&L, outs[i]);
+    for (int i = 0; i < 2 && !L.failed; i++)
         if (outs[i]->f && sodnf_outfile_commit(&outs[i]->of, err, sizeof err) < 0) {
             cli_eprintf("sodnf-log: %s\n", err);
             L.failed = 1;

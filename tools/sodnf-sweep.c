@@ -90,7 +90,11 @@ static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
         return -1;
     }
     char line[4096], msg[512];
-    int ln = 0;
+    int ln = 0, nseen = 0;
+    struct {
+        char key[64];
+        int line;
+    } seen[256];
     while (fgets(line, sizeof line, f)) {
         ln++;
         char *h = strchr(line, '#');
@@ -113,6 +117,18 @@ static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
             snprintf(err, errlen, "%s:%d: no key before '='", path, ln);
             fclose(f);
             return -1;
+        }
+        /* a key twice: which of the two is meant cannot be known
+         * (criterion lines add up: one per criterion) */
+        for (int q = 0; q < nseen && strcmp(key, "criterion"); q++)
+            if (!strcmp(seen[q].key, key)) {
+                snprintf(err, errlen, "%s:%d: %s already given on line %d", path, ln, key, seen[q].line);
+                fclose(f);
+                return -1;
+            }
+        if (nseen < (int)(sizeof seen / sizeof seen[0])) {
+            snprintf(seen[nseen].key, sizeof seen[nseen].key, "%s", key);
+            seen[nseen++].line = ln;
         }
         char *vals = eq + 1;
         char *tok[MAXV + 1];
@@ -153,8 +169,18 @@ static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
         if (!strcmp(key, "criterion")) {
             if (nt != 1)
                 goto one_value;
-            if (s->ncrit < 8)
-                snprintf(s->crit[s->ncrit++], sizeof s->crit[0], "%s", tok[0]);
+            for (int q = 0; q < s->ncrit; q++)
+                if (!strcmp(s->crit[q], tok[0])) {
+                    snprintf(err, errlen, "%s:%d: criterion %s given twice", path, ln, tok[0]);
+                    fclose(f);
+                    return -1;
+                }
+            if (s->ncrit == 8) {
+                snprintf(err, errlen, "%s:%d: more than 8 criteria", path, ln);
+                fclose(f);
+                return -1;
+            }
+            snprintf(s->crit[s->ncrit++], sizeof s->crit[0], "%s", tok[0]);
             continue;
         }
         if (!known_key(key)) {
@@ -345,7 +371,7 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
     (void)vec;
     char group[4096], path[4200], err[SODNF_PATH_MAX + 256];
     sibling(argv0, "sodnf-group", group, sizeof group);
-    int nc = combos(s), missing = 0;
+    int nc = combos(s), missing = 0, scored = 0, failed = 0;
     snprintf(path, sizeof path, "%s/scores.csv", dir);
     sodnf_outfile_t so, ro;
     FILE *out = sodnf_outfile_open(&so, path, NULL, 0, err, sizeof err);
@@ -435,12 +461,24 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
                 a[6] += 1;
                 a[7] += groups;
                 k++;
+                scored++;
             }
             fclose(p);
             int st;
             while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
                 ;
+            /* its reason is on stderr already (sodnf-group's own) */
+            failed += !(WIFEXITED(st) && WEXITSTATUS(st) == 0) || k == 0;
         }
+    /* a ranking of nothing, or of some trials only, is not a result */
+    if (failed || !scored) {
+        sodnf_outfile_abort(&so);
+        free(agg);
+        cli_eprintf("sodnf-sweep: %d of %d trial analyses failed (above: a criterion map that cannot be read, "
+                    "score_from past the data, ...)%s: no scores or ranking written\n",
+                    failed, nc * s->trials - missing, scored ? "" : ", none was scored");
+        return -1;
+    }
     if (sodnf_outfile_commit(&so, err, sizeof err) < 0) {
         cli_eprintf("sodnf-sweep: %s\n", err);
         free(agg);

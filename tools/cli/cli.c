@@ -203,6 +203,12 @@ int cli_begin(cli_t *c, const cli_spec_t *spec, int argc, char **argv)
         registered = 1;
     free_owned(); /* a second cli_begin in one process (tests) */
     memset(c, 0, sizeof *c);
+    /* every program: a closed pipe (sodnf-log --follow | head -1) or the
+     * file size limit (ulimit -f) is a failed write the program sees and
+     * handles (EPIPE, EFBIG: its table committed or nothing written), not
+     * a signal that kills it with its temporary files in place */
+    signal(SIGPIPE, SIG_IGN);
+    signal(SIGXFSZ, SIG_IGN);
     c->spec = spec;
     const char *v;
     /* --help and --version first: they only print */
