@@ -142,6 +142,23 @@ static void test_print_roundtrip(void **state)
     assert_memory_equal(&o, &saved, sizeof o);
 }
 
+/* A NUL inside a config line would cut a key or a name short: refused
+ * with its line. */
+static void test_nul_refused(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/sodnf_cfg_nul_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    assert_int_equal(write(fd, "n = 5\nname = ab\0cd\n", 20), 20);
+    close(fd);
+    char err[256] = "";
+    memset(&o, 0, sizeof o);
+    assert_int_equal(sodnf_config_load_file(&g, 1, path, err, sizeof err), -1);
+    assert_non_null(strstr(err, ":2: a NUL byte inside the line"));
+    unlink(path);
+}
+
 /* --help lines: an empty string default reads "none", never "(default )" */
 static void test_help_defaults(void **state)
 {
@@ -168,6 +185,7 @@ int main(void)
         cmocka_unit_test(test_file_and_args),
         cmocka_unit_test(test_print_roundtrip),
         cmocka_unit_test(test_help_defaults),
+        cmocka_unit_test(test_nul_refused),
     };
     return cmocka_run_group_tests_name("config", tests, NULL, NULL);
 }

@@ -41,6 +41,24 @@ static void test_centroids_round_trip(void **state)
     }
     assert_non_null(strstr(c.comments, "made by a test"));
     sodnf_centroids_free(&c);
+    /* a label with control characters is cleaned as it is written: one
+     * row, no CR, LF or ESC in it */
+    f = fopen(path, "w");
+    fprintf(f, "%s\n", SODNF_CENTROIDS_HEADER);
+    assert_int_equal(sodnf_centroids_write_row(f, 0, 1, "a\r\nb\x1b[0m", 1, 1, 1, 1, 1, 600, -1, 0.5, NAN), 0);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(sodnf_centroids_read(path, &c, err, sizeof err), 0);
+    assert_int_equal(c.n, 1);
+    assert_string_equal(c.label[0], "a??b?[0m");
+    sodnf_centroids_free(&c);
+    /* indices that repeat or go back: two runs in one table, refused */
+    f = fopen(path, "w");
+    fprintf(f, "%s\n", SODNF_CENTROIDS_HEADER);
+    for (int i = 0; i < 4; i++)
+        assert_int_equal(sodnf_centroids_write_row(f, i % 3, 1 + i, "a", 1, 1, 1, 1, 1, 600, -1, 0.5, NAN), 0);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(sodnf_centroids_read(path, &c, err, sizeof err), -1);
+    assert_non_null(strstr(err, "c.csv:5: demonstration index 0 after 2: indices must increase"));
 }
 
 static void test_vectors_round_trip(void **state)

@@ -656,6 +656,11 @@ static void test_refuses_bad_checkpoint_without_touching_it(void **state)
     assert_int_equal(run(cmd), 0);
     snprintf(cmd, sizeof cmd, "%s --bogus 1 2>/dev/null", bin);
     assert_int_equal(run(cmd), 2);
+    /* a speed at which the replay would never end */
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --speed 1e-300 2>&1 | grep -q 'below 0.001'", bin, logp, out);
+    assert_int_equal(run(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --speed 1e-300 2>/dev/null", bin, logp, out);
+    assert_int_equal(run(cmd), 2);
     snprintf(cmd, sizeof cmd, "%s --print-config | grep -q '^n_som = 2048$'", bin);
     assert_int_equal(run(cmd), 0);
     /* the example config that make install ships is valid */

@@ -39,6 +39,7 @@ typedef struct {
     char out[SODNF_CONFIG_STRING_MAX];
     char logfile[SODNF_CONFIG_STRING_MAX];
     double speed;
+#define SODNFD_MIN_SPEED 1e-3
     int fresh, skip_damaged, resume_other;
 } opts_t;
 
@@ -49,7 +50,7 @@ static const char usage[] =
     "  --replay IN          read IN with the project's log reader (damage is an error with its\n"
     "                       offset, never taken for the end); ends at its end\n"
     "  --out OUT            write everything the daemon publishes to the log OUT\n"
-    "  --speed X            replay speed (0: as fast as possible, the default)\n"
+    "  --speed X            replay speed (0: as fast as possible, the default; else 0.001..1e9)\n"
     "  --preset NAME        engine parameters: default (with the extensions), faithful\n"
     "                       (the model as specified, extensions off) or thesis (Table 4.1)\n"
     "  --fresh              ignore an existing checkpoint (it is overwritten)\n"
@@ -683,6 +684,11 @@ int main(int argc, char **argv)
             continue;
         cli_param(&c);
     }
+    /* slower than a thousandth of real time, a minute of recording takes
+     * 17 hours: a mistyped value, not a replay anyone waits for */
+    if (op.speed > 0 && op.speed < SODNFD_MIN_SPEED)
+        cli_fail(&c, "--speed %g: below %g (a second of the log would take %.3g s); 0 replays as fast as possible",
+                 op.speed, SODNFD_MIN_SPEED, 1 / op.speed);
     if (cli_end(&c) != 0) {
         cli_free(&c);
         return cli_exit(&c);

@@ -178,9 +178,22 @@ int sodnf_config_read_file(const char *path, sodnf_config_line_fn fn, void *user
         int line;
     } seen[256];
     int lineno = 0, rc = 0, nseen = 0;
-    while (fgets(line, sizeof line, f)) {
+    for (;;) {
+        /* the buffer filled with newlines first: where the first one is
+         * after fgets says how many bytes the line had, so a NUL inside it
+         * (which would cut a key or a channel name short, silently) is
+         * seen and refused */
+        memset(line, '\n', sizeof line);
+        if (!fgets(line, sizeof line, f))
+            break;
         lineno++;
         size_t len = strlen(line);
+        const char *nl = memchr(line, '\n', sizeof line);
+        if (nl && len + 1 < (size_t)(nl - line)) {
+            snprintf(err, errlen, "%s:%d: a NUL byte inside the line", path, lineno);
+            rc = -1;
+            break;
+        }
         if (len == sizeof line - 1 && line[len - 1] != '\n') {
             snprintf(err, errlen, "%s:%d: line too long", path, lineno);
             rc = -1;

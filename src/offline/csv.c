@@ -187,6 +187,15 @@ int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size
             snprintf(err, errlen, "%s:%d: a field is not a number of its kind", path, lineno);
             goto fail;
         }
+        /* one run's presentations are numbered upwards; an index that
+         * repeats or goes back is two runs (or two daemons on one LCM
+         * group) in one table, whose populations would be mixed */
+        if (i > 0 && c->demo_index[i] <= c->demo_index[i - 1]) {
+            snprintf(err, errlen, "%s:%d: demonstration index %lld after %lld: indices must increase (two runs, "
+                                  "or two daemons, in one table? split it by run)",
+                     path, lineno, (long long)c->demo_index[i], (long long)c->demo_index[i - 1]);
+            goto fail;
+        }
         c->valid[i] = (int)v;
         c->region_length[i] = (int)rl;
         c->field_size[i] = (int)fs;
