@@ -284,6 +284,37 @@ static void test_failed_writes_fail(void **state)
     assert_int_equal(run_status(cmd), 1);
 }
 
+/* --logfile: a reopen on SIGHUP that fails falls back to the stderr the
+ * daemon started with and says so there; one that cannot be written at
+ * the start fails the start; the recording or the output as the log file
+ * is refused. */
+static void test_logfile_fallback(void **state)
+{
+    (void)state;
+    char lf[200], orig[200], cmd[2048];
+    snprintf(lf, sizeof lf, "%s/d.log", dir);
+    snprintf(orig, sizeof orig, "%s/orig.err", dir);
+    snprintf(cmd, sizeof cmd,
+             "rm -rf '%s'; '%s' -u memq:// --logfile '%s' 2>'%s' & p=$!; sleep %.1f; rm -f '%s'; mkdir '%s'; "
+             "kill -HUP $p; sleep %.1f; kill -INT $p; wait $p",
+             lf, d_bin, lf, orig, 0.5 * test_slow(), lf, lf, 0.3 * test_slow());
+    assert_int_equal(run_status(cmd), 0);
+    char *t = slurp(orig);
+    if (!t || !strstr(t, "cannot reopen --logfile") || !strstr(t, "messages go to the stderr sodnfd started with") ||
+        !strstr(t, "stopping on SIGINT"))
+        fail_msg("after a failed reopen the daemon said '%s'", t ? t : "");
+    /* not writable at the start: nothing starts */
+    snprintf(cmd, sizeof cmd, "'%s' -u memq:// --logfile '%s'", d_bin, lf); /* a directory now */
+    assert_int_equal(run_err(cmd), 1);
+    assert_non_null(strstr(err_text(), "nothing started"));
+    snprintf(cmd, sizeof cmd, "rmdir '%s'", lf);
+    assert_int_equal(run_status(cmd), 0);
+    /* the recording as the log file */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s/lo.lcmlog' --logfile '%s'", d_bin, logp, dir, logp);
+    assert_int_equal(run_err(cmd), 2);
+    assert_non_null(strstr(err_text(), "are the same file"));
+}
+
 static void test_config_files_validated(void **state)
 {
     (void)state;
@@ -541,6 +572,7 @@ int main(void)
         cmocka_unit_test(test_outputs_never_destroy_inputs),
         cmocka_unit_test(test_signals_never_end_work),
         cmocka_unit_test(test_failed_writes_fail),
+        cmocka_unit_test(test_logfile_fallback),
         cmocka_unit_test(test_config_files_validated),
         cmocka_unit_test(test_resume_knows_what_it_resumes),
         cmocka_unit_test(test_checkpoint_never_ahead_of_outputs),

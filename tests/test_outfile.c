@@ -226,6 +226,96 @@ static void test_zombie_writer_is_gone(void **state)
     waitpid(z, &stt, 0);
 }
 
+/* Two names for one file among what a run reads and writes: refused,
+ * whatever spelling (./, a symlink, a file not there yet), and a file a
+ * standard stream goes to counts as named. Reads of one file twice are
+ * fine. */
+static void test_paths_distinct(void **state)
+{
+    (void)state;
+    char a[200], a2[200], ln[200], nw[200], nw2[200], err[2 * SODNF_PATH_MAX + 256];
+    snprintf(a, sizeof a, "%s/a.csv", dir);
+    snprintf(a2, sizeof a2, "%s/./a.csv", dir);
+    snprintf(ln, sizeof ln, "%s/link.csv", dir);
+    snprintf(nw, sizeof nw, "%s/new.lcm", dir);
+    snprintf(nw2, sizeof nw2, "%s/../%s/new.lcm", dir, strrchr(dir, '/') + 1);
+    put(a, "x\n");
+    assert_int_equal(symlink(a, ln), 0);
+    sodnf_path_use_t u1[] = {{"--in", a, 0}, {"--out", a2, 1}};
+    assert_int_equal(sodnf_paths_distinct(u1, 2, err, sizeof err), -1);
+    assert_non_null(strstr(err, "are the same file"));
+    sodnf_path_use_t u2[] = {{"--in", a, 0}, {"--out", ln, 1}};
+    assert_int_equal(sodnf_paths_distinct(u2, 2, err, sizeof err), -1);
+    sodnf_path_use_t u3[] = {{"--out", nw, 1}, {"--checkpoint", nw2, 1}};
+    assert_int_equal(sodnf_paths_distinct(u3, 2, err, sizeof err), -1);
+    assert_non_null(strstr(err, "refusing to overwrite the one with the other"));
+    sodnf_path_use_t u4[] = {{"--in", a, 0}, {"--also-in", ln, 0}, {"--out", nw, 1}, {"--unused", NULL, 1}};
+    assert_int_equal(sodnf_paths_distinct(u4, 4, err, sizeof err), 0);
+    /* an output that is also stdout: in a child, stdout redirected */
+    pid_t pid = fork();
+    if (pid == 0) {
+        FILE *f = freopen(a, "w", stdout);
+        sodnf_path_use_t u5[] = {{"--stats", a, 1}};
+        char e2[1024];
+        _exit(f && sodnf_paths_distinct(u5, 1, e2, sizeof e2) == -1 && strstr(e2, "standard output") ? 0 : 1);
+    }
+    int st;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    unlink(ln);
+    unlink(a);
+}
+
+/* In a sticky world-writable directory (/tmp's kind), a symlink another
+ * user owns is not followed by an output (the rename would bypass the
+ * kernel's protected_symlinks); the same link of ours is. Replacing a file
+ * keeps its mode. */
+static void test_planted_symlink_and_mode(void **state)
+{
+    (void)state;
+    char pub[200], victim[200], ln[260], err[SODNF_PATH_MAX + 512];
+    snprintf(pub, sizeof pub, "%s/pub", dir);
+    snprintf(victim, sizeof victim, "%s/mine.ck", dir);
+    snprintf(ln, sizeof ln, "%s/out.csv", pub);
+    assert_int_equal(mkdir(pub, 0777), 0);
+    assert_int_equal(chmod(pub, 01777), 0);
+    put(victim, "precious\n");
+    assert_int_equal(symlink(victim, ln), 0);
+    /* ours: followed (written beside the target, the link kept) */
+    assert_int_equal(sodnf_outfile_check(ln, NULL, 0, err, sizeof err), 0);
+    /* another user's (root can make one; otherwise the rule is shown by
+     * the directory's owner being someone else) */
+    if (geteuid() == 0) {
+        assert_int_equal(lchown(ln, 65534, 65534), 0);
+        assert_int_equal(sodnf_outfile_check(ln, NULL, 0, err, sizeof err), -1);
+        assert_non_null(strstr(err, "a symlink another user owns in a world-writable directory"));
+        sodnf_outfile_t o;
+        assert_int_equal(sodnf_outfile_begin(&o, ln, NULL, 0, err, sizeof err), -1);
+        assert_int_equal(sodnf_outfile_follow_check(ln, err, sizeof err), -1);
+        FILE *f = fopen(victim, "r");
+        char got[32] = "";
+        assert_non_null(fgets(got, sizeof got, f));
+        fclose(f);
+        assert_string_equal(got, "precious\n");
+    } else {
+        print_message("not root: the other-user link case needs lchown to another uid\n");
+        assert_int_equal(sodnf_outfile_follow_check(ln, err, sizeof err), 0);
+    }
+    unlink(ln);
+    /* a 600 file replaced stays 600 */
+    assert_int_equal(chmod(victim, 0600), 0);
+    sodnf_outfile_t o;
+    FILE *f = sodnf_outfile_open(&o, victim, NULL, 0, err, sizeof err);
+    assert_non_null(f);
+    fputs("new\n", f);
+    assert_int_equal(sodnf_outfile_commit(&o, err, sizeof err), 0);
+    struct stat st;
+    assert_int_equal(stat(victim, &st), 0);
+    assert_int_equal(st.st_mode & 07777, 0600);
+    unlink(victim);
+    rmdir(pub);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -234,6 +324,8 @@ int main(void)
         cmocka_unit_test(test_failed_write),
         cmocka_unit_test(test_commit_sweeps_leftovers),
         cmocka_unit_test(test_zombie_writer_is_gone),
+        cmocka_unit_test(test_paths_distinct),
+        cmocka_unit_test(test_planted_symlink_and_mode),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

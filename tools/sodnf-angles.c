@@ -95,6 +95,16 @@ int main(int argc, char **argv)
                 cli_eprintf("sodnf-angles: two outputs are both %s\n", outs[i]);
                 return 2;
             }
+    {
+        sodnf_path_use_t use[] = {{"the log", log_path, 0}, {"--vectors", vectors_path, 1},
+                                  {"--segments", segments_path, 1}, {"--stats", stats_path, 1}};
+        char aerr[2 * SODNF_PATH_MAX + 256];
+        if (sodnf_paths_distinct(use, 4, aerr, sizeof aerr) < 0) {
+            cli_eprintf("sodnf-angles: %s\n", aerr);
+            sodnf_pipeline_destroy(pl);
+            return 2;
+        }
+    }
     for (int i = 0; i < 3; i++)
         if (outs[i] && sodnf_outfile_check(outs[i], in, 1, ferr, sizeof ferr) < 0) {
             cli_eprintf("sodnf-angles: %s\n", ferr);

@@ -900,6 +900,22 @@ int main(int argc, char **argv)
                 nfiles);
         return 2;
     }
+    if (o.assign) {
+        /* the one file it writes must be none of those it reads, nor its
+         * own standard output's */
+        static sodnf_path_use_t use[2 * MAX_TRIALS + 1];
+        int nu = 0;
+        for (int i = 0; i < nfiles; i++)
+            use[nu++] = (sodnf_path_use_t){"the trial", files[i], 0};
+        for (int i = 0; i < o.nvectors; i++)
+            use[nu++] = (sodnf_path_use_t){"--vectors", o.vectors[i], 0};
+        use[nu++] = (sodnf_path_use_t){"--assign", o.assign, 1};
+        char perr[2 * SODNF_PATH_MAX + 256];
+        if (sodnf_paths_distinct(use, nu, perr, sizeof perr) < 0) {
+            cli_eprintf("sodnf-group: %s\n", perr);
+            return 2;
+        }
+    }
     if (o.ncrit == 0)
         snprintf(o.crit[o.ncrit++].name, sizeof o.crit[0].name, "label");
     if (o.format == 0) {

@@ -365,7 +365,20 @@ int main(int argc, char **argv)
         return 2;
     }
     {
-        char err[SODNF_PATH_MAX + 256];
+        char err[2 * SODNF_PATH_MAX + 256];
+        /* every input, --out, --truth, --map, the label file: one helper */
+        static sodnf_path_use_t use[2048 + 4];
+        int nu = 0;
+        for (int i = 0; i < ninputs; i++)
+            use[nu++] = (sodnf_path_use_t){"the input", inputs[i], 0};
+        use[nu++] = (sodnf_path_use_t){"--out", o.out, 1};
+        use[nu++] = (sodnf_path_use_t){"--truth", o.truth, 1};
+        use[nu++] = (sodnf_path_use_t){"--map", o.r.map, 0};
+        use[nu++] = (sodnf_path_use_t){"--labels", o.r.labels, 0};
+        if (sodnf_paths_distinct(use, nu, err, sizeof err) < 0) {
+            cli_eprintf("sodnf-import: %s\n", err);
+            return 2;
+        }
         const char *outs[] = {o.out, o.truth};
         for (int q = 0; q < 2; q++)
             if (outs[q] && sodnf_outfile_check(outs[q], inputs, ninputs, err, sizeof err) < 0) {

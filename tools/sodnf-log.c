@@ -246,6 +246,11 @@ int main(int argc, char **argv)
     L.input = replay;
     /* refuse bad outputs before reading anything */
     const char *in[] = {replay};
+    sodnf_path_use_t use[] = {{"--replay", replay, 0}, {"--centroids", L.cen.path, 1}, {"--angles", L.ang.path, 1}};
+    if (sodnf_paths_distinct(use, 3, err, sizeof err) < 0) {
+        cli_eprintf("sodnf-log: %s\n", err);
+        return 2;
+    }
     if (sodnf_outfile_check(L.cen.path, in, 1, err, sizeof err) < 0 ||
         (L.ang.path && sodnf_outfile_check(L.ang.path, in, 1, err, sizeof err) < 0)) {
         cli_eprintf("sodnf-log: %s\n", err);

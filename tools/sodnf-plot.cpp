@@ -146,6 +146,10 @@ int save(const Opts &o, const cv::Mat &img)
     sodnf_outfile_t of;
     char err[SODNF_PATH_MAX + 256];
     const char *in[] = {o.input.c_str()};
+    sodnf_path_use_t use[] = {{"the input", o.input.c_str(), 0}, {"-o", o.out.c_str(), 1}};
+    char perr[2 * SODNF_PATH_MAX + 256];
+    if (sodnf_paths_distinct(use, 2, perr, sizeof perr) < 0)
+        return fail(perr);
     if (sodnf_outfile_begin(&of, o.out.c_str(), in, 1, err, sizeof err) < 0)
         return fail(err);
     try {

@@ -394,6 +394,15 @@ int main(int argc, char **argv)
         return 2;
     }
     const char *ins[] = {svec_path, csv_vectors, win, stats};
+    {
+        sodnf_path_use_t use[] = {{"the vectors", svec_path, 0},   {"--vectors", csv_vectors, 0},
+                                  {"--weights_in", win, 0},        {"--stats", stats, 0},
+                                  {"--centroids", centroids, 1},   {"--weights_out", wout, 1}};
+        if (sodnf_paths_distinct(use, 6, err, sizeof err) < 0) {
+            cli_eprintf("sodnf-trial: %s\n", err);
+            return 2;
+        }
+    }
     if (wout && !strcmp(wout, centroids)) {
         cli_eprintf("sodnf-trial: --centroids and --weights_out are both %s\n", centroids);
         return 2;

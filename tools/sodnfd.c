@@ -61,14 +61,42 @@ static const char usage[] =
     "  --logfile PATH       write messages there instead of stderr (SIGHUP reopens)\n"
     "  --params-markdown    print every parameter as Markdown tables and exit\n";
 
+/* --logfile: stderr becomes the file (appended), reopened on SIGHUP for a
+ * log rotator. The stderr the daemon started with is kept aside: a reopen
+ * that fails goes back to it and says so there, instead of leaving the
+ * daemon with no stderr at all (freopen's failure closes it). */
+static int saved_stderr = -1;
+
 static int reopen_log(const char *path)
 {
     if (!path[0])
         return 0;
-    if (!freopen(path, "a", stderr))
+    char err[SODNF_PATH_MAX + 256];
+    if (sodnf_outfile_follow_check(path, err, sizeof err) < 0) {
+        errno = EACCES;
         return -1;
+    }
+    if (saved_stderr < 0 && (saved_stderr = fcntl(2, F_DUPFD_CLOEXEC, 3)) < 0)
+        return -1;
+    int fd = open(path, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+    struct stat st;
+    if (fd >= 0 && (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))) {
+        close(fd);
+        fd = -1;
+        errno = EINVAL;
+    }
+    if (fd < 0) {
+        int e = errno;
+        fflush(stderr);
+        dup2(saved_stderr, 2);
+        errno = e;
+        return -1;
+    }
+    fflush(stderr);
+    int r = dup2(fd, 2);
+    close(fd);
     setvbuf(stderr, NULL, _IOLBF, 0);
-    return 0;
+    return r < 0 ? -1 : 0;
 }
 
 /* SIGINT/SIGTERM: stop; SIGUSR1: counters; SIGHUP: reopen the log file.
@@ -83,7 +111,8 @@ static int handle_signals(int sig_fd, sodnf_node_t *d, const opts_t *op)
         else if (got[i] == SIGUSR1)
             sodnf_node_print_counters(d, stderr);
         else if (got[i] == SIGHUP && reopen_log(op->logfile) < 0)
-            fprintf(stdout, "sodnfd: cannot reopen %s: %s\n", op->logfile, strerror(errno));
+            cli_eprintf("sodnfd: cannot reopen --logfile %s on SIGHUP: %s; messages go to the stderr sodnfd "
+                        "started with\n", op->logfile, strerror(errno));
     }
     return stop;
 }
@@ -712,9 +741,25 @@ int main(int argc, char **argv)
         cli_eprintf("sodnfd: --replay needs --out OUT.lcmlog (where every output goes)\n");
         return 2;
     }
+    {
+        /* every file this run names, each once: one helper decides */
+        char lock[SODNF_PATH_MAX + 8], err[2 * SODNF_PATH_MAX + 256];
+        snprintf(lock, sizeof lock, "%s.lock", o.checkpoint);
+        sodnf_path_use_t use[] = {{"--replay", op.replay, 0},
+                                  {"--out", op.out, 1},
+                                  {"the checkpoint", o.checkpoint, 1},
+                                  {"the checkpoint's lock", o.checkpoint[0] ? lock : NULL, 1},
+                                  {"--logfile", op.logfile, 1}};
+        if (sodnf_paths_distinct(use, 5, err, sizeof err) < 0) {
+            cli_eprintf("sodnfd: %s\n", err);
+            return 2;
+        }
+    }
     if (reopen_log(op.logfile) < 0) {
-        cli_eprintf("sodnfd: --logfile %s: %s\n", op.logfile, strerror(errno));
-        return 2;
+        cli_eprintf("sodnfd: --logfile %s: %s (nothing started)\n", op.logfile,
+                    errno == EACCES ? "permission, or a symlink another user owns in a world-writable directory"
+                                    : strerror(errno));
+        return 1;
     }
     static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGUSR1};
     int sig_fd = cli_signals_install(sigs, 4);

@@ -69,6 +69,27 @@ int sodnf_outfile_leftover(const char *name, const char *base);
  * removed, or -1 if its directory cannot be read. */
 int sodnf_outfile_sweep(const char *path);
 
+/* Refuses (-1, err) a path whose symlinks must not be followed: a link in a
+ * sticky world-writable directory owned neither by this user nor by the
+ * directory's owner (the kernel's protected_symlinks rule, which a rename
+ * over the target would bypass). For files opened in place (a lock, a
+ * log file); sodnf_outfile_check and _begin apply it themselves. */
+int sodnf_outfile_follow_check(const char *path, char *err, size_t errlen);
+
+/* The files one run names, each read (output 0) or written (output 1):
+ * refused (-1, err naming both) when two resolve to the same file and one
+ * of them is written (a checkpoint on the output, a log file on the
+ * recording, the lock beside a checkpoint), or when one is the file a
+ * standard stream is redirected to and one of the two is written (a table
+ * that is also stdout). Symlinks are followed; a file not yet there is
+ * compared by the path it would be created at. */
+typedef struct {
+    const char *what; /* "--out", "the checkpoint", ... */
+    const char *path; /* NULL or "": not used */
+    int output;
+} sodnf_path_use_t;
+int sodnf_paths_distinct(const sodnf_path_use_t *u, int n, char *err, size_t errlen);
+
 /* Inputs too are refused when they are not regular files (a directory
  * reads as an empty file on Linux). 0 or -1; errno says the kind
  * (sodnf/error.h: stat's errno, EISDIR, or ENXIO for a FIFO or device). */

@@ -219,7 +219,7 @@ int sodnf_checkpoint_lock(const char *path, char *err, size_t errlen)
         snprintf(err, errlen, "checkpoint %s: path too long", path);
         return -1;
     }
-    if (sodnf_outfile_check(path, NULL, 0, err, errlen) < 0)
+    if (sodnf_outfile_check(path, NULL, 0, err, errlen) < 0 || sodnf_outfile_follow_check(lp, err, errlen) < 0)
         return -1;
     int fd = open(lp, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) {

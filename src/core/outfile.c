@@ -5,6 +5,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <limits.h>
 #include <signal.h>
 #include <fcntl.h>
 #include <stdlib.h>
@@ -23,6 +24,19 @@ static const char *kind(mode_t m)
     if (S_ISSOCK(m))
         return "a socket";
     return "not a regular file";
+}
+
+static int follow(const char *path, char *out, size_t cap);
+
+int sodnf_outfile_follow_check(const char *path, char *err, size_t errlen)
+{
+    char target[SODNF_PATH_MAX];
+    if (follow(path, target, sizeof target) == -2) {
+        snprintf(err, errlen, "%s: %s is a symlink another user owns in a world-writable directory: not "
+                              "followed (remove it, or write elsewhere)", path, target);
+        return -1;
+    }
+    return 0;
 }
 
 int sodnf_input_check(const char *path, char *err, size_t errlen)
@@ -44,6 +58,26 @@ int sodnf_input_check(const char *path, char *err, size_t errlen)
 
 /* The file a path names, following symlinks (at most 16) even when the
  * last one points at a file that does not exist yet. 0 or -1. */
+/* The kernel's protected_symlinks rule, applied here because a rename
+ * over the target bypasses it: in a sticky world-writable directory (/tmp)
+ * a symlink is followed only when this user or the directory's owner owns
+ * it. Another user could otherwise plant a link there that points our
+ * output (or our lock) at a file of ours. 1: may follow. */
+static int may_follow(const char *link_path, const struct stat *li)
+{
+    char dir[SODNF_PATH_MAX];
+    const char *slash = strrchr(link_path, '/');
+    if (slash)
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - link_path) ? (int)(slash - link_path) : 1, link_path);
+    else
+        snprintf(dir, sizeof dir, ".");
+    struct stat ds;
+    if (stat(dir, &ds) != 0)
+        return 1; /* the lstat above saw it: a race, judged by the open */
+    int open_dir = (ds.st_mode & S_ISVTX) && (ds.st_mode & S_IWOTH);
+    return !open_dir || li->st_uid == geteuid() || li->st_uid == ds.st_uid;
+}
+
 static int follow(const char *path, char *out, size_t cap)
 {
     char cur[SODNF_PATH_MAX], link[SODNF_PATH_MAX];
@@ -53,6 +87,11 @@ static int follow(const char *path, char *out, size_t cap)
         if (lstat(cur, &li) != 0 || !S_ISLNK(li.st_mode)) {
             snprintf(out, cap, "%s", cur);
             return 0;
+        }
+        if (!may_follow(cur, &li)) {
+            errno = EACCES;
+            snprintf(out, cap, "%s", cur);
+            return -2;
         }
         ssize_t n = readlink(cur, link, sizeof link - 1);
         if (n < 0)
@@ -82,7 +121,13 @@ int sodnf_outfile_check(const char *path, const char *const *inputs, int n, char
         return -1;
     }
     char target[SODNF_PATH_MAX];
-    if (follow(path, target, sizeof target) < 0) {
+    int fr = follow(path, target, sizeof target);
+    if (fr == -2) {
+        snprintf(err, errlen, "%s: %s is a symlink another user owns in a world-writable directory: not "
+                              "followed (remove it, or write elsewhere)", path, target);
+        return -1;
+    }
+    if (fr < 0) {
         snprintf(err, errlen, "%s: cannot follow the symlink: %s", path, strerror(errno));
         return -1;
     }
@@ -173,7 +218,8 @@ int sodnf_outfile_begin(sodnf_outfile_t *o, const char *path, const char *const 
     memset(o, 0, sizeof *o);
     if (sodnf_outfile_check(path, inputs, n, err, errlen) < 0)
         return -1;
-    /* a symlink stays a link: write beside the file it points to */
+    /* a symlink stays a link: write beside the file it points to (the
+     * check above refused one that must not be followed) */
     char target[SODNF_PATH_MAX];
     if (follow(path, target, sizeof target) < 0) {
         snprintf(err, errlen, "%s: cannot follow the symlink: %s", path, strerror(errno));
@@ -194,6 +240,21 @@ int sodnf_outfile_begin(sodnf_outfile_t *o, const char *path, const char *const 
     if (fd < 0) {
         snprintf(err, errlen, "%s: cannot create %s: %s", path, o->tmp, strerror(errno));
         return -1;
+    }
+    /* replacing a file keeps what its owner set: its mode (a 600 table
+     * stays 600) and, where this user may give it, its owner and group */
+    struct stat old;
+    if (stat(o->path, &old) == 0 && S_ISREG(old.st_mode)) {
+        if (fchmod(fd, old.st_mode & 07777) != 0) {
+            snprintf(err, errlen, "%s: cannot give %s the mode of the file it replaces: %s", path, o->tmp,
+                     strerror(errno));
+            close(fd);
+            unlink(o->tmp);
+            return -1;
+        }
+        /* not permitted (EPERM): ours then, as any new file */
+        if ((old.st_uid != geteuid() || old.st_gid != getegid()) && fchown(fd, old.st_uid, old.st_gid) != 0)
+            errno = 0;
     }
     close(fd);
     o->active = 1;
@@ -272,4 +333,94 @@ void sodnf_outfile_abort(sodnf_outfile_t *o)
         unlink(o->tmp);
         o->active = 0;
     }
+}
+
+/* What a path names for comparing: the file (device, inode) when it
+ * exists, else the absolute path it would be created at (its directory
+ * resolved, its symlinks followed); 0 when neither can be known. */
+typedef struct {
+    int exists;
+    dev_t dev;
+    ino_t ino;
+    char where[SODNF_PATH_MAX];
+} ident_t;
+
+static int identify(const char *path, ident_t *id)
+{
+    memset(id, 0, sizeof *id);
+    struct stat st;
+    if (stat(path, &st) == 0) {
+        id->exists = 1;
+        id->dev = st.st_dev;
+        id->ino = st.st_ino;
+        return 1;
+    }
+    char target[SODNF_PATH_MAX], dir[SODNF_PATH_MAX], real[PATH_MAX];
+    if (follow(path, target, sizeof target) < 0)
+        return 0;
+    const char *base;
+    split(target, dir, sizeof dir, &base);
+    if (!realpath(dir, real))
+        return 0;
+    return snprintf(id->where, sizeof id->where, "%s/%s", real, base) < (int)sizeof id->where;
+}
+
+static int same(const ident_t *a, const ident_t *b)
+{
+    if (a->exists != b->exists)
+        return 0;
+    return a->exists ? a->dev == b->dev && a->ino == b->ino : !strcmp(a->where, b->where);
+}
+
+int sodnf_paths_distinct(const sodnf_path_use_t *u, int n, char *err, size_t errlen)
+{
+    /* the standard streams, when they are files, are named by the shell:
+     * an output there (or an input that the shell has just truncated)
+     * would be written twice or read while written */
+    static const char *const streams[3] = {"standard input", "standard output", "standard error"};
+    ident_t std[3];
+    for (int s = 0; s < 3; s++) {
+        struct stat st;
+        memset(&std[s], 0, sizeof std[s]);
+        if (fstat(s, &st) == 0 && S_ISREG(st.st_mode)) {
+            std[s].exists = 1;
+            std[s].dev = st.st_dev;
+            std[s].ino = st.st_ino;
+        }
+    }
+    ident_t *ids = calloc((size_t)(n > 0 ? n : 1), sizeof *ids);
+    if (!ids) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    int rc = 0;
+    for (int i = 0; i < n && !rc; i++)
+        if (u[i].path && u[i].path[0] && !identify(u[i].path, &ids[i]))
+            ids[i].exists = -1; /* cannot be known: compared with nothing */
+    for (int i = 0; i < n && !rc; i++) {
+        if (!u[i].path || !u[i].path[0] || ids[i].exists < 0)
+            continue;
+        for (int j = i + 1; j < n && !rc; j++) {
+            if (!u[j].path || !u[j].path[0] || ids[j].exists < 0 || (!u[i].output && !u[j].output))
+                continue;
+            if (same(&ids[i], &ids[j])) {
+                snprintf(err, errlen, "%s %s and %s %s are the same file: refusing to overwrite %s", u[i].what,
+                         u[i].path, u[j].what, u[j].path,
+                         u[i].output && u[j].output ? "the one with the other" : "what is read");
+                rc = -1;
+            }
+        }
+        for (int s = 0; s < 3 && !rc; s++) {
+            if (!std[s].exists || !ids[i].exists)
+                continue;
+            int out_stream = s > 0;
+            if ((u[i].output || out_stream) && same(&ids[i], &std[s])) {
+                snprintf(err, errlen, "%s %s is also %s (redirected there): give it another file", u[i].what,
+                         u[i].path, streams[s]);
+                rc = -1;
+            }
+        }
+    }
+    free(ids);
+    return rc;
 }
