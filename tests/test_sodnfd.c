@@ -11,6 +11,7 @@
 #include "sodnf/lcm/node.h"
 #include "fk.h"
 #include "sodnf/checkpoint.h"
+#include "sodnf/offline/csv.h"
 #include "sodnf_centroid_t.h"
 #include "sodnf_centroid_v1_t.h"
 #include "sodnf_status_t.h"
@@ -719,6 +720,33 @@ static void test_multicast_end_to_end(void **state)
     assert_int_equal(rows, ndemos);
 }
 
+/* Input lost under load is counted: with the daemon stopped (SIGSTOP)
+ * while a recording is played fast, the kernel drops what overflows the
+ * socket's buffer, and the daemon says how much (LCM 1.3.1 would not). */
+static void test_udp_drops_counted(void **state)
+{
+    (void)state;
+    if (run("unshare -n true 2>/dev/null") != 0)
+        fail_msg("cannot create a network namespace (unshare -n): run the tests as root");
+    char bin[256], cmd[4096], errp[200];
+    tool("sodnfd", bin, sizeof bin);
+    snprintf(errp, sizeof errp, "%s/drops.err", dir);
+    double k = test_slow();
+    snprintf(cmd, sizeof cmd,
+             "unshare -n sh -c '{ ip link set lo up && ip route add 224.0.0.0/4 dev lo; } || exit 3; "
+             "%s -u \"udpm://239.255.76.67:7667?ttl=0\" 2>%s & D=$!; sleep %.1f; kill -STOP $D; "
+             "lcm-logplayer -s 100 -l \"udpm://239.255.76.67:7667?ttl=0\" %s >/dev/null 2>&1; kill -CONT $D; "
+             "sleep %.1f; kill -INT $D; wait $D'",
+             bin, errp, k, logp, k);
+    assert_int_equal(run(cmd), 0);
+    char *t = slurp(errp);
+    long dropped = 0;
+    const char *p = t ? strstr(t, "lcm.udp_dropped ") : NULL;
+    if (!p || sscanf(p, "lcm.udp_dropped %ld", &dropped) != 1 || dropped <= 0 ||
+        !strstr(t, "datagrams dropped by the kernel before LCM read them"))
+        fail_msg("no drops reported: '%s'", t ? t : "");
+}
+
 /* The README's parameter tables are the users' reference: every key. */
 static void test_readme_lists_every_key(void **state)
 {
@@ -810,6 +838,41 @@ static void test_control_characters_cleaned(void **state)
     assert_non_null(strstr(slurp(errp), "no?[2Jsuch"));
 }
 
+/* The logger counts centroids that never arrived (a jump in the indices)
+ * and leaves out, counted, those of a second daemon on the same group (an
+ * index going back); it then fails, keeping the first run's table. */
+static void test_logger_gaps_and_two_daemons(void **state)
+{
+    (void)state;
+    char lp[200], csv[200], errp[200], bin[256], cmd[1024];
+    snprintf(lp, sizeof lp, "%s/two.lcmlog", dir);
+    snprintf(csv, sizeof csv, "%s/two.csv", dir);
+    snprintf(errp, sizeof errp, "%s/two.err", dir);
+    lcm_eventlog_t *log = lcm_eventlog_create(lp, "w");
+    assert_non_null(log);
+    static const int idx[] = {0, 1, 2, 5, 6, 3, 4, 7};
+    static unsigned char buf[4096];
+    for (int i = 0; i < 8; i++) {
+        sodnf_centroid_t c = {1000 + i, idx[i], (char *)"a", 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN};
+        int n = sodnf_centroid_t_encode(buf, 0, sizeof buf, &c);
+        assert_true(n > 0);
+        assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_CENTROID, 1000 + i, buf, n), 0);
+    }
+    lcm_eventlog_destroy(log);
+    snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s 2> %s", tool("sodnf-log", bin, sizeof bin), lp, csv, errp);
+    assert_int_equal(run(cmd), 1);
+    char *t = slurp(errp);
+    if (!strstr(t, "2 centroids never arrived") || !strstr(t, "2 centroids of another run left out (the first #3 "
+                                                                 "after #6)"))
+        fail_msg("the logger said '%s'", t);
+    sodnf_centroids_t c;
+    char err[512];
+    assert_int_equal(sodnf_centroids_read(csv, &c, err, sizeof err), 0);
+    assert_int_equal(c.n, 6); /* 0 1 2 5 6 7 */
+    assert_int_equal(c.demo_index[5], 7);
+    sodnf_centroids_free(&c);
+}
+
 static void test_logger_survives_forged_strings(void **state)
 {
     (void)state;
@@ -839,6 +902,7 @@ int main(void)
         cmocka_unit_test(test_readme_lists_every_key),
         cmocka_unit_test(test_logger_survives_forged_strings),
         cmocka_unit_test(test_control_characters_cleaned),
+        cmocka_unit_test(test_logger_gaps_and_two_daemons),
         cmocka_unit_test(test_bad_messages_counted_daemon_keeps_running),
         cmocka_unit_test(test_field_rate_limited_live),
         cmocka_unit_test(test_replay_deterministic_and_logged),
@@ -850,6 +914,7 @@ int main(void)
         cmocka_unit_test(test_refuses_bad_checkpoint_without_touching_it),
         cmocka_unit_test(test_old_checkpoint_resume_other),
         cmocka_unit_test(test_multicast_end_to_end),
+        cmocka_unit_test(test_udp_drops_counted),
     };
     return cmocka_run_group_tests_name("sodnfd", tests, setup, teardown);
 }

@@ -47,6 +47,12 @@ typedef struct {
     const char *input; /* --replay: never to be overwritten */
     int follow;        /* also one line per centroid and status on stdout */
     int failed;
+    /* the daemon numbers its presentations upwards: a jump is centroids
+     * lost on the way (LCM drops under load), a step back another daemon
+     * (or a restarted one) on the same group */
+    int64_t last_index;
+    uint64_t missing, foreign;
+    int64_t first_foreign, foreign_after;
 } logger_t;
 
 static void write_config(logger_t *L, FILE *f, const char *why)
@@ -154,6 +160,20 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             L->bad++;
             return;
         }
+        if (L->cen.rows > 0 && m.demo_index <= L->last_index) {
+            if (!L->foreign++) {
+                L->first_foreign = m.demo_index;
+                L->foreign_after = L->last_index;
+                cli_eprintf("sodnf-log: centroid #%" PRId64 " after #%" PRId64 ": another daemon (or a restarted "
+                            "one) publishes on this group; its centroids are left out of %s (counted)\n",
+                            m.demo_index, L->last_index, L->cen.path);
+            }
+            sodnf_centroid_t_decode_cleanup(&m);
+            return;
+        }
+        if (L->cen.rows > 0 && m.demo_index > L->last_index + 1)
+            L->missing += (uint64_t)(m.demo_index - L->last_index - 1);
+        L->last_index = m.demo_index;
         if (open_out(L, &L->cen) == 0) {
             FILE *f = L->cen.f;
             if (sodnf_centroids_write_row(f, m.demo_index, m.utime, m.label, m.valid, m.centre,
@@ -366,7 +386,17 @@ int main(int argc, char **argv)
     if (L.ang.path)
         cli_eprintf(", %" PRIu64 " angle rows to %s", L.ang.rows, L.ang.path);
     cli_eprintf("; %" PRIu64 " status messages, %" PRIu64 " undecodable\n", L.statuses, L.bad);
+    if (L.missing)
+        cli_eprintf("sodnf-log: %" PRIu64 " centroid%s never arrived (gaps in the demonstration indices: lost on "
+                    "the network, or the logger started late)\n", L.missing, L.missing > 1 ? "s" : "");
+    int rc = 0;
+    if (L.foreign) {
+        cli_eprintf("sodnf-log: %" PRIu64 " centroid%s of another run left out (the first #%" PRId64 " after #%" PRId64
+                    "): give each daemon its own LCM group or channel (centroid_channel)\n",
+                    L.foreign, L.foreign > 1 ? "s" : "", L.first_foreign, L.foreign_after);
+        rc = 1;
+    }
     free(L.config);
     cli_free(&c);
-    return 0;
+    return rc;
 }

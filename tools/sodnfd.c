@@ -290,6 +290,7 @@ static int run_live(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *p
         return 2;
     }
     say_resumed(o, pp, d, resumed, 0);
+    sodnf_node_watch_udp(d); /* after LCM's sockets exist: its subscriptions are made */
     cli_eprintf("sodnfd: listening on %s, n_som %d, n_obs %d, seed %" PRIu64 "\n",
             url_said(op->url), sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_som,
             sodnf_pipeline_params(sodnf_node_pipeline(d))->eng.n_obs, pp->eng.seed);

@@ -3,6 +3,8 @@
 #include "sodnf/error.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <dirent.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -55,6 +57,9 @@ struct sodnf_node {
     pid_t saver;             /* the child writing one, 0 if none */
     int64_t saver_utime;     /* the message time its snapshot was taken at */
     int64_t saver_demo;      /* ... and the presentations it holds */
+    unsigned long sock_ino[16]; /* this process's sockets (sodnf_node_watch_udp) */
+    int n_sock, udp_watch;
+    int64_t udp_base, udp_dropped; /* the kernel's drops at the start, and since */
     double ck_wall;          /* monotonic s of the last checkpoint written (0: none yet) */
     int64_t ck_demo;         /* presentations it holds */
     int save_due;            /* a save came due while one ran: at the next presentation */
@@ -395,6 +400,89 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
 }
 
 /* status_t reasons: every counter that says something was refused */
+/* ---- datagrams the kernel dropped ----
+ * LCM 1.3.1 counts nothing when the socket's receive buffer overflows under
+ * load (31 % of frames lost at 13k messages/s, no counter moving); the
+ * kernel does, per socket, in /proc/net/udp's last column. The node finds
+ * its process's sockets once, at start, and reads their drops with every
+ * status, into fixed buffers (nothing allocated after start-up). */
+static int socket_inodes(unsigned long *ino, int max)
+{
+    DIR *dp = opendir("/proc/self/fd");
+    if (!dp)
+        return 0;
+    int n = 0;
+    struct dirent *e;
+    char p[64], link[64];
+    while ((e = readdir(dp)) && n < max) {
+        snprintf(p, sizeof p, "/proc/self/fd/%.20s", e->d_name);
+        ssize_t l = readlink(p, link, sizeof link - 1);
+        if (l <= 0)
+            continue;
+        link[l] = 0;
+        unsigned long i;
+        if (sscanf(link, "socket:[%lu]", &i) == 1)
+            ino[n++] = i;
+    }
+    closedir(dp);
+    return n;
+}
+
+/* Sum of the drops column over the lines of /proc/net/udp{,6} whose inode
+ * is one of ours; -1 if neither file can be read. */
+static int64_t udp_drops(const unsigned long *ino, int n)
+{
+    static const char *const files[2] = {"/proc/net/udp", "/proc/net/udp6"};
+    static char buf[8192];
+    int64_t sum = 0;
+    int any = 0;
+    for (int k = 0; k < 2; k++) {
+        int fd = open(files[k], O_RDONLY | O_CLOEXEC);
+        if (fd < 0)
+            continue;
+        any = 1;
+        size_t have = 0;
+        for (;;) {
+            ssize_t r = read(fd, buf + have, sizeof buf - 1 - have);
+            if (r <= 0 && have == 0)
+                break;
+            have += r > 0 ? (size_t)r : 0;
+            buf[have] = 0;
+            char *line = buf, *nl;
+            while ((nl = strchr(line, '\n')) || (r <= 0 && *line)) {
+                if (nl)
+                    *nl = 0;
+                unsigned long inode;
+                long long drops;
+                /* sl local rem st tx:rx tr:tm retrnsmt uid timeout inode ref pointer drops */
+                if (sscanf(line, " %*s %*s %*s %*s %*s %*s %*s %*s %*s %lu %*s %*s %lld", &inode, &drops) == 2)
+                    for (int i = 0; i < n; i++)
+                        if (ino[i] == inode)
+                            sum += drops;
+                if (!nl) {
+                    line += strlen(line);
+                    break;
+                }
+                line = nl + 1;
+            }
+            have = strlen(line);
+            memmove(buf, line, have);
+            if (r <= 0 || have == sizeof buf - 1)
+                break; /* the end, or a line longer than the buffer */
+        }
+        close(fd);
+    }
+    return any ? sum : -1;
+}
+
+void sodnf_node_watch_udp(sodnf_node_t *d)
+{
+    d->n_sock = socket_inodes(d->sock_ino, (int)(sizeof d->sock_ino / sizeof d->sock_ino[0]));
+    int64_t now = d->n_sock ? udp_drops(d->sock_ino, d->n_sock) : -1;
+    d->udp_base = now > 0 ? now : 0;
+    d->udp_watch = now >= 0;
+}
+
 static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
 {
     char (*name_store)[40] = d->reason_names;
@@ -425,6 +513,13 @@ static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
     if (n < 32) {
         snprintf(name_store[n], sizeof name_store[n], "checkpoint.withheld");
         counts[n++] = (int64_t)d->withheld;
+    }
+    if (n < 32 && d->udp_watch) {
+        int64_t now = udp_drops(d->sock_ino, d->n_sock);
+        if (now >= d->udp_base)
+            d->udp_dropped = now - d->udp_base;
+        snprintf(name_store[n], sizeof name_store[n], "lcm.udp_dropped");
+        counts[n++] = d->udp_dropped;
     }
     for (int i = 0; i < n; i++)
         names[i] = name_store[i];
@@ -832,6 +927,15 @@ void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
         fprintf(f, "\n");
     if (d->count[SODNF_NODE_PUBLISH_FAILED])
         fprintf(f, "sodnfd: %" PRIu64 " publications failed\n", d->count[SODNF_NODE_PUBLISH_FAILED]);
+    if (d->udp_watch) {
+        int64_t now = udp_drops(d->sock_ino, d->n_sock);
+        if (now >= d->udp_base)
+            d->udp_dropped = now - d->udp_base;
+        if (d->udp_dropped)
+            fprintf(f, "sodnfd: %" PRId64 " datagrams dropped by the kernel before LCM read them: input lost under "
+                       "load (a larger net.core.rmem_max and LCM's recv_buf_size, or a slower sender)\n",
+                    d->udp_dropped);
+    }
 }
 
 uint64_t sodnf_node_outputs_digest(uint64_t h, const void *data, int len)

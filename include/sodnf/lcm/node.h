@@ -109,6 +109,11 @@ void sodnf_node_resumed_source(const sodnf_node_t *d, sodnf_node_source_t *s);
 /* Resume learning from a log other than the checkpoint's: skip nothing. */
 void sodnf_node_resume_other(sodnf_node_t *d);
 
+/* Live over udpm: find this process's UDP sockets (LCM's, once it has
+ * subscribed) and report the datagrams the kernel drops on them from now
+ * on, in every status (reason "lcm.udp_dropped") and in the counters. */
+void sodnf_node_watch_udp(sodnf_node_t *d);
+
 /* Hand one raw message to the daemon as LCM would (for tests and replay). */
 void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, int len);
 
