@@ -131,6 +131,32 @@ for t in test_failures test_outfile test_sodnf_sweep test_cli; do
         say "   $t: not built (make test builds it)"
     fi
 done
+say "== 6. the third hardening pass (issue 24): each class, the tests that check it, held"
+# class|binary:test ... (every name must exist and pass)
+classes='1. paths that alias|test_outfile:test_paths_distinct test_failures:test_logfile_fallback test_failures:test_outputs_never_destroy_inputs
+2. importers validate meaning|test_sodnf_import:test_meaning_refused test_json:test_refusals test_sodnf_trial:test_plain_files test_sodnf_import:test_real_files
+3. checkpoints validated on load|test_checkpoint:test_refuses_forged_values test_checkpoint:test_refuses_corrupt_files test_sodnfd:test_old_checkpoint_resume_other
+4. files another user can plant|test_outfile:test_planted_symlink_and_mode
+5. control characters|test_sodnfd:test_control_characters_cleaned test_csv:test_centroids_round_trip
+6. honest exit codes|test_failures:test_failed_writes_fail test_sodnf_sweep:test_no_results_fail test_sodnfd:test_refuses_bad_checkpoint_without_touching_it
+7. live losses counted|test_sodnfd:test_udp_drops_counted test_sodnfd:test_logger_gaps_and_two_daemons test_failures:test_logfile_fallback
+8. duplicates and odd values|test_sodnf_sweep:test_bad_specs test_config:test_nul_refused test_csv:test_centroids_round_trip test_sodnfd:test_refuses_bad_checkpoint_without_touching_it
+9. scale of the analysis|test_group:test_lazy_equals_direct
+10. advice that fits the cause|test_checkpoint:test_refuses_corrupt_files test_sodnfd:test_refuses_bad_checkpoint_without_touching_it test_failures:test_resume_knows_what_it_resumes test_cli:test_did_you_mean'
+printf '%s\n' "$classes" | while IFS='|' read -r name tests; do
+    held=0; n=0
+    for bt in $tests; do
+        b=${bt%%:*}; t=${bt#*:}; n=$((n + 1))
+        if [ ! -f "$d/$b.out" ]; then
+            if [ -x "$build/tests/$b" ]; then SODNF_BIN="$bin" "$build/tests/$b" > "$d/$b.out" 2>&1 || true
+            else : > "$d/$b.out"; fi
+        fi
+        grep -q "^\[       OK \] $t\$" "$d/$b.out" && held=$((held + 1))
+    done
+    say "   $name: $held of $n tests held"
+    [ "$held" = "$n" ] || echo "$name" >> "$d/classes.bad"
+done
+[ -f "$d/classes.bad" ] && bad "classes not held: $(tr '\n' ';' < "$d/classes.bad")"
 if command -v systemd-analyze >/dev/null; then
     sed "s|/usr/local/bin/sodnfd|$(pwd)/$bin/sodnfd|" dist/sodnfd.service > "$d/sodnfd.service"
     if systemd-analyze verify "$d/sodnfd.service" > "$d/unit.txt" 2>&1; then
