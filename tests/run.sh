@@ -15,7 +15,7 @@ for t in "$@"; do
     if ! "$t" > "$one" 2>&1; then
         status=1
         echo "FAILED: $t" | tee -a "$one"
-        grep -a -E '^\[  (ERROR|FAILED)  \]|^\[   LINE   \]|^ERROR: |runtime error|ERROR: (Address|Leak)Sanitizer|^SUMMARY: ' "$one" |
+        grep -a -E '^\[  (ERROR   |FAILED  )\]|^\[   LINE   \]|^ERROR: |runtime error|ERROR: (Address|Leak)Sanitizer|^SUMMARY: ' "$one" |
             head -n 30 | sed 's/^/    /'
     fi
     cat "$one" >> "$log"

@@ -214,7 +214,50 @@ static void test_every_program(void **state)
         /* --config is taken everywhere: an empty file changes nothing */
         snprintf(cmd, sizeof cmd, "timeout 10 '%s' --config '%s' --help > /dev/null 2>&1", bin, cfg);
         assert_int_equal(run_status(cmd), 0);
+        /* one rule: a file that cannot be read is a failure (1), not a
+         * wrong command line (2) */
+        snprintf(cmd, sizeof cmd, "timeout 10 '%s' --config '%s/no/such.conf' > '%s' 2>&1 < /dev/null", bin, dir, out);
+        if (run_status(cmd) != 1)
+            fail_msg("%s --config MISSING did not exit 1", progs[i]);
+        assert_non_null(strstr(slurp(out), "No such file or directory"));
     }
+    /* the same for a sweep spec, a criterion map, an input */
+    char sw[512], gr[512], lg[512];
+    tool("sodnf-sweep", sw, sizeof sw);
+    tool("sodnf-group", gr, sizeof gr);
+    tool("sodnf-log", lg, sizeof lg);
+    snprintf(cmd, sizeof cmd, "'%s' '%s/no/spec.txt' --vectors '%s' --out '%s/sw' > /dev/null 2>&1", sw, dir, cfg, dir);
+    assert_int_equal(run_status(cmd), 1);
+    snprintf(cmd, sizeof cmd, "'%s' '%s' --criterion 'x=%s/no/map.csv' > /dev/null 2>&1", gr, cfg, dir);
+    assert_int_equal(run_status(cmd), 1);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s/no/log' --centroids '%s/c.csv' > /dev/null 2>&1", lg, dir, dir);
+    assert_int_equal(run_status(cmd), 1);
+}
+
+/* make test's output (tests/run.sh): a failing test's own assertion and
+ * line are printed at once, then "tests: N passed, M failed" and where
+ * the whole log is; the exit status says it failed. */
+static void test_run_sh_output(void **state)
+{
+    (void)state;
+    char good[200], badt[200], logp[200], out[200], cmd[2048];
+    snprintf(good, sizeof good, "%s/t_good", dir);
+    snprintf(badt, sizeof badt, "%s/t_bad", dir);
+    snprintf(logp, sizeof logp, "%s/run.log", dir);
+    snprintf(out, sizeof out, "%s/run.out", dir);
+    write_text(good, "#!/bin/sh\necho '[==========] 2 test(s) run.'\necho '[  PASSED  ] 2 test(s).'\n");
+    write_text(badt, "#!/bin/sh\necho '[ RUN      ] test_x'\necho '[  ERROR   ] --- 0x1 != 0x2'\n"
+                     "echo '[   LINE   ] --- tests/test_x.c:42: error: Failure!'\necho '[  FAILED  ] test_x'\n"
+                     "echo '[  PASSED  ] 3 test(s).'\necho '[  FAILED  ] 1 test(s), listed below:'\nexit 1\n");
+    snprintf(cmd, sizeof cmd, "chmod +x '%s' '%s' && sh tests/run.sh '%s' '%s' '%s' '%s' > '%s' 2>&1", good, badt, dir,
+             logp, good, badt, out);
+    assert_int_equal(run_status(cmd), 1);
+    char *t = slurp(out);
+    char want[300];
+    snprintf(want, sizeof want, "tests: 5 passed, 1 failed (the whole output: %s)", logp);
+    if (!strstr(t, "FAILED: ") || !strstr(t, "    [   LINE   ] --- tests/test_x.c:42: error: Failure!") ||
+        !strstr(t, "    [  ERROR   ] --- 0x1 != 0x2") || !strstr(t, want))
+        fail_msg("run.sh said '%s'", t);
 }
 
 /* A program's own option from a config file, end to end: sodnf-log's
@@ -316,6 +359,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_xrealloc_refuses_loudly),
         cmocka_unit_test(test_did_you_mean),
+        cmocka_unit_test(test_run_sh_output),
         cmocka_unit_test(test_spellings),       cmocka_unit_test(test_precedence),
         cmocka_unit_test(test_errors),          cmocka_unit_test(test_print_config),
         cmocka_unit_test(test_every_program),   cmocka_unit_test(test_config_sets_options),
