@@ -122,6 +122,36 @@ static long event_offset(const char *path, int k)
     return off;
 }
 
+/* An event whose channel name holds a NUL would read as its first part
+ * (a forged "SKELETON\0..." as a skeleton): damage, refused before
+ * anything is learnt; skipped and counted with --skip_damaged. */
+static void test_channel_with_nul_is_damage(void **state)
+{
+    (void)state;
+    char bad[160], out[160], cmd[2048];
+    snprintf(bad, sizeof bad, "%s/nul.lcmlog", dir);
+    snprintf(out, sizeof out, "%s/nul_out.lcmlog", dir);
+    snprintf(cmd, sizeof cmd, "cp '%s' '%s'", logp, bad);
+    assert_int_equal(run_status(cmd), 0);
+    /* event 100's channel "SKELETON" -> "SKEL\0TON" (same length: the log stays whole) */
+    long off = event_offset(bad, 100);
+    FILE *f = fopen(bad, "r+b");
+    assert_non_null(f);
+    unsigned char h[28];
+    assert_int_equal(fseek(f, off, SEEK_SET), 0);
+    assert_int_equal(fread(h, 1, 28, f), 28);
+    assert_int_equal(fseek(f, off + 28 + 4, SEEK_SET), 0);
+    assert_int_equal(fputc(0, f), 0);
+    assert_int_equal(fclose(f), 0);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s'", d_bin, bad, out);
+    assert_int_equal(run_err(cmd), 1);
+    assert_non_null(strstr(err_text(), "a channel name with a NUL byte"));
+    assert_false(exists(out));
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --skip_damaged", d_bin, bad, out);
+    run_err(cmd);
+    assert_true(exists(out));
+}
+
 static void test_damaged_log_is_an_error(void **state)
 {
     (void)state;
@@ -569,6 +599,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_one_owner_per_checkpoint),
         cmocka_unit_test(test_damaged_log_is_an_error),
+        cmocka_unit_test(test_channel_with_nul_is_damage),
         cmocka_unit_test(test_outputs_never_destroy_inputs),
         cmocka_unit_test(test_signals_never_end_work),
         cmocka_unit_test(test_failed_writes_fail),

@@ -140,6 +140,7 @@ static int header_at(sodnf_log_reader_t *r, int64_t off, unsigned char *h, const
 int sodnf_log_next(sodnf_log_reader_t *r, sodnf_log_event_t *ev, char *err, size_t errlen)
 {
     unsigned char h[HEADER];
+again:
     for (;;) {
         if (r->pos >= r->size)
             return 0;
@@ -184,6 +185,20 @@ int sodnf_log_next(sodnf_log_reader_t *r, sodnf_log_event_t *ev, char *err, size
         return -1;
     }
     r->fpos += cl + dl;
+    /* a channel name with a NUL inside would read as its first part
+     * ("SKELETON\0x" as SKELETON): such an event is damage, not a message */
+    if (memchr(r->chan, 0, (size_t)cl)) {
+        if (!r->skip) {
+            snprintf(err, errlen, "%s: damaged at byte %lld, after event %lld of those read: a channel name with a "
+                                  "NUL byte", r->path, (long long)r->pos, (long long)r->count);
+            errno = SODNF_EDAMAGED;
+            return -1;
+        }
+        r->damaged++;
+        r->skipped += HEADER + cl + dl;
+        r->pos += HEADER + cl + dl;
+        goto again;
+    }
     r->hash = sodnf_fnv1a(r->hash, h, HEADER);
     r->hash = sodnf_fnv1a(r->hash, r->chan, (size_t)cl);
     r->hash = sodnf_fnv1a(r->hash, r->data, (size_t)dl);
@@ -216,8 +231,18 @@ int sodnf_log_check(const char *path, int64_t *events, char *err, size_t errlen)
             errno = SODNF_EDAMAGED;
             break;
         }
-        /* headers only: the payloads are skipped, not read */
-        r->pos += HEADER + (int32_t)be32(h + 20) + (int32_t)be32(h + 24);
+        /* headers and channel names only: the payloads are skipped */
+        int32_t cl = (int32_t)be32(h + 20);
+        if (fread(r->chan, 1, (size_t)cl, r->f) != (size_t)cl || memchr(r->chan, 0, (size_t)cl)) {
+            r->fpos = -1;
+            snprintf(err, errlen, "%s: damaged at byte %lld, after event %lld: %s", r->path, (long long)r->pos,
+                     (long long)n, ferror(r->f) ? "unreadable" : "a channel name with a NUL byte");
+            rc = -1;
+            errno = SODNF_EDAMAGED;
+            break;
+        }
+        r->fpos += cl;
+        r->pos += HEADER + cl + (int32_t)be32(h + 24);
         n++;
     }
     if (events)

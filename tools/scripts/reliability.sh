@@ -140,7 +140,7 @@ classes='1. paths that alias|test_outfile:test_paths_distinct test_failures:test
 5. control characters|test_sodnfd:test_control_characters_cleaned test_csv:test_centroids_round_trip
 6. honest exit codes|test_failures:test_failed_writes_fail test_sodnf_sweep:test_no_results_fail test_sodnfd:test_refuses_bad_checkpoint_without_touching_it
 7. live losses counted|test_sodnfd:test_udp_drops_counted test_sodnfd:test_logger_gaps_and_two_daemons test_failures:test_logfile_fallback
-8. duplicates and odd values|test_sodnf_sweep:test_bad_specs test_config:test_nul_refused test_csv:test_centroids_round_trip test_sodnfd:test_refuses_bad_checkpoint_without_touching_it
+8. duplicates and odd values|test_sodnf_sweep:test_bad_specs test_config:test_nul_refused test_failures:test_channel_with_nul_is_damage test_csv:test_centroids_round_trip test_sodnfd:test_refuses_bad_checkpoint_without_touching_it
 9. scale of the analysis|test_group:test_lazy_equals_direct
 10. advice that fits the cause|test_checkpoint:test_refuses_corrupt_files test_sodnfd:test_refuses_bad_checkpoint_without_touching_it test_failures:test_resume_knows_what_it_resumes test_cli:test_did_you_mean'
 printf '%s\n' "$classes" | while IFS='|' read -r name tests; do
