@@ -186,7 +186,7 @@ static void test_every_program(void **state)
     (void)state;
     static const char *progs[] = {"sodnfd", "sodnf-log", "sodnf-angles", "sodnf-group",
                                   "sodnf-plot", "sodnf-sim", "sodnf-import", "sodnf-trial",
-                                  "sodnf-sweep", "sodnf-bench", "sodnf-demo-engine"};
+                                  "sodnf-sweep", "sodnf-bench", "sodnf-demo-engine", "sodnf-mark"};
     char bin[512], cmd[2048], out[160], cfg[160];
     snprintf(out, sizeof out, "%s/out.txt", dir);
     snprintf(cfg, sizeof cfg, "%s/empty.conf", dir);

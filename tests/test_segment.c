@@ -338,6 +338,20 @@ static void test_markers(void **state)
     sodnf_segment_finish(s);
     assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_UNFINISHED), 1);
     assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_EMITTED), 3);
+    /* CANCEL takes the open demonstration back: its END presents nothing */
+    marker(s, 500 * DT_US, SODNF_SEGMENT_MARK_START, "c", &d);
+    frames(s, 500, 10, 2, &d);
+    assert_int_equal(marker(s, 510 * DT_US, SODNF_SEGMENT_MARK_CANCEL, "", &d), 0);
+    assert_false(sodnf_segment_is_open(s));
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_CANCELLED), 1);
+    uint64_t ews = sodnf_segment_count(s, SODNF_SEGMENT_END_WITHOUT_START);
+    assert_int_equal(marker(s, 511 * DT_US, SODNF_SEGMENT_MARK_END, "", &d), 0);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_END_WITHOUT_START), ews + 1);
+    /* and a cancel with nothing open is a stray end */
+    assert_int_equal(marker(s, 512 * DT_US, SODNF_SEGMENT_MARK_CANCEL, "", &d), 0);
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_END_WITHOUT_START), ews + 2);
+    assert_string_equal(sodnf_segment_reason_name(SODNF_SEGMENT_CANCELLED), "cancelled");
+    assert_int_equal(sodnf_segment_count(s, SODNF_SEGMENT_EMITTED), 3);
     sodnf_segment_destroy(s);
 }
 

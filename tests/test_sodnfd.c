@@ -747,6 +747,47 @@ static void test_udp_drops_counted(void **state)
         fail_msg("no drops reported: '%s'", t ? t : "");
 }
 
+/* sodnf-mark around a stretch of an unmarked live stream: one
+ * demonstration, one centroid; cancel takes the next one back. Separate
+ * processes over UDP multicast in a private network namespace. */
+static void test_mark_live(void **state)
+{
+    (void)state;
+    if (run("unshare -n true 2>/dev/null") != 0)
+        fail_msg("cannot create a network namespace (unshare -n): run the tests as root");
+    char d[256], lg[256], mk[256], imp[256], cmd[8192], lp[200], csv[200], errp[200];
+    tool("sodnfd", d, sizeof d);
+    tool("sodnf-log", lg, sizeof lg);
+    tool("sodnf-mark", mk, sizeof mk);
+    tool("sodnf-import", imp, sizeof imp);
+    snprintf(lp, sizeof lp, "%s/unmarked.lcmlog", dir);
+    snprintf(csv, sizeof csv, "%s/marked.csv", dir);
+    snprintf(errp, sizeof errp, "%s/mark.err", dir);
+    snprintf(cmd, sizeof cmd, "%s kard tests/fixtures/kard/a15_s01_e01_realworld.txt --no-markers --out %s 2>/dev/null",
+             imp, lp);
+    assert_int_equal(run(cmd), 0);
+    double k = test_slow();
+    snprintf(cmd, sizeof cmd,
+             "unshare -n sh -c '{ ip link set lo up && ip route add 224.0.0.0/4 dev lo; } || exit 3; "
+             "U=\"udpm://239.255.76.67:7667?ttl=0\"; export LCM_DEFAULT_URL=$U; "
+             "%s 2>%s & D=$!; %s --centroids %s 2>/dev/null & L=$!; sleep %.1f; "
+             "%s start phone 2>/dev/null && lcm-logplayer -s 4 -l $U %s >/dev/null 2>&1 && %s end 2>/dev/null && "
+             "sleep %.1f && %s start again 2>/dev/null && lcm-logplayer -s 4 -l $U %s >/dev/null 2>&1 && "
+             "%s cancel 2>/dev/null && %s end 2>/dev/null; sleep %.1f; kill -INT $D; wait $D; R=$?; "
+             "kill -TERM $L; wait $L; exit $R'",
+             d, errp, lg, csv, k, mk, lp, mk, 0.3 * k, mk, lp, mk, mk, 0.5 * k);
+    assert_int_equal(run(cmd), 0);
+    sodnf_centroids_t c;
+    char err[512];
+    assert_int_equal(sodnf_centroids_read(csv, &c, err, sizeof err), 0);
+    assert_int_equal(c.n, 1); /* the marked stretch; the cancelled one not */
+    assert_string_equal(c.label[0], "phone");
+    sodnf_centroids_free(&c);
+    char *t = slurp(errp);
+    if (!t || !strstr(t, "segment.cancelled 1"))
+        fail_msg("the daemon's counters lack the cancel: %s", t ? t : "");
+}
+
 /* The README's parameter tables are the users' reference: every key. */
 static void test_readme_lists_every_key(void **state)
 {
@@ -915,6 +956,7 @@ int main(void)
         cmocka_unit_test(test_old_checkpoint_resume_other),
         cmocka_unit_test(test_multicast_end_to_end),
         cmocka_unit_test(test_udp_drops_counted),
+        cmocka_unit_test(test_mark_live),
     };
     return cmocka_run_group_tests_name("sodnfd", tests, setup, teardown);
 }

@@ -44,7 +44,9 @@ extern "C" {
 #endif
 
 enum { SODNF_SEGMENT_AUTO = 0, SODNF_SEGMENT_MARKERS = 1, SODNF_SEGMENT_SPEED = 2 };
-enum { SODNF_SEGMENT_MARK_START = 1, SODNF_SEGMENT_MARK_END = 2 };
+/* CANCEL: the person at the robot takes the open demonstration back (it is
+ * dropped and counted, nothing is presented) */
+enum { SODNF_SEGMENT_MARK_START = 1, SODNF_SEGMENT_MARK_END = 2, SODNF_SEGMENT_MARK_CANCEL = 3 };
 
 typedef enum {
     SODNF_SEGMENT_EMITTED = 0,
@@ -59,6 +61,7 @@ typedef enum {
     SODNF_SEGMENT_LABEL_TRUNCATED,
     SODNF_SEGMENT_DUPLICATE,
     SODNF_SEGMENT_JUMP, /* speed only: the "movement" was one jump of the tracked hand */
+    SODNF_SEGMENT_CANCELLED, /* a CANCEL marker took the open demonstration back */
     SODNF_SEGMENT_REASON_COUNT
 } sodnf_segment_reason_t;
 
@@ -129,8 +132,8 @@ void sodnf_segment_destroy(sodnf_segment_t *s);
 int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body_id, const sodnf_arm_result_t *r,
                   sodnf_segment_demo_t *out);
 
-/* A marker: SODNF_SEGMENT_MARK_START or SODNF_SEGMENT_MARK_END. Returns 1 and fills out
- * when an END completes a demonstration, 0 otherwise, -1 for any other
+/* A marker: SODNF_SEGMENT_MARK_START, _END or _CANCEL. Returns 1 and fills
+ * out when an END completes a demonstration, 0 otherwise, -1 for any other
  * event (nothing changes). */
 int sodnf_segment_marker(sodnf_segment_t *s, int64_t utime, int event, const char *label,
                    sodnf_segment_demo_t *out);

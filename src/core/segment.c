@@ -75,7 +75,8 @@ static const sodnf_config_key_t keys[] = {
 
 static const char *names[SODNF_SEGMENT_REASON_COUNT] = {
     "emitted", "too_short", "too_long",   "end_without_start", "start_while_open", "body_lost",
-    "gap",     "superseded", "unfinished", "label_truncated",   "duplicate",        "jump"};
+    "gap",     "superseded", "unfinished", "label_truncated",   "duplicate",        "jump",
+    "cancelled"};
 
 const char *sodnf_segment_reason_name(int r)
 {
@@ -458,10 +459,21 @@ int sodnf_segment_marker(sodnf_segment_t *s, int64_t utime, int event, const cha
 {
     s->tail_n = 0; /* a speed end's look-back: markers need none */
     (void)utime;
-    if (event != SODNF_SEGMENT_MARK_START && event != SODNF_SEGMENT_MARK_END)
+    if (event != SODNF_SEGMENT_MARK_START && event != SODNF_SEGMENT_MARK_END && event != SODNF_SEGMENT_MARK_CANCEL)
         return -1;
     if (s->p.mode == SODNF_SEGMENT_SPEED)
         return 0;
+    if (event == SODNF_SEGMENT_MARK_CANCEL) {
+        /* whatever is open is taken back, in any mode; nothing open: a
+         * stray cancel, counted as an end without a start */
+        if (s->state == OPEN || s->state == DISCARD) {
+            s->count[SODNF_SEGMENT_CANCELLED] += s->state == OPEN;
+            s->state = IDLE;
+            s->n = 0;
+        } else
+            s->count[SODNF_SEGMENT_END_WITHOUT_START]++;
+        return 0;
+    }
     if (!s->markers) {
         /* auto mode: a START hands the boundaries to the markers from now
          * on (a movement the speed had opened is superseded: the markers

@@ -104,7 +104,9 @@ int sodnf_msg_decode_marker(const void *data, int len, int64_t *utime, int64_t *
     }
     if (!utime_ok(*utime))
         return SODNF_MSG_BAD_UTIME;
-    return *event == SODNF_MARKER_T_START || *event == SODNF_MARKER_T_END ? SODNF_MSG_OK : SODNF_MSG_BAD_EVENT;
+    return *event == SODNF_MARKER_T_START || *event == SODNF_MARKER_T_END || *event == SODNF_MARKER_T_CANCEL
+               ? SODNF_MSG_OK
+               : SODNF_MSG_BAD_EVENT;
 }
 
 int sodnf_msg_encode_frame(const sodnf_joints_frame_t *f, void *buf, int cap)

@@ -36,7 +36,7 @@ typedef enum {
     SODNF_MSG_OK = 0,
     SODNF_MSG_BAD_DECODE,      /* truncated, wrong fingerprint, garbage */
     SODNF_MSG_BAD_JOINT_COUNT, /* num_joints outside 0..25 */
-    SODNF_MSG_BAD_EVENT,       /* marker event neither START nor END */
+    SODNF_MSG_BAD_EVENT,       /* marker event not START, END or CANCEL */
     SODNF_MSG_OVERSIZED,       /* more bytes than any valid message of the type */
     SODNF_MSG_BAD_UTIME,       /* utime negative or beyond 2^53 us (285 years): no clock gives it */
     SODNF_MSG_BAD_COUNT
