@@ -82,7 +82,7 @@ SHARED = $(L)/libsodnf.so $(L)/libsodnf-offline.so $(L)/libsodnf-lcm.so
 # programs link the archives: they run from the build tree as they are
 LINK_PROGS = $(L)/libsodnf-cli.a $(L)/libsodnf-lcm.a $(L)/libsodnf-offline.a $(L)/libsodnf.a
 
-.PHONY: all deps test test-plain test-san cross-check deps-cross cross cross-all cross-test bench demo regimes eval-sim eval-real eval-seg eval-import eval-capacity eval-inputs eval-engines eval-places eval-novelty fuzz fuzz-long java spy test-interop \
+.PHONY: all deps test test-plain test-san bridge test-bridge install-bridge test-slurm cross-check deps-cross cross cross-all cross-test bench demo regimes eval-sim eval-real eval-seg eval-import eval-capacity eval-inputs eval-engines eval-places eval-novelty fuzz fuzz-long java spy test-interop \
         reliability install install-stage man clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
@@ -119,6 +119,28 @@ spy: java
 # liblcm-java and the lcm Python module; not part of make test)
 test-interop: deps all
 	sh tools/scripts/test-interop.sh $(BUILD)
+
+# The camera bridge's Python packages, pinned, in a virtual environment
+# (not part of make test: they are large and come from PyPI).
+BRIDGE_VENV = $(BUILD)/venv-bridge
+bridge: $(BRIDGE_VENV)/.done
+$(BRIDGE_VENV)/.done: tools/bridge/requirements.txt
+	@sh tools/scripts/deps.sh python3-venv
+	python3 -m venv $(BRIDGE_VENV)
+	$(BRIDGE_VENV)/bin/pip install -q -r tools/bridge/requirements.txt
+	@touch $@
+
+test-bridge: deps all
+	sh tools/scripts/test-bridge.sh $(BUILD)
+
+# The bridge under PREFIX with its own pinned environment
+# (PREFIX/lib/sodnf/bridge-venv); make install puts the script there too.
+install-bridge: install
+	python3 -m venv $(DESTDIR)$(PREFIX)/lib/sodnf/bridge-venv
+	$(DESTDIR)$(PREFIX)/lib/sodnf/bridge-venv/bin/pip install -q -r tools/bridge/requirements.txt
+	sed '1s|.*|#!$(PREFIX)/lib/sodnf/bridge-venv/bin/python3|' tools/bridge/sodnf-bridge-mediapipe \
+	    > $(DESTDIR)$(PREFIX)/bin/sodnf-bridge-mediapipe
+	chmod 755 $(DESTDIR)$(PREFIX)/bin/sodnf-bridge-mediapipe
 
 deps:
 	@sh tools/scripts/deps.sh
@@ -369,6 +391,9 @@ install: all man
 	    sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' dist/$$p.pc.in > $(PCDIR)/$$p.pc || exit 1; done
 	sed 's|/usr/local/bin/|$(PREFIX)/bin/|' dist/sodnfd.service > $(DESTDIR)$(PREFIX)/lib/systemd/system/sodnfd.service
 	install -m 644 dist/sodnfd.conf $(DESTDIR)$(PREFIX)/share/sodnf/sodnfd.conf.example
+	install -m 755 tools/bridge/sodnf-bridge-mediapipe $(DESTDIR)$(PREFIX)/bin/
+	install -d $(DESTDIR)$(PREFIX)/share/sodnf/bridge
+	install -m 644 tools/bridge/requirements.txt $(DESTDIR)$(PREFIX)/share/sodnf/bridge/
 	install -d $(DESTDIR)$(PREFIX)/share/doc/sodnf/examples
 	install -m 644 docs/examples/*.c $(DESTDIR)$(PREFIX)/share/doc/sodnf/examples/
 
