@@ -133,6 +133,9 @@ $(BRIDGE_VENV)/.done: tools/bridge/requirements.txt
 test-bridge: deps all
 	sh tools/scripts/test-bridge.sh $(BUILD)
 
+test-slurm: deps all
+	sh tools/scripts/test-slurm.sh $(BUILD)
+
 # The bridge under PREFIX with its own pinned environment
 # (PREFIX/lib/sodnf/bridge-venv); make install puts the script there too.
 install-bridge: install
