@@ -928,6 +928,39 @@ static void test_meaning_refused(void **state)
     refused(a, "frame 2 (body 1): time 0.000000 s repeats the previous frame's");
 }
 
+/* --stages: a class-incremental stream. Classes are the sorted labels
+ * (a01 a12 a13 here); 1-2:2,1-3:1 shows the first two twice, then all
+ * three once, each pass shuffled; a plan past the classes is refused. */
+static void test_stages(void **state)
+{
+    (void)state;
+    char bin[256], out[128], cmd[1024];
+    snprintf(out, sizeof out, "%s/stages.lcmlog", dir);
+    tool("sodnf-import", bin, sizeof bin);
+    snprintf(cmd, sizeof cmd, "%s msr tests/fixtures/msr --stages 1-2:2,1-3:1 --order shuffle --seed 3 --out %s 2>/dev/null",
+             bin, out);
+    assert_int_equal(run(cmd), 0);
+    static log_t L;
+    read_log(out, &L);
+    assert_int_equal(L.nstart, 7);
+    int a01 = 0, a12 = 0;
+    for (int i = 0; i < 4; i++) {
+        assert_true(!strcmp(L.labels[i], "a01") || !strcmp(L.labels[i], "a12"));
+        a01 += !strcmp(L.labels[i], "a01");
+        a12 += !strcmp(L.labels[i], "a12");
+    }
+    assert_int_equal(a01, 2);
+    assert_int_equal(a12, 2);
+    int a13 = 0;
+    for (int i = 4; i < 7; i++)
+        a13 += !strcmp(L.labels[i], "a13");
+    assert_int_equal(a13, 1); /* the late class, in the last stage only */
+    assert_int_equal(L.nframes, 2 * (30 + 16) + 30 + 16 + 10);
+    refused("msr tests/fixtures/msr --stages 1-4:2", "stage 1 names class 4, but the demonstrations have 3 classes");
+    refused("msr tests/fixtures/msr --stages 2-1:2", "LAST >= FIRST");
+    refused("msr tests/fixtures/msr --stages 1-2", "a stage is FIRST-LAST:PASSES");
+}
+
 /* KARD frame by frame: OpenNI's x negated into Kinect axes, mm to m, its
  * torso and neck as the trunk, its hand as the wrist; the arm it calls
  * right is the one that goes to the ear in "phone call" (the person's
@@ -1003,6 +1036,7 @@ int main(void)
         cmocka_unit_test(test_real_files),
         cmocka_unit_test(test_kard_frame_by_frame),
         cmocka_unit_test(test_meaning_refused),
+        cmocka_unit_test(test_stages),
     };
     return cmocka_run_group_tests_name("sodnf-import", tests, setup, teardown);
 }

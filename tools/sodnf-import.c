@@ -47,6 +47,7 @@ typedef struct {
     double fps;
     double rest; /* s: each demonstration's first and last pose held this long, no gaps */
     int shuffle, repeat, markers;
+    const char *stages; /* --stages PLAN: class-incremental streams */
     uint64_t seed;
 } opts_t;
 
@@ -57,6 +58,85 @@ static void note(void *user, const char *line)
 {
     (void)user;
     cli_eprintf("%s%s\n", line[0] == ' ' ? "" : "sodnf-import: ", line);
+}
+
+/* --stages "1-11:2,1-21:2": each stage a range of classes (1-based, in the
+ * sorted order of the demonstrations' labels) and a number of passes. */
+#define MAX_STAGES 16
+typedef struct {
+    int lo, hi, passes;
+} stage_t;
+
+static int parse_stages(const char *plan, stage_t *st, char *err, size_t errlen)
+{
+    int n = 0;
+    const char *p = plan;
+    while (*p) {
+        int lo, hi, passes, used = 0;
+        if (sscanf(p, "%d-%d:%d%n", &lo, &hi, &passes, &used) != 3) {
+            used = 0;
+            if (sscanf(p, "%d:%d%n", &lo, &passes, &used) != 2) {
+                snprintf(err, errlen, "'%s': a stage is FIRST-LAST:PASSES (classes 1-based), stages apart by commas",
+                         p);
+                return -1;
+            }
+            hi = lo;
+        }
+        if (lo < 1 || hi < lo || passes < 1 || passes > 1000) {
+            snprintf(err, errlen, "'%.*s': classes from 1, LAST >= FIRST, passes 1..1000", used, p);
+            return -1;
+        }
+        if (n == MAX_STAGES) {
+            snprintf(err, errlen, "more than %d stages", MAX_STAGES);
+            return -1;
+        }
+        st[n++] = (stage_t){lo, hi, passes};
+        p += used;
+        if (*p == ',')
+            p++;
+        else if (*p) {
+            snprintf(err, errlen, "'%s': expected ',' between stages", p);
+            return -1;
+        }
+    }
+    if (!n) {
+        snprintf(err, errlen, "no stage");
+        return -1;
+    }
+    return n;
+}
+
+static int cmp_name(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+/* The demonstrations' distinct labels, sorted: the classes of a plan. */
+static char **sorted_classes(const sodnf_import_t *im, int *n)
+{
+    int nd = sodnf_import_num_demos(im);
+    char **c = NEW(char *, nd ? nd : 1);
+    *n = 0;
+    for (int i = 0; i < nd; i++)
+        c[(*n)++] = (char *)sodnf_import_demo(im, i)->label;
+    qsort(c, (size_t)*n, sizeof *c, cmp_name);
+    int u = 0;
+    for (int i = 0; i < *n; i++)
+        if (!u || strcmp(c[i], c[u - 1]))
+            c[u++] = c[i];
+    *n = u;
+    return c;
+}
+
+static void free_classes(char **c, int n)
+{
+    (void)n;
+    free(c); /* the names are the reader's */
+}
+
+static int in_stage(char **classes, int n, const char *label, const stage_t *s)
+{
+    char *key = (char *)label;
+    char **hit = bsearch(&key, classes, (size_t)n, sizeof *classes, cmp_name);
+    int k = hit ? (int)(hit - classes) + 1 : 0;
+    return k >= s->lo && k <= s->hi;
 }
 
 static int write_log(const opts_t *o, const sodnf_import_t *im)
@@ -113,19 +193,57 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
             long_++;
         }
     }
-    for (int pass = 0; pass < o->repeat; pass++) {
+    /* the stream: stages of classes, each a number of passes (without
+     * --stages one stage, every demonstration, --repeat passes) */
+    stage_t stage[MAX_STAGES];
+    int nstage = 1, shown = 0;
+    stage[0] = (stage_t){1, INT32_MAX, o->repeat};
+    char **classes = NULL;
+    int nclass = 0;
+    if (o->stages) {
+        char perr[256];
+        if ((nstage = parse_stages(o->stages, stage, perr, sizeof perr)) < 0) {
+            cli_eprintf("sodnf-import: --stages: %s\n", perr);
+            lcm_eventlog_destroy(log);
+            sodnf_outfile_abort(&lo);
+            sodnf_outfile_abort(&to);
+            free(order);
+            return -1;
+        }
+        classes = sorted_classes(im, &nclass);
+        for (int q = 0; q < nstage; q++)
+            if (stage[q].hi > nclass) {
+                cli_eprintf("sodnf-import: --stages: stage %d names class %d, but the demonstrations have %d "
+                            "classes (labels, sorted)\n", q + 1, stage[q].hi, nclass);
+                lcm_eventlog_destroy(log);
+                sodnf_outfile_abort(&lo);
+                sodnf_outfile_abort(&to);
+                free(order);
+                free_classes(classes, nclass);
+                return -1;
+            }
+    }
+    for (int q = 0; o->stages && q < nstage; q++)
+        cli_eprintf("sodnf-import: stage %d: classes %d-%d (%s .. %s), %d pass%s\n", q + 1, stage[q].lo, stage[q].hi,
+                    classes[stage[q].lo - 1], classes[stage[q].hi - 1], stage[q].passes,
+                    stage[q].passes > 1 ? "es" : "");
+    for (int q = 0; q < nstage; q++)
+    for (int pass = 0; pass < stage[q].passes; pass++) {
+        int m = 0;
         for (int i = 0; i < nd; i++)
-            order[i] = i;
+            if (!classes || in_stage(classes, nclass, sodnf_import_demo(im, i)->label, &stage[q]))
+                order[m++] = i;
         if (o->shuffle)
-            for (int i = nd - 1; i > 0; i--) {
+            for (int i = m - 1; i > 0; i--) {
                 int j = (int)sodnf_rng_below(&r, (uint64_t)i + 1), x = order[i];
                 order[i] = order[j];
                 order[j] = x;
             }
-        for (int k = 0; k < nd; k++) {
+        for (int k = 0; k < m; k++) {
             const sodnf_import_demo_t *d = sodnf_import_demo(im, order[k]);
             if (d->nf == 0)
                 continue;
+            shown++;
             int marked = o->markers && d->label[0];
             int64_t mbody = d->marker_body >= 0 ? d->marker_body : d->f[0].body_id;
             if (marked) {
@@ -171,6 +289,7 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
         }
     }
     free(order);
+    free_classes(classes, nclass);
     if (sodnf_msg_log_finish(log) < 0 || wbad) {
         cli_eprintf("sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
                 strerror(errno ? errno : EIO));
@@ -183,9 +302,15 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
         sodnf_outfile_abort(&to);
         return -1;
     }
-    cli_eprintf("sodnf-import: %d files, %d demonstrations x %d pass%s, %" PRIu64 " frames to %s (%s order, seed %" PRIu64 ")\n",
-            c.files, nd, o->repeat, o->repeat > 1 ? "es" : "", frames, o->out, o->shuffle ? "shuffled" : "file",
-            o->seed);
+    if (o->stages)
+        cli_eprintf("sodnf-import: %d files, %d demonstrations, %d presented in %d stages (%s), %" PRIu64
+                    " frames to %s (%s order, seed %" PRIu64 ")\n",
+                    c.files, nd, shown, nstage, o->stages, frames, o->out, o->shuffle ? "shuffled" : "file", o->seed);
+    else
+        cli_eprintf("sodnf-import: %d files, %d demonstrations x %d pass%s, %" PRIu64 " frames to %s (%s order, seed %" PRIu64
+                    ")\n",
+                    c.files, nd, o->repeat, o->repeat > 1 ? "es" : "", frames, o->out, o->shuffle ? "shuffled" : "file",
+                    o->seed);
     cli_eprintf("sodnf-import: defects: %d all-zero frames, %d NaN joints (both sent as not tracked), "
                     "%d repeated frame ids dropped, %d label segments skipped, %d too short, %d too long\n",
             c.zero_frames, c.nan_joints, c.dup_ids, c.skipped_segments, short_, long_);
@@ -215,6 +340,9 @@ static const char usage[] =
                "            number of metres per unit; auto takes the first of m, cm, mm, in, cmu that\n"
                "            gives an upper arm of 0.15..0.5 m (cmu before in for CMU-named BVH files)\n"
                "  common: --order file|shuffle  --seed S  --repeat N (passes)  --subjects 1,3,5-7\n"
+               "  --stages PLAN: class-incremental streams instead of --repeat: 'FIRST-LAST:PASSES,...'\n"
+               "            (classes 1-based in the sorted order of the labels), e.g. 1-5:2,1-10:2 shows\n"
+               "            the first half of the classes for two passes, then all for two\n"
                "  --no-markers: no START/END markers: the daemon finds the movements by hand speed (any\n"
                "            format; a file is then not one demonstration, so its length does not matter)\n"
                "  --rest S: hold each demonstration's first and last pose S seconds (at --fps), back to\n"
@@ -296,6 +424,11 @@ int main(int argc, char **argv)
             cli_opt(&cl, "maps", &maps) || cli_opt(&cl, "truth", &o.truth) ||
             cli_flag(&cl, "no_markers", &no_markers) || cli_opt_u64(&cl, "seed", &o.seed) ||
             cli_opt_int(&cl, "repeat", 1, 1000, &o.repeat)) {
+        } else if (cli_opt(&cl, "stages", &o.stages)) {
+            stage_t st[MAX_STAGES];
+            char perr[256];
+            if (o.stages && parse_stages(o.stages, st, perr, sizeof perr) < 0)
+                cli_fail(&cl, "--stages: %s", perr);
         } else if (cli_opt(&cl, "actions", &v)) {
             snprintf(o.r.actions, sizeof o.r.actions, "%s", v ? v : "");
         } else if (cli_opt(&cl, "subjects", &v)) {
