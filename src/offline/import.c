@@ -1439,8 +1439,10 @@ done:
 
 static const char *const format_names[SODNF_IMPORT_FORMATS] = {"msr", "utkinect", "csv", "bvh",
                                                               "azure", "mediapipe", "kard"};
+/* a directory's files of each format; KARD's directories also hold the
+ * same recordings in screen coordinates (_screen.txt): only _realworld */
 static const char *const format_suffix[SODNF_IMPORT_FORMATS] = {"_skeleton3D.txt", ".txt", ".csv", ".bvh",
-                                                               ".json", ".json", ".txt"};
+                                                               ".json", ".json", "_realworld.txt"};
 
 void sodnf_import_opts_default(sodnf_import_opts_t *o)
 {
