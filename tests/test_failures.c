@@ -310,6 +310,29 @@ static void test_failed_writes_fail(void **state)
     assert_int_equal(run_err(cmd), 1);
     assert_false(exists(table));
     assert_true(strlen(err_text()) < 400); /* said once */
+    /* the same rule for the programs with several outputs: one that
+     * cannot be created means none is written */
+    char tr[256], im[256], an[256], vp[200], cp[200], kp[200];
+    tool("sodnf-trial", tr, sizeof tr);
+    tool("sodnf-import", im, sizeof im);
+    tool("sodnf-angles", an, sizeof an);
+    snprintf(vp, sizeof vp, "%s/aon.vec", dir);
+    snprintf(cp, sizeof cp, "%s/aon.csv", dir);
+    snprintf(kp, sizeof kp, "%s/aon.lcmlog", dir);
+    snprintf(cmd, sizeof cmd, "'%s' '%s' --vectors '%s' --stats '%s/no/such/s.csv' > /dev/null", an, logp, vp, dir);
+    assert_int_equal(run_err(cmd), 1);
+    assert_false(exists(vp));
+    snprintf(cmd, sizeof cmd, "'%s' --vectors '%s' --centroids '%s' --weights_out '%s/no/such/w.txt'", tr, vp, cp, dir);
+    run_err(cmd); /* no vectors file: refused either way; now with one */
+    snprintf(cmd, sizeof cmd, "'%s' '%s' --vectors '%s' > /dev/null 2>&1", an, logp, vp);
+    assert_int_equal(run_status(cmd), 0);
+    snprintf(cmd, sizeof cmd, "'%s' --vectors '%s' --centroids '%s' --weights_out '%s/no/such/w.txt'", tr, vp, cp, dir);
+    assert_int_equal(run_err(cmd), 1);
+    assert_false(exists(cp));
+    snprintf(cmd, sizeof cmd, "'%s' kard tests/fixtures/kard --no-markers --out '%s' --truth '%s/no/such/t.csv'", im, kp,
+             dir);
+    assert_int_equal(run_err(cmd), 1);
+    assert_false(exists(kp));
     snprintf(cmd, sizeof cmd, "ls -A '%s' | grep -q '^\\.tmp\\.'", dir);
     assert_int_equal(run_status(cmd), 1);
 }

@@ -111,6 +111,13 @@ int main(int argc, char **argv)
             sodnf_pipeline_destroy(pl);
             return 2;
         }
+    /* every output creatable before any is written: all or none */
+    for (int i = 0; i < 3; i++)
+        if (outs[i] && sodnf_outfile_probe(outs[i], in, 1, ferr, sizeof ferr) < 0) {
+            cli_eprintf("sodnf-angles: %s: nothing written\n", ferr);
+            sodnf_pipeline_destroy(pl);
+            return 1;
+        }
     sodnf_log_reader_t *log = sodnf_log_open(log_path, 0, ferr, sizeof ferr);
     if (!log) {
         cli_eprintf("sodnf-angles: %s\n", ferr);

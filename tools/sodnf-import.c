@@ -518,6 +518,12 @@ int main(int argc, char **argv)
                 cli_eprintf("sodnf-import: %s\n", err);
                 return 2;
             }
+        /* both creatable before either is written (and before reading) */
+        for (int q = 0; q < 2; q++)
+            if (outs[q] && sodnf_outfile_probe(outs[q], inputs, ninputs, err, sizeof err) < 0) {
+                cli_eprintf("sodnf-import: %s: nothing written\n", err);
+                return 1;
+            }
         if (o.truth && !strcmp(o.truth, o.out)) {
             cli_eprintf("sodnf-import: --out and --truth are both %s\n", o.out);
             return 2;

@@ -407,9 +407,9 @@ int main(int argc, char **argv)
         cli_eprintf("sodnf-trial: --centroids and --weights_out are both %s\n", centroids);
         return 2;
     }
-    if (wout && sodnf_outfile_check(wout, ins, 4, err, sizeof err) < 0) {
-        cli_eprintf("sodnf-trial: %s\n", err);
-        return 2;
+    if (wout && sodnf_outfile_probe(wout, ins, 4, err, sizeof err) < 0) { /* before the table is written */
+        cli_eprintf("sodnf-trial: %s: nothing written\n", err);
+        return 1;
     }
     sodnf_outfile_t cof;
     FILE *cf = sodnf_outfile_open(&cof, centroids, ins, 4, err, sizeof err);

@@ -69,6 +69,12 @@ int sodnf_outfile_leftover(const char *name, const char *base);
  * removed, or -1 if its directory cannot be read. */
 int sodnf_outfile_sweep(const char *path);
 
+/* Can path be written as an output (its temporary created and removed
+ * again)? A program with several outputs probes them all before writing
+ * any, so that one it cannot create does not leave the others behind.
+ * 0, or -1 with the reason. */
+int sodnf_outfile_probe(const char *path, const char *const *inputs, int n, char *err, size_t errlen);
+
 /* Refuses (-1, err) a path whose symlinks must not be followed: a link in a
  * sticky world-writable directory owned neither by this user nor by the
  * directory's owner (the kernel's protected_symlinks rule, which a rename

@@ -424,3 +424,12 @@ int sodnf_paths_distinct(const sodnf_path_use_t *u, int n, char *err, size_t err
     free(ids);
     return rc;
 }
+
+int sodnf_outfile_probe(const char *path, const char *const *inputs, int n, char *err, size_t errlen)
+{
+    sodnf_outfile_t o;
+    if (sodnf_outfile_begin(&o, path, inputs, n, err, errlen) < 0)
+        return -1;
+    sodnf_outfile_abort(&o);
+    return 0;
+}
