@@ -213,6 +213,12 @@ static void test_outputs_never_destroy_inputs(void **state)
     assert_non_null(strstr(err_text(), "refusing to overwrite"));
     snprintf(cmd, sizeof cmd, "cmp -s '%s' '%s'", logp, copy);
     assert_int_equal(run_status(cmd), 0);
+    /* two names for one output: the simulator's log and its trajectories */
+    char sim[256];
+    tool("sodnf-sim", sim, sizeof sim);
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' --out two.lcmlog --count 1 --trajectories ./two.lcmlog", dir, sim);
+    assert_int_equal(run_err(cmd), 2);
+    assert_non_null(strstr(err_text(), "are the same file"));
     /* a FIFO as checkpoint: refused at once, no hang */
     snprintf(fifo, sizeof fifo, "%s/ck.fifo", dir);
     assert_int_equal(mkfifo(fifo, 0644), 0);

@@ -206,6 +206,15 @@ int main(int argc, char **argv)
         cli_eprintf("sodnf-sim: --out and --trajectories are both %s\n", out);
         return 2;
     }
+    {
+        /* the same file under two names (./x, a link) too */
+        sodnf_path_use_t use[] = {{"--out", out, 1}, {"--trajectories", traj, 1}};
+        char perr[2 * SODNF_PATH_MAX + 256];
+        if (sodnf_paths_distinct(use, 2, perr, sizeof perr) < 0) {
+            cli_eprintf("sodnf-sim: %s\n", perr);
+            return 2;
+        }
+    }
     lcm_eventlog_t *log = NULL;
     if (sodnf_outfile_begin(&lo, out, NULL, 0, err, sizeof err) < 0 ||
         !(log = lcm_eventlog_create(lo.tmp, "w"))) {
