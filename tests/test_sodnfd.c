@@ -788,6 +788,48 @@ static void test_mark_live(void **state)
         fail_msg("the daemon's counters lack the cancel: %s", t ? t : "");
 }
 
+/* Frames that never arrived are estimated from the followed body's own
+ * times: 5 of a steady 30 Hz stream left out are counted as 5; a pause of
+ * 10 s (nobody in view) is not counted. */
+static void test_missing_frames_estimated(void **state)
+{
+    (void)state;
+    lcm_t *lcm = lcm_create("memq://");
+    sodnf_node_opts_t o;
+    sodnf_pipeline_params_t p;
+    sodnf_node_opts_default(&o);
+    sodnf_pipeline_params_default(&p);
+    p.eng.n_som = 128;
+    char err[512];
+    sodnf_node_t *d = sodnf_node_create(&o, &p, lcm, NULL, 0, err, sizeof err);
+    assert_non_null(d);
+    unsigned char buf[4096];
+    int64_t t = 1000000;
+    for (int i = 0; i < 200; i++) {
+        if (i >= 50 && i < 55) { /* five lost */
+            t += 33333;
+            continue;
+        }
+        if (i == 120)
+            t += 10000000; /* a pause */
+        sodnf_joints_frame_t f;
+        good_frame(&f, t, 0.01 * i);
+        int n = sodnf_msg_encode_frame(&f, buf, sizeof buf);
+        sodnf_node_handle(d, SODNF_MSG_CH_SKELETON, buf, n);
+        t += 33333;
+    }
+    char *text = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&text, &len);
+    sodnf_node_print_counters(d, m);
+    fclose(m);
+    if (!strstr(text, "about 5 frames of the followed body never arrived"))
+        fail_msg("counters: %s", text);
+    free(text);
+    sodnf_node_destroy(d);
+    lcm_destroy(lcm);
+}
+
 /* The README's parameter tables are the users' reference: every key. */
 static void test_readme_lists_every_key(void **state)
 {
@@ -957,6 +999,7 @@ int main(void)
         cmocka_unit_test(test_multicast_end_to_end),
         cmocka_unit_test(test_udp_drops_counted),
         cmocka_unit_test(test_mark_live),
+        cmocka_unit_test(test_missing_frames_estimated),
     };
     return cmocka_run_group_tests_name("sodnfd", tests, setup, teardown);
 }

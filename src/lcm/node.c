@@ -58,6 +58,10 @@ struct sodnf_node {
     int64_t saver_utime;     /* the message time its snapshot was taken at */
     int64_t saver_demo;      /* ... and the presentations it holds */
     unsigned long sock_ino[16]; /* this process's sockets (sodnf_node_watch_udp) */
+#define GAP_RING 32
+    int64_t gap_ring[GAP_RING], gap_last, gap_body; /* the followed body's recent frame intervals */
+    int gap_n;
+    int64_t frames_missing; /* estimated from them (count_gaps) */
     int n_sock, udp_watch;
     int64_t udp_base, udp_dropped; /* the kernel's drops at the start, and since */
     double ck_wall;          /* monotonic s of the last checkpoint written (0: none yet) */
@@ -475,6 +479,45 @@ static int64_t udp_drops(const unsigned long *ino, int n)
     return any ? sum : -1;
 }
 
+/* Frames of the followed body that never came, estimated from its own
+ * times: a tracker sends at a steady rate, so an interval of k times the
+ * recent median is k - 1 frames lost (on the network, in LCM's queues, or
+ * by the tracker itself): what no counter of LCM 1.3.1 shows. The median
+ * of the last GAP_RING intervals (gaps themselves kept out of it); fixed
+ * buffers, a few dozen compares a frame. */
+static void count_gaps(sodnf_node_t *d, int64_t utime, int64_t body)
+{
+    if (body != d->gap_body) {
+        d->gap_body = body;
+        d->gap_last = utime;
+        d->gap_n = 0;
+        return;
+    }
+    int64_t dt = utime - d->gap_last;
+    d->gap_last = utime;
+    if (dt <= 0)
+        return;
+    int64_t med = 0;
+    if (d->gap_n >= 8) {
+        int64_t s[GAP_RING];
+        int n = d->gap_n < GAP_RING ? d->gap_n : GAP_RING;
+        memcpy(s, d->gap_ring, sizeof(int64_t) * (size_t)n);
+        for (int i = 1; i < n; i++) /* insertion sort: n <= 32 */
+            for (int j = i; j > 0 && s[j - 1] > s[j]; j--) {
+                int64_t x = s[j];
+                s[j] = s[j - 1];
+                s[j - 1] = x;
+            }
+        med = s[n / 2];
+    }
+    if (med > 0 && dt > 10 * med)
+        return; /* a pause (nobody in view), not lost frames: nor part of the rate */
+    if (med > 0 && 2 * dt > 3 * med)
+        d->frames_missing += (dt + med / 2) / med - 1;
+    d->gap_ring[d->gap_n % GAP_RING] = dt;
+    d->gap_n++;
+}
+
 void sodnf_node_watch_udp(sodnf_node_t *d)
 {
     d->n_sock = socket_inodes(d->sock_ino, (int)(sizeof d->sock_ino / sizeof d->sock_ino[0]));
@@ -513,6 +556,10 @@ static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
     if (n < 32) {
         snprintf(name_store[n], sizeof name_store[n], "checkpoint.withheld");
         counts[n++] = (int64_t)d->withheld;
+    }
+    if (n < 32) {
+        snprintf(name_store[n], sizeof name_store[n], "input.frames_missing");
+        counts[n++] = d->frames_missing;
     }
     if (n < 32 && d->udp_watch) {
         int64_t now = udp_drops(d->sock_ino, d->n_sock);
@@ -816,6 +863,8 @@ void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, i
         d->now_utime = f.utime;
         double t0 = wall_now();
         sodnf_pipeline_frame(d->pl, &f, &o);
+        if (o.followed)
+            count_gaps(d, f.utime, f.body_id);
         say_demo(d, &o, wall_now() - t0);
         publish_outputs(d, &o, f.body_id);
     } else if (strcmp(channel, d->o.marker_channel) == 0) {
@@ -927,6 +976,10 @@ void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
         fprintf(f, "\n");
     if (d->count[SODNF_NODE_PUBLISH_FAILED])
         fprintf(f, "sodnfd: %" PRIu64 " publications failed\n", d->count[SODNF_NODE_PUBLISH_FAILED]);
+    if (d->frames_missing)
+        fprintf(f, "sodnfd: about %" PRId64 " frames of the followed body never arrived (gaps in its frame times: "
+                   "lost by the tracker, the network or LCM)\n",
+                d->frames_missing);
     if (d->udp_watch) {
         int64_t now = udp_drops(d->sock_ino, d->n_sock);
         if (now >= d->udp_base)
