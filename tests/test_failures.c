@@ -216,7 +216,7 @@ static void test_outputs_never_destroy_inputs(void **state)
     /* two names for one output: the simulator's log and its trajectories */
     char sim[256];
     tool("sodnf-sim", sim, sizeof sim);
-    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' --out two.lcmlog --count 1 --trajectories ./two.lcmlog", dir, sim);
+    snprintf(cmd, sizeof cmd, "'%s' --out '%s/two.lcmlog' --count 1 --trajectories '%s/./two.lcmlog'", sim, dir, dir);
     assert_int_equal(run_err(cmd), 2);
     assert_non_null(strstr(err_text(), "are the same file"));
     /* a FIFO as checkpoint: refused at once, no hang */
