@@ -202,16 +202,13 @@ int main(int argc, char **argv)
     char err[SODNF_PATH_MAX + 256];
     sodnf_outfile_t lo, to;
     memset(&to, 0, sizeof to);
-    if (traj && !strcmp(traj, out)) {
-        cli_eprintf("sodnf-sim: --out and --trajectories are both %s\n", out);
-        return 2;
-    }
     {
         /* the same file under two names (./x, a link) too */
         sodnf_path_use_t use[] = {{"--out", out, 1}, {"--trajectories", traj, 1}};
         char perr[2 * SODNF_PATH_MAX + 256];
         if (sodnf_paths_distinct(use, 2, perr, sizeof perr) < 0) {
             cli_eprintf("sodnf-sim: %s\n", perr);
+            free(items);
             return 2;
         }
     }
@@ -220,6 +217,7 @@ int main(int argc, char **argv)
         !(log = lcm_eventlog_create(lo.tmp, "w"))) {
         cli_eprintf("sodnf-sim: %s\n", log ? err : (lo.active ? strerror(errno) : err));
         sodnf_outfile_abort(&lo);
+        free(items);
         return 1;
     }
     FILE *tf = traj ? sodnf_outfile_open(&to, traj, NULL, 0, err, sizeof err) : NULL;
@@ -227,6 +225,7 @@ int main(int argc, char **argv)
         cli_eprintf("sodnf-sim: %s\n", err);
         lcm_eventlog_destroy(log);
         sodnf_outfile_abort(&lo);
+        free(items);
         return 1;
     }
     int wbad = 0;
