@@ -856,9 +856,16 @@ static void test_readme_lists_every_key(void **state)
         }
 }
 
-/* A forged message with a negative string length on the logger's
- * channels: counted as undecodable, not a crash (LCM 1.3.1's decoder
- * would ask malloc for 2^64 bytes). */
+/* One centroid message into a log (the logger's input in these tests). */
+static void log_centroid(lcm_eventlog_t *log, int64_t utime, int64_t index, const char *label)
+{
+    static unsigned char buf[4096];
+    sodnf_centroid_t c = {utime, index, (char *)label, 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN};
+    int n = sodnf_centroid_t_encode(buf, 0, sizeof buf, &c);
+    assert_true(n > 0);
+    assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_CENTROID, utime, buf, n), 0);
+}
+
 /* Control characters from messages (a forged status's config, a label)
  * and from file names never reach a table cell or the terminal: no CR,
  * LF or ESC inside a row, no extra row, no escape sequence on stderr. */
@@ -881,10 +888,7 @@ static void test_control_characters_cleaned(void **state)
     int n = sodnf_status_t_encode(buf, 0, sizeof buf, &st);
     assert_true(n > 0);
     assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_STATUS, 1, buf, n), 0);
-    sodnf_centroid_t c = {2, 0, (char *)"a\r\nb,\x1b[31mc", 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN};
-    n = sodnf_centroid_t_encode(buf, 0, sizeof buf, &c);
-    assert_true(n > 0);
-    assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_CENTROID, 2, buf, n), 0);
+    log_centroid(log, 2, 0, "a\r\nb,\x1b[31mc");
     lcm_eventlog_destroy(log);
     snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s --follow > %s.out 2> %s", tool("sodnf-log", bin, sizeof bin),
              lp, csv, csv, errp);
@@ -934,13 +938,8 @@ static void test_logger_gaps_and_two_daemons(void **state)
     lcm_eventlog_t *log = lcm_eventlog_create(lp, "w");
     assert_non_null(log);
     static const int idx[] = {0, 1, 2, 5, 6, 3, 4, 7};
-    static unsigned char buf[4096];
-    for (int i = 0; i < 8; i++) {
-        sodnf_centroid_t c = {1000 + i, idx[i], (char *)"a", 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN};
-        int n = sodnf_centroid_t_encode(buf, 0, sizeof buf, &c);
-        assert_true(n > 0);
-        assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_CENTROID, 1000 + i, buf, n), 0);
-    }
+    for (int i = 0; i < 8; i++)
+        log_centroid(log, 1000 + i, idx[i], "a");
     lcm_eventlog_destroy(log);
     snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s 2> %s", tool("sodnf-log", bin, sizeof bin), lp, csv, errp);
     assert_int_equal(run(cmd), 1);
@@ -956,6 +955,9 @@ static void test_logger_gaps_and_two_daemons(void **state)
     sodnf_centroids_free(&c);
 }
 
+/* A forged message with a negative string length on the logger's
+ * channels: counted as undecodable, not a crash (LCM 1.3.1's decoder
+ * would ask malloc for 2^64 bytes). */
 static void test_logger_survives_forged_strings(void **state)
 {
     (void)state;

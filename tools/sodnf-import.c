@@ -125,12 +125,6 @@ static char **sorted_classes(const sodnf_import_t *im, int *n)
     return c;
 }
 
-static void free_classes(char **c, int n)
-{
-    (void)n;
-    free(c); /* the names are the reader's */
-}
-
 static int in_stage(char **classes, int n, const char *label, const stage_t *s)
 {
     char *key = (char *)label;
@@ -219,7 +213,7 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
                 sodnf_outfile_abort(&lo);
                 sodnf_outfile_abort(&to);
                 free(order);
-                free_classes(classes, nclass);
+                free(classes); /* the names are the reader's */
                 return -1;
             }
     }
@@ -289,7 +283,7 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
         }
     }
     free(order);
-    free_classes(classes, nclass);
+    free(classes); /* the names are the reader's */
     if (sodnf_msg_log_finish(log) < 0 || wbad) {
         cli_eprintf("sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
                 strerror(errno ? errno : EIO));

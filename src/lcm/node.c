@@ -980,15 +980,10 @@ void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
         fprintf(f, "sodnfd: about %" PRId64 " frames of the followed body never arrived (gaps in its frame times: "
                    "lost by the tracker, the network or LCM)\n",
                 d->frames_missing);
-    if (d->udp_watch) {
-        int64_t now = udp_drops(d->sock_ino, d->n_sock);
-        if (now >= d->udp_base)
-            d->udp_dropped = now - d->udp_base;
-        if (d->udp_dropped)
+    if (d->udp_dropped) /* read by fill_reasons above */
             fprintf(f, "sodnfd: %" PRId64 " datagrams dropped by the kernel before LCM read them: input lost under "
                        "load (a larger net.core.rmem_max and LCM's recv_buf_size, or a slower sender)\n",
                     d->udp_dropped);
-    }
 }
 
 uint64_t sodnf_node_outputs_digest(uint64_t h, const void *data, int len)

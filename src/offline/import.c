@@ -851,7 +851,7 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
                                sodnf_text_safe(fl[c], safe, sizeof safe), c2 + 1, c + 1);
                         goto done;
                     }
-            int seen_axis[SODNF_REMAP_MAX > SODNF_JOINTS_MAX ? SODNF_REMAP_MAX : SODNF_JOINTS_MAX][8] = {{0}};
+            int seen_axis[SODNF_REMAP_MAX > SODNF_JOINTS_MAX ? SODNF_REMAP_MAX : SODNF_JOINTS_MAX][6] = {{0}};
             for (int c = 0; c < nf; c++) {
                 kind[c] = C_OTHER;
                 char nm[128];
