@@ -112,6 +112,14 @@ static void test_no_alloc_extensions_and_noise(void **state)
     p.anneal_sigma = p.anneal_lr = 1;
     p.T_anneal = 20; /* the kernel is recomputed during the run */
     run(&p, 40);
+    /* the open-ended extensions, both engines: the use, rates and drive
+     * tilt live in buffers made at create */
+    p.use_anneal = 5;
+    p.recruit = 0.1;
+    p.engine = SODNF_ENGINE_DIRECT;
+    run(&p, 40);
+    p.engine = SODNF_ENGINE_GRAM;
+    run(&p, 40);
 }
 
 /* The pipeline's presentation path, the online places included, and the

@@ -244,7 +244,7 @@ static void test_version1_checkpoint_loads(void **state)
     double c[64];
     feed(a, logp, 8, c);
     assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
-    /* version 1 is version 2 without the places and G parts */
+    /* version 1 is version 3 without the places, use and G parts */
     struct stat st;
     assert_int_equal(stat(ck, &st), 0);
     size_t n = (size_t)st.st_size, plen = sodnf_places_state_size(sodnf_pipeline_places(a));
@@ -253,7 +253,26 @@ static void test_version1_checkpoint_loads(void **state)
     FILE *f = fopen(ck, "rb");
     assert_int_equal(fread(buf, 1, n, f), n);
     fclose(f);
-    size_t m = n - 8 - 8 - glen - 8 - plen; /* hash, G, places */
+    /* version 2 is version 3 without the (empty) use part: it loads */
+    size_t tail = 8 + 8 + glen; /* hash, G */
+    unsigned char *v2b = malloc(n);
+    memcpy(v2b, buf, n - tail - 8);
+    memcpy(v2b + n - tail - 8, buf + n - tail, tail - 8);
+    uint32_t two = 2;
+    memcpy(v2b + 8, &two, 4);
+    uint64_t h2 = sodnf_fnv1a(SODNF_FNV_INIT, v2b, n - 16);
+    memcpy(v2b + n - 16, &h2, 8);
+    f = fopen(v1, "wb");
+    assert_int_equal(fwrite(v2b, 1, n - 8, f), n - 8);
+    fclose(f);
+    free(v2b);
+    sodnf_pipeline_t *b2 = make(600, 0.7);
+    if (sodnf_checkpoint_load(v1, b2, 1, NULL, NULL, err, sizeof err) != 0)
+        fail_msg("a version 2 checkpoint: %s", err);
+    assert_int_equal(sodnf_pipeline_demo_index(b2), 8);
+    assert_int_equal(sodnf_places_count(sodnf_pipeline_places(b2)), sodnf_places_count(sodnf_pipeline_places(a)));
+    sodnf_pipeline_destroy(b2);
+    size_t m = n - 8 - 8 - glen - 8 - 8 - plen; /* hash, G, use, places */
     uint32_t one = 1;
     memcpy(buf + 8, &one, 4);
     uint64_t h = sodnf_fnv1a(SODNF_FNV_INIT, buf, m);
@@ -442,6 +461,80 @@ static void test_refuses_forged_values(void **state)
     }
 }
 
+static sodnf_pipeline_t *make_use(double use_anneal)
+{
+    sodnf_pipeline_params_t p;
+    sodnf_pipeline_params_default(&p);
+    p.eng.n_som = 600;
+    p.eng.k_sigma_w = 26;
+    p.eng.q = 0.02;
+    p.eng.T_anneal = 5;
+    p.eng.use_anneal = use_anneal;
+    char err[256];
+    sodnf_pipeline_t *pl = sodnf_pipeline_create(&p, err, sizeof err);
+    if (!pl)
+        fail_msg("%s", err);
+    return pl;
+}
+
+/* use_anneal's per-neuron use is learnt state: saved, restored exactly
+ * (the resumed run continues bit for bit), checked when loaded, and part
+ * of the configuration a checkpoint belongs to. */
+static void test_use_anneal_state(void **state)
+{
+    (void)state;
+    char err[512], path[160];
+    double c1[64], c2[64];
+    sodnf_pipeline_t *a = make_use(3);
+    assert_int_equal(feed(a, logp, 8, c1), 8);
+    assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
+    sodnf_pipeline_t *b = make_use(3);
+    assert_int_equal(sodnf_checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), 0);
+    const double *ua = sodnf_use(sodnf_pipeline_engine(a)), *ub = sodnf_use(sodnf_pipeline_engine(b));
+    assert_non_null(ua);
+    assert_memory_equal(ua, ub, sizeof(double) * 600);
+    double total = 0;
+    for (int j = 0; j < 600; j++)
+        total += ua[j];
+    assert_true(total > 8); /* each presentation adds at least its top neuron's 1 */
+    sodnf_pipeline_skip(a, 8);
+    sodnf_pipeline_skip(b, 8);
+    int n1 = feed(a, logp, 0, c1), n2 = feed(b, logp, 0, c2);
+    assert_int_equal(n1, 10);
+    assert_int_equal(n2, 10);
+    assert_memory_equal(c1, c2, sizeof(double) * 10);
+    /* a pipeline without the mechanism (or with another use_anneal) is
+     * another configuration */
+    sodnf_pipeline_t *off = make_use(0), *other = make_use(4);
+    assert_int_equal(sodnf_checkpoint_load(ck, off, 1, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(sodnf_err_kind(errno), SODNF_ERR_OTHER);
+    assert_int_equal(sodnf_checkpoint_load(ck, other, 1, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(sodnf_err_kind(errno), SODNF_ERR_OTHER);
+    sodnf_pipeline_destroy(off);
+    sodnf_pipeline_destroy(other);
+    /* a forged use (negative, NaN) with a correct checksum: damage,
+     * nothing changed. The use is the n_som doubles before G's length. */
+    struct stat st;
+    assert_int_equal(stat(ck, &st), 0);
+    size_t glen = sodnf_sol_gram_state_size(sodnf_sol(sodnf_pipeline_engine(a)));
+    size_t at = (size_t)st.st_size - 8 - glen - 8 - 8 * 600;
+    double bad[2] = {-1.0, NAN};
+    snprintf(path, sizeof path, "%s/forged-use.ck", dir);
+    for (int k = 0; k < 2; k++) {
+        forge(ck, path, at + 8 * 17, &bad[k], 8);
+        sodnf_pipeline_t *c = make_use(3);
+        assert_int_equal(sodnf_checkpoint_load(path, c, 1, NULL, NULL, err, sizeof err), -1);
+        assert_non_null(strstr(err, "invalid neuron use"));
+        assert_int_equal(sodnf_err_kind(errno), SODNF_ERR_DAMAGED);
+        assert_int_equal(sodnf_pipeline_demo_index(c), 0);
+        for (int j = 0; j < 600; j++)
+            assert_true(sodnf_use(sodnf_pipeline_engine(c))[j] == 0);
+        sodnf_pipeline_destroy(c);
+    }
+    sodnf_pipeline_destroy(a);
+    sodnf_pipeline_destroy(b);
+}
+
 static void test_failed_save_keeps_old(void **state)
 {
     (void)state;
@@ -506,6 +599,7 @@ int main(void)
         cmocka_unit_test(test_version1_checkpoint_loads),
         cmocka_unit_test(test_refuses_corrupt_files),
         cmocka_unit_test(test_refuses_forged_values),
+        cmocka_unit_test(test_use_anneal_state),
         cmocka_unit_test(test_failed_save_keeps_old),
         cmocka_unit_test(test_params_hash_and_path_keys),
     };

@@ -205,6 +205,60 @@ static void test_skeletons_give_back_the_trajectories(void **state)
     rmtree(dir);
 }
 
+/* --stages: classes are the scenarios used, in label order (a b c here);
+ * 1-2:2,1-3:1 shows a and b's movements twice, then all three's once,
+ * each pass in an order of its own: read back from the trajectories, one
+ * movement per stream position. A plan past the scenarios is refused. */
+static void test_stages(void **state)
+{
+    (void)state;
+    char dir[64], logp[128], traj[128], err[128], bin[256], cmd[2048];
+    tmpdir(dir, sizeof dir);
+    snprintf(logp, sizeof logp, "%s/s.lcmlog", dir);
+    snprintf(traj, sizeof traj, "%s/t.csv", dir);
+    snprintf(err, sizeof err, "%s/err.txt", dir);
+    tool("sodnf-sim", bin, sizeof bin);
+    snprintf(cmd, sizeof cmd, "%s --out %s --trajectories %s --count 2 --scenarios a,b,c --stages 1-2:2,1-3:1 --seed 4 2> %s",
+             bin, logp, traj, err);
+    int rc = system(cmd);
+    assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
+    FILE *f = fopen(traj, "r");
+    char line[512], seq[64] = {0};
+    int last = -1, n = 0;
+    while (fgets(line, sizeof line, f)) {
+        int mv;
+        char sc[8];
+        if (sscanf(line, "%d,%7[^,],", &mv, sc) != 2 || mv == last)
+            continue;
+        assert_int_equal(mv, last + 1);
+        assert_true(n < 63);
+        seq[n++] = sc[0];
+        last = mv;
+    }
+    fclose(f);
+    assert_int_equal(n, 2 * 4 + 6);
+    int a = 0, b = 0, c = 0;
+    for (int i = 0; i < 8; i++) {
+        a += seq[i] == 'a';
+        b += seq[i] == 'b';
+    }
+    assert_int_equal(a, 4);
+    assert_int_equal(b, 4);
+    for (int i = 8; i < 14; i++)
+        c += seq[i] == 'c';
+    assert_int_equal(c, 2); /* the late class, in the last stage only */
+    assert_non_null(strstr(slurp(err), "stage 2: classes 1-3, 1 pass"));
+    snprintf(cmd, sizeof cmd, "%s --out %s --count 2 --scenarios a,b,c --stages 1-4:1 2> %s", bin, logp, err);
+    rc = system(cmd);
+    assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+    assert_non_null(strstr(slurp(err), "stage 1 names class 4, but 3 scenarios are used"));
+    snprintf(cmd, sizeof cmd, "%s --out %s --stages 1-2 2> %s", bin, logp, err);
+    rc = system(cmd);
+    assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+    assert_non_null(strstr(slurp(err), "a stage is FIRST-LAST:PASSES"));
+    rmtree(dir);
+}
+
 static void test_geometry_helpers(void **state)
 {
     (void)state;
@@ -227,6 +281,7 @@ static void test_geometry_helpers(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_stages),
         cmocka_unit_test(test_geometry_helpers),
         cmocka_unit_test(test_final_postures_grasp_within_limits),
         cmocka_unit_test(test_no_movement_collides),

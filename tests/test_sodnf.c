@@ -21,6 +21,8 @@ typedef struct {
     int n, m;
     double *a; /* a[i + j*m] */
     double *u;
+    double *rate; /* per-neuron learning-rate factors, or NULL (all 1) */
+    double *bias; /* added to every step's drive, or NULL */
 } ref_t;
 
 static void ref_present(ref_t *R, const sodnf_params_t *p, const float *q)
@@ -67,14 +69,14 @@ static void ref_present(ref_t *R, const sodnf_params_t *p, const float *q)
                 double w = p->A_w * exp(-(double)d * d / (2 * sigma * sigma)) - p->w_inhib;
                 conv += w * (R->u[y] > 0 ? 1 : 0);
             }
-            unew[x] = R->u[x] + p->dt / p->tau_u * (-R->u[x] + conv + p->r + s[x] - mean);
+            unew[x] = R->u[x] + p->dt / p->tau_u * (-R->u[x] + conv + p->r + s[x] - mean + (R->bias ? R->bias[x] : 0));
         }
         for (int j = 0; j < n; j++) {
             if (up[j] <= 0)
                 continue;
             double nn = 0;
             for (int i = 0; i < m; i++) {
-                R->a[i + j * m] += p->dt / p->tau_a * up[j] * qh[i];
+                R->a[i + j * m] += p->dt / p->tau_a * up[j] * (R->rate ? R->rate[j] : 1) * qh[i];
                 nn += R->a[i + j * m] * R->a[i + j * m];
             }
             for (int i = 0; i < m; i++)
@@ -101,7 +103,7 @@ static void matches_reference(int engine)
     p.tau_a = 5; /* fast learning so the weights visibly move */
     p.k_sigma_w = 8;
     sodnf_t *s = make(&p);
-    ref_t R = {p.n_som, p.n_obs, malloc(sizeof(double) * 48 * 5), malloc(sizeof(double) * 48)};
+    ref_t R = {p.n_som, p.n_obs, malloc(sizeof(double) * 48 * 5), malloc(sizeof(double) * 48), NULL, NULL};
     float *w = malloc(sizeof(float) * 48 * 5);
     sodnf_sol_get_weights(sodnf_sol(s), w);
     for (int i = 0; i < 48 * 5; i++)
@@ -291,6 +293,156 @@ static void test_create_rejects_bad_params(void **state)
     assert_non_null(strstr(err, "tau_u"));
 }
 
+/* use_anneal against the reference, both engines: each neuron learns at
+ * anneal_lr_start^(1 - use/use_anneal) times dt/tau_a (1 once its use
+ * reaches use_anneal), its use growing by u_j / max u after each
+ * presentation it ends active in; the global clock no longer matters. */
+static void use_anneal_matches_reference(int engine, double recruit)
+{
+    sodnf_params_t p;
+    sodnf_params_faithful(&p);
+    p.engine = engine;
+    p.n_som = 48;
+    p.n_obs = 5;
+    p.c_T = 25;
+    p.tau_a = 20;
+    p.k_sigma_w = 8;
+    p.anneal_lr = 1;
+    p.anneal_lr_start = 4;
+    p.T_anneal = 2; /* the global schedule would differ from the first on */
+    p.use_anneal = 1.5;
+    p.recruit = recruit;
+    sodnf_t *s = make(&p);
+    assert_close(sodnf_eta_for(s, 0), p.dt / p.tau_a, 1e-15);
+    double use[48] = {0}, rate[48], bias[48];
+    ref_t R = {48, 5, malloc(sizeof(double) * 48 * 5), malloc(sizeof(double) * 48), rate, recruit > 0 ? bias : NULL};
+    float w[48 * 5];
+    sodnf_sol_get_weights(sodnf_sol(s), w);
+    for (int i = 0; i < 48 * 5; i++)
+        R.a[i] = w[i];
+    float inputs[4][5] = {{1, -2, 0.5f, 3, -1}, {0.2f, 0.1f, -0.4f, 2, 1}, {1, -2, 0.4f, 3, -1}, {-1, -1, 1, 1, 0}};
+    int partial = 0, worn = 0;
+    for (int k = 0; k < 4; k++) {
+        double fm = 0;
+        for (int j = 0; j < 48; j++) {
+            rate[j] = use[j] >= 1.5 ? 1 : pow(4, 1 - use[j] / 1.5);
+            bias[j] = use[j] >= 1.5 ? 0 : 1 - use[j] / 1.5; /* freshness */
+            fm += bias[j] / 48;
+        }
+        for (int j = 0; j < 48; j++)
+            bias[j] = p.C_som * recruit * (bias[j] - fm);
+        sodnf_peak_t c;
+        assert_int_equal(sodnf_present(s, inputs[k], &c), 0);
+        ref_present(&R, &p, inputs[k]);
+        double top = 0;
+        for (int j = 0; j < 48; j++)
+            top = R.u[j] > top ? R.u[j] : top;
+        for (int j = 0; j < 48; j++)
+            if (R.u[j] > 0)
+                use[j] += R.u[j] / top;
+        const double *u = sodnf_dnf_u(sodnf_dnf(s)), *got = sodnf_use(s);
+        for (int j = 0; j < 48; j++) {
+            assert_close(u[j], R.u[j], 1e-4);
+            assert_close(got[j], use[j], 1e-3);
+            partial += rate[j] > 1 && rate[j] < 4;
+            worn += rate[j] == 1;
+        }
+        sodnf_sol_get_weights(sodnf_sol(s), w);
+        for (int i = 0; i < 48 * 5; i++)
+            assert_close(w[i], R.a[i], 1e-5);
+    }
+    /* the comparison covered fresh, part-used and (without recruit, which
+     * sends each input to fresh neurons) worn neurons */
+    assert_true(partial > 0 && (worn > 0 || recruit > 0));
+    free(R.a);
+    free(R.u);
+    sodnf_destroy(s);
+}
+
+static void test_use_anneal_matches_reference(void **state)
+{
+    (void)state;
+    use_anneal_matches_reference(SODNF_ENGINE_DIRECT, 0);
+    use_anneal_matches_reference(SODNF_ENGINE_GRAM, 0);
+    /* recruit: the drive tilted towards the fresh neurons, every step */
+    use_anneal_matches_reference(SODNF_ENGINE_DIRECT, 0.3);
+    use_anneal_matches_reference(SODNF_ENGINE_GRAM, 0.3);
+}
+
+/* Its state: off gives none; set checks every value first and changes
+ * nothing on a bad one; recognition leaves the use alone. The key needs
+ * anneal_lr and is off in the faithful and thesis presets. */
+static void test_use_anneal_state_and_keys(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    const char *presets[] = {"faithful", "thesis"};
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(sodnf_params_preset(&p, presets[k]), 0);
+        assert_true(p.use_anneal == 0);
+    }
+    sodnf_params_faithful(&p);
+    p.n_obs = 5;
+    p.n_som = 48; /* a field that ignites on these inputs (as above) */
+    p.c_T = 25;
+    p.k_sigma_w = 8;
+    sodnf_t *s = make(&p);
+    assert_null(sodnf_use(s));
+    double z[48] = {0};
+    assert_int_equal(sodnf_use_set(s, z, 48), -1);
+    sodnf_destroy(s);
+    p.use_anneal = 3;
+    char err[256];
+    assert_null(sodnf_create(&p, err, sizeof err));
+    assert_non_null(strstr(err, "use_anneal"));
+    p.use_anneal = 0;
+    p.recruit = 0.1;
+    p.anneal_lr = 1;
+    p.T_anneal = 10;
+    assert_null(sodnf_create(&p, err, sizeof err));
+    assert_non_null(strstr(err, "recruit: needs use_anneal"));
+    p.recruit = 0;
+    p.use_anneal = 3;
+    p.anneal_lr = 1;
+    p.T_anneal = 10;
+    uint64_t h_on = sodnf_params_hash(&p);
+    s = make(&p);
+    double use[48];
+    for (int j = 0; j < 48; j++)
+        use[j] = j % 7;
+    assert_int_equal(sodnf_use_set(s, use, 48), 0);
+    assert_memory_equal(sodnf_use(s), use, sizeof use);
+    double bad[3] = {-1e-9, NAN, 2e15};
+    for (int k = 0; k < 3; k++) {
+        double b[48];
+        memcpy(b, use, sizeof b);
+        b[30] = bad[k];
+        assert_int_equal(sodnf_use_set(s, b, 48), -1);
+        assert_memory_equal(sodnf_use(s), use, sizeof use);
+    }
+    assert_int_equal(sodnf_use_set(s, use, 47), -1);
+    float x[5] = {1, -2, 0.5f, 3, -1};
+    sodnf_peak_t c;
+    assert_int_equal(sodnf_recognise(s, x, &c), 0);
+    assert_memory_equal(sodnf_use(s), use, sizeof use);
+    /* learning adds to the use of the neurons active at the end */
+    assert_int_equal(sodnf_present(s, x, &c), 0);
+    const double *u = sodnf_dnf_u(sodnf_dnf(s));
+    int active = 0;
+    for (int j = 0; j < 48; j++) {
+        active += u[j] > 0;
+        assert_true(u[j] > 0 ? sodnf_use(s)[j] > use[j] : sodnf_use(s)[j] == use[j]);
+    }
+    assert_true(active > 0);
+    sodnf_destroy(s);
+    /* hashed when on (a state learnt with it means something else), not
+     * when off (states saved before the key existed resume) */
+    p.use_anneal = 0;
+    assert_true(sodnf_params_hash(&p) != h_on);
+    p.use_anneal = 4;
+    assert_true(sodnf_params_hash(&p) != h_on);
+}
+
 static void test_anneal_schedules(void **state)
 {
     (void)state;
@@ -445,6 +597,8 @@ int main(void)
         cmocka_unit_test(test_bad_input_changes_nothing),
         cmocka_unit_test(test_create_rejects_bad_params),
         cmocka_unit_test(test_anneal_schedules),
+        cmocka_unit_test(test_use_anneal_matches_reference),
+        cmocka_unit_test(test_use_anneal_state_and_keys),
         cmocka_unit_test(test_learning_separates_classes),
         cmocka_unit_test(test_learning_with_extensions),
     };

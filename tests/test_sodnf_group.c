@@ -107,7 +107,8 @@ static void test_som_and_ceiling(void **state)
     assert_int_equal(run(cmd), 0);
     char *s = slurp(out);
     assert_non_null(strstr(s, ",ari_som,nmi_som,purity_som,ari_nn,accuracy_nn,online_places,ari_online,nmi_online,"
-                              "purity_online,auroc_novelty,auroc_place_distance\n"));
+                              "purity_online,auroc_novelty,auroc_place_distance,gwr_nodes,ari_gwr,nmi_gwr,purity_gwr,"
+                              "ari_okmeans,nmi_okmeans,purity_okmeans\n"));
     /* field 24 of the row: the SOM ring's ARI; the directions are clear */
     char *row = strchr(s, '\n') + 1, *p = row;
     for (int k = 0; k < 23; k++)
@@ -154,7 +155,68 @@ static void test_som_and_ceiling(void **state)
     assert_int_not_equal(run(cmd), 0); /* the ceiling needs the vectors */
     snprintf(cmd, sizeof cmd, "%s %s --baseline tree --vectors %s 2> %s", bin, csv, vec, out);
     assert_int_not_equal(run(cmd), 0);
-    assert_non_null(strstr(slurp(out), "is not kmeans, som or kmeans,som"));
+    assert_non_null(strstr(slurp(out), "is not a list of kmeans, som, gwr, okmeans"));
+}
+
+/* The CSV field N (1-based) of the first row of a sodnf-group table. */
+static double csv_field(const char *path, int n)
+{
+    char *p = strchr(slurp(path), '\n') + 1;
+    for (int k = 1; k < n; k++)
+        p = strchr(p, ',') + 1;
+    return atof(p);
+}
+
+/* The online baselines on the four clear clusters (three directions:
+ * judged by side), and --only: the scores over some labels' presentations,
+ * k their number, while the online learners saw every row. */
+static void test_online_baselines_and_only(void **state)
+{
+    (void)state;
+    char csv[128], vec[128], map[128], out[128], only[128], bin[256], cmd[2048];
+    snprintf(csv, sizeof csv, "%s/t5.csv", dir);
+    snprintf(vec, sizeof vec, "%s/v5.csv", dir);
+    snprintf(map, sizeof map, "%s/m5.csv", dir);
+    snprintf(out, sizeof out, "%s/out5.txt", dir);
+    snprintf(only, sizeof only, "%s/only5.csv", dir);
+    write_inputs(csv, vec, map);
+    tool("sodnf-group", bin, sizeof bin);
+    /* scored from presentation 100 on: the network has grown by then */
+    snprintf(cmd, sizeof cmd, "%s %s --criterion side=%s --baseline gwr,okmeans --vectors %s --from 100 --format csv > %s",
+             bin, csv, map, vec, out);
+    assert_int_equal(run(cmd), 0);
+    /* fields 35-39: GWR nodes and ARI, online k-means ARI (its first
+     * three rows are A, B and C: one centre per direction) */
+    double nodes = csv_field(out, 35), ari_gwr = csv_field(out, 36), ari_ok = csv_field(out, 39);
+    assert_true(nodes >= 3 && nodes <= 600);
+    if (!(ari_gwr > 0.95) || !(fabs(ari_ok - 1) < 1e-9))
+        fail_msg("three clear directions: GWR ARI %.3f (%g nodes), online k-means ARI %.3f", ari_gwr, nodes, ari_ok);
+    /* the text names them */
+    snprintf(cmd, sizeof cmd, "%s %s --criterion side=%s --baseline gwr,okmeans --vectors %s > %s", bin, csv, map, vec,
+             out);
+    assert_int_equal(run(cmd), 0);
+    char *s = slurp(out);
+    assert_non_null(strstr(s, "GWR ("));
+    assert_non_null(strstr(s, "online k-means (k  3)"));
+    /* --only A and B from presentation 100 on: two values, 50 scored
+     * presentations; A and B far apart on the ring and in the vectors */
+    FILE *f = fopen(only, "w");
+    fprintf(f, "A,1\nB,1\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s %s --only %s --from 100 --baseline kmeans,okmeans --vectors %s > %s", bin, csv, only,
+             vec, out);
+    assert_int_equal(run(cmd), 0);
+    s = slurp(out);
+    if (!strstr(s, "criterion label (2 values)") || !strstr(s, "ring cut into  2 arcs           1.000") ||
+        !strstr(s, "k-means on the vectors (k  2)   1.000") || !strstr(s, "online k-means (k  2)          1.000"))
+        fail_msg("--only A,B:\n%s", s);
+    /* without it the same range has four labels */
+    snprintf(cmd, sizeof cmd, "%s %s --from 100 > %s", bin, csv, out);
+    assert_int_equal(run(cmd), 0);
+    assert_non_null(strstr(slurp(out), "criterion label (4 values)"));
+    snprintf(cmd, sizeof cmd, "%s %s --only %s/none.csv 2> %s", bin, csv, dir, out);
+    assert_int_equal(run(cmd), 1); /* a file missing: the exit rule's 1 */
+    assert_non_null(strstr(slurp(out), "none.csv"));
 }
 
 static void test_bad_inputs(void **state)
@@ -295,6 +357,7 @@ int main(void)
         cmocka_unit_test(test_online_places_scored_and_novelty_auroc),
         cmocka_unit_test(test_groups_and_scores),
         cmocka_unit_test(test_som_and_ceiling),
+        cmocka_unit_test(test_online_baselines_and_only),
         cmocka_unit_test(test_bad_inputs),
     };
     return cmocka_run_group_tests_name("sodnf-group", tests, setup, teardown);

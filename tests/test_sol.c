@@ -282,6 +282,53 @@ static void test_gram_matches_columns(void **state)
     sodnf_sol_destroy(g);
 }
 
+/* Per-neuron rates, worked by hand: columns e1 and e2 of the plane, both
+ * active at up 1 with q = (3, 4)/5, eta 0.5 and rates 1 and 3:
+ *   a0 = e1 + 0.5 q = (1.3, 0.4) / |.| = (0.9558, 0.2941)
+ *   a1 = e2 + 1.5 q = (0.9, 2.2) / |.| = (0.3786, 0.9255)
+ * The same in Gram space; a NULL table is 1 for all again. */
+static void test_rates_hand_worked(void **state)
+{
+    (void)state;
+    for (int gram = 0; gram < 2; gram++) {
+        sodnf_sol_t *s = sodnf_sol_create(2, 2);
+        assert_non_null(s);
+        float w[4] = {1, 0, 0, 1};
+        sodnf_sol_set_weights(s, w);
+        if (gram)
+            assert_int_equal(sodnf_sol_gram_enable(s, 100), 0);
+        float *q = aligned_alloc(64, 64);
+        memset(q, 0, 64);
+        q[0] = 0.6f;
+        q[1] = 0.8f;
+        double up[2] = {1, 1}, rate[2] = {1, 3}, out[2];
+        int act[2] = {0, 1};
+        sodnf_sol_set_rates(s, rate);
+        if (gram) {
+            sodnf_sol_gram_begin(s, q);
+            sodnf_sol_gram_step(s, up, act, 2, 0, 1, 0.5, out);
+            sodnf_sol_gram_end(s, q);
+        } else
+            sodnf_sol_step(s, q, up, act, 2, 0, 1, 0.5, out);
+        double n0 = sqrt(1.3 * 1.3 + 0.4 * 0.4), n1 = sqrt(0.9 * 0.9 + 2.2 * 2.2);
+        assert_close(sodnf_sol_column(s, 0)[0], 1.3 / n0, 1e-6);
+        assert_close(sodnf_sol_column(s, 0)[1], 0.4 / n0, 1e-6);
+        assert_close(sodnf_sol_column(s, 1)[0], 0.9 / n1, 1e-6);
+        assert_close(sodnf_sol_column(s, 1)[1], 2.2 / n1, 1e-6);
+        sodnf_sol_set_weights(s, w);
+        sodnf_sol_set_rates(s, NULL);
+        if (gram) {
+            sodnf_sol_gram_begin(s, q);
+            sodnf_sol_gram_step(s, up, act, 2, 0, 1, 0.5, out);
+            sodnf_sol_gram_end(s, q);
+        } else
+            sodnf_sol_step(s, q, up, act, 2, 0, 1, 0.5, out);
+        assert_close(sodnf_sol_column(s, 1)[0], 0.3 / sqrt(0.09 + 1.4 * 1.4), 1e-6);
+        free(q);
+        sodnf_sol_destroy(s);
+    }
+}
+
 static void test_bad_sizes(void **state)
 {
     (void)state;
@@ -298,6 +345,7 @@ int main(void)
         T(test_learn_moves_towards_input), T(test_weights_roundtrip),
         T(test_gram_matches_columns),
         cmocka_unit_test(test_bad_sizes),
+        cmocka_unit_test(test_rates_hand_worked),
     };
     return cmocka_run_group_tests_name("sol", tests, NULL, NULL);
 }

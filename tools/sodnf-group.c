@@ -25,6 +25,7 @@
 #include "sodnf/centroid.h"
 #include "sodnf/offline/group.h"
 #include "sodnf/offline/scores.h"
+#include "sodnf/offline/online.h"
 #include "sodnf/offline/som.h"
 #include "sodnf/places.h"
 
@@ -47,6 +48,9 @@ typedef struct {
     double success, agreement;
     double ari_g, nmi_g, pur_g, ari_r, nmi_r, pur_r, ari_k, nmi_k, pur_k, ari_p, nmi_p, pur_p;
     double ari_s, nmi_s, pur_s; /* the ring SOM's winners cut into k arcs */
+    double ari_w, nmi_w, pur_w; /* the GWR network's winners in k groups */
+    double ari_ok, nmi_ok, pur_ok; /* online k-means, fixed k */
+    int gwr_nodes, have_w, have_ok;
     double acc_nn, ari_nn;      /* supervised 1-NN, leave one subject out */
     int places;
     int have_k, have_s, have_nn;
@@ -61,7 +65,9 @@ typedef struct {
     int ncrit;
     long from, to;
     int format; /* 0 text, 1 csv, 2 json */
-    int baseline; /* bits: 1 k-means, 2 the ring SOM */
+    int baseline; /* bits: 1 k-means, 2 the ring SOM, 4 GWR, 8 online k-means */
+    sodnf_labelmap_t only;     /* --only: score these labels' presentations (n 0: all) */
+    double gwr_activity;       /* --gwr_activity: the GWR's a_T (0: its default) */
     const char *vectors[MAX_TRIALS];
     int nvectors;
     sodnf_labelmap_t subjects; /* --ceiling: label -> subject (n 0: none) */
@@ -80,10 +86,18 @@ static const char usage[] =
     "                          'label,value' lines (default: the label itself);\n"
     "                          repeat for several criteria\n"
     "  --from N --to M         scores over presentations N..M-1 only (e.g. the last pass)\n"
-    "  --baseline kmeans|som|kmeans,som  also k-means on the input vectors (given k),\n"
-    "                          and/or a 1-D SOM ring of the field's size trained online on\n"
-    "                          every vector in presentation order (neighbourhood and learning\n"
-    "                          rate annealed), its winners cut into k arcs (needs --vectors)\n"
+    "  --baseline LIST         also, on the input vectors (needs --vectors; LIST of kmeans,\n"
+    "                          som, gwr, okmeans, comma separated): k-means given k, fitted\n"
+    "                          on the scored vectors; a 1-D SOM ring of the field's size\n"
+    "                          (neighbourhood and learning rate annealed), its winners cut\n"
+    "                          into k arcs; a Grow When Required network, its winners'\n"
+    "                          weights in k groups (k-means); online k-means with fixed k\n"
+    "                          (the first k vectors its start). The last three learn online\n"
+    "                          from every vector in presentation order, as the field did,\n"
+    "                          and are judged on their responses over the scored range\n"
+    "  --gwr_activity F        the GWR's insertion threshold a_T (default 0.6)\n"
+    "  --only LABELS.csv       scores over the presentations of these labels only ('label,x'\n"
+    "                          lines; e.g. the classes that came early): k is their number\n"
     "  --places_width F        the k-free readout's kernel sd, F x the median peak width\n"
     "                          (default 0.2)\n"
     "  --places_floor F        its modes under F x the highest are noise (default 0.05)\n"
@@ -107,6 +121,28 @@ static const char usage[] =
     "  --format text|csv|json\n"
     "A table without labels (an unlabelled recording) is grouped by the field's own\n"
     "places: the daemon's online places, or in an older table the k-free readout's.\n";
+
+/* "kmeans,som,gwr,okmeans" (any order, any subset) as bits; -1 for a word
+ * not among them */
+static int baselines_parse(const char *v)
+{
+    static const char *names[] = {"kmeans", "som", "gwr", "okmeans"};
+    int bits = 0;
+    while (*v) {
+        size_t n = strcspn(v, ",");
+        int hit = -1;
+        for (int i = 0; i < 4; i++)
+            if (strlen(names[i]) == n && !strncmp(v, names[i], n))
+                hit = i;
+        if (hit < 0)
+            return -1;
+        bits |= 1 << hit;
+        v += n;
+        if (*v == ',')
+            v++;
+    }
+    return bits;
+}
 
 /* field groups as a clustering: each valid centre to the nearest group
  * (circular mean of its populations' centres); invalid ones a cluster of
@@ -160,6 +196,43 @@ static void scores3(const int *clu, const int *truth, const int *use, int n, int
     *pur = m ? sodnf_scores_purity(a, b, m, kc, kt) : NAN;
     free(a);
     free(b);
+}
+
+/* GWR: the network learns from every vector in order; each scored
+ * presentation is read as the node that won it then, and the nodes that
+ * won scored presentations are put in k groups by their final weights */
+static void baseline_gwr(const opts_t *o, const sodnf_centroids_t *c, const sodnf_vectors_t *v, const int *use,
+                         const int *truth, int nval, const char *vec_path, row_t *w)
+{
+    char err[256] = "out of memory";
+    sodnf_gwr_params_t gp;
+    sodnf_gwr_params_default(&gp, c->field_size[0] > 2 ? c->field_size[0] : 2);
+    if (o->gwr_activity > 0)
+        gp.activity = o->gwr_activity;
+    int *win = malloc(sizeof(int) * ((size_t)v->n + 1)), *lab = malloc(sizeof(int) * ((size_t)c->n + 1));
+    int *ks = malloc(sizeof(int) * ((size_t)c->n + 1)), made = 0, m = 0;
+    float *wt = malloc(sizeof(float) * (size_t)gp.max_nodes * (size_t)v->dim);
+    float *xs = malloc(sizeof(float) * ((size_t)c->n * (size_t)v->dim + 1));
+    if (!win || !lab || !ks || !wt || !xs || sodnf_gwr_run(&gp, v->x, v->n, v->dim, win, wt, &made, err, sizeof err) < 0) {
+        cli_eprintf("sodnf-group: the GWR baseline failed on %s: %s\n", vec_path, err);
+        goto done;
+    }
+    for (int t = 0; t < c->n; t++)
+        if (use[t] && win[t] >= 0)
+            memcpy(xs + (size_t)m++ * v->dim, wt + (size_t)win[t] * v->dim, sizeof(float) * (size_t)v->dim);
+    if (nval > 0 && m >= nval && baseline_kmeans(xs, m, v->dim, nval, 10, o->seed, ks) == 0) {
+        for (int t = 0, j = 0; t < c->n; t++)
+            lab[t] = use[t] && win[t] >= 0 ? ks[j++] : nval;
+        scores3(lab, truth, use, c->n, nval + 1, nval, &w->ari_w, &w->nmi_w, &w->pur_w);
+        w->gwr_nodes = made;
+        w->have_w = 1;
+    }
+done:
+    free(win);
+    free(lab);
+    free(ks);
+    free(wt);
+    free(xs);
 }
 
 static const char *json_num(double x, char *buf)
@@ -412,6 +485,10 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         int nval = 0, *crit = NEW(int, (size_t)npop), bad = 0;
         for (int i = 0; i < npop; i++) {
             const char *val = cr->map.n ? sodnf_labelmap_get(&cr->map, pops[i]) : pops[i];
+            if (o->only.n && !sodnf_labelmap_get(&o->only, pops[i])) {
+                crit[i] = -1; /* not scored (--only): not one of the k */
+                continue;
+            }
             if (!val) {
                 cli_eprintf("sodnf-group: criterion %s has no value for label '%s'\n", cr->name, pops[i]);
                 bad = 1;
@@ -447,8 +524,8 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         double *vc = NEW(double, (size_t)c.n);
         int nv = 0;
         for (int t = 0; t < c.n; t++) {
-            use[t] = pop[t] >= 0 && t >= from && t < to;
-            truth[t] = pop[t] >= 0 ? crit[pop[t]] : 0;
+            use[t] = pop[t] >= 0 && crit[pop[t]] >= 0 && t >= from && t < to;
+            truth[t] = use[t] ? crit[pop[t]] : 0;
             if (use[t] && c.valid[t])
                 vc[nv++] = c.centre[t];
         }
@@ -552,6 +629,20 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             free(sp);
             free(sl);
         }
+        if (o->baseline & 4)
+            baseline_gwr(o, &c, &v, use, truth, nval, vec_path, w);
+        if (o->baseline & 8) {
+            int *win = NEW(int, (size_t)v.n + 1), *ol = NEW(int, (size_t)c.n);
+            if (nval > 0 && sodnf_okmeans_run(v.x, v.n, v.dim, nval, win, err, sizeof err) == 0) {
+                for (int t = 0; t < c.n; t++)
+                    ol[t] = use[t] && win[t] >= 0 ? win[t] : nval;
+                scores3(ol, truth, use, c.n, nval + 1, nval, &w->ari_ok, &w->nmi_ok, &w->pur_ok);
+                w->have_ok = 1;
+            } else
+                cli_eprintf("sodnf-group: online k-means failed on %s: %s\n", vec_path, err);
+            free(win);
+            free(ol);
+        }
         if (o->subjects.n) {
             /* the ceiling: what a supervised nearest neighbour reaches on
              * the same vectors, never matching a subject with itself */
@@ -609,14 +700,21 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         if (o->baseline & 1) {
             /* fitted on the scored range only: the vectors the field was
              * judged on */
-            int *kl = calloc((size_t)v.n, sizeof(int));
-            int r0 = (int)from, rn = (int)(to - from);
-            if (rn >= nval && baseline_kmeans(v.x + (size_t)r0 * v.dim, rn, v.dim, nval, 10, o->seed, kl + r0) == 0) {
+            int *kl = calloc((size_t)v.n, sizeof(int)), *ks = calloc((size_t)v.n + 1, sizeof(int)), rn = 0;
+            float *xs = malloc(sizeof(float) * ((size_t)v.n * (size_t)v.dim + 1));
+            for (int t = 0; xs && t < c.n; t++)
+                if (use[t])
+                    memcpy(xs + (size_t)rn++ * v.dim, v.x + (size_t)t * v.dim, sizeof(float) * (size_t)v.dim);
+            if (kl && ks && xs && rn >= nval && baseline_kmeans(xs, rn, v.dim, nval, 10, o->seed, ks) == 0) {
+                for (int t = 0, j = 0; t < c.n; t++)
+                    kl[t] = use[t] ? ks[j++] : 0;
                 w->have_k = 1;
                 scores3(kl, truth, use, c.n, nval, nval, &w->ari_k, &w->nmi_k, &w->pur_k);
             } else
-                cli_eprintf("sodnf-group: k-means failed on %s (k %d, %d vectors)\n", vec_path, nval, v.n);
+                cli_eprintf("sodnf-group: k-means failed on %s (k %d, %d vectors)\n", vec_path, nval, rn);
             free(kl);
+            free(ks);
+            free(xs);
         }
         if (o->format == 0) {
             cli_printf("  criterion %s (%d values): groups agree on %.0f%% of population pairs%s\n",
@@ -633,6 +731,11 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
                 cli_printf("      k-means on the vectors (k %2d)  %6.3f %6.3f %6.3f\n", nval, w->ari_k, w->nmi_k, w->pur_k);
             if (w->have_s)
                 cli_printf("      SOM ring cut into %2d arcs      %6.3f %6.3f %6.3f\n", nval, w->ari_s, w->nmi_s, w->pur_s);
+            if (w->have_w)
+                cli_printf("      GWR (%4d nodes) in %2d groups  %6.3f %6.3f %6.3f\n", w->gwr_nodes, nval, w->ari_w, w->nmi_w,
+                           w->pur_w);
+            if (w->have_ok)
+                cli_printf("      online k-means (k %2d)         %6.3f %6.3f %6.3f\n", nval, w->ari_ok, w->nmi_ok, w->pur_ok);
             if (w->have_nn)
                 cli_printf("      supervised 1-NN, leave one subject out: ARI %.3f, accuracy %.3f\n", w->ari_nn,
                        w->acc_nn);
@@ -682,7 +785,8 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
         cli_printf("file,criterion,presentations,success,success_ok,populations,kept,groups,agreement,exact,"
                "ari_groups,nmi_groups,purity_groups,ari_ring,nmi_ring,purity_ring,ari_kmeans,nmi_kmeans,purity_kmeans,"
                "places,ari_places,nmi_places,purity_places,ari_som,nmi_som,purity_som,ari_nn,accuracy_nn,"
-               "online_places,ari_online,nmi_online,purity_online,auroc_novelty,auroc_place_distance\n");
+               "online_places,ari_online,nmi_online,purity_online,auroc_novelty,auroc_place_distance,"
+               "gwr_nodes,ari_gwr,nmi_gwr,purity_gwr,ari_okmeans,nmi_okmeans,purity_okmeans\n");
         for (int i = 0; i < n; i++) {
             row_t *w = &rows[i];
             sodnf_csv_put_string(stdout, w->file);
@@ -708,9 +812,17 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
             else
                 cli_printf(",,,,");
             if (w->have_auroc)
-                cli_printf("%.6f,%.6f\n", w->auroc_nov, w->auroc_dist);
+                cli_printf("%.6f,%.6f,", w->auroc_nov, w->auroc_dist);
             else
-                cli_printf(",\n");
+                cli_printf(",,");
+            if (w->have_w)
+                cli_printf("%d,%.6f,%.6f,%.6f,", w->gwr_nodes, w->ari_w, w->nmi_w, w->pur_w);
+            else
+                cli_printf(",,,,");
+            if (w->have_ok)
+                cli_printf("%.6f,%.6f,%.6f\n", w->ari_ok, w->nmi_ok, w->pur_ok);
+            else
+                cli_printf(",,\n");
         }
         return;
     }
@@ -737,6 +849,12 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
             if (w->have_s)
                 cli_printf(", \"som_ring\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_s, w->nmi_s,
                        w->pur_s);
+            if (w->have_w)
+                cli_printf(", \"gwr\": {\"nodes\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->gwr_nodes,
+                           w->ari_w, w->nmi_w, w->pur_w);
+            if (w->have_ok)
+                cli_printf(", \"online_kmeans\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_ok,
+                           w->nmi_ok, w->pur_ok);
             if (w->have_nn)
                 cli_printf(", \"nn_loso\": {\"ari\": %.6f, \"accuracy\": %.6f}", w->ari_nn, w->acc_nn);
             if (w->have_o)
@@ -837,14 +955,18 @@ int main(int argc, char **argv)
             if (o.format < 0)
                 cli_fail(&cl, "--format: '%s' is not text, csv or json", v);
         } else if (cli_opt(&cl, "baseline", &v)) {
-            int b = !v ? 0 : !strcmp(v, "kmeans") ? 1 : !strcmp(v, "som") ? 2
-                    : (!strcmp(v, "kmeans,som") || !strcmp(v, "som,kmeans")) ? 3 : -1;
-            if (b < 0)
-                cli_fail(&cl, "--baseline: '%s' is not kmeans, som or kmeans,som", v);
+            int b = v ? baselines_parse(v) : 0;
+            if (b <= 0)
+                cli_fail(&cl, "--baseline: '%s' is not a list of kmeans, som, gwr, okmeans", v ? v : "");
             else
                 o.baseline |= b;
+        } else if (cli_opt(&cl, "only", &v)) {
+            sodnf_labelmap_free(&o.only);
+            if (v && cli_readable(&cl, "--only", v) == 0 && sodnf_labelmap_read(v, &o.only, err, sizeof err) < 0)
+                cli_fail(&cl, "--only %s: %s", v, err);
         } else if (cli_opt_double(&cl, "places_width", 0.01, 10, &o.places_width) ||
-                   cli_opt_double(&cl, "places_floor", 0, 0.99, &o.places_floor)) {
+                   cli_opt_double(&cl, "places_floor", 0, 0.99, &o.places_floor) ||
+                   cli_opt_double(&cl, "gwr_activity", 0.001, 0.999, &o.gwr_activity)) {
         } else if (cli_opt(&cl, "ceiling", &v)) {
             sodnf_labelmap_free(&o.subjects);
             if (v && cli_readable(&cl, "--subjects", v) == 0 && sodnf_labelmap_read(v, &o.subjects, err, sizeof err) < 0)
@@ -937,6 +1059,7 @@ int main(int argc, char **argv)
         sodnf_labelmap_free(&o.crit[c].map);
     sodnf_labelmap_free(&o.subjects);
     sodnf_labelmap_free(&o.seen);
+    sodnf_labelmap_free(&o.only);
     if (fflush(stdout) != 0 || ferror(stdout)) {
         cli_eprintf("sodnf-group: writing the results failed: %s\n", strerror(errno ? errno : EIO));
         return 1;

@@ -60,52 +60,6 @@ static void note(void *user, const char *line)
     cli_eprintf("%s%s\n", line[0] == ' ' ? "" : "sodnf-import: ", line);
 }
 
-/* --stages "1-11:2,1-21:2": each stage a range of classes (1-based, in the
- * sorted order of the demonstrations' labels) and a number of passes. */
-#define MAX_STAGES 16
-typedef struct {
-    int lo, hi, passes;
-} stage_t;
-
-static int parse_stages(const char *plan, stage_t *st, char *err, size_t errlen)
-{
-    int n = 0;
-    const char *p = plan;
-    while (*p) {
-        int lo, hi, passes, used = 0;
-        if (sscanf(p, "%d-%d:%d%n", &lo, &hi, &passes, &used) != 3) {
-            used = 0;
-            if (sscanf(p, "%d:%d%n", &lo, &passes, &used) != 2) {
-                snprintf(err, errlen, "'%s': a stage is FIRST-LAST:PASSES (classes 1-based), stages apart by commas",
-                         p);
-                return -1;
-            }
-            hi = lo;
-        }
-        if (lo < 1 || hi < lo || passes < 1 || passes > 1000) {
-            snprintf(err, errlen, "'%.*s': classes from 1, LAST >= FIRST, passes 1..1000", used, p);
-            return -1;
-        }
-        if (n == MAX_STAGES) {
-            snprintf(err, errlen, "more than %d stages", MAX_STAGES);
-            return -1;
-        }
-        st[n++] = (stage_t){lo, hi, passes};
-        p += used;
-        if (*p == ',')
-            p++;
-        else if (*p) {
-            snprintf(err, errlen, "'%s': expected ',' between stages", p);
-            return -1;
-        }
-    }
-    if (!n) {
-        snprintf(err, errlen, "no stage");
-        return -1;
-    }
-    return n;
-}
-
 static int cmp_name(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 
 /* The demonstrations' distinct labels, sorted: the classes of a plan. */
@@ -125,7 +79,7 @@ static char **sorted_classes(const sodnf_import_t *im, int *n)
     return c;
 }
 
-static int in_stage(char **classes, int n, const char *label, const stage_t *s)
+static int in_stage(char **classes, int n, const char *label, const cli_stage_t *s)
 {
     char *key = (char *)label;
     char **hit = bsearch(&key, classes, (size_t)n, sizeof *classes, cmp_name);
@@ -189,14 +143,14 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
     }
     /* the stream: stages of classes, each a number of passes (without
      * --stages one stage, every demonstration, --repeat passes) */
-    stage_t stage[MAX_STAGES];
+    cli_stage_t stage[CLI_MAX_STAGES];
     int nstage = 1, shown = 0;
-    stage[0] = (stage_t){1, INT32_MAX, o->repeat};
+    stage[0] = (cli_stage_t){1, INT32_MAX, o->repeat};
     char **classes = NULL;
     int nclass = 0;
     if (o->stages) {
         char perr[256];
-        if ((nstage = parse_stages(o->stages, stage, perr, sizeof perr)) < 0) {
+        if ((nstage = cli_stages_parse(o->stages, stage, perr, sizeof perr)) < 0) {
             cli_eprintf("sodnf-import: --stages: %s\n", perr);
             lcm_eventlog_destroy(log);
             sodnf_outfile_abort(&lo);
@@ -419,9 +373,9 @@ int main(int argc, char **argv)
             cli_flag(&cl, "no_markers", &no_markers) || cli_opt_u64(&cl, "seed", &o.seed) ||
             cli_opt_int(&cl, "repeat", 1, 1000, &o.repeat)) {
         } else if (cli_opt(&cl, "stages", &o.stages)) {
-            stage_t st[MAX_STAGES];
+            cli_stage_t st[CLI_MAX_STAGES];
             char perr[256];
-            if (o.stages && parse_stages(o.stages, st, perr, sizeof perr) < 0)
+            if (o.stages && cli_stages_parse(o.stages, st, perr, sizeof perr) < 0)
                 cli_fail(&cl, "--stages: %s", perr);
         } else if (cli_opt(&cl, "actions", &v)) {
             snprintf(o.r.actions, sizeof o.r.actions, "%s", v ? v : "");

@@ -33,6 +33,7 @@ typedef struct {
     uint64_t seed;
     double noise, drop, inferred, rate, rest;
     char scenarios[64];
+    char stages[128];
 } opts_t;
 
 static const sodnf_config_key_t keys[] = {
@@ -45,6 +46,9 @@ static const sodnf_config_key_t keys[] = {
     {"rate", SODNF_CONFIG_DOUBLE, offsetof(opts_t, rate), 1, 1000, "Hz", "tracker frame rate", NULL},
     {"rest", SODNF_CONFIG_DOUBLE, offsetof(opts_t, rest), 0, 60, "s", "resting frames between movements", NULL},
     {"scenarios", SODNF_CONFIG_STRING, offsetof(opts_t, scenarios), 0, 0, "", "comma-separated scenario labels (default: empty, every one of a-j)", NULL},
+    {"stages", SODNF_CONFIG_STRING, offsetof(opts_t, stages), 0, 0, "",
+     "class-incremental stream, e.g. 1-5:2,1-10:2: each stage a range of the scenarios used (1-based, in label "
+     "order) and its passes over their movements, each pass shuffled (default: empty, every movement once)", NULL},
 };
 
 typedef struct {
@@ -89,7 +93,7 @@ static int write_maps(const char *dir)
 
 int main(int argc, char **argv)
 {
-    opts_t o = {20, 0, 1, 0.005, 0.01, 0.02, 30, 0.3, ""};
+    opts_t o = {20, 0, 1, 0.005, 0.01, 0.02, 30, 0.3, "", ""};
     sodnf_config_group_t g = {keys, sizeof keys / sizeof keys[0], &o};
     const char *out = NULL, *traj = NULL, *maps = NULL;
     char usage[4096];
@@ -132,8 +136,26 @@ int main(int argc, char **argv)
     } else
         for (int k = 0; k < 10; k++)
             use[k] = 1;
-    for (int k = 0; k < 10; k++)
+    int rank[10]; /* a scenario's class in a stage plan: 1.. in label order */
+    for (int k = 0; k < 10; k++) {
         nuse += use[k];
+        rank[k] = use[k] ? nuse : 0;
+    }
+    cli_stage_t stage[CLI_MAX_STAGES];
+    int nstage = 0;
+    if (o.stages[0]) {
+        char perr[256];
+        if ((nstage = cli_stages_parse(o.stages, stage, perr, sizeof perr)) < 0) {
+            cli_eprintf("sodnf-sim: stages: %s\n", perr);
+            return 2;
+        }
+        for (int q = 0; q < nstage; q++)
+            if (stage[q].hi > nuse) {
+                cli_eprintf("sodnf-sim: stages: stage %d names class %d, but %d scenarios are used\n", q + 1,
+                            stage[q].hi, nuse);
+                return 2;
+            }
+    }
     if (maps && write_maps(maps) < 0) {
         cli_eprintf("sodnf-sim: cannot write the maps in %s: %s\n", maps, strerror(errno));
         return 1;
@@ -199,6 +221,33 @@ int main(int argc, char **argv)
         items[i - 1] = items[j];
         items[j] = t;
     }
+    /* the stream: every movement once, or the stages' passes, each pass
+     * over its classes' movements in an order of its own */
+    size_t ns = n;
+    for (int q = 0; q < nstage; q++) {
+        size_t per = 0;
+        for (size_t i = 0; i < n; i++)
+            per += rank[items[i].scenario] >= stage[q].lo && rank[items[i].scenario] <= stage[q].hi;
+        ns += per * (size_t)stage[q].passes;
+    }
+    if (nstage)
+        ns -= n;
+    size_t *order = cli_xrealloc("sodnf-sim", NULL, ns ? ns : 1, sizeof(size_t)), no = 0;
+    if (!nstage)
+        for (size_t i = 0; i < n; i++)
+            order[no++] = i;
+    for (int q = 0; q < nstage; q++)
+        for (int pass = 0; pass < stage[q].passes; pass++) {
+            size_t from = no;
+            for (size_t i = 0; i < n; i++)
+                if (rank[items[i].scenario] >= stage[q].lo && rank[items[i].scenario] <= stage[q].hi)
+                    order[no++] = i;
+            for (size_t i = no - from; i > 1; i--) {
+                size_t j = sodnf_rng_below(&r, i), t = order[from + i - 1];
+                order[from + i - 1] = order[from + j];
+                order[from + j] = t;
+            }
+        }
     char err[SODNF_PATH_MAX + 256];
     sodnf_outfile_t lo, to;
     memset(&to, 0, sizeof to);
@@ -209,6 +258,7 @@ int main(int argc, char **argv)
         if (sodnf_paths_distinct(use, 2, perr, sizeof perr) < 0) {
             cli_eprintf("sodnf-sim: %s\n", perr);
             free(items);
+            free(order);
             return 2;
         }
     }
@@ -218,6 +268,7 @@ int main(int argc, char **argv)
         cli_eprintf("sodnf-sim: %s\n", log ? err : (lo.active ? strerror(errno) : err));
         sodnf_outfile_abort(&lo);
         free(items);
+            free(order);
         return 1;
     }
     FILE *tf = traj ? sodnf_outfile_open(&to, traj, NULL, 0, err, sizeof err) : NULL;
@@ -226,6 +277,7 @@ int main(int argc, char **argv)
         lcm_eventlog_destroy(log);
         sodnf_outfile_abort(&lo);
         free(items);
+            free(order);
         return 1;
     }
     int wbad = 0;
@@ -244,8 +296,8 @@ int main(int argc, char **argv)
     uint64_t frames = 0, dropped = 0;
     unsigned char buf[1024];
     cli_progress_init(&prog, "sodnf-sim writing");
-    for (size_t i = 0; i < n; i++) {
-        const item_t *it = &items[i];
+    for (size_t oi = 0; oi < no; oi++) {
+        const item_t *it = &items[order[oi]];
         const sodnf_sim_move_t *m = &it->move;
         int nf = (int)lround(m->duration * (1 + 0.1 * (2 * sodnf_rng_uniform(&r) - 1)) * o.rate) + 1;
         int nrest = (int)lround(o.rest * o.rate);
@@ -258,7 +310,7 @@ int main(int argc, char **argv)
             double th[7];
             sodnf_sim_theta_at(&arm, m, f < 0 ? 0 : (double)f / (nf - 1), th);
             if (tf && f >= 0)
-                fprintf(tf, "%zu,%s,%d,%" PRId64 ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", i, label, f, t,
+                fprintf(tf, "%zu,%s,%d,%" PRId64 ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", oi, label, f, t,
                         th[0], th[1], th[2], th[3], th[4], th[5], th[6]);
             if (o.drop > 0 && sodnf_rng_uniform(&r) < o.drop && f > 0 && f < nf - 1) {
                 dropped++;
@@ -287,6 +339,8 @@ int main(int argc, char **argv)
                 lcm_eventlog_destroy(log);
                 sodnf_outfile_abort(&lo);
                 sodnf_outfile_abort(&to);
+                free(items);
+                free(order);
                 return 1;
             }
             frames++;
@@ -295,8 +349,8 @@ int main(int argc, char **argv)
                 wbad |= ml < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_MARKER, t, buf, ml) < 0;
             }
         }
-        if ((i & 255) == 0)
-            cli_progress_update(&prog, (double)i, (double)n, "movements");
+        if ((oi & 255) == 0)
+            cli_progress_update(&prog, (double)oi, (double)no, "movements");
     }
     cli_progress_end(&prog);
     if (sodnf_msg_log_finish(log) < 0 || wbad) {
@@ -304,17 +358,24 @@ int main(int argc, char **argv)
                 strerror(errno ? errno : EIO));
         sodnf_outfile_abort(&lo);
         sodnf_outfile_abort(&to);
+        free(items);
+        free(order);
         return 1;
     }
     if (sodnf_outfile_commit(&lo, err, sizeof err) < 0 ||
         (tf && sodnf_outfile_commit(&to, err, sizeof err) < 0)) {
         cli_eprintf("sodnf-sim: %s\n", err);
         sodnf_outfile_abort(&to);
+        free(items);
+        free(order);
         return 1;
     }
+    for (int q = 0; q < nstage; q++)
+        cli_eprintf("sodnf-sim: stage %d: classes %d-%d, %d pass%s\n", q + 1, stage[q].lo, stage[q].hi,
+                    stage[q].passes, stage[q].passes > 1 ? "es" : "");
     cli_eprintf("sodnf-sim: %zu movements, %" PRIu64 " frames (%" PRIu64 " dropped) to %s in %.1f s "
                     "(planning %.1f s), seed %" PRIu64 "\n",
-            n, frames, dropped, out, cli_now() - t0, t_plan, o.seed);
+            no, frames, dropped, out, cli_now() - t0, t_plan, o.seed);
     for (int k = 0; k < 10; k++) {
         if (!use[k])
             continue;
@@ -324,5 +385,6 @@ int main(int argc, char **argv)
         cli_eprintf("\n");
     }
     free(items);
+            free(order);
     return 0;
 }

@@ -6,16 +6,19 @@
  * counters) so that a restarted daemon resumes where it stopped.
  *
  * Layout (native byte order, little-endian on every supported robot):
- *   "SODNFCK\0", u32 version (2), u32 n_obs, u32 n_som, u64 params hash,
+ *   "SODNFCK\0", u32 version (3), u32 n_obs, u32 n_som, u64 params hash,
  *   i64 presentations, i64 demo_index, u64 rng[4], i32 has_spare, f64 spare,
  *   u32 nv, f64 vector state[nv], u32 nc, u64 counters[nc],
  *   u32 nx, u64 extra[nx], f32 weights[n_obs * n_som] (column per neuron),
  *   u64 places_len, the places state (places_len bytes, sodnf/places.h),
+ *   u64 use_len, f64 use[n_som] of use_anneal (sodnf_use; use_len 0 and
+ *   nothing when it is off),
  *   u64 gram_len, the gram engine's G and refresh position (gram_len
  *   bytes, sodnf_sol_gram_state_*; 0 for the direct engine),
  *   u64 FNV-1a hash of every byte before it.
- * Version 1 (before places) has no places part; it loads with no places,
- * which the next presentations build again.
+ * Version 2 has no use part (use_anneal did not exist: it loads as off);
+ * version 1 (before places) has no places part either; it loads with no
+ * places, which the next presentations build again.
  * The params hash covers the engine and vector parameters: a file made
  * with other ones is refused (its weights would mean something else).
  *

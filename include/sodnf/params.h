@@ -50,6 +50,19 @@ typedef struct {
                          * gram (the step in Gram space; docs/performance.md)
                          * or auto (the default: the faster for the sizes) */
     int gram_refresh;   /* presentations between exact refreshes of G = a^T a */
+    /* extension (docs/model.md §5b): each neuron's learning rate follows
+     * the anneal_lr schedule on its own clock, its use (the presentations
+     * it was active in at the end, each weighted by its share of the
+     * peak's height), over use_anneal uses, instead of the global clock;
+     * 0 = off (the faithful and thesis presets). Needs anneal_lr. */
+    double use_anneal;
+    /* extension (docs/model.md §5b): novel inputs recruit fresh neurons.
+     * Every step adds C_som x recruit x (f_j - mean f) to the drive, f_j
+     * = 1 - use_j / use_anneal clipped to 0..1 (1: never used, 0: worn): a
+     * familiar input still drives its worn place hardest, one that
+     * matches nothing well lands where nothing was learnt. 0 = off; needs
+     * use_anneal. */
+    double recruit;
 } sodnf_params_t;
 
 /* The defaults: the measured single-peak field (docs/model.md §5) with the three

@@ -59,9 +59,18 @@ int64_t sodnf_presentations(const sodnf_t *s);
 void sodnf_set_presentations(sodnf_t *s, int64_t n);
 
 /* sigma_w (neurons) and learning rate eta = dt/tau_a x schedule that the
- * next presentation will use. */
+ * next presentation will use (with use_anneal the schedule is each
+ * neuron's, sodnf_use, and eta_for gives dt/tau_a). */
 double sodnf_sigma_for(const sodnf_t *s, int64_t presentation);
 double sodnf_eta_for(const sodnf_t *s, int64_t presentation);
+
+/* use_anneal's state: each neuron's use so far (n_som values; NULL when
+ * use_anneal is 0). _check: 0 if use (n values) is a state this engine can
+ * take (use_anneal on, n = n_som, every value in 0..1e15), else -1; _set
+ * checks, then copies and recomputes the rates (-1 and nothing changed). */
+const double *sodnf_use(const sodnf_t *s);
+int sodnf_use_check(const sodnf_t *s, const double *use, int n);
+int sodnf_use_set(sodnf_t *s, const double *use, int n);
 
 /* The parts, for checkpoints, tests and tools. Owned by s. */
 sodnf_sol_t *sodnf_sol(sodnf_t *s);

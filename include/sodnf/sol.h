@@ -58,6 +58,12 @@ void sodnf_sol_set_weights(sodnf_sol_t *s, const float *in);
 void sodnf_sol_step(sodnf_sol_t *s, const float *qhat, const double *up, const int *active, int n_active,
               double k_bp, double C_som, double eta, double *s_out);
 
+/* Per-neuron factors of the learning rate (n_som values, read by every
+ * later step of both engines: h = eta up[j] rate[j]); NULL (the start)
+ * means 1 for all. Not copied: the caller keeps them alive and may change
+ * them between presentations (sodnf.c's use_anneal). */
+void sodnf_sol_set_rates(sodnf_sol_t *s, const double *rate);
+
 /* The last z computed by sodnf_sol_step (sodnf_sol_stride floats), for tests. */
 const float *sodnf_sol_last_z(const sodnf_sol_t *s);
 

@@ -14,8 +14,9 @@
 #include <unistd.h>
 
 static const char MAGIC[8] = {'S', 'O', 'D', 'N', 'F', 'C', 'K', 0};
-/* 2: the places state after the weights; 1 (no places) still loads */
-#define VERSION 2u
+/* 3: use_anneal's per-neuron use after the places; 2 (none: use_anneal
+ * off, which the params hash makes sure of) and 1 (no places) still load */
+#define VERSION 3u
 
 #define fnv sodnf_fnv1a
 #define FNV0 SODNF_FNV_INIT
@@ -41,7 +42,12 @@ uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl)
          * then resume under --path_share 0 */
         int timeonly = p.vec.path_share == 0 &&
                        (!strncmp(line, "path_share = ", 13) || !strncmp(line, "path_floor = ", 13));
-        if (strncmp(line, "engine = ", 9) != 0 && strncmp(line, "gram_refresh = ", 15) != 0 && !timeonly)
+        /* use_anneal off is the model as it was before the key: states
+         * saved then resume */
+        int useoff = (p.eng.use_anneal == 0 && !strncmp(line, "use_anneal = ", 13)) ||
+                     (p.eng.recruit == 0 && !strncmp(line, "recruit = ", 10));
+        if (strncmp(line, "engine = ", 9) != 0 && strncmp(line, "gram_refresh = ", 15) != 0 && !timeonly &&
+            !useoff)
             h = fnv(h, line, len);
         line += len;
     }
@@ -85,7 +91,8 @@ size_t sodnf_checkpoint_size_max(const sodnf_pipeline_t *cpl, int nx)
     size_t nv = sodnf_vector_state_len(sodnf_pipeline_vector(pl));
     return 8 + 3 * 4 + 8 + 2 * 8 + 4 * 8 + 4 + 8 + 4 + sizeof(double) * nv + 4 + 8 * SODNF_PIPE_COUNT + 4 +
            8 * (size_t)(nx > 0 ? nx : 0) + sizeof(float) * (size_t)sodnf_sol_n_obs(sol) * (size_t)sodnf_sol_n_som(sol) +
-           8 + sodnf_places_state_size_max(sodnf_pipeline_places(pl)) + 8 + sodnf_sol_gram_state_size_max(sol) + 8 +
+           8 + sodnf_places_state_size_max(sodnf_pipeline_places(pl)) + 8 + sizeof(double) * (size_t)sodnf_sol_n_som(sol) +
+           8 + sodnf_sol_gram_state_size_max(sol) + 8 +
            scratch_bytes(pl) + 8;
 }
 
@@ -150,6 +157,10 @@ int sodnf_checkpoint_encode(const sodnf_pipeline_t *cpl, const uint64_t *extra, 
         w.n += plen;
     } else
         w.bad = 1;
+    const double *use = sodnf_use(eng);
+    put_u64(&w, use ? sizeof(double) * (uint64_t)n_som : 0);
+    if (use)
+        put(&w, use, sizeof(double) * (size_t)n_som);
     put_u64(&w, glen);
     if (!w.bad && glen <= w.cap - w.n) {
         if (glen)
@@ -332,7 +343,7 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
     uint64_t hash, rs[4];
     int64_t pres, demo;
     int32_t has_spare;
-    double spare, *vs = NULL;
+    double spare, *vs = NULL, *use_copy = NULL;
     uint64_t counts[SODNF_PIPE_COUNT];
     if (get(&r, magic, 8) || memcmp(magic, MAGIC, 8) != 0) {
         why = "not a sodnf checkpoint (bad magic)";
@@ -342,7 +353,7 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         why = "checksum mismatch: the file is corrupt or truncated";
         goto bad;
     }
-    if (get(&r, &version, 4) || (version != 1 && version != VERSION)) {
+    if (get(&r, &version, 4) || version < 1 || version > VERSION) {
         why = "unsupported version";
         goto bad;
     }
@@ -415,6 +426,7 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
                                   "learns: hand-made or corrupt)",
                      path, j, sqrt(q), SODNF_CHECKPOINT_NORM_TOL);
             free(vs);
+            free(use_copy);
             free(buf);
             errno = SODNF_EDAMAGED;
             return -1;
@@ -435,6 +447,37 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         pstate = r.p;
         r.p += plen;
         r.left -= plen;
+    }
+    uint64_t ulen = 0;
+    const double *ustate = NULL;
+    if (version >= 3) {
+        if (get(&r, &ulen, 8) || ulen > r.left || ulen % sizeof(double)) {
+            why = "truncated or inconsistent neuron use";
+            goto bad;
+        }
+        ustate = (const double *)(const void *)r.p; /* 8-aligned: copied below */
+        r.p += ulen;
+        r.left -= ulen;
+    }
+    /* a state made with use_anneal has it, one without has none (the
+     * params hash has matched, so only damage gets here otherwise) */
+    if ((ulen != 0) != (sodnf_use(eng) != NULL)) {
+        why = "neuron use missing or unexpected (use_anneal)";
+        goto bad;
+    }
+    if (ulen) {
+        use_copy = malloc(ulen);
+        if (!use_copy) {
+            why = "out of memory for the neuron use";
+            goto bad;
+        }
+        memcpy(use_copy, ustate, ulen);
+        if (sodnf_use_check(eng, use_copy, (int)(ulen / sizeof(double))) < 0) {
+            why = "invalid neuron use (another field size, or values out of 0..1e15)";
+            goto bad;
+        }
+    }
+    if (version >= 2) {
         if (get(&r, &glen, 8) || glen != r.left) {
             why = "truncated or inconsistent Gram matrix";
             goto bad;
@@ -454,6 +497,8 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         sodnf_places_destroy(check);
         if (!ok) {
             snprintf(err, errlen, "%s: %s", path, perr);
+            free(vs);
+            free(use_copy);
             free(buf);
             errno = SODNF_EDAMAGED;
             return -1;
@@ -475,6 +520,8 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         char perr[256];
         sodnf_places_state_set(places, pstate, plen, perr, sizeof perr); /* checked above */
     }
+    if (use_copy)
+        sodnf_use_set(eng, use_copy, (int)(ulen / sizeof(double))); /* checked above */
     sodnf_rng_t *rng = sodnf_rng(eng);
     memcpy(rng->s, rs, sizeof rs);
     rng->has_spare = has_spare;
@@ -489,11 +536,13 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         *nx = n;
     }
     free(vs);
+    free(use_copy);
     free(buf);
     return 0;
 bad:
     snprintf(err, errlen, "%s: %s", path, why);
     free(vs);
+    free(use_copy);
     free(buf);
     errno = other ? SODNF_EOTHER : SODNF_EDAMAGED;
     return -1;

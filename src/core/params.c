@@ -36,6 +36,12 @@ static const sodnf_config_key_t keys[] = {
      "direct|gram|auto"},
     K(gram_refresh, SODNF_CONFIG_INT, 1, 1 << 30, "presentations",
       "gram engine: presentations between exact refreshes of G = a^T a"),
+    K(use_anneal, SODNF_CONFIG_DOUBLE, 0, 1e9, "uses",
+      "extension: anneal each neuron's learning rate by its own use over this many uses, not by the global "
+      "clock (0 = off; needs anneal_lr)"),
+    K(recruit, SODNF_CONFIG_DOUBLE, 0, 10, "",
+      "extension: drive towards neurons little used, x C_som, so that novel inputs recruit them (0 = off; "
+      "needs use_anneal)"),
 };
 
 const sodnf_config_key_t *sodnf_params_keys(size_t *n)
@@ -156,6 +162,15 @@ int sodnf_params_validate(const sodnf_params_t *p, char *err, size_t errlen)
         snprintf(err, errlen, "T_anneal: must be > 0 when anneal_sigma or anneal_lr is on");
         return -1;
     }
+    if (p->use_anneal > 0 && !p->anneal_lr) {
+        snprintf(err, errlen, "use_anneal: needs anneal_lr 1 (it runs the learning-rate schedule on each "
+                              "neuron's use)");
+        return -1;
+    }
+    if (p->recruit > 0 && !(p->use_anneal > 0)) {
+        snprintf(err, errlen, "recruit: needs use_anneal > 0 (a neuron's use says how fresh it is)");
+        return -1;
+    }
     if (p->anneal_lr && p->dt * p->anneal_lr_start > p->tau_a) {
         snprintf(err, errlen, "anneal_lr_start: %g x dt exceeds tau_a, the update would overshoot",
                  p->anneal_lr_start);
@@ -170,6 +185,11 @@ uint64_t sodnf_params_hash(const sodnf_params_t *p)
     uint64_t h = SODNF_FNV_INIT;
     char buf[SODNF_CONFIG_STRING_MAX + 32];
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+        /* a key added later is hashed only when on: the states saved
+         * before it existed mean the same as its off value */
+        if ((strcmp(keys[i].name, "use_anneal") == 0 && p->use_anneal == 0) ||
+            (strcmp(keys[i].name, "recruit") == 0 && p->recruit == 0))
+            continue;
         sodnf_config_format(&keys[i], p, buf, sizeof buf);
         h = sodnf_fnv1a(h, keys[i].name, strlen(keys[i].name));
         h = sodnf_fnv1a(h, "=", 1);

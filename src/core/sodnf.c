@@ -16,6 +16,10 @@ struct sodnf {
     double *up;    /* n_som */
     double *drive; /* n_som */
     int *active;   /* n_som */
+    /* use_anneal: each neuron's use and the learning-rate factor it gives
+     * (n_som each; NULL when off) */
+    double *use, *rate;
+    double *bias; /* recruit: the drive each step adds (n_som; NULL when off) */
     sodnf_step_fn hook;
     void *hook_user;
 };
@@ -51,7 +55,49 @@ void sodnf_destroy(sodnf_t *s)
     free(s->up);
     free(s->drive);
     free(s->active);
+    free(s->use);
+    free(s->rate);
+    free(s->bias);
     free(s);
+}
+
+/* Geometric schedule from factor x start down to 1 over T presentations. */
+static double schedule(double start, int T, int64_t t)
+{
+    if (t >= T)
+        return 1.0;
+    return pow(start, 1.0 - (double)t / T);
+}
+
+/* use_anneal: the anneal_lr schedule with a neuron's use as its clock */
+static double rate_for(const sodnf_t *s, double use)
+{
+    if (use >= s->p.use_anneal)
+        return 1.0;
+    return pow(s->p.anneal_lr_start, 1.0 - use / s->p.use_anneal);
+}
+
+const double *sodnf_use(const sodnf_t *s) { return s->use; }
+
+int sodnf_use_check(const sodnf_t *s, const double *use, int n)
+{
+    if (!s->use || n != s->p.n_som)
+        return -1;
+    for (int j = 0; j < n; j++)
+        if (!(use[j] >= 0 && use[j] <= 1e15))
+            return -1;
+    return 0;
+}
+
+int sodnf_use_set(sodnf_t *s, const double *use, int n)
+{
+    if (sodnf_use_check(s, use, n) < 0)
+        return -1;
+    for (int j = 0; j < n; j++) {
+        s->use[j] = use[j];
+        s->rate[j] = rate_for(s, use[j]);
+    }
+    return 0;
 }
 
 sodnf_t *sodnf_create(const sodnf_params_t *p, char *err, size_t errlen)
@@ -79,6 +125,17 @@ sodnf_t *sodnf_create(const sodnf_params_t *p, char *err, size_t errlen)
     if (!s->qhat || !s->up || !s->drive || !s->active)
         goto fail;
     memset(s->qhat, 0, sizeof(float) * m);
+    if (p->use_anneal > 0) {
+        s->use = calloc((size_t)p->n_som, sizeof(double));
+        s->rate = malloc(sizeof(double) * (size_t)p->n_som);
+        if (!s->use || !s->rate)
+            goto fail;
+        for (int j = 0; j < p->n_som; j++)
+            s->rate[j] = rate_for(s, 0);
+        sodnf_sol_set_rates(s->sol, s->rate);
+    }
+    if (p->recruit > 0 && !(s->bias = calloc((size_t)p->n_som, sizeof(double))))
+        goto fail;
     sodnf_rng_seed(&s->rng, p->seed);
     if (p->init == SODNF_INIT_GAUSSIAN)
         sodnf_sol_init_gaussian(s->sol, &s->rng);
@@ -94,14 +151,6 @@ fail:
     return NULL;
 }
 
-/* Geometric schedule from factor x start down to 1 over T presentations. */
-static double schedule(double start, int T, int64_t t)
-{
-    if (t >= T)
-        return 1.0;
-    return pow(start, 1.0 - (double)t / T);
-}
-
 double sodnf_sigma_for(const sodnf_t *s, int64_t t)
 {
     double final = s->p.n_som / s->p.k_sigma_w;
@@ -113,7 +162,8 @@ double sodnf_sigma_for(const sodnf_t *s, int64_t t)
 double sodnf_eta_for(const sodnf_t *s, int64_t t)
 {
     double eta = s->p.dt / s->p.tau_a;
-    if (!s->p.anneal_lr)
+    /* with use_anneal the schedule is per neuron (sodnf_sol_set_rates) */
+    if (!s->p.anneal_lr || s->use)
         return eta;
     return eta * schedule(s->p.anneal_lr_start, s->p.T_anneal, t);
 }
@@ -162,6 +212,19 @@ static int present(sodnf_t *s, const float *q, int learn, sodnf_peak_t *out)
         sodnf_dnf_set_sigma(s->dnf, sigma);
     double eta = learn ? sodnf_eta_for(s, s->presentations) : 0.0;
 
+    if (s->bias) {
+        /* fresh neurons above the mean, worn ones below: a field of equal
+         * use gets nothing */
+        double mean = 0;
+        for (int j = 0; j < n; j++) {
+            double f = 1 - s->use[j] / s->p.use_anneal;
+            s->bias[j] = f > 0 ? f : 0;
+            mean += s->bias[j];
+        }
+        mean /= n;
+        for (int j = 0; j < n; j++)
+            s->bias[j] = s->p.C_som * s->p.recruit * (s->bias[j] - mean);
+    }
     int gram = s->p.engine == SODNF_ENGINE_GRAM;
     if (gram)
         sodnf_sol_gram_begin(s->sol, s->qhat);
@@ -202,6 +265,9 @@ static int present(sodnf_t *s, const float *q, int learn, sodnf_peak_t *out)
         else
             sodnf_sol_step(s->sol, s->qhat, s->up, s->active, na, s->p.k_bp, s->p.C_som, eta,
                            s->drive);
+        if (s->bias)
+            for (j = 0; j < n; j++)
+                s->drive[j] += s->bias[j];
         sodnf_dnf_step(s->dnf, s->drive, &s->rng);
         if (s->hook)
             s->hook(step, sodnf_dnf_u(s->dnf), n, s->hook_user);
@@ -216,6 +282,19 @@ static int present(sodnf_t *s, const float *q, int learn, sodnf_peak_t *out)
         if (u[j] > 0)
             s->active[na++] = j;
     out->fit = readout_fit(s, na);
+    if (learn && s->use && na > 0) {
+        /* each active neuron's share of the peak's height: a neuron at
+         * the top has been used once, one at its edge a little */
+        double top = 0;
+        for (int k = 0; k < na; k++)
+            if (u[s->active[k]] > top)
+                top = u[s->active[k]];
+        for (int k = 0; k < na; k++) {
+            int j = s->active[k];
+            s->use[j] += u[j] / top;
+            s->rate[j] = rate_for(s, s->use[j]);
+        }
+    }
     if (learn)
         s->presentations++;
     return 0;

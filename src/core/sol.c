@@ -15,6 +15,7 @@ struct sodnf_sol {
     float *a;      /* n_som columns of stride floats */
     float *c, *z;  /* stride floats each */
     double *dq, *aa; /* per active column: a.qhat and a.a, n_som each */
+    const double *rate; /* per-neuron learning-rate factors, or NULL (1) */
     /* The Gram-space presentation (sodnf_sol_gram_enable), NULL otherwise.
      * Within a presentation column j is gam[j] a0_j + del[j] qhat, where
      * a0 is the weights at its start: G = a0^T a0 and p0 = a0^T qhat are
@@ -58,6 +59,7 @@ int sodnf_sol_n_som(const sodnf_sol_t *s) { return s->n_som; }
 size_t sodnf_sol_stride(const sodnf_sol_t *s) { return s->stride; }
 const float *sodnf_sol_column(const sodnf_sol_t *s, int j) { return s->a + (size_t)j * s->stride; }
 const float *sodnf_sol_last_z(const sodnf_sol_t *s) { return s->z; }
+void sodnf_sol_set_rates(sodnf_sol_t *s, const double *rate) { s->rate = rate; }
 
 void sodnf_sol_destroy(sodnf_sol_t *s)
 {
@@ -195,7 +197,7 @@ void sodnf_sol_step(sodnf_sol_t *s, const float *qhat, const double *up, const i
             if (j > from)
                 sodnf_kern_dots(s->a + (size_t)from * m, m, j - from, s->z, s_out + from);
             float *col = s->a + (size_t)j * m;
-            double h = eta * up[j];
+            double h = eta * up[j] * (s->rate ? s->rate[j] : 1.0);
             double n2 = s->aa[k] + 2 * h * s->dq[k] + h * h * qq;
             if (n2 > 1e-12 * (s->aa[k] + h * h * qq)) {
                 sodnf_kern_dot_update(col, s->z, (float)h, qhat, (float)(1.0 / sqrt(n2)), m, &s_out[j]);
@@ -535,7 +537,7 @@ void sodnf_sol_gram_step(sodnf_sol_t *s, const double *up, const int *active, in
     if (eta > 0)
         for (k = 0; k < n_active; k++) {
             int j = active[k];
-            double h = eta * up[j];
+            double h = eta * up[j] * (s->rate ? s->rate[j] : 1.0);
             double aq = gam[j] * p0[j] + del[j] * qq;
             double aa = gam[j] * gam[j] * s->diag[j] + 2 * gam[j] * del[j] * p0[j] +
                         del[j] * del[j] * qq;

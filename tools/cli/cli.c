@@ -672,3 +672,42 @@ void *cli_xrealloc(const char *prog, void *p, size_t n, size_t size)
     }
     return q;
 }
+
+int cli_stages_parse(const char *plan, cli_stage_t *st, char *err, size_t errlen)
+{
+    int n = 0;
+    const char *p = plan;
+    while (*p) {
+        int lo, hi, passes, used = 0;
+        if (sscanf(p, "%d-%d:%d%n", &lo, &hi, &passes, &used) != 3) {
+            used = 0;
+            if (sscanf(p, "%d:%d%n", &lo, &passes, &used) != 2) {
+                snprintf(err, errlen, "'%s': a stage is FIRST-LAST:PASSES (classes 1-based), stages apart by commas",
+                         p);
+                return -1;
+            }
+            hi = lo;
+        }
+        if (lo < 1 || hi < lo || passes < 1 || passes > 1000) {
+            snprintf(err, errlen, "'%.*s': classes from 1, LAST >= FIRST, passes 1..1000", used, p);
+            return -1;
+        }
+        if (n == CLI_MAX_STAGES) {
+            snprintf(err, errlen, "more than %d stages", CLI_MAX_STAGES);
+            return -1;
+        }
+        st[n++] = (cli_stage_t){lo, hi, passes};
+        p += used;
+        if (*p == ',')
+            p++;
+        else if (*p) {
+            snprintf(err, errlen, "'%s': expected ',' between stages", p);
+            return -1;
+        }
+    }
+    if (!n) {
+        snprintf(err, errlen, "no stage");
+        return -1;
+    }
+    return n;
+}

@@ -119,6 +119,16 @@ int cli_parse_int(const char *s, long lo, long hi, int *out);
 /* Monotonic seconds. */
 double cli_now(void);
 
+/* A class-incremental stream plan, "1-8:2,1-16:2" (sodnf-import --stages,
+ * sodnf-sim --stages): each stage a range of classes (1-based, in an order
+ * the program states) and a number of passes. Returns the number of
+ * stages (1..CLI_MAX_STAGES), or -1 with the reason in err. */
+#define CLI_MAX_STAGES 16
+typedef struct {
+    int lo, hi, passes;
+} cli_stage_t;
+int cli_stages_parse(const char *plan, cli_stage_t *st, char *err, size_t errlen);
+
 /* realloc that does not return on failure: the batch tools write their
  * outputs through temporary files at the end, so running out of memory
  * prints "PROG: out of memory (N bytes): nothing written" and exits 1.

@@ -1,92 +1,143 @@
 #!/bin/sh
 # make eval-openended: movement types that arrive after the annealing.
-# Class-incremental streams (sodnf-import --stages) on MSR Action3D and
-# UTKinect (read from DATA, default ../shared/data: tools/scripts/data.sh),
-# each scored on its last pass for all classes, the late classes alone and
-# the early classes alone (retention), beside the same number of passes
-# with every class from the start, k-means refitted on the scored vectors
-# and a 1-D SOM ring of the field's size trained online on the same
-# presentations (sodnf-group --baseline kmeans,som). Plans (classes 1-based
-# in the sorted order of the labels; H = half, N = all):
-#   late   1-H:2,1-N:2        all   1-N:4        three   1-T:2,1-2T:2,1-N:2
-# TRIALS seeds each (default 3). EXTRA="--key value ..." for the daemon.
-# Prints a Markdown table; docs/results.md quotes it.
+# Class-incremental streams on MSR Action3D and UTKinect (sodnf-import
+# --stages; read from DATA, default ../shared/data: tools/scripts/data.sh)
+# and on the simulator (sodnf-sim --stages; held out: it judges, it does
+# not choose). Each stream is replayed through the daemon and scored on its
+# last pass (one pass of every class) for all classes, the early classes
+# alone (retention) and the late ones, beside baselines on the same
+# vectors (sodnf-group --baseline): k-means refitted on the scored
+# vectors, and three that learn online from the whole stream in order: a
+# 1-D SOM ring of the field's size, a Grow When Required network and an
+# online k-means with fixed k. Also how far the first stage's classes'
+# places moved, in peak widths, from the last pass of their stage to the
+# end. Plans (classes 1-based in the sorted order of the labels; H = half,
+# N = all, T = a third):
+#   all   1-N:4        late   1-H:2,1-N:2        three   1-T:2,1-2T:2,1-N:2
+# TRIALS seeds each (default 3), SETS (default "msr utk sim"), COUNT
+# movements per simulated scenario (default 20). EXTRA="--key value ..."
+# for the daemon and the vectors. Prints a Markdown table; docs/results.md
+# quotes it.
 set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
-d="$build/eval-openended"
+d=${OUTDIR:-$build/eval-openended}
 trials=${TRIALS:-3}
+sets=${SETS:-msr utk sim}
+count=${COUNT:-20}
 extra=${EXTRA:-}
 mkdir -p "$d"
 export LC_ALL=C # the classes' order is strcmp's, as sodnf-import sorts them
 : > "$d/scores.txt"
-# score TABLE VECTORS FROM LABELS_FILE -> "arcs places kmeans som" (ARI)
+: > "$d/moved.txt"
+# score TABLE VECTORS FROM ONLY -> "arcs places online kmeans som gwr okmeans" (ARI)
 score() {
-    # the last pass's rows of the classes kept, in both files alike
-    awk -F, -v from="$3" -v keepf="$4" -v vout="$d/s.vec" -v cout="$d/s.csv" '
-        BEGIN { while ((getline l < keepf) > 0) want[l] = 1 }
-        FILENAME == ARGV[1] { if (/^#/) { print > cout; next } if (!hc) { hc = 1; print > cout; next }
-                              i++; ok[i] = (i - 1 >= from) && ($3 in want); if (ok[i]) print > cout; next }
-        { if (!hv) { hv = 1; print > vout; next } j++; if (ok[j]) print > vout }' "$1" "$2"
-    "$bin/sodnf-group" "$d/s.csv" --baseline kmeans,som --vectors "$d/s.vec" --format csv 2>/dev/null |
-        tail -n +2 | awk -F, '{ printf "%s %s %s %s\n", $14, $21, $17, $24 }'
+    "$bin/sodnf-group" "$1" --baseline kmeans,som,gwr,okmeans --vectors "$2" --from "$3" --only "$4" \
+        --format csv 2>/dev/null |
+        tail -n +2 | awk -F, '{ printf "%s %s %s %s %s %s %s\n", $14, $21, $30, $17, $24, $36, $39 }'
 }
-run() { # set plan-name plan seed
-    set_=$1; name=$2; plan=$3; s=$4
-    if [ "$set_" = msr ]; then
-        "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --stages "$plan" --order shuffle \
-            --seed "$s" --out "$d/$set_$name$s.lcmlog" 2> "$d/$set_$name$s.import"
-    else
-        "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_arm_actions" \
-            --stages "$plan" --order shuffle --seed "$s" --out "$d/$set_$name$s.lcmlog" 2> "$d/$set_$name$s.import"
-    fi
-    rm -f "$d/$set_$name$s.out"
-    "$bin/sodnfd" --replay "$d/$set_$name$s.lcmlog" --out "$d/$set_$name$s.out" --publish_angles 0 \
-        --max_frames 2000 --max_duration 120 --seed "$s" $extra 2>/dev/null
-    "$bin/sodnf-log" --replay "$d/$set_$name$s.out" --centroids "$d/$set_$name$s.csv" 2>/dev/null
-    "$bin/sodnf-angles" --vectors "$d/$set_$name$s.vec" --max_frames 2000 --max_duration 120 $extra \
-        "$d/$set_$name$s.lcmlog" > /dev/null 2>&1
+# moved TABLE STAGE1_CLASSES PER -> "mean max" distance (peak widths) of the
+# first stage's classes' places: the circular mean of each class's valid
+# centres over the last pass of the first stage (half of its two passes)
+# against the last pass of the stream, over the run's median peak width
+moved() {
+    awk -F, -v keepf="$2" -v per="$3" '
+        BEGIN { while ((getline l < keepf) > 0) { split(l, f, ","); want[f[1]] = 1 } }
+        /^#/ { next }
+        !hdr { hdr = 1; next }
+        { n++; lab[n] = $3; val[n] = $4; cen[n] = $5; len[n] = $7; N = $9 }
+        END {
+            for (i = 1; i <= n && (lab[i] in want); i++) ;
+            s1 = i - 1; a0 = int(s1 / 2) + 1
+            m = 0
+            for (i = 1; i <= n; i++) if (val[i]) { m++; w[m] = len[i] }
+            # the median peak width (insertion sort: a few hundred)
+            for (i = 2; i <= m; i++) { x = w[i]; for (j = i - 1; j >= 1 && w[j] > x; j--) w[j + 1] = w[j]; w[j + 1] = x }
+            width = m ? w[int((m + 1) / 2)] : 0
+            pi = atan2(0, -1); sum = 0; k = 0; mx = 0
+            for (c in want) {
+                xa = ya = xb = yb = na = nb = 0
+                for (i = a0; i <= s1; i++) if (lab[i] == c && val[i]) { xa += cos(2 * pi * cen[i] / N); ya += sin(2 * pi * cen[i] / N); na++ }
+                for (i = n - per + 1; i <= n; i++) if (i > 0 && lab[i] == c && val[i]) { xb += cos(2 * pi * cen[i] / N); yb += sin(2 * pi * cen[i] / N); nb++ }
+                if (!na || !nb || !width) continue
+                dd = atan2(ya * xb - xa * yb, xa * xb + ya * yb); if (dd < 0) dd = -dd
+                dd = dd * N / (2 * pi) / width
+                sum += dd; k++; if (dd > mx) mx = dd
+            }
+            if (k) printf "%.3f %.3f\n", sum / k, mx; else print "- -"
+        }' "$1"
 }
-for set_ in msr utk; do
+# stream SET NAME PLAN SEED: the log of a stream
+stream() {
+    case $1 in
+    msr) "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --stages "$3" --order shuffle \
+            --seed "$4" --out "$d/$1$2$4.lcmlog" 2> "$d/$1$2$4.import" ;;
+    utk) "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_arm_actions" \
+            --stages "$3" --order shuffle --seed "$4" --out "$d/$1$2$4.lcmlog" 2> "$d/$1$2$4.import" ;;
+    sim) "$bin/sodnf-sim" --count "$count" --stages "$3" --seed "$4" --out "$d/$1$2$4.lcmlog" \
+            2> "$d/$1$2$4.import" ;;
+    esac
+}
+run() { # set name plan seed
+    stream "$@"
+    rm -f "$d/$1$2$4.out"
+    "$bin/sodnfd" --replay "$d/$1$2$4.lcmlog" --out "$d/$1$2$4.out" --publish_angles 0 \
+        --max_frames 2000 --max_duration 120 --seed "$4" $extra 2>/dev/null
+    "$bin/sodnf-log" --replay "$d/$1$2$4.out" --centroids "$d/$1$2$4.csv" 2>/dev/null
+    "$bin/sodnf-angles" --vectors "$d/$1$2$4.vec" --max_frames 2000 --max_duration 120 $extra \
+        "$d/$1$2$4.lcmlog" > /dev/null 2>&1
+}
+for set_ in $sets; do
     if [ "$set_" = msr ] && [ ! -d "$msr_dir" ]; then echo "(no MSR Action3D in $data: skipped)"; continue; fi
     if [ "$set_" = utk ] && [ ! -d "$utk_joints" ]; then echo "(no UTKinect in $data: skipped)"; continue; fi
+    case $set_ in
+    msr) n=$(echo "$msr_arm_actions" | tr ',' '\n' | awk -F- '{ n += NF == 2 ? $2 - $1 + 1 : 1 } END { print n }') ;;
+    utk) n=$(echo "$utk_arm_actions" | tr ',' '\n' | grep -c .) ;;
+    sim) n=10 ;;
+    esac
+    h=$(( n / 2 )); t3=$(( n / 3 ))
     for s in $(seq 1 "$trials"); do
-        # the number of classes: the arm actions of each set (data.sh)
-        if [ "$set_" = msr ]; then
-            n=$(echo "$msr_arm_actions" | tr ',' '\n' | awk -F- '{ n += NF == 2 ? $2 - $1 + 1 : 1 } END { print n }')
-        else
-            n=$(echo "$utk_arm_actions" | tr ',' '\n' | grep -c .)
-        fi
         run "$set_" all "1-$n:4" "$s"
-        h=$(( n / 2 )); t3=$(( n / 3 ))
         run "$set_" late "1-$h:2,1-$n:2" "$s"
         run "$set_" three "1-$t3:2,1-$((2 * t3)):2,1-$n:2" "$s"
-        tail -n +2 "$d/${set_}all$s.vec" | cut -d, -f1 | sort -u > "$d/$set_.classes"
+        tail -n +2 "$d/${set_}all$s.vec" | cut -d, -f1 | sort -u | sed 's/$/,1/' > "$d/$set_.classes"
         head -n "$h" "$d/$set_.classes" > "$d/$set_.early"
         tail -n +$((h + 1)) "$d/$set_.classes" > "$d/$set_.late"
+        head -n "$t3" "$d/$set_.classes" > "$d/$set_.first3"
+        nl=$(tail -n +2 "$d/${set_}all$s.vec" | wc -l)
+        per=$(( nl / 4 )) # one pass of every class
         for name in all late three; do
             rows=$(grep -v '^#' "$d/$set_$name$s.csv" | tail -n +2 | wc -l)
-            nl=$(tail -n +2 "$d/${set_}all$s.vec" | wc -l)
-            per=$(( nl / 4 )) # one pass of every class
             from=$(( rows - per ))
             for part in classes early late; do
                 echo "$set_ $name $s $part $(score "$d/$set_$name$s.csv" "$d/$set_$name$s.vec" "$from" "$d/$set_.$part")" \
                     >> "$d/scores.txt"
             done
+            case $name in
+            late) echo "$set_ $name $s $(moved "$d/$set_$name$s.csv" "$d/$set_.early" "$per")" >> "$d/moved.txt" ;;
+            three) echo "$set_ $name $s $(moved "$d/$set_$name$s.csv" "$d/$set_.first3" "$per")" >> "$d/moved.txt" ;;
+            esac
         done
-        [ -t 2 ] && printf '\reval-openended: %s trial %s of %s' "$set_" "$s" "$trials" >&2
+        [ -t 2 ] && printf '\reval-openended: %s trial %s of %s ' "$set_" "$s" "$trials" >&2
     done
 done
 [ -t 2 ] && printf '\n' >&2
-echo "| set | stream | scored | ring arcs ARI | k-free places ARI | k-means ARI | SOM ring ARI | arcs vs all at once | places vs all at once |"
-echo "|---|---|---|---|---|---|---|---|---|"
-awk '{ k = $1 " " $2 " " $4; n[k]++; a[k] += $5; p[k] += $6; km[k] += $7; so[k] += $8 }
-     END { for (k in n) { split(k, f, " "); base = f[1] " all " f[3];
-           printf "| %s | %s | %s | %.3f | %.3f | %.3f | %.3f | %.2fx | %.2fx |\n", f[1], f[2], f[3],
-                  a[k] / n[k], p[k] / n[k], km[k] / n[k], so[k] / n[k],
-                  (a[base] ? (a[k] / n[k]) / (a[base] / n[base]) : 0), (p[base] ? (p[k] / n[k]) / (p[base] / n[base]) : 0) } }' \
-    "$d/scores.txt" | sort
+echo "| set | stream | scored | ring arcs | k-free places | online places | k-means refit | SOM ring | GWR | online k-means | arcs vs all at once | places vs all at once |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+awk '{ k = $1 " " $2 " " $4; n[k]++; for (i = 5; i <= 11; i++) v[k, i] += $i }
+     END { for (k in n) { split(k, f, " "); b = f[1] " all " f[3];
+           printf "| %s | %s | %s |", f[1], f[2], f[3];
+           for (i = 5; i <= 11; i++) printf " %.3f |", v[k, i] / n[k];
+           printf " %.2fx | %.2fx |\n", (v[b, 5] ? (v[k, 5] / n[k]) / (v[b, 5] / n[b]) : 0),
+                  (v[b, 6] ? (v[k, 6] / n[k]) / (v[b, 6] / n[b]) : 0) } }' "$d/scores.txt" |
+    sort -t'|' -k2,2 -k3,3 -k4,4
 echo
-echo "($trials trials per set; the last pass of each stream scored: every class, the early classes (the first"
-echo " half, in the sorted order of the labels) and the late ones; settings: defaults $extra)"
+echo "| set | stream | first stage's places moved, mean (peak widths) | largest |"
+echo "|---|---|---|---|"
+awk '$4 != "-" { k = $1 " " $2; n[k]++; m[k] += $4; if ($5 > x[k]) x[k] = $5 }
+     END { for (k in n) { split(k, f, " "); printf "| %s | %s | %.2f | %.2f |\n", f[1], f[2], m[k] / n[k], x[k] } }' \
+    "$d/moved.txt" | sort
+echo
+echo "($trials trials per set, ARI; the last pass of each stream scored: every class, the early classes (the"
+echo " first half, in the sorted order of the labels) and the late ones; sim is held out; settings: defaults $extra)"
