@@ -214,6 +214,13 @@ static void test_online_baselines_and_only(void **state)
     snprintf(cmd, sizeof cmd, "%s %s --from 100 > %s", bin, csv, out);
     assert_int_equal(run(cmd), 0);
     assert_non_null(strstr(slurp(out), "criterion label (4 values)"));
+    /* labels the table does not have: refused, not a table of NaN */
+    f = fopen(only, "w");
+    fprintf(f, "Z,1\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s %s --only %s > /dev/null 2> %s", bin, csv, only, out);
+    assert_int_equal(run(cmd), 1);
+    assert_non_null(strstr(slurp(out), "none of --only's labels is in the table"));
     snprintf(cmd, sizeof cmd, "%s %s --only %s/none.csv 2> %s", bin, csv, dir, out);
     assert_int_equal(run(cmd), 1); /* a file missing: the exit rule's 1 */
     assert_non_null(strstr(slurp(out), "none.csv"));

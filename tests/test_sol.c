@@ -282,6 +282,18 @@ static void test_gram_matches_columns(void **state)
     sodnf_sol_destroy(g);
 }
 
+/* one step of both columns at eta 0.5, no back-propagation, C_som 1 */
+static void one_step(sodnf_sol_t *s, const float *q, const double *up, const int *act, int gram)
+{
+    double out[2];
+    if (gram) {
+        sodnf_sol_gram_begin(s, q);
+        sodnf_sol_gram_step(s, up, act, 2, 0, 1, 0.5, out);
+        sodnf_sol_gram_end(s, q);
+    } else
+        sodnf_sol_step(s, q, up, act, 2, 0, 1, 0.5, out);
+}
+
 /* Per-neuron rates, worked by hand: columns e1 and e2 of the plane, both
  * active at up 1 with q = (3, 4)/5, eta 0.5 and rates 1 and 3:
  *   a0 = e1 + 0.5 q = (1.3, 0.4) / |.| = (0.9558, 0.2941)
@@ -301,15 +313,10 @@ static void test_rates_hand_worked(void **state)
         memset(q, 0, 64);
         q[0] = 0.6f;
         q[1] = 0.8f;
-        double up[2] = {1, 1}, rate[2] = {1, 3}, out[2];
+        double up[2] = {1, 1}, rate[2] = {1, 3};
         int act[2] = {0, 1};
         sodnf_sol_set_rates(s, rate);
-        if (gram) {
-            sodnf_sol_gram_begin(s, q);
-            sodnf_sol_gram_step(s, up, act, 2, 0, 1, 0.5, out);
-            sodnf_sol_gram_end(s, q);
-        } else
-            sodnf_sol_step(s, q, up, act, 2, 0, 1, 0.5, out);
+        one_step(s, q, up, act, gram);
         double n0 = sqrt(1.3 * 1.3 + 0.4 * 0.4), n1 = sqrt(0.9 * 0.9 + 2.2 * 2.2);
         assert_close(sodnf_sol_column(s, 0)[0], 1.3 / n0, 1e-6);
         assert_close(sodnf_sol_column(s, 0)[1], 0.4 / n0, 1e-6);
@@ -317,12 +324,7 @@ static void test_rates_hand_worked(void **state)
         assert_close(sodnf_sol_column(s, 1)[1], 2.2 / n1, 1e-6);
         sodnf_sol_set_weights(s, w);
         sodnf_sol_set_rates(s, NULL);
-        if (gram) {
-            sodnf_sol_gram_begin(s, q);
-            sodnf_sol_gram_step(s, up, act, 2, 0, 1, 0.5, out);
-            sodnf_sol_gram_end(s, q);
-        } else
-            sodnf_sol_step(s, q, up, act, 2, 0, 1, 0.5, out);
+        one_step(s, q, up, act, gram);
         assert_close(sodnf_sol_column(s, 1)[0], 0.3 / sqrt(0.09 + 1.4 * 1.4), 1e-6);
         free(q);
         sodnf_sol_destroy(s);

@@ -206,7 +206,10 @@ static void baseline_gwr(const opts_t *o, const sodnf_centroids_t *c, const sodn
 {
     char err[256] = "out of memory";
     sodnf_gwr_params_t gp;
-    sodnf_gwr_params_default(&gp, c->field_size[0] > 2 ? c->field_size[0] : 2);
+    /* as many nodes as the field has neurons, within what its edge
+     * table (nodes^2) can hold */
+    int cap = c->field_size[0] < 2 ? 2 : c->field_size[0] > 4096 ? 4096 : c->field_size[0];
+    sodnf_gwr_params_default(&gp, cap);
     if (o->gwr_activity > 0)
         gp.activity = o->gwr_activity;
     int *win = malloc(sizeof(int) * ((size_t)v->n + 1)), *lab = malloc(sizeof(int) * ((size_t)c->n + 1));
@@ -431,6 +434,21 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         sodnf_vectors_free(&v);
         free(pop);
         return -1;
+    }
+    if (o->only.n && by == SODNF_POP_LABELS) {
+        int hit = 0;
+        for (int i = 0; i < npop && !hit; i++)
+            hit = sodnf_labelmap_get(&o->only, pops[i]) != NULL;
+        if (!hit) {
+            cli_eprintf("sodnf-group: %s: none of --only's labels is in the table: nothing to score\n", file);
+            for (int i = 0; i < npop; i++)
+                free(pops[i]);
+            free(pops);
+            free(pop);
+            sodnf_centroids_free(&c);
+            sodnf_vectors_free(&v);
+            return -1;
+        }
     }
     sodnf_group_result_t r;
     sodnf_group_alloc(&r, npop);

@@ -223,15 +223,21 @@ int main(int argc, char **argv)
     }
     /* the stream: every movement once, or the stages' passes, each pass
      * over its classes' movements in an order of its own */
-    size_t ns = n;
+    uint64_t ns64 = nstage ? 0 : n;
     for (int q = 0; q < nstage; q++) {
-        size_t per = 0;
+        uint64_t per = 0;
         for (size_t i = 0; i < n; i++)
             per += rank[items[i].scenario] >= stage[q].lo && rank[items[i].scenario] <= stage[q].hi;
-        ns += per * (size_t)stage[q].passes;
+        ns64 += per * (uint64_t)stage[q].passes;
     }
-    if (nstage)
-        ns -= n;
+    /* a plan's passes multiply the movements: refuse a stream no log
+     * would hold rather than overflow a count */
+    if (ns64 > 100000000) {
+        cli_eprintf("sodnf-sim: stages: %" PRIu64 " movements in the stream (at most 100000000)\n", ns64);
+        free(items);
+        return 2;
+    }
+    size_t ns = (size_t)ns64;
     size_t *order = cli_xrealloc("sodnf-sim", NULL, ns ? ns : 1, sizeof(size_t)), no = 0;
     if (!nstage)
         for (size_t i = 0; i < n; i++)

@@ -37,12 +37,13 @@ score() {
         --format csv 2>/dev/null |
         tail -n +2 | awk -F, '{ printf "%s %s %s %s %s %s %s\n", $14, $21, $30, $17, $24, $36, $39 }'
 }
-# moved TABLE STAGE1_CLASSES PER -> "mean max" distance (peak widths) of the
-# first stage's classes' places: the circular mean of each class's valid
-# centres over the last pass of the first stage (half of its two passes)
+# moved TABLE CLASSES PER [FROM TO] -> "mean max" distance (peak widths) of
+# the classes' places: the circular mean of each class's valid centres
+# over rows FROM..TO (default: the last pass of the first stage, the half
+# of its two passes, the stage ending before the first other class)
 # against the last pass of the stream, over the run's median peak width
 moved() {
-    awk -F, -v keepf="$2" -v per="$3" '
+    awk -F, -v keepf="$2" -v per="$3" -v from="${4:-0}" -v to="${5:-0}" '
         BEGIN { while ((getline l < keepf) > 0) { split(l, f, ","); want[f[1]] = 1 } }
         /^#/ { next }
         !hdr { hdr = 1; next }
@@ -50,6 +51,7 @@ moved() {
         END {
             for (i = 1; i <= n && (lab[i] in want); i++) ;
             s1 = i - 1; a0 = int(s1 / 2) + 1
+            if (to) { a0 = from; s1 = to }
             m = 0
             for (i = 1; i <= n; i++) if (val[i]) { m++; w[m] = len[i] }
             # the median peak width (insertion sort: a few hundred)
@@ -115,6 +117,9 @@ for set_ in $sets; do
                     >> "$d/scores.txt"
             done
             case $name in
+            all) # the same classes over the same span without a late stage: pass 2 against pass 4
+                echo "$set_ $name $s $(moved "$d/$set_$name$s.csv" "$d/$set_.early" "$per" $((per + 1)) $((2 * per)))" \
+                    >> "$d/moved.txt" ;;
             late) echo "$set_ $name $s $(moved "$d/$set_$name$s.csv" "$d/$set_.early" "$per")" >> "$d/moved.txt" ;;
             three) echo "$set_ $name $s $(moved "$d/$set_$name$s.csv" "$d/$set_.first3" "$per")" >> "$d/moved.txt" ;;
             esac
@@ -125,10 +130,12 @@ done
 [ -t 2 ] && printf '\n' >&2
 echo "| set | stream | scored | ring arcs | k-free places | online places | k-means refit | SOM ring | GWR | online k-means | arcs vs all at once | places vs all at once |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
-awk '{ k = $1 " " $2 " " $4; n[k]++; for (i = 5; i <= 11; i++) v[k, i] += $i }
+awk '{ k = $1 " " $2 " " $4; n[k]++; for (i = 5; i <= 11; i++) v[k, i] += $i; q5[k] += $5 * $5; q6[k] += $6 * $6 }
      END { for (k in n) { split(k, f, " "); b = f[1] " all " f[3];
            printf "| %s | %s | %s |", f[1], f[2], f[3];
-           for (i = 5; i <= 11; i++) printf " %.3f |", v[k, i] / n[k];
+           for (i = 5; i <= 6; i++) { m = v[k, i] / n[k]; q = (i == 5 ? q5[k] : q6[k]) / n[k] - m * m;
+                                      printf " %.3f +- %.3f |", m, (q > 0 && n[k] > 1 ? sqrt(q * n[k] / (n[k] - 1)) : 0) }
+           for (i = 7; i <= 11; i++) printf " %.3f |", v[k, i] / n[k];
            printf " %.2fx | %.2fx |\n", (v[b, 5] ? (v[k, 5] / n[k]) / (v[b, 5] / n[b]) : 0),
                   (v[b, 6] ? (v[k, 6] / n[k]) / (v[b, 6] / n[b]) : 0) } }' "$d/scores.txt" |
     sort -t'|' -k2,2 -k3,3 -k4,4
@@ -139,5 +146,7 @@ awk '$4 != "-" { k = $1 " " $2; n[k]++; m[k] += $4; if ($5 > x[k]) x[k] = $5 }
      END { for (k in n) { split(k, f, " "); printf "| %s | %s | %.2f | %.2f |\n", f[1], f[2], m[k] / n[k], x[k] } }' \
     "$d/moved.txt" | sort
 echo
-echo "($trials trials per set, ARI; the last pass of each stream scored: every class, the early classes (the"
+echo "(all: the early classes from pass 2 to pass 4 of the all-at-once stream, the same span without new classes)"
+echo
+echo "($trials trials per set, ARI (arcs and places: mean +- sd over the trials); the last pass of each stream scored: every class, the early classes (the"
 echo " first half, in the sorted order of the labels) and the late ones; sim is held out; settings: defaults $extra)"
