@@ -28,12 +28,17 @@ static const char *kind(mode_t m)
 
 static int follow(const char *path, char *out, size_t cap);
 
+static void say_not_followed(const char *path, const char *target, char *err, size_t errlen)
+{
+    snprintf(err, errlen, "%s: %s is a symlink another user owns in a world-writable directory: not "
+                          "followed (remove it, or write elsewhere)", path, target);
+}
+
 int sodnf_outfile_follow_check(const char *path, char *err, size_t errlen)
 {
     char target[SODNF_PATH_MAX];
     if (follow(path, target, sizeof target) == -2) {
-        snprintf(err, errlen, "%s: %s is a symlink another user owns in a world-writable directory: not "
-                              "followed (remove it, or write elsewhere)", path, target);
+        say_not_followed(path, target, err, errlen);
         return -1;
     }
     return 0;
@@ -56,8 +61,6 @@ int sodnf_input_check(const char *path, char *err, size_t errlen)
     return 0;
 }
 
-/* The file a path names, following symlinks (at most 16) even when the
- * last one points at a file that does not exist yet. 0 or -1. */
 /* The kernel's protected_symlinks rule, applied here because a rename
  * over the target bypasses it: in a sticky world-writable directory (/tmp)
  * a symlink is followed only when this user or the directory's owner owns
@@ -78,6 +81,9 @@ static int may_follow(const char *link_path, const struct stat *li)
     return !open_dir || li->st_uid == geteuid() || li->st_uid == ds.st_uid;
 }
 
+/* The file a path names, following symlinks (at most 16) even when the
+ * last one points at a file that does not exist yet. 0 or -1; -2 for a
+ * link that must not be followed (may_follow), its path in out. */
 static int follow(const char *path, char *out, size_t cap)
 {
     char cur[SODNF_PATH_MAX], link[SODNF_PATH_MAX];
@@ -123,8 +129,7 @@ int sodnf_outfile_check(const char *path, const char *const *inputs, int n, char
     char target[SODNF_PATH_MAX];
     int fr = follow(path, target, sizeof target);
     if (fr == -2) {
-        snprintf(err, errlen, "%s: %s is a symlink another user owns in a world-writable directory: not "
-                              "followed (remove it, or write elsewhere)", path, target);
+        say_not_followed(path, target, err, errlen);
         return -1;
     }
     if (fr < 0) {

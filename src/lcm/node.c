@@ -403,7 +403,6 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
     }
 }
 
-/* status_t reasons: every counter that says something was refused */
 /* ---- datagrams the kernel dropped ----
  * LCM 1.3.1 counts nothing when the socket's receive buffer overflows under
  * load (31 % of frames lost at 13k messages/s, no counter moving); the
@@ -526,6 +525,7 @@ void sodnf_node_watch_udp(sodnf_node_t *d)
     d->udp_watch = now >= 0;
 }
 
+/* status_t reasons: every counter that says something was refused */
 static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
 {
     char (*name_store)[40] = d->reason_names;
