@@ -110,6 +110,28 @@ static inline void pose(const double th[7], int set, int side, m3 RT, const doub
     }
 }
 
+/* One body, both arms: the right arm's posture thR, the left's thL. The
+ * left arm is built as the right arm of the camera-x mirror image of this
+ * body (trunk S RT S, origin S origin, S = diag(-1, 1, 1)) and mirrored
+ * back, so both arms hang from the same trunk. */
+static inline void pose_both(const double thR[7], const double thL[7], int set, m3 RT, const double *origin,
+                             sodnf_arm_points_t *pts)
+{
+    m3 RTm;
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++)
+            RTm[r][c] = RT[r][c] * (r == 0 ? -1 : 1) * (c == 0 ? -1 : 1);
+    double om[3] = {-origin[0], origin[1], origin[2]};
+    sodnf_arm_points_t left;
+    pose(thR, set, SODNF_ARM_RIGHT, RT, origin, pts);
+    pose(thL, set, SODNF_ARM_LEFT, RTm, om, &left);
+    const sodnf_joints_arm_t *L = &sodnf_joints_get(set)->arm[SODNF_ARM_LEFT];
+    int idx[] = {L->shoulder, L->elbow, L->wrist, L->hand, L->hand_tip, L->thumb};
+    for (size_t k = 0; k < sizeof idx / sizeof idx[0]; k++)
+        if (idx[k] >= 0)
+            memcpy(pts->position[idx[k]], left.position[idx[k]], sizeof pts->position[0]);
+}
+
 static inline double angdiff(double a, double b) { return atan2(sin(a - b), cos(a - b)); }
 
 static inline void random_angles(double th[7], int set)

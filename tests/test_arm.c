@@ -47,6 +47,93 @@ static void test_fk_round_trip(void **state)
         }
 }
 
+/* Both arms of one body, each posture its own: slot 0 the right arm's
+ * angles, slot 1 the left's, against the tests' own kinematics. */
+static void test_fk_round_trip_both(void **state)
+{
+    (void)state;
+    srand(4242);
+    int sets[] = {SODNF_JOINT_SET_KINECT_V2, SODNF_JOINT_SET_KINECT_V1};
+    for (int si = 0; si < 2; si++) {
+        sodnf_arm_t *a = make_arm(SODNF_ARM_BOTH);
+        for (int n = 0; n < 500; n++) {
+            double thR[7], thL[7], origin[3] = {urand(-1, 1), urand(-0.5, 0.5), urand(1.5, 3.5)};
+            m3 RT;
+            random_angles(thR, sets[si]);
+            random_angles(thL, sets[si]);
+            random_rotation(RT);
+            sodnf_arm_points_t pts;
+            pose_both(thR, thL, sets[si], RT, origin, &pts);
+            sodnf_arm_result_t out;
+            sodnf_arm_reset(a);
+            assert_int_equal(sodnf_arm_compute_points(a, &pts, &out), 0);
+            unsigned want = sodnf_arm_observable(sets[si]);
+            assert_int_equal(out.arms, 2);
+            assert_int_equal(out.side[0], SODNF_ARM_RIGHT);
+            assert_int_equal(out.side[1], SODNF_ARM_LEFT);
+            assert_int_equal(out.valid, want | want << 7);
+            assert_int_equal(out.hands, 3);
+            for (int k = 0; k < 7; k++)
+                if (want >> k & 1) {
+                    assert_close(angdiff(out.theta[k], thR[k]), 0, 1e-9);
+                    assert_close(angdiff(out.theta[7 + k], thL[k]), 0, 1e-9);
+                }
+            /* each arm's slot is what that arm alone gives */
+            for (int side = 0; side < 2; side++) {
+                sodnf_arm_t *one = make_arm(side);
+                sodnf_arm_result_t o1;
+                assert_int_equal(sodnf_arm_compute_points(one, &pts, &o1), 0);
+                for (int k = 0; k < 7; k++)
+                    assert_close(o1.theta[k], out.theta[7 * side + k], 0);
+                for (int i = 0; i < 3; i++)
+                    assert_close(o1.hand[0][i], out.hand[side][i], 0);
+                sodnf_arm_destroy(one);
+            }
+        }
+        sodnf_arm_destroy(a);
+    }
+}
+
+/* Both arms: one arm's joints lost leaves the frame accepted with that
+ * arm's angles not valid and counted; both lost rejects the frame. */
+static void test_both_one_arm_lost(void **state)
+{
+    (void)state;
+    srand(99);
+    sodnf_arm_t *a = make_arm(SODNF_ARM_BOTH);
+    double thR[7], thL[7], origin[3] = {0.1, 0.0, 2.5};
+    m3 RT;
+    random_angles(thR, SODNF_JOINT_SET_KINECT_V2);
+    random_angles(thL, SODNF_JOINT_SET_KINECT_V2);
+    random_rotation(RT);
+    sodnf_arm_points_t pts;
+    pose_both(thR, thL, SODNF_JOINT_SET_KINECT_V2, RT, origin, &pts);
+    const sodnf_joint_set_t *js = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
+    pts.state[js->arm[SODNF_ARM_LEFT].elbow] = SODNF_JOINT_NOT_TRACKED;
+    sodnf_arm_result_t out;
+    assert_int_equal(sodnf_arm_compute_points(a, &pts, &out), 0);
+    assert_int_equal(out.reject, SODNF_ARM_OK);
+    assert_int_equal(out.arm_reject[0], SODNF_ARM_OK);
+    assert_int_equal(out.arm_reject[1], SODNF_ARM_REJECT_NOT_TRACKED);
+    assert_int_equal(out.valid, 0x7fu);
+    assert_int_equal(out.hands, 1);
+    for (int k = 0; k < 7; k++)
+        assert_close(angdiff(out.theta[k], thR[k]), 0, 1e-9);
+    assert_int_equal(sodnf_arm_rejected(a, SODNF_ARM_REJECT_NOT_TRACKED), 1);
+    /* the right elbow too: nothing left, the frame is rejected */
+    pts.state[js->arm[SODNF_ARM_RIGHT].elbow] = SODNF_JOINT_NOT_TRACKED;
+    assert_int_equal(sodnf_arm_compute_points(a, &pts, &out), -1);
+    assert_int_equal(out.reject, SODNF_ARM_REJECT_NOT_TRACKED);
+    assert_int_equal(out.valid, 0);
+    assert_int_equal(sodnf_arm_rejected(a, SODNF_ARM_REJECT_NOT_TRACKED), 3);
+    /* a joint set it does not know: both arms counted, the frame rejected */
+    pts.num_joints = 7;
+    assert_int_equal(sodnf_arm_compute_points(a, &pts, &out), -1);
+    assert_int_equal(out.reject, SODNF_ARM_REJECT_JOINT_SET);
+    assert_int_equal(sodnf_arm_rejected(a, SODNF_ARM_REJECT_JOINT_SET), 2);
+    sodnf_arm_destroy(a);
+}
+
 /* The float32 path of real messages: the same to float precision. */
 static void test_float_frame(void **state)
 {
@@ -243,6 +330,7 @@ static void test_rejections(void **state)
     sodnf_arm_params_t ap;
     sodnf_arm_params_default(&ap);
     ap.accept_inferred = 0;
+    ap.side = SODNF_ARM_RIGHT;
     char err[128];
     sodnf_arm_t *strict = sodnf_arm_create(&ap, err, sizeof err);
     check_reject(strict, &p, SODNF_ARM_REJECT_INFERRED);
@@ -282,6 +370,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fk_round_trip), cmocka_unit_test(test_float_frame),
+        cmocka_unit_test(test_fk_round_trip_both), cmocka_unit_test(test_both_one_arm_lost),
         cmocka_unit_test(test_zero_pose),     cmocka_unit_test(test_singular_hold),
         cmocka_unit_test(test_unwrap),        cmocka_unit_test(test_rejections),
         cmocka_unit_test(test_bad_params),

@@ -13,10 +13,11 @@
 #include "sodnf/hash.h"
 #include "toolutil.h"
 
-static sodnf_pipeline_t *make(int n_som, double k_bp)
+static sodnf_pipeline_t *make_side(int n_som, double k_bp, int side)
 {
     sodnf_pipeline_params_t p;
     sodnf_pipeline_params_default(&p);
+    p.arm.side = side;
     p.eng.n_som = n_som;
     p.eng.k_bp = k_bp;
     p.eng.q = 0.02; /* noise on, so the RNG state matters */
@@ -26,6 +27,8 @@ static sodnf_pipeline_t *make(int n_som, double k_bp)
         fail_msg("%s", err);
     return pl;
 }
+
+static sodnf_pipeline_t *make(int n_som, double k_bp) { return make_side(n_som, k_bp, SODNF_ARM_RIGHT); }
 
 /* Feed a log's events into pl, up to max_demos demonstrations (0: all).
  * Each presented demonstration's weighted position, place and place
@@ -581,6 +584,64 @@ static uint64_t hash_with(double share, double floor_)
 /* Where the samples lie is part of what a checkpoint was learnt from;
  * with path_share 0 the floor does not matter and the two path keys are
  * left out, as before they existed. */
+/* side both: a resumed run goes on bit for bit; a checkpoint of one arm
+ * is another configuration for a run of both, and the other way round,
+ * said so, and the file is left as it was. */
+static void test_both_arms_resume_and_refuse_one_arm(void **state)
+{
+    (void)state;
+    char err[512];
+    static float w1[600 * 300], w2[600 * 300];
+    double c1[64], c2[64];
+    sodnf_pipeline_t *a = make_side(600, 0.7, SODNF_ARM_BOTH);
+    assert_int_equal(sodnf_pipeline_params(a)->eng.n_obs, 2 * 3 * sodnf_pipeline_params(a)->vec.M);
+    int n1 = feed(a, logp, 8, c1);
+    assert_int_equal(n1, 8);
+    assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
+    sodnf_pipeline_t *b = make_side(600, 0.7, SODNF_ARM_BOTH);
+    assert_int_equal(sodnf_checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), 0);
+    sodnf_pipeline_skip(a, 8);
+    n1 += feed(a, logp, 0, c1 + 8);
+    sodnf_pipeline_skip(b, 8);
+    int n2 = feed(b, logp, 0, c2);
+    assert_int_equal(n1, 18);
+    assert_int_equal(n2, 10);
+    assert_memory_equal(c1 + 8, c2, sizeof(double) * 10);
+    weights(a, w1);
+    weights(b, w2);
+    assert_memory_equal(w1, w2, sizeof w1);
+    sodnf_pipeline_destroy(b);
+
+    struct stat before, after;
+    assert_int_equal(stat(ck, &before), 0);
+    sodnf_pipeline_t *r = make(600, 0.7);
+    errno = 0;
+    assert_int_equal(sodnf_checkpoint_load(ck, r, 1, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(errno, SODNF_EOTHER);
+    assert_non_null(strstr(err, "it read both arms; this run reads one"));
+    assert_int_equal(stat(ck, &after), 0);
+    assert_int_equal(before.st_mtime, after.st_mtime);
+    assert_int_equal(before.st_size, after.st_size);
+    /* the other way: a right-arm checkpoint for a run of both arms */
+    feed(r, logp, 4, NULL);
+    assert_int_equal(sodnf_checkpoint_save(ck, r, NULL, 0, err, sizeof err), 0);
+    sodnf_pipeline_t *both = make_side(600, 0.7, SODNF_ARM_BOTH);
+    errno = 0;
+    assert_int_equal(sodnf_checkpoint_load(ck, both, 1, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(errno, SODNF_EOTHER);
+    assert_non_null(strstr(err, "it read one arm; this run reads both"));
+    /* left and right give vectors of one size: the hash tells them apart */
+    sodnf_pipeline_t *left = make_side(600, 0.7, SODNF_ARM_LEFT);
+    errno = 0;
+    assert_int_equal(sodnf_checkpoint_load(ck, left, 1, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(errno, SODNF_EOTHER);
+    assert_true(sodnf_checkpoint_params_hash(left) != sodnf_checkpoint_params_hash(r));
+    sodnf_pipeline_destroy(left);
+    sodnf_pipeline_destroy(both);
+    sodnf_pipeline_destroy(r);
+    sodnf_pipeline_destroy(a);
+}
+
 static void test_params_hash_and_path_keys(void **state)
 {
     (void)state;
@@ -602,6 +663,7 @@ int main(void)
         cmocka_unit_test(test_use_anneal_state),
         cmocka_unit_test(test_failed_save_keeps_old),
         cmocka_unit_test(test_params_hash_and_path_keys),
+        cmocka_unit_test(test_both_arms_resume_and_refuse_one_arm),
     };
     return cmocka_run_group_tests_name("checkpoint", tests, setup, teardown);
 }

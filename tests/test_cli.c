@@ -32,7 +32,7 @@ static void prog_init(prog_t *p)
     memset(p, 0, sizeof *p);
     sodnf_pipeline_params_default(&p->pp);
     sodnf_pipeline_config_groups(&p->pp, p->g);
-    p->spec = (cli_spec_t){"test", "usage: test\n", NULL, p->g, SODNF_PIPELINE_GROUPS, &p->pp.eng};
+    p->spec = (cli_spec_t){"test", "usage: test\n", NULL, p->g, SODNF_PIPELINE_GROUPS, &p->pp};
     p->passes = 1;
 }
 

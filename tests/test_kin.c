@@ -49,6 +49,50 @@ static void test_matches_independent_fk_and_round_trips(void **state)
         }
 }
 
+/* Both arms from one body, on a rotated trunk: the arm module reads back
+ * each arm's posture; the trunk and the right arm are sodnf_kin_pose's. */
+static void test_pose_both_round_trips(void **state)
+{
+    (void)state;
+    srand(7);
+    sodnf_kin_body_t b;
+    sodnf_kin_body_default(&b);
+    m3 Rb;
+    random_rotation(Rb);
+    memcpy(b.R, Rb, sizeof b.R);
+    sodnf_arm_params_t ap;
+    sodnf_arm_params_default(&ap);
+    ap.side = SODNF_ARM_BOTH;
+    char err[64];
+    sodnf_arm_t *a = sodnf_arm_create(&ap, err, sizeof err);
+    const sodnf_joint_set_t *set = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
+    for (int n = 0; n < 200; n++) {
+        double thR[7], thL[7];
+        random_angles(thR, SODNF_JOINT_SET_KINECT_V2);
+        random_angles(thL, SODNF_JOINT_SET_KINECT_V2);
+        sodnf_arm_points_t p, right;
+        sodnf_kin_pose_both(&b, thR, thL, SODNF_JOINT_SET_KINECT_V2, &p);
+        sodnf_kin_pose(&b, thR, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, &right);
+        for (int j = 0; j < set->num_joints; j++) {
+            int left_arm = 0;
+            const sodnf_joints_arm_t *L = &set->arm[SODNF_ARM_LEFT];
+            int idx[] = {L->shoulder, L->elbow, L->wrist, L->hand, L->hand_tip, L->thumb};
+            for (int k = 0; k < 6; k++)
+                left_arm |= idx[k] == j;
+            if (!left_arm)
+                assert_memory_equal(p.position[j], right.position[j], sizeof p.position[j]);
+        }
+        sodnf_arm_result_t r;
+        sodnf_arm_reset(a);
+        assert_int_equal(sodnf_arm_compute_points(a, &p, &r), 0);
+        for (int k = 0; k < 7; k++) {
+            assert_close(angdiff(r.theta[k], thR[k]), 0, 1e-9);
+            assert_close(angdiff(r.theta[7 + k], thL[k]), 0, 1e-9);
+        }
+    }
+    sodnf_arm_destroy(a);
+}
+
 static void test_hand_and_frame(void **state)
 {
     (void)state;
@@ -79,6 +123,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_matches_independent_fk_and_round_trips),
+        cmocka_unit_test(test_pose_both_round_trips),
         cmocka_unit_test(test_hand_and_frame),
     };
     return cmocka_run_group_tests_name("kin", tests, NULL, NULL);

@@ -43,7 +43,9 @@ static sodnf_arm_result_t frame_at(double x)
     memset(&r, 0, sizeof r);
     r.valid = 0x7f;
     r.theta[0] = x;
-    r.hand[0] = x;
+    r.arms = 1;
+    r.hands = 1;
+    r.hand[0][0] = x;
     return r;
 }
 
@@ -66,7 +68,7 @@ static void feed(sodnf_segment_t *s, const double *x, int n, int64_t body, got_t
             assert_int_equal(d.n, g->last[g->n] - g->first[g->n] + 1);
             /* the frames are the ones given, in order */
             for (int k = 0; k < d.n; k++)
-                assert_close(d.theta[k * SODNF_ARM_NUM_ANGLES], x[g->first[g->n] + k], 0);
+                assert_close(d.theta[k * SODNF_ARM_FRAME_ANGLES], x[g->first[g->n] + k], 0);
             g->n++;
         }
     }
@@ -118,6 +120,69 @@ static void test_speed_onset_offset(void **state)
     assert_true(abs(g.first[0] - 37) <= 1);
     assert_true(abs(g.last[0] - 93) <= 1);
     sodnf_segment_destroy(s);
+}
+
+/* Two arms: the still right hand does not hide the left hand's movement;
+ * the demonstration is where the left hand moved, with the defaults'
+ * smoothed speed too, and a frame that lost the left arm (its hand
+ * unknown) adds no speed. */
+static void test_two_hands_left_only(void **state)
+{
+    (void)state;
+    double x[200];
+    profile(x, 200, 40, 90, 0.6);
+    for (int smoothed = 0; smoothed < 2; smoothed++) {
+        sodnf_segment_params_t p;
+        if (smoothed)
+            sodnf_segment_params_default(&p);
+        else
+            raw_params(&p);
+        p.mode = SODNF_SEGMENT_SPEED;
+        p.pad_frames = 0;
+        char err[128];
+        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+        assert_non_null(s);
+        int n = 0, first = -1, last = -1;
+        for (int i = 0; i < 200; i++) {
+            sodnf_arm_result_t r;
+            memset(&r, 0, sizeof r);
+            r.arms = 2;
+            r.valid = 0x3fff;
+            r.theta[7] = x[i];
+            r.hands = i == 120 ? 1 : 3; /* frame 120: the left arm not read */
+            r.hand[0][0] = 0.3;         /* the right hand still */
+            r.hand[1][0] = i == 120 ? 0 : -0.3 - x[i];
+            sodnf_segment_demo_t d;
+            if (sodnf_segment_frame(s, (int64_t)i * DT_US, 1, &r, &d)) {
+                n++;
+                first = (int)(d.utime[0] / DT_US);
+                last = (int)(d.utime[d.n - 1] / DT_US);
+                for (int k = 0; k < d.n; k++)
+                    assert_close(d.theta[k * SODNF_ARM_FRAME_ANGLES + 7], x[first + k], 0);
+            }
+        }
+        assert_int_equal(n, 1);
+        /* hand-worked with the raw speed (frames 40..90 move); with the
+         * defaults, what one arm's segmenter finds for the moving hand */
+        int want_first = 40, want_last = 90;
+        if (smoothed) {
+            sodnf_segment_t *one = sodnf_segment_create(&p, err, sizeof err);
+            want_first = want_last = -1;
+            for (int i = 0; i < 200; i++) {
+                sodnf_arm_result_t r = frame_at(x[i]);
+                sodnf_segment_demo_t d;
+                if (sodnf_segment_frame(one, (int64_t)i * DT_US, 1, &r, &d)) {
+                    want_first = (int)(d.utime[0] / DT_US);
+                    want_last = (int)(d.utime[d.n - 1] / DT_US);
+                }
+            }
+            sodnf_segment_destroy(one);
+            assert_true(abs(want_first - 40) <= 6 && abs(want_last - 90) <= 6);
+        }
+        assert_int_equal(first, want_first);
+        assert_int_equal(last, want_last);
+        sodnf_segment_destroy(s);
+    }
 }
 
 /* The onset walks back over a slow start (between the two thresholds),
@@ -635,6 +700,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_speed_onset_offset), cmocka_unit_test(test_speed_hysteresis_and_sequence),
+        cmocka_unit_test(test_two_hands_left_only),
         cmocka_unit_test(test_min_rest_keeps_a_pause_inside),
         cmocka_unit_test(test_speed_too_long),     cmocka_unit_test(test_markers),
         cmocka_unit_test(test_marker_limits),      cmocka_unit_test(test_auto_mode),

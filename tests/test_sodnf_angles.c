@@ -10,11 +10,12 @@
 #define NF 40
 #define DT 33333
 
-static double demo_angle(int d, int i, int k)
+/* arm 0 the right arm, 1 the left (a posture of its own) */
+static double demo_angle(int d, int i, int k, int arm)
 {
     double t = (double)i / (NF - 1);
     double base[7] = {0.3, 0.2, 0.5, 0.9, 0.1, 0.2, 0.1};
-    return base[k] + (0.4 + 0.2 * d) * sin(M_PI * t + 0.3 * k) * (k == 1 ? 0.5 : 1);
+    return base[k] + (0.4 + 0.2 * d) * sin(M_PI * t + 0.3 * k + arm) * (k == 1 ? 0.5 : 1) * (arm ? 0.7 : 1);
 }
 
 typedef struct {
@@ -39,11 +40,13 @@ static void write_log(const char *path)
     for (int d = 0; d < NDEMO; d++) {
         log_marker(log, SODNF_MSG_CH_MARKER, t, SODNF_SEGMENT_MARK_START, d == 1 ? "second" : "other");
         for (int i = 0; i < NF; i++, t += DT) {
-            double th[7];
-            for (int k = 0; k < 7; k++)
-                th[k] = demo_angle(d, i, k);
+            double th[7], thL[7];
+            for (int k = 0; k < 7; k++) {
+                th[k] = demo_angle(d, i, k, 0);
+                thL[k] = demo_angle(d, i, k, 1);
+            }
             sodnf_arm_points_t pts;
-            pose(th, SODNF_JOINT_SET_KINECT_V2, SODNF_ARM_RIGHT, RT, o, &pts);
+            pose_both(th, thL, SODNF_JOINT_SET_KINECT_V2, RT, o, &pts);
             sodnf_joints_frame_t f;
             sodnf_kin_to_frame(&pts, t, 1, &f);
             log_frame(log, SODNF_MSG_CH_SKELETON, &f);
@@ -74,17 +77,19 @@ static void write_log(const char *path)
     lcm_eventlog_destroy(log);
 }
 
-static void test_angles_csv_and_stats(void **state)
+/* side: "right" (a row per frame) or "both" (the right arm's row, then
+ * the left's: the NaN in the right elbow leaves the left arm read) */
+static void angles_csv_and_stats(const char *side)
 {
-    (void)state;
+    int arms = strcmp(side, "both") ? 1 : 2;
     char dir[64], logp[128], csv[128], stats[128], bin[256], cmd[1024];
     tmpdir(dir, sizeof dir);
     snprintf(logp, sizeof logp, "%s/in.lcmlog", dir);
     snprintf(csv, sizeof csv, "%s/angles.csv", dir);
     snprintf(stats, sizeof stats, "%s/stats.txt", dir);
     write_log(logp);
-    snprintf(cmd, sizeof cmd, "%s --stats %s %s > %s 2> %s/err.txt", tool("sodnf-angles", bin, sizeof bin),
-             stats, logp, csv, dir);
+    snprintf(cmd, sizeof cmd, "%s --side %s --stats %s %s > %s 2> %s/err.txt", tool("sodnf-angles", bin, sizeof bin),
+             side, stats, logp, csv, dir);
     assert_int_equal(system(cmd), 0);
 
     FILE *f = fopen(csv, "r");
@@ -102,14 +107,15 @@ static void test_angles_csv_and_stats(void **state)
             header = 1;
             continue;
         }
-        assert_true(row < nplan);
-        planned_t *p = &plan[row++];
+        assert_true(row < nplan * arms);
+        int arm = row % arms;
+        planned_t *p = &plan[row++ / arms];
         long long ut, body;
         char side[8];
         int used = 0;
         assert_int_equal(sscanf(line, "%lld,%lld,%7[^,],%n", &ut, &body, side, &used), 3);
         assert_true(ut == p->utime);
-        assert_string_equal(side, "right");
+        assert_string_equal(side, arm ? "left" : "right");
         char *c = line + used;
         double th[7];
         int have[7];
@@ -124,13 +130,13 @@ static void test_angles_csv_and_stats(void **state)
         unsigned mask;
         char why[32];
         assert_int_equal(sscanf(c, "%u,%31s", &mask, why), 2);
-        const char *want[] = {"ok", "other_body", "nonfinite", "joint_set"};
+        const char *want[] = {"ok", "other_body", arm ? "ok" : "nonfinite", "joint_set"};
         assert_string_equal(why, want[p->kind]);
-        if (p->kind == 0) {
+        if (p->kind == 0 || (p->kind == 2 && arm)) {
             assert_int_equal(mask, 0x7f);
             for (int k = 0; k < 7; k++) {
                 assert_true(have[k]);
-                assert_close(th[k], demo_angle(p->demo, p->i, k), 2e-4);
+                assert_close(th[k], demo_angle(p->demo, p->i, k, arm), 2e-4);
             }
         } else {
             assert_int_equal(mask, 0);
@@ -140,27 +146,34 @@ static void test_angles_csv_and_stats(void **state)
     }
     fclose(f);
     assert_true(comments > 10); /* the config is recorded */
-    assert_int_equal(row, nplan); /* one row per decodable frame, the garbage counted not written */
+    assert_int_equal(row, nplan * arms); /* a row per arm and decodable frame, the garbage counted not written */
 
     /* the statistics equal a direct computation over the three demonstrations */
     sodnf_vector_params_t vp;
     sodnf_vector_params_default(&vp);
+    vp.arms = arms;
     char err[256];
     sodnf_vector_t *v = sodnf_vector_create(&vp, err, sizeof err), *ref = sodnf_vector_create(&vp, err, sizeof err);
     assert_int_equal(sodnf_vector_load_stats(v, stats, err, sizeof err), 0);
     assert_int_equal(sodnf_vector_count(v), NDEMO);
-    static int64_t ut[NF];
-    static double th[NF * 7];
-    static unsigned val[NF];
-    double raw[200];
+    static int64_t ut[NF + 1];
+    static double th[(NF + 1) * SODNF_ARM_FRAME_ANGLES];
+    static unsigned val[NF + 1];
+    double raw[2 * 7 * 50];
     for (int d = 0; d < NDEMO; d++) {
+        int n = 0;
         for (int i = 0; i < NF; i++) {
-            ut[i] = (int64_t)i * DT;
-            val[i] = 0x7f;
-            for (int k = 0; k < 7; k++)
-                th[i * 7 + k] = demo_angle(d, i, k);
+            /* both arms: the frame with the NaN in the right elbow, 20 us
+             * after frame 20, is there with the left arm alone */
+            for (int copy = 0; copy < (arms == 2 && i == 20 ? 2 : 1); copy++, n++) {
+                ut[n] = (int64_t)i * DT + 20 * copy;
+                val[n] = copy ? 0x3f80 : arms == 2 ? 0x3fff : 0x7f;
+                for (int arm = 0; arm < arms; arm++)
+                    for (int k = 0; k < 7; k++)
+                        th[n * SODNF_ARM_FRAME_ANGLES + 7 * arm + k] = demo_angle(d, i, k, arm);
+            }
         }
-        sodnf_segment_demo_t dm = {NF, ut, th, val, "", 1, 1};
+        sodnf_segment_demo_t dm = {n, ut, th, val, "", 1, 1};
         assert_int_equal(sodnf_vector_resample(ref, &dm, raw), SODNF_VECTOR_OK);
         sodnf_vector_observe(ref, raw);
     }
@@ -187,6 +200,13 @@ static void test_angles_csv_and_stats(void **state)
         rmtree(dir);
     else
         printf("kept %s\n", dir);
+}
+
+static void test_angles_csv_and_stats(void **state)
+{
+    (void)state;
+    angles_csv_and_stats("right");
+    angles_csv_and_stats("both");
 }
 
 static void test_bad_invocations(void **state)

@@ -450,9 +450,9 @@ static long count_rows(const char *csv)
     return rows - 1; /* the header */
 }
 
-/* sodnf-angles' rows (utime,body_id,side,7 angles,valid_mask,reject)
- * into th, skipping body `skip`; an empty angle is NaN */
-static int read_angles(const char *path, long long skip, double (*th)[7], int max)
+/* sodnf-angles' rows (utime,body_id,side,7 angles,valid_mask,reject) of
+ * arm `side` into th, skipping body `skip`; an empty angle is NaN */
+static int read_angles(const char *path, const char *side, long long skip, double (*th)[7], int max)
 {
     FILE *f = fopen(path, "r");
     assert_non_null(f);
@@ -472,7 +472,7 @@ static int read_angles(const char *path, long long skip, double (*th)[7], int ma
             p = c + 1;
         }
         assert_true(nf >= 12);
-        if (atoll(fld[1]) == skip)
+        if (atoll(fld[1]) == skip || strcmp(fld[2], side) != 0)
             continue;
         assert_true(n < max);
         for (int k = 0; k < 7; k++)
@@ -526,7 +526,7 @@ static void test_other_formats_replay(void **state)
         snprintf(cmd, sizeof cmd, "%s %s --arm %s > %s 2>/dev/null", an, out, side ? "left" : "right", ang);
         assert_int_equal(run(cmd), 0);
         static double th[400][7];
-        int n = read_angles(ang, fmt == F_AZURE ? 7 : -1, th, 400);
+        int n = read_angles(ang, side ? "left" : "right", fmt == F_AZURE ? 7 : -1, th, 400);
         assert_int_equal(n, 180);
         int kmax = fmt == F_OPENNI ? 4 : 7; /* OpenNI has no wrist: no wrist angles */
         double worst = 0;
@@ -799,8 +799,8 @@ static void test_real_files(void **state)
     char pj[160], pc[160];
     snprintf(pj, sizeof pj, "%s/real2_a.csv", dir);
     snprintf(pc, sizeof pc, "%s/real3_a.csv", dir);
-    assert_int_equal(read_angles(pj, -1, ja, 64), 40);
-    assert_int_equal(read_angles(pc, -1, ca, 64), 40);
+    assert_int_equal(read_angles(pj, "right", -1, ja, 64), 40);
+    assert_int_equal(read_angles(pc, "right", -1, ca, 64), 40);
     int valid = 0;
     for (int r = 0; r < 40; r++)
         for (int k = 0; k < 7; k++) {

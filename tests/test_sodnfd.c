@@ -40,7 +40,8 @@ static int teardown(void **state)
 
 typedef struct {
     int centroids, angles, statuses;
-    int64_t last_index;
+    int left, pairs; /* angle messages of the left arm; right-left pairs of one frame */
+    int64_t last_index, right_utime;
     char last_label[64];
 } seen_t;
 
@@ -54,8 +55,19 @@ static void on_out(const lcm_recv_buf_t *rb, const char *ch, void *user)
         s->last_index = m.demo_index;
         snprintf(s->last_label, sizeof s->last_label, "%s", m.label);
         sodnf_centroid_t_decode_cleanup(&m);
-    } else if (!strcmp(ch, SODNF_MSG_CH_ANGLES))
+    } else if (!strcmp(ch, SODNF_MSG_CH_ANGLES)) {
+        sodnf_arm_angles_t m;
+        assert_int_equal(sodnf_msg_decode_angles(rb->data, (int)rb->data_size, &m), SODNF_MSG_OK);
+        /* one message per arm: the right arm's, then the left's of the same frame */
+        if (m.side == SODNF_ARM_ANGLES_T_LEFT) {
+            s->left++;
+            s->pairs += m.utime == s->right_utime;
+            s->right_utime = -1;
+        } else
+            s->right_utime = m.utime;
+        sodnf_arm_angles_t_decode_cleanup(&m);
         s->angles++;
+    }
     else if (!strcmp(ch, SODNF_MSG_CH_STATUS))
         s->statuses++;
 }
@@ -192,9 +204,13 @@ static void test_bad_messages_counted_daemon_keeps_running(void **state)
     assert_int_equal(sodnf_node_count(d, SODNF_NODE_MSG_BASE + SODNF_MSG_BAD_JOINT_COUNT), 1);
     assert_int_equal(sodnf_node_count(d, SODNF_NODE_MSG_BASE + SODNF_MSG_BAD_EVENT), 1);
     sodnf_pipeline_t *pl = sodnf_node_pipeline(d);
-    assert_int_equal(sodnf_arm_rejected(sodnf_pipeline_arm(pl), SODNF_ARM_REJECT_JOINT_SET), 1);
+    /* both arms are read: a frame of an unknown set counts for each arm;
+     * the NaN wrist and the lost shoulder are the right arm's, so those
+     * frames keep the left arm and only the first frame is rejected */
+    assert_int_equal(sodnf_arm_rejected(sodnf_pipeline_arm(pl), SODNF_ARM_REJECT_JOINT_SET), 2);
     assert_int_equal(sodnf_arm_rejected(sodnf_pipeline_arm(pl), SODNF_ARM_REJECT_NONFINITE), 1);
     assert_int_equal(sodnf_arm_rejected(sodnf_pipeline_arm(pl), SODNF_ARM_REJECT_NOT_TRACKED), 1);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_REJECTED), 1);
     /* ... and it goes on working: two demonstrations, two centroids */
     int64_t t = 100000;
     for (int dm = 0; dm < 2; dm++) {
@@ -212,7 +228,10 @@ static void test_bad_messages_counted_daemon_keeps_running(void **state)
     assert_int_equal(seen.centroids, 2);
     assert_int_equal(seen.last_index, 1);
     assert_string_equal(seen.last_label, "two");
-    assert_int_equal(seen.angles, 60 + 3); /* every followed frame, rejected ones too */
+    /* every followed frame, rejected ones too, once per arm */
+    assert_int_equal(seen.angles, 2 * (60 + 3));
+    assert_int_equal(seen.left, 60 + 3);
+    assert_int_equal(seen.pairs, 60 + 3);
     sodnf_node_tick(d, 1.0);
     pump(lcm);
     assert_int_equal(seen.statuses, 1);
@@ -611,6 +630,42 @@ static void test_old_checkpoint_resume_other(void **state)
     assert_int_equal(centroids, nother); /* none skipped */
 }
 
+/* A checkpoint written by the release before two arms were the default
+ * (tests/fixtures/README.md): the defaults read another vector, said with
+ * the options that resume it, and the file stays as it was; those options
+ * resume it. */
+static void test_one_arm_release_checkpoint(void **state)
+{
+    (void)state;
+    char bin[256], cmd[2048], ck[200], out[200], said[200];
+    tool("sodnfd", bin, sizeof bin);
+    snprintf(ck, sizeof ck, "%s/release.ck", dir);
+    snprintf(out, sizeof out, "%s/release_out.lcmlog", dir);
+    snprintf(said, sizeof said, "%s/release.txt", dir);
+    snprintf(cmd, sizeof cmd, "cp tests/fixtures/checkpoint/right-arm-9e346e9.ck %s", ck);
+    assert_int_equal(run(cmd), 0);
+    static unsigned char before[1 << 17], after[1 << 17];
+    FILE *f = fopen(ck, "rb");
+    size_t nbefore = fread(before, 1, sizeof before, f);
+    fclose(f);
+    assert_true(nbefore > 1000 && nbefore < sizeof before);
+    snprintf(cmd, sizeof cmd, "rm -f %s; %s --replay %s --out %s --checkpoint %s --n_som 64 --seed 3 --resume_other 2>%s",
+             out, bin, logp, out, ck, said);
+    assert_int_not_equal(run(cmd), 0);
+    assert_non_null(strstr(slurp(said), "--side right --M 50"));
+    f = fopen(ck, "rb");
+    size_t nafter = fread(after, 1, sizeof after, f);
+    fclose(f);
+    assert_int_equal(nafter, nbefore);
+    assert_memory_equal(before, after, nbefore);
+    snprintf(cmd, sizeof cmd,
+             "rm -f %s; %s --replay %s --out %s --checkpoint %s --n_som 64 --seed 3 --side right --M 50 --resume_other 2>%s",
+             out,
+             bin, logp, out, ck, said);
+    assert_int_equal(run(cmd), 0);
+    assert_non_null(strstr(slurp(said), "resumed"));
+}
+
 static void test_refuses_bad_checkpoint_without_touching_it(void **state)
 {
     (void)state;
@@ -998,6 +1053,7 @@ int main(void)
         cmocka_unit_test(test_sigkill_resume_matches_uninterrupted),
         cmocka_unit_test(test_refuses_bad_checkpoint_without_touching_it),
         cmocka_unit_test(test_old_checkpoint_resume_other),
+        cmocka_unit_test(test_one_arm_release_checkpoint),
         cmocka_unit_test(test_multicast_end_to_end),
         cmocka_unit_test(test_udp_drops_counted),
         cmocka_unit_test(test_mark_live),

@@ -11,7 +11,7 @@
 
 typedef struct {
     int64_t utime[MAXF];
-    double theta[MAXF * SODNF_ARM_NUM_ANGLES];
+    double theta[MAXF * SODNF_ARM_FRAME_ANGLES];
     unsigned valid[MAXF];
     sodnf_segment_demo_t d;
 } demo_buf_t;
@@ -24,9 +24,9 @@ static void make_demo(demo_buf_t *b, int n, double (*f)(int k, double t), int ji
         if (jitter && i > 0 && i < n - 1)
             t += 0.3 / (n - 1) * sin(17.0 * i);
         b->utime[i] = (int64_t)(t * 1e6);
-        for (int k = 0; k < SODNF_ARM_NUM_ANGLES; k++)
-            b->theta[i * SODNF_ARM_NUM_ANGLES + k] = f(k, b->utime[i] * 1e-6);
-        b->valid[i] = 0x7f;
+        for (int k = 0; k < SODNF_ARM_FRAME_ANGLES; k++)
+            b->theta[i * SODNF_ARM_FRAME_ANGLES + k] = f(k, b->utime[i] * 1e-6);
+        b->valid[i] = 0x3fff;
     }
     b->d = (sodnf_segment_demo_t){n, b->utime, b->theta, b->valid, "", 0, 0};
 }
@@ -52,6 +52,183 @@ static sodnf_vector_t *make_path(int M, int mask, double share, double floor_)
 static sodnf_vector_t *make(int M, int mask) { return make_path(M, mask, 0, 0); }
 
 static demo_buf_t B, C;
+
+/* Both arms, worked by hand: M 3, alpha and eps, time alone. Three
+ * frames at 0, 0.25 and 1 s; the samples at 0, 0.5, 1 interpolate
+ * between the 0.25 and 1 s frames at 1/3 of the way. The layout is the
+ * right arm's alpha, eps, then the left arm's alpha, eps; each block
+ * scaled by its own spread. */
+static void test_two_arms_by_hand(void **state)
+{
+    (void)state;
+    sodnf_vector_params_t p;
+    sodnf_vector_params_default(&p);
+    p.M = 3;
+    p.mask = 1 << SODNF_ARM_ALPHA | 1 << SODNF_ARM_EPS;
+    p.path_share = 0;
+    p.arms = 2;
+    p.arm_scale = SODNF_VECTOR_ARM_OWN;
+    char err[128];
+    sodnf_vector_t *v = sodnf_vector_create(&p, err, sizeof err);
+    assert_non_null(v);
+    assert_int_equal(sodnf_vector_n_obs(v), 12);
+    static int64_t ut[3] = {0, 250000, 1000000};
+    static double th[3 * SODNF_ARM_FRAME_ANGLES];
+    static unsigned val[3] = {0x3fff, 0x3fff, 0x3fff};
+    /* alpha_R 0, 1, 4; eps_R 1, 1, 1; alpha_L 0, 0, 3; eps_L 2, 5, 2 */
+    double aR[3] = {0, 1, 4}, eR[3] = {1, 1, 1}, aL[3] = {0, 0, 3}, eL[3] = {2, 5, 2};
+    for (int i = 0; i < 3; i++) {
+        th[i * SODNF_ARM_FRAME_ANGLES + SODNF_ARM_ALPHA] = aR[i];
+        th[i * SODNF_ARM_FRAME_ANGLES + SODNF_ARM_EPS] = eR[i];
+        th[i * SODNF_ARM_FRAME_ANGLES + 7 + SODNF_ARM_ALPHA] = aL[i];
+        th[i * SODNF_ARM_FRAME_ANGLES + 7 + SODNF_ARM_EPS] = eL[i];
+        th[i * SODNF_ARM_FRAME_ANGLES + SODNF_ARM_BETA] = 99; /* not in the mask */
+    }
+    sodnf_segment_demo_t d = {3, ut, th, val, "", 1, 1};
+    double raw[12];
+    assert_int_equal(sodnf_vector_resample(v, &d, raw), SODNF_VECTOR_OK);
+    /* at 0.5 s: 1/3 of the way from the 0.25 s frame to the 1 s one */
+    double want[12] = {0, 2, 4, 1, 1, 1, 0, 1, 3, 2, 4, 2};
+    for (int i = 0; i < 12; i++)
+        assert_close(raw[i], want[i], 1e-12);
+    /* statistics: one vector, mean = raw, so the applied vector is 0; the
+     * std of each block over its 3 samples */
+    sodnf_vector_observe(v, raw);
+    double sd[4] = {sqrt(8.0 / 3), 1e-3 /* min_std */, sqrt(14.0 / 9), sqrt(8.0 / 9)};
+    for (int a = 0; a < 4; a++)
+        assert_close(sodnf_vector_std(v, a), sd[a], 1e-12);
+    float out[12];
+    sodnf_vector_apply(v, raw, out);
+    for (int i = 0; i < 12; i++)
+        assert_close(out[i], 0, 0);
+    /* a second, all-zero vector: out = (0 - mean) / std per block */
+    double zero[12] = {0};
+    sodnf_vector_observe(v, zero);
+    sodnf_vector_apply(v, zero, out);
+    for (int i = 0; i < 12; i++) {
+        /* pooled over 6 values: the block's 3 samples and three zeros */
+        int a = i / 3;
+        double s1 = 0, s2 = 0;
+        for (int m = 0; m < 3; m++) {
+            s1 += want[a * 3 + m];
+            s2 += want[a * 3 + m] * want[a * 3 + m];
+        }
+        double mu = s1 / 6, var = s2 / 6 - mu * mu, sdv = sqrt(var) > 1e-3 ? sqrt(var) : 1e-3;
+        assert_close(out[i], (0 - want[i] / 2) / sdv, 1e-5);
+    }
+    /* shared: an angle's spread pooled over both arms, each around its own
+     * arm's mean. One vector: alpha over {0,2,4} (8/3 x 3) and {0,1,3}
+     * (14/9 x 3): sqrt((8 + 14/3) / 6); eps over {1,1,1} and {2,4,2}:
+     * sqrt((0 + 8/3) / 6) */
+    sodnf_vector_params_t ps = p;
+    ps.arm_scale = SODNF_VECTOR_ARM_SHARED;
+    sodnf_vector_t *vs = sodnf_vector_create(&ps, err, sizeof err);
+    sodnf_vector_observe(vs, want);
+    double sds[4] = {sqrt((8 + 14.0 / 3) / 6), sqrt(8.0 / 3 / 6), sqrt((8 + 14.0 / 3) / 6), sqrt(8.0 / 3 / 6)};
+    for (int a = 0; a < 4; a++)
+        assert_close(sodnf_vector_std(vs, a), sds[a], 1e-12);
+    /* activity: the right arm's path over its samples is 2 + 2 (alpha 0,
+     * 2, 4; eps still), the left's sqrt(1 + 4) + sqrt(4 + 4); with
+     * exponent 1 the busier (left) keeps 1, the right 4 / that */
+    sodnf_vector_destroy(vs);
+    ps.arm_activity = 1;
+    vs = sodnf_vector_create(&ps, err, sizeof err);
+    double aw[2];
+    sodnf_vector_arm_weights(vs, want, aw);
+    assert_close(aw[1], 1, 1e-15);
+    assert_close(aw[0], 4 / (sqrt(5.0) + sqrt(8.0)), 1e-12);
+    sodnf_vector_destroy(vs);
+    /* a left arm seen in no frame: its block is NaN, the right arm's as
+     * before; the statistics of the left arm do not move, its block
+     * applies as 0; the state (with the arms' counts) round-trips */
+    for (int i = 0; i < 3; i++)
+        val[i] = 0x7f;
+    assert_int_equal(sodnf_vector_resample(v, &d, raw), SODNF_VECTOR_OK);
+    for (int i = 0; i < 6; i++)
+        assert_close(raw[i], want[i], 1e-12);
+    for (int i = 6; i < 12; i++)
+        assert_true(isnan(raw[i]));
+    assert_int_equal(sodnf_vector_raw_valid(v, raw), 1);
+    double mean_before[12], sd_before[4];
+    memcpy(mean_before, sodnf_vector_mean(v), sizeof mean_before);
+    for (int a = 0; a < 4; a++)
+        sd_before[a] = sodnf_vector_std(v, a);
+    sodnf_vector_observe(v, raw);
+    assert_int_equal(sodnf_vector_count(v), 3);
+    for (int i = 6; i < 12; i++)
+        assert_close(sodnf_vector_mean(v)[i], mean_before[i], 0);
+    for (int a = 2; a < 4; a++)
+        assert_close(sodnf_vector_std(v, a), sd_before[a], 0);
+    /* the right arm's mean is over its three vectors */
+    for (int i = 0; i < 6; i++)
+        assert_close(sodnf_vector_mean(v)[i], 2 * want[i] / 3, 1e-12);
+    sodnf_vector_apply(v, raw, out);
+    for (int i = 6; i < 12; i++)
+        assert_close(out[i], 0, 0);
+    size_t sl = sodnf_vector_state_len(v);
+    assert_int_equal(sl, 2 + 4 * 4 + 12 + 2);
+    double st[64];
+    sodnf_vector_state_get(v, st);
+    assert_close(st[sl - 2], 3, 0); /* the right arm seen 3 times, the left twice */
+    assert_close(st[sl - 1], 2, 0);
+    sodnf_vector_t *v2 = sodnf_vector_create(&p, err, sizeof err);
+    assert_int_equal(sodnf_vector_state_set(v2, st), 0);
+    sodnf_vector_observe(v, zero);
+    sodnf_vector_observe(v2, zero);
+    assert_memory_equal(sodnf_vector_mean(v), sodnf_vector_mean(v2), sizeof(double) * 12);
+    st[sl - 1] = 4; /* an arm seen more often than there were vectors: forged */
+    assert_int_equal(sodnf_vector_state_set(v2, st), -1);
+    sodnf_vector_destroy(v2);
+    /* an arm seen in part (its alpha, never its eps) cannot be made whole */
+    for (int i = 0; i < 3; i++)
+        val[i] = 0x7f | 1u << (7 + SODNF_ARM_ALPHA);
+    assert_int_equal(sodnf_vector_resample(v, &d, raw), SODNF_VECTOR_REJECT_UNOBSERVED);
+    /* neither arm: nothing */
+    for (int i = 0; i < 3; i++)
+        val[i] = 0;
+    assert_int_equal(sodnf_vector_resample(v, &d, raw), SODNF_VECTOR_REJECT_UNOBSERVED);
+    /* raw entries: a NaN outside a whole arm's block, both arms NaN, an infinity: refused */
+    double bad[12];
+    memcpy(bad, want, sizeof bad);
+    bad[7] = NAN;
+    assert_int_equal(sodnf_vector_raw_valid(v, bad), 0);
+    for (int i = 0; i < 12; i++)
+        bad[i] = NAN;
+    assert_int_equal(sodnf_vector_raw_valid(v, bad), 0);
+    memcpy(bad, want, sizeof bad);
+    for (int i = 6; i < 12; i++)
+        bad[i] = INFINITY;
+    assert_int_equal(sodnf_vector_raw_valid(v, bad), 0);
+    for (int i = 0; i < 3; i++)
+        val[i] = 0x3fff;
+    sodnf_vector_destroy(v);
+    /* a one-arm statistics file is not both arms' */
+    p.arms = 1;
+    sodnf_vector_t *one = sodnf_vector_create(&p, err, sizeof err);
+    sodnf_vector_observe(one, raw);
+    char path[] = "/tmp/sodnf-test-vec-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    assert_int_equal(sodnf_vector_save_stats(one, path, "test", err, sizeof err), 0);
+    p.arms = 2;
+    v = sodnf_vector_create(&p, err, sizeof err);
+    assert_int_equal(sodnf_vector_load_stats(v, path, err, sizeof err), -1);
+    assert_non_null(strstr(err, "made for one arm, this run uses both arms"));
+    /* and both arms' file round-trips */
+    sodnf_vector_observe(v, raw);
+    assert_int_equal(sodnf_vector_save_stats(v, path, "test", err, sizeof err), 0);
+    sodnf_vector_t *w = sodnf_vector_create(&p, err, sizeof err);
+    assert_int_equal(sodnf_vector_load_stats(w, path, err, sizeof err), 0);
+    for (int a = 0; a < 4; a++)
+        assert_close(sodnf_vector_std(w, a), sodnf_vector_std(v, a), 1e-15);
+    assert_int_equal(sodnf_vector_load_stats(one, path, err, sizeof err), -1);
+    assert_non_null(strstr(err, "made for both arms, this run uses one arm"));
+    unlink(path);
+    sodnf_vector_destroy(v);
+    sodnf_vector_destroy(w);
+    sodnf_vector_destroy(one);
+}
 
 static void test_resample_sine_bound(void **state)
 {
@@ -106,13 +283,13 @@ static void test_invalid_frames_skipped(void **state)
     /* frame 0 and every third frame: invalid for alpha, filled with garbage */
     for (int i = 0; i < 100; i++)
         if (i % 3 == 1 || i == 0) {
-            B.valid[i] = 0x7e;
-            B.theta[i * SODNF_ARM_NUM_ANGLES] = 1e3;
+            B.valid[i] = 0x3ffe;
+            B.theta[i * SODNF_ARM_FRAME_ANGLES] = 1e3;
         }
     assert_int_equal(sodnf_vector_resample(v, &B.d, with), SODNF_VECTOR_OK);
     /* held flat before the first valid frame (2), then the sine through
      * the valid frames: the interpolation bound for spacing 2/99 */
-    assert_close(with[0], B.theta[2 * SODNF_ARM_NUM_ANGLES], 1e-12);
+    assert_close(with[0], B.theta[2 * SODNF_ARM_FRAME_ANGLES], 1e-12);
     double bound = pow(2.0 / 99, 2) / 8 * 4 * M_PI * M_PI + 1e-5;
     for (int m = 1; m < 20; m++)
         assert_close(with[m], sine(0, m / 19.0), bound);
@@ -142,9 +319,9 @@ static void test_rejects(void **state)
 
 static double rnd_f(int k, double t)
 {
-    static double c[SODNF_ARM_NUM_ANGLES];
+    static double c[SODNF_ARM_FRAME_ANGLES];
     if (t == 0)
-        for (int j = 0; j < SODNF_ARM_NUM_ANGLES; j++)
+        for (int j = 0; j < SODNF_ARM_FRAME_ANGLES; j++)
             c[j] = (double)rand() / RAND_MAX * 2 - 1;
     return c[k] * 2 + sin(3 * t + k * c[k]);
 }
@@ -291,9 +468,9 @@ static void ramp_then_hold(demo_buf_t *b, double wobble)
 {
     for (int i = 0; i < 9; i++) {
         b->utime[i] = (int64_t)i * 100000;
-        for (int k = 0; k < SODNF_ARM_NUM_ANGLES; k++)
-            b->theta[i * SODNF_ARM_NUM_ANGLES + k] = 0;
-        b->theta[i * SODNF_ARM_NUM_ANGLES] = (i < 4 ? i : 4) * 0.25 + (i > 4 && i % 2 ? wobble : 0);
+        for (int k = 0; k < SODNF_ARM_FRAME_ANGLES; k++)
+            b->theta[i * SODNF_ARM_FRAME_ANGLES + k] = 0;
+        b->theta[i * SODNF_ARM_FRAME_ANGLES] = (i < 4 ? i : 4) * 0.25 + (i > 4 && i % 2 ? wobble : 0);
         b->valid[i] = 0x7f;
     }
     b->d = (sodnf_segment_demo_t){9, b->utime, b->theta, b->valid, "", 0, 0};
@@ -386,6 +563,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_resample_sine_bound), cmocka_unit_test(test_short_and_long_demos_agree),
+        cmocka_unit_test(test_two_arms_by_hand),
         cmocka_unit_test(test_invalid_frames_skipped), cmocka_unit_test(test_rejects),
         cmocka_unit_test(test_online_equals_two_pass), cmocka_unit_test(test_frozen_stats_file),
         cmocka_unit_test(test_state_round_trip), cmocka_unit_test(test_path_hand_worked),

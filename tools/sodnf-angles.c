@@ -24,7 +24,7 @@
 
 static const char usage[] =
     "usage: sodnf-angles [options] LOG > angles.csv\n"
-    "  --arm left|right        the arm (same as --side)\n"
+    "  --arm right|left|both   the arm or arms (same as --side; both: a row per arm)\n"
     "  --stats FILE            also write the vector statistics of the log's\n"
     "                          demonstrations to FILE\n"
     "  --vectors FILE          also write each demonstration's input vector (label,\n"
@@ -35,10 +35,17 @@ static const char usage[] =
     "  --marker_channel CH     (default " SODNF_MSG_CH_MARKER ")\n"
     "  --preset NAME           engine presets (they change no angle and no vector)\n";
 
-static void put_row(const sodnf_joints_frame_t *fr, int side, const sodnf_pipeline_out_t *o, const char *why)
+/* One row per arm read (side both: the right arm's, then the left's). */
+static void put_rows(const sodnf_joints_frame_t *fr, int side, const sodnf_pipeline_out_t *o)
 {
-    sodnf_angles_write_row(stdout, fr->utime, fr->body_id, side == SODNF_ARM_LEFT, o->angles.theta,
-                           o->accepted ? o->angles.valid : 0, why);
+    for (int slot = 0; slot < sodnf_arm_slots(side); slot++) {
+        int base = slot * SODNF_ARM_NUM_ANGLES, r = o->angles.arm_reject[slot];
+        int ok = o->accepted && r == SODNF_ARM_OK;
+        const char *why = !o->followed ? "other_body" : ok ? "ok"
+                          : sodnf_arm_reject_name(o->accepted ? r : o->angles.reject);
+        sodnf_angles_write_row(stdout, fr->utime, fr->body_id, sodnf_arm_slot_side(side, slot) == SODNF_ARM_LEFT,
+                               o->angles.theta + base, ok ? o->angles.valid >> base & 0x7fu : 0, why);
+    }
 }
 
 int main(int argc, char **argv)
@@ -54,7 +61,7 @@ int main(int argc, char **argv)
     char err[512];
     const char *arm = NULL;
     cli_spec_t spec = {"sodnf-angles", usage, "every parameter of the pipeline", g,
-                       SODNF_PIPELINE_GROUPS, &pp.eng};
+                       SODNF_PIPELINE_GROUPS, &pp};
     cli_t c;
     if (cli_begin(&c, &spec, argc, argv) != 0)
         return cli_exit(&c);
@@ -163,10 +170,7 @@ int main(int argc, char **argv)
                 bad[s]++;
             else {
                 sodnf_pipeline_frame(pl, &fr, &o);
-                const char *why = !o.followed ? "other_body"
-                                  : o.accepted ? "ok"
-                                               : sodnf_arm_reject_name(o.angles.reject);
-                put_row(&fr, pp.arm.side, &o, why);
+                put_rows(&fr, pp.arm.side, &o);
             }
         } else if (strcmp(ev->channel, ch_mark) == 0) {
             int64_t ut, body;

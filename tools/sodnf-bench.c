@@ -486,7 +486,7 @@ int main(int argc, char **argv)
         "                        --checkpoint_background, ...): frames and END -> centroid,\n"
         "                        p50 / p99 / p99.9 / max, wall and CPU, without and with checkpoints\n"
         "  --demos N             demonstrations for --latency (default 600)\n";
-    cli_spec_t spec = {"sodnf-bench", usage, "parameters of the daemon (--latency)", g, SODNF_NODE_GROUPS, &pp.eng};
+    cli_spec_t spec = {"sodnf-bench", usage, "parameters of the daemon (--latency)", g, SODNF_NODE_GROUPS, &pp};
     cli_t cl;
     if (cli_begin(&cl, &spec, argc, argv) != 0)
         return cli_exit(&cl);

@@ -51,18 +51,19 @@ int cmp_int(const void *a, const void *b)
 int main(int argc, char **argv)
 {
     demo_opts_t o = {6, 25, 3, 0.6, 7, 0};
+    sodnf_pipeline_params_t pp; /* the engine's part alone is used */
+    sodnf_pipeline_params_default(&pp);
     sodnf_params_t p;
-    sodnf_params_default(&p);
     size_t nk;
     const sodnf_config_key_t *pk = sodnf_params_keys(&nk);
-    sodnf_config_group_t g[2] = {{demo_keys, sizeof demo_keys / sizeof demo_keys[0], &o}, {pk, nk, &p}};
+    sodnf_config_group_t g[2] = {{demo_keys, sizeof demo_keys / sizeof demo_keys[0], &o}, {pk, nk, &pp.eng}};
     char err[512];
     static const char usage[] =
         "usage: sodnf-demo-engine [--key=value ...]\n"
         "  the engine alone on synthetic clustered vectors: how well it groups them\n"
         "  --preset NAME         engine parameters: default, faithful or thesis\n"
         "  --params_markdown     print the engine's parameters as a Markdown table\n";
-    cli_spec_t spec = {"sodnf-demo-engine", usage, "demo and engine parameters", g, 2, &p};
+    cli_spec_t spec = {"sodnf-demo-engine", usage, "demo and engine parameters", g, 2, &pp};
     cli_t cl;
     int markdown = 0;
     if (cli_begin(&cl, &spec, argc, argv) != 0)
@@ -73,6 +74,7 @@ int main(int argc, char **argv)
     if (cli_end(&cl) != 0)
         return cli_exit(&cl);
     cli_free(&cl);
+    p = pp.eng;
     if (markdown) {
         sodnf_config_markdown(stdout, &g[1], 1);
         return 0;

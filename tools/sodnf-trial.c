@@ -294,7 +294,7 @@ int main(int argc, char **argv)
         "  --weights_out W.txt   the learnt weights, in the same layout\n"
         "  --preset NAME         engine parameters: default, faithful or thesis\n";
     cli_spec_t spec = {"sodnf-trial", usage, "every parameter of the pipeline", g,
-                       SODNF_PIPELINE_GROUPS, &pp.eng};
+                       SODNF_PIPELINE_GROUPS, &pp};
     cli_t c;
     if (cli_begin(&c, &spec, argc, argv) != 0)
         return cli_exit(&c);

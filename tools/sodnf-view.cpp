@@ -81,11 +81,11 @@ struct View {
     std::deque<Centroid> cens;
     std::map<std::string, int> labels;
     std::vector<std::string> label_names;
-    double theta[7] = {0};
-    unsigned mask = 0;
-    int side = 0;
-    bool have_arm = false;
-    std::string reject;
+    // each arm's latest angles ([0] right, [1] left: one message per arm)
+    double theta[2][7] = {{0}};
+    unsigned mask[2] = {0, 0};
+    bool have_arm[2] = {false, false};
+    std::string reject[2];
     // status
     long frames = 0, accepted = 0, rejected = 0, demos = 0, presentations = 0, bad = 0, checkpoints = 0;
     int64_t status_utime = 0, checkpoint_utime = 0;
@@ -269,41 +269,58 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
 
 void draw_arm(const View &v, cv::Mat &img, cv::Rect r)
 {
-    text(img, "the followed arm (front view) and its angles", {r.x + 8, r.y + 18});
-    if (!v.have_arm)
+    text(img, "the followed arms (front view) and their angles", {r.x + 8, r.y + 18});
+    if (!v.have_arm[0] && !v.have_arm[1])
         return;
     sodnf_kin_body_t b;
     sodnf_kin_body_default(&b);
     sodnf_arm_points_t p;
-    sodnf_kin_pose(&b, v.theta, SODNF_JOINT_SET_KINECT_V2, v.side, &p);
-    const sodnf_joints_arm_t *J = &sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2)->arm[v.side];
-    const sodnf_joints_arm_t *O = &sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2)->arm[1 - v.side];
+    // an arm not (yet) read hangs
+    static const double hang[7] = {0, 0, 0, 0.1, 0, 0, 0};
+    sodnf_kin_pose_both(&b, v.have_arm[0] ? v.theta[0] : hang, v.have_arm[1] ? v.theta[1] : hang,
+                        SODNF_JOINT_SET_KINECT_V2, &p);
+    const sodnf_joint_set_t *set = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
     // camera x, y around the spine, 400 px per metre
-    const double *base = p.position[J->spine_shoulder];
+    const double *base = p.position[set->arm[0].spine_shoulder];
     cv::Point c0(r.x + r.width / 3, r.y + r.height / 3);
     auto P = [&](int j) {
         return cv::Point((int)lround(c0.x + 400 * (p.position[j][0] - base[0])),
                          (int)lround(c0.y - 400 * (p.position[j][1] - base[1])));
     };
-    int chain[] = {J->shoulder, J->elbow, J->wrist, J->hand};
+    const sodnf_joints_arm_t *J = &set->arm[0];
     cv::line(img, P(J->spine_mid), P(J->spine_shoulder), {160, 160, 160}, 3, cv::LINE_AA);
-    cv::line(img, P(J->spine_shoulder), P(O->shoulder), {160, 160, 160}, 3, cv::LINE_AA);
-    cv::line(img, P(J->spine_shoulder), P(J->shoulder), {160, 160, 160}, 3, cv::LINE_AA);
-    for (int i = 0; i + 1 < 4; i++)
-        cv::line(img, P(chain[i]), P(chain[i + 1]), {80, 220, 80}, 4, cv::LINE_AA);
-    for (int j : chain)
-        cv::circle(img, P(j), 5, {255, 255, 255}, -1, cv::LINE_AA);
-    static const char *names[7] = {"alpha", "beta", "gamma", "eps", "rho", "phi", "psi"};
-    for (int k = 0; k < 7; k++) {
-        char buf[64];
-        if (v.mask >> k & 1)
-            std::snprintf(buf, sizeof buf, "%-6s %7.1f deg", names[k], v.theta[k] * 180 / M_PI);
-        else
-            std::snprintf(buf, sizeof buf, "%-6s      -", names[k]);
-        text(img, buf, {r.x + 2 * r.width / 3, r.y + 50 + 20 * k}, 0.45);
+    static const cv::Scalar colour[2] = {{80, 220, 80}, {230, 160, 60}}; // right green, left blue
+    for (int s = 0; s < 2; s++) {
+        const sodnf_joints_arm_t *A = &set->arm[s];
+        cv::line(img, P(J->spine_shoulder), P(A->shoulder), {160, 160, 160}, 3, cv::LINE_AA);
+        int chain[] = {A->shoulder, A->elbow, A->wrist, A->hand};
+        cv::Scalar c = v.have_arm[s] ? colour[s] : cv::Scalar(110, 110, 110);
+        for (int i = 0; i + 1 < 4; i++)
+            cv::line(img, P(chain[i]), P(chain[i + 1]), c, 4, cv::LINE_AA);
+        for (int j : chain)
+            cv::circle(img, P(j), 5, {255, 255, 255}, -1, cv::LINE_AA);
     }
-    if (!v.reject.empty())
-        text(img, "last frame rejected: " + v.reject, {r.x + 8, r.y + r.height - 8}, 0.45, {80, 80, 255});
+    static const char *names[7] = {"alpha", "beta", "gamma", "eps", "rho", "phi", "psi"};
+    static const char *arm_name[2] = {"right", "left"};
+    for (int s = 0; s < 2; s++) {
+        int x = r.x + r.width / 2 + 60 + s * (r.width / 5);
+        text(img, arm_name[s], {x, r.y + 40}, 0.45, colour[s]);
+        for (int k = 0; k < 7; k++) {
+            char buf[64];
+            if (v.have_arm[s] && v.mask[s] >> k & 1)
+                std::snprintf(buf, sizeof buf, "%-5s %6.1f", names[k], v.theta[s][k] * 180 / M_PI);
+            else
+                std::snprintf(buf, sizeof buf, "%-5s      -", names[k]);
+            text(img, buf, {x, r.y + 60 + 20 * k}, 0.42);
+        }
+    }
+    text(img, "degrees; grey: an arm not read", {r.x + r.width / 2 + 60, r.y + 60 + 20 * 7 + 4}, 0.38);
+    std::string why;
+    for (int s = 0; s < 2; s++)
+        if (!v.reject[s].empty())
+            why += std::string(why.empty() ? "" : ", ") + arm_name[s] + " arm: " + v.reject[s];
+    if (!why.empty())
+        text(img, "last frame not read: " + why, {r.x + 8, r.y + r.height - 8}, 0.45, {80, 80, 255});
 }
 
 void draw_status(const View &v, cv::Mat &img, cv::Rect r)
@@ -409,14 +426,14 @@ int take(View &v, const Channels &ch, const char *channel, const void *data, int
         sodnf_arm_angles_t m;
         if (sodnf_msg_decode_angles(data, len, &m) != SODNF_MSG_OK)
             return 0;
+        int s = m.side == SODNF_ARM_ANGLES_T_LEFT ? 1 : 0;
         if (m.reject == 0) {
-            std::memcpy(v.theta, m.theta, sizeof v.theta);
-            v.mask = (uint8_t)m.valid_mask;
-            v.side = m.side == SODNF_ARM_ANGLES_T_LEFT ? 1 : 0;
-            v.have_arm = true;
-            v.reject.clear();
+            std::memcpy(v.theta[s], m.theta, sizeof v.theta[s]);
+            v.mask[s] = (uint8_t)m.valid_mask;
+            v.have_arm[s] = true;
+            v.reject[s].clear();
         } else
-            v.reject = m.reject_name ? m.reject_name : "?";
+            v.reject[s] = m.reject_name ? m.reject_name : "?";
         sodnf_arm_angles_t_decode_cleanup(&m);
     } else if (!std::strcmp(channel, ch.status)) {
         sodnf_status_t m;

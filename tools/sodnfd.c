@@ -697,7 +697,7 @@ int main(int argc, char **argv)
     sodnf_config_group_t g[SODNF_NODE_GROUPS];
     sodnf_node_config_groups(&o, &pp, g);
     cli_t c;
-    cli_spec_t spec = {"sodnfd", usage, "every parameter", g, SODNF_NODE_GROUPS, &pp.eng};
+    cli_spec_t spec = {"sodnfd", usage, "every parameter", g, SODNF_NODE_GROUPS, &pp};
     opts_t op;
     memset(&op, 0, sizeof op);
     const char *url_opt = NULL, *replay_path = NULL, *out_path = NULL, *logfile = NULL;

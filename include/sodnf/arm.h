@@ -18,6 +18,14 @@
  * the last valid value is held; a frame whose needed joints are unusable is
  * rejected with a counted reason and changes no state. Missing or degenerate
  * hand joints only hold the wrist angles.
+ *
+ * Two arms (side both): a frame holds two arm slots, the right arm in slot
+ * 0 and the left in slot 1; slot s's angle k is theta[s * 7 + k], and its
+ * bits in the masks are shifted the same way. Each arm is computed, held
+ * and unwrapped on its own; the frame is accepted when at least one arm is
+ * (the other's angles are then not valid in this frame, arm_reject says
+ * why), and rejected when neither is. One arm (right or left) uses slot 0
+ * alone.
  */
 #include <stdint.h>
 
@@ -29,6 +37,11 @@ extern "C" {
 #endif
 
 enum { SODNF_ARM_ALPHA, SODNF_ARM_BETA, SODNF_ARM_GAMMA, SODNF_ARM_EPS, SODNF_ARM_RHO, SODNF_ARM_PHI, SODNF_ARM_PSI, SODNF_ARM_NUM_ANGLES };
+/* side: one arm (SODNF_ARM_RIGHT, SODNF_ARM_LEFT of joints.h) or both */
+enum { SODNF_ARM_BOTH = 2 };
+#define SODNF_ARM_MAX_ARMS 2
+/* angles of one frame, both slots: the stride of every buffer of frames */
+#define SODNF_ARM_FRAME_ANGLES (SODNF_ARM_MAX_ARMS * SODNF_ARM_NUM_ANGLES)
 
 typedef enum {
     SODNF_ARM_OK = 0,
@@ -42,7 +55,7 @@ typedef enum {
 } sodnf_arm_reject_t;
 
 typedef struct {
-    int side;            /* SODNF_ARM_RIGHT or SODNF_ARM_LEFT */
+    int side;            /* SODNF_ARM_RIGHT, SODNF_ARM_LEFT or SODNF_ARM_BOTH */
     int accept_inferred; /* 1: inferred joints count as usable */
     double max_range;    /* metres from the camera origin */
     double min_bone;     /* metres */
@@ -50,11 +63,16 @@ typedef struct {
 } sodnf_arm_params_t;
 
 typedef struct {
-    double theta[SODNF_ARM_NUM_ANGLES]; /* radians, docs/model.md §3 order; 0 where not valid */
-    unsigned valid;               /* bit k: theta[k] is usable (computed or held) */
-    unsigned held;                /* bit k: theta[k] is the last valid value, held */
+    /* radians, docs/model.md §3 order, slot s at s * 7; 0 where not valid */
+    double theta[SODNF_ARM_FRAME_ANGLES];
+    unsigned valid;               /* bit s*7+k: theta[s*7+k] is usable (computed or held) */
+    unsigned held;                /* bit s*7+k: ... is the last valid value, held */
     int reject;                   /* sodnf_arm_reject_t; SODNF_ARM_OK when accepted */
-    double hand[3];               /* hand (else wrist) position, camera frame, metres */
+    int arms;                     /* slots in use: 1, or 2 with side both */
+    int side[SODNF_ARM_MAX_ARMS]; /* slot -> SODNF_ARM_RIGHT or SODNF_ARM_LEFT */
+    int arm_reject[SODNF_ARM_MAX_ARMS]; /* per slot: SODNF_ARM_OK or why it was not computed */
+    unsigned hands;               /* bit s: hand[s] is known (its arm was computed) */
+    double hand[SODNF_ARM_MAX_ARMS][3]; /* hand (else wrist) position, camera frame, metres */
 } sodnf_arm_result_t;
 
 typedef struct sodnf_arm sodnf_arm_t;
@@ -70,7 +88,8 @@ sodnf_arm_t *sodnf_arm_create(const sodnf_arm_params_t *p, char *err, size_t err
 void sodnf_arm_destroy(sodnf_arm_t *a);
 
 /* Angles of one frame. Returns 0 when accepted, -1 when rejected (out->reject
- * says why, the counter for that reason is incremented, no state changes). */
+ * says why, no state changes). The counter of a reason counts arms: with
+ * side both, an arm not computed in an accepted frame counts too. */
 int sodnf_arm_compute(sodnf_arm_t *a, const sodnf_joints_frame_t *f, sodnf_arm_result_t *out);
 
 /* The same in double precision (sodnf_joints_frame_t carries the tracker's
@@ -85,13 +104,19 @@ int sodnf_arm_compute_points(sodnf_arm_t *a, const sodnf_arm_points_t *f, sodnf_
 /* Forget the previous frame (a new body): no unwrapping or holding across. */
 void sodnf_arm_reset(sodnf_arm_t *a);
 
-/* Frames rejected for reason r since create. */
+/* Arms not computed for reason r since create (one arm: frames rejected). */
 uint64_t sodnf_arm_rejected(const sodnf_arm_t *a, int r);
 const char *sodnf_arm_reject_name(int r);
 const char *sodnf_arm_angle_name(int k);
 
 /* The mask of angles a joint set can observe (v1: all but rho). */
 unsigned sodnf_arm_observable(int joint_set);
+
+/* Arm slots of a side (1, or 2 for both), and the arm in slot s. */
+int sodnf_arm_slots(int side);
+int sodnf_arm_slot_side(int side, int slot);
+/* "right", "left", "both" */
+const char *sodnf_arm_side_name(int side);
 
 #ifdef __cplusplus
 }

@@ -98,6 +98,11 @@ typedef struct sodnf_pipeline sodnf_pipeline_t;
 
 void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p);
 const sodnf_config_key_t *sodnf_pipeline_opts_keys(size_t *n);
+/* A named preset (sodnf_params_preset's names) over p: the engine's
+ * parameters, and the arms read and the samples per angle (default: both
+ * arms, M 25, arm_scale shared; faithful and thesis: the right arm, M 50,
+ * own, as the thesis read it). Returns 0, or -1 for an unknown name. */
+int sodnf_pipeline_preset(sodnf_pipeline_params_t *p, const char *name);
 
 /* Config groups over p: opts, arm, segment, vector, engine, places (6 groups). */
 #define SODNF_PIPELINE_GROUPS 6
@@ -120,8 +125,9 @@ int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int64_t body_id, 
  * vector (n_obs values, as out->raw gives them): statistics, scaling and
  * centring, then the engine, exactly as for a demonstration cut from
  * frames. For batch trials on precomputed vectors. Returns 0 (out says
- * whether it was presented), or -1 if raw holds a NaN or infinity
- * (counted as vector_rejected, nothing else changes). */
+ * whether it was presented), or -1 if raw is not one the layout can hold
+ * (a NaN or infinity, other than one arm's whole block of NaN: see
+ * sodnf_vector_raw_valid; counted as vector_rejected, nothing else changes). */
 int sodnf_pipeline_raw(sodnf_pipeline_t *pl, const double *raw, const char *label, int64_t utime,
                        sodnf_pipeline_out_t *out);
 /* End of input: an open demonstration is dropped (counted). */

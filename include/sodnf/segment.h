@@ -2,7 +2,8 @@
 #define SODNF_SEGMENT_H
 /*
  * Demonstration boundaries (docs/model.md §4): from marker messages, or, without
- * markers, from the hand's speed with hysteresis.
+ * markers, from the hand's speed with hysteresis (with two arms, the faster
+ * hand's: a movement of either hand is found).
  *
  * Modes: "markers" uses only START/END markers; "speed" only the hand
  * speed; "auto" segments by speed until the first START arrives and by
@@ -111,7 +112,7 @@ typedef struct {
 typedef struct {
     int n;                 /* frames */
     const int64_t *utime;  /* n capture times, microseconds, increasing */
-    const double *theta;   /* n x SODNF_ARM_NUM_ANGLES radians */
+    const double *theta;   /* n x SODNF_ARM_FRAME_ANGLES radians (arm slot s at s * 7) */
     const unsigned *valid; /* n validity masks (sodnf_arm_result_t.valid) */
     const char *label;     /* the START marker's label; "" for speed segments */
     int by_marker;         /* 1 if markers delimited it */

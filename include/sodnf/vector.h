@@ -7,8 +7,8 @@
  * normalised time [0, 1] (or of a mix with normalised path length: path_share) (time from the frames' utime, so dropped frames do
  * not distort it; invalid frames of an angle are skipped and its ends held
  * flat; the trajectory shifted by the multiple of 2 pi that puts its first
- * value in (-pi, pi]), giving raw (n_obs = angles used x M, angle-major: angle a's M
- * samples, then the next angle's).
+ * value in (-pi, pi]), giving raw (n_obs = arms x angles used x M, angle-major: angle a's M
+ * samples, then the next angle's; with two arms the right arm's angles, then the left's).
  *
  * Scaling and centring: out = (raw - mean) / std_a, where std_a is the
  * standard deviation of angle a's values pooled over all resampled
@@ -28,6 +28,8 @@
 extern "C" {
 #endif
 
+enum { SODNF_VECTOR_ARM_OWN = 0, SODNF_VECTOR_ARM_SHARED = 1 };
+
 typedef struct {
     int M;          /* samples per angle */
     int mask;       /* bit k: angle k (SODNF_ARM_ALPHA..SODNF_ARM_PSI) is used */
@@ -39,6 +41,15 @@ typedef struct {
                         * (0.75; 0: time alone) */
     double path_floor; /* rad: of each frame-to-frame step, this much is
                         * tracker jitter and not counted as path (0.02) */
+    int arm_scale;     /* SODNF_VECTOR_ARM_OWN: each arm's angle divided by
+                        * its own spread; _SHARED: by the angle's spread
+                        * over both arms' values (side both only) */
+    double arm_activity; /* side both: arm s's block times (path_s /
+                        * max path)^arm_activity, path_s its resampled
+                        * trajectory's length in this vector (0: off) */
+    int arms;          /* arm slots of the frames: 1, or 2 (side both: the
+                        * mask's angles of the right arm, then of the left);
+                        * not a key: the pipeline sets it from the side */
 } sodnf_vector_params_t;
 
 /* The path is the distance travelled in the space of the used angles (rad,
@@ -68,7 +79,9 @@ void sodnf_vector_destroy(sodnf_vector_t *v);
 int sodnf_vector_n_obs(const sodnf_vector_t *v);
 
 /* Resample d into raw (n_obs doubles). Returns SODNF_VECTOR_OK or a reject
- * reason; pure: no statistics change. */
+ * reason; pure: no statistics change. With two arms, an arm seen in no
+ * frame of d (the other seen whole) gives a block of NaN, which apply
+ * turns into 0: the movement is read from the arm that was seen. */
 int sodnf_vector_resample(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, double *raw);
 
 /* The whole path: resample, update online statistics, scale and centre
@@ -83,10 +96,19 @@ double sodnf_vector_std(const sodnf_vector_t *v, int k);
 const double *sodnf_vector_mean(const sodnf_vector_t *v); /* n_obs */
 int sodnf_vector_frozen(const sodnf_vector_t *v);
 
-/* Add raw (n_obs) to the online statistics. */
+/* 1 if raw (n_obs) is a vector this layout can hold: every value finite,
+ * except, with two arms, one arm's block all NaN (that arm was not seen);
+ * else 0. */
+int sodnf_vector_raw_valid(const sodnf_vector_t *v, const double *raw);
+
+/* Add raw (n_obs) to the online statistics (an arm's NaN block adds
+ * nothing to that arm's). */
 void sodnf_vector_observe(sodnf_vector_t *v, const double *raw);
-/* out = (raw - mean) / std with the current statistics. */
+/* out = (raw - mean) / std with the current statistics (times each arm's
+ * activity weight). */
 void sodnf_vector_apply(const sodnf_vector_t *v, const double *raw, float *out);
+/* The arms' activity weights of raw (all 1 with one arm or arm_activity 0). */
+void sodnf_vector_arm_weights(const sodnf_vector_t *v, const double *raw, double w[SODNF_ARM_MAX_ARMS]);
 
 /* Statistics file (docs in README): written from the current statistics;
  * loading one freezes them. Both return 0 or -1 with a message in err

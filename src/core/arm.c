@@ -9,15 +9,17 @@
 
 struct sodnf_arm {
     sodnf_arm_params_t p;
+    int arms;
     double sing; /* sin(singular_deg) */
-    double prev[SODNF_ARM_NUM_ANGLES];
+    double prev[SODNF_ARM_FRAME_ANGLES]; /* per slot, as in the result */
     unsigned have_prev;
     uint64_t rejected[SODNF_ARM_REJECT_COUNT];
 };
 
 #define K(name, type, lo, hi, unit, doc) {#name, type, offsetof(sodnf_arm_params_t, name), lo, hi, unit, doc, NULL}
 static const sodnf_config_key_t keys[] = {
-    {"side", SODNF_CONFIG_ENUM, offsetof(sodnf_arm_params_t, side), 0, 1, "", "which arm", "right|left"},
+    {"side", SODNF_CONFIG_ENUM, offsetof(sodnf_arm_params_t, side), 0, 2, "",
+     "which arm: one, or both (the vector holds the right arm's angles, then the left's)", "right|left|both"},
     K(accept_inferred, SODNF_CONFIG_BOOL, 0, 1, "", "use joints the tracker only inferred"),
     K(max_range, SODNF_CONFIG_DOUBLE, 0.1, 1000, "m", "reject joints further than this from the camera"),
     K(min_bone, SODNF_CONFIG_DOUBLE, 0, 1, "m", "reject bones shorter than this"),
@@ -33,7 +35,7 @@ const sodnf_config_key_t *sodnf_arm_params_keys(size_t *n)
 
 void sodnf_arm_params_default(sodnf_arm_params_t *p)
 {
-    p->side = SODNF_ARM_RIGHT;
+    p->side = SODNF_ARM_BOTH; /* both win on the selection sets (docs/results.md) */
     p->accept_inferred = 1;
     p->max_range = 10.0;
     p->min_bone = 0.01;
@@ -42,8 +44,8 @@ void sodnf_arm_params_default(sodnf_arm_params_t *p)
 
 int sodnf_arm_params_validate(const sodnf_arm_params_t *p, char *err, size_t errlen)
 {
-    if (p->side != SODNF_ARM_RIGHT && p->side != SODNF_ARM_LEFT) {
-        snprintf(err, errlen, "side: %d is neither right (0) nor left (1)", p->side);
+    if (p->side != SODNF_ARM_RIGHT && p->side != SODNF_ARM_LEFT && p->side != SODNF_ARM_BOTH) {
+        snprintf(err, errlen, "side: %d is not right (0), left (1) or both (2)", p->side);
         return -1;
     }
     return sodnf_config_check_ranges(keys, sizeof keys / sizeof keys[0], p, err, errlen);
@@ -67,6 +69,12 @@ unsigned sodnf_arm_observable(int joint_set)
 {
     return joint_set == SODNF_JOINT_SET_KINECT_V1 ? 0x7fu & ~(1u << SODNF_ARM_RHO) : 0x7fu;
 }
+int sodnf_arm_slots(int side) { return side == SODNF_ARM_BOTH ? 2 : 1; }
+int sodnf_arm_slot_side(int side, int slot) { return side == SODNF_ARM_BOTH ? slot : side; }
+const char *sodnf_arm_side_name(int side)
+{
+    return side == SODNF_ARM_RIGHT ? "right" : side == SODNF_ARM_LEFT ? "left" : side == SODNF_ARM_BOTH ? "both" : "?";
+}
 
 sodnf_arm_t *sodnf_arm_create(const sodnf_arm_params_t *p, char *err, size_t errlen)
 {
@@ -78,6 +86,7 @@ sodnf_arm_t *sodnf_arm_create(const sodnf_arm_params_t *p, char *err, size_t err
         return NULL;
     }
     a->p = *p;
+    a->arms = sodnf_arm_slots(p->side);
     a->sing = sin(p->singular_deg * PI / 180);
     return a;
 }
@@ -144,7 +153,7 @@ static int usable_state(const sodnf_arm_t *a, int8_t st, int *reason)
 }
 
 /* Check joint j and load it (mirrored for the left arm). 0 or a reason. */
-static int load(const sodnf_arm_t *a, const sodnf_arm_points_t *f, int j, v3 out)
+static int load(const sodnf_arm_t *a, int side, const sodnf_arm_points_t *f, int j, v3 out)
 {
     int reason = SODNF_ARM_OK;
     if (!usable_state(a, f->state[j], &reason))
@@ -156,31 +165,25 @@ static int load(const sodnf_arm_t *a, const sodnf_arm_points_t *f, int j, v3 out
     }
     if (norm(out) > a->p.max_range)
         return SODNF_ARM_REJECT_FAR;
-    if (a->p.side == SODNF_ARM_LEFT)
+    if (side == SODNF_ARM_LEFT)
         out[0] = -out[0];
     return SODNF_ARM_OK;
 }
 
-static int reject(sodnf_arm_t *a, sodnf_arm_result_t *out, int reason)
+/* One arm into slot `slot` of out (whose slot is all zero on entry).
+ * SODNF_ARM_OK, or the reason it could not be computed (nothing of the
+ * slot or of the state changed then). */
+static int arm_slot(sodnf_arm_t *a, const sodnf_joint_set_t *set, const sodnf_arm_points_t *f, int slot,
+                    sodnf_arm_result_t *out)
 {
-    memset(out, 0, sizeof *out);
-    out->reject = reason;
-    a->rejected[reason]++;
-    return -1;
-}
-
-int sodnf_arm_compute_points(sodnf_arm_t *a, const sodnf_arm_points_t *f, sodnf_arm_result_t *out)
-{
-    const sodnf_joint_set_t *set = sodnf_joints_get(f->joint_set);
-    if (!set || f->num_joints != set->num_joints)
-        return reject(a, out, SODNF_ARM_REJECT_JOINT_SET);
-    const sodnf_joints_arm_t *J = &set->arm[a->p.side];
+    int side = sodnf_arm_slot_side(a->p.side, slot);
+    const sodnf_joints_arm_t *J = &set->arm[side];
     v3 SM, SS, Sh, E, W;
     int r;
-    if ((r = load(a, f, J->spine_mid, SM)) || (r = load(a, f, J->spine_shoulder, SS)) ||
-        (r = load(a, f, J->shoulder, Sh)) || (r = load(a, f, J->elbow, E)) ||
-        (r = load(a, f, J->wrist, W)))
-        return reject(a, out, r);
+    if ((r = load(a, side, f, J->spine_mid, SM)) || (r = load(a, side, f, J->spine_shoulder, SS)) ||
+        (r = load(a, side, f, J->shoulder, Sh)) || (r = load(a, side, f, J->elbow, E)) ||
+        (r = load(a, side, f, J->wrist, W)))
+        return r;
 
     double mb = a->p.min_bone;
     v3 yT, v, xT, zT, up, fo;
@@ -190,22 +193,24 @@ int sodnf_arm_compute_points(sodnf_arm_t *a, const sodnf_arm_points_t *f, sodnf_
     sub(W, E, fo);
     double ny = norm(yT);
     if (ny < mb)
-        return reject(a, out, SODNF_ARM_REJECT_BONE);
+        return SODNF_ARM_REJECT_BONE;
     scale(yT, 1 / ny);
     double vy = dot(v, yT);
     for (int i = 0; i < 3; i++)
         xT[i] = v[i] - vy * yT[i];
     double nx = norm(xT), nu = norm(up), nf = norm(fo);
     if (nx < mb || nu < mb || nf < mb)
-        return reject(a, out, SODNF_ARM_REJECT_BONE);
+        return SODNF_ARM_REJECT_BONE;
     scale(xT, 1 / nx);
     scale(up, 1 / nu);
     scale(fo, 1 / nf);
     cross(xT, yT, zT);
     double RT[3][3] = {{xT[0], yT[0], zT[0]}, {xT[1], yT[1], zT[1]}, {xT[2], yT[2], zT[2]}};
 
-    /* From here on the frame is accepted. */
-    memset(out, 0, sizeof *out);
+    /* From here on the arm is accepted. */
+    const int base = slot * SODNF_ARM_NUM_ANGLES;
+    const double *prev = a->prev + base;
+    const unsigned have_prev = a->have_prev >> base & 0x7fu;
     double th[SODNF_ARM_NUM_ANGLES] = {0};
     unsigned got = 0; /* angles computed this frame */
 
@@ -219,7 +224,7 @@ int sodnf_arm_compute_points(sodnf_arm_t *a, const sodnf_arm_points_t *f, sodnf_
     }
     /* A held alpha still defines the frame the forearm is measured in. */
     double alpha = (got >> SODNF_ARM_ALPHA & 1) ? th[SODNF_ARM_ALPHA]
-                                          : ((a->have_prev >> SODNF_ARM_ALPHA & 1) ? a->prev[SODNF_ARM_ALPHA] : 0);
+                                          : ((have_prev >> SODNF_ARM_ALPHA & 1) ? prev[SODNF_ARM_ALPHA] : 0);
     double Rx[3][3], Rz[3][3], Ry[3][3], RU[3][3], RF[3][3];
     rot(0, alpha, Rx);
     rot(2, th[SODNF_ARM_BETA], Rz);
@@ -235,7 +240,7 @@ int sodnf_arm_compute_points(sodnf_arm_t *a, const sodnf_arm_points_t *f, sodnf_
         got |= 1u << SODNF_ARM_GAMMA;
     }
     double gamma = (got >> SODNF_ARM_GAMMA & 1) ? th[SODNF_ARM_GAMMA]
-                                          : ((a->have_prev >> SODNF_ARM_GAMMA & 1) ? a->prev[SODNF_ARM_GAMMA] : 0);
+                                          : ((have_prev >> SODNF_ARM_GAMMA & 1) ? prev[SODNF_ARM_GAMMA] : 0);
     rot(1, gamma, Ry);
     mul(RTxz, Ry, RU);
     rot(0, th[SODNF_ARM_EPS], Rx);
@@ -243,13 +248,14 @@ int sodnf_arm_compute_points(sodnf_arm_t *a, const sodnf_arm_points_t *f, sodnf_
 
     /* The hand, where its joints are usable; otherwise wrist angles hold. */
     v3 H, HT, Th;
-    int have_hand = J->hand >= 0 && load(a, f, J->hand, H) == SODNF_ARM_OK;
+    int have_hand = J->hand >= 0 && load(a, side, f, J->hand, H) == SODNF_ARM_OK;
     for (int i = 0; i < 3; i++)
-        out->hand[i] = have_hand ? H[i] : W[i];
-    if (a->p.side == SODNF_ARM_LEFT)
-        out->hand[0] = -out->hand[0];
+        out->hand[slot][i] = have_hand ? H[i] : W[i];
+    if (side == SODNF_ARM_LEFT)
+        out->hand[slot][0] = -out->hand[slot][0];
+    out->hands |= 1u << slot;
     if (J->hand_tip >= 0) {
-        if (load(a, f, J->hand_tip, HT) == SODNF_ARM_OK && load(a, f, J->thumb, Th) == SODNF_ARM_OK) {
+        if (load(a, side, f, J->hand_tip, HT) == SODNF_ARM_OK && load(a, side, f, J->thumb, Th) == SODNF_ARM_OK) {
             v3 yH, av, zH, xH;
             sub(HT, W, yH);
             sub(Th, W, av);
@@ -298,30 +304,63 @@ int sodnf_arm_compute_points(sodnf_arm_t *a, const sodnf_arm_points_t *f, sodnf_
 
     unsigned observable = sodnf_arm_observable(f->joint_set);
     for (int k = 0; k < SODNF_ARM_NUM_ANGLES; k++) {
-        unsigned bit = 1u << k;
+        unsigned bit = 1u << k, obit = bit << base;
         if (!(observable & bit))
             continue;
         if (got & bit) {
             double t = th[k];
-            if (a->have_prev & bit) /* unwrap: the 2 pi multiple nearest the last value */
-                t -= 2 * PI * floor((t - a->prev[k]) / (2 * PI) + 0.5);
+            if (have_prev & bit) /* unwrap: the 2 pi multiple nearest the last value */
+                t -= 2 * PI * floor((t - prev[k]) / (2 * PI) + 0.5);
             /* ... but never drift: noise near a singularity can flip an
              * angle by pi again and again, and unwrapping would add up the
              * turns over hours. Past two turns, back to the principal value. */
             if (t > 2 * PI || t < -2 * PI)
                 t = th[k];
-            out->theta[k] = t;
-            out->valid |= bit;
-        } else if (a->have_prev & bit) {
-            out->theta[k] = a->prev[k];
-            out->valid |= bit;
-            out->held |= bit;
+            out->theta[base + k] = t;
+            out->valid |= obit;
+        } else if (have_prev & bit) {
+            out->theta[base + k] = prev[k];
+            out->valid |= obit;
+            out->held |= obit;
         }
     }
     for (int k = 0; k < SODNF_ARM_NUM_ANGLES; k++)
-        if (out->valid >> k & 1)
-            a->prev[k] = out->theta[k];
-    a->have_prev |= out->valid;
+        if (out->valid >> (base + k) & 1)
+            a->prev[base + k] = out->theta[base + k];
+    a->have_prev |= out->valid & (0x7fu << base);
+    return SODNF_ARM_OK;
+}
+
+int sodnf_arm_compute_points(sodnf_arm_t *a, const sodnf_arm_points_t *f, sodnf_arm_result_t *out)
+{
+    memset(out, 0, sizeof *out);
+    out->arms = a->arms;
+    for (int s = 0; s < a->arms; s++)
+        out->side[s] = sodnf_arm_slot_side(a->p.side, s);
+    const sodnf_joint_set_t *set = sodnf_joints_get(f->joint_set);
+    int computed = 0, first_reject = SODNF_ARM_OK;
+    for (int s = 0; s < a->arms; s++) {
+        int r = set && f->num_joints == set->num_joints ? arm_slot(a, set, f, s, out) : SODNF_ARM_REJECT_JOINT_SET;
+        out->arm_reject[s] = r;
+        if (r == SODNF_ARM_OK)
+            computed++;
+        else {
+            a->rejected[r]++;
+            if (first_reject == SODNF_ARM_OK)
+                first_reject = r;
+        }
+    }
+    if (computed == 0) { /* nothing of the frame is kept */
+        int ar[SODNF_ARM_MAX_ARMS] = {out->arm_reject[0], out->arm_reject[1]};
+        memset(out, 0, sizeof *out);
+        out->arms = a->arms;
+        for (int s = 0; s < a->arms; s++) {
+            out->side[s] = sodnf_arm_slot_side(a->p.side, s);
+            out->arm_reject[s] = ar[s];
+        }
+        out->reject = first_reject;
+        return -1;
+    }
     return 0;
 }
 

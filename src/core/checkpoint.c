@@ -34,6 +34,13 @@ uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl)
     if (n >= sizeof buf)
         n = sizeof buf - 1;
     uint64_t h = FNV0;
+    /* the arm read is part of what was learnt; right, the only arm there
+     * was when checkpoints began, adds nothing, so theirs still resume */
+    if (p.arm.side != SODNF_ARM_RIGHT) {
+        char side[32];
+        int sn = snprintf(side, sizeof side, "side = %s\n", sodnf_arm_side_name(p.arm.side));
+        h = fnv(h, side, (size_t)sn);
+    }
     for (const char *line = buf; line < buf + n;) {
         const char *nl = memchr(line, '\n', (size_t)(buf + n - line));
         size_t len = nl ? (size_t)(nl - line) + 1 : (size_t)(buf + n - line);
@@ -46,8 +53,14 @@ uint64_t sodnf_checkpoint_params_hash(const sodnf_pipeline_t *pl)
          * saved then resume */
         int useoff = (p.eng.use_anneal == 0 && !strncmp(line, "use_anneal = ", 13)) ||
                      (p.eng.recruit == 0 && !strncmp(line, "recruit = ", 10));
+        /* the two-arm keys change nothing of one arm's vectors (nor
+         * arm_activity 0 of both arms'): one arm's checkpoints saved
+         * before them resume */
+        int onearm = (p.arm.side != SODNF_ARM_BOTH && !strncmp(line, "arm_scale = ", 12)) ||
+                     ((p.arm.side != SODNF_ARM_BOTH || p.vec.arm_activity == 0) &&
+                      !strncmp(line, "arm_activity = ", 15));
         if (strncmp(line, "engine = ", 9) != 0 && strncmp(line, "gram_refresh = ", 15) != 0 && !timeonly &&
-            !useoff)
+            !useoff && !onearm)
             h = fnv(h, line, len);
         line += len;
     }
@@ -362,8 +375,12 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         goto bad;
     }
     if ((int)n_obs != sodnf_sol_n_obs(sol) || (int)n_som != sodnf_sol_n_som(sol)) {
-        snprintf(err, errlen, "%s: made for n_obs %u n_som %u, this run has n_obs %d n_som %d",
-                 path, n_obs, n_som, sodnf_sol_n_obs(sol), sodnf_sol_n_som(sol));
+        int arms = sodnf_pipeline_params(pl)->vec.arms, here = sodnf_sol_n_obs(sol);
+        const char *hint = arms == 2 && 2 * (int)n_obs == here   ? " (it read one arm; this run reads both: side)"
+                           : arms == 1 && (int)n_obs == 2 * here ? " (it read both arms; this run reads one: side)"
+                                                                 : "";
+        snprintf(err, errlen, "%s: made for n_obs %u n_som %u, this run has n_obs %d n_som %d%s", path, n_obs,
+                 n_som, here, sodnf_sol_n_som(sol), hint);
         free(buf);
         errno = SODNF_EOTHER;
         return -1;
@@ -371,7 +388,8 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
     if (hash != sodnf_checkpoint_params_hash(pl)) {
         other = 1;
         why = "made with other engine or vector parameters (use the same config, or start fresh; "
-              "one saved before path_share existed resumes with path_share 0)";
+              "one saved before path_share existed resumes with path_share 0, one of a single arm saved "
+              "before both arms were the default with --side right --M 50)";
         goto bad;
     }
     if (get(&r, &pres, 8) || get(&r, &demo, 8) || get(&r, rs, sizeof rs) ||

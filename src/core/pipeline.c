@@ -90,6 +90,26 @@ void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p)
     sodnf_params_default(&p->eng);
 }
 
+int sodnf_pipeline_preset(sodnf_pipeline_params_t *p, const char *name)
+{
+    if (sodnf_params_preset(&p->eng, name) < 0)
+        return -1;
+    sodnf_arm_params_t arm;
+    sodnf_vector_params_t vec;
+    sodnf_arm_params_default(&arm);
+    sodnf_vector_params_default(&vec);
+    p->arm.side = arm.side;
+    p->vec.M = vec.M;
+    p->vec.arm_scale = vec.arm_scale;
+    if (strcmp(name, "default") != 0) {
+        /* the thesis's model read one arm: 7 angles x M 50 */
+        p->arm.side = SODNF_ARM_RIGHT;
+        p->vec.M = 50;
+        p->vec.arm_scale = SODNF_VECTOR_ARM_OWN;
+    }
+    return 0;
+}
+
 void sodnf_pipeline_config_groups(sodnf_pipeline_params_t *p, sodnf_config_group_t g[SODNF_PIPELINE_GROUPS])
 {
     size_t n;
@@ -132,9 +152,11 @@ sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *
         return NULL;
     }
     pl->p = *p;
+    /* the vector's layout follows the arms read, as n_obs follows it */
+    pl->p.vec.arms = sodnf_arm_slots(p->arm.side);
     if (!(pl->arm = sodnf_arm_create(&p->arm, err, errlen)) ||
         !(pl->seg = sodnf_segment_create(&p->seg, err, errlen)) ||
-        !(pl->vec = sodnf_vector_create(&p->vec, err, errlen)))
+        !(pl->vec = sodnf_vector_create(&pl->p.vec, err, errlen)))
         goto fail;
     /* n_obs follows from the vector layout; a different value given by
      * hand would be silently replaced: say so instead */
@@ -142,9 +164,10 @@ sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *
     sodnf_params_default(&dflt);
     if (p->eng.n_obs != dflt.n_obs && p->eng.n_obs != sodnf_vector_n_obs(pl->vec)) {
         snprintf(err, errlen,
-                 "n_obs: %d, but the vector layout gives %d (M %d x the angles of mask %d); n_obs is set "
-                 "from the layout: leave it out",
-                 p->eng.n_obs, sodnf_vector_n_obs(pl->vec), p->vec.M, p->vec.mask);
+                 "n_obs: %d, but the vector layout gives %d (M %d x the angles of mask %d x %d arm%s); n_obs "
+                 "is set from the layout: leave it out",
+                 p->eng.n_obs, sodnf_vector_n_obs(pl->vec), p->vec.M, p->vec.mask, pl->p.vec.arms,
+                 pl->p.vec.arms > 1 ? "s" : "");
         goto fail;
     }
     pl->p.eng.n_obs = sodnf_vector_n_obs(pl->vec);
@@ -300,11 +323,10 @@ int sodnf_pipeline_raw(sodnf_pipeline_t *pl, const double *raw, const char *labe
                        sodnf_pipeline_out_t *out)
 {
     clear(out);
-    for (int i = 0; i < pl->p.eng.n_obs; i++)
-        if (!isfinite(raw[i])) {
-            pl->count[SODNF_PIPE_VECTOR_REJECTED]++;
-            return -1;
-        }
+    if (!sodnf_vector_raw_valid(pl->vec, raw)) {
+        pl->count[SODNF_PIPE_VECTOR_REJECTED]++;
+        return -1;
+    }
     pl->count[SODNF_PIPE_DEMOS]++;
     out->demo = 1;
     out->demo_utime = out->demo_start = utime;

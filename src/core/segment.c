@@ -18,14 +18,17 @@ struct sodnf_segment {
                    * lag frames back); NaN where none */
     int n, state, markers;
     int tail_from, tail_n; /* after a speed end: frames past it, the next look-back */
-    double last_hand[3], cur_step, cur_vel;
-    int have_hand;
+    /* per hand (arm slot): with two arms the faster hand moves the demonstration */
+    double last_hand[SODNF_ARM_MAX_ARMS][3], cur_step, cur_vel;
+    unsigned have_hand; /* bit s: last_hand[s] holds a position */
     int have_last;    /* last frame: for speed, body and duplicates */
     int64_t last_utime, body;
-    /* the last speed_window hand positions, for a smoothed speed */
-    double hist_pos[SODNF_SEGMENT_MAX_WINDOW][3];
+    /* the last speed_window hand positions, for a smoothed speed; a hand
+     * missing in a frame keeps its last position there; hist_seen[s]:
+     * how many of the newest positions are hand s's own */
+    double hist_pos[SODNF_SEGMENT_MAX_WINDOW][SODNF_ARM_MAX_ARMS][3];
     int64_t hist_t[SODNF_SEGMENT_MAX_WINDOW];
-    int hist_n, hist_i;
+    int hist_n, hist_i, hist_seen[SODNF_ARM_MAX_ARMS];
     /* the last noise_window speeds, for the noise floor */
     double spd[SODNF_SEGMENT_NOISE_MAX];
     int spd_n, spd_i;
@@ -179,7 +182,7 @@ sodnf_segment_t *sodnf_segment_create(const sodnf_segment_params_t *p, char *err
     s->look = p->pad_frames + p->on_frames + s->lag + p->back_frames;
     s->cap = p->max_frames + s->look;
     s->utime = malloc(sizeof(int64_t) * (size_t)s->cap);
-    s->theta = malloc(sizeof(double) * SODNF_ARM_NUM_ANGLES * (size_t)s->cap);
+    s->theta = malloc(sizeof(double) * SODNF_ARM_FRAME_ANGLES * (size_t)s->cap);
     s->valid = malloc(sizeof(unsigned) * (size_t)s->cap);
     s->step = malloc(sizeof(double) * (size_t)s->cap);
     s->vel = malloc(sizeof(double) * (size_t)s->cap);
@@ -210,8 +213,8 @@ static void shift(sodnf_segment_t *s, int k)
         return;
     s->n -= k;
     memmove(s->utime, s->utime + k, sizeof(int64_t) * (size_t)s->n);
-    memmove(s->theta, s->theta + (size_t)k * SODNF_ARM_NUM_ANGLES,
-            sizeof(double) * SODNF_ARM_NUM_ANGLES * (size_t)s->n);
+    memmove(s->theta, s->theta + (size_t)k * SODNF_ARM_FRAME_ANGLES,
+            sizeof(double) * SODNF_ARM_FRAME_ANGLES * (size_t)s->n);
     memmove(s->valid, s->valid + k, sizeof(unsigned) * (size_t)s->n);
     memmove(s->step, s->step + k, sizeof(double) * (size_t)s->n);
     memmove(s->vel, s->vel + k, sizeof(double) * (size_t)s->n);
@@ -220,7 +223,7 @@ static void shift(sodnf_segment_t *s, int k)
 static void append(sodnf_segment_t *s, int64_t utime, const sodnf_arm_result_t *r)
 {
     s->utime[s->n] = utime;
-    memcpy(s->theta + (size_t)s->n * SODNF_ARM_NUM_ANGLES, r->theta, sizeof r->theta);
+    memcpy(s->theta + (size_t)s->n * SODNF_ARM_FRAME_ANGLES, r->theta, sizeof r->theta);
     s->valid[s->n] = r->valid;
     s->step[s->n] = s->cur_step;
     s->vel[s->n] = s->cur_vel;
@@ -326,25 +329,38 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
             s->above = 0;
             s->hist_n = 0;
             s->have_hand = 0;
+            memset(s->hist_seen, 0, sizeof s->hist_seen);
         }
     }
     /* speed over the window: from the oldest position kept to this one;
      * with speed_smooth > 1 both ends are the means of that many positions
-     * (tracker noise averages out; a movement does not) */
-    int w = s->p.speed_window, m = s->p.speed_smooth;
-    memcpy(s->hist_pos[s->hist_i], r->hand, sizeof s->hist_pos[0]);
+     * (tracker noise averages out; a movement does not). Each hand's own;
+     * the faster one counts. */
+    int w = s->p.speed_window, m = s->p.speed_smooth, arms = r->arms > 1 ? SODNF_ARM_MAX_ARMS : 1;
+    for (int h = 0; h < arms; h++) {
+        int known = r->hands >> h & 1;
+        const double *pos = known ? r->hand[h] : s->last_hand[h];
+        if (!known && !(s->have_hand >> h & 1))
+            s->hist_seen[h] = 0; /* never seen since the look-back began */
+        else if (s->hist_seen[h] <= SODNF_SEGMENT_MAX_WINDOW)
+            s->hist_seen[h]++;
+        memcpy(s->hist_pos[s->hist_i][h], pos, sizeof s->hist_pos[0][0]);
+    }
     s->hist_t[s->hist_i] = utime;
     int have = s->hist_n + 1; /* positions kept, this one included */
-    if (have > 1) {
-        int back = have - 1 < w ? have - 1 : w;
-        int mm = m < have - back ? m : have - back;
+    for (int h = 0; h < arms; h++) {
+        int hv = have < s->hist_seen[h] ? have : s->hist_seen[h];
+        if (hv <= 1)
+            continue;
+        int back = hv - 1 < w ? hv - 1 : w;
+        int mm = m < hv - back ? m : hv - back;
         double a[3] = {0}, b[3] = {0}, ta = 0, tb = 0;
         for (int j = 0; j < mm; j++) {
             int ka = (s->hist_i - j + SODNF_SEGMENT_MAX_WINDOW) % SODNF_SEGMENT_MAX_WINDOW;
             int kb = (s->hist_i - back - j + SODNF_SEGMENT_MAX_WINDOW) % SODNF_SEGMENT_MAX_WINDOW;
             for (int i = 0; i < 3; i++) {
-                a[i] += s->hist_pos[ka][i];
-                b[i] += s->hist_pos[kb][i];
+                a[i] += s->hist_pos[ka][h][i];
+                b[i] += s->hist_pos[kb][h][i];
             }
             ta += (double)s->hist_t[ka];
             tb += (double)s->hist_t[kb];
@@ -352,18 +368,26 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
         double d2 = 0;
         for (int i = 0; i < 3; i++)
             d2 += (a[i] - b[i]) / mm * (a[i] - b[i]) / mm;
-        v = sqrt(d2) / ((ta - tb) / mm * 1e-6);
+        double vh = sqrt(d2) / ((ta - tb) / mm * 1e-6);
+        if (!speed_known || vh > v || !isfinite(vh))
+            v = vh;
         speed_known = 1;
     }
     s->hist_i = (s->hist_i + 1) % SODNF_SEGMENT_MAX_WINDOW;
     if (s->hist_n < SODNF_SEGMENT_MAX_WINDOW)
         s->hist_n++;
-    double d2 = 0;
-    for (int i = 0; i < 3; i++)
-        d2 += (r->hand[i] - s->last_hand[i]) * (r->hand[i] - s->last_hand[i]);
-    s->cur_step = s->have_hand ? sqrt(d2) : 0;
-    memcpy(s->last_hand, r->hand, sizeof s->last_hand);
-    s->have_hand = 1;
+    s->cur_step = 0; /* the larger hand step: the jump rule's */
+    for (int h = 0; h < arms; h++) {
+        if (!(r->hands >> h & 1))
+            continue;
+        double d2 = 0;
+        for (int i = 0; i < 3; i++)
+            d2 += (r->hand[h][i] - s->last_hand[h][i]) * (r->hand[h][i] - s->last_hand[h][i]);
+        if ((s->have_hand >> h & 1) && sqrt(d2) > s->cur_step)
+            s->cur_step = sqrt(d2);
+        memcpy(s->last_hand[h], r->hand[h], sizeof s->last_hand[h]);
+        s->have_hand |= 1u << h;
+    }
     s->have_last = 1;
     s->last_utime = utime;
     s->body = body;

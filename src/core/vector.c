@@ -10,13 +10,18 @@
 
 struct sodnf_vector {
     sodnf_vector_params_t p;
-    int n_used, used[SODNF_ARM_NUM_ANGLES], n_obs;
+    /* used[a]: the frame slot (arm slot x 7 + angle) of the vector's a-th block */
+    int n_used, used[SODNF_ARM_FRAME_ANGLES], n_obs;
     int frozen;
     int64_t count;                 /* vectors seen */
+    /* two arms: vectors in which arm s was seen (an arm seen in no frame
+     * of a demonstration has a NaN block: no information, left out of the
+     * statistics); one arm: arm_count[0] is count */
+    int64_t arm_count[SODNF_ARM_MAX_ARMS];
     double *mean;                  /* n_obs: running mean of raw vectors */
-    int64_t acount[SODNF_ARM_NUM_ANGLES]; /* pooled per used angle (Welford) */
-    double amean[SODNF_ARM_NUM_ANGLES], am2[SODNF_ARM_NUM_ANGLES];
-    double fstd[SODNF_ARM_NUM_ANGLES];   /* frozen std */
+    int64_t acount[SODNF_ARM_FRAME_ANGLES]; /* pooled per used angle (Welford) */
+    double amean[SODNF_ARM_FRAME_ANGLES], am2[SODNF_ARM_FRAME_ANGLES];
+    double fstd[SODNF_ARM_FRAME_ANGLES];   /* frozen std */
     double *raw;                   /* n_obs scratch */
 };
 
@@ -31,6 +36,13 @@ static const sodnf_config_key_t keys[] = {
       "where the samples lie: (1 - share) x normalised time + share x normalised distance travelled in angle space"),
     K(path_floor, SODNF_CONFIG_DOUBLE, 0, 10, "rad",
       "of each frame-to-frame step in angle space, this much is jitter, not path"),
+    {"arm_scale", SODNF_CONFIG_ENUM, offsetof(sodnf_vector_params_t, arm_scale), 0, 1, "",
+     "side both: each arm's angle by its own spread, or by the angle's spread shared by both arms "
+     "(an arm that moves less weighs less)",
+     "own|shared"},
+    K(arm_activity, SODNF_CONFIG_DOUBLE, 0, 4, "",
+      "side both: each arm's block times (its path / the busier arm's path)^this, in this demonstration "
+      "(0: off; a resting arm's noise and posture weigh less)"),
 };
 #undef K
 
@@ -48,7 +60,9 @@ const sodnf_config_key_t *sodnf_vector_params_keys(size_t *n)
 
 void sodnf_vector_params_default(sodnf_vector_params_t *p)
 {
-    p->M = 50;
+    /* two arms at 25 samples group as well as at 50 (the trajectories are
+     * smooth) and cost what one arm at 50 did (docs/results.md) */
+    p->M = 25;
     /* upper-arm roll is the noisiest arm angle and the Kinect v1 wrist
      * mostly noise: alpha, beta and eps group best (docs/results.md) */
     p->mask = (1 << SODNF_ARM_ALPHA) | (1 << SODNF_ARM_BETA) | (1 << SODNF_ARM_EPS);
@@ -57,10 +71,17 @@ void sodnf_vector_params_default(sodnf_vector_params_t *p)
     p->scale = 1;
     p->path_share = 0.75;
     p->path_floor = 0.02;
+    p->arms = 1;
+    p->arm_scale = SODNF_VECTOR_ARM_SHARED;
+    p->arm_activity = 0; /* measured: no gain (docs/results.md) */
 }
 
 int sodnf_vector_params_validate(const sodnf_vector_params_t *p, char *err, size_t errlen)
 {
+    if (p->arms != 1 && p->arms != SODNF_ARM_MAX_ARMS) {
+        snprintf(err, errlen, "arms: %d, not 1 or %d", p->arms, SODNF_ARM_MAX_ARMS);
+        return -1;
+    }
     return sodnf_config_check_ranges(keys, sizeof keys / sizeof keys[0], p, err, errlen);
 }
 
@@ -86,9 +107,10 @@ sodnf_vector_t *sodnf_vector_create(const sodnf_vector_params_t *p, char *err, s
     if (!v)
         goto fail;
     v->p = *p;
-    for (int k = 0; k < SODNF_ARM_NUM_ANGLES; k++)
-        if (p->mask >> k & 1)
-            v->used[v->n_used++] = k;
+    for (int arm = 0; arm < p->arms; arm++)
+        for (int k = 0; k < SODNF_ARM_NUM_ANGLES; k++)
+            if (p->mask >> k & 1)
+                v->used[v->n_used++] = arm * SODNF_ARM_NUM_ANGLES + k;
     v->n_obs = v->n_used * p->M;
     v->mean = calloc((size_t)v->n_obs, sizeof(double));
     v->raw = calloc((size_t)v->n_obs, sizeof(double));
@@ -122,7 +144,7 @@ static double step_length(const sodnf_vector_t *v, const sodnf_segment_demo_t *d
         int k = v->used[a];
         unsigned bit = 1u << k;
         if ((d->valid[i] & bit) && (d->valid[i - 1] & bit)) {
-            double dd = d->theta[i * SODNF_ARM_NUM_ANGLES + k] - d->theta[(i - 1) * SODNF_ARM_NUM_ANGLES + k];
+            double dd = d->theta[i * SODNF_ARM_FRAME_ANGLES + k] - d->theta[(i - 1) * SODNF_ARM_FRAME_ANGLES + k];
             q += dd * dd;
         }
     }
@@ -177,23 +199,43 @@ int sodnf_vector_resample(const sodnf_vector_t *v, const sodnf_segment_demo_t *d
     for (int i = 1; i < d->n; i++)
         if (d->utime[i] <= d->utime[i - 1])
             return SODNF_VECTOR_REJECT_FRAMES;
-    int M = v->p.M;
+    int M = v->p.M, per_arm = v->n_used / v->p.arms;
+    /* which used angles were seen at all: an arm none of whose angles was
+     * (a person in profile hides one arm) leaves a NaN block, if the other
+     * arm was seen whole; any other gap is a vector that cannot be made */
+    unsigned seen = 0;
+    for (int i = 0; i < d->n; i++)
+        seen |= d->valid[i];
+    int missing = -1;
+    for (int arm = 0; arm < v->p.arms; arm++) {
+        int n_seen = 0;
+        for (int a = arm * per_arm; a < (arm + 1) * per_arm; a++)
+            n_seen += (int)(seen >> v->used[a] & 1);
+        if (n_seen == per_arm)
+            continue;
+        if (n_seen > 0 || v->p.arms < 2 || missing >= 0)
+            return SODNF_VECTOR_REJECT_UNOBSERVED;
+        missing = arm;
+    }
     where_t w;
     where_begin(&w, v, d);
     for (int a = 0; a < v->n_used; a++) {
         int k = v->used[a];
         unsigned bit = 1u << k;
+        if (a / per_arm == missing) {
+            for (int m = 0; m < M; m++)
+                raw[a * M + m] = NAN;
+            continue;
+        }
         int first = -1;
         for (int i = 0; i < d->n && first < 0; i++)
             if (d->valid[i] & bit)
                 first = i;
-        if (first < 0)
-            return SODNF_VECTOR_REJECT_UNOBSERVED;
         /* the arm module unwraps across demonstrations: put this one's
          * first value in (-pi, pi] and shift the whole trajectory with it,
          * so the same movement always gives the same numbers */
         double shift = 2 * 3.14159265358979323846 *
-                       floor(d->theta[first * SODNF_ARM_NUM_ANGLES + k] / (2 * 3.14159265358979323846) + 0.5);
+                       floor(d->theta[first * SODNF_ARM_FRAME_ANGLES + k] / (2 * 3.14159265358979323846) + 0.5);
         /* walk the valid frames once: lo is the last valid frame at or
          * before the sample position, hi the next valid one after it; a
          * still stretch of the path puts several frames at one position:
@@ -217,10 +259,10 @@ int sodnf_vector_resample(const sodnf_vector_t *v, const sodnf_segment_demo_t *d
                 lo = hi;
                 tl = th;
             }
-            double yl = d->theta[lo * SODNF_ARM_NUM_ANGLES + k];
+            double yl = d->theta[lo * SODNF_ARM_FRAME_ANGLES + k];
             double y = yl;
             if (s > tl && hi < d->n && th > tl) {
-                double yh = d->theta[hi * SODNF_ARM_NUM_ANGLES + k];
+                double yh = d->theta[hi * SODNF_ARM_FRAME_ANGLES + k];
                 y = yl + (yh - yl) * (s - tl) / (th - tl);
             }
             raw[a * M + m] = y - shift;
@@ -232,13 +274,41 @@ int sodnf_vector_resample(const sodnf_vector_t *v, const sodnf_segment_demo_t *d
 double sodnf_vector_std(const sodnf_vector_t *v, int a)
 {
     double s;
+    int per_arm = v->n_used / v->p.arms;
     if (v->frozen)
         s = v->fstd[a];
-    else if (v->acount[a] < 2)
+    else if (v->p.arms > 1 && v->p.arm_scale == SODNF_VECTOR_ARM_SHARED) {
+        /* the two arms' spreads of this angle pooled, each around its own
+         * arm's mean: a hanging arm and a reaching one differ in where
+         * they are, which is no spread of either */
+        int b = a < per_arm ? a + per_arm : a - per_arm;
+        double n = (double)v->acount[a] + (double)v->acount[b];
+        if (n < 2)
+            return 1.0;
+        s = sqrt((v->am2[a] + v->am2[b]) / n);
+    } else if (v->acount[a] < 2)
         return 1.0;
     else
         s = sqrt(v->am2[a] / v->acount[a]);
     return s > v->p.min_std ? s : v->p.min_std;
+}
+
+int sodnf_vector_raw_valid(const sodnf_vector_t *v, const double *raw)
+{
+    int M = v->p.M, per_arm = v->n_used / v->p.arms, missing = 0;
+    for (int arm = 0; arm < v->p.arms; arm++) {
+        const double *b = raw + (size_t)arm * per_arm * M;
+        int nan = 0, bad = 0;
+        for (int i = 0; i < per_arm * M; i++) {
+            nan += isnan(b[i]) != 0;
+            bad += !isfinite(b[i]);
+        }
+        if (v->p.arms > 1 && nan == per_arm * M)
+            missing++;
+        else if (bad)
+            return 0;
+    }
+    return missing < v->p.arms;
 }
 
 void sodnf_vector_observe(sodnf_vector_t *v, const double *raw)
@@ -246,11 +316,17 @@ void sodnf_vector_observe(sodnf_vector_t *v, const double *raw)
     if (v->frozen)
         return;
     v->count++;
-    for (int i = 0; i < v->n_obs; i++)
-        v->mean[i] += (raw[i] - v->mean[i]) / (double)v->count;
-    int M = v->p.M;
+    int M = v->p.M, per_arm = v->n_used / v->p.arms;
+    for (int arm = 0; arm < v->p.arms; arm++) {
+        size_t lo = (size_t)arm * per_arm * M, hi = lo + (size_t)per_arm * M;
+        if (isnan(raw[lo]))
+            continue;
+        v->arm_count[arm]++;
+        for (size_t i = lo; i < hi; i++)
+            v->mean[i] += (raw[i] - v->mean[i]) / (double)v->arm_count[arm];
+    }
     for (int a = 0; a < v->n_used; a++)
-        for (int m = 0; m < M; m++) {
+        for (int m = 0; m < M && !isnan(raw[a * M]); m++) {
             double x = raw[a * M + m];
             v->acount[a]++;
             double delta = x - v->amean[a];
@@ -259,15 +335,43 @@ void sodnf_vector_observe(sodnf_vector_t *v, const double *raw)
         }
 }
 
+void sodnf_vector_arm_weights(const sodnf_vector_t *v, const double *raw, double w[SODNF_ARM_MAX_ARMS])
+{
+    int M = v->p.M, per_arm = v->n_used / v->p.arms;
+    double path[SODNF_ARM_MAX_ARMS] = {0}, most = 0;
+    for (int arm = 0; arm < SODNF_ARM_MAX_ARMS; arm++)
+        w[arm] = 1;
+    if (v->p.arms < 2 || v->p.arm_activity <= 0)
+        return;
+    for (int arm = 0; arm < v->p.arms; arm++) {
+        for (int m = 1; m < M; m++) {
+            double q = 0;
+            for (int a = arm * per_arm; a < (arm + 1) * per_arm; a++) {
+                double d = raw[a * M + m] - raw[a * M + m - 1];
+                q += d * d;
+            }
+            path[arm] += isnan(q) ? 0 : sqrt(q); /* an arm not seen: no path */
+        }
+        if (path[arm] > most)
+            most = path[arm];
+    }
+    if (!(most > 1e-9)) /* neither arm moves: no arm is the resting one */
+        return;
+    for (int arm = 0; arm < v->p.arms; arm++)
+        w[arm] = pow(path[arm] / most, v->p.arm_activity);
+}
+
 void sodnf_vector_apply(const sodnf_vector_t *v, const double *raw, float *out)
 {
-    int M = v->p.M;
+    int M = v->p.M, per_arm = v->n_used / v->p.arms;
+    double w[SODNF_ARM_MAX_ARMS];
+    sodnf_vector_arm_weights(v, raw, w);
     for (int a = 0; a < v->n_used; a++) {
-        double inv = v->p.scale ? 1.0 / sodnf_vector_std(v, a) : 1.0;
+        double inv = (v->p.scale ? 1.0 / sodnf_vector_std(v, a) : 1.0) * w[a / per_arm];
         for (int m = 0; m < M; m++) {
             int i = a * M + m;
             double x = raw[i] - (v->p.centre ? v->mean[i] : 0.0);
-            out[i] = (float)(x * inv);
+            out[i] = isnan(raw[i]) ? 0.0f : (float)(x * inv); /* an arm not seen says nothing */
         }
     }
 }
@@ -294,8 +398,10 @@ int sodnf_vector_save_stats(const sodnf_vector_t *v, const char *path, const cha
         return -1;
     fprintf(f, "# sodnf vector statistics: per-angle std (rad) and the mean vector (rad)\n");
     fprintf(f, "# source: %s\n", source ? source : "");
-    fprintf(f, "sodnf_vector_stats 1\nM %d\nmask %d\npath %.17g %.17g\ncount %" PRId64 "\nstd", v->p.M,
-            v->p.mask, v->p.path_share, v->p.path_floor, v->count);
+    fprintf(f, "sodnf_vector_stats 1\nM %d\nmask %d\n", v->p.M, v->p.mask);
+    if (v->p.arms != 1) /* one arm's files read as they always did */
+        fprintf(f, "arms %d\n", v->p.arms);
+    fprintf(f, "path %.17g %.17g\ncount %" PRId64 "\nstd", v->p.path_share, v->p.path_floor, v->count);
     for (int a = 0; a < v->n_used; a++)
         fprintf(f, " %.17g", sodnf_vector_std(v, a));
     fprintf(f, "\nmean");
@@ -326,7 +432,7 @@ int sodnf_vector_load_stats(sodnf_vector_t *v, const char *path, char *err, size
         ungetc(c, f);
     int version = 0, M = 0, mask = 0;
     long long count = 0;
-    double std[SODNF_ARM_NUM_ANGLES];
+    double std[SODNF_ARM_FRAME_ANGLES];
     const char *what = "header";
     if (!expect_word(f, "sodnf_vector_stats") || fscanf(f, "%d", &version) != 1 || version != 1)
         goto bad;
@@ -342,13 +448,26 @@ int sodnf_vector_load_stats(sodnf_vector_t *v, const char *path, char *err, size
                  mask, v->p.M, v->p.mask);
         return -1;
     }
-    /* "path SHARE FLOOR": where the samples lay (a file without it was
-     * made by time alone, before there was a choice) */
+    /* "arms N": both arms (a file without it holds one arm's) */
     double share = 0, pfloor = 0;
     char word[32];
+    int arms = 1;
     what = "count";
     if (fscanf(f, "%31s", word) != 1)
         goto bad;
+    if (!strcmp(word, "arms")) {
+        what = "arms";
+        if (fscanf(f, "%d", &arms) != 1 || (arms != 1 && arms != SODNF_ARM_MAX_ARMS) || fscanf(f, "%31s", word) != 1)
+            goto bad;
+    }
+    if (arms != v->p.arms) {
+        fclose(f);
+        snprintf(err, errlen, "%s: made for %s, this run uses %s", path, arms == 1 ? "one arm" : "both arms",
+                 v->p.arms == 1 ? "one arm" : "both arms");
+        return -1;
+    }
+    /* "path SHARE FLOOR": where the samples lay (a file without it was
+     * made by time alone, before there was a choice) */
     if (!strcmp(word, "path")) {
         what = "path";
         if (fscanf(f, "%lf %lf", &share, &pfloor) != 2 || !(share >= 0 && share <= 1) || !(pfloor >= 0))
@@ -395,7 +514,11 @@ bad:
 
 /* ---- checkpoint state ---- */
 
-size_t sodnf_vector_state_len(const sodnf_vector_t *v) { return 2 + 4 * (size_t)v->n_used + (size_t)v->n_obs; }
+/* one arm: as it always was; two arms: the arms' counts after the mean */
+size_t sodnf_vector_state_len(const sodnf_vector_t *v)
+{
+    return 2 + 4 * (size_t)v->n_used + (size_t)v->n_obs + (v->p.arms > 1 ? (size_t)v->p.arms : 0);
+}
 
 void sodnf_vector_state_get(const sodnf_vector_t *v, double *o)
 {
@@ -408,6 +531,9 @@ void sodnf_vector_state_get(const sodnf_vector_t *v, double *o)
         *o++ = v->fstd[a];
     }
     memcpy(o, v->mean, sizeof(double) * (size_t)v->n_obs);
+    o += v->n_obs;
+    for (int arm = 0; v->p.arms > 1 && arm < v->p.arms; arm++)
+        *o++ = (double)v->arm_count[arm];
 }
 
 int sodnf_vector_state_set(sodnf_vector_t *v, const double *in)
@@ -427,6 +553,14 @@ int sodnf_vector_state_set(sodnf_vector_t *v, const double *in)
         v->am2[a] = *p++;
         v->fstd[a] = *p++;
     }
+    int64_t arm_count[SODNF_ARM_MAX_ARMS] = {v->count, 0};
+    for (int arm = 0; v->p.arms > 1 && arm < v->p.arms; arm++) {
+        double c = p[v->n_obs + arm];
+        if (!(c >= 0 && c <= in[1]) || c != floor(c))
+            return -1;
+        arm_count[arm] = (int64_t)c;
+    }
     memcpy(v->mean, p, sizeof(double) * (size_t)v->n_obs);
+    memcpy(v->arm_count, arm_count, sizeof arm_count);
     return 0;
 }

@@ -368,17 +368,21 @@ static void publish_places(sodnf_node_t *d)
 
 static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int64_t body)
 {
-    if (o->followed && d->o.publish_angles) {
+    /* one message per arm (the message is one arm's, its side says which:
+     * the interface of every reader stays as it was) */
+    for (int slot = 0; o->followed && d->o.publish_angles && slot < o->angles.arms; slot++) {
+        const sodnf_arm_result_t *a = &o->angles;
+        int base = slot * SODNF_ARM_NUM_ANGLES, r = a->arm_reject[slot];
         sodnf_arm_angles_t m;
         memset(&m, 0, sizeof m);
         m.utime = d->now_utime;
         m.body_id = body;
-        m.side = (int8_t)d->pp.arm.side;
-        memcpy(m.theta, o->angles.theta, sizeof m.theta);
-        m.valid_mask = (int8_t)o->angles.valid;
-        m.held_mask = (int8_t)o->angles.held;
-        m.reject = (int8_t)o->angles.reject;
-        m.reject_name = (char *)(o->accepted ? "" : sodnf_arm_reject_name(o->angles.reject));
+        m.side = (int8_t)a->side[slot];
+        memcpy(m.theta, a->theta + base, sizeof m.theta);
+        m.valid_mask = (int8_t)(a->valid >> base & 0x7f);
+        m.held_mask = (int8_t)(a->held >> base & 0x7f);
+        m.reject = (int8_t)r;
+        m.reject_name = (char *)(r == SODNF_ARM_OK ? "" : sodnf_arm_reject_name(r));
         publish(d, d->o.angles_channel, sodnf_arm_angles_t_encode(d->buf, 0, d->bufcap, &m));
     }
     if (o->presented) {

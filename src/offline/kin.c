@@ -169,3 +169,26 @@ void sodnf_kin_to_frame(const sodnf_arm_points_t *p, int64_t utime, int64_t body
             f->position[j][i] = (float)p->position[j][i];
     }
 }
+
+void sodnf_kin_pose_both(const sodnf_kin_body_t *b, const double thR[7], const double thL[7], int joint_set,
+                         sodnf_arm_points_t *p)
+{
+    sodnf_kin_pose(b, thR, joint_set, SODNF_ARM_RIGHT, p);
+    const sodnf_joint_set_t *set = sodnf_joints_get(joint_set);
+    if (!set)
+        return;
+    /* the left arm: the right arm of this body's camera-x mirror image
+     * (trunk S R S, S = diag(-1, 1, 1)), mirrored back by kin_pose, so it
+     * hangs from the same trunk */
+    sodnf_kin_body_t m = *b;
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++)
+            m.R[r][c] = b->R[r][c] * (r == 0 ? -1 : 1) * (c == 0 ? -1 : 1);
+    sodnf_arm_points_t l;
+    sodnf_kin_pose(&m, thL, joint_set, SODNF_ARM_LEFT, &l);
+    const sodnf_joints_arm_t *L = &set->arm[SODNF_ARM_LEFT];
+    int idx[] = {L->shoulder, L->elbow, L->wrist, L->hand, L->hand_tip, L->thumb};
+    for (size_t k = 0; k < sizeof idx / sizeof idx[0]; k++)
+        if (idx[k] >= 0)
+            memcpy(p->position[idx[k]], l.position[idx[k]], sizeof p->position[0]);
+}

@@ -232,7 +232,7 @@ int cli_begin(cli_t *c, const cli_spec_t *spec, int argc, char **argv)
             cli_fail(c, "--preset needs a name");
             return -1;
         }
-        if (sodnf_params_preset(spec->preset, v) < 0) {
+        if (sodnf_pipeline_preset(spec->preset, v) < 0) {
             cli_fail(c, "--preset: '%s' is not default, faithful or thesis", v);
             return -1;
         }

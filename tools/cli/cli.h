@@ -40,6 +40,7 @@
 
 #include "sodnf/config.h"
 #include "sodnf/params.h"
+#include "sodnf/pipeline.h"
 #include "sodnf/version.h"
 
 #ifdef __cplusplus
@@ -54,7 +55,7 @@ typedef struct {
     const char *params_title; /* heading of the parameter list, or NULL */
     sodnf_config_group_t *groups; /* the program's parameters (may be NULL) */
     size_t ngroups;
-    sodnf_params_t *preset; /* where --preset applies; NULL: no --preset */
+    sodnf_pipeline_params_t *preset; /* where --preset applies; NULL: no --preset */
 } cli_spec_t;
 
 typedef struct {

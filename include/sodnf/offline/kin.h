@@ -42,6 +42,10 @@ typedef struct {
 void sodnf_kin_arm(const sodnf_kin_body_t *b, const double theta[SODNF_ARM_NUM_ANGLES], sodnf_kin_arm_t *out);
 
 /* The hand tip position only (camera frame), for planning. */
+/* Both arms of one body: the right arm at thR, the left at thL (each in
+ * docs/model.md §3 order, the left's in its own mirrored convention). */
+void sodnf_kin_pose_both(const sodnf_kin_body_t *b, const double thR[SODNF_ARM_NUM_ANGLES],
+                         const double thL[SODNF_ARM_NUM_ANGLES], int joint_set, sodnf_arm_points_t *p);
 void sodnf_kin_hand(const sodnf_kin_body_t *b, const double theta[SODNF_ARM_NUM_ANGLES], int side, double out[3]);
 
 /* Convert to the tracker's float frame. */
