@@ -123,8 +123,8 @@ static void test_no_alloc_extensions_and_noise(void **state)
 }
 
 /* The pipeline's presentation path, the online places included, and the
- * same under adapt 0 (recognition): vectors, engine, places, nothing
- * allocated. Small ring and window so that places form and the window
+ * same under adapt 0 (recognition): vectors (both arms, some with an arm
+ * not seen), engine, places, nothing allocated. Small ring and window so that places form and the window
  * wraps within the run. */
 static void test_no_alloc_pipeline_with_places(void **state)
 {
@@ -149,10 +149,10 @@ static void test_no_alloc_pipeline_with_places(void **state)
         int placed = 0;
         for (int t = 0; t < 60; t++) {
             sodnf_synth_sample(protos + (t % 3) * n, n, 0.3, &r, x);
-            for (int i = 0; i < n; i++)
-                raw[i] = x[i];
+            for (int i = 0; i < n; i++) /* every fifth: the left arm not seen (both arms read) */
+                raw[i] = t % 5 == 4 && i >= n / 2 ? NAN : x[i];
             sodnf_pipeline_out_t o;
-            sodnf_pipeline_raw(pl, raw, "x", t, &o);
+            assert_int_equal(sodnf_pipeline_raw(pl, raw, "x", t, &o), 0);
             placed += o.place >= 0;
         }
         counting = 0;

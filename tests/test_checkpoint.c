@@ -89,6 +89,26 @@ static void weights(sodnf_pipeline_t *pl, float *w)
 
 static char dir[64], logp[128], ck[128];
 
+/* a learnt the log's first 8 demonstrations (their centres in c1) and b
+ * holds a's checkpoint of them: both go on over the rest of the log bit
+ * for bit alike (b skips what it holds), centres and weights (wbytes of
+ * scratch each in w1, w2). */
+static void go_on_alike(sodnf_pipeline_t *a, sodnf_pipeline_t *b, double *c1, double *c2, float *w1, float *w2,
+                        size_t wbytes)
+{
+    sodnf_pipeline_skip(a, 8);
+    int n1 = 8 + feed(a, logp, 0, c1 + 8);
+    sodnf_pipeline_skip(b, 8);
+    int n2 = feed(b, logp, 0, c2);
+    assert_int_equal(n1, 18);
+    assert_int_equal(n2, 10);
+    assert_memory_equal(c1 + 8, c2, sizeof(double) * 10);
+    assert_true(wbytes >= sizeof(float) * (size_t)sodnf_pipeline_params(a)->eng.n_obs * 600);
+    weights(a, w1);
+    weights(b, w2);
+    assert_memory_equal(w1, w2, wbytes);
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -138,16 +158,7 @@ static void test_round_trip_continues_identically(void **state)
     char ck2[160];
     snprintf(ck2, sizeof ck2, "%s/other.ck", dir);
     assert_int_equal(sodnf_checkpoint_save(ck2, a, NULL, 0, err, sizeof err), 0);
-    sodnf_pipeline_skip(a, 8);
-    n1 += feed(a, logp, 0, c1 + 8);
-    sodnf_pipeline_skip(b, 8);
-    int n2 = feed(b, logp, 0, c2);
-    assert_int_equal(n1, 18);
-    assert_int_equal(n2, 10);
-    assert_memory_equal(c1 + 8, c2, sizeof(double) * 10);
-    weights(a, w1);
-    weights(b, w2);
-    assert_memory_equal(w1, w2, sizeof w1);
+    go_on_alike(a, b, c1, c2, w1, w2, sizeof w1);
     sodnf_pipeline_destroy(a);
     sodnf_pipeline_destroy(b);
 }
@@ -600,16 +611,7 @@ static void test_both_arms_resume_and_refuse_one_arm(void **state)
     assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
     sodnf_pipeline_t *b = make_side(600, 0.7, SODNF_ARM_BOTH);
     assert_int_equal(sodnf_checkpoint_load(ck, b, 1, NULL, NULL, err, sizeof err), 0);
-    sodnf_pipeline_skip(a, 8);
-    n1 += feed(a, logp, 0, c1 + 8);
-    sodnf_pipeline_skip(b, 8);
-    int n2 = feed(b, logp, 0, c2);
-    assert_int_equal(n1, 18);
-    assert_int_equal(n2, 10);
-    assert_memory_equal(c1 + 8, c2, sizeof(double) * 10);
-    weights(a, w1);
-    weights(b, w2);
-    assert_memory_equal(w1, w2, sizeof w1);
+    go_on_alike(a, b, c1, c2, w1, w2, sizeof w1);
     sodnf_pipeline_destroy(b);
 
     struct stat before, after;

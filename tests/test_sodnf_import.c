@@ -354,6 +354,18 @@ static void test_generic_csv(void **state)
              bin, bad, badout, bad, bad);
     assert_int_equal(run(cmd), 0);
     assert_int_equal(access(badout, F_OK), -1);
+    /* --arm both asks for both arms: the left elbow's column missing is
+     * refused, named; one arm (the default) takes the file */
+    write_csv(bad, 1.0, 2, "ElbowLeft_z", 0);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s --arm both > %s.txt 2>&1; grep -q 'missing column for both arms: ElbowLeft_z' %s.txt",
+             bin, bad, badout, bad, bad);
+    assert_int_equal(run(cmd), 0);
+    assert_int_equal(access(badout, F_OK), -1);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s > /dev/null 2>&1", bin, bad, badout);
+    assert_int_equal(run(cmd), 0);
+    unlink(badout);
+    snprintf(cmd, sizeof cmd, "%s csv %s --out %s --arm middle > /dev/null 2>&1", bin, bad, badout);
+    assert_int_equal(run_status(cmd), 2); /* the command line: exit 2 */
     write_csv(bad, 100.0, 2, NULL, 0); /* centimetres, said to be metres */
     snprintf(cmd, sizeof cmd, "%s csv %s --out %s --units m > %s.txt 2>&1; grep -q 'it looks like cm' %s.txt", bin, bad,
              badout, bad, bad);

@@ -71,6 +71,11 @@ static void test_bad_specs(void **state)
     expect_refused("k_bp = 0.5 0.7\nk_bp = 0.3\n", "bad.txt:2: k_bp already given on line 1");
     expect_refused("trials = 2\ntrials = 3\nk_bp = 0.5\n", "trials already given on line 1");
     expect_refused("k_bp = 0.5\ncriterion = label\ncriterion = label\n", "criterion label given twice");
+    /* the vectors were made with one arm layout and resampling: a list of
+     * them is refused (one value says which the file holds) */
+    expect_refused("side = right both\nk_bp = 0.5\n", "side: the vectors are made with it");
+    expect_refused("k_bp = 0.5\nM = 25 50\n", "M: the vectors are made with it");
+    expect_refused("path_share = 0 0.75\n", "path_share: the vectors are made with it");
 }
 
 /* A sweep that scores nothing fails (exit 1) and writes no scores: a

@@ -274,7 +274,7 @@ static const char usage[] =
                "                    [--truth T.csv: with --no-markers, the label file's segments\n"
                "                    as label,start_utime,end_utime in the log's time]\n"
                "       sodnf-import csv FILE ... --out LOG [--joint-set kinect_v2|kinect_v1|openni|mediapipe]\n"
-               "                    [--units auto|m|cm|mm|in|cmu|M] [--arm right|left] [--flip-x]\n"
+               "                    [--units auto|m|cm|mm|in|cmu|M] [--arm right|left|both] [--flip-x]\n"
                "       sodnf-import bvh FILE.bvh ... --out LOG [--map FILE] [--units auto|m|cm|mm|in|cmu|M]\n"
                "       sodnf-import azure FILE.json ... --out LOG    (Azure Kinect / Orbbec body tracking)\n"
                "       sodnf-import mediapipe FILE.json|FILE.csv ... --out LOG [--min-visibility 0.5]\n"
@@ -282,7 +282,8 @@ static const char usage[] =
                "                    (KARD / OpenNI text: 15 'x y z' lines a frame, mm, OpenNI axes)\n"
                "  bvh, azure, mediapipe, kard: each file is one demonstration, labelled --tag TEXT or\n"
                "            the file's name without its extension (kard: aNN, as msr); --arm names the\n"
-               "            arm whose joints must be there (default right); every body a file holds is\n"
+               "            arm whose joints must be there (default right; both: both arms'; the daemon\n"
+               "            reads an arm a file lacks as not seen); every body a file holds is\n"
                "            kept with its id\n"
                "  --units: cmu is the CMU mocap database's unit (1/0.45 in, its BVH conversions'); M a\n"
                "            number of metres per unit; auto takes the first of m, cm, mm, in, cmu that\n"
@@ -407,9 +408,9 @@ int main(int argc, char **argv)
                    cli_flag(&cl, "flip_x", &o.r.flip_x) ||
                    cli_opt_double(&cl, "min_visibility", 0, 1, &o.r.min_visibility)) {
         } else if (cli_opt(&cl, "arm", &v)) {
-            o.r.arm = v && !strcmp(v, "left") ? SODNF_ARM_LEFT : SODNF_ARM_RIGHT;
-            if (v && strcmp(v, "left") && strcmp(v, "right"))
-                cli_fail(&cl, "--arm: '%s' is not left or right", v);
+            o.r.arm = v && !strcmp(v, "left") ? SODNF_ARM_LEFT : v && !strcmp(v, "both") ? SODNF_ARM_BOTH : SODNF_ARM_RIGHT;
+            if (!v || (strcmp(v, "left") && strcmp(v, "right") && strcmp(v, "both")))
+                cli_fail(&cl, "--arm: '%s' is not right, left or both", v ? v : "");
         } else if (cli_opt(&cl, "order", &v)) {
             if (v && strcmp(v, "file") && strcmp(v, "shuffle"))
                 cli_fail(&cl, "--order: '%s' is not file or shuffle", v);

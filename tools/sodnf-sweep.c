@@ -188,6 +188,19 @@ static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
             fclose(f);
             return -1;
         }
+        /* the precomputed vectors were resampled with these: one value says
+         * which vectors the file holds (side = right for one arm's); more
+         * are a sweep over .svec files, one per value */
+        static const char *const made_with[] = {"side", "M", "mask", "path_share", "path_floor"};
+        for (size_t q = 0; q < sizeof made_with / sizeof made_with[0] && nt > 1; q++)
+            if (!strcmp(key, made_with[q])) {
+                snprintf(err, errlen,
+                         "%s:%d: %s: the vectors are made with it (sodnf-trial --make LOG --%s VALUE -o V.svec): "
+                         "sweep each value's .svec on its own",
+                         path, ln, key, key);
+                fclose(f);
+                return -1;
+            }
         if (nt > MAXV) {
             snprintf(err, errlen, "%s:%d: %s: more than %d values", path, ln, key, MAXV);
             fclose(f);

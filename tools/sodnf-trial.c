@@ -378,7 +378,11 @@ int main(int argc, char **argv)
         return 2;
     }
     if (svec_path && sodnf_vector_n_obs(vec) != n_obs) {
-        cli_eprintf("sodnf-trial: %s has n_obs %d, the vector layout gives %d\n", svec_path, n_obs, sodnf_vector_n_obs(vec));
+        int here = sodnf_vector_n_obs(vec);
+        cli_eprintf("sodnf-trial: %s has n_obs %d, the vector layout gives %d%s\n", svec_path, n_obs, here,
+                    here == 2 * n_obs   ? " (the file holds one arm's vectors: --side right or left)"
+                    : 2 * here == n_obs ? " (the file holds both arms' vectors: --side both)"
+                                        : "");
         return 2;
     }
     if (stats && !vec) {

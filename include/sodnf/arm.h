@@ -37,8 +37,8 @@ extern "C" {
 #endif
 
 enum { SODNF_ARM_ALPHA, SODNF_ARM_BETA, SODNF_ARM_GAMMA, SODNF_ARM_EPS, SODNF_ARM_RHO, SODNF_ARM_PHI, SODNF_ARM_PSI, SODNF_ARM_NUM_ANGLES };
-/* side: one arm (SODNF_ARM_RIGHT, SODNF_ARM_LEFT of joints.h) or both */
-enum { SODNF_ARM_BOTH = 2 };
+/* side: one arm (SODNF_ARM_RIGHT, SODNF_ARM_LEFT of joints.h) or both
+ * (SODNF_ARM_BOTH) */
 #define SODNF_ARM_MAX_ARMS 2
 /* angles of one frame, both slots: the stride of every buffer of frames */
 #define SODNF_ARM_FRAME_ANGLES (SODNF_ARM_MAX_ARMS * SODNF_ARM_NUM_ANGLES)

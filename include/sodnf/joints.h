@@ -19,7 +19,7 @@ extern "C" {
 
 enum { SODNF_JOINT_SET_KINECT_V2 = 1, SODNF_JOINT_SET_KINECT_V1 = 2 };
 enum { SODNF_JOINT_NOT_TRACKED = 0, SODNF_JOINT_INFERRED = 1, SODNF_JOINT_TRACKED = 2 };
-enum { SODNF_ARM_RIGHT = 0, SODNF_ARM_LEFT = 1 };
+enum { SODNF_ARM_RIGHT = 0, SODNF_ARM_LEFT = 1, SODNF_ARM_BOTH = 2 /* a side: both arms */ };
 
 typedef struct {
     int64_t utime;   /* capture time, microseconds */
@@ -55,9 +55,12 @@ int sodnf_joints_find(const sodnf_joint_set_t *set, const char *name);
 
 /* The joints the angle module cannot do without (docs/model.md §3): the
  * trunk frame's SpineMid and SpineShoulder and the arm's shoulder, elbow
- * and wrist, in that order, as indices into the set. */
+ * and wrist, in that order, as indices into the set; for SODNF_ARM_BOTH the
+ * trunk's two, then the right arm's three, then the left's. Returns how
+ * many: SODNF_JOINTS_REQUIRED (one arm) or SODNF_JOINTS_REQUIRED_MAX. */
 #define SODNF_JOINTS_REQUIRED 5
-void sodnf_joints_required(const sodnf_joint_set_t *set, int arm, int need[SODNF_JOINTS_REQUIRED]);
+#define SODNF_JOINTS_REQUIRED_MAX 8
+int sodnf_joints_required(const sodnf_joint_set_t *set, int arm, int need[SODNF_JOINTS_REQUIRED_MAX]);
 
 #ifdef __cplusplus
 }

@@ -47,12 +47,19 @@ int sodnf_joints_find(const sodnf_joint_set_t *set, const char *name)
     return -1;
 }
 
-void sodnf_joints_required(const sodnf_joint_set_t *set, int arm, int need[SODNF_JOINTS_REQUIRED])
+int sodnf_joints_required(const sodnf_joint_set_t *set, int arm, int need[SODNF_JOINTS_REQUIRED_MAX])
 {
-    const sodnf_joints_arm_t *J = &set->arm[arm];
-    need[0] = J->spine_mid;
-    need[1] = J->spine_shoulder;
-    need[2] = J->shoulder;
-    need[3] = J->elbow;
-    need[4] = J->wrist;
+    const sodnf_joints_arm_t *J = &set->arm[arm == SODNF_ARM_BOTH ? SODNF_ARM_RIGHT : arm];
+    int n = 0;
+    need[n++] = J->spine_mid;
+    need[n++] = J->spine_shoulder;
+    for (int s = 0; s < 2; s++) {
+        if (arm != SODNF_ARM_BOTH && s != arm)
+            continue;
+        const sodnf_joints_arm_t *A = &set->arm[s];
+        need[n++] = A->shoulder;
+        need[n++] = A->elbow;
+        need[n++] = A->wrist;
+    }
+    return n;
 }

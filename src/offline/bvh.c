@@ -474,11 +474,11 @@ static int tells(const sodnf_bvh_t *b, int naming)
 int sodnf_bvh_map_missing(const sodnf_bvh_map_t *m, int arm, char *out, size_t outlen)
 {
     const sodnf_joint_set_t *v2 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
-    int need[SODNF_JOINTS_REQUIRED], n = 0;
-    sodnf_joints_required(v2, arm, need);
+    int need[SODNF_JOINTS_REQUIRED_MAX], n = 0;
+    int nn = sodnf_joints_required(v2, arm, need);
     if (outlen)
         out[0] = 0;
-    for (int i = 0; i < SODNF_JOINTS_REQUIRED; i++)
+    for (int i = 0; i < nn; i++)
         if (m->joint[need[i]] < 0) {
             size_t l = strlen(out);
             snprintf(out + l, outlen - l, "%s%s", n ? ", " : "", v2->names[need[i]]);

@@ -583,7 +583,7 @@ static int check_frames(set_t *s, int first_demo)
 static int finish_file(const char *path, const opts_t *o, set_t *s, int first_demo, const sodnf_joint_set_t *set,
                        const int *have, const char *source, double format_unit, int cmu_named)
 {
-    const sodnf_joints_arm_t *J = &set->arm[o->arm];
+    const sodnf_joints_arm_t *J = &set->arm[o->arm == SODNF_ARM_BOTH ? SODNF_ARM_RIGHT : o->arm];
     int n = 0, capl = 0;
     double *len = NULL;
     for (int k = first_demo; k < s->n; k++)
@@ -711,6 +711,12 @@ static int finish_file(const char *path, const opts_t *o, set_t *s, int first_de
     return 0;
 }
 
+/* The arm or arms --arm asks for, in a refusal's words. */
+static const char *arms_phrase(int arm)
+{
+    return arm == SODNF_ARM_BOTH ? "both arms" : arm == SODNF_ARM_LEFT ? "the left arm" : "the right arm";
+}
+
 /* What the file lacks of the joints the arm and the trunk need, in the
  * file's own names (rm's when its set is carried as Kinect v2, else the
  * Kinect set's), each once: columns "<name>_x" when with_axes, else joint
@@ -719,10 +725,10 @@ static int finish_file(const char *path, const opts_t *o, set_t *s, int first_de
 static int list_missing(const sodnf_joint_set_t *set, const sodnf_remap_t *rm, int arm, const int *have,
                         int with_axes, char *out, size_t len)
 {
-    int need[SODNF_JOINTS_REQUIRED], n = 0;
-    sodnf_joints_required(set, arm, need);
+    int need[SODNF_JOINTS_REQUIRED_MAX], n = 0;
+    int nn = sodnf_joints_required(set, arm, need);
     out[0] = 0;
-    for (int k = 0; k < SODNF_JOINTS_REQUIRED; k++) {
+    for (int k = 0; k < nn; k++) {
         int src[4] = {need[k], -1, -1, -1};
         if (rm)
             sodnf_remap_sources(rm, need[k], src);
@@ -921,8 +927,8 @@ static int csv_file(const char *path, const opts_t *o, set_t *s)
             char missing[1024];
             list_missing(set, rm, o->arm, rm ? have_src : have_col, 1, missing, sizeof missing);
             if (missing[0]) {
-                REFUSE(s, "%s:%d: missing column%s for the %s arm: %s", path, lineno,
-                        strchr(missing, ',') ? "s" : "", o->arm == SODNF_ARM_LEFT ? "left" : "right", missing);
+                REFUSE(s, "%s:%d: missing column%s for %s: %s", path, lineno,
+                        strchr(missing, ',') ? "s" : "", arms_phrase(o->arm), missing);
                 goto done;
             }
             ncol = nf;
@@ -1191,14 +1197,14 @@ static int bvh_file(const char *path, const opts_t *o, set_t *s)
         }
         char miss[256];
         if (sodnf_bvh_map_missing(&m, o->arm, miss, sizeof miss)) {
-            REFUSE(s, "--map %s: no BVH joint for %s (the %s arm and the trunk need them)",
-                    o->map, miss, o->arm == SODNF_ARM_LEFT ? "left" : "right");
+            REFUSE(s, "--map %s: no BVH joint for %s (%s and the trunk need them)",
+                    o->map, miss, arms_phrase(o->arm));
             goto done;
         }
     } else if (sodnf_bvh_map_builtin(b, o->arm, &m, err, sizeof err) < 0) {
-        REFUSE(s, "%s: no built-in joint naming fits this skeleton for the %s arm (%s); "
+        REFUSE(s, "%s: no built-in joint naming fits this skeleton for %s (%s); "
                         "give --map FILE",
-                path, o->arm == SODNF_ARM_LEFT ? "left" : "right", err);
+                path, arms_phrase(o->arm), err);
         goto done;
     }
     int nf = sodnf_bvh_num_frames(b);
@@ -1257,8 +1263,8 @@ static int body_json_file(const char *path, const opts_t *o, set_t *s, int kind)
     char missing[512];
     list_missing(v2, rm, o->arm, have_src, 0, missing, sizeof missing);
     if (missing[0]) {
-        REFUSE(s, "%s: no %s in joint_names: the %s arm and the trunk need them", path,
-                missing, o->arm == SODNF_ARM_LEFT ? "left" : "right");
+        REFUSE(s, "%s: no %s in joint_names: %s and the trunk need them", path,
+                missing, arms_phrase(o->arm));
         sodnf_bodies_free(&B);
         return -1;
     }

@@ -12,10 +12,15 @@ public class Decode {
     public static void main(String[] args) throws IOException {
         TreeMap<String, Integer> counts = new TreeMap<>();
         int bad = 0, first = 0;
-        PrintWriter rows = null;
-        if (args.length >= 2 && args[0].equals("--centroids")) {
-            rows = new PrintWriter(args[1]);
-            first = 2;
+        PrintWriter rows = null, angles = null;
+        while (args.length >= first + 2 && args[first].startsWith("--")) {
+            if (args[first].equals("--centroids"))
+                rows = new PrintWriter(args[first + 1]);
+            else if (args[first].equals("--angles"))
+                angles = new PrintWriter(args[first + 1]);
+            else
+                break;
+            first += 2;
         }
         for (int a = first; a < args.length; a++) {
             String path = args[a];
@@ -32,7 +37,23 @@ public class Decode {
                     switch (ev.channel) {
                     case "SKELETON": new sodnf.skeleton_t(ev.data); name = "skeleton_t"; break;
                     case "SODNF_MARKER": new sodnf.marker_t(ev.data); name = "marker_t"; break;
-                    case "SODNF_ANGLES": new sodnf.arm_angles_t(ev.data); name = "arm_angles_t"; break;
+                    case "SODNF_ANGLES": {
+                        // one message per arm: utime, body, side, mask, the valid angles
+                        sodnf.arm_angles_t m = new sodnf.arm_angles_t(ev.data);
+                        if (m.side != sodnf.arm_angles_t.RIGHT && m.side != sodnf.arm_angles_t.LEFT)
+                            bad++;
+                        if (angles != null) {
+                            int mask = m.reject == 0 ? (m.valid_mask & 0x7f) : 0;
+                            StringBuilder b = new StringBuilder();
+                            b.append(m.utime).append(',').append(m.body_id).append(',')
+                                .append(m.side == sodnf.arm_angles_t.LEFT ? "left" : "right").append(',').append(mask);
+                            for (int k = 0; k < 7; k++)
+                                b.append(',').append((mask >> k & 1) != 0 ? num(m.theta[k]) : "");
+                            angles.println(b);
+                        }
+                        name = "arm_angles_t";
+                        break;
+                    }
                     case "SODNF_CENTROID": {
                         sodnf.centroid_t m = new sodnf.centroid_t(ev.data);
                         if (m.field_size <= 0 || m.place < -1 || !(m.novelty >= 0 && m.novelty <= 2))
@@ -67,6 +88,8 @@ public class Decode {
         System.out.println("java undecodable " + bad);
         if (rows != null)
             rows.close();
+        if (angles != null)
+            angles.close();
         System.exit(bad > 0 || counts.size() < 7 ? 1 : 0);
     }
 

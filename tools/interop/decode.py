@@ -2,7 +2,9 @@
 """Decode every message of an LCM log with the generated Python classes;
 print how many of each type decoded, and fail on any that does not.
 With --centroids FILE, also write each centroid's demo_index, place,
-novelty and place_distance (as the C logger writes them) for comparison."""
+novelty and place_distance (as the C logger writes them) for comparison;
+with --angles FILE, each arm_angles_t (one per arm and frame) as utime,
+body_id, side, valid mask and the valid angles to 6 decimals."""
 import math
 import sys
 
@@ -15,9 +17,12 @@ TYPES = {"SKELETON": sodnf.skeleton_t, "SODNF_MARKER": sodnf.marker_t, "SODNF_AN
          "SODNF_PLACES": sodnf.place_table_t}
 
 args = sys.argv[1:]
-rows = None
-if len(args) >= 2 and args[0] == "--centroids":
-    rows = open(args[1], "w")
+rows = angles = None
+while len(args) >= 2 and args[0] in ("--centroids", "--angles"):
+    if args[0] == "--centroids":
+        rows = open(args[1], "w")
+    else:
+        angles = open(args[1], "w")
     args = args[2:]
 
 
@@ -43,6 +48,15 @@ for path in args:
                 bad += 1
             if rows:
                 rows.write("%d,%d,%s,%s\n" % (m.demo_index, m.place, num(m.novelty), num(m.place_distance)))
+        if t is sodnf.arm_angles_t:
+            # one message per arm: utime, body, side, mask, the valid angles
+            if m.side not in (sodnf.arm_angles_t.RIGHT, sodnf.arm_angles_t.LEFT):
+                bad += 1
+            if angles:
+                mask = (m.valid_mask & 0x7f) if m.reject == 0 else 0
+                cells = [num(m.theta[k]) if mask >> k & 1 else "" for k in range(7)]
+                side = "left" if m.side == sodnf.arm_angles_t.LEFT else "right"
+                angles.write("%d,%d,%s,%d,%s\n" % (m.utime, m.body_id, side, mask, ",".join(cells)))
         if t is sodnf.place_table_t and (m.num_places != len(m.id) or any(b <= a for a, b in zip(m.id, m.id[1:]))):
             bad += 1
 for name in sorted(counts):
@@ -50,4 +64,6 @@ for name in sorted(counts):
 print("python undecodable %d" % bad)
 if rows:
     rows.close()
+if angles:
+    angles.close()
 sys.exit(1 if bad or len(counts) < len(TYPES) else 0)

@@ -1,5 +1,6 @@
 #!/bin/sh
-# make eval-real: MSR Action3D and UTKinect arm actions, right arm, the
+# make eval-real: MSR Action3D and UTKinect arm actions, at the defaults (both
+# arms; EXTRA="--side right --M 50" gives the one-arm vectors of before), the
 # protocol of docs/results.md: each trial presents the set twice in
 # new seeded orders (sodnf-import --order shuffle --repeat 2) and the
 # second pass is scored by action (ARI of the ring cut into k arcs, and of

@@ -3,11 +3,13 @@
 # markers) find UTKinect's labelled segments? Precision and recall of
 # segments whose start and end both lie within TOL seconds of a labelled
 # one's (each labelled segment matched at most once).
+#   EXTRA="--side right --M 50" sh tools/scripts/eval-seg.sh build   for other settings
 set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
 d="$build/eval-seg"
+extra=${EXTRA:-}
 mkdir -p "$d"
 # Segments found (FOUND: start,end,... with a header) against the true ones
 # (TRUE: start,end with a header), each true one matched at most once, a
@@ -39,10 +41,10 @@ for cfg in "defaults" "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8
     set -- $cfg
     if [ "$1" = defaults ]; then
         set -- "defaults (10, smooth 5, floor x2.5 / x1.5, back 15, trim 3)" "0.25" "0.06"
-        "$bin/sodnf-angles" --segment_mode speed --min_duration 0.3 --max_gap 1.0 \
+        "$bin/sodnf-angles" $extra --segment_mode speed --min_duration 0.3 --max_gap 1.0 \
             --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
     else
-        "$bin/sodnf-angles" --segment_mode speed --speed_window "$1" --speed_smooth 1 --noise_on 0 \
+        "$bin/sodnf-angles" $extra --segment_mode speed --speed_window "$1" --speed_smooth 1 --noise_on 0 \
             --noise_off 0 --speed_on "$2" --speed_off "$3" \
             --min_duration 0.3 --max_gap 1.0 --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
     fi
@@ -83,12 +85,12 @@ for noise in 0.005 0.010 0.020; do
         set -- $sc
         "$bin/sodnf-sim" --out "$d/sim.lcmlog" --count 30 --seed "$3" --noise "$noise" --drop "$2" \
             --rest "$1" 2>/dev/null
-        "$bin/sodnf-angles" --segment_mode markers --segments "$d/sim_truth.csv" "$d/sim.lcmlog" > /dev/null 2>&1
-        "$bin/sodnf-angles" --segment_mode speed --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+        "$bin/sodnf-angles" $extra --segment_mode markers --segments "$d/sim_truth.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+        "$bin/sodnf-angles" $extra --segment_mode speed --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
         read m n h p r <<EOT
 $(iou "$d/sim_truth.csv" "$d/sim_found.csv")
 EOT
-        "$bin/sodnf-angles" --segment_mode speed --speed_window 1 --speed_smooth 1 --noise_on 0 \
+        "$bin/sodnf-angles" $extra --segment_mode speed --speed_window 1 --speed_smooth 1 --noise_on 0 \
             --noise_off 0 --speed_on 0.25 --speed_off 0.10 --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
         read m0 n0 h0 p0 r0 <<EOT
 $(iou "$d/sim_truth.csv" "$d/sim_found.csv")
@@ -132,7 +134,7 @@ for cfg in "defaults|" "window 5, smooth 3|--speed_window 5 --speed_smooth 3" \
         for sub in 1 2 3 4 5 6 7 8 9 10; do
             rm -f "$d/${set}_f$sub.csv"
             # shellcheck disable=SC2086 # opts is a list of options
-            "$bin/sodnf-angles" --segment_mode speed $opts --segments "$d/${set}_f$sub.csv" "$d/$set$sub.lcmlog" > /dev/null 2>&1
+            "$bin/sodnf-angles" $extra --segment_mode speed $opts --segments "$d/${set}_f$sub.csv" "$d/$set$sub.lcmlog" > /dev/null 2>&1
             read m n h p r <<EOT
 $(iou "$d/$t$sub.csv" "$d/${set}_f$sub.csv")
 EOT
@@ -159,7 +161,7 @@ for seed in 1 2 3; do
         "$bin/sodnf-import" msr "$msr" --actions 1-12,17-20 --order shuffle --seed "$seed" --repeat 2 --rest 1 \
             $nm --truth "$d/ari_t.csv" --out "$d/ari_$kind.lcmlog" 2>/dev/null
         rm -f "$d/ari_$kind.out"
-        "$bin/sodnfd" --replay "$d/ari_$kind.lcmlog" --out "$d/ari_$kind.out" --publish_angles 0 --max_frames 2000 \
+        "$bin/sodnfd" $extra --replay "$d/ari_$kind.lcmlog" --out "$d/ari_$kind.out" --publish_angles 0 --max_frames 2000 \
             --max_duration 120 --seed "$seed" 2>/dev/null
         "$bin/sodnf-log" --replay "$d/ari_$kind.out" --centroids "$d/ari_$kind.csv" 2>/dev/null
     done
@@ -179,3 +181,5 @@ for seed in 1 2 3; do
     read n2 r2 p2 < "$d/ari_aul.score"
     echo "| $seed | $n1 | $r1 | $p1 | $all | $n2 | $r2 | $p2 |"
 done
+echo
+echo "(settings: defaults $extra)"
