@@ -11,8 +11,6 @@
  */
 #define _GNU_SOURCE
 #include <errno.h>
-#include <sched.h>
-#include <sys/mman.h>
 #include <fcntl.h>
 #include <inttypes.h>
 #include <poll.h>
@@ -32,6 +30,7 @@
 #include "sodnf/error.h"
 #include "sodnf/lcm/node.h"
 #include "sodnf/outfile.h"
+#include "sodnf/platform.h"
 
 typedef struct {
     char url[SODNF_CONFIG_STRING_MAX];
@@ -176,58 +175,20 @@ static void say_resumed(const sodnf_node_opts_t *o, const sodnf_pipeline_params_
 
 /* "0,2-3" -> set; -1 with the reason for a malformed list or a CPU this
  * machine does not have */
-static int parse_cpus(const char *s, cpu_set_t *set, char *err, size_t errlen)
-{
-    CPU_ZERO(set);
-    long ncpu = sysconf(_SC_NPROCESSORS_CONF);
-    const char *p = s;
-    while (*p) {
-        char *e;
-        long a = strtol(p, &e, 10), b = a;
-        if (e == p || a < 0)
-            goto bad;
-        if (*e == '-') {
-            p = e + 1;
-            b = strtol(p, &e, 10);
-            if (e == p || b < a)
-                goto bad;
-        }
-        if (b >= ncpu || b >= CPU_SETSIZE) {
-            snprintf(err, errlen, "cpu_affinity %s: CPU %ld does not exist here (CPUs 0-%ld)", s, b, ncpu - 1);
-            return -1;
-        }
-        for (long c = a; c <= b; c++)
-            CPU_SET((int)c, set);
-        if (*e == ',')
-            e++;
-        else if (*e)
-            goto bad;
-        p = e;
-    }
-    return 0;
-bad:
-    snprintf(err, errlen, "cpu_affinity %s: not a list of CPUs like 2 or 0,2-3", s);
-    return -1;
-}
-
 /* The real-time options, after everything is allocated: each one asked
  * for and not permitted is an error that says what would permit it. */
 static int apply_realtime(const sodnf_node_opts_t *o)
 {
     char err[512];
-    if (o->cpu_affinity[0]) {
-        cpu_set_t set;
-        if (parse_cpus(o->cpu_affinity, &set, err, sizeof err) < 0) {
+    if (o->cpu_affinity[0] && sodnf_platform_set_cpus(o->cpu_affinity, err, sizeof err) != 0) {
+        if (err[0])
             cli_eprintf("sodnfd: %s\n", err);
-            return -1;
-        }
-        if (sched_setaffinity(0, sizeof set, &set) != 0) {
+        else
             cli_eprintf("sodnfd: cpu_affinity %s: %s (a cpuset or the unit's CPUAffinity= may forbid "
                             "these CPUs)\n", o->cpu_affinity, strerror(errno));
-            return -1;
-        }
+        return -1;
     }
-    if (o->lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    if (o->lock_memory && sodnf_platform_lock_memory() != 0) {
         int e = errno;
         cli_eprintf("sodnfd: lock_memory: mlockall: %s (%s)\n", strerror(e),
                 e == EPERM || e == ENOMEM ? "needs CAP_IPC_LOCK, or RLIMIT_MEMLOCK as large as the daemon: "
@@ -235,18 +196,13 @@ static int apply_realtime(const sodnf_node_opts_t *o)
                                           : "see mlockall(2)");
         return -1;
     }
-    if (o->rt_priority > 0) {
-        struct sched_param sp;
-        memset(&sp, 0, sizeof sp);
-        sp.sched_priority = o->rt_priority;
-        if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
-            int e = errno;
-            cli_eprintf("sodnfd: rt_priority %d: SCHED_FIFO: %s (%s)\n", o->rt_priority, strerror(e),
-                    e == EPERM ? "needs CAP_SYS_NICE, or a hard RLIMIT_RTPRIO of at least this: ulimit -r, or "
-                                 "LimitRTPRIO= in the unit"
-                               : "see sched_setscheduler(2)");
-            return -1;
-        }
+    if (o->rt_priority > 0 && sodnf_platform_set_fifo(o->rt_priority) != 0) {
+        int e = errno;
+        cli_eprintf("sodnfd: rt_priority %d: SCHED_FIFO: %s (%s)\n", o->rt_priority, strerror(e),
+                e == EPERM ? "needs CAP_SYS_NICE, or a hard RLIMIT_RTPRIO of at least this: ulimit -r, or "
+                             "LimitRTPRIO= in the unit"
+                           : "see sched_setscheduler(2)");
+        return -1;
     }
     if (o->rt_priority > 0 || o->cpu_affinity[0] || o->lock_memory)
         cli_eprintf("sodnfd: real-time: %s%s%s%s%s\n", o->rt_priority > 0 ? "SCHED_FIFO " : "",

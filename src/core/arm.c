@@ -1,3 +1,7 @@
+/*
+ * The 7 angles of each arm in one skeleton frame (docs/model.md §3), with
+ * the real tracker's corrections and counted rejections.
+ */
 #include "sodnf/arm.h"
 
 #include <math.h>

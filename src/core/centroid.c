@@ -1,3 +1,6 @@
+/*
+ * The active region of a ring and its centroid (docs/model.md §6).
+ */
 #include "sodnf/centroid.h"
 
 #include <math.h>

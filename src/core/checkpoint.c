@@ -1,3 +1,7 @@
+/*
+ * Versioned, checksummed checkpoints of the learning state, encoded into
+ * the caller's memory and committed by an atomic rename.
+ */
 #include "sodnf/checkpoint.h"
 
 #include "sodnf/error.h"

@@ -1,3 +1,7 @@
+/*
+ * Key = value configuration: one table of keys drives files, the command
+ * line, printing and range checks.
+ */
 #include "sodnf/config.h"
 
 #include <ctype.h>

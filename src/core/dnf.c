@@ -1,3 +1,7 @@
+/*
+ * The field: its kernel and FFTW plans (made once), the explicit Euler
+ * step of docs/model.md §5, and its noise.
+ */
 #include "sodnf/dnf.h"
 
 #include <fftw3.h>

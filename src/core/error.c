@@ -1,3 +1,6 @@
+/*
+ * Error kinds as codes (sodnf/error.h): their names and advice.
+ */
 #include "sodnf/error.h"
 
 sodnf_err_kind_t sodnf_err_kind(int e)

@@ -1,3 +1,6 @@
+/*
+ * The joint sets (Kinect v2, Kinect v1) and the joints each arm needs.
+ */
 #include "sodnf/joints.h"
 
 #include <stddef.h>

@@ -1,3 +1,7 @@
+/*
+ * The hot loops of the step (dot products, Hebbian updates), chosen at
+ * run time for the processor, bit-identical whichever runs.
+ */
 #include "kernels.h"
 
 

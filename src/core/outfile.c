@@ -2,6 +2,7 @@
 #define _XOPEN_SOURCE 700
 
 #include "sodnf/outfile.h"
+#include "sodnf/platform.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -169,16 +170,7 @@ int sodnf_outfile_leftover(const char *name, const char *base)
         return errno == ESRCH;
     /* a zombie writes nothing more: a killed writer whose parent is gone
      * may wait for a reaper that never comes (Linux: its state is Z) */
-    char sp[64], buf[256];
-    snprintf(sp, sizeof sp, "/proc/%ld/stat", pid);
-    FILE *f = fopen(sp, "r");
-    if (!f)
-        return 0;
-    size_t got = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[got] = 0;
-    const char *close = strrchr(buf, ')'); /* the name may hold spaces and ')' */
-    return close && close[1] == ' ' && close[2] == 'Z';
+    return sodnf_platform_is_zombie(pid);
 }
 
 /* dir (without the trailing slash, "." for none) and base of a path */

@@ -1,3 +1,7 @@
+/*
+ * The engine's parameters: defaults, presets, validation and the keys of
+ * the configuration.
+ */
 #include "sodnf/params.h"
 #include "sodnf/hash.h"
 

@@ -1,3 +1,7 @@
+/*
+ * The one path of a skeleton frame: body selection, arm angles,
+ * segmentation, the input vector, the engine, the place.
+ */
 #include "sodnf/pipeline.h"
 
 #include <math.h>

@@ -1,3 +1,7 @@
+/*
+ * The field's places (docs/model.md §6a): modes of the recent centres,
+ * kept with their ids as they drift, split, merge and are forgotten.
+ */
 #include "sodnf/places.h"
 #include "sodnf/centroid.h"
 

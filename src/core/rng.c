@@ -1,3 +1,7 @@
+/*
+ * The seeded generator every random choice draws from (xoshiro256**,
+ * Gaussian by Box-Muller): a run is its seed.
+ */
 #include "sodnf/rng.h"
 
 #include <math.h>

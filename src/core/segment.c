@@ -1,3 +1,7 @@
+/*
+ * Demonstration boundaries (docs/model.md §4): markers, or the faster
+ * hand's speed with hysteresis, into a buffer of fixed capacity.
+ */
 #include "sodnf/segment.h"
 
 #include <math.h>

@@ -1,3 +1,7 @@
+/*
+ * One presentation (docs/model.md §5): the field reset, c_T coupled steps
+ * of field and weights, the centroid and the fit.
+ */
 #include "sodnf/sodnf.h"
 #include "sodnf/version.h"
 

@@ -1,13 +1,16 @@
-#define _DEFAULT_SOURCE /* MADV_DONTFORK */
+/*
+ * The self-organising layer: the weight matrix, its products with the
+ * input and the field, and the Hebbian update (direct and Gram engines).
+ */
 #include "sodnf/sol.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include "kernels.h"
+#include "sodnf/platform.h"
 
 struct sodnf_sol {
     int n_obs, n_som;
@@ -377,31 +380,15 @@ size_t sodnf_sol_gram_state_size_max(const sodnf_sol_t *s)
     return s->G ? GRAM_HEAD + 4 * 8 + sizeof(double) * n * (n + 1) / 2 : 0;
 }
 
-/* madvise the whole pages inside [p, p + bytes): they hold nothing but it */
-static void advise_inside(void *p, size_t bytes, int advice)
-{
-    if (!p)
-        return;
-    long pg = sysconf(_SC_PAGESIZE);
-    uintptr_t lo = ((uintptr_t)p + (uintptr_t)pg - 1) & ~((uintptr_t)pg - 1);
-    uintptr_t hi = ((uintptr_t)p + bytes) & ~((uintptr_t)pg - 1);
-    if (pg > 0 && hi > lo)
-        (void)madvise((void *)lo, hi - lo, advice);
-}
-
 void sodnf_sol_keep_from_children(sodnf_sol_t *s, int on)
 {
-#ifdef MADV_DONTFORK
-    int adv = on ? MADV_DONTFORK : MADV_DOFORK;
+    /* the whole pages inside each buffer hold nothing but it */
     size_t n = (size_t)s->n_som;
-    advise_inside(s->a, sizeof(float) * s->stride * n, adv);
-    advise_inside(s->G, sizeof(double) * n * n, adv);
-    advise_inside(s->Gf, sizeof(float) * n * n, adv);
+    (void)sodnf_platform_keep_from_children(s->a, sizeof(float) * s->stride * n, on);
+    (void)sodnf_platform_keep_from_children(s->G, sizeof(double) * n * n, on);
+    (void)sodnf_platform_keep_from_children(s->Gf, sizeof(float) * n * n, on);
+    /* destroy undoes it whatever each call said: freed pages must fork again */
     s->kept_from_children = on;
-#else
-    (void)s;
-    (void)on;
-#endif
 }
 
 size_t sodnf_sol_gram_state_size(const sodnf_sol_t *s)

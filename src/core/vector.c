@@ -1,3 +1,7 @@
+/*
+ * From a demonstration to the engine's input vector (docs/model.md §4):
+ * resampling, the statistics, scaling and centring.
+ */
 #include "sodnf/vector.h"
 #include "sodnf/outfile.h"
 

@@ -1,3 +1,7 @@
+/*
+ * Reading LCM event logs safely: every event checked before it is used,
+ * the reader's position for progress and resumes.
+ */
 #include "sodnf/lcm/log.h"
 
 #include "sodnf/error.h"

@@ -1,3 +1,7 @@
+/*
+ * The LCM messages: decoding with guards before lcm-gen's decoders, and
+ * encoding into the caller's buffer.
+ */
 #include "sodnf/lcm/msg.h"
 
 #include "sodnf_arm_angles_t.h"

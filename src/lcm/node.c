@@ -1,13 +1,14 @@
-#include "sodnf/lcm/node.h"
+/*
+ * The daemon's node: the messages in (decoded into the pipeline) and
+ * out (angles, centroids, places, field snapshots, status), the start
+ * (resuming a checkpoint) and the end. Its checkpoint writer is
+ * node_saver.c, its loss estimates node_losses.c.
+ */
+#include "node_internal.h"
 
 #include "sodnf/error.h"
 
 #include <errno.h>
-#include <fcntl.h>
-#include <dirent.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <math.h>
 #include <inttypes.h>
 #include <stdlib.h>
@@ -18,190 +19,12 @@
 #include "sodnf/lcm/msg.h"
 #include "sodnf/checkpoint.h"
 #include "sodnf/hash.h"
+#include "sodnf/platform.h"
 #include "sodnf_arm_angles_t.h"
 #include "sodnf_centroid_t.h"
 #include "sodnf_field_t.h"
 #include "sodnf_place_table_t.h"
 #include "sodnf_status_t.h"
-
-struct sodnf_node {
-    sodnf_node_opts_t o;
-    sodnf_pipeline_params_t pp;
-    sodnf_pipeline_t *pl;
-    lcm_t *lcm;
-    lcm_eventlog_t *out;
-    int replay;
-    uint64_t count[SODNF_NODE_COUNT];
-    char *config;           /* effective config, "key = value" lines */
-    unsigned char *buf;     /* one encode buffer, big enough for any output */
-    int bufcap;
-    float *field;           /* n_som */
-    int64_t now_utime;      /* utime of the message being handled */
-    int64_t last_status_utime;
-    double last_status_wall;
-    int64_t since_checkpoint;
-    char reason_names[32][40];
-    int lock_fd;            /* the checkpoint's lock, -1 without one */
-    int64_t checkpoint_utime; /* of the last checkpoint written */
-    double last_field_wall;   /* when the last field snapshot went out, live */
-    double last_line_wall;    /* the last status line on stderr */
-    uint64_t last_line_frames;
-    sodnf_node_source_t src, resumed_src; /* what is learnt from; what a checkpoint said */
-    /* the place table's message, in arrays made at create */
-    int32_t *pl_id, *ev_place, *ev_other;
-    double *pl_centre, *pl_width;
-    int64_t *pl_count, *pl_last;
-    int8_t *pl_active, *ev_kind;
-    int64_t places_utime, places_demo;
-    /* saving off the frame path: a forked child writes the checkpoint */
-    pid_t saver;             /* the child writing one, 0 if none */
-    int64_t saver_utime;     /* the message time its snapshot was taken at */
-    int64_t saver_demo;      /* ... and the presentations it holds */
-    unsigned long sock_ino[16]; /* this process's sockets (sodnf_node_watch_udp) */
-#define GAP_RING 32
-    int64_t gap_ring[GAP_RING], gap_last, gap_body; /* the followed body's recent frame intervals */
-    int gap_n;
-    int64_t frames_missing; /* estimated from them (count_gaps) */
-    int n_sock, udp_watch;
-    int64_t udp_base, udp_dropped; /* the kernel's drops at the start, and since */
-    double ck_wall;          /* monotonic s of the last checkpoint written (0: none yet) */
-    int64_t ck_demo;         /* presentations it holds */
-    int save_due;            /* a save came due while one ran: at the next presentation */
-    int outputs_failed;      /* an output write failed: no checkpoint may claim more */
-    uint64_t withheld;       /* checkpoints not written because of that */
-    uint64_t out_count, out_hash; /* centroid outputs written to the log so far, their digest */
-    unsigned char *snap;     /* the checkpoint's bytes, encoded between two messages */
-    size_t snap_cap, snap_len;
-};
-
-/* A checkpoint's extra counters: the node's counters, then the source,
- * then the centroid outputs written so far (count and digest). New
- * entries go at the end, so older checkpoints still read. */
-#define EXTRA_N (SODNF_NODE_COUNT + 5)
-
-/* The snapshot's bytes to disk, outputs first: a checkpoint must never
- * claim presentations whose centroids a kill -9 or a power cut could still
- * take from the log. In the child when saving in the background: it
- * touches the snapshot and the output's descriptor, nothing of the model
- * (whose large buffers it does not even have: sodnf_sol_keep_from_children). */
-static int write_snapshot(sodnf_node_t *d, char *err, size_t errlen)
-{
-    if (d->out && fsync(fileno(d->out->f)) != 0) {
-        snprintf(err, errlen, "checkpoint not written: syncing the outputs failed: %s", strerror(errno));
-        return -1;
-    }
-    return sodnf_checkpoint_write(d->o.checkpoint, d->snap, d->snap_len, err, errlen);
-}
-
-static void snapshot_extra(const sodnf_node_t *d, uint64_t *extra)
-{
-    memcpy(extra, d->count, sizeof d->count);
-    extra[SODNF_NODE_COUNT] = (uint64_t)d->src.kind;
-    extra[SODNF_NODE_COUNT + 1] = (uint64_t)d->src.events;
-    extra[SODNF_NODE_COUNT + 2] = d->src.hash;
-    extra[SODNF_NODE_COUNT + 3] = d->out_count;
-    extra[SODNF_NODE_COUNT + 4] = d->out_hash;
-}
-
-static double wall_now(void);
-
-static void saved(sodnf_node_t *d, int ok, int64_t utime, int64_t demo)
-{
-    if (ok) {
-        d->count[SODNF_NODE_CHECKPOINTS]++;
-        d->checkpoint_utime = utime;
-        d->ck_wall = wall_now();
-        d->ck_demo = demo;
-    } else
-        d->count[SODNF_NODE_CHECKPOINT_FAILED]++;
-}
-
-/* The background writer's end, if it has ended (block: wait for it). */
-static void reap(sodnf_node_t *d, int block)
-{
-    if (d->saver <= 0)
-        return;
-    int st = 0;
-    pid_t r;
-    do
-        r = waitpid(d->saver, &st, block ? 0 : WNOHANG);
-    while (r < 0 && errno == EINTR);
-    if (r == 0)
-        return; /* still writing */
-    int ok = r == d->saver && WIFEXITED(st) && WEXITSTATUS(st) == 0;
-    if (r == d->saver && WIFSIGNALED(st))
-        fprintf(stderr, "sodnfd: the checkpoint writer was killed by signal %d (the previous checkpoint is "
-                        "kept); learning goes on\n", WTERMSIG(st));
-    saved(d, ok, d->saver_utime, d->saver_demo);
-    d->saver = 0;
-}
-
-/* Save, count and say: a failed save is reported and learning goes on.
- * background: a snapshot taken now, between two messages, by fork (the
- * child has this instant's memory, copy on write), written, synced and
- * renamed by the child while the daemon goes on: the frame path pays for
- * the fork only. At most one writer at a time: a save that comes due
- * while one runs is made at the next presentation after it ended. */
-static void checkpoint_now(sodnf_node_t *d, int background, const char *then)
-{
-    char err[512];
-    if (d->outputs_failed) {
-        /* its presentations' centroids are not all in the log */
-        d->withheld++;
-        return;
-    }
-    reap(d, 0);
-    if (d->saver > 0) {
-        d->save_due = 1;
-        return;
-    }
-    d->save_due = 0;
-    uint64_t extra[EXTRA_N];
-    snapshot_extra(d, extra);
-    /* the snapshot: this instant's state into memory made at start-up (a
-     * copy of the weights and the rest: no allocation, a fraction of a
-     * presentation) */
-    if (sodnf_checkpoint_encode(d->pl, extra, EXTRA_N, d->snap, d->snap_cap, &d->snap_len, err, sizeof err) < 0) {
-        saved(d, 0, 0, 0);
-        fprintf(stderr, "sodnfd: %s%s\n", err, then);
-        return;
-    }
-    /* the child syncs what is in the kernel: the buffered outputs go there first */
-    if (d->out && fflush(d->out->f) != 0) {
-        saved(d, 0, 0, 0);
-        fprintf(stderr, "sodnfd: checkpoint not written: flushing the outputs failed: %s%s\n", strerror(errno), then);
-        return;
-    }
-    if (background) {
-        pid_t parent = getpid(), pid = fork();
-        if (pid == 0) {
-            /* the writer dies with the daemon: a late rename by an orphan
-             * would put an older state over a newer run's */
-            prctl(PR_SET_PDEATHSIG, SIGKILL);
-            if (getppid() != parent)
-                _exit(3);
-            signal(SIGINT, SIG_DFL);
-            signal(SIGTERM, SIG_DFL);
-            signal(SIGHUP, SIG_DFL);
-            signal(SIGUSR1, SIG_DFL);
-            int rc = write_snapshot(d, err, sizeof err);
-            if (rc != 0)
-                fprintf(stderr, "sodnfd: %s%s\n", err, then);
-            _exit(rc == 0 ? 0 : 1);
-        }
-        if (pid > 0) {
-            d->saver = pid;
-            d->saver_utime = d->now_utime;
-            d->saver_demo = sodnf_pipeline_demo_index(d->pl);
-            return;
-        }
-        fprintf(stderr, "sodnfd: cannot start the checkpoint writer (fork: %s): saving in place\n", strerror(errno));
-    }
-    int ok = write_snapshot(d, err, sizeof err) == 0;
-    saved(d, ok, d->now_utime, sodnf_pipeline_demo_index(d->pl));
-    if (!ok)
-        fprintf(stderr, "sodnfd: %s%s\n", err, then);
-}
 
 void sodnf_node_set_source(sodnf_node_t *d, int64_t events, uint64_t hash)
 {
@@ -310,7 +133,7 @@ static void publish(sodnf_node_t *d, const char *ch, int len)
     }
 }
 
-static double wall_now(void)
+double wall_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -407,128 +230,6 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
     }
 }
 
-/* ---- datagrams the kernel dropped ----
- * LCM 1.3.1 counts nothing when the socket's receive buffer overflows under
- * load (31 % of frames lost at 13k messages/s, no counter moving); the
- * kernel does, per socket, in /proc/net/udp's last column. The node finds
- * its process's sockets once, at start, and reads their drops with every
- * status, into fixed buffers (nothing allocated after start-up). */
-static int socket_inodes(unsigned long *ino, int max)
-{
-    DIR *dp = opendir("/proc/self/fd");
-    if (!dp)
-        return 0;
-    int n = 0;
-    struct dirent *e;
-    char p[64], link[64];
-    while ((e = readdir(dp)) && n < max) {
-        snprintf(p, sizeof p, "/proc/self/fd/%.20s", e->d_name);
-        ssize_t l = readlink(p, link, sizeof link - 1);
-        if (l <= 0)
-            continue;
-        link[l] = 0;
-        unsigned long i;
-        if (sscanf(link, "socket:[%lu]", &i) == 1)
-            ino[n++] = i;
-    }
-    closedir(dp);
-    return n;
-}
-
-/* Sum of the drops column over the lines of /proc/net/udp{,6} whose inode
- * is one of ours; -1 if neither file can be read. */
-static int64_t udp_drops(const unsigned long *ino, int n)
-{
-    static const char *const files[2] = {"/proc/net/udp", "/proc/net/udp6"};
-    static char buf[8192];
-    int64_t sum = 0;
-    int any = 0;
-    for (int k = 0; k < 2; k++) {
-        int fd = open(files[k], O_RDONLY | O_CLOEXEC);
-        if (fd < 0)
-            continue;
-        any = 1;
-        size_t have = 0;
-        for (;;) {
-            ssize_t r = read(fd, buf + have, sizeof buf - 1 - have);
-            if (r <= 0 && have == 0)
-                break;
-            have += r > 0 ? (size_t)r : 0;
-            buf[have] = 0;
-            char *line = buf, *nl;
-            while ((nl = strchr(line, '\n')) || (r <= 0 && *line)) {
-                if (nl)
-                    *nl = 0;
-                unsigned long inode;
-                long long drops;
-                /* sl local rem st tx:rx tr:tm retrnsmt uid timeout inode ref pointer drops */
-                if (sscanf(line, " %*s %*s %*s %*s %*s %*s %*s %*s %*s %lu %*s %*s %lld", &inode, &drops) == 2)
-                    for (int i = 0; i < n; i++)
-                        if (ino[i] == inode)
-                            sum += drops;
-                if (!nl) {
-                    line += strlen(line);
-                    break;
-                }
-                line = nl + 1;
-            }
-            have = strlen(line);
-            memmove(buf, line, have);
-            if (r <= 0 || have == sizeof buf - 1)
-                break; /* the end, or a line longer than the buffer */
-        }
-        close(fd);
-    }
-    return any ? sum : -1;
-}
-
-/* Frames of the followed body that never came, estimated from its own
- * times: a tracker sends at a steady rate, so an interval of k times the
- * recent median is k - 1 frames lost (on the network, in LCM's queues, or
- * by the tracker itself): what no counter of LCM 1.3.1 shows. The median
- * of the last GAP_RING intervals (gaps themselves kept out of it); fixed
- * buffers, a few dozen compares a frame. */
-static void count_gaps(sodnf_node_t *d, int64_t utime, int64_t body)
-{
-    if (body != d->gap_body) {
-        d->gap_body = body;
-        d->gap_last = utime;
-        d->gap_n = 0;
-        return;
-    }
-    int64_t dt = utime - d->gap_last;
-    d->gap_last = utime;
-    if (dt <= 0)
-        return;
-    int64_t med = 0;
-    if (d->gap_n >= 8) {
-        int64_t s[GAP_RING];
-        int n = d->gap_n < GAP_RING ? d->gap_n : GAP_RING;
-        memcpy(s, d->gap_ring, sizeof(int64_t) * (size_t)n);
-        for (int i = 1; i < n; i++) /* insertion sort: n <= 32 */
-            for (int j = i; j > 0 && s[j - 1] > s[j]; j--) {
-                int64_t x = s[j];
-                s[j] = s[j - 1];
-                s[j - 1] = x;
-            }
-        med = s[n / 2];
-    }
-    if (med > 0 && dt > 10 * med)
-        return; /* a pause (nobody in view), not lost frames: nor part of the rate */
-    if (med > 0 && 2 * dt > 3 * med)
-        d->frames_missing += (dt + med / 2) / med - 1;
-    d->gap_ring[d->gap_n % GAP_RING] = dt;
-    d->gap_n++;
-}
-
-void sodnf_node_watch_udp(sodnf_node_t *d)
-{
-    d->n_sock = socket_inodes(d->sock_ino, (int)(sizeof d->sock_ino / sizeof d->sock_ino[0]));
-    int64_t now = d->n_sock ? udp_drops(d->sock_ino, d->n_sock) : -1;
-    d->udp_base = now > 0 ? now : 0;
-    d->udp_watch = now >= 0;
-}
-
 /* status_t reasons: every counter that says something was refused */
 static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
 {
@@ -566,7 +267,7 @@ static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
         counts[n++] = d->frames_missing;
     }
     if (n < 32 && d->udp_watch) {
-        int64_t now = udp_drops(d->sock_ino, d->n_sock);
+        int64_t now = sodnf_platform_udp_drops(d->sock_ino, d->n_sock);
         if (now >= d->udp_base)
             d->udp_dropped = now - d->udp_base;
         snprintf(name_store[n], sizeof name_store[n], "lcm.udp_dropped");

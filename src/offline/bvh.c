@@ -1,3 +1,7 @@
+/*
+ * BVH motion capture files: the hierarchy and motion parsed, forward
+ * kinematics of the channels, and the namings that map joints to Kinect v2.
+ */
 #include "sodnf/offline/bvh.h"
 
 #include <ctype.h>

@@ -1,3 +1,7 @@
+/*
+ * The tools' own tables as CSV (centroids, angles, vectors: read and
+ * written), not the skeleton CSV recordings (src/offline/import_skeleton_csv.c).
+ */
 #include "sodnf/offline/csv.h"
 #include "sodnf/outfile.h"
 #include "sodnf/offline/scores.h"

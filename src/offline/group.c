@@ -1,3 +1,7 @@
+/*
+ * The grouping analysis of docs/model.md §7: populations' dispersion areas
+ * on the ring, their stability, and the groups formed by transitive closure.
+ */
 #include "sodnf/centroid.h"
 #include "sodnf/offline/group.h"
 

@@ -1,3 +1,7 @@
+/*
+ * A small JSON reader for the trackers' body files: a whole document
+ * parsed into a tree of nodes, with the line of every refusal.
+ */
 #include "sodnf/offline/json.h"
 
 #include <math.h>

@@ -1,3 +1,7 @@
+/*
+ * Forward kinematics of an anthropomorphic arm and trunk (docs/model.md
+ * §3's chain): joint positions from the 7 angles of one or both arms.
+ */
 #include "sodnf/offline/kin.h"
 
 #include <math.h>

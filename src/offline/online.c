@@ -1,3 +1,8 @@
+/*
+ * Online baselines that see the stream in order, as the field does: a
+ * Growing When Required network (Marsland et al. 2002) and an online
+ * k-means with a fixed k.
+ */
 #include "sodnf/offline/online.h"
 
 #include <math.h>

@@ -1,3 +1,7 @@
+/*
+ * Other trackers' joint sets (OpenNI 15, MediaPipe 33) carried as Kinect v2
+ * joints: which of theirs make each of ours.
+ */
 #include "sodnf/offline/remap.h"
 
 #include <ctype.h>

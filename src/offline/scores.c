@@ -1,3 +1,8 @@
+/*
+ * Scores of a clustering against labels: adjusted Rand index, normalised
+ * mutual information, purity, k-means on a ring; the numbers every table
+ * reports.
+ */
 #include "sodnf/offline/scores.h"
 
 #include <math.h>

@@ -1,3 +1,8 @@
+/*
+ * The simulated reach-to-grasp movements of docs/model.md §8: final and
+ * bounce postures by posture-based planning, minimum-jerk motion, Kinect v2
+ * skeletons with tracker noise.
+ */
 #include "sodnf/offline/sim.h"
 
 #include <math.h>

@@ -1,3 +1,7 @@
+/*
+ * A 1-D self-organising map on a ring, of the field's size: the SOM
+ * baseline trained on the same presentations.
+ */
 #include "sodnf/offline/som.h"
 
 #include <math.h>

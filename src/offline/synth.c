@@ -1,3 +1,7 @@
+/*
+ * Synthetic clustered vectors (prototypes and noisy samples) for the
+ * engine's tests, benchmarks and regimes.
+ */
 #include "sodnf/offline/synth.h"
 
 #include <math.h>

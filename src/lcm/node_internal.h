@@ -1,0 +1,87 @@
+#ifndef SODNF_NODE_INTERNAL_H
+#define SODNF_NODE_INTERNAL_H
+/*
+ * The node's state, shared by the files that make it up (src/lcm/node.c:
+ * messages in and out; node_saver.c: the checkpoint written off the frame
+ * path; node_losses.c: what was lost before it reached us). Not
+ * installed; the names are macros for sodnf_node_* symbols.
+ */
+#include <stdint.h>
+#include <stdio.h>
+#include <sys/types.h>
+
+#include "sodnf/lcm/node.h"
+
+struct sodnf_node {
+    sodnf_node_opts_t o;
+    sodnf_pipeline_params_t pp;
+    sodnf_pipeline_t *pl;
+    lcm_t *lcm;
+    lcm_eventlog_t *out;
+    int replay;
+    uint64_t count[SODNF_NODE_COUNT];
+    char *config;           /* effective config, "key = value" lines */
+    unsigned char *buf;     /* one encode buffer, big enough for any output */
+    int bufcap;
+    float *field;           /* n_som */
+    int64_t now_utime;      /* utime of the message being handled */
+    int64_t last_status_utime;
+    double last_status_wall;
+    int64_t since_checkpoint;
+    char reason_names[32][40];
+    int lock_fd;            /* the checkpoint's lock, -1 without one */
+    int64_t checkpoint_utime; /* of the last checkpoint written */
+    double last_field_wall;   /* when the last field snapshot went out, live */
+    double last_line_wall;    /* the last status line on stderr */
+    uint64_t last_line_frames;
+    sodnf_node_source_t src, resumed_src; /* what is learnt from; what a checkpoint said */
+    /* the place table's message, in arrays made at create */
+    int32_t *pl_id, *ev_place, *ev_other;
+    double *pl_centre, *pl_width;
+    int64_t *pl_count, *pl_last;
+    int8_t *pl_active, *ev_kind;
+    int64_t places_utime, places_demo;
+    /* saving off the frame path: a forked child writes the checkpoint */
+    pid_t saver;             /* the child writing one, 0 if none */
+    int64_t saver_utime;     /* the message time its snapshot was taken at */
+    int64_t saver_demo;      /* ... and the presentations it holds */
+    unsigned long sock_ino[16]; /* this process's sockets (sodnf_node_watch_udp) */
+#define GAP_RING 32
+    int64_t gap_ring[GAP_RING], gap_last, gap_body; /* the followed body's recent frame intervals */
+    int gap_n;
+    int64_t frames_missing; /* estimated from them (count_gaps) */
+    int n_sock, udp_watch;
+    int64_t udp_base, udp_dropped; /* the kernel's drops at the start, and since */
+    double ck_wall;          /* monotonic s of the last checkpoint written (0: none yet) */
+    int64_t ck_demo;         /* presentations it holds */
+    int save_due;            /* a save came due while one ran: at the next presentation */
+    int outputs_failed;      /* an output write failed: no checkpoint may claim more */
+    uint64_t withheld;       /* checkpoints not written because of that */
+    uint64_t out_count, out_hash; /* centroid outputs written to the log so far, their digest */
+    unsigned char *snap;     /* the checkpoint's bytes, encoded between two messages */
+    size_t snap_cap, snap_len;
+};
+
+/* A checkpoint's extra counters: the node's counters, then the source,
+ * then the centroid outputs written so far (count and digest). New
+ * entries go at the end, so older checkpoints still read. */
+#define EXTRA_N (SODNF_NODE_COUNT + 5)
+
+#define wall_now sodnf_node_wall_now
+#define checkpoint_now sodnf_node_checkpoint_now
+#define reap sodnf_node_reap
+#define snapshot_extra sodnf_node_snapshot_extra
+#define count_gaps sodnf_node_count_gaps
+/* monotonic seconds */
+double wall_now(void);
+/* Save, count and say (node_saver.c): in the background (a forked writer)
+ * or in place; a failed save is reported, then: says what follows. */
+void checkpoint_now(sodnf_node_t *d, int background, const char *then);
+/* The background writer's end, if it has ended (block: wait for it). */
+void reap(sodnf_node_t *d, int block);
+/* A checkpoint's extra counters (EXTRA_N of them) from d. */
+void snapshot_extra(const sodnf_node_t *d, uint64_t *extra);
+/* A frame of body at utime: the followed body's lost frames (node_losses.c). */
+void count_gaps(sodnf_node_t *d, int64_t utime, int64_t body);
+
+#endif
