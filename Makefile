@@ -325,7 +325,7 @@ fuzz-long: deps all
 	@sh tools/scripts/deps.sh clang libclang-rt-14-dev
 	FUZZ_RUNS=$${FUZZ_RUNS:-10000000} FUZZ_SECONDS=$${FUZZ_SECONDS:-7200} FUZZ_KEEP=1 sh tools/scripts/fuzz.sh $(BUILD)
 
-# ---- cross builds (README "Building elsewhere") ----
+# ---- cross builds (docs/programs.md "Building elsewhere") ----
 # make cross CROSS=aarch64-linux-gnu (or arm-linux-gnueabihf): the three
 # libraries, sodnfd and the C programs and tests for the target, against a
 # sysroot of the target's Debian libraries that make deps-cross fills

@@ -178,7 +178,7 @@ static void test_lcm_program_with_pkg_config(void **state)
     assert_non_null(strstr(got, "round trip ok, fingerprint checked"));
 }
 
-/* The README's example program (docs/examples/learn_from_files.c), built
+/* The example program of docs/programs.md (docs/examples/learn_from_files.c), built
  * exactly as its comment says: pkg-config and an rpath, no
  * LD_LIBRARY_PATH. Its centres must be the daemon's for the same files
  * (sodnf-import, sodnfd --replay, sodnf-log), to the 6 decimals both print. */

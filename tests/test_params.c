@@ -126,13 +126,13 @@ static void test_keys_cover_struct(void **state)
     assert_non_null(strstr(err, "n_som"));
 }
 
-/* The README's parameter table is the user's reference: it must name every
- * key (run from the repository root, as make test does). */
+/* docs/parameters.md is the user's reference: its table and its reasons
+ * name every key (run from the repository root, as make test does). */
 static void test_docs_list_every_key(void **state)
 {
     (void)state;
-    const char *docs[] = {"README.md", "docs/parameters.md"};
-    for (int d = 0; d < 2; d++) {
+    const char *docs[] = {"docs/parameters.md"};
+    for (int d = 0; d < 1; d++) {
         FILE *f = fopen(docs[d], "r");
         if (!f)
             fail_msg("cannot open %s (run from the repository root)", docs[d]);

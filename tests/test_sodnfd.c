@@ -885,13 +885,14 @@ static void test_missing_frames_estimated(void **state)
     lcm_destroy(lcm);
 }
 
-/* The README's parameter tables are the users' reference: every key. */
+/* The parameter tables of docs/parameters.md are the users' reference:
+ * every key. */
 static void test_readme_lists_every_key(void **state)
 {
     (void)state;
-    FILE *f = fopen("README.md", "r");
+    FILE *f = fopen("docs/parameters.md", "r");
     if (!f)
-        fail_msg("cannot open README.md (run from the repository root)");
+        fail_msg("cannot open docs/parameters.md (run from the repository root)");
     static char text[1 << 18];
     size_t n = fread(text, 1, sizeof text - 1, f);
     text[n] = 0;
@@ -907,7 +908,7 @@ static void test_readme_lists_every_key(void **state)
             char needle[80];
             snprintf(needle, sizeof needle, "| `%s` |", g[k].keys[i].name);
             if (!strstr(text, needle))
-                fail_msg("README.md does not list %s", g[k].keys[i].name);
+                fail_msg("docs/parameters.md does not list %s", g[k].keys[i].name);
         }
 }
 

@@ -14,6 +14,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#define CLI_PROG "sodnf-bench"
 #include "cli.h"
 #include "sodnf/lcm/node.h"
 #include "sodnf/lcm/msg.h"
@@ -22,7 +23,6 @@
 #include "sodnf/offline/synth.h"
 
 /* an allocation that cannot fail quietly: a message and exit 1 (tools/cli) */
-#define NEW(T, n) ((T *)cli_xrealloc("sodnf-bench", NULL, (size_t)(n), sizeof(T)))
 
 static double now(void)
 {

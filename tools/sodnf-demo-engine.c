@@ -18,12 +18,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define CLI_PROG "sodnf-demo-engine"
 #include "cli.h"
 #include "sodnf/sodnf.h"
 #include "sodnf/offline/synth.h"
 
 /* an allocation that cannot fail quietly: a message and exit 1 (tools/cli) */
-#define NEW(T, n) ((T *)cli_xrealloc("sodnf-demo-engine", NULL, (size_t)(n), sizeof(T)))
 
 typedef struct {
     int classes, per, passes;

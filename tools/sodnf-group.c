@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define CLI_PROG "sodnf-group"
 #include "cli.h"
 #include "sodnf/outfile.h"
 #include "sodnf/offline/csv.h"
@@ -30,7 +31,6 @@
 #include "sodnf/places.h"
 
 /* an allocation that cannot fail quietly: a message and exit 1 (tools/cli) */
-#define NEW(T, n) ((T *)cli_xrealloc("sodnf-group", NULL, (size_t)(n), sizeof(T)))
 
 #define MAX_CRIT 16
 #define MAX_TRIALS 4096

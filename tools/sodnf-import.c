@@ -29,17 +29,18 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#define CLI_PROG "sodnf-import"
 #include "cli.h"
 #include "sodnf/offline/csv.h"
 #include "sodnf/offline/import.h"
 #include "sodnf/offline/remap.h"
+#include "sodnf/lcm/log.h"
 #include "sodnf/lcm/msg.h"
 #include "sodnf/outfile.h"
 #include "sodnf/rng.h"
 #include "sodnf/segment.h"
 
 /* an allocation that cannot fail quietly: a message and exit 1 (tools/cli) */
-#define NEW(T, n) ((T *)cli_xrealloc("sodnf-import", NULL, (size_t)(n), sizeof(T)))
 
 typedef struct {
     sodnf_import_opts_t r; /* the readers' options */
@@ -93,15 +94,14 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
     sodnf_import_counts_t c;
     sodnf_import_counts(im, &c);
     char err[SODNF_PATH_MAX + 256];
-    sodnf_outfile_t lo, to;
+    sodnf_outfile_t to;
     memset(&to, 0, sizeof to);
-    lcm_eventlog_t *log = NULL;
-    if (sodnf_outfile_begin(&lo, o->out, NULL, 0, err, sizeof err) < 0 ||
-        !(log = lcm_eventlog_create(lo.tmp, "w"))) {
-        cli_eprintf("sodnf-import: %s\n", lo.active ? strerror(errno) : err);
-        sodnf_outfile_abort(&lo);
+    sodnf_log_writer_t lw;
+    if (sodnf_log_writer_begin(&lw, o->out, NULL, 0, err, sizeof err) < 0) {
+        cli_eprintf("sodnf-import: %s\n", err);
         return -1;
     }
+    lcm_eventlog_t *log = lw.log;
     int wbad = 0;
     sodnf_rng_t r;
     sodnf_rng_seed(&r, o->seed);
@@ -111,8 +111,7 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
     FILE *tf = o->truth ? sodnf_outfile_open(&to, o->truth, NULL, 0, err, sizeof err) : NULL;
     if (o->truth && !tf) {
         cli_eprintf("sodnf-import: %s\n", err);
-        lcm_eventlog_destroy(log);
-        sodnf_outfile_abort(&lo);
+        sodnf_log_writer_abort(&lw);
         free(order);
         return -1;
     }
@@ -152,8 +151,7 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
         char perr[256];
         if ((nstage = cli_stages_parse(o->stages, stage, perr, sizeof perr)) < 0) {
             cli_eprintf("sodnf-import: --stages: %s\n", perr);
-            lcm_eventlog_destroy(log);
-            sodnf_outfile_abort(&lo);
+            sodnf_log_writer_abort(&lw);
             sodnf_outfile_abort(&to);
             free(order);
             return -1;
@@ -163,8 +161,7 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
             if (stage[q].hi > nclass) {
                 cli_eprintf("sodnf-import: --stages: stage %d names class %d, but the demonstrations have %d "
                             "classes (labels, sorted)\n", q + 1, stage[q].hi, nclass);
-                lcm_eventlog_destroy(log);
-                sodnf_outfile_abort(&lo);
+                sodnf_log_writer_abort(&lw);
                 sodnf_outfile_abort(&to);
                 free(order);
                 free(classes); /* the names are the reader's */
@@ -221,8 +218,7 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
                 if (wbad || len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, fr.utime, buf, len) < 0) {
                     cli_eprintf("sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
                             strerror(errno ? errno : EIO));
-                    lcm_eventlog_destroy(log);
-                    sodnf_outfile_abort(&lo);
+                    sodnf_log_writer_abort(&lw);
                     sodnf_outfile_abort(&to);
                     free(order);
                     return -1;
@@ -238,14 +234,14 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
     }
     free(order);
     free(classes); /* the names are the reader's */
-    if (sodnf_msg_log_finish(log) < 0 || wbad) {
+    if (wbad) {
         cli_eprintf("sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
                 strerror(errno ? errno : EIO));
-        sodnf_outfile_abort(&lo);
+        sodnf_log_writer_abort(&lw);
         sodnf_outfile_abort(&to);
         return -1;
     }
-    if (sodnf_outfile_commit(&lo, err, sizeof err) < 0 || (tf && sodnf_outfile_commit(&to, err, sizeof err) < 0)) {
+    if (sodnf_log_writer_commit(&lw, err, sizeof err) < 0 || (tf && sodnf_outfile_commit(&to, err, sizeof err) < 0)) {
         cli_eprintf("sodnf-import: %s\n", err);
         sodnf_outfile_abort(&to);
         return -1;

@@ -22,6 +22,7 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "sodnf/lcm/log.h"
 #include "sodnf/lcm/msg.h"
 #include "sodnf/outfile.h"
 #include "sodnf/rng.h"
@@ -255,7 +256,7 @@ int main(int argc, char **argv)
             }
         }
     char err[SODNF_PATH_MAX + 256];
-    sodnf_outfile_t lo, to;
+    sodnf_outfile_t to;
     memset(&to, 0, sizeof to);
     {
         /* the same file under two names (./x, a link) too */
@@ -268,22 +269,20 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    lcm_eventlog_t *log = NULL;
-    if (sodnf_outfile_begin(&lo, out, NULL, 0, err, sizeof err) < 0 ||
-        !(log = lcm_eventlog_create(lo.tmp, "w"))) {
-        cli_eprintf("sodnf-sim: %s\n", log ? err : (lo.active ? strerror(errno) : err));
-        sodnf_outfile_abort(&lo);
+    sodnf_log_writer_t lw;
+    if (sodnf_log_writer_begin(&lw, out, NULL, 0, err, sizeof err) < 0) {
+        cli_eprintf("sodnf-sim: %s\n", err);
         free(items);
-            free(order);
+        free(order);
         return 1;
     }
+    lcm_eventlog_t *log = lw.log;
     FILE *tf = traj ? sodnf_outfile_open(&to, traj, NULL, 0, err, sizeof err) : NULL;
     if (traj && !tf) {
         cli_eprintf("sodnf-sim: %s\n", err);
-        lcm_eventlog_destroy(log);
-        sodnf_outfile_abort(&lo);
+        sodnf_log_writer_abort(&lw);
         free(items);
-            free(order);
+        free(order);
         return 1;
     }
     int wbad = 0;
@@ -342,8 +341,7 @@ int main(int argc, char **argv)
             if (wbad || len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, t, buf, len) < 0) {
                 cli_eprintf("sodnf-sim: writing %s failed: %s (nothing written there)\n", out,
                         strerror(errno ? errno : EIO));
-                lcm_eventlog_destroy(log);
-                sodnf_outfile_abort(&lo);
+                sodnf_log_writer_abort(&lw);
                 sodnf_outfile_abort(&to);
                 free(items);
                 free(order);
@@ -359,16 +357,16 @@ int main(int argc, char **argv)
             cli_progress_update(&prog, (double)oi, (double)no, "movements");
     }
     cli_progress_end(&prog);
-    if (sodnf_msg_log_finish(log) < 0 || wbad) {
+    if (wbad) {
         cli_eprintf("sodnf-sim: writing %s failed: %s (nothing written there)\n", out,
                 strerror(errno ? errno : EIO));
-        sodnf_outfile_abort(&lo);
+        sodnf_log_writer_abort(&lw);
         sodnf_outfile_abort(&to);
         free(items);
         free(order);
         return 1;
     }
-    if (sodnf_outfile_commit(&lo, err, sizeof err) < 0 ||
+    if (sodnf_log_writer_commit(&lw, err, sizeof err) < 0 ||
         (tf && sodnf_outfile_commit(&to, err, sizeof err) < 0)) {
         cli_eprintf("sodnf-sim: %s\n", err);
         sodnf_outfile_abort(&to);

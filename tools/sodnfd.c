@@ -294,147 +294,6 @@ static int sleep_until(double t, int sig_fd, sodnf_node_t *d, const opts_t *op)
     }
 }
 
-/* The output an interrupted run left: OUT itself (a stop by signal
- * commits it), or the temporary file of a run that was killed (its
- * process is gone), the newest one. 0 with its path, or -1. */
-static int earlier_output(const char *out, char *path, size_t cap)
-{
-    struct stat st;
-    if (stat(out, &st) == 0) {
-        snprintf(path, cap, "%s", out);
-        return 0;
-    }
-    char dirp[SODNF_PATH_MAX];
-    const char *slash = strrchr(out, '/'), *base = slash ? slash + 1 : out;
-    snprintf(dirp, sizeof dirp, "%.*s", slash ? (int)(slash - out) : 1, slash ? out : ".");
-    DIR *dp = opendir(dirp);
-    if (!dp)
-        return -1;
-    struct dirent *e;
-    time_t best = 0;
-    int found = -1;
-    while ((e = readdir(dp))) {
-        if (!sodnf_outfile_leftover(e->d_name, base))
-            continue;
-        char p[SODNF_PATH_MAX + 300];
-        snprintf(p, sizeof p, "%s/%s", dirp, e->d_name);
-        if (stat(p, &st) == 0 && S_ISREG(st.st_mode) && st.st_mtime >= best) {
-            best = st.st_mtime;
-            snprintf(path, cap, "%s", p);
-            found = 0;
-        }
-    }
-    closedir(dp);
-    return found;
-}
-
-/* Does the earlier output hold, first, the very centroids the checkpoint
- * was saved after (their count and digest)? A checkpoint of an older
- * release recorded no digest: then the count of centroids before it must
- * be there. 1 yes, 0 no. */
-static int earlier_matches(const char *path, const sodnf_node_source_t *src, int64_t learnt,
-                           const sodnf_node_opts_t *o)
-{
-    char err[SODNF_PATH_MAX + 256];
-    sodnf_log_reader_t *r = sodnf_log_open(path, 0, err, sizeof err);
-    if (!r)
-        return 0;
-    int64_t want = src->out_count >= 0 ? src->out_count : learnt, n = 0, below = 0;
-    uint64_t h = SODNF_FNV_INIT;
-    sodnf_log_event_t ev;
-    while (n < want && sodnf_log_next(r, &ev, err, sizeof err) > 0)
-        if (!strcmp(ev.channel, o->centroid_channel)) {
-            h = sodnf_node_outputs_digest(h, ev.data, ev.datalen);
-            n++;
-            sodnf_centroid_t m;
-            if (sodnf_msg_decode_centroid_any(ev.data, ev.datalen, &m, NULL) == SODNF_MSG_OK) {
-                below += m.demo_index < learnt;
-                sodnf_centroid_t_decode_cleanup(&m);
-            }
-        }
-    sodnf_log_close(r);
-    if (n < want)
-        return 0;
-    return src->out_count >= 0 ? h == src->out_hash : below == learnt;
-}
-
-/* A resumed replay writes its outputs anew from the checkpoint on; the
- * centroids (and field snapshots) of the presentations before it come
- * from the OUT of the run it resumes, so that OUT holds every centroid
- * exactly once. Both logs are in time order: merged by timestamp. */
-static int merge_earlier(const char *old_out, const char *new_log, const char *out, const char *in,
-                         int64_t learnt, const sodnf_node_opts_t *o, char *err, size_t errlen)
-{
-    sodnf_log_reader_t *a = sodnf_log_open(old_out, 0, err, errlen);
-    sodnf_log_reader_t *b = a ? sodnf_log_open(new_log, 0, err, errlen) : NULL;
-    sodnf_outfile_t of;
-    const char *ins[] = {in};
-    lcm_eventlog_t *w = NULL;
-    int rc = -1;
-    if (!b || sodnf_outfile_begin(&of, out, ins, 1, err, errlen) < 0)
-        goto done;
-    if (!(w = lcm_eventlog_create(of.tmp, "w"))) {
-        snprintf(err, errlen, "%s: %s", of.tmp, strerror(errno));
-        sodnf_outfile_abort(&of);
-        goto done;
-    }
-    sodnf_log_event_t ea, eb;
-    int ra = 0, rb = sodnf_log_next(b, &eb, err, errlen), bad = 0;
-    /* the next earlier output of the old log that is kept */
-    for (;;) {
-        while ((ra = sodnf_log_next(a, &ea, err, errlen)) > 0) {
-            int64_t idx = -1;
-            if (!strcmp(ea.channel, o->centroid_channel)) {
-                sodnf_centroid_t m;
-                if (sodnf_msg_decode_centroid_any(ea.data, ea.datalen, &m, NULL) == SODNF_MSG_OK) {
-                    idx = m.demo_index;
-                    sodnf_centroid_t_decode_cleanup(&m);
-                }
-            } else if (!strcmp(ea.channel, o->field_channel)) {
-                sodnf_field_t m;
-                if (sodnf_msg_decode_field(ea.data, ea.datalen, &m) == SODNF_MSG_OK) {
-                    idx = m.demo_index;
-                    sodnf_field_t_decode_cleanup(&m);
-                }
-            }
-            if (idx >= 0 && idx < learnt)
-                break;
-        }
-        if (ra < 0)
-            ra = 0; /* an interrupted run's log ends in a cut event: its intact part counts */
-        if (rb < 0) {
-            bad = 1;
-            break;
-        }
-        if (ra == 0 && rb == 0)
-            break;
-        int take_a = ra > 0 && (rb == 0 || ea.utime <= eb.utime);
-        while (!take_a && rb > 0) {
-            bad |= sodnf_msg_log_write(w, eb.channel, eb.utime, eb.data, eb.datalen) < 0;
-            rb = sodnf_log_next(b, &eb, err, errlen);
-            take_a = ra > 0 && (rb == 0 || ea.utime <= eb.utime);
-        }
-        if (rb < 0) {
-            bad = 1;
-            break;
-        }
-        if (ra > 0)
-            bad |= sodnf_msg_log_write(w, ea.channel, ea.utime, ea.data, ea.datalen) < 0;
-    }
-    bad |= sodnf_msg_log_finish(w) < 0;
-    if (bad) {
-        if (!err[0])
-            snprintf(err, errlen, "%s: writing the merged outputs failed", out);
-        sodnf_outfile_abort(&of);
-        goto done;
-    }
-    rc = sodnf_outfile_commit(&of, err, errlen);
-done:
-    sodnf_log_close(a);
-    sodnf_log_close(b);
-    return rc;
-}
-
 /* Replay: the log is read by the project's own reader (a damaged log is an
  * error with its offset, never taken for its end), every event goes to
  * the node, every output to OUT (written beside it and renamed into place
@@ -457,18 +316,16 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         cli_eprintf("sodnfd: checkpoint %s\n", err);
         return 2;
     }
-    sodnf_outfile_t of;
-    if (sodnf_outfile_begin(&of, op->out, inputs, 2, err, sizeof err) < 0) {
-        cli_eprintf("sodnfd: --out %s\n", err);
-        return 2;
+    sodnf_log_writer_t lw;
+    if (sodnf_log_writer_begin(&lw, op->out, inputs, 2, err, sizeof err) < 0) {
+        cli_eprintf(lw.refused ? "sodnfd: --out %s\n" : "sodnfd: %s\n", err);
+        return lw.refused ? 2 : 1;
     }
-    lcm_eventlog_t *out = lcm_eventlog_create(of.tmp, "w");
-    sodnf_log_reader_t *rd = out ? sodnf_log_open(op->replay, op->skip_damaged, err, sizeof err) : NULL;
-    if (!out || !rd) {
-        cli_eprintf("sodnfd: %s\n", out ? err : strerror(errno));
-        if (out)
-            lcm_eventlog_destroy(out);
-        sodnf_outfile_abort(&of);
+    lcm_eventlog_t *out = lw.log;
+    sodnf_log_reader_t *rd = sodnf_log_open(op->replay, op->skip_damaged, err, sizeof err);
+    if (!rd) {
+        cli_eprintf("sodnfd: %s\n", err);
+        sodnf_log_writer_abort(&lw);
         return 1;
     }
     int resumed, usage;
@@ -477,8 +334,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
     if (!d || rt < 0) {
         sodnf_node_destroy(d);
         sodnf_log_close(rd);
-        lcm_eventlog_destroy(out);
-        sodnf_outfile_abort(&of);
+        sodnf_log_writer_abort(&lw);
         return d || usage ? 2 : 1;
     }
     /* resume knows what it resumes: the checkpoint names the events it was
@@ -500,8 +356,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
                                 "as it is\n", err);
                 sodnf_node_destroy(d);
                 sodnf_log_close(rd);
-                lcm_eventlog_destroy(out);
-                sodnf_outfile_abort(&of);
+                sodnf_log_writer_abort(&lw);
                 return 1;
             }
             if (h != src.hash)
@@ -513,8 +368,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
                     o->checkpoint, why, op->replay);
             sodnf_node_destroy(d);
             sodnf_log_close(rd);
-            lcm_eventlog_destroy(out);
-            sodnf_outfile_abort(&of);
+            sodnf_log_writer_abort(&lw);
             return 1;
         }
         if (why) {
@@ -536,7 +390,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
          * failed write left none) or another run's: learn again from the
          * start, so that OUT holds every centroid, never a merge */
         char prev[SODNF_PATH_MAX + 320];
-        if (learnt > 0 && !(earlier_output(op->out, prev, sizeof prev) == 0 && earlier_matches(prev, &src, learnt, o))) {
+        if (learnt > 0 && !(sodnf_node_earlier_output(op->out, prev, sizeof prev) == 0 && sodnf_node_earlier_matches(prev, &src, learnt, o))) {
             cli_eprintf("sodnfd: the checkpoint holds %" PRId64 " presentations, but %s does not hold their "
                             "centroids (missing, or another run's output): learning again from the start of %s\n",
                     learnt, op->out, op->replay);
@@ -545,8 +399,7 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
             fresh.fresh = 1;
             if (!(d = start_node(o, pp, &fresh, NULL, out, 1, &resumed, &usage))) {
                 sodnf_log_close(rd);
-                lcm_eventlog_destroy(out);
-                sodnf_outfile_abort(&of);
+                sodnf_log_writer_abort(&lw);
                 return 1;
             }
             learnt = 0;
@@ -593,35 +446,34 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
     int64_t skipped_bytes = sodnf_log_skipped_bytes(rd);
     sodnf_log_close(rd);
     sodnf_node_destroy(d);
-    int write_bad = fflush(out->f) != 0 || ferror(out->f);
-    lcm_eventlog_destroy(out);
+    int write_bad = sodnf_log_writer_close(&lw) < 0;
     if (damaged) {
-        sodnf_outfile_abort(&of);
+        sodnf_log_writer_abort(&lw);
         cli_eprintf("sodnfd: %s\nsodnfd: replay failed after %" PRId64 " events: no output "
                         "written, no final checkpoint\n", err, events);
         return 1;
     }
     if (write_bad || failed) {
-        sodnf_outfile_abort(&of);
+        sodnf_log_writer_abort(&lw);
         cli_eprintf("sodnfd: writing %s failed (%" PRIu64 " outputs not written): no output left%s\n",
                 op->out, failed, o->checkpoint[0] ? "; the same command again learns anew from the start" : "");
         return 1;
     }
     char earlier[SODNF_PATH_MAX + 320];
-    if (learnt > 0 && earlier_output(op->out, earlier, sizeof earlier) == 0) {
+    if (learnt > 0 && sodnf_node_earlier_output(op->out, earlier, sizeof earlier) == 0) {
         /* the OUT of the run this one resumes: its earlier centroids */
         err[0] = 0;
-        if (merge_earlier(earlier, of.tmp, op->out, op->replay, learnt, o, err, sizeof err) < 0) {
-            sodnf_outfile_abort(&of);
+        if (sodnf_node_merge_earlier(earlier, lw.of.tmp, op->out, op->replay, learnt, o, err, sizeof err) < 0) {
+            sodnf_log_writer_abort(&lw);
             cli_eprintf("sodnfd: %s\n", err);
             return 1;
         }
-        sodnf_outfile_abort(&of);
+        sodnf_log_writer_abort(&lw);
         if (strcmp(earlier, op->out) != 0)
             unlink(earlier); /* a killed run's leftover, now merged */
         cli_eprintf("sodnfd: the centroids of the %" PRId64 " presentations before the checkpoint kept "
                         "from %s\n", learnt, earlier);
-    } else if (sodnf_outfile_commit(&of, err, sizeof err) < 0) {
+    } else if (sodnf_log_writer_commit(&lw, err, sizeof err) < 0) {
         cli_eprintf("sodnfd: %s\n", err);
         return 1;
     }

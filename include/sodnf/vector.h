@@ -110,7 +110,7 @@ void sodnf_vector_apply(const sodnf_vector_t *v, const double *raw, float *out);
 /* The arms' activity weights of raw (all 1 with one arm or arm_activity 0). */
 void sodnf_vector_arm_weights(const sodnf_vector_t *v, const double *raw, double w[SODNF_ARM_MAX_ARMS]);
 
-/* Statistics file (docs in README): written from the current statistics;
+/* Statistics file (docs/programs.md, sodnf-angles): written from the current statistics;
  * loading one freezes them. Both return 0 or -1 with a message in err
  * (a file for other M or mask, or malformed, is refused). */
 int sodnf_vector_save_stats(const sodnf_vector_t *v, const char *path, const char *source, char *err,

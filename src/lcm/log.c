@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 
 #include "sodnf/hash.h"
+#include "sodnf/lcm/msg.h"
 #include "sodnf/outfile.h"
 
 #define SYNC 0xEDA1DA01u
@@ -255,4 +256,56 @@ int sodnf_log_check(const char *path, int64_t *events, char *err, size_t errlen)
     sodnf_log_close(r);
     errno = e;
     return rc;
+}
+
+/* ---- writing ---- */
+
+int sodnf_log_writer_begin(sodnf_log_writer_t *w, const char *path, const char *const *inputs, int n, char *err,
+                           size_t errlen)
+{
+    memset(w, 0, sizeof *w);
+    if (sodnf_outfile_begin(&w->of, path, inputs, n, err, errlen) < 0) {
+        w->refused = 1;
+        return -1;
+    }
+    if (!(w->log = lcm_eventlog_create(w->of.tmp, "w"))) {
+        int e = errno ? errno : EIO;
+        snprintf(err, errlen, "%s: %s", path, strerror(e));
+        sodnf_outfile_abort(&w->of);
+        errno = e;
+        return -1;
+    }
+    return 0;
+}
+
+int sodnf_log_writer_close(sodnf_log_writer_t *w)
+{
+    lcm_eventlog_t *log = w->log;
+    w->log = NULL;
+    w->closed = 1;
+    return log ? sodnf_msg_log_finish(log) : 0;
+}
+
+int sodnf_log_writer_commit(sodnf_log_writer_t *w, char *err, size_t errlen)
+{
+    if (!w->log && !w->closed) {
+        snprintf(err, errlen, "%s: no log to commit", w->of.path);
+        return -1;
+    }
+    errno = 0;
+    if (sodnf_log_writer_close(w) < 0) {
+        snprintf(err, errlen, "writing %s failed: %s (nothing written there)", w->of.path,
+                 strerror(errno ? errno : EIO));
+        sodnf_outfile_abort(&w->of);
+        return -1;
+    }
+    return sodnf_outfile_commit(&w->of, err, errlen);
+}
+
+void sodnf_log_writer_abort(sodnf_log_writer_t *w)
+{
+    if (w->log)
+        lcm_eventlog_destroy(w->log);
+    w->log = NULL;
+    sodnf_outfile_abort(&w->of);
 }

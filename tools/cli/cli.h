@@ -135,6 +135,9 @@ int cli_stages_parse(const char *plan, cli_stage_t *st, char *err, size_t errlen
  * prints "PROG: out of memory (N bytes): nothing written" and exits 1.
  * p may be NULL (a fresh block); n x size is checked for overflow. */
 void *cli_xrealloc(const char *prog, void *p, size_t n, size_t size);
+/* n objects of T from cli_xrealloc, for a program that names itself by
+ * defining CLI_PROG ("sodnf-group") before it includes this header. */
+#define NEW(T, n) ((T *)cli_xrealloc(CLI_PROG, NULL, (size_t)(n), sizeof(T)))
 
 /* Progress on stderr, only when it is a terminal, at most 4 times a
  * second; the caller prints its own summary at the end. */

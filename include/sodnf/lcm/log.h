@@ -14,6 +14,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <lcm/eventlog.h>
+
+#include "sodnf/outfile.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -59,6 +63,31 @@ int64_t sodnf_log_damaged(const sodnf_log_reader_t *r); /* stretches skipped */
 int64_t sodnf_log_skipped_bytes(const sodnf_log_reader_t *r);
 int64_t sodnf_log_position(const sodnf_log_reader_t *r); /* bytes consumed */
 int64_t sodnf_log_size(const sodnf_log_reader_t *r);
+
+/* Writing an event log whole or not at all, the one way every program
+ * writes one: begun beside its path under sodnf/outfile.h's rules (never
+ * over one of the n inputs, never through another user's link), filled
+ * with sodnf_msg_log_write on w->log, then committed (flushed, synced,
+ * renamed into place) or aborted (nothing left at the path). */
+typedef struct {
+    sodnf_outfile_t of;
+    lcm_eventlog_t *log; /* open until _commit or _abort */
+    int refused;         /* after a failed _begin: 1 if the path itself was refused */
+    int closed;          /* _close was called: the log is complete at of.tmp */
+} sodnf_log_writer_t;
+/* 0, or -1 with the reason in err ("PATH: why") and nothing left behind. */
+int sodnf_log_writer_begin(sodnf_log_writer_t *w, const char *path, const char *const *inputs, int n, char *err,
+                           size_t errlen);
+/* Flush, sync and close the log, keeping it at w->of.tmp (to read it back
+ * before _commit or _abort): 0, or -1 (errno) if any write failed. */
+int sodnf_log_writer_close(sodnf_log_writer_t *w);
+/* Close (if still open), then rename into place: 0, or -1 with err
+ * ("writing PATH failed: why (nothing written there)", or the rename's
+ * refusal) and nothing left behind. */
+int sodnf_log_writer_commit(sodnf_log_writer_t *w, char *err, size_t errlen);
+/* Give up: the log closed, the temporary file removed (safe to call twice,
+ * or after _commit). */
+void sodnf_log_writer_abort(sodnf_log_writer_t *w);
 
 #ifdef __cplusplus
 }

@@ -109,6 +109,24 @@ void sodnf_node_resumed_source(const sodnf_node_t *d, sodnf_node_source_t *s);
 /* Resume learning from a log other than the checkpoint's: skip nothing. */
 void sodnf_node_resume_other(sodnf_node_t *d);
 
+/* A resumed replay writes its outputs anew from the checkpoint on; the
+ * centroids (and field snapshots) of the presentations before it come
+ * from the OUT of the run it resumes (src/lcm/node_resume.c). */
+/* The output an interrupted run left: OUT itself (a stop by signal
+ * commits it), or the newest temporary file of a run that was killed (its
+ * process gone). 0 with its path in path, or -1. */
+int sodnf_node_earlier_output(const char *out, char *path, size_t cap);
+/* Does the log at path hold, first, the very centroids (on o's centroid
+ * channel) the checkpoint was saved after: src's count and digest, or,
+ * for a checkpoint without a digest, learnt centroids before it? 1 or 0. */
+int sodnf_node_earlier_matches(const char *path, const sodnf_node_source_t *src, int64_t learnt,
+                               const sodnf_node_opts_t *o);
+/* out (never over in) := old_out's centroids and field snapshots of the
+ * presentations before learnt, merged by time with every event of
+ * new_log. 0, or -1 with err and nothing written at out. */
+int sodnf_node_merge_earlier(const char *old_out, const char *new_log, const char *out, const char *in,
+                             int64_t learnt, const sodnf_node_opts_t *o, char *err, size_t errlen);
+
 /* Live over udpm: find this process's UDP sockets (LCM's, once it has
  * subscribed) and report the datagrams the kernel drops on them from now
  * on, in every status (reason "lcm.udp_dropped") and in the counters. */
