@@ -46,19 +46,48 @@ typedef struct {
     int crit;
     int n, npop, kept, ngroups, exact, success_ok, disp_ok;
     double success, agreement;
-    double ari_g, nmi_g, pur_g, ari_r, nmi_r, pur_r, ari_k, nmi_k, pur_k, ari_p, nmi_p, pur_p;
-    double ari_s, nmi_s, pur_s; /* the ring SOM's winners cut into k arcs */
-    double ari_w, nmi_w, pur_w; /* the GWR network's winners in k groups */
-    double ari_ok, nmi_ok, pur_ok; /* online k-means, fixed k */
-    int gwr_nodes, have_w, have_ok;
-    double acc_nn, ari_nn;      /* supervised 1-NN, leave one subject out */
-    int places;
-    int have_k, have_s, have_nn;
-    double ari_o, nmi_o, pur_o; /* the daemon's online places */
-    int online, have_o;
-    double auroc_nov, auroc_dist; /* --seen: novelty (and place distance) of the unseen labels */
-    int have_auroc;
+    sodnf_group_scores_t sc; /* every readout and baseline: methods x metrics */
 } row_t;
+
+/* The scores' columns, in the order every format writes them: a method's
+ * block (its count first where it has one), the 1-NN ceiling, the AUROC.
+ * csv/json: the names in the CSV header and the JSON keys; always: written
+ * even when the method did not run. */
+enum { COL_METHOD, COL_NN, COL_AUROC };
+typedef struct {
+    int kind, m;
+    const char *csv_count, *json, *json_count;
+    int always;
+} col_t;
+static const col_t csv_cols[] = {
+    {COL_METHOD, SODNF_SCORE_GROUPS, NULL, "field_groups", NULL, 1},
+    {COL_METHOD, SODNF_SCORE_RING, NULL, "ring_arcs", NULL, 1},
+    {COL_METHOD, SODNF_SCORE_KMEANS, NULL, "kmeans", NULL, 0},
+    {COL_METHOD, SODNF_SCORE_PLACES, "places", "places", "found", 1},
+    {COL_METHOD, SODNF_SCORE_SOM, NULL, "som_ring", NULL, 0},
+    {COL_NN, 0, NULL, "nn_loso", NULL, 0},
+    {COL_METHOD, SODNF_SCORE_ONLINE, "online_places", "online_places", "found", 0},
+    {COL_AUROC, 0, NULL, NULL, NULL, 0},
+    {COL_METHOD, SODNF_SCORE_GWR, "gwr_nodes", "gwr", "nodes", 0},
+    {COL_METHOD, SODNF_SCORE_OKMEANS, NULL, "online_kmeans", NULL, 0},
+};
+/* JSON's order (as it has always been written): the indices into csv_cols */
+static const int json_order[] = {0, 1, 2, 3, 4, 8, 9, 5, 6, 7};
+/* the text table's rows: a label (the first number the method's count or
+ * k, the second k) */
+static const struct {
+    int m, count_first;
+    const char *label;
+} text_rows[] = {
+    {SODNF_SCORE_GROUPS, 1, "      field's own groups (%2d)        "},
+    {SODNF_SCORE_RING, 0, "      ring cut into %2d arcs          "},
+    {SODNF_SCORE_PLACES, 1, "      field's places (k-free: %2d/%2d) "},
+    {SODNF_SCORE_ONLINE, 1, "      daemon's online places (%2d/%2d) "},
+    {SODNF_SCORE_KMEANS, 0, "      k-means on the vectors (k %2d)  "},
+    {SODNF_SCORE_SOM, 0, "      SOM ring cut into %2d arcs      "},
+    {SODNF_SCORE_GWR, 1, "      GWR (%4d nodes) in %2d groups  "},
+    {SODNF_SCORE_OKMEANS, 0, "      online k-means (k %2d)         "},
+};
 
 typedef struct {
     criterion_t crit[MAX_CRIT];
@@ -179,63 +208,6 @@ static void field_clusters(const sodnf_centroids_t *c, const int *pop, const sod
         out[t] = best;
     }
     *k_out = G + 1;
-}
-
-static void scores3(const int *clu, const int *truth, const int *use, int n, int kc, int kt,
-                    double *ari, double *nmi, double *pur)
-{
-    int *a = NEW(int, (size_t)(n ? n : 1)), *b = NEW(int, (size_t)(n ? n : 1)), m = 0;
-    for (int i = 0; i < n; i++)
-        if (use[i]) {
-            a[m] = clu[i];
-            b[m] = truth[i];
-            m++;
-        }
-    *ari = m ? sodnf_scores_ari(a, b, m, kc, kt) : NAN;
-    *nmi = m ? sodnf_scores_nmi(a, b, m, kc, kt) : NAN;
-    *pur = m ? sodnf_scores_purity(a, b, m, kc, kt) : NAN;
-    free(a);
-    free(b);
-}
-
-/* GWR: the network learns from every vector in order; each scored
- * presentation is read as the node that won it then, and the nodes that
- * won scored presentations are put in k groups by their final weights */
-static void baseline_gwr(const opts_t *o, const sodnf_centroids_t *c, const sodnf_vectors_t *v, const int *use,
-                         const int *truth, int nval, const char *vec_path, row_t *w)
-{
-    char err[256] = "out of memory";
-    sodnf_gwr_params_t gp;
-    /* as many nodes as the field has neurons, within what its edge
-     * table (nodes^2) can hold */
-    int cap = c->field_size[0] < 2 ? 2 : c->field_size[0] > 4096 ? 4096 : c->field_size[0];
-    sodnf_gwr_params_default(&gp, cap);
-    if (o->gwr_activity > 0)
-        gp.activity = o->gwr_activity;
-    int *win = malloc(sizeof(int) * ((size_t)v->n + 1)), *lab = malloc(sizeof(int) * ((size_t)c->n + 1));
-    int *ks = malloc(sizeof(int) * ((size_t)c->n + 1)), made = 0, m = 0;
-    float *wt = malloc(sizeof(float) * (size_t)gp.max_nodes * (size_t)v->dim);
-    float *xs = malloc(sizeof(float) * ((size_t)c->n * (size_t)v->dim + 1));
-    if (!win || !lab || !ks || !wt || !xs || sodnf_gwr_run(&gp, v->x, v->n, v->dim, win, wt, &made, err, sizeof err) < 0) {
-        cli_eprintf("sodnf-group: the GWR baseline failed on %s: %s\n", vec_path, err);
-        goto done;
-    }
-    for (int t = 0; t < c->n; t++)
-        if (use[t] && win[t] >= 0)
-            memcpy(xs + (size_t)m++ * v->dim, wt + (size_t)win[t] * v->dim, sizeof(float) * (size_t)v->dim);
-    if (nval > 0 && m >= nval && baseline_kmeans(xs, m, v->dim, nval, 10, o->seed, ks) == 0) {
-        for (int t = 0, j = 0; t < c->n; t++)
-            lab[t] = use[t] && win[t] >= 0 ? ks[j++] : nval;
-        scores3(lab, truth, use, c->n, nval + 1, nval, &w->ari_w, &w->nmi_w, &w->pur_w);
-        w->gwr_nodes = made;
-        w->have_w = 1;
-    }
-done:
-    free(win);
-    free(lab);
-    free(ks);
-    free(wt);
-    free(xs);
 }
 
 static const char *json_num(double x, char *buf)
@@ -369,11 +341,46 @@ static void report_places(const opts_t *o, const char *file, const sodnf_centroi
     cli_printf("\n\n");
 }
 
-static int analyse_trial(const opts_t *o, const char *file, const char *vec_path, row_t *rows,
-                         int *nrows)
+static void say(void *user, const char *msg)
+{
+    (void)user;
+    cli_eprintf("sodnf-group: %s\n", msg);
+}
+
+/* One trial's scores against one criterion, as a table of readouts. */
+static void print_trial_scores(const criterion_t *cr, int nval, long from, long to, const row_t *w)
+{
+    const sodnf_group_scores_t *sc = &w->sc;
+    cli_printf("  criterion %s (%d values): groups agree on %.0f%% of population pairs%s\n", cr->name, nval,
+               100 * w->agreement, w->exact ? " (exact)" : "");
+    cli_printf("    scores over presentations %ld..%ld:     ARI    NMI  purity\n", from, to - 1);
+    for (size_t i = 0; i < sizeof text_rows / sizeof text_rows[0]; i++) {
+        int m = text_rows[i].m;
+        if (!sc->have[m])
+            continue;
+        char label[96];
+        snprintf(label, sizeof label, text_rows[i].label, text_rows[i].count_first ? sc->count[m] : nval, nval);
+        cli_printf("%s%6.3f %6.3f %6.3f\n", label, sc->v[m][SODNF_SCORE_ARI], sc->v[m][SODNF_SCORE_NMI],
+                   sc->v[m][SODNF_SCORE_PURITY]);
+    }
+    if (sc->have_nn)
+        cli_printf("      supervised 1-NN, leave one subject out: ARI %.3f, accuracy %.3f\n", sc->nn_ari,
+                   sc->nn_accuracy);
+    if (sc->have_auroc)
+        cli_printf("    novelty of labels not in --seen: AUROC %.3f (place_distance: %.3f)\n", sc->auroc_novelty,
+                   sc->auroc_distance);
+}
+
+/* A trial's centroid table (its online places made again with
+ * --recompute_places) and, where a baseline or the ceiling needs them, its
+ * vectors, checked to be the same presentations. 0, or -1 said (nothing
+ * left to free). */
+static int load_trial(const opts_t *o, const char *file, const char *vec_path, sodnf_centroids_t *cp,
+                      sodnf_vectors_t *vp)
 {
     char err[1024];
     sodnf_centroids_t c;
+    memset(vp, 0, sizeof *vp);
     if (sodnf_centroids_read(file, &c, err, sizeof err) < 0) {
         cli_eprintf("sodnf-group: %s\n", err);
         return -1;
@@ -424,6 +431,52 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             return -1;
         }
     }
+    *cp = c;
+    *vp = v;
+    return 0;
+}
+
+/* The text report's table of populations, and the groups they formed. */
+static void print_populations(const opts_t *o, const char *file, const sodnf_centroids_t *cc, char **pops, int npop,
+                              const sodnf_group_result_t *rr)
+{
+    cli_printf("trial %s: %d presentations, %d valid (success %.3f, needs %.2f: %s), %d populations\n",
+           file, cc->n, (int)lround(rr->success * cc->n), rr->success, o->gp.success_rate,
+           rr->success_ok ? "ok" : "FAILED", npop);
+    cli_printf("  %-16s %6s %6s %8s %7s %7s %7s %7s %7s\n", "population", "inputs", "valid", "median",
+           "IQR", "qdist", "centre", "stable", "group");
+    for (int i = 0; i < npop; i++) {
+        sodnf_group_pop_t *g = &rr->pops[i];
+        char grp[16];
+        snprintf(grp, sizeof grp, g->ignored ? "ignored" : "%d", g->group + 1);
+        cli_printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs,
+               g->count, g->median, g->iqr, g->qdist, g->centre, g->stable_frac, grp);
+    }
+    cli_printf("  groups (%d):", rr->ngroups);
+    for (int gi = 0; gi < rr->ngroups; gi++) {
+        cli_printf(" {");
+        int first = 1;
+        for (int i = 0; i < npop; i++)
+            if (rr->pops[i].group == gi) {
+                cli_printf(first ? "%s" : " %s", pops[i]);
+                first = 0;
+            }
+        cli_printf("}");
+    }
+    int ign = 0;
+    for (int i = 0; i < npop; i++)
+        ign += rr->pops[i].ignored;
+    cli_printf("%s%d ignored (needs at most %.0f%%: %s)\n", rr->ngroups ? "; " : " ", ign,
+           100 * (1 - o->gp.th_disp), rr->disp_ok ? "ok" : "FAILED");
+}
+
+static int analyse_trial(const opts_t *o, const char *file, const char *vec_path, row_t *rows,
+                         int *nrows)
+{
+    sodnf_centroids_t c;
+    sodnf_vectors_t v;
+    if (load_trial(o, file, vec_path, &c, &v) < 0)
+        return -1;
     char **pops = NULL;
     int by, *pop = NULL, npop = sodnf_centroids_populations(&c, o->places_width, o->places_floor, &pops, &pop, &by);
     if (npop <= 0) {
@@ -467,36 +520,8 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         report_places(o, file, &c, by, pops, npop, &r);
         goto done;
     }
-    if (o->format == 0) {
-        cli_printf("trial %s: %d presentations, %d valid (success %.3f, needs %.2f: %s), %d populations\n",
-               file, c.n, (int)lround(r.success * c.n), r.success, o->gp.success_rate,
-               r.success_ok ? "ok" : "FAILED", npop);
-        cli_printf("  %-16s %6s %6s %8s %7s %7s %7s %7s %7s\n", "population", "inputs", "valid", "median",
-               "IQR", "qdist", "centre", "stable", "group");
-        for (int i = 0; i < npop; i++) {
-            sodnf_group_pop_t *g = &r.pops[i];
-            char grp[16];
-            snprintf(grp, sizeof grp, g->ignored ? "ignored" : "%d", g->group + 1);
-            cli_printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs,
-                   g->count, g->median, g->iqr, g->qdist, g->centre, g->stable_frac, grp);
-        }
-        cli_printf("  groups (%d):", r.ngroups);
-        for (int gi = 0; gi < r.ngroups; gi++) {
-            cli_printf(" {");
-            int first = 1;
-            for (int i = 0; i < npop; i++)
-                if (r.pops[i].group == gi) {
-                    cli_printf(first ? "%s" : " %s", pops[i]);
-                    first = 0;
-                }
-            cli_printf("}");
-        }
-        int ign = 0;
-        for (int i = 0; i < npop; i++)
-            ign += r.pops[i].ignored;
-        cli_printf("%s%d ignored (needs at most %.0f%%: %s)\n", r.ngroups ? "; " : " ", ign,
-               100 * (1 - o->gp.th_disp), r.disp_ok ? "ok" : "FAILED");
-    }
+    if (o->format == 0)
+        print_populations(o, file, &c, pops, npop, &r);
     for (int ci = 0; ci < o->ncrit; ci++) {
         const criterion_t *cr = &o->crit[ci];
         char **vals = NULL;
@@ -536,240 +561,18 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         for (int i = 0; i < npop; i++)
             w->kept += !r.pops[i].ignored;
         w->agreement = sodnf_group_agreement(&r, crit, &w->exact);
-        /* demonstration-level scores over [from, to) */
-        int *truth = NEW(int, (size_t)c.n), *use = NEW(int, (size_t)c.n);
-        int *ring = NEW(int, (size_t)c.n);
-        double *vc = NEW(double, (size_t)c.n);
-        int nv = 0;
-        for (int t = 0; t < c.n; t++) {
-            use[t] = pop[t] >= 0 && crit[pop[t]] >= 0 && t >= from && t < to;
-            truth[t] = use[t] ? crit[pop[t]] : 0;
-            if (use[t] && c.valid[t])
-                vc[nv++] = c.centre[t];
-        }
-        int *ra = NEW(int, (size_t)(nv ? nv : 1));
-        if (nv >= nval && nval > 0)
-            sodnf_scores_ring_kmeans(vc, nv, c.field_size[0], nval, 10, o->seed, ra);
-        else
-            for (int i = 0; i < nv; i++)
-                ra[i] = 0;
-        for (int t = 0, j = 0; t < c.n; t++)
-            ring[t] = use[t] && c.valid[t] ? ra[j++] : nval;
-        scores3(fc, truth, use, c.n, kf, nval, &w->ari_g, &w->nmi_g, &w->pur_g);
-        scores3(ring, truth, use, c.n, nval + 1, nval, &w->ari_r, &w->nmi_r, &w->pur_r);
-        /* the k-free readout: the modes of the centroids' density on the
-         * ring, the kernel a fifth of the field's median peak width */
-        {
-            int *rl = NEW(int, (size_t)(nv ? nv : 1)), nr = 0;
-            for (int t = 0; t < c.n; t++)
-                if (use[t] && c.valid[t])
-                    rl[nr++] = c.region_length[t];
-            for (int i = 1; i < nr; i++) /* insertion sort: a median of a few hundred */
-                for (int j = i; j > 0 && rl[j - 1] > rl[j]; j--) {
-                    int tmp = rl[j];
-                    rl[j] = rl[j - 1];
-                    rl[j - 1] = tmp;
-                }
-            double h = nr ? rl[nr / 2] * o->places_width : 1;
-            free(rl);
-            static double modes[4096];
-            int *pa = NEW(int, (size_t)(nv ? nv : 1));
-            int kp = sodnf_scores_ring_modes(vc, nv, c.field_size[0], h, o->places_floor, pa, modes, 4096);
-            int *pl = NEW(int, (size_t)c.n);
-            for (int t = 0, j = 0; t < c.n; t++)
-                pl[t] = use[t] && c.valid[t] ? pa[j++] : (kp > 0 ? kp : 0);
-            w->places = kp > 0 ? kp : 0;
-            scores3(pl, truth, use, c.n, w->places + 1, nval, &w->ari_p, &w->nmi_p, &w->pur_p);
-            free(pa);
-            free(pl);
-        }
-        if (!c.old) {
-            /* the daemon's own places, as it gave them online: -1 and
-             * invalid ones are one cluster of their own */
-            int maxid = -1;
-            for (int t = 0; t < c.n; t++)
-                if (c.place[t] > maxid)
-                    maxid = c.place[t];
-            int *idx = NEW(int, (size_t)maxid + 2), *ol = NEW(int, (size_t)c.n), k = 0;
-            for (int i = 0; i <= maxid; i++)
-                idx[i] = -1;
-            for (int t = 0; t < c.n; t++)
-                if (use[t] && c.place[t] >= 0 && idx[c.place[t]] < 0)
-                    idx[c.place[t]] = k++;
-            for (int t = 0; t < c.n; t++)
-                ol[t] = use[t] && c.place[t] >= 0 ? idx[c.place[t]] : k;
-            w->online = k;
-            w->have_o = 1;
-            scores3(ol, truth, use, c.n, k + 1, nval, &w->ari_o, &w->nmi_o, &w->pur_o);
-            free(idx);
-            free(ol);
-            if (o->seen.n) {
-                double *sn = NEW(double, (size_t)c.n), *sf = NEW(double, (size_t)c.n);
-                int *unseen = NEW(int, (size_t)c.n), m = 0;
-                for (int t = 0; t < c.n; t++)
-                    if (use[t]) {
-                        sn[m] = c.novelty[t];
-                        sf[m] = c.place_distance[t];
-                        unseen[m++] = sodnf_labelmap_get(&o->seen, c.label[t]) == NULL;
-                    }
-                w->auroc_nov = sodnf_scores_auroc(sn, unseen, m);
-                w->auroc_dist = sodnf_scores_auroc(sf, unseen, m);
-                w->have_auroc = 1;
-                free(sn);
-                free(sf);
-                free(unseen);
-            }
-        }
-        if (o->baseline & 2) {
-            /* the SOM sees every presentation in order, as the field did,
-             * and is judged on its winners over the same range */
-            int *win = NEW(int, (size_t)v.n), *sa = NEW(int, (size_t)c.n);
-            double *sp = NEW(double, (size_t)c.n);
-            int *sl = NEW(int, (size_t)c.n);
-            sodnf_som_params_t sp_;
-            sodnf_som_params_default(&sp_, c.field_size[0] > 1 ? c.field_size[0] : 2);
-            sp_.seed = o->seed;
-            int ns = 0;
-            if (win && sa && sp && sl && sodnf_som_ring(&sp_, v.x, v.n, v.dim, win, err, sizeof err) == 0) {
-                for (int t = 0; t < c.n; t++)
-                    if (use[t] && win[t] >= 0)
-                        sp[ns++] = win[t];
-                if (ns >= nval && nval > 0 && sodnf_scores_ring_kmeans(sp, ns, sp_.units, nval, 10, o->seed, sa) == 0) {
-                    for (int t = 0, j = 0; t < c.n; t++)
-                        sl[t] = use[t] && win[t] >= 0 ? sa[j++] : nval;
-                    scores3(sl, truth, use, c.n, nval + 1, nval, &w->ari_s, &w->nmi_s, &w->pur_s);
-                    w->have_s = 1;
-                }
-            } else
-                cli_eprintf("sodnf-group: the SOM baseline failed on %s: %s\n", vec_path, err);
-            free(win);
-            free(sa);
-            free(sp);
-            free(sl);
-        }
-        if (o->baseline & 4)
-            baseline_gwr(o, &c, &v, use, truth, nval, vec_path, w);
-        if (o->baseline & 8) {
-            int *win = NEW(int, (size_t)v.n + 1), *ol = NEW(int, (size_t)c.n);
-            if (nval > 0 && sodnf_okmeans_run(v.x, v.n, v.dim, nval, win, err, sizeof err) == 0) {
-                for (int t = 0; t < c.n; t++)
-                    ol[t] = use[t] && win[t] >= 0 ? win[t] : nval;
-                scores3(ol, truth, use, c.n, nval + 1, nval, &w->ari_ok, &w->nmi_ok, &w->pur_ok);
-                w->have_ok = 1;
-            } else
-                cli_eprintf("sodnf-group: online k-means failed on %s: %s\n", vec_path, err);
-            free(win);
-            free(ol);
-        }
-        if (o->subjects.n) {
-            /* the ceiling: what a supervised nearest neighbour reaches on
-             * the same vectors, never matching a subject with itself */
-            int *pred = NEW(int, (size_t)c.n), *uu = NEW(int, (size_t)c.n);
-            double *nrm = NEW(double, (size_t)c.n);
-            long hit = 0, tot = 0;
-            for (int t = 0; t < c.n; t++) {
-                double q = 0;
-                const float *xt = v.x + (size_t)t * v.dim;
-                for (int i = 0; i < v.dim; i++)
-                    q += (double)xt[i] * xt[i];
-                nrm[t] = sqrt(q);
-                uu[t] = 0;
-                pred[t] = nval;
-            }
-            for (int t = 0; t < c.n; t++) {
-                const char *st = use[t] ? sodnf_labelmap_get(&o->subjects, c.label[t]) : NULL;
-                if (!st || !(nrm[t] > 0))
-                    continue;
-                int best = -1;
-                double bd = -2;
-                for (int u2 = 0; u2 < c.n; u2++) {
-                    const char *su = use[u2] ? sodnf_labelmap_get(&o->subjects, c.label[u2]) : NULL;
-                    if (!su || !strcmp(su, st) || !(nrm[u2] > 0))
-                        continue;
-                    double d = 0;
-                    const float *a = v.x + (size_t)t * v.dim, *b = v.x + (size_t)u2 * v.dim;
-                    for (int i = 0; i < v.dim; i++)
-                        d += (double)a[i] * b[i];
-                    d /= nrm[t] * nrm[u2];
-                    if (d > bd) {
-                        bd = d;
-                        best = u2;
-                    }
-                }
-                if (best < 0)
-                    continue;
-                pred[t] = truth[best];
-                uu[t] = 1;
-                hit += pred[t] == truth[t];
-                tot++;
-            }
-            if (tot) {
-                double nmi, pur;
-                scores3(pred, truth, uu, c.n, nval + 1, nval, &w->ari_nn, &nmi, &pur);
-                w->acc_nn = (double)hit / tot;
-                w->have_nn = 1;
-            } else
-                cli_eprintf("sodnf-group: --ceiling: no scored vector has a subject in the map, or all "
-                                "are one subject's\n");
-            free(pred);
-            free(uu);
-            free(nrm);
-        }
-        if (o->baseline & 1) {
-            /* fitted on the scored range only: the vectors the field was
-             * judged on */
-            int *kl = calloc((size_t)v.n, sizeof(int)), *ks = calloc((size_t)v.n + 1, sizeof(int)), rn = 0;
-            float *xs = malloc(sizeof(float) * ((size_t)v.n * (size_t)v.dim + 1));
-            for (int t = 0; xs && t < c.n; t++)
-                if (use[t])
-                    memcpy(xs + (size_t)rn++ * v.dim, v.x + (size_t)t * v.dim, sizeof(float) * (size_t)v.dim);
-            if (kl && ks && xs && rn >= nval && baseline_kmeans(xs, rn, v.dim, nval, 10, o->seed, ks) == 0) {
-                for (int t = 0, j = 0; t < c.n; t++)
-                    kl[t] = use[t] ? ks[j++] : 0;
-                w->have_k = 1;
-                scores3(kl, truth, use, c.n, nval, nval, &w->ari_k, &w->nmi_k, &w->pur_k);
-            } else
-                cli_eprintf("sodnf-group: k-means failed on %s (k %d, %d vectors)\n", vec_path, nval, rn);
-            free(kl);
-            free(ks);
-            free(xs);
-        }
-        if (o->format == 0) {
-            cli_printf("  criterion %s (%d values): groups agree on %.0f%% of population pairs%s\n",
-                   cr->name, nval, 100 * w->agreement, w->exact ? " (exact)" : "");
-            cli_printf("    scores over presentations %ld..%ld:     ARI    NMI  purity\n", from, to - 1);
-            cli_printf("      field's own groups (%2d)        %6.3f %6.3f %6.3f\n", r.ngroups, w->ari_g, w->nmi_g, w->pur_g);
-            cli_printf("      ring cut into %2d arcs          %6.3f %6.3f %6.3f\n", nval, w->ari_r, w->nmi_r, w->pur_r);
-            cli_printf("      field's places (k-free: %2d/%2d) %6.3f %6.3f %6.3f\n", w->places, nval, w->ari_p, w->nmi_p,
-                   w->pur_p);
-            if (w->have_o)
-                cli_printf("      daemon's online places (%2d/%2d) %6.3f %6.3f %6.3f\n", w->online, nval, w->ari_o, w->nmi_o,
-                       w->pur_o);
-            if (w->have_k)
-                cli_printf("      k-means on the vectors (k %2d)  %6.3f %6.3f %6.3f\n", nval, w->ari_k, w->nmi_k, w->pur_k);
-            if (w->have_s)
-                cli_printf("      SOM ring cut into %2d arcs      %6.3f %6.3f %6.3f\n", nval, w->ari_s, w->nmi_s, w->pur_s);
-            if (w->have_w)
-                cli_printf("      GWR (%4d nodes) in %2d groups  %6.3f %6.3f %6.3f\n", w->gwr_nodes, nval, w->ari_w, w->nmi_w,
-                           w->pur_w);
-            if (w->have_ok)
-                cli_printf("      online k-means (k %2d)         %6.3f %6.3f %6.3f\n", nval, w->ari_ok, w->nmi_ok, w->pur_ok);
-            if (w->have_nn)
-                cli_printf("      supervised 1-NN, leave one subject out: ARI %.3f, accuracy %.3f\n", w->ari_nn,
-                       w->acc_nn);
-            if (w->have_auroc)
-                cli_printf("    novelty of labels not in --seen: AUROC %.3f (place_distance: %.3f)\n", w->auroc_nov,
-                       w->auroc_dist);
-        }
+        sodnf_group_score_input_t si = {&c, v.n ? v.x : NULL, v.dim, (const char *const *)c.label, pop, crit, nval,
+                                        fc, kf, from, to, o->places_width, o->places_floor, o->seed, o->baseline,
+                                        o->gwr_activity, o->subjects.n ? &o->subjects : NULL,
+                                        o->seen.n ? &o->seen : NULL, baseline_kmeans, vec_path, say, NULL};
+        sodnf_group_score(&si, &w->sc);
+        w->sc.count[SODNF_SCORE_GROUPS] = r.ngroups;
+        if (o->format == 0)
+            print_trial_scores(cr, nval, from, to, w);
         for (int i = 0; i < nval; i++)
             free(vals[i]);
         free(vals);
         free(crit);
-        free(truth);
-        free(use);
-        free(ring);
-        free(vc);
-        free(ra);
     }
     if (o->format == 0)
         cli_printf("\n");
@@ -792,97 +595,107 @@ static int by_rank(const void *a, const void *b)
         return y->exact - x->exact;
     if (x->agreement != y->agreement)
         return y->agreement > x->agreement ? 1 : -1;
-    if (x->ari_r != y->ari_r)
-        return y->ari_r > x->ari_r ? 1 : -1;
+    double rx = x->sc.v[SODNF_SCORE_RING][SODNF_SCORE_ARI], ry = y->sc.v[SODNF_SCORE_RING][SODNF_SCORE_ARI];
+    if (rx != ry)
+        return ry > rx ? 1 : -1;
     return strcmp(x->file, y->file);
+}
+
+/* One method's block of cells, or the empty cells of one that did not run. */
+static void csv_method(const col_t *col, const sodnf_group_scores_t *sc)
+{
+    int m = col->m, on = col->always || sc->have[m];
+    if (col->csv_count)
+        on ? cli_printf(",%d", sc->count[m]) : cli_printf(",");
+    for (int k = 0; k < SODNF_SCORE_METRICS; k++)
+        on ? cli_printf(",%.6f", sc->v[m][k]) : cli_printf(",");
+}
+
+static void print_csv(const opts_t *o, const row_t *rows, int n)
+{
+    cli_printf("file,criterion,presentations,success,success_ok,populations,kept,groups,agreement,exact");
+    for (size_t i = 0; i < sizeof csv_cols / sizeof csv_cols[0]; i++) {
+        const col_t *col = &csv_cols[i];
+        if (col->kind == COL_NN)
+            cli_printf(",ari_nn,accuracy_nn");
+        else if (col->kind == COL_AUROC)
+            cli_printf(",auroc_novelty,auroc_place_distance");
+        else {
+            const char *name = sodnf_group_method_name(col->m);
+            if (col->csv_count)
+                cli_printf(",%s", col->csv_count);
+            for (int k = 0; k < SODNF_SCORE_METRICS; k++)
+                cli_printf(",%s_%s", sodnf_group_metric_name(k), name);
+        }
+    }
+    cli_printf("\n");
+    for (int r = 0; r < n; r++) {
+        const row_t *w = &rows[r];
+        const sodnf_group_scores_t *sc = &w->sc;
+        sodnf_csv_put_string(stdout, w->file);
+        putchar(',');
+        sodnf_csv_put_string(stdout, o->crit[w->crit].name);
+        cli_printf(",%d,%.6f,%d,%d,%d,%d,%.6f,%d", w->n, w->success, w->success_ok, w->npop, w->kept, w->ngroups,
+                   w->agreement, w->exact);
+        for (size_t i = 0; i < sizeof csv_cols / sizeof csv_cols[0]; i++) {
+            const col_t *col = &csv_cols[i];
+            if (col->kind == COL_NN)
+                sc->have_nn ? cli_printf(",%.6f,%.6f", sc->nn_ari, sc->nn_accuracy) : cli_printf(",,");
+            else if (col->kind == COL_AUROC)
+                sc->have_auroc ? cli_printf(",%.6f,%.6f", sc->auroc_novelty, sc->auroc_distance) : cli_printf(",,");
+            else
+                csv_method(col, sc);
+        }
+        cli_printf("\n");
+    }
+}
+
+static void print_json(const opts_t *o, const row_t *rows, int n)
+{
+    cli_printf("[\n");
+    for (int r = 0; r < n; r++) {
+        const row_t *w = &rows[r];
+        const sodnf_group_scores_t *sc = &w->sc;
+        char nb1[32], nb2[32];
+        cli_printf("  {\"file\": ");
+        sodnf_json_put_string(stdout, w->file);
+        cli_printf(", \"criterion\": ");
+        sodnf_json_put_string(stdout, o->crit[w->crit].name);
+        cli_printf(", \"presentations\": %d, \"success\": %.6f, \"success_ok\": %s, \"populations\": %d, "
+                   "\"kept\": %d, \"groups\": %d, \"agreement\": %.6f, \"exact\": %s",
+                   w->n, w->success, w->success_ok ? "true" : "false", w->npop, w->kept, w->ngroups, w->agreement,
+                   w->exact ? "true" : "false");
+        for (size_t i = 0; i < sizeof json_order / sizeof json_order[0]; i++) {
+            const col_t *col = &csv_cols[json_order[i]];
+            if (col->kind == COL_NN) {
+                if (sc->have_nn)
+                    cli_printf(", \"nn_loso\": {\"ari\": %.6f, \"accuracy\": %.6f}", sc->nn_ari, sc->nn_accuracy);
+            } else if (col->kind == COL_AUROC) {
+                if (sc->have_auroc)
+                    cli_printf(", \"novelty_auroc\": %s, \"place_distance_auroc\": %s", json_num(sc->auroc_novelty, nb1),
+                               json_num(sc->auroc_distance, nb2));
+            } else if (col->always || sc->have[col->m]) {
+                cli_printf(", \"%s\": {", col->json);
+                if (col->json_count)
+                    cli_printf("\"%s\": %d, ", col->json_count, sc->count[col->m]);
+                for (int k = 0; k < SODNF_SCORE_METRICS; k++)
+                    cli_printf("%s\"%s\": %.6f", k ? ", " : "", sodnf_group_metric_name(k), sc->v[col->m][k]);
+                cli_printf("}");
+            }
+        }
+        cli_printf("}%s\n", r + 1 < n ? "," : "");
+    }
+    cli_printf("]\n");
 }
 
 static void print_rows(const opts_t *o, row_t *rows, int n)
 {
     if (o->format == 1) {
-        cli_printf("file,criterion,presentations,success,success_ok,populations,kept,groups,agreement,exact,"
-               "ari_groups,nmi_groups,purity_groups,ari_ring,nmi_ring,purity_ring,ari_kmeans,nmi_kmeans,purity_kmeans,"
-               "places,ari_places,nmi_places,purity_places,ari_som,nmi_som,purity_som,ari_nn,accuracy_nn,"
-               "online_places,ari_online,nmi_online,purity_online,auroc_novelty,auroc_place_distance,"
-               "gwr_nodes,ari_gwr,nmi_gwr,purity_gwr,ari_okmeans,nmi_okmeans,purity_okmeans\n");
-        for (int i = 0; i < n; i++) {
-            row_t *w = &rows[i];
-            sodnf_csv_put_string(stdout, w->file);
-            putchar(',');
-            sodnf_csv_put_string(stdout, o->crit[w->crit].name);
-            cli_printf(",%d,%.6f,%d,%d,%d,%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", w->n, w->success, w->success_ok, w->npop, w->kept, w->ngroups,
-                   w->agreement, w->exact, w->ari_g, w->nmi_g, w->pur_g, w->ari_r, w->nmi_r, w->pur_r);
-            if (w->have_k)
-                cli_printf("%.6f,%.6f,%.6f", w->ari_k, w->nmi_k, w->pur_k);
-            else
-                cli_printf(",,");
-            cli_printf(",%d,%.6f,%.6f,%.6f,", w->places, w->ari_p, w->nmi_p, w->pur_p);
-            if (w->have_s)
-                cli_printf("%.6f,%.6f,%.6f,", w->ari_s, w->nmi_s, w->pur_s);
-            else
-                cli_printf(",,,");
-            if (w->have_nn)
-                cli_printf("%.6f,%.6f,", w->ari_nn, w->acc_nn);
-            else
-                cli_printf(",,");
-            if (w->have_o)
-                cli_printf("%d,%.6f,%.6f,%.6f,", w->online, w->ari_o, w->nmi_o, w->pur_o);
-            else
-                cli_printf(",,,,");
-            if (w->have_auroc)
-                cli_printf("%.6f,%.6f,", w->auroc_nov, w->auroc_dist);
-            else
-                cli_printf(",,");
-            if (w->have_w)
-                cli_printf("%d,%.6f,%.6f,%.6f,", w->gwr_nodes, w->ari_w, w->nmi_w, w->pur_w);
-            else
-                cli_printf(",,,,");
-            if (w->have_ok)
-                cli_printf("%.6f,%.6f,%.6f\n", w->ari_ok, w->nmi_ok, w->pur_ok);
-            else
-                cli_printf(",,\n");
-        }
+        print_csv(o, rows, n);
         return;
     }
     if (o->format == 2) {
-        cli_printf("[\n");
-        for (int i = 0; i < n; i++) {
-            row_t *w = &rows[i];
-            char nb1[32], nb2[32];
-            cli_printf("  {\"file\": ");
-            sodnf_json_put_string(stdout, w->file);
-            cli_printf(", \"criterion\": ");
-            sodnf_json_put_string(stdout, o->crit[w->crit].name);
-            cli_printf(", \"presentations\": %d, \"success\": %.6f, "
-                   "\"success_ok\": %s, \"populations\": %d, \"kept\": %d, \"groups\": %d, \"agreement\": %.6f, "
-                   "\"exact\": %s, \"field_groups\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}, "
-                   "\"ring_arcs\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}",
-                   w->n, w->success, w->success_ok ? "true" : "false",
-                   w->npop, w->kept, w->ngroups, w->agreement, w->exact ? "true" : "false", w->ari_g,
-                   w->nmi_g, w->pur_g, w->ari_r, w->nmi_r, w->pur_r);
-            if (w->have_k)
-                cli_printf(", \"kmeans\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_k, w->nmi_k, w->pur_k);
-            cli_printf(", \"places\": {\"found\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->places,
-                   w->ari_p, w->nmi_p, w->pur_p);
-            if (w->have_s)
-                cli_printf(", \"som_ring\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_s, w->nmi_s,
-                       w->pur_s);
-            if (w->have_w)
-                cli_printf(", \"gwr\": {\"nodes\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->gwr_nodes,
-                           w->ari_w, w->nmi_w, w->pur_w);
-            if (w->have_ok)
-                cli_printf(", \"online_kmeans\": {\"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->ari_ok,
-                           w->nmi_ok, w->pur_ok);
-            if (w->have_nn)
-                cli_printf(", \"nn_loso\": {\"ari\": %.6f, \"accuracy\": %.6f}", w->ari_nn, w->acc_nn);
-            if (w->have_o)
-                cli_printf(", \"online_places\": {\"found\": %d, \"ari\": %.6f, \"nmi\": %.6f, \"purity\": %.6f}", w->online,
-                       w->ari_o, w->nmi_o, w->pur_o);
-            if (w->have_auroc)
-                cli_printf(", \"novelty_auroc\": %s, \"place_distance_auroc\": %s", json_num(w->auroc_nov, nb1), json_num(w->auroc_dist, nb2));
-            cli_printf("}%s\n", i + 1 < n ? "," : "");
-        }
-        cli_printf("]\n");
+        print_json(o, rows, n);
         return;
     }
     for (int ci = 0; ci < o->ncrit; ci++) {
@@ -900,19 +713,19 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
         for (int i = 0; i < m && i < 20; i++) {
             row_t *w = &sel[i];
             char km[16] = "-";
-            if (w->have_k)
-                snprintf(km, sizeof km, "%.3f", w->ari_k);
+            if (w->sc.have[SODNF_SCORE_KMEANS])
+                snprintf(km, sizeof km, "%.3f", w->sc.v[SODNF_SCORE_KMEANS][SODNF_SCORE_ARI]);
             cli_printf("  %4d %-36.36s %8.0f%% %5s %7.3f %6d %8.3f %8.3f %8s\n", i + 1, w->file,
-                   100 * w->agreement, w->exact ? "yes" : "no", w->success, w->ngroups, w->ari_g,
-                   w->ari_r, km);
+                   100 * w->agreement, w->exact ? "yes" : "no", w->success, w->ngroups,
+                   w->sc.v[SODNF_SCORE_GROUPS][SODNF_SCORE_ARI], w->sc.v[SODNF_SCORE_RING][SODNF_SCORE_ARI], km);
         }
         for (int i = 0; i < m; i++) {
             sum[0] += sel[i].agreement;
             sum[1] += sel[i].success;
-            sum[2] += sel[i].ari_g;
-            sum[3] += sel[i].ari_r;
-            if (sel[i].have_k) {
-                sumk += sel[i].ari_k;
+            sum[2] += sel[i].sc.v[SODNF_SCORE_GROUPS][SODNF_SCORE_ARI];
+            sum[3] += sel[i].sc.v[SODNF_SCORE_RING][SODNF_SCORE_ARI];
+            if (sel[i].sc.have[SODNF_SCORE_KMEANS]) {
+                sumk += sel[i].sc.v[SODNF_SCORE_KMEANS][SODNF_SCORE_ARI];
                 nk++;
             }
         }

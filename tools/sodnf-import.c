@@ -88,6 +88,61 @@ static int in_stage(char **classes, int n, const char *label, const cli_stage_t 
     return k >= s->lo && k <= s->hi;
 }
 
+/* The demonstrations the daemon's defaults would drop, said and counted:
+ * shorter than min_frames, longer than max_frames or max_duration. */
+static void warn_lengths(const opts_t *o, const sodnf_import_t *im, int *short_, int *long_)
+{
+    sodnf_segment_params_t sp;
+    sodnf_segment_params_default(&sp);
+    for (int i = 0; i < sodnf_import_num_demos(im); i++) {
+        const sodnf_import_demo_t *d = sodnf_import_demo(im, i);
+        double dur = d->nf ? d->f[d->nf - 1].utime * 1e-6 : 0;
+        /* without markers the daemon cuts the stream by hand speed itself:
+         * a file is not a demonstration then, whatever its length */
+        if (!o->markers)
+            continue;
+        if (d->label[0] && d->nf < sp.min_frames) {
+            cli_eprintf("sodnf-import: %s: %d frames, fewer than the daemon's default min_frames %d: it will be dropped\n",
+                    d->source, d->nf, sp.min_frames);
+            (*short_)++;
+        }
+        if (d->label[0] && (d->nf > sp.max_frames || dur > sp.max_duration)) {
+            cli_eprintf("sodnf-import: %s: %d frames (%.1f s), more than the daemon's defaults allow "
+                            "(max_frames %d, max_duration %g s): it will be dropped unless they are raised\n",
+                    d->source, d->nf, dur, sp.max_frames, sp.max_duration);
+            (*long_)++;
+        }
+    }
+}
+
+/* The stages of the stream (--stages, else one of every demonstration and
+ * --repeat passes) and, with stages, the sorted classes they name: how
+ * many stages, or -1 said (nothing to free then). */
+static int plan_stages(const opts_t *o, const sodnf_import_t *im, cli_stage_t *stage, char ***classes, int *nclass)
+{
+    stage[0] = (cli_stage_t){1, INT32_MAX, o->repeat};
+    *classes = NULL;
+    *nclass = 0;
+    if (!o->stages)
+        return 1;
+    char perr[256];
+    int nstage = cli_stages_parse(o->stages, stage, perr, sizeof perr);
+    if (nstage < 0) {
+        cli_eprintf("sodnf-import: --stages: %s\n", perr);
+        return -1;
+    }
+    *classes = sorted_classes(im, nclass);
+    for (int q = 0; q < nstage; q++)
+        if (stage[q].hi > *nclass) {
+            cli_eprintf("sodnf-import: --stages: stage %d names class %d, but the demonstrations have %d "
+                        "classes (labels, sorted)\n", q + 1, stage[q].hi, *nclass);
+            free(*classes); /* the names are the reader's */
+            *classes = NULL;
+            return -1;
+        }
+    return nstage;
+}
+
 static int write_log(const opts_t *o, const sodnf_import_t *im)
 {
     int nd = sodnf_import_num_demos(im);
@@ -119,54 +174,17 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
         fprintf(tf, "label,start_utime,end_utime\n");
     uint64_t frames = 0;
     int short_ = 0, long_ = 0;
-    sodnf_segment_params_t sp;
-    sodnf_segment_params_default(&sp);
-    for (int i = 0; i < nd; i++) {
-        const sodnf_import_demo_t *d = sodnf_import_demo(im, i);
-        double dur = d->nf ? d->f[d->nf - 1].utime * 1e-6 : 0;
-        /* without markers the daemon cuts the stream by hand speed itself:
-         * a file is not a demonstration then, whatever its length */
-        if (!o->markers)
-            continue;
-        if (d->label[0] && d->nf < sp.min_frames) {
-            cli_eprintf("sodnf-import: %s: %d frames, fewer than the daemon's default min_frames %d: it will be dropped\n",
-                    d->source, d->nf, sp.min_frames);
-            short_++;
-        }
-        if (d->label[0] && (d->nf > sp.max_frames || dur > sp.max_duration)) {
-            cli_eprintf("sodnf-import: %s: %d frames (%.1f s), more than the daemon's defaults allow "
-                            "(max_frames %d, max_duration %g s): it will be dropped unless they are raised\n",
-                    d->source, d->nf, dur, sp.max_frames, sp.max_duration);
-            long_++;
-        }
-    }
+    warn_lengths(o, im, &short_, &long_);
     /* the stream: stages of classes, each a number of passes (without
      * --stages one stage, every demonstration, --repeat passes) */
     cli_stage_t stage[CLI_MAX_STAGES];
-    int nstage = 1, shown = 0;
-    stage[0] = (cli_stage_t){1, INT32_MAX, o->repeat};
     char **classes = NULL;
-    int nclass = 0;
-    if (o->stages) {
-        char perr[256];
-        if ((nstage = cli_stages_parse(o->stages, stage, perr, sizeof perr)) < 0) {
-            cli_eprintf("sodnf-import: --stages: %s\n", perr);
-            sodnf_log_writer_abort(&lw);
-            sodnf_outfile_abort(&to);
-            free(order);
-            return -1;
-        }
-        classes = sorted_classes(im, &nclass);
-        for (int q = 0; q < nstage; q++)
-            if (stage[q].hi > nclass) {
-                cli_eprintf("sodnf-import: --stages: stage %d names class %d, but the demonstrations have %d "
-                            "classes (labels, sorted)\n", q + 1, stage[q].hi, nclass);
-                sodnf_log_writer_abort(&lw);
-                sodnf_outfile_abort(&to);
-                free(order);
-                free(classes); /* the names are the reader's */
-                return -1;
-            }
+    int nclass = 0, shown = 0, nstage = plan_stages(o, im, stage, &classes, &nclass);
+    if (nstage < 0) {
+        sodnf_log_writer_abort(&lw);
+        sodnf_outfile_abort(&to);
+        free(order);
+        return -1;
     }
     for (int q = 0; o->stages && q < nstage; q++)
         cli_eprintf("sodnf-import: stage %d: classes %d-%d (%s .. %s), %d pass%s\n", q + 1, stage[q].lo, stage[q].hi,

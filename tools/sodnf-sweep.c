@@ -78,6 +78,91 @@ static int valid_value(const char *k, const char *v, char *err, size_t errlen)
     return sodnf_config_set(g, SODNF_PIPELINE_GROUPS, k, v, err, errlen);
 }
 
+/* The values tok[0..nt) of key on line ln of the spec at path, into s:
+ * 0, or -1 with "PATH:LINE: reason" in err. */
+static int spec_values(spec_t *s, const char *path, int ln, const char *key, char **tok, int nt, char *err,
+                       size_t errlen)
+{
+    char msg[512];
+    if (!strcmp(key, "mode") || !strcmp(key, "trials") || !strcmp(key, "passes") || !strcmp(key, "score_from")) {
+        char *e;
+        long v = strtol(tok[0], &e, 10);
+        if (nt != 1)
+            goto one_value;
+        if (!strcmp(key, "mode")) {
+            if (strcmp(tok[0], "grid") && strcmp(tok[0], "each")) {
+                snprintf(err, errlen, "%s:%d: mode: '%s' is not grid or each", path, ln, tok[0]);
+                return -1;
+            }
+            s->each = !strcmp(tok[0], "each");
+        } else if (!strcmp(key, "score_from") && !strcmp(tok[0], "half"))
+            s->score_from = -1;
+        else if (*e || v < (strcmp(key, "score_from") ? 1 : 0) || v > (strcmp(key, "score_from") ? 10000 : 100000000)) {
+            snprintf(err, errlen, "%s:%d: %s: '%s' is not a valid count", path, ln, key, tok[0]);
+            return -1;
+        } else if (!strcmp(key, "trials"))
+            s->trials = (int)v;
+        else if (!strcmp(key, "passes"))
+            s->passes = (int)v;
+        else
+            s->score_from = (int)v;
+        return 0;
+    }
+    if (!strcmp(key, "criterion")) {
+        if (nt != 1)
+            goto one_value;
+        for (int q = 0; q < s->ncrit; q++)
+            if (!strcmp(s->crit[q], tok[0])) {
+                snprintf(err, errlen, "%s:%d: criterion %s given twice", path, ln, tok[0]);
+                return -1;
+            }
+        if (s->ncrit == 8) {
+            snprintf(err, errlen, "%s:%d: more than 8 criteria", path, ln);
+            return -1;
+        }
+        snprintf(s->crit[s->ncrit++], sizeof s->crit[0], "%s", tok[0]);
+        return 0;
+    }
+    if (!known_key(key)) {
+        snprintf(err, errlen, "%s:%d: %s: not a parameter of sodnf-trial", path, ln, key);
+        return -1;
+    }
+    /* the precomputed vectors were resampled with these: one value says
+     * which vectors the file holds (side = right for one arm's); more
+     * are a sweep over .svec files, one per value */
+    static const char *const made_with[] = {"side", "M", "mask", "path_share", "path_floor"};
+    for (size_t q = 0; q < sizeof made_with / sizeof made_with[0] && nt > 1; q++)
+        if (!strcmp(key, made_with[q])) {
+            snprintf(err, errlen,
+                     "%s:%d: %s: the vectors are made with it (sodnf-trial --make LOG --%s VALUE -o V.svec): "
+                     "sweep each value's .svec on its own",
+                     path, ln, key, key);
+            return -1;
+        }
+    if (nt > MAXV) {
+        snprintf(err, errlen, "%s:%d: %s: more than %d values", path, ln, key, MAXV);
+        return -1;
+    }
+    if (s->np == MAXP) {
+        snprintf(err, errlen, "%s:%d: more than %d parameters", path, ln, MAXP);
+        return -1;
+    }
+    param_t *pr = &s->p[s->np++];
+    snprintf(pr->key, sizeof pr->key, "%s", key);
+    for (int i = 0; i < nt; i++) {
+        if (valid_value(key, tok[i], msg, sizeof msg) < 0) {
+            snprintf(err, errlen, "%s:%d: %s", path, ln, msg);
+            return -1;
+        }
+        snprintf(pr->val[i], sizeof pr->val[i], "%s", tok[i]);
+    }
+    pr->nval = nt;
+    return 0;
+one_value:
+    snprintf(err, errlen, "%s:%d: %s takes one value", path, ln, key);
+    return -1;
+}
+
 static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
 {
     memset(s, 0, sizeof *s);
@@ -89,7 +174,7 @@ static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
         snprintf(err, errlen, "%s: %s", path, strerror(errno));
         return -1;
     }
-    char line[4096], msg[512];
+    char line[4096];
     int ln = 0, nseen = 0;
     struct {
         char key[64];
@@ -140,93 +225,10 @@ static int parse_spec(const char *path, spec_t *s, char *err, size_t errlen)
             fclose(f);
             return -1;
         }
-        if (!strcmp(key, "mode") || !strcmp(key, "trials") || !strcmp(key, "passes") || !strcmp(key, "score_from")) {
-            char *e;
-            long v = strtol(tok[0], &e, 10);
-            if (nt != 1)
-                goto one_value;
-            if (!strcmp(key, "mode")) {
-                if (strcmp(tok[0], "grid") && strcmp(tok[0], "each")) {
-                    snprintf(err, errlen, "%s:%d: mode: '%s' is not grid or each", path, ln, tok[0]);
-                    fclose(f);
-                    return -1;
-                }
-                s->each = !strcmp(tok[0], "each");
-            } else if (!strcmp(key, "score_from") && !strcmp(tok[0], "half"))
-                s->score_from = -1;
-            else if (*e || v < (strcmp(key, "score_from") ? 1 : 0) || v > (strcmp(key, "score_from") ? 10000 : 100000000)) {
-                snprintf(err, errlen, "%s:%d: %s: '%s' is not a valid count", path, ln, key, tok[0]);
-                fclose(f);
-                return -1;
-            } else if (!strcmp(key, "trials"))
-                s->trials = (int)v;
-            else if (!strcmp(key, "passes"))
-                s->passes = (int)v;
-            else
-                s->score_from = (int)v;
-            continue;
-        }
-        if (!strcmp(key, "criterion")) {
-            if (nt != 1)
-                goto one_value;
-            for (int q = 0; q < s->ncrit; q++)
-                if (!strcmp(s->crit[q], tok[0])) {
-                    snprintf(err, errlen, "%s:%d: criterion %s given twice", path, ln, tok[0]);
-                    fclose(f);
-                    return -1;
-                }
-            if (s->ncrit == 8) {
-                snprintf(err, errlen, "%s:%d: more than 8 criteria", path, ln);
-                fclose(f);
-                return -1;
-            }
-            snprintf(s->crit[s->ncrit++], sizeof s->crit[0], "%s", tok[0]);
-            continue;
-        }
-        if (!known_key(key)) {
-            snprintf(err, errlen, "%s:%d: %s: not a parameter of sodnf-trial", path, ln, key);
+        if (spec_values(s, path, ln, key, tok, nt, err, errlen) < 0) {
             fclose(f);
             return -1;
         }
-        /* the precomputed vectors were resampled with these: one value says
-         * which vectors the file holds (side = right for one arm's); more
-         * are a sweep over .svec files, one per value */
-        static const char *const made_with[] = {"side", "M", "mask", "path_share", "path_floor"};
-        for (size_t q = 0; q < sizeof made_with / sizeof made_with[0] && nt > 1; q++)
-            if (!strcmp(key, made_with[q])) {
-                snprintf(err, errlen,
-                         "%s:%d: %s: the vectors are made with it (sodnf-trial --make LOG --%s VALUE -o V.svec): "
-                         "sweep each value's .svec on its own",
-                         path, ln, key, key);
-                fclose(f);
-                return -1;
-            }
-        if (nt > MAXV) {
-            snprintf(err, errlen, "%s:%d: %s: more than %d values", path, ln, key, MAXV);
-            fclose(f);
-            return -1;
-        }
-        if (s->np == MAXP) {
-            snprintf(err, errlen, "%s:%d: more than %d parameters", path, ln, MAXP);
-            fclose(f);
-            return -1;
-        }
-        param_t *pr = &s->p[s->np++];
-        snprintf(pr->key, sizeof pr->key, "%s", key);
-        for (int i = 0; i < nt; i++) {
-            if (valid_value(key, tok[i], msg, sizeof msg) < 0) {
-                snprintf(err, errlen, "%s:%d: %s", path, ln, msg);
-                fclose(f);
-                return -1;
-            }
-            snprintf(pr->val[i], sizeof pr->val[i], "%s", tok[i]);
-        }
-        pr->nval = nt;
-        continue;
-    one_value:
-        snprintf(err, errlen, "%s:%d: %s takes one value", path, ln, key);
-        fclose(f);
-        return -1;
     }
     fclose(f);
     if (s->np == 0) {
@@ -379,124 +381,114 @@ static void sibling(const char *argv0, const char *name, char *out, size_t len)
         snprintf(out, len, "%s", name);
 }
 
-static int merge(const spec_t *s, const char *argv0, const char *vec, const char *dir)
+/* The columns of sodnf-group's CSV the sweep reads, by name. */
+static const char *const group_cols[] = {"criterion", "success", "groups", "agreement", "exact", "ari_groups",
+                                         "ari_ring", "nmi_ring"};
+enum { GC_CRIT, GC_SUCCESS, GC_GROUPS, GC_AGREE, GC_EXACT, GC_ARI_G, GC_ARI_R, GC_NMI_R, GC_N };
+
+/* One finished job's centroid table f scored by sodnf-group (combination
+ * c, trial t): its rows into out and agg. How many rows, or -1 if it
+ * could not run; *ok: sodnf-group succeeded. */
+static int score_job(const spec_t *s, const char *group, const char *f, int c, int t, FILE *out, double (*agg)[8],
+                     int *ok)
 {
-    (void)vec;
-    char group[4096], path[4200], err[SODNF_PATH_MAX + 256];
-    sibling(argv0, "sodnf-group", group, sizeof group);
-    int nc = combos(s), missing = 0, scored = 0, failed = 0;
-    snprintf(path, sizeof path, "%s/scores.csv", dir);
-    sodnf_outfile_t so, ro;
-    FILE *out = sodnf_outfile_open(&so, path, NULL, 0, err, sizeof err);
-    if (!out) {
-        cli_eprintf("sodnf-sweep: %s\n", err);
+    /* the scored range: the last pass by default */
+    FILE *cf = fopen(f, "r");
+    int rows = 0;
+    char line[4096];
+    while (cf && fgets(line, sizeof line, cf))
+        rows += line[0] != '#';
+    if (cf)
+        fclose(cf);
+    rows -= 1;
+    int from = s->score_from >= 0 ? s->score_from : rows / 2;
+    char from_s[32], store[8192];
+    snprintf(from_s, sizeof from_s, "%d", from);
+    char *gargv[32];
+    int ga = 0;
+    gargv[ga++] = (char *)group; /* execvp does not write them */
+    gargv[ga++] = (char *)f;
+    gargv[ga++] = "--from";
+    gargv[ga++] = from_s;
+    gargv[ga++] = "--format";
+    gargv[ga++] = "csv";
+    size_t su = 0;
+    for (int k = 0; k < s->ncrit && ga < 30; k++) {
+        gargv[ga++] = "--criterion";
+        size_t l = strlen(s->crit[k]) + 1;
+        if (su + l > sizeof store)
+            break;
+        memcpy(store + su, s->crit[k], l);
+        gargv[ga++] = store + su;
+        su += l;
+    }
+    gargv[ga] = NULL;
+    int pfd[2];
+    if (pipe(pfd) != 0)
+        return -1;
+    pid_t pid = spawn(gargv, pfd[1], NULL);
+    close(pfd[1]);
+    FILE *p = pid > 0 ? fdopen(pfd[0], "r") : NULL;
+    if (!p) {
+        close(pfd[0]);
         return -1;
     }
-    fprintf(out, "combination,parameters,trial,criterion,agreement,exact,success,groups,ari_groups,ari_ring,nmi_ring\n");
-    double (*agg)[8] = cli_xrealloc("sodnf-sweep", NULL, (size_t)nc * (s->ncrit ? s->ncrit : 1), sizeof *agg);
-    memset(agg, 0, (size_t)nc * (s->ncrit ? s->ncrit : 1) * sizeof *agg);
-    for (int c = 0; c < nc; c++)
-        for (int t = 0; t < s->trials; t++) {
-            char f[4200];
-            snprintf(f, sizeof f, "%s/jobs/c%d_t%d.csv", dir, c, t);
-            if (!exists(f)) {
-                missing++;
-                continue;
-            }
-            /* the scored range: the last pass by default */
-            FILE *cf = fopen(f, "r");
-            int rows = 0;
-            char line[4096];
-            while (cf && fgets(line, sizeof line, cf))
-                rows += line[0] != '#';
-            if (cf)
-                fclose(cf);
-            rows -= 1;
-            int from = s->score_from >= 0 ? s->score_from : rows / 2;
-            char from_s[32], store[8192];
-            snprintf(from_s, sizeof from_s, "%d", from);
-            char *gargv[32];
-            int ga = 0;
-            gargv[ga++] = group;
-            gargv[ga++] = f;
-            gargv[ga++] = "--from";
-            gargv[ga++] = from_s;
-            gargv[ga++] = "--format";
-            gargv[ga++] = "csv";
-            size_t su = 0;
-            for (int k = 0; k < s->ncrit && ga < 30; k++) {
-                gargv[ga++] = "--criterion";
-                size_t l = strlen(s->crit[k]) + 1;
-                if (su + l > sizeof store)
-                    break;
-                memcpy(store + su, s->crit[k], l);
-                gargv[ga++] = store + su;
-                su += l;
-            }
-            gargv[ga] = NULL;
-            int pfd[2];
-            if (pipe(pfd) != 0)
-                return -1;
-            pid_t pid = spawn(gargv, pfd[1], NULL);
-            close(pfd[1]);
-            FILE *p = pid > 0 ? fdopen(pfd[0], "r") : NULL;
-            if (!p) {
-                close(pfd[0]);
-                return -1;
-            }
-            int k = 0;
-            while (fgets(line, sizeof line, p)) {
-                if (!strncmp(line, "file,", 5))
-                    continue;
-                line[strcspn(line, "\r\n")] = 0;
-                /* sodnf-group quotes a file name that holds a comma */
-                char *fl[24];
-                if (sodnf_csv_split(line, fl, 24) < 19)
-                    continue;
-                const char *crit = fl[1];
-                int exact = atoi(fl[9]), groups = atoi(fl[7]);
-                double succ = atof(fl[3]), agree = atof(fl[8]), ag = atof(fl[10]), ar = atof(fl[13]),
-                       nr = atof(fl[14]);
-                char name[2048];
-                combo_name(s, c, name, sizeof name);
-                fprintf(out, "%d,", c);
-                sodnf_csv_put_string(out, name);
-                fprintf(out, ",%d,", t + 1);
-                sodnf_csv_put_string(out, crit);
-                fprintf(out, ",%.6f,%d,%.6f,%d,%.6f,%.6f,%.6f\n", agree, exact, succ, groups, ag, ar, nr);
-                double *a = agg[(size_t)c * (s->ncrit ? s->ncrit : 1) + (size_t)k];
-                a[0] += agree;
-                a[1] += exact;
-                a[2] += succ;
-                a[3] += ag;
-                a[4] += ar;
-                a[5] += nr;
-                a[6] += 1;
-                a[7] += groups;
-                k++;
-                scored++;
-            }
-            fclose(p);
-            int st;
-            while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
-                ;
-            /* its reason is on stderr already (sodnf-group's own) */
-            failed += !(WIFEXITED(st) && WEXITSTATUS(st) == 0) || k == 0;
+    int k = 0, col[GC_N];
+    for (int q = 0; q < GC_N; q++)
+        col[q] = -1;
+    while (fgets(line, sizeof line, p)) {
+        line[strcspn(line, "\r\n")] = 0;
+        /* sodnf-group quotes a file name that holds a comma */
+        char *fl[64];
+        int header = !strncmp(line, "file,", 5), nf = sodnf_csv_split(line, fl, 64);
+        if (header) { /* where each column is */
+            for (int q = 0; q < GC_N; q++)
+                for (int x = 0; x < nf; x++)
+                    if (!strcmp(fl[x], group_cols[q]))
+                        col[q] = x;
+            continue;
         }
-    /* a ranking of nothing, or of some trials only, is not a result */
-    if (failed || !scored) {
-        sodnf_outfile_abort(&so);
-        free(agg);
-        cli_eprintf("sodnf-sweep: %d of %d trial analyses failed (above: a criterion map that cannot be read, "
-                    "score_from past the data, ...)%s: no scores or ranking written\n",
-                    failed, nc * s->trials - missing, scored ? "" : ", none was scored");
-        return -1;
+        int have = nf > 0;
+        for (int q = 0; q < GC_N; q++)
+            have &= col[q] >= 0 && col[q] < nf;
+        if (!have)
+            continue;
+        const char *crit = fl[col[GC_CRIT]];
+        int exact = atoi(fl[col[GC_EXACT]]), groups = atoi(fl[col[GC_GROUPS]]);
+        double succ = atof(fl[col[GC_SUCCESS]]), agree = atof(fl[col[GC_AGREE]]), ag = atof(fl[col[GC_ARI_G]]),
+               ar = atof(fl[col[GC_ARI_R]]), nr = atof(fl[col[GC_NMI_R]]);
+        char name[2048];
+        combo_name(s, c, name, sizeof name);
+        fprintf(out, "%d,", c);
+        sodnf_csv_put_string(out, name);
+        fprintf(out, ",%d,", t + 1);
+        sodnf_csv_put_string(out, crit);
+        fprintf(out, ",%.6f,%d,%.6f,%d,%.6f,%.6f,%.6f\n", agree, exact, succ, groups, ag, ar, nr);
+        double *a = agg[(size_t)c * (s->ncrit ? s->ncrit : 1) + (size_t)k];
+        a[0] += agree;
+        a[1] += exact;
+        a[2] += succ;
+        a[3] += ag;
+        a[4] += ar;
+        a[5] += nr;
+        a[6] += 1;
+        a[7] += groups;
+        k++;
     }
-    if (sodnf_outfile_commit(&so, err, sizeof err) < 0) {
-        cli_eprintf("sodnf-sweep: %s\n", err);
-        free(agg);
-        return -1;
-    }
+    fclose(p);
+    int st;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
+        ;
+    *ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+    return k;
+}
+
+/* ranking.txt (and the terminal): the combinations by mean agreement,
+ * then ring ARI, per criterion; agg is freed. 0, or -1 said. */
+static int write_ranking(const spec_t *s, const char *dir, double (*agg)[8], int nc)
+{
+    char path[4200], err[SODNF_PATH_MAX + 256];
+    sodnf_outfile_t ro;
     snprintf(path, sizeof path, "%s/ranking.txt", dir);
     FILE *r = sodnf_outfile_open(&ro, path, NULL, 0, err, sizeof err);
     if (!r) {
@@ -544,6 +536,56 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
         cli_eprintf("sodnf-sweep: %s\n", err);
         return -1;
     }
+    return 0;
+}
+
+static int merge(const spec_t *s, const char *argv0, const char *vec, const char *dir)
+{
+    (void)vec;
+    char group[4096], path[4200], err[SODNF_PATH_MAX + 256];
+    sibling(argv0, "sodnf-group", group, sizeof group);
+    int nc = combos(s), missing = 0, scored = 0, failed = 0;
+    snprintf(path, sizeof path, "%s/scores.csv", dir);
+    sodnf_outfile_t so;
+    FILE *out = sodnf_outfile_open(&so, path, NULL, 0, err, sizeof err);
+    if (!out) {
+        cli_eprintf("sodnf-sweep: %s\n", err);
+        return -1;
+    }
+    fprintf(out, "combination,parameters,trial,criterion,agreement,exact,success,groups,ari_groups,ari_ring,nmi_ring\n");
+    double (*agg)[8] = cli_xrealloc("sodnf-sweep", NULL, (size_t)nc * (s->ncrit ? s->ncrit : 1), sizeof *agg);
+    memset(agg, 0, (size_t)nc * (s->ncrit ? s->ncrit : 1) * sizeof *agg);
+    for (int c = 0; c < nc; c++)
+        for (int t = 0; t < s->trials; t++) {
+            char f[4200];
+            snprintf(f, sizeof f, "%s/jobs/c%d_t%d.csv", dir, c, t);
+            if (!exists(f)) {
+                missing++;
+                continue;
+            }
+            int ok = 0, k = score_job(s, group, f, c, t, out, agg, &ok);
+            if (k < 0)
+                return -1;
+            scored += k;
+            /* its reason is on stderr already (sodnf-group's own) */
+            failed += !ok || k == 0;
+        }
+    /* a ranking of nothing, or of some trials only, is not a result */
+    if (failed || !scored) {
+        sodnf_outfile_abort(&so);
+        free(agg);
+        cli_eprintf("sodnf-sweep: %d of %d trial analyses failed (above: a criterion map that cannot be read, "
+                    "score_from past the data, ...)%s: no scores or ranking written\n",
+                    failed, nc * s->trials - missing, scored ? "" : ", none was scored");
+        return -1;
+    }
+    if (sodnf_outfile_commit(&so, err, sizeof err) < 0) {
+        cli_eprintf("sodnf-sweep: %s\n", err);
+        free(agg);
+        return -1;
+    }
+    if (write_ranking(s, dir, agg, nc) < 0)
+        return -1;
     if (missing)
         cli_eprintf("sodnf-sweep: %d jobs not done yet: the rankings cover the others\n", missing);
     return 0;

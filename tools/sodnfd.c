@@ -294,6 +294,82 @@ static int sleep_until(double t, int sig_fd, sodnf_node_t *d, const opts_t *op)
     }
 }
 
+/* A replay resumed from a checkpoint goes on only on the recording it was
+ * learnt from (or --resume_other says it is another), and only with the
+ * earlier OUT that holds its centroids; else learning starts again (a new
+ * node in *dp). 0 with *learnt_out the presentations skipped, or the exit
+ * code, said (the caller closes what it opened). */
+static int replay_resumes(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *pp, const opts_t *op,
+                          sodnf_node_t **dp, lcm_eventlog_t *out, int64_t *learnt_out, int *resumed)
+{
+    /* resume knows what it resumes: the checkpoint names the events it was
+     * learnt from; skipping them is only right on the same recording */
+    sodnf_node_t *d = *dp;
+    char err[SODNF_PATH_MAX + 256];
+    int usage;
+    int64_t learnt = sodnf_pipeline_skipping(sodnf_node_pipeline(d));
+    *learnt_out = 0;
+    if (learnt > 0) {
+        sodnf_node_source_t src;
+        sodnf_node_resumed_source(d, &src);
+        uint64_t h = 0;
+        const char *why = NULL;
+        if (src.kind == SODNF_SOURCE_LIVE)
+            why = "it was learnt live, not from this recording";
+        else if (src.kind == SODNF_SOURCE_LOG) {
+            if (sodnf_log_prefix_hash(op->replay, src.events, &h, err, sizeof err) < 0 &&
+                sodnf_err_kind(errno) != SODNF_ERR_DAMAGED) {
+                /* the recording could not be read again: that says
+                 * nothing about the checkpoint */
+                cli_eprintf("sodnfd: %s\nsodnfd: nothing learnt, nothing written; the checkpoint is left "
+                                "as it is\n", err);
+                return 1;
+            }
+            if (h != src.hash)
+                why = "it was learnt from another recording (the first events differ)";
+        }
+        if (why && !op->resume_other) {
+            cli_eprintf("sodnfd: refusing checkpoint %s: %s\nsodnfd: it is left as it is; --resume_other "
+                            "goes on learning from %s (skipping nothing), --fresh starts anew\n",
+                    o->checkpoint, why, op->replay);
+            return 1;
+        }
+        if (why) {
+            cli_eprintf("sodnfd: %s; learning goes on from the start of %s\n", why, op->replay);
+            sodnf_node_resume_other(d);
+            learnt = 0;
+        } else if (src.kind == SODNF_SOURCE_UNKNOWN && op->resume_other) {
+            /* an older release's checkpoint says nothing of its recording:
+             * --resume_other is then taken at its word */
+            cli_eprintf("sodnfd: the checkpoint does not record its recording (an older release); "
+                            "--resume_other: learning goes on from the start of %s\n", op->replay);
+            sodnf_node_resume_other(d);
+            learnt = 0;
+        } else if (src.kind == SODNF_SOURCE_UNKNOWN)
+            cli_eprintf("sodnfd: the checkpoint does not record its recording (an older release): "
+                            "taken to be %s (--resume_other if it is another)\n", op->replay);
+        /* the centroids before the checkpoint come from the earlier OUT:
+         * it must be the one the checkpoint was saved with. Missing (a
+         * failed write left none) or another run's: learn again from the
+         * start, so that OUT holds every centroid, never a merge */
+        char prev[SODNF_PATH_MAX + 320];
+        if (learnt > 0 && !(sodnf_node_earlier_output(op->out, prev, sizeof prev) == 0 && sodnf_node_earlier_matches(prev, &src, learnt, o))) {
+            cli_eprintf("sodnfd: the checkpoint holds %" PRId64 " presentations, but %s does not hold their "
+                            "centroids (missing, or another run's output): learning again from the start of %s\n",
+                    learnt, op->out, op->replay);
+            sodnf_node_destroy(d);
+            opts_t fresh = *op;
+            fresh.fresh = 1;
+            *dp = d = start_node(o, pp, &fresh, NULL, out, 1, resumed, &usage);
+            if (!d)
+                return 1;
+            learnt = 0;
+        }
+    }
+    *learnt_out = learnt;
+    return 0;
+}
+
 /* Replay: the log is read by the project's own reader (a damaged log is an
  * error with its offset, never taken for its end), every event goes to
  * the node, every output to OUT (written beside it and renamed into place
@@ -337,73 +413,13 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         sodnf_log_writer_abort(&lw);
         return d || usage ? 2 : 1;
     }
-    /* resume knows what it resumes: the checkpoint names the events it was
-     * learnt from; skipping them is only right on the same recording */
-    int64_t learnt = sodnf_pipeline_skipping(sodnf_node_pipeline(d));
-    if (learnt > 0) {
-        sodnf_node_source_t src;
-        sodnf_node_resumed_source(d, &src);
-        uint64_t h = 0;
-        const char *why = NULL;
-        if (src.kind == SODNF_SOURCE_LIVE)
-            why = "it was learnt live, not from this recording";
-        else if (src.kind == SODNF_SOURCE_LOG) {
-            if (sodnf_log_prefix_hash(op->replay, src.events, &h, err, sizeof err) < 0 &&
-                sodnf_err_kind(errno) != SODNF_ERR_DAMAGED) {
-                /* the recording could not be read again: that says
-                 * nothing about the checkpoint */
-                cli_eprintf("sodnfd: %s\nsodnfd: nothing learnt, nothing written; the checkpoint is left "
-                                "as it is\n", err);
-                sodnf_node_destroy(d);
-                sodnf_log_close(rd);
-                sodnf_log_writer_abort(&lw);
-                return 1;
-            }
-            if (h != src.hash)
-                why = "it was learnt from another recording (the first events differ)";
-        }
-        if (why && !op->resume_other) {
-            cli_eprintf("sodnfd: refusing checkpoint %s: %s\nsodnfd: it is left as it is; --resume_other "
-                            "goes on learning from %s (skipping nothing), --fresh starts anew\n",
-                    o->checkpoint, why, op->replay);
-            sodnf_node_destroy(d);
-            sodnf_log_close(rd);
-            sodnf_log_writer_abort(&lw);
-            return 1;
-        }
-        if (why) {
-            cli_eprintf("sodnfd: %s; learning goes on from the start of %s\n", why, op->replay);
-            sodnf_node_resume_other(d);
-            learnt = 0;
-        } else if (src.kind == SODNF_SOURCE_UNKNOWN && op->resume_other) {
-            /* an older release's checkpoint says nothing of its recording:
-             * --resume_other is then taken at its word */
-            cli_eprintf("sodnfd: the checkpoint does not record its recording (an older release); "
-                            "--resume_other: learning goes on from the start of %s\n", op->replay);
-            sodnf_node_resume_other(d);
-            learnt = 0;
-        } else if (src.kind == SODNF_SOURCE_UNKNOWN)
-            cli_eprintf("sodnfd: the checkpoint does not record its recording (an older release): "
-                            "taken to be %s (--resume_other if it is another)\n", op->replay);
-        /* the centroids before the checkpoint come from the earlier OUT:
-         * it must be the one the checkpoint was saved with. Missing (a
-         * failed write left none) or another run's: learn again from the
-         * start, so that OUT holds every centroid, never a merge */
-        char prev[SODNF_PATH_MAX + 320];
-        if (learnt > 0 && !(sodnf_node_earlier_output(op->out, prev, sizeof prev) == 0 && sodnf_node_earlier_matches(prev, &src, learnt, o))) {
-            cli_eprintf("sodnfd: the checkpoint holds %" PRId64 " presentations, but %s does not hold their "
-                            "centroids (missing, or another run's output): learning again from the start of %s\n",
-                    learnt, op->out, op->replay);
-            sodnf_node_destroy(d);
-            opts_t fresh = *op;
-            fresh.fresh = 1;
-            if (!(d = start_node(o, pp, &fresh, NULL, out, 1, &resumed, &usage))) {
-                sodnf_log_close(rd);
-                sodnf_log_writer_abort(&lw);
-                return 1;
-            }
-            learnt = 0;
-        }
+    int64_t learnt = 0;
+    int rc = replay_resumes(o, pp, op, &d, out, &learnt, &resumed);
+    if (rc) {
+        sodnf_node_destroy(d);
+        sodnf_log_close(rd);
+        sodnf_log_writer_abort(&lw);
+        return rc;
     }
     say_resumed(o, pp, d, resumed, 1);
     cli_eprintf("sodnfd: replaying %s, n_som %d, n_obs %d, seed %" PRIu64 "\n", op->replay,

@@ -13,7 +13,7 @@
 extern "C" {
 #endif
 
-typedef struct {
+typedef struct sodnf_centroids {
     int n;
     int64_t *demo_index, *utime;
     char **label;
@@ -64,7 +64,7 @@ int sodnf_vectors_write_row(FILE *f, const char *label, const float *x, int dim)
 void sodnf_vectors_free(sodnf_vectors_t *v);
 
 /* A map from labels to criterion values: "label,value" lines ('#' comments). */
-typedef struct {
+typedef struct sodnf_labelmap {
     int n;
     char **key, **value;
 } sodnf_labelmap_t;

@@ -107,6 +107,74 @@ void sodnf_group_circular_quantiles(const double *x, int m, double n, const doub
  * agrees. */
 double sodnf_group_agreement(const sodnf_group_result_t *r, const int *crit, int *exact);
 
+/* ---- a trial scored against a criterion (src/offline/group_score.c) ----
+ * Every readout of the field and every baseline, as one table: methods x
+ * metrics, over the presentations [from, to) whose population has a
+ * criterion value. */
+enum {
+    SODNF_SCORE_GROUPS,  /* the field's own groups (above), one cluster for invalid centroids */
+    SODNF_SCORE_RING,    /* the ring cut into k arcs (k: the criterion's values) */
+    SODNF_SCORE_KMEANS,  /* k-means on the vectors of the scored range (given k) */
+    SODNF_SCORE_PLACES,  /* the k-free places: the modes of the centres' density */
+    SODNF_SCORE_SOM,     /* a SOM ring of the field's size on every vector in order, cut into k arcs */
+    SODNF_SCORE_ONLINE,  /* the daemon's own places, as published */
+    SODNF_SCORE_GWR,     /* a GWR network on every vector in order, its winners in k groups */
+    SODNF_SCORE_OKMEANS, /* online k-means with fixed k on every vector in order */
+    SODNF_SCORE_METHODS
+};
+enum { SODNF_SCORE_ARI, SODNF_SCORE_NMI, SODNF_SCORE_PURITY, SODNF_SCORE_METRICS };
+
+typedef struct {
+    double v[SODNF_SCORE_METHODS][SODNF_SCORE_METRICS];
+    int have[SODNF_SCORE_METHODS];  /* groups, ring and places always */
+    int count[SODNF_SCORE_METHODS]; /* places found, online ids used, GWR nodes (0 for the rest) */
+    double nn_ari, nn_accuracy;     /* the supervised ceiling: 1-NN leaving each subject out */
+    int have_nn;
+    double auroc_novelty, auroc_distance; /* labels outside `seen`: novelty, place distance */
+    int have_auroc;
+} sodnf_group_scores_t;
+
+/* k-means of n vectors of dim (k clusters, the best of `attempts`, seeded):
+ * labels 0..k-1; 0, or -1. The tools give OpenCV's (the libraries do not
+ * link it). */
+typedef int (*sodnf_group_kmeans_fn)(const float *x, int n, int dim, int k, int attempts, unsigned long seed,
+                                     int *labels);
+typedef void (*sodnf_group_note_fn)(void *user, const char *msg);
+
+enum { SODNF_BASELINE_KMEANS = 1, SODNF_BASELINE_SOM = 2, SODNF_BASELINE_GWR = 4, SODNF_BASELINE_OKMEANS = 8 };
+
+struct sodnf_centroids;
+typedef struct {
+    const struct sodnf_centroids *c; /* the trial's centroid table */
+    const float *x;       /* its vectors, c->n x dim, for the baselines and the ceiling (else NULL) */
+    int dim;
+    const char *const *labels; /* c->n labels, for seen and subjects */
+    const int *pop;       /* c->n: each presentation's population, -1 none */
+    const int *crit;      /* npop: each population's criterion value 0..nval-1, -1 not scored */
+    int nval;
+    const int *groups;    /* c->n: each presentation's field group (0..ngroups) */
+    int ngroups;          /* their number, the one for invalid centroids included */
+    long from, to;        /* the scored range */
+    double places_width, places_floor; /* the k-free readout's kernel (x median peak) and floor */
+    unsigned long seed;
+    int baseline;         /* SODNF_BASELINE_* bits */
+    double gwr_activity;  /* the GWR's a_T (0: its default) */
+    const struct sodnf_labelmap *subjects; /* label -> subject for the ceiling, or NULL */
+    const struct sodnf_labelmap *seen;     /* labels learnt from, for the AUROC, or NULL */
+    sodnf_group_kmeans_fn kmeans;          /* NULL: no k-means baseline, no GWR grouping */
+    const char *source;                    /* the vectors' file, named in notes */
+    sodnf_group_note_fn note;              /* what failed, said (may be NULL) */
+    void *user;
+} sodnf_group_score_input_t;
+
+/* Score in against its criterion into out. Never fails: a baseline that
+ * cannot run is left out (have 0) and said through note. */
+void sodnf_group_score(const sodnf_group_score_input_t *in, sodnf_group_scores_t *out);
+/* A method's name in tables ("groups", "ring", "kmeans", "places", "som",
+ * "online", "gwr", "okmeans") and a metric's ("ari", "nmi", "purity"). */
+const char *sodnf_group_method_name(int m);
+const char *sodnf_group_metric_name(int k);
+
 #ifdef __cplusplus
 }
 #endif
