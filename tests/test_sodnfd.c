@@ -666,6 +666,32 @@ static void test_one_arm_release_checkpoint(void **state)
     assert_non_null(strstr(slurp(said), "resumed"));
 }
 
+/* A person in profile (the MediaPipe fixture: the left arm never seen):
+ * the movement is read from the right arm, presented, and the summary says
+ * that the arm counters count arms, not rejected frames. */
+static void test_one_arm_out_of_view(void **state)
+{
+    (void)state;
+    char imp[256], bin[256], cmd[2048], in[200], out[200], said[200];
+    tool("sodnf-import", imp, sizeof imp);
+    tool("sodnfd", bin, sizeof bin);
+    snprintf(in, sizeof in, "%s/profile.lcmlog", dir);
+    snprintf(out, sizeof out, "%s/profile_out.lcmlog", dir);
+    snprintf(said, sizeof said, "%s/profile.txt", dir);
+    snprintf(cmd, sizeof cmd, "%s mediapipe tests/fixtures/mediapipe/vtest_walk.json --out %s 2>/dev/null", imp, in);
+    assert_int_equal(run(cmd), 0);
+    snprintf(cmd, sizeof cmd, "rm -f %s; %s --replay %s --out %s 2>%s", out, bin, in, out, said);
+    assert_int_equal(run(cmd), 0);
+    const char *t = slurp(said);
+    assert_non_null(strstr(t, "presentations 1,"));
+    assert_non_null(strstr(t, "arm.not_tracked 40"));
+    assert_non_null(strstr(t, "arm.* counts arms not read: a frame with one arm read is kept (0 frames rejected"));
+    /* one arm read by choice: no such line */
+    snprintf(cmd, sizeof cmd, "rm -f %s; %s --replay %s --out %s --side right 2>%s", out, bin, in, out, said);
+    assert_int_equal(run(cmd), 0);
+    assert_null(strstr(slurp(said), "counts arms not read"));
+}
+
 static void test_refuses_bad_checkpoint_without_touching_it(void **state)
 {
     (void)state;
@@ -1055,6 +1081,7 @@ int main(void)
         cmocka_unit_test(test_refuses_bad_checkpoint_without_touching_it),
         cmocka_unit_test(test_old_checkpoint_resume_other),
         cmocka_unit_test(test_one_arm_release_checkpoint),
+        cmocka_unit_test(test_one_arm_out_of_view),
         cmocka_unit_test(test_multicast_end_to_end),
         cmocka_unit_test(test_udp_drops_counted),
         cmocka_unit_test(test_mark_live),

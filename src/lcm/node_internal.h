@@ -3,7 +3,8 @@
 /*
  * The node's state, shared by the files that make it up (src/lcm/node.c:
  * messages in and out; node_saver.c: the checkpoint written off the frame
- * path; node_losses.c: what was lost before it reached us). Not
+ * path; node_losses.c: what was lost before it reached us; node_status.c:
+ * the counters said). Not
  * installed; the names are macros for sodnf_node_* symbols.
  */
 #include <stdint.h>
@@ -72,6 +73,9 @@ struct sodnf_node {
 #define reap sodnf_node_reap
 #define snapshot_extra sodnf_node_snapshot_extra
 #define count_gaps sodnf_node_count_gaps
+#define publish sodnf_node_publish
+#define publish_places sodnf_node_publish_places
+#define publish_status sodnf_node_publish_status
 /* monotonic seconds */
 double wall_now(void);
 /* Save, count and say (node_saver.c): in the background (a forked writer)
@@ -81,6 +85,11 @@ void checkpoint_now(sodnf_node_t *d, int background, const char *then);
 void reap(sodnf_node_t *d, int block);
 /* A checkpoint's extra counters (EXTRA_N of them) from d. */
 void snapshot_extra(const sodnf_node_t *d, uint64_t *extra);
+/* One encoded message of len bytes in d->buf, on channel ch, live or to
+ * the replay's log (node.c); the place table and the status (node_status.c). */
+void publish(sodnf_node_t *d, const char *ch, int len);
+void publish_places(sodnf_node_t *d);
+void publish_status(sodnf_node_t *d);
 /* A frame of body at utime: the followed body's lost frames (node_losses.c). */
 void count_gaps(sodnf_node_t *d, int64_t utime, int64_t body);
 

@@ -1,0 +1,132 @@
+/*
+ * The node's status: every counter that says something was refused, by
+ * reason (arms not read, messages, segments, the pipeline, checkpoints,
+ * what was lost), as the status message says it and as the stop's
+ * summary prints it.
+ */
+#include "node_internal.h"
+
+#include <inttypes.h>
+#include <string.h>
+
+#include "sodnf/lcm/msg.h"
+#include "sodnf/platform.h"
+#include "sodnf_status_t.h"
+
+/* status_t reasons: every counter that says something was refused */
+static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
+{
+    char (*name_store)[40] = d->reason_names;
+    int n = 0;
+    sodnf_arm_t *arm = sodnf_pipeline_arm(d->pl);
+    sodnf_segment_t *sg = sodnf_pipeline_segment(d->pl);
+    for (int r = 1; r < SODNF_ARM_REJECT_COUNT && n < 32; r++, n++) {
+        snprintf(name_store[n], sizeof name_store[n], "arm.%s", sodnf_arm_reject_name(r));
+        counts[n] = (int64_t)sodnf_arm_rejected(arm, r);
+    }
+    for (int s = 1; s < SODNF_MSG_BAD_COUNT && n < 32; s++, n++) {
+        snprintf(name_store[n], sizeof name_store[n], "msg.%s", sodnf_msg_status_name(s));
+        counts[n] = (int64_t)d->count[SODNF_NODE_MSG_BASE + s];
+    }
+    for (int r = 1; r < SODNF_SEGMENT_REASON_COUNT && n < 32; r++, n++) {
+        snprintf(name_store[n], sizeof name_store[n], "segment.%s", sodnf_segment_reason_name(r));
+        counts[n] = (int64_t)sodnf_segment_count(sg, r);
+    }
+    int pc[] = {SODNF_PIPE_OTHER_BODY, SODNF_PIPE_BAD_MARKERS, SODNF_PIPE_VECTOR_REJECTED};
+    for (int i = 0; i < 3 && n < 32; i++, n++) {
+        snprintf(name_store[n], sizeof name_store[n], "pipeline.%s", sodnf_pipeline_counter_name(pc[i]));
+        counts[n] = (int64_t)sodnf_pipeline_count(d->pl, pc[i]);
+    }
+    if (n < 32) {
+        snprintf(name_store[n], sizeof name_store[n], "checkpoint.failed");
+        counts[n++] = (int64_t)d->count[SODNF_NODE_CHECKPOINT_FAILED];
+    }
+    if (n < 32) {
+        snprintf(name_store[n], sizeof name_store[n], "checkpoint.withheld");
+        counts[n++] = (int64_t)d->withheld;
+    }
+    if (n < 32) {
+        snprintf(name_store[n], sizeof name_store[n], "input.frames_missing");
+        counts[n++] = d->frames_missing;
+    }
+    if (n < 32 && d->udp_watch) {
+        int64_t now = sodnf_platform_udp_drops(d->sock_ino, d->n_sock);
+        if (now >= d->udp_base)
+            d->udp_dropped = now - d->udp_base;
+        snprintf(name_store[n], sizeof name_store[n], "lcm.udp_dropped");
+        counts[n++] = d->udp_dropped;
+    }
+    for (int i = 0; i < n; i++)
+        names[i] = name_store[i];
+    for (int i = n; i < 32; i++) {
+        names[i] = (char *)"";
+        counts[i] = 0;
+    }
+    return n;
+}
+
+void publish_status(sodnf_node_t *d)
+{
+    sodnf_status_t m;
+    memset(&m, 0, sizeof m);
+    m.utime = d->now_utime;
+    m.frames_received = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_FRAMES);
+    m.frames_accepted = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_ACCEPTED);
+    m.frames_rejected = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_REJECTED);
+    m.num_reasons = fill_reasons(d, m.reason_name, m.reason_count);
+    m.demonstrations = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_DEMOS);
+    m.presentations = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_PRESENTATIONS);
+    m.published = (int64_t)d->count[SODNF_NODE_PUBLISHED];
+    uint64_t bad = 0;
+    for (int s = 1; s < SODNF_MSG_BAD_COUNT; s++)
+        bad += d->count[SODNF_NODE_MSG_BASE + s];
+    m.bad_messages = (int64_t)bad;
+    m.seed = (int64_t)d->pp.eng.seed;
+    m.config = d->config;
+    m.checkpoints = (int64_t)d->count[SODNF_NODE_CHECKPOINTS];
+    m.checkpoint_utime = d->checkpoint_utime;
+    publish(d, d->o.status_channel, sodnf_status_t_encode(d->buf, 0, d->bufcap, &m));
+    publish_places(d);
+}
+
+void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
+{
+    sodnf_pipeline_t *pl = d->pl;
+    fprintf(f, "sodnfd: frames %" PRIu64 " (accepted %" PRIu64 ", rejected %" PRIu64
+               ", other bodies %" PRIu64 "), markers %" PRIu64 ", demonstrations %" PRIu64
+               ", presentations %" PRIu64 ", published %" PRIu64 ", checkpoints %" PRIu64 "\n",
+            sodnf_pipeline_count(pl, SODNF_PIPE_FRAMES), sodnf_pipeline_count(pl, SODNF_PIPE_ACCEPTED),
+            sodnf_pipeline_count(pl, SODNF_PIPE_REJECTED), sodnf_pipeline_count(pl, SODNF_PIPE_OTHER_BODY),
+            sodnf_pipeline_count(pl, SODNF_PIPE_MARKERS), sodnf_pipeline_count(pl, SODNF_PIPE_DEMOS),
+            sodnf_pipeline_count(pl, SODNF_PIPE_PRESENTATIONS), d->count[SODNF_NODE_PUBLISHED],
+            d->count[SODNF_NODE_CHECKPOINTS]);
+    char *names[32];
+    int64_t counts[32];
+    int n = fill_reasons(d, names, counts);
+    int any = 0;
+    for (int i = 0; i < n; i++)
+        if (counts[i]) {
+            fprintf(f, "%s%s %" PRId64, any ? ", " : "sodnfd: refused: ", names[i], counts[i]);
+            any = 1;
+        }
+    if (any)
+        fprintf(f, "\n");
+    uint64_t arms_lost = 0;
+    for (int r = 1; r < SODNF_ARM_REJECT_COUNT; r++)
+        arms_lost += sodnf_arm_rejected(sodnf_pipeline_arm(pl), r);
+    if (d->pp.arm.side == SODNF_ARM_BOTH && arms_lost > sodnf_pipeline_count(pl, SODNF_PIPE_REJECTED))
+        fprintf(f, "sodnfd: arm.* counts arms not read: a frame with one arm read is kept (%" PRIu64
+                   " frames rejected, neither arm read)\n",
+                sodnf_pipeline_count(pl, SODNF_PIPE_REJECTED));
+    if (d->count[SODNF_NODE_PUBLISH_FAILED])
+        fprintf(f, "sodnfd: %" PRIu64 " publications failed\n", d->count[SODNF_NODE_PUBLISH_FAILED]);
+    if (d->frames_missing)
+        fprintf(f, "sodnfd: about %" PRId64 " frames of the followed body never arrived (gaps in its frame times: "
+                   "lost by the tracker, the network or LCM)\n",
+                d->frames_missing);
+    if (d->udp_dropped) /* read by fill_reasons above */
+            fprintf(f, "sodnfd: %" PRId64 " datagrams dropped by the kernel before LCM read them: input lost under "
+                       "load (a larger net.core.rmem_max and LCM's recv_buf_size, or a slower sender)\n",
+                    d->udp_dropped);
+}
+
