@@ -565,6 +565,118 @@ static void check_learning(learn_cfg_t *L)
     sodnf_destroy(s);
 }
 
+/* The fit is read from the weights as they were before the presentation
+ * learnt (docs/model.md: novelty = 1 - fit): cos(q^, W0 [u]+) over the
+ * final field u, worked here from the weights taken before presenting and
+ * the last step's u, for both engines; a recognition (no learning) reads
+ * the same weights and gives the same fit for the same field. */
+typedef struct {
+    double u[2048];
+    int n;
+} last_u_t;
+
+static void keep_u(int step, const double *u, int n, void *user)
+{
+    (void)step;
+    last_u_t *L = user;
+    L->n = n;
+    memcpy(L->u, u, sizeof(double) * (size_t)n);
+}
+
+static void test_fit_before_learning(void **state)
+{
+    (void)state;
+    for (int engine = SODNF_ENGINE_DIRECT; engine <= SODNF_ENGINE_GRAM; engine++) {
+        sodnf_params_t p;
+        sodnf_params_default(&p);
+        p.n_som = 256;
+        p.n_obs = 40;
+        p.engine = engine;
+        p.tau_a = 20; /* learning large enough to move the fit */
+        sodnf_t *s = make(&p);
+        sodnf_rng_t r;
+        sodnf_rng_seed(&r, 11);
+        float protos[3 * 40], q[40];
+        sodnf_synth_prototypes(protos, 3, 40, &r);
+        static float w0[256 * 40];
+        static last_u_t L;
+        sodnf_set_step_hook(s, keep_u, &L);
+        int checked = 0;
+        for (int t = 0; t < 30; t++) {
+            sodnf_synth_sample(protos + (t % 3) * 40, 40, 0.3, &r, q);
+            sodnf_sol_get_weights(sodnf_sol(s), w0);
+            sodnf_peak_t pk;
+            assert_int_equal(sodnf_present(s, q, &pk), 0);
+            double qn = 0, c[40] = {0}, cq = 0, cc = 0;
+            for (int i = 0; i < 40; i++)
+                qn += (double)q[i] * q[i];
+            for (int j = 0; j < 256; j++)
+                if (L.u[j] > 0)
+                    for (int i = 0; i < 40; i++)
+                        c[i] += L.u[j] * w0[i + j * 40];
+            for (int i = 0; i < 40; i++) {
+                cq += c[i] * q[i] / sqrt(qn);
+                cc += c[i] * c[i];
+            }
+            double want = cc > 0 ? cq / sqrt(cc) : 0;
+            assert_close(pk.fit, want, 2e-5);
+            /* the weights the fit came from are not the ones after
+             * learning: read from those, the fit would differ */
+            static float w1[256 * 40];
+            sodnf_sol_get_weights(sodnf_sol(s), w1);
+            double c1[40] = {0}, cq1 = 0, cc1 = 0;
+            for (int j = 0; j < 256; j++)
+                if (L.u[j] > 0)
+                    for (int i = 0; i < 40; i++)
+                        c1[i] += L.u[j] * w1[i + j * 40];
+            for (int i = 0; i < 40; i++) {
+                cq1 += c1[i] * q[i] / sqrt(qn);
+                cc1 += c1[i] * c1[i];
+            }
+            checked += cc > 0 && fabs((cc1 > 0 ? cq1 / sqrt(cc1) : 0) - want) > 1e-3;
+        }
+        assert_true(checked > 20);
+        sodnf_destroy(s);
+    }
+}
+
+/* Novelty is high for the first presentations of a cluster the field has
+ * not seen and low for a learnt one (hand-built clusters): read before
+ * learning, a new type's first presentation is never already familiar. */
+static void test_new_cluster_is_novel(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_som = 512;
+    p.n_obs = 60;
+    sodnf_t *s = make(&p);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 5);
+    float protos[3 * 60], q[60];
+    sodnf_synth_prototypes(protos, 3, 60, &r);
+    sodnf_peak_t pk;
+    /* two clusters learnt, 40 presentations each */
+    for (int t = 0; t < 80; t++) {
+        sodnf_synth_sample(protos + (t % 2) * 60, 60, 0.2, &r, q);
+        assert_int_equal(sodnf_present(s, q, &pk), 0);
+    }
+    double known = 0, fresh;
+    for (int t = 0; t < 10; t++) {
+        sodnf_synth_sample(protos + (t % 2) * 60, 60, 0.2, &r, q);
+        assert_int_equal(sodnf_present(s, q, &pk), 0);
+        known += (1 - pk.fit) / 10;
+    }
+    sodnf_synth_sample(protos + 2 * 60, 60, 0.2, &r, q);
+    assert_int_equal(sodnf_present(s, q, &pk), 0);
+    fresh = 1 - pk.fit;
+    print_message("novelty: known %.3f, the new cluster's first %.3f\n", known, fresh);
+    assert_true(known < 0.25);
+    assert_true(fresh > 0.5);
+    assert_true(fresh > 3 * known);
+    sodnf_destroy(s);
+}
+
 static void test_learning_separates_classes(void **state)
 {
     (void)state;
@@ -599,6 +711,8 @@ int main(void)
         cmocka_unit_test(test_anneal_schedules),
         cmocka_unit_test(test_use_anneal_matches_reference),
         cmocka_unit_test(test_use_anneal_state_and_keys),
+        cmocka_unit_test(test_fit_before_learning),
+        cmocka_unit_test(test_new_cluster_is_novel),
         cmocka_unit_test(test_learning_separates_classes),
         cmocka_unit_test(test_learning_with_extensions),
     };

@@ -24,8 +24,10 @@ typedef struct {
                             * -1 if nothing is active or the weights cancel */
     double peak;           /* max u over the ring (also when nothing is active) */
     double fit;            /* set by sodnf_present: cosine of the input and what the
-                            * active region's weights give back, a [u]+ (1: the
-                            * region holds the input exactly); 0 if nothing is active */
+                            * final active region's weights, as they were before
+                            * this presentation learnt from it, give back, a [u]+
+                            * (1: the region held the input exactly); 0 if nothing
+                            * is active */
 } sodnf_peak_t;
 
 /* Locate the active region(s) of u (length n >= 1). */

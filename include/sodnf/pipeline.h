@@ -75,7 +75,8 @@ typedef struct {
     const double *raw;     /* ... and the resampled one before scaling and centring */
     int skipped;           /* a vector the resumed checkpoint already holds */
     int32_t place;         /* presented: its place id (sodnf/places.h), -1 none */
-    double novelty;        /* presented: 1 - centroid.fit (0: held exactly; 1: nothing answered) */
+    double novelty;        /* presented: 1 - centroid.fit, the fit of the weights before this
+                            * presentation learnt (0: held exactly; 1: nothing answered) */
     double place_distance; /* presented: peak widths to the nearest known place; NaN: none yet */
     int places_changed;    /* presented, and the place table changed */
 } sodnf_pipeline_out_t;

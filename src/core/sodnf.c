@@ -24,6 +24,12 @@ struct sodnf {
      * (n_som each; NULL when off) */
     double *use, *rate;
     double *bias; /* recruit: the drive each step adds (n_som; NULL when off) */
+    /* direct engine: each column as it was before this presentation first
+     * updated it (n_som x n_obs; saved[j]: column j is in it), so the fit
+     * is read from the state before learning; the gram engine keeps the
+     * old columns until the presentation's end anyway */
+    float *before;
+    unsigned char *saved;
     sodnf_step_fn hook;
     void *hook_user;
 };
@@ -59,6 +65,8 @@ void sodnf_destroy(sodnf_t *s)
     free(s->up);
     free(s->drive);
     free(s->active);
+    free(s->before);
+    free(s->saved);
     free(s->use);
     free(s->rate);
     free(s->bias);
@@ -126,6 +134,10 @@ sodnf_t *sodnf_create(const sodnf_params_t *p, char *err, size_t errlen)
     s->up = malloc(sizeof(double) * (size_t)p->n_som);
     s->drive = malloc(sizeof(double) * (size_t)p->n_som);
     s->active = malloc(sizeof(int) * (size_t)p->n_som);
+    if (s->p.engine != SODNF_ENGINE_GRAM &&
+        (!(s->before = malloc(sizeof(float) * (size_t)p->n_som * (size_t)p->n_obs)) ||
+         !(s->saved = calloc((size_t)p->n_som, 1))))
+        goto fail;
     if (!s->qhat || !s->up || !s->drive || !s->active)
         goto fail;
     memset(s->qhat, 0, sizeof(float) * m);
@@ -172,8 +184,15 @@ double sodnf_eta_for(const sodnf_t *s, int64_t t)
     return eta * schedule(s->p.anneal_lr_start, s->p.T_anneal, t);
 }
 
-/* cos(q^, a [u]+): how well the active region's weights give the input
- * back (one read of the active columns, after the presentation) */
+/* Column j as it was before this presentation's learning. */
+static const float *column_before(const sodnf_t *s, int j)
+{
+    return s->saved && s->saved[j] ? s->before + (size_t)j * (size_t)s->p.n_obs : sodnf_sol_column(s->sol, j);
+}
+
+/* cos(q^, a [u]+) with the weights as they were before the presentation
+ * learnt from q: how well what the field had learnt gives the input back
+ * (one read of the final region's columns) */
 static double readout_fit(sodnf_t *s, int n_active)
 {
     const double *u = sodnf_dnf_u(s->dnf);
@@ -185,7 +204,7 @@ static double readout_fit(sodnf_t *s, int n_active)
         double ci = 0;
         for (int k = 0; k < n_active; k++) {
             int j = s->active[k];
-            ci += u[j] * sodnf_sol_column(s->sol, j)[i];
+            ci += u[j] * column_before(s, j)[i];
         }
         cq += ci * s->qhat[i];
         cc += ci * ci;
@@ -232,6 +251,9 @@ static int present(sodnf_t *s, const float *q, int learn, sodnf_peak_t *out)
     int gram = s->p.engine == SODNF_ENGINE_GRAM;
     if (gram)
         sodnf_sol_gram_begin(s->sol, s->qhat);
+    int keep = learn && s->saved; /* the direct engine writes columns in place */
+    if (keep)
+        memset(s->saved, 0, (size_t)n);
     sodnf_dnf_reset(s->dnf);
     for (int step = 1; step <= s->p.c_T; step++) {
         const double *u = sodnf_dnf_u(s->dnf);
@@ -261,6 +283,14 @@ static int present(sodnf_t *s, const float *q, int learn, sodnf_peak_t *out)
             s->active[na] = j;
             na += s->up[j] > 0;
         }
+        /* the columns this step's Hebbian term changes, as they were */
+        for (int k = 0; keep && k < na; k++) {
+            int a = s->active[k];
+            if (!s->saved[a]) {
+                memcpy(s->before + (size_t)a * (size_t)nobs, sodnf_sol_column(s->sol, a), sizeof(float) * (size_t)nobs);
+                s->saved[a] = 1;
+            }
+        }
         /* Both updates read the state at the start of the step: sodnf_sol_step
          * computes the drive and the Hebbian term from the old u and old
          * weights; the field update does not read the weights. */
@@ -276,16 +306,17 @@ static int present(sodnf_t *s, const float *q, int learn, sodnf_peak_t *out)
         if (s->hook)
             s->hook(step, sodnf_dnf_u(s->dnf), n, s->hook_user);
     }
-    /* without learning nothing was touched: G and the weights stand */
-    if (gram && learn)
-        sodnf_sol_gram_end(s->sol, s->qhat);
     const double *u = sodnf_dnf_u(s->dnf);
     sodnf_centroid_find(u, n, s->p.l_min, out);
     int na = 0;
     for (int j = 0; j < n; j++)
         if (u[j] > 0)
             s->active[na++] = j;
+    /* before the gram engine writes this presentation's columns back */
     out->fit = readout_fit(s, na);
+    /* without learning nothing was touched: G and the weights stand */
+    if (gram && learn)
+        sodnf_sol_gram_end(s->sol, s->qhat);
     if (learn && s->use && na > 0) {
         /* each active neuron's share of the peak's height: a neuron at
          * the top has been used once, one at its edge a little */
