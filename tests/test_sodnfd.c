@@ -96,16 +96,26 @@ static void good_frame(sodnf_joints_frame_t *f, int64_t t, double phase)
     }
 }
 
+/* field snapshots received: how many, and how many of a presentation's last step */
+typedef struct {
+    int n, last, c_T;
+} fields_t;
+
 static void on_field(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {
-    (void)rb;
     (void)ch;
-    ++*(int *)user;
+    fields_t *F = user;
+    sodnf_field_t m;
+    assert_int_equal(sodnf_msg_decode_field(rb->data, (int)rb->data_size, &m), SODNF_MSG_OK);
+    F->n++;
+    F->last += m.step == F->c_T;
+    sodnf_field_t_decode_cleanup(&m);
 }
 
 /* Live, the field channel's rate is the daemon's to limit: a viewer never
  * slows learning. Two presentations of 60 steps, a snapshot every step
- * asked for: with no limit 120 go out, at 1 per second one. */
+ * asked for: with no limit 120 go out; at 1 per second the first one, and
+ * each presentation's settled field (its last step: the peak), always. */
 static void test_field_rate_limited_live(void **state)
 {
     (void)state;
@@ -121,7 +131,7 @@ static void test_field_rate_limited_live(void **state)
         char err[512];
         sodnf_node_t *d = sodnf_node_create(&o, &p, lcm, NULL, 0, err, sizeof err);
         assert_non_null(d);
-        int fields = 0;
+        fields_t fields = {0, 0, p.eng.c_T};
         lcm_subscribe(lcm, SODNF_MSG_CH_FIELD, on_field, &fields);
         unsigned char buf[8192];
         int64_t t = 1000000;
@@ -141,9 +151,10 @@ static void test_field_rate_limited_live(void **state)
         pump(lcm);
         assert_int_equal(sodnf_pipeline_count(sodnf_node_pipeline(d), SODNF_PIPE_PRESENTATIONS), 2);
         if (limited)
-            assert_int_equal(fields, 1);
+            assert_int_equal(fields.n, 1 + 2);
         else
-            assert_int_equal(fields, 2 * p.eng.c_T);
+            assert_int_equal(fields.n, 2 * p.eng.c_T);
+        assert_int_equal(fields.last, 2);
         sodnf_node_destroy(d);
         lcm_destroy(lcm);
     }
@@ -692,6 +703,52 @@ static void test_one_arm_out_of_view(void **state)
     assert_null(strstr(slurp(said), "counts arms not read"));
 }
 
+/* What a person at the robot reads: the first marker switching auto
+ * segmentation to markers, and each marked demonstration that gave no
+ * answer, with why (a START while one was open; one too short). */
+static void test_dropped_demonstrations_said(void **state)
+{
+    (void)state;
+    char bin[256], cmd[2048], in[200], out[200], said[200];
+    tool("sodnfd", bin, sizeof bin);
+    snprintf(in, sizeof in, "%s/drops.lcmlog", dir);
+    snprintf(out, sizeof out, "%s/drops_out.lcmlog", dir);
+    snprintf(said, sizeof said, "%s/drops.txt", dir);
+    lcm_eventlog_t *log = lcm_eventlog_create(in, "w");
+    assert_non_null(log);
+    int64_t t = 1000000;
+    sodnf_joints_frame_t f;
+    const char *labels[] = {"first", "second", "short"};
+    int frames[] = {10, 30, 3};
+    for (int k = 0; k < 3; k++) {
+        log_marker(log, SODNF_MSG_CH_MARKER, t, SODNF_SEGMENT_MARK_START, labels[k]);
+        for (int i = 0; i < frames[k]; i++, t += 33333) {
+            good_frame(&f, t, 0.1 * i + k);
+            log_frame(log, SODNF_MSG_CH_SKELETON, &f);
+        }
+        if (k > 0) /* the first one is still open when the second START comes */
+            log_marker(log, SODNF_MSG_CH_MARKER, t, SODNF_SEGMENT_MARK_END, "");
+        t += 500000;
+    }
+    lcm_eventlog_destroy(log);
+    snprintf(cmd, sizeof cmd, "rm -f %s; %s --replay %s --out %s --log_demos on 2>%s", out, bin, in, out, said);
+    assert_int_equal(run(cmd), 0);
+    const char *txt = slurp(said);
+    const char *sw = strstr(txt, "the first marker: demonstrations are cut by START and END markers");
+    const char *open_ = strstr(txt, "a demonstration dropped, nothing presented: a START came while it was open");
+    const char *shrt = strstr(txt, "a demonstration dropped, nothing presented: too short");
+    const char *demo = strstr(txt, "demo 0 second");
+    assert_non_null(sw);
+    assert_non_null(open_);
+    assert_non_null(shrt);
+    assert_non_null(demo);
+    assert_true(sw < open_ && open_ < demo && demo < shrt); /* in the order they happened */
+    /* without the demonstration lines (a replay's default) nothing is said */
+    snprintf(cmd, sizeof cmd, "rm -f %s; %s --replay %s --out %s 2>%s", out, bin, in, out, said);
+    assert_int_equal(run(cmd), 0);
+    assert_null(strstr(slurp(said), "a demonstration dropped"));
+}
+
 static void test_refuses_bad_checkpoint_without_touching_it(void **state)
 {
     (void)state;
@@ -1082,6 +1139,7 @@ int main(void)
         cmocka_unit_test(test_old_checkpoint_resume_other),
         cmocka_unit_test(test_one_arm_release_checkpoint),
         cmocka_unit_test(test_one_arm_out_of_view),
+        cmocka_unit_test(test_dropped_demonstrations_said),
         cmocka_unit_test(test_multicast_end_to_end),
         cmocka_unit_test(test_udp_drops_counted),
         cmocka_unit_test(test_mark_live),

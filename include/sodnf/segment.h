@@ -144,6 +144,9 @@ void sodnf_segment_finish(sodnf_segment_t *s);
 
 /* 1 while a demonstration is being collected. */
 int sodnf_segment_is_open(const sodnf_segment_t *s);
+/* 1 once markers cut the demonstrations (segment_mode markers, or auto
+ * after its first START). */
+int sodnf_segment_by_markers(const sodnf_segment_t *s);
 
 uint64_t sodnf_segment_count(const sodnf_segment_t *s, int reason);
 const char *sodnf_segment_reason_name(int reason);

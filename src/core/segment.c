@@ -93,6 +93,7 @@ uint64_t sodnf_segment_count(const sodnf_segment_t *s, int r)
 {
     return r >= 0 && r < SODNF_SEGMENT_REASON_COUNT ? s->count[r] : 0;
 }
+int sodnf_segment_by_markers(const sodnf_segment_t *s) { return s->markers; }
 int sodnf_segment_is_open(const sodnf_segment_t *s) { return s->state == OPEN; }
 
 const sodnf_config_key_t *sodnf_segment_params_keys(size_t *n)

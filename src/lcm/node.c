@@ -50,9 +50,10 @@ static const sodnf_config_key_t keys[] = {
     S(status_channel, "channel of status_t output"),
     S(places_channel, "channel of place_table_t output (the field's place table)"),
     K(publish_angles, SODNF_CONFIG_BOOL, 0, 1, "", "publish the arm angles of every frame"),
-    K(field_every, SODNF_CONFIG_INT, 0, 1 << 20, "steps", "field snapshot every this many steps (0: none)"),
+    K(field_every, SODNF_CONFIG_INT, 0, 1 << 20, "steps",
+      "field snapshot every this many steps, and always the last (0: none)"),
     K(field_max_rate, SODNF_CONFIG_DOUBLE, 0, 1e6, "Hz",
-      "live: at most this many field snapshots per second (0: no limit; replays write all)"),
+      "live: at most this many field snapshots per second, a presentation's last always sent (0: no limit; replays write all)"),
     K(status_every, SODNF_CONFIG_DOUBLE, 0.01, 86400, "s", "status message period"),
     {"log_demos", SODNF_CONFIG_ENUM, offsetof(sodnf_node_opts_t, log_demos), 0, 2, "",
      "a line on stderr per demonstration and a status line every log_every s: live only (auto), on, off",
@@ -143,13 +144,16 @@ double wall_now(void)
 static void on_step(int step, const double *u, int n, void *user)
 {
     sodnf_node_t *d = user;
-    if (d->o.field_every <= 0 || step % d->o.field_every != 0)
+    /* the settled field (the presentation's last step) always goes out:
+     * it is the one that shows the peak */
+    int last = step == d->pp.eng.c_T;
+    if (d->o.field_every <= 0 || (step % d->o.field_every != 0 && !last))
         return;
     /* live, the snapshots a viewer gets are limited in rate (wall clock):
      * learning never waits for them; a replay writes them all to its log */
     if (!d->replay && d->o.field_max_rate > 0) {
         double t = wall_now();
-        if (t - d->last_field_wall < 1.0 / d->o.field_max_rate)
+        if (t - d->last_field_wall < 1.0 / d->o.field_max_rate && !last)
             return;
         d->last_field_wall = t;
     }
@@ -476,6 +480,39 @@ static void say_demo(sodnf_node_t *d, const sodnf_pipeline_out_t *o, double took
                 o->demo_frames, dur, sodnf_vector_reject_name(o->vector_reject));
 }
 
+/* A demonstration the segmenter dropped while markers cut them, and the
+ * moment the first marker takes over from the hand speed (auto): said on
+ * the demonstration line's stream, so a person at the robot sees why a
+ * marked movement gave no answer. */
+static void say_segments(sodnf_node_t *d)
+{
+    static const struct {
+        int reason;
+        const char *why;
+    } drops[] = {
+        {SODNF_SEGMENT_TOO_SHORT, "too short (fewer than min_frames frames, or under min_duration)"},
+        {SODNF_SEGMENT_TOO_LONG, "too long (more than max_frames frames, or over max_duration)"},
+        {SODNF_SEGMENT_START_WHILE_OPEN, "a START came while it was open"},
+        {SODNF_SEGMENT_BODY_LOST, "the followed person was lost"},
+        {SODNF_SEGMENT_GAP, "its frames stopped for more than max_gap"},
+        {SODNF_SEGMENT_SUPERSEDED, "the first marker took over from the hand speed"},
+        {SODNF_SEGMENT_CANCELLED, "a CANCEL marker took it back"},
+    };
+    const sodnf_segment_t *sg = sodnf_pipeline_segment(d->pl);
+    int markers = sodnf_segment_by_markers(sg), say = saying(d);
+    if (markers && !d->markers_said && d->pp.seg.mode == SODNF_SEGMENT_AUTO && say)
+        fprintf(stderr, "sodnfd: the first marker: demonstrations are cut by START and END markers from now on "
+                        "(segment_mode auto; the hand speed no longer cuts them)\n");
+    d->markers_said = markers;
+    for (size_t i = 0; i < sizeof drops / sizeof drops[0]; i++) {
+        int r = drops[i].reason;
+        uint64_t c = sodnf_segment_count(sg, r);
+        if (c > d->seg_said[r] && say && (markers || r == SODNF_SEGMENT_SUPERSEDED))
+            fprintf(stderr, "sodnfd: a demonstration dropped, nothing presented: %s\n", drops[i].why);
+        d->seg_said[r] = c;
+    }
+}
+
 void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, int len)
 {
     sodnf_pipeline_out_t o;
@@ -495,6 +532,7 @@ void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, i
         if (o.followed)
             count_gaps(d, f.utime, f.body_id);
         say_demo(d, &o, wall_now() - t0);
+        say_segments(d);
         publish_outputs(d, &o, f.body_id);
     } else if (strcmp(channel, d->o.marker_channel) == 0) {
         int64_t utime, body;
@@ -510,6 +548,7 @@ void sodnf_node_handle(sodnf_node_t *d, const char *channel, const void *data, i
         double t0 = wall_now();
         sodnf_pipeline_marker(d->pl, utime, body, event, label, &o);
         say_demo(d, &o, wall_now() - t0);
+        say_segments(d);
         publish_outputs(d, &o, body);
     } else
         return;

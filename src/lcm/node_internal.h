@@ -60,6 +60,8 @@ struct sodnf_node {
     uint64_t withheld;       /* checkpoints not written because of that */
     uint64_t out_count, out_hash; /* centroid outputs written to the log so far, their digest */
     unsigned char *snap;     /* the checkpoint's bytes, encoded between two messages */
+    uint64_t seg_said[SODNF_SEGMENT_REASON_COUNT]; /* the segmenter's drops said so far */
+    int markers_said;        /* the switch to markers said */
     size_t snap_cap, snap_len;
 };
 
