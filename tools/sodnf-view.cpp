@@ -94,6 +94,9 @@ struct View {
     int64_t last_centroid_utime = 0; // the utime of the last centroid's demonstration
     std::vector<Place> places; // the daemon's last place table
     double peak_width = 0;
+    bool have_status = false;
+    // what an empty panel says it waits for (the channels, set in main)
+    std::string wait_field, wait_ring, wait_arm, wait_status;
 };
 
 int label_of(View &v, const std::string &l)
@@ -126,8 +129,10 @@ void draw_field(const View &v, cv::Mat &img, cv::Rect r)
     // left: neuron ticks; right: the colour bar of u
     cv::Rect area(r.x + 44, r.y + 28, r.width - 44 - 46, r.height - 36 - 14);
     cv::rectangle(img, area, {80, 80, 80});
-    if (v.field.empty() || v.n_som <= 0)
+    if (v.field.empty() || v.n_som <= 0) {
+        text(img, v.wait_field, {area.x + 10, area.y + area.height / 2}, 0.42, {150, 150, 150});
         return;
+    }
     float lo = -1, hi = 1;
     for (auto &c : v.field)
         for (float x : c) {
@@ -174,6 +179,8 @@ void draw_field(const View &v, cv::Mat &img, cv::Rect r)
 void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
 {
     text(img, "the ring of neurons (0 at the top, clockwise): centroids by label", {r.x + 8, r.y + 18});
+    if (v.cens.empty())
+        text(img, v.wait_ring, {r.x + 8, r.y + 40}, 0.42, {150, 150, 150});
     // what every mark is, in the panel's lower left
     {
         int ly = r.y + r.height - 76, lx = r.x + 8;
@@ -270,8 +277,13 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
 void draw_arm(const View &v, cv::Mat &img, cv::Rect r)
 {
     text(img, "the followed arms (front view) and their angles", {r.x + 8, r.y + 18});
-    if (!v.have_arm[0] && !v.have_arm[1])
+    if (!v.have_arm[0] && !v.have_arm[1]) {
+        text(img, v.wait_arm, {r.x + 8, r.y + 44}, 0.42, {150, 150, 150});
+        if (!v.reject[0].empty() || !v.reject[1].empty())
+            text(img, "arms seen but not read: " + v.reject[0] + (v.reject[1].empty() ? "" : " / " + v.reject[1]),
+                 {r.x + 8, r.y + 64}, 0.42, {80, 80, 255});
         return;
+    }
     sodnf_kin_body_t b;
     sodnf_kin_body_default(&b);
     sodnf_arm_points_t p;
@@ -328,6 +340,10 @@ void draw_status(const View &v, cv::Mat &img, cv::Rect r)
     text(img, "status", {r.x + 8, r.y + 18});
     char buf[160];
     int y = r.y + 44;
+    if (!v.have_status && v.cens.empty()) {
+        text(img, v.wait_status, {r.x + 12, y}, 0.42, {150, 150, 150});
+        return;
+    }
     auto line = [&](const char *s) {
         text(img, s, {r.x + 12, y}, 0.45);
         y += 19;
@@ -448,6 +464,7 @@ int take(View &v, const Channels &ch, const char *channel, const void *data, int
         v.checkpoints = (long)m.checkpoints;
         v.checkpoint_utime = m.checkpoint_utime;
         v.status_utime = m.utime;
+        v.have_status = true;
         v.reasons.clear();
         for (int i = 0; i < m.num_reasons && i < 32; i++)
             v.reasons.emplace_back(m.reason_name[i] ? m.reason_name[i] : "?", (long)m.reason_count[i]);
@@ -517,6 +534,11 @@ int main(int argc, char **argv)
             cli_param(&cl);
     if (cli_end(&cl) != 0)
         return cli_exit(&cl);
+    // what each empty panel is waiting for, by the channels it listens to
+    v.wait_field = std::string("waiting for field snapshots on ") + ch.field + " (sodnfd --field_every K)";
+    v.wait_ring = std::string("waiting for the first centroid on ") + ch.centroid;
+    v.wait_arm = std::string("waiting for arm angles on ") + ch.angles + " (sodnfd publish_angles 1)";
+    v.wait_status = std::string("waiting for the daemon's status on ") + ch.status;
     cli_free(&cl);
     if (snap) {
         struct stat st;
