@@ -40,6 +40,65 @@ static void frame(sodnf_joints_frame_t *f, int64_t utime, int64_t body, double z
     }
 }
 
+/* A tracker that loses the one person in view and finds them again under a
+ * new id (MediaPipe does): with nobody else in view, the new id is the same
+ * person after reid_gap of silence: the open demonstration goes on, counted
+ * as a re-identification, never as another body. With a third body in
+ * view, or reid_gap 0, the new id is someone else, as before. */
+static int reid_run(double reid_gap, int third, sodnf_pipeline_out_t *last, sodnf_pipeline_t **plp)
+{
+    sodnf_pipeline_params_t p;
+    sodnf_pipeline_params_default(&p);
+    p.opts.learn = 0;
+    p.opts.reid_gap = reid_gap;
+    p.seg.mode = SODNF_SEGMENT_MARKERS;
+    char err[256];
+    sodnf_pipeline_t *pl = sodnf_pipeline_create(&p, err, sizeof err);
+    assert_non_null(pl);
+    sodnf_joints_frame_t f;
+    sodnf_pipeline_out_t o;
+    int64_t t = 1000000;
+    sodnf_pipeline_marker(pl, t, 0, SODNF_SEGMENT_MARK_START, "wave", &o);
+    for (int i = 0; i < 40; i++, t += 33333) {
+        if (i >= 20 && i < 26) /* lost for 6 frames (0.2 s) */
+            continue;
+        frame(&f, t, i < 20 ? 1 : 2, 2.5, i * 0.1);
+        sodnf_pipeline_frame(pl, &f, &o);
+        if (third) { /* someone else in view the whole time */
+            frame(&f, t + 1, 3, 3.5, i * 0.2);
+            sodnf_pipeline_frame(pl, &f, &o);
+        }
+    }
+    sodnf_pipeline_marker(pl, t, 0, SODNF_SEGMENT_MARK_END, "", last);
+    *plp = pl;
+    return last->demo ? last->demo_frames : 0;
+}
+
+static void test_reidentification(void **state)
+{
+    (void)state;
+    sodnf_pipeline_out_t o;
+    sodnf_pipeline_t *pl;
+    /* the same person: 20 + 14 frames in one demonstration */
+    assert_int_equal(reid_run(0.1, 0, &o, &pl), 34);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_REIDENTIFIED), 1);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_OTHER_BODY), 0);
+    assert_int_equal(sodnf_segment_count(sodnf_pipeline_segment(pl), SODNF_SEGMENT_BODY_LOST), 0);
+    assert_int_equal(o.demo_body, 1); /* the person's first id */
+    sodnf_pipeline_destroy(pl);
+    /* someone else in view: body 2 is not the followed person; the
+     * demonstration holds body 1's 20 frames */
+    assert_int_equal(reid_run(0.1, 1, &o, &pl), 20);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_REIDENTIFIED), 0);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_OTHER_BODY), 34 + 14);
+    sodnf_pipeline_destroy(pl);
+    /* reid_gap 0: off, as before (body 2 waits out body_timeout) */
+    assert_int_equal(reid_run(0, 0, &o, &pl), 20);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_REIDENTIFIED), 0);
+    assert_int_equal(sodnf_pipeline_count(pl, SODNF_PIPE_OTHER_BODY), 14);
+    sodnf_pipeline_destroy(pl);
+}
+
 static void test_follow_first(void **state)
 {
     (void)state;
@@ -284,6 +343,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_follow_first),
+        cmocka_unit_test(test_reidentification),
         cmocka_unit_test(test_follow_id_and_nearest),
         cmocka_unit_test(test_passers_by_change_nothing),
         cmocka_unit_test(test_demos_reach_the_engine),

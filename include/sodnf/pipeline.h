@@ -18,6 +18,13 @@
  *   id      only the body with body_id == follow_id, whenever it is there.
  * A clock that jumps back by more than body_timeout (a new recording) also
  * frees the follow.
+ * Re-identification (not with follow = id): a tracker that loses the one
+ * person in view and finds them again gives them a new id. A frame of a
+ * body not seen within body_timeout, after the followed body has been
+ * silent for reid_gap and with no third body seen within body_timeout, is
+ * that person: it is followed at once, the arm's continuity and the open
+ * demonstration kept (the segmenter goes on with the person's first id),
+ * counted as reidentified, not as a lost body.
  * Frames of other bodies are counted (other_body) and otherwise ignored.
  */
 #include <stdint.h>
@@ -45,6 +52,10 @@ typedef struct {
     int adapt;           /* 0: recognise only: present and read out (place,
                           * novelty), but the weights, the schedules, the
                           * vector statistics and the places do not change */
+    double reid_gap;     /* s: a new body id, after the followed body has been
+                          * silent this long and with nobody else seen within
+                          * body_timeout, is the same person found again by
+                          * the tracker (0: never) */
 } sodnf_pipeline_opts_t;
 
 typedef struct {
@@ -92,6 +103,7 @@ typedef enum {
     SODNF_PIPE_VECTOR_REJECTED,
     SODNF_PIPE_PRESENTATIONS,
     SODNF_PIPE_MARKERS_OTHER_BODY, /* markers for a body not followed (ignored) */
+    SODNF_PIPE_REIDENTIFIED, /* the followed person found again under a new id */
     SODNF_PIPE_COUNT
 } sodnf_pipeline_counter_t;
 

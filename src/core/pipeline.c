@@ -20,6 +20,7 @@ struct sodnf_pipeline {
     double *raw; /* n_obs */
     int have_body;
     int64_t body, body_seen; /* followed body, utime of its last accepted frame */
+    int64_t person;          /* the followed person's first id: the segmenter's body */
     double body_dist;
     /* the other bodies seen lately, for follow = nearest (fixed: the
      * oldest entry is reused) */
@@ -44,12 +45,15 @@ static const sodnf_config_key_t keys[] = {
     {"adapt", SODNF_CONFIG_BOOL, offsetof(sodnf_pipeline_opts_t, adapt), 0, 1, "",
      "learn from what is presented (0: recognise only: weights, schedules, statistics and places stay)",
      NULL},
+    {"reid_gap", SODNF_CONFIG_DOUBLE, offsetof(sodnf_pipeline_opts_t, reid_gap), 0, 3600, "s",
+     "a new body id after the followed one has been silent this long, nobody else in view, is the same person (0: never)",
+     NULL},
 };
 
 static const char *names[SODNF_PIPE_COUNT] = {"frames",         "accepted",        "rejected",
                                               "other_body",     "markers",         "bad_markers",
                                               "demonstrations", "vector_rejected", "presentations",
-                                              "markers_other_body"};
+                                              "markers_other_body", "reidentified"};
 
 const char *sodnf_pipeline_counter_name(int c) { return c >= 0 && c < SODNF_PIPE_COUNT ? names[c] : "?"; }
 uint64_t sodnf_pipeline_count(const sodnf_pipeline_t *pl, int c)
@@ -87,6 +91,10 @@ void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p)
     p->opts.body_timeout = 2.0;
     p->opts.learn = 1;
     p->opts.adapt = 1;
+    /* a tracker's re-detection loses a person for a few frames at least
+     * (MediaPipe: measured 3-30 frames at 30 Hz); two people tracked at
+     * once send frames of both within one frame time */
+    p->opts.reid_gap = 0.1;
     sodnf_places_params_default(&p->places);
     sodnf_arm_params_default(&p->arm);
     sodnf_segment_params_default(&p->seg);
@@ -203,7 +211,7 @@ static double spine_distance(const sodnf_joints_frame_t *f)
 static void take_over(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f)
 {
     pl->have_body = 1;
-    pl->body = f->body_id;
+    pl->body = pl->person = f->body_id;
     pl->body_seen = f->utime;
     pl->body_dist = spine_distance(f);
     sodnf_arm_reset(pl->arm);
@@ -211,6 +219,44 @@ static void take_over(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f)
 
 /* Is f of the body we follow? May switch bodies (resetting the arm), but
  * only once the followed one is gone. */
+/* Remember body f among the bodies seen lately (fixed: the oldest entry is
+ * reused); returns its entry, and in *before when it was last seen (0:
+ * not within the table). */
+static int remember(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f, int64_t *before)
+{
+    int k, oldest = 0;
+    for (k = 0; k < 16; k++) {
+        if (pl->cand[k].seen && pl->cand[k].body == f->body_id)
+            break;
+        if (pl->cand[k].seen < pl->cand[oldest].seen)
+            oldest = k;
+    }
+    *before = k < 16 ? pl->cand[k].seen : 0;
+    if (k == 16)
+        k = oldest;
+    pl->cand[k].body = f->body_id;
+    pl->cand[k].seen = f->utime;
+    pl->cand[k].dist = spine_distance(f);
+    return k;
+}
+
+/* Is f the followed person under a new id (sodnf/pipeline.h)? */
+static int reidentified(const sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f, int64_t before, int64_t timeout)
+{
+    const sodnf_pipeline_opts_t *o = &pl->p.opts;
+    if (o->reid_gap <= 0 || !pl->have_body || f->utime - pl->body_seen < (int64_t)(o->reid_gap * 1e6) ||
+        f->utime - pl->body_seen > timeout || (before && f->utime - before <= timeout))
+        return 0;
+    for (int j = 0; j < 16; j++) /* nobody else in view */
+        if (pl->cand[j].seen && pl->cand[j].body != f->body_id && pl->cand[j].body != pl->body &&
+            f->utime - pl->cand[j].seen <= timeout && pl->cand[j].seen <= f->utime)
+            return 0;
+    return 1;
+}
+
+/* Is f of the body we follow? May switch bodies (resetting the arm), but
+ * only once the followed one is gone, or at once when it is the followed
+ * person under a new id. */
 static int follows(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f)
 {
     const sodnf_pipeline_opts_t *o = &pl->p.opts;
@@ -218,22 +264,17 @@ static int follows(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f)
         return (uint64_t)f->body_id == o->follow_id;
     if (pl->have_body && f->body_id == pl->body)
         return 1;
-    int64_t timeout = (int64_t)(o->body_timeout * 1e6);
+    int64_t timeout = (int64_t)(o->body_timeout * 1e6), before;
+    int k = remember(pl, f, &before);
+    if (reidentified(pl, f, before, timeout)) {
+        pl->body = f->body_id; /* the same person: arm and demonstration go on */
+        pl->body_seen = f->utime;
+        pl->body_dist = spine_distance(f);
+        pl->count[SODNF_PIPE_REIDENTIFIED]++;
+        return 1;
+    }
     int gone = !pl->have_body || f->utime - pl->body_seen > timeout || f->utime < pl->body_seen - timeout;
     if (o->follow == SODNF_FOLLOW_NEAREST) {
-        /* remember this body among the candidates */
-        int k, oldest = 0;
-        for (k = 0; k < 16; k++) {
-            if (pl->cand[k].seen && pl->cand[k].body == f->body_id)
-                break;
-            if (pl->cand[k].seen < pl->cand[oldest].seen)
-                oldest = k;
-        }
-        if (k == 16)
-            k = oldest;
-        pl->cand[k].body = f->body_id;
-        pl->cand[k].seen = f->utime;
-        pl->cand[k].dist = spine_distance(f);
         if (!gone)
             return 0;
         /* the nearest of the bodies seen within the timeout takes over */
@@ -359,7 +400,7 @@ void sodnf_pipeline_frame(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f, s
     if (f->utime >= pl->body_seen)
         pl->body_seen = f->utime;
     sodnf_segment_demo_t d;
-    if (sodnf_segment_frame(pl->seg, f->utime, f->body_id, &out->angles, &d) == 1)
+    if (sodnf_segment_frame(pl->seg, f->utime, pl->person, &out->angles, &d) == 1)
         finished(pl, &d, out);
 }
 

@@ -32,8 +32,8 @@ static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
         snprintf(name_store[n], sizeof name_store[n], "segment.%s", sodnf_segment_reason_name(r));
         counts[n] = (int64_t)sodnf_segment_count(sg, r);
     }
-    int pc[] = {SODNF_PIPE_OTHER_BODY, SODNF_PIPE_BAD_MARKERS, SODNF_PIPE_VECTOR_REJECTED};
-    for (int i = 0; i < 3 && n < 32; i++, n++) {
+    int pc[] = {SODNF_PIPE_OTHER_BODY, SODNF_PIPE_BAD_MARKERS, SODNF_PIPE_VECTOR_REJECTED, SODNF_PIPE_REIDENTIFIED};
+    for (int i = 0; i < 4 && n < 32; i++, n++) {
         snprintf(name_store[n], sizeof name_store[n], "pipeline.%s", sodnf_pipeline_counter_name(pc[i]));
         counts[n] = (int64_t)sodnf_pipeline_count(d->pl, pc[i]);
     }

@@ -24,6 +24,9 @@ pass=0
 fail=0
 check() { if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "bridge: FAILED: $*"; fi; }
 
+# 0. the bridge's own logic: identity across re-detection, its own lines only
+check "$py" tools/bridge/test_bridge.py
+
 # 1. the conversion, against the C importer, on the fixture's landmarks
 "$bin/sodnf-import" mediapipe tests/fixtures/mediapipe/vtest_walk.json --out "$d/fixture.lcmlog" 2>/dev/null
 PYTHONPATH="$build/lcmgen/python" "$py" - "$d/fixture.lcmlog" <<'PY' > "$d/convert.txt" 2>&1 && conv=ok || conv=bad
@@ -66,6 +69,8 @@ unshare -n sh -c "
   kill -INT \$D; wait \$D; echo \$? > '$d/daemon.rc'
   kill -TERM \$L; wait \$L"
 grep '^sodnf-bridge-mediapipe: done' "$d/bridge.err" | sed 's/^/  /'
+# nothing but the bridge's own lines (the libraries' are behind --verbose)
+check test -z "$(grep -v '^sodnf-bridge-mediapipe: ' "$d/bridge.err")"
 check test "$(cat "$d/bridge.rc")" = 0
 check test "$(cat "$d/daemon.rc")" = 0
 acc=$(sed -n 's/^sodnfd: frames [0-9]* (accepted \([0-9]*\).*/\1/p' "$d/daemon.err" | tail -n 1)
