@@ -120,12 +120,17 @@ static void test_both_one_arm_lost(void **state)
     for (int k = 0; k < 7; k++)
         assert_close(angdiff(out.theta[k], thR[k]), 0, 1e-9);
     assert_int_equal(sodnf_arm_rejected(a, SODNF_ARM_REJECT_NOT_TRACKED), 1);
+    assert_int_equal(sodnf_arm_rejected_slot(a, 1, SODNF_ARM_REJECT_NOT_TRACKED), 1);
+    assert_int_equal(sodnf_arm_rejected_slot(a, 0, SODNF_ARM_REJECT_NOT_TRACKED), 0);
     /* the right elbow too: nothing left, the frame is rejected */
     pts.state[js->arm[SODNF_ARM_RIGHT].elbow] = SODNF_JOINT_NOT_TRACKED;
     assert_int_equal(sodnf_arm_compute_points(a, &pts, &out), -1);
     assert_int_equal(out.reject, SODNF_ARM_REJECT_NOT_TRACKED);
     assert_int_equal(out.valid, 0);
     assert_int_equal(sodnf_arm_rejected(a, SODNF_ARM_REJECT_NOT_TRACKED), 3);
+    assert_int_equal(sodnf_arm_rejected_slot(a, 0, SODNF_ARM_REJECT_NOT_TRACKED), 1);
+    assert_int_equal(sodnf_arm_rejected_slot(a, 1, SODNF_ARM_REJECT_NOT_TRACKED), 2);
+    assert_int_equal(sodnf_arm_rejected_slot(a, 2, SODNF_ARM_REJECT_NOT_TRACKED), 0); /* no such slot */
     /* a joint set it does not know: both arms counted, the frame rejected */
     pts.num_joints = 7;
     assert_int_equal(sodnf_arm_compute_points(a, &pts, &out), -1);

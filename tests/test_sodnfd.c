@@ -697,6 +697,8 @@ static void test_one_arm_out_of_view(void **state)
     assert_non_null(strstr(t, "presentations 1,"));
     assert_non_null(strstr(t, "arm.not_tracked 40"));
     assert_non_null(strstr(t, "arm.* counts arms not read: a frame with one arm read is kept (0 frames rejected"));
+    assert_non_null(strstr(t, "the left arm not read in 100.0 % of the followed frames (not_tracked 100.0 %)"));
+    assert_null(strstr(t, "the right arm not read"));
     /* one arm read by choice: no such line */
     snprintf(cmd, sizeof cmd, "rm -f %s; %s --replay %s --out %s --side right 2>%s", out, bin, in, out, said);
     assert_int_equal(run(cmd), 0);

@@ -106,6 +106,8 @@ void sodnf_arm_reset(sodnf_arm_t *a);
 
 /* Arms not computed for reason r since create (one arm: frames rejected). */
 uint64_t sodnf_arm_rejected(const sodnf_arm_t *a, int r);
+/* The same for the arm in slot `slot` alone. */
+uint64_t sodnf_arm_rejected_slot(const sodnf_arm_t *a, int slot, int r);
 const char *sodnf_arm_reject_name(int r);
 const char *sodnf_arm_angle_name(int k);
 

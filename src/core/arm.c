@@ -18,6 +18,7 @@ struct sodnf_arm {
     double prev[SODNF_ARM_FRAME_ANGLES]; /* per slot, as in the result */
     unsigned have_prev;
     uint64_t rejected[SODNF_ARM_REJECT_COUNT];
+    uint64_t slot_rejected[SODNF_ARM_MAX_ARMS][SODNF_ARM_REJECT_COUNT];
 };
 
 #define K(name, type, lo, hi, unit, doc) {#name, type, offsetof(sodnf_arm_params_t, name), lo, hi, unit, doc, NULL}
@@ -68,6 +69,10 @@ const char *sodnf_arm_angle_name(int k) { return k >= 0 && k < SODNF_ARM_NUM_ANG
 uint64_t sodnf_arm_rejected(const sodnf_arm_t *a, int r)
 {
     return r >= 0 && r < SODNF_ARM_REJECT_COUNT ? a->rejected[r] : 0;
+}
+uint64_t sodnf_arm_rejected_slot(const sodnf_arm_t *a, int slot, int r)
+{
+    return slot >= 0 && slot < a->arms && r >= 0 && r < SODNF_ARM_REJECT_COUNT ? a->slot_rejected[slot][r] : 0;
 }
 unsigned sodnf_arm_observable(int joint_set)
 {
@@ -350,6 +355,7 @@ int sodnf_arm_compute_points(sodnf_arm_t *a, const sodnf_arm_points_t *f, sodnf_
             computed++;
         else {
             a->rejected[r]++;
+            a->slot_rejected[s][r]++;
             if (first_reject == SODNF_ARM_OK)
                 first_reject = r;
         }

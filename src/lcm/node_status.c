@@ -118,6 +118,29 @@ void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
         fprintf(f, "sodnfd: arm.* counts arms not read: a frame with one arm read is kept (%" PRIu64
                    " frames rejected, neither arm read)\n",
                 sodnf_pipeline_count(pl, SODNF_PIPE_REJECTED));
+    /* how well the tracker gave each arm: the share of the followed
+     * person's frames in which it could not be read, by reason */
+    const sodnf_arm_t *arm = sodnf_pipeline_arm(pl);
+    uint64_t followed = sodnf_pipeline_count(pl, SODNF_PIPE_ACCEPTED) + sodnf_pipeline_count(pl, SODNF_PIPE_REJECTED);
+    int arms = sodnf_arm_slots(d->pp.arm.side);
+    for (int slot = 0; slot < arms && followed > 0; slot++) {
+        uint64_t lost = 0;
+        for (int r = 1; r < SODNF_ARM_REJECT_COUNT; r++)
+            lost += sodnf_arm_rejected_slot(arm, slot, r);
+        if (!lost)
+            continue;
+        fprintf(f, "sodnfd: the %s arm not read in %.1f %% of the followed frames (",
+                sodnf_arm_side_name(sodnf_arm_slot_side(d->pp.arm.side, slot)), 100.0 * (double)lost / (double)followed);
+        const char *sep = "";
+        for (int r = 1; r < SODNF_ARM_REJECT_COUNT; r++) {
+            uint64_t c = sodnf_arm_rejected_slot(arm, slot, r);
+            if (c) {
+                fprintf(f, "%s%s %.1f %%", sep, sodnf_arm_reject_name(r), 100.0 * (double)c / (double)followed);
+                sep = ", ";
+            }
+        }
+        fprintf(f, ")\n");
+    }
     if (d->count[SODNF_NODE_PUBLISH_FAILED])
         fprintf(f, "sodnfd: %" PRIu64 " publications failed\n", d->count[SODNF_NODE_PUBLISH_FAILED]);
     if (d->frames_missing)
