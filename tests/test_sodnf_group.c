@@ -11,13 +11,13 @@ TMPDIR_FIXTURE
 #define run run_status
 
 /* A far from B, C overlapping D; a vectors file with 4 clear clusters */
-static void write_inputs(const char *csv, const char *vec, const char *map)
+static void write_inputs_at(const char *csv, const char *vec, const char *map, const double mu[4])
 {
     FILE *f = fopen(csv, "w"), *v = fopen(vec, "w"), *m = fopen(map, "w");
+    assert_true(f && v && m);
     fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
     fprintf(v, "label,x0,x1,x2\n");
     const char *lab[4] = {"A", "B", "C", "D"};
-    double mu[4] = {100, 400, 250, 251};
     sodnf_rng_t r;
     sodnf_rng_seed(&r, 8);
     for (int t = 0; t < 200; t++) {
@@ -31,6 +31,12 @@ static void write_inputs(const char *csv, const char *vec, const char *map)
     fclose(f);
     fclose(v);
     fclose(m);
+}
+
+static void write_inputs(const char *csv, const char *vec, const char *map)
+{
+    const double mu[4] = {100, 400, 250, 251};
+    write_inputs_at(csv, vec, map, mu);
 }
 
 static void test_groups_and_scores(void **state)
@@ -86,6 +92,63 @@ static void test_groups_and_scores(void **state)
     s = slurp(out);
     assert_true(s[0] == '[');
     assert_non_null(strstr(s, "\"groups\": 3"));
+}
+
+/* The ARI in the CSV of the ring readout of trial i. */
+static double ring_ari(const char *row)
+{
+    char file[256], crit[32];
+    int n, ok, npop, kept, groups, exact;
+    double succ, agree, ag, ng, pg, ar;
+    assert_int_equal(sscanf(row, "%255[^,],%31[^,],%d,%lf,%d,%d,%d,%d,%lf,%d,%lf,%lf,%lf,%lf", file, crit, &n, &succ,
+                            &ok, &npop, &kept, &groups, &agree, &exact, &ag, &ng, &pg, &ar),
+                     14);
+    return ar;
+}
+
+/* Two trials that differ in where C and D formed: the text ranking's
+ * spread is the mean and sd (n - 1) of the two ARIs the CSV gives. */
+static void test_spread_over_trials(void **state)
+{
+    (void)state;
+    char csv1[128], csv2[128], vec[128], map[128], out[128], bin[256], cmd[2048];
+    snprintf(csv1, sizeof csv1, "%s/t1.csv", dir);
+    snprintf(csv2, sizeof csv2, "%s/t2.csv", dir);
+    snprintf(vec, sizeof vec, "%s/v.csv", dir);
+    snprintf(map, sizeof map, "%s/m.csv", dir);
+    snprintf(out, sizeof out, "%s/out.txt", dir);
+    const double near[4] = {100, 400, 250, 251}, apart[4] = {100, 400, 250, 550};
+    write_inputs_at(csv2, vec, map, apart);
+    write_inputs_at(csv1, vec, map, near);
+    tool("sodnf-group", bin, sizeof bin);
+    snprintf(cmd, sizeof cmd, "%s %s %s --criterion label --baseline kmeans --vectors %s --format csv > %s", bin, csv1,
+             csv2, vec, out);
+    assert_int_equal(run(cmd), 0);
+    char *s = slurp(out);
+    char *r1 = strchr(s, '\n') + 1, *r2 = strchr(r1, '\n') + 1;
+    double a = ring_ari(r1), b = ring_ari(r2);
+    /* the trials must differ for the sd to mean anything */
+    assert_true(fabs(a - b) > 0.05);
+    snprintf(cmd, sizeof cmd, "%s %s %s --criterion label --baseline kmeans --vectors %s > %s", bin, csv1, csv2, vec,
+             out);
+    assert_int_equal(run(cmd), 0);
+    s = slurp(out);
+    double mean, sd, km, kmsd;
+    int n, nk;
+    const char *p = strstr(s, "ring cut into k arcs");
+    assert_non_null(p);
+    assert_int_equal(sscanf(p + strlen("ring cut into k arcs"), " %lf +- %lf (%d)", &mean, &sd, &n), 3);
+    assert_int_equal(n, 2);
+    /* printed to 3 decimals */
+    assert_close(mean, (a + b) / 2, 6e-4);
+    assert_close(sd, fabs(a - b) / sqrt(2.0), 6e-4);
+    /* the same vectors twice: k-means agrees with itself, sd 0 */
+    p = strstr(s, "k-means (given k)");
+    assert_non_null(p);
+    assert_int_equal(sscanf(p + strlen("k-means (given k)"), " %lf +- %lf (%d)", &km, &kmsd, &nk), 3);
+    assert_close(km, 1.0, 6e-4);
+    assert_close(kmsd, 0.0, 6e-4);
+    assert_int_equal(nk, 2);
 }
 
 /* The ring SOM baseline on four clear clusters, and the 1-NN ceiling on a
@@ -363,6 +426,7 @@ int main(void)
         cmocka_unit_test(test_unlabelled_table_groups_by_place),
         cmocka_unit_test(test_online_places_scored_and_novelty_auroc),
         cmocka_unit_test(test_groups_and_scores),
+        cmocka_unit_test(test_spread_over_trials),
         cmocka_unit_test(test_som_and_ceiling),
         cmocka_unit_test(test_online_baselines_and_only),
         cmocka_unit_test(test_bad_inputs),

@@ -688,6 +688,37 @@ static void print_json(const opts_t *o, const row_t *rows, int n)
     cli_printf("]\n");
 }
 
+/* Every readout over the trials of one criterion: the mean and the sd
+ * (n - 1) of its ARI, over the trials in which it ran. */
+static void print_spread(const row_t *sel, int m)
+{
+    static const char *const what[SODNF_SCORE_METHODS] = {
+        "field's own groups", "ring cut into k arcs", "k-means (given k)", "field's places (k-free)",
+        "SOM ring", "daemon's online places", "GWR", "online k-means"};
+    double *x = NEW(double, (size_t)m);
+    cli_printf("  ARI over the trials, mean +- sd (trials):\n");
+    for (int k = 0; k < SODNF_SCORE_METHODS + 1; k++) {
+        int n = 0;
+        for (int i = 0; i < m; i++) {
+            const sodnf_group_scores_t *sc = &sel[i].sc;
+            int on = k < SODNF_SCORE_METHODS ? sc->have[k] : sc->have_nn;
+            double v = k < SODNF_SCORE_METHODS ? sc->v[k][SODNF_SCORE_ARI] : sc->nn_ari;
+            if (on && isfinite(v))
+                x[n++] = v;
+        }
+        if (!n)
+            continue;
+        double mean = 0, ss = 0;
+        for (int i = 0; i < n; i++)
+            mean += x[i] / n;
+        for (int i = 0; i < n; i++)
+            ss += (x[i] - mean) * (x[i] - mean);
+        cli_printf("    %-30s %6.3f +- %.3f (%d)\n", k < SODNF_SCORE_METHODS ? what[k] : "supervised 1-NN (ceiling)",
+                   mean, n > 1 ? sqrt(ss / (n - 1)) : 0.0, n);
+    }
+    free(x);
+}
+
 static void print_rows(const opts_t *o, row_t *rows, int n)
 {
     if (o->format == 1) {
@@ -735,6 +766,7 @@ static void print_rows(const opts_t *o, row_t *rows, int n)
                 snprintf(km, sizeof km, "%.3f", sumk / nk);
             cli_printf("  %4s %-36s %8.0f%% %5s %7.3f %6s %8.3f %8.3f %8s\n", "", "mean", 100 * sum[0] / m,
                    "", sum[1] / m, "", sum[2] / m, sum[3] / m, km);
+            print_spread(sel, m);
         }
         cli_printf("\n");
         free(sel);
