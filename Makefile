@@ -337,7 +337,7 @@ CROSS_BUILD = build/cross-$(CROSS)
 # sodnf-group links the OpenCV k-means baseline, sodnf-plot and sodnf-view
 # are C++ with OpenCV: built on the target, not here
 CROSS_PROGS = $(filter-out $(BUILD)/bin/sodnf-group,$(PROGS_C:tools/%.c=$(BUILD)/bin/%))
-CROSS_TESTS = $(filter-out $(BUILD)/tests/test_sodnf_group $(BUILD)/tests/test_install,$(TEST_SRC:tests/%.c=$(BUILD)/tests/%))
+CROSS_TESTS = $(filter-out $(BUILD)/tests/test_sodnf_group $(BUILD)/tests/test_scripts $(BUILD)/tests/test_install,$(TEST_SRC:tests/%.c=$(BUILD)/tests/%))
 
 cross-check:
 	@case "$(CROSS)" in aarch64-linux-gnu|arm-linux-gnueabihf) ;; \

@@ -37,7 +37,11 @@ echo "   scored on presentations $half.. (the second half: the field past its an
     --baseline kmeans --vectors "$d/vectors.csv" | sed -n '/^trial/,/^ranking/p' | sed '$d'
 
 echo "== 5. the same presentations without labels, as a robot records them: the field's own places and groups"
-awk -F, -v OFS=, '/^#/ { print; next } !h { h = 1; print; next } { $3 = ""; print }' "$d/centroids.csv" > "$d/unlabelled.csv"
+awk -F, -v OFS=, '/^#/ { print; next }
+    !h { h = 1; for (i = 1; i <= NF; i++) if ($i == "label") l = i
+         if (!l) { print "demo: no label column in the centroid table" > "/dev/stderr"; exit 2 }
+         print; next }
+    { $l = ""; print }' "$d/centroids.csv" > "$d/unlabelled.csv"
 "$bin/sodnf-group" "$d/unlabelled.csv" --assign "$d/places.csv" | sed -n '/^trial/,$p' | head -n 40
 
 echo "== 6. pictures"

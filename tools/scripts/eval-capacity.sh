@@ -11,19 +11,27 @@ set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
+. tools/scripts/csv.sh
 d="$build/eval-capacity"
 mkdir -p "$d"
 trials=${TRIALS:-3}
 passes=${PASSES:-4}
+# the means over eval-real's trials of its scores (by name): ring arcs
+# ARI, k-free places ARI, places found
+grid_cells() {
+    csv_require "$1" ari_ring ari_places places
+    awk -F, "$csv_awk"'{ r += col("ari_ring"); p += col("ari_places"); k += col("places"); n++ }
+        END { if (csv_bad) exit 2; printf "%.3f | %.3f | %.1f", r / n, p / n, k / n }' "$1"
+}
 if [ "${SKIP_GRID:-0}" != 1 ]; then
 echo "(1) the grid ($trials trials each; ARI of the ring cut into k arcs / the k-free places, places found):"
 echo "| n_som | k_sigma_w | sigma_w (neurons) | MSR arcs | MSR places | MSR found (of 16) | UTK arcs | UTK places | UTK found (of 7) |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for ns in ${NSOMS:-600 1024 2048}; do
     for ks in ${KSIGMAS:-13 26 52}; do
-        out=$(TRIALS=$trials DATA="$data" EXTRA="--n_som $ns --k_sigma_w $ks" sh tools/scripts/eval-real.sh "$build" 2>/dev/null)
-        msr=$(echo "$out" | grep '^| MSR' | awk -F'|' '{ split($4, a, " "); split($9, b, " "); printf "%s | %s | %s", a[1], $8, b[1] }')
-        utk=$(echo "$out" | grep '^| UTK' | awk -F'|' '{ split($4, a, " "); split($9, b, " "); printf "%s | %s | %s", a[1], $8, b[1] }')
+        TRIALS=$trials DATA="$data" EXTRA="--n_som $ns --k_sigma_w $ks" sh tools/scripts/eval-real.sh "$build" > /dev/null 2>&1
+        msr=$(grid_cells "$build/eval-real/msr.scores")
+        utk=$(grid_cells "$build/eval-real/utk.scores")
         echo "| $ns | $ks | $(awk -v n=$ns -v k=$ks 'BEGIN { printf "%.0f", n / k }') | $msr | $utk |"
         [ -t 2 ] && printf '\reval-capacity: n_som %s k_sigma_w %s done' "$ns" "$ks" >&2
     done
@@ -48,18 +56,20 @@ for s in $(seq 1 "$trials"); do
     per=$((n / passes))
     for p in $(seq 0 $((passes - 1))); do
         sc=$("$bin/sodnf-group" "$d/p$s.csv" --criterion action="$d/action.csv" --from $((p * per)) \
-            --to $(((p + 1) * per)) --seed "$s" --format csv | tail -n +2 | awk -F, '{ print $14, $21 }')
+            --to $(((p + 1) * per)) --seed "$s" --format csv |
+            awk -F, "$csv_awk"'{ print col("ari_ring"), col("ari_places") } END { if (csv_bad) exit 2 }')
         # a sequence keeps its place: both valid, centres within half the
         # median peak width on the ring
-        st=$(grep -v '^#' "$d/p$s.csv" | tail -n +2 | awk -F, -v per=$per -v p=$p '
-          { i = NR - 1; q = int(i / per); if (q == p - 1) { c0[$3] = $5; v0[$3] = $4 }
-            if (q == p) { c1[$3] = $5; v1[$3] = $4; rl[++m] = $7; N = $9 } }
-          END { if (p == 0) { print "-"; exit }
+        st=$(awk -F, -v per=$per -v p=$p "$csv_awk"'
+          { i = rows++; q = int(i / per); l = col("label")
+            if (q == p - 1) { c0[l] = col("centre") + 0; v0[l] = col("valid") + 0 }
+            if (q == p) { c1[l] = col("centre") + 0; v1[l] = col("valid") + 0; rl[++m] = col("region_length") + 0; N = col("field_size") + 0 } }
+          END { if (csv_bad) exit 2; if (p == 0) { print "-"; exit }
                 for (i = 2; i <= m; i++) for (j = i; j > 1 && rl[j - 1] > rl[j]; j--) { x = rl[j]; rl[j] = rl[j - 1]; rl[j - 1] = x }
                 w = rl[int((m + 1) / 2)] / 2; k = 0; t = 0
                 for (l in c1) if ((l in c0) && v0[l] == 1 && v1[l] == 1) {
                   t++; dd = c1[l] - c0[l]; if (dd < 0) dd = -dd; if (N - dd < dd) dd = N - dd; if (dd <= w) k++ }
-                printf "%.3f", t ? k / t : 0 }')
+                printf "%.3f", t ? k / t : 0 }' "$d/p$s.csv")
         echo "$p $sc $st" >> "$d/passes.txt"
     done
     [ -t 2 ] && printf '\reval-capacity: passes, trial %s of %s' "$s" "$trials" >&2

@@ -12,20 +12,20 @@ set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
+. tools/scripts/csv.sh
 d="$build/eval-engines"
 trials=${TRIALS:-5}
 mkdir -p "$d"
 
 # within one neuron: same valid flag, and (if valid) ring distance <= 1
 agree() {
-    awk -F, '
-      FNR == 1 { f++ }
-      /^#/ || /^demo_index/ { next }
-      f == 1 { n1++; v1[n1] = $4; c1[n1] = $5; N = $9 }
+    awk -F, 'FNR == 1 { f++ }'"$csv_awk"'
+      { v = col("valid") + 0; c = col("centre") + 0 }
+      f == 1 { n1++; v1[n1] = v; c1[n1] = c; N = col("field_size") + 0 }
       f == 2 { n2++; if (n2 > 2000) next
-               d = $5 - c1[n2]; if (d < 0) d = -d; if (N - d < d) d = N - d
-               tot++; if ($4 == v1[n2] && ($4 == 0 || d <= 1)) ok++ }
-      END { printf "%d of %d presentations (%.2f %%)", ok, tot, 100 * ok / tot }' "$1" "$2"
+               d = c - c1[n2]; if (d < 0) d = -d; if (N - d < d) d = N - d
+               tot++; if (v == v1[n2] && (v == 0 || d <= 1)) ok++ }
+      END { if (csv_bad) exit 2; printf "%d of %d presentations (%.2f %%)", ok, tot, 100 * ok / tot }' "$1" "$2"
 }
 
 maxdiff() {

@@ -11,6 +11,7 @@ set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
+. tools/scripts/csv.sh
 d="$build/eval-inputs"
 trials=${TRIALS:-5}
 mkdir -p "$d"
@@ -46,8 +47,9 @@ for set in msr utk; do
             "$bin/sodnf-trial" --vectors "$x" --centroids "$d/$set$s.$name.csv" --n_obs "$nobs" --seed "$s" 2> /dev/null
             n=$(grep -v '^#' "$d/$set$s.$name.csv" | tail -n +2 | wc -l)
             "$bin/sodnf-group" "$d/$set$s.$name.csv" --criterion action --baseline kmeans,som --vectors "$x" \
-                --from $((n / 2)) --seed "$s" --format csv | tail -n +2 | awk -F, -v set=$set -v v=$name \
-                '{ print set, v, $14, $17, $24, $21 }' >> "$d/scores.txt"
+                --from $((n / 2)) --seed "$s" --format csv | awk -F, -v set=$set -v v=$name "$csv_awk"'
+                { print set, v, col("ari_ring"), col("ari_kmeans"), col("ari_som"), col("ari_places") }
+                END { if (csv_bad) exit 2 }' >> "$d/scores.txt"
         done
         [ -t 2 ] && printf '\reval-inputs: %s trial %s of %s' "$set" "$s" "$trials" >&2
     done

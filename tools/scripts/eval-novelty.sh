@@ -13,6 +13,7 @@ set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
+. tools/scripts/csv.sh
 d="$build/eval-novelty"
 trials=${TRIALS:-5}
 extra=${EXTRA:-}
@@ -45,7 +46,7 @@ for set in msr utk; do
         "$bin/sodnf-angles" --vectors "$d/train.vec" --max_frames 2000 --max_duration 120 $extra "$d/train.lcmlog" > /dev/null 2>&1
         "$bin/sodnf-angles" --vectors "$d/test.vec" --max_frames 2000 --max_duration 120 $extra "$d/test.lcmlog" > /dev/null 2>&1
         tail -n +2 "$d/train.vec" | cut -d, -f1 | sort -u | sed 's/$/,seen/' > "$d/seen.csv"
-        field=$("$bin/sodnf-group" "$d/test.csv" --seen "$d/seen.csv" --format csv | tail -n +2 | cut -d, -f33,34)
+        field=$("$bin/sodnf-group" "$d/test.csv" --seen "$d/seen.csv" --format csv | csv_pick auroc_novelty auroc_place_distance)
         # the baselines: unit vectors; a test vector's label unseen or not
         base=$(awk -F, -v seen="$d/seen.csv" '
             BEGIN { while ((getline l < seen) > 0) { split(l, sl, ","); S[sl[1]] = 1 } }

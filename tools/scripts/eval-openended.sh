@@ -22,6 +22,7 @@ set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
+. tools/scripts/csv.sh
 d=${OUTDIR:-$build/eval-openended}
 trials=${TRIALS:-3}
 sets=${SETS:-msr utk sim}
@@ -35,7 +36,9 @@ export LC_ALL=C # the classes' order is strcmp's, as sodnf-import sorts them
 score() {
     "$bin/sodnf-group" "$1" --baseline kmeans,som,gwr,okmeans --vectors "$2" --from "$3" --only "$4" \
         --format csv 2>/dev/null |
-        tail -n +2 | awk -F, '{ printf "%s %s %s %s %s %s %s\n", $14, $21, $30, $17, $24, $36, $39 }'
+        awk -F, "$csv_awk"'{ printf "%s %s %s %s %s %s %s\n", col("ari_ring"), col("ari_places"), col("ari_online"),
+                               col("ari_kmeans"), col("ari_som"), col("ari_gwr"), col("ari_okmeans") }
+                            END { if (csv_bad) exit 2 }'
 }
 # moved TABLE CLASSES PER [FROM TO] -> "mean max" distance (peak widths) of
 # the classes' places: the circular mean of each class's valid centres
@@ -43,12 +46,12 @@ score() {
 # of its two passes, the stage ending before the first other class)
 # against the last pass of the stream, over the run's median peak width
 moved() {
-    awk -F, -v keepf="$2" -v per="$3" -v from="${4:-0}" -v to="${5:-0}" '
+    awk -F, -v keepf="$2" -v per="$3" -v from="${4:-0}" -v to="${5:-0}" "$csv_awk"'
         BEGIN { while ((getline l < keepf) > 0) { split(l, f, ","); want[f[1]] = 1 } }
-        /^#/ { next }
-        !hdr { hdr = 1; next }
-        { n++; lab[n] = $3; val[n] = $4; cen[n] = $5; len[n] = $7; N = $9 }
+        { n++; lab[n] = col("label"); val[n] = col("valid") + 0; cen[n] = col("centre") + 0; len[n] = col("region_length") + 0
+          N = col("field_size") + 0 }
         END {
+            if (csv_bad) exit 2
             for (i = 1; i <= n && (lab[i] in want); i++) ;
             s1 = i - 1; a0 = int(s1 / 2) + 1
             if (to) { a0 = from; s1 = to }

@@ -9,6 +9,7 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
+. tools/scripts/csv.sh
 d="$build/eval-real"
 trials=${TRIALS:-5}
 [ -f "$d/utk$trials.csv" ] || TRIALS=$trials sh tools/scripts/eval-real.sh "$build" > /dev/null
@@ -34,9 +35,10 @@ while read -r w wd m ms; do
             rows=$(grep -v '^#' "$d/$set$s.csv" | tail -n +2 | wc -l)
             "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --from $((rows / 2)) --format csv \
                 --recompute_places --places_window "$w" --online_width "$wd" --places_match "$m" \
-                --places_min_support "$ms" | tail -n +2 >> "$d/places.scores"
+                --places_min_support "$ms" | csv_append "$d/places.scores"
         done
-        line="$line | $(awk -F, '{ a += $30; aa += $30 * $30; k += $29; n++ }
+        csv_require "$d/places.scores" ari_online online_places
+        line="$line | $(awk -F, "$csv_awk"'{ x = col("ari_online"); a += x; aa += x * x; k += col("online_places"); n++ }
             END { m = a / n; v = aa / n - m * m; printf "%.3f +- %.3f | %.1f", m, sqrt(v > 0 ? v : 0), k / n }' "$d/places.scores")"
     done
     echo "$line |"

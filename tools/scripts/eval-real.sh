@@ -16,6 +16,7 @@ set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
+. tools/scripts/csv.sh
 d="$build/eval-real"
 trials=${TRIALS:-5}
 extra=${EXTRA:-}
@@ -46,7 +47,7 @@ for set in msr utk; do
         "$bin/sodnf-angles" --vectors "$d/$set$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/$set$s.lcmlog" > /dev/null 2>&1
         n=$(grep -v '^#' "$d/$set$s.csv" | tail -n +2 | wc -l)
         "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans,som --vectors "$d/$set$s.vec" \
-            --from $((n / 2)) --seed "$s" --format csv | tail -n +2 >> "$d/$set.scores"
+            --from $((n / 2)) --seed "$s" --format csv | csv_append "$d/$set.scores"
         # the same trial with the subject in the labels (the same order: the
         # shuffle does not see labels), for the leave-one-subject-out ceiling
         if [ $set = msr ]; then
@@ -66,7 +67,7 @@ for set in msr utk; do
         awk '{ a = $1; sub(/_s[0-9]+_e[0-9]+$/, "", a); s = $1; sub(/^.*_s/, "s", s); sub(/_e[0-9]+$/, "", s);
                print $1 "," a > "'"$d"'/full_action.csv"; print $1 "," s > "'"$d"'/full_subject.csv" }' "$d/full.labels"
         "$bin/sodnf-group" "$d/full$s.csv" --criterion action="$d/full_action.csv" --ceiling "$d/full_subject.csv" \
-            --vectors "$d/full$s.vec" --from $((n / 2)) --seed "$s" --format csv | tail -n +2 >> "$d/$set.ceiling"
+            --vectors "$d/full$s.vec" --from $((n / 2)) --seed "$s" --format csv | csv_append "$d/$set.ceiling"
         [ -t 2 ] && printf '\reval-real: %s trial %s of %s' "$set" "$s" "$trials" >&2
     done
 done
@@ -76,11 +77,16 @@ echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for set in msr utk; do
     ceil="-"
     if [ -s "$d/$set.ceiling" ]; then
-        ceil=$(awk -F, '{ a += $27; c += $28; n++ } END { printf "%.3f (%.3f)", a / n, c / n }' "$d/$set.ceiling")
+        csv_require "$d/$set.ceiling" ari_nn accuracy_nn
+        ceil=$(awk -F, "$csv_awk"'{ a += col("ari_nn"); c += col("accuracy_nn"); n++ } END { printf "%.3f (%.3f)", a / n, c / n }' "$d/$set.ceiling")
     fi
-    awk -F, -v set=$set -v ceil="$ceil" '
-      { n++; N+=$3/2; r+=$14; rr+=$14*$14; rn+=$15; g+=$11; gr+=$8; k+=$17; kk+=$17*$17; kn+=$18; pl+=$20; pa+=$21;
-        so+=$24; ss+=$24*$24; on+=$29; oa+=$30; oo+=$30*$30 }
+    csv_require "$d/$set.scores" presentations ari_ring nmi_ring ari_groups groups ari_kmeans nmi_kmeans places \
+        ari_places ari_som online_places ari_online
+    awk -F, -v set=$set -v ceil="$ceil" "$csv_awk"'
+      { n++; N+=col("presentations")/2; x=col("ari_ring"); r+=x; rr+=x*x; rn+=col("nmi_ring"); g+=col("ari_groups");
+        gr+=col("groups"); x=col("ari_kmeans"); k+=x; kk+=x*x; kn+=col("nmi_kmeans"); pl+=col("places");
+        pa+=col("ari_places"); x=col("ari_som"); so+=x; ss+=x*x; on+=col("online_places"); x=col("ari_online");
+        oa+=x; oo+=x*x }
       END { m=r/n; mk=k/n; ms=so/n; sd=rr/n-m*m; sdk=kk/n-mk*mk; sds=ss/n-ms*ms;
             mo=oa/n; sdo=oo/n-mo*mo;
             printf "| %s | %d | %.3f +- %.3f | %.3f | %.3f | %.1f | %.3f | %.1f of %d | %.3f +- %.3f | %.1f | %.3f +- %.3f | %.3f | %.3f +- %.3f | %s |\n",

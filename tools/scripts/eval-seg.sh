@@ -8,6 +8,7 @@ set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
+. tools/scripts/csv.sh
 d="$build/eval-seg"
 extra=${EXTRA:-}
 mkdir -p "$d"
@@ -174,8 +175,9 @@ for seed in 1 2 3; do
             break } }' "$d/ari_t.csv" "$d/ari_au.csv" > "$d/ari_aul.csv"
     for kind in mk aul; do
         n=$(grep -v '^#' "$d/ari_$kind.csv" | tail -n +2 | wc -l)
-        "$bin/sodnf-group" "$d/ari_$kind.csv" --from $((n / 2)) --seed "$seed" --format csv | tail -n +2 |
-            awk -F, '{ printf "%d %.3f %.3f\n", $3, $14, $21 }' > "$d/ari_$kind.score"
+        "$bin/sodnf-group" "$d/ari_$kind.csv" --from $((n / 2)) --seed "$seed" --format csv |
+            awk -F, "$csv_awk"'{ printf "%d %.3f %.3f\n", col("presentations"), col("ari_ring"), col("ari_places") }
+                END { if (csv_bad) exit 2 }' > "$d/ari_$kind.score"
     done
     read n1 r1 p1 < "$d/ari_mk.score"
     read n2 r2 p2 < "$d/ari_aul.score"

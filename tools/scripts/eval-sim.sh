@@ -8,6 +8,7 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
+. tools/scripts/csv.sh
 d="$build/eval-sim"
 count=${COUNT:-100}
 trials=${TRIALS:-5}
@@ -23,15 +24,18 @@ for s in $(seq 1 "$trials"); do
     n=$(grep -vc '^#' "$d/c$s.csv")
     half=$(( (n - 1) / 2 ))
     "$bin/sodnf-group" "$d/c$s.csv" --criterion scenario --criterion "position=$d/maps/scenario_position.csv" \
-        --baseline kmeans,som --vectors "$d/v$s.csv" --from "$half" --format csv | tail -n +2 >> "$d/scores.csv"
+        --baseline kmeans,som --vectors "$d/v$s.csv" --from "$half" --format csv | csv_append "$d/scores.csv"
     [ -t 2 ] && printf '\reval-sim: trial %s of %s' "$s" "$trials" >&2
 done
 [ -t 2 ] && printf '\n' >&2
 echo "| criterion | field groups ARI | ring arcs ARI | ring arcs NMI | k-free places ARI | places found | k-means ARI | k-means NMI | SOM ring arcs ARI | agreement | groups |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
-awk -F, '
-  { c=$2; n[c]++; g[c]+=$11; r[c]+=$14; rr[c]+=$14*$14; rn[c]+=$15; k[c]+=$17; kk[c]+=$17*$17; kn[c]+=$18; a[c]+=$9; gr[c]+=$8;
-    pa[c]+=$21; pl[c]+=$20; so[c]+=$24; ss[c]+=$24*$24 }
+csv_require "$d/scores.csv" criterion ari_groups ari_ring nmi_ring ari_kmeans nmi_kmeans agreement groups ari_places \
+    places ari_som
+awk -F, "$csv_awk"'
+  { c=col("criterion"); n[c]++; g[c]+=col("ari_groups"); x=col("ari_ring"); r[c]+=x; rr[c]+=x*x; rn[c]+=col("nmi_ring");
+    x=col("ari_kmeans"); k[c]+=x; kk[c]+=x*x; kn[c]+=col("nmi_kmeans"); a[c]+=col("agreement"); gr[c]+=col("groups");
+    pa[c]+=col("ari_places"); pl[c]+=col("places"); x=col("ari_som"); so[c]+=x; ss[c]+=x*x }
   END { for (c in n) { m=r[c]/n[c]; mk=k[c]/n[c]; ms=so[c]/n[c];
         printf "| %s | %.3f | %.3f +- %.3f | %.3f | %.3f | %.1f | %.3f +- %.3f | %.3f | %.3f +- %.3f | %.0f%% | %.1f |\n", c, g[c]/n[c], m,
                sqrt(rr[c]/n[c]-m*m > 0 ? rr[c]/n[c]-m*m : 0), rn[c]/n[c], pa[c]/n[c], pl[c]/n[c], mk,
