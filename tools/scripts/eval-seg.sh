@@ -12,16 +12,16 @@ bin="$build/bin"
 d="$build/eval-seg"
 extra=${EXTRA:-}
 mkdir -p "$d"
-# Segments found (FOUND: start,end,... with a header) against the true ones
-# (TRUE: start,end with a header), each true one matched at most once, a
+# Segments found (FOUND: start_utime, end_utime) against the true ones
+# (TRUE: the same columns), each true one matched at most once, a
 # match an overlap of at least half their union (IoU >= 0.5). Prints
 # found, true, matched, precision, recall.
 iou() {
-    awk -F, '
-      FNR == 1 { next }
-      FILENAME == ARGV[1] { n++; s[n]=$1; e[n]=$2; next }
-      { m++; fs[m]=$1; fe[m]=$2 }
+    awk -F, "$csv_awk"'
+      FILENAME == ARGV[1] { n++; s[n] = col("start_utime") + 0; e[n] = col("end_utime") + 0; next }
+      { m++; fs[m] = col("start_utime") + 0; fe[m] = col("end_utime") + 0 }
       END {
+        if (csv_bad) exit 2
         hit = 0
         for (j = 1; j <= m; j++)
           for (i = 1; i <= n; i++) if (!used[i]) {
@@ -35,7 +35,6 @@ iou() {
 
 "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
     --no-markers --truth "$d/truth.csv" --out "$d/utk.lcmlog" 2>/dev/null
-cut -d, -f2,3 "$d/truth.csv" > "$d/truth_se.csv"
 echo "| speed_window | speed_on / off (m/s) | found | labelled | precision 0.5 s | recall 0.5 s | precision 1 s | recall 1 s | arm-action recall 1 s | precision IoU>=0.5 | recall IoU>=0.5 |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for cfg in "defaults" "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8 0.20 0.08"; do
@@ -50,11 +49,11 @@ for cfg in "defaults" "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8
             --min_duration 0.3 --max_gap 1.0 --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
     fi
     for tol in 0.5 1.0; do
-        awk -F, -v tol="$tol" '
-          FNR == 1 { next }
-          FILENAME ~ /truth/ { n++; l[n]=$1; s[n]=$2; e[n]=$3; next }
-          { m++; fs[m]=$1; fe[m]=$2 }
+        awk -F, -v tol="$tol" "$csv_awk"'
+          FILENAME == ARGV[1] { n++; l[n] = col("label"); s[n] = col("start_utime") + 0; e[n] = col("end_utime") + 0; next }
+          { m++; fs[m] = col("start_utime") + 0; fe[m] = col("end_utime") + 0 }
           END {
+            if (csv_bad) exit 2
             T = tol * 1e6; hit = 0; arm = 0; armn = 0
             for (i = 1; i <= n; i++) if (l[i] != "walk" && l[i] != "sitDown" && l[i] != "standUp") armn++
             for (j = 1; j <= m; j++) {
@@ -67,7 +66,7 @@ for cfg in "defaults" "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8
             printf "%d %d %.3f %.3f %.3f\n", m, n, m ? hit / m : 0, n ? hit / n : 0, armn ? arm / armn : 0
           }' "$d/truth.csv" "$d/found.csv" > "$d/pr$tol"
     done
-    iou "$d/truth_se.csv" "$d/found.csv" > "$d/iou"
+    iou "$d/truth.csv" "$d/found.csv" > "$d/iou"
     read m n p5 r5 a5 < "$d/pr0.5"
     read m n p1 r1 a1 < "$d/pr1.0"
     read m n h pi ri < "$d/iou"
@@ -167,11 +166,18 @@ for seed in 1 2 3; do
         "$bin/sodnf-log" --replay "$d/ari_$kind.out" --centroids "$d/ari_$kind.csv" 2>/dev/null
     done
     all=$(grep -v '^#' "$d/ari_au.csv" | tail -n +2 | wc -l)
+    # the centroid table's settings and header pass through; its columns
+    # are found by name
     awk -F, -v OFS=, '
-      FILENAME == ARGV[1] { if (FNR > 1) { n++; l[n] = $1; s[n] = $2; e[n] = $3 } next }
-      /^#/ || $1 == "demo_index" { print; next }
-      { for (i = 1; i <= n; i++) if ($2 >= s[i] && $2 <= e[i] + 1500000) {
-            if (!used[i]) { used[i] = 1; $3 = l[i]; print }
+      function at(name, i) { for (i = 1; i <= NF; i++) if ($i == name) return i
+                             print "eval-seg: no column " name " in " FILENAME > "/dev/stderr"; exit 2 }
+      FILENAME == ARGV[1] { if (FNR == 1) { tl = at("label"); ts = at("start_utime"); te = at("end_utime") }
+                            else { n++; l[n] = $tl; s[n] = $ts + 0; e[n] = $te + 0 }
+                            next }
+      /^#/ { print; next }
+      !hdr { hdr = 1; cu = at("utime"); cl = at("label"); print; next }
+      { for (i = 1; i <= n; i++) if ($cu + 0 >= s[i] && $cu + 0 <= e[i] + 1500000) {
+            if (!used[i]) { used[i] = 1; $cl = l[i]; print }
             break } }' "$d/ari_t.csv" "$d/ari_au.csv" > "$d/ari_aul.csv"
     for kind in mk aul; do
         n=$(grep -v '^#' "$d/ari_$kind.csv" | tail -n +2 | wc -l)
