@@ -73,6 +73,52 @@ static void test_pick_append_require(void **state)
     assert_non_null(strstr(slurp(out), "no column \"nope\" in the header of"));
 }
 
+/* A failed step stops the script with the program's name, its exit and
+ * its last words; a failed program in front of csv_append or csv_pick
+ * stops it too, instead of dropping a trial. */
+static void test_failed_step_stops_the_script(void **state)
+{
+    (void)state;
+    char err[128], out[128], tab[128], cmd[1024];
+    snprintf(err, sizeof err, "%s/step.err", dir);
+    snprintf(out, sizeof out, "%s/step.out", dir);
+    snprintf(tab, sizeof tab, "%s/scores.csv", dir);
+    snprintf(cmd, sizeof cmd,
+             "sh -c 'set -e; . tools/scripts/csv.sh; . tools/scripts/chain.sh; step %s sh -c \"echo made; echo "
+             "oops >&2; exit 3\"; echo after' > %s 2>&1",
+             err, out);
+    assert_int_equal(run(cmd), 3);
+    char *s = slurp(out);
+    assert_non_null(strstr(s, "made"));
+    assert_non_null(strstr(s, "sh failed (exit 3)"));
+    assert_non_null(strstr(s, "    oops"));
+    assert_null(strstr(s, "after"));
+    /* a good step passes its output on and says nothing */
+    snprintf(cmd, sizeof cmd, "sh -c 'set -e; . tools/scripts/chain.sh; step %s echo fine; echo after' > %s 2>&1", err,
+             out);
+    assert_int_equal(run(cmd), 0);
+    assert_string_equal(slurp(out), "fine\nafter\n");
+    snprintf(cmd, sizeof cmd,
+             "sh -c 'set -e; . tools/scripts/csv.sh; . tools/scripts/chain.sh; : > %s; step %s false | csv_append %s; "
+             "echo after' > %s 2>&1",
+             tab, err, tab, out);
+    assert_int_not_equal(run(cmd), 0);
+    s = slurp(out);
+    assert_non_null(strstr(s, "false failed"));
+    assert_non_null(strstr(s, "no table to append"));
+    assert_null(strstr(s, "after"));
+    snprintf(cmd, sizeof cmd, "sh -c 'set -e; . tools/scripts/csv.sh; x=$(false | csv_pick a); echo after' > %s 2>&1",
+             out);
+    assert_int_not_equal(run(cmd), 0);
+    assert_non_null(strstr(slurp(out), "csv_pick: no table in the input"));
+    snprintf(cmd, sizeof cmd,
+             "sh -c 'set -e; . tools/scripts/csv.sh; x=$(true | awk -F, \"$csv_awk\"\"END { if (csv_done()) exit 2 "
+             "}\"); echo after' > %s 2>&1",
+             out);
+    assert_int_not_equal(run(cmd), 0);
+    assert_non_null(strstr(slurp(out), "no table in the input"));
+}
+
 /* A build directory whose programs are the real ones, but sodnf-group's
  * CSV comes with its columns reversed. */
 static void make_build(const char *build, int reverse)
@@ -173,6 +219,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pick_append_require),
+        cmocka_unit_test(test_failed_step_stops_the_script),
         cmocka_unit_test(test_eval_sim_reads_by_name),
         cmocka_unit_test(test_scripts_pipe_csv_to_a_named_reader),
     };

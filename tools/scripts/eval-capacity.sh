@@ -12,6 +12,7 @@ build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
 . tools/scripts/csv.sh
+. tools/scripts/chain.sh
 d="$build/eval-capacity"
 mkdir -p "$d"
 trials=${TRIALS:-3}
@@ -21,7 +22,7 @@ passes=${PASSES:-4}
 grid_cells() {
     csv_require "$1" ari_ring ari_places places
     awk -F, "$csv_awk"'{ r += col("ari_ring"); p += col("ari_places"); k += col("places"); n++ }
-        END { if (csv_bad) exit 2; printf "%.3f | %.3f | %.1f", r / n, p / n, k / n }' "$1"
+        END { if (csv_done()) exit 2; printf "%.3f | %.3f | %.1f", r / n, p / n, k / n }' "$1"
 }
 if [ "${SKIP_GRID:-0}" != 1 ]; then
 echo "(1) the grid ($trials trials each; ARI of the ring cut into k arcs / the k-free places, places found):"
@@ -44,27 +45,27 @@ echo "| pass | ring arcs ARI | k-free places ARI | sequences in the same place a
 echo "|---|---|---|---|"
 : > "$d/passes.txt"
 for s in $(seq 1 "$trials"); do
-    "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --label full \
-        --order shuffle --seed "$s" --repeat "$passes" --out "$d/p$s.lcmlog" 2> /dev/null
+    step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --label full \
+        --order shuffle --seed "$s" --repeat "$passes" --out "$d/p$s.lcmlog"
     rm -f "$d/p$s.out"
-    "$bin/sodnfd" --replay "$d/p$s.lcmlog" --out "$d/p$s.out" --publish_angles 0 --max_frames 2000 \
-        --max_duration 120 --seed "$s" 2> /dev/null
-    "$bin/sodnf-log" --replay "$d/p$s.out" --centroids "$d/p$s.csv" 2> /dev/null
-    "$bin/sodnf-angles" --vectors "$d/p$s.vec" --max_frames 2000 --max_duration 120 "$d/p$s.lcmlog" > /dev/null 2>&1
+    step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/p$s.lcmlog" --out "$d/p$s.out" --publish_angles 0 --max_frames 2000 \
+        --max_duration 120 --seed "$s"
+    step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/p$s.out" --centroids "$d/p$s.csv"
+    step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/p$s.vec" --max_frames 2000 --max_duration 120 "$d/p$s.lcmlog" > /dev/null
     tail -n +2 "$d/p$s.vec" | cut -d, -f1 | sort -u | awk '{ print $1 "," substr($1, 1, 3) }' > "$d/action.csv"
     n=$(grep -v '^#' "$d/p$s.csv" | tail -n +2 | wc -l)
     per=$((n / passes))
     for p in $(seq 0 $((passes - 1))); do
-        sc=$("$bin/sodnf-group" "$d/p$s.csv" --criterion action="$d/action.csv" --from $((p * per)) \
+        sc=$(step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/p$s.csv" --criterion action="$d/action.csv" --from $((p * per)) \
             --to $(((p + 1) * per)) --seed "$s" --format csv |
-            awk -F, "$csv_awk"'{ print col("ari_ring"), col("ari_places") } END { if (csv_bad) exit 2 }')
+            awk -F, "$csv_awk"'{ print col("ari_ring"), col("ari_places") } END { if (csv_done()) exit 2 }')
         # a sequence keeps its place: both valid, centres within half the
         # median peak width on the ring
         st=$(awk -F, -v per=$per -v p=$p "$csv_awk"'
           { i = rows++; q = int(i / per); l = col("label")
             if (q == p - 1) { c0[l] = col("centre") + 0; v0[l] = col("valid") + 0 }
             if (q == p) { c1[l] = col("centre") + 0; v1[l] = col("valid") + 0; rl[++m] = col("region_length") + 0; N = col("field_size") + 0 } }
-          END { if (csv_bad) exit 2; if (p == 0) { print "-"; exit }
+          END { if (csv_done()) exit 2; if (p == 0) { print "-"; exit }
                 for (i = 2; i <= m; i++) for (j = i; j > 1 && rl[j - 1] > rl[j]; j--) { x = rl[j]; rl[j] = rl[j - 1]; rl[j - 1] = x }
                 w = rl[int((m + 1) / 2)] / 2; k = 0; t = 0
                 for (l in c1) if ((l in c0) && v0[l] == 1 && v1[l] == 1) {

@@ -12,6 +12,7 @@ build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
 . tools/scripts/csv.sh
+. tools/scripts/chain.sh
 d="$build/eval-inputs"
 trials=${TRIALS:-5}
 mkdir -p "$d"
@@ -21,14 +22,14 @@ velocities-x0.5|velocity|0.5 velocities-x1|velocity|1"
 for set in msr utk; do
     for s in $(seq 1 "$trials"); do
         if [ $set = msr ]; then
-            "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" \
-                --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog" 2> /dev/null
+            step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" \
+                --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog"
         else
-            "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
+            step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
                 --actions "$utk_arm_actions" \
-                --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog" 2> /dev/null
+                --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog"
         fi
-        "$bin/sodnf-angles" --vectors "$d/$set$s.vec" --max_frames 2000 --max_duration 120 "$d/$set$s.lcmlog" > /dev/null 2>&1
+        step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/$set$s.vec" --max_frames 2000 --max_duration 120 "$d/$set$s.lcmlog" > /dev/null
         for v in $variants; do
             name=${v%%|*}
             rest=${v#*|}
@@ -44,12 +45,12 @@ for set in msr utk; do
             velocity) awk -v A=3 -v W="$arg" -f tools/scripts/vec-velocity.awk "$d/$set$s.vec" "$d/$set$s.vec" > "$x" ;;
             esac
             nobs=$(head -1 "$x" | awk -F, '{ print NF - 1 }')
-            "$bin/sodnf-trial" --vectors "$x" --centroids "$d/$set$s.$name.csv" --n_obs "$nobs" --seed "$s" 2> /dev/null
+            step "$d/sodnf-trial.err" "$bin/sodnf-trial" --vectors "$x" --centroids "$d/$set$s.$name.csv" --n_obs "$nobs" --seed "$s"
             n=$(grep -v '^#' "$d/$set$s.$name.csv" | tail -n +2 | wc -l)
             "$bin/sodnf-group" "$d/$set$s.$name.csv" --criterion action --baseline kmeans,som --vectors "$x" \
                 --from $((n / 2)) --seed "$s" --format csv | awk -F, -v set=$set -v v=$name "$csv_awk"'
                 { print set, v, col("ari_ring"), col("ari_kmeans"), col("ari_som"), col("ari_places") }
-                END { if (csv_bad) exit 2 }' >> "$d/scores.txt"
+                END { if (csv_done()) exit 2 }' >> "$d/scores.txt"
         done
         [ -t 2 ] && printf '\reval-inputs: %s trial %s of %s' "$set" "$s" "$trials" >&2
     done

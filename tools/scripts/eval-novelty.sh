@@ -14,6 +14,7 @@ build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
 . tools/scripts/csv.sh
+. tools/scripts/chain.sh
 d="$build/eval-novelty"
 trials=${TRIALS:-5}
 extra=${EXTRA:-}
@@ -26,27 +27,27 @@ utk_all=$utk_arm_actions
 for set in msr utk; do
     for s in $(seq 1 "$trials"); do
         if [ $set = msr ]; then
-            "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_seen" --subjects 1,3,5,7,9 \
-                --order shuffle --seed "$s" --repeat 2 --out "$d/train.lcmlog" 2> /dev/null
-            "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_all" --subjects 2,4,6,8,10 \
-                --order shuffle --seed "$s" --out "$d/test.lcmlog" 2> /dev/null
+            step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_seen" --subjects 1,3,5,7,9 \
+                --order shuffle --seed "$s" --repeat 2 --out "$d/train.lcmlog"
+            step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_all" --subjects 2,4,6,8,10 \
+                --order shuffle --seed "$s" --out "$d/test.lcmlog"
         else
-            "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_seen" \
-                --subjects 1,3,5,7,9 --order shuffle --seed "$s" --repeat 2 --out "$d/train.lcmlog" 2> /dev/null
-            "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_all" \
-                --subjects 2,4,6,8,10 --order shuffle --seed "$s" --out "$d/test.lcmlog" 2> /dev/null
+            step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_seen" \
+                --subjects 1,3,5,7,9 --order shuffle --seed "$s" --repeat 2 --out "$d/train.lcmlog"
+            step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_all" \
+                --subjects 2,4,6,8,10 --order shuffle --seed "$s" --out "$d/test.lcmlog"
         fi
         rm -f "$d/train.out" "$d/test.out" "$d/field.ck" "$d/field.ck.lock"
-        "$bin/sodnfd" --replay "$d/train.lcmlog" --out "$d/train.out" --publish_angles 0 --max_frames 2000 \
-            --max_duration 120 --seed "$s" --checkpoint "$d/field.ck" $extra 2> /dev/null
-        "$bin/sodnfd" --replay "$d/test.lcmlog" --out "$d/test.out" --publish_angles 0 --max_frames 2000 \
-            --max_duration 120 --seed "$s" --checkpoint "$d/field.ck" --resume_other --adapt 0 $extra 2> /dev/null
-        "$bin/sodnf-log" --replay "$d/test.out" --centroids "$d/test.csv" 2> /dev/null
+        step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/train.lcmlog" --out "$d/train.out" --publish_angles 0 --max_frames 2000 \
+            --max_duration 120 --seed "$s" --checkpoint "$d/field.ck" $extra
+        step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/test.lcmlog" --out "$d/test.out" --publish_angles 0 --max_frames 2000 \
+            --max_duration 120 --seed "$s" --checkpoint "$d/field.ck" --resume_other --adapt 0 $extra
+        step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/test.out" --centroids "$d/test.csv"
         cp "$d/test.csv" "$d/$set$s.csv"
-        "$bin/sodnf-angles" --vectors "$d/train.vec" --max_frames 2000 --max_duration 120 $extra "$d/train.lcmlog" > /dev/null 2>&1
-        "$bin/sodnf-angles" --vectors "$d/test.vec" --max_frames 2000 --max_duration 120 $extra "$d/test.lcmlog" > /dev/null 2>&1
+        step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/train.vec" --max_frames 2000 --max_duration 120 $extra "$d/train.lcmlog" > /dev/null
+        step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/test.vec" --max_frames 2000 --max_duration 120 $extra "$d/test.lcmlog" > /dev/null
         tail -n +2 "$d/train.vec" | cut -d, -f1 | sort -u | sed 's/$/,seen/' > "$d/seen.csv"
-        field=$("$bin/sodnf-group" "$d/test.csv" --seen "$d/seen.csv" --format csv | csv_pick auroc_novelty auroc_place_distance)
+        field=$(step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/test.csv" --seen "$d/seen.csv" --format csv | csv_pick auroc_novelty auroc_place_distance)
         # the baselines: unit vectors; a test vector's label unseen or not
         base=$(awk -F, -v seen="$d/seen.csv" '
             BEGIN { while ((getline l < seen) > 0) { split(l, sl, ","); S[sl[1]] = 1 } }

@@ -10,6 +10,7 @@ set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/csv.sh
+. tools/scripts/chain.sh
 d="$build/eval-real"
 trials=${TRIALS:-5}
 [ -f "$d/utk$trials.csv" ] || TRIALS=$trials sh tools/scripts/eval-real.sh "$build" > /dev/null
@@ -33,7 +34,7 @@ while read -r w wd m ms; do
         : > "$d/places.scores"
         for s in $(seq 1 "$trials"); do
             rows=$(grep -v '^#' "$d/$set$s.csv" | tail -n +2 | wc -l)
-            "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --from $((rows / 2)) --format csv \
+            step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --from $((rows / 2)) --format csv \
                 --recompute_places --places_window "$w" --online_width "$wd" --places_match "$m" \
                 --places_min_support "$ms" | csv_append "$d/places.scores"
         done

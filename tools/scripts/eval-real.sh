@@ -17,6 +17,7 @@ build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
 . tools/scripts/csv.sh
+. tools/scripts/chain.sh
 d="$build/eval-real"
 trials=${TRIALS:-5}
 extra=${EXTRA:-}
@@ -41,32 +42,32 @@ for set in msr utk; do
             ext="--init gaussian --anneal_sigma 1 --anneal_lr 1 --T_anneal $pass"
         fi
         rm -f "$d/$set$s.out"
-        "$bin/sodnfd" --replay "$d/$set$s.lcmlog" --out "$d/$set$s.out" --publish_angles 0 \
-            --max_frames 2000 --max_duration 120 --seed "$s" $extra $ext 2>/dev/null
-        "$bin/sodnf-log" --replay "$d/$set$s.out" --centroids "$d/$set$s.csv" 2>/dev/null
-        "$bin/sodnf-angles" --vectors "$d/$set$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/$set$s.lcmlog" > /dev/null 2>&1
+        step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/$set$s.lcmlog" --out "$d/$set$s.out" --publish_angles 0 \
+            --max_frames 2000 --max_duration 120 --seed "$s" $extra $ext
+        step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/$set$s.out" --centroids "$d/$set$s.csv"
+        step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/$set$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/$set$s.lcmlog" > /dev/null
         n=$(grep -v '^#' "$d/$set$s.csv" | tail -n +2 | wc -l)
-        "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans,som --vectors "$d/$set$s.vec" \
+        step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans,som --vectors "$d/$set$s.vec" \
             --from $((n / 2)) --seed "$s" --format csv | csv_append "$d/$set.scores"
         # the same trial with the subject in the labels (the same order: the
         # shuffle does not see labels), for the leave-one-subject-out ceiling
         if [ $set = msr ]; then
-            "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --label full \
-                --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog" 2> /dev/null
+            step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --label full \
+                --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog"
         else
-            "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_arm_actions" \
-                --label full --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog" 2> /dev/null
+            step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_arm_actions" \
+                --label full --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog"
         fi
         rm -f "$d/full$s.out"
-        "$bin/sodnfd" --replay "$d/full$s.lcmlog" --out "$d/full$s.out" --publish_angles 0 \
-            --max_frames 2000 --max_duration 120 --seed "$s" $extra $ext 2>/dev/null
-        "$bin/sodnf-log" --replay "$d/full$s.out" --centroids "$d/full$s.csv" 2>/dev/null
-        "$bin/sodnf-angles" --vectors "$d/full$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/full$s.lcmlog" > /dev/null 2>&1
+        step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/full$s.lcmlog" --out "$d/full$s.out" --publish_angles 0 \
+            --max_frames 2000 --max_duration 120 --seed "$s" $extra $ext
+        step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/full$s.out" --centroids "$d/full$s.csv"
+        step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/full$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/full$s.lcmlog" > /dev/null
         tail -n +2 "$d/full$s.vec" | cut -d, -f1 | sort -u > "$d/full.labels"
         # MSR aNN_sSS_eEE, UTKinect ACTION_sSS_eEE: the action and the subject
         awk '{ a = $1; sub(/_s[0-9]+_e[0-9]+$/, "", a); s = $1; sub(/^.*_s/, "s", s); sub(/_e[0-9]+$/, "", s);
                print $1 "," a > "'"$d"'/full_action.csv"; print $1 "," s > "'"$d"'/full_subject.csv" }' "$d/full.labels"
-        "$bin/sodnf-group" "$d/full$s.csv" --criterion action="$d/full_action.csv" --ceiling "$d/full_subject.csv" \
+        step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/full$s.csv" --criterion action="$d/full_action.csv" --ceiling "$d/full_subject.csv" \
             --vectors "$d/full$s.vec" --from $((n / 2)) --seed "$s" --format csv | csv_append "$d/$set.ceiling"
         [ -t 2 ] && printf '\reval-real: %s trial %s of %s' "$set" "$s" "$trials" >&2
     done

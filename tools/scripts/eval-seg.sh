@@ -183,7 +183,7 @@ for seed in 1 2 3; do
         n=$(grep -v '^#' "$d/ari_$kind.csv" | tail -n +2 | wc -l)
         "$bin/sodnf-group" "$d/ari_$kind.csv" --from $((n / 2)) --seed "$seed" --format csv |
             awk -F, "$csv_awk"'{ printf "%d %.3f %.3f\n", col("presentations"), col("ari_ring"), col("ari_places") }
-                END { if (csv_bad) exit 2 }' > "$d/ari_$kind.score"
+                END { if (csv_done()) exit 2 }' > "$d/ari_$kind.score"
     done
     read n1 r1 p1 < "$d/ari_mk.score"
     read n2 r2 p2 < "$d/ari_aul.score"

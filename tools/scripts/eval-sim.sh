@@ -9,6 +9,7 @@ set -e
 build=${1:-build}
 bin="$build/bin"
 . tools/scripts/csv.sh
+. tools/scripts/chain.sh
 d="$build/eval-sim"
 count=${COUNT:-100}
 trials=${TRIALS:-5}
@@ -16,14 +17,14 @@ extra=${EXTRA:-}
 mkdir -p "$d"
 : > "$d/scores.csv"
 for s in $(seq 1 "$trials"); do
-    "$bin/sodnf-sim" --out "$d/sim$s.lcmlog" --count "$count" --seed "$s" --maps "$d/maps" 2>/dev/null
+    step "$d/sodnf-sim.err" "$bin/sodnf-sim" --out "$d/sim$s.lcmlog" --count "$count" --seed "$s" --maps "$d/maps"
     rm -f "$d/out$s.lcmlog"
-    "$bin/sodnfd" --replay "$d/sim$s.lcmlog" --out "$d/out$s.lcmlog" --publish_angles 0 $extra 2>/dev/null
-    "$bin/sodnf-log" --replay "$d/out$s.lcmlog" --centroids "$d/c$s.csv" 2>/dev/null
-    "$bin/sodnf-angles" --vectors "$d/v$s.csv" "$d/sim$s.lcmlog" $extra > /dev/null 2>&1
+    step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/sim$s.lcmlog" --out "$d/out$s.lcmlog" --publish_angles 0 $extra
+    step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/out$s.lcmlog" --centroids "$d/c$s.csv"
+    step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/v$s.csv" "$d/sim$s.lcmlog" $extra > /dev/null
     n=$(grep -vc '^#' "$d/c$s.csv")
     half=$(( (n - 1) / 2 ))
-    "$bin/sodnf-group" "$d/c$s.csv" --criterion scenario --criterion "position=$d/maps/scenario_position.csv" \
+    step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/c$s.csv" --criterion scenario --criterion "position=$d/maps/scenario_position.csv" \
         --baseline kmeans,som --vectors "$d/v$s.csv" --from "$half" --format csv | csv_append "$d/scores.csv"
     [ -t 2 ] && printf '\reval-sim: trial %s of %s' "$s" "$trials" >&2
 done
