@@ -9,6 +9,7 @@ build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
 . tools/scripts/csv.sh
+. tools/scripts/chain.sh
 d="$build/eval-seg"
 extra=${EXTRA:-}
 mkdir -p "$d"
@@ -33,20 +34,20 @@ iou() {
       }' "$1" "$2"
 }
 
-"$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
-    --no-markers --truth "$d/truth.csv" --out "$d/utk.lcmlog" 2>/dev/null
+step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
+    --no-markers --truth "$d/truth.csv" --out "$d/utk.lcmlog"
 echo "| speed_window | speed_on / off (m/s) | found | labelled | precision 0.5 s | recall 0.5 s | precision 1 s | recall 1 s | arm-action recall 1 s | precision IoU>=0.5 | recall IoU>=0.5 |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for cfg in "defaults" "1 0.25 0.10" "4 0.25 0.10" "8 0.25 0.10" "8 0.35 0.15" "8 0.20 0.08"; do
     set -- $cfg
     if [ "$1" = defaults ]; then
         set -- "defaults (10, smooth 5, floor x2.5 / x1.5, back 15, trim 3)" "0.25" "0.06"
-        "$bin/sodnf-angles" $extra --segment_mode speed --min_duration 0.3 --max_gap 1.0 \
-            --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
+        step "$d/sodnf-angles.err" "$bin/sodnf-angles" $extra --segment_mode speed --min_duration 0.3 --max_gap 1.0 \
+            --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null
     else
-        "$bin/sodnf-angles" $extra --segment_mode speed --speed_window "$1" --speed_smooth 1 --noise_on 0 \
+        step "$d/sodnf-angles.err" "$bin/sodnf-angles" $extra --segment_mode speed --speed_window "$1" --speed_smooth 1 --noise_on 0 \
             --noise_off 0 --speed_on "$2" --speed_off "$3" \
-            --min_duration 0.3 --max_gap 1.0 --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null 2>&1
+            --min_duration 0.3 --max_gap 1.0 --segments "$d/found.csv" "$d/utk.lcmlog" > /dev/null
     fi
     for tol in 0.5 1.0; do
         awk -F, -v tol="$tol" "$csv_awk"'
@@ -83,15 +84,15 @@ echo "|---|---|---|---|---|---|---|"
 for noise in 0.005 0.010 0.020; do
     for sc in "0.5 0.03 5" "1.0 0.02 7" "2.0 0.01 6"; do
         set -- $sc
-        "$bin/sodnf-sim" --out "$d/sim.lcmlog" --count 30 --seed "$3" --noise "$noise" --drop "$2" \
-            --rest "$1" 2>/dev/null
-        "$bin/sodnf-angles" $extra --segment_mode markers --segments "$d/sim_truth.csv" "$d/sim.lcmlog" > /dev/null 2>&1
-        "$bin/sodnf-angles" $extra --segment_mode speed --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+        step "$d/sodnf-sim.err" "$bin/sodnf-sim" --out "$d/sim.lcmlog" --count 30 --seed "$3" --noise "$noise" --drop "$2" \
+            --rest "$1"
+        step "$d/sodnf-angles.err" "$bin/sodnf-angles" $extra --segment_mode markers --segments "$d/sim_truth.csv" "$d/sim.lcmlog" > /dev/null
+        step "$d/sodnf-angles.err" "$bin/sodnf-angles" $extra --segment_mode speed --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null
         read m n h p r <<EOT
 $(iou "$d/sim_truth.csv" "$d/sim_found.csv")
 EOT
-        "$bin/sodnf-angles" $extra --segment_mode speed --speed_window 1 --speed_smooth 1 --noise_on 0 \
-            --noise_off 0 --speed_on 0.25 --speed_off 0.10 --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null 2>&1
+        step "$d/sodnf-angles.err" "$bin/sodnf-angles" $extra --segment_mode speed --speed_window 1 --speed_smooth 1 --noise_on 0 \
+            --noise_off 0 --speed_on 0.25 --speed_off 0.10 --segments "$d/sim_found.csv" "$d/sim.lcmlog" > /dev/null
         read m0 n0 h0 p0 r0 <<EOT
 $(iou "$d/sim_truth.csv" "$d/sim_found.csv")
 EOT
@@ -107,16 +108,16 @@ echo "Real streams (MSR Action3D and UTKinect, 10 subjects each, each subject's 
 echo "rests of 1 s held at their first and last pose), precision / recall at IoU >= 0.5, pooled:"
 msr="$msr_dir"
 for sub in 1 2 3 4 5 6 7 8 9 10; do
-    "$bin/sodnf-import" msr "$msr" --subjects "$sub" --no-markers --rest 1.0 --truth "$d/msr_t$sub.csv" \
-        --out "$d/msr$sub.lcmlog" 2>/dev/null
+    step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr" --subjects "$sub" --no-markers --rest 1.0 --truth "$d/msr_t$sub.csv" \
+        --out "$d/msr$sub.lcmlog"
     cut -d, -f2,3 "$d/msr_t$sub.csv" > "$d/msr_tt$sub.csv"
 done
 # UTKinect the same way: each subject's labelled segments (all 10 actions)
 # back to back, first and last pose held 1 s (the markers are in the log;
 # segment_mode speed ignores them)
 for sub in 1 2 3 4 5 6 7 8 9 10; do
-    "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --subjects "$sub" --rest 1.0 \
-        --truth "$d/utk_t$sub.csv" --out "$d/utks$sub.lcmlog" 2>/dev/null
+    step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --subjects "$sub" --rest 1.0 \
+        --truth "$d/utk_t$sub.csv" --out "$d/utks$sub.lcmlog"
     cut -d, -f2,3 "$d/utk_t$sub.csv" > "$d/utk_tt$sub.csv"
 done
 echo "| setting | MSR found | MSR true | MSR precision | MSR recall | UTKinect found | UTKinect true | UTKinect precision | UTKinect recall |"
@@ -134,7 +135,7 @@ for cfg in "defaults|" "window 5, smooth 3|--speed_window 5 --speed_smooth 3" \
         for sub in 1 2 3 4 5 6 7 8 9 10; do
             rm -f "$d/${set}_f$sub.csv"
             # shellcheck disable=SC2086 # opts is a list of options
-            "$bin/sodnf-angles" $extra --segment_mode speed $opts --segments "$d/${set}_f$sub.csv" "$d/$set$sub.lcmlog" > /dev/null 2>&1
+            step "$d/sodnf-angles.err" "$bin/sodnf-angles" $extra --segment_mode speed $opts --segments "$d/${set}_f$sub.csv" "$d/$set$sub.lcmlog" > /dev/null
             read m n h p r <<EOT
 $(iou "$d/$t$sub.csv" "$d/${set}_f$sub.csv")
 EOT
@@ -158,12 +159,12 @@ for seed in 1 2 3; do
     for kind in mk au; do
         nm=""
         [ $kind = au ] && nm=--no-markers
-        "$bin/sodnf-import" msr "$msr" --actions 1-12,17-20 --order shuffle --seed "$seed" --repeat 2 --rest 1 \
-            $nm --truth "$d/ari_t.csv" --out "$d/ari_$kind.lcmlog" 2>/dev/null
+        step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr" --actions 1-12,17-20 --order shuffle --seed "$seed" --repeat 2 --rest 1 \
+            $nm --truth "$d/ari_t.csv" --out "$d/ari_$kind.lcmlog"
         rm -f "$d/ari_$kind.out"
-        "$bin/sodnfd" $extra --replay "$d/ari_$kind.lcmlog" --out "$d/ari_$kind.out" --publish_angles 0 --max_frames 2000 \
-            --max_duration 120 --seed "$seed" 2>/dev/null
-        "$bin/sodnf-log" --replay "$d/ari_$kind.out" --centroids "$d/ari_$kind.csv" 2>/dev/null
+        step "$d/sodnfd.err" "$bin/sodnfd" $extra --replay "$d/ari_$kind.lcmlog" --out "$d/ari_$kind.out" --publish_angles 0 --max_frames 2000 \
+            --max_duration 120 --seed "$seed"
+        step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/ari_$kind.out" --centroids "$d/ari_$kind.csv"
     done
     all=$(grep -v '^#' "$d/ari_au.csv" | tail -n +2 | wc -l)
     # the centroid table's settings and header pass through; its columns
