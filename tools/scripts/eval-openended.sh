@@ -23,6 +23,7 @@ build=${1:-build}
 bin="$build/bin"
 . tools/scripts/data.sh
 . tools/scripts/csv.sh
+. tools/scripts/chain.sh
 d=${OUTDIR:-$build/eval-openended}
 trials=${TRIALS:-3}
 sets=${SETS:-msr utk sim}
@@ -34,8 +35,8 @@ export LC_ALL=C # the classes' order is strcmp's, as sodnf-import sorts them
 : > "$d/moved.txt"
 # score TABLE VECTORS FROM ONLY -> "arcs places online kmeans som gwr okmeans" (ARI)
 score() {
-    "$bin/sodnf-group" "$1" --baseline kmeans,som,gwr,okmeans --vectors "$2" --from "$3" --only "$4" \
-        --format csv 2>/dev/null |
+    step "$d/sodnf-group.err" "$bin/sodnf-group" "$1" --baseline kmeans,som,gwr,okmeans --vectors "$2" --from "$3" \
+        --only "$4" --format csv |
         awk -F, "$csv_awk"'{ printf "%s %s %s %s %s %s %s\n", col("ari_ring"), col("ari_places"), col("ari_online"),
                                col("ari_kmeans"), col("ari_som"), col("ari_gwr"), col("ari_okmeans") }
                             END { if (csv_bad) exit 2 }'
@@ -87,11 +88,11 @@ stream() {
 run() { # set name plan seed
     stream "$@"
     rm -f "$d/$1$2$4.out"
-    "$bin/sodnfd" --replay "$d/$1$2$4.lcmlog" --out "$d/$1$2$4.out" --publish_angles 0 \
-        --max_frames 2000 --max_duration 120 --seed "$4" $extra 2>/dev/null
-    "$bin/sodnf-log" --replay "$d/$1$2$4.out" --centroids "$d/$1$2$4.csv" 2>/dev/null
-    "$bin/sodnf-angles" --vectors "$d/$1$2$4.vec" --max_frames 2000 --max_duration 120 $extra \
-        "$d/$1$2$4.lcmlog" > /dev/null 2>&1
+    step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/$1$2$4.lcmlog" --out "$d/$1$2$4.out" --publish_angles 0 \
+        --max_frames 2000 --max_duration 120 --seed "$4" $extra
+    step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/$1$2$4.out" --centroids "$d/$1$2$4.csv"
+    step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/$1$2$4.vec" --max_frames 2000 --max_duration 120 $extra \
+        "$d/$1$2$4.lcmlog" > /dev/null
 }
 for set_ in $sets; do
     if [ "$set_" = msr ] && [ ! -d "$msr_dir" ]; then echo "(no MSR Action3D in $data: skipped)"; continue; fi
