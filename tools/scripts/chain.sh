@@ -20,3 +20,29 @@ step() {
         return "$step_rc"
     fi
 }
+
+# The evals' frame limits: a demonstration of at most 2000 frames or 120 s.
+chain_limits="--max_frames 2000 --max_duration 120"
+
+#   learn PREFIX [DAEMON OPTIONS]   PREFIX.lcmlog replayed through the
+#                                   daemon into PREFIX.out, its centroids
+#                                   logged to PREFIX.csv
+#   vectors PREFIX [OPTIONS]        the same log's vectors in PREFIX.vec
+# (bin: the programs' folder; the words go beside PREFIX)
+learn() {
+    learn_p=$1
+    shift
+    rm -f "$learn_p.out"
+    # shellcheck disable=SC2086 # the limits are words
+    step "${learn_p%/*}/sodnfd.err" "$bin/sodnfd" --replay "$learn_p.lcmlog" --out "$learn_p.out" --publish_angles 0 \
+        $chain_limits "$@"
+    step "${learn_p%/*}/sodnf-log.err" "$bin/sodnf-log" --replay "$learn_p.out" --centroids "$learn_p.csv"
+}
+
+vectors() {
+    vectors_p=$1
+    shift
+    # shellcheck disable=SC2086
+    step "${vectors_p%/*}/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$vectors_p.vec" $chain_limits "$@" \
+        "$vectors_p.lcmlog" > /dev/null
+}

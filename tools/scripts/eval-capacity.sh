@@ -47,11 +47,8 @@ echo "|---|---|---|---|"
 for s in $(seq 1 "$trials"); do
     step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --label full \
         --order shuffle --seed "$s" --repeat "$passes" --out "$d/p$s.lcmlog"
-    rm -f "$d/p$s.out"
-    step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/p$s.lcmlog" --out "$d/p$s.out" --publish_angles 0 --max_frames 2000 \
-        --max_duration 120 --seed "$s"
-    step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/p$s.out" --centroids "$d/p$s.csv"
-    step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/p$s.vec" --max_frames 2000 --max_duration 120 "$d/p$s.lcmlog" > /dev/null
+    learn "$d/p$s" --seed "$s"
+    vectors "$d/p$s"
     tail -n +2 "$d/p$s.vec" | cut -d, -f1 | sort -u | awk '{ print $1 "," substr($1, 1, 3) }' > "$d/action.csv"
     n=$(grep -v '^#' "$d/p$s.csv" | tail -n +2 | wc -l)
     per=$((n / passes))

@@ -44,8 +44,8 @@ for set in msr utk; do
             --max_duration 120 --seed "$s" --checkpoint "$d/field.ck" --resume_other --adapt 0 $extra
         step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/test.out" --centroids "$d/test.csv"
         cp "$d/test.csv" "$d/$set$s.csv"
-        step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/train.vec" --max_frames 2000 --max_duration 120 $extra "$d/train.lcmlog" > /dev/null
-        step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/test.vec" --max_frames 2000 --max_duration 120 $extra "$d/test.lcmlog" > /dev/null
+        vectors "$d/train" $extra
+        vectors "$d/test" $extra
         tail -n +2 "$d/train.vec" | cut -d, -f1 | sort -u | sed 's/$/,seen/' > "$d/seen.csv"
         field=$(step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/test.csv" --seen "$d/seen.csv" --format csv | csv_pick auroc_novelty auroc_place_distance)
         # the baselines: unit vectors; a test vector's label unseen or not

@@ -87,12 +87,8 @@ stream() {
 }
 run() { # set name plan seed
     stream "$@"
-    rm -f "$d/$1$2$4.out"
-    step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/$1$2$4.lcmlog" --out "$d/$1$2$4.out" --publish_angles 0 \
-        --max_frames 2000 --max_duration 120 --seed "$4" $extra
-    step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/$1$2$4.out" --centroids "$d/$1$2$4.csv"
-    step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/$1$2$4.vec" --max_frames 2000 --max_duration 120 $extra \
-        "$d/$1$2$4.lcmlog" > /dev/null
+    learn "$d/$1$2$4" --seed "$4" $extra
+    vectors "$d/$1$2$4" $extra
 }
 for set_ in $sets; do
     if [ "$set_" = msr ] && [ ! -d "$msr_dir" ]; then echo "(no MSR Action3D in $data: skipped)"; continue; fi

@@ -41,11 +41,8 @@ for set in msr utk; do
             pass=$(sed -n 's/.* \([0-9]*\) demonstrations x.*/\1/p' "$d/$set$s.import")
             ext="--init gaussian --anneal_sigma 1 --anneal_lr 1 --T_anneal $pass"
         fi
-        rm -f "$d/$set$s.out"
-        step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/$set$s.lcmlog" --out "$d/$set$s.out" --publish_angles 0 \
-            --max_frames 2000 --max_duration 120 --seed "$s" $extra $ext
-        step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/$set$s.out" --centroids "$d/$set$s.csv"
-        step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/$set$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/$set$s.lcmlog" > /dev/null
+        learn "$d/$set$s" --seed "$s" $extra $ext
+        vectors "$d/$set$s" $extra
         n=$(grep -v '^#' "$d/$set$s.csv" | tail -n +2 | wc -l)
         step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans,som --vectors "$d/$set$s.vec" \
             --from $((n / 2)) --seed "$s" --format csv | csv_append "$d/$set.scores"
@@ -58,11 +55,8 @@ for set in msr utk; do
             step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_arm_actions" \
                 --label full --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog"
         fi
-        rm -f "$d/full$s.out"
-        step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/full$s.lcmlog" --out "$d/full$s.out" --publish_angles 0 \
-            --max_frames 2000 --max_duration 120 --seed "$s" $extra $ext
-        step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/full$s.out" --centroids "$d/full$s.csv"
-        step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/full$s.vec" --max_frames 2000 --max_duration 120 $extra "$d/full$s.lcmlog" > /dev/null
+        learn "$d/full$s" --seed "$s" $extra $ext
+        vectors "$d/full$s" $extra
         tail -n +2 "$d/full$s.vec" | cut -d, -f1 | sort -u > "$d/full.labels"
         # MSR aNN_sSS_eEE, UTKinect ACTION_sSS_eEE: the action and the subject
         awk '{ a = $1; sub(/_s[0-9]+_e[0-9]+$/, "", a); s = $1; sub(/^.*_s/, "s", s); sub(/_e[0-9]+$/, "", s);
