@@ -29,7 +29,7 @@ for set in msr utk; do
                 --actions "$utk_arm_actions" \
                 --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog"
         fi
-        step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/$set$s.vec" --max_frames 2000 --max_duration 120 "$d/$set$s.lcmlog" > /dev/null
+        vectors "$d/$set$s"
         for v in $variants; do
             name=${v%%|*}
             rest=${v#*|}
