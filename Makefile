@@ -343,7 +343,9 @@ cross-check:
 	@case "$(CROSS)" in aarch64-linux-gnu|arm-linux-gnueabihf) ;; \
 	  *) echo "make $(MAKECMDGOALS): give CROSS=aarch64-linux-gnu or CROSS=arm-linux-gnueabihf" >&2; exit 2 ;; esac
 
+# lcm-gen runs on this machine: the host's liblcm-bin, whatever the target
 deps-cross: cross-check
+	@sh tools/scripts/deps.sh liblcm-bin
 	sh tools/scripts/deps-cross.sh $(CROSS) $(SYSROOT)
 
 cross: deps-cross

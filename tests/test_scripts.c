@@ -42,6 +42,10 @@ static void test_pick_append_require(void **state)
     /* a centroid table's shape: settings lines before and after the rows */
     write_file(t, "# seed 3\nlabel,centre,valid\nA,10.5,1\nB,20,0\n# after\n");
     write_file(u, "valid,label,centre\n1,C,30\n");
+    /* two rows: neither the header nor the settings lines count */
+    snprintf(cmd, sizeof cmd, "csv_rows %s", t);
+    assert_int_equal(helper(cmd, out), 0);
+    assert_string_equal(slurp(out), "2\n");
     snprintf(cmd, sizeof cmd, "csv_pick valid label < %s", t);
     assert_int_equal(helper(cmd, out), 0);
     assert_string_equal(slurp(out), "1,A\n0,B\n");

@@ -7,6 +7,8 @@
 #                            stdin (its program failed) is an error
 #   csv_require FILE NAME..  exits the script (1) unless FILE's header
 #                            names every NAME
+#   csv_rows FILE            how many rows FILE's table has (not its
+#                            header or '#' lines)
 #   csv_pick NAME...         the named columns of the CSV on stdin, in that
 #                            order, comma-separated, without the header
 #                            (no table on stdin is an error)
@@ -54,6 +56,10 @@ csv_append() {
         cat "$csv_t" >> "$1"
     fi
     rm -f "$csv_t"
+}
+
+csv_rows() {
+    grep -v '^#' "$1" | tail -n +2 | wc -l
 }
 
 csv_require() {

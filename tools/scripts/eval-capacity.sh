@@ -50,7 +50,7 @@ for s in $(seq 1 "$trials"); do
     learn "$d/p$s" --seed "$s"
     vectors "$d/p$s"
     tail -n +2 "$d/p$s.vec" | cut -d, -f1 | sort -u | awk '{ print $1 "," substr($1, 1, 3) }' > "$d/action.csv"
-    n=$(grep -v '^#' "$d/p$s.csv" | tail -n +2 | wc -l)
+    n=$(csv_rows "$d/p$s.csv")
     per=$((n / passes))
     for p in $(seq 0 $((passes - 1))); do
         sc=$(step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/p$s.csv" --criterion action="$d/action.csv" --from $((p * per)) \

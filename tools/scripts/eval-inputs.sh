@@ -46,7 +46,7 @@ for set in msr utk; do
             esac
             nobs=$(head -1 "$x" | awk -F, '{ print NF - 1 }')
             step "$d/sodnf-trial.err" "$bin/sodnf-trial" --vectors "$x" --centroids "$d/$set$s.$name.csv" --n_obs "$nobs" --seed "$s"
-            n=$(grep -v '^#' "$d/$set$s.$name.csv" | tail -n +2 | wc -l)
+            n=$(csv_rows "$d/$set$s.$name.csv")
             "$bin/sodnf-group" "$d/$set$s.$name.csv" --criterion action --baseline kmeans,som --vectors "$x" \
                 --from $((n / 2)) --seed "$s" --format csv | awk -F, -v set=$set -v v=$name "$csv_awk"'
                 { print set, v, col("ari_ring"), col("ari_kmeans"), col("ari_som"), col("ari_places") }

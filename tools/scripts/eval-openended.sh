@@ -110,7 +110,7 @@ for set_ in $sets; do
         nl=$(tail -n +2 "$d/${set_}all$s.vec" | wc -l)
         per=$(( nl / 4 )) # one pass of every class
         for name in all late three; do
-            rows=$(grep -v '^#' "$d/$set_$name$s.csv" | tail -n +2 | wc -l)
+            rows=$(csv_rows "$d/$set_$name$s.csv")
             from=$(( rows - per ))
             for part in classes early late; do
                 echo "$set_ $name $s $part $(score "$d/$set_$name$s.csv" "$d/$set_$name$s.vec" "$from" "$d/$set_.$part")" \

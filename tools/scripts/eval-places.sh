@@ -33,7 +33,7 @@ while read -r w wd m ms; do
     for set in msr utk; do
         : > "$d/places.scores"
         for s in $(seq 1 "$trials"); do
-            rows=$(grep -v '^#' "$d/$set$s.csv" | tail -n +2 | wc -l)
+            rows=$(csv_rows "$d/$set$s.csv")
             step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --from $((rows / 2)) --format csv \
                 --recompute_places --places_window "$w" --online_width "$wd" --places_match "$m" \
                 --places_min_support "$ms" | csv_append "$d/places.scores"

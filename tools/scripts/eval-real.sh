@@ -43,7 +43,7 @@ for set in msr utk; do
         fi
         learn "$d/$set$s" --seed "$s" $extra $ext
         vectors "$d/$set$s" $extra
-        n=$(grep -v '^#' "$d/$set$s.csv" | tail -n +2 | wc -l)
+        n=$(csv_rows "$d/$set$s.csv")
         step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans,som --vectors "$d/$set$s.vec" \
             --from $((n / 2)) --seed "$s" --format csv | csv_append "$d/$set.scores"
         # the same trial with the subject in the labels (the same order: the

@@ -166,7 +166,7 @@ for seed in 1 2 3; do
             --max_duration 120 --seed "$seed"
         step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/ari_$kind.out" --centroids "$d/ari_$kind.csv"
     done
-    all=$(grep -v '^#' "$d/ari_au.csv" | tail -n +2 | wc -l)
+    all=$(csv_rows "$d/ari_au.csv")
     # the centroid table's settings and header pass through; its columns
     # are found by name
     awk -F, -v OFS=, '
@@ -181,7 +181,7 @@ for seed in 1 2 3; do
             if (!used[i]) { used[i] = 1; $cl = l[i]; print }
             break } }' "$d/ari_t.csv" "$d/ari_au.csv" > "$d/ari_aul.csv"
     for kind in mk aul; do
-        n=$(grep -v '^#' "$d/ari_$kind.csv" | tail -n +2 | wc -l)
+        n=$(csv_rows "$d/ari_$kind.csv")
         "$bin/sodnf-group" "$d/ari_$kind.csv" --from $((n / 2)) --seed "$seed" --format csv |
             awk -F, "$csv_awk"'{ printf "%d %.3f %.3f\n", col("presentations"), col("ari_ring"), col("ari_places") }
                 END { if (csv_done()) exit 2 }' > "$d/ari_$kind.score"
