@@ -19,7 +19,9 @@ arm-linux-gnueabihf) arch=armhf ;;
     ;;
 esac
 [ -n "$sysroot" ] || { echo "deps-cross: no SYSROOT" >&2; exit 2; }
-sh tools/scripts/deps.sh "gcc-$cross" qemu-user
+# the cross compiler's C library headers are only a recommendation of
+# gcc-$cross, which deps.sh does not install
+sh tools/scripts/deps.sh "gcc-$cross" "libc6-dev-$arch-cross" qemu-user
 [ -f "$sysroot/.complete" ] && exit 0
 if [ "$(id -u)" != 0 ]; then
     echo "deps-cross: downloading the $arch libraries needs apt-get as root (it installs nothing)" >&2
