@@ -358,7 +358,7 @@ cross: deps-cross
 
 cross-all: $(STATIC) $(SHARED) $(CROSS_PROGS) $(CROSS_TESTS)
 
-cross-test: cross all
+cross-test: deps cross all
 	sh tools/scripts/cross-test.sh $(CROSS) $(SYSROOT) $(CROSS_BUILD) $(BUILD)
 
 reliability: deps all
