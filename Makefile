@@ -268,51 +268,51 @@ bench: deps all
 	sh tools/scripts/bench-scale.sh $(BUILD)
 
 regimes: deps all
-	sh tools/scripts/regimes.sh $(BUILD)
+	sh tools/eval/regimes.sh $(BUILD)
 
 # eval-sim simulates its data; eval-real and eval-seg read the public data
 # sets from DATA (default ../shared/data, the MSR Action3D and UTKinect
 # copies beside this checkout).
 eval-sim: deps all
-	sh tools/scripts/eval-sim.sh $(BUILD)
+	sh tools/eval/eval-sim.sh $(BUILD)
 
 eval-real: deps all
-	sh tools/scripts/eval-real.sh $(BUILD)
+	sh tools/eval/eval-real.sh $(BUILD)
 
 eval-seg: deps all
-	sh tools/scripts/eval-seg.sh $(BUILD)
+	sh tools/eval/eval-seg.sh $(BUILD)
 
 # what a trunk frame made from shoulders and hips (MediaPipe) costs
 # against a tracker's own spine joints (reads DATA too)
 eval-import: deps all
-	sh tools/scripts/eval-import.sh $(BUILD)
+	sh tools/eval/eval-import.sh $(BUILD)
 
 # how many places the ring holds: field size and peak width, passes
 # (reads DATA too)
 eval-capacity: deps all
-	sh tools/scripts/eval-capacity.sh $(BUILD)
+	sh tools/eval/eval-capacity.sh $(BUILD)
 
 # other input representations, for the field and k-means alike (reads DATA)
 eval-inputs: deps all
-	sh tools/scripts/eval-inputs.sh $(BUILD)
+	sh tools/eval/eval-inputs.sh $(BUILD)
 
 # the daemon's online places against labels for a grid of the places_*
 # keys, on eval-real's trials (runs eval-real first if needed; reads DATA)
 eval-places: deps all
-	sh tools/scripts/eval-places.sh $(BUILD)
+	sh tools/eval/eval-places.sh $(BUILD)
 
 # does novelty tell movement types the field never saw? (reads DATA)
 eval-novelty: deps all
-	sh tools/scripts/eval-novelty.sh $(BUILD)
+	sh tools/eval/eval-novelty.sh $(BUILD)
 
 # Movement types that arrive after the annealing (docs/results.md; reads
 # the public data sets from DATA like eval-real)
 eval-openended: deps all
-	sh tools/scripts/eval-openended.sh $(BUILD)
+	sh tools/eval/eval-openended.sh $(BUILD)
 
 # the Gram-space engine against the direct one (reads DATA too)
 eval-engines: deps all
-	sh tools/scripts/eval-engines.sh $(BUILD)
+	sh tools/eval/eval-engines.sh $(BUILD)
 
 fuzz: deps all
 	@sh tools/scripts/deps.sh clang libclang-rt-14-dev

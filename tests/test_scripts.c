@@ -1,5 +1,5 @@
 /* The eval scripts read the programs' CSV tables by column name
- * (tools/scripts/csv.sh): the helpers on hand-made tables, and eval-sim
+ * (tools/eval/csv.sh): the helpers on hand-made tables, and eval-sim
  * run twice, once with a sodnf-group whose CSV columns come in the
  * reverse order, which must not change a number of its table. */
 #define _XOPEN_SOURCE 700 /* realpath */
@@ -27,7 +27,7 @@ static void write_file(const char *path, const char *text)
 static int helper(const char *snippet, const char *out)
 {
     char cmd[2048];
-    snprintf(cmd, sizeof cmd, "sh -c '. tools/scripts/csv.sh; %s' > %s 2>&1", snippet, out);
+    snprintf(cmd, sizeof cmd, "sh -c '. tools/eval/csv.sh; %s' > %s 2>&1", snippet, out);
     return run(cmd);
 }
 
@@ -88,7 +88,7 @@ static void test_failed_step_stops_the_script(void **state)
     snprintf(out, sizeof out, "%s/step.out", dir);
     snprintf(tab, sizeof tab, "%s/scores.csv", dir);
     snprintf(cmd, sizeof cmd,
-             "sh -c 'set -e; . tools/scripts/csv.sh; . tools/scripts/chain.sh; step %s sh -c \"echo made; echo "
+             "sh -c 'set -e; . tools/eval/csv.sh; . tools/eval/chain.sh; step %s sh -c \"echo made; echo "
              "oops >&2; exit 3\"; echo after' > %s 2>&1",
              err, out);
     assert_int_equal(run(cmd), 3);
@@ -98,12 +98,12 @@ static void test_failed_step_stops_the_script(void **state)
     assert_non_null(strstr(s, "    oops"));
     assert_null(strstr(s, "after"));
     /* a good step passes its output on and says nothing */
-    snprintf(cmd, sizeof cmd, "sh -c 'set -e; . tools/scripts/chain.sh; step %s echo fine; echo after' > %s 2>&1", err,
+    snprintf(cmd, sizeof cmd, "sh -c 'set -e; . tools/eval/chain.sh; step %s echo fine; echo after' > %s 2>&1", err,
              out);
     assert_int_equal(run(cmd), 0);
     assert_string_equal(slurp(out), "fine\nafter\n");
     snprintf(cmd, sizeof cmd,
-             "sh -c 'set -e; . tools/scripts/csv.sh; . tools/scripts/chain.sh; : > %s; step %s false | csv_append %s; "
+             "sh -c 'set -e; . tools/eval/csv.sh; . tools/eval/chain.sh; : > %s; step %s false | csv_append %s; "
              "echo after' > %s 2>&1",
              tab, err, tab, out);
     assert_int_not_equal(run(cmd), 0);
@@ -111,16 +111,41 @@ static void test_failed_step_stops_the_script(void **state)
     assert_non_null(strstr(s, "false failed"));
     assert_non_null(strstr(s, "no table to append"));
     assert_null(strstr(s, "after"));
-    snprintf(cmd, sizeof cmd, "sh -c 'set -e; . tools/scripts/csv.sh; x=$(false | csv_pick a); echo after' > %s 2>&1",
+    snprintf(cmd, sizeof cmd, "sh -c 'set -e; . tools/eval/csv.sh; x=$(false | csv_pick a); echo after' > %s 2>&1",
              out);
     assert_int_not_equal(run(cmd), 0);
     assert_non_null(strstr(slurp(out), "csv_pick: no table in the input"));
     snprintf(cmd, sizeof cmd,
-             "sh -c 'set -e; . tools/scripts/csv.sh; x=$(true | awk -F, \"$csv_awk\"\"END { if (csv_done()) exit 2 "
+             "sh -c 'set -e; . tools/eval/csv.sh; x=$(true | awk -F, \"$csv_awk\"\"END { if (csv_done()) exit 2 "
              "}\"); echo after' > %s 2>&1",
              out);
     assert_int_not_equal(run(cmd), 0);
     assert_non_null(strstr(slurp(out), "no table in the input"));
+}
+
+/* each_trial: every set, seeds 1..trials in order; a trial that fails
+ * stops the protocol there (the later trials never run); the closing
+ * line counts the trials and names the folder. */
+static void test_each_trial_runs_every_seed_and_stops_on_failure(void **state)
+{
+    (void)state;
+    char out[128], err[128], cmd[1024];
+    snprintf(out, sizeof out, "%s/trials.out", dir);
+    snprintf(err, sizeof err, "%s/trials.err", dir);
+    snprintf(cmd, sizeof cmd,
+             "sh -c 'set -e; . tools/eval/chain.sh; trials=2; d=here; t() { echo \"$1 $2\"; }; each_trial \"a b\" t; "
+             "echo after' > %s 2> %s",
+             out, err);
+    assert_int_equal(run(cmd), 0);
+    assert_string_equal(slurp(out), "a 1\na 2\nb 1\nb 2\nafter\n");
+    assert_non_null(strstr(slurp(err), ": 4 trials in "));
+    assert_non_null(strstr(slurp(err), "their files in here"));
+    snprintf(cmd, sizeof cmd,
+             "sh -c 'set -e; . tools/eval/chain.sh; trials=3; d=x; t() { echo \"$2\"; [ \"$2\" != 2 ]; }; each_trial - t; "
+             "echo after' > %s 2> %s",
+             out, err);
+    assert_int_not_equal(run(cmd), 0);
+    assert_string_equal(slurp(out), "1\n2\n");
 }
 
 /* A build directory whose programs are the real ones, but sodnf-group's
@@ -163,9 +188,12 @@ static void test_eval_sim_reads_by_name(void **state)
     make_build(rev, 1);
     snprintf(a, sizeof a, "%s/plain.md", dir);
     snprintf(b, sizeof b, "%s/reversed.md", dir);
-    snprintf(cmd, sizeof cmd, "TRIALS=1 COUNT=4 sh tools/scripts/eval-sim.sh %s > %s 2>&1", plain, a);
+    /* the tables only: the driver's closing line on stderr names the folder */
+    snprintf(cmd, sizeof cmd, "TRIALS=1 COUNT=4 sh tools/eval/eval-sim.sh %s > %s 2> %s.err", plain, a, a);
     assert_int_equal(run(cmd), 0);
-    snprintf(cmd, sizeof cmd, "TRIALS=1 COUNT=4 sh tools/scripts/eval-sim.sh %s > %s 2>&1", rev, b);
+    snprintf(cmd, sizeof cmd, "%s.err", a);
+    assert_non_null(strstr(slurp(cmd), "eval-sim.sh: 1 trials in "));
+    snprintf(cmd, sizeof cmd, "TRIALS=1 COUNT=4 sh tools/eval/eval-sim.sh %s > %s 2> %s.err", rev, b, b);
     assert_int_equal(run(cmd), 0);
     char *pa = strdup(slurp(a));
     assert_non_null(pa);
@@ -186,7 +214,8 @@ static void test_scripts_pipe_csv_to_a_named_reader(void **state)
 {
     (void)state;
     glob_t g;
-    assert_int_equal(glob("tools/scripts/*.sh", 0, NULL, &g), 0);
+    assert_int_equal(glob("tools/eval/*.sh", 0, NULL, &g), 0);
+    assert_int_equal(glob("tools/scripts/*.sh", GLOB_APPEND, NULL, &g), 0);
     int seen = 0;
     for (size_t i = 0; i < g.gl_pathc; i++) {
         FILE *f = fopen(g.gl_pathv[i], "r");
@@ -224,6 +253,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pick_append_require),
         cmocka_unit_test(test_failed_step_stops_the_script),
+        cmocka_unit_test(test_each_trial_runs_every_seed_and_stops_on_failure),
         cmocka_unit_test(test_eval_sim_reads_by_name),
         cmocka_unit_test(test_scripts_pipe_csv_to_a_named_reader),
     };

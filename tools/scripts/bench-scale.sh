@@ -7,7 +7,7 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-. tools/scripts/data.sh
+. tools/eval/data.sh
 d=$(mktemp -d /tmp/sodnf_scale_XXXXXX)
 t0=$(date +%s)
 echo "the whole simulated set as one trial:"

@@ -10,14 +10,14 @@
 # ceiling: 1-NN leave one subject out on the same vectors (subjects from a
 # second import with them in the labels: MSR aNN_sSS_eEE, UTKinect ACTION_sSS_eEE).
 # Prints Markdown tables of the means over TRIALS.
-#   EXTRA="--k_bp 0.8 ..." sh tools/scripts/eval-real.sh build   for other settings
+#   EXTRA="--k_bp 0.8 ..." sh tools/eval/eval-real.sh build   for other settings
 #   EXTENSIONS=1 ...   adds the three opt-in extensions, annealed over the first pass
 set -e
 build=${1:-build}
 bin="$build/bin"
-. tools/scripts/data.sh
-. tools/scripts/csv.sh
-. tools/scripts/chain.sh
+. tools/eval/data.sh
+. tools/eval/csv.sh
+. tools/eval/chain.sh
 d="$build/eval-real"
 trials=${TRIALS:-5}
 extra=${EXTRA:-}
@@ -25,48 +25,37 @@ extensions=${EXTENSIONS:-0}
 mkdir -p "$d"
 : > "$d/msr.ceiling"
 : > "$d/utk.ceiling"
-for set in msr utk; do
-    : > "$d/$set.scores"
-    for s in $(seq 1 "$trials"); do
-        if [ $set = msr ]; then
-            "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" \
-                --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog" 2> "$d/$set$s.import"
-        else
-            "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
-                --actions "$utk_arm_actions" \
-                --order shuffle --seed "$s" --repeat 2 --out "$d/$set$s.lcmlog" 2> "$d/$set$s.import"
-        fi
-        ext=""
-        if [ "$extensions" = 1 ]; then
-            pass=$(sed -n 's/.* \([0-9]*\) demonstrations x.*/\1/p' "$d/$set$s.import")
-            ext="--init gaussian --anneal_sigma 1 --anneal_lr 1 --T_anneal $pass"
-        fi
-        learn "$d/$set$s" --seed "$s" $extra $ext
-        vectors "$d/$set$s" $extra
-        n=$(csv_rows "$d/$set$s.csv")
-        step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans,som --vectors "$d/$set$s.vec" \
-            --from $((n / 2)) --seed "$s" --format csv | csv_append "$d/$set.scores"
-        # the same trial with the subject in the labels (the same order: the
-        # shuffle does not see labels), for the leave-one-subject-out ceiling
-        if [ $set = msr ]; then
-            step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --label full \
-                --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog"
-        else
-            step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_arm_actions" \
-                --label full --order shuffle --seed "$s" --repeat 2 --out "$d/full$s.lcmlog"
-        fi
-        learn "$d/full$s" --seed "$s" $extra $ext
-        vectors "$d/full$s" $extra
-        tail -n +2 "$d/full$s.vec" | cut -d, -f1 | sort -u > "$d/full.labels"
-        # MSR aNN_sSS_eEE, UTKinect ACTION_sSS_eEE: the action and the subject
-        awk '{ a = $1; sub(/_s[0-9]+_e[0-9]+$/, "", a); s = $1; sub(/^.*_s/, "s", s); sub(/_e[0-9]+$/, "", s);
-               print $1 "," a > "'"$d"'/full_action.csv"; print $1 "," s > "'"$d"'/full_subject.csv" }' "$d/full.labels"
-        step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/full$s.csv" --criterion action="$d/full_action.csv" --ceiling "$d/full_subject.csv" \
-            --vectors "$d/full$s.vec" --from $((n / 2)) --seed "$s" --format csv | csv_append "$d/$set.ceiling"
-        [ -t 2 ] && printf '\reval-real: %s trial %s of %s' "$set" "$s" "$trials" >&2
-    done
-done
-[ -t 2 ] && printf '\n' >&2
+: > "$d/msr.scores"
+: > "$d/utk.scores"
+# trial SET SEED: the set twice in a seeded order, learnt; its second pass
+# scored; then the same with the subject in the labels for the ceiling
+trial() {
+    set=$1
+    s=$2
+    import_set $set "$d/$set$s.lcmlog" arm --order shuffle --seed "$s" --repeat 2
+    ext=""
+    if [ "$extensions" = 1 ]; then
+        pass=$(sed -n 's/.* \([0-9]*\) demonstrations x.*/\1/p' "$d/sodnf-import.err")
+        ext="--init gaussian --anneal_sigma 1 --anneal_lr 1 --T_anneal $pass"
+    fi
+    learn "$d/$set$s" --seed "$s" $extra $ext
+    vectors "$d/$set$s" $extra
+    n=$(csv_rows "$d/$set$s.csv")
+    step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/$set$s.csv" --criterion action --baseline kmeans,som --vectors "$d/$set$s.vec" \
+        --from $((n / 2)) --seed "$s" --format csv | csv_append "$d/$set.scores"
+    # the same trial with the subject in the labels (the same order: the
+    # shuffle does not see labels), for the leave-one-subject-out ceiling
+    import_set $set "$d/full$s.lcmlog" arm --label full --order shuffle --seed "$s" --repeat 2
+    learn "$d/full$s" --seed "$s" $extra $ext
+    vectors "$d/full$s" $extra
+    tail -n +2 "$d/full$s.vec" | cut -d, -f1 | sort -u > "$d/full.labels"
+    # MSR aNN_sSS_eEE, UTKinect ACTION_sSS_eEE: the action and the subject
+    awk '{ a = $1; sub(/_s[0-9]+_e[0-9]+$/, "", a); s = $1; sub(/^.*_s/, "s", s); sub(/_e[0-9]+$/, "", s);
+           print $1 "," a > "'"$d"'/full_action.csv"; print $1 "," s > "'"$d"'/full_subject.csv" }' "$d/full.labels"
+    step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/full$s.csv" --criterion action="$d/full_action.csv" --ceiling "$d/full_subject.csv" \
+        --vectors "$d/full$s.vec" --from $((n / 2)) --seed "$s" --format csv | csv_append "$d/$set.ceiling"
+}
+each_trial "msr utk" trial
 echo "| data | n (2nd pass) | ring arcs ARI | ring arcs NMI | field groups ARI | groups | k-free places ARI | places found | online places ARI | online places | k-means ARI | k-means NMI | SOM ring arcs ARI | 1-NN LOSO ARI (accuracy) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for set in msr utk; do

@@ -9,11 +9,11 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-. tools/scripts/csv.sh
-. tools/scripts/chain.sh
+. tools/eval/csv.sh
+. tools/eval/chain.sh
 d="$build/eval-real"
 trials=${TRIALS:-5}
-[ -f "$d/utk$trials.csv" ] || TRIALS=$trials sh tools/scripts/eval-real.sh "$build" > /dev/null
+[ -f "$d/utk$trials.csv" ] || TRIALS=$trials sh tools/eval/eval-real.sh "$build" > /dev/null
 grid=${GRID_FILE:-}
 if [ -z "$grid" ]; then
     grid="$build/eval-places.grid"

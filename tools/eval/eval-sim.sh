@@ -4,31 +4,34 @@
 # beside k-means on the same vectors and a 1-D SOM ring of the field's size
 # trained on the same presentations. Prints a Markdown table of the means
 # (and the spread over trials); docs/results.md quotes it.
-#   EXTRA="--init gaussian ..." sh tools/scripts/eval-sim.sh build   for other settings
+#   EXTRA="--init gaussian ..." sh tools/eval/eval-sim.sh build   for other settings
 set -e
 build=${1:-build}
 bin="$build/bin"
-. tools/scripts/csv.sh
-. tools/scripts/chain.sh
+. tools/eval/csv.sh
+. tools/eval/chain.sh
 d="$build/eval-sim"
 count=${COUNT:-100}
 trials=${TRIALS:-5}
 extra=${EXTRA:-}
 mkdir -p "$d"
 : > "$d/scores.csv"
-for s in $(seq 1 "$trials"); do
+# The simulator's demonstrations were measured without the frame limits
+# of the real sets (a simulated movement is never that long; its table of
+# docs/results.md was made so): none here.
+chain_limits=
+# trial - SEED: COUNT movements per scenario, learnt; the second half scored
+trial() {
+    s=$2
     step "$d/sodnf-sim.err" "$bin/sodnf-sim" --out "$d/sim$s.lcmlog" --count "$count" --seed "$s" --maps "$d/maps"
-    rm -f "$d/out$s.lcmlog"
-    step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/sim$s.lcmlog" --out "$d/out$s.lcmlog" --publish_angles 0 $extra
-    step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/out$s.lcmlog" --centroids "$d/c$s.csv"
-    step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$d/v$s.csv" "$d/sim$s.lcmlog" $extra > /dev/null
-    n=$(grep -vc '^#' "$d/c$s.csv")
-    half=$(( (n - 1) / 2 ))
-    step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/c$s.csv" --criterion scenario --criterion "position=$d/maps/scenario_position.csv" \
-        --baseline kmeans,som --vectors "$d/v$s.csv" --from "$half" --format csv | csv_append "$d/scores.csv"
-    [ -t 2 ] && printf '\reval-sim: trial %s of %s' "$s" "$trials" >&2
-done
-[ -t 2 ] && printf '\n' >&2
+    learn "$d/sim$s" $extra
+    vectors "$d/sim$s" $extra
+    n=$(csv_rows "$d/sim$s.csv")
+    half=$(( n / 2 ))
+    step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/sim$s.csv" --criterion scenario --criterion "position=$d/maps/scenario_position.csv" \
+        --baseline kmeans,som --vectors "$d/sim$s.vec" --from "$half" --format csv | csv_append "$d/scores.csv"
+}
+each_trial - trial
 echo "| criterion | field groups ARI | ring arcs ARI | ring arcs NMI | k-free places ARI | places found | k-means ARI | k-means NMI | SOM ring arcs ARI | agreement | groups |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 csv_require "$d/scores.csv" criterion ari_groups ari_ring nmi_ring ari_kmeans nmi_kmeans agreement groups ari_places \

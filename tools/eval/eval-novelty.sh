@@ -12,9 +12,9 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-. tools/scripts/data.sh
-. tools/scripts/csv.sh
-. tools/scripts/chain.sh
+. tools/eval/data.sh
+. tools/eval/csv.sh
+. tools/eval/chain.sh
 d="$build/eval-novelty"
 trials=${TRIALS:-5}
 extra=${EXTRA:-}

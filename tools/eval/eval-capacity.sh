@@ -10,9 +10,9 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-. tools/scripts/data.sh
-. tools/scripts/csv.sh
-. tools/scripts/chain.sh
+. tools/eval/data.sh
+. tools/eval/csv.sh
+. tools/eval/chain.sh
 d="$build/eval-capacity"
 mkdir -p "$d"
 trials=${TRIALS:-3}
@@ -30,7 +30,8 @@ echo "| n_som | k_sigma_w | sigma_w (neurons) | MSR arcs | MSR places | MSR foun
 echo "|---|---|---|---|---|---|---|---|---|"
 for ns in ${NSOMS:-600 1024 2048}; do
     for ks in ${KSIGMAS:-13 26 52}; do
-        TRIALS=$trials DATA="$data" EXTRA="--n_som $ns --k_sigma_w $ks" sh tools/scripts/eval-real.sh "$build" > /dev/null 2>&1
+        step "$d/eval-real.err" env TRIALS="$trials" DATA="$data" EXTRA="--n_som $ns --k_sigma_w $ks" \
+            sh tools/eval/eval-real.sh "$build" > /dev/null
         msr=$(grid_cells "$build/eval-real/msr.scores")
         utk=$(grid_cells "$build/eval-real/utk.scores")
         echo "| $ns | $ks | $(awk -v n=$ns -v k=$ks 'BEGIN { printf "%.0f", n / k }') | $msr | $utk |"
@@ -44,9 +45,11 @@ echo "(2) MSR Action3D, $passes passes (seed 1..$trials, defaults), per pass:"
 echo "| pass | ring arcs ARI | k-free places ARI | sequences in the same place as the pass before |"
 echo "|---|---|---|---|"
 : > "$d/passes.txt"
-for s in $(seq 1 "$trials"); do
-    step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --label full \
-        --order shuffle --seed "$s" --repeat "$passes" --out "$d/p$s.lcmlog"
+# passes - SEED: MSR Action3D PASSES times in a seeded order, learnt; each
+# pass scored, and the sequences that kept their place from the pass before
+passes_trial() {
+    s=$2
+    import_set msr "$d/p$s.lcmlog" arm --label full --order shuffle --seed "$s" --repeat "$passes"
     learn "$d/p$s" --seed "$s"
     vectors "$d/p$s"
     tail -n +2 "$d/p$s.vec" | cut -d, -f1 | sort -u | awk '{ print $1 "," substr($1, 1, 3) }' > "$d/action.csv"
@@ -70,9 +73,8 @@ for s in $(seq 1 "$trials"); do
                 printf "%.3f", t ? k / t : 0 }' "$d/p$s.csv")
         echo "$p $sc $st" >> "$d/passes.txt"
     done
-    [ -t 2 ] && printf '\reval-capacity: passes, trial %s of %s' "$s" "$trials" >&2
-done
-[ -t 2 ] && printf '\n' >&2
+}
+each_trial - passes_trial
 awk '{ n[$1]++; a[$1] += $2; b[$1] += $3; if ($4 != "-") { c[$1] += $4; nc[$1]++ } }
      END { for (p = 0; p in n; p++)
              printf "| %d | %.3f | %.3f | %s |\n", p + 1, a[p] / n[p], b[p] / n[p], nc[p] ? sprintf("%.3f", c[p] / nc[p]) : "-" }' "$d/passes.txt"

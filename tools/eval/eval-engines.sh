@@ -11,8 +11,8 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-. tools/scripts/data.sh
-. tools/scripts/csv.sh
+. tools/eval/data.sh
+. tools/eval/csv.sh
 d="$build/eval-engines"
 trials=${TRIALS:-5}
 mkdir -p "$d"
@@ -65,5 +65,5 @@ echo
 echo "== 4. eval-real with each engine ($trials trials)"
 for e in direct gram; do
     echo "engine $e:"
-    TRIALS=$trials EXTRA="--engine $e" DATA="$data" sh tools/scripts/eval-real.sh "$build" | sed 's/^/   /'
+    TRIALS=$trials EXTRA="--engine $e" DATA="$data" sh tools/eval/eval-real.sh "$build" | sed 's/^/   /'
 done

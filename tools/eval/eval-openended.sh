@@ -1,7 +1,7 @@
 #!/bin/sh
 # make eval-openended: movement types that arrive after the annealing.
 # Class-incremental streams on MSR Action3D and UTKinect (sodnf-import
-# --stages; read from DATA, default ../shared/data: tools/scripts/data.sh)
+# --stages; read from DATA, default ../shared/data: tools/eval/data.sh)
 # and on the simulator (sodnf-sim --stages; held out: it judges, it does
 # not choose). Each stream is replayed through the daemon and scored on its
 # last pass (one pass of every class) for all classes, the early classes
@@ -21,9 +21,9 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-. tools/scripts/data.sh
-. tools/scripts/csv.sh
-. tools/scripts/chain.sh
+. tools/eval/data.sh
+. tools/eval/csv.sh
+. tools/eval/chain.sh
 d=${OUTDIR:-$build/eval-openended}
 trials=${TRIALS:-3}
 sets=${SETS:-msr utk sim}
@@ -77,12 +77,8 @@ moved() {
 # stream SET NAME PLAN SEED: the log of a stream
 stream() {
     case $1 in
-    msr) "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_arm_actions" --stages "$3" --order shuffle \
-            --seed "$4" --out "$d/$1$2$4.lcmlog" 2> "$d/$1$2$4.import" ;;
-    utk) "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_arm_actions" \
-            --stages "$3" --order shuffle --seed "$4" --out "$d/$1$2$4.lcmlog" 2> "$d/$1$2$4.import" ;;
-    sim) "$bin/sodnf-sim" --count "$count" --stages "$3" --seed "$4" --out "$d/$1$2$4.lcmlog" \
-            2> "$d/$1$2$4.import" ;;
+    msr | utk) import_set "$1" "$d/$1$2$4.lcmlog" arm --stages "$3" --order shuffle --seed "$4" ;;
+    sim) step "$d/sodnf-sim.err" "$bin/sodnf-sim" --count "$count" --stages "$3" --seed "$4" --out "$d/$1$2$4.lcmlog" ;;
     esac
 }
 run() { # set name plan seed
@@ -90,44 +86,50 @@ run() { # set name plan seed
     learn "$d/$1$2$4" --seed "$4" $extra
     vectors "$d/$1$2$4" $extra
 }
-for set_ in $sets; do
-    if [ "$set_" = msr ] && [ ! -d "$msr_dir" ]; then echo "(no MSR Action3D in $data: skipped)"; continue; fi
-    if [ "$set_" = utk ] && [ ! -d "$utk_joints" ]; then echo "(no UTKinect in $data: skipped)"; continue; fi
+# trial SET SEED: the three streams learnt; each one's last pass scored
+# on every class, the early and the late ones; the first classes' drift
+trial() {
+    set_=$1
+    s=$2
     case $set_ in
     msr) n=$(echo "$msr_arm_actions" | tr ',' '\n' | awk -F- '{ n += NF == 2 ? $2 - $1 + 1 : 1 } END { print n }') ;;
     utk) n=$(echo "$utk_arm_actions" | tr ',' '\n' | grep -c .) ;;
     sim) n=10 ;;
     esac
     h=$(( n / 2 )); t3=$(( n / 3 ))
-    for s in $(seq 1 "$trials"); do
-        run "$set_" all "1-$n:4" "$s"
-        run "$set_" late "1-$h:2,1-$n:2" "$s"
-        run "$set_" three "1-$t3:2,1-$((2 * t3)):2,1-$n:2" "$s"
-        tail -n +2 "$d/${set_}all$s.vec" | cut -d, -f1 | sort -u | sed 's/$/,1/' > "$d/$set_.classes"
-        head -n "$h" "$d/$set_.classes" > "$d/$set_.early"
-        tail -n +$((h + 1)) "$d/$set_.classes" > "$d/$set_.late"
-        head -n "$t3" "$d/$set_.classes" > "$d/$set_.first3"
-        nl=$(tail -n +2 "$d/${set_}all$s.vec" | wc -l)
-        per=$(( nl / 4 )) # one pass of every class
-        for name in all late three; do
-            rows=$(csv_rows "$d/$set_$name$s.csv")
-            from=$(( rows - per ))
-            for part in classes early late; do
-                echo "$set_ $name $s $part $(score "$d/$set_$name$s.csv" "$d/$set_$name$s.vec" "$from" "$d/$set_.$part")" \
-                    >> "$d/scores.txt"
-            done
-            case $name in
-            all) # the same classes over the same span without a late stage: pass 2 against pass 4
-                echo "$set_ $name $s $(moved "$d/$set_$name$s.csv" "$d/$set_.early" "$per" $((per + 1)) $((2 * per)))" \
-                    >> "$d/moved.txt" ;;
-            late) echo "$set_ $name $s $(moved "$d/$set_$name$s.csv" "$d/$set_.early" "$per")" >> "$d/moved.txt" ;;
-            three) echo "$set_ $name $s $(moved "$d/$set_$name$s.csv" "$d/$set_.first3" "$per")" >> "$d/moved.txt" ;;
-            esac
+    run "$set_" all "1-$n:4" "$s"
+    run "$set_" late "1-$h:2,1-$n:2" "$s"
+    run "$set_" three "1-$t3:2,1-$((2 * t3)):2,1-$n:2" "$s"
+    tail -n +2 "$d/${set_}all$s.vec" | cut -d, -f1 | sort -u | sed 's/$/,1/' > "$d/$set_.classes"
+    head -n "$h" "$d/$set_.classes" > "$d/$set_.early"
+    tail -n +$((h + 1)) "$d/$set_.classes" > "$d/$set_.late"
+    head -n "$t3" "$d/$set_.classes" > "$d/$set_.first3"
+    nl=$(tail -n +2 "$d/${set_}all$s.vec" | wc -l)
+    per=$(( nl / 4 )) # one pass of every class
+    for name in all late three; do
+        rows=$(csv_rows "$d/$set_$name$s.csv")
+        from=$(( rows - per ))
+        for part in classes early late; do
+            # an assignment: a failed score stops the eval (an echo's argument would not)
+            sc=$(score "$d/$set_$name$s.csv" "$d/$set_$name$s.vec" "$from" "$d/$set_.$part")
+            echo "$set_ $name $s $part $sc" >> "$d/scores.txt"
         done
-        [ -t 2 ] && printf '\reval-openended: %s trial %s of %s ' "$set_" "$s" "$trials" >&2
+        case $name in
+        all) # the same classes over the same span without a late stage: pass 2 against pass 4
+            drift=$(moved "$d/$set_$name$s.csv" "$d/$set_.early" "$per" $((per + 1)) $((2 * per))) ;;
+        late) drift=$(moved "$d/$set_$name$s.csv" "$d/$set_.early" "$per") ;;
+        three) drift=$(moved "$d/$set_$name$s.csv" "$d/$set_.first3" "$per") ;;
+        esac
+        echo "$set_ $name $s $drift" >> "$d/moved.txt"
     done
+}
+present=
+for set_ in $sets; do
+    if [ "$set_" = msr ] && [ ! -d "$msr_dir" ]; then echo "(no MSR Action3D in $data: skipped)"; continue; fi
+    if [ "$set_" = utk ] && [ ! -d "$utk_joints" ]; then echo "(no UTKinect in $data: skipped)"; continue; fi
+    present="$present $set_"
 done
-[ -t 2 ] && printf '\n' >&2
+each_trial "$present" trial
 echo "| set | stream | scored | ring arcs | k-free places | online places | k-means refit | SOM ring | GWR | online k-means | arcs vs all at once | places vs all at once |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 awk '{ k = $1 " " $2 " " $4; n[k]++; for (i = 5; i <= 11; i++) v[k, i] += $i; q5[k] += $5 * $5; q6[k] += $6 * $6 }

@@ -7,11 +7,11 @@
 set -e
 build=${1:-build}
 bin="$build/bin"
-. tools/scripts/data.sh
+. tools/eval/data.sh
 d="$build/eval-import"
 mkdir -p "$d"
 lcm="$build/lcmgen/sodnf_skeleton_t.h"
-${CC:-cc} -std=c11 -O2 -D_POSIX_C_SOURCE=200809L -Iinclude -I"$(dirname "$lcm")" tools/scripts/eval_trunk.c \
+${CC:-cc} -std=c11 -O2 -D_POSIX_C_SOURCE=200809L -Iinclude -I"$(dirname "$lcm")" tools/eval/eval_trunk.c \
     "$build/lib/libsodnf-lcm.a" "$build/lib/libsodnf.a" -llcm -lfftw3 -lm -o "$d/eval_trunk"
 "$bin/sodnf-sim" --out "$d/sim5.lcmlog" --noise 0.005 --seed 1 2> /dev/null
 "$bin/sodnf-sim" --out "$d/sim20.lcmlog" --noise 0.02 --seed 1 2> /dev/null

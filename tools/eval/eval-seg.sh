@@ -3,13 +3,13 @@
 # markers) find UTKinect's labelled segments? Precision and recall of
 # segments whose start and end both lie within TOL seconds of a labelled
 # one's (each labelled segment matched at most once).
-#   EXTRA="--side right --M 50" sh tools/scripts/eval-seg.sh build   for other settings
+#   EXTRA="--side right --M 50" sh tools/eval/eval-seg.sh build   for other settings
 set -e
 build=${1:-build}
 bin="$build/bin"
-. tools/scripts/data.sh
-. tools/scripts/csv.sh
-. tools/scripts/chain.sh
+. tools/eval/data.sh
+. tools/eval/csv.sh
+. tools/eval/chain.sh
 d="$build/eval-seg"
 extra=${EXTRA:-}
 mkdir -p "$d"
