@@ -3,7 +3,7 @@
 # for k-means (and the SOM ring) alike: a representation gain is not a
 # field gain. The daemon's own vectors of each eval-real trial (both passes,
 # in presentation order; also made with other path_share: time-only is the
-# thesis's time normalisation) are transformed (tools/scripts/vec-*.awk) and
+# thesis's time normalisation) are transformed (tools/eval/vec-*.awk) and
 # presented as given (sodnf-trial --vectors), then scored like eval-real
 # (second pass, by action). Reads MSR Action3D and UTKinect from DATA
 # (default ../shared/data); TRIALS (default 5).
