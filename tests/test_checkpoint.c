@@ -89,6 +89,18 @@ static void weights(sodnf_pipeline_t *pl, float *w)
 
 static char dir[64], logp[128], ck[128];
 
+/* The novelty references of two pipelines hold the same reads in the
+ * same order (their saved bytes are equal). */
+static void same_reference(sodnf_pipeline_t *a, sodnf_pipeline_t *b)
+{
+    static unsigned char sa[8 + 8 * SODNF_NOVELTY_WINDOW_MAX], sb[sizeof sa];
+    sodnf_novelty_t *na = sodnf_pipeline_novelty(a), *nb = sodnf_pipeline_novelty(b);
+    assert_int_equal(sodnf_novelty_state_size(na), sodnf_novelty_state_size(nb));
+    sodnf_novelty_state_get(na, sa);
+    sodnf_novelty_state_get(nb, sb);
+    assert_memory_equal(sa, sb, sodnf_novelty_state_size(na));
+}
+
 /* a learnt the log's first 8 demonstrations (their centres in c1) and b
  * holds a's checkpoint of them: both go on over the rest of the log bit
  * for bit alike (b skips what it holds), centres and weights (wbytes of
@@ -149,6 +161,8 @@ static void test_round_trip_continues_identically(void **state)
     assert_int_equal(sodnf_presentations(sodnf_pipeline_engine(b)), 8);
     assert_int_equal(sodnf_pipeline_demo_index(b), 8);
     assert_int_equal(sodnf_pipeline_count(b, SODNF_PIPE_PRESENTATIONS), 8);
+    assert_int_equal(sodnf_novelty_reads(sodnf_pipeline_novelty(b)), 8);
+    same_reference(a, b);
     /* both continue on the same new input bit for bit (b skips what it
      * holds): a run that saved its checkpoint after 8 demonstrations, as
      * the daemon does every checkpoint_every, and one resumed from it */
@@ -159,6 +173,7 @@ static void test_round_trip_continues_identically(void **state)
     snprintf(ck2, sizeof ck2, "%s/other.ck", dir);
     assert_int_equal(sodnf_checkpoint_save(ck2, a, NULL, 0, err, sizeof err), 0);
     go_on_alike(a, b, c1, c2, w1, w2, sizeof w1);
+    same_reference(a, b);
     sodnf_pipeline_destroy(a);
     sodnf_pipeline_destroy(b);
 }
@@ -258,7 +273,7 @@ static void test_version1_checkpoint_loads(void **state)
     double c[64];
     feed(a, logp, 8, c);
     assert_int_equal(sodnf_checkpoint_save(ck, a, NULL, 0, err, sizeof err), 0);
-    /* version 1 is version 3 without the places, use and G parts */
+    /* version 1 is version 4 without the novelty, places, use and G parts */
     struct stat st;
     assert_int_equal(stat(ck, &st), 0);
     size_t n = (size_t)st.st_size, plen = sodnf_places_state_size(sodnf_pipeline_places(a));
@@ -267,6 +282,24 @@ static void test_version1_checkpoint_loads(void **state)
     FILE *f = fopen(ck, "rb");
     assert_int_equal(fread(buf, 1, n, f), n);
     fclose(f);
+    /* version 3 is version 4 without the novelty reference: it loads, and
+     * the field scores as young again */
+    size_t nlen = sodnf_novelty_state_size(sodnf_pipeline_novelty(a));
+    assert_true(sodnf_novelty_reads(sodnf_pipeline_novelty(a)) == 8);
+    n -= 8 + nlen;
+    uint32_t three = 3;
+    memcpy(buf + 8, &three, 4);
+    uint64_t h3 = sodnf_fnv1a(SODNF_FNV_INIT, buf, n - 8);
+    memcpy(buf + n - 8, &h3, 8);
+    f = fopen(v1, "wb");
+    assert_int_equal(fwrite(buf, 1, n, f), n);
+    fclose(f);
+    sodnf_pipeline_t *b3 = make(600, 0.7);
+    if (sodnf_checkpoint_load(v1, b3, 1, NULL, NULL, err, sizeof err) != 0)
+        fail_msg("a version 3 checkpoint: %s", err);
+    assert_int_equal(sodnf_pipeline_demo_index(b3), 8);
+    assert_int_equal(sodnf_novelty_reads(sodnf_pipeline_novelty(b3)), 0);
+    sodnf_pipeline_destroy(b3);
     /* version 2 is version 3 without the (empty) use part: it loads */
     size_t tail = 8 + 8 + glen; /* hash, G */
     unsigned char *v2b = malloc(n);

@@ -21,7 +21,8 @@ static void test_centroids_round_trip(void **state)
     static const char *labels[] = {"a", "with, comma", "say \"hi\"", ""};
     for (int i = 0; i < 4; i++)
         assert_int_equal(sodnf_centroids_write_row(f, i, 1000 + i, labels[i], i != 2, 10.5 + i,
-                                                   10.25 + i, 40 + i, 1.125 * i, 600, i == 2 ? -1 : i, i == 2 ? NAN : 0.25 * i, i == 2 ? NAN : 0.5 * i),
+                                                   10.25 + i, 40 + i, 1.125 * i, 600, i == 2 ? -1 : i, i == 2 ? NAN : 0.25 * i, i == 2 ? NAN : 0.5 * i,
+                                                   i == 1 ? NAN : 1.5 * i - 2, i == 3 ? -1 : i % 2),
                          0);
     assert_int_equal(fclose(f), 0);
     sodnf_centroids_t c;
@@ -38,14 +39,21 @@ static void test_centroids_round_trip(void **state)
         assert_int_equal(c.region_length[i], 40 + i);
         assert_close(c.peak[i], 1.125 * i, 1e-6);
         assert_int_equal(c.field_size[i], 600);
+        /* the score (empty: young) and the flag (empty: not said) */
+        if (i == 1)
+            assert_true(isnan(c.novelty_score[i]));
+        else
+            assert_close(c.novelty_score[i], 1.5 * i - 2, 1e-6);
+        assert_int_equal(c.novel[i], i == 3 ? -1 : i % 2);
     }
+    assert_int_equal(c.unscored, 0);
     assert_non_null(strstr(c.comments, "made by a test"));
     sodnf_centroids_free(&c);
     /* a label with control characters is cleaned as it is written: one
      * row, no CR, LF or ESC in it */
     f = fopen(path, "w");
     fprintf(f, "%s\n", SODNF_CENTROIDS_HEADER);
-    assert_int_equal(sodnf_centroids_write_row(f, 0, 1, "a\r\nb\x1b[0m", 1, 1, 1, 1, 1, 600, -1, 0.5, NAN), 0);
+    assert_int_equal(sodnf_centroids_write_row(f, 0, 1, "a\r\nb\x1b[0m", 1, 1, 1, 1, 1, 600, -1, 0.5, NAN, NAN, 0), 0);
     assert_int_equal(fclose(f), 0);
     assert_int_equal(sodnf_centroids_read(path, &c, err, sizeof err), 0);
     assert_int_equal(c.n, 1);
@@ -55,10 +63,55 @@ static void test_centroids_round_trip(void **state)
     f = fopen(path, "w");
     fprintf(f, "%s\n", SODNF_CENTROIDS_HEADER);
     for (int i = 0; i < 4; i++)
-        assert_int_equal(sodnf_centroids_write_row(f, i % 3, 1 + i, "a", 1, 1, 1, 1, 1, 600, -1, 0.5, NAN), 0);
+        assert_int_equal(sodnf_centroids_write_row(f, i % 3, 1 + i, "a", 1, 1, 1, 1, 1, 600, -1, 0.5, NAN, NAN, 0), 0);
     assert_int_equal(fclose(f), 0);
     assert_int_equal(sodnf_centroids_read(path, &c, err, sizeof err), -1);
     assert_non_null(strstr(err, "c.csv:5: demonstration index 0 after 2: indices must increase"));
+}
+
+/* Tables of the two layouts before still read: V2 (place, novelty,
+ * place_distance; no score) and V1 (none of them); a V3 row with a flag
+ * that is not 0/1 or a score that is not a number is refused. */
+static void test_centroids_older_layouts(void **state)
+{
+    (void)state;
+    char path[128], err[512];
+    snprintf(path, sizeof path, "%s/old.csv", dir);
+    sodnf_centroids_t c;
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "%s\n0,1,a,1,10.5,10.25,40,1.5,600,3,0.25,0.5\n", SODNF_CENTROIDS_HEADER_V2);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(sodnf_centroids_read(path, &c, err, sizeof err), 0);
+    assert_int_equal(c.n, 1);
+    assert_int_equal(c.unscored, 1);
+    assert_int_equal(c.old, 0);
+    assert_int_equal(c.place[0], 3);
+    assert_close(c.novelty[0], 0.25, 1e-9);
+    assert_true(isnan(c.novelty_score[0]));
+    assert_int_equal(c.novel[0], -1);
+    sodnf_centroids_free(&c);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "%s\n0,1,a,1,10.5,10.25,40,1.5,600\n", SODNF_CENTROIDS_HEADER_V1);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(sodnf_centroids_read(path, &c, err, sizeof err), 0);
+    assert_int_equal(c.old, 1);
+    assert_int_equal(c.unscored, 1);
+    assert_int_equal(c.place[0], -1);
+    assert_true(isnan(c.novelty[0]) && isnan(c.novelty_score[0]));
+    sodnf_centroids_free(&c);
+    static const char *bad[] = {"0,1,a,1,10.5,10.25,40,1.5,600,3,0.25,0.5,1.0,2",
+                                "0,1,a,1,10.5,10.25,40,1.5,600,3,0.25,0.5,x,1",
+                                "0,1,a,1,10.5,10.25,40,1.5,600,3,0.25,0.5,inf,1"};
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+        f = fopen(path, "w");
+        assert_non_null(f);
+        fprintf(f, "%s\n%s\n", SODNF_CENTROIDS_HEADER, bad[k]);
+        assert_int_equal(fclose(f), 0);
+        assert_int_equal(sodnf_centroids_read(path, &c, err, sizeof err), -1);
+        assert_non_null(strstr(err, "novelty_score or novel"));
+    }
 }
 
 static void test_vectors_round_trip(void **state)
@@ -106,6 +159,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_centroids_round_trip),
+        cmocka_unit_test(test_centroids_older_layouts),
         cmocka_unit_test(test_vectors_round_trip),
         cmocka_unit_test(test_angles_row),
     };

@@ -2,6 +2,7 @@
 
 #include "fk.h"
 #include "sodnf/pipeline.h"
+#include "sodnf/rng.h"
 
 static sodnf_pipeline_t *make(int follow, uint64_t id, int learn)
 {
@@ -319,6 +320,74 @@ static void test_raw_entry_equals_frames(void **state)
     sodnf_pipeline_destroy(b);
 }
 
+/* The novel flag on hand-built clusters of raw vectors: a young field
+ * calls everything new and gives no score; once two clusters are learnt a
+ * third one's first presentation is novel (a score above the threshold)
+ * and a known cluster's is not; with novelty_restart the novel one turns
+ * back its neurons' clocks, and a refused key pair is said at create. */
+static void test_novel_flag_and_restart(void **state)
+{
+    (void)state;
+    for (int restart = 0; restart < 2; restart++) {
+        sodnf_pipeline_params_t p;
+        sodnf_pipeline_params_default(&p);
+        p.eng.n_som = 256;
+        p.eng.k_sigma_w = 26;
+        if (restart) {
+            p.eng.use_anneal = 30;
+            p.novelty.restart = 1;
+        }
+        char err[256];
+        sodnf_pipeline_t *pl = sodnf_pipeline_create(&p, err, sizeof err);
+        if (!pl)
+            fail_msg("%s", err);
+        int n = sodnf_pipeline_params(pl)->eng.n_obs;
+        double *raw = malloc(sizeof(double) * (size_t)n), *proto = malloc(sizeof(double) * 3 * (size_t)n);
+        assert_non_null(raw);
+        assert_non_null(proto);
+        sodnf_rng_t r;
+        sodnf_rng_seed(&r, 3);
+        for (int i = 0; i < 3 * n; i++)
+            proto[i] = sodnf_rng_normal(&r);
+        sodnf_pipeline_out_t o;
+        int64_t t = 0;
+        for (int k = 0; k < 80; k++) {
+            for (int i = 0; i < n; i++)
+                raw[i] = proto[(k % 2) * n + i] + 0.1 * sodnf_rng_normal(&r);
+            assert_int_equal(sodnf_pipeline_raw(pl, raw, k % 2 ? "b" : "a", t += 1000, &o), 0);
+            assert_true(o.presented);
+            if (k < p.novelty.min_reads) {
+                assert_true(isnan(o.novelty_score));
+                assert_int_equal(o.novel, 1);
+            }
+        }
+        assert_int_equal(sodnf_novelty_reads(sodnf_pipeline_novelty(pl)), 80 < p.novelty.window ? 80 : p.novelty.window);
+        for (int i = 0; i < n; i++)
+            raw[i] = proto[i] + 0.1 * sodnf_rng_normal(&r);
+        assert_int_equal(sodnf_pipeline_raw(pl, raw, "a", t += 1000, &o), 0);
+        print_message("known: score %.2f (raw %.3f)\n", o.novelty_score, o.novelty);
+        assert_true(isfinite(o.novelty_score));
+        assert_int_equal(o.novel, 0);
+        assert_int_equal(o.restarted, 0);
+        for (int i = 0; i < n; i++)
+            raw[i] = proto[2 * n + i] + 0.1 * sodnf_rng_normal(&r);
+        assert_int_equal(sodnf_pipeline_raw(pl, raw, "c", t += 1000, &o), 0);
+        print_message("new: score %.2f (raw %.3f)\n", o.novelty_score, o.novelty);
+        assert_true(o.novelty_score > p.novelty.threshold);
+        assert_int_equal(o.novel, 1);
+        assert_int_equal(o.restarted, restart);
+        free(raw);
+        free(proto);
+        sodnf_pipeline_destroy(pl);
+    }
+    sodnf_pipeline_params_t p;
+    sodnf_pipeline_params_default(&p);
+    p.novelty.restart = 0.5; /* without use_anneal there is no clock to turn back */
+    char err[256] = "";
+    assert_null(sodnf_pipeline_create(&p, err, sizeof err));
+    assert_non_null(strstr(err, "novelty_restart"));
+}
+
 static void test_config_keys_unique(void **state)
 {
     (void)state;
@@ -348,6 +417,7 @@ int main(void)
         cmocka_unit_test(test_passers_by_change_nothing),
         cmocka_unit_test(test_demos_reach_the_engine),
         cmocka_unit_test(test_raw_entry_equals_frames),
+        cmocka_unit_test(test_novel_flag_and_restart),
         cmocka_unit_test(test_config_keys_unique),
     };
     return cmocka_run_group_tests_name("pipeline", tests, NULL, NULL);

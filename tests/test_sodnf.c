@@ -677,6 +677,61 @@ static void test_new_cluster_is_novel(void **state)
     sodnf_destroy(s);
 }
 
+/* sodnf_restart, hand-worked: the neurons active at the end of the last
+ * presentation (the hook's final u) lose the share of their use asked,
+ * the others keep theirs; the next presentation adds u_j / max u to the
+ * use again (the clock runs on from where it was turned back); without
+ * use_anneal, or for a share outside 0..1, nothing changes and -1. */
+static void test_restart_turns_back_the_clock(void **state)
+{
+    (void)state;
+    sodnf_params_t p;
+    sodnf_params_default(&p);
+    p.n_som = 256;
+    p.n_obs = 40;
+    p.use_anneal = 50;
+    sodnf_t *s = make(&p);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 9);
+    float protos[2 * 40], q[40];
+    sodnf_synth_prototypes(protos, 2, 40, &r);
+    static last_u_t L;
+    sodnf_set_step_hook(s, keep_u, &L);
+    sodnf_peak_t pk;
+    for (int t = 0; t < 12; t++) {
+        sodnf_synth_sample(protos + (t % 2) * 40, 40, 0.2, &r, q);
+        assert_int_equal(sodnf_present(s, q, &pk), 0);
+    }
+    static double before[256], after[256];
+    memcpy(before, sodnf_use(s), sizeof before);
+    int active = 0;
+    for (int j = 0; j < 256; j++)
+        active += L.u[j] > 0;
+    assert_true(active > 0);
+    assert_int_equal(sodnf_restart(s, 0.75), active);
+    memcpy(after, sodnf_use(s), sizeof after);
+    for (int j = 0; j < 256; j++)
+        assert_close(after[j], L.u[j] > 0 ? 0.25 * before[j] : before[j], 1e-12);
+    assert_int_equal(sodnf_restart(s, -0.1), -1);
+    assert_int_equal(sodnf_restart(s, 1.1), -1);
+    assert_memory_equal(sodnf_use(s), after, sizeof after);
+    /* the clock runs on: the next presentation adds its share of the peak */
+    sodnf_synth_sample(protos, 40, 0.2, &r, q);
+    assert_int_equal(sodnf_present(s, q, &pk), 0);
+    double top = 0;
+    for (int j = 0; j < 256; j++)
+        top = L.u[j] > top ? L.u[j] : top;
+    for (int j = 0; j < 256; j++)
+        assert_close(sodnf_use(s)[j], after[j] + (L.u[j] > 0 ? L.u[j] / top : 0), 1e-9);
+    sodnf_destroy(s);
+    sodnf_params_default(&p);
+    p.n_som = 64;
+    p.n_obs = 10;
+    s = make(&p);
+    assert_int_equal(sodnf_restart(s, 0.5), -1);
+    sodnf_destroy(s);
+}
+
 static void test_learning_separates_classes(void **state)
 {
     (void)state;
@@ -713,6 +768,7 @@ int main(void)
         cmocka_unit_test(test_use_anneal_state_and_keys),
         cmocka_unit_test(test_fit_before_learning),
         cmocka_unit_test(test_new_cluster_is_novel),
+        cmocka_unit_test(test_restart_turns_back_the_clock),
         cmocka_unit_test(test_learning_separates_classes),
         cmocka_unit_test(test_learning_with_extensions),
     };

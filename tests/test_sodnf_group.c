@@ -171,7 +171,8 @@ static void test_som_and_ceiling(void **state)
     char *s = slurp(out);
     assert_non_null(strstr(s, ",ari_som,nmi_som,purity_som,ari_nn,accuracy_nn,online_places,ari_online,nmi_online,"
                               "purity_online,auroc_novelty,auroc_place_distance,gwr_nodes,ari_gwr,nmi_gwr,purity_gwr,"
-                              "ari_okmeans,nmi_okmeans,purity_okmeans\n"));
+                              "ari_okmeans,nmi_okmeans,purity_okmeans,auroc_novelty_score,novel_false_alarms,"
+                              "novel_hits,auroc_nn1,auroc_nn5,auroc_class_mean,auroc_mahalanobis\n"));
     /* field 24 of the row: the SOM ring's ARI; the directions are clear */
     char *row = strchr(s, '\n') + 1, *p = row;
     for (int k = 0; k < 23; k++)
@@ -420,11 +421,66 @@ static void test_online_places_scored_and_novelty_auroc(void **state)
     want(s, "\"novelty_auroc\": 1.000000");
 }
 
+/* The calibrated score, the flag's rates and the baselines: a table
+ * whose unseen label ("far") scores above every seen one, 1 of 10 seen
+ * and 6 of 10 unseen presentations flagged, and vectors where the unseen
+ * direction is far from every learnt one: every AUROC 1, false alarms
+ * 0.1, hits 0.6; --train-vectors alone is refused. */
+static void test_novelty_score_flag_and_baselines(void **state)
+{
+    (void)state;
+    char csv[128], out[128], seen[128], tv[128], qv[128], bin[256], cmd[2048];
+    snprintf(csv, sizeof csv, "%s/n.csv", dir);
+    snprintf(out, sizeof out, "%s/n.txt", dir);
+    snprintf(seen, sizeof seen, "%s/nseen.csv", dir);
+    snprintf(tv, sizeof tv, "%s/ntrain.vec", dir);
+    snprintf(qv, sizeof qv, "%s/ntest.vec", dir);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 8);
+    FILE *f = fopen(csv, "w"), *g = fopen(qv, "w");
+    fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size,"
+               "place,novelty,place_distance,novelty_score,novel\n");
+    fprintf(g, "label,v0,v1,v2\n");
+    for (int t = 0; t < 20; t++) {
+        int far = t % 2;
+        fprintf(f, "%d,%d,%s,1,%d,%d,40,1,600,%d,0.2,0.1,%.2f,%d\n", t, t, far ? "far" : "near", far ? 400 : 100,
+                far ? 400 : 100, far, far ? 1 + 0.1 * t : 0.1 * t / 2, far ? t < 12 : t == 4);
+        fprintf(g, "%s,%.4f,%.4f,%.4f\n", far ? "far" : "near", far ? 0.1 * sodnf_rng_normal(&r) : 1 + 0.1 * sodnf_rng_normal(&r),
+                0.1 * sodnf_rng_normal(&r), far ? 1 + 0.1 * sodnf_rng_normal(&r) : 0.1 * sodnf_rng_normal(&r));
+    }
+    fclose(f);
+    fclose(g);
+    g = fopen(tv, "w");
+    fprintf(g, "label,v0,v1,v2\n");
+    for (int t = 0; t < 12; t++)
+        fprintf(g, "%s,%.4f,%.4f,%.4f\n", t % 2 ? "near" : "other", 1 + 0.1 * sodnf_rng_normal(&r),
+                t % 2 ? 0.1 * sodnf_rng_normal(&r) : 0.5 + 0.1 * sodnf_rng_normal(&r), 0.1 * sodnf_rng_normal(&r));
+    fclose(g);
+    f = fopen(seen, "w");
+    fprintf(f, "near,seen\nother,seen\n");
+    fclose(f);
+    tool("sodnf-group", bin, sizeof bin);
+    snprintf(cmd, sizeof cmd, "%s %s --seen %s --vectors %s --train-vectors %s > %s", bin, csv, seen, qv, tv, out);
+    assert_int_equal(run(cmd), 0);
+    char *s = slurp(out);
+    want(s, "the calibrated novelty_score: AUROC 1.000");
+    want(s, "flagged novel: 10.0 % of the seen labels' presentations (false alarms), 60.0 % of the others' (hits)");
+    want(s, "AUROC: nn1 1.000 nn5 1.000 class_mean 1.000 mahalanobis 1.000");
+    snprintf(cmd, sizeof cmd, "%s %s --seen %s --vectors %s --train-vectors %s --format csv > %s", bin, csv, seen, qv, tv,
+             out);
+    assert_int_equal(run(cmd), 0);
+    want(slurp(out), ",1.000000,0.100000,0.600000,1.000000,1.000000,1.000000,1.000000\n");
+    snprintf(cmd, sizeof cmd, "%s %s --train-vectors %s > %s 2>&1", bin, csv, tv, out);
+    assert_int_equal(run(cmd), 2);
+    want(slurp(out), "give --seen and --vectors too");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_unlabelled_table_groups_by_place),
         cmocka_unit_test(test_online_places_scored_and_novelty_auroc),
+        cmocka_unit_test(test_novelty_score_flag_and_baselines),
         cmocka_unit_test(test_groups_and_scores),
         cmocka_unit_test(test_spread_over_trials),
         cmocka_unit_test(test_som_and_ceiling),

@@ -14,6 +14,7 @@
 #include "sodnf/offline/csv.h"
 #include "sodnf_centroid_t.h"
 #include "sodnf_centroid_v1_t.h"
+#include "sodnf_centroid_v2_t.h"
 #include "sodnf_status_t.h"
 #include "toolutil.h"
 
@@ -301,7 +302,7 @@ static void test_replay_deterministic_and_logged(void **state)
             assert_int_equal(header, 0);
         } else if (!header) {
             assert_string_equal(line, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size,"
-                                      "place,novelty,place_distance\n");
+                                      "place,novelty,place_distance,novelty_score,novel\n");
             header = 1;
         } else {
             int idx;
@@ -440,8 +441,10 @@ static void test_adapt0_recognises_without_learning(void **state)
     free(copy);
 }
 
-/* A centroid log from before place and novelty still reads: the logger
- * writes place -1 and empty novelty and fit. */
+/* Centroid logs from before place and novelty, and from before the
+ * novelty score, still read: the logger writes place -1 and empty novelty
+ * and distance for the first, and an empty score and flag (not said) for
+ * both. */
 static void test_old_centroid_log_reads(void **state)
 {
     (void)state;
@@ -451,9 +454,10 @@ static void test_old_centroid_log_reads(void **state)
     snprintf(csv, sizeof csv, "%s/old.csv", dir);
     lcm_eventlog_t *log = lcm_eventlog_create(old, "w");
     unsigned char buf[512];
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < 4; i++) {
         sodnf_centroid_v1_t m = {1000 + i, i, (char *)"wave", 600, 1, 100.5 + i, 100.25 + i, 40, 1, 2.5};
-        int len = sodnf_centroid_v1_t_encode(buf, 0, sizeof buf, &m);
+        sodnf_centroid_v2_t m2 = {1000 + i, i, (char *)"wave", 600, 1, 100.5 + i, 100.25 + i, 40, 1, 2.5, 3, 0.25, 0.5};
+        int len = i < 3 ? sodnf_centroid_v1_t_encode(buf, 0, sizeof buf, &m) : sodnf_centroid_v2_t_encode(buf, 0, sizeof buf, &m2);
         assert_true(len > 0);
         lcm_eventlog_event_t e = {0, 1000 + i, (int32_t)strlen(SODNF_MSG_CH_CENTROID), len,
                                   (char *)SODNF_MSG_CH_CENTROID, buf};
@@ -463,8 +467,9 @@ static void test_old_centroid_log_reads(void **state)
     snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s 2>/dev/null", logbin, old, csv);
     assert_int_equal(run(cmd), 0);
     char *t = slurp(csv);
-    assert_non_null(strstr(t, "0,1000,wave,1,100.500000,100.250000,40,2.500000,600,-1,,\n"));
-    assert_non_null(strstr(t, "2,1002,wave,1,102.500000,102.250000,40,2.500000,600,-1,,\n"));
+    assert_non_null(strstr(t, "0,1000,wave,1,100.500000,100.250000,40,2.500000,600,-1,,,,\n"));
+    assert_non_null(strstr(t, "2,1002,wave,1,102.500000,102.250000,40,2.500000,600,-1,,,,\n"));
+    assert_non_null(strstr(t, "3,1003,wave,1,103.500000,103.250000,40,2.500000,600,3,0.250000,0.500000,,\n"));
 }
 
 /* The place table decoder: an empty table and a full one round trip;
@@ -1001,7 +1006,7 @@ static void test_readme_lists_every_key(void **state)
 static void log_centroid(lcm_eventlog_t *log, int64_t utime, int64_t index, const char *label)
 {
     static unsigned char buf[4096];
-    sodnf_centroid_t c = {utime, index, (char *)label, 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN};
+    sodnf_centroid_t c = {utime, index, (char *)label, 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN, NAN, 1};
     int n = sodnf_centroid_t_encode(buf, 0, sizeof buf, &c);
     assert_true(n > 0);
     assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_CENTROID, utime, buf, n), 0);

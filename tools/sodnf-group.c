@@ -53,7 +53,7 @@ typedef struct {
  * block (its count first where it has one), the 1-NN ceiling, the AUROC.
  * csv/json: the names in the CSV header and the JSON keys; always: written
  * even when the method did not run. */
-enum { COL_METHOD, COL_NN, COL_AUROC };
+enum { COL_METHOD, COL_NN, COL_AUROC, COL_NOVELTY };
 typedef struct {
     int kind, m;
     const char *csv_count, *json, *json_count;
@@ -70,9 +70,27 @@ static const col_t csv_cols[] = {
     {COL_AUROC, 0, NULL, NULL, NULL, 0},
     {COL_METHOD, SODNF_SCORE_GWR, "gwr_nodes", "gwr", "nodes", 0},
     {COL_METHOD, SODNF_SCORE_OKMEANS, NULL, "online_kmeans", NULL, 0},
+    {COL_NOVELTY, 0, NULL, "novelty", NULL, 0},
 };
 /* JSON's order (as it has always been written): the indices into csv_cols */
-static const int json_order[] = {0, 1, 2, 3, 4, 8, 9, 5, 6, 7};
+static const int json_order[] = {0, 1, 2, 3, 4, 8, 9, 5, 6, 7, 10};
+
+/* The calibrated score, its flag and the baselines: CSV cells (empty
+ * where they were not scored) */
+static void csv_novelty_header(void)
+{
+    cli_printf(",auroc_novelty_score,novel_false_alarms,novel_hits");
+    for (int k = 0; k < SODNF_NOVB_METHODS; k++)
+        cli_printf(",auroc_%s", sodnf_novb_name(k));
+}
+
+static void csv_novelty(const sodnf_group_scores_t *sc)
+{
+    sc->have_auroc && !isnan(sc->auroc_score) ? cli_printf(",%.6f", sc->auroc_score) : cli_printf(",");
+    sc->have_flag ? cli_printf(",%.6f,%.6f", sc->novel_fa, sc->novel_hit) : cli_printf(",,");
+    for (int k = 0; k < SODNF_NOVB_METHODS; k++)
+        sc->have_base ? cli_printf(",%.6f", sc->auroc_base[k]) : cli_printf(",");
+}
 /* the text table's rows: a label (the first number the method's count or
  * k, the second k) */
 static const struct {
@@ -106,6 +124,10 @@ typedef struct {
     int recompute;             /* --recompute_places: the online places again, with pp */
     sodnf_places_params_t pp;
     sodnf_labelmap_t seen;     /* --seen: labels learnt from (novelty AUROC) */
+    const char *train_path;    /* --train-vectors: the vectors learnt from (novelty baselines) */
+    sodnf_vectors_t train;
+    int *train_cls, n_train_cls; /* their labels as classes */
+    char **train_names;
     sodnf_group_params_t gp;
 } opts_t;
 
@@ -144,6 +166,10 @@ static const char usage[] =
     "                          daemon's places_width, places_floor); the daemon's defaults else\n"
     "  --assign A.csv          also one row per presentation: its population (label, or\n"
     "                          place), the daemon's place and novelty, and the group\n"
+    "  --train-vectors T.csv   with --seen and --vectors: the vectors the field learnt from\n"
+    "                          (their labels the classes), for the novelty baselines on the\n"
+    "                          same vectors: 1-NN and 5-NN cosine, class-mean cosine, and the\n"
+    "                          class-conditional Gaussians' Mahalanobis distance\n"
     "  --seen SEEN.csv         the labels the field learnt from ('label,x' lines, x any\n"
     "                          lines): how well novelty (and place_distance) tell the other\n"
     "                          labels' presentations from these (AUROC)\n"
@@ -271,13 +297,18 @@ static void report_places(const opts_t *o, const char *file, const sodnf_centroi
 {
     const char *what = by == SODNF_POP_ONLINE ? "the daemon's online places"
                                               : "the places of the k-free readout (an older table: no place column)";
-    int nov = 0;
+    int nov = 0, said = 0, novel = 0;
     double nsum = 0;
-    for (int t = 0; t < c->n; t++)
+    for (int t = 0; t < c->n; t++) {
         if (isfinite(c->novelty[t])) {
             nov++;
             nsum += c->novelty[t];
         }
+        if (c->novel[t] >= 0) {
+            said++;
+            novel += c->novel[t];
+        }
+    }
     if (o->format == 1) {
         cli_printf("file,place,presentations,valid,median,iqr,qdist,centre,stable,group\n");
         for (int i = 0; i < npop; i++) {
@@ -316,7 +347,9 @@ static void report_places(const opts_t *o, const char *file, const sodnf_centroi
     }
     cli_printf("trial %s: %d presentations, %d valid (success %.3f), no labels: populations are %s (%d)\n", file, c->n,
            (int)lround(r->success * c->n), r->success, what, npop);
-    if (nov)
+    if (nov && said)
+        cli_printf("  novelty: mean %.3f over %d presentations; %d said to be new (novel)\n", nsum / nov, nov, novel);
+    else if (nov)
         cli_printf("  novelty: mean %.3f over %d presentations\n", nsum / nov, nov);
     cli_printf("  %-16s %6s %6s %8s %7s %7s %7s %7s\n", "place", "inputs", "valid", "median", "IQR", "centre", "stable",
            "group");
@@ -369,6 +402,17 @@ static void print_trial_scores(const criterion_t *cr, int nval, long from, long 
     if (sc->have_auroc)
         cli_printf("    novelty of labels not in --seen: AUROC %.3f (place_distance: %.3f)\n", sc->auroc_novelty,
                    sc->auroc_distance);
+    if (sc->have_auroc && !isnan(sc->auroc_score))
+        cli_printf("      the calibrated novelty_score: AUROC %.3f\n", sc->auroc_score);
+    if (sc->have_flag)
+        cli_printf("      flagged novel: %.1f %% of the seen labels' presentations (false alarms), %.1f %% of the "
+                   "others' (hits)\n", 100 * sc->novel_fa, 100 * sc->novel_hit);
+    if (sc->have_base) {
+        cli_printf("      baselines on the same vectors (--train-vectors), AUROC:");
+        for (int k = 0; k < SODNF_NOVB_METHODS; k++)
+            cli_printf(" %s %.3f", sodnf_novb_name(k), sc->auroc_base[k]);
+        cli_printf("\n");
+    }
 }
 
 /* A trial's centroid table (its online places made again with
@@ -414,7 +458,7 @@ static int load_trial(const opts_t *o, const char *file, const char *vec_path, s
         sodnf_places_destroy(pl);
     }
     sodnf_vectors_t v = {0};
-    if (o->baseline || o->subjects.n) {
+    if (o->baseline || o->subjects.n || o->train.n) {
         if (sodnf_vectors_read(vec_path, &v, err, sizeof err) < 0) {
             cli_eprintf("sodnf-group: %s\n", err);
             sodnf_centroids_free(&c);
@@ -423,9 +467,15 @@ static int load_trial(const opts_t *o, const char *file, const char *vec_path, s
         int bad = v.n != c.n;
         for (int i = 0; i < c.n && !bad; i++)
             bad = strcmp(v.label[i], c.label[i]) != 0;
-        if (bad) {
+        if (!bad && o->train.n && o->train.dim != v.dim) {
+            cli_eprintf("sodnf-group: %s has vectors of %d values, --train-vectors %s of %d: not the same layout\n",
+                        vec_path, v.dim, o->train_path, o->train.dim);
+            bad = 2;
+        }
+        if (bad == 1)
             cli_eprintf("sodnf-group: %s has %d vectors, %s %d centroids, or their labels differ: "
                             "they are not the same presentations\n", vec_path, v.n, file, c.n);
+        if (bad) {
             sodnf_centroids_free(&c);
             sodnf_vectors_free(&v);
             return -1;
@@ -564,7 +614,8 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         sodnf_group_score_input_t si = {&c, v.n ? v.x : NULL, v.dim, (const char *const *)c.label, pop, crit, nval,
                                         fc, kf, from, to, o->places_width, o->places_floor, o->seed, o->baseline,
                                         o->gwr_activity, o->subjects.n ? &o->subjects : NULL,
-                                        o->seen.n ? &o->seen : NULL, baseline_kmeans, vec_path, say, NULL};
+                                        o->seen.n ? &o->seen : NULL, baseline_kmeans, vec_path, say, NULL,
+                                        o->train.n ? o->train.x : NULL, o->train_cls, o->train.n, o->n_train_cls};
         sodnf_group_score(&si, &w->sc);
         w->sc.count[SODNF_SCORE_GROUPS] = r.ngroups;
         if (o->format == 0)
@@ -620,6 +671,8 @@ static void print_csv(const opts_t *o, const row_t *rows, int n)
             cli_printf(",ari_nn,accuracy_nn");
         else if (col->kind == COL_AUROC)
             cli_printf(",auroc_novelty,auroc_place_distance");
+        else if (col->kind == COL_NOVELTY)
+            csv_novelty_header();
         else {
             const char *name = sodnf_group_method_name(col->m);
             if (col->csv_count)
@@ -643,6 +696,8 @@ static void print_csv(const opts_t *o, const row_t *rows, int n)
                 sc->have_nn ? cli_printf(",%.6f,%.6f", sc->nn_ari, sc->nn_accuracy) : cli_printf(",,");
             else if (col->kind == COL_AUROC)
                 sc->have_auroc ? cli_printf(",%.6f,%.6f", sc->auroc_novelty, sc->auroc_distance) : cli_printf(",,");
+            else if (col->kind == COL_NOVELTY)
+                csv_novelty(sc);
             else
                 csv_method(col, sc);
         }
@@ -674,6 +729,18 @@ static void print_json(const opts_t *o, const row_t *rows, int n)
                 if (sc->have_auroc)
                     cli_printf(", \"novelty_auroc\": %s, \"place_distance_auroc\": %s", json_num(sc->auroc_novelty, nb1),
                                json_num(sc->auroc_distance, nb2));
+            } else if (col->kind == COL_NOVELTY) {
+                if (sc->have_auroc && !isnan(sc->auroc_score))
+                    cli_printf(", \"novelty_score_auroc\": %s", json_num(sc->auroc_score, nb1));
+                if (sc->have_flag)
+                    cli_printf(", \"novel\": {\"false_alarms\": %s, \"hits\": %s}", json_num(sc->novel_fa, nb1),
+                               json_num(sc->novel_hit, nb2));
+                if (sc->have_base) {
+                    cli_printf(", \"novelty_baselines_auroc\": {");
+                    for (int k = 0; k < SODNF_NOVB_METHODS; k++)
+                        cli_printf("%s\"%s\": %s", k ? ", " : "", sodnf_novb_name(k), json_num(sc->auroc_base[k], nb1));
+                    cli_printf("}");
+                }
             } else if (col->always || sc->have[col->m]) {
                 cli_printf(", \"%s\": {", col->json);
                 if (col->json_count)
@@ -851,6 +918,9 @@ int main(int argc, char **argv)
                    cli_opt_double(&cl, "online_floor", 0, 0.99, &o.pp.floor)) {
         } else if (cli_opt(&cl, "assign", &v)) {
             o.assign = v;
+        } else if (cli_opt(&cl, "train_vectors", &v)) {
+            if (v && cli_readable(&cl, "--train-vectors", v) == 0)
+                o.train_path = v;
         } else if (cli_opt(&cl, "seen", &v)) {
             sodnf_labelmap_free(&o.seen);
             if (v && cli_readable(&cl, "--seen", v) == 0 && sodnf_labelmap_read(v, &o.seen, err, sizeof err) < 0)
@@ -871,6 +941,23 @@ int main(int argc, char **argv)
     if (sodnf_group_params_validate(&o.gp, err, sizeof err) < 0) {
         cli_eprintf("sodnf-group: %s\n", err);
         return 2;
+    }
+    if (o.train_path) {
+        char terr[1024];
+        if (!o.seen.n || !o.nvectors) {
+            cli_eprintf("sodnf-group: --train-vectors scores the novelty baselines: give --seen and --vectors too\n");
+            return 2;
+        }
+        if (sodnf_vectors_read(o.train_path, &o.train, terr, sizeof terr) < 0) {
+            cli_eprintf("sodnf-group: --train-vectors %s\n", terr);
+            return 2;
+        }
+        o.train_cls = NEW(int, (size_t)o.train.n + 1);
+        for (int i = 0; i < o.train.n; i++)
+            if ((o.train_cls[i] = sodnf_csv_intern(&o.train_names, &o.n_train_cls, o.train.label[i])) < 0) {
+                cli_eprintf("sodnf-group: out of memory\n");
+                return 1;
+            }
     }
     if ((o.baseline || o.subjects.n) && o.nvectors != 1 && o.nvectors != nfiles) {
         cli_eprintf("sodnf-group: --baseline needs --vectors once, or once per trial (%d)\n", nfiles);
@@ -912,7 +999,8 @@ int main(int argc, char **argv)
     row_t *rows = NEW(row_t, (size_t)nfiles * (size_t)o.ncrit);
     int nrows = 0, failed = 0;
     for (int i = 0; i < nfiles; i++)
-        if (analyse_trial(&o, files[i], o.baseline || o.subjects.n ? o.vectors[o.nvectors == 1 ? 0 : i] : NULL, rows,
+        if (analyse_trial(&o, files[i],
+                          o.baseline || o.subjects.n || o.train.n ? o.vectors[o.nvectors == 1 ? 0 : i] : NULL, rows,
                           &nrows) < 0)
             failed++;
     if (nrows)
@@ -923,6 +1011,9 @@ int main(int argc, char **argv)
     sodnf_labelmap_free(&o.subjects);
     sodnf_labelmap_free(&o.seen);
     sodnf_labelmap_free(&o.only);
+    sodnf_vectors_free(&o.train);
+    free(o.train_cls);
+    sodnf_csv_free_names(o.train_names, o.n_train_cls);
     if (fflush(stdout) != 0 || ferror(stdout)) {
         cli_eprintf("sodnf-group: writing the results failed: %s\n", strerror(errno ? errno : EIO));
         return 1;

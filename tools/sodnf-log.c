@@ -26,6 +26,7 @@
 #include "sodnf/offline/csv.h"
 #include "sodnf/lcm/log.h"
 #include "sodnf/lcm/msg.h"
+#include "sodnf/novelty.h"
 #include "sodnf/outfile.h"
 
 typedef struct {
@@ -156,7 +157,8 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
         sodnf_status_t_decode_cleanup(&m);
     } else if (strcmp(ch, L->ch_cen) == 0 && L->cen.path) {
         sodnf_centroid_t m;
-        if (sodnf_msg_decode_centroid_any(data, len, &m, NULL) != SODNF_MSG_OK) {
+        int layout;
+        if (sodnf_msg_decode_centroid_any(data, len, &m, &layout) != SODNF_MSG_OK) {
             L->bad++;
             return;
         }
@@ -178,21 +180,19 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             FILE *f = L->cen.f;
             if (sodnf_centroids_write_row(f, m.demo_index, m.utime, m.label, m.valid, m.centre,
                                           m.weighted_centroid, m.region_length, m.peak,
-                                          m.field_size, m.place, m.novelty, m.place_distance) < 0 ||
+                                          m.field_size, m.place, m.novelty, m.place_distance, m.novelty_score,
+                                          layout ? -1 : m.novel) < 0 ||
                 fflush(f) != 0)
                 write_failed(L, &L->cen);
             L->cen.rows++;
         }
         if (L->follow) {
-            char safe[128], place[24], nov[64];
+            char safe[128], place[24], nov[128];
             snprintf(place, sizeof place, m.place >= 0 ? "place %d" : "no place", (int)m.place);
-            if (isnan(m.novelty))
-                snprintf(nov, sizeof nov, "novelty -");
-            else if (isnan(m.place_distance))
-                snprintf(nov, sizeof nov, "novelty %.3f, no place known yet", m.novelty);
+            if (layout == 2 && !isnan(m.novelty)) /* an older daemon: no score to say */
+                snprintf(nov, sizeof nov, "novelty %.3f (not scored)", m.novelty);
             else
-                snprintf(nov, sizeof nov, "novelty %.3f, %.2f peak widths from a known place", m.novelty,
-                         m.place_distance);
+                sodnf_novelty_say(nov, sizeof nov, m.novel, m.novelty_score, m.novelty, m.place_distance);
             cli_printf("centroid   #%" PRId64 " t %.3f s label %s: %s centre %.1f of %d (weighted %.1f), region %d, "
                    "peak %.2f, %s, %s\n",
                    m.demo_index, m.utime * 1e-6, sodnf_text_safe(m.label, safe, sizeof safe),

@@ -450,8 +450,8 @@ int main(int argc, char **argv)
             sodnf_peak_t cen;
             const char *label;
             int64_t ut;
-            int place = -1;
-            double dist = NAN;
+            int place = -1, novel = -1;
+            double dist = NAN, score = NAN;
             if (svec_path) {
                 sodnf_pipeline_out_t o;
                 if (sodnf_pipeline_raw(pl, v.x + (size_t)i * n_obs, v.label[i], v.utime[i], &o) < 0 ||
@@ -463,6 +463,8 @@ int main(int argc, char **argv)
                 cen = o.centroid;
                 place = o.place;
                 dist = o.place_distance;
+                score = o.novelty_score;
+                novel = o.novel;
                 label = v.label[i];
                 ut = v.utime[i];
             } else {
@@ -476,7 +478,8 @@ int main(int argc, char **argv)
                 ut = i;
             }
             sodnf_centroids_write_row(cf, idx++, ut, label, cen.valid, cen.centre, cen.weighted,
-                                      cen.region_length, cen.peak, pp.eng.n_som, place, 1 - cen.fit, dist);
+                                      cen.region_length, cen.peak, pp.eng.n_som, place, 1 - cen.fit, dist, score,
+                                      novel);
             if ((idx & 63) == 0)
                 cli_progress_update(&prog, (double)idx, (double)m * passes, "presentations");
         }

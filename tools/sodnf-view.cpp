@@ -64,7 +64,8 @@ struct Centroid {
     bool valid;
     int label;
     int place;
-    double novelty, place_distance;
+    double novelty, place_distance, novelty_score;
+    bool novel;
 };
 
 struct Place {
@@ -262,8 +263,14 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
             std::snprintf(where, sizeof where, "place P%d", last.place);
         else
             std::snprintf(where, sizeof where, "no place");
-        std::snprintf(buf, sizeof buf, "presentation %ld: %s %.1f, %s, novelty %.3f", last.index,
-                      last.valid ? "centre" : "no valid peak", last.centre, where, last.novelty);
+        char nov[40];
+        if (std::isnan(last.novelty_score))
+            std::snprintf(nov, sizeof nov, "%s (raw %.3f)", last.novel ? "new: young field" : "novelty -",
+                          last.novelty);
+        else
+            std::snprintf(nov, sizeof nov, "%s: score %.1f", last.novel ? "NEW" : "known", last.novelty_score);
+        std::snprintf(buf, sizeof buf, "presentation %ld: %s %.1f, %s, %s", last.index,
+                      last.valid ? "centre" : "no valid peak", last.centre, where, nov);
         text(img, buf, {r.x + 8, r.y + r.height - 2}, 0.4);
     }
     int y = r.y + 40;
@@ -422,7 +429,7 @@ int take(View &v, const Channels &ch, const char *channel, const void *data, int
             v.n_som = m.field_size;
         std::string l = m.label ? m.label : "";
         v.cens.push_back({(long)m.demo_index, m.centre, m.valid != 0, l.empty() ? -1 : label_of(v, l), (int)m.place,
-                          m.novelty, m.place_distance});
+                          m.novelty, m.place_distance, m.novelty_score, m.novel != 0});
         v.last_centroid_utime = m.utime;
         while ((int)v.cens.size() > v.history)
             v.cens.pop_front();

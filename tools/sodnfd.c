@@ -553,8 +553,11 @@ int main(int argc, char **argv)
     snprintf(op.logfile, sizeof op.logfile, "%s", logfile ? logfile : "");
     cli_free(&c);
     if (markdown) {
-        const char *titles[SODNF_NODE_GROUPS] = {"daemon", "bodies", "arm angles", "demonstrations",
-                                                 "input vector", "engine", "places (docs/model.md §6a)"};
+        static const char *const titles[] = {"daemon",       "bodies", "arm angles",
+                                             "demonstrations", "input vector", "engine",
+                                             "places (docs/model.md §6a)", "novelty (docs/model.md §6b)"};
+        /* a group without a title would print "(null)" */
+        _Static_assert(sizeof titles / sizeof *titles == SODNF_NODE_GROUPS, "one title per config group");
         for (int k = 0; k < SODNF_NODE_GROUPS; k++) {
             cli_printf("\n#### %s\n\n", titles[k]);
             sodnf_config_markdown(stdout, &g[k], 1);

@@ -33,6 +33,7 @@
 #include "sodnf/centroid.h"
 #include "sodnf/config.h"
 #include "sodnf/params.h"
+#include "sodnf/novelty.h"
 #include "sodnf/places.h"
 #include "sodnf/segment.h"
 #include "sodnf/sodnf.h"
@@ -65,6 +66,7 @@ typedef struct {
     sodnf_vector_params_t vec;
     sodnf_params_t eng; /* n_obs is set from the vector layout */
     sodnf_places_params_t places;
+    sodnf_novelty_params_t novelty;
 } sodnf_pipeline_params_t;
 
 /* What one input produced. */
@@ -89,6 +91,11 @@ typedef struct {
     double novelty;        /* presented: 1 - centroid.fit, the fit of the weights before this
                             * presentation learnt (0: held exactly; 1: nothing answered) */
     double place_distance; /* presented: peak widths to the nearest known place; NaN: none yet */
+    double novelty_score;  /* presented: novelty against the field's recent reads, in their
+                            * spreads (sodnf/novelty.h); NaN: too few reads yet (young) */
+    int novel;             /* presented: novelty_score above novelty_threshold, or young */
+    int restarted;         /* presented, novel, and novelty_restart gave its neurons back
+                            * their plasticity (sodnf_restart) */
     int places_changed;    /* presented, and the place table changed */
 } sodnf_pipeline_out_t;
 
@@ -117,8 +124,9 @@ const sodnf_config_key_t *sodnf_pipeline_opts_keys(size_t *n);
  * own, as the thesis read it). Returns 0, or -1 for an unknown name. */
 int sodnf_pipeline_preset(sodnf_pipeline_params_t *p, const char *name);
 
-/* Config groups over p: opts, arm, segment, vector, engine, places (6 groups). */
-#define SODNF_PIPELINE_GROUPS 6
+/* Config groups over p: opts, arm, segment, vector, engine, places,
+ * novelty (7 groups). */
+#define SODNF_PIPELINE_GROUPS 7
 void sodnf_pipeline_config_groups(sodnf_pipeline_params_t *p, sodnf_config_group_t g[SODNF_PIPELINE_GROUPS]);
 
 sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *err, size_t errlen);
@@ -155,6 +163,7 @@ sodnf_segment_t *sodnf_pipeline_segment(sodnf_pipeline_t *pl);
 sodnf_vector_t *sodnf_pipeline_vector(sodnf_pipeline_t *pl);
 sodnf_t *sodnf_pipeline_engine(sodnf_pipeline_t *pl); /* NULL when learn = 0 */
 sodnf_places_t *sodnf_pipeline_places(sodnf_pipeline_t *pl); /* NULL when learn = 0 */
+sodnf_novelty_t *sodnf_pipeline_novelty(sodnf_pipeline_t *pl); /* NULL when learn = 0 */
 
 /* Presentations so far (restored from a checkpoint together with the engine). */
 int64_t sodnf_pipeline_demo_index(const sodnf_pipeline_t *pl);

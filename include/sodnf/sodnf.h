@@ -72,6 +72,13 @@ const double *sodnf_use(const sodnf_t *s);
 int sodnf_use_check(const sodnf_t *s, const double *use, int n);
 int sodnf_use_set(sodnf_t *s, const double *use, int n);
 
+/* Learning that follows novelty (sodnf/novelty.h): the neurons active at
+ * the end of the last presentation lose share (0..1) of their use, so
+ * their use_anneal rate goes back towards the early one and decays again
+ * as they are used. Returns how many neurons it turned back (0: none
+ * active), or -1 without use_anneal or for a share outside 0..1. */
+int sodnf_restart(sodnf_t *s, double share);
+
 /* The parts, for checkpoints, tests and tools. Owned by s. */
 sodnf_sol_t *sodnf_sol(sodnf_t *s);
 sodnf_dnf_t *sodnf_dnf(sodnf_t *s);

@@ -18,9 +18,11 @@
 #include <unistd.h>
 
 static const char MAGIC[8] = {'S', 'O', 'D', 'N', 'F', 'C', 'K', 0};
-/* 3: use_anneal's per-neuron use after the places; 2 (none: use_anneal
- * off, which the params hash makes sure of) and 1 (no places) still load */
-#define VERSION 3u
+/* 4: the novelty reference after the Gram part; 3 (none: it loads
+ * empty, a young field again for novelty_min_reads presentations), 2 (no
+ * use part: use_anneal off, which the params hash makes sure of) and 1 (no
+ * places) still load */
+#define VERSION 4u
 
 #define fnv sodnf_fnv1a
 #define FNV0 SODNF_FNV_INIT
@@ -109,7 +111,7 @@ size_t sodnf_checkpoint_size_max(const sodnf_pipeline_t *cpl, int nx)
     return 8 + 3 * 4 + 8 + 2 * 8 + 4 * 8 + 4 + 8 + 4 + sizeof(double) * nv + 4 + 8 * SODNF_PIPE_COUNT + 4 +
            8 * (size_t)(nx > 0 ? nx : 0) + sizeof(float) * (size_t)sodnf_sol_n_obs(sol) * (size_t)sodnf_sol_n_som(sol) +
            8 + sodnf_places_state_size_max(sodnf_pipeline_places(pl)) + 8 + sizeof(double) * (size_t)sodnf_sol_n_som(sol) +
-           8 + sodnf_sol_gram_state_size_max(sol) + 8 +
+           8 + sodnf_sol_gram_state_size_max(sol) + 8 + sodnf_novelty_state_size_max(sodnf_pipeline_novelty(pl)) +
            scratch_bytes(pl) + 8;
 }
 
@@ -183,6 +185,14 @@ int sodnf_checkpoint_encode(const sodnf_pipeline_t *cpl, const uint64_t *extra, 
         if (glen)
             sodnf_sol_gram_state_get(sol, w.p + w.n);
         w.n += glen;
+    } else
+        w.bad = 1;
+    sodnf_novelty_t *nov = sodnf_pipeline_novelty(pl);
+    uint64_t nlen = sodnf_novelty_state_size(nov);
+    put_u64(&w, nlen);
+    if (!w.bad && nlen <= w.cap - w.n) {
+        sodnf_novelty_state_get(nov, w.p + w.n);
+        w.n += nlen;
     } else
         w.bad = 1;
     /* the checksum is the writer's (sodnf_checkpoint_write): a byte at a
@@ -500,11 +510,13 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         }
     }
     if (version >= 2) {
-        if (get(&r, &glen, 8) || glen != r.left) {
+        if (get(&r, &glen, 8) || (version >= 4 ? glen > r.left : glen != r.left)) {
             why = "truncated or inconsistent Gram matrix";
             goto bad;
         }
         gstate = glen ? r.p : NULL;
+        r.p += glen;
+        r.left -= glen;
         /* G of a gram run: used by a gram run (checked), ignored by a
          * direct one, which needs none */
         if (gstate && sodnf_get_params(eng)->engine == SODNF_ENGINE_GRAM &&
@@ -519,6 +531,26 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
         sodnf_places_destroy(check);
         if (!ok) {
             snprintf(err, errlen, "%s: %s", path, perr);
+            free(vs);
+            free(use_copy);
+            free(buf);
+            errno = SODNF_EDAMAGED;
+            return -1;
+        }
+    }
+    /* the novelty reference (version 4): checked now, taken below; an
+     * older file has none and the field scores as young again */
+    uint64_t nlen = 0;
+    const unsigned char *nstate = NULL;
+    if (version >= 4) {
+        char nerr[160];
+        if (get(&r, &nlen, 8) || nlen != r.left) {
+            why = "truncated or inconsistent novelty reference";
+            goto bad;
+        }
+        nstate = r.p;
+        if (sodnf_novelty_state_check(sodnf_pipeline_novelty(pl), nstate, nlen, nerr, sizeof nerr) < 0) {
+            snprintf(err, errlen, "%s: %s", path, nerr);
             free(vs);
             free(use_copy);
             free(buf);
@@ -544,6 +576,13 @@ int sodnf_checkpoint_load(const char *path, sodnf_pipeline_t *pl, int restore_co
     }
     if (use_copy)
         sodnf_use_set(eng, use_copy, (int)(ulen / sizeof(double))); /* checked above */
+    {
+        /* checked above; an older file's field is young again */
+        char nerr[160];
+        static const unsigned char none[8];
+        sodnf_novelty_state_set(sodnf_pipeline_novelty(pl), nstate ? nstate : none, nstate ? nlen : 8, nerr,
+                                sizeof nerr);
+    }
     sodnf_rng_t *rng = sodnf_rng(eng);
     memcpy(rng->s, rs, sizeof rs);
     rng->has_spare = has_spare;

@@ -16,6 +16,7 @@ struct sodnf_pipeline {
     sodnf_vector_t *vec;
     sodnf_t *eng;
     sodnf_places_t *places;
+    sodnf_novelty_t *novelty;
     float *q;    /* n_obs */
     double *raw; /* n_obs */
     int have_body;
@@ -71,6 +72,7 @@ sodnf_segment_t *sodnf_pipeline_segment(sodnf_pipeline_t *pl) { return pl->seg; 
 sodnf_vector_t *sodnf_pipeline_vector(sodnf_pipeline_t *pl) { return pl->vec; }
 sodnf_t *sodnf_pipeline_engine(sodnf_pipeline_t *pl) { return pl->eng; }
 sodnf_places_t *sodnf_pipeline_places(sodnf_pipeline_t *pl) { return pl->places; }
+sodnf_novelty_t *sodnf_pipeline_novelty(sodnf_pipeline_t *pl) { return pl->novelty; }
 int64_t sodnf_pipeline_demo_index(const sodnf_pipeline_t *pl) { return pl->demo_index; }
 void sodnf_pipeline_set_demo_index(sodnf_pipeline_t *pl, int64_t n) { pl->demo_index = n; }
 void sodnf_pipeline_skip(sodnf_pipeline_t *pl, int64_t n) { pl->skip = n; }
@@ -96,6 +98,7 @@ void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p)
      * once send frames of both within one frame time */
     p->opts.reid_gap = 0.1;
     sodnf_places_params_default(&p->places);
+    sodnf_novelty_params_default(&p->novelty);
     sodnf_arm_params_default(&p->arm);
     sodnf_segment_params_default(&p->seg);
     sodnf_vector_params_default(&p->vec);
@@ -138,6 +141,8 @@ void sodnf_pipeline_config_groups(sodnf_pipeline_params_t *p, sodnf_config_group
     g[4] = (sodnf_config_group_t){k, n, &p->eng};
     k = sodnf_places_params_keys(&n);
     g[5] = (sodnf_config_group_t){k, n, &p->places};
+    k = sodnf_novelty_params_keys(&n);
+    g[6] = (sodnf_config_group_t){k, n, &p->novelty};
 }
 
 void sodnf_pipeline_destroy(sodnf_pipeline_t *pl)
@@ -149,6 +154,7 @@ void sodnf_pipeline_destroy(sodnf_pipeline_t *pl)
     sodnf_vector_destroy(pl->vec);
     sodnf_destroy(pl->eng);
     sodnf_places_destroy(pl->places);
+    sodnf_novelty_destroy(pl->novelty);
     free(pl->q);
     free(pl->raw);
     free(pl);
@@ -183,8 +189,16 @@ sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *
         goto fail;
     }
     pl->p.eng.n_obs = sodnf_vector_n_obs(pl->vec);
+    if (sodnf_novelty_params_validate(&p->novelty, err, errlen) < 0)
+        goto fail;
+    if (p->novelty.restart > 0 && p->eng.use_anneal <= 0) {
+        snprintf(err, errlen, "novelty_restart %g turns back the neurons' use_anneal clocks: it needs use_anneal > 0",
+                 p->novelty.restart);
+        goto fail;
+    }
     if (p->opts.learn && (!(pl->eng = sodnf_create(&pl->p.eng, err, errlen)) ||
-                          !(pl->places = sodnf_places_create(&p->places, pl->p.eng.n_som, err, errlen))))
+                          !(pl->places = sodnf_places_create(&p->places, pl->p.eng.n_som, err, errlen)) ||
+                          !(pl->novelty = sodnf_novelty_create(&p->novelty, err, errlen))))
         goto fail;
     pl->q = malloc(sizeof(float) * (size_t)pl->p.eng.n_obs);
     pl->raw = malloc(sizeof(double) * (size_t)pl->p.eng.n_obs);
@@ -296,7 +310,7 @@ static void clear(sodnf_pipeline_out_t *out)
     memset(out, 0, sizeof *out);
     out->label = "";
     out->place = -1;
-    out->novelty = out->place_distance = NAN;
+    out->novelty = out->place_distance = out->novelty_score = NAN;
 }
 
 /* pl->raw holds a resampled vector: statistics, scaling and centring,
@@ -329,6 +343,13 @@ static void present(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
         sodnf_places_classify(pl->places, c->valid, c->centre, &po);
     out->place = po.place;
     out->novelty = 1 - c->fit;
+    /* scored against the reference before this read joins it */
+    out->novelty_score = sodnf_novelty_score(pl->novelty, out->novelty, &out->novel);
+    if (adapt) {
+        sodnf_novelty_add(pl->novelty, out->novelty);
+        if (out->novel && pl->p.novelty.restart > 0)
+            out->restarted = sodnf_restart(pl->eng, pl->p.novelty.restart) > 0;
+    }
     out->place_distance = po.distance;
     out->places_changed = po.changed;
 }

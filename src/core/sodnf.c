@@ -24,6 +24,7 @@ struct sodnf {
      * (n_som each; NULL when off) */
     double *use, *rate;
     double *bias; /* recruit: the drive each step adds (n_som; NULL when off) */
+    int last_active; /* active[0..last_active-1]: the last presentation's final region */
     /* direct engine: each column as it was before this presentation first
      * updated it (n_som x n_obs; saved[j]: column j is in it), so the fit
      * is read from the state before learning; the gram engine keeps the
@@ -90,6 +91,18 @@ static double rate_for(const sodnf_t *s, double use)
 }
 
 const double *sodnf_use(const sodnf_t *s) { return s->use; }
+
+int sodnf_restart(sodnf_t *s, double share)
+{
+    if (!s->use || !(share >= 0 && share <= 1))
+        return -1;
+    for (int k = 0; k < s->last_active; k++) {
+        int j = s->active[k];
+        s->use[j] *= 1 - share;
+        s->rate[j] = rate_for(s, s->use[j]);
+    }
+    return s->last_active; /* the layer reads rate[] in place */
+}
 
 int sodnf_use_check(const sodnf_t *s, const double *use, int n)
 {
@@ -312,6 +325,7 @@ static int present(sodnf_t *s, const float *q, int learn, sodnf_peak_t *out)
     for (int j = 0; j < n; j++)
         if (u[j] > 0)
             s->active[na++] = j;
+    s->last_active = na;
     /* before the gram engine writes this presentation's columns back */
     out->fit = readout_fit(s, na);
     /* without learning nothing was touched: G and the weights stand */

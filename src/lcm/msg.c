@@ -7,6 +7,7 @@
 #include "sodnf_arm_angles_t.h"
 #include "sodnf_centroid_t.h"
 #include "sodnf_centroid_v1_t.h"
+#include "sodnf_centroid_v2_t.h"
 #include "sodnf_field_t.h"
 #include "sodnf_status_t.h"
 
@@ -211,9 +212,20 @@ int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m
             return SODNF_MSG_BAD_DECODE;
         /* the label changes hands: released by sodnf_centroid_t_decode_cleanup */
         *m = (sodnf_centroid_t){v.utime, v.demo_index, v.label, v.field_size, v.valid, v.centre,
-                                v.weighted_centroid, v.region_length, v.num_regions, v.peak, -1, NAN, NAN};
+                                v.weighted_centroid, v.region_length, v.num_regions, v.peak, -1, NAN, NAN, NAN, 0};
         if (old)
             *old = 1;
+        return SODNF_MSG_OK;
+    }
+    if (len >= 8 && be64(data) == __sodnf_centroid_v2_t_get_hash()) {
+        sodnf_centroid_v2_t v;
+        if (strings_end(data, len, 24, 1) < 0 || sodnf_centroid_v2_t_decode(data, 0, len, &v) < 0)
+            return SODNF_MSG_BAD_DECODE;
+        *m = (sodnf_centroid_t){v.utime,       v.demo_index, v.label,   v.field_size,  v.valid,
+                                v.centre,      v.weighted_centroid,     v.region_length, v.num_regions,
+                                v.peak,        v.place,      v.novelty, v.place_distance, NAN, 0};
+        if (old)
+            *old = 2;
         return SODNF_MSG_OK;
     }
     return sodnf_msg_decode_centroid(data, len, m);

@@ -217,7 +217,7 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
         sodnf_centroid_t m = {o->demo_utime, o->demo_index, (char *)o->label,
                               d->pp.eng.n_som, c->valid, c->centre, c->weighted,
                               c->region_length, c->num_regions, c->peak,
-                              o->place, o->novelty, o->place_distance};
+                              o->place, o->novelty, o->place_distance, o->novelty_score, o->novel};
         publish(d, d->o.centroid_channel, sodnf_centroid_t_encode(d->buf, 0, d->bufcap, &m));
         if (o->places_changed) {
             d->places_utime = o->demo_utime;
@@ -438,12 +438,8 @@ static void say_demo(sodnf_node_t *d, const sodnf_pipeline_out_t *o, double took
     double dur = (o->demo_utime - o->demo_start) * 1e-6;
     if (o->presented) {
         /* which movement type, and whether it is new: what the robot saw */
-        char what[128], nov[64], evs[160] = "";
-        if (isnan(o->place_distance))
-            snprintf(nov, sizeof nov, "novelty %.3f, no place known yet", o->novelty);
-        else
-            snprintf(nov, sizeof nov, "novelty %.3f, %.2f peak widths from a known place", o->novelty,
-                     o->place_distance);
+        char what[192], nov[128], evs[160] = "";
+        sodnf_novelty_say(nov, sizeof nov, o->novel, o->novelty_score, o->novelty, o->place_distance);
         if (o->place >= 0)
             snprintf(what, sizeof what, "place %d (%s)", (int)o->place, nov);
         else

@@ -112,7 +112,7 @@ void sodnf_centroids_free(sodnf_centroids_t *c)
         free(c->label[i]);
     free(c->demo_index), free(c->utime), free(c->label), free(c->valid), free(c->centre);
     free(c->weighted), free(c->peak), free(c->region_length), free(c->field_size), free(c->comments);
-    free(c->place), free(c->novelty), free(c->place_distance);
+    free(c->place), free(c->novelty), free(c->place_distance), free(c->novelty_score), free(c->novel);
     memset(c, 0, sizeof *c);
 }
 
@@ -145,17 +145,19 @@ int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size
         if (!line[0])
             continue;
         if (!header) {
-            if (strcmp(line, CEN_HEADER) != 0 && strcmp(line, SODNF_CENTROIDS_HEADER_V1) != 0) {
+            if (strcmp(line, CEN_HEADER) != 0 && strcmp(line, SODNF_CENTROIDS_HEADER_V2) != 0 &&
+                strcmp(line, SODNF_CENTROIDS_HEADER_V1) != 0) {
                 snprintf(err, errlen, "%s:%d: not a centroid CSV (expected the header '%s')", path,
                          lineno, CEN_HEADER);
                 goto fail;
             }
-            c->old = strcmp(line, CEN_HEADER) != 0;
+            c->old = strcmp(line, SODNF_CENTROIDS_HEADER_V1) == 0;
+            c->unscored = strcmp(line, CEN_HEADER) != 0;
             header = 1;
             continue;
         }
-        char *fl[13];
-        int nf = sodnf_csv_split(line, fl, 13), want = c->old ? 9 : 12;
+        char *fl[15];
+        int nf = sodnf_csv_split(line, fl, 15), want = c->old ? 9 : c->unscored ? 12 : 14;
         if (nf != want) {
             snprintf(err, errlen, "%s:%d: %d fields, expected %d", path, lineno, nf, want);
             goto fail;
@@ -180,6 +182,8 @@ int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size
             GROW(place);
             GROW(novelty);
             GROW(place_distance);
+            GROW(novelty_score);
+            GROW(novel);
 #undef GROW
         }
         int i = c->n;
@@ -209,7 +213,18 @@ int sodnf_centroids_read(const char *path, sodnf_centroids_t *c, char *err, size
             goto fail;
         }
         c->place[i] = -1;
-        c->novelty[i] = c->place_distance[i] = NAN;
+        c->novelty[i] = c->place_distance[i] = c->novelty_score[i] = NAN;
+        c->novel[i] = -1;
+        if (!c->unscored) {
+            int64_t nv;
+            if ((fl[12][0] && (parse_d(fl[12], &c->novelty_score[i]) || !isfinite(c->novelty_score[i]))) ||
+                (fl[13][0] && (parse_i64(fl[13], &nv) || (nv != 0 && nv != 1)))) {
+                snprintf(err, errlen, "%s:%d: novelty_score or novel is not a number of its kind "
+                                      "(a finite score or empty; novel 0, 1 or empty)", path, lineno);
+                goto fail;
+            }
+            c->novel[i] = fl[13][0] ? (int)nv : -1;
+        }
         if (!c->old) {
             int64_t pv;
             /* empty novelty or distance: undefined; otherwise a finite number */
@@ -561,7 +576,8 @@ void sodnf_csv_free_names(char **names, int n)
 
 int sodnf_centroids_write_row(FILE *f, int64_t demo_index, int64_t utime, const char *label,
                               int valid, double centre, double weighted, int region_length,
-                              double peak, int field_size, int place, double novelty, double place_distance)
+                              double peak, int field_size, int place, double novelty, double place_distance,
+                              double novelty_score, int novel)
 {
     fprintf(f, "%" PRId64 ",%" PRId64 ",", demo_index, utime);
     sodnf_csv_put_string(f, label ? label : "");
@@ -572,7 +588,13 @@ int sodnf_centroids_write_row(FILE *f, int64_t demo_index, int64_t utime, const 
     fputc(',', f);
     if (isfinite(place_distance))
         fprintf(f, "%.6f", place_distance);
-    fputc('\n', f);
+    fputc(',', f);
+    if (isfinite(novelty_score))
+        fprintf(f, "%.6f", novelty_score);
+    if (novel >= 0)
+        fprintf(f, ",%d\n", novel ? 1 : 0);
+    else
+        fputs(",\n", f); /* not said: an older daemon's message */
     return ferror(f) ? -1 : 0;
 }
 

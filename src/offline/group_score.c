@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "sodnf/offline/csv.h"
+#include "sodnf/offline/novelty_baselines.h"
 #include "sodnf/offline/online.h"
 #include "sodnf/offline/scores.h"
 #include "sodnf/offline/som.h"
@@ -94,6 +95,41 @@ static void score_places(const sodnf_group_score_input_t *in, const scored_t *S,
 
 /* the daemon's own places, as it gave them online: -1 and invalid ones
  * are one cluster of their own; and novelty's AUROC for the unseen labels */
+/* The novelty baselines on the scored vectors against the training
+ * vectors, as AUROC with the labels outside `seen` positive (unseen: the
+ * scored rows' flags, in order) */
+static void score_baselines(const sodnf_group_score_input_t *in, const scored_t *S, const int *unseen,
+                            sodnf_group_scores_t *out)
+{
+    const sodnf_centroids_t *c = in->c;
+    int m = 0;
+    for (int t = 0; t < c->n; t++)
+        m += S->use[t] != 0;
+    float *x = malloc(sizeof(float) * ((size_t)m + 1) * (size_t)in->dim);
+    double *sc[SODNF_NOVB_METHODS] = {0};
+    int ok = x != NULL;
+    for (int k = 0; k < SODNF_NOVB_METHODS; k++)
+        ok &= (sc[k] = malloc(sizeof(double) * ((size_t)m + 1))) != NULL;
+    char err[256] = "out of memory";
+    if (ok) {
+        int q = 0;
+        for (int t = 0; t < c->n; t++)
+            if (S->use[t])
+                memcpy(x + (size_t)q++ * in->dim, in->x + (size_t)t * in->dim, sizeof(float) * (size_t)in->dim);
+        ok = sodnf_novelty_baselines(in->train_x, in->train_cls, in->n_train, in->n_train_class, x, m, in->dim,
+                                     sc, err, sizeof err) == 0;
+    }
+    if (ok) {
+        for (int k = 0; k < SODNF_NOVB_METHODS; k++)
+            out->auroc_base[k] = sodnf_scores_auroc(sc[k], unseen, m);
+        out->have_base = 1;
+    } else
+        note(in, "the novelty baselines on %s: %s", in->source ? in->source : "the vectors", err);
+    free(x);
+    for (int k = 0; k < SODNF_NOVB_METHODS; k++)
+        free(sc[k]);
+}
+
 static void score_online(const sodnf_group_score_input_t *in, const scored_t *S, sodnf_group_scores_t *out)
 {
     const sodnf_centroids_t *c = in->c;
@@ -130,6 +166,28 @@ static void score_online(const sodnf_group_score_input_t *in, const scored_t *S,
         out->auroc_novelty = sodnf_scores_auroc(sn, unseen, m);
         out->auroc_distance = sodnf_scores_auroc(sf, unseen, m);
         out->have_auroc = 1;
+        /* the calibrated score and its flag, where the table has them */
+        m = 0;
+        int nf[2] = {0, 0}, flagged[2] = {0, 0};
+        for (int t = 0; t < c->n; t++)
+            if (S->use[t]) {
+                int u = sodnf_labelmap_get(in->seen, c->label[t]) == NULL;
+                sn[m] = c->unscored ? NAN : c->novelty_score[t];
+                /* a young field's read has no score but is novel: above every score */
+                if (!c->unscored && isnan(sn[m]) && c->novel[t] == 1)
+                    sn[m] = INFINITY;
+                unseen[m++] = u;
+                if (!c->unscored && c->novel[t] >= 0) {
+                    nf[u]++;
+                    flagged[u] += c->novel[t];
+                }
+            }
+        out->auroc_score = c->unscored ? NAN : sodnf_scores_auroc(sn, unseen, m);
+        out->have_flag = nf[0] > 0 && nf[1] > 0;
+        out->novel_fa = nf[0] ? (double)flagged[0] / nf[0] : NAN;
+        out->novel_hit = nf[1] ? (double)flagged[1] / nf[1] : NAN;
+        if (in->train_x && in->x)
+            score_baselines(in, S, unseen, out);
     }
     free(sn);
     free(sf);

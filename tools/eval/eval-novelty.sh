@@ -1,14 +1,22 @@
 #!/bin/sh
-# make eval-novelty: does `novelty` tell movement types the field never saw?
-# For each set (MSR Action3D's 16 arm actions, UTKinect's 7) and trial: the
-# field learns the first half of the classes from the odd-numbered subjects
-# (two shuffled passes), then recognises (adapt 0, resumed from that
-# checkpoint with --resume_other) every class of the even-numbered subjects
-# once. The AUROC of novelty (and of place_distance) for the unseen classes, beside
-# two baselines on the same vectors: 1 - the largest cosine to a training
-# vector (1-NN), and 1 - the largest cosine to a seen class's mean vector.
-# (The baselines' vectors are each log's own scaled vectors from
-# sodnf-angles, unit length.)
+# make eval-novelty: does the field tell movement types it never saw?
+# For each set (MSR Action3D's 16 arm actions, UTKinect's 7, the
+# simulator's 10 scenarios, held out), each of three splits of its classes
+# into seen and unseen, and each trial: the field learns the seen classes
+# (MSR and UTKinect: the odd-numbered subjects, two shuffled passes; the
+# simulator: COUNT movements per seen scenario), then recognises (adapt 0,
+# resumed from that checkpoint with --resume_other) every class once (MSR
+# and UTKinect: the even-numbered subjects; the simulator: a new draw of
+# COUNT/2 movements per scenario, another seed). Scored: the AUROC of the
+# unseen classes for the field's raw novelty, its calibrated novelty_score
+# and place_distance, and for four baselines on the same vectors
+# (sodnf-group --train-vectors: 1-NN and 5-NN cosine to the learnt
+# vectors, cosine to the seen classes' means, and the class-conditional
+# Gaussians' Mahalanobis distance); and the novel flag's share of the
+# known classes' presentations (false alarms) and of the unseen ones'
+# (hits). Reads DATA (tools/eval/data.sh). Prints Markdown tables.
+#   TRIALS (default 3), SETS (default "msr utk sim"), COUNT (default 20),
+#   EXTRA="--key value ..." for the daemon and the vectors
 set -e
 build=${1:-build}
 bin="$build/bin"
@@ -16,74 +24,86 @@ bin="$build/bin"
 . tools/eval/csv.sh
 . tools/eval/chain.sh
 d="$build/eval-novelty"
-trials=${TRIALS:-5}
+trials=${TRIALS:-3}
+sets=${SETS:-msr utk sim}
+count=${COUNT:-20}
 extra=${EXTRA:-}
 mkdir -p "$d"
-msr_seen=1-8
-msr_all=$msr_arm_actions
-utk_seen=pickUp,carry,throw,push
-utk_all=$utk_arm_actions
-: > "$d/scores"
-for set in msr utk; do
-    for s in $(seq 1 "$trials"); do
-        if [ $set = msr ]; then
-            step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_seen" --subjects 1,3,5,7,9 \
-                --order shuffle --seed "$s" --repeat 2 --out "$d/train.lcmlog"
-            step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr_dir" --actions "$msr_all" --subjects 2,4,6,8,10 \
-                --order shuffle --seed "$s" --out "$d/test.lcmlog"
-        else
-            step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_seen" \
-                --subjects 1,3,5,7,9 --order shuffle --seed "$s" --repeat 2 --out "$d/train.lcmlog"
-            step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" --actions "$utk_all" \
-                --subjects 2,4,6,8,10 --order shuffle --seed "$s" --out "$d/test.lcmlog"
-        fi
-        rm -f "$d/train.out" "$d/test.out" "$d/field.ck" "$d/field.ck.lock"
-        step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/train.lcmlog" --out "$d/train.out" --publish_angles 0 --max_frames 2000 \
-            --max_duration 120 --seed "$s" --checkpoint "$d/field.ck" $extra
-        step "$d/sodnfd.err" "$bin/sodnfd" --replay "$d/test.lcmlog" --out "$d/test.out" --publish_angles 0 --max_frames 2000 \
-            --max_duration 120 --seed "$s" --checkpoint "$d/field.ck" --resume_other --adapt 0 $extra
-        step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$d/test.out" --centroids "$d/test.csv"
-        cp "$d/test.csv" "$d/$set$s.csv"
-        vectors "$d/train" $extra
-        vectors "$d/test" $extra
-        tail -n +2 "$d/train.vec" | cut -d, -f1 | sort -u | sed 's/$/,seen/' > "$d/seen.csv"
-        field=$(step "$d/sodnf-group.err" "$bin/sodnf-group" "$d/test.csv" --seen "$d/seen.csv" --format csv | csv_pick auroc_novelty auroc_place_distance)
-        # the baselines: unit vectors; a test vector's label unseen or not
-        base=$(awk -F, -v seen="$d/seen.csv" '
-            BEGIN { while ((getline l < seen) > 0) { split(l, sl, ","); S[sl[1]] = 1 } }
-            FNR == 1 { f++; next }
-            { n2 = 0; for (i = 2; i <= NF; i++) n2 += $i * $i; nr = sqrt(n2); if (nr == 0) next
-              if (f == 1) { nt++; tl[nt] = $1; for (i = 2; i <= NF; i++) { t[nt, i] = $i / nr; m[$1, i] += $i / nr }
-                            if (!($1 in cls)) { cls[$1] = 1; nc++; cn[nc] = $1 }; dim = NF }
-              else { nq++; pos[nq] = !($1 in S); for (i = 2; i <= NF; i++) q[nq, i] = $i / nr } }
-            END {
-              for (c = 1; c <= nc; c++) { s = 0; for (i = 2; i <= dim; i++) s += m[cn[c], i] ^ 2; s = sqrt(s)
-                                          for (i = 2; i <= dim; i++) m[cn[c], i] /= s }
-              for (k = 1; k <= nq; k++) {
-                best = -2; for (j = 1; j <= nt; j++) { s = 0; for (i = 2; i <= dim; i++) s += q[k, i] * t[j, i]; if (s > best) best = s }
-                nn[k] = 1 - best
-                best = -2; for (c = 1; c <= nc; c++) { s = 0; for (i = 2; i <= dim; i++) s += q[k, i] * m[cn[c], i]; if (s > best) best = s }
-                cm[k] = 1 - best }
-              # AUROC: the chance an unseen item scores above a seen one, ties half
-              for (pass = 1; pass <= 2; pass++) { num = 0; np = 0; nn0 = 0
-                for (u = 1; u <= nq; u++) if (pos[u]) { np++; for (b = 1; b <= nq; b++) if (!pos[b]) {
-                    x = pass == 1 ? nn[u] : cm[u]; y = pass == 1 ? nn[b] : cm[b]; num += x > y ? 1 : x == y ? 0.5 : 0 } }
-                for (b = 1; b <= nq; b++) nn0 += !pos[b]
-                r[pass] = num / (np * nn0) }
-              printf "%.6f,%.6f", r[1], r[2] }' "$d/train.vec" "$d/test.vec")
-        echo "$set,$s,$field,$base" >> "$d/scores"
-        [ -t 2 ] && printf '\reval-novelty: %s trial %s of %s' "$set" "$s" "$trials" >&2
+# NAME:SEEN: the first half of the classes in the sorted order, the second
+# half, and every other one
+splits_msr="first:1-8 second:9-12,17-20 alternate:1,3,5,7,9,11,17,19"
+splits_utk="first:pickUp,carry,throw,push second:push,pull,waveHands,clapHands alternate:pickUp,throw,pull,clapHands"
+splits_sim="first:a,b,c,d,e second:f,g,h,i,j alternate:a,c,e,g,i"
+: > "$d/scores.csv"
+trial() {
+    set=$1
+    s=$2
+    eval "splits=\$splits_$set"
+    for sp in $splits; do
+        name=${sp%%:*}
+        seen=${sp#*:}
+        p="$d/$set.$name.$s"
+        case $set in
+        sim)
+            step "$d/sodnf-sim.err" "$bin/sodnf-sim" --scenarios "$seen" --count "$count" --seed "$s" --out "$p.train.lcmlog"
+            step "$d/sodnf-sim.err" "$bin/sodnf-sim" --count $((count / 2)) --seed $((s + 1000)) --out "$p.test.lcmlog"
+            ;;
+        *)
+            import_set "$set" "$p.train.lcmlog" "$seen" --subjects 1,3,5,7,9 --order shuffle --seed "$s" --repeat 2
+            import_set "$set" "$p.test.lcmlog" arm --subjects 2,4,6,8,10 --order shuffle --seed "$s"
+            ;;
+        esac
+        rm -f "$p.ck" "$p.ck.lock" "$p.train.out" "$p.test.out"
+        # shellcheck disable=SC2086 # the limits and EXTRA are words
+        step "$d/sodnfd.err" "$bin/sodnfd" --replay "$p.train.lcmlog" --out "$p.train.out" --publish_angles 0 \
+            $chain_limits --seed "$s" --checkpoint "$p.ck" $extra
+        # shellcheck disable=SC2086
+        step "$d/sodnfd.err" "$bin/sodnfd" --replay "$p.test.lcmlog" --out "$p.test.out" --publish_angles 0 \
+            $chain_limits --seed "$s" --checkpoint "$p.ck" --resume_other --adapt 0 $extra
+        step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$p.train.out" --centroids "$p.train.csv"
+        step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$p.test.out" --centroids "$p.test.csv"
+        vectors "$p.train" $extra
+        vectors "$p.test" $extra
+        tail -n +2 "$p.train.vec" | cut -d, -f1 | sort -u | sed 's/$/,seen/' > "$p.seen"
+        step "$d/sodnf-group.err" "$bin/sodnf-group" "$p.test.csv" --seen "$p.seen" --vectors "$p.test.vec" \
+            --train-vectors "$p.train.vec" --format csv |
+            awk -F, -v set="$set" -v sp="$name" -v s="$s" "$csv_awk"'
+                !hdr++ { print "set,split,seed,novelty,novelty_score,place_distance,nn1,nn5,class_mean,mahalanobis,false_alarms,hits" }
+                { print set "," sp "," s "," col("auroc_novelty") "," col("auroc_novelty_score") "," \
+                        col("auroc_place_distance") "," col("auroc_nn1") "," col("auroc_nn5") "," col("auroc_class_mean") "," \
+                        col("auroc_mahalanobis") "," col("novel_false_alarms") "," col("novel_hits") }
+                END { if (csv_done()) exit 2 }' | csv_append "$d/scores.csv"
     done
+}
+present=
+for set in $sets; do
+    if [ "$set" = msr ] && [ ! -d "$msr_dir" ]; then echo "(no MSR Action3D in $data: skipped)"; continue; fi
+    if [ "$set" = utk ] && [ ! -d "$utk_joints" ]; then echo "(no UTKinect in $data: skipped)"; continue; fi
+    present="$present $set"
 done
-[ -t 2 ] && printf '\n' >&2
-echo "| data | seen classes (of) | novelty AUROC | place_distance AUROC | 1-NN cosine AUROC | class-mean cosine AUROC |"
-echo "|---|---|---|---|---|---|"
-for set in msr utk; do
-    awk -F, -v set=$set '$1 == set { n++; a += $3; aa += $3 * $3; f += $4; b += $5; c += $6 }
-        END { m = a / n; v = aa / n - m * m
-              printf "| %s | %s | %.3f +- %.3f | %.3f | %.3f | %.3f |\n",
-                set == "msr" ? "MSR Action3D" : "UTKinect", set == "msr" ? "8 (16)" : "4 (7)",
-                m, sqrt(v > 0 ? v : 0), f / n, b / n, c / n }' "$d/scores"
-done
+each_trial "$present" trial
+csv_require "$d/scores.csv" set split novelty novelty_score place_distance nn1 nn5 class_mean mahalanobis false_alarms hits
+echo "| data | novelty_score | novelty (raw) | place_distance | 1-NN cosine | 5-NN cosine | class-mean cosine | Mahalanobis | flagged novel: known (false alarms) | flagged novel: unseen (hits) |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
+# per set: the mean over splits and trials; +- the sd of the split means
+# (one split moves every score more than the trials do)
+awk -F, "$csv_awk"'
+    { st = col("set"); sp = col("split"); k = st SUBSEP sp
+      if (!(st in ns)) order[++nsets] = st
+      ns[st]++; if (!(k in nk)) { splits[st] = splits[st] " " sp }; nk[k]++
+      for (i = 1; i <= 9; i++) { v = col(name[i]); sum[st, i] += v; ks[k, i] += v } }
+    BEGIN { split("novelty_score novelty place_distance nn1 nn5 class_mean mahalanobis false_alarms hits", name, " ") }
+    END { if (csv_done()) exit 2
+          for (o = 1; o <= nsets; o++) { st = order[o]
+            t = st == "msr" ? "MSR Action3D" : st == "utk" ? "UTKinect" : "simulator (held out)"
+            printf "| %s |", t
+            for (i = 1; i <= 9; i++) {
+              m = sum[st, i] / ns[st]; q = 0; n = split(splits[st], sl, " ")
+              for (j = 1; j <= n; j++) { x = ks[st SUBSEP sl[j], i] / nk[st SUBSEP sl[j]] - m; q += x * x }
+              if (i <= 7) printf " %.3f +- %.3f |", m, (n > 1 ? sqrt(q / (n - 1)) : 0)
+              else printf " %.1f %% |", 100 * m }
+            printf "\n" } }' "$d/scores.csv"
 echo
-echo "($trials trials; learnt from the odd-numbered subjects' seen classes, two passes; recognised: every class of the even-numbered subjects once, adapt 0; settings: defaults $extra)"
+echo "($trials trials x 3 splits of the classes per set (seen: the first half, the second half, every other one);"
+echo " AUROC of the unseen classes, mean over the splits and trials +- the sd of the split means; the flag at"
+echo " novelty_threshold; settings: defaults $extra)"

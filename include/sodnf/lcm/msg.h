@@ -64,9 +64,10 @@ int sodnf_msg_encode_marker(int64_t utime, int64_t body_id, int event, const cha
  * asks for ~2^64 bytes). SODNF_MSG_OK (release m with the type's
  * _decode_cleanup) or SODNF_MSG_BAD_DECODE (nothing to release). */
 int sodnf_msg_decode_centroid(const void *data, int len, sodnf_centroid_t *m);
-/* ... a centroid_t of either layout: the current one, or the one before
- * place, novelty and place_distance (older logs), which gives place -1,
- * novelty and place_distance NaN. *old (may be NULL) says which. */
+/* ... a centroid_t of any layout: the current one; the one before
+ * novelty_score and novel (*old 2: score NaN, novel 0); or the one before
+ * place, novelty and place_distance (*old 1: place -1, novelty,
+ * place_distance and score NaN). *old (may be NULL): 0 for the current. */
 int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m, int *old);
 /* A place table; its array lengths are checked against the bytes first. */
 int sodnf_msg_decode_places(const void *data, int len, sodnf_place_table_t *m);

@@ -22,7 +22,10 @@ typedef struct sodnf_centroids {
     int *region_length, *field_size;
     int *place;              /* the online place id, -1: none (and in older tables) */
     double *novelty, *place_distance; /* NaN: undefined (and in older tables) */
+    double *novelty_score;   /* NaN: undefined (a young field, and in older tables) */
+    int *novel;              /* 1 novel, 0 not, -1 not said (older tables) */
     int old;                 /* the table is of the layout before place, novelty, place_distance */
+    int unscored;            /* ... or of the one before novelty_score and novel */
     char *comments; /* the '#' lines, joined */
 } sodnf_centroids_t;
 
@@ -33,14 +36,20 @@ typedef struct sodnf_centroids {
  * readout's cosine with the input, in [0, 2]; place_distance: peak widths
  * to the nearest place known before (empty: none yet). Older tables (V1)
  * still read. */
-#define SODNF_CENTROIDS_HEADER SODNF_CENTROIDS_HEADER_V1 ",place,novelty,place_distance"
+#define SODNF_CENTROIDS_HEADER_V2 SODNF_CENTROIDS_HEADER_V1 ",place,novelty,place_distance"
+/* novelty_score: novelty in the spreads of the field's recent reads
+ * (empty: a young field); novel: 1 or 0 (sodnf/novelty.h), empty when
+ * not said (the writer's novel -1: an older daemon's message). V1 and V2
+ * tables still read. */
+#define SODNF_CENTROIDS_HEADER SODNF_CENTROIDS_HEADER_V2 ",novelty_score,novel"
 #define SODNF_ANGLES_HEADER "utime,body_id,side,alpha,beta,gamma,eps,rho,phi,psi,valid_mask,reject"
 
 /* The one writer of each table, beside its reader: one row, the label
  * quoted where it must be. Returns 0, or -1 if the stream has failed. */
 int sodnf_centroids_write_row(FILE *f, int64_t demo_index, int64_t utime, const char *label,
                               int valid, double centre, double weighted, int region_length,
-                              double peak, int field_size, int place, double novelty, double place_distance);
+                              double peak, int field_size, int place, double novelty, double place_distance,
+                              double novelty_score, int novel);
 /* theta: radians, alpha beta gamma eps rho phi psi; written where reject is
  * "ok" and the bit of valid_mask is set, empty otherwise. */
 int sodnf_angles_write_row(FILE *f, int64_t utime, int64_t body_id, int left,

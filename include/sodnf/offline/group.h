@@ -30,6 +30,7 @@
 #include <stdint.h>
 
 #include "sodnf/config.h"
+#include "sodnf/offline/novelty_baselines.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -132,6 +133,11 @@ typedef struct {
     int have_nn;
     double auroc_novelty, auroc_distance; /* labels outside `seen`: novelty, place distance */
     int have_auroc;
+    double auroc_score;             /* ... the calibrated novelty_score (NaN: the table has none) */
+    double novel_fa, novel_hit;     /* the novel flag's share among seen / unseen labels */
+    int have_flag;
+    double auroc_base[SODNF_NOVB_METHODS]; /* ... the baselines on the vectors (novelty_baselines.h) */
+    int have_base;
 } sodnf_group_scores_t;
 
 /* k-means of n vectors of dim (k clusters, the best of `attempts`, seeded):
@@ -165,6 +171,11 @@ typedef struct {
     const char *source;                    /* the vectors' file, named in notes */
     sodnf_group_note_fn note;              /* what failed, said (may be NULL) */
     void *user;
+    /* the novelty baselines (with seen and x): the vectors learnt from,
+     * n_train x dim, and their classes 0..n_train_class-1 (else NULL) */
+    const float *train_x;
+    const int *train_cls;
+    int n_train, n_train_class;
 } sodnf_group_score_input_t;
 
 /* Score in against its criterion into out. Never fails: a baseline that
