@@ -191,6 +191,8 @@ static void test_params_and_words(void **state)
     assert_string_equal(buf, "NEW: novelty score 4.2 (raw 0.707), 0.04 peak widths from a known place");
     sodnf_novelty_say(buf, sizeof buf, 0, 0.3, 0.12, NAN);
     assert_string_equal(buf, "known: novelty score 0.3 (raw 0.120), no place known yet");
+    sodnf_novelty_say(buf, sizeof buf, 0, -0.04, 0.2, 1.5);
+    assert_string_equal(buf, "known: novelty score 0.0 (raw 0.200), 1.50 peak widths from a known place");
     sodnf_novelty_say(buf, sizeof buf, 1, NAN, 0.95, NAN);
     assert_string_equal(buf, "new: a young field, too few reads to score (raw 0.950), no place known yet");
 }

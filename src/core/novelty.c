@@ -3,6 +3,7 @@
  * robust z against the field's recent reads, and the novel flag.
  */
 #include "sodnf/novelty.h"
+#include "select.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -84,42 +85,11 @@ void sodnf_novelty_destroy(sodnf_novelty_t *nv)
     free(nv);
 }
 
-/* The k-th smallest of a[0..n-1] (0-based; a reordered): a[0..k-1] end up
- * no larger than it, a[k+1..] no smaller (Hoare's selection, in place). */
-static double select_kth(double *a, int n, int k)
-{
-    int lo = 0, hi = n - 1;
-    while (lo < hi) {
-        double pivot = a[lo + (hi - lo) / 2];
-        int i = lo, j = hi;
-        while (i <= j) {
-            while (a[i] < pivot)
-                i++;
-            while (a[j] > pivot)
-                j--;
-            if (i <= j) {
-                double t = a[i];
-                a[i] = a[j];
-                a[j] = t;
-                i++;
-                j--;
-            }
-        }
-        if (k <= j)
-            hi = j;
-        else if (k >= i)
-            lo = i;
-        else
-            break;
-    }
-    return a[k];
-}
-
 /* The median of a[0..n-1] (n >= 1; a reordered): the middle one, or the
  * mean of the two middle ones. */
 static double median(double *a, int n)
 {
-    double hi = select_kth(a, n, n / 2);
+    double hi = sodnf_select_kth(a, n, n / 2);
     if (n % 2)
         return hi;
     double lo = a[0];
@@ -230,6 +200,7 @@ void sodnf_novelty_say(char *buf, size_t len, int novel, double score, double ra
         snprintf(buf, len, "novelty -, %s", where);
     else if (isnan(score))
         snprintf(buf, len, "new: a young field, too few reads to score (raw %.3f), %s", raw, where);
-    else
-        snprintf(buf, len, "%s: novelty score %.1f (raw %.3f), %s", novel ? "NEW" : "known", score, raw, where);
+    else /* no "-0.0" */
+        snprintf(buf, len, "%s: novelty score %.1f (raw %.3f), %s", novel ? "NEW" : "known",
+                 fabs(score) < 0.05 ? 0.0 : score, raw, where);
 }

@@ -3,6 +3,7 @@
  * hand's speed with hysteresis, into a buffer of fixed capacity.
  */
 #include "sodnf/segment.h"
+#include "select.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -282,29 +283,7 @@ static double noise_floor(const sodnf_segment_t *s)
     double a[SODNF_SEGMENT_NOISE_MAX];
     int n = s->spd_n, k = n / 5;
     memcpy(a, s->spd, sizeof(double) * (size_t)n);
-    int lo = 0, hi = n - 1;
-    while (lo < hi) {
-        double piv = a[(lo + hi) / 2];
-        int i = lo, j = hi;
-        while (i <= j) {
-            while (a[i] < piv)
-                i++;
-            while (a[j] > piv)
-                j--;
-            if (i <= j) {
-                double t = a[i];
-                a[i++] = a[j];
-                a[j--] = t;
-            }
-        }
-        if (k <= j)
-            hi = j;
-        else if (k >= i)
-            lo = i;
-        else
-            break;
-    }
-    return a[k];
+    return sodnf_select_kth(a, n, k);
 }
 
 int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const sodnf_arm_result_t *r,

@@ -464,9 +464,10 @@ static void say_demo(sodnf_node_t *d, const sodnf_pipeline_out_t *o, double took
             }
         }
         fprintf(stderr, "sodnfd: demo %" PRId64 " %s body %" PRId64 ": %d frames, %.2f s -> centroid %s%.1f, "
-                        "region %d, peak %.2f, %s%s, presented in %.1f ms\n",
+                        "region %d, peak %.2f, %s%s%s, presented in %.1f ms\n",
                 o->demo_index, safe, o->demo_body, o->demo_frames, dur, o->centroid.valid ? "" : "(no valid peak) ",
-                o->centroid.centre, o->centroid.region_length, o->centroid.peak, what, evs, took * 1e3);
+                o->centroid.centre, o->centroid.region_length, o->centroid.peak, what, evs,
+                o->restarted ? "; its neurons learn anew (novelty_restart)" : "", took * 1e3);
     }
     else if (o->skipped)
         fprintf(stderr, "sodnfd: demo %s body %" PRId64 ": %d frames, %.2f s: already in the checkpoint\n", safe,

@@ -101,3 +101,20 @@ each_trial() {
     [ -t 2 ] && printf '\n' >&2
     printf '%s: %s trials in %s s; their files in %s\n' "${0##*/}" "$et_n" $(($(date +%s) - et_t0)) "$d" >&2
 }
+
+#   sets_present SETS   the sets of SETS whose recordings are in $data (sim
+#                       always), a line on standard output for each one
+#                       skipped; for each_trial
+sets_present() {
+    sp_out=
+    for sp_set in $1; do
+        if [ "$sp_set" = msr ] && [ ! -d "$msr_dir" ]; then
+            echo "(no MSR Action3D in $data: skipped)" >&2
+        elif [ "$sp_set" = utk ] && [ ! -d "$utk_joints" ]; then
+            echo "(no UTKinect in $data: skipped)" >&2
+        else
+            sp_out="$sp_out $sp_set"
+        fi
+    done
+    echo "$sp_out"
+}

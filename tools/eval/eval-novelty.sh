@@ -75,12 +75,7 @@ trial() {
                 END { if (csv_done()) exit 2 }' | csv_append "$d/scores.csv"
     done
 }
-present=
-for set in $sets; do
-    if [ "$set" = msr ] && [ ! -d "$msr_dir" ]; then echo "(no MSR Action3D in $data: skipped)"; continue; fi
-    if [ "$set" = utk ] && [ ! -d "$utk_joints" ]; then echo "(no UTKinect in $data: skipped)"; continue; fi
-    present="$present $set"
-done
+present=$(sets_present "$sets")
 each_trial "$present" trial
 csv_require "$d/scores.csv" set split novelty novelty_score place_distance nn1 nn5 class_mean mahalanobis false_alarms hits
 echo "| data | novelty_score | novelty (raw) | place_distance | 1-NN cosine | 5-NN cosine | class-mean cosine | Mahalanobis | flagged novel: known (false alarms) | flagged novel: unseen (hits) |"

@@ -123,12 +123,7 @@ trial() {
         echo "$set_ $name $s $drift" >> "$d/moved.txt"
     done
 }
-present=
-for set_ in $sets; do
-    if [ "$set_" = msr ] && [ ! -d "$msr_dir" ]; then echo "(no MSR Action3D in $data: skipped)"; continue; fi
-    if [ "$set_" = utk ] && [ ! -d "$utk_joints" ]; then echo "(no UTKinect in $data: skipped)"; continue; fi
-    present="$present $set_"
-done
+present=$(sets_present "$sets")
 each_trial "$present" trial
 echo "| set | stream | scored | ring arcs | k-free places | online places | k-means refit | SOM ring | GWR | online k-means | arcs vs all at once | places vs all at once |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
