@@ -43,9 +43,9 @@ const sodnf_config_key_t *sodnf_novelty_params_keys(size_t *n)
 void sodnf_novelty_params_default(sodnf_novelty_params_t *p)
 {
     /* chosen on MSR Action3D and UTKinect (docs/results.md, make eval-novelty) */
-    p->window = 100;
+    p->window = 200;
     p->min_reads = 20;
-    p->threshold = 3.0;
+    p->threshold = 2.0;
     p->mad_floor = 0.001;
     p->restart = 0;
 }
