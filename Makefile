@@ -301,7 +301,8 @@ eval-inputs: deps all
 eval-places: deps all
 	sh tools/eval/eval-places.sh $(BUILD)
 
-# does novelty tell movement types the field never saw? (reads DATA)
+# does novelty tell movement types the field never saw? MSR, UTKinect
+# (reads DATA) and the simulator, three splits each, beside baselines
 eval-novelty: deps all
 	sh tools/eval/eval-novelty.sh $(BUILD)
 

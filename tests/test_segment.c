@@ -579,10 +579,19 @@ static void test_speed_smooth_cancels_jitter(void **state)
         p.pad_frames = 0;
         p.speed_smooth = m;
         p.speed_window = 3;
+        p.speed_full_window = 0; /* a speed from the second frame on */
         got_t g;
         sodnf_segment_t *s = feed_new(&p, x, 300, &g);
         assert_int_equal(g.n, 1);
         assert_true(g.first[0] <= 1);
+        sodnf_segment_destroy(s);
+        /* with the whole window asked for, nothing is known before frame
+         * w + m - 1: the onset is found no earlier than the speed is */
+        p.speed_full_window = 1;
+        s = feed_new(&p, x, 300, &g);
+        assert_int_equal(g.n, 1);
+        print_message("full window, smooth %d: first %d\n", m, g.first[0]);
+        assert_true(g.first[0] >= 1 && g.first[0] <= 3 + m - 1);
         /* the end lags by the window and the smoothing, no more */
         assert_true(g.last[0] >= 99 && g.last[0] <= 100 + 3 + m);
         sodnf_segment_destroy(s);
@@ -593,6 +602,64 @@ static void test_speed_smooth_cancels_jitter(void **state)
     char err[128] = "";
     assert_null(sodnf_segment_create(&p, err, sizeof err));
     assert_non_null(strstr(err, "speed_smooth"));
+}
+
+/* Camera-grade jitter (sd 5 and 10 mm per axis, each frame its own draw)
+ * on a stream of rests, tracking jumps of 10 cm (the body re-acquired a
+ * little elsewhere, or two recordings meeting) and two real movements of 0.5 m at 0.5 m/s: at the defaults
+ * the two movements are found and no demonstration lies on a jump.
+ * Without the tracker's typical step taken off every step, jitter's path
+ * hides the one big step, and each jump is a "movement" of its own. */
+static void test_jitter_and_jumps(void **state)
+{
+    (void)state;
+    enum { N = 420 };
+    double x[N];
+    const int jumps[3] = {60, 210, 360};
+    for (int i = 0; i < N; i++) {
+        double pos = 0;
+        if (i >= 120)
+            pos += 0.5 * (i < 150 ? (i - 119) / 30.0 : 1);
+        if (i >= 270)
+            pos -= 0.5 * (i < 300 ? (i - 269) / 30.0 : 1);
+        x[i] = pos;
+    }
+    const double sd[2] = {0.005, 0.01};
+    for (int k = 0; k < 2; k++) {
+        double jx[N];
+        for (int i = 0; i < N; i++) /* +J at 60, -J at 210, +J at 360 */
+            jx[i] = x[i] + 0.1 * ((i >= 60) - (i >= 210) + (i >= 360));
+        sodnf_segment_params_t p;
+        sodnf_segment_params_default(&p);
+        p.mode = SODNF_SEGMENT_SPEED;
+        char err[128];
+        sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+        assert_non_null(s);
+        sodnf_rng_t r;
+        sodnf_rng_seed(&r, 17);
+        int nd = 0, first[8], last[8];
+        for (int i = 0; i < N; i++) {
+            sodnf_arm_result_t f = frame_at(jx[i]);
+            for (int c = 0; c < 3; c++)
+                f.hand[0][c] += sd[k] * sodnf_rng_normal(&r);
+            sodnf_segment_demo_t d;
+            if (sodnf_segment_frame(s, (int64_t)i * DT_US, 1, &f, &d) && nd < 8) {
+                first[nd] = (int)(d.utime[0] / DT_US);
+                last[nd] = (int)(d.utime[d.n - 1] / DT_US);
+                nd++;
+            }
+        }
+        print_message("jitter %.0f mm: %d found, %llu jumps dropped\n", sd[k] * 1000, nd,
+                      (unsigned long long)sodnf_segment_count(s, SODNF_SEGMENT_JUMP));
+        assert_int_equal(nd, 2);
+        /* the movements, give or take the speed window's smear */
+        assert_true(first[0] >= 105 && first[0] <= 125 && last[0] >= 145 && last[0] <= 165);
+        assert_true(first[1] >= 255 && first[1] <= 275 && last[1] >= 295 && last[1] <= 315);
+        for (int j = 0; j < 3; j++)
+            for (int q = 0; q < nd; q++)
+                assert_false(first[q] <= jumps[j] + 5 && last[q] >= jumps[j] - 5);
+        sodnf_segment_destroy(s);
+    }
 }
 
 /* The defaults on a tracker with 2 cm of noise per axis: frame-to-frame
@@ -705,6 +772,7 @@ int main(void)
         cmocka_unit_test(test_speed_too_long),     cmocka_unit_test(test_markers),
         cmocka_unit_test(test_marker_limits),      cmocka_unit_test(test_auto_mode),
         cmocka_unit_test(test_speed_window_smooths_noise), cmocka_unit_test(test_speed_smooth_cancels_jitter),
+        cmocka_unit_test(test_jitter_and_jumps),
         cmocka_unit_test(test_defaults_follow_noise_floor), cmocka_unit_test(test_jump_is_not_a_movement),
         cmocka_unit_test(test_onset_walked_back_end_trimmed),
         cmocka_unit_test(test_next_onset_in_the_last_ends_tail),

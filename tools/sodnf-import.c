@@ -47,6 +47,7 @@ typedef struct {
     const char *out, *truth;
     double fps;
     double rest; /* s: each demonstration's first and last pose held this long, no gaps */
+    double jitter; /* m: sd of the noise added to every joint coordinate of every frame written */
     int shuffle, repeat, markers;
     const char *stages; /* --stages PLAN: class-incremental streams */
     uint64_t seed;
@@ -158,8 +159,10 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
     }
     lcm_eventlog_t *log = lw.log;
     int wbad = 0;
-    sodnf_rng_t r;
+    sodnf_rng_t r, noise;
     sodnf_rng_seed(&r, o->seed);
+    /* its own stream: the order of a seed stays what it was without jitter */
+    sodnf_rng_seed(&noise, o->seed ^ 0x6a09e667f3bcc908ULL);
     int *order = NEW(int, nd ? nd : 1);
     int64_t t = 1000000;
     unsigned char buf[4096];
@@ -232,6 +235,10 @@ static int write_log(const opts_t *o, const sodnf_import_t *im)
                 sodnf_joints_frame_t fr = d->f[k];
                 fr.utime = base + d->f[k].utime + (int64_t)(i - k) * dt;
                 t = fr.utime;
+                /* a camera-grade tracker: each coordinate of each frame its own draw */
+                for (int j = 0; o->jitter > 0 && j < fr.num_joints; j++)
+                    for (int c = 0; c < 3; c++)
+                        fr.position[j][c] += (float)(o->jitter * sodnf_rng_normal(&noise));
                 int len = sodnf_msg_encode_frame(&fr, buf, sizeof buf);
                 if (wbad || len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, fr.utime, buf, len) < 0) {
                     cli_eprintf("sodnf-import: writing %s failed: %s (nothing written there)\n", o->out,
@@ -311,6 +318,9 @@ static const char usage[] =
                "  --rest S: hold each demonstration's first and last pose S seconds (at --fps), back to\n"
                "            back with no gaps; with --no-markers --truth T.csv, T.csv gets each\n"
                "            demonstration as label,start_utime,end_utime (a marker-less test stream)\n"
+               "  --jitter M: add noise of sd M metres to every joint coordinate of every frame (each\n"
+               "            its own draw, seeded from --seed; the order does not change): camera-grade\n"
+               "            tracking from clean recordings\n"
                "  --maps DIR (msr): write DIR/msr_action_names.csv (label -> action name)\n";
 /* (two literals: C11 compilers need not take one over 4095 characters) */
 static const char usage_formats[] =
@@ -383,7 +393,8 @@ int main(int argc, char **argv)
     while (cli_more(&cl)) {
         const char *v = NULL;
         if (cli_opt_double(&cl, "fps", 1e-6, 10000, &o.fps) ||
-            cli_opt_double(&cl, "rest", 0, 60, &o.rest) || cli_opt(&cl, "out", &o.out) ||
+            cli_opt_double(&cl, "rest", 0, 60, &o.rest) || cli_opt_double(&cl, "jitter", 0, 1, &o.jitter) ||
+            cli_opt(&cl, "out", &o.out) ||
             cli_opt(&cl, "maps", &maps) || cli_opt(&cl, "truth", &o.truth) ||
             cli_flag(&cl, "no_markers", &no_markers) || cli_opt_u64(&cl, "seed", &o.seed) ||
             cli_opt_int(&cl, "repeat", 1, 1000, &o.repeat)) {

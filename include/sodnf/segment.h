@@ -103,8 +103,20 @@ typedef struct {
     int noise_window;    /* frames */
     /* A speed demonstration whose largest frame-to-frame hand step is more
      * than this share of its whole hand path is a tracker jump (the skeleton
-     * snapping to another pose), not a movement: dropped (1: keep all). */
+     * snapping to another pose), not a movement: dropped (1: keep all).
+     * The path is one a camera's jitter does not grow (the larger of the
+     * steps less the tracker's typical step, the 70th percentile of the
+     * last noise_window steps, and the windowed speed's path): summed raw
+     * steps grow with every jittered frame and hide the one step a jump
+     * is. A demonstration with at least jump_min_path (m) of path besides
+     * its largest step is a movement that holds a jump, and is kept. */
     double max_jump_share;
+    double jump_min_path;
+    /* 1: no speed until the look-back holds the whole window (speed_window
+     * + speed_smooth frames): after a start, a gap or a new body, a
+     * shorter window measures the tracker's frame-to-frame noise, which is
+     * fast on a camera; 0: whatever part of it there is */
+    int speed_full_window;
 } sodnf_segment_params_t;
 
 /* A finished demonstration: views into the segmenter's buffer, valid until

@@ -37,6 +37,10 @@ struct sodnf_segment {
     /* the last noise_window speeds, for the noise floor */
     double spd[SODNF_SEGMENT_NOISE_MAX];
     int spd_n, spd_i;
+    /* the last noise_window frame-to-frame hand steps: the tracker's step
+     * noise (their median: rests dominate), for the jump rule */
+    double stp[SODNF_SEGMENT_NOISE_MAX];
+    int stp_n, stp_i;
     int lag; /* frames the speed's centre trails the newest frame */
     int above, below;
     char label[SODNF_SEGMENT_LABEL_MAX];
@@ -78,6 +82,10 @@ static const sodnf_config_key_t keys[] = {
       "drop a speed demonstration whose largest hand step is this share of its path (1: keep)"),
     K(noise_window, SODNF_CONFIG_INT, 16, SODNF_SEGMENT_NOISE_MAX, "frames",
       "noise floor: 20th percentile of the speeds of this many frames"),
+    K(jump_min_path, SODNF_CONFIG_DOUBLE, 0, 100, "m",
+      "a jump with at least this much hand path besides it is a movement that holds one (kept)"),
+    K(speed_full_window, SODNF_CONFIG_BOOL, 0, 1, "",
+      "no speed until the whole window is seen (after a start, a gap or a new body; 0: any part)"),
 };
 #undef K
 
@@ -130,6 +138,8 @@ void sodnf_segment_params_default(sodnf_segment_params_t *p)
     p->noise_off = 1.5;
     p->noise_window = 90; /* 3 s at 30 Hz: spans a rest between movements */
     p->max_jump_share = 0.5;
+    p->speed_full_window = 1;
+    p->jump_min_path = 0.1; /* chosen on the MSR and UTKinect streams of make eval-seg (0.05-0.2) */
 }
 
 int sodnf_segment_params_validate(const sodnf_segment_params_t *p, char *err, size_t errlen)
@@ -252,13 +262,37 @@ static int emit(sodnf_segment_t *s, int keep, sodnf_segment_demo_t *out)
         return 0;
     }
     if (!s->markers && s->p.max_jump_share < 1) {
-        double path = 0, big = 0; /* the first frame's step leads into it */
+        /* The jump is the largest raw step; the path it is weighed against
+         * must not grow with a camera's jitter, which adds to every frame's
+         * step: the larger of two that do not, the frame steps less the
+         * tracker's typical step (the 70th percentile of the last
+         * noise_window steps) and the windowed speed's path (smoothed over
+         * the speed window; it undercounts a movement that turns within the
+         * window, which the first does not). A frame's speed comes lag
+         * frames after it: that look reaches past the end. */
+        double noise = 0;
+        if (s->stp_n >= 16) {
+            double a[SODNF_SEGMENT_NOISE_MAX];
+            memcpy(a, s->stp, sizeof(double) * (size_t)s->stp_n);
+            noise = sodnf_select_kth(a, s->stp_n, s->stp_n * 7 / 10);
+        }
+        double steps = 0, smooth = 0, big = 0; /* the first frame's step leads into it */
         for (int i = 1; i < keep; i++) {
-            path += s->step[i];
+            double x = s->step[i] - noise;
+            steps += x > 0 ? x : 0;
             if (s->step[i] > big)
                 big = s->step[i];
         }
-        if (path > 0 && big > s->p.max_jump_share * path) {
+        int upto = keep + s->lag < s->n ? keep + s->lag : s->n;
+        for (int i = 1; i < upto; i++)
+            if (isfinite(s->vel[i]))
+                smooth += s->vel[i] * (double)(s->utime[i] - s->utime[i - 1]) * 1e-6;
+        double path = steps > smooth ? steps : smooth;
+        /* what moved besides the jump, on the windowed speed (the jump
+         * adds its size to it; a spiky tracker's frame steps would count
+         * their spikes) */
+        double rest_path = smooth - big;
+        if (path > 0 && big > s->p.max_jump_share * path && rest_path < s->p.jump_min_path) {
             s->count[SODNF_SEGMENT_JUMP]++;
             s->n = 0;
             return 0;
@@ -334,7 +368,11 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
     int have = s->hist_n + 1; /* positions kept, this one included */
     for (int h = 0; h < arms; h++) {
         int hv = have < s->hist_seen[h] ? have : s->hist_seen[h];
-        if (hv <= 1)
+        /* no speed before the whole window is there: a shorter one (after
+         * a start, a gap or a new body) measures the tracker's frame-to-
+         * frame noise, which a camera makes fast enough to start a
+         * "movement" */
+        if (hv <= 1 || (s->p.speed_full_window && hv < w + m))
             continue;
         int back = hv - 1 < w ? hv - 1 : w;
         int mm = m < hv - back ? m : hv - back;
@@ -371,6 +409,12 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
             s->cur_step = sqrt(d2);
         memcpy(s->last_hand[h], r->hand[h], sizeof s->last_hand[h]);
         s->have_hand |= 1u << h;
+    }
+    if (s->have_hand) {
+        s->stp[s->stp_i] = s->cur_step;
+        s->stp_i = (s->stp_i + 1) % s->p.noise_window;
+        if (s->stp_n < s->p.noise_window)
+            s->stp_n++;
     }
     s->have_last = 1;
     s->last_utime = utime;

@@ -146,6 +146,48 @@ EOT
     echo "$line |"
 done
 
+# The same real streams as a camera would track them: every joint
+# coordinate of every frame jittered (sodnf-import --jitter, sd 5, 10 and
+# 20 mm, each frame its own draw), the jumps between recordings left in.
+# BEFORE=DIR also runs DIR's sodnf-angles on the same streams (another
+# build's programs, e.g. the release before), for the table's "before" row.
+echo
+echo "Real streams with camera-grade jitter (the streams above, each joint coordinate jittered; the jumps between"
+echo "recordings left in), precision / recall at IoU >= 0.5, defaults:"
+echo "| jitter (sd per axis) | MSR found / true | MSR precision / recall | UTKinect found / true | UTKinect precision / recall |"
+echo "|---|---|---|---|---|"
+for angles in "$bin/sodnf-angles" ${BEFORE:+"$BEFORE/sodnf-angles"}; do
+    for jit in 0 0.005 0.010 0.020; do
+        line="| $jit m"
+        [ "$angles" = "$bin/sodnf-angles" ] || line="$line (before)"
+        for set in msr utks; do
+            tm=0 tn=0 th=0
+            for sub in 1 2 3 4 5 6 7 8 9 10; do
+                f="$d/j$set$sub.$jit.lcmlog"
+                if [ ! -f "$f" ]; then
+                    if [ $set = msr ]; then
+                        step "$d/sodnf-import.err" "$bin/sodnf-import" msr "$msr" --subjects "$sub" --no-markers --rest 1.0 \
+                            --jitter "$jit" --seed "$sub" --out "$f"
+                    else
+                        step "$d/sodnf-import.err" "$bin/sodnf-import" utkinect "$utk_joints" --labels "$utk_labels" \
+                            --subjects "$sub" --rest 1.0 --jitter "$jit" --seed "$sub" --out "$f"
+                    fi
+                fi
+                t=msr_tt; [ $set = utks ] && t=utk_tt
+                rm -f "$d/j_f.csv"
+                # shellcheck disable=SC2086
+                step "$d/sodnf-angles.err" "$angles" $extra --segment_mode speed --segments "$d/j_f.csv" "$f" > /dev/null
+                read m n h p r <<EOT
+$(iou "$d/$t$sub.csv" "$d/j_f.csv")
+EOT
+                tm=$((tm + m)) tn=$((tn + n)) th=$((th + h))
+            done
+            line="$line | $tm / $tn | $(awk -v h=$th -v m=$tm -v n=$tn 'BEGIN { printf "%.3f / %.3f", m ? h / m : 0, n ? h / n : 0 }')"
+        done
+        echo "$line |"
+    done
+done
+
 # What the field makes of it: the 16 arm actions of all subjects, shuffled,
 # two passes, rests of 1 s held; the same stream with markers and without.
 # Auto-segmented presentations take the label of the sequence whose span
