@@ -604,6 +604,55 @@ static void test_speed_smooth_cancels_jitter(void **state)
     assert_non_null(strstr(err, "speed_smooth"));
 }
 
+/* speed_rate: the window's frame counts are for that rate. At 15 Hz the
+ * defaults' 10 and 5 frames become 5 and 3 (the same 0.33 s and 0.17 s,
+ * 2.5 rounded away from zero), so a 15 Hz stream gives exactly the
+ * segments of speed_rate 0 with those counts; at 30 Hz nothing changes. */
+static void test_speed_rate_scales_the_window(void **state)
+{
+    (void)state;
+    enum { N = 300 };
+    for (int hz = 15; hz <= 30; hz += 15) {
+        int64_t dt = 1000000 / hz;
+        got_t g[2];
+        for (int k = 0; k < 2; k++) {
+            sodnf_segment_params_t p;
+            sodnf_segment_params_default(&p);
+            p.mode = SODNF_SEGMENT_SPEED;
+            if (k) { /* the counts as the rate gives them, unscaled */
+                p.speed_rate = 0;
+                p.speed_window = hz == 15 ? 5 : 10;
+                p.speed_smooth = hz == 15 ? 3 : 5;
+            }
+            char err[128];
+            sodnf_segment_t *s = sodnf_segment_create(&p, err, sizeof err);
+            assert_non_null(s);
+            memset(&g[k], 0, sizeof g[k]);
+            double pos = 0;
+            for (int i = 0; i < N; i++) {
+                /* two reaches of 0.4 m at 0.8 m/s, with rests between */
+                double t = (double)i / hz;
+                if ((t >= 3 && t < 3.5) || (t >= 8 && t < 8.5))
+                    pos += 0.8 / hz;
+                sodnf_arm_result_t r = frame_at(pos);
+                sodnf_segment_demo_t d;
+                if (sodnf_segment_frame(s, (int64_t)i * dt, 1, &r, &d)) {
+                    g[k].first[g[k].n] = (int)(d.utime[0] / dt);
+                    g[k].last[g[k].n] = (int)(d.utime[d.n - 1] / dt);
+                    g[k].n++;
+                }
+            }
+            sodnf_segment_destroy(s);
+        }
+        assert_int_equal(g[0].n, 2);
+        assert_int_equal(g[0].n, g[1].n);
+        for (int q = 0; q < g[0].n; q++) {
+            assert_int_equal(g[0].first[q], g[1].first[q]);
+            assert_int_equal(g[0].last[q], g[1].last[q]);
+        }
+    }
+}
+
 /* Camera-grade jitter (sd 5 and 10 mm per axis, each frame its own draw)
  * on a stream of rests, tracking jumps of 10 cm (the body re-acquired a
  * little elsewhere, or two recordings meeting) and two real movements of 0.5 m at 0.5 m/s: at the defaults
@@ -773,6 +822,7 @@ int main(void)
         cmocka_unit_test(test_marker_limits),      cmocka_unit_test(test_auto_mode),
         cmocka_unit_test(test_speed_window_smooths_noise), cmocka_unit_test(test_speed_smooth_cancels_jitter),
         cmocka_unit_test(test_jitter_and_jumps),
+        cmocka_unit_test(test_speed_rate_scales_the_window),
         cmocka_unit_test(test_defaults_follow_noise_floor), cmocka_unit_test(test_jump_is_not_a_movement),
         cmocka_unit_test(test_onset_walked_back_end_trimmed),
         cmocka_unit_test(test_next_onset_in_the_last_ends_tail),

@@ -117,6 +117,12 @@ typedef struct {
      * shorter window measures the tracker's frame-to-frame noise, which is
      * fast on a camera; 0: whatever part of it there is */
     int speed_full_window;
+    /* Hz: the rate speed_window and speed_smooth are counted at. The
+     * tracker's own rate is measured from its first eight frame intervals
+     * (their median) and the two are scaled to hold the same time at it,
+     * so one default serves a 15 Hz recording and a 30 Hz camera (0: the
+     * frame counts as given, whatever the rate). */
+    double speed_rate;
 } sodnf_segment_params_t;
 
 /* A finished demonstration: views into the segmenter's buffer, valid until

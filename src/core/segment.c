@@ -42,6 +42,10 @@ struct sodnf_segment {
     double stp[SODNF_SEGMENT_NOISE_MAX];
     int stp_n, stp_i;
     int lag; /* frames the speed's centre trails the newest frame */
+    /* the speed window and smoothing in frames at the tracker's rate
+     * (speed_rate): measured from the first intervals, then fixed */
+    int w, m, rate_n;
+    int64_t rate_dt[8];
     int above, below;
     char label[SODNF_SEGMENT_LABEL_MAX];
     int64_t demo_body;
@@ -84,6 +88,8 @@ static const sodnf_config_key_t keys[] = {
       "noise floor: 20th percentile of the speeds of this many frames"),
     K(jump_min_path, SODNF_CONFIG_DOUBLE, 0, 100, "m",
       "a jump with at least this much hand path besides it is a movement that holds one (kept)"),
+    K(speed_rate, SODNF_CONFIG_DOUBLE, 0, 1000, "Hz",
+      "the rate speed_window and speed_smooth are given for; at another measured rate they hold the same time (0: frames as given)"),
     K(speed_full_window, SODNF_CONFIG_BOOL, 0, 1, "",
       "no speed until the whole window is seen (after a start, a gap or a new body; 0: any part)"),
 };
@@ -139,6 +145,7 @@ void sodnf_segment_params_default(sodnf_segment_params_t *p)
     p->noise_window = 90; /* 3 s at 30 Hz: spans a rest between movements */
     p->max_jump_share = 0.5;
     p->speed_full_window = 1;
+    p->speed_rate = 30; /* the window's 10 frames are 0.33 s at any rate */
     p->jump_min_path = 0.1; /* chosen on the MSR and UTKinect streams of make eval-seg (0.05-0.2) */
 }
 
@@ -194,8 +201,11 @@ sodnf_segment_t *sodnf_segment_create(const sodnf_segment_params_t *p, char *err
     s->p = *p;
     /* the speed at a frame is centred (speed_window + speed_smooth - 1) / 2
      * frames back: onsets and offsets are moved back by that much */
+    s->w = p->speed_window;
+    s->m = p->speed_smooth;
     s->lag = (p->speed_window + p->speed_smooth - 1) / 2;
-    s->look = p->pad_frames + p->on_frames + s->lag + p->back_frames;
+    /* room for the longest lag a measured rate can give */
+    s->look = p->pad_frames + p->on_frames + SODNF_SEGMENT_MAX_WINDOW / 2 + p->back_frames;
     s->cap = p->max_frames + s->look;
     s->utime = malloc(sizeof(int64_t) * (size_t)s->cap);
     s->theta = malloc(sizeof(double) * SODNF_ARM_FRAME_ANGLES * (size_t)s->cap);
@@ -320,6 +330,28 @@ static double noise_floor(const sodnf_segment_t *s)
     return sodnf_select_kth(a, n, k);
 }
 
+/* The tracker's rate, from the median of its first eight frame intervals:
+ * the speed window and smoothing given for speed_rate are scaled to the
+ * same time at it (a 15 Hz tracker's window holds half the frames of a
+ * 30 Hz one's), and the lag follows. */
+static void set_rate(sodnf_segment_t *s)
+{
+    int64_t a[8];
+    memcpy(a, s->rate_dt, sizeof a);
+    for (int i = 1; i < 8; i++) /* insertion sort: eight values */
+        for (int j = i; j > 0 && a[j - 1] > a[j]; j--) {
+            int64_t t = a[j];
+            a[j] = a[j - 1];
+            a[j - 1] = t;
+        }
+    double hz = 2e6 / (double)(a[3] + a[4]), k = hz / s->p.speed_rate;
+    int w = (int)lround(s->p.speed_window * k), m = (int)lround(s->p.speed_smooth * k);
+    int cap = SODNF_SEGMENT_MAX_WINDOW / 2;
+    s->w = w < 1 ? 1 : w > cap ? cap : w;
+    s->m = m < 1 ? 1 : m > cap ? cap : m;
+    s->lag = (s->w + s->m - 1) / 2;
+}
+
 int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const sodnf_arm_result_t *r,
                   sodnf_segment_demo_t *out)
 {
@@ -330,7 +362,7 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
     }
     s->tail_n = 0;
     int64_t max_gap = (int64_t)(s->p.max_gap * 1e6);
-    int speed_known = 0;
+    int speed_known = 0, lost_or_gap = 0;
     double v = 0;
     if (s->have_last) {
         if (utime == s->last_utime && body == s->body) {
@@ -339,6 +371,7 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
         }
         int lost = body != s->body;
         int gap = utime < s->last_utime || utime - s->last_utime > max_gap;
+        lost_or_gap = lost || gap;
         if (s->state == OPEN && s->n > 0 && (lost || gap))
             drop(s, lost ? SODNF_SEGMENT_BODY_LOST : SODNF_SEGMENT_GAP);
         if (lost || gap) { /* the speed look-back does not span them */
@@ -354,7 +387,12 @@ int sodnf_segment_frame(sodnf_segment_t *s, int64_t utime, int64_t body, const s
      * with speed_smooth > 1 both ends are the means of that many positions
      * (tracker noise averages out; a movement does not). Each hand's own;
      * the faster one counts. */
-    int w = s->p.speed_window, m = s->p.speed_smooth, arms = r->arms > 1 ? SODNF_ARM_MAX_ARMS : 1;
+    if (s->p.speed_rate > 0 && s->rate_n < 8 && s->have_last && utime > s->last_utime && !lost_or_gap) {
+        s->rate_dt[s->rate_n++] = utime - s->last_utime;
+        if (s->rate_n == 8)
+            set_rate(s);
+    }
+    int w = s->w, m = s->m, arms = r->arms > 1 ? SODNF_ARM_MAX_ARMS : 1;
     for (int h = 0; h < arms; h++) {
         int known = r->hands >> h & 1;
         const double *pos = known ? r->hand[h] : s->last_hand[h];
