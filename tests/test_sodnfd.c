@@ -704,6 +704,35 @@ static void test_one_arm_out_of_view(void **state)
     assert_non_null(strstr(t, "arm.* counts arms not read: a frame with one arm read is kept (0 frames rejected"));
     assert_non_null(strstr(t, "the left arm not read in 100.0 % of the followed frames (not_tracked 100.0 %)"));
     assert_null(strstr(t, "the right arm not read"));
+    /* the last status message says it too, per arm, and carries only the
+     * counters that are not zero */
+    lcm_eventlog_t *log = lcm_eventlog_create(out, "r");
+    assert_non_null(log);
+    lcm_eventlog_event_t *ev;
+    int statuses = 0, left = 0, both = 0, zeros = 0;
+    while ((ev = lcm_eventlog_read_next_event(log))) {
+        sodnf_status_t m;
+        if (!strcmp(ev->channel, SODNF_MSG_CH_STATUS) &&
+            sodnf_msg_decode_status(ev->data, ev->datalen, &m) == SODNF_MSG_OK) {
+            statuses++;
+            left = both = zeros = 0;
+            for (int i = 0; i < m.num_reasons; i++) {
+                zeros += m.reason_count[i] == 0;
+                if (!strcmp(m.reason_name[i], "arm.left.not_tracked"))
+                    left = (int)m.reason_count[i];
+                if (!strcmp(m.reason_name[i], "arm.not_tracked"))
+                    both = (int)m.reason_count[i];
+                assert_null(strstr(m.reason_name[i], "arm.right."));
+            }
+            sodnf_status_t_decode_cleanup(&m);
+        }
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    assert_true(statuses > 0);
+    assert_int_equal(left, 40);
+    assert_int_equal(both, 40);
+    assert_int_equal(zeros, 0);
     /* one arm read by choice: no such line */
     snprintf(cmd, sizeof cmd, "rm -f %s; %s --replay %s --out %s --side right 2>%s", out, bin, in, out, said);
     assert_int_equal(run(cmd), 0);

@@ -13,6 +13,9 @@
 
 #include "sodnf/lcm/node.h"
 
+/* the node's refusal counters and per-arm reasons, at most */
+#define SODNF_NODE_REASONS_MAX 64
+
 struct sodnf_node {
     sodnf_node_opts_t o;
     sodnf_pipeline_params_t pp;
@@ -29,7 +32,10 @@ struct sodnf_node {
     int64_t last_status_utime;
     double last_status_wall;
     int64_t since_checkpoint;
-    char reason_names[32][40];
+    /* every counter that says something was refused (the stop's list),
+     * then each arm's not-read reasons (both arms): the status message
+     * carries the nonzero ones (sodnf_node_status.c) */
+    char reason_names[SODNF_NODE_REASONS_MAX][40];
     int lock_fd;            /* the checkpoint's lock, -1 without one */
     int64_t checkpoint_utime; /* of the last checkpoint written */
     double last_field_wall;   /* when the last field snapshot went out, live */

@@ -13,56 +13,99 @@
 #include "sodnf/platform.h"
 #include "sodnf_status_t.h"
 
-/* status_t reasons: every counter that says something was refused */
-static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts)
+/* Every counter that says something was refused, in a fixed order
+ * (names in d->reason_names); with per_arm, then each arm's not-read
+ * reasons as arm.right.<reason> and arm.left.<reason> (both arms only).
+ * At most SODNF_NODE_REASONS_MAX. */
+static int fill_reasons(sodnf_node_t *d, char **names, int64_t *counts, int per_arm)
 {
     char (*name_store)[40] = d->reason_names;
     int n = 0;
+    enum { CAP = SODNF_NODE_REASONS_MAX };
     sodnf_arm_t *arm = sodnf_pipeline_arm(d->pl);
     sodnf_segment_t *sg = sodnf_pipeline_segment(d->pl);
-    for (int r = 1; r < SODNF_ARM_REJECT_COUNT && n < 32; r++, n++) {
+    for (int r = 1; r < SODNF_ARM_REJECT_COUNT && n < CAP; r++, n++) {
         snprintf(name_store[n], sizeof name_store[n], "arm.%s", sodnf_arm_reject_name(r));
         counts[n] = (int64_t)sodnf_arm_rejected(arm, r);
     }
-    for (int s = 1; s < SODNF_MSG_BAD_COUNT && n < 32; s++, n++) {
+    for (int s = 1; s < SODNF_MSG_BAD_COUNT && n < CAP; s++, n++) {
         snprintf(name_store[n], sizeof name_store[n], "msg.%s", sodnf_msg_status_name(s));
         counts[n] = (int64_t)d->count[SODNF_NODE_MSG_BASE + s];
     }
-    for (int r = 1; r < SODNF_SEGMENT_REASON_COUNT && n < 32; r++, n++) {
+    for (int r = 1; r < SODNF_SEGMENT_REASON_COUNT && n < CAP; r++, n++) {
         snprintf(name_store[n], sizeof name_store[n], "segment.%s", sodnf_segment_reason_name(r));
         counts[n] = (int64_t)sodnf_segment_count(sg, r);
     }
     int pc[] = {SODNF_PIPE_OTHER_BODY, SODNF_PIPE_BAD_MARKERS, SODNF_PIPE_VECTOR_REJECTED, SODNF_PIPE_REIDENTIFIED};
-    for (int i = 0; i < 4 && n < 32; i++, n++) {
+    for (int i = 0; i < 4 && n < CAP; i++, n++) {
         snprintf(name_store[n], sizeof name_store[n], "pipeline.%s", sodnf_pipeline_counter_name(pc[i]));
         counts[n] = (int64_t)sodnf_pipeline_count(d->pl, pc[i]);
     }
-    if (n < 32) {
+    if (n < CAP) {
         snprintf(name_store[n], sizeof name_store[n], "checkpoint.failed");
         counts[n++] = (int64_t)d->count[SODNF_NODE_CHECKPOINT_FAILED];
     }
-    if (n < 32) {
+    if (n < CAP) {
         snprintf(name_store[n], sizeof name_store[n], "checkpoint.withheld");
         counts[n++] = (int64_t)d->withheld;
     }
-    if (n < 32) {
+    if (n < CAP) {
         snprintf(name_store[n], sizeof name_store[n], "input.frames_missing");
         counts[n++] = d->frames_missing;
     }
-    if (n < 32 && d->udp_watch) {
+    if (n < CAP && d->udp_watch) {
         int64_t now = sodnf_platform_udp_drops(d->sock_ino, d->n_sock);
         if (now >= d->udp_base)
             d->udp_dropped = now - d->udp_base;
         snprintf(name_store[n], sizeof name_store[n], "lcm.udp_dropped");
         counts[n++] = d->udp_dropped;
     }
+    const sodnf_arm_t *arm_c = arm;
+    for (int slot = 0; per_arm && d->pp.arm.side == SODNF_ARM_BOTH && slot < SODNF_ARM_MAX_ARMS; slot++)
+        for (int r = 1; r < SODNF_ARM_REJECT_COUNT && n < CAP; r++, n++) {
+            snprintf(name_store[n], sizeof name_store[n], "arm.%s.%s",
+                     sodnf_arm_side_name(sodnf_arm_slot_side(d->pp.arm.side, slot)), sodnf_arm_reject_name(r));
+            counts[n] = (int64_t)sodnf_arm_rejected_slot(arm_c, slot, r);
+        }
     for (int i = 0; i < n; i++)
         names[i] = name_store[i];
-    for (int i = n; i < 32; i++) {
+    return n;
+}
+
+/* status_t's reasons: the nonzero counters of fill_reasons (the per-arm
+ * ones too), at most SODNF_STATUS_T_MAX_REASONS; when more are nonzero
+ * the last slot says how many were left out ("status.reasons_not_sent"),
+ * never silently cut. The rest of the arrays is empty. */
+static int status_reasons(sodnf_node_t *d, char **names, int64_t *counts)
+{
+    char *all[SODNF_NODE_REASONS_MAX];
+    int64_t c[SODNF_NODE_REASONS_MAX];
+    int n = fill_reasons(d, all, c, 1), k = 0, cut = 0;
+    for (int i = 0; i < n; i++) {
+        if (!c[i])
+            continue;
+        if (k < SODNF_STATUS_T_MAX_REASONS - 1) {
+            names[k] = all[i];
+            counts[k++] = c[i];
+        } else
+            cut++;
+    }
+    if (cut == 1) { /* room for the one */
+        for (int i = n - 1; i >= 0; i--)
+            if (c[i]) {
+                names[k] = all[i];
+                counts[k++] = c[i];
+                break;
+            }
+    } else if (cut > 1) {
+        names[k] = (char *)"status.reasons_not_sent";
+        counts[k++] = cut;
+    }
+    for (int i = k; i < SODNF_STATUS_T_MAX_REASONS; i++) {
         names[i] = (char *)"";
         counts[i] = 0;
     }
-    return n;
+    return k;
 }
 
 void publish_status(sodnf_node_t *d)
@@ -73,7 +116,7 @@ void publish_status(sodnf_node_t *d)
     m.frames_received = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_FRAMES);
     m.frames_accepted = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_ACCEPTED);
     m.frames_rejected = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_REJECTED);
-    m.num_reasons = fill_reasons(d, m.reason_name, m.reason_count);
+    m.num_reasons = status_reasons(d, m.reason_name, m.reason_count);
     m.demonstrations = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_DEMOS);
     m.presentations = (int64_t)sodnf_pipeline_count(d->pl, SODNF_PIPE_PRESENTATIONS);
     m.published = (int64_t)d->count[SODNF_NODE_PUBLISHED];
@@ -100,9 +143,9 @@ void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
             sodnf_pipeline_count(pl, SODNF_PIPE_MARKERS), sodnf_pipeline_count(pl, SODNF_PIPE_DEMOS),
             sodnf_pipeline_count(pl, SODNF_PIPE_PRESENTATIONS), d->count[SODNF_NODE_PUBLISHED],
             d->count[SODNF_NODE_CHECKPOINTS]);
-    char *names[32];
-    int64_t counts[32];
-    int n = fill_reasons(d, names, counts);
+    char *names[SODNF_NODE_REASONS_MAX];
+    int64_t counts[SODNF_NODE_REASONS_MAX];
+    int n = fill_reasons(d, names, counts, 0);
     int any = 0;
     for (int i = 0; i < n; i++)
         if (counts[i]) {
