@@ -8,11 +8,7 @@
 # width). Reads MSR Action3D and UTKinect from DATA (default ../shared/data).
 #   SKIP_GRID=1: part (2) only; NSOMS, KSIGMAS: the grid's values
 set -e
-build=${1:-build}
-bin="$build/bin"
-. tools/eval/data.sh
-. tools/eval/csv.sh
-. tools/eval/chain.sh
+. tools/eval/common.sh
 d="$build/eval-capacity"
 mkdir -p "$d"
 trials=${TRIALS:-3}

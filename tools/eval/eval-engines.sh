@@ -9,10 +9,7 @@
 #   4. eval-real's scores with each engine (TRIALS, default 5).
 # Reads MSR Action3D and UTKinect from DATA (default ../shared/data).
 set -e
-build=${1:-build}
-bin="$build/bin"
-. tools/eval/data.sh
-. tools/eval/csv.sh
+. tools/eval/common.sh
 d="$build/eval-engines"
 trials=${TRIALS:-5}
 mkdir -p "$d"

@@ -5,9 +5,7 @@
 # simulator (5 and 20 mm noise) and on the real recordings. Reads MSR
 # Action3D and UTKinect from DATA (default ../shared/data).
 set -e
-build=${1:-build}
-bin="$build/bin"
-. tools/eval/data.sh
+. tools/eval/common.sh
 d="$build/eval-import"
 mkdir -p "$d"
 lcm="$build/lcmgen/sodnf_skeleton_t.h"

@@ -8,11 +8,7 @@
 # (second pass, by action). Reads MSR Action3D and UTKinect from DATA
 # (default ../shared/data); TRIALS (default 5).
 set -e
-build=${1:-build}
-bin="$build/bin"
-. tools/eval/data.sh
-. tools/eval/csv.sh
-. tools/eval/chain.sh
+. tools/eval/common.sh
 d="$build/eval-inputs"
 trials=${TRIALS:-5}
 mkdir -p "$d"

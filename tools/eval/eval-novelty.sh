@@ -18,11 +18,7 @@
 #   TRIALS (default 3), SETS (default "msr utk sim"), COUNT (default 20),
 #   EXTRA="--key value ..." for the daemon and the vectors
 set -e
-build=${1:-build}
-bin="$build/bin"
-. tools/eval/data.sh
-. tools/eval/csv.sh
-. tools/eval/chain.sh
+. tools/eval/common.sh
 d="$build/eval-novelty"
 trials=${TRIALS:-3}
 sets=${SETS:-msr utk sim}

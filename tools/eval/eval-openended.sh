@@ -19,11 +19,7 @@
 # for the daemon and the vectors. Prints a Markdown table; docs/results.md
 # quotes it.
 set -e
-build=${1:-build}
-bin="$build/bin"
-. tools/eval/data.sh
-. tools/eval/csv.sh
-. tools/eval/chain.sh
+. tools/eval/common.sh
 d=${OUTDIR:-$build/eval-openended}
 trials=${TRIALS:-3}
 sets=${SETS:-msr utk sim}

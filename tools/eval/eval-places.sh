@@ -7,10 +7,7 @@
 # learning run. Runs eval-real first if its tables are missing.
 #   GRID="window width match support" lines in $GRID_FILE, else the default grid
 set -e
-build=${1:-build}
-bin="$build/bin"
-. tools/eval/csv.sh
-. tools/eval/chain.sh
+. tools/eval/common.sh
 d="$build/eval-real"
 trials=${TRIALS:-5}
 [ -f "$d/utk$trials.csv" ] || TRIALS=$trials sh tools/eval/eval-real.sh "$build" > /dev/null

@@ -13,11 +13,7 @@
 #   EXTRA="--k_bp 0.8 ..." sh tools/eval/eval-real.sh build   for other settings
 #   EXTENSIONS=1 ...   adds the three opt-in extensions, annealed over the first pass
 set -e
-build=${1:-build}
-bin="$build/bin"
-. tools/eval/data.sh
-. tools/eval/csv.sh
-. tools/eval/chain.sh
+. tools/eval/common.sh
 d="$build/eval-real"
 trials=${TRIALS:-5}
 extra=${EXTRA:-}

@@ -5,11 +5,7 @@
 # one's (each labelled segment matched at most once).
 #   EXTRA="--side right --M 50" sh tools/eval/eval-seg.sh build   for other settings
 set -e
-build=${1:-build}
-bin="$build/bin"
-. tools/eval/data.sh
-. tools/eval/csv.sh
-. tools/eval/chain.sh
+. tools/eval/common.sh
 d="$build/eval-seg"
 extra=${EXTRA:-}
 mkdir -p "$d"

@@ -6,10 +6,7 @@
 # (and the spread over trials); docs/results.md quotes it.
 #   EXTRA="--init gaussian ..." sh tools/eval/eval-sim.sh build   for other settings
 set -e
-build=${1:-build}
-bin="$build/bin"
-. tools/eval/csv.sh
-. tools/eval/chain.sh
+. tools/eval/common.sh
 d="$build/eval-sim"
 count=${COUNT:-100}
 trials=${TRIALS:-5}
