@@ -1004,6 +1004,57 @@ static void test_missing_frames_estimated(void **state)
     lcm_destroy(lcm);
 }
 
+/* A live daemon resumed from its checkpoint goes on counting where it
+ * stopped, and its summary says this run's counts apart from the total
+ * with the checkpoint's earlier runs: 120 frames, then 80 more. */
+static int live_frames(const char *ck, int n, int64_t t0, char **said)
+{
+    lcm_t *lcm = lcm_create("memq://");
+    sodnf_node_opts_t o;
+    sodnf_pipeline_params_t p;
+    sodnf_node_opts_default(&o);
+    sodnf_pipeline_params_default(&p);
+    p.eng.n_som = 128;
+    snprintf(o.checkpoint, sizeof o.checkpoint, "%s", ck);
+    char err[512];
+    sodnf_node_t *d = sodnf_node_create(&o, &p, lcm, NULL, 0, err, sizeof err);
+    assert_non_null(d);
+    int resumed = 0;
+    assert_int_equal(sodnf_node_resume(d, 0, &resumed, err, sizeof err), 0);
+    unsigned char buf[4096];
+    for (int i = 0; i < n; i++) {
+        sodnf_joints_frame_t f;
+        good_frame(&f, t0 + (int64_t)i * 33333, 0.01 * i);
+        int len = sodnf_msg_encode_frame(&f, buf, sizeof buf);
+        sodnf_node_handle(d, SODNF_MSG_CH_SKELETON, buf, len);
+    }
+    size_t len = 0;
+    FILE *m = open_memstream(said, &len);
+    sodnf_node_print_counters(d, m);
+    fclose(m);
+    assert_int_equal(sodnf_node_finish(d, 1), 0);
+    sodnf_node_destroy(d);
+    lcm_destroy(lcm);
+    return resumed;
+}
+
+static void test_resumed_counts_this_run_apart(void **state)
+{
+    (void)state;
+    char ck[200];
+    snprintf(ck, sizeof ck, "%s/counts.ck", dir);
+    unlink(ck);
+    char *a = NULL, *b = NULL;
+    assert_int_equal(live_frames(ck, 120, 1000000, &a), 0);
+    if (!strstr(a, "sodnfd: frames 120 (") || strstr(a, "this run"))
+        fail_msg("a first run says its counts once: %s", a);
+    assert_int_equal(live_frames(ck, 80, 60000000, &b), 1);
+    if (!strstr(b, "sodnfd: this run: frames 80 (") || !strstr(b, "earlier runs: frames 200 ("))
+        fail_msg("a resumed run says this run's and the total: %s", b);
+    free(a);
+    free(b);
+}
+
 /* The parameter tables of docs/parameters.md are the users' reference:
  * every key. */
 static void test_readme_lists_every_key(void **state)
@@ -1180,6 +1231,7 @@ int main(void)
         cmocka_unit_test(test_udp_drops_counted),
         cmocka_unit_test(test_mark_live),
         cmocka_unit_test(test_missing_frames_estimated),
+        cmocka_unit_test(test_resumed_counts_this_run_apart),
     };
     return cmocka_run_group_tests_name("sodnfd", tests, setup, teardown);
 }

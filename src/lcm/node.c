@@ -412,8 +412,14 @@ int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_
      * demonstration is presented (nothing of it is in the checkpoint) */
     if (d->replay && d->pp.opts.adapt)
         sodnf_pipeline_skip(d->pl, sodnf_pipeline_demo_index(d->pl));
-    else
+    /* a live daemon goes on counting where it stopped (its pipeline
+     * counters too: restore_counters above); a replay counts its own run
+     * (a recognition replay writes its own outputs: the learning run's
+     * publications and checkpoints are not its own) */
+    if (!d->replay)
         memcpy(d->count, extra, sizeof(uint64_t) * (size_t)(nx < SODNF_NODE_COUNT ? nx : SODNF_NODE_COUNT));
+    memcpy(d->base_count, d->count, sizeof d->base_count);
+    sodnf_pipeline_counts_get(d->pl, d->base_pipe);
     return 0;
 }
 

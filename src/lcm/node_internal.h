@@ -24,6 +24,10 @@ struct sodnf_node {
     lcm_eventlog_t *out;
     int replay;
     uint64_t count[SODNF_NODE_COUNT];
+    /* the counters as the checkpoint gave them at start (a resumed live
+     * run, or a recognition replay, goes on counting from there): the
+     * stop's summary says this run's apart from the earlier runs' */
+    uint64_t base_count[SODNF_NODE_COUNT], base_pipe[SODNF_PIPE_COUNT];
     char *config;           /* effective config, "key = value" lines */
     unsigned char *buf;     /* one encode buffer, big enough for any output */
     int bufcap;

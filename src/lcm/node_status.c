@@ -132,17 +132,38 @@ void publish_status(sodnf_node_t *d)
     publish_places(d);
 }
 
+/* The counts line: less base (NULL: none), so a resumed run's own */
+static void counts_line(sodnf_node_t *d, FILE *f, const char *what, const uint64_t *bp, const uint64_t *bc)
+{
+    uint64_t p[SODNF_PIPE_COUNT];
+    sodnf_pipeline_counts_get(d->pl, p);
+    for (int i = 0; bp && i < SODNF_PIPE_COUNT; i++)
+        p[i] -= p[i] >= bp[i] ? bp[i] : p[i];
+    uint64_t pub = d->count[SODNF_NODE_PUBLISHED], ck = d->count[SODNF_NODE_CHECKPOINTS];
+    if (bc) {
+        pub -= pub >= bc[SODNF_NODE_PUBLISHED] ? bc[SODNF_NODE_PUBLISHED] : pub;
+        ck -= ck >= bc[SODNF_NODE_CHECKPOINTS] ? bc[SODNF_NODE_CHECKPOINTS] : ck;
+    }
+    fprintf(f, "sodnfd: %sframes %" PRIu64 " (accepted %" PRIu64 ", rejected %" PRIu64
+               ", other bodies %" PRIu64 "), markers %" PRIu64 ", demonstrations %" PRIu64
+               ", presentations %" PRIu64 ", published %" PRIu64 ", checkpoints %" PRIu64 "\n",
+            what, p[SODNF_PIPE_FRAMES], p[SODNF_PIPE_ACCEPTED], p[SODNF_PIPE_REJECTED], p[SODNF_PIPE_OTHER_BODY],
+            p[SODNF_PIPE_MARKERS], p[SODNF_PIPE_DEMOS], p[SODNF_PIPE_PRESENTATIONS], pub, ck);
+}
+
 void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
 {
     sodnf_pipeline_t *pl = d->pl;
-    fprintf(f, "sodnfd: frames %" PRIu64 " (accepted %" PRIu64 ", rejected %" PRIu64
-               ", other bodies %" PRIu64 "), markers %" PRIu64 ", demonstrations %" PRIu64
-               ", presentations %" PRIu64 ", published %" PRIu64 ", checkpoints %" PRIu64 "\n",
-            sodnf_pipeline_count(pl, SODNF_PIPE_FRAMES), sodnf_pipeline_count(pl, SODNF_PIPE_ACCEPTED),
-            sodnf_pipeline_count(pl, SODNF_PIPE_REJECTED), sodnf_pipeline_count(pl, SODNF_PIPE_OTHER_BODY),
-            sodnf_pipeline_count(pl, SODNF_PIPE_MARKERS), sodnf_pipeline_count(pl, SODNF_PIPE_DEMOS),
-            sodnf_pipeline_count(pl, SODNF_PIPE_PRESENTATIONS), d->count[SODNF_NODE_PUBLISHED],
-            d->count[SODNF_NODE_CHECKPOINTS]);
+    /* counts a checkpoint carried in: this run's apart from all of them */
+    int earlier = 0;
+    for (int i = 0; i < SODNF_PIPE_COUNT; i++)
+        earlier |= d->base_pipe[i] != 0;
+    earlier |= d->base_count[SODNF_NODE_PUBLISHED] != 0 || d->base_count[SODNF_NODE_CHECKPOINTS] != 0;
+    if (earlier) {
+        counts_line(d, f, "this run: ", d->base_pipe, d->base_count);
+        counts_line(d, f, "with the checkpoint's earlier runs: ", NULL, NULL);
+    } else
+        counts_line(d, f, "", NULL, NULL);
     char *names[SODNF_NODE_REASONS_MAX];
     int64_t counts[SODNF_NODE_REASONS_MAX];
     int n = fill_reasons(d, names, counts, 0);
