@@ -369,13 +369,20 @@ demo: deps all
 	sh tools/scripts/demo.sh $(BUILD)
 
 # Man pages from each program's --help and --version (help2man).
-MANS = $(INSTALL_PROGS:$(BUILD)/bin/%=$(BUILD)/man/%.1)
+# The bridge's --help needs only the Python the machine has (its argument
+# parser comes before MediaPipe's import).
+MANS = $(INSTALL_PROGS:$(BUILD)/bin/%=$(BUILD)/man/%.1) $(BUILD)/man/sodnf-bridge-mediapipe.1
 man: $(MANS)
 $(BUILD)/man/%.1: $(BUILD)/bin/%
 	@mkdir -p $(dir $@)
 	$(SAY) MAN $@
 	$(Q)help2man --no-info --no-discard-stderr --name="$$(sed -n 's/^$*	//p' dist/programs.txt)" \
 	    --output=$@ $< || { rm -f $@; echo "man: help2man failed for $* (make deps installs it)" >&2; exit 1; }
+$(BUILD)/man/sodnf-bridge-mediapipe.1: tools/bridge/sodnf-bridge-mediapipe
+	@mkdir -p $(dir $@)
+	$(SAY) MAN $@
+	$(Q)help2man --no-info --no-discard-stderr --name="$$(sed -n 's/^sodnf-bridge-mediapipe	//p' dist/programs.txt)" \
+	    --output=$@ $< || { rm -f $@; echo "man: help2man failed for the bridge (make deps installs it)" >&2; exit 1; }
 
 PCDIR = $(DESTDIR)$(PREFIX)/lib/pkgconfig
 install: all man

@@ -258,7 +258,7 @@ static void test_installed_files(void **state)
         "share/man/man1/sodnf-bench.1", "share/man/man1/sodnf-demo-engine.1", "bin/sodnf-import",
         "include/sodnf/offline/import.h", "include/sodnf/error.h",
         "share/doc/sodnf/examples/learn_from_files.c", "bin/sodnf-mark", "share/man/man1/sodnf-mark.1",
-        "bin/sodnf-bridge-mediapipe", "share/sodnf/bridge/requirements.txt"};
+        "bin/sodnf-bridge-mediapipe", "share/sodnf/bridge/requirements.txt", "share/man/man1/sodnf-bridge-mediapipe.1"};
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++)
         if (!exists(want[i]))
             fail_msg("not installed: %s/%s", stage, want[i]);

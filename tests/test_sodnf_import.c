@@ -608,6 +608,12 @@ static void test_other_formats_refused(void **state)
     fclose(f);
     snprintf(a, sizeof a, "bvh %s --units m", p);
     refused(a, "it looks like cm");
+    /* a choice the format's files cannot make is refused, not ignored
+     * (every file imported as if none was asked) */
+    snprintf(a, sizeof a, "bvh %s --subjects 2", p);
+    refused(a, "--subjects: the bvh format's files name no subjects to choose by");
+    snprintf(a, sizeof a, "bvh %s --actions 1-3", p);
+    refused(a, "--actions: the bvh format's files name no actions to choose by");
     snprintf(a, sizeof a, "bvh %s --units in", p);
     refused(a, "not 0.15..0.5 m: it looks like cm");
     edit(p, "RightForeArm", "RightLowerLeg");

@@ -28,9 +28,11 @@ static const char usage[] =
     "  publishes one demonstration marker (sodnf_marker_t) and exits: start opens a\n"
     "  demonstration labelled LABEL (analysis only: the field never sees it), end closes\n"
     "  it (the daemon presents it), cancel takes it back (dropped, counted)\n"
+    "\n"
+    "options:\n"
     "  --body N     the tracker's body id; 0 (default): the body the daemon follows\n"
     "  -u URL       the LCM URL (default LCM's own, or $LCM_DEFAULT_URL)\n"
-    "  --channel CH the daemon's marker_channel (default SODNF_MARKER)\n";
+    "  --channel CH  the daemon's marker_channel (default SODNF_MARKER)\n";
 
 int main(int argc, char **argv)
 {

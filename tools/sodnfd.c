@@ -57,6 +57,7 @@ static const char usage[] =
     "                       refusing the log\n"
     "  --resume_other       replay: go on learning from IN although the checkpoint was\n"
     "                       learnt from another recording (or live): nothing of IN is skipped\n"
+    "                       (not needed with --adapt 0: recognising skips nothing anyway)\n"
     "  --logfile PATH       write messages there instead of stderr (SIGHUP reopens)\n"
     "  --params-markdown    print every parameter as Markdown tables and exit\n";
 

@@ -241,17 +241,22 @@ int add_file_demo(const char *path, const opts_t *o, set_t *s, sodnf_joints_fram
 /* The formats: a format is its reader's file and a row here. suffix: a
  * directory's files of the format; KARD's directories also hold the same
  * recordings in screen coordinates (_screen.txt): only _realworld. */
+/* selects: what the format's files name, so --actions and --subjects can
+ * choose among them (SELECT_*); a format without one refuses the option
+ * rather than import everything */
+enum { SELECT_ACTIONS = 1, SELECT_SUBJECTS = 2 };
 static const struct {
     const char *name, *suffix;
     int (*read)(const char *path, set_t *s);
+    int selects;
 } formats[SODNF_IMPORT_FORMATS] = {
-    [SODNF_IMPORT_MSR] = {"msr", "_skeleton3D.txt", sodnf_imp_read_msr},
-    [SODNF_IMPORT_UTKINECT] = {"utkinect", ".txt", sodnf_imp_read_utkinect},
-    [SODNF_IMPORT_CSV] = {"csv", ".csv", sodnf_imp_read_csv},
-    [SODNF_IMPORT_BVH] = {"bvh", ".bvh", sodnf_imp_read_bvh},
-    [SODNF_IMPORT_AZURE] = {"azure", ".json", sodnf_imp_read_azure},
-    [SODNF_IMPORT_MEDIAPIPE] = {"mediapipe", ".json", sodnf_imp_read_mediapipe},
-    [SODNF_IMPORT_KARD] = {"kard", "_realworld.txt", sodnf_imp_read_kard},
+    [SODNF_IMPORT_MSR] = {"msr", "_skeleton3D.txt", sodnf_imp_read_msr, SELECT_ACTIONS | SELECT_SUBJECTS},
+    [SODNF_IMPORT_UTKINECT] = {"utkinect", ".txt", sodnf_imp_read_utkinect, SELECT_ACTIONS | SELECT_SUBJECTS},
+    [SODNF_IMPORT_CSV] = {"csv", ".csv", sodnf_imp_read_csv, 0},
+    [SODNF_IMPORT_BVH] = {"bvh", ".bvh", sodnf_imp_read_bvh, 0},
+    [SODNF_IMPORT_AZURE] = {"azure", ".json", sodnf_imp_read_azure, 0},
+    [SODNF_IMPORT_MEDIAPIPE] = {"mediapipe", ".json", sodnf_imp_read_mediapipe, 0},
+    [SODNF_IMPORT_KARD] = {"kard", "_realworld.txt", sodnf_imp_read_kard, SELECT_ACTIONS | SELECT_SUBJECTS},
 };
 
 void sodnf_import_opts_default(sodnf_import_opts_t *o)
@@ -293,6 +298,16 @@ sodnf_import_t *sodnf_import_create(int format, const sodnf_import_opts_t *o, so
 {
     if (format < 0 || format >= SODNF_IMPORT_FORMATS) {
         fail(err, errlen, "no such import format");
+        return NULL;
+    }
+    if ((o->actions[0] && !(formats[format].selects & SELECT_ACTIONS)) ||
+        (o->subjects[0] && !(formats[format].selects & SELECT_SUBJECTS))) {
+        snprintf(err, errlen,
+                 "--%s: the %s format's files name no %s to choose by (msr, utkinect and kard do): give the files "
+                 "wanted instead",
+                 o->actions[0] && !(formats[format].selects & SELECT_ACTIONS) ? "actions" : "subjects",
+                 formats[format].name,
+                 o->actions[0] && !(formats[format].selects & SELECT_ACTIONS) ? "actions" : "subjects");
         return NULL;
     }
     set_t *s = calloc(1, sizeof *s);
