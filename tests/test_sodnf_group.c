@@ -135,13 +135,19 @@ static void test_spread_over_trials(void **state)
     s = slurp(out);
     double mean, sd, km, kmsd;
     int n, nk;
-    const char *p = strstr(s, "ring cut into k arcs");
+    /* the spread block (each trial's verdict names the readouts too) */
+    const char *p = strstr(s, "ARI over the trials");
+    assert_non_null(p);
+    p = strstr(p, "ring cut into k arcs");
     assert_non_null(p);
     assert_int_equal(sscanf(p + strlen("ring cut into k arcs"), " %lf +- %lf (%d)", &mean, &sd, &n), 3);
     assert_int_equal(n, 2);
     /* printed to 3 decimals */
     assert_close(mean, (a + b) / 2, 6e-4);
     assert_close(sd, fabs(a - b) / sqrt(2.0), 6e-4);
+    /* each trial says its references and a verdict against k-means */
+    assert_non_null(strstr(s, "    reference (ARI): chance 0.000, k-means on the same vectors "));
+    assert_non_null(strstr(s, "    verdict: "));
     /* the same vectors twice: k-means agrees with itself, sd 0 */
     p = strstr(s, "k-means (given k)");
     assert_non_null(p);
@@ -414,6 +420,9 @@ static void test_online_places_scored_and_novelty_auroc(void **state)
     /* places 0 and 1 are both "near": 3 places for 2 labels */
     want(s, "daemon's online places ( 3/ 2)");
     want(s, "novelty of labels not in --seen: AUROC 1.000 (place_distance: 0.500)");
+    /* without k-means the verdict can only say chance, and where to get more */
+    want(s, "    reference (ARI): chance 0.000\n");
+    want(s, "is above chance (--vectors and --baseline kmeans give the reference to judge it by)");
     snprintf(cmd, sizeof cmd, "%s %s --seen %s --format json > %s", bin, csv, seen, out);
     assert_int_equal(run(cmd), 0);
     s = slurp(out);

@@ -381,6 +381,52 @@ static void say(void *user, const char *msg)
 }
 
 /* One trial's scores against one criterion, as a table of readouts. */
+/* What the numbers above mean: the references (chance, k-means on the
+ * same vectors, the supervised ceiling, where they ran) and one plain
+ * line on the field's best readout against them. Within 0.02 ARI of
+ * k-means counts as "as good as" (one trial: no spread to judge by). */
+static void print_verdict(const sodnf_group_scores_t *sc)
+{
+    static const struct {
+        int m;
+        const char *what;
+    } readouts[] = {{SODNF_SCORE_RING, "the ring cut into k arcs"},
+                    {SODNF_SCORE_PLACES, "the field's places"},
+                    {SODNF_SCORE_ONLINE, "the daemon's online places"},
+                    {SODNF_SCORE_GROUPS, "the field's own groups"}};
+    int best = -1;
+    for (int i = 0; i < (int)(sizeof readouts / sizeof readouts[0]); i++) {
+        int m = readouts[i].m;
+        if (sc->have[m] && isfinite(sc->v[m][SODNF_SCORE_ARI]) &&
+            (best < 0 || sc->v[m][SODNF_SCORE_ARI] > sc->v[readouts[best].m][SODNF_SCORE_ARI]))
+            best = i;
+    }
+    if (best < 0)
+        return;
+    double f = sc->v[readouts[best].m][SODNF_SCORE_ARI];
+    int km = sc->have[SODNF_SCORE_KMEANS] && isfinite(sc->v[SODNF_SCORE_KMEANS][SODNF_SCORE_ARI]);
+    double k = km ? sc->v[SODNF_SCORE_KMEANS][SODNF_SCORE_ARI] : NAN;
+    cli_printf("    reference (ARI): chance 0.000");
+    if (km)
+        cli_printf(", k-means on the same vectors %.3f", k);
+    if (sc->have_nn)
+        cli_printf(", the supervised ceiling %.3f", sc->nn_ari);
+    cli_printf("\n    verdict: %s (ARI %.3f) ", readouts[best].what, f);
+    if (f < 0.05)
+        cli_printf("is no better than chance");
+    else if (!km)
+        cli_printf("is above chance (--vectors and --baseline kmeans give the reference to judge it by)");
+    else if (f > k + 0.02)
+        cli_printf("is better than k-means on the same vectors, by %.3f", f - k);
+    else if (f >= k - 0.02)
+        cli_printf("is as good as k-means on the same vectors (within 0.02)");
+    else
+        cli_printf("is below k-means on the same vectors, by %.3f", k - f);
+    if (sc->have_nn && sc->nn_ari > 0.05 && f >= 0.05)
+        cli_printf("; %.0f %% of the way from chance to the supervised ceiling", 100 * f / sc->nn_ari);
+    cli_printf("\n");
+}
+
 static void print_trial_scores(const criterion_t *cr, int nval, long from, long to, const row_t *w)
 {
     const sodnf_group_scores_t *sc = &w->sc;
@@ -399,6 +445,7 @@ static void print_trial_scores(const criterion_t *cr, int nval, long from, long 
     if (sc->have_nn)
         cli_printf("      supervised 1-NN, leave one subject out: ARI %.3f, accuracy %.3f\n", sc->nn_ari,
                    sc->nn_accuracy);
+    print_verdict(sc);
     if (sc->have_auroc)
         cli_printf("    novelty of labels not in --seen: AUROC %.3f (place_distance: %.3f)\n", sc->auroc_novelty,
                    sc->auroc_distance);
