@@ -127,6 +127,27 @@ static void test_resume_and_parallel(void **state)
     /* rankings name the parameters */
     snprintf(cmd, sizeof cmd, "grep -q 'k_bp=0.9' %s/a/ranking.txt && grep -q 'ranking by label' %s/a/ranking.txt", dir, dir);
     assert_int_equal(run(cmd), 0);
+    /* the sort is said, and is by that readout's mean: the ring arcs by
+     * default; every readout with its sd over the trials */
+    snprintf(cmd, sizeof cmd,
+             "grep -q 'sorted by the mean ARI of the ring cut into k arcs (rank_by = ring' %s/a/ranking.txt && "
+             "awk '$1 ~ /^[0-9]+$/ && $3 == \"+-\" && $6 == \"+-\" { if (n++ && $2 > last) bad = 1; last = $2 } "
+             "END { exit !(n == 3 && !bad) }' %s/a/ranking.txt",
+             dir, dir);
+    assert_int_equal(run(cmd), 0);
+    /* rank_by = places: the same results, sorted by the places' mean */
+    spec("s2.txt", "k_bp = 0.5 0.7 0.9\ntrials = 2\npasses = 2\ncriterion = label\nrank_by = places\n");
+    snprintf(cmd, sizeof cmd,
+             "%s %s/s2.txt --vectors %s --out %s/a --merge > /dev/null 2>&1 && "
+             "grep -q '(rank_by = places' %s/a/ranking.txt && "
+             "awk '$1 ~ /^[0-9]+$/ && $3 == \"+-\" { if (n++ && $5 > last) bad = 1; last = $5 } "
+             "END { exit !(n == 3 && !bad) }' %s/a/ranking.txt",
+             sweep, dir, vec, dir, dir, dir);
+    assert_int_equal(run(cmd), 0);
+    spec("s3.txt", "k_bp = 0.5\nrank_by = best\n");
+    snprintf(cmd, sizeof cmd, "%s %s/s3.txt --vectors %s --out %s/c 2>&1 | grep -q \"rank_by: 'best' is not ring\"",
+             sweep, dir, vec, dir);
+    assert_int_equal(run(cmd), 0);
 }
 
 /* A sweep killed with SIGKILL part-way (its running trial too) resumes

@@ -25,6 +25,7 @@
 /* realpath */
 #define _XOPEN_SOURCE 700
 #include <errno.h>
+#include <math.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
@@ -53,7 +54,22 @@ typedef struct {
     int np, each, trials, passes, score_from; /* score_from < 0: half */
     char crit[8][512];
     int ncrit;
+    int rank_by; /* RB_*: the readout the ranking sorts by */
 } spec_t;
+
+/* The readouts a ranking shows (each as mean and sd over trials), the
+ * first four sortable: the ring cut into k arcs, the k-free places, the
+ * daemon's online places, the field's own groups. */
+enum { RB_RING, RB_PLACES, RB_ONLINE, RB_GROUPS, RB_N };
+static const char *const rb_names[RB_N] = {"ring", "places", "online", "groups"};
+static const char *const rb_what[RB_N] = {"the ring cut into k arcs", "the field's k-free places",
+                                          "the daemon's online places", "the field's own groups"};
+
+/* Per combination and criterion: sums over its trials */
+typedef struct {
+    double n, agree, exact, succ, groups;
+    double sum[RB_N], sq[RB_N];
+} agg_t;
 
 static int known_key(const char *k)
 {
@@ -107,6 +123,17 @@ static int spec_values(spec_t *s, const char *path, int ln, const char *key, cha
         else
             s->score_from = (int)v;
         return 0;
+    }
+    if (!strcmp(key, "rank_by")) {
+        if (nt != 1)
+            goto one_value;
+        for (int q = 0; q < RB_N; q++)
+            if (!strcmp(tok[0], rb_names[q])) {
+                s->rank_by = q;
+                return 0;
+            }
+        snprintf(err, errlen, "%s:%d: rank_by: '%s' is not ring, places, online or groups", path, ln, tok[0]);
+        return -1;
     }
     if (!strcmp(key, "criterion")) {
         if (nt != 1)
@@ -383,13 +410,13 @@ static void sibling(const char *argv0, const char *name, char *out, size_t len)
 
 /* The columns of sodnf-group's CSV the sweep reads, by name. */
 static const char *const group_cols[] = {"criterion", "success", "groups", "agreement", "exact", "ari_groups",
-                                         "ari_ring", "nmi_ring"};
-enum { GC_CRIT, GC_SUCCESS, GC_GROUPS, GC_AGREE, GC_EXACT, GC_ARI_G, GC_ARI_R, GC_NMI_R, GC_N };
+                                         "ari_ring", "nmi_ring", "ari_places", "ari_online"};
+enum { GC_CRIT, GC_SUCCESS, GC_GROUPS, GC_AGREE, GC_EXACT, GC_ARI_G, GC_ARI_R, GC_NMI_R, GC_ARI_P, GC_ARI_O, GC_N };
 
 /* One finished job's centroid table f scored by sodnf-group (combination
  * c, trial t): its rows into out and agg. How many rows, or -1 if it
  * could not run; *ok: sodnf-group succeeded. */
-static int score_job(const spec_t *s, const char *group, const char *f, int c, int t, FILE *out, double (*agg)[8],
+static int score_job(const spec_t *s, const char *group, const char *f, int c, int t, FILE *out, agg_t *agg,
                      int *ok)
 {
     /* the scored range: the last pass by default */
@@ -456,23 +483,27 @@ static int score_job(const spec_t *s, const char *group, const char *f, int c, i
         const char *crit = fl[col[GC_CRIT]];
         int exact = atoi(fl[col[GC_EXACT]]), groups = atoi(fl[col[GC_GROUPS]]);
         double succ = atof(fl[col[GC_SUCCESS]]), agree = atof(fl[col[GC_AGREE]]), ag = atof(fl[col[GC_ARI_G]]),
-               ar = atof(fl[col[GC_ARI_R]]), nr = atof(fl[col[GC_NMI_R]]);
+               ar = atof(fl[col[GC_ARI_R]]), nr = atof(fl[col[GC_NMI_R]]), ap = atof(fl[col[GC_ARI_P]]);
+        /* the online places are empty in an older table: 0 then */
+        double ao = fl[col[GC_ARI_O]][0] ? atof(fl[col[GC_ARI_O]]) : 0;
         char name[2048];
         combo_name(s, c, name, sizeof name);
         fprintf(out, "%d,", c);
         sodnf_csv_put_string(out, name);
         fprintf(out, ",%d,", t + 1);
         sodnf_csv_put_string(out, crit);
-        fprintf(out, ",%.6f,%d,%.6f,%d,%.6f,%.6f,%.6f\n", agree, exact, succ, groups, ag, ar, nr);
-        double *a = agg[(size_t)c * (s->ncrit ? s->ncrit : 1) + (size_t)k];
-        a[0] += agree;
-        a[1] += exact;
-        a[2] += succ;
-        a[3] += ag;
-        a[4] += ar;
-        a[5] += nr;
-        a[6] += 1;
-        a[7] += groups;
+        fprintf(out, ",%.6f,%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f\n", agree, exact, succ, groups, ag, ar, nr, ap, ao);
+        agg_t *a = &agg[(size_t)c * (s->ncrit ? s->ncrit : 1) + (size_t)k];
+        const double v[RB_N] = {ar, ap, ao, ag};
+        a->n += 1;
+        a->agree += agree;
+        a->exact += exact;
+        a->succ += succ;
+        a->groups += groups;
+        for (int q = 0; q < RB_N; q++) {
+            a->sum[q] += v[q];
+            a->sq[q] += v[q] * v[q];
+        }
         k++;
     }
     fclose(p);
@@ -483,9 +514,21 @@ static int score_job(const spec_t *s, const char *group, const char *f, int c, i
     return k;
 }
 
-/* ranking.txt (and the terminal): the combinations by mean agreement,
- * then ring ARI, per criterion; agg is freed. 0, or -1 said. */
-static int write_ranking(const spec_t *s, const char *dir, double (*agg)[8], int nc)
+/* A readout's mean and sd (n - 1; 0 for one trial) over a's trials */
+static double rb_mean(const agg_t *a, int q) { return a->n ? a->sum[q] / a->n : -1; }
+static double rb_sd(const agg_t *a, int q)
+{
+    if (a->n < 2)
+        return 0;
+    double m = a->sum[q] / a->n, v = (a->sq[q] - a->n * m * m) / (a->n - 1);
+    return v > 0 ? sqrt(v) : 0;
+}
+
+/* ranking.txt (and the terminal): per criterion, the combinations sorted
+ * by the mean ARI of the readout rank_by names (ties: the ring arcs, then
+ * the order of the spec), every readout's mean and sd over trials beside
+ * it, and the sort said in the file; agg is freed. 0, or -1 said. */
+static int write_ranking(const spec_t *s, const char *dir, agg_t *agg, int nc)
 {
     char path[4200], err[SODNF_PATH_MAX + 256];
     sodnf_outfile_t ro;
@@ -496,36 +539,37 @@ static int write_ranking(const spec_t *s, const char *dir, double (*agg)[8], int
         free(agg);
         return -1;
     }
-    int ncr = s->ncrit ? s->ncrit : 1;
+    int ncr = s->ncrit ? s->ncrit : 1, rb = s->rank_by;
     for (int k = 0; k < ncr; k++) {
-        /* order the combinations by mean agreement, then ring ARI */
         int *ord = cli_xrealloc("sodnf-sweep", NULL, (size_t)nc, sizeof(int));
         for (int c = 0; c < nc; c++)
             ord[c] = c;
-        for (int i = 0; i < nc; i++)
+        for (int i = 0; i < nc; i++) /* stable: a later combination moves up only when better */
             for (int j = i + 1; j < nc; j++) {
-                double *a = agg[(size_t)ord[i] * ncr + k], *b = agg[(size_t)ord[j] * ncr + k];
-                double sa = a[6] ? a[0] / a[6] : -1, sb = b[6] ? b[0] / b[6] : -1;
-                double ra = a[6] ? a[4] / a[6] : -1, rb = b[6] ? b[4] / b[6] : -1;
-                if (sb > sa || (sb == sa && rb > ra)) {
+                const agg_t *x = &agg[(size_t)ord[i] * ncr + k], *y = &agg[(size_t)ord[j] * ncr + k];
+                double sx = rb_mean(x, rb), sy = rb_mean(y, rb), rx = rb_mean(x, RB_RING), ry = rb_mean(y, RB_RING);
+                if (sy > sx || (sy == sx && ry > rx) || (sy == sx && ry == rx && ord[j] < ord[i])) {
                     int t = ord[i];
                     ord[i] = ord[j];
                     ord[j] = t;
                 }
             }
         for (FILE *o2 = r; o2; o2 = o2 == r ? stdout : NULL) {
-            fprintf(o2, "ranking by %s (%d combinations x %d trials, mean over trials):\n",
-                    s->ncrit ? s->crit[k] : "label", nc, s->trials);
-            fprintf(o2, "  %4s %9s %6s %7s %6s %8s %8s  %s\n", "rank", "agreement", "exact", "success", "groups",
-                    "ARI_grp", "ARI_ring", "parameters");
+            fprintf(o2, "ranking by %s (%d combinations x %d trials): sorted by the mean ARI of %s (rank_by = %s; "
+                        "ties: the ring arcs); every readout's ARI as mean +- sd over the trials\n",
+                    s->ncrit ? s->crit[k] : "label", nc, s->trials, rb_what[rb], rb_names[rb]);
+            fprintf(o2, "  %4s %15s %15s %15s %15s %9s %6s  %s\n", "rank", "ring arcs", "k-free places",
+                    "online places", "own groups", "agreement", "groups", "parameters");
             for (int i = 0; i < nc && i < 20; i++) {
-                double *a = agg[(size_t)ord[i] * ncr + k];
-                if (!a[6])
+                const agg_t *a = &agg[(size_t)ord[i] * ncr + k];
+                if (!a->n)
                     continue;
-                char name[2048];
+                char name[2048], cell[RB_N][32];
                 combo_name(s, ord[i], name, sizeof name);
-                fprintf(o2, "  %4d %8.0f%% %6.2f %7.3f %6.1f %8.3f %8.3f  %s\n", i + 1, 100 * a[0] / a[6], a[1] / a[6],
-                        a[2] / a[6], a[7] / a[6], a[3] / a[6], a[4] / a[6], name);
+                for (int q = 0; q < RB_N; q++)
+                    snprintf(cell[q], sizeof cell[q], "%.3f +- %.3f", rb_mean(a, q), rb_sd(a, q));
+                fprintf(o2, "  %4d %15s %15s %15s %15s %8.0f%% %6.1f  %s\n", i + 1, cell[RB_RING], cell[RB_PLACES],
+                        cell[RB_ONLINE], cell[RB_GROUPS], 100 * a->agree / a->n, a->groups / a->n, name);
             }
             fprintf(o2, "\n");
         }
@@ -552,8 +596,9 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
         cli_eprintf("sodnf-sweep: %s\n", err);
         return -1;
     }
-    fprintf(out, "combination,parameters,trial,criterion,agreement,exact,success,groups,ari_groups,ari_ring,nmi_ring\n");
-    double (*agg)[8] = cli_xrealloc("sodnf-sweep", NULL, (size_t)nc * (s->ncrit ? s->ncrit : 1), sizeof *agg);
+    fprintf(out, "combination,parameters,trial,criterion,agreement,exact,success,groups,ari_groups,ari_ring,nmi_ring,"
+                 "ari_places,ari_online\n");
+    agg_t *agg = cli_xrealloc("sodnf-sweep", NULL, (size_t)nc * (s->ncrit ? s->ncrit : 1), sizeof *agg);
     memset(agg, 0, (size_t)nc * (s->ncrit ? s->ncrit : 1) * sizeof *agg);
     for (int c = 0; c < nc; c++)
         for (int t = 0; t < s->trials; t++) {
@@ -599,7 +644,9 @@ int main(int argc, char **argv)
         "usage: sodnf-sweep SPEC --vectors V.svec --out DIR [-j N] [--emit parallel|slurm] [--merge]\n"
         "  SPEC                  lines 'key = v1 v2 ...' for any engine or vector key, and\n"
         "                        mode = grid|each, trials = N, passes = N,\n"
-        "                        score_from = half|N, criterion = NAME[=MAP]\n"
+        "                        score_from = half|N, criterion = NAME[=MAP],\n"
+        "                        rank_by = ring|places|online|groups (the readout the\n"
+        "                        ranking sorts by, default ring)\n"
         "  --vectors V.svec      the precomputed vectors (sodnf-trial --make)\n"
         "  --out DIR             where jobs, results and rankings go (resumable)\n"
         "  -j N                  trials run at once (default 1)\n"
