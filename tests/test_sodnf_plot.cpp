@@ -59,12 +59,30 @@ static void test_centroid_picture(void **)
     }
     // low (100) lowest, then mid (300), then high (500)
     assert_true(rows[1] > rows[2] && rows[2] > rows[0]);
-    // and in proportion: the plotting area is rows 34..313 for 0..600
+    // and in proportion: the plotting area is rows 34..313 for the ring
+    // and a margin of 8 % past both ends (-48..648: the seam shown)
     const double sorted_centre[3] = {centre[2], centre[0], centre[1]};
     for (int k = 0; k < 3; k++) {
-        double expect = 34 + (1 - sorted_centre[k] / 600.0) * (360 - 34 - 46 - 1);
+        double expect = 34 + (1 - (sorted_centre[k] + 48) / 696.0) * (360 - 34 - 46 - 1);
         assert_true(std::fabs(rows[k] - expect) < 4);
     }
+    // a label at 595, next to the seam, is drawn there and again past 0
+    // (at -5): its colour in the top and in the bottom margin
+    f = std::fopen(csv.c_str(), "w");
+    std::fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+    for (int t = 0; t < 30; t++)
+        std::fprintf(f, "%d,%d,seam,1,595,595,44,1.2,600\n", t, t * 1000);
+    std::fclose(f);
+    assert_int_equal(run(bin("sodnf-plot") + " centroids " + csv + " -o " + png + " --width 640 --height 360 2>/dev/null"), 0);
+    img = cv::imread(png);
+    int top = 0, bottom = 0;
+    for (int y = 0; y < img.rows; y++)
+        for (int x = 0; x < img.cols - 146; x++) {
+            cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+            if (std::abs(p[0] - kCol[0][0]) < 8 && std::abs(p[1] - kCol[0][1]) < 8 && std::abs(p[2] - kCol[0][2]) < 8)
+                (y < 180 ? top : bottom)++;
+        }
+    assert_true(top >= 20 && bottom >= 20);
 }
 
 // An unlabelled table is drawn by the daemon's places: place 0 (the

@@ -55,17 +55,22 @@ struct Frame {
     }
 };
 
+// Fonts grow with the picture: 1 at the default 1000 x 500
+double g_font = 1.0;
+
 void text(cv::Mat &img, const std::string &s, cv::Point p, double scale = 0.42, int thick = 1)
 {
-    cv::putText(img, s, p, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), thick, cv::LINE_AA);
+    cv::putText(img, s, p, cv::FONT_HERSHEY_SIMPLEX, scale * g_font, cv::Scalar(0, 0, 0), thick, cv::LINE_AA);
 }
 
 Frame axes(int w, int h, const std::string &title, const std::string &xl, const std::string &yl,
            double x0, double x1, double y0, double y1, int legend_w)
 {
     Frame f;
+    g_font = std::max(1.0, std::min(w / 1000.0, h / 500.0));
     f.img = cv::Mat(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-    int left = 64, right = legend_w + 16, top = 34, bottom = 46;
+    int left = (int)(64 * g_font), right = (int)((legend_w + 16) * g_font), top = (int)(34 * g_font),
+        bottom = (int)(46 * g_font);
     f.area = cv::Rect(left, top, std::max(10, w - left - right), std::max(10, h - top - bottom));
     f.x0 = x0;
     f.x1 = x1 > x0 ? x1 : x0 + 1;
@@ -84,10 +89,14 @@ Frame axes(int w, int h, const std::string &title, const std::string &xl, const 
         int py = f.y(v);
         cv::line(f.img, {f.area.x - 4, py}, {f.area.x, py}, cv::Scalar(0, 0, 0));
         cv::line(f.img, {f.area.x + 1, py}, {f.area.x + f.area.width - 2, py}, cv::Scalar(235, 235, 235));
-        std::snprintf(buf, sizeof buf, "%g", v);
+        std::snprintf(buf, sizeof buf, "%g", v + 0.0); /* no "-0" */
         text(f.img, buf, {f.area.x - 8 - 8 * (int)std::strlen(buf), py + 4});
     }
-    text(f.img, title, {left, 22}, 0.55, 1);
+    // the title fits: smaller until it does
+    double ts_ = 0.55;
+    while (ts_ > 0.3 && cv::getTextSize(title, cv::FONT_HERSHEY_SIMPLEX, ts_ * g_font, 1, nullptr).width > w - left - 8)
+        ts_ -= 0.025;
+    text(f.img, title, {left, (int)(22 * g_font)}, ts_, 1);
     text(f.img, xl, {f.area.x + f.area.width / 2 - 4 * (int)xl.size(), h - 10});
     // the y label, written rotated
     cv::Size ts = cv::getTextSize(yl, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, nullptr);
@@ -105,16 +114,42 @@ Frame axes(int w, int h, const std::string &title, const std::string &xl, const 
 // every plot of this kind has (returns the y of the first of them).
 int legend(Frame &f, const std::vector<std::string> &names, const std::vector<int> &cols, int reserve = 0)
 {
-    int x = f.area.x + f.area.width + 10, y = f.area.y + 6;
-    size_t shown = std::min<size_t>(names.size(), (size_t)std::max(1, (f.area.height - 10) / 16 - reserve));
-    for (size_t i = 0; i < shown; i++, y += 16) {
-        cv::rectangle(f.img, cv::Rect(x, y, 10, 10), colour(cols[i]), cv::FILLED);
+    int step = (int)(16 * g_font), x = f.area.x + f.area.width + 10, y = f.area.y + 6;
+    size_t shown = std::min<size_t>(names.size(), (size_t)std::max(1, (f.area.height - 10) / step - reserve));
+    for (size_t i = 0; i < shown; i++, y += step) {
+        sodnf_mark(f.img, {x + 5, y + step / 3}, cols[i], (int)(4 * g_font));
         std::string s = names[i].size() > 16 ? names[i].substr(0, 15) + "~" : names[i];
         if (i + 1 == shown && shown < names.size())
             s = "... +" + std::to_string(names.size() - shown + 1);
-        text(f.img, s, {x + 14, y + 9});
+        text(f.img, s, {x + (int)(14 * g_font), y + step / 2 + 1});
     }
     return y + 6;
+}
+
+// The ring wraps: neuron N - 1 is neuron 0's neighbour. A time plot of
+// positions shows a margin past both ends (MARGIN of the ring) with the
+// marks near one end repeated past the other, and the seam marked.
+const double MARGIN = 0.08;
+
+void seam(Frame &f, int N)
+{
+    for (int e = 0; e <= 1; e++) {
+        int py = f.y(e * N);
+        for (int x = f.area.x; x < f.area.x + f.area.width; x += 8)
+            cv::line(f.img, {x, py}, {std::min(x + 4, f.area.x + f.area.width - 1), py}, cv::Scalar(90, 90, 90));
+    }
+    text(f.img, "ring seam: 0 = " + std::to_string(N) + " (marks near it shown on both sides)",
+         {f.area.x + 6, f.y(N) - 4}, 0.36);
+}
+
+// t at position c (neurons), and again across the seam when c is near it
+template <class Draw> void on_ring(double c, int N, Draw draw)
+{
+    draw(c);
+    if (c < MARGIN * N)
+        draw(c + N);
+    if (c > (1 - MARGIN) * N)
+        draw(c - N);
 }
 
 // A place's colour is its id's (as sodnf-view draws it); a label's its
@@ -213,11 +248,14 @@ int plot_centroids(const Opts &o)
                                         : o.title;
     char sub[96];
     std::snprintf(sub, sizeof sub, "  (%d presentations, %d without a peak)", c.n, invalid);
-    Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, 0, N, 130);
+    Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, -MARGIN * N,
+                   (1 + MARGIN) * N, 130);
+    seam(f, N);
+    int r = std::max(2, (int)(2 * g_font));
     for (int t = 0; t < c.n; t++) {
         int k = pp[t] >= 0 ? colour_index(by, pn, pp[t]) : -1;
         if (c.valid[t])
-            cv::circle(f.img, {f.x(t), f.y(c.centre[t])}, 2, colour(k), cv::FILLED, cv::LINE_AA);
+            on_ring(c.centre[t], N, [&](double y) { sodnf_mark(f.img, {f.x(t), f.y(y)}, k, r); });
         else // no peak: a grey tick under the axis
             cv::line(f.img, {f.x(t), f.area.y + f.area.height - 4}, {f.x(t), f.area.y + f.area.height - 1},
                      cv::Scalar(150, 150, 150));
@@ -246,19 +284,23 @@ struct Band {
 void on_band(int t, int pop, double lo, double hi, int stable, void *user)
 {
     Band *b = static_cast<Band *>(user);
+    if (b->group[pop] < 0) /* ignored by the analysis: not what the eye should see */
+        return;
     cv::Scalar col = colour(b->group[pop]);
     if (!stable)
         col = col * 0.5 + cv::Scalar(127, 127, 127);
-    // unwrapped [lo, hi] may cross the ring's ends: draw the parts on the ring
+    // unwrapped [lo, hi] may cross the ring's ends: draw it, and its part
+    // within the margin past the other end (the plot shows the seam)
+    double lo_ = -MARGIN * b->N, hi_ = (1 + MARGIN) * b->N;
     for (int shift = -1; shift <= 1; shift++) {
         double a = lo + shift * b->N, z = hi + shift * b->N;
-        if (z < 0 || a > b->N)
+        if (z < lo_ || a > hi_)
             continue;
         // from this evaluation to the next, at least 3 px tall so narrow
         // areas stay visible
         int right = b->f->area.x + b->f->area.width - 1;
         int x0 = b->f->x(t), x1 = std::min(right, std::max(x0, b->f->x(t + 1) - 1));
-        int ya = b->f->y(std::max(0.0, a)), yz = b->f->y(std::min<double>(b->N, z));
+        int ya = b->f->y(std::max(lo_, a)), yz = b->f->y(std::min(hi_, z));
         if (ya - yz < 3) {
             ya += 1;
             yz -= 1;
@@ -295,30 +337,33 @@ int plot_groups(const Opts &o)
                                         : o.title;
     char sub[64];
     std::snprintf(sub, sizeof sub, "  (%d groups)", r.ngroups);
-    Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, 0,
-                   c.field_size[0], 130);
-    Band b{&f, g.data(), c.field_size[0]};
+    int N = c.field_size[0];
+    Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, -MARGIN * N,
+                   (1 + MARGIN) * N, 150);
+    Band b{&f, g.data(), N};
     sodnf_group_analyse(&o.gp, &in, &r, on_band, &b);
+    seam(f, N);
     for (int t = 0; t < c.n; t++)
         if (c.valid[t] && pop[t] >= 0)
-            cv::circle(f.img, {f.x(t), f.y(c.centre[t])}, 1, cv::Scalar(0, 0, 0), cv::FILLED);
+            on_ring(c.centre[t], N, [&](double y) { cv::circle(f.img, {f.x(t), f.y(y)}, 1, cv::Scalar(0, 0, 0), cv::FILLED); });
     std::vector<std::string> names;
     std::vector<int> cols;
     for (int i = 0; i < npop; i++) {
-        names.push_back(std::string(pops[i]) + (g[i] < 0 ? " (ignored)" : " -> " + std::to_string(g[i] + 1)));
+        names.push_back(std::string(pops[i]) + (g[i] < 0 ? ": ignored" : ": group " + std::to_string(g[i] + 1)));
         cols.push_back(g[i]);
         std::free(pops[i]);
     }
     std::free(pops);
-    int y = legend(f, names, cols, 3);
-    // the other marks: pale bands, the dots
-    int x = f.area.x + f.area.width + 10;
+    int y = legend(f, names, cols, 4);
+    // the other marks, in plain words: pale bands, the dots, what is left out
+    int x = f.area.x + f.area.width + 10, step = (int)(16 * g_font);
     cv::Scalar pale = colour(0) * 0.5 + cv::Scalar(127, 127, 127);
     cv::rectangle(f.img, cv::Rect(x, y, 10, 10), pale, cv::FILLED);
-    text(f.img, "pale: not stable", {x + 14, y + 9});
-    text(f.img, "then (k_disp)", {x + 14, y + 25});
-    cv::circle(f.img, {x + 5, y + 37}, 1, cv::Scalar(0, 0, 0), cv::FILLED);
-    text(f.img, "a centroid", {x + 14, y + 41});
+    text(f.img, "pale: still moving", {x + 14, y + 9});
+    text(f.img, "(not settled yet)", {x + 14, y + 9 + step});
+    cv::circle(f.img, {x + 5, y + 2 * step + 5}, 1, cv::Scalar(0, 0, 0), cv::FILLED);
+    text(f.img, "a presentation", {x + 14, y + 2 * step + 9});
+    text(f.img, "ignored: not drawn", {x + 14, y + 3 * step + 9});
     sodnf_group_free(&r);
     sodnf_centroids_free(&c);
     return save(o, f.img);
