@@ -83,6 +83,25 @@ static void test_centroid_picture(void **)
                 (y < 180 ? top : bottom)++;
         }
     assert_true(top >= 20 && bottom >= 20);
+    // --names: the legend shows the names (the picture differs there, the
+    // plot does not); a names file that cannot be read is refused
+    std::string names = dir + "/names.csv", named = dir + "/named.png";
+    f = std::fopen(names.c_str(), "w");
+    std::fprintf(f, "seam,the one next to the seam\n");
+    std::fclose(f);
+    assert_int_equal(run(bin("sodnf-plot") + " centroids " + csv + " -o " + named + " --names " + names +
+                         " --width 640 --height 360 2>/dev/null"),
+                     0);
+    cv::Mat img2 = cv::imread(named);
+    assert_false(img2.empty());
+    int legend_diff = 0;
+    for (int y = 0; y < img.rows; y++)
+        for (int x = img.cols - 120; x < img.cols; x++)
+            legend_diff += img.at<cv::Vec3b>(y, x) != img2.at<cv::Vec3b>(y, x);
+    assert_true(legend_diff > 20);
+    assert_int_not_equal(run(bin("sodnf-plot") + " centroids " + csv + " -o " + named + " --names " + dir +
+                             "/no-such.csv 2>/dev/null"),
+                         0);
 }
 
 // An unlabelled table is drawn by the daemon's places: place 0 (the

@@ -57,6 +57,8 @@ struct Frame {
 
 // Fonts grow with the picture: 1 at the default 1000 x 500
 double g_font = 1.0;
+// a legend's entries are cut to this many characters (more with --names)
+size_t g_legend_chars = 16;
 
 void text(cv::Mat &img, const std::string &s, cv::Point p, double scale = 0.42, int thick = 1)
 {
@@ -118,7 +120,7 @@ int legend(Frame &f, const std::vector<std::string> &names, const std::vector<in
     size_t shown = std::min<size_t>(names.size(), (size_t)std::max(1, (f.area.height - 10) / step - reserve));
     for (size_t i = 0; i < shown; i++, y += step) {
         sodnf_mark(f.img, {x + 5, y + step / 3}, cols[i], (int)(4 * g_font));
-        std::string s = names[i].size() > 16 ? names[i].substr(0, 15) + "~" : names[i];
+        std::string s = names[i].size() > g_legend_chars ? names[i].substr(0, g_legend_chars - 1) + "~" : names[i];
         if (i + 1 == shown && shown < names.size())
             s = "... +" + std::to_string(names.size() - shown + 1);
         text(f.img, s, {x + (int)(14 * g_font), y + step / 2 + 1});
@@ -166,7 +168,15 @@ struct Opts {
     int w = 1000, h = 500, from = 0, count = 8;
     std::string title, out, input, mode;
     sodnf_group_params_t gp;
+    sodnf_labelmap_t names{}; /* --names: label -> the name a legend shows */
 };
+
+/* A legend's name for a population: its --names name, else itself */
+std::string shown_name(const Opts &o, const char *label)
+{
+    const char *n = o.names.n ? sodnf_labelmap_get(&o.names, label) : nullptr;
+    return n ? n : label;
+}
 
 int fail(const std::string &m)
 {
@@ -233,7 +243,9 @@ int plot_centroids(const Opts &o)
         sodnf_centroids_free(&c);
         return fail("out of memory");
     }
-    std::vector<std::string> names(pn, pn + np);
+    std::vector<std::string> names;
+    for (int i = 0; i < np; i++)
+        names.push_back(shown_name(o, pn[i]));
     bool unlabelled = false;
     for (int t = 0; t < c.n; t++) {
         invalid += !c.valid[t];
@@ -249,7 +261,7 @@ int plot_centroids(const Opts &o)
     char sub[96];
     std::snprintf(sub, sizeof sub, "  (%d presentations, %d without a peak)", c.n, invalid);
     Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, -MARGIN * N,
-                   (1 + MARGIN) * N, 130);
+                   (1 + MARGIN) * N, o.names.n ? 210 : 130);
     seam(f, N);
     int r = std::max(2, (int)(2 * g_font));
     for (int t = 0; t < c.n; t++) {
@@ -339,7 +351,7 @@ int plot_groups(const Opts &o)
     std::snprintf(sub, sizeof sub, "  (%d groups)", r.ngroups);
     int N = c.field_size[0];
     Frame f = axes(o.w, o.h, title + sub, "presentation", "field position (neuron)", 0, c.n - 1, -MARGIN * N,
-                   (1 + MARGIN) * N, 150);
+                   (1 + MARGIN) * N, o.names.n ? 230 : 150);
     Band b{&f, g.data(), N};
     sodnf_group_analyse(&o.gp, &in, &r, on_band, &b);
     seam(f, N);
@@ -349,7 +361,9 @@ int plot_groups(const Opts &o)
     std::vector<std::string> names;
     std::vector<int> cols;
     for (int i = 0; i < npop; i++) {
-        names.push_back(std::string(pops[i]) + (g[i] < 0 ? ": ignored" : ": group " + std::to_string(g[i] + 1)));
+        /* the group first: a long name is what gets cut */
+        names.push_back((g[i] < 0 ? std::string("ignored: ") : "group " + std::to_string(g[i] + 1) + ": ") +
+                        shown_name(o, pops[i]));
         cols.push_back(g[i]);
         std::free(pops[i]);
     }
@@ -444,6 +458,8 @@ const char usage[] =
     "  -o OUT.png             the picture to write\n"
     "  --width W --height H   picture size in pixels (default 1000 x 500)\n"
     "  --title T              title (default: what and from where)\n"
+    "  --names FILE           'label,name' lines: the legend shows each label's name\n"
+    "                         (sodnf-sim --maps writes scenario_name.csv)\n"
     "  --from N --count N     field: the presentations shown (default 0, 8)\n";
 
 } // namespace
@@ -470,6 +486,12 @@ int main(int argc, char **argv)
         } else if (cli_opt(&cl, "title", &v)) {
             if (v)
                 o.title = v;
+        } else if (cli_opt(&cl, "names", &v)) {
+            char err[1024];
+            g_legend_chars = 28;
+            sodnf_labelmap_free(&o.names);
+            if (v && cli_readable(&cl, "--names", v) == 0 && sodnf_labelmap_read(v, &o.names, err, sizeof err) < 0)
+                cli_fail(&cl, "--names %s: %s", v, err);
         } else if (cli_positional(&cl, &v)) {
             if (o.mode.empty())
                 o.mode = v;

@@ -61,8 +61,10 @@ static int write_maps(const char *dir)
 {
     if (mkdir(dir, 0755) != 0 && errno != EEXIST)
         return -1;
-    const char *names[4] = {"position", "object", "obstacle", "target"};
-    for (int m = 0; m < 4; m++) {
+    /* name: "a: SC at CP1" (the label kept in front, so a picture's legend
+     * still matches the tables), for --names */
+    const char *names[5] = {"position", "object", "obstacle", "target", "name"};
+    for (int m = 0; m < 5; m++) {
         char path[4096];
         snprintf(path, sizeof path, "%s/scenario_%s.csv", dir, names[m]);
         char err[SODNF_PATH_MAX + 256];
@@ -81,8 +83,10 @@ static int write_maps(const char *dir)
                 fprintf(f, "%s,%s\n", s->label, s->object);
             else if (m == 2)
                 fprintf(f, "%s,%s\n", s->label, s->obstacle);
-            else
+            else if (m == 3)
                 fprintf(f, "%s,%s at %s\n", s->label, s->object, s->position);
+            else
+                fprintf(f, "%s,%s: %s\n", s->label, s->label, s->name);
         }
         if (sodnf_outfile_commit(&of, err, sizeof err) < 0) {
             cli_eprintf("sodnf-sim: %s\n", err);

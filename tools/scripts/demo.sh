@@ -45,8 +45,8 @@ awk -F, -v OFS=, '/^#/ { print; next }
 "$bin/sodnf-group" "$d/unlabelled.csv" --assign "$d/places.csv" | sed -n '/^trial/,$p' | head -n 40
 
 echo "== 6. pictures"
-"$bin/sodnf-plot" centroids "$d/centroids.csv" -o "$d/centroids.png" --title "centroid of every presentation, by scenario (make demo)"
-"$bin/sodnf-plot" groups "$d/centroids.csv" -o "$d/groups.png"
+"$bin/sodnf-plot" centroids "$d/centroids.csv" -o "$d/centroids.png" --names "$d/maps/scenario_name.csv" --title "centroid of every presentation, by scenario (make demo)"
+"$bin/sodnf-plot" groups "$d/centroids.csv" -o "$d/groups.png" --names "$d/maps/scenario_name.csv"
 "$bin/sodnf-plot" centroids "$d/unlabelled.csv" -o "$d/places.png" --title "centroid of every presentation, by the daemon's place (make demo)"
 "$bin/sodnf-plot" field "$d/out.lcmlog" -o "$d/field.png" --from 20 --count 6
 "$bin/sodnf-view" --replay "$d/out.lcmlog" --snapshot "$d/view" --every "$n" 2>&1 | sed 's/^/   /'
