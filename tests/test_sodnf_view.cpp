@@ -78,9 +78,10 @@ static void test_replay_snapshots(void **)
     cv::Mat img = cv::imread(sp);
     // the ring panel: right half of the top half
     int W = 1000, H = 700, w2 = W / 2, h2 = H / 2;
-    // (its legend takes 76 px at the panel's foot)
-    double cx = w2 + (W - w2) / 2.0, cy = 30 + (h2 - 40 - 76) / 2;
-    double R = std::min(W - w2, h2 - 40 - 76) / 2.0 - 30, a = 2 * M_PI * centre / n - M_PI / 2;
+    // (its legend takes 76 px at the panel's foot, the label list 120 px
+    // at its right; 40 px round the ring for the place labels and indices)
+    double cx = w2 + (W - w2 - 120) / 2, cy = 30 + (h2 - 40 - 76) / 2;
+    double R = std::min(W - w2 - 120, h2 - 40 - 76) / 2.0 - 40, a = 2 * M_PI * centre / n - M_PI / 2;
     int x = (int)lround(cx + R * cos(a)), y = (int)lround(cy + R * sin(a));
     cv::Vec3b px = img.at<cv::Vec3b>(y, x);
     if (!(px[0] > 240 && px[1] > 240 && px[2] > 240))

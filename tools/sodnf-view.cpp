@@ -15,6 +15,7 @@
 // field channel's rate (field_max_rate), and the viewer's subscriptions
 // have small queues, so what it cannot draw in time is dropped, not queued.
 // Keys in the window: space pauses, s saves a PNG, q or Esc quits.
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -53,6 +54,7 @@ const char usage[] =
     "  --every N            a snapshot after every N presentations (default 1)\n"
     "  --width W --height H picture size (default 1200 x 800)\n"
     "  --history N          presentations kept on the ring (default 600)\n"
+    "  --names FILE         'label,name' lines: the label list shows names (sodnf-sim --maps)\n"
     "  --field_channel CH --centroid_channel CH --angles_channel CH --status_channel CH\n"
     "  --places_channel CH  (default SODNF_PLACES: the daemon's place table, drawn on the ring)\n"
     "  keys in the window: space pause, s save a PNG, q or Esc quit\n";
@@ -82,6 +84,7 @@ struct View {
     std::deque<Centroid> cens;
     std::map<std::string, int> labels;
     std::vector<std::string> label_names;
+    sodnf_labelmap_t names{}; // --names: label -> the name the list shows
     // each arm's latest angles ([0] right, [1] left: one message per arm)
     double theta[2][7] = {{0}};
     unsigned mask[2] = {0, 0};
@@ -197,9 +200,24 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
     }
     if (v.n_som <= 0)
         return;
-    // the ring above the legend (76 px at the panel's foot)
-    cv::Point c(r.x + r.width / 2, r.y + 30 + (r.height - 40 - 76) / 2);
-    double R = std::max(20.0, std::min(r.width, r.height - 40 - 76) / 2.0 - 30);
+    // the label list at the right, as wide as its longest entry; the ring
+    // centred in what is left, above the legend (76 px at the panel's foot)
+    std::vector<std::pair<std::string, int>> shown;
+    int listw = 0;
+    for (size_t i = 0; i < v.label_names.size(); i++) {
+        const char *nm = v.names.n ? sodnf_labelmap_get(&v.names, v.label_names[i].c_str()) : nullptr;
+        shown.emplace_back(nm ? nm : v.label_names[i], (int)i);
+        listw = std::max(listw, cv::getTextSize(shown.back().first, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, nullptr).width);
+    }
+    std::sort(shown.begin(), shown.end());
+    // a fixed width (the ring's place does not move as labels arrive):
+    // 120 px, a third of the panel with --names
+    (void)listw;
+    listw = v.names.n ? r.width / 3 : 120;
+    cv::Point c(r.x + (r.width - listw) / 2, r.y + 30 + (r.height - 40 - 76) / 2);
+    // room round the ring for the place labels and the neuron indices
+    // (R + 36 at most): none of them reaches the legend
+    double R = std::max(20.0, std::min(r.width - listw, r.height - 40 - 76) / 2.0 - 40);
     cv::circle(img, c, (int)R, {90, 90, 90}, 1, cv::LINE_AA);
     for (int q = 0; q < 4; q++) { // neuron indices round the ring
         char nb[16];
@@ -234,6 +252,7 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
     }
     // the daemon's places: a tick outside the ring at each centre, its id,
     // and an arc of +- its spread; dormant places (not seen lately) grey
+    std::vector<cv::Point> drawn;
     for (auto &pl : v.places) {
         cv::Scalar col = pl.active ? sodnf_colour(pl.id) : cv::Scalar(120, 120, 120);
         double half = std::max(2.0, pl.width);
@@ -241,7 +260,18 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
             cv::circle(img, ring_point(c, R + 4, pl.centre + e, v.n_som), 1, col, -1);
         cv::line(img, ring_point(c, R - 4, pl.centre, v.n_som), ring_point(c, R + 8, pl.centre, v.n_som), col, 2,
                  cv::LINE_AA);
-        cv::Point t = ring_point(c, R + 22, pl.centre, v.n_som);
+        // the id outside the tick; a label that would overlap one drawn
+        // already steps further out (nearby places: P10, P14, P15)
+        cv::Point t;
+        for (int step = 0; step < 4; step++) {
+            t = ring_point(c, R + 22 + 11 * step, pl.centre, v.n_som);
+            bool clash = false;
+            for (auto &q : drawn)
+                clash |= std::abs(q.x - t.x) < 26 && std::abs(q.y - t.y) < 12;
+            if (!clash)
+                break;
+        }
+        drawn.push_back(t);
         text(img, "P" + std::to_string(pl.id), {t.x - 8, t.y + 4}, 0.38, col);
     }
     // every centroid, the later ones further in
@@ -273,11 +303,13 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
                       last.valid ? "centre" : "no valid peak", last.centre, where, nov);
         text(img, buf, {r.x + 8, r.y + r.height - 2}, 0.4);
     }
+    // the labels sorted (each in its own colour, its index in order of
+    // first appearance as every picture has it), named with --names
     int y = r.y + 40;
-    for (size_t i = 0; i < v.label_names.size() && i < 16; i++, y += 16) {
+    for (size_t i = 0; i < shown.size() && i < 16; i++, y += 16) {
         char safe[64];
-        text(img, sodnf_text_safe(v.label_names[i].c_str(), safe, sizeof safe), {r.x + r.width - 120, y}, 0.4,
-             sodnf_colour((int)i));
+        text(img, sodnf_text_safe(shown[i].first.c_str(), safe, sizeof safe), {r.x + r.width - listw + 4, y}, 0.4,
+             sodnf_colour(shown[i].second));
     }
 }
 
@@ -537,8 +569,16 @@ int main(int argc, char **argv)
               cli_opt_int(&cl, "height", 300, 8000, &v.H) || cli_opt_int(&cl, "history", 1, 100000, &v.history) ||
               cli_opt(&cl, "field_channel", &ch.field) || cli_opt(&cl, "centroid_channel", &ch.centroid) ||
               cli_opt(&cl, "angles_channel", &ch.angles) || cli_opt(&cl, "status_channel", &ch.status) ||
-              cli_opt(&cl, "places_channel", &ch.places)))
-            cli_param(&cl);
+              cli_opt(&cl, "places_channel", &ch.places))) {
+            const char *nv = nullptr;
+            if (cli_opt(&cl, "names", &nv)) {
+                char err[1024];
+                sodnf_labelmap_free(&v.names);
+                if (nv && cli_readable(&cl, "--names", nv) == 0 && sodnf_labelmap_read(nv, &v.names, err, sizeof err) < 0)
+                    cli_fail(&cl, "--names %s: %s", nv, err);
+            } else
+                cli_param(&cl);
+        }
     if (cli_end(&cl) != 0)
         return cli_exit(&cl);
     // what each empty panel is waiting for, by the channels it listens to
