@@ -102,6 +102,29 @@ static void test_centroid_picture(void **)
     assert_int_not_equal(run(bin("sodnf-plot") + " centroids " + csv + " -o " + named + " --names " + dir +
                              "/no-such.csv 2>/dev/null"),
                          0);
+    // OUT.svg: the same picture as vectors: one disc per presentation at
+    // the seam (30) and again past it (30), the named legend, the seam said
+    std::string svg = dir + "/c.svg";
+    assert_int_equal(run(bin("sodnf-plot") + " centroids " + csv + " -o " + svg + " --names " + names + " 2>/dev/null"), 0);
+    f = std::fopen(svg.c_str(), "r");
+    assert_non_null(f);
+    std::string t;
+    char chunk[4096];
+    size_t got;
+    while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0)
+        t.append(chunk, got);
+    std::fclose(f);
+    assert_int_equal(t.compare(0, 5, "<?xml"), 0);
+    assert_true(t.find("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"1000\" height=\"500\"") != std::string::npos);
+    assert_true(t.find(">the one next to the seam</text>") != std::string::npos);
+    assert_true(t.find("ring seam: 0 = 600") != std::string::npos);
+    assert_true(t.size() > 8 && t.compare(t.size() - 7, 7, "</svg>\n") == 0);
+    size_t discs = 0;
+    for (size_t at = t.find("<circle"); at != std::string::npos; at = t.find("<circle", at + 1))
+        discs++;
+    assert_true(discs >= 60); // 30 presentations, each twice, and the legend's
+    // the field's heat map stays a raster
+    assert_int_not_equal(run(bin("sodnf-plot") + " field x.lcmlog -o " + svg + " 2>/dev/null"), 0);
 }
 
 // An unlabelled table is drawn by the daemon's places: place 0 (the

@@ -12,6 +12,8 @@
 //                                           field_t snapshots (Figure 3.1)
 // Options: --width W --height H --title T --from N --count N (field: the
 // presentations to show), and the analysis keys of sodnf-group (groups).
+#include <cstdarg>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -60,9 +62,91 @@ double g_font = 1.0;
 // a legend's entries are cut to this many characters (more with --names)
 size_t g_legend_chars = 16;
 
+// -o OUT.svg: every mark drawn is also written as SVG (the same picture,
+// as vectors for a paper); nullptr when the output is a PNG
+std::string *g_svg = nullptr;
+
+std::string svg_rgb(const cv::Scalar &c) // BGR
+{
+    char b[32];
+    std::snprintf(b, sizeof b, "rgb(%d,%d,%d)", (int)c[2], (int)c[1], (int)c[0]);
+    return b;
+}
+
+void svg_add(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+void svg_add(const char *fmt, ...)
+{
+    if (!g_svg)
+        return;
+    char b[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    std::vsnprintf(b, sizeof b, fmt, ap);
+    va_end(ap);
+    *g_svg += b;
+}
+
+std::string xml_escape(const std::string &t)
+{
+    std::string o;
+    for (char ch : t)
+        o += ch == '<' ? "&lt;" : ch == '>' ? "&gt;" : ch == '&' ? "&amp;" : ch == '"' ? "&quot;" : std::string(1, ch);
+    return o;
+}
+
+void d_line(cv::Mat &img, cv::Point a, cv::Point b, const cv::Scalar &c, int thick = 1)
+{
+    cv::line(img, a, b, c, thick, cv::LINE_AA);
+    svg_add("<line x1=\"%d\" y1=\"%d\" x2=\"%d\" y2=\"%d\" stroke=\"%s\" stroke-width=\"%d\"/>\n", a.x, a.y, b.x, b.y,
+            svg_rgb(c).c_str(), thick);
+}
+
+void d_rect(cv::Mat &img, cv::Point a, cv::Point b, const cv::Scalar &c, bool filled)
+{
+    cv::rectangle(img, a, b, c, filled ? cv::FILLED : 1);
+    int x = std::min(a.x, b.x), y = std::min(a.y, b.y), w = std::abs(b.x - a.x) + 1, h = std::abs(b.y - a.y) + 1;
+    if (filled)
+        svg_add("<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" fill=\"%s\"/>\n", x, y, w, h, svg_rgb(c).c_str());
+    else
+        svg_add("<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" fill=\"none\" stroke=\"%s\"/>\n", x, y, w - 1, h - 1,
+                svg_rgb(c).c_str());
+}
+
+void d_circle(cv::Mat &img, cv::Point c, int r, const cv::Scalar &col)
+{
+    cv::circle(img, c, r, col, cv::FILLED, cv::LINE_AA);
+    svg_add("<circle cx=\"%d\" cy=\"%d\" r=\"%d\" fill=\"%s\"/>\n", c.x, c.y, r, svg_rgb(col).c_str());
+}
+
+// a legend's and a plot's mark: sodnf_mark's, and its SVG
+void d_mark(cv::Mat &img, cv::Point c, int i, int r)
+{
+    sodnf_mark(img, c, i, r);
+    if (!g_svg)
+        return;
+    std::string col = svg_rgb(sodnf_colour(i));
+    switch (i < 0 ? 0 : (i / 20) % 4) {
+    case 0: svg_add("<circle cx=\"%d\" cy=\"%d\" r=\"%d\" fill=\"%s\"/>\n", c.x, c.y, r, col.c_str()); break;
+    case 1:
+        svg_add("<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" fill=\"%s\"/>\n", c.x - r, c.y - r, 2 * r + 1,
+                2 * r + 1, col.c_str());
+        break;
+    case 2:
+        svg_add("<polygon points=\"%d,%d %d,%d %d,%d\" fill=\"%s\"/>\n", c.x, c.y - r - 1, c.x - r - 1, c.y + r,
+                c.x + r + 1, c.y + r, col.c_str());
+        break;
+    default:
+        svg_add("<path d=\"M%d %dL%d %dM%d %dL%d %d\" stroke=\"%s\" stroke-width=\"2\"/>\n", c.x - r - 1, c.y - r - 1,
+                c.x + r + 1, c.y + r + 1, c.x - r - 1, c.y + r + 1, c.x + r + 1, c.y - r - 1, col.c_str());
+    }
+}
+
 void text(cv::Mat &img, const std::string &s, cv::Point p, double scale = 0.42, int thick = 1)
 {
     cv::putText(img, s, p, cv::FONT_HERSHEY_SIMPLEX, scale * g_font, cv::Scalar(0, 0, 0), thick, cv::LINE_AA);
+    // Hershey simplex at scale 1 is about 30 px of sans-serif
+    svg_add("<text x=\"%d\" y=\"%d\" font-family=\"sans-serif\" font-size=\"%.1f\">%s</text>\n", p.x, p.y,
+            30 * scale * g_font, xml_escape(s).c_str());
 }
 
 Frame axes(int w, int h, const std::string &title, const std::string &xl, const std::string &yl,
@@ -71,6 +155,12 @@ Frame axes(int w, int h, const std::string &title, const std::string &xl, const 
     Frame f;
     g_font = std::max(1.0, std::min(w / 1000.0, h / 500.0));
     f.img = cv::Mat(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+    if (g_svg) {
+        g_svg->clear();
+        svg_add("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" "
+                "height=\"%d\" viewBox=\"0 0 %d %d\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+                w, h, w, h);
+    }
     int left = (int)(64 * g_font), right = (int)((legend_w + 16) * g_font), top = (int)(34 * g_font),
         bottom = (int)(46 * g_font);
     f.area = cv::Rect(left, top, std::max(10, w - left - right), std::max(10, h - top - bottom));
@@ -78,19 +168,19 @@ Frame axes(int w, int h, const std::string &title, const std::string &xl, const 
     f.x1 = x1 > x0 ? x1 : x0 + 1;
     f.y0 = y0;
     f.y1 = y1 > y0 ? y1 : y0 + 1;
-    cv::rectangle(f.img, f.area, cv::Scalar(0, 0, 0), 1);
+    d_rect(f.img, f.area.tl(), f.area.br() - cv::Point(1, 1), cv::Scalar(0, 0, 0), false);
     double xs = nice_step(f.x1 - f.x0, 8), ys = nice_step(f.y1 - f.y0, 6);
     char buf[64];
     for (double v = std::ceil(f.x0 / xs) * xs; v <= f.x1 + 1e-9; v += xs) {
         int px = f.x(v);
-        cv::line(f.img, {px, f.area.y + f.area.height}, {px, f.area.y + f.area.height + 4}, cv::Scalar(0, 0, 0));
+        d_line(f.img, {px, f.area.y + f.area.height}, {px, f.area.y + f.area.height + 4}, cv::Scalar(0, 0, 0));
         std::snprintf(buf, sizeof buf, "%g", v);
         text(f.img, buf, {px - 4 * (int)std::strlen(buf), f.area.y + f.area.height + 18});
     }
     for (double v = std::ceil(f.y0 / ys) * ys; v <= f.y1 + 1e-9; v += ys) {
         int py = f.y(v);
-        cv::line(f.img, {f.area.x - 4, py}, {f.area.x, py}, cv::Scalar(0, 0, 0));
-        cv::line(f.img, {f.area.x + 1, py}, {f.area.x + f.area.width - 2, py}, cv::Scalar(235, 235, 235));
+        d_line(f.img, {f.area.x - 4, py}, {f.area.x, py}, cv::Scalar(0, 0, 0));
+        d_line(f.img, {f.area.x + 1, py}, {f.area.x + f.area.width - 2, py}, cv::Scalar(235, 235, 235));
         std::snprintf(buf, sizeof buf, "%g", v + 0.0); /* no "-0" */
         text(f.img, buf, {f.area.x - 8 - 8 * (int)std::strlen(buf), py + 4});
     }
@@ -103,12 +193,18 @@ Frame axes(int w, int h, const std::string &title, const std::string &xl, const 
     // the y label, written rotated
     cv::Size ts = cv::getTextSize(yl, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, nullptr);
     cv::Mat lab(ts.height + 8, ts.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+    std::string *svg = g_svg; // the label's picture is not the page's
+    g_svg = nullptr;
     text(lab, yl, {2, ts.height + 2});
+    g_svg = svg;
     cv::Mat rot;
     cv::rotate(lab, rot, cv::ROTATE_90_COUNTERCLOCKWISE);
     int ry = f.area.y + f.area.height / 2 - rot.rows / 2;
     if (ry >= 0 && ry + rot.rows <= h && rot.cols + 2 <= left)
         rot.copyTo(f.img(cv::Rect(2, ry, rot.cols, rot.rows)));
+    svg_add("<text transform=\"translate(%d %d) rotate(-90)\" text-anchor=\"middle\" font-family=\"sans-serif\" "
+            "font-size=\"%.1f\">%s</text>\n",
+            2 + rot.cols - 4, f.area.y + f.area.height / 2, 30 * 0.42, xml_escape(yl).c_str());
     return f;
 }
 
@@ -119,7 +215,7 @@ int legend(Frame &f, const std::vector<std::string> &names, const std::vector<in
     int step = (int)(16 * g_font), x = f.area.x + f.area.width + 10, y = f.area.y + 6;
     size_t shown = std::min<size_t>(names.size(), (size_t)std::max(1, (f.area.height - 10) / step - reserve));
     for (size_t i = 0; i < shown; i++, y += step) {
-        sodnf_mark(f.img, {x + 5, y + step / 3}, cols[i], (int)(4 * g_font));
+        d_mark(f.img, {x + 5, y + step / 3}, cols[i], (int)(4 * g_font));
         std::string s = names[i].size() > g_legend_chars ? names[i].substr(0, g_legend_chars - 1) + "~" : names[i];
         if (i + 1 == shown && shown < names.size())
             s = "... +" + std::to_string(names.size() - shown + 1);
@@ -138,7 +234,7 @@ void seam(Frame &f, int N)
     for (int e = 0; e <= 1; e++) {
         int py = f.y(e * N);
         for (int x = f.area.x; x < f.area.x + f.area.width; x += 8)
-            cv::line(f.img, {x, py}, {std::min(x + 4, f.area.x + f.area.width - 1), py}, cv::Scalar(90, 90, 90));
+            d_line(f.img, {x, py}, {std::min(x + 4, f.area.x + f.area.width - 1), py}, cv::Scalar(90, 90, 90));
     }
     text(f.img, "ring seam: 0 = " + std::to_string(N) + " (marks near it shown on both sides)",
          {f.area.x + 6, f.y(N) - 4}, 0.36);
@@ -197,6 +293,20 @@ int save(const Opts &o, const cv::Mat &img)
         return fail(perr);
     if (sodnf_outfile_begin(&of, o.out.c_str(), in, 1, err, sizeof err) < 0)
         return fail(err);
+    if (g_svg) {
+        *g_svg += "</svg>\n";
+        FILE *sf = std::fopen(of.tmp, "w");
+        bool ok = sf && std::fwrite(g_svg->data(), 1, g_svg->size(), sf) == g_svg->size();
+        ok = (sf && std::fclose(sf) == 0) && ok;
+        if (!ok) {
+            sodnf_outfile_abort(&of);
+            return fail("cannot write " + o.out + ": " + std::strerror(errno ? errno : EIO));
+        }
+        if (sodnf_outfile_commit(&of, err, sizeof err) < 0)
+            return fail(err);
+        cli_eprintf("sodnf-plot: wrote %s (%dx%d, SVG)\n", o.out.c_str(), img.cols, img.rows);
+        return 0;
+    }
     try {
         if (!cv::imwrite(of.tmp, img)) {
             sodnf_outfile_abort(&of);
@@ -267,9 +377,9 @@ int plot_centroids(const Opts &o)
     for (int t = 0; t < c.n; t++) {
         int k = pp[t] >= 0 ? colour_index(by, pn, pp[t]) : -1;
         if (c.valid[t])
-            on_ring(c.centre[t], N, [&](double y) { sodnf_mark(f.img, {f.x(t), f.y(y)}, k, r); });
+            on_ring(c.centre[t], N, [&](double y) { d_mark(f.img, {f.x(t), f.y(y)}, k, r); });
         else // no peak: a grey tick under the axis
-            cv::line(f.img, {f.x(t), f.area.y + f.area.height - 4}, {f.x(t), f.area.y + f.area.height - 1},
+            d_line(f.img, {f.x(t), f.area.y + f.area.height - 4}, {f.x(t), f.area.y + f.area.height - 1},
                      cv::Scalar(150, 150, 150));
     }
     std::vector<int> cols(names.size());
@@ -278,7 +388,7 @@ int plot_centroids(const Opts &o)
     int y = legend(f, names, cols, 2);
     int x = f.area.x + f.area.width + 10;
     if (invalid) { // every mark in the legend
-        cv::line(f.img, {x + 5, y + 4}, {x + 5, y + 10}, cv::Scalar(150, 150, 150));
+        d_line(f.img, {x + 5, y + 4}, {x + 5, y + 10}, cv::Scalar(150, 150, 150));
         text(f.img, "no peak (tick)", {x + 14, y + 9});
     }
     sodnf_csv_free_names(pn, np);
@@ -317,7 +427,7 @@ void on_band(int t, int pop, double lo, double hi, int stable, void *user)
             ya += 1;
             yz -= 1;
         }
-        cv::rectangle(b->f->img, cv::Point(x0, yz), cv::Point(x1, ya), col, cv::FILLED);
+        d_rect(b->f->img, cv::Point(x0, yz), cv::Point(x1, ya), col, true);
     }
 }
 
@@ -357,7 +467,7 @@ int plot_groups(const Opts &o)
     seam(f, N);
     for (int t = 0; t < c.n; t++)
         if (c.valid[t] && pop[t] >= 0)
-            on_ring(c.centre[t], N, [&](double y) { cv::circle(f.img, {f.x(t), f.y(y)}, 1, cv::Scalar(0, 0, 0), cv::FILLED); });
+            on_ring(c.centre[t], N, [&](double y) { d_circle(f.img, {f.x(t), f.y(y)}, 1, cv::Scalar(0, 0, 0)); });
     std::vector<std::string> names;
     std::vector<int> cols;
     for (int i = 0; i < npop; i++) {
@@ -372,10 +482,10 @@ int plot_groups(const Opts &o)
     // the other marks, in plain words: pale bands, the dots, what is left out
     int x = f.area.x + f.area.width + 10, step = (int)(16 * g_font);
     cv::Scalar pale = colour(0) * 0.5 + cv::Scalar(127, 127, 127);
-    cv::rectangle(f.img, cv::Rect(x, y, 10, 10), pale, cv::FILLED);
+    d_rect(f.img, {x, y}, {x + 9, y + 9}, pale, true);
     text(f.img, "pale: still moving", {x + 14, y + 9});
     text(f.img, "(not settled yet)", {x + 14, y + 9 + step});
-    cv::circle(f.img, {x + 5, y + 2 * step + 5}, 1, cv::Scalar(0, 0, 0), cv::FILLED);
+    d_circle(f.img, {x + 5, y + 2 * step + 5}, 1, cv::Scalar(0, 0, 0));
     text(f.img, "a presentation", {x + 14, y + 2 * step + 9});
     text(f.img, "ignored: not drawn", {x + 14, y + 3 * step + 9});
     sodnf_group_free(&r);
@@ -455,7 +565,8 @@ int plot_field(const Opts &o)
 const char usage[] =
     "usage: sodnf-plot centroids|groups C.csv -o OUT.png [options]\n"
     "       sodnf-plot field OUT.lcmlog -o OUT.png [--from N] [--count N] [options]\n"
-    "  -o OUT.png             the picture to write\n"
+    "  -o OUT.png             the picture to write; OUT.svg writes it as vectors (SVG,\n"
+    "                         the same marks and legends; centroids and groups)\n"
     "  --width W --height H   picture size in pixels (default 1000 x 500)\n"
     "  --title T              title (default: what and from where)\n"
     "  --names FILE           'label,name' lines: the legend shows each label's name\n"
@@ -509,6 +620,16 @@ int main(int argc, char **argv)
         cli_eprintf("sodnf-plot: give what to draw, its input and -o OUT.png (see --help)\n");
         return 2;
     }
+    // OUT.svg: the same picture as vectors (centroids and groups; the
+    // field is a raster of snapshots and stays a PNG)
+    static std::string svg;
+    bool want_svg = o.out.size() > 4 && o.out.compare(o.out.size() - 4, 4, ".svg") == 0;
+    if (want_svg && o.mode == "field") {
+        cli_eprintf("sodnf-plot: field pictures are PNG only (the heat map is a raster); give -o OUT.png\n");
+        return 2;
+    }
+    if (want_svg)
+        g_svg = &svg;
     if (o.mode == "centroids")
         return plot_centroids(o);
     if (o.mode == "groups")

@@ -47,8 +47,9 @@ awk -F, -v OFS=, '/^#/ { print; next }
 echo "== 6. pictures"
 "$bin/sodnf-plot" centroids "$d/centroids.csv" -o "$d/centroids.png" --names "$d/maps/scenario_name.csv" --title "centroid of every presentation, by scenario (make demo)"
 "$bin/sodnf-plot" groups "$d/centroids.csv" -o "$d/groups.png" --names "$d/maps/scenario_name.csv"
+"$bin/sodnf-plot" groups "$d/centroids.csv" -o "$d/groups.svg" --names "$d/maps/scenario_name.csv"
 "$bin/sodnf-plot" centroids "$d/unlabelled.csv" -o "$d/places.png" --title "centroid of every presentation, by the daemon's place (make demo)"
 "$bin/sodnf-plot" field "$d/out.lcmlog" -o "$d/field.png" --from 20 --count 6
 "$bin/sodnf-view" --replay "$d/out.lcmlog" --snapshot "$d/view" --every "$n" --names "$d/maps/scenario_name.csv" 2>&1 | sed 's/^/   /'
 view=$(printf '%s/view/view_%06d.png' "$d" "$n")
-echo "demo done: tables above, places of each presentation in $d/places.csv, pictures in $d/centroids.png, $d/groups.png, $d/places.png, $d/field.png, $view"
+echo "demo done: tables above, places of each presentation in $d/places.csv, pictures in $d/centroids.png, $d/groups.png (and as SVG, groups.svg), $d/places.png, $d/field.png, $view"
