@@ -420,6 +420,17 @@ static void test_online_places_scored_and_novelty_auroc(void **state)
     /* places 0 and 1 are both "near": 3 places for 2 labels */
     want(s, "daemon's online places ( 3/ 2)");
     want(s, "novelty of labels not in --seen: AUROC 1.000 (place_distance: 0.500)");
+    /* --names: the population table shows the names */
+    char nm[160];
+    snprintf(nm, sizeof nm, "%s/names.csv", dir);
+    f = fopen(nm, "w");
+    fprintf(f, "far,the far one\nnear,the near ones\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s %s --names %s > %s.names", bin, csv, nm, out);
+    assert_int_equal(run(cmd), 0);
+    snprintf(nm, sizeof nm, "%s.names", out);
+    want(slurp(nm), "\n  the far one ");
+    want(slurp(nm), "{the far one");
     /* without k-means the verdict can only say chance, and where to get more */
     want(s, "    reference (ARI): chance 0.000\n");
     want(s, "is above chance (--vectors and --baseline kmeans give the reference to judge it by)");

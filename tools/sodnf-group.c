@@ -124,6 +124,7 @@ typedef struct {
     int recompute;             /* --recompute_places: the online places again, with pp */
     sodnf_places_params_t pp;
     sodnf_labelmap_t seen;     /* --seen: labels learnt from (novelty AUROC) */
+    sodnf_labelmap_t names;    /* --names: label -> the name the population tables show */
     const char *train_path;    /* --train-vectors: the vectors learnt from (novelty baselines) */
     sodnf_vectors_t train;
     int *train_cls, n_train_cls; /* their labels as classes */
@@ -166,6 +167,8 @@ static const char usage[] =
     "                          daemon's places_width, places_floor); the daemon's defaults else\n"
     "  --assign A.csv          also one row per presentation: its population (label, or\n"
     "                          place), the daemon's place and novelty, and the group\n"
+    "  --names FILE            'label,name' lines: the population tables show names\n"
+    "                          (sodnf-sim --maps writes scenario_name.csv)\n"
     "  --train-vectors T.csv   with --seen and --vectors: the vectors the field learnt from\n"
     "                          (their labels the classes), for the novelty baselines on the\n"
     "                          same vectors: 1-NN and 5-NN cosine, class-mean cosine, and the\n"
@@ -389,11 +392,11 @@ static void print_verdict(const sodnf_group_scores_t *sc)
 {
     static const struct {
         int m;
-        const char *what;
-    } readouts[] = {{SODNF_SCORE_RING, "the ring cut into k arcs"},
-                    {SODNF_SCORE_PLACES, "the field's places"},
-                    {SODNF_SCORE_ONLINE, "the daemon's online places"},
-                    {SODNF_SCORE_GROUPS, "the field's own groups"}};
+        const char *what, *is;
+    } readouts[] = {{SODNF_SCORE_RING, "the ring cut into k arcs", "is"},
+                    {SODNF_SCORE_PLACES, "the field's places", "are"},
+                    {SODNF_SCORE_ONLINE, "the daemon's online places", "are"},
+                    {SODNF_SCORE_GROUPS, "the field's own groups", "are"}};
     int best = -1;
     for (int i = 0; i < (int)(sizeof readouts / sizeof readouts[0]); i++) {
         int m = readouts[i].m;
@@ -411,17 +414,17 @@ static void print_verdict(const sodnf_group_scores_t *sc)
         cli_printf(", k-means on the same vectors %.3f", k);
     if (sc->have_nn)
         cli_printf(", the supervised ceiling %.3f", sc->nn_ari);
-    cli_printf("\n    verdict: %s (ARI %.3f) ", readouts[best].what, f);
+    cli_printf("\n    verdict: %s (ARI %.3f) %s ", readouts[best].what, f, readouts[best].is);
     if (f < 0.05)
-        cli_printf("is no better than chance");
+        cli_printf("no better than chance");
     else if (!km)
-        cli_printf("is above chance (--vectors and --baseline kmeans give the reference to judge it by)");
+        cli_printf("above chance (--vectors and --baseline kmeans give the reference to judge it by)");
     else if (f > k + 0.02)
-        cli_printf("is better than k-means on the same vectors, by %.3f", f - k);
+        cli_printf("better than k-means on the same vectors, by %.3f", f - k);
     else if (f >= k - 0.02)
-        cli_printf("is as good as k-means on the same vectors (within 0.02)");
+        cli_printf("as good as k-means on the same vectors (within 0.02)");
     else
-        cli_printf("is below k-means on the same vectors, by %.3f", k - f);
+        cli_printf("below k-means on the same vectors, by %.3f", k - f);
     if (sc->have_nn && sc->nn_ari > 0.05 && f >= 0.05)
         cli_printf("; %.0f %% of the way from chance to the supervised ceiling", 100 * f / sc->nn_ari);
     cli_printf("\n");
@@ -534,19 +537,30 @@ static int load_trial(const opts_t *o, const char *file, const char *vec_path, s
 }
 
 /* The text report's table of populations, and the groups they formed. */
+/* A population's name in the text tables: its --names name, else itself */
+static const char *pop_name(const opts_t *o, const char *label)
+{
+    const char *n = o->names.n ? sodnf_labelmap_get(&o->names, label) : NULL;
+    return n ? n : label;
+}
+
 static void print_populations(const opts_t *o, const char *file, const sodnf_centroids_t *cc, char **pops, int npop,
                               const sodnf_group_result_t *rr)
 {
     cli_printf("trial %s: %d presentations, %d valid (success %.3f, needs %.2f: %s), %d populations\n",
            file, cc->n, (int)lround(rr->success * cc->n), rr->success, o->gp.success_rate,
            rr->success_ok ? "ok" : "FAILED", npop);
-    cli_printf("  %-16s %6s %6s %8s %7s %7s %7s %7s %7s\n", "population", "inputs", "valid", "median",
+    int nw = 16; /* the name column as wide as its widest name */
+    for (int i = 0; i < npop; i++)
+        if ((int)strlen(pop_name(o, pops[i])) > nw)
+            nw = (int)strlen(pop_name(o, pops[i]));
+    cli_printf("  %-*s %6s %6s %8s %7s %7s %7s %7s %7s\n", nw, "population", "inputs", "valid", "median",
            "IQR", "qdist", "centre", "stable", "group");
     for (int i = 0; i < npop; i++) {
         sodnf_group_pop_t *g = &rr->pops[i];
         char grp[16];
         snprintf(grp, sizeof grp, g->ignored ? "ignored" : "%d", g->group + 1);
-        cli_printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs,
+        cli_printf("  %-*s %6d %6d %8.1f %7.1f %7.1f %7.1f %7.2f %7s\n", nw, pop_name(o, pops[i]), g->inputs,
                g->count, g->median, g->iqr, g->qdist, g->centre, g->stable_frac, grp);
     }
     cli_printf("  groups (%d):", rr->ngroups);
@@ -555,7 +569,7 @@ static void print_populations(const opts_t *o, const char *file, const sodnf_cen
         int first = 1;
         for (int i = 0; i < npop; i++)
             if (rr->pops[i].group == gi) {
-                cli_printf(first ? "%s" : " %s", pops[i]);
+                cli_printf(first ? "%s" : o->names.n ? ", %s" : " %s", pop_name(o, pops[i]));
                 first = 0;
             }
         cli_printf("}");
@@ -965,6 +979,10 @@ int main(int argc, char **argv)
                    cli_opt_double(&cl, "online_floor", 0, 0.99, &o.pp.floor)) {
         } else if (cli_opt(&cl, "assign", &v)) {
             o.assign = v;
+        } else if (cli_opt(&cl, "names", &v)) {
+            sodnf_labelmap_free(&o.names);
+            if (v && cli_readable(&cl, "--names", v) == 0 && sodnf_labelmap_read(v, &o.names, err, sizeof err) < 0)
+                cli_fail(&cl, "--names %s: %s", v, err);
         } else if (cli_opt(&cl, "train_vectors", &v)) {
             if (v && cli_readable(&cl, "--train-vectors", v) == 0)
                 o.train_path = v;
@@ -1057,6 +1075,7 @@ int main(int argc, char **argv)
         sodnf_labelmap_free(&o.crit[c].map);
     sodnf_labelmap_free(&o.subjects);
     sodnf_labelmap_free(&o.seen);
+    sodnf_labelmap_free(&o.names);
     sodnf_labelmap_free(&o.only);
     sodnf_vectors_free(&o.train);
     free(o.train_cls);

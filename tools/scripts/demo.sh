@@ -31,7 +31,7 @@ n=$(grep -v '^#' "$d/centroids.csv" | tail -n +2 | wc -l)
 half=$(( (n - 1) / 2 ))
 echo "== 4. grouping analysis by scenario, target position and object, beside k-means on the same vectors,"
 echo "   scored on presentations $half.. (the second half: the field past its annealing, as make eval-sim scores it)"
-"$bin/sodnf-group" "$d/centroids.csv" --from "$half" --criterion scenario \
+"$bin/sodnf-group" "$d/centroids.csv" --from "$half" --names "$d/maps/scenario_name.csv" --criterion scenario \
     --criterion "position=$d/maps/scenario_position.csv" \
     --criterion "object=$d/maps/scenario_object.csv" \
     --baseline kmeans --vectors "$d/vectors.csv" | sed -n '/^trial/,/^ranking/p' | sed '$d'
