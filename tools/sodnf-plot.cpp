@@ -265,6 +265,10 @@ struct Opts {
     std::string title, out, input, mode;
     sodnf_group_params_t gp;
     sodnf_labelmap_t names{}; /* --names: label -> the name a legend shows */
+    Opts() = default;
+    Opts(const Opts &) = delete;
+    Opts &operator=(const Opts &) = delete;
+    ~Opts() { sodnf_labelmap_free(&names); } // on every way out of main
 };
 
 /* A legend's name for a population: its --names name, else itself */
@@ -618,6 +622,7 @@ int main(int argc, char **argv)
     cli_free(&cl);
     if (o.mode.empty() || o.input.empty() || o.out.empty()) {
         cli_eprintf("sodnf-plot: give what to draw, its input and -o OUT.png (see --help)\n");
+        sodnf_labelmap_free(&o.names);
         return 2;
     }
     // OUT.svg: the same picture as vectors (centroids and groups; the
@@ -626,16 +631,20 @@ int main(int argc, char **argv)
     bool want_svg = o.out.size() > 4 && o.out.compare(o.out.size() - 4, 4, ".svg") == 0;
     if (want_svg && o.mode == "field") {
         cli_eprintf("sodnf-plot: field pictures are PNG only (the heat map is a raster); give -o OUT.png\n");
+        sodnf_labelmap_free(&o.names);
         return 2;
     }
     if (want_svg)
         g_svg = &svg;
+    int rc = 2;
     if (o.mode == "centroids")
-        return plot_centroids(o);
-    if (o.mode == "groups")
-        return plot_groups(o);
-    if (o.mode == "field")
-        return plot_field(o);
-    cli_eprintf("sodnf-plot: '%s' is not centroids, groups or field\n", o.mode.c_str());
-    return 2;
+        rc = plot_centroids(o);
+    else if (o.mode == "groups")
+        rc = plot_groups(o);
+    else if (o.mode == "field")
+        rc = plot_field(o);
+    else
+        cli_eprintf("sodnf-plot: '%s' is not centroids, groups or field\n", o.mode.c_str());
+    sodnf_labelmap_free(&o.names);
+    return rc;
 }

@@ -84,7 +84,7 @@ struct View {
     std::deque<Centroid> cens;
     std::map<std::string, int> labels;
     std::vector<std::string> label_names;
-    sodnf_labelmap_t names{}; // --names: label -> the name the list shows
+    sodnf_labelmap_t names{}; // --names: label -> the name the list shows (freed by ~View)
     // each arm's latest angles ([0] right, [1] left: one message per arm)
     double theta[2][7] = {{0}};
     unsigned mask[2] = {0, 0};
@@ -101,6 +101,10 @@ struct View {
     bool have_status = false;
     // what an empty panel says it waits for (the channels, set in main)
     std::string wait_field, wait_ring, wait_arm, wait_status;
+    View() = default;
+    View(const View &) = delete;
+    View &operator=(const View &) = delete;
+    ~View() { sodnf_labelmap_free(&names); } // on every way out of main
 };
 
 int label_of(View &v, const std::string &l)
