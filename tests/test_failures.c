@@ -74,6 +74,12 @@ static int centroids_in(const char *out)
     return n;
 }
 
+/* A paced replay (--speed) takes the same wall time on any machine, but
+ * the waits before a signal grow with test_slow(): the replay is slowed
+ * as much, so the signal still lands part way (under emulation the
+ * waits are 8 times longer and a replay at 20x had finished). */
+static double replay_speed(void) { return 20.0 / test_slow(); }
+
 static void test_one_owner_per_checkpoint(void **state)
 {
     (void)state;
@@ -269,8 +275,8 @@ static void test_signals_never_end_work(void **state)
     assert_int_equal(WEXITSTATUS(st), 0);
     assert_int_equal(centroids_in(out), 40);
     /* SIGINT stops it, and it says so */
-    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --speed 20 & p=$!; sleep %.1f; kill -INT $p; wait $p",
-             d_bin, logp, out, 0.5 * k);
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --speed %.3f & p=$!; sleep %.1f; kill -INT $p; wait $p",
+             d_bin, logp, out, replay_speed(), 0.5 * k);
     assert_int_equal(run_err(cmd), 128 + SIGINT);
     assert_non_null(strstr(err_text(), "stopped by SIGINT"));
 }
@@ -442,9 +448,9 @@ static void test_resume_knows_what_it_resumes(void **state)
     snprintf(out, sizeof out, "%s/r.lcmlog", dir);
     snprintf(other, sizeof other, "%s/other.lcmlog", dir);
     /* an interrupted replay, then the same command again */
-    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s' --speed 20 & p=$!; sleep %.1f; "
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s' --speed %.3f & p=$!; sleep %.1f; "
                               "kill -INT $p; wait $p",
-             d_bin, logp, out, ck, 0.8 * test_slow());
+             d_bin, logp, out, ck, replay_speed(), 0.8 * test_slow());
     assert_int_equal(run_err(cmd), 128 + SIGINT);
     int count[64];
     centroid_indices(out, count, 64);
@@ -462,8 +468,8 @@ static void test_resume_knows_what_it_resumes(void **state)
     assert_int_equal(count[40], 0);
     /* killed with SIGKILL: the killed run's unfinished output is merged */
     snprintf(cmd, sizeof cmd, "rm -f '%s' '%s' && '%s' --replay '%s' --out '%s' --checkpoint '%s' --checkpoint_every 1 "
-                              "--speed 20 & p=$!; sleep %.1f; kill -KILL $p; wait $p",
-             out, ck, d_bin, logp, out, ck, 0.8 * test_slow());
+                              "--speed %.3f & p=$!; sleep %.1f; kill -KILL $p; wait $p",
+             out, ck, d_bin, logp, out, ck, replay_speed(), 0.8 * test_slow());
     run_err(cmd);
     snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s' --checkpoint_every 1", d_bin, logp, out,
              ck);
@@ -533,8 +539,8 @@ static void test_checkpoint_never_ahead_of_outputs(void **state)
     /* a foreign OUT: an interrupted run's checkpoint, then OUT replaced by
      * another run's output of the same length */
     snprintf(cmd, sizeof cmd, "rm -f '%s' '%s' && '%s' --replay '%s' --out '%s' --seed 5 --checkpoint '%s' "
-                              "--checkpoint_every 1 --speed 20 & p=$!; sleep %.1f; kill -INT $p; wait $p",
-             out, ck, d_bin, logp, out, ck, 0.8 * test_slow());
+                              "--checkpoint_every 1 --speed %.3f & p=$!; sleep %.1f; kill -INT $p; wait $p",
+             out, ck, d_bin, logp, out, ck, replay_speed(), 0.8 * test_slow());
     assert_int_equal(run_err(cmd), 128 + SIGINT);
     snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --seed 6", d_bin, logp, out);
     assert_int_equal(run_status(cmd), 0); /* another seed: other centroids */
