@@ -815,8 +815,7 @@ static void test_refuses_bad_checkpoint_without_touching_it(void **state)
     snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --checkpoint %s 2>/dev/null", bin, logp, out, good);
     assert_int_equal(run(cmd), 0);
     snprintf(cmd, sizeof cmd,
-             /* up to 64: an emulator running the daemon (make cross-test) opens files of its own */
-             "for n in $(seq 4 64); do (ulimit -n $n; exec %s --replay %s --out %s.x "
+             "for n in 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20; do (ulimit -n $n; exec %s --replay %s --out %s.x "
              "--checkpoint %s) 2>%s; rc=$?; grep -q 'refusing checkpoint' %s && exit $rc; done; exit 99",
              bin, logp, out, good, said, said);
     assert_int_equal(run(cmd), 1);
