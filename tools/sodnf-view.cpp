@@ -204,20 +204,17 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
     }
     if (v.n_som <= 0)
         return;
-    // the label list at the right, as wide as its longest entry; the ring
-    // centred in what is left, above the legend (76 px at the panel's foot)
+    // the label list at the right; the ring centred in what is left,
+    // above the legend (76 px at the panel's foot)
     std::vector<std::pair<std::string, int>> shown;
-    int listw = 0;
     for (size_t i = 0; i < v.label_names.size(); i++) {
         const char *nm = v.names.n ? sodnf_labelmap_get(&v.names, v.label_names[i].c_str()) : nullptr;
         shown.emplace_back(nm ? nm : v.label_names[i], (int)i);
-        listw = std::max(listw, cv::getTextSize(shown.back().first, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, nullptr).width);
     }
     std::sort(shown.begin(), shown.end());
     // a fixed width (the ring's place does not move as labels arrive):
     // 120 px, a third of the panel with --names
-    (void)listw;
-    listw = v.names.n ? r.width / 3 : 120;
+    int listw = v.names.n ? r.width / 3 : 120;
     cv::Point c(r.x + (r.width - listw) / 2, r.y + 30 + (r.height - 40 - 76) / 2);
     // room round the ring for the place labels and the neuron indices
     // (R + 36 at most): none of them reaches the legend

@@ -37,8 +37,8 @@ struct sodnf_segment {
     /* the last noise_window speeds, for the noise floor */
     double spd[SODNF_SEGMENT_NOISE_MAX];
     int spd_n, spd_i;
-    /* the last noise_window frame-to-frame hand steps: the tracker's step
-     * noise (their median: rests dominate), for the jump rule */
+    /* the last noise_window frame-to-frame hand steps (the larger hand's;
+     * 0 for a frame without one), for the jump rule's typical step */
     double stp[SODNF_SEGMENT_NOISE_MAX];
     int stp_n, stp_i;
     int lag; /* frames the speed's centre trails the newest frame */
