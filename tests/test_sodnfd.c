@@ -16,6 +16,7 @@
 #include "sodnf_centroid_v1_t.h"
 #include "sodnf_centroid_v2_t.h"
 #include "sodnf_status_t.h"
+#include "sodnf_status_v1_t.h"
 #include "toolutil.h"
 
 static char dir[64], logp[160];
@@ -1007,7 +1008,18 @@ static void test_missing_frames_estimated(void **state)
 /* A live daemon resumed from its checkpoint goes on counting where it
  * stopped, and its summary says this run's counts apart from the total
  * with the checkpoint's earlier runs: 120 frames, then 80 more. */
-static int live_frames(const char *ck, int n, int64_t t0, char **said)
+static void on_status_keep(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    (void)channel;
+    sodnf_status_t m;
+    if (sodnf_msg_decode_status(rbuf->data, (int)rbuf->data_size, &m) != SODNF_MSG_OK)
+        return;
+    sodnf_status_t *keep = user;
+    sodnf_status_t_decode_cleanup(keep);
+    *keep = m;
+}
+
+static int live_frames(const char *ck, int n, int64_t t0, char **said, sodnf_status_t *last)
 {
     lcm_t *lcm = lcm_create("memq://");
     sodnf_node_opts_t o;
@@ -1032,7 +1044,10 @@ static int live_frames(const char *ck, int n, int64_t t0, char **said)
     FILE *m = open_memstream(said, &len);
     sodnf_node_print_counters(d, m);
     fclose(m);
+    lcm_subscribe(lcm, SODNF_MSG_CH_STATUS, on_status_keep, last);
     assert_int_equal(sodnf_node_finish(d, 1), 0);
+    while (lcm_handle_timeout(lcm, 0) > 0)
+        ;
     sodnf_node_destroy(d);
     lcm_destroy(lcm);
     return resumed;
@@ -1045,14 +1060,65 @@ static void test_resumed_counts_this_run_apart(void **state)
     snprintf(ck, sizeof ck, "%s/counts.ck", dir);
     unlink(ck);
     char *a = NULL, *b = NULL;
-    assert_int_equal(live_frames(ck, 120, 1000000, &a), 0);
+    /* the last status message too: totals, and this run's own */
+    sodnf_status_t sa, sb;
+    memset(&sa, 0, sizeof sa);
+    memset(&sb, 0, sizeof sb);
+    assert_int_equal(live_frames(ck, 120, 1000000, &a, &sa), 0);
     if (!strstr(a, "sodnfd: frames 120 (") || strstr(a, "this run"))
         fail_msg("a first run says its counts once: %s", a);
-    assert_int_equal(live_frames(ck, 80, 60000000, &b), 1);
+    assert_int_equal(sa.frames_received, 120);
+    assert_int_equal(sa.run_frames_received, 120);
+    assert_int_equal(sa.run_checkpoints, sa.checkpoints);
+    assert_true(sa.checkpoints >= 1);
+    assert_int_equal(live_frames(ck, 80, 60000000, &b, &sb), 1);
     if (!strstr(b, "sodnfd: this run: frames 80 (") || !strstr(b, "earlier runs: frames 200 ("))
         fail_msg("a resumed run says this run's and the total: %s", b);
+    assert_int_equal(sb.frames_received, 200);
+    assert_int_equal(sb.run_frames_received, 80);
+    assert_int_equal(sb.run_checkpoints, sb.checkpoints - sa.checkpoints);
+    assert_int_equal(sb.run_published, sb.published - sa.published);
+    sodnf_status_t_decode_cleanup(&sa);
+    sodnf_status_t_decode_cleanup(&sb);
     free(a);
     free(b);
+}
+
+/* An older daemon's status (no run_* fields) still decodes: its config
+ * for the logger's tables, its totals as its run's. */
+static void test_old_status_decodes(void **state)
+{
+    (void)state;
+    sodnf_status_v1_t v;
+    memset(&v, 0, sizeof v);
+    for (int i = 0; i < 32; i++)
+        v.reason_name[i] = (char *)"";
+    v.reason_name[0] = (char *)"arm.not_tracked";
+    v.reason_count[0] = 7;
+    v.num_reasons = 1;
+    v.frames_received = 500;
+    v.presentations = 12;
+    v.published = 40;
+    v.checkpoints = 3;
+    v.seed = 9;
+    v.config = (char *)"n_som = 64";
+    static unsigned char buf[8192];
+    int n = sodnf_status_v1_t_encode(buf, 0, sizeof buf, &v);
+    assert_true(n > 0);
+    sodnf_status_t m;
+    assert_int_equal(sodnf_msg_decode_status(buf, n, &m), SODNF_MSG_OK);
+    assert_int_equal(m.frames_received, 500);
+    assert_int_equal(m.run_frames_received, 500);
+    assert_int_equal(m.run_presentations, 12);
+    assert_int_equal(m.run_published, 40);
+    assert_int_equal(m.run_checkpoints, 3);
+    assert_int_equal(m.seed, 9);
+    assert_string_equal(m.config, "n_som = 64");
+    assert_string_equal(m.reason_name[0], "arm.not_tracked");
+    assert_int_equal(m.reason_count[0], 7);
+    sodnf_status_t_decode_cleanup(&m);
+    /* cut short: refused, not read past its end */
+    assert_int_equal(sodnf_msg_decode_status(buf, n - 3, &m), SODNF_MSG_BAD_DECODE);
 }
 
 /* The parameter tables of docs/parameters.md are the users' reference:
@@ -1232,6 +1298,7 @@ int main(void)
         cmocka_unit_test(test_mark_live),
         cmocka_unit_test(test_missing_frames_estimated),
         cmocka_unit_test(test_resumed_counts_this_run_apart),
+        cmocka_unit_test(test_old_status_decodes),
     };
     return cmocka_run_group_tests_name("sodnfd", tests, setup, teardown);
 }

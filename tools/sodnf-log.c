@@ -137,9 +137,14 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
         if (L->follow) {
             cli_printf("status     t %.3f s: frames %" PRId64 " (accepted %" PRId64 ", rejected %" PRId64
                    "), demonstrations %" PRId64 ", presentations %" PRId64 ", bad messages %" PRId64
-                   ", checkpoints %" PRId64 "\n",
+                   ", checkpoints %" PRId64,
                    m.utime * 1e-6, m.frames_received, m.frames_accepted, m.frames_rejected, m.demonstrations,
                    m.presentations, m.bad_messages, m.checkpoints);
+            /* a resumed daemon's totals hold its earlier runs too */
+            if (m.run_frames_received != m.frames_received || m.run_presentations != m.presentations)
+                cli_printf("; this run: frames %" PRId64 ", presentations %" PRId64 ", checkpoints %" PRId64,
+                           m.run_frames_received, m.run_presentations, m.run_checkpoints);
+            cli_printf("\n");
             fflush(stdout);
         }
         if (!L->have_config) {

@@ -92,6 +92,7 @@ struct View {
     std::string reject[2];
     // status
     long frames = 0, accepted = 0, rejected = 0, demos = 0, presentations = 0, bad = 0, checkpoints = 0;
+    long run_frames = 0, run_presentations = 0; // this run's own: a resumed daemon's totals hold earlier runs
     int64_t status_utime = 0, checkpoint_utime = 0;
     std::vector<std::pair<std::string, long>> reasons;
     long presented = 0;
@@ -400,6 +401,11 @@ void draw_status(const View &v, cv::Mat &img, cv::Rect r)
     line(buf);
     std::snprintf(buf, sizeof buf, "demonstrations %ld", std::max(v.demos, pres));
     line(buf);
+    if (v.run_frames != v.frames || v.run_presentations != v.presentations) {
+        std::snprintf(buf, sizeof buf, "this run: frames %ld, presentations %ld (the rest: the checkpoint's)",
+                      v.run_frames, v.run_presentations);
+        line(buf);
+    }
     std::snprintf(buf, sizeof buf, "bad messages %ld", v.bad);
     line(buf);
     if (v.checkpoints > 0)
@@ -500,6 +506,8 @@ int take(View &v, const Channels &ch, const char *channel, const void *data, int
         v.rejected = (long)m.frames_rejected;
         v.demos = (long)m.demonstrations;
         v.presentations = (long)m.presentations;
+        v.run_frames = (long)m.run_frames_received;
+        v.run_presentations = (long)m.run_presentations;
         v.bad = (long)m.bad_messages;
         v.checkpoints = (long)m.checkpoints;
         v.checkpoint_utime = m.checkpoint_utime;

@@ -10,6 +10,7 @@
 #include "sodnf_centroid_v2_t.h"
 #include "sodnf_field_t.h"
 #include "sodnf_status_t.h"
+#include "sodnf_status_v1_t.h"
 
 #include <errno.h>
 #include <math.h>
@@ -183,8 +184,38 @@ int sodnf_msg_decode_status(const void *data, int len, sodnf_status_t *m)
 {
     /* hash, 4 int64, num_reasons, 32 names, 32 counts, 5 int64, config */
     long off = strings_end(data, len, 8 + 32 + 4, 32);
-    if (off < 0 || strings_end(data, len, off + 32 * 8 + 5 * 8, 1) < 0 ||
-        sodnf_status_t_decode(data, 0, len, m) < 0)
+    if (off < 0 || strings_end(data, len, off + 32 * 8 + 5 * 8, 1) < 0)
+        return SODNF_MSG_BAD_DECODE;
+    if (len >= 8 && be64(data) == __sodnf_status_v1_t_get_hash()) {
+        /* an older daemon's: its totals are its run's (it could not say) */
+        sodnf_status_v1_t v;
+        if (sodnf_status_v1_t_decode(data, 0, len, &v) < 0)
+            return SODNF_MSG_BAD_DECODE;
+        /* the strings change hands: released by sodnf_status_t_decode_cleanup */
+        memset(m, 0, sizeof *m);
+        m->utime = v.utime;
+        m->frames_received = v.frames_received;
+        m->frames_accepted = v.frames_accepted;
+        m->frames_rejected = v.frames_rejected;
+        m->num_reasons = v.num_reasons;
+        memcpy(m->reason_name, v.reason_name, sizeof m->reason_name);
+        memcpy(m->reason_count, v.reason_count, sizeof m->reason_count);
+        m->demonstrations = v.demonstrations;
+        m->presentations = v.presentations;
+        m->published = v.published;
+        m->bad_messages = v.bad_messages;
+        m->seed = v.seed;
+        m->config = v.config;
+        m->checkpoints = v.checkpoints;
+        m->checkpoint_utime = v.checkpoint_utime;
+        m->run_frames_received = v.frames_received;
+        m->run_demonstrations = v.demonstrations;
+        m->run_presentations = v.presentations;
+        m->run_published = v.published;
+        m->run_checkpoints = v.checkpoints;
+        return SODNF_MSG_OK;
+    }
+    if (sodnf_status_t_decode(data, 0, len, m) < 0)
         return SODNF_MSG_BAD_DECODE;
     return SODNF_MSG_OK;
 }

@@ -34,6 +34,8 @@ static int write_snapshot(sodnf_node_t *d, char *err, size_t errlen)
 void snapshot_extra(const sodnf_node_t *d, uint64_t *extra)
 {
     memcpy(extra, d->count, sizeof d->count);
+    /* this snapshot, once on disk, is one more: a resumed run counts it */
+    extra[SODNF_NODE_CHECKPOINTS]++;
     extra[SODNF_NODE_COUNT] = (uint64_t)d->src.kind;
     extra[SODNF_NODE_COUNT + 1] = (uint64_t)d->src.events;
     extra[SODNF_NODE_COUNT + 2] = d->src.hash;

@@ -128,6 +128,12 @@ void publish_status(sodnf_node_t *d)
     m.config = d->config;
     m.checkpoints = (int64_t)d->count[SODNF_NODE_CHECKPOINTS];
     m.checkpoint_utime = d->checkpoint_utime;
+    const uint64_t *bp = d->base_pipe;
+    m.run_frames_received = m.frames_received - (int64_t)bp[SODNF_PIPE_FRAMES];
+    m.run_demonstrations = m.demonstrations - (int64_t)bp[SODNF_PIPE_DEMOS];
+    m.run_presentations = m.presentations - (int64_t)bp[SODNF_PIPE_PRESENTATIONS];
+    m.run_published = m.published - (int64_t)d->base_count[SODNF_NODE_PUBLISHED];
+    m.run_checkpoints = m.checkpoints - (int64_t)d->base_count[SODNF_NODE_CHECKPOINTS];
     publish(d, d->o.status_channel, sodnf_status_t_encode(d->buf, 0, d->bufcap, &m));
     publish_places(d);
 }
