@@ -103,6 +103,21 @@ static void test_one_owner_per_checkpoint(void **state)
     if (!strstr(err_text(), want))
         fail_msg("no '%s' in: %s", want, err_text());
     assert_false(exists(out2));
+    /* the same file through another spelling is the same checkpoint: a
+     * symbolic link to it, and a path through "." (the lock is the file's) */
+    char alias[160], alias2[200];
+    snprintf(alias, sizeof alias, "%s/alias.ck", dir);
+    unlink(alias);
+    assert_int_equal(symlink("shared.ck", alias), 0);
+    snprintf(alias2, sizeof alias2, "%s/./shared.ck", dir);
+    const char *others[] = {alias, alias2};
+    for (int i = 0; i < 2; i++) {
+        snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s'", d_bin, logp, out2, others[i]);
+        assert_int_equal(run_err(cmd), 1);
+        if (!strstr(err_text(), want))
+            fail_msg("%s: no '%s' in: %s", others[i], want, err_text());
+        assert_false(exists(out2));
+    }
     kill(pid, SIGTERM);
     int st;
     waitpid(pid, &st, 0);

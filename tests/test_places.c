@@ -296,6 +296,33 @@ static void test_modes_match_offline_readout(void **state)
     sodnf_places_destroy(pl);
 }
 
+/* Any state the table can save, it loads: at the last id (a forged or a
+ * very long-lived one, next id INT32_MAX) it loads, makes no place
+ * rather than overflow (counted), and what it then saves loads again. */
+static void test_state_at_the_last_id(void **state)
+{
+    (void)state;
+    idx = 0;
+    sodnf_places_t *a = make(10, 8);
+    size_t n = sodnf_places_state_size_max(a);
+    unsigned char *s = malloc(n);
+    sodnf_places_state_get(a, s);
+    size_t len = sodnf_places_state_size(a);
+    int32_t last = INT32_MAX;
+    memcpy(s + 16, &last, sizeof last); /* after magic, field size, window and place counts */
+    char err[256];
+    assert_int_equal(sodnf_places_state_set(a, s, len, err, sizeof err), 0);
+    for (int i = 0; i < 30; i++)
+        put(a, (i % 3) * 200 + 50);
+    assert_int_equal(sodnf_places_count(a), 0);
+    assert_true(sodnf_places_total(a, 0) > 0);
+    len = sodnf_places_state_size(a);
+    sodnf_places_state_get(a, s);
+    assert_int_equal(sodnf_places_state_set(a, s, len, err, sizeof err), 0);
+    free(s);
+    sodnf_places_destroy(a);
+}
+
 /* The state moves between tables: both continue identically; a damaged
  * state is refused and changes nothing. */
 static void test_state_round_trip_and_refusals(void **state)
@@ -380,6 +407,7 @@ int main(void)
         cmocka_unit_test(test_classify_changes_nothing),
         cmocka_unit_test(test_modes_match_offline_readout),
         cmocka_unit_test(test_state_round_trip_and_refusals),
+        cmocka_unit_test(test_state_at_the_last_id),
         cmocka_unit_test(test_params_refused),
     };
     return cmocka_run_group_tests_name("places", tests, NULL, NULL);

@@ -998,7 +998,7 @@ int main(int argc, char **argv)
     }
     if (cli_end(&cl) != 0)
         return cli_exit(&cl);
-    cli_free(&cl);
+    /* the arguments (a config file's among them) are used to the end: cli_free there */
     if (!nfiles) {
         cli_eprintf("sodnf-group: give TRIAL.csv (see --help)\n");
         return 2;
@@ -1040,12 +1040,14 @@ int main(int argc, char **argv)
     if (o.assign) {
         /* the one file it writes must be none of those it reads, nor its
          * own standard output's */
-        static sodnf_path_use_t use[2 * MAX_TRIALS + 1];
+        static sodnf_path_use_t use[2 * MAX_TRIALS + CLI_MAX_READ + 1];
         int nu = 0;
         for (int i = 0; i < nfiles; i++)
             use[nu++] = (sodnf_path_use_t){"the trial", files[i], 0};
         for (int i = 0; i < o.nvectors; i++)
             use[nu++] = (sodnf_path_use_t){"--vectors", o.vectors[i], 0};
+        /* and every file an option named (--seen, --names, maps, ...) */
+        nu = cli_inputs_add(&cl, use, nu, (int)(sizeof use / sizeof use[0]) - 1);
         use[nu++] = (sodnf_path_use_t){"--assign", o.assign, 1};
         char perr[2 * SODNF_PATH_MAX + 256];
         if (sodnf_paths_distinct(use, nu, perr, sizeof perr) < 0) {
@@ -1084,5 +1086,6 @@ int main(int argc, char **argv)
         cli_eprintf("sodnf-group: writing the results failed: %s\n", strerror(errno ? errno : EIO));
         return 1;
     }
+    cli_free(&cl);
     return failed ? 1 : 0;
 }

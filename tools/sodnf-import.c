@@ -31,6 +31,7 @@
 
 #define CLI_PROG "sodnf-import"
 #include "cli.h"
+#include "sodnf/error.h"
 #include "sodnf/offline/csv.h"
 #include "sodnf/offline/import.h"
 #include "sodnf/offline/remap.h"
@@ -373,6 +374,19 @@ static const char usage_formats[] =
                "  '<joint>_end'. SpineShoulder is the neck's base, SpineMid the spine's middle.\n"
                "More in docs/importing.md.\n";
 
+/* --actions / --subjects: checked whole here (a usage error, exit 2),
+ * never cut to fit. */
+static void selection(cli_t *cl, const char *name, const char *v, char *to, size_t cap, int names)
+{
+    char lerr[200];
+    if (v && strlen(v) >= cap)
+        cli_fail(cl, "--%s: over %zu characters", name, cap - 1);
+    else if (v && sodnf_import_list_check(v, names, lerr, sizeof lerr) < 0)
+        cli_fail(cl, "--%s: %s", name, lerr);
+    else
+        snprintf(to, cap, "%s", v ? v : "");
+}
+
 int main(int argc, char **argv)
 {
     opts_t o;
@@ -404,9 +418,9 @@ int main(int argc, char **argv)
             if (o.stages && cli_stages_parse(o.stages, st, perr, sizeof perr) < 0)
                 cli_fail(&cl, "--stages: %s", perr);
         } else if (cli_opt(&cl, "actions", &v)) {
-            snprintf(o.r.actions, sizeof o.r.actions, "%s", v ? v : "");
+            selection(&cl, "actions", v, o.r.actions, sizeof o.r.actions, 1);
         } else if (cli_opt(&cl, "subjects", &v)) {
-            snprintf(o.r.subjects, sizeof o.r.subjects, "%s", v ? v : "");
+            selection(&cl, "subjects", v, o.r.subjects, sizeof o.r.subjects, 0);
         } else if (cli_opt(&cl, "labels", &v)) {
             snprintf(o.r.labels, sizeof o.r.labels, "%s", v ? v : "");
         } else if (cli_opt(&cl, "joint_set", &v)) {
@@ -509,10 +523,11 @@ int main(int argc, char **argv)
     if (k == SODNF_IMPORT_UTKINECT && !o.r.labels[0])
         snprintf(o.r.labels, sizeof o.r.labels, "%s/actionLabel.txt", inputs[0]);
     char err[SODNF_PATH_MAX + 1024];
+    errno = 0;
     sodnf_import_t *im = sodnf_import_create(k, &o.r, note, NULL, err, sizeof err);
     if (!im) {
         cli_eprintf("sodnf-import: %s\n", err);
-        return 1;
+        return errno == SODNF_ECONFIG ? 2 : 1; /* the options (exit rule: 2), or a file */
     }
     int fails = 0;
     for (int i = 0; i < ninputs; i++) {

@@ -167,6 +167,16 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             L->bad++;
             return;
         }
+        /* every field in its meaning, checked where it enters: a valid
+         * centroid has a centre on the ring (a forged one is counted as
+         * undecodable, never a row) */
+        if ((m.valid && !(m.centre >= 0 && m.centre < m.field_size && m.weighted_centroid >= 0 &&
+                          m.weighted_centroid < m.field_size)) ||
+            m.field_size <= 0 || m.demo_index < 0) {
+            L->bad++;
+            sodnf_centroid_t_decode_cleanup(&m);
+            return;
+        }
         if (L->cen.rows > 0 && m.demo_index <= L->last_index) {
             if (!L->foreign++) {
                 L->first_foreign = m.demo_index;
@@ -391,10 +401,14 @@ int main(int argc, char **argv)
     if (L.ang.path)
         cli_eprintf(", %" PRIu64 " angle rows to %s", L.ang.rows, L.ang.path);
     cli_eprintf("; %" PRIu64 " status messages, %" PRIu64 " undecodable\n", L.statuses, L.bad);
-    if (L.missing)
-        cli_eprintf("sodnf-log: %" PRIu64 " centroid%s never arrived (gaps in the demonstration indices: lost on "
-                    "the network, or the logger started late)\n", L.missing, L.missing > 1 ? "s" : "");
+    /* a known loss is a failure (exit 1), the table kept as far as it goes */
     int rc = 0;
+    if (L.missing) {
+        cli_eprintf("sodnf-log: %" PRIu64 " centroid%s never arrived (gaps in the demonstration indices: lost on "
+                    "the network, or the logger stopped reading): the table is incomplete\n",
+                    L.missing, L.missing > 1 ? "s" : "");
+        rc = 1;
+    }
     if (L.foreign) {
         cli_eprintf("sodnf-log: %" PRIu64 " centroid%s of another run left out (the first #%" PRId64 " after #%" PRId64
                     "): give each daemon its own LCM group or channel (centroid_channel)\n",

@@ -26,7 +26,7 @@ static const char usage[] =
     "usage: sodnf-mark start LABEL [--body N] [-u URL] [--channel CH]\n"
     "       sodnf-mark end | cancel [--body N] [-u URL] [--channel CH]\n"
     "  publishes one demonstration marker (sodnf_marker_t) and exits: start opens a\n"
-    "  demonstration labelled LABEL (analysis only: the field never sees it), end closes\n"
+    "  demonstration labelled LABEL (analysis only: the field never sees it; '' for none), end closes\n"
     "  it (the daemon presents it), cancel takes it back (dropped, counted)\n"
     "\n"
     "options:\n"
@@ -68,6 +68,10 @@ int main(int argc, char **argv)
         cli_fail(&c, "give start LABEL, end or cancel (see --help)");
     if (!c.failed && event != SODNF_SEGMENT_MARK_START && label)
         cli_fail(&c, "only start takes a label");
+    /* a forgotten label would give a demonstration no analysis can place:
+     * an unlabelled one is asked for by name ('') */
+    if (!c.failed && event == SODNF_SEGMENT_MARK_START && !label)
+        cli_fail(&c, "start needs a LABEL ('' for an unlabelled demonstration)");
     if (!c.failed && channel && !channel[0])
         cli_fail(&c, "--channel: empty");
     if (cli_end(&c) != 0)

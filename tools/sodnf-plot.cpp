@@ -262,7 +262,7 @@ int colour_index(int by, char **names, int k)
 
 struct Opts {
     int w = 1000, h = 500, from = 0, count = 8;
-    std::string title, out, input, mode;
+    std::string title, out, input, mode, names_path;
     sodnf_group_params_t gp;
     sodnf_labelmap_t names{}; /* --names: label -> the name a legend shows */
     Opts() = default;
@@ -291,9 +291,11 @@ int save(const Opts &o, const cv::Mat &img)
     sodnf_outfile_t of;
     char err[SODNF_PATH_MAX + 256];
     const char *in[] = {o.input.c_str()};
-    sodnf_path_use_t use[] = {{"the input", o.input.c_str(), 0}, {"-o", o.out.c_str(), 1}};
+    sodnf_path_use_t use[] = {{"the input", o.input.c_str(), 0},
+                              {"--names", o.names_path.empty() ? nullptr : o.names_path.c_str(), 0},
+                              {"-o", o.out.c_str(), 1}};
     char perr[2 * SODNF_PATH_MAX + 256];
-    if (sodnf_paths_distinct(use, 2, perr, sizeof perr) < 0)
+    if (sodnf_paths_distinct(use, 3, perr, sizeof perr) < 0)
         return fail(perr);
     if (sodnf_outfile_begin(&of, o.out.c_str(), in, 1, err, sizeof err) < 0)
         return fail(err);
@@ -607,6 +609,7 @@ int main(int argc, char **argv)
             sodnf_labelmap_free(&o.names);
             if (v && cli_readable(&cl, "--names", v) == 0 && sodnf_labelmap_read(v, &o.names, err, sizeof err) < 0)
                 cli_fail(&cl, "--names %s: %s", v, err);
+            o.names_path = v ? v : "";
         } else if (cli_positional(&cl, &v)) {
             if (o.mode.empty())
                 o.mode = v;
@@ -624,6 +627,17 @@ int main(int argc, char **argv)
         cli_eprintf("sodnf-plot: give what to draw, its input and -o OUT.png (see --help)\n");
         sodnf_labelmap_free(&o.names);
         return 2;
+    }
+    {
+        // the picture must be none of the files read: said before reading (exit 2)
+        sodnf_path_use_t use[] = {{"the input", o.input.c_str(), 0},
+                                  {"--names", o.names_path.empty() ? nullptr : o.names_path.c_str(), 0},
+                                  {"-o", o.out.c_str(), 1}};
+        char perr[2 * SODNF_PATH_MAX + 256];
+        if (sodnf_paths_distinct(use, 3, perr, sizeof perr) < 0) {
+            cli_eprintf("sodnf-plot: %s\n", perr);
+            return 2;
+        }
     }
     // OUT.svg: the same picture as vectors (centroids and groups; the
     // field is a raster of snapshots and stays a PNG)

@@ -376,6 +376,19 @@ static void put_quoted(FILE *f, const char *a)
     fputc('\'', f);
 }
 
+/* A control character in an emitted argument: a newline would split a
+ * job into two lines of the list (GNU parallel and the Slurm script read
+ * one job per line), and an escape would reach the terminal raw. Such
+ * arguments are refused, not quoted: no quoting survives both. */
+static const char *control_arg(char *const *av, int n)
+{
+    for (int i = 0; i < n; i++)
+        for (const unsigned char *p = (const unsigned char *)av[i]; p && *p; p++)
+            if (*p < 0x20 || *p == 0x7f)
+                return av[i];
+    return NULL;
+}
+
 /* Start argv[0] with stdout to out_fd (-1: /dev/null) and stderr to
  * err_path; execvp, so a program beside no path is looked up. */
 static pid_t spawn(char *const *argv, int out_fd, const char *err_path)
@@ -689,6 +702,12 @@ int main(int argc, char **argv)
         cli_eprintf("sodnf-sweep: %s\n", err);
         return 2;
     }
+    char *given[] = {(char *)specp, (char *)vec, (char *)dir};
+    if (emit && control_arg(given, 3)) {
+        cli_eprintf("sodnf-sweep: --emit: '%s' holds a control character (a newline would split a job line): "
+                    "give the paths without them\n", control_arg(given, 3));
+        return 2;
+    }
     char jd[4200], trial_bin[4096];
     snprintf(jd, sizeof jd, "%s/jobs", dir);
     if ((mkdir(dir, 0755) && errno != EEXIST) || (mkdir(jd, 0755) && errno != EEXIST)) {
@@ -713,6 +732,13 @@ int main(int argc, char **argv)
     if (emit) {
         char jl[4200];
         snprintf(jl, sizeof jl, "%s/jobs.txt", dir);
+        char *named[] = {argv[0], (char *)specp, (char *)vec, (char *)dir, (char *)trial_bin};
+        const char *bad = control_arg(named, 5);
+        if (bad) {
+            cli_eprintf("sodnf-sweep: --emit: '%s' holds a control character (a newline would split a job line): "
+                        "give the paths without them\n", bad);
+            return 2;
+        }
         sodnf_outfile_t jo, slo;
         FILE *f = sodnf_outfile_open(&jo, jl, NULL, 0, err, sizeof err);
         if (!f) {
@@ -727,6 +753,12 @@ int main(int argc, char **argv)
                 if (exists(f2))
                     continue;
                 int na = job_argv(&s, trial_bin, vec, dir, c, t, store, sizeof store, av);
+                if ((bad = control_arg(av, na)) != NULL) {
+                    sodnf_outfile_abort(&jo);
+                    cli_eprintf("sodnf-sweep: --emit: a job's argument '%s' holds a control character: no job "
+                                "list written\n", bad);
+                    return 2;
+                }
                 for (int i = 0; i < na; i++) {
                     if (i)
                         fputc(' ', f);

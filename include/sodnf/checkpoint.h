@@ -61,7 +61,8 @@ int sodnf_checkpoint_encode(const sodnf_pipeline_t *pl, const uint64_t *extra, i
                             size_t cap, size_t *len, char *err, size_t errlen);
 int sodnf_checkpoint_write(const char *path, const unsigned char *buf, size_t len, char *err, size_t errlen);
 
-/* One owner per checkpoint: take an exclusive lock (on PATH.lock, which
+/* One owner per checkpoint: take an exclusive lock (on PATH.lock, PATH as
+ * it resolves: symlinks followed, the directory canonical; which
  * records the owner's PID) for as long as the returned descriptor is open;
  * a second process gets -1 and err names the holder's PID. The kernel
  * releases the lock when the process ends, however it ends. Also refuses a

@@ -15,6 +15,9 @@
  *     flushes, fsyncs and renames it over the target; after a failure
  *     _abort removes the temporary file, so the target is either the old
  *     file or the complete new one;
+ *   - a program that exits (returns from main, calls exit) with outputs
+ *     neither committed nor aborted leaves no temporary: they are removed
+ *     at exit (atexit, by the process that began them);
  *   - a writer killed before _commit (SIGKILL, power loss) leaves its
  *     temporary file; the next successful _commit of the same target
  *     removes every such leftover whose process is gone.
@@ -36,6 +39,12 @@ typedef struct {
     FILE *f;                       /* open on tmp (NULL after _begin) */
     int active;
 } sodnf_outfile_t;
+
+/* The one name of the file path names, however it is spelt: its symlinks
+ * followed (a dangling one to where it points), its directory made
+ * absolute and canonical; the file itself need not exist. 0, or -1 with
+ * errno. */
+int sodnf_outfile_resolve(const char *path, char *out, size_t cap);
 
 /* Is path acceptable as an output next to these inputs (n of them, any may
  * be NULL)? 0 or -1. */

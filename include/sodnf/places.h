@@ -109,7 +109,8 @@ const sodnf_place_t *sodnf_places_table(const sodnf_places_t *pl);
 /* The events of the last update. */
 int sodnf_places_events(const sodnf_places_t *pl, const sodnf_place_event_t **events);
 /* Events of each kind since create (restored with the state); kind 0:
- * new places refused by a full table. */
+ * new places refused by a full table (or, ids never being reused, by
+ * the last id having been given: INT32_MAX - 1). */
 uint64_t sodnf_places_total(const sodnf_places_t *pl, int kind);
 /* The median active-region length over the window, neurons (0: empty). */
 double sodnf_places_peak_width(const sodnf_places_t *pl);

@@ -252,8 +252,12 @@ int sodnf_checkpoint_save(const char *path, sodnf_pipeline_t *pl, const uint64_t
 
 int sodnf_checkpoint_lock(const char *path, char *err, size_t errlen)
 {
-    char lp[SODNF_PATH_MAX + 8];
-    if (snprintf(lp, sizeof lp, "%s.lock", path) >= (int)sizeof lp) {
+    /* the lock is named after the file the path resolves to, so that two
+     * spellings of one checkpoint (a symlink, ../dir/ck) take one lock */
+    char real[SODNF_PATH_MAX], lp[SODNF_PATH_MAX + 8];
+    if (sodnf_outfile_resolve(path, real, sizeof real) < 0)
+        snprintf(real, sizeof real, "%s", path); /* refused below with the reason */
+    if (snprintf(lp, sizeof lp, "%s.lock", real) >= (int)sizeof lp) {
         snprintf(err, errlen, "checkpoint %s: path too long", path);
         return -1;
     }

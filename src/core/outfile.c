@@ -120,6 +120,26 @@ static int follow(const char *path, char *out, size_t cap)
     return -1;
 }
 
+int sodnf_outfile_resolve(const char *path, char *out, size_t cap)
+{
+    char t[SODNF_PATH_MAX], d[SODNF_PATH_MAX], rd[PATH_MAX];
+    if (follow(path, t, sizeof t) < 0)
+        return -1;
+    const char *slash = strrchr(t, '/');
+    const char *base = slash ? slash + 1 : t;
+    if (slash == t)
+        snprintf(d, sizeof d, "/");
+    else
+        snprintf(d, sizeof d, "%.*s", slash ? (int)(slash - t) : 1, slash ? t : ".");
+    if (!realpath(d, rd))
+        return -1;
+    if (snprintf(out, cap, "%s/%s", strcmp(rd, "/") ? rd : "", base) >= (int)cap) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    return 0;
+}
+
 int sodnf_outfile_check(const char *path, const char *const *inputs, int n, char *err, size_t errlen)
 {
     struct stat st;
@@ -155,6 +175,50 @@ int sodnf_outfile_check(const char *path, const char *const *inputs, int n, char
 }
 
 static unsigned long counter;
+
+/* The temporaries not yet committed or aborted, so that a program that
+ * returns early (an input that cannot be opened after its outputs were
+ * begun) leaves none behind: removed at exit. Fixed capacity, copies of
+ * the names (the outfile_t may live in main's frame, gone by then); an
+ * entry is removed only by the process that made it (a forked child that
+ * exits must not remove its parent's). Past the capacity a temporary is
+ * simply not tracked: the next commit's sweep still finds it. */
+#define PENDING_MAX 32
+static struct {
+    char name[SODNF_PATH_MAX + 64];
+    pid_t pid;
+} pending[PENDING_MAX];
+static int pending_hooked;
+
+static void pending_remove_all(void)
+{
+    for (int i = 0; i < PENDING_MAX; i++)
+        if (pending[i].name[0] && pending[i].pid == getpid()) {
+            unlink(pending[i].name);
+            pending[i].name[0] = 0;
+        }
+}
+
+static void pending_add(const char *name)
+{
+    if (!pending_hooked)
+        pending_hooked = atexit(pending_remove_all) == 0;
+    for (int i = 0; i < PENDING_MAX; i++)
+        if (!pending[i].name[0]) {
+            snprintf(pending[i].name, sizeof pending[i].name, "%s", name);
+            pending[i].pid = getpid();
+            return;
+        }
+}
+
+static void pending_drop(const char *name)
+{
+    for (int i = 0; i < PENDING_MAX; i++)
+        if (pending[i].name[0] && !strcmp(pending[i].name, name)) {
+            pending[i].name[0] = 0;
+            return;
+        }
+}
 
 int sodnf_outfile_leftover(const char *name, const char *base)
 {
@@ -255,6 +319,7 @@ int sodnf_outfile_begin(sodnf_outfile_t *o, const char *path, const char *const 
     }
     close(fd);
     o->active = 1;
+    pending_add(o->tmp);
     return 0;
 }
 
@@ -306,6 +371,7 @@ int sodnf_outfile_commit(sodnf_outfile_t *o, char *err, size_t errlen)
         return -1;
     }
     o->active = 0;
+    pending_drop(o->tmp);
     /* the target is complete: what killed writers of it left is obsolete */
     sodnf_outfile_sweep(o->path);
     /* and the rename itself */
@@ -328,6 +394,7 @@ void sodnf_outfile_abort(sodnf_outfile_t *o)
     }
     if (o->active) {
         unlink(o->tmp);
+        pending_drop(o->tmp);
         o->active = 0;
     }
 }

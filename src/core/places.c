@@ -431,7 +431,9 @@ void sodnf_places_update(sodnf_places_t *pl, int64_t index, int valid, double ce
                 }
             }
             int32_t parent_id = parent >= 0 ? pl->places[parent].id : -1;
-            int i = room(pl);
+            /* ids are never reused: the last one given, no place is made
+             * (counted as a table without room) rather than overflow */
+            int i = pl->next_id < INT32_MAX ? room(pl) : -1;
             if (i < 0) {
                 pl->totals[0]++;
                 continue;

@@ -184,9 +184,13 @@ int sodnf_msg_decode_status(const void *data, int len, sodnf_status_t *m)
 {
     /* hash, 4 int64, num_reasons, 32 names, 32 counts, 5 int64, config */
     long off = strings_end(data, len, 8 + 32 + 4, 32);
-    if (off < 0 || strings_end(data, len, off + 32 * 8 + 5 * 8, 1) < 0)
+    long end = off < 0 ? -1 : strings_end(data, len, off + 32 * 8 + 5 * 8, 1);
+    /* then 2 int64 (an older daemon's) or 7: checked before decoding, as
+     * lcm-gen's decoder leaks the strings of a message cut short */
+    int old = len >= 8 && be64(data) == __sodnf_status_v1_t_get_hash();
+    if (end < 0 || len < end + (old ? 2 : 7) * 8)
         return SODNF_MSG_BAD_DECODE;
-    if (len >= 8 && be64(data) == __sodnf_status_v1_t_get_hash()) {
+    if (old) {
         /* an older daemon's: its totals are its run's (it could not say) */
         sodnf_status_v1_t v;
         if (sodnf_status_v1_t_decode(data, 0, len, &v) < 0)

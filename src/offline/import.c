@@ -57,6 +57,52 @@ demo_t *add_demo(set_t *s)
     return d;
 }
 
+int sodnf_import_list_check(const char *list, int names, char *err, size_t errlen)
+{
+    const char *t = list;
+    while (*t) {
+        const char *e = strchr(t, ',');
+        size_t n = e ? (size_t)(e - t) : strlen(t);
+        char item[128];
+        if (n == 0 || n >= sizeof item) {
+            snprintf(err, errlen, "'%s': %s", list, n ? "an item over 127 characters" : "an empty item");
+            return -1;
+        }
+        memcpy(item, t, n);
+        item[n] = 0;
+        char *d = strchr(item, '-');
+        long a, b;
+        char *end;
+        if (d && d != item) { /* a range */
+            *d = 0;
+            a = strtol(item, &end, 10);
+            int ok = *item && !*end;
+            b = strtol(d + 1, &end, 10);
+            ok = ok && d[1] && !*end && a >= 0 && b >= a && b <= 1000000;
+            if (!ok) {
+                *d = '-';
+                snprintf(err, errlen, "'%s': FIRST-LAST with 0 <= FIRST <= LAST", item);
+                return -1;
+            }
+        } else if (item[0] >= '0' && item[0] <= '9') {
+            a = strtol(item, &end, 10);
+            if (*end || a > 1000000) {
+                snprintf(err, errlen, "'%s': not a number", item);
+                return -1;
+            }
+        } else if (!names) {
+            snprintf(err, errlen, "'%s': a number or FIRST-LAST", item);
+            return -1;
+        }
+        t += n;
+        if (*t == ',' && !*++t) {
+            snprintf(err, errlen, "'%s': an empty item at the end", list);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 int in_list(const char *list, int v, const char *name)
 {
     if (!list[0])
@@ -308,6 +354,16 @@ sodnf_import_t *sodnf_import_create(int format, const sodnf_import_opts_t *o, so
                  o->actions[0] && !(formats[format].selects & SELECT_ACTIONS) ? "actions" : "subjects",
                  formats[format].name,
                  o->actions[0] && !(formats[format].selects & SELECT_ACTIONS) ? "actions" : "subjects");
+        errno = SODNF_ECONFIG;
+        return NULL;
+    }
+    char lerr[200];
+    if (sodnf_import_list_check(o->actions, format == SODNF_IMPORT_UTKINECT, lerr, sizeof lerr) < 0 ||
+        sodnf_import_list_check(o->subjects, 0, lerr, sizeof lerr) < 0) {
+        snprintf(err, errlen, "--%s: %s",
+                 sodnf_import_list_check(o->actions, format == SODNF_IMPORT_UTKINECT, lerr, sizeof lerr) < 0
+                     ? "actions" : "subjects", lerr);
+        errno = SODNF_ECONFIG;
         return NULL;
     }
     set_t *s = calloc(1, sizeof *s);
@@ -324,6 +380,7 @@ sodnf_import_t *sodnf_import_create(int format, const sodnf_import_opts_t *o, so
     if (s->o.units == SODNF_UNIT_SCALE && !(s->o.unit_scale > 0 && s->o.unit_scale <= 10)) {
         fail(err, errlen, "units: metres per unit must be in (0, 10]");
         free(s);
+        errno = SODNF_ECONFIG;
         return NULL;
     }
     if (format == SODNF_IMPORT_UTKINECT && (s->o.markers || s->o.want_truth)) {

@@ -21,6 +21,7 @@
 #include <sys/stat.h>
 
 #include "sodnf/arm.h"
+#include "sodnf/error.h"
 #include "sodnf/offline/bodyjson.h"
 #include "sodnf/offline/bvh.h"
 #include "sodnf/offline/csv.h"

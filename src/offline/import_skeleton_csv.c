@@ -303,6 +303,10 @@ int csv_file(const char *path, const opts_t *o, set_t *s)
                     REFUSE(s, "%s:%d: visibility '%s' is not a number", path, lineno, fl[c]);
                     goto done;
                 }
+                if (fl[c][0] && !(v >= 0 && v <= 1)) { /* a probability */
+                    REFUSE(s, "%s:%d: visibility %s is not in [0, 1]", path, lineno, fl[c]);
+                    goto done;
+                }
                 if (fl[c][0] && v < o->min_visibility)
                     st[cj[c]] = SODNF_JOINT_NOT_TRACKED;
             }

@@ -151,6 +151,11 @@ int sodnf_mediapipe_read(const char *text, size_t len, double scale, double min_
                              fi + 1, j, set->names[j]);
                     goto fail;
                 }
+                if (!(vis >= 0 && vis <= 1)) { /* a probability: anything else is not MediaPipe's */
+                    snprintf(err, errlen, "frame %d: landmark %d (%s): visibility %g is not in [0, 1]", fi + 1, j,
+                             set->names[j], vis);
+                    goto fail;
+                }
                 for (int a = 0; a < 3; a++)
                     pos[j][a] *= scale;
                 st[j] = vis >= min_visibility ? SODNF_JOINT_TRACKED : SODNF_JOINT_NOT_TRACKED;

@@ -53,5 +53,12 @@ loud = subprocess.run([sys.executable, "-c", prog, "verbose"], capture_output=Tr
 check("quiet: only our line", quiet.stderr == "sodnf-bridge-mediapipe: our line\n")
 check("--verbose: the library's line too", "native library" in loud.stderr and "our line" in loud.stderr)
 
+# what reaches the terminal: no control character of a name or an option
+check("shown(): an escape in a name shown as ?", bridge.shown("a\x1b[2Jb\nc") == "a?[2Jb?c")
+for args in (["--camera", "99999"], ["--camera", "-1"], ["--video", "/nonexistent/\x1b[31mred.avi"],
+             ["--camera", "\x1b[2J"]):
+    r = subprocess.run([sys.executable, SCRIPT] + args, capture_output=True, text=True)
+    check("%r: refused as usage (exit 2), no escape printed" % args, r.returncode == 2 and "\x1b" not in r.stderr)
+
 print("bridge tests: %d passed, %d failed" % (passed, failed))
 sys.exit(1 if failed else 0)

@@ -99,11 +99,23 @@ int cli_readable(cli_t *c, const char *what, const char *path)
     FILE *f = path ? fopen(path, "r") : NULL;
     if (f) {
         fclose(f);
+        if (c->nread < CLI_MAX_READ) {
+            c->read_what[c->nread] = what;
+            c->read[c->nread++] = path;
+        } else
+            cli_fail(c, "%s %s: more than %d input files", what, path, CLI_MAX_READ);
         return 0;
     }
     cli_fail(c, "%s %s: %s", what, path ? path : "", path ? strerror(errno) : "no file given");
     c->file_failed = 1;
     return -1;
+}
+
+int cli_inputs_add(const cli_t *c, sodnf_path_use_t *use, int nu, int cap)
+{
+    for (int i = 0; i < c->nread && nu < cap; i++)
+        use[nu++] = (sodnf_path_use_t){c->read_what[i], c->read[i], 0};
+    return nu;
 }
 
 /* Tokens from files are kept as offsets into one growing buffer until

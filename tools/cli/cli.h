@@ -39,6 +39,7 @@
 #include <stdio.h>
 
 #include "sodnf/config.h"
+#include "sodnf/outfile.h"
 #include "sodnf/params.h"
 #include "sodnf/pipeline.h"
 #include "sodnf/version.h"
@@ -58,6 +59,7 @@ typedef struct {
     sodnf_pipeline_params_t *preset; /* where --preset applies; NULL: no --preset */
 } cli_spec_t;
 
+#define CLI_MAX_READ 64
 typedef struct {
     const cli_spec_t *spec;
     int argc;           /* the merged arguments: config files, then argv */
@@ -72,6 +74,10 @@ typedef struct {
     /* the option names the program asked about: for "did you mean" */
     const char *tried[160];
     int ntried;
+    /* every file cli_readable checked: inputs an output must not be */
+    const char *read[CLI_MAX_READ];
+    const char *read_what[CLI_MAX_READ];
+    int nread;
 } cli_t;
 
 /* 0: go on; 1: --help or --version was printed (exit 0); -1: an error was
@@ -110,6 +116,10 @@ void cli_printf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* 0 if path can be opened for reading; else the error "WHAT PATH: reason"
  * as a failure (cli_exit 1, not 2) and -1. */
 int cli_readable(cli_t *c, const char *what, const char *path);
+/* The files cli_readable was given, appended to use[nu..cap) as inputs
+ * (for sodnf_paths_distinct): every input an option names, so that no
+ * output can replace one however it is spelt. Returns the new count. */
+int cli_inputs_add(const cli_t *c, sodnf_path_use_t *use, int nu, int cap);
 void cli_free(cli_t *c);
 
 /* Whole numbers, strictly: the whole text, in range. 0, or -1 (out

@@ -143,20 +143,35 @@ classes='1. paths that alias|test_outfile:test_paths_distinct test_failures:test
 8. duplicates and odd values|test_sodnf_sweep:test_bad_specs test_config:test_nul_refused test_failures:test_channel_with_nul_is_damage test_csv:test_centroids_round_trip test_sodnfd:test_refuses_bad_checkpoint_without_touching_it
 9. scale of the analysis|test_group:test_lazy_equals_direct
 10. advice that fits the cause|test_checkpoint:test_refuses_corrupt_files test_sodnfd:test_refuses_bad_checkpoint_without_touching_it test_failures:test_resume_knows_what_it_resumes test_cli:test_did_you_mean'
-printf '%s\n' "$classes" | while IFS='|' read -r name tests; do
-    held=0; n=0
-    for bt in $tests; do
-        b=${bt%%:*}; t=${bt#*:}; n=$((n + 1))
-        if [ ! -f "$d/$b.out" ]; then
-            if [ -x "$build/tests/$b" ]; then SODNF_BIN="$bin" "$build/tests/$b" > "$d/$b.out" 2>&1 || true
-            else : > "$d/$b.out"; fi
-        fi
-        grep -q "^\[       OK \] $t\$" "$d/$b.out" && held=$((held + 1))
+# each line "name|binary:test ...": every named test must exist and pass
+held_classes() {
+    printf '%s\n' "$1" | while IFS='|' read -r name tests; do
+        held=0; n=0
+        for bt in $tests; do
+            b=${bt%%:*}; t=${bt#*:}; n=$((n + 1))
+            if [ ! -f "$d/$b.out" ]; then
+                if [ -x "$build/tests/$b" ]; then SODNF_BIN="$bin" "$build/tests/$b" > "$d/$b.out" 2>&1 || true
+                else : > "$d/$b.out"; fi
+            fi
+            grep -q "^\[       OK \] $t\$" "$d/$b.out" && held=$((held + 1))
+        done
+        say "   $name: $held of $n tests held"
+        [ "$held" = "$n" ] || echo "$name" >> "$d/$2"
     done
-    say "   $name: $held of $n tests held"
-    [ "$held" = "$n" ] || echo "$name" >> "$d/classes.bad"
-done
-[ -f "$d/classes.bad" ] && bad "classes not held: $(tr '\n' ';' < "$d/classes.bad")"
+    [ -f "$d/$2" ] && bad "classes not held: $(tr '\n' ';' < "$d/$2")"
+    return 0
+}
+held_classes "$classes" classes.bad
+say "== 7. the fourth hardening pass (issue 38): each class fixed so far, the tests that check it, held"
+classes4='3. one lock per file|test_failures:test_one_owner_per_checkpoint
+4. what is saved must load|test_places:test_state_at_the_last_id
+5. outputs never replace inputs|test_hostile:test_outputs_never_replace_inputs
+6. exits that admit loss|test_hostile:test_known_loss_exits_nonzero test_sodnfd:test_logger_gaps_and_two_daemons
+8. paths in emitted job lists|test_hostile:test_emitted_jobs_one_line
+12. values outside their meaning|test_hostile:test_values_in_their_range
+13. honest option parsing|test_hostile:test_option_parsing_honest
+14. leftovers|test_hostile:test_no_leftovers'
+held_classes "$classes4" classes4.bad
 if command -v systemd-analyze >/dev/null; then
     sed "s|/usr/local/bin/sodnfd|$(pwd)/$bin/sodnfd|" dist/sodnfd.service > "$d/sodnfd.service"
     if systemd-analyze verify "$d/sodnfd.service" > "$d/unit.txt" 2>&1; then

@@ -103,8 +103,17 @@ int sodnf_import_format_by_name(const char *name);
 /* The suffix a directory's files of this format end in. */
 const char *sodnf_import_format_suffix(int format);
 
+/* A selection list of actions or subjects: comma-separated numbers,
+ * ranges FIRST-LAST (FIRST <= LAST, both >= 0) and, where names is set,
+ * names (UTKinect's actions); no empty item. 0, or -1 with the first bad
+ * item in err. Checked by sodnf_import_create too (a usage error for a
+ * program: exit 2). */
+int sodnf_import_list_check(const char *list, int names, char *err, size_t errlen);
+
 /* Options are copied. UTKinect reads its label file here (NULL and err
- * when it has no segments). note may be NULL (notes dropped). */
+ * when it has no segments). note may be NULL (notes dropped). On NULL,
+ * errno is SODNF_ECONFIG when the options were refused (a selection list,
+ * a selection the format cannot make, units), else the file's error. */
 sodnf_import_t *sodnf_import_create(int format, const sodnf_import_opts_t *o, sodnf_import_note_fn note,
                                     void *user_data, char *err, size_t errlen);
 void sodnf_import_destroy(sodnf_import_t *im);
