@@ -108,6 +108,14 @@ static inline void pose(const double th[7], int set, int side, m3 RT, const doub
         if (side == SODNF_ARM_LEFT)
             pts->position[put[k].idx][0] = -put[k].p[0];
     }
+    /* the other shoulder where a body has it (the importers check that a
+     * body faces the sensor: a left shoulder on the right is a mirror) */
+    int other = js->arm[side == SODNF_ARM_LEFT ? SODNF_ARM_RIGHT : SODNF_ARM_LEFT].shoulder;
+    double OS[3];
+    along(SS, RT, 0, -0.18, tmp);
+    along(tmp, RT, 1, -0.03, OS);
+    for (int i = 0; i < 3; i++)
+        pts->position[other][i] = i == 0 && side == SODNF_ARM_LEFT ? -OS[0] : OS[i];
 }
 
 /* One body, both arms: the right arm's posture thR, the left's thL. The

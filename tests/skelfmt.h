@@ -30,6 +30,14 @@ static inline void sf_make(sf_poses_t *P, int n, int side, int random, unsigned 
     sodnf_kin_body_t b;
     sodnf_kin_body_default(&b);
     random_rotation(b.R);
+    /* any orientation, but facing the sensor as a Kinect-like tracker
+     * sees people (the importers refuse a body facing away: a mirror):
+     * z_T = x_T x y_T away from the camera; else turned half round y */
+    if (b.R[2][2] < 0)
+        for (int i = 0; i < 3; i++) {
+            b.R[0][i] = -b.R[0][i];
+            b.R[2][i] = -b.R[2][i];
+        }
     memcpy(P->trunk, b.R, sizeof(m3));
     double a[7], c[7];
     random_angles(a, SODNF_JOINT_SET_KINECT_V2);

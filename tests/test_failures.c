@@ -481,6 +481,15 @@ static void test_resume_knows_what_it_resumes(void **state)
         if (count[k] != 1)
             fail_msg("centroid %d appears %d times (%d before the resume)", k, count[k], before);
     assert_int_equal(count[40], 0);
+    /* the merged OUT is the checkpoint's own: the same command once more
+     * recognises it (nothing relearnt, nothing refused, every centroid
+     * still once) */
+    assert_int_equal(run_err(cmd), 0);
+    assert_null(strstr(err_text(), "refusing"));
+    centroid_indices(out, count, 64);
+    for (int k = 0; k < 40; k++)
+        if (count[k] != 1)
+            fail_msg("after a second resume: centroid %d appears %d times: %s", k, count[k], err_text());
     /* killed with SIGKILL: the killed run's unfinished output is merged */
     snprintf(cmd, sizeof cmd, "rm -f '%s' '%s' && '%s' --replay '%s' --out '%s' --checkpoint '%s' --checkpoint_every 1 "
                               "--speed %.3f & p=$!; sleep %.1f; kill -KILL $p; wait $p",
@@ -511,6 +520,43 @@ static void test_resume_knows_what_it_resumes(void **state)
     assert_int_equal(centroids_in(o2), 40);
 }
 
+/* Resuming a recording after a stop, when the checkpoint was learnt on
+ * another one first (--resume_other): the same command again goes on
+ * where this recording stopped, not at the checkpoint's total (it once
+ * skipped 40 + k presentations of a 40-presentation recording and said
+ * "replay done"). Stopped by SIGINT and by SIGKILL; OUT ends with this
+ * recording's 40 centroids, indices 40..79, each once. */
+static void test_resume_other_after_a_stop(void **state)
+{
+    (void)state;
+    char ck[160], b[160], out[160], cmd[2048];
+    snprintf(ck, sizeof ck, "%s/ro.ck", dir);
+    snprintf(b, sizeof b, "%s/ro_b.lcmlog", dir);
+    snprintf(out, sizeof out, "%s/ro_out.lcmlog", dir);
+    write_class_log(b, 4, 10, 77, 0.3);
+    for (int kill9 = 0; kill9 < 2; kill9++) {
+        snprintf(cmd, sizeof cmd, "rm -f '%s' '%s'; '%s' --replay '%s' --out '%s/ro_a.lcmlog' --checkpoint '%s'", ck,
+                 out, d_bin, logp, dir, ck);
+        assert_int_equal(run_err(cmd), 0);
+        snprintf(cmd, sizeof cmd,
+                 "'%s' --replay '%s' --out '%s' --checkpoint '%s' --resume_other %s--speed %.3f & p=$!; sleep %.1f; "
+                 "kill -%s $p; wait $p",
+                 d_bin, b, out, ck, kill9 ? "--checkpoint_every 1 " : "", replay_speed(), 0.8 * test_slow(),
+                 kill9 ? "KILL" : "INT");
+        int rc = run_err(cmd);
+        assert_int_equal(rc, kill9 ? 128 + SIGKILL : 128 + SIGINT);
+        snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --checkpoint '%s' --resume_other%s", d_bin, b, out, ck,
+                 kill9 ? " --checkpoint_every 1" : "");
+        assert_int_equal(run_err(cmd), 0);
+        int count[128];
+        centroid_indices(out, count, 128);
+        for (int k = 0; k < 128; k++)
+            if (count[k] != (k >= 40 && k < 80))
+                fail_msg("%s: centroid %d appears %d times: %s", kill9 ? "SIGKILL" : "SIGINT", k, count[k],
+                         err_text());
+    }
+}
+
 /* The checkpoint is never ahead of the outputs really written. A write
  * that fails stops the checkpoints (and fails the run); the same command
  * again then gives every centroid. An OUT that is not the one the
@@ -533,6 +579,8 @@ static void test_checkpoint_never_ahead_of_outputs(void **state)
     assert_int_equal(run_err(cmd), 1);
     assert_non_null(strstr(err_text(), "no checkpoint from now on"));
     assert_false(exists(out));
+    /* the output failed before a checkpoint held a presentation: the same
+     * command learns it all (nothing learnt is lost) */
     snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --seed 5 --checkpoint '%s' --checkpoint_every 2", d_bin, logp,
              out, ck);
     assert_int_equal(run_err(cmd), 0);
@@ -559,10 +607,20 @@ static void test_checkpoint_never_ahead_of_outputs(void **state)
     assert_int_equal(run_err(cmd), 128 + SIGINT);
     snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --seed 6", d_bin, logp, out);
     assert_int_equal(run_status(cmd), 0); /* another seed: other centroids */
+    /* refused, the checkpoint and the foreign OUT left as they are ... */
+    struct stat before, after;
+    assert_int_equal(stat(ck, &before), 0);
     snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --seed 5 --checkpoint '%s' --checkpoint_every 1", d_bin,
              logp, out, ck);
+    assert_int_equal(run_err(cmd), 1);
+    assert_non_null(strstr(err_text(), "does not hold their centroids"));
+    assert_int_equal(stat(ck, &after), 0);
+    assert_int_equal(before.st_ino, after.st_ino);
+    assert_int_equal(before.st_mtime, after.st_mtime);
+    /* ... and --fresh learns anew */
+    snprintf(cmd, sizeof cmd, "'%s' --replay '%s' --out '%s' --seed 5 --checkpoint '%s' --checkpoint_every 1 --fresh",
+             d_bin, logp, out, ck);
     assert_int_equal(run_err(cmd), 0);
-    assert_non_null(strstr(err_text(), "learning again from the start"));
     centroid_indices(out, count, 64);
     for (int k = 0; k < 40; k++)
         if (count[k] != 1)
@@ -656,6 +714,7 @@ int main(void)
         cmocka_unit_test(test_logfile_fallback),
         cmocka_unit_test(test_config_files_validated),
         cmocka_unit_test(test_resume_knows_what_it_resumes),
+        cmocka_unit_test(test_resume_other_after_a_stop),
         cmocka_unit_test(test_checkpoint_never_ahead_of_outputs),
         cmocka_unit_test(test_realtime_refused_cleanly),
         cmocka_unit_test(test_logger_told_the_input),

@@ -223,6 +223,79 @@ static void test_values_in_their_range(void **state)
     assert_null(strstr(slurp(csv), "nan"));
 }
 
+/* Class 7: label lists are read in O(n log n) (200,000 lines: the old
+ * reader compared every pair), a label twice is refused naming both
+ * lines; more populations than the pairwise analysis takes is a clear
+ * refusal, not a crash (50,000 labels overflowed its pair table). */
+static void test_long_lists_and_many_populations(void **state)
+{
+    (void)state;
+    char trial[128], seen[128], cmd[2048], ep[160];
+    snprintf(trial, sizeof trial, "%s/many.csv", dir);
+    snprintf(seen, sizeof seen, "%s/long.csv", dir);
+    snprintf(ep, sizeof ep, "%s/many.err", dir);
+    FILE *f = fopen(seen, "w");
+    assert_non_null(f);
+    for (int i = 0; i < 200000; i++)
+        fprintf(f, "L%d,1\n", i);
+    assert_int_equal(fclose(f), 0);
+    f = fopen(trial, "w");
+    assert_non_null(f);
+    fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+    for (int t = 0; t < 400; t++)
+        fprintf(f, "%d,%d,L%d,1,%.1f,%.1f,20,1.5,2048\n", t, 1000 * t, t % 2 ? 199999 : 0, t % 2 ? 300.0 : 1500.0,
+                t % 2 ? 300.0 : 1500.0);
+    assert_int_equal(fclose(f), 0);
+    /* both labels are seen: the last line of the list is found */
+    snprintf(cmd, sizeof cmd, "'%s' %s --seen %s --format csv > %s.out 2> %s", prog("sodnf-group"), trial, seen, ep, ep);
+    assert_int_equal(run(cmd), 0);
+    f = fopen(seen, "a");
+    fprintf(f, "L0,2\n");
+    assert_int_equal(fclose(f), 0);
+    snprintf(cmd, sizeof cmd, "'%s' %s --seen %s > /dev/null 2> %s", prog("sodnf-group"), trial, seen, ep);
+    assert_int_equal(run(cmd), 2);
+    assert_non_null(strstr(slurp(ep), ":200001: label 'L0' mapped twice (first on line 1)"));
+    /* 2,000 labels: refused with the limit, no crash */
+    f = fopen(trial, "w");
+    fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n");
+    for (int t = 0; t < 4000; t++)
+        fprintf(f, "%d,%d,L%d,1,%.1f,%.1f,20,1.5,2048\n", t, 1000 * t, t % 2000, (t % 2000) * 1.0, (t % 2000) * 1.0);
+    assert_int_equal(fclose(f), 0);
+    snprintf(cmd, sizeof cmd, "'%s' %s > /dev/null 2> %s", prog("sodnf-group"), trial, ep);
+    assert_int_equal(run(cmd), 1);
+    assert_non_null(strstr(slurp(ep), "2000 populations (labels)"));
+}
+
+/* Class 11: a mirrored recording (x negated: the arm called right is
+ * the left) is refused by every reader in the sensor's frame, not only
+ * KARD's, naming --flip-x, which then reads it. */
+static void test_mirrored_people_refused(void **state)
+{
+    (void)state;
+    char cmd[4096], ep[160];
+    snprintf(ep, sizeof ep, "%s/mirror.err", dir);
+    snprintf(cmd, sizeof cmd,
+             "awk -F, 'BEGIN{OFS=\",\"} NR==1{for(i=1;i<=NF;i++) if($i ~ /_x$/) x[i]=1; print; next} "
+             "{for(i in x) if($i!=\"\") $i=-$i; print}' tests/fixtures/kinect_v2/kinect_get_joint_f240-359.csv > "
+             "%s/mirror.csv && awk '{ $1 = -$1; print }' tests/fixtures/msr/a01_s01_e01_skeleton3D.txt > "
+             "%s/a01_s01_e01_skeleton3D.txt",
+             dir, dir);
+    assert_int_equal(run(cmd), 0);
+    static const char *fmt[] = {"csv %s/mirror.csv", "msr %s/a01_s01_e01_skeleton3D.txt"};
+    for (int i = 0; i < 2; i++) {
+        char in[256];
+        snprintf(in, sizeof in, fmt[i], dir);
+        snprintf(cmd, sizeof cmd, "'%s' %s --out %s/m.lcmlog 2> %s", prog("sodnf-import"), in, dir, ep);
+        if (run(cmd) != 1)
+            fail_msg("%s: a mirrored file was not refused", in);
+        assert_non_null(strstr(slurp(ep), "faces away from the sensor in 100 %"));
+        assert_non_null(strstr(slurp(ep), "--flip-x"));
+        snprintf(cmd, sizeof cmd, "'%s' %s --flip-x --out %s/m.lcmlog 2> %s", prog("sodnf-import"), in, dir, ep);
+        if (run(cmd) != 0)
+            fail_msg("%s --flip-x: not read: %s", in, slurp(ep));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -232,6 +305,8 @@ int main(void)
         cmocka_unit_test(test_outputs_never_replace_inputs),
         cmocka_unit_test(test_emitted_jobs_one_line),
         cmocka_unit_test(test_values_in_their_range),
+        cmocka_unit_test(test_long_lists_and_many_populations),
+        cmocka_unit_test(test_mirrored_people_refused),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -302,6 +302,32 @@ static void test_planted_symlink_and_mode(void **state)
         assert_int_equal(sodnf_outfile_follow_check(ln, err, sizeof err), 0);
     }
     unlink(ln);
+    /* a directory too: another user's link to a folder of ours, planted
+     * where our output folder would be; nothing is written through it */
+    char mydir[200], dln[260], inside[320];
+    snprintf(mydir, sizeof mydir, "%s/mydir", dir);
+    snprintf(dln, sizeof dln, "%s/snaps", pub);
+    snprintf(inside, sizeof inside, "%s/view_000001.png", dln);
+    assert_int_equal(mkdir(mydir, 0755), 0);
+    assert_int_equal(symlink(mydir, dln), 0);
+    assert_int_equal(sodnf_outfile_check(inside, NULL, 0, err, sizeof err), 0);
+    if (geteuid() == 0) {
+        assert_int_equal(lchown(dln, 65534, 65534), 0);
+        assert_int_equal(sodnf_outfile_check(inside, NULL, 0, err, sizeof err), -1);
+        assert_non_null(strstr(err, "a symlink another user owns in a world-writable directory"));
+        assert_int_equal(sodnf_outfile_follow_check(dln, err, sizeof err), -1);
+        sodnf_outfile_t od;
+        assert_int_equal(sodnf_outfile_begin(&od, inside, NULL, 0, err, sizeof err), -1);
+        DIR *dp = opendir(mydir);
+        int entries = 0;
+        for (struct dirent *e; dp && (e = readdir(dp));)
+            entries += e->d_name[0] != '.';
+        if (dp)
+            closedir(dp);
+        assert_int_equal(entries, 0);
+    }
+    unlink(dln);
+    rmdir(mydir);
     /* a 600 file replaced stays 600 */
     assert_int_equal(chmod(victim, 0600), 0);
     sodnf_outfile_t o;

@@ -24,6 +24,7 @@
 #include "sodnf/offline/csv.h"
 #include "kmeans_cv.h"
 #include "sodnf/centroid.h"
+#include "sodnf/error.h"
 #include "sodnf/offline/group.h"
 #include "sodnf/offline/scores.h"
 #include "sodnf/offline/online.h"
@@ -615,7 +616,20 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
         }
     }
     sodnf_group_result_t r;
-    sodnf_group_alloc(&r, npop);
+    if (sodnf_group_alloc(&r, npop) < 0) {
+        if (errno == SODNF_ECONFIG)
+            cli_eprintf("sodnf-group: %s: %d populations (%s); the analysis compares every pair and takes at most "
+                        "%d\n", file, npop, by == SODNF_POP_LABELS ? "labels" : "places", SODNF_GROUP_MAX_POPULATIONS);
+        else
+            cli_eprintf("sodnf-group: %s: out of memory\n", file);
+        for (int i = 0; i < npop; i++)
+            free(pops[i]);
+        free(pops);
+        free(pop);
+        sodnf_centroids_free(&c);
+        sodnf_vectors_free(&v);
+        return -1;
+    }
     sodnf_group_input_t in = {c.n, pop, c.valid, c.centre, npop, c.field_size[0]};
     sodnf_group_analyse(&o->gp, &in, &r, NULL, NULL);
 

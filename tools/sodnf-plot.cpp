@@ -452,7 +452,9 @@ int plot_groups(const Opts &o)
     std::vector<int> pop(pp, pp + c.n);
     std::free(pp);
     sodnf_group_result_t r;
-    sodnf_group_alloc(&r, npop);
+    if (sodnf_group_alloc(&r, npop) < 0)
+        return fail(o.input + ": " + std::to_string(npop) + " populations: grouping takes at most " +
+                    std::to_string(SODNF_GROUP_MAX_POPULATIONS) + " (every pair is compared), or out of memory");
     sodnf_group_input_t in = {c.n, pop.data(), c.valid, c.centre, npop, c.field_size[0]};
     // first pass: the groups each population ends in; second: draw
     sodnf_group_analyse(&o.gp, &in, &r, nullptr, nullptr);

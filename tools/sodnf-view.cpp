@@ -598,6 +598,12 @@ int main(int argc, char **argv)
     cli_free(&cl);
     if (snap) {
         struct stat st;
+        char ferr[SODNF_PATH_MAX + 256];
+        // a folder another user planted as a link (in /tmp) is not ours to fill
+        if (sodnf_outfile_follow_check(snap, ferr, sizeof ferr) < 0) {
+            cli_eprintf("sodnf-view: --snapshot %s\n", ferr);
+            return 1;
+        }
         if (stat(snap, &st) != 0 && mkdir(snap, 0755) != 0) {
             cli_eprintf("sodnf-view: --snapshot %s: %s\n", snap, std::strerror(errno));
             return 1;

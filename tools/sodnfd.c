@@ -297,17 +297,15 @@ static int sleep_until(double t, int sig_fd, sodnf_node_t *d, const opts_t *op)
 
 /* A replay resumed from a checkpoint goes on only on the recording it was
  * learnt from (or --resume_other says it is another), and only with the
- * earlier OUT that holds its centroids; else learning starts again (a new
- * node in *dp). 0 with *learnt_out the presentations skipped, or the exit
- * code, said (the caller closes what it opened). */
-static int replay_resumes(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t *pp, const opts_t *op,
-                          sodnf_node_t **dp, lcm_eventlog_t *out, int64_t *learnt_out, int *resumed)
+ * earlier OUT that holds its centroids; else it is refused (never learnt
+ * again over what the checkpoint holds: --fresh says so). 0 with
+ * *learnt_out the presentations skipped, or the exit code, said (the
+ * caller closes what it opened). */
+static int replay_resumes(const sodnf_node_opts_t *o, const opts_t *op, sodnf_node_t *d, int64_t *learnt_out)
 {
     /* resume knows what it resumes: the checkpoint names the events it was
      * learnt from; skipping them is only right on the same recording */
-    sodnf_node_t *d = *dp;
     char err[SODNF_PATH_MAX + 256];
-    int usage;
     int64_t learnt = sodnf_pipeline_skipping(sodnf_node_pipeline(d));
     *learnt_out = 0;
     if (learnt > 0) {
@@ -351,21 +349,23 @@ static int replay_resumes(const sodnf_node_opts_t *o, const sodnf_pipeline_param
                             "taken to be %s (--resume_other if it is another)\n", op->replay);
         /* the centroids before the checkpoint come from the earlier OUT:
          * it must be the one the checkpoint was saved with. Missing (a
-         * failed write left none) or another run's: learn again from the
-         * start, so that OUT holds every centroid, never a merge */
+         * failed write left none) or another run's: what was learnt is
+         * never thrown away unasked; refused, saying what --fresh loses */
         char prev[SODNF_PATH_MAX + 320];
-        if (learnt > 0 && !(sodnf_node_earlier_output(op->out, prev, sizeof prev) == 0 && sodnf_node_earlier_matches(prev, &src, learnt, o))) {
-            cli_eprintf("sodnfd: the checkpoint holds %" PRId64 " presentations, but %s does not hold their "
-                            "centroids (missing, or another run's output): learning again from the start of %s\n",
-                    learnt, op->out, op->replay);
-            sodnf_node_destroy(d);
-            opts_t fresh = *op;
-            fresh.fresh = 1;
-            *dp = d = start_node(o, pp, &fresh, NULL, out, 1, resumed, &usage);
-            if (!d)
-                return 1;
-            learnt = 0;
+        /* indices in OUT run on from the presentations before this recording */
+        int64_t upto = sodnf_node_recording_base(d) + learnt;
+        if (learnt > 0 && !(sodnf_node_earlier_output(op->out, prev, sizeof prev) == 0 &&
+                            sodnf_node_earlier_matches(prev, &src, upto, o))) {
+            cli_eprintf("sodnfd: refusing to resume: checkpoint %s holds %" PRId64 " presentations of %s, but %s "
+                        "does not hold their centroids (missing, or another run's output)\nsodnfd: nothing "
+                        "learnt, nothing written; give the OUT it was saved with, another --checkpoint, or "
+                        "--fresh to learn anew from the start (the %" PRId64 " presentations learnt are then "
+                        "lost)\n",
+                        o->checkpoint, learnt, op->replay, op->out, upto);
+            return 1;
         }
+        if (learnt > 0)
+            sodnf_node_outputs_continue(d, src.out_count, src.out_hash);
     }
     *learnt_out = learnt;
     return 0;
@@ -415,7 +415,10 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
         return d || usage ? 2 : 1;
     }
     int64_t learnt = 0;
-    int rc = replay_resumes(o, pp, op, &d, out, &learnt, &resumed);
+    int rc = replay_resumes(o, op, d, &learnt);
+    /* the earlier OUT's centroids are those indexed below this (the
+     * recording may have begun after presentations of another) */
+    int64_t upto = d ? sodnf_node_recording_base(d) + learnt : 0;
     if (rc) {
         sodnf_node_destroy(d);
         sodnf_log_close(rd);
@@ -473,14 +476,14 @@ static int run_replay(const sodnf_node_opts_t *o, const sodnf_pipeline_params_t 
     if (write_bad || failed) {
         sodnf_log_writer_abort(&lw);
         cli_eprintf("sodnfd: writing %s failed (%" PRIu64 " outputs not written): no output left%s\n",
-                op->out, failed, o->checkpoint[0] ? "; the same command again learns anew from the start" : "");
+                op->out, failed, o->checkpoint[0] ? "; the checkpoint's presentations have no centroids now: --fresh learns anew" : "");
         return 1;
     }
     char earlier[SODNF_PATH_MAX + 320];
     if (learnt > 0 && sodnf_node_earlier_output(op->out, earlier, sizeof earlier) == 0) {
         /* the OUT of the run this one resumes: its earlier centroids */
         err[0] = 0;
-        if (sodnf_node_merge_earlier(earlier, lw.of.tmp, op->out, op->replay, learnt, o, err, sizeof err) < 0) {
+        if (sodnf_node_merge_earlier(earlier, lw.of.tmp, op->out, op->replay, upto, o, err, sizeof err) < 0) {
             sodnf_log_writer_abort(&lw);
             cli_eprintf("sodnfd: %s\n", err);
             return 1;

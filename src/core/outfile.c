@@ -140,11 +140,41 @@ int sodnf_outfile_resolve(const char *path, char *out, size_t cap)
     return 0;
 }
 
+/* The same rule for the directories on the way: an output directory that
+ * another user planted as a link in /tmp (sodnf-view's snapshot folder)
+ * would put every file in it where they chose. Each directory component
+ * of path that is a symlink must pass may_follow. 0, or -1 with the
+ * component in bad. */
+static int dirs_followable(const char *path, char *bad, size_t cap)
+{
+    char pre[SODNF_PATH_MAX];
+    size_t len = strlen(path);
+    if (len >= sizeof pre)
+        return 0; /* refused as too long where it is opened */
+    for (size_t i = 1; i < len; i++) {
+        if (path[i] != '/')
+            continue;
+        memcpy(pre, path, i);
+        pre[i] = 0;
+        struct stat li;
+        if (lstat(pre, &li) == 0 && S_ISLNK(li.st_mode) && !may_follow(pre, &li)) {
+            snprintf(bad, cap, "%s", pre);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 int sodnf_outfile_check(const char *path, const char *const *inputs, int n, char *err, size_t errlen)
 {
     struct stat st;
     if (!path || !path[0]) {
         snprintf(err, errlen, "an output path is empty");
+        return -1;
+    }
+    char bad_dir[SODNF_PATH_MAX];
+    if (dirs_followable(path, bad_dir, sizeof bad_dir) < 0) {
+        say_not_followed(path, bad_dir, err, errlen);
         return -1;
     }
     char target[SODNF_PATH_MAX];
@@ -158,6 +188,10 @@ int sodnf_outfile_check(const char *path, const char *const *inputs, int n, char
         return -1;
     }
     path = target;
+    if (dirs_followable(path, bad_dir, sizeof bad_dir) < 0) { /* and where the links led */
+        say_not_followed(path, bad_dir, err, errlen);
+        return -1;
+    }
     if (stat(path, &st) != 0)
         return 0; /* a new file: nothing to protect */
     if (!S_ISREG(st.st_mode)) {

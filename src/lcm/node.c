@@ -35,7 +35,21 @@ void sodnf_node_set_source(sodnf_node_t *d, int64_t events, uint64_t hash)
 
 void sodnf_node_resumed_source(const sodnf_node_t *d, sodnf_node_source_t *s) { *s = d->resumed_src; }
 
-void sodnf_node_resume_other(sodnf_node_t *d) { sodnf_pipeline_skip(d->pl, 0); }
+void sodnf_node_resume_other(sodnf_node_t *d)
+{
+    sodnf_pipeline_skip(d->pl, 0);
+    d->rec_base = sodnf_pipeline_demo_index(d->pl); /* this recording starts here */
+}
+
+int64_t sodnf_node_recording_base(const sodnf_node_t *d) { return d->rec_base; }
+
+void sodnf_node_outputs_continue(sodnf_node_t *d, int64_t count, uint64_t hash)
+{
+    if (count < 0) /* an older checkpoint: no digest to go on from */
+        return;
+    d->out_count = count;
+    d->out_hash = hash;
+}
 
 #define S(name, doc) \
     {#name, SODNF_CONFIG_STRING, offsetof(sodnf_node_opts_t, name), 0, 0, "", doc, NULL}
@@ -408,10 +422,21 @@ int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_
         d->resumed_src.out_count = (int64_t)extra[SODNF_NODE_COUNT + 3];
         d->resumed_src.out_hash = extra[SODNF_NODE_COUNT + 4];
     }
-    /* the log is read again from its start; recognising, every
-     * demonstration is presented (nothing of it is in the checkpoint) */
+    int64_t learnt = sodnf_pipeline_demo_index(d->pl);
+    d->rec_base = nx >= SODNF_NODE_COUNT + 6 ? (int64_t)extra[SODNF_NODE_COUNT + 5] : 0;
+    if (d->rec_base < 0 || d->rec_base > learnt) { /* an invariant of every checkpoint this node writes */
+        snprintf(err, errlen, "checkpoint %s: damaged: its recording began at presentation %" PRId64
+                 ", after the %" PRId64 " it holds", d->o.checkpoint, d->rec_base, learnt);
+        errno = SODNF_EDAMAGED;
+        *resumed = 0;
+        return -1;
+    }
+    /* the log is read again from its start, and what was learnt from it
+     * (not what came before it, from another recording) is skipped;
+     * recognising, every demonstration is presented (nothing of it is in
+     * the checkpoint) */
     if (d->replay && d->pp.opts.adapt)
-        sodnf_pipeline_skip(d->pl, sodnf_pipeline_demo_index(d->pl));
+        sodnf_pipeline_skip(d->pl, learnt - d->rec_base);
     /* a live daemon goes on counting where it stopped (its pipeline
      * counters too: restore_counters above); a replay counts its own run
      * (a recognition replay writes its own outputs: the learning run's

@@ -46,6 +46,10 @@ struct sodnf_node {
     double last_line_wall;    /* the last status line on stderr */
     uint64_t last_line_frames;
     sodnf_node_source_t src, resumed_src; /* what is learnt from; what a checkpoint said */
+    /* the presentations learnt before this source (a checkpoint of
+     * another recording that --resume_other went on from): a resumed
+     * replay of this source skips only what came after it */
+    int64_t rec_base;
     /* the place table's message, in arrays made at create */
     int32_t *pl_id, *ev_place, *ev_other;
     double *pl_centre, *pl_width;
@@ -76,9 +80,10 @@ struct sodnf_node {
 };
 
 /* A checkpoint's extra counters: the node's counters, then the source,
- * then the centroid outputs written so far (count and digest). New
+ * then the centroid outputs written so far (count and digest), then the
+ * presentation index at which learning from this source began. New
  * entries go at the end, so older checkpoints still read. */
-#define EXTRA_N (SODNF_NODE_COUNT + 5)
+#define EXTRA_N (SODNF_NODE_COUNT + 6)
 
 #define wall_now sodnf_node_wall_now
 #define checkpoint_now sodnf_node_checkpoint_now

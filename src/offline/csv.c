@@ -381,7 +381,16 @@ void sodnf_labelmap_free(sodnf_labelmap_t *m)
     }
     free(m->key);
     free(m->value);
+    free(m->by_key);
     memset(m, 0, sizeof *m);
+}
+
+/* qsort has no user data: the keys being sorted, for this one call */
+static char *const *sort_keys;
+static int by_key_cmp(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b, c = strcmp(sort_keys[x], sort_keys[y]);
+    return c ? c : (x > y) - (x < y); /* ties in file order: the first is kept */
 }
 
 int sodnf_labelmap_read(const char *path, sodnf_labelmap_t *m, char *err, size_t errlen)
@@ -393,7 +402,7 @@ int sodnf_labelmap_read(const char *path, sodnf_labelmap_t *m, char *err, size_t
         return -1;
     }
     char line[4096];
-    int lineno = 0;
+    int lineno = 0, cap = 0, *lines = NULL;
     while (fgets(line, sizeof line, f)) {
         lineno++;
         chomp(line);
@@ -402,41 +411,76 @@ int sodnf_labelmap_read(const char *path, sodnf_labelmap_t *m, char *err, size_t
         char *fl[3];
         if (sodnf_csv_split(line, fl, 3) != 2) {
             snprintf(err, errlen, "%s:%d: expected 'label,value'", path, lineno);
-            fclose(f);
-            sodnf_labelmap_free(m);
-            return -1;
+            goto fail;
         }
-        if (sodnf_labelmap_get(m, fl[0])) {
-            snprintf(err, errlen, "%s:%d: label '%s' mapped twice", path, lineno, fl[0]);
-            fclose(f);
-            sodnf_labelmap_free(m);
-            return -1;
+        if (m->n == cap) { /* doubling: linear in the lines */
+            int nc = cap ? 2 * cap : 64;
+            char **nk = realloc(m->key, sizeof(char *) * (size_t)nc);
+            if (nk)
+                m->key = nk;
+            char **nv = nk ? realloc(m->value, sizeof(char *) * (size_t)nc) : NULL;
+            if (nv)
+                m->value = nv;
+            int *nl = nv ? realloc(lines, sizeof(int) * (size_t)nc) : NULL;
+            if (!nl) {
+                snprintf(err, errlen, "%s:%d: out of memory", path, lineno);
+                goto fail;
+            }
+            lines = nl;
+            cap = nc;
         }
-        char **nk = realloc(m->key, sizeof(char *) * (size_t)(m->n + 1));
-        char **nv = nk ? realloc(m->value, sizeof(char *) * (size_t)(m->n + 1)) : NULL;
-        if (nk)
-            m->key = nk;
-        if (nv)
-            m->value = nv;
-        if (!nk || !nv)
-            break;
         m->key[m->n] = safe_dup(fl[0]);
         m->value[m->n] = safe_dup(fl[1]);
+        lines[m->n] = lineno;
         m->n++;
+        if (!m->key[m->n - 1] || !m->value[m->n - 1]) {
+            snprintf(err, errlen, "%s:%d: out of memory", path, lineno);
+            goto fail;
+        }
     }
     fclose(f);
+    f = NULL;
     if (m->n == 0) {
         snprintf(err, errlen, "%s: no 'label,value' lines", path);
-        return -1;
+        goto fail;
     }
+    m->by_key = malloc(sizeof(int) * (size_t)m->n);
+    if (!m->by_key) {
+        snprintf(err, errlen, "%s: out of memory", path);
+        goto fail;
+    }
+    for (int i = 0; i < m->n; i++)
+        m->by_key[i] = i;
+    sort_keys = m->key;
+    qsort(m->by_key, (size_t)m->n, sizeof(int), by_key_cmp);
+    for (int i = 1; i < m->n; i++)
+        if (!strcmp(m->key[m->by_key[i]], m->key[m->by_key[i - 1]])) {
+            snprintf(err, errlen, "%s:%d: label '%s' mapped twice (first on line %d)", path,
+                     lines[m->by_key[i]], m->key[m->by_key[i]], lines[m->by_key[i - 1]]);
+            goto fail;
+        }
+    free(lines);
     return 0;
+fail:
+    if (f)
+        fclose(f);
+    free(lines);
+    sodnf_labelmap_free(m);
+    return -1;
 }
 
 const char *sodnf_labelmap_get(const sodnf_labelmap_t *m, const char *label)
 {
-    for (int i = 0; i < m->n; i++)
-        if (strcmp(m->key[i], label) == 0)
-            return m->value[i];
+    int lo = 0, hi = m->n - 1;
+    while (m->by_key && lo <= hi) {
+        int mid = lo + (hi - lo) / 2, c = strcmp(m->key[m->by_key[mid]], label);
+        if (!c)
+            return m->value[m->by_key[mid]];
+        if (c < 0)
+            lo = mid + 1;
+        else
+            hi = mid - 1;
+    }
     return NULL;
 }
 
@@ -479,19 +523,77 @@ static int natcmp(const void *pa, const void *pb)
     return (unsigned char)*a - (unsigned char)*b;
 }
 
+/* qsort has no user data: the table whose rows are being sorted */
+static const sodnf_centroids_t *sort_rows;
+static int row_label_cmp(const void *a, const void *b)
+{
+    return strcmp(sort_rows->label[*(const int *)a], sort_rows->label[*(const int *)b]);
+}
+
+typedef struct {
+    const char *name;
+    int uid;
+} named_t;
+
+static int named_cmp(const void *a, const void *b)
+{
+    const named_t *x = a, *y = b;
+    int c = natcmp(&x->name, &y->name);
+    return c ? c : strcmp(x->name, y->name); /* natural ties ("a1", "a01") in byte order */
+}
+
+/* O(n log n): the rows sorted by label give the distinct labels, those
+ * sorted naturally give each its population. */
 int sodnf_label_populations(const sodnf_centroids_t *c, char ***names, int **pop)
 {
-    int n = 0;
     *names = NULL;
     *pop = malloc(sizeof(int) * (size_t)(c->n ? c->n : 1));
-    for (int t = 0; t < c->n; t++)
+    int *ord = malloc(sizeof(int) * (size_t)(c->n ? c->n : 1)), *uid = malloc(sizeof(int) * (size_t)(c->n ? c->n : 1));
+    named_t *u = malloc(sizeof(named_t) * (size_t)(c->n ? c->n : 1));
+    int m = 0, k = 0;
+    if (!*pop || !ord || !uid || !u)
+        goto fail;
+    for (int t = 0; t < c->n; t++) {
+        (*pop)[t] = -1;
         if (c->label[t][0])
-            sodnf_csv_intern(names, &n, c->label[t]);
-    if (n > 1)
-        qsort(*names, (size_t)n, sizeof(char *), natcmp);
-    for (int t = 0; t < c->n; t++)
-        (*pop)[t] = c->label[t][0] ? sodnf_csv_intern(names, &n, c->label[t]) : -1;
-    return n;
+            ord[m++] = t;
+    }
+    sort_rows = c;
+    qsort(ord, (size_t)m, sizeof(int), row_label_cmp);
+    for (int i = 0; i < m; i++) {
+        if (i == 0 || strcmp(c->label[ord[i]], c->label[ord[i - 1]]) != 0) {
+            u[k] = (named_t){c->label[ord[i]], k};
+            k++;
+        }
+        uid[i] = k - 1;
+    }
+    qsort(u, (size_t)k, sizeof(named_t), named_cmp);
+    int *rank = malloc(sizeof(int) * (size_t)(k ? k : 1));
+    *names = malloc(sizeof(char *) * (size_t)(k ? k : 1));
+    if (!rank || !*names) {
+        free(rank);
+        goto fail;
+    }
+    for (int r = 0; r < k; r++) {
+        rank[u[r].uid] = r;
+        (*names)[r] = strdup(u[r].name);
+    }
+    for (int i = 0; i < m; i++)
+        (*pop)[ord[i]] = rank[uid[i]];
+    free(rank);
+    free(ord);
+    free(uid);
+    free(u);
+    return k;
+fail: /* out of memory: *pop NULL says so */
+    free(*names);
+    *names = NULL;
+    free(*pop);
+    *pop = NULL;
+    free(ord);
+    free(uid);
+    free(u);
+    return 0;
 }
 
 static int cmp_int(const void *a, const void *b)

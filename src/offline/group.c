@@ -3,8 +3,10 @@
  * on the ring, their stability, and the groups formed by transitive closure.
  */
 #include "sodnf/centroid.h"
+#include "sodnf/error.h"
 #include "sodnf/offline/group.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -54,10 +56,18 @@ int sodnf_group_params_validate(const sodnf_group_params_t *p, char *err, size_t
 int sodnf_group_alloc(sodnf_group_result_t *r, int npop)
 {
     memset(r, 0, sizeof *r);
+    if (npop < 1 || npop > SODNF_GROUP_MAX_POPULATIONS) {
+        errno = SODNF_ECONFIG;
+        return -1;
+    }
     r->npop = npop;
-    r->pops = calloc((size_t)(npop > 0 ? npop : 1), sizeof *r->pops);
-    r->separated = calloc((size_t)(npop > 0 ? npop * npop : 1), 1);
-    return r->pops && r->separated ? 0 : -1;
+    r->pops = calloc((size_t)npop, sizeof *r->pops);
+    r->separated = calloc((size_t)npop * (size_t)npop, 1);
+    if (r->pops && r->separated)
+        return 0;
+    sodnf_group_free(r);
+    errno = ENOMEM;
+    return -1;
 }
 
 void sodnf_group_free(sodnf_group_result_t *r)
@@ -140,7 +150,7 @@ int sodnf_group_analyse(const sodnf_group_params_t *p, const sodnf_group_input_t
 {
     int P = in->npop, Q = p->Q_window, W = p->eval_window;
     double N = in->field_size;
-    if (P < 1 || in->n < 0 || N < 1 || r->npop != P)
+    if (P < 1 || P > SODNF_GROUP_MAX_POPULATIONS || in->n < 0 || N < 1 || r->npop != P || !r->separated)
         return -1;
     for (int t = 0; t < in->n; t++)
         if (in->pop[t] >= P || (in->valid[t] && !isfinite(in->centre[t])))

@@ -48,7 +48,10 @@ static int body_json_file(const char *path, const opts_t *o, set_t *s, int kind)
     }
     int frames = B.frames, empty = B.empty_frames, maxb = B.max_bodies;
     B.f = NULL;
-    if (finish_file(path, o, s, first, v2, B.have, rm->name, rm->unit, 0) < 0) {
+    /* MediaPipe names a person's own left and right seen from behind too:
+     * facing away is a person walking away there, not a mirror */
+    if (finish_file(path, o, s, first, v2, B.have, rm->name, rm->unit, 0) < 0 ||
+        (!kind && check_facing(path, o, s, first, v2) < 0)) {
         free(s->d[--s->n].f);
         return -1;
     }

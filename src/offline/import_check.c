@@ -83,6 +83,53 @@ int check_frames(set_t *s, int first_demo)
     return 0;
 }
 
+/* Which way the body faces along z in the sensor's axes, over a file's
+ * frames: the share of the frames in which z of (left shoulder - right
+ * shoulder) x (up the trunk) is positive, i.e. the body faces away (-1:
+ * too few frames measured to say). A mirrored file (x negated, or left
+ * and right swapped) faces away in nearly every frame, and its arms would
+ * be read the wrong way round. */
+static double facing_away(const set_t *s, int first_demo, const sodnf_joint_set_t *set)
+{
+    const sodnf_joints_arm_t *R = &set->arm[SODNF_ARM_RIGHT], *L = &set->arm[SODNF_ARM_LEFT];
+    int up = R->spine_shoulder, mid = R->spine_mid;
+    int pos = 0, neg = 0;
+    for (int k = first_demo; k < s->n; k++)
+        for (int i = 0; i < s->d[k].nf; i++) {
+            const sodnf_joints_frame_t *f = &s->d[k].f[i];
+            if (f->state[R->shoulder] == SODNF_JOINT_NOT_TRACKED || f->state[L->shoulder] == SODNF_JOINT_NOT_TRACKED ||
+                f->state[up] == SODNF_JOINT_NOT_TRACKED || f->state[mid] == SODNF_JOINT_NOT_TRACKED)
+                continue;
+            double a[3], u[3];
+            for (int q = 0; q < 3; q++) {
+                a[q] = (double)f->position[L->shoulder][q] - f->position[R->shoulder][q];
+                u[q] = (double)f->position[up][q] - f->position[mid][q];
+            }
+            double z = a[0] * u[1] - a[1] * u[0];
+            pos += z > 0;
+            neg += z < 0;
+        }
+    return pos + neg >= 5 ? (double)pos / (pos + neg) : -1;
+}
+
+/* Real recordings face away in at most 0.57 of their frames (MSR Action3D's
+ * noisiest skeletons; 490 of its 567 files in under 0.1, UTKinect's all in
+ * under 0.1): a file at 0.8 or more is mirrored, not a person turning. */
+#define FACING_AWAY_MIRRORED 0.8
+
+int check_facing(const char *path, const opts_t *o, set_t *s, int first_demo, const sodnf_joint_set_t *set)
+{
+    double away = facing_away(s, first_demo, set);
+    if (away < FACING_AWAY_MIRRORED)
+        return 0;
+    REFUSE(s, "%s: the body faces away from the sensor in %.0f %% of the frames in these axes, so its left and "
+              "right would be swapped%s",
+           path, 100 * away,
+           o->flip_x ? " (--flip-x given: the file's x already points to the sensor's left?)"
+                     : ": is the file's x already the sensor's left? then give --flip-x");
+    return -1;
+}
+
 /* After a file's demonstrations [first_demo, s->n) are read in its own
  * unit and axes: the unit (--units, else the format's own, else from the
  * upper arm's median length: an implausible one is an error naming the

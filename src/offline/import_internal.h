@@ -61,6 +61,7 @@ typedef struct sodnf_import set_t;
 #define grow sodnf_imp_grow
 #define add_demo sodnf_imp_add_demo
 #define in_list sodnf_imp_in_list
+#define check_facing sodnf_imp_check_facing
 #define put_joint sodnf_imp_put_joint
 #define all_zero sodnf_imp_all_zero
 #define mark_zero sodnf_imp_mark_zero
@@ -91,6 +92,12 @@ int add_file_demo(const char *path, const opts_t *o, set_t *s, sodnf_joints_fram
 int check_frames(set_t *s, int first_demo);
 int finish_file(const char *path, const opts_t *o, set_t *s, int first_demo, const sodnf_joint_set_t *set,
                 const int *have, const char *source, double format_unit, int cmu_named);
+/* Every reader in a Kinect-like sensor's frame (Kinect v1/v2, OpenNI,
+ * Azure: trackers that see a person from the front): a body that faces
+ * away (a mirrored file: its arms would swap) is refused, suggesting
+ * --flip-x. Not MediaPipe, which names a person's own left and right from
+ * behind as well. 0 or -1. */
+int check_facing(const char *path, const opts_t *o, set_t *s, int first_demo, const sodnf_joint_set_t *set);
 const char *arms_phrase(int arm);
 int list_missing(const sodnf_joint_set_t *set, const sodnf_remap_t *rm, int arm, const int *have, int with_axes,
                  char *out, size_t len);

@@ -10,34 +10,6 @@
  * left hip, knee, foot */
 static const int kard_to_openni[15] = {0, 1, 6, 7, 8, 3, 4, 5, 2, 12, 13, 14, 9, 10, 11};
 
-/* Which way the body faces along z in Kinect axes, over a file's frames:
- * the median of z of (left shoulder - right shoulder) x (up the trunk),
- * negative when the person faces the sensor. A mirrored file (left and
- * right swapped by the axes) faces away. */
-static double facing_z(const set_t *s, int first_demo)
-{
-    const sodnf_joint_set_t *v2 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
-    const sodnf_joints_arm_t *R = &v2->arm[SODNF_ARM_RIGHT], *L = &v2->arm[SODNF_ARM_LEFT];
-    int up = sodnf_joints_find(v2, "SpineShoulder"), mid = sodnf_joints_find(v2, "SpineMid");
-    int pos = 0, neg = 0;
-    for (int k = first_demo; k < s->n; k++)
-        for (int i = 0; i < s->d[k].nf; i++) {
-            const sodnf_joints_frame_t *f = &s->d[k].f[i];
-            if (f->state[R->shoulder] == SODNF_JOINT_NOT_TRACKED || f->state[L->shoulder] == SODNF_JOINT_NOT_TRACKED ||
-                f->state[up] == SODNF_JOINT_NOT_TRACKED || f->state[mid] == SODNF_JOINT_NOT_TRACKED)
-                continue;
-            double a[3], u[3];
-            for (int q = 0; q < 3; q++) {
-                a[q] = (double)f->position[L->shoulder][q] - f->position[R->shoulder][q];
-                u[q] = (double)f->position[up][q] - f->position[mid][q];
-            }
-            double z = a[0] * u[1] - a[1] * u[0];
-            pos += z > 0;
-            neg += z < 0;
-        }
-    return pos > neg ? 1 : neg > pos ? -1 : 0;
-}
-
 static int kard_file(const char *path, const opts_t *o, set_t *s)
 {
     const char *base = strrchr(path, '/');
@@ -139,13 +111,8 @@ static int kard_file(const char *path, const opts_t *o, set_t *s)
     const sodnf_joint_set_t *v2 = sodnf_joints_get(SODNF_JOINT_SET_KINECT_V2);
     if (finish_file(path, o, s, first, v2, have, "OpenNI (KARD layout)", rm->unit, 0) < 0)
         goto done;
-    if (facing_z(s, first) > 0) {
-        REFUSE(s, "%s: the body faces away from the sensor in these axes, so its left and right would be "
-                  "swapped%s",
-               path, o->flip_x ? " (--flip-x given: the file's x already points to the sensor's left?)"
-                               : ": is the file's x already the sensor's left? then give --flip-x");
+    if (check_facing(path, o, s, first, v2) < 0)
         goto done;
-    }
     s->c.files++;
     rc = 0;
 done:

@@ -80,7 +80,9 @@ static int msr_file(const char *path, const opts_t *o, set_t *s)
             fr->num_joints = 20;
         }
         /* c is a confidence-like value: 0 means the position was inferred */
-        put_joint(fr, msr_to_v1[ji], v[0], v[1], v[2], v[3] > 0 ? SODNF_JOINT_TRACKED : SODNF_JOINT_INFERRED, s);
+        /* --flip-x: a mirrored file read the right way round */
+        put_joint(fr, msr_to_v1[ji], o->flip_x ? -v[0] : v[0], v[1], v[2],
+                  v[3] > 0 ? SODNF_JOINT_TRACKED : SODNF_JOINT_INFERRED, s);
         rows++;
     }
     fclose(f);
@@ -91,7 +93,7 @@ static int msr_file(const char *path, const opts_t *o, set_t *s)
     d->nf = rows / 20;
     for (int i = 0; i < d->nf; i++)
         mark_zero(&d->f[i], s);
-    if (check_frames(s, s->n - 1) < 0)
+    if (check_frames(s, s->n - 1) < 0 || check_facing(path, o, s, s->n - 1, sodnf_joints_get(SODNF_JOINT_SET_KINECT_V1)) < 0)
         return -1;
     s->c.files++;
     return 0;

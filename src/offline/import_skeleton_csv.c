@@ -336,7 +336,8 @@ int csv_file(const char *path, const opts_t *o, set_t *s)
         goto done;
     }
     if (finish_file(path, o, s, first_demo, set, have_col, rm ? rm->name : NULL,
-                    rm && rm->id == SODNF_REMAP_MEDIAPIPE ? 1.0 : 0, 0) < 0)
+                    rm && rm->id == SODNF_REMAP_MEDIAPIPE ? 1.0 : 0, 0) < 0 ||
+        ((!rm || rm->id != SODNF_REMAP_MEDIAPIPE) && check_facing(path, o, s, first_demo, set) < 0))
         goto done;
     s->c.files++;
     rc = 0;

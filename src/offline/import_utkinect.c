@@ -56,7 +56,10 @@ static int utk_read(const char *path, const opts_t *o, const seg_t *segs, int ns
 static int utk_file(const char *path, const opts_t *o, const seg_t *segs, int nseg, set_t *s)
 {
     int first = s->n;
-    return utk_read(path, o, segs, nseg, s) < 0 || check_frames(s, first) < 0 ? -1 : 0;
+    return utk_read(path, o, segs, nseg, s) < 0 || check_frames(s, first) < 0 ||
+                   check_facing(path, o, s, first, sodnf_joints_get(SODNF_JOINT_SET_KINECT_V1)) < 0
+               ? -1
+               : 0;
 }
 
 static int utk_read(const char *path, const opts_t *o, const seg_t *segs, int nseg, set_t *s)
@@ -115,7 +118,7 @@ static int utk_read(const char *path, const opts_t *o, const seg_t *segs, int ns
         r->f.joint_set = SODNF_JOINT_SET_KINECT_V1;
         r->f.num_joints = 20;
         for (int j = 0; j < 20; j++)
-            put_joint(&r->f, j, v[3 * j], v[3 * j + 1], v[3 * j + 2], SODNF_JOINT_TRACKED, s);
+            put_joint(&r->f, j, o->flip_x ? -v[3 * j] : v[3 * j], v[3 * j + 1], v[3 * j + 2], SODNF_JOINT_TRACKED, s);
         mark_zero(&r->f, s);
     }
     fclose(f);

@@ -163,11 +163,16 @@ held_classes() {
 }
 held_classes "$classes" classes.bad
 say "== 7. the fourth hardening pass (issue 38): each class fixed so far, the tests that check it, held"
-classes4='3. one lock per file|test_failures:test_one_owner_per_checkpoint
+classes4='1. resuming a recording after a stop|test_failures:test_resume_other_after_a_stop
+2. learnt state never discarded unasked|test_failures:test_checkpoint_never_ahead_of_outputs test_failures:test_resume_knows_what_it_resumes
+3. one lock per file|test_failures:test_one_owner_per_checkpoint
 4. what is saved must load|test_places:test_state_at_the_last_id
 5. outputs never replace inputs|test_hostile:test_outputs_never_replace_inputs
 6. exits that admit loss|test_hostile:test_known_loss_exits_nonzero test_sodnfd:test_logger_gaps_and_two_daemons
+7. crashes and unbounded work on options|test_hostile:test_long_lists_and_many_populations
 8. paths in emitted job lists|test_hostile:test_emitted_jobs_one_line
+9. links planted by another user|test_outfile:test_planted_symlink_and_mode
+11. mirrored people|test_hostile:test_mirrored_people_refused
 12. values outside their meaning|test_hostile:test_values_in_their_range
 13. honest option parsing|test_hostile:test_option_parsing_honest
 14. leftovers|test_hostile:test_no_leftovers'

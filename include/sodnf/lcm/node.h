@@ -106,8 +106,13 @@ int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_
 void sodnf_node_set_source(sodnf_node_t *d, int64_t events, uint64_t hash);
 /* After sodnf_node_resume: what the loaded checkpoint says it learnt from. */
 void sodnf_node_resumed_source(const sodnf_node_t *d, sodnf_node_source_t *s);
-/* Resume learning from a log other than the checkpoint's: skip nothing. */
+/* Resume learning from a log other than the checkpoint's: skip nothing;
+ * what the checkpoint holds so far is this recording's base (saved, so a
+ * resumed run of the same recording skips only what it learnt of it). */
 void sodnf_node_resume_other(sodnf_node_t *d);
+/* The presentations learnt before the current recording (0 unless it was
+ * begun with sodnf_node_resume_other). */
+int64_t sodnf_node_recording_base(const sodnf_node_t *d);
 
 /* A resumed replay writes its outputs anew from the checkpoint on; the
  * centroids (and field snapshots) of the presentations before it come
@@ -149,6 +154,11 @@ int sodnf_node_finish(sodnf_node_t *d, int save);
  * resumed replay recomputes it over the earlier output's first out_count
  * centroids to know that output is the one the checkpoint was saved with. */
 uint64_t sodnf_node_outputs_digest(uint64_t h, const void *data, int len);
+/* A resumed replay whose OUT will hold the earlier run's centroids first
+ * (the merge): the digest goes on from theirs (the checkpoint's count and
+ * hash), so that the next checkpoint describes the whole merged OUT and
+ * the same command again recognises it. count < 0: nothing known. */
+void sodnf_node_outputs_continue(sodnf_node_t *d, int64_t count, uint64_t hash);
 
 void sodnf_node_print_counters(sodnf_node_t *d, FILE *f);
 uint64_t sodnf_node_count(const sodnf_node_t *d, int which);

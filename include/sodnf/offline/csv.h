@@ -75,11 +75,13 @@ void sodnf_vectors_free(sodnf_vectors_t *v);
 /* A map from labels to criterion values: "label,value" lines ('#' comments). */
 typedef struct sodnf_labelmap {
     int n;
-    char **key, **value;
+    char **key, **value; /* in the file's order */
+    int *by_key;         /* indices sorted by key: lookups in O(log n) */
 } sodnf_labelmap_t;
 
+/* O(n log n) in the lines: a label twice is refused naming both lines. */
 int sodnf_labelmap_read(const char *path, sodnf_labelmap_t *m, char *err, size_t errlen);
-/* the value of label, or NULL */
+/* the value of label, or NULL; O(log n) */
 const char *sodnf_labelmap_get(const sodnf_labelmap_t *m, const char *label);
 void sodnf_labelmap_free(sodnf_labelmap_t *m);
 
@@ -111,7 +113,8 @@ int sodnf_csv_intern(char ***names, int *n, const char *s);
 
 /* The distinct non-empty labels of c in sorted order (natural order: "c2"
  * before "c10"), and each presentation's index into them (-1 for an empty
- * label). Returns the count; *names and *pop are malloc'd. */
+ * label). Returns the count; *names and *pop are malloc'd (*pop NULL:
+ * out of memory). O(n log n) in the rows. */
 int sodnf_label_populations(const sodnf_centroids_t *c, char ***names, int **pop);
 
 /* What the populations of a table are (sodnf_centroids_populations). */

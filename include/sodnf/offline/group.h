@@ -88,6 +88,14 @@ void sodnf_group_params_default(sodnf_group_params_t *p);
 int sodnf_group_params_validate(const sodnf_group_params_t *p, char *err, size_t errlen);
 const sodnf_config_key_t *sodnf_group_params_keys(size_t *n);
 
+/* The analysis decides every pair of populations (npop^2 / 2 pairs, an
+ * npop x npop table, npop stability bits per evaluation): past this many
+ * it refuses rather than run for hours or exhaust memory. Labels and
+ * places of real recordings are tens to hundreds. */
+#define SODNF_GROUP_MAX_POPULATIONS 1024
+
+/* 0, or -1: npop outside 1..SODNF_GROUP_MAX_POPULATIONS (errno
+ * SODNF_ECONFIG), or out of memory (ENOMEM). */
 int sodnf_group_alloc(sodnf_group_result_t *r, int npop);
 void sodnf_group_free(sodnf_group_result_t *r);
 
