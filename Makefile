@@ -82,7 +82,7 @@ SHARED = $(L)/libsodnf.so $(L)/libsodnf-offline.so $(L)/libsodnf-lcm.so
 # programs link the archives: they run from the build tree as they are
 LINK_PROGS = $(L)/libsodnf-cli.a $(L)/libsodnf-lcm.a $(L)/libsodnf-offline.a $(L)/libsodnf.a
 
-.PHONY: all deps test test-plain test-san bridge test-bridge install-bridge test-slurm cross-check deps-cross cross cross-all cross-test bench demo regimes eval-sim eval-real eval-seg eval-import eval-capacity eval-inputs eval-engines eval-places eval-novelty eval-reid eval-openended fuzz fuzz-long java spy test-interop \
+.PHONY: all deps test test-plain test-san bridge test-bridge install-bridge test-slurm cross-check deps-cross cross cross-all cross-test bench demo regimes eval-sim eval-real eval-seg eval-import eval-capacity eval-inputs eval-engines eval-places eval-novelty eval-reid eval-visibility eval-openended fuzz fuzz-long java spy test-interop \
         reliability install install-stage man clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
@@ -309,6 +309,9 @@ eval-novelty: deps all
 eval-reid: deps all
 	sh tools/eval/eval-reid.sh $(BUILD)
 
+eval-visibility: deps all
+	sh tools/eval/eval-visibility.sh $(BUILD)
+
 # Movement types that arrive after the annealing (docs/results.md; reads
 # the public data sets from DATA like eval-real)
 eval-openended: deps all
@@ -375,7 +378,7 @@ demo: deps all
 # The bridge's --help needs only the Python the machine has (its argument
 # parser comes before MediaPipe's import).
 MANS = $(INSTALL_PROGS:$(BUILD)/bin/%=$(BUILD)/man/%.1) $(BUILD)/man/sodnf-bridge-mediapipe.1
-man: $(MANS)
+man: deps $(MANS)
 $(BUILD)/man/%.1: $(BUILD)/bin/%
 	@mkdir -p $(dir $@)
 	$(SAY) MAN $@
@@ -388,7 +391,7 @@ $(BUILD)/man/sodnf-bridge-mediapipe.1: tools/bridge/sodnf-bridge-mediapipe
 	    --output=$@ $< || { rm -f $@; echo "man: help2man failed for the bridge (make deps installs it)" >&2; exit 1; }
 
 PCDIR = $(DESTDIR)$(PREFIX)/lib/pkgconfig
-install: all man
+install: deps all man
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib $(PCDIR) \
 	    $(DESTDIR)$(PREFIX)/include/sodnf/lcm $(DESTDIR)$(PREFIX)/include/sodnf/offline \
 	    $(DESTDIR)$(PREFIX)/share/sodnf/lcmtypes $(DESTDIR)$(PREFIX)/share/man/man1 \

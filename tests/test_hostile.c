@@ -296,6 +296,38 @@ static void test_mirrored_people_refused(void **state)
     }
 }
 
+/* Class 16's load, in small: five bystanders in view (sodnf-sim
+ * --bystanders, the soak's crowd) change nothing the daemon learns from
+ * the person it follows: the same centroid table as alone, and every
+ * bystander frame counted as another body's. */
+static void test_a_crowd_changes_nothing(void **state)
+{
+    (void)state;
+    char cmd[4096], ep[160], sim[512], dd[512], lg[512];
+    snprintf(ep, sizeof ep, "%s/crowd.err", dir);
+    tool("sodnf-sim", sim, sizeof sim);
+    tool("sodnfd", dd, sizeof dd);
+    tool("sodnf-log", lg, sizeof lg);
+    for (int crowd = 0; crowd < 2; crowd++) {
+        snprintf(cmd, sizeof cmd,
+                 "'%s' --out %s/c%d.lcmlog --count 3 --bystanders %d 2>/dev/null && '%s' --replay %s/c%d.lcmlog "
+                 "--out %s/c%d.out 2> %s && '%s' --replay %s/c%d.out --centroids %s/c%d.csv 2>/dev/null",
+                 sim, dir, crowd, 5 * crowd, dd, dir, crowd, dir, crowd, crowd ? ep : "/dev/null", lg, dir, crowd, dir,
+                 crowd);
+        assert_int_equal(run(cmd), 0);
+    }
+    char a[160], b[160];
+    snprintf(a, sizeof a, "%s/c0.csv", dir);
+    snprintf(b, sizeof b, "%s/c1.csv", dir);
+    char *ta = strdup(slurp(a));
+    const char *tb = slurp(b);
+    /* the rows, past the config lines (which differ by the log's name) */
+    assert_non_null(strstr(ta, "\ndemo_index"));
+    assert_string_equal(strstr(ta, "\ndemo_index"), strstr(tb, "\ndemo_index"));
+    free(ta);
+    assert_non_null(strstr(slurp(ep), "pipeline.other_body"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -307,6 +339,7 @@ int main(void)
         cmocka_unit_test(test_values_in_their_range),
         cmocka_unit_test(test_long_lists_and_many_populations),
         cmocka_unit_test(test_mirrored_people_refused),
+        cmocka_unit_test(test_a_crowd_changes_nothing),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

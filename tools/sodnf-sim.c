@@ -35,6 +35,7 @@ typedef struct {
     double noise, drop, inferred, rate, rest;
     char scenarios[64];
     char stages[128];
+    int bystanders;
 } opts_t;
 
 static const sodnf_config_key_t keys[] = {
@@ -50,6 +51,9 @@ static const sodnf_config_key_t keys[] = {
     {"stages", SODNF_CONFIG_STRING, offsetof(opts_t, stages), 0, 0, "",
      "class-incremental stream, e.g. 1-5:2,1-10:2: each stage a range of the scenarios used (1-based, in label "
      "order) and its passes over their movements, each pass shuffled (default: empty, every movement once)", NULL},
+    {"bystanders", SODNF_CONFIG_INT, offsetof(opts_t, bystanders), 0, 15, "",
+     "other people in view (body ids 2, 3, ...), each 0.8 m further along x and making the same movement: what "
+     "the daemon's follow policy must ignore, and a load (a crowd's frames)", NULL},
 };
 
 typedef struct {
@@ -98,7 +102,7 @@ static int write_maps(const char *dir)
 
 int main(int argc, char **argv)
 {
-    opts_t o = {20, 0, 1, 0.005, 0.01, 0.02, 30, 0.3, "", ""};
+    opts_t o = {20, 0, 1, 0.005, 0.01, 0.02, 30, 0.3, "", "", 0};
     sodnf_config_group_t g = {keys, sizeof keys / sizeof keys[0], &o};
     const char *out = NULL, *traj = NULL, *maps = NULL;
     char usage[4096];
@@ -342,7 +346,18 @@ int main(int argc, char **argv)
             sodnf_joints_frame_t fr;
             sodnf_kin_to_frame(&p, t, 1, &fr);
             int len = sodnf_msg_encode_frame(&fr, buf, sizeof buf);
-            if (wbad || len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, t, buf, len) < 0) {
+            /* the person demonstrating first (follow = first follows them),
+             * then the bystanders at the same frame time */
+            wbad |= len < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, t, buf, len) < 0;
+            for (int b = 1; b <= o.bystanders && !wbad; b++) {
+                sodnf_joints_frame_t fb = fr;
+                fb.body_id = 1 + b;
+                for (int j = 0; j < fb.num_joints; j++)
+                    fb.position[j][0] += (float)(0.8 * b);
+                int bl = sodnf_msg_encode_frame(&fb, buf, sizeof buf);
+                wbad |= bl < 0 || sodnf_msg_log_write(log, SODNF_MSG_CH_SKELETON, t, buf, bl) < 0;
+            }
+            if (wbad) {
                 cli_eprintf("sodnf-sim: writing %s failed: %s (nothing written there)\n", out,
                         strerror(errno ? errno : EIO));
                 sodnf_log_writer_abort(&lw);

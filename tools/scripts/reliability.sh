@@ -177,6 +177,8 @@ classes4='1. resuming a recording after a stop|test_failures:test_resume_other_a
 13. honest option parsing|test_hostile:test_option_parsing_honest
 14. leftovers|test_hostile:test_no_leftovers'
 held_classes "$classes4" classes4.bad
+say "== 8. the live daemon under a crowd's flood for ${SOAK_SECONDS:-3600} s (SOAK_SECONDS; issue 38, class 16)"
+if out=$(sh tools/scripts/soak-live.sh "$bin" "$d/soak-live" 2>&1); then say "$out"; else say "$out"; bad "live soak"; fi
 if command -v systemd-analyze >/dev/null; then
     sed "s|/usr/local/bin/sodnfd|$(pwd)/$bin/sodnfd|" dist/sodnfd.service > "$d/sodnfd.service"
     if systemd-analyze verify "$d/sodnfd.service" > "$d/unit.txt" 2>&1; then
