@@ -88,14 +88,16 @@ static void test_no_leftovers(void **state)
     assert_int_equal(count_named(out, "c.csv"), 0);
 }
 
-static void log_centroid(lcm_eventlog_t *log, int64_t index)
+static void log_centroid_of(lcm_eventlog_t *log, int64_t index, int64_t learner)
 {
     static unsigned char buf[4096];
-    sodnf_centroid_t c = {1000 + index, index, (char *)"a", 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN, NAN, 1};
+    sodnf_centroid_t c = {1000 + index, index, (char *)"a", 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN, NAN, 1, learner};
     int n = sodnf_centroid_t_encode(buf, 0, sizeof buf, &c);
     assert_true(n > 0);
     assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_CENTROID, 1000 + index, buf, n), 0);
 }
+
+static void log_centroid(lcm_eventlog_t *log, int64_t index) { log_centroid_of(log, index, 0); }
 
 /* Class 6: centroids that never arrived are a known loss: exit 1, the
  * table kept with what came and saying so; none missing: exit 0. */
@@ -125,6 +127,24 @@ static void test_known_loss_exits_nonzero(void **state)
         log_centroid(log, i);
     lcm_eventlog_destroy(log);
     assert_int_equal(run(cmd), 0);
+    /* a second daemon on the group whose indices run ahead of the first's
+     * (it resumed a larger checkpoint): told apart by its learner id,
+     * never a row; the first's rows all there, exit 1 (a loss admitted) */
+    log = lcm_eventlog_create(lp, "w");
+    for (int i = 0; i < 5; i++) {
+        log_centroid_of(log, i, 11);
+        log_centroid_of(log, 100 + i, 22);
+    }
+    lcm_eventlog_destroy(log);
+    assert_int_equal(run(cmd), 1);
+    assert_non_null(strstr(slurp(ep), "5 centroids of another run left out"));
+    t = slurp(csv);
+    for (int i = 0; i < 5; i++) {
+        char row[16];
+        snprintf(row, sizeof row, "\n%d,", i);
+        assert_non_null(strstr(t, row));
+    }
+    assert_null(strstr(t, "\n100,"));
 }
 
 /* Class 5: an output named as any input (an option's map, --seen,
@@ -210,7 +230,7 @@ static void test_values_in_their_range(void **state)
     assert_non_null(log);
     static unsigned char buf[4096];
     log_centroid(log, 0);
-    sodnf_centroid_t c = {1001, 1, (char *)"a", 64, 1, NAN, NAN, 5, 1, 3.0, -1, 0.5, NAN, NAN, 1};
+    sodnf_centroid_t c = {1001, 1, (char *)"a", 64, 1, NAN, NAN, 5, 1, 3.0, -1, 0.5, NAN, NAN, 1, 0};
     int n = sodnf_centroid_t_encode(buf, 0, sizeof buf, &c);
     assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_CENTROID, 1001, buf, n), 0);
     log_centroid(log, 1);

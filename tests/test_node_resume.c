@@ -32,7 +32,7 @@ static int teardown(void **state)
 
 static int encode_centroid(int64_t utime, int64_t idx, unsigned char *buf, int cap)
 {
-    sodnf_centroid_t m = {utime, idx, (char *)"x", 64, 1, 10.0 + idx, 10.0 + idx, 5, 1, 1.0, -1, 0.5, NAN, NAN, 1};
+    sodnf_centroid_t m = {utime, idx, (char *)"x", 64, 1, 10.0 + idx, 10.0 + idx, 5, 1, 1.0, -1, 0.5, NAN, NAN, 1, 0};
     return sodnf_centroid_t_encode(buf, 0, cap, &m);
 }
 

@@ -1152,7 +1152,7 @@ static void test_readme_lists_every_key(void **state)
 static void log_centroid(lcm_eventlog_t *log, int64_t utime, int64_t index, const char *label)
 {
     static unsigned char buf[4096];
-    sodnf_centroid_t c = {utime, index, (char *)label, 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN, NAN, 1};
+    sodnf_centroid_t c = {utime, index, (char *)label, 64, 1, 10.0, 10.0, 5, 1, 3.0, -1, 0.5, NAN, NAN, 1, 0};
     int n = sodnf_centroid_t_encode(buf, 0, sizeof buf, &c);
     assert_true(n > 0);
     assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_CENTROID, utime, buf, n), 0);

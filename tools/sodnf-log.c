@@ -54,6 +54,7 @@ typedef struct {
     int64_t last_index;
     uint64_t missing, foreign;
     int64_t first_foreign, foreign_after;
+    int64_t learner; /* the table's daemon (its centroids' learner_id), 0 until known */
 } logger_t;
 
 static void write_config(logger_t *L, FILE *f, const char *why)
@@ -177,7 +178,13 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             sodnf_centroid_t_decode_cleanup(&m);
             return;
         }
-        if (L->cen.rows > 0 && m.demo_index <= L->last_index) {
+        /* another learner's centroid (a second daemon on the group) is
+         * never a row of this table, whatever its index; an older
+         * daemon's (learner_id 0) only by its index going back */
+        if (m.learner_id && !L->learner && L->cen.rows == 0)
+            L->learner = m.learner_id;
+        int other = m.learner_id && L->learner && m.learner_id != L->learner;
+        if (other || (L->cen.rows > 0 && m.demo_index <= L->last_index)) {
             if (!L->foreign++) {
                 L->first_foreign = m.demo_index;
                 L->foreign_after = L->last_index;
@@ -196,7 +203,7 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             if (sodnf_centroids_write_row(f, m.demo_index, m.utime, m.label, m.valid, m.centre,
                                           m.weighted_centroid, m.region_length, m.peak,
                                           m.field_size, m.place, m.novelty, m.place_distance, m.novelty_score,
-                                          layout ? -1 : m.novel) < 0 ||
+                                          layout == 1 || layout == 2 ? -1 : m.novel) < 0 ||
                 fflush(f) != 0)
                 write_failed(L, &L->cen);
             L->cen.rows++;

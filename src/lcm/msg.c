@@ -8,6 +8,7 @@
 #include "sodnf_centroid_t.h"
 #include "sodnf_centroid_v1_t.h"
 #include "sodnf_centroid_v2_t.h"
+#include "sodnf_centroid_v3_t.h"
 #include "sodnf_field_t.h"
 #include "sodnf_status_t.h"
 #include "sodnf_status_v1_t.h"
@@ -247,7 +248,7 @@ int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m
             return SODNF_MSG_BAD_DECODE;
         /* the label changes hands: released by sodnf_centroid_t_decode_cleanup */
         *m = (sodnf_centroid_t){v.utime, v.demo_index, v.label, v.field_size, v.valid, v.centre,
-                                v.weighted_centroid, v.region_length, v.num_regions, v.peak, -1, NAN, NAN, NAN, 0};
+                                v.weighted_centroid, v.region_length, v.num_regions, v.peak, -1, NAN, NAN, NAN, 0, 0};
         if (old)
             *old = 1;
         return SODNF_MSG_OK;
@@ -258,9 +259,21 @@ int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m
             return SODNF_MSG_BAD_DECODE;
         *m = (sodnf_centroid_t){v.utime,       v.demo_index, v.label,   v.field_size,  v.valid,
                                 v.centre,      v.weighted_centroid,     v.region_length, v.num_regions,
-                                v.peak,        v.place,      v.novelty, v.place_distance, NAN, 0};
+                                v.peak,        v.place,      v.novelty, v.place_distance, NAN, 0, 0};
         if (old)
             *old = 2;
+        return SODNF_MSG_OK;
+    }
+    if (len >= 8 && be64(data) == __sodnf_centroid_v3_t_get_hash()) {
+        sodnf_centroid_v3_t v;
+        if (strings_end(data, len, 24, 1) < 0 || sodnf_centroid_v3_t_decode(data, 0, len, &v) < 0)
+            return SODNF_MSG_BAD_DECODE;
+        *m = (sodnf_centroid_t){v.utime,       v.demo_index, v.label,   v.field_size,     v.valid,
+                                v.centre,      v.weighted_centroid,     v.region_length,  v.num_regions,
+                                v.peak,        v.place,      v.novelty, v.place_distance, v.novelty_score,
+                                v.novel,       0};
+        if (old)
+            *old = 3;
         return SODNF_MSG_OK;
     }
     return sodnf_msg_decode_centroid(data, len, m);

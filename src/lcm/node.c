@@ -43,6 +43,33 @@ void sodnf_node_resume_other(sodnf_node_t *d)
 
 int64_t sodnf_node_recording_base(const sodnf_node_t *d) { return d->rec_base; }
 
+/* A learner's id, until a checkpoint gives the one it was saved with: a
+ * replay's from its config and seed (a replay is determined by them, its
+ * outputs byte for byte), a live daemon's drawn (two daemons on one group
+ * differ). Never 0, which says "unknown" (an older daemon). */
+static int64_t new_learner_id(const sodnf_node_t *d)
+{
+    uint64_t h = SODNF_FNV_INIT;
+    if (d->replay) {
+        h = sodnf_fnv1a(h, d->config, strlen(d->config));
+        h = sodnf_fnv1a(h, &d->pp.eng.seed, sizeof d->pp.eng.seed);
+    } else {
+        uint64_t r[2] = {0, 0};
+        FILE *f = fopen("/dev/urandom", "rb");
+        if (!f || fread(r, sizeof r[0], 1, f) != 1) { /* no entropy source: the time and the process */
+            struct timespec ts;
+            clock_gettime(CLOCK_REALTIME, &ts);
+            r[0] = (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+            r[1] = (uint64_t)getpid();
+        }
+        if (f)
+            fclose(f);
+        h = sodnf_fnv1a(h, r, sizeof r);
+    }
+    int64_t id = (int64_t)(h & 0x7fffffffffffffffu); /* positive: a CSV reader reads it as it is */
+    return id ? id : 1;
+}
+
 void sodnf_node_outputs_continue(sodnf_node_t *d, int64_t count, uint64_t hash)
 {
     if (count < 0) /* an older checkpoint: no digest to go on from */
@@ -231,7 +258,8 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
         sodnf_centroid_t m = {o->demo_utime, o->demo_index, (char *)o->label,
                               d->pp.eng.n_som, c->valid, c->centre, c->weighted,
                               c->region_length, c->num_regions, c->peak,
-                              o->place, o->novelty, o->place_distance, o->novelty_score, o->novel};
+                              o->place, o->novelty, o->place_distance, o->novelty_score, o->novel,
+                              d->learner_id};
         publish(d, d->o.centroid_channel, sodnf_centroid_t_encode(d->buf, 0, d->bufcap, &m));
         if (o->places_changed) {
             d->places_utime = o->demo_utime;
@@ -367,6 +395,7 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
         goto fail;
     }
     sodnf_config_snprint(d->config, need, g, SODNF_NODE_GROUPS);
+    d->learner_id = new_learner_id(d);
     if (o->checkpoint[0]) {
         d->snap_cap = sodnf_checkpoint_size_max(d->pl, EXTRA_N);
         if (!(d->snap = malloc(d->snap_cap))) {
@@ -424,6 +453,9 @@ int sodnf_node_resume(sodnf_node_t *d, int fresh, int *resumed, char *err, size_
     }
     int64_t learnt = sodnf_pipeline_demo_index(d->pl);
     d->rec_base = nx >= SODNF_NODE_COUNT + 6 ? (int64_t)extra[SODNF_NODE_COUNT + 5] : 0;
+    /* the learner goes on as itself (an older checkpoint: the id made at create) */
+    if (nx >= SODNF_NODE_COUNT + 7 && extra[SODNF_NODE_COUNT + 6] != 0)
+        d->learner_id = (int64_t)(extra[SODNF_NODE_COUNT + 6] & 0x7fffffffffffffffu);
     if (d->rec_base < 0 || d->rec_base > learnt) { /* an invariant of every checkpoint this node writes */
         snprintf(err, errlen, "checkpoint %s: damaged: its recording began at presentation %" PRId64
                  ", after the %" PRId64 " it holds", d->o.checkpoint, d->rec_base, learnt);

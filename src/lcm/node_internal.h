@@ -50,6 +50,7 @@ struct sodnf_node {
      * another recording that --resume_other went on from): a resumed
      * replay of this source skips only what came after it */
     int64_t rec_base;
+    int64_t learner_id; /* in every centroid: which learner published it */
     /* the place table's message, in arrays made at create */
     int32_t *pl_id, *ev_place, *ev_other;
     double *pl_centre, *pl_width;
@@ -81,9 +82,10 @@ struct sodnf_node {
 
 /* A checkpoint's extra counters: the node's counters, then the source,
  * then the centroid outputs written so far (count and digest), then the
- * presentation index at which learning from this source began. New
- * entries go at the end, so older checkpoints still read. */
-#define EXTRA_N (SODNF_NODE_COUNT + 6)
+ * presentation index at which learning from this source began, then the
+ * learner's id (centroid_t's learner_id). New entries go at the end, so
+ * older checkpoints still read. */
+#define EXTRA_N (SODNF_NODE_COUNT + 7)
 
 #define wall_now sodnf_node_wall_now
 #define checkpoint_now sodnf_node_checkpoint_now

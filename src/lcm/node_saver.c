@@ -42,6 +42,7 @@ void snapshot_extra(const sodnf_node_t *d, uint64_t *extra)
     extra[SODNF_NODE_COUNT + 3] = d->out_count;
     extra[SODNF_NODE_COUNT + 4] = d->out_hash;
     extra[SODNF_NODE_COUNT + 5] = (uint64_t)d->rec_base;
+    extra[SODNF_NODE_COUNT + 6] = (uint64_t)d->learner_id;
 }
 
 static void saved(sodnf_node_t *d, int ok, int64_t utime, int64_t demo)

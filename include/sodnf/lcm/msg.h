@@ -65,6 +65,7 @@ int sodnf_msg_encode_marker(int64_t utime, int64_t body_id, int event, const cha
  * _decode_cleanup) or SODNF_MSG_BAD_DECODE (nothing to release). */
 int sodnf_msg_decode_centroid(const void *data, int len, sodnf_centroid_t *m);
 /* ... a centroid_t of any layout: the current one; the one before
+ * learner_id (*old 3: learner_id 0, unknown); the one before
  * novelty_score and novel (*old 2: score NaN, novel 0); or the one before
  * place, novelty and place_distance (*old 1: place -1, novelty,
  * place_distance and score NaN). *old (may be NULL): 0 for the current. */
