@@ -184,6 +184,34 @@ static void test_outputs_never_replace_inputs(void **state)
              names);
     assert_int_equal(run(cmd), 2);
     assert_string_equal(slurp(names), "a,reach\nb,wave\n");
+    /* a --config file is an input too, for every program */
+    char cfg[128], want[256];
+    snprintf(cfg, sizeof cfg, "%s/sim.conf", dir);
+    snprintf(want, sizeof want, "count = 1\nout = %s\n", cfg);
+    put(cfg, want);
+    snprintf(cmd, sizeof cmd, "'%s' --config %s > /dev/null 2>&1", prog("sodnf-sim"), cfg);
+    assert_int_equal(run(cmd), 2);
+    assert_string_equal(slurp(cfg), want);
+    /* and what a config file names is used safely after its text is read
+     * (an --out from a config file was used after it was freed) */
+    snprintf(want, sizeof want, "count = 1\nout = %s/from_conf.lcmlog\n", dir);
+    put(cfg, want);
+    snprintf(cmd, sizeof cmd, "'%s' --config %s > /dev/null 2>&1 && test -s %s/from_conf.lcmlog", prog("sodnf-sim"), cfg,
+             dir);
+    assert_int_equal(run(cmd), 0);
+    /* a sweep's outputs in DIR are none of its inputs: the spec named
+     * DIR/jobs.txt is not replaced by the job list */
+    char sd[128], spec[160], vec[160];
+    snprintf(sd, sizeof sd, "%s/sw", dir);
+    mkdir(sd, 0755);
+    snprintf(spec, sizeof spec, "%s/jobs.txt", sd);
+    snprintf(vec, sizeof vec, "%s/v.svec", sd);
+    put(spec, "mode = each\nk_bp = 0.5 0.7\ntrials = 1\n");
+    put(vec, "x\n");
+    snprintf(cmd, sizeof cmd, "'%s' %s --vectors %s --out %s --emit parallel > /dev/null 2>&1", prog("sodnf-sweep"), spec,
+             vec, sd);
+    assert_int_equal(run(cmd), 2);
+    assert_string_equal(slurp(spec), "mode = each\nk_bp = 0.5 0.7\ntrials = 1\n");
 }
 
 /* Class 8: a path with a newline cannot split an emitted job into two

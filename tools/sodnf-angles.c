@@ -103,10 +103,11 @@ int main(int argc, char **argv)
                 return 2;
             }
     {
-        sodnf_path_use_t use[] = {{"the log", log_path, 0}, {"--vectors", vectors_path, 1},
-                                  {"--segments", segments_path, 1}, {"--stats", stats_path, 1}};
+        sodnf_path_use_t use[4 + CLI_MAX_READ] = {{"the log", log_path, 0}, {"--vectors", vectors_path, 1},
+                                                  {"--segments", segments_path, 1}, {"--stats", stats_path, 1}};
+        int nu = cli_inputs_add(&c, use, 4, 4 + CLI_MAX_READ);
         char aerr[2 * SODNF_PATH_MAX + 256];
-        if (sodnf_paths_distinct(use, 4, aerr, sizeof aerr) < 0) {
+        if (sodnf_paths_distinct(use, nu, aerr, sizeof aerr) < 0) {
             cli_eprintf("sodnf-angles: %s\n", aerr);
             sodnf_pipeline_destroy(pl);
             return 2;

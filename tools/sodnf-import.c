@@ -488,7 +488,7 @@ int main(int argc, char **argv)
     {
         char err[2 * SODNF_PATH_MAX + 256];
         /* every input, --out, --truth, --map, the label file: one helper */
-        static sodnf_path_use_t use[2048 + 4];
+        static sodnf_path_use_t use[2048 + 4 + CLI_MAX_READ];
         int nu = 0;
         for (int i = 0; i < ninputs; i++)
             use[nu++] = (sodnf_path_use_t){"the input", inputs[i], 0};
@@ -496,6 +496,7 @@ int main(int argc, char **argv)
         use[nu++] = (sodnf_path_use_t){"--truth", o.truth, 1};
         use[nu++] = (sodnf_path_use_t){"--map", o.r.map, 0};
         use[nu++] = (sodnf_path_use_t){"--labels", o.r.labels, 0};
+        nu = cli_inputs_add(&cl, use, nu, (int)(sizeof use / sizeof use[0]));
         if (sodnf_paths_distinct(use, nu, err, sizeof err) < 0) {
             cli_eprintf("sodnf-import: %s\n", err);
             return 2;

@@ -288,8 +288,10 @@ int main(int argc, char **argv)
     L.input = replay;
     /* refuse bad outputs before reading anything */
     const char *in[] = {replay};
-    sodnf_path_use_t use[] = {{"--replay", replay, 0}, {"--centroids", L.cen.path, 1}, {"--angles", L.ang.path, 1}};
-    if (sodnf_paths_distinct(use, 3, err, sizeof err) < 0) {
+    sodnf_path_use_t use[3 + CLI_MAX_READ] = {{"--replay", replay, 0}, {"--centroids", L.cen.path, 1},
+                                              {"--angles", L.ang.path, 1}};
+    int nu = cli_inputs_add(&c, use, 3, 3 + CLI_MAX_READ); /* its --config files too */
+    if (sodnf_paths_distinct(use, nu, err, sizeof err) < 0) {
         cli_eprintf("sodnf-log: %s\n", err);
         return 2;
     }

@@ -632,11 +632,12 @@ int main(int argc, char **argv)
     }
     {
         // the picture must be none of the files read: said before reading (exit 2)
-        sodnf_path_use_t use[] = {{"the input", o.input.c_str(), 0},
-                                  {"--names", o.names_path.empty() ? nullptr : o.names_path.c_str(), 0},
-                                  {"-o", o.out.c_str(), 1}};
+        sodnf_path_use_t use[3 + CLI_MAX_READ] = {{"the input", o.input.c_str(), 0},
+                                                  {"--names", o.names_path.empty() ? nullptr : o.names_path.c_str(), 0},
+                                                  {"-o", o.out.c_str(), 1}};
+        int nu = cli_inputs_add(&cl, use, 3, 3 + CLI_MAX_READ); // --config files too
         char perr[2 * SODNF_PATH_MAX + 256];
-        if (sodnf_paths_distinct(use, 3, perr, sizeof perr) < 0) {
+        if (sodnf_paths_distinct(use, nu, perr, sizeof perr) < 0) {
             cli_eprintf("sodnf-plot: %s\n", perr);
             return 2;
         }

@@ -268,9 +268,10 @@ int main(int argc, char **argv)
     memset(&to, 0, sizeof to);
     {
         /* the same file under two names (./x, a link) too */
-        sodnf_path_use_t use[] = {{"--out", out, 1}, {"--trajectories", traj, 1}};
+        sodnf_path_use_t use[2 + CLI_MAX_READ] = {{"--out", out, 1}, {"--trajectories", traj, 1}};
+        int nu = cli_inputs_add(&cl, use, 2, 2 + CLI_MAX_READ); /* its --config files */
         char perr[2 * SODNF_PATH_MAX + 256];
-        if (sodnf_paths_distinct(use, 2, perr, sizeof perr) < 0) {
+        if (sodnf_paths_distinct(use, nu, perr, sizeof perr) < 0) {
             cli_eprintf("sodnf-sim: %s\n", perr);
             free(items);
             free(order);

@@ -55,6 +55,10 @@ typedef struct {
     char crit[8][512];
     int ncrit;
     int rank_by; /* RB_*: the readout the ranking sorts by */
+    /* the files this run reads (the spec, the vectors, --config files):
+     * none of its outputs may be one of them */
+    const char *inputs[2 + CLI_MAX_READ];
+    int ninputs;
 } spec_t;
 
 /* The readouts a ranking shows (each as mean and sd over trials), the
@@ -546,7 +550,7 @@ static int write_ranking(const spec_t *s, const char *dir, agg_t *agg, int nc)
     char path[4200], err[SODNF_PATH_MAX + 256];
     sodnf_outfile_t ro;
     snprintf(path, sizeof path, "%s/ranking.txt", dir);
-    FILE *r = sodnf_outfile_open(&ro, path, NULL, 0, err, sizeof err);
+    FILE *r = sodnf_outfile_open(&ro, path, s->inputs, s->ninputs, err, sizeof err);
     if (!r) {
         cli_eprintf("sodnf-sweep: %s\n", err);
         free(agg);
@@ -604,7 +608,7 @@ static int merge(const spec_t *s, const char *argv0, const char *vec, const char
     int nc = combos(s), missing = 0, scored = 0, failed = 0;
     snprintf(path, sizeof path, "%s/scores.csv", dir);
     sodnf_outfile_t so;
-    FILE *out = sodnf_outfile_open(&so, path, NULL, 0, err, sizeof err);
+    FILE *out = sodnf_outfile_open(&so, path, s->inputs, s->ninputs, err, sizeof err);
     if (!out) {
         cli_eprintf("sodnf-sweep: %s\n", err);
         return -1;
@@ -724,6 +728,29 @@ int main(int argc, char **argv)
         return 1;
     }
     vec = abs_vec;
+    s.ninputs = 0;
+    s.inputs[s.ninputs++] = specp;
+    s.inputs[s.ninputs++] = vec;
+    for (int i = 0; i < cl.nread; i++)
+        s.inputs[s.ninputs++] = cl.read[i];
+    {
+        /* what it may write in DIR is none of what it reads: said before
+         * anything is run (exit 2) */
+        static const char *const outs[] = {"jobs.txt", "sweep.slurm", "scores.csv", "ranking.txt"};
+        char op[4][4200], perr[2 * SODNF_PATH_MAX + 256];
+        sodnf_path_use_t use[4 + 2 + CLI_MAX_READ];
+        int nu = 0;
+        for (int i = 0; i < 4; i++) {
+            snprintf(op[i], sizeof op[i], "%s/%s", dir, outs[i]);
+            use[nu++] = (sodnf_path_use_t){outs[i], op[i], 1};
+        }
+        for (int i = 0; i < s.ninputs; i++)
+            use[nu++] = (sodnf_path_use_t){i == 0 ? "the spec" : i == 1 ? "--vectors" : "--config", s.inputs[i], 0};
+        if (sodnf_paths_distinct(use, nu, perr, sizeof perr) < 0) {
+            cli_eprintf("sodnf-sweep: %s\n", perr);
+            return 2;
+        }
+    }
     if (realpath(dir, abs_dir))
         dir = abs_dir;
     int nc = combos(&s), total = nc * s.trials;
@@ -740,7 +767,7 @@ int main(int argc, char **argv)
             return 2;
         }
         sodnf_outfile_t jo, slo;
-        FILE *f = sodnf_outfile_open(&jo, jl, NULL, 0, err, sizeof err);
+        FILE *f = sodnf_outfile_open(&jo, jl, s.inputs, s.ninputs, err, sizeof err);
         if (!f) {
             cli_eprintf("sodnf-sweep: --emit: %s\n", err);
             return 1;
@@ -778,7 +805,7 @@ int main(int argc, char **argv)
         } else {
             char sp[4200];
             snprintf(sp, sizeof sp, "%s/sweep.slurm", dir);
-            FILE *sl = sodnf_outfile_open(&slo, sp, NULL, 0, err, sizeof err);
+            FILE *sl = sodnf_outfile_open(&slo, sp, s.inputs, s.ninputs, err, sizeof err);
             if (!sl) {
                 cli_eprintf("sodnf-sweep: --emit: %s\n", err);
                 return 1;

@@ -399,10 +399,11 @@ int main(int argc, char **argv)
     }
     const char *ins[] = {svec_path, csv_vectors, win, stats};
     {
-        sodnf_path_use_t use[] = {{"the vectors", svec_path, 0},   {"--vectors", csv_vectors, 0},
-                                  {"--weights_in", win, 0},        {"--stats", stats, 0},
-                                  {"--centroids", centroids, 1},   {"--weights_out", wout, 1}};
-        if (sodnf_paths_distinct(use, 6, err, sizeof err) < 0) {
+        sodnf_path_use_t use[6 + CLI_MAX_READ] = {{"the vectors", svec_path, 0},   {"--vectors", csv_vectors, 0},
+                                                  {"--weights_in", win, 0},        {"--stats", stats, 0},
+                                                  {"--centroids", centroids, 1},   {"--weights_out", wout, 1}};
+        int nu = cli_inputs_add(&c, use, 6, 6 + CLI_MAX_READ);
+        if (sodnf_paths_distinct(use, nu, err, sizeof err) < 0) {
             cli_eprintf("sodnf-trial: %s\n", err);
             return 2;
         }

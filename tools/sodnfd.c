@@ -577,12 +577,13 @@ int main(int argc, char **argv)
         /* every file this run names, each once: one helper decides */
         char lock[SODNF_PATH_MAX + 8], err[2 * SODNF_PATH_MAX + 256];
         snprintf(lock, sizeof lock, "%s.lock", o.checkpoint);
-        sodnf_path_use_t use[] = {{"--replay", op.replay, 0},
-                                  {"--out", op.out, 1},
-                                  {"the checkpoint", o.checkpoint, 1},
-                                  {"the checkpoint's lock", o.checkpoint[0] ? lock : NULL, 1},
-                                  {"--logfile", op.logfile, 1}};
-        if (sodnf_paths_distinct(use, 5, err, sizeof err) < 0) {
+        sodnf_path_use_t use[5 + CLI_MAX_READ] = {{"--replay", op.replay, 0},
+                                                  {"--out", op.out, 1},
+                                                  {"the checkpoint", o.checkpoint, 1},
+                                                  {"the checkpoint's lock", o.checkpoint[0] ? lock : NULL, 1},
+                                                  {"--logfile", op.logfile, 1}};
+        int nu = cli_inputs_add(&c, use, 5, 5 + CLI_MAX_READ); /* its --config files */
+        if (sodnf_paths_distinct(use, nu, err, sizeof err) < 0) {
             cli_eprintf("sodnfd: %s\n", err);
             return 2;
         }

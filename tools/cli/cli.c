@@ -271,6 +271,10 @@ int cli_begin(cli_t *c, const cli_spec_t *spec, int argc, char **argv)
             break;
         }
         fclose(probe);
+        if (c->nread < CLI_MAX_READ) { /* an input no output may replace */
+            c->read_what[c->nread] = "--config";
+            c->read[c->nread++] = v;
+        }
         if (sodnf_config_read_file(v, file_line, &t, err, sizeof err) < 0) {
             cli_fail(c, "--config %s", err);
             rc = -1;
@@ -557,15 +561,16 @@ int cli_exit(const cli_t *c) { return c->file_failed ? 1 : c->failed ? 2 : 0; }
 
 void cli_free(cli_t *c)
 {
+    /* the arrays only: the text of a config file's tokens (store) is what
+     * the options the program took point into (an --out given in a config
+     * file), so it lives until exit (free_owned) */
     for (int i = 0; i < 3; i++)
-        if (owned[i] == c->argv || owned[i] == (void *)c->origin || owned[i] == c->store)
+        if (owned[i] == c->argv || owned[i] == (void *)c->origin)
             owned[i] = NULL;
     free(c->argv);
     free(c->origin);
-    free(c->store);
     c->argv = NULL;
     c->origin = NULL;
-    c->store = NULL;
 }
 
 int cli_parse_u64(const char *s, uint64_t *out)

@@ -116,10 +116,14 @@ void cli_printf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* 0 if path can be opened for reading; else the error "WHAT PATH: reason"
  * as a failure (cli_exit 1, not 2) and -1. */
 int cli_readable(cli_t *c, const char *what, const char *path);
-/* The files cli_readable was given, appended to use[nu..cap) as inputs
+/* The files cli_readable was given and the --config files read,
+ * appended to use[nu..cap) as inputs
  * (for sodnf_paths_distinct): every input an option names, so that no
  * output can replace one however it is spelt. Returns the new count. */
 int cli_inputs_add(const cli_t *c, sodnf_path_use_t *use, int nu, int cap);
+/* Frees the merged argument arrays. The text the options point into (a
+ * config file's tokens) stays until exit: a program may use what it took
+ * from the options after this. */
 void cli_free(cli_t *c);
 
 /* Whole numbers, strictly: the whole text, in range. 0, or -1 (out
