@@ -82,7 +82,7 @@ SHARED = $(L)/libsodnf.so $(L)/libsodnf-offline.so $(L)/libsodnf-lcm.so
 # programs link the archives: they run from the build tree as they are
 LINK_PROGS = $(L)/libsodnf-cli.a $(L)/libsodnf-lcm.a $(L)/libsodnf-offline.a $(L)/libsodnf.a
 
-.PHONY: all deps test test-plain test-san bridge test-bridge install-bridge test-slurm cross-check deps-cross cross cross-all cross-test bench demo regimes eval-sim eval-real eval-seg eval-import eval-capacity eval-inputs eval-engines eval-places eval-novelty eval-reid eval-visibility eval-openended fuzz fuzz-long java spy test-interop \
+.PHONY: all deps test test-plain test-san bridge test-bridge install-bridge test-slurm cross-check deps-cross cross cross-all cross-test bench demo regimes eval-sim eval-real eval-seg eval-import eval-capacity eval-inputs eval-engines eval-places eval-novelty eval-reid eval-visibility eval-predict eval-openended fuzz fuzz-long java spy test-interop \
         reliability install install-stage man clean
 .SUFFIXES:
 # keep lcm-gen output: it is an input of the build, not a temporary
@@ -311,6 +311,9 @@ eval-reid: deps all
 
 eval-visibility: deps all
 	sh tools/eval/eval-visibility.sh $(BUILD)
+
+eval-predict: deps all
+	sh tools/eval/eval-predict.sh $(BUILD)
 
 # Movement types that arrive after the annealing (docs/results.md; reads
 # the public data sets from DATA like eval-real)

@@ -168,8 +168,8 @@ static void test_no_alloc_pipeline_with_places(void **state)
 
 /* The daemon's frame path with checkpoints: every presentation saves (a
  * forked writer, in the background), and the daemon process allocates
- * nothing for it, nor for the frames, markers, presentations, places and
- * outputs around it. The log's events are read into memory first (the
+ * nothing for it, nor for the frames, markers, presentations, places,
+ * partial reads (predictions, on by default) and outputs around it. The log's events are read into memory first (the
  * reader allocates); the outputs go to an event log. */
 static void test_no_alloc_daemon_saving(void **state)
 {
@@ -179,7 +179,7 @@ static void test_no_alloc_daemon_saving(void **state)
     snprintf(in, sizeof in, "%s/in.lcmlog", dir);
     snprintf(outp, sizeof outp, "%s/out.lcmlog", dir);
     snprintf(ck, sizeof ck, "%s/s.ck", dir);
-    int n = write_class_log(in, 3, 4, 3, 0.2);
+    int n = write_class_log(in, 3, 8, 3, 0.2);
     lcm_eventlog_t *log = lcm_eventlog_create(in, "r");
     lcm_eventlog_event_t *ev[4096];
     int ne = 0;
@@ -207,6 +207,7 @@ static void test_no_alloc_daemon_saving(void **state)
     sodnf_node_finish(d, 0);
     assert_true(sodnf_node_count(d, SODNF_NODE_CHECKPOINTS) + sodnf_node_count(d, SODNF_NODE_CHECKPOINT_FAILED) > 0);
     assert_int_equal(sodnf_node_count(d, SODNF_NODE_CHECKPOINT_FAILED), 0);
+    assert_true(sodnf_node_predictions(d) > 0); /* the partial reads ran, counted above */
     sodnf_node_destroy(d);
     lcm_eventlog_destroy(out);
     struct stat st;

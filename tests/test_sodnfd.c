@@ -1084,6 +1084,65 @@ static void test_resumed_counts_this_run_apart(void **state)
     free(b);
 }
 
+/* Partial reads while a demonstration is open (predict_every): published,
+ * in the logger's table, identical in two replays, and learning is the
+ * same with them on or off (the same centroid rows). Each prediction is of
+ * the demonstration whose centroid comes next, from its start. */
+static void test_predictions_learn_nothing(void **state)
+{
+    (void)state;
+    char bin[256], logbin[256], cmd[4096], o[3][200], c[3][200], pr[200];
+    tool("sodnfd", bin, sizeof bin);
+    tool("sodnf-log", logbin, sizeof logbin);
+    static const char *opt[3] = {"", "", "--predict_every 0"};
+    snprintf(pr, sizeof pr, "%s/p.pred", dir);
+    for (int k = 0; k < 3; k++) {
+        snprintf(o[k], sizeof o[k], "%s/p%d.lcmlog", dir, k);
+        snprintf(c[k], sizeof c[k], "%s/p%d.csv", dir, k);
+        snprintf(cmd, sizeof cmd, "%s --replay %s --out %s --seed 4 %s 2>/dev/null && %s --replay %s --centroids %s%s%s "
+                                  "2>/dev/null",
+                 bin, logp, o[k], opt[k], logbin, o[k], c[k], k == 0 ? " --predictions " : "", k == 0 ? pr : "");
+        assert_int_equal(run(cmd), 0);
+    }
+    assert_true(same_file(o[0], o[1]));
+    snprintf(cmd, sizeof cmd, "cmp -s <(grep -v '^#' %s) <(grep -v '^#' %s)", c[0], c[2]);
+    char bash[4200];
+    snprintf(bash, sizeof bash, "bash -c \"%s\"", cmd);
+    assert_int_equal(run(bash), 0);
+    /* the table: rows of demonstrations under way, elapsed within them */
+    FILE *f = fopen(pr, "r");
+    assert_non_null(f);
+    char line[512];
+    int rows = 0, header = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (line[0] == '#')
+            continue;
+        if (!header++) {
+            assert_string_equal(line, "utime,demo_index,start_utime,elapsed,place,confidence,runner_up,"
+                                      "runner_up_confidence,share\n");
+            continue;
+        }
+        long long ut, di, st;
+        double el, conf, share;
+        int place;
+        assert_int_equal(sscanf(line, "%lld,%lld,%lld,%lf,%d,%lf", &ut, &di, &st, &el, &place, &conf), 6);
+        share = atof(strrchr(line, ',') + 1);
+        assert_true(di >= 0 && di < 40);
+        assert_true(place >= 0);
+        assert_true(el > 0 && el < 5);
+        assert_float_equal(el, (ut - st) * 1e-6, 1e-5);
+        assert_true(conf >= -1 && conf <= 1);
+        assert_true(share > 0 && share <= 1);
+        rows++;
+    }
+    fclose(f);
+    assert_true(rows > 40); /* several per demonstration once places exist */
+    /* none with predict_every 0 */
+    snprintf(cmd, sizeof cmd, "%s --replay %s --centroids %s --predictions %s.0 2>/dev/null && test $(grep -vc '^#' %s.0) -eq 1",
+             logbin, o[2], c[2], pr, pr);
+    assert_int_equal(run(cmd), 0);
+}
+
 /* An older daemon's status (no run_* fields) still decodes: its config
  * for the logger's tables, its totals as its run's. */
 static void test_old_status_decodes(void **state)
@@ -1299,6 +1358,7 @@ int main(void)
         cmocka_unit_test(test_missing_frames_estimated),
         cmocka_unit_test(test_resumed_counts_this_run_apart),
         cmocka_unit_test(test_old_status_decodes),
+        cmocka_unit_test(test_predictions_learn_nothing),
     };
     return cmocka_run_group_tests_name("sodnfd", tests, setup, teardown);
 }

@@ -28,6 +28,7 @@
 #include "sodnf/lcm/msg.h"
 #include "sodnf/novelty.h"
 #include "sodnf/outfile.h"
+#include "sodnf_prediction_t.h"
 
 typedef struct {
     const char *path;
@@ -39,8 +40,8 @@ typedef struct {
 } out_t;
 
 typedef struct {
-    out_t cen, ang;
-    const char *ch_cen, *ch_ang, *ch_status;
+    out_t cen, ang, pre;
+    const char *ch_cen, *ch_ang, *ch_status, *ch_pre;
     char *config; /* from the first status */
     int64_t seed;
     int have_config;
@@ -99,10 +100,10 @@ static int open_out(logger_t *L, out_t *o)
  * before it reads anything, and leaves none of the others behind. */
 static int create_outputs(logger_t *L)
 {
-    out_t *outs[2] = {&L->cen, &L->ang};
+    out_t *outs[3] = {&L->cen, &L->ang, &L->pre};
     char err[SODNF_PATH_MAX + 256];
     const char *in[] = {L->input};
-    for (int i = 0; i < 2; i++) {
+    for (int i = 0; i < 3; i++) {
         if (!outs[i]->path)
             continue;
         outs[i]->f = sodnf_outfile_open(&outs[i]->of, outs[i]->path, in, 1, err, sizeof err);
@@ -153,8 +154,8 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             L->seed = m.seed;
             L->have_config = L->config != NULL;
             /* records already written without it: say so in their files */
-            out_t *os[2] = {&L->cen, &L->ang};
-            for (int i = 0; i < 2; i++)
+            out_t *os[3] = {&L->cen, &L->ang, &L->pre};
+            for (int i = 0; i < 3; i++)
                 if (os[i]->f) {
                     write_config(L, os[i]->f, " (received after the rows above)");
                     fflush(os[i]->f);
@@ -223,6 +224,28 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
             fflush(stdout);
         }
         sodnf_centroid_t_decode_cleanup(&m);
+    } else if (L->ch_pre && strcmp(ch, L->ch_pre) == 0 && L->pre.path) {
+        sodnf_prediction_t m;
+        /* fixed size: a forged length cannot make the decoder allocate */
+        if (sodnf_prediction_t_decode(data, 0, len, &m) < 0) {
+            L->bad++;
+            return;
+        }
+        /* one learner's table, as the centroids' */
+        if (m.learner_id && L->learner && m.learner_id != L->learner)
+            return;
+        if (open_out(L, &L->pre) == 0) {
+            FILE *f = L->pre.f;
+            fprintf(f, "%" PRId64 ",%" PRId64 ",%" PRId64 ",%.6f,%d,%.6f,%d,", m.utime, m.demo_index, m.start_utime,
+                    m.elapsed, (int)m.place, m.confidence, (int)m.runner_up);
+            if (isfinite(m.runner_up_confidence))
+                fprintf(f, "%.6f", m.runner_up_confidence);
+            fprintf(f, ",%.3f\n", m.share);
+            if (fflush(f) != 0 || ferror(f))
+                write_failed(L, &L->pre);
+            L->pre.rows++;
+        }
+        sodnf_prediction_t_decode_cleanup(&m);
     } else if (L->ch_ang && strcmp(ch, L->ch_ang) == 0 && L->ang.path) {
         sodnf_arm_angles_t m;
         if (sodnf_msg_decode_angles(data, len, &m) != SODNF_MSG_OK) {
@@ -253,20 +276,24 @@ int main(int argc, char **argv)
     memset(&L, 0, sizeof L);
     L.cen.header = SODNF_CENTROIDS_HEADER;
     L.ang.header = SODNF_ANGLES_HEADER;
+    L.pre.header = "utime,demo_index,start_utime,elapsed,place,confidence,runner_up,runner_up_confidence,share";
+    L.ch_pre = SODNF_MSG_CH_PREDICTION;
     L.ch_cen = SODNF_MSG_CH_CENTROID;
     L.ch_ang = SODNF_MSG_CH_ANGLES;
     L.ch_status = SODNF_MSG_CH_STATUS;
     const char *url = NULL, *replay = NULL;
     static const char usage[] =
-        "usage: sodnf-log [-u URL | --replay LOG] --centroids C.csv [--angles A.csv]\n"
+        "usage: sodnf-log [-u URL | --replay LOG] --centroids C.csv [--angles A.csv] [--predictions P.csv]\n"
         "  -u URL                LCM URL (else $LCM_DEFAULT_URL, else LCM's default)\n"
         "  --replay LOG          read the daemon's outputs from an event log instead\n"
         "  --centroids C.csv     the centroid table (required)\n"
         "  --angles A.csv        also the angles table (needs publish_angles in the daemon)\n"
+        "  --predictions P.csv   also the partial reads of movements under way (the daemon's predict_every)\n"
         "  --follow              also print every centroid and status message as a line\n"
         "  --centroid_channel CH (default " SODNF_MSG_CH_CENTROID ")\n"
         "  --angles_channel CH   (default " SODNF_MSG_CH_ANGLES ")\n"
-        "  --status_channel CH   (default " SODNF_MSG_CH_STATUS ")\n";
+        "  --status_channel CH   (default " SODNF_MSG_CH_STATUS ")\n"
+        "  --prediction_channel CH (default " SODNF_MSG_CH_PREDICTION ")\n";
     cli_spec_t spec = {"sodnf-log", usage, NULL, NULL, 0, NULL};
     cli_t c;
     if (cli_begin(&c, &spec, argc, argv) != 0)
@@ -274,6 +301,7 @@ int main(int argc, char **argv)
     while (cli_more(&c))
         if (!(cli_opt(&c, "u", &url) || cli_opt(&c, "replay", &replay) ||
               cli_opt(&c, "centroids", &L.cen.path) || cli_opt(&c, "angles", &L.ang.path) ||
+              cli_opt(&c, "predictions", &L.pre.path) || cli_opt(&c, "prediction_channel", &L.ch_pre) ||
               cli_flag(&c, "follow", &L.follow) ||
               cli_opt(&c, "centroid_channel", &L.ch_cen) ||
               cli_opt(&c, "angles_channel", &L.ch_ang) || cli_opt(&c, "status_channel", &L.ch_status)))
@@ -288,15 +316,16 @@ int main(int argc, char **argv)
     L.input = replay;
     /* refuse bad outputs before reading anything */
     const char *in[] = {replay};
-    sodnf_path_use_t use[3 + CLI_MAX_READ] = {{"--replay", replay, 0}, {"--centroids", L.cen.path, 1},
-                                              {"--angles", L.ang.path, 1}};
-    int nu = cli_inputs_add(&c, use, 3, 3 + CLI_MAX_READ); /* its --config files too */
+    sodnf_path_use_t use[4 + CLI_MAX_READ] = {{"--replay", replay, 0}, {"--centroids", L.cen.path, 1},
+                                              {"--angles", L.ang.path, 1}, {"--predictions", L.pre.path, 1}};
+    int nu = cli_inputs_add(&c, use, 4, 4 + CLI_MAX_READ); /* its --config files too */
     if (sodnf_paths_distinct(use, nu, err, sizeof err) < 0) {
         cli_eprintf("sodnf-log: %s\n", err);
         return 2;
     }
     if (sodnf_outfile_check(L.cen.path, in, 1, err, sizeof err) < 0 ||
-        (L.ang.path && sodnf_outfile_check(L.ang.path, in, 1, err, sizeof err) < 0)) {
+        (L.ang.path && sodnf_outfile_check(L.ang.path, in, 1, err, sizeof err) < 0) ||
+        (L.pre.path && sodnf_outfile_check(L.pre.path, in, 1, err, sizeof err) < 0)) {
         cli_eprintf("sodnf-log: %s\n", err);
         return 2;
     }
@@ -342,6 +371,8 @@ int main(int argc, char **argv)
         lcm_subscribe(lcm, L.ch_cen, on_raw, &L);
         if (L.ang.path)
             lcm_subscribe(lcm, L.ch_ang, on_raw, &L);
+        if (L.pre.path)
+            lcm_subscribe(lcm, L.ch_pre, on_raw, &L);
         lcm_subscribe(lcm, L.ch_status, on_raw, &L);
         int fd = lcm_get_fileno(lcm);
         for (;;) {
@@ -371,6 +402,7 @@ int main(int argc, char **argv)
     if (damaged) {
         sodnf_outfile_abort(&L.cen.of);
         sodnf_outfile_abort(&L.ang.of);
+        sodnf_outfile_abort(&L.pre.of);
         cli_eprintf("sodnf-log: the log is damaged: no table written\n");
         free(L.config);
         return 1;
@@ -378,6 +410,7 @@ int main(int argc, char **argv)
     if (replay && L.cen.rows == 0 && L.statuses == 0 && inputs > 0) {
         sodnf_outfile_abort(&L.cen.of);
         sodnf_outfile_abort(&L.ang.of);
+        sodnf_outfile_abort(&L.pre.of);
         cli_eprintf("sodnf-log: %s holds %" PRIu64 " skeleton and marker messages and no output of the daemon: "
                         "it is a log the daemon reads (a tracker's, or sodnf-import's); give the log that "
                         "'sodnfd --replay %s --out OUT.lcmlog' writes. No table written\n",
@@ -389,12 +422,14 @@ int main(int argc, char **argv)
     open_out(&L, &L.cen);
     if (L.ang.path)
         open_out(&L, &L.ang);
-    out_t *outs[2] = {&L.cen, &L.ang};
+    if (L.pre.path)
+        open_out(&L, &L.pre);
+    out_t *outs[3] = {&L.cen, &L.ang, &L.pre};
     /* written whole first (flushed, checked), then committed */
-    for (int i = 0; i < 2 && !L.failed; i++)
+    for (int i = 0; i < 3 && !L.failed; i++)
         if (outs[i]->f && (fflush(outs[i]->f) != 0 || ferror(outs[i]->f)))
             write_failed(&L, outs[i]);
-    for (int i = 0; i < 2 && !L.failed; i++)
+    for (int i = 0; i < 3 && !L.failed; i++)
         if (outs[i]->f && sodnf_outfile_commit(&outs[i]->of, err, sizeof err) < 0) {
             cli_eprintf("sodnf-log: %s\n", err);
             L.failed = 1;
@@ -402,6 +437,7 @@ int main(int argc, char **argv)
     if (L.failed) {
         sodnf_outfile_abort(&L.cen.of);
         sodnf_outfile_abort(&L.ang.of);
+        sodnf_outfile_abort(&L.pre.of);
         cli_eprintf("sodnf-log: failed: no complete table written\n");
         free(L.config);
         return 1;
@@ -409,6 +445,8 @@ int main(int argc, char **argv)
     cli_eprintf("sodnf-log: %" PRIu64 " centroids to %s", L.cen.rows, L.cen.path);
     if (L.ang.path)
         cli_eprintf(", %" PRIu64 " angle rows to %s", L.ang.rows, L.ang.path);
+    if (L.pre.path)
+        cli_eprintf(", %" PRIu64 " predictions to %s", L.pre.rows, L.pre.path);
     cli_eprintf("; %" PRIu64 " status messages, %" PRIu64 " undecodable\n", L.statuses, L.bad);
     /* a known loss is a failure (exit 1), the table kept as far as it goes */
     int rc = 0;

@@ -42,6 +42,7 @@
 #include "sodnf/offline/csv.h"
 #include "sodnf/offline/kin.h"
 #include "sodnf/outfile.h"
+#include "sodnf_prediction_t.h"
 
 namespace {
 
@@ -57,6 +58,8 @@ const char usage[] =
     "  --names FILE         'label,name' lines: the label list shows names (sodnf-sim --maps)\n"
     "  --field_channel CH --centroid_channel CH --angles_channel CH --status_channel CH\n"
     "  --places_channel CH  (default SODNF_PLACES: the daemon's place table, drawn on the ring)\n"
+    "  --prediction_channel CH  (default SODNF_PREDICTION: the place predicted while a movement\n"
+    "                       is under way, lit on the ring)\n"
     "  keys in the window: space pause, s save a PNG, q or Esc quit\n";
 
 
@@ -98,6 +101,11 @@ struct View {
     long presented = 0;
     int64_t last_centroid_utime = 0; // the utime of the last centroid's demonstration
     std::vector<Place> places; // the daemon's last place table
+    // the latest partial read of a movement under way (prediction_t); it
+    // stands until the movement's centroid arrives
+    int pred_place = -1;
+    double pred_conf = 0, pred_elapsed = 0, pred_share = 0;
+    int64_t pred_index = -1;
     double peak_width = 0;
     bool have_status = false;
     // what an empty panel says it waits for (the channels, set in main)
@@ -275,6 +283,17 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
         }
         drawn.push_back(t);
         text(img, "P" + std::to_string(pl.id), {t.x - 8, t.y + 4}, 0.38, col);
+        // the place predicted for the movement under way: lit (a ring
+        // round its tick) until that movement's centroid arrives
+        bool pending = v.pred_place == pl.id &&
+                       (v.cens.empty() || v.pred_index > (int64_t)v.cens.back().index);
+        if (pending) {
+            cv::circle(img, ring_point(c, R + 2, pl.centre, v.n_som), 9, col, 2, cv::LINE_AA);
+            char buf[96];
+            std::snprintf(buf, sizeof buf, "under way: P%d (match %.2f, %.1f s in, ~%.0f %% done)", pl.id, v.pred_conf,
+                          v.pred_elapsed, 100 * v.pred_share);
+            text(img, buf, {r.x + 8, r.y + r.height - 10}, 0.4, col);
+        }
     }
     // every centroid, the later ones further in
     int n = (int)v.cens.size(), k = 0;
@@ -441,7 +460,8 @@ cv::Mat render(const View &v)
 
 struct Channels {
     const char *field = SODNF_MSG_CH_FIELD, *centroid = SODNF_MSG_CH_CENTROID, *angles = SODNF_MSG_CH_ANGLES,
-               *status = SODNF_MSG_CH_STATUS, *places = SODNF_MSG_CH_PLACES;
+               *status = SODNF_MSG_CH_STATUS, *places = SODNF_MSG_CH_PLACES,
+               *prediction = SODNF_MSG_CH_PREDICTION;
 };
 
 // One message into the view. Returns 1 for a centroid (a presentation).
@@ -475,6 +495,16 @@ int take(View &v, const Channels &ch, const char *channel, const void *data, int
         sodnf_centroid_t_decode_cleanup(&m);
         v.presented++;
         return 1;
+    } else if (!std::strcmp(channel, ch.prediction)) {
+        sodnf_prediction_t m;
+        if (sodnf_prediction_t_decode(data, 0, len, &m) < 0)
+            return 0;
+        v.pred_place = m.place;
+        v.pred_conf = m.confidence;
+        v.pred_elapsed = m.elapsed;
+        v.pred_share = m.share;
+        v.pred_index = m.demo_index;
+        sodnf_prediction_t_decode_cleanup(&m);
     } else if (!std::strcmp(channel, ch.places)) {
         sodnf_place_table_t m;
         if (sodnf_msg_decode_places(data, len, &m) != SODNF_MSG_OK)
@@ -578,7 +608,7 @@ int main(int argc, char **argv)
               cli_opt_int(&cl, "height", 300, 8000, &v.H) || cli_opt_int(&cl, "history", 1, 100000, &v.history) ||
               cli_opt(&cl, "field_channel", &ch.field) || cli_opt(&cl, "centroid_channel", &ch.centroid) ||
               cli_opt(&cl, "angles_channel", &ch.angles) || cli_opt(&cl, "status_channel", &ch.status) ||
-              cli_opt(&cl, "places_channel", &ch.places))) {
+              cli_opt(&cl, "places_channel", &ch.places) || cli_opt(&cl, "prediction_channel", &ch.prediction))) {
             const char *nv = nullptr;
             if (cli_opt(&cl, "names", &nv)) {
                 char err[1024];
@@ -654,7 +684,7 @@ int main(int argc, char **argv)
         return 1;
     }
     Live L{&v, &ch};
-    const char *chans[] = {ch.field, ch.centroid, ch.angles, ch.status, ch.places};
+    const char *chans[] = {ch.field, ch.centroid, ch.angles, ch.status, ch.places, ch.prediction};
     for (const char *c : chans) {
         lcm_subscription_t *s = lcm_subscribe(lcm, c, on_raw, &L);
         // what cannot be drawn in time is dropped, never queued

@@ -35,6 +35,7 @@
 #include "sodnf/params.h"
 #include "sodnf/novelty.h"
 #include "sodnf/places.h"
+#include "sodnf/predict.h"
 #include "sodnf/segment.h"
 #include "sodnf/sodnf.h"
 #include "sodnf/vector.h"
@@ -57,6 +58,8 @@ typedef struct {
                           * silent this long and with nobody else seen within
                           * body_timeout, is the same person found again by
                           * the tracker (0: never) */
+    double predict_every; /* s of the open demonstration between partial
+                          * reads (sodnf/predict.h; 0: none) */
 } sodnf_pipeline_opts_t;
 
 typedef struct {
@@ -97,6 +100,10 @@ typedef struct {
     int restarted;         /* presented, novel, and novelty_restart gave its neurons back
                             * their plasticity (sodnf_restart) */
     int places_changed;    /* presented, and the place table changed */
+    int predicted;         /* a partial read of the open demonstration was due and made */
+    sodnf_predict_out_t prediction; /* predicted: what it said */
+    int64_t predict_start; /* predicted: the open demonstration's first frame time, us */
+    int64_t predict_index; /* predicted: the index its presentation will have */
 } sodnf_pipeline_out_t;
 
 typedef enum {
@@ -151,6 +158,12 @@ int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int64_t body_id, 
  * sodnf_vector_raw_valid; counted as vector_rejected, nothing else changes). */
 int sodnf_pipeline_raw(sodnf_pipeline_t *pl, const double *raw, const char *label, int64_t utime,
                        sodnf_pipeline_out_t *out);
+/* A partial read of the open demonstration (sodnf/predict.h): nothing
+ * learnt, nothing allocated. 1 with out filled and the demonstration's
+ * first and newest frame times; 0 when none is open, learn is 0, or
+ * nothing can be said yet. */
+int sodnf_pipeline_predict(sodnf_pipeline_t *pl, sodnf_predict_out_t *out, int64_t *start_utime,
+                           int64_t *now_utime);
 /* End of input: an open demonstration is dropped (counted). */
 void sodnf_pipeline_finish(sodnf_pipeline_t *pl);
 

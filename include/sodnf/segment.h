@@ -162,6 +162,9 @@ void sodnf_segment_finish(sodnf_segment_t *s);
 
 /* 1 while a demonstration is being collected. */
 int sodnf_segment_is_open(const sodnf_segment_t *s);
+/* While one is open with at least two frames: a view of its frames so far
+ * (as a finished one's, valid until the next call on s), 1; else 0. */
+int sodnf_segment_open_view(const sodnf_segment_t *s, sodnf_segment_demo_t *out);
 /* 1 once markers cut the demonstrations (segment_mode markers, or auto
  * after its first START). */
 int sodnf_segment_by_markers(const sodnf_segment_t *s);

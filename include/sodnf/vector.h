@@ -77,6 +77,7 @@ sodnf_vector_t *sodnf_vector_create(const sodnf_vector_params_t *p, char *err, s
 void sodnf_vector_destroy(sodnf_vector_t *v);
 
 int sodnf_vector_n_obs(const sodnf_vector_t *v);
+int sodnf_vector_m(const sodnf_vector_t *v); /* samples per block */
 
 /* Resample d into raw (n_obs doubles). Returns SODNF_VECTOR_OK or a reject
  * reason; pure: no statistics change. With two arms, an arm seen in no
@@ -107,6 +108,12 @@ void sodnf_vector_observe(sodnf_vector_t *v, const double *raw);
 /* out = (raw - mean) / std with the current statistics (times each arm's
  * activity weight). */
 void sodnf_vector_apply(const sodnf_vector_t *v, const double *raw, float *out);
+/* A partial demonstration read as the first `share` (0..1] of a whole
+ * one: raw is its own resampling (sodnf_vector_resample: the prefix over
+ * M samples); sample m of each block is centred on the mean at m x share
+ * of the way (linear between the mean's samples) and scaled as apply
+ * scales. share 1 is apply. Nothing changes, nothing is allocated. */
+void sodnf_vector_apply_prefix(const sodnf_vector_t *v, const double *raw, double share, float *out);
 /* The arms' activity weights of raw (all 1 with one arm or arm_activity 0). */
 void sodnf_vector_arm_weights(const sodnf_vector_t *v, const double *raw, double w[SODNF_ARM_MAX_ARMS]);
 

@@ -3,6 +3,7 @@
  * segmentation, the input vector, the engine, the place.
  */
 #include "sodnf/pipeline.h"
+#include "sodnf/predict.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -19,6 +20,8 @@ struct sodnf_pipeline {
     sodnf_novelty_t *novelty;
     float *q;    /* n_obs */
     double *raw; /* n_obs */
+    float *pq;    /* n_obs: a partial read's, apart from the presentation's */
+    double *praw; /* n_obs */
     int have_body;
     int64_t body, body_seen; /* followed body, utime of its last accepted frame */
     int64_t person;          /* the followed person's first id: the segmenter's body */
@@ -30,6 +33,7 @@ struct sodnf_pipeline {
         double dist;
     } cand[16];
     int64_t demo_index, skip;
+    int64_t pred_start, pred_last; /* the open demonstration read: its start, the last read's frame */
     char label[SODNF_SEGMENT_LABEL_MAX];
     uint64_t count[SODNF_PIPE_COUNT];
 };
@@ -45,6 +49,10 @@ static const sodnf_config_key_t keys[] = {
      "present demonstrations to the engine", NULL},
     {"adapt", SODNF_CONFIG_BOOL, offsetof(sodnf_pipeline_opts_t, adapt), 0, 1, "",
      "learn from what is presented (0: recognise only: weights, schedules, statistics and places stay)",
+     NULL},
+    {"predict_every", SODNF_CONFIG_DOUBLE, offsetof(sodnf_pipeline_opts_t, predict_every), 0, 3600, "s",
+     "while a demonstration is open, read its place from the movement so far this often (a prediction "
+     "message each time; nothing is learnt from it; 0: never)",
      NULL},
     {"reid_gap", SODNF_CONFIG_DOUBLE, offsetof(sodnf_pipeline_opts_t, reid_gap), 0, 3600, "s",
      "a new body id after the followed one has been silent this long, nobody else in view, is the same person (0: never)",
@@ -97,6 +105,9 @@ void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p)
      * (MediaPipe: measured 3-30 frames at 30 Hz); two people tracked at
      * once send frames of both within one frame time */
     p->opts.reid_gap = 0.1;
+    /* ten reads a second: about 3 frames apart at 30 Hz, within a frame's
+     * budget (sodnf-bench --latency) */
+    p->opts.predict_every = 0.1;
     sodnf_places_params_default(&p->places);
     sodnf_novelty_params_default(&p->novelty);
     sodnf_arm_params_default(&p->arm);
@@ -157,6 +168,8 @@ void sodnf_pipeline_destroy(sodnf_pipeline_t *pl)
     sodnf_novelty_destroy(pl->novelty);
     free(pl->q);
     free(pl->raw);
+    free(pl->pq);
+    free(pl->praw);
     free(pl);
 }
 
@@ -202,7 +215,9 @@ sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *
         goto fail;
     pl->q = malloc(sizeof(float) * (size_t)pl->p.eng.n_obs);
     pl->raw = malloc(sizeof(double) * (size_t)pl->p.eng.n_obs);
-    if (!pl->q || !pl->raw) {
+    pl->pq = malloc(sizeof(float) * (size_t)pl->p.eng.n_obs);
+    pl->praw = malloc(sizeof(double) * (size_t)pl->p.eng.n_obs);
+    if (!pl->q || !pl->raw || !pl->pq || !pl->praw) {
         snprintf(err, errlen, "out of memory");
         goto fail;
     }
@@ -403,6 +418,31 @@ int sodnf_pipeline_raw(sodnf_pipeline_t *pl, const double *raw, const char *labe
     return 0;
 }
 
+/* A partial read when predict_every of the open demonstration has passed
+ * since the last one (its first after predict_every from its start), and
+ * not while a resumed replay skips what the checkpoint holds. */
+static void predict_due(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
+{
+    if (!(pl->p.opts.predict_every > 0) || !pl->eng || pl->skip > 0)
+        return;
+    sodnf_segment_demo_t d;
+    if (!sodnf_segment_open_view(pl->seg, &d))
+        return;
+    int64_t every = (int64_t)(pl->p.opts.predict_every * 1e6), now = d.utime[d.n - 1];
+    if (d.utime[0] != pl->pred_start) { /* another demonstration */
+        pl->pred_start = d.utime[0];
+        pl->pred_last = d.utime[0];
+    }
+    if (now - pl->pred_last < every)
+        return;
+    pl->pred_last = now;
+    if (sodnf_predict_read(pl->vec, &d, sodnf_sol(pl->eng), pl->places, pl->praw, pl->pq, &out->prediction) == 1) {
+        out->predicted = 1;
+        out->predict_start = d.utime[0];
+        out->predict_index = pl->demo_index;
+    }
+}
+
 void sodnf_pipeline_frame(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f, sodnf_pipeline_out_t *out)
 {
     clear(out);
@@ -423,6 +463,8 @@ void sodnf_pipeline_frame(sodnf_pipeline_t *pl, const sodnf_joints_frame_t *f, s
     sodnf_segment_demo_t d;
     if (sodnf_segment_frame(pl->seg, f->utime, pl->person, &out->angles, &d) == 1)
         finished(pl, &d, out);
+    else
+        predict_due(pl, out);
 }
 
 int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int64_t body_id, int event, const char *label,
@@ -448,3 +490,14 @@ int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int64_t body_id, 
 }
 
 void sodnf_pipeline_finish(sodnf_pipeline_t *pl) { sodnf_segment_finish(pl->seg); }
+
+int sodnf_pipeline_predict(sodnf_pipeline_t *pl, sodnf_predict_out_t *out, int64_t *start_utime, int64_t *now_utime)
+{
+    sodnf_segment_demo_t d;
+    *out = (sodnf_predict_out_t){-1, NAN, -1, NAN, NAN};
+    if (!pl->eng || !sodnf_segment_open_view(pl->seg, &d))
+        return 0;
+    *start_utime = d.utime[0];
+    *now_utime = d.utime[d.n - 1];
+    return sodnf_predict_read(pl->vec, &d, sodnf_sol(pl->eng), pl->places, pl->praw, pl->pq, out);
+}

@@ -111,6 +111,20 @@ uint64_t sodnf_segment_count(const sodnf_segment_t *s, int r)
 int sodnf_segment_by_markers(const sodnf_segment_t *s) { return s->markers; }
 int sodnf_segment_is_open(const sodnf_segment_t *s) { return s->state == OPEN; }
 
+int sodnf_segment_open_view(const sodnf_segment_t *s, sodnf_segment_demo_t *out)
+{
+    if (s->state != OPEN || s->n < 2)
+        return 0;
+    out->n = s->n;
+    out->utime = s->utime;
+    out->theta = s->theta;
+    out->valid = s->valid;
+    out->label = s->label;
+    out->by_marker = s->markers;
+    out->body_id = s->demo_body;
+    return 1;
+}
+
 const sodnf_config_key_t *sodnf_segment_params_keys(size_t *n)
 {
     *n = sizeof keys / sizeof keys[0];

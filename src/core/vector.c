@@ -90,6 +90,7 @@ int sodnf_vector_params_validate(const sodnf_vector_params_t *p, char *err, size
 }
 
 int sodnf_vector_n_obs(const sodnf_vector_t *v) { return v->n_obs; }
+int sodnf_vector_m(const sodnf_vector_t *v) { return v->p.M; }
 int64_t sodnf_vector_count(const sodnf_vector_t *v) { return v->count; }
 const double *sodnf_vector_mean(const sodnf_vector_t *v) { return v->mean; }
 int sodnf_vector_frozen(const sodnf_vector_t *v) { return v->frozen; }
@@ -376,6 +377,27 @@ void sodnf_vector_apply(const sodnf_vector_t *v, const double *raw, float *out)
             int i = a * M + m;
             double x = raw[i] - (v->p.centre ? v->mean[i] : 0.0);
             out[i] = isnan(raw[i]) ? 0.0f : (float)(x * inv); /* an arm not seen says nothing */
+        }
+    }
+}
+
+void sodnf_vector_apply_prefix(const sodnf_vector_t *v, const double *raw, double share, float *out)
+{
+    int M = v->p.M, per_arm = v->n_used / v->p.arms;
+    double w[SODNF_ARM_MAX_ARMS];
+    sodnf_vector_arm_weights(v, raw, w);
+    for (int a = 0; a < v->n_used; a++) {
+        double inv = (v->p.scale ? 1.0 / sodnf_vector_std(v, a) : 1.0) * w[a / per_arm];
+        const double *mean = v->mean + (size_t)a * (size_t)M;
+        for (int m = 0; m < M; m++) {
+            int i = a * M + m;
+            double pos = m * share, c = 0;
+            if (v->p.centre) {
+                int k = (int)pos;
+                double t = pos - k;
+                c = k + 1 < M ? mean[k] * (1 - t) + mean[k + 1] * t : mean[M - 1];
+            }
+            out[i] = isnan(raw[i]) ? 0.0f : (float)((raw[i] - c) * inv);
         }
     }
 }

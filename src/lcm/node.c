@@ -24,6 +24,7 @@
 #include "sodnf_centroid_t.h"
 #include "sodnf_field_t.h"
 #include "sodnf_place_table_t.h"
+#include "sodnf_prediction_t.h"
 #include "sodnf_status_t.h"
 
 void sodnf_node_set_source(sodnf_node_t *d, int64_t events, uint64_t hash)
@@ -42,6 +43,7 @@ void sodnf_node_resume_other(sodnf_node_t *d)
 }
 
 int64_t sodnf_node_recording_base(const sodnf_node_t *d) { return d->rec_base; }
+uint64_t sodnf_node_predictions(const sodnf_node_t *d) { return d->predictions; }
 
 /* A learner's id, until a checkpoint gives the one it was saved with: a
  * replay's from its config and seed (a replay is determined by them, its
@@ -90,6 +92,7 @@ static const sodnf_config_key_t keys[] = {
     S(field_channel, "channel of field_t snapshots"),
     S(status_channel, "channel of status_t output"),
     S(places_channel, "channel of place_table_t output (the field's place table)"),
+    S(prediction_channel, "channel of prediction_t output (the place of a movement under way)"),
     K(publish_angles, SODNF_CONFIG_BOOL, 0, 1, "", "publish the arm angles of every frame"),
     K(field_every, SODNF_CONFIG_INT, 0, 1 << 20, "steps",
       "field snapshot every this many steps, and always the last (0: none)"),
@@ -130,6 +133,7 @@ void sodnf_node_opts_default(sodnf_node_opts_t *o)
     snprintf(o->field_channel, sizeof o->field_channel, "%s", SODNF_MSG_CH_FIELD);
     snprintf(o->status_channel, sizeof o->status_channel, "%s", SODNF_MSG_CH_STATUS);
     snprintf(o->places_channel, sizeof o->places_channel, "%s", SODNF_MSG_CH_PLACES);
+    snprintf(o->prediction_channel, sizeof o->prediction_channel, "%s", SODNF_MSG_CH_PREDICTION);
     o->publish_angles = 1;
     o->field_every = 0;
     o->field_max_rate = 30;
@@ -253,6 +257,23 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
         m.reject_name = (char *)(r == SODNF_ARM_OK ? "" : sodnf_arm_reject_name(r));
         publish(d, d->o.angles_channel, sodnf_arm_angles_t_encode(d->buf, 0, d->bufcap, &m));
     }
+    if (o->predicted) {
+        const sodnf_predict_out_t *p = &o->prediction;
+        sodnf_prediction_t m = {d->now_utime,   o->predict_index, o->predict_start,
+                                (double)(d->now_utime - o->predict_start) * 1e-6,
+                                p->place,       p->confidence,    p->runner_up,
+                                p->runner_up_confidence,          p->share,
+                                d->learner_id};
+        publish(d, d->o.prediction_channel, sodnf_prediction_t_encode(d->buf, 0, d->bufcap, &m));
+        d->predictions++;
+        /* since when the prediction has been what it is now: at the end,
+         * the lead a robot had, if it was right */
+        if (p->place != d->pred_place || o->predict_start != d->pred_demo_start) {
+            d->pred_place = p->place;
+            d->pred_since = d->now_utime;
+            d->pred_demo_start = o->predict_start;
+        }
+    }
     if (o->presented) {
         const sodnf_peak_t *c = &o->centroid;
         sodnf_centroid_t m = {o->demo_utime, o->demo_index, (char *)o->label,
@@ -320,12 +341,12 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
     }
     /* one channel for two kinds of message would feed markers to the
      * skeleton decoder and back: every message would be refused */
-    const char *chans[] = {o->skeleton_channel, o->marker_channel, o->angles_channel,
-                           o->centroid_channel, o->field_channel, o->status_channel, o->places_channel};
-    static const char *names[] = {"skeleton_channel", "marker_channel", "angles_channel",
-                                  "centroid_channel", "field_channel", "status_channel", "places_channel"};
-    for (int a = 0; a < 7; a++)
-        for (int b = a + 1; b < 7; b++)
+    const char *chans[] = {o->skeleton_channel, o->marker_channel, o->angles_channel,   o->centroid_channel,
+                           o->field_channel,    o->status_channel, o->places_channel, o->prediction_channel};
+    static const char *names[] = {"skeleton_channel", "marker_channel", "angles_channel",   "centroid_channel",
+                                  "field_channel",    "status_channel", "places_channel", "prediction_channel"};
+    for (int a = 0; a < 8; a++)
+        for (int b = a + 1; b < 8; b++)
             if (!strcmp(chans[a], chans[b])) {
                 snprintf(err, errlen, "%s and %s are both '%s': every channel needs its own name",
                          names[a], names[b], chans[a]);
@@ -526,10 +547,19 @@ static void say_demo(sodnf_node_t *d, const sodnf_pipeline_out_t *o, double took
                 len += w > 0 ? (size_t)w : 0;
             }
         }
+        /* what the partial reads said before the end: the lead a robot had */
+        char lead[96] = "";
+        if (d->pred_demo_start == o->demo_start && d->predictions > 0) {
+            if (d->pred_place == o->place && o->place >= 0)
+                snprintf(lead, sizeof lead, "; predicted %.2f s before the end",
+                         (double)(o->demo_utime - d->pred_since) * 1e-6);
+            else
+                snprintf(lead, sizeof lead, "; predicted place %d at the end", (int)d->pred_place);
+        }
         fprintf(stderr, "sodnfd: demo %" PRId64 " %s body %" PRId64 ": %d frames, %.2f s -> centroid %s%.1f, "
-                        "region %d, peak %.2f, %s%s%s, presented in %.1f ms\n",
+                        "region %d, peak %.2f, %s%s%s%s, presented in %.1f ms\n",
                 o->demo_index, safe, o->demo_body, o->demo_frames, dur, o->centroid.valid ? "" : "(no valid peak) ",
-                o->centroid.centre, o->centroid.region_length, o->centroid.peak, what, evs,
+                o->centroid.centre, o->centroid.region_length, o->centroid.peak, what, evs, lead,
                 o->restarted ? "; its neurons learn anew (novelty_restart)" : "", took * 1e3);
     }
     else if (o->skipped)

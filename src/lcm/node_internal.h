@@ -51,6 +51,11 @@ struct sodnf_node {
      * replay of this source skips only what came after it */
     int64_t rec_base;
     int64_t learner_id; /* in every centroid: which learner published it */
+    /* partial reads: how many published; the latest's place, since when it
+     * has said so, and the demonstration it was of (its first frame) */
+    uint64_t predictions;
+    int32_t pred_place;
+    int64_t pred_since, pred_demo_start;
     /* the place table's message, in arrays made at create */
     int32_t *pl_id, *ev_place, *ev_other;
     double *pl_centre, *pl_width;

@@ -73,6 +73,7 @@ public class Decode {
                     }
                     case "SODNF_FIELD": new sodnf.field_t(ev.data); name = "field_t"; break;
                     case "SODNF_STATUS": new sodnf.status_t(ev.data); name = "status_t"; break;
+                    case "SODNF_PREDICTION": new sodnf.prediction_t(ev.data); name = "prediction_t"; break;
                     default: break;
                     }
                 } catch (IOException e) {

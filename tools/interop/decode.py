@@ -14,7 +14,7 @@ import sodnf
 
 TYPES = {"SKELETON": sodnf.skeleton_t, "SODNF_MARKER": sodnf.marker_t, "SODNF_ANGLES": sodnf.arm_angles_t,
          "SODNF_CENTROID": sodnf.centroid_t, "SODNF_FIELD": sodnf.field_t, "SODNF_STATUS": sodnf.status_t,
-         "SODNF_PLACES": sodnf.place_table_t}
+         "SODNF_PLACES": sodnf.place_table_t, "SODNF_PREDICTION": sodnf.prediction_t}
 
 args = sys.argv[1:]
 rows = angles = None

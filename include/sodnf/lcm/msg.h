@@ -30,6 +30,7 @@ extern "C" {
 #define SODNF_MSG_CH_FIELD "SODNF_FIELD"
 #define SODNF_MSG_CH_STATUS "SODNF_STATUS"
 #define SODNF_MSG_CH_PLACES "SODNF_PLACES"
+#define SODNF_MSG_CH_PREDICTION "SODNF_PREDICTION"
 
 /* Decode failures and semantic refusals, for counters. */
 typedef enum {

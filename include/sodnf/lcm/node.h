@@ -37,6 +37,7 @@ typedef struct {
     char field_channel[SODNF_CONFIG_STRING_MAX];
     char status_channel[SODNF_CONFIG_STRING_MAX];
     char places_channel[SODNF_CONFIG_STRING_MAX];
+    char prediction_channel[SODNF_CONFIG_STRING_MAX];
     int publish_angles;   /* one arm_angles_t per frame of the followed body */
     int field_every;      /* steps between field snapshots; 0: none */
     double field_max_rate; /* live: snapshots per second at most (0: any) */
@@ -162,6 +163,8 @@ void sodnf_node_outputs_continue(sodnf_node_t *d, int64_t count, uint64_t hash);
 
 void sodnf_node_print_counters(sodnf_node_t *d, FILE *f);
 uint64_t sodnf_node_count(const sodnf_node_t *d, int which);
+/* prediction_t messages published by this node (not in checkpoints) */
+uint64_t sodnf_node_predictions(const sodnf_node_t *d);
 sodnf_pipeline_t *sodnf_node_pipeline(sodnf_node_t *d);
 const char *sodnf_node_config_text(const sodnf_node_t *d);
 
