@@ -54,6 +54,10 @@ static const sodnf_config_key_t keys[] = {
      "while a demonstration is open, read its place from the movement so far this often (a prediction "
      "message each time; nothing is learnt from it; 0: never)",
      NULL},
+    {"vector_share", SODNF_CONFIG_DOUBLE, offsetof(sodnf_pipeline_opts_t, vector_share), 0.01, 1, "",
+     "the first share of each demonstration's duration its vector is made of (for analysis: the vectors a "
+     "prediction at that share sees, e.g. sodnf-angles --vector_share 0.5; 1: all of it)",
+     NULL},
     {"reid_gap", SODNF_CONFIG_DOUBLE, offsetof(sodnf_pipeline_opts_t, reid_gap), 0, 3600, "s",
      "a new body id after the followed one has been silent this long, nobody else in view, is the same person (0: never)",
      NULL},
@@ -108,6 +112,7 @@ void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p)
     /* ten reads a second: about 3 frames apart at 30 Hz, within a frame's
      * budget (sodnf-bench --latency) */
     p->opts.predict_every = 0.1;
+    p->opts.vector_share = 1;
     sodnf_places_params_default(&p->places);
     sodnf_novelty_params_default(&p->novelty);
     sodnf_arm_params_default(&p->arm);
@@ -370,8 +375,18 @@ static void present(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
 }
 
 /* A demonstration finished: vector, then (unless skipped) the engine. */
-static void finished(sodnf_pipeline_t *pl, const sodnf_segment_demo_t *d, sodnf_pipeline_out_t *out)
+static void finished(sodnf_pipeline_t *pl, const sodnf_segment_demo_t *whole, sodnf_pipeline_out_t *out)
 {
+    /* vector_share < 1: the vector of its first share only (analysis) */
+    sodnf_segment_demo_t cut = *whole;
+    const sodnf_segment_demo_t *d = whole;
+    if (pl->p.opts.vector_share < 1 && whole->n > 2) {
+        int64_t upto = whole->utime[0] +
+                       (int64_t)(pl->p.opts.vector_share * (double)(whole->utime[whole->n - 1] - whole->utime[0]));
+        while (cut.n > 2 && cut.utime[cut.n - 1] > upto)
+            cut.n--;
+        d = &cut;
+    }
     pl->count[SODNF_PIPE_DEMOS]++;
     out->demo = 1;
     out->demo_utime = d->utime[d->n - 1];

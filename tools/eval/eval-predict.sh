@@ -9,8 +9,11 @@
 # the prediction standing then is scored against the place its whole
 # movement lands on (agreement) and against the labels (ARI, beside the
 # final places' ARI), and the median lead (from the first read that stayed
-# right to the end). Reads DATA (tools/eval/data.sh); prints a Markdown
-# table. TRIALS (default 3), SETS (default "msr utk sim"), COUNT (default
+# right to the end). The baseline, on the same demonstrations: 1-NN
+# (cosine) of each test demonstration's first 25, 50, 75 and 100 % against
+# the learning run's at the same share (sodnf-angles --vector_share), its
+# label against the true one (supervised: it knows the learning run's
+# labels). Reads DATA (tools/eval/data.sh); prints two Markdown tables. TRIALS (default 3), SETS (default "msr utk sim"), COUNT (default
 # 20), EXTRA="--key value ..." for the daemon.
 set -e
 . tools/eval/common.sh
@@ -21,6 +24,7 @@ count=${COUNT:-20}
 extra=${EXTRA:-}
 mkdir -p "$d"
 : > "$d/scores.txt"
+: > "$d/baseline.txt"
 trial() {
     set=$1
     s=$2
@@ -45,6 +49,16 @@ trial() {
     step "$d/sodnf-log.err" "$bin/sodnf-log" --replay "$p.test.out" --centroids "$p.test.csv" \
         --predictions "$p.test.pred"
     echo "$set $s $(awk -f tools/eval/predict-score.awk "$p.test.pred" "$p.test.csv")" >> "$d/scores.txt"
+    line="$set $s"
+    for share in 0.25 0.5 0.75 1; do
+        for part in train test; do
+            # shellcheck disable=SC2086
+            step "$d/sodnf-angles.err" "$bin/sodnf-angles" --vectors "$p.$part.$share.vec" --vector_share "$share" \
+                $chain_limits $extra "$p.$part.lcmlog" > /dev/null
+        done
+        line="$line $(awk -f tools/eval/nn1-prefix.awk "$p.train.$share.vec" "$p.test.$share.vec")"
+    done
+    echo "$line" >> "$d/baseline.txt"
 }
 present=$(sets_present "$sets")
 each_trial "$present" trial
@@ -62,3 +76,12 @@ awk '{ st = $1; if (!(st in n)) order[++ns] = st; n[st]++
     "$d/scores.txt"
 echo
 echo "($trials trials per set, mean; settings: defaults $extra; the predictions of a recognition run, adapt 0)"
+echo
+echo "| data (baseline: 1-NN on prefixes, supervised) | accuracy at 25 % / 50 % / 75 % / 100 % | ARI at 25 % / 50 % / 75 % / 100 % |"
+echo "|---|---|---|"
+awk '{ st = $1; if (!(st in n)) order[++ns] = st; n[st]++; for (i = 3; i <= 10; i++) sum[st, i] += $i }
+     END { for (o = 1; o <= ns; o++) { st = order[o]
+             t = st == "msr" ? "MSR Action3D" : st == "utk" ? "UTKinect" : "simulator (held out)"
+             printf "| %s | %.2f / %.2f / %.2f / %.2f | %.2f / %.2f / %.2f / %.2f |\n", t,
+                    sum[st, 3] / n[st], sum[st, 5] / n[st], sum[st, 7] / n[st], sum[st, 9] / n[st],
+                    sum[st, 4] / n[st], sum[st, 6] / n[st], sum[st, 8] / n[st], sum[st, 10] / n[st] } }' "$d/baseline.txt"
