@@ -75,6 +75,44 @@ static int reid_run(double reid_gap, int third, sodnf_pipeline_out_t *last, sodn
     return last->demo ? last->demo_frames : 0;
 }
 
+/* vector_share 0.5: a demonstration's vector is made of the frames of
+ * its first half only (of its duration): the same raw vector as a
+ * demonstration of just those frames. */
+static void test_vector_share(void **state)
+{
+    (void)state;
+    double raw[2][512];
+    int n_obs = 0;
+    for (int k = 0; k < 2; k++) {
+        sodnf_pipeline_params_t p;
+        sodnf_pipeline_params_default(&p);
+        p.opts.learn = 0;
+        p.opts.vector_share = k == 0 ? 0.5 : 1;
+        p.seg.mode = SODNF_SEGMENT_MARKERS;
+        char err[256];
+        sodnf_pipeline_t *pl = sodnf_pipeline_create(&p, err, sizeof err);
+        assert_non_null(pl);
+        n_obs = sodnf_pipeline_params(pl)->eng.n_obs;
+        assert_true(n_obs <= 512);
+        sodnf_joints_frame_t f;
+        sodnf_pipeline_out_t o;
+        int64_t t = 1000000;
+        int frames = k == 0 ? 41 : 21; /* 40 intervals, half of them: 20 */
+        sodnf_pipeline_marker(pl, t, 0, SODNF_SEGMENT_MARK_START, "x", &o);
+        for (int i = 0; i < frames; i++, t += 33333) {
+            frame(&f, t, 1, 2.5, i * 0.05);
+            sodnf_pipeline_frame(pl, &f, &o);
+        }
+        sodnf_pipeline_marker(pl, t - 33333, 0, SODNF_SEGMENT_MARK_END, "", &o);
+        assert_true(o.demo);
+        assert_int_equal(o.vector_reject, SODNF_VECTOR_OK);
+        memcpy(raw[k], o.raw, sizeof(double) * (size_t)n_obs);
+        sodnf_pipeline_destroy(pl);
+    }
+    for (int i = 0; i < n_obs; i++)
+        assert_float_equal(raw[0][i], raw[1][i], 1e-9);
+}
+
 static void test_reidentification(void **state)
 {
     (void)state;
@@ -413,6 +451,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_follow_first),
         cmocka_unit_test(test_reidentification),
+        cmocka_unit_test(test_vector_share),
         cmocka_unit_test(test_follow_id_and_nearest),
         cmocka_unit_test(test_passers_by_change_nothing),
         cmocka_unit_test(test_demos_reach_the_engine),
