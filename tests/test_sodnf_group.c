@@ -389,7 +389,7 @@ static void test_unlabelled_table_groups_by_place(void **state)
     assert_int_equal(run(cmd), 0);
     s = slurp(out);
     want(s, "populations are the places of the k-free readout");
-    want(s, "the field's own groups (2): {place 0} {place 1}");
+    want(s, "the field's own groups: one per place (2): the grouping step joins none of them here");
     /* nothing valid, nothing labelled: nothing to group, exit 1 */
     f = fopen(csv, "w");
     fprintf(f, "demo_index,utime,label,valid,centre,weighted_centroid,region_length,peak,field_size\n"

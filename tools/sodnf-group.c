@@ -364,6 +364,15 @@ static void report_places(const opts_t *o, const char *file, const sodnf_centroi
         cli_printf("  %-16s %6d %6d %8.1f %7.1f %7.1f %7.2f %7s\n", pops[i], g->inputs, g->count, g->median, g->iqr,
                g->centre, g->stable_frac, grp);
     }
+    int kept = 0;
+    for (int i = 0; i < npop; i++)
+        kept += !r->pops[i].ignored;
+    /* a group per place joins nothing: said so, not listed as news */
+    if (r->ngroups > 1 && r->ngroups == kept) {
+        cli_printf("  the field's own groups: one per place (%d): the grouping step joins none of them here\n\n",
+                   r->ngroups);
+        return;
+    }
     cli_printf("  the field's own groups (%d):", r->ngroups);
     for (int gi = 0; gi < r->ngroups; gi++) {
         cli_printf(" {");
