@@ -169,11 +169,62 @@ static void test_prefix_scaling(void **state)
     sodnf_vector_destroy(v);
 }
 
+/* A read that would cost more than SODNF_PREDICT_WORK_MAX (a large M and
+ * many places) is skipped (-1), never made late; with fewer places the
+ * same read is made. */
+static void test_too_costly_reads_skipped(void **state)
+{
+    (void)state;
+    sodnf_vector_params_t vp;
+    sodnf_vector_params_default(&vp);
+    vp.arms = 1;
+    vp.M = 10000;
+    char err[256];
+    sodnf_vector_t *v = sodnf_vector_create(&vp, err, sizeof err);
+    assert_non_null(v);
+    int n_obs = sodnf_vector_n_obs(v);
+    sodnf_sol_t *sol = sodnf_sol_create(n_obs, N_SOM);
+    sodnf_rng_t r;
+    sodnf_rng_seed(&r, 5);
+    sodnf_sol_init_uniform(sol, &r);
+    sodnf_places_params_t pp;
+    sodnf_places_params_default(&pp);
+    sodnf_places_t *few = sodnf_places_create(&pp, N_SOM, err, sizeof err),
+                   *many = sodnf_places_create(&pp, N_SOM, err, sizeof err);
+    for (int k = 0; k < 48; k++) {
+        sodnf_places_out_t o;
+        sodnf_places_update(few, k, 1, 20 + 100 * (k % 2), 12, &o);
+        sodnf_places_update(many, k, 1, 10 + 25 * (k % 8), 8, &o);
+    }
+    int nf = sodnf_places_count(few), nm = sodnf_places_count(many);
+    assert_true((double)nf * SODNF_PREDICT_SHARES * n_obs <= SODNF_PREDICT_WORK_MAX);
+    assert_true((double)nm * SODNF_PREDICT_SHARES * n_obs > SODNF_PREDICT_WORK_MAX);
+    static int64_t ut[NF];
+    static double th[NF * SODNF_ARM_FRAME_ANGLES];
+    static unsigned valid[NF];
+    movement(0, ut, th, valid);
+    sodnf_segment_demo_t half = view(NF / 2, ut, th, valid);
+    double *scratch = malloc(sizeof(double) * (size_t)n_obs);
+    float *q = malloc(sizeof(float) * (size_t)n_obs);
+    sodnf_predict_out_t pr;
+    assert_int_equal(sodnf_predict_read(v, &half, sol, many, scratch, q, &pr), -1);
+    assert_int_equal(pr.place, -1);
+    assert_int_equal(sodnf_predict_read(v, &half, sol, few, scratch, q, &pr), 1);
+    assert_true(pr.place >= 0);
+    free(scratch);
+    free(q);
+    sodnf_places_destroy(few);
+    sodnf_places_destroy(many);
+    sodnf_sol_destroy(sol);
+    sodnf_vector_destroy(v);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_half_a_movement_names_its_place),
         cmocka_unit_test(test_prefix_scaling),
+        cmocka_unit_test(test_too_costly_reads_skipped),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

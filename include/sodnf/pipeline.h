@@ -104,6 +104,7 @@ typedef struct {
                             * their plasticity (sodnf_restart) */
     int places_changed;    /* presented, and the place table changed */
     int predicted;         /* a partial read of the open demonstration was due and made */
+    int predict_skipped;   /* one was due and skipped: over SODNF_PREDICT_WORK_MAX */
     sodnf_predict_out_t prediction; /* predicted: what it said */
     int64_t predict_start; /* predicted: the open demonstration's first frame time, us */
     int64_t predict_index; /* predicted: the index its presentation will have */

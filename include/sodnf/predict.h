@@ -27,6 +27,11 @@ extern "C" {
 #endif
 
 #define SODNF_PREDICT_SHARES 9 /* the grid of shares searched: 0.2 .. 1.0 */
+/* A read costs places x SODNF_PREDICT_SHARES x n_obs multiply-adds; past
+ * this many (about 2 ms here: a large M, many places) it is not made but
+ * skipped, so that no frame is ever late for it. The defaults cost about
+ * 0.2 % of it. */
+#define SODNF_PREDICT_WORK_MAX 2000000.0
 
 typedef struct {
     int32_t place;          /* predicted place id; -1: none (no place yet) */
@@ -40,7 +45,8 @@ typedef struct {
 /* One partial read of d (the open demonstration's frames so far). scratch:
  * n_obs doubles, q: n_obs floats (the caller's, reused). Returns 1 with
  * out filled, 0 when nothing can be said (no place yet, a vector the
- * layout cannot hold, fewer than two frames: out->place -1). */
+ * layout cannot hold, fewer than two frames: out->place -1), -1 when the
+ * read would cost more than SODNF_PREDICT_WORK_MAX (skipped). */
 int sodnf_predict_read(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, const sodnf_sol_t *sol,
                        const sodnf_places_t *places, double *scratch, float *q, sodnf_predict_out_t *out);
 

@@ -451,7 +451,9 @@ static void predict_due(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
     if (now - pl->pred_last < every)
         return;
     pl->pred_last = now;
-    if (sodnf_predict_read(pl->vec, &d, sodnf_sol(pl->eng), pl->places, pl->praw, pl->pq, &out->prediction) == 1) {
+    int r = sodnf_predict_read(pl->vec, &d, sodnf_sol(pl->eng), pl->places, pl->praw, pl->pq, &out->prediction);
+    out->predict_skipped = r < 0;
+    if (r == 1) {
         out->predicted = 1;
         out->predict_start = d.utime[0];
         out->predict_index = pl->demo_index;

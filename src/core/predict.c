@@ -29,6 +29,8 @@ int sodnf_predict_read(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, c
     int blocks = n_obs / M;
     if (np > SODNF_PLACES_CAPACITY_MAX)
         np = SODNF_PLACES_CAPACITY_MAX;
+    if ((double)np * SODNF_PREDICT_SHARES * (double)n_obs > SODNF_PREDICT_WORK_MAX)
+        return -1; /* deterministic: the same reads skipped in every replay */
     /* each place's best match over the shares (on the stack: the table's
      * capacity is bounded) */
     double score[SODNF_PLACES_CAPACITY_MAX], at[SODNF_PLACES_CAPACITY_MAX];

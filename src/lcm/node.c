@@ -257,6 +257,7 @@ static void publish_outputs(sodnf_node_t *d, const sodnf_pipeline_out_t *o, int6
         m.reject_name = (char *)(r == SODNF_ARM_OK ? "" : sodnf_arm_reject_name(r));
         publish(d, d->o.angles_channel, sodnf_arm_angles_t_encode(d->buf, 0, d->bufcap, &m));
     }
+    d->predictions_skipped += (uint64_t)o->predict_skipped;
     if (o->predicted) {
         const sodnf_predict_out_t *p = &o->prediction;
         sodnf_prediction_t m = {d->now_utime,   o->predict_index, o->predict_start,

@@ -53,7 +53,7 @@ struct sodnf_node {
     int64_t learner_id; /* in every centroid: which learner published it */
     /* partial reads: how many published; the latest's place, since when it
      * has said so, and the demonstration it was of (its first frame) */
-    uint64_t predictions;
+    uint64_t predictions, predictions_skipped;
     int32_t pred_place;
     int64_t pred_since, pred_demo_start;
     /* the place table's message, in arrays made at create */

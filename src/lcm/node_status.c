@@ -211,6 +211,13 @@ void sodnf_node_print_counters(sodnf_node_t *d, FILE *f)
         }
         fprintf(f, ")\n");
     }
+    if (d->predictions || d->predictions_skipped)
+        fprintf(f, "sodnfd: %" PRIu64 " predictions of movements under way published%s", d->predictions,
+                d->predictions_skipped ? "" : "\n");
+    if (d->predictions_skipped)
+        fprintf(f, ", %" PRIu64 " skipped (a read would cost more than %.0f multiply-adds: fewer places or a "
+                   "smaller M make them fit)\n",
+                d->predictions_skipped, SODNF_PREDICT_WORK_MAX);
     if (d->count[SODNF_NODE_PUBLISH_FAILED])
         fprintf(f, "sodnfd: %" PRIu64 " publications failed\n", d->count[SODNF_NODE_PUBLISH_FAILED]);
     if (d->frames_missing)
