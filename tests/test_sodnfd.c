@@ -604,6 +604,16 @@ static void test_sigkill_resume_matches_uninterrupted(void **state)
              "grep -v '^#' %s > %s.rows && grep -v '^#' %s > %s.rows && cmp -s %s.rows %s.rows",
              logbin, full, c_full, logbin, part, c_part, c_full, c_full, c_part, c_part, c_full, c_part);
     assert_int_equal(run(cmd), 0);
+    /* and every partial read once, the earlier ones from it too */
+    snprintf(cmd, sizeof cmd,
+             "%s --replay %s --centroids %s --predictions %s.pred 2>/dev/null && %s --replay %s --centroids %s "
+             "--predictions %s.pred 2>/dev/null && test \\$(grep -vc '^#' %s.pred) -gt 10 && "
+             "cmp -s <(grep -v '^#' %s.pred) <(grep -v '^#' %s.pred)",
+             logbin, full, c_full, c_full, logbin, part, c_part, c_part, c_full, c_full, c_part);
+    char bash[8300];
+    snprintf(bash, sizeof bash, "bash -c \"%s\"", cmd);
+    if (run(bash) != 0)
+        fail_msg("the partial reads differ: %s", bash);
     (void)learnt;
 }
 

@@ -19,6 +19,7 @@
 #include "sodnf/outfile.h"
 #include "sodnf_centroid_t.h"
 #include "sodnf_field_t.h"
+#include "sodnf_prediction_t.h"
 
 /* The output an interrupted run left: OUT itself (a stop by signal
  * commits it), or the temporary file of a run that was killed (its
@@ -85,7 +86,7 @@ int sodnf_node_earlier_matches(const char *path, const sodnf_node_source_t *src,
 }
 
 /* A resumed replay writes its outputs anew from the checkpoint on; the
- * centroids (and field snapshots) of the presentations before it come
+ * centroids (and field snapshots and partial reads) of the presentations before it come
  * from the OUT of the run it resumes, so that OUT holds every centroid
  * exactly once. Both logs are in time order: merged by timestamp. */
 int sodnf_node_merge_earlier(const char *old_out, const char *new_log, const char *out, const char *in,
@@ -116,6 +117,13 @@ int sodnf_node_merge_earlier(const char *old_out, const char *new_log, const cha
                 if (sodnf_msg_decode_field(ea.data, ea.datalen, &m) == SODNF_MSG_OK) {
                     idx = m.demo_index;
                     sodnf_field_t_decode_cleanup(&m);
+                }
+            } else if (!strcmp(ea.channel, o->prediction_channel)) {
+                /* the partial reads of those presentations too */
+                sodnf_prediction_t m;
+                if (sodnf_prediction_t_decode(ea.data, 0, ea.datalen, &m) >= 0) {
+                    idx = m.demo_index;
+                    sodnf_prediction_t_decode_cleanup(&m);
                 }
             }
             if (idx >= 0 && idx < learnt)
