@@ -11,6 +11,7 @@
 
 #include "sodnf/lcm/msg.h"
 #include "sodnf_centroid_t.h"
+#include "sodnf_prediction_t.h"
 #include "toolutil.h"
 
 TMPDIR_FIXTURE
@@ -269,6 +270,22 @@ static void test_values_in_their_range(void **state)
     assert_non_null(strstr(slurp(ep), "2 centroids"));
     assert_non_null(strstr(slurp(ep), "1 undecodable"));
     assert_null(strstr(slurp(csv), "nan"));
+    /* a prediction whose share is 7 or whose time is NaN: counted, never a row */
+    log = lcm_eventlog_create(lp, "w");
+    log_centroid(log, 0);
+    sodnf_prediction_t pr[3] = {{2000, 1, 1500, 0.5, 0, 0.9, -1, NAN, 0.5, 0},
+                                {2100, 1, 1500, 0.6, 0, 0.9, -1, NAN, 7.0, 0},
+                                {2200, 1, 1500, NAN, 0, 0.9, -1, NAN, 0.5, 0}};
+    for (int i = 0; i < 3; i++) {
+        n = sodnf_prediction_t_encode(buf, 0, sizeof buf, &pr[i]);
+        assert_int_equal(sodnf_msg_log_write(log, SODNF_MSG_CH_PREDICTION, pr[i].utime, buf, n), 0);
+    }
+    lcm_eventlog_destroy(log);
+    snprintf(cmd, sizeof cmd, "'%s' --replay %s --centroids %s --predictions %s.pred 2> %s.err", prog("sodnf-log"), lp,
+             csv, csv, csv);
+    assert_int_equal(run(cmd), 0);
+    assert_non_null(strstr(slurp(ep), "1 predictions to"));
+    assert_non_null(strstr(slurp(ep), "2 undecodable"));
 }
 
 /* Class 7: label lists are read in O(n log n) (200,000 lines: the old

@@ -226,8 +226,8 @@ static void handle(logger_t *L, const char *ch, const void *data, int len)
         sodnf_centroid_t_decode_cleanup(&m);
     } else if (L->ch_pre && strcmp(ch, L->ch_pre) == 0 && L->pre.path) {
         sodnf_prediction_t m;
-        /* fixed size: a forged length cannot make the decoder allocate */
-        if (sodnf_prediction_t_decode(data, 0, len, &m) < 0) {
+        /* a forged one (a share of 7, a NaN time) is counted, never a row */
+        if (sodnf_msg_decode_prediction(data, len, &m) != SODNF_MSG_OK) {
             L->bad++;
             return;
         }

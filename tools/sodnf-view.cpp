@@ -497,7 +497,7 @@ int take(View &v, const Channels &ch, const char *channel, const void *data, int
         return 1;
     } else if (!std::strcmp(channel, ch.prediction)) {
         sodnf_prediction_t m;
-        if (sodnf_prediction_t_decode(data, 0, len, &m) < 0)
+        if (sodnf_msg_decode_prediction(data, len, &m) != SODNF_MSG_OK)
             return 0;
         v.pred_place = m.place;
         v.pred_conf = m.confidence;

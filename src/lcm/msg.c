@@ -10,6 +10,7 @@
 #include "sodnf_centroid_v2_t.h"
 #include "sodnf_centroid_v3_t.h"
 #include "sodnf_field_t.h"
+#include "sodnf_prediction_t.h"
 #include "sodnf_status_t.h"
 #include "sodnf_status_v1_t.h"
 
@@ -221,6 +222,18 @@ int sodnf_msg_decode_status(const void *data, int len, sodnf_status_t *m)
         return SODNF_MSG_OK;
     }
     if (sodnf_status_t_decode(data, 0, len, m) < 0)
+        return SODNF_MSG_BAD_DECODE;
+    return SODNF_MSG_OK;
+}
+
+int sodnf_msg_decode_prediction(const void *data, int len, sodnf_prediction_t *m)
+{
+    /* fixed size (no strings or arrays): then every field in its meaning */
+    if (len < 8 || be64(data) != __sodnf_prediction_t_get_hash() || sodnf_prediction_t_decode(data, 0, len, m) < 0)
+        return SODNF_MSG_BAD_DECODE;
+    if (m->demo_index < 0 || m->place < 0 || m->runner_up < -1 || !(m->elapsed >= 0 && m->elapsed < 1e7) ||
+        !(m->confidence >= -1.000001 && m->confidence <= 1.000001) || !(m->share > 0 && m->share <= 1) ||
+        (m->runner_up >= 0 && !(m->runner_up_confidence >= -1.000001 && m->runner_up_confidence <= 1.000001)))
         return SODNF_MSG_BAD_DECODE;
     return SODNF_MSG_OK;
 }

@@ -16,6 +16,7 @@
 #include "sodnf_field_t.h"
 #include "sodnf_marker_t.h"
 #include "sodnf_place_table_t.h"
+#include "sodnf_prediction_t.h"
 #include "sodnf_skeleton_t.h"
 #include "sodnf_status_t.h"
 
@@ -75,6 +76,9 @@ int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m
 int sodnf_msg_decode_places(const void *data, int len, sodnf_place_table_t *m);
 int sodnf_msg_decode_angles(const void *data, int len, sodnf_arm_angles_t *m);
 int sodnf_msg_decode_status(const void *data, int len, sodnf_status_t *m);
+/* A prediction_t, every field in its meaning (a place, a cosine in [-1, 1],
+ * a share in (0, 1], a finite elapsed time), else SODNF_MSG_BAD_DECODE. */
+int sodnf_msg_decode_prediction(const void *data, int len, sodnf_prediction_t *m);
 int sodnf_msg_decode_field(const void *data, int len, sodnf_field_t *m);
 
 /* Flush, check and sync a log being written, then close it (always).
