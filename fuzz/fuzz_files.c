@@ -5,7 +5,9 @@
  * readers of BVH (with its name maps), Azure Kinect and MediaPipe JSON;
  * 244..250 the import interface (sodnf/offline/import.h) on a file of each
  * format (MSR, UTKinect unmarked, CSV, BVH, Azure, MediaPipe, KARD), as
- * sodnf-import reads it. */
+ * sodnf-import reads it; 251 the decoders of the daemon's output messages
+ * (what the logger and sodnf-view take from the network: status of both
+ * layouts, centroids of every layout, place tables, predictions). */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +20,7 @@
 #include "sodnf/offline/import.h"
 #include "sodnf/checkpoint.h"
 #include "sodnf/lcm/log.h"
+#include "sodnf/lcm/msg.h"
 #include "sodnf/pipeline.h"
 
 static sodnf_pipeline_t *pl;
@@ -65,6 +68,23 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 sodnf_bodies_free(&B);
         } else if (sodnf_mediapipe_read(text, len, 1, 0.5, &B, err, sizeof err) == 0)
             sodnf_bodies_free(&B);
+        return 0;
+    }
+    if (data[0] == 251) {
+        const void *m = data + 1;
+        int len = (int)(size - 1 > (1 << 20) ? 1 << 20 : size - 1);
+        sodnf_status_t st;
+        if (sodnf_msg_decode_status(m, len, &st) == SODNF_MSG_OK)
+            sodnf_status_t_decode_cleanup(&st);
+        sodnf_centroid_t c;
+        if (sodnf_msg_decode_centroid_any(m, len, &c, NULL) == SODNF_MSG_OK)
+            sodnf_centroid_t_decode_cleanup(&c);
+        sodnf_place_table_t pt;
+        if (sodnf_msg_decode_places(m, len, &pt) == SODNF_MSG_OK)
+            sodnf_place_table_t_decode_cleanup(&pt);
+        sodnf_prediction_t pr;
+        if (sodnf_msg_decode_prediction(m, len, &pr) == SODNF_MSG_OK)
+            sodnf_prediction_t_decode_cleanup(&pr);
         return 0;
     }
     if (data[0] >= 244 && data[0] <= 250) {

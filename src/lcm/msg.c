@@ -165,10 +165,24 @@ int sodnf_msg_log_write(lcm_eventlog_t *log, const char *channel, int64_t utime,
 
 /* Offsets of the strings in our output types (fingerprint first; see
  * lcmtypes/): the guard walks them before lcm-gen's decoder runs. */
-int sodnf_msg_decode_centroid(const void *data, int len, sodnf_centroid_t *m)
+/* The bytes after a centroid's label, per layout: lcm-gen's decoder
+ * leaks the label of a message cut short after it, so the length is
+ * checked first (a forged stream would grow a logger without bound). */
+#define CENTROID_V1_TAIL (4 + 1 + 8 + 8 + 4 + 4 + 8)
+#define CENTROID_V2_TAIL (CENTROID_V1_TAIL + 4 + 8 + 8)
+#define CENTROID_V3_TAIL (CENTROID_V2_TAIL + 8 + 1)
+#define CENTROID_TAIL (CENTROID_V3_TAIL + 8)
+
+static int centroid_whole(const void *data, int len, long tail)
 {
     /* hash, utime, demo_index, then label */
-    if (strings_end(data, len, 24, 1) < 0 || sodnf_centroid_t_decode(data, 0, len, m) < 0)
+    long end = strings_end(data, len, 24, 1);
+    return end >= 0 && len >= end + tail;
+}
+
+int sodnf_msg_decode_centroid(const void *data, int len, sodnf_centroid_t *m)
+{
+    if (!centroid_whole(data, len, CENTROID_TAIL) || sodnf_centroid_t_decode(data, 0, len, m) < 0)
         return SODNF_MSG_BAD_DECODE;
     return SODNF_MSG_OK;
 }
@@ -257,7 +271,7 @@ int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m
         *old = 0;
     if (len >= 8 && be64(data) == __sodnf_centroid_v1_t_get_hash()) {
         sodnf_centroid_v1_t v;
-        if (strings_end(data, len, 24, 1) < 0 || sodnf_centroid_v1_t_decode(data, 0, len, &v) < 0)
+        if (!centroid_whole(data, len, CENTROID_V1_TAIL) || sodnf_centroid_v1_t_decode(data, 0, len, &v) < 0)
             return SODNF_MSG_BAD_DECODE;
         /* the label changes hands: released by sodnf_centroid_t_decode_cleanup */
         *m = (sodnf_centroid_t){v.utime, v.demo_index, v.label, v.field_size, v.valid, v.centre,
@@ -268,7 +282,7 @@ int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m
     }
     if (len >= 8 && be64(data) == __sodnf_centroid_v2_t_get_hash()) {
         sodnf_centroid_v2_t v;
-        if (strings_end(data, len, 24, 1) < 0 || sodnf_centroid_v2_t_decode(data, 0, len, &v) < 0)
+        if (!centroid_whole(data, len, CENTROID_V2_TAIL) || sodnf_centroid_v2_t_decode(data, 0, len, &v) < 0)
             return SODNF_MSG_BAD_DECODE;
         *m = (sodnf_centroid_t){v.utime,       v.demo_index, v.label,   v.field_size,  v.valid,
                                 v.centre,      v.weighted_centroid,     v.region_length, v.num_regions,
@@ -279,7 +293,7 @@ int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m
     }
     if (len >= 8 && be64(data) == __sodnf_centroid_v3_t_get_hash()) {
         sodnf_centroid_v3_t v;
-        if (strings_end(data, len, 24, 1) < 0 || sodnf_centroid_v3_t_decode(data, 0, len, &v) < 0)
+        if (!centroid_whole(data, len, CENTROID_V3_TAIL) || sodnf_centroid_v3_t_decode(data, 0, len, &v) < 0)
             return SODNF_MSG_BAD_DECODE;
         *m = (sodnf_centroid_t){v.utime,       v.demo_index, v.label,   v.field_size,     v.valid,
                                 v.centre,      v.weighted_centroid,     v.region_length,  v.num_regions,
