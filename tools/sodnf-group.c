@@ -591,6 +591,17 @@ static void print_populations(const opts_t *o, const char *file, const sodnf_cen
            100 * (1 - o->gp.th_disp), rr->disp_ok ? "ok" : "FAILED");
 }
 
+/* What a trial's analysis holds, released on every way out of it. */
+static void trial_free(char **pops, int npop, int *pop, sodnf_centroids_t *c, sodnf_vectors_t *v)
+{
+    for (int i = 0; i < npop; i++)
+        free(pops[i]);
+    free(pops);
+    free(pop);
+    sodnf_centroids_free(c);
+    sodnf_vectors_free(v);
+}
+
 static int analyse_trial(const opts_t *o, const char *file, const char *vec_path, row_t *rows,
                          int *nrows)
 {
@@ -615,12 +626,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
             hit = sodnf_labelmap_get(&o->only, pops[i]) != NULL;
         if (!hit) {
             cli_eprintf("sodnf-group: %s: none of --only's labels is in the table: nothing to score\n", file);
-            for (int i = 0; i < npop; i++)
-                free(pops[i]);
-            free(pops);
-            free(pop);
-            sodnf_centroids_free(&c);
-            sodnf_vectors_free(&v);
+            trial_free(pops, npop, pop, &c, &v);
             return -1;
         }
     }
@@ -631,12 +637,7 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
                         "%d\n", file, npop, by == SODNF_POP_LABELS ? "labels" : "places", SODNF_GROUP_MAX_POPULATIONS);
         else
             cli_eprintf("sodnf-group: %s: out of memory\n", file);
-        for (int i = 0; i < npop; i++)
-            free(pops[i]);
-        free(pops);
-        free(pop);
-        sodnf_centroids_free(&c);
-        sodnf_vectors_free(&v);
+        trial_free(pops, npop, pop, &c, &v);
         return -1;
     }
     sodnf_group_input_t in = {c.n, pop, c.valid, c.centre, npop, c.field_size[0]};
@@ -712,14 +713,9 @@ static int analyse_trial(const opts_t *o, const char *file, const char *vec_path
     if (o->format == 0)
         cli_printf("\n");
 done:
-    for (int i = 0; i < npop; i++)
-        free(pops[i]);
-    free(pops);
-    free(pop);
     free(fc);
     sodnf_group_free(&r);
-    sodnf_centroids_free(&c);
-    sodnf_vectors_free(&v);
+    trial_free(pops, npop, pop, &c, &v);
     return failed_assign ? -1 : 0;
 }
 

@@ -162,12 +162,6 @@ int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int64_t body_id, 
  * sodnf_vector_raw_valid; counted as vector_rejected, nothing else changes). */
 int sodnf_pipeline_raw(sodnf_pipeline_t *pl, const double *raw, const char *label, int64_t utime,
                        sodnf_pipeline_out_t *out);
-/* A partial read of the open demonstration (sodnf/predict.h): nothing
- * learnt, nothing allocated. 1 with out filled and the demonstration's
- * first and newest frame times; 0 when none is open, learn is 0, or
- * nothing can be said yet. */
-int sodnf_pipeline_predict(sodnf_pipeline_t *pl, sodnf_predict_out_t *out, int64_t *start_utime,
-                           int64_t *now_utime);
 /* End of input: an open demonstration is dropped (counted). */
 void sodnf_pipeline_finish(sodnf_pipeline_t *pl);
 

@@ -507,14 +507,3 @@ int sodnf_pipeline_marker(sodnf_pipeline_t *pl, int64_t utime, int64_t body_id, 
 }
 
 void sodnf_pipeline_finish(sodnf_pipeline_t *pl) { sodnf_segment_finish(pl->seg); }
-
-int sodnf_pipeline_predict(sodnf_pipeline_t *pl, sodnf_predict_out_t *out, int64_t *start_utime, int64_t *now_utime)
-{
-    sodnf_segment_demo_t d;
-    *out = (sodnf_predict_out_t){-1, NAN, -1, NAN, NAN};
-    if (!pl->eng || !sodnf_segment_open_view(pl->seg, &d))
-        return 0;
-    *start_utime = d.utime[0];
-    *now_utime = d.utime[d.n - 1];
-    return sodnf_predict_read(pl->vec, &d, sodnf_sol(pl->eng), pl->places, pl->praw, pl->pq, out);
-}
