@@ -21,10 +21,11 @@ run_target() { "$q" -L "/usr/$cross" -E "LD_LIBRARY_PATH=$libs" "$@"; }
 w="$(pwd)/$cb/qbin"
 rm -rf "$w"
 mkdir -p "$w"
+# (compiled, not #!/bin/sh: see qemu-exec.c for the descriptor limit)
+${HOST_CC:-cc} -std=c11 -Wall -Wextra -Werror -o "$w/.qemu-exec" tools/scripts/qemu-exec.c \
+    -DQEMU="\"$q\"" -DQEMU_L="\"/usr/$cross\"" -DLIBS="\"$libs\"" -DTARGET_BIN="\"$(pwd)/$cb/bin\""
 for p in "$cb"/bin/*; do
-    n=$(basename "$p")
-    printf '#!/bin/sh\nexec %s -L /usr/%s -E LD_LIBRARY_PATH=%s %s "$@"\n' "$q" "$cross" "$libs" "$(pwd)/$p" > "$w/$n"
-    chmod +x "$w/$n"
+    ln "$w/.qemu-exec" "$w/$(basename "$p")"
 done
 # the programs that link OpenCV are not cross-built: the tests that call
 # them get the host's (they read and write files only, no model state)

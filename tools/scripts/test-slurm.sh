@@ -35,7 +35,8 @@ munged --force --key-file="$t/munge/munge.key" --socket="$t/munge/munge.socket" 
     --pid-file="$t/munged.pid" --log-file="$t/munged.log" --seed-file="$t/munge/seed"
 cat > "$t/slurm.conf" <<CONF
 ClusterName=sodnf-test
-SlurmctldHost=$host
+# loopback addresses: a new machine need not resolve its own name
+SlurmctldHost=$host(127.0.0.1)
 SlurmctldPort=16817
 SlurmdPort=16818
 AuthType=auth/munge
@@ -61,12 +62,13 @@ MpiDefault=none
 ReturnToService=2
 SlurmctldTimeout=30
 SlurmdTimeout=30
-NodeName=$host CPUs=$(nproc) State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF="$t/slurm.conf"
-slurmctld
-slurmd
+started() { echo "test-slurm: $1 did not start:"; tail -5 "$t/$1.log" 2>/dev/null; exit 1; }
+slurmctld || started slurmctld
+slurmd || started slurmd
 i=0
 until sinfo -h -o '%T' 2>/dev/null | grep -q -E '^idle'; do
     i=$((i + 1))
