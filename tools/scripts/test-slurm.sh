@@ -12,6 +12,12 @@ build=${1:-build}
 bin="$(cd "$build/bin" && pwd)"
 [ "$(id -u)" = 0 ] || { echo "test-slurm: run as root (it starts slurmctld, slurmd and munged)" >&2; exit 1; }
 sh tools/scripts/deps.sh slurm-wlm munge
+# slurmd 22.05 cannot start without a cgroup file system (systemd mounts
+# one on every normal machine; a bare chroot has none): say so first
+grep -q ' /sys/fs/cgroup ' /proc/mounts || {
+    echo "test-slurm: slurmd needs the cgroup file system at /sys/fs/cgroup (mount -t cgroup2 none /sys/fs/cgroup)" >&2
+    exit 1
+}
 t=$(mktemp -d /tmp/sodnf_slurm_XXXXXX)
 chmod 755 "$t"
 cleanup() {
