@@ -99,14 +99,14 @@ static void test_half_a_movement_names_its_place(void **state)
          * of the learnt movement matched (share within 0.15) */
         sodnf_predict_out_t pr;
         sodnf_segment_demo_t half = view(NF / 2, ut[c], th[c], valid[c]);
-        assert_int_equal(sodnf_predict_read(v, &half, sol, places, scratch, q, &pr), 1);
+        assert_int_equal(sodnf_predict_read(v, &half, sol, places, NULL, scratch, q, &pr), 1);
         assert_int_equal(pr.place, id_of[c]);
         assert_int_equal(pr.runner_up, id_of[1 - c]);
         assert_true(pr.confidence > pr.runner_up_confidence);
         assert_float_equal(pr.share, 0.5, 0.15);
         /* the whole of it: matched at share 1, nearly exactly */
         sodnf_segment_demo_t whole = view(NF, ut[c], th[c], valid[c]);
-        assert_int_equal(sodnf_predict_read(v, &whole, sol, places, scratch, q, &pr), 1);
+        assert_int_equal(sodnf_predict_read(v, &whole, sol, places, NULL, scratch, q, &pr), 1);
         assert_int_equal(pr.place, id_of[c]);
         assert_float_equal(pr.share, 1.0, 1e-9);
         assert_true(pr.confidence > 0.999);
@@ -117,7 +117,7 @@ static void test_half_a_movement_names_its_place(void **state)
     sodnf_places_t *empty = sodnf_places_create(&pp, N_SOM, err, sizeof err);
     sodnf_predict_out_t pr;
     sodnf_segment_demo_t half = view(NF / 2, ut[0], th[0], valid[0]);
-    assert_int_equal(sodnf_predict_read(v, &half, sol, empty, scratch, q, &pr), 0);
+    assert_int_equal(sodnf_predict_read(v, &half, sol, empty, NULL, scratch, q, &pr), 0);
     assert_int_equal(pr.place, -1);
     sodnf_places_destroy(empty);
     sodnf_places_destroy(places);
@@ -207,9 +207,9 @@ static void test_too_costly_reads_skipped(void **state)
     double *scratch = malloc(sizeof(double) * (size_t)n_obs);
     float *q = malloc(sizeof(float) * (size_t)n_obs);
     sodnf_predict_out_t pr;
-    assert_int_equal(sodnf_predict_read(v, &half, sol, many, scratch, q, &pr), -1);
+    assert_int_equal(sodnf_predict_read(v, &half, sol, many, NULL, scratch, q, &pr), -1);
     assert_int_equal(pr.place, -1);
-    assert_int_equal(sodnf_predict_read(v, &half, sol, few, scratch, q, &pr), 1);
+    assert_int_equal(sodnf_predict_read(v, &half, sol, few, NULL, scratch, q, &pr), 1);
     assert_true(pr.place >= 0);
     free(scratch);
     free(q);

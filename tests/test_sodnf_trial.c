@@ -128,11 +128,38 @@ static void test_plain_files(void **state)
     assert_int_equal(run(cmd), 0);
 }
 
+/* Movement types (places_join) rename places and change nothing else:
+ * every column but the place is the same with and without them, every
+ * published id is a place id of the run without them, and on the
+ * simulator's ten scenarios fewer ids are used (9 places, 6 types). */
+static void test_types_only_rename_places(void **state)
+{
+    (void)state;
+    char sim[256], b3[256], cmd[4096];
+    tool("sodnf-sim", sim, sizeof sim);
+    tool("sodnf-trial", b3, sizeof b3);
+    snprintf(cmd, sizeof cmd,
+             "D=%s; %s --out $D/s.lcmlog --count 10 --seed 2 2>/dev/null && %s --make $D/s.lcmlog -o $D/s.svec "
+             "2>/dev/null && %s $D/s.svec --centroids $D/j0.csv --places_join 0 2>/dev/null && "
+             "%s $D/s.svec --centroids $D/j.csv 2>/dev/null && "
+             "grep -v '^#' $D/j0.csv > $D/a && grep -v '^#' $D/j.csv > $D/b && test $(wc -l < $D/a) -eq 101 && "
+             "cmp -s $D/a $D/b; test $? -eq 1 && "
+             "cut -d, -f1-9,11- $D/a > $D/a2 && cut -d, -f1-9,11- $D/b > $D/b2 && cmp -s $D/a2 $D/b2 && "
+             "awk -F, 'NR == FNR { if (FNR > 1) seen[$10] = 1; next } FNR > 1 && !($10 in seen) { bad++ } "
+             "END { exit bad > 0 }' $D/a $D/b && "
+             "n0=$(awk -F, 'NR > 1 && $10 >= 0 { c[$10] = 1 } END { print length(c) }' $D/a) && "
+             "n=$(awk -F, 'NR > 1 && $10 >= 0 { c[$10] = 1 } END { print length(c) }' $D/b) && "
+             "test \"$n0\" -eq 9 && test \"$n\" -eq 6",
+             dir, sim, b3, b3, b3);
+    assert_int_equal(run(cmd), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_trial_equals_replay),
         cmocka_unit_test(test_plain_files),
+        cmocka_unit_test(test_types_only_rename_places),
     };
     return cmocka_run_group_tests_name("sodnf-trial", tests, setup, teardown);
 }

@@ -60,6 +60,9 @@ typedef struct {
                           * the tracker (0: never) */
     double predict_every; /* s of the open demonstration between partial
                           * reads (sodnf/predict.h; 0: none) */
+    double places_join;  /* cosine: places whose weight columns are this
+                          * alike are one type, published under its oldest
+                          * place's id (sodnf/types.h; 0: none joined) */
     double vector_share; /* (0, 1]: the first share of each demonstration's
                           * duration its vector is made of (analysis: what a
                           * prediction at that share sees; 1: all of it) */

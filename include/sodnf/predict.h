@@ -20,6 +20,7 @@
 #include "sodnf/places.h"
 #include "sodnf/segment.h"
 #include "sodnf/sol.h"
+#include "sodnf/types.h"
 #include "sodnf/vector.h"
 
 #ifdef __cplusplus
@@ -34,9 +35,10 @@ extern "C" {
 #define SODNF_PREDICT_WORK_MAX 2000000.0
 
 typedef struct {
-    int32_t place;          /* predicted place id; -1: none (no place yet) */
+    int32_t place;          /* predicted type (a place id, sodnf/types.h; the
+                             * place itself when types is NULL); -1: none */
     double confidence;      /* its match, the cosine: [-1, 1] */
-    int32_t runner_up;      /* the next place, -1: none */
+    int32_t runner_up;      /* the best place of another type, -1: none */
     double runner_up_confidence;
     double share;           /* the share of the place's learnt movement the
                              * frames so far matched best: (0, 1] */
@@ -46,9 +48,12 @@ typedef struct {
  * n_obs doubles, q: n_obs floats (the caller's, reused). Returns 1 with
  * out filled, 0 when nothing can be said (no place yet, a vector the
  * layout cannot hold, fewer than two frames: out->place -1), -1 when the
- * read would cost more than SODNF_PREDICT_WORK_MAX (skipped). */
+ * read would cost more than SODNF_PREDICT_WORK_MAX (skipped). types: the
+ * ids published (the pipeline's, read at the last presentation); NULL:
+ * every place its own. */
 int sodnf_predict_read(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, const sodnf_sol_t *sol,
-                       const sodnf_places_t *places, double *scratch, float *q, sodnf_predict_out_t *out);
+                       const sodnf_places_t *places, const sodnf_types_t *types, double *scratch, float *q,
+                       sodnf_predict_out_t *out);
 
 #ifdef __cplusplus
 }

@@ -4,6 +4,7 @@
  */
 #include "sodnf/pipeline.h"
 #include "sodnf/predict.h"
+#include "sodnf/types.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -17,6 +18,7 @@ struct sodnf_pipeline {
     sodnf_vector_t *vec;
     sodnf_t *eng;
     sodnf_places_t *places;
+    sodnf_types_t *types;
     sodnf_novelty_t *novelty;
     float *q;    /* n_obs */
     double *raw; /* n_obs */
@@ -33,6 +35,7 @@ struct sodnf_pipeline {
         double dist;
     } cand[16];
     int64_t demo_index, skip;
+    int64_t types_at; /* demo_index when the types were read (-1: never) */
     int64_t pred_start, pred_last; /* the open demonstration read: its start, the last read's frame */
     char label[SODNF_SEGMENT_LABEL_MAX];
     uint64_t count[SODNF_PIPE_COUNT];
@@ -57,6 +60,10 @@ static const sodnf_config_key_t keys[] = {
     {"vector_share", SODNF_CONFIG_DOUBLE, offsetof(sodnf_pipeline_opts_t, vector_share), 0.01, 1, "",
      "the first share of each demonstration's duration its vector is made of (for analysis: the vectors a "
      "prediction at that share sees, e.g. sodnf-angles --vector_share 0.5; 1: all of it)",
+     NULL},
+    {"places_join", SODNF_CONFIG_DOUBLE, offsetof(sodnf_pipeline_opts_t, places_join), 0, 1, "cosine",
+     "places whose learnt movements (the weights at their centres) are at least this alike are one movement "
+     "type, published under its oldest place's id (0: every place its own type)",
      NULL},
     {"reid_gap", SODNF_CONFIG_DOUBLE, offsetof(sodnf_pipeline_opts_t, reid_gap), 0, 3600, "s",
      "a new body id after the followed one has been silent this long, nobody else in view, is the same person (0: never)",
@@ -113,6 +120,10 @@ void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p)
      * budget (sodnf-bench --latency) */
     p->opts.predict_every = 0.1;
     p->opts.vector_share = 1;
+    /* chosen on MSR Action3D and UTKinect (docs/results.md, "Fewer place
+     * ids"): MSR's 34 places for 16 actions become 21, UTKinect's 9 for 7
+     * become 8, the places' ARI as before */
+    p->opts.places_join = 0.78;
     sodnf_places_params_default(&p->places);
     sodnf_novelty_params_default(&p->novelty);
     sodnf_arm_params_default(&p->arm);
@@ -170,6 +181,7 @@ void sodnf_pipeline_destroy(sodnf_pipeline_t *pl)
     sodnf_vector_destroy(pl->vec);
     sodnf_destroy(pl->eng);
     sodnf_places_destroy(pl->places);
+    sodnf_types_destroy(pl->types);
     sodnf_novelty_destroy(pl->novelty);
     free(pl->q);
     free(pl->raw);
@@ -188,6 +200,7 @@ sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *
         return NULL;
     }
     pl->p = *p;
+    pl->types_at = -1;
     /* the vector's layout follows the arms read, as n_obs follows it */
     pl->p.vec.arms = sodnf_arm_slots(p->arm.side);
     if (!(pl->arm = sodnf_arm_create(&p->arm, err, errlen)) ||
@@ -216,6 +229,7 @@ sodnf_pipeline_t *sodnf_pipeline_create(const sodnf_pipeline_params_t *p, char *
     }
     if (p->opts.learn && (!(pl->eng = sodnf_create(&pl->p.eng, err, errlen)) ||
                           !(pl->places = sodnf_places_create(&p->places, pl->p.eng.n_som, err, errlen)) ||
+                          !(pl->types = sodnf_types_create(p->places.capacity, pl->p.eng.n_obs, err, errlen)) ||
                           !(pl->novelty = sodnf_novelty_create(&p->novelty, err, errlen))))
         goto fail;
     pl->q = malloc(sizeof(float) * (size_t)pl->p.eng.n_obs);
@@ -361,7 +375,11 @@ static void present(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
         sodnf_places_update(pl->places, out->demo_index, c->valid, c->centre, c->region_length, &po);
     else
         sodnf_places_classify(pl->places, c->valid, c->centre, &po);
-    out->place = po.place;
+    /* the type of the place, by the weights as they are now (learnt from
+     * this presentation too): stateless, so a resumed run reads the same */
+    sodnf_types_update(pl->types, pl->places, sodnf_sol(pl->eng), pl->p.opts.places_join);
+    pl->types_at = pl->demo_index;
+    out->place = sodnf_types_of(pl->types, po.place);
     out->novelty = 1 - c->fit;
     /* scored against the reference before this read joins it */
     out->novelty_score = sodnf_novelty_score(pl->novelty, out->novelty, &out->novel);
@@ -451,7 +469,14 @@ static void predict_due(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
     if (now - pl->pred_last < every)
         return;
     pl->pred_last = now;
-    int r = sodnf_predict_read(pl->vec, &d, sodnf_sol(pl->eng), pl->places, pl->praw, pl->pq, &out->prediction);
+    /* the types change only at a presentation; read again only after a
+     * checkpoint was loaded (not on every read: the frame path) */
+    if (pl->types_at != pl->demo_index) {
+        sodnf_types_update(pl->types, pl->places, sodnf_sol(pl->eng), pl->p.opts.places_join);
+        pl->types_at = pl->demo_index;
+    }
+    int r = sodnf_predict_read(pl->vec, &d, sodnf_sol(pl->eng), pl->places, pl->types, pl->praw, pl->pq,
+                               &out->prediction);
     out->predict_skipped = r < 0;
     if (r == 1) {
         out->predicted = 1;

@@ -17,7 +17,8 @@ static double weight_at(const float *w, int a, int M, double pos)
 }
 
 int sodnf_predict_read(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, const sodnf_sol_t *sol,
-                       const sodnf_places_t *places, double *scratch, float *q, sodnf_predict_out_t *out)
+                       const sodnf_places_t *places, const sodnf_types_t *types, double *scratch, float *q,
+                       sodnf_predict_out_t *out)
 {
     *out = (sodnf_predict_out_t){-1, NAN, -1, NAN, NAN};
     int np = places ? sodnf_places_count(places) : 0;
@@ -61,23 +62,25 @@ int sodnf_predict_read(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, c
             }
         }
     }
+    /* the best place, then the best of another type (types: the ids
+     * published; without them each place is its own) */
     int who[2] = {-1, -1};
-    for (int p = 0; p < np; p++) {
-        if (!(score[p] > -INFINITY))
-            continue;
-        if (who[0] < 0 || score[p] > score[who[0]]) {
-            who[1] = who[0];
+    for (int p = 0; p < np; p++)
+        if (score[p] > -INFINITY && (who[0] < 0 || score[p] > score[who[0]]))
             who[0] = p;
-        } else if (who[1] < 0 || score[p] > score[who[1]])
-            who[1] = p;
-    }
     if (who[0] < 0)
         return 0;
-    out->place = pt[who[0]].id;
+    int32_t best = types ? sodnf_types_of(types, pt[who[0]].id) : pt[who[0]].id;
+    for (int p = 0; p < np; p++) {
+        int32_t ty = types ? sodnf_types_of(types, pt[p].id) : pt[p].id;
+        if (score[p] > -INFINITY && ty != best && (who[1] < 0 || score[p] > score[who[1]]))
+            who[1] = p;
+    }
+    out->place = best;
     out->confidence = score[who[0]];
     out->share = at[who[0]];
     if (who[1] >= 0) {
-        out->runner_up = pt[who[1]].id;
+        out->runner_up = types ? sodnf_types_of(types, pt[who[1]].id) : pt[who[1]].id;
         out->runner_up_confidence = score[who[1]];
     }
     return 1;
