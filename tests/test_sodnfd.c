@@ -17,6 +17,7 @@
 #include "sodnf_centroid_v2_t.h"
 #include "sodnf_status_t.h"
 #include "sodnf_status_v1_t.h"
+#include "sodnf_place_table_v1_t.h"
 #include "toolutil.h"
 
 static char dir[64], logp[160];
@@ -475,7 +476,9 @@ static void test_old_centroid_log_reads(void **state)
 
 /* The place table decoder: an empty table and a full one round trip;
  * forged counts (negative, past the bytes) and every truncation are
- * refused before anything is allocated by them. */
+ * refused before anything is allocated by them; so are types that name
+ * no place of the table and ids out of order. The layout before types
+ * (place_table_v1_t) reads as every place its own type. */
 static void test_places_decoder_refuses_hostile(void **state)
 {
     (void)state;
@@ -484,8 +487,9 @@ static void test_places_decoder_refuses_hostile(void **state)
     double ce[3] = {10, 500.5, 1999}, wi[3] = {3, 4, 5};
     int64_t co[3] = {7, 8, 9}, la[3] = {6, 7, 8};
     int8_t ac[3] = {1, 0, 1}, ev[1] = {SODNF_PLACE_TABLE_T_NEW};
-    sodnf_place_table_t full = {100, 8, 2048, 65.5, 3, id, ce, wi, co, la, ac, 1, ev, ep, eo, 10, 1, 2, 3};
-    sodnf_place_table_t none = {100, -1, 2048, 0, 0, id, ce, wi, co, la, ac, 0, ev, ep, eo, 0, 0, 0, 0};
+    int32_t ty[3] = {0, 0, 9}; /* place 4 is read as place 0's type */
+    sodnf_place_table_t full = {100, 8, 2048, 65.5, 3, id, ce, wi, co, la, ac, ty, 1, ev, ep, eo, 10, 1, 2, 3};
+    sodnf_place_table_t none = {100, -1, 2048, 0, 0, id, ce, wi, co, la, ac, ty, 0, ev, ep, eo, 0, 0, 0, 0};
     for (int k = 0; k < 2; k++) {
         sodnf_place_table_t *in = k ? &full : &none, out;
         int len = sodnf_place_table_t_encode(buf, 0, sizeof buf, in);
@@ -499,6 +503,7 @@ static void test_places_decoder_refuses_hostile(void **state)
             assert_close(out.centre[i], ce[i], 0);
             assert_int_equal(out.last[i], la[i]);
             assert_int_equal(out.active[i], ac[i]);
+            assert_int_equal(out.type[i], ty[i]);
         }
         if (k) {
             assert_int_equal(out.event_place[0], 9);
@@ -524,6 +529,32 @@ static void test_places_decoder_refuses_hostile(void **state)
     memcpy(bad, buf, (size_t)len);
     bad[0] ^= 1; /* another type's fingerprint */
     assert_int_equal(sodnf_msg_decode_places(bad, len, &out), SODNF_MSG_BAD_DECODE);
+    /* a type that names no place (5), and ids out of order */
+    int32_t ty5[3] = {0, 5, 9}, unordered[3] = {4, 0, 9}, self[3] = {4, 0, 9};
+    sodnf_place_table_t t5 = full, tu = full;
+    t5.type = ty5;
+    tu.id = unordered;
+    tu.type = self;
+    len = sodnf_place_table_t_encode(buf, 0, sizeof buf, &t5);
+    assert_int_equal(sodnf_msg_decode_places(buf, len, &out), SODNF_MSG_BAD_DECODE);
+    len = sodnf_place_table_t_encode(buf, 0, sizeof buf, &tu);
+    assert_int_equal(sodnf_msg_decode_places(buf, len, &out), SODNF_MSG_BAD_DECODE);
+    /* an older log's table: each place its own type */
+    sodnf_place_table_v1_t old = {100, 8, 2048, 65.5, 3, id, ce, wi, co, la, ac, 1, ev, ep, eo, 10, 1, 2, 3};
+    len = sodnf_place_table_v1_t_encode(buf, 0, sizeof buf, &old);
+    assert_true(len > 0);
+    assert_int_equal(sodnf_msg_decode_places(buf, len, &out), SODNF_MSG_OK);
+    assert_int_equal(out.num_places, 3);
+    for (int i = 0; i < 3; i++) {
+        assert_int_equal(out.id[i], id[i]);
+        assert_int_equal(out.type[i], id[i]);
+        assert_int_equal(out.count[i], co[i]);
+    }
+    assert_int_equal(out.forgotten, 3);
+    sodnf_place_table_t_decode_cleanup(&out);
+    for (int cut = 0; cut < len; cut++)
+        if (sodnf_msg_decode_places(buf, cut, &out) == SODNF_MSG_OK)
+            fail_msg("an old table cut to %d of %d bytes decoded", cut, len);
 }
 
 static void test_sigkill_resume_matches_uninterrupted(void **state)

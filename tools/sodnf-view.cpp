@@ -78,6 +78,7 @@ struct Place {
     double centre, width;
     long count;
     bool active;
+    int type; /* the movement type the daemon reads it as (a place id) */
 };
 
 struct View {
@@ -208,7 +209,7 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
         cv::line(img, {lx, ly + 28}, {lx + 8, ly + 28}, sodnf_colour(1), 3);
         text(img, "outer arcs: each label's central half (quartiles)", {lx + 12, ly + 32}, 0.36);
         cv::line(img, {lx + 4, ly + 38}, {lx + 4, ly + 46}, sodnf_colour(2), 2);
-        text(img, "Pn: the daemon's places, tick and spread, in the place's colour (grey: dormant)", {lx + 12, ly + 46},
+        text(img, "Pn: the daemon's places, tick and spread, named and coloured by type (grey: dormant)", {lx + 12, ly + 46},
              0.36);
     }
     if (v.n_som <= 0)
@@ -260,11 +261,13 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
         for (double e = q1; e <= q3; e += 0.5)
             cv::circle(img, ring_point(c, rr, mean + e, v.n_som), 2, col, -1);
     }
-    // the daemon's places: a tick outside the ring at each centre, its id,
-    // and an arc of +- its spread; dormant places (not seen lately) grey
+    // the daemon's places: a tick outside the ring at each centre, the id
+    // of its movement type (what the centroids say: places joined into one
+    // type share it and its colour), and an arc of +- its spread; dormant
+    // places (not seen lately) grey
     std::vector<cv::Point> drawn;
     for (auto &pl : v.places) {
-        cv::Scalar col = pl.active ? sodnf_colour(pl.id) : cv::Scalar(120, 120, 120);
+        cv::Scalar col = pl.active ? sodnf_colour(pl.type) : cv::Scalar(120, 120, 120);
         double half = std::max(2.0, pl.width);
         for (double e = -half; e <= half; e += 0.5)
             cv::circle(img, ring_point(c, R + 4, pl.centre + e, v.n_som), 1, col, -1);
@@ -282,15 +285,15 @@ void draw_ring(const View &v, cv::Mat &img, cv::Rect r)
                 break;
         }
         drawn.push_back(t);
-        text(img, "P" + std::to_string(pl.id), {t.x - 8, t.y + 4}, 0.38, col);
+        text(img, "P" + std::to_string(pl.type), {t.x - 8, t.y + 4}, 0.38, col);
         // the place predicted for the movement under way: lit (a ring
         // round its tick) until that movement's centroid arrives
-        bool pending = v.pred_place == pl.id &&
+        bool pending = v.pred_place == pl.type &&
                        (v.cens.empty() || v.pred_index > (int64_t)v.cens.back().index);
         if (pending) {
             cv::circle(img, ring_point(c, R + 2, pl.centre, v.n_som), 9, col, 2, cv::LINE_AA);
             char buf[96];
-            std::snprintf(buf, sizeof buf, "under way: P%d (match %.2f, %.1f s in, ~%.0f %% done)", pl.id, v.pred_conf,
+            std::snprintf(buf, sizeof buf, "under way: P%d (match %.2f, %.1f s in, ~%.0f %% done)", pl.type, v.pred_conf,
                           v.pred_elapsed, 100 * v.pred_share);
             text(img, buf, {r.x + 8, r.y + r.height - 10}, 0.4, col);
         }
@@ -511,7 +514,7 @@ int take(View &v, const Channels &ch, const char *channel, const void *data, int
             return 0;
         v.places.clear();
         for (int i = 0; i < m.num_places; i++)
-            v.places.push_back({(int)m.id[i], m.centre[i], m.width[i], (long)m.count[i], m.active[i] != 0});
+            v.places.push_back({(int)m.id[i], m.centre[i], m.width[i], (long)m.count[i], m.active[i] != 0, (int)m.type[i]});
         v.peak_width = m.peak_width;
         sodnf_place_table_t_decode_cleanup(&m);
     } else if (!std::strcmp(channel, ch.angles)) {

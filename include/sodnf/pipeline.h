@@ -177,6 +177,10 @@ sodnf_segment_t *sodnf_pipeline_segment(sodnf_pipeline_t *pl);
 sodnf_vector_t *sodnf_pipeline_vector(sodnf_pipeline_t *pl);
 sodnf_t *sodnf_pipeline_engine(sodnf_pipeline_t *pl); /* NULL when learn = 0 */
 sodnf_places_t *sodnf_pipeline_places(sodnf_pipeline_t *pl); /* NULL when learn = 0 */
+/* The movement type a place id is read as now (sodnf/types.h: its group's
+ * oldest id; the id itself without an engine or for an id not in the
+ * table), read again first if a checkpoint was loaded since. */
+int32_t sodnf_pipeline_type_of(sodnf_pipeline_t *pl, int32_t place);
 sodnf_novelty_t *sodnf_pipeline_novelty(sodnf_pipeline_t *pl); /* NULL when learn = 0 */
 
 /* Presentations so far (restored from a checkpoint together with the engine). */

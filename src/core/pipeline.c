@@ -451,6 +451,24 @@ int sodnf_pipeline_raw(sodnf_pipeline_t *pl, const double *raw, const char *labe
     return 0;
 }
 
+/* The types change only at a presentation (present reads them); read
+ * again here only after a checkpoint was loaded, not on every frame. */
+static void types_fresh(sodnf_pipeline_t *pl)
+{
+    if (pl->types && pl->types_at != pl->demo_index) {
+        sodnf_types_update(pl->types, pl->places, sodnf_sol(pl->eng), pl->p.opts.places_join);
+        pl->types_at = pl->demo_index;
+    }
+}
+
+int32_t sodnf_pipeline_type_of(sodnf_pipeline_t *pl, int32_t place)
+{
+    if (!pl->types)
+        return place;
+    types_fresh(pl);
+    return sodnf_types_of(pl->types, place);
+}
+
 /* A partial read when predict_every of the open demonstration has passed
  * since the last one (its first after predict_every from its start), and
  * not while a resumed replay skips what the checkpoint holds. */
@@ -469,12 +487,7 @@ static void predict_due(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
     if (now - pl->pred_last < every)
         return;
     pl->pred_last = now;
-    /* the types change only at a presentation; read again only after a
-     * checkpoint was loaded (not on every read: the frame path) */
-    if (pl->types_at != pl->demo_index) {
-        sodnf_types_update(pl->types, pl->places, sodnf_sol(pl->eng), pl->p.opts.places_join);
-        pl->types_at = pl->demo_index;
-    }
+    types_fresh(pl);
     int r = sodnf_predict_read(pl->vec, &d, sodnf_sol(pl->eng), pl->places, pl->types, pl->praw, pl->pq,
                                &out->prediction);
     out->predict_skipped = r < 0;

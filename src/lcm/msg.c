@@ -13,6 +13,7 @@
 #include "sodnf_prediction_t.h"
 #include "sodnf_status_t.h"
 #include "sodnf_status_v1_t.h"
+#include "sodnf_place_table_v1_t.h"
 
 #include <errno.h>
 #include <math.h>
@@ -328,13 +329,18 @@ int sodnf_msg_decode_places(const void *data, int len, sodnf_place_table_t *m)
     const unsigned char *p = data;
     memset(m, 0, sizeof *m);
     long off = 8 + 8 + 8 + 4 + 8;
-    if (len < off + 4 || be64(p) != __sodnf_place_table_t_get_hash())
+    if (len < off + 4)
         return SODNF_MSG_BAD_DECODE;
+    /* the layout before types (older logs): 4 bytes fewer per place */
+    int v1 = be64(p) == __sodnf_place_table_v1_t_get_hash();
+    if (!v1 && be64(p) != __sodnf_place_table_t_get_hash())
+        return SODNF_MSG_BAD_DECODE;
+    long per = v1 ? 37 : 41;
     int32_t np = be32(p + off);
     off += 4;
-    if (np < 0 || np > (len - off) / 37)
+    if (np < 0 || np > (len - off) / per)
         return SODNF_MSG_BAD_DECODE;
-    long pe = off + 37L * np;
+    long pe = off + per * np;
     if (len < pe + 4)
         return SODNF_MSG_BAD_DECODE;
     int32_t ne = be32(p + pe);
@@ -348,11 +354,12 @@ int sodnf_msg_decode_places(const void *data, int len, sodnf_place_table_t *m)
     m->count = malloc(sizeof(int64_t) * a);
     m->last = malloc(sizeof(int64_t) * a);
     m->active = malloc(a);
+    m->type = malloc(sizeof(int32_t) * a);
     m->event = malloc(e);
     m->event_place = malloc(sizeof(int32_t) * e);
     m->event_other = malloc(sizeof(int32_t) * e);
-    if (!m->id || !m->centre || !m->width || !m->count || !m->last || !m->active || !m->event || !m->event_place ||
-        !m->event_other) {
+    if (!m->id || !m->centre || !m->width || !m->count || !m->last || !m->active || !m->type || !m->event ||
+        !m->event_place || !m->event_other) {
         sodnf_place_table_t_decode_cleanup(m);
         memset(m, 0, sizeof *m);
         return SODNF_MSG_BAD_DECODE;
@@ -369,6 +376,29 @@ int sodnf_msg_decode_places(const void *data, int len, sodnf_place_table_t *m)
         m->count[i] = be64(p + off + 20L * np + 8L * i);
         m->last[i] = be64(p + off + 28L * np + 8L * i);
         m->active[i] = (int8_t)p[off + 36L * np + i];
+        m->type[i] = v1 ? m->id[i] : be32(p + off + 37L * np + 4L * i);
+    }
+    /* ids in order (the daemon's table is), so each type is found among
+     * them in log time: a type that names no place of the table is a
+     * forged or damaged table */
+    int bad = 0;
+    for (int i = 1; i < np && !bad; i++)
+        bad = m->id[i] <= m->id[i - 1];
+    for (int i = 0; i < np && !bad; i++) {
+        int lo = 0, hi = np - 1;
+        while (lo < hi) {
+            int mid = lo + (hi - lo) / 2;
+            if (m->id[mid] < m->type[i])
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        bad = m->id[lo] != m->type[i];
+    }
+    if (bad) {
+        sodnf_place_table_t_decode_cleanup(m);
+        memset(m, 0, sizeof *m);
+        return SODNF_MSG_BAD_DECODE;
     }
     off = pe + 4;
     m->num_events = ne;

@@ -220,6 +220,7 @@ void publish_places(sodnf_node_t *d)
         d->pl_count[i] = t[i].count;
         d->pl_last[i] = t[i].last;
         d->pl_active[i] = (int8_t)t[i].active;
+        d->pl_type[i] = sodnf_pipeline_type_of(d->pl, t[i].id);
     }
     const sodnf_place_event_t *ev;
     int ne = sodnf_places_events(pl, &ev);
@@ -229,7 +230,7 @@ void publish_places(sodnf_node_t *d)
         d->ev_other[i] = ev[i].other;
     }
     sodnf_place_table_t m = {d->places_utime, d->places_demo, sodnf_places_field_size(pl), sodnf_places_peak_width(pl),
-                        n, d->pl_id, d->pl_centre, d->pl_width, d->pl_count, d->pl_last, d->pl_active,
+                        n, d->pl_id, d->pl_centre, d->pl_width, d->pl_count, d->pl_last, d->pl_active, d->pl_type,
                         ne, d->ev_kind, d->ev_place, d->ev_other,
                         (int64_t)sodnf_places_total(pl, SODNF_PLACE_NEW) + (int64_t)sodnf_places_total(pl, SODNF_PLACE_SPLIT),
                         (int64_t)sodnf_places_total(pl, SODNF_PLACE_MERGE),
@@ -314,6 +315,7 @@ void sodnf_node_destroy(sodnf_node_t *d)
     free(d->pl_count);
     free(d->pl_last);
     free(d->pl_active);
+    free(d->pl_type);
     free(d->ev_kind);
     free(d->ev_place);
     free(d->ev_other);
@@ -397,7 +399,7 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
     int n_som = d->pp.eng.n_som, cap = d->pp.places.capacity;
     /* the place table's events: two a mode (forget, new), one a place */
     int ncap_ev = 2 * (n_som / 2 + 1) + cap;
-    d->bufcap = 4096 + (int)need + 4 * n_som + 8 * SODNF_SEGMENT_LABEL_MAX + 37 * cap + 9 * ncap_ev;
+    d->bufcap = 4096 + (int)need + 4 * n_som + 8 * SODNF_SEGMENT_LABEL_MAX + 41 * cap + 9 * ncap_ev;
     d->buf = malloc((size_t)d->bufcap);
     d->field = malloc(sizeof(float) * (size_t)n_som);
     d->pl_id = malloc(sizeof(int32_t) * (size_t)cap);
@@ -406,13 +408,14 @@ sodnf_node_t *sodnf_node_create(const sodnf_node_opts_t *o, const sodnf_pipeline
     d->pl_count = malloc(sizeof(int64_t) * (size_t)cap);
     d->pl_last = malloc(sizeof(int64_t) * (size_t)cap);
     d->pl_active = malloc((size_t)cap);
+    d->pl_type = malloc(sizeof(int32_t) * (size_t)cap);
     d->ev_kind = malloc((size_t)ncap_ev);
     d->ev_place = malloc(sizeof(int32_t) * (size_t)ncap_ev);
     d->ev_other = malloc(sizeof(int32_t) * (size_t)ncap_ev);
     d->places_demo = -1;
     d->out_hash = SODNF_FNV_INIT;
     if (!d->config || !d->buf || !d->field || !d->pl_id || !d->pl_centre || !d->pl_width || !d->pl_count ||
-        !d->pl_last || !d->pl_active || !d->ev_kind || !d->ev_place || !d->ev_other) {
+        !d->pl_last || !d->pl_active || !d->pl_type || !d->ev_kind || !d->ev_place || !d->ev_other) {
         snprintf(err, errlen, "out of memory");
         goto fail;
     }

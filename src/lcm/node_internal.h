@@ -57,7 +57,7 @@ struct sodnf_node {
     int32_t pred_place;
     int64_t pred_since, pred_demo_start;
     /* the place table's message, in arrays made at create */
-    int32_t *pl_id, *ev_place, *ev_other;
+    int32_t *pl_id, *pl_type, *ev_place, *ev_other;
     double *pl_centre, *pl_width;
     int64_t *pl_count, *pl_last;
     int8_t *pl_active, *ev_kind;

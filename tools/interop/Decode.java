@@ -68,6 +68,14 @@ public class Decode {
                         for (int i = 1; i < m.num_places; i++)
                             if (m.id[i] <= m.id[i - 1])
                                 bad++;
+                        // each place's type is a place of the table
+                        for (int i = 0; i < m.num_places; i++) {
+                            boolean found = false;
+                            for (int j = 0; j < m.num_places; j++)
+                                found |= m.id[j] == m.type[i];
+                            if (!found)
+                                bad++;
+                        }
                         name = "place_table_t";
                         break;
                     }

@@ -57,7 +57,8 @@ for path in args:
                 cells = [num(m.theta[k]) if mask >> k & 1 else "" for k in range(7)]
                 side = "left" if m.side == sodnf.arm_angles_t.LEFT else "right"
                 angles.write("%d,%d,%s,%d,%s\n" % (m.utime, m.body_id, side, mask, ",".join(cells)))
-        if t is sodnf.place_table_t and (m.num_places != len(m.id) or any(b <= a for a, b in zip(m.id, m.id[1:]))):
+        if t is sodnf.place_table_t and (m.num_places != len(m.id) or any(b <= a for a, b in zip(m.id, m.id[1:]))
+                                         or len(m.type) != m.num_places or not set(m.type) <= set(m.id)):
             bad += 1
 for name in sorted(counts):
     print("python %s %d" % (name, counts[name]))

@@ -72,7 +72,10 @@ int sodnf_msg_decode_centroid(const void *data, int len, sodnf_centroid_t *m);
  * place, novelty and place_distance (*old 1: place -1, novelty,
  * place_distance and score NaN). *old (may be NULL): 0 for the current. */
 int sodnf_msg_decode_centroid_any(const void *data, int len, sodnf_centroid_t *m, int *old);
-/* A place table; its array lengths are checked against the bytes first. */
+/* A place table, current or of the layout before types (place_table_v1_t:
+ * each place its own type); its array lengths are checked against the
+ * bytes first, its ids must be in order and each type must be one of
+ * them. */
 int sodnf_msg_decode_places(const void *data, int len, sodnf_place_table_t *m);
 int sodnf_msg_decode_angles(const void *data, int len, sodnf_arm_angles_t *m);
 int sodnf_msg_decode_status(const void *data, int len, sodnf_status_t *m);
