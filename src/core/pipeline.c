@@ -121,8 +121,8 @@ void sodnf_pipeline_params_default(sodnf_pipeline_params_t *p)
     p->opts.predict_every = 0.1;
     p->opts.vector_share = 1;
     /* chosen on MSR Action3D and UTKinect (docs/results.md, "Fewer place
-     * ids"): MSR's 34 places for 16 actions become 21, UTKinect's 9 for 7
-     * become 8, the places' ARI as before */
+     * ids"): the ids a pass uses fall from 34 to 25 for MSR's 16 actions
+     * and from 9 to 8 for UTKinect's 7, the online ARI as before */
     p->opts.places_join = 0.78;
     sodnf_places_params_default(&p->places);
     sodnf_novelty_params_default(&p->novelty);
