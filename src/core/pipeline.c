@@ -347,6 +347,16 @@ static void clear(sodnf_pipeline_out_t *out)
     out->novelty = out->place_distance = out->novelty_score = NAN;
 }
 
+/* The types change only at a presentation: read there, and again only
+ * when a checkpoint was loaded since (never on every frame). */
+static void types_fresh(sodnf_pipeline_t *pl)
+{
+    if (pl->types && pl->types_at != pl->demo_index) {
+        sodnf_types_update(pl->types, pl->places, sodnf_sol(pl->eng), pl->p.opts.places_join);
+        pl->types_at = pl->demo_index;
+    }
+}
+
 /* pl->raw holds a resampled vector: statistics, scaling and centring,
  * then the engine. */
 static void present(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
@@ -377,8 +387,7 @@ static void present(sodnf_pipeline_t *pl, sodnf_pipeline_out_t *out)
         sodnf_places_classify(pl->places, c->valid, c->centre, &po);
     /* the type of the place, by the weights as they are now (learnt from
      * this presentation too): stateless, so a resumed run reads the same */
-    sodnf_types_update(pl->types, pl->places, sodnf_sol(pl->eng), pl->p.opts.places_join);
-    pl->types_at = pl->demo_index;
+    types_fresh(pl);
     out->place = sodnf_types_of(pl->types, po.place);
     out->novelty = 1 - c->fit;
     /* scored against the reference before this read joins it */
@@ -449,16 +458,6 @@ int sodnf_pipeline_raw(sodnf_pipeline_t *pl, const double *raw, const char *labe
     memcpy(pl->raw, raw, sizeof(double) * (size_t)pl->p.eng.n_obs);
     present(pl, out);
     return 0;
-}
-
-/* The types change only at a presentation (present reads them); read
- * again here only after a checkpoint was loaded, not on every frame. */
-static void types_fresh(sodnf_pipeline_t *pl)
-{
-    if (pl->types && pl->types_at != pl->demo_index) {
-        sodnf_types_update(pl->types, pl->places, sodnf_sol(pl->eng), pl->p.opts.places_join);
-        pl->types_at = pl->demo_index;
-    }
 }
 
 int32_t sodnf_pipeline_type_of(sodnf_pipeline_t *pl, int32_t place)

@@ -16,6 +16,9 @@ static double weight_at(const float *w, int a, int M, double pos)
     return k + 1 < M ? b[k] * (1 - t) + b[k + 1] * t : b[M - 1];
 }
 
+/* The id published for a place: its type, or itself without types. */
+static int32_t named(const sodnf_types_t *types, int32_t id) { return types ? sodnf_types_of(types, id) : id; }
+
 int sodnf_predict_read(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, const sodnf_sol_t *sol,
                        const sodnf_places_t *places, const sodnf_types_t *types, double *scratch, float *q,
                        sodnf_predict_out_t *out)
@@ -70,17 +73,16 @@ int sodnf_predict_read(const sodnf_vector_t *v, const sodnf_segment_demo_t *d, c
             who[0] = p;
     if (who[0] < 0)
         return 0;
-    int32_t best = types ? sodnf_types_of(types, pt[who[0]].id) : pt[who[0]].id;
+    int32_t best = named(types, pt[who[0]].id);
     for (int p = 0; p < np; p++) {
-        int32_t ty = types ? sodnf_types_of(types, pt[p].id) : pt[p].id;
-        if (score[p] > -INFINITY && ty != best && (who[1] < 0 || score[p] > score[who[1]]))
+        if (score[p] > -INFINITY && named(types, pt[p].id) != best && (who[1] < 0 || score[p] > score[who[1]]))
             who[1] = p;
     }
     out->place = best;
     out->confidence = score[who[0]];
     out->share = at[who[0]];
     if (who[1] >= 0) {
-        out->runner_up = types ? sodnf_types_of(types, pt[who[1]].id) : pt[who[1]].id;
+        out->runner_up = named(types, pt[who[1]].id);
         out->runner_up_confidence = score[who[1]];
     }
     return 1;

@@ -11,7 +11,7 @@
 struct sodnf_types {
     int cap, n_obs;
     int k;          /* places seen by the last update */
-    int32_t *id;    /* their ids, table order */
+    int32_t *id;    /* their ids, in order (the table is kept in id order) */
     int32_t *type;  /* their types */
     int *group;     /* the group each belongs to: the index of its first place */
     double *sum;    /* cap x n_obs: each group's count-weighted column sum */
@@ -141,17 +141,9 @@ void sodnf_types_update(sodnf_types_t *t, const sodnf_places_t *pl, const sodnf_
             }
         }
     }
-    /* a group's smallest id names it (ids are not in table order after a
-     * place was forgotten and its room reused) */
+    /* a group lives at its first place, which holds its smallest id */
     for (int p = 0; p < k; p++)
-        t->type[p] = t->id[p];
-    for (int p = 0; p < k; p++) {
-        int g = t->group[p];
-        if (t->id[p] < t->type[g])
-            t->type[g] = t->id[p];
-    }
-    for (int p = 0; p < k; p++)
-        t->type[p] = t->type[t->group[p]];
+        t->type[p] = t->id[t->group[p]];
     t->ntypes = live;
 }
 
@@ -159,10 +151,15 @@ int32_t sodnf_types_of(const sodnf_types_t *t, int32_t place)
 {
     if (place < 0)
         return -1;
-    for (int p = 0; p < t->k; p++)
-        if (t->id[p] == place)
-            return t->type[p];
-    return place;
+    int lo = 0, hi = t->k; /* ids in order: the first not below place */
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (t->id[mid] < place)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < t->k && t->id[lo] == place ? t->type[lo] : place;
 }
 
 int sodnf_types_count(const sodnf_types_t *t) { return t->ntypes; }
